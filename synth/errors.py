@@ -1,0 +1,74 @@
+"""Exceptions of synth.
+
+One base, :class:`SynthError`; :class:`InputError` is every kind of bad input
+(the CLI turns it into exit code 2 and a one-paragraph message, SPEC §6).
+
+>>> e = InputError("not a vertex type", file="w.json", key="vertices.a0", value="ack")
+>>> str(e)
+"w.json: vertices.a0: not a vertex type (got 'ack')"
+"""
+
+from __future__ import annotations
+
+__all__ = ["SynthError", "InputError", "FormulaError", "VerificationError"]
+
+
+class SynthError(Exception):
+    """Base class of every error synth raises on purpose."""
+
+
+class InputError(SynthError):
+    """Bad input: names the file, the key and the offending value (SPEC §5)."""
+
+    _UNSET = object()
+
+    def __init__(self, message: str, *, file: str | None = None, key: str | None = None,
+                 value: object = _UNSET):
+        self.message = message
+        self.file = file
+        self.key = key
+        self.value = value
+        super().__init__(str(self))
+
+    def at(self, *, file: str | None = None, key_prefix: str | None = None) -> "InputError":
+        """A copy located in ``file`` and with ``key_prefix`` put before the key."""
+        key = self.key
+        if key_prefix:
+            key = key_prefix if not key else f"{key_prefix}.{key}"
+        return type(self)(self.message, file=file or self.file, key=key, value=self.value)
+
+    def __str__(self) -> str:
+        where = ": ".join(p for p in (self.file, self.key) if p)
+        text = f"{where}: {self.message}" if where else self.message
+        if self.value is not InputError._UNSET:
+            text += f" (got {self.value!r})"
+        return text
+
+
+class FormulaError(InputError):
+    """A malformed stipulation; ``column`` is 1-based (SPEC §3 grammar)."""
+
+    def __init__(self, message: str, *, text: str = "", column: int | None = None,
+                 file: str | None = None, key: str | None = None):
+        self.text = text
+        self.column = column
+        super().__init__(message, file=file, key=key, value=text if text else InputError._UNSET)
+
+    def at(self, *, file: str | None = None, key_prefix: str | None = None) -> "FormulaError":
+        key = self.key
+        if key_prefix:
+            key = key_prefix if not key else f"{key_prefix}.{key}"
+        return FormulaError(self.message, text=self.text, column=self.column,
+                            file=file or self.file, key=key)
+
+    def __str__(self) -> str:
+        base = super().__str__()
+        if self.column is not None:
+            base += f" at column {self.column}"
+            if self.text:
+                base += "\n    " + self.text + "\n    " + " " * (self.column - 1) + "^"
+        return base
+
+
+class VerificationError(SynthError):
+    """A synthesised D failed the section 3 verification: a bug, never an answer."""
