@@ -1,0 +1,578 @@
+"""The ``cpsat`` encoding: bounded divulged plans as a CP-SAT model (OR-Tools).
+
+The write-up is ``encodings/cpsat.md``; the methods of
+:class:`CpSatEncoding` follow its sections in order and carry their names.
+
+It is modelled independently of the ``sat`` encoding (``sat.py``), so the
+two can check each other:
+
+- D's transitions are integer successor variables ``succ[d, e]`` in
+  [-1, N-1] (-1: no edge), channelled to booleans ``b[d, e, d2]``;
+- BFS symmetry breaking is one integer key per vertex,
+  ``key[j] = E·parent[j] + label[j]``: the smallest (source, event) pair of an
+  edge into j from an earlier vertex (an ``add_element`` over the successor
+  array), strictly increasing in j;
+- reachability in (graph ⊗ D) is exact by construction: closure, and every
+  reached pair is founded on a reached predecessor of strictly smaller
+  integer rank (``rank`` IntVars with enforcement literals), so no loop cuts
+  are ever needed (:meth:`CpSatEncoding.cut_unfounded` returns 0).
+
+CP-SAT is stateless: the model is kept, and each ``solve`` runs a fresh
+:class:`CpSolver` on it with the size and selector literals as assumptions,
+one worker and seed 0 (repeatable runs, minimised cores).
+
+References
+----------
+[1] V. Ulyantsev, I. Zakirzyanov, A. Shalyto, "BFS-based symmetry breaking
+    predicates for DFA identification", LATA 2015.
+[2] L. Perron, F. Didier, "CP-SAT", Google OR-Tools (v9.15).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+
+from ortools.sat.python import cp_model
+
+from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from .instance import Instance, StateGraph
+
+__all__ = ["CpSatEncoding"]
+
+#: A fixed seed: runs repeat exactly.
+SEED = 0
+
+
+class _Lits:
+    """Boolean gates over CP-SAT literals; Python ``True``/``False`` are constants."""
+
+    def __init__(self, model: cp_model.CpModel):
+        self.m = model
+
+    def new(self):
+        return self.m.new_bool_var("")
+
+    @staticmethod
+    def neg(x):
+        return (not x) if isinstance(x, bool) else ~x
+
+    def or_(self, lits):
+        lits = [x for x in lits if x is not False]
+        if any(x is True for x in lits):
+            return True
+        if not lits:
+            return False
+        if len(lits) == 1:
+            return lits[0]
+        g = self.new()
+        self.m.add_bool_or(lits).only_enforce_if(g)
+        for x in lits:
+            self.m.add_implication(x, g)
+        return g
+
+    def and_(self, lits):
+        lits = [x for x in lits if x is not True]
+        if any(x is False for x in lits):
+            return False
+        if not lits:
+            return True
+        if len(lits) == 1:
+            return lits[0]
+        g = self.new()
+        self.m.add_bool_and(lits).only_enforce_if(g)
+        self.m.add_bool_or([self.neg(x) for x in lits]).only_enforce_if(~g)
+        return g
+
+    def iff(self, a, b):
+        if isinstance(a, bool):
+            return b if a else self.neg(b)
+        if isinstance(b, bool):
+            return a if b else self.neg(a)
+        g = self.new()
+        self.m.add(a == b).only_enforce_if(g)
+        self.m.add(a != b).only_enforce_if(~g)
+        return g
+
+    def count(self, lits, k: int, kind: str):
+        """A literal true iff |{true lits}| ≥ k (``ge``), ≤ k (``le``) or = k (``eq``)."""
+        fixed = sum(1 for x in lits if x is True)
+        var = [x for x in lits if not isinstance(x, bool)]
+        k -= fixed
+        lo, hi = 0, len(var)
+        if kind == "ge":
+            if k <= lo:
+                return True
+            if k > hi:
+                return False
+        elif kind == "le":
+            if k >= hi:
+                return True
+            if k < lo:
+                return False
+        else:
+            if k < lo or k > hi:
+                return False
+        g = self.new()
+        s = sum(var)
+        if kind == "ge":
+            self.m.add(s >= k).only_enforce_if(g)
+            self.m.add(s <= k - 1).only_enforce_if(~g)
+        elif kind == "le":
+            self.m.add(s <= k).only_enforce_if(g)
+            self.m.add(s >= k + 1).only_enforce_if(~g)
+        else:
+            self.m.add(s == k).only_enforce_if(g)
+            self.m.add(s != k).only_enforce_if(~g)
+        return g
+
+
+class CpSatEncoding:
+    """Bounded D with at most ``capacity`` vertices (see ``encodings/cpsat.md``).
+
+    Parameters
+    ----------
+    inst : Instance
+    capacity : int
+        N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    plausible, allow_equal : bool
+        SPEC §4 conditions 4 and 2.
+    """
+
+    name = "cpsat"
+
+    def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
+                 allow_equal: bool = False):
+        if capacity < 1:
+            raise ValueError("capacity must be at least 1")
+        self.inst = inst
+        self.N = capacity
+        self.E = len(inst.events)
+        self.plausible = plausible
+        self.allow_equal = allow_equal
+        self.model = cp_model.CpModel()
+        self.g = _Lits(self.model)
+        self.selectors: dict = {}
+        self.streams: list = []
+        self.exact: list = []           # (tag, StateGraph) with exact reachability
+        self._reach: dict = {}          # tag -> {(s, d): literal}
+        self._solver = None
+        self._status = None
+        self._world = None
+        self.vertex_slots()
+        self.successors()
+        self.typing()
+        self.bfs_canonical_form()
+        self.joint_reachability()
+        self.cover()
+        self.strictness()
+        self.observer_reachability()
+        self.plausibility()
+        self.observer_stipulations()
+
+    # -- D: vertex slots, successors, types --------------------------------
+    def vertex_slots(self):
+        """u[d]: slot d is a vertex of D; a prefix of the slots, u[0] true."""
+        m, N = self.model, self.N
+        self.u = [m.new_bool_var(f"u{d}") for d in range(N)]
+        m.add(self.u[0] == 1)
+        for d in range(N - 1):
+            m.add_implication(self.u[d + 1], self.u[d])
+        self.nv = m.new_int_var(1, N, "n")          # the number of vertices
+        m.add(self.nv == sum(self.u))
+
+    def successors(self):
+        """succ[d, e] ∈ [-1, N-1] (-1: no e-edge), channelled to b[d, e, d2] ⇔ succ = d2."""
+        m, N, E = self.model, self.N, self.E
+        self.succ = {}
+        self.b = {}
+        for d in range(N):
+            for e in range(E):
+                x = self.succ[d, e] = m.new_int_var(-1, N - 1, f"succ{d},{e}")
+                row = []
+                for d2 in range(-1, N):
+                    lit = self.b[d, e, d2] = m.new_bool_var(f"b{d},{e},{d2}")
+                    m.add(x == d2).only_enforce_if(lit)
+                    m.add(x != d2).only_enforce_if(~lit)
+                    row.append(lit)
+                m.add_exactly_one(row)
+                # edges only between used slots: target < n, and none from an unused slot
+                m.add(x < self.nv)
+                m.add(x == -1).only_enforce_if(~self.u[d])
+
+    def has(self, d, e):
+        """The literal "d has an e-edge" (succ[d, e] ≠ -1)."""
+        return ~self.b[d, e, -1]
+
+    def typing(self):
+        """act[d]: an action edge goes act → obs, an observation edge obs → act."""
+        m, N, inst = self.model, self.N, self.inst
+        self.act = [m.new_bool_var(f"act{d}") for d in range(N)]
+        m.add(self.act[0] == int(inst.initial_act))
+        for d in range(1, N):
+            m.add(self.act[d] == 0).only_enforce_if(~self.u[d])
+        for e, is_act in enumerate(inst.is_action):
+            for d in range(N):
+                src = self.act[d] if is_act else ~self.act[d]
+                m.add_implication(self.has(d, e), src)
+                for d2 in range(N):
+                    dst = ~self.act[d2] if is_act else self.act[d2]
+                    m.add_implication(self.b[d, e, d2], dst)
+
+    def bfs_canonical_form(self):
+        """Vertices numbered in BFS order from 0, events in index order [1].
+
+        For each slot j ≥ 1: parent[j] ∈ [0, j] (j: unused), label[j] ∈ [0, E-1],
+        key[j] = E·parent[j] + label[j] = min { E·i + e : i < j, succ[i, e] = j }
+        (an element constraint says succ[parent, label] = j; enforced bounds say
+        it is the minimum), and key is strictly increasing over the used slots.
+        """
+        m, N, E = self.model, self.N, self.E
+        self.parent, self.label, self.key = {}, {}, {}
+        for j in range(1, N):
+            p = self.parent[j] = m.new_int_var(0, j, f"parent{j}")
+            lab = self.label[j] = m.new_int_var(0, max(E - 1, 0), f"label{j}")
+            k = self.key[j] = m.new_int_var(0, E * (j + 1) - 1 if E else 0, f"key{j}")
+            m.add(k == E * p + lab)
+            m.add(p == j).only_enforce_if(~self.u[j])
+            m.add(lab == 0).only_enforce_if(~self.u[j])
+            m.add(p <= j - 1).only_enforce_if(self.u[j])
+            if E == 0:
+                continue
+            # element: succ[i, e] at index E·i + e for i < j; E dummies (-2) for "unused"
+            arr = [self.succ[i, e] for i in range(j) for e in range(E)] + [-2] * E
+            target = m.new_int_var(-2, j, f"tgt{j}")
+            m.add(target == j).only_enforce_if(self.u[j])
+            m.add(target == -2).only_enforce_if(~self.u[j])
+            m.add_element(k, arr, target)
+            for i in range(j):
+                for e in range(E):
+                    m.add(k <= E * i + e).only_enforce_if(self.b[i, e, j])
+        for j in range(1, N - 1):
+            m.add(self.key[j] < self.key[j + 1]).only_enforce_if(self.u[j + 1])
+
+    # -- reachability in (graph ⊗ D) ---------------------------------------
+    def reachability(self, tag: str, g: StateGraph, state_act, exact: bool) -> dict:
+        """reached(s, d) for (s, d) ∈ g × slots: closure; foundedness with ranks if ``exact``."""
+        m, N = self.model, self.N
+        r = {}
+        for s, st in enumerate(g.states):
+            act = state_act(st)
+            for d in range(N):
+                x = r[s, d] = m.new_bool_var(f"{tag}r{s},{d}")
+                m.add_implication(x, self.u[d])
+                m.add_implication(x, self.act[d] if act else ~self.act[d])
+        m.add(r[g.initial, 0] == 1)
+        self._reach[tag] = r
+        # closure: reached(s, d) ∧ succ[d, e] = d2 → reached(t, d2)
+        for s, e, t in g.edges:
+            for d in range(N):
+                for d2 in range(N):
+                    m.add_bool_or([~r[s, d], ~self.b[d, e, d2], r[t, d2]])
+        if not exact:
+            return r
+        self.exact.append((tag, g))
+        # foundedness: reached(t, d2) → some reached predecessor of smaller rank.
+        # An acyclic g makes g ⊗ D acyclic: supports alone are founded then.
+        ranked = not g.acyclic
+        rank = {}
+        if ranked:
+            top = len(g.states) * N - 1
+            for s in range(len(g.states)):
+                for d in range(N):
+                    rank[s, d] = m.new_int_var(0, top, f"{tag}rank{s},{d}")
+            m.add(rank[g.initial, 0] == 0)
+        for t in range(len(g.states)):
+            for d2 in range(N):
+                if t == g.initial and d2 == 0:
+                    continue
+                support = []
+                for k in g.incoming[t]:
+                    s, e, _ = g.edges[k]
+                    for d in range(N):
+                        p = m.new_bool_var("")
+                        m.add_bool_and([r[s, d], self.b[d, e, d2]]).only_enforce_if(p)
+                        if ranked:
+                            m.add(rank[s, d] < rank[t, d2]).only_enforce_if(p)
+                        support.append(p)
+                m.add_bool_or(support).only_enforce_if(r[t, d2])
+        return r
+
+    def joint_reachability(self):
+        """y: exact reachability in J ⊗ D (J: the joint graph SDE(P) ⊗ W)."""
+        W = self.inst.world
+        self.y = self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
+                                   exact=True)
+
+    def cover(self):
+        """L(P) ∩ L(W) ⊆ L(D): reached (j, d) and a joint edge (j, e, ·) → succ[d, e] ≠ -1."""
+        g = self.inst.joint
+        for s, e, _ in g.edges:
+            for d in range(self.N):
+                self.model.add_implication(self.y[s, d], self.has(d, e))
+
+    def strictness(self):
+        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): some escape (j, e) with reached (j, d) and an e-edge."""
+        if self.allow_equal:
+            return
+        lits = []
+        for s, e in self.inst.escapes:
+            for d in range(self.N):
+                lits.append(self.g.and_([self.y[s, d], self.has(d, e)]))
+        self.model.add_bool_or(lits)        # empty: infeasible
+
+    def observer_reachability(self):
+        """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
+        inst, W = self.inst, self.inst.world
+        self.x = None
+        if inst.model is not None:
+            self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
+                                       exact=True)
+        elif self.plausible:
+            self._world = _world_graph(inst)
+            self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
+                                       exact=False)
+
+    def plausibility(self):
+        """L(D) ∩ L(W) ⊆ L(P*): no reached pair on a world vertex outside the closure."""
+        if not self.plausible:
+            return
+        inst = self.inst
+        g = inst.model if inst.model is not None else self._world
+        for s, st in enumerate(g.states):
+            w = st[0] if inst.model is not None else st
+            if w not in inst.green:
+                for d in range(self.N):
+                    self.model.add(self.x[s, d] == 0)
+
+    # -- stipulations --------------------------------------------------------
+    def formula(self, f, estimate: dict):
+        """A literal (or Python bool) equivalent to Φ on E; ``estimate``: w → literal."""
+        groups, g = self.inst.problem.groups, self.g
+
+        def lit(w):
+            return estimate.get(w, False)
+
+        def go(h):
+            if isinstance(h, Const):
+                return bool(h.value)
+            if isinstance(h, Atom):
+                if h.name in groups:
+                    return g.or_([lit(w) for w in sorted(groups[h.name], key=str)])
+                return lit(h.name)
+            if isinstance(h, Not):
+                return g.neg(go(h.arg))
+            if isinstance(h, And):
+                return g.and_([go(a) for a in h.args])
+            if isinstance(h, Or):
+                return g.or_([go(a) for a in h.args])
+            if isinstance(h, Implies):
+                return g.or_([g.neg(go(h.left)), go(h.right)])
+            if isinstance(h, Iff):
+                return g.iff(go(h.left), go(h.right))
+            S = members(h.names, groups)
+            inside = [lit(w) for w in sorted(S, key=str)]
+            if isinstance(h, SetTest):
+                if h.kind == "any":
+                    return g.or_(inside)
+                if h.kind == "all":
+                    return g.and_(inside)
+                if h.kind == "only":
+                    return g.and_([g.neg(x) for w, x in estimate.items() if w not in S])
+            if isinstance(h, Count):
+                kind = {"atleast": "ge", "atmost": "le", "exactly": "eq"}[h.kind]
+                return g.count(inside, h.k, kind)
+            raise TypeError(f"not a formula: {h!r}")   # pragma: no cover
+
+        return go(f)
+
+    def stipulation_constraints(self, estimate: dict, active, where) -> None:
+        """sel_(i, where) ∧ active → Φ_i(E) for every stipulation i."""
+        if active is False:
+            return
+        for i, stip in enumerate(self.inst.problem.stipulations):
+            f = self.formula(stip.formula, estimate)
+            if f is True:
+                continue
+            key = (i, where)
+            sel = self.selectors.get(key)
+            if sel is None:
+                sel = self.selectors[key] = self.model.new_bool_var(f"sel{i}")
+            enf = [sel] if active is True else [sel, active]
+            self.model.add_bool_or([] if f is False else [f]).only_enforce_if(enf)
+
+    def observer_stipulations(self):
+        """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
+        inst = self.inst
+        if inst.model is None:
+            return
+        by_b: dict = {}
+        for s, (w, B) in enumerate(inst.model.states):
+            if B:
+                by_b.setdefault(B, []).append((s, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: self.g.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
+            self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
+
+    def add_stream(self, stream: tuple) -> None:
+        """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
+
+        q(i, w, d) ⇔ some s with h(s) = x[:i] reaches (w, d); E_x(w) = ∨_d q(|x|, w, d);
+        active = ∨_w E_x(w); sel_i ∧ active → Φ_i(E_x).
+        """
+        stream = tuple(stream)
+        if stream in self.streams:
+            return
+        self.streams.append(stream)
+        k = len(self.streams) - 1
+        inst, g = self.inst, self.g
+        W, prob = inst.world, inst.problem
+        layer = {(inst.w0, 0): True}
+        for x in stream:
+            incoming: dict = {}
+            for (w, d), q in layer.items():
+                for ename in sorted(W.labels_at(w)):
+                    if prob.h(ename) != x:
+                        continue
+                    e = inst.event_index(ename)
+                    w2 = W.succ(w, ename)[0]
+                    for d2 in range(self.N):
+                        incoming.setdefault((w2, d2), []).append(g.and_([q, self.b[d, e, d2]]))
+            layer = {}
+            for key, gs in incoming.items():
+                q2 = g.or_(gs)
+                if q2 is not False:
+                    layer[key] = q2
+            if not layer:
+                break
+        per_w: dict = {}
+        for (w, d), q in layer.items():
+            per_w.setdefault(w, []).append(q)
+        est = {w: g.or_(qs) for w, qs in per_w.items()}
+        self.stipulation_constraints(est, g.or_(list(est.values())), ("stream", k))
+
+    # -- solving ---------------------------------------------------------------
+    def _fixed_size(self, n: int | None) -> cp_model.CpModel:
+        """The stored model, with u[d] fixed to d < n in a copy (None: the model itself).
+
+        The size is fixed in the domains rather than assumed, so that presolve
+        removes the unused slots; it never appears in a core.
+        """
+        if n is None:
+            return self.model
+        if not 1 <= n <= self.N:
+            raise ValueError(f"n must be in 1..{self.N}, not {n}")
+        m = self.model.clone()
+        for d, x in enumerate(self.u):
+            v = int(d < n)
+            dom = m.proto.variables[x.index].domain
+            dom[0] = v
+            dom[1] = v
+        return m
+
+    def _run(self, n: int | None, assumptions: list, deadline: float | None) -> bool | None:
+        solver = cp_model.CpSolver()
+        solver.parameters.random_seed = SEED
+        solver.parameters.num_workers = 1
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                self._solver, self._status = None, None
+                return None
+            solver.parameters.max_time_in_seconds = left
+        model = self._fixed_size(n)
+        model.clear_assumptions()
+        model.add_assumptions(assumptions)
+        status = solver.solve(model)
+        model.clear_assumptions()
+        self._solver, self._status = solver, status
+        self._assumed = assumptions
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return True
+        if status == cp_model.INFEASIBLE:
+            return False
+        if status == cp_model.UNKNOWN:
+            return None
+        raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {self.model.validate()}")
+
+    def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
+        return self._run(n, list(self.selectors.values()), deadline)
+
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """Solve with only the selectors in ``keys`` switched on."""
+        return self._run(n, [self.selectors[k] for k in keys], deadline)
+
+    def core_selectors(self) -> list:
+        """Keys whose selectors are in the infeasibility core of the last unsat solve."""
+        if self._solver is None or self._status != cp_model.INFEASIBLE:
+            return []
+        core = set(self._solver.sufficient_assumptions_for_infeasibility())
+        return [key for key, s in self.selectors.items() if s.index in core]
+
+    def decode(self) -> dict:
+        """The last solution's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
+        s = self._solver
+        n = s.value(self.nv)
+        act = [bool(s.boolean_value(self.act[d])) for d in range(n)]
+        delta = {}
+        for d in range(n):
+            for e in range(self.E):
+                d2 = s.value(self.succ[d, e])
+                if d2 >= 0:
+                    delta[d, e] = d2
+        self._claimed = {tag: {sd for sd, x in r.items() if s.boolean_value(x)}
+                         for tag, r in self._reach.items()}
+        return {"n": n, "act": act, "delta": delta}
+
+    def cut_unfounded(self, D: dict) -> int:
+        """0: reachability is exact by construction (checked here against D)."""
+        for tag, g in self.exact:
+            real = _real_reach(g, D)
+            if self._claimed[tag] != real:   # pragma: no cover - would be a bug
+                raise RuntimeError(f"cpsat: reachability {tag} is not exact: "
+                                   f"{sorted(self._claimed[tag] ^ real)[:5]}")
+        return 0
+
+    @property
+    def size(self) -> tuple[int, int]:
+        p = self.model.proto
+        return len(p.variables), len(p.constraints)
+
+    def close(self) -> None:
+        self._solver = None
+
+
+def _world_graph(inst: Instance) -> StateGraph:
+    """W as a StateGraph (its reachable part, breadth first)."""
+    W = inst.world
+    index = {inst.w0: 0}
+    states, edges = [inst.w0], []
+    queue = deque([inst.w0])
+    while queue:
+        w = queue.popleft()
+        for ename in sorted(W.labels_at(w)):
+            w2 = W.succ(w, ename)[0]
+            if w2 not in index:
+                index[w2] = len(states)
+                states.append(w2)
+                queue.append(w2)
+            edges.append((index[w], inst.event_index(ename), index[w2]))
+    return StateGraph(tuple(states), 0, tuple(edges))
+
+
+def _real_reach(g: StateGraph, D: dict) -> set:
+    delta = D["delta"]
+    seen = {(g.initial, 0)}
+    queue = deque(seen)
+    while queue:
+        s, d = queue.popleft()
+        for k in g.outgoing[s]:
+            _, e, t = g.edges[k]
+            d2 = delta.get((d, e))
+            if d2 is not None and (t, d2) not in seen:
+                seen.add((t, d2))
+                queue.append((t, d2))
+    return seen

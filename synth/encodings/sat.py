@@ -1,0 +1,652 @@
+"""The ``sat`` encoding: bounded divulged plans in CNF, solved with python-sat.
+
+The write-up is ``encodings/sat.md``; the functions below follow its
+sections in order and carry their names.
+
+Classes
+-------
+SatEncoding
+    D with at most N vertices (state-determined, typed, BFS-numbered) on one
+    incremental solver; ``solve(n)`` asks for exactly n vertices under
+    assumptions.
+SatReachedSets
+    The polynomial encoding of SPEC §4's facts for an explicit or ``world``
+    observer: a reached set R of W ⊗ h⁻¹⟨SDE(I)⟩, existence at any size.
+
+Reachability that feeds a positive literal is made exact by Clark
+completion plus loop formulas added lazily [1]: after each model the driver
+compares the model's reached pairs with the real ones of the decoded D and
+calls :meth:`SatEncoding.cut_unfounded`.
+
+References
+----------
+[1] F. Lin, Y. Zhao, "ASSAT: computing answer sets of a logic program by SAT
+    solvers", Artificial Intelligence 157, 2004.
+[2] V. Ulyantsev, I. Zakirzyanov, A. Shalyto, "BFS-based symmetry breaking
+    predicates for DFA identification", LATA 2015.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+
+from pysat.card import CardEnc, EncType
+from pysat.formula import IDPool
+from pysat.solvers import Solver
+
+from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from .instance import Instance, StateGraph
+
+__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
+
+CONFLICT_CHUNK = 2000
+
+
+def solve_limited(solver: Solver, assumptions, deadline: float | None):
+    """``True``/``False``, or ``None`` when ``deadline`` (time.monotonic) passes.
+
+    CaDiCaL has no ``interrupt()`` in python-sat, so the search runs in
+    chunks of conflicts and the clock is read between chunks.
+    """
+    if deadline is None:
+        return solver.solve(assumptions=assumptions)
+    while True:
+        if time.monotonic() >= deadline:
+            return None
+        solver.conf_budget(CONFLICT_CHUNK)
+        r = solver.solve_limited(assumptions=assumptions)
+        if r is not None:
+            return r
+
+
+class CnfBuilder:
+    """Variables keyed by tuples, clauses straight into a solver, counted."""
+
+    def __init__(self, solver_name: str):
+        self.pool = IDPool()
+        self.solver = Solver(name=solver_name)
+        self.clauses = 0
+        self.TRUE = self.var("true")
+        self.add([self.TRUE])
+
+    def var(self, *key) -> int:
+        return self.pool.id(key)
+
+    def has(self, *key) -> bool:
+        return key in self.pool.obj2id
+
+    def add(self, clause) -> None:
+        self.solver.add_clause(clause)
+        self.clauses += 1
+
+    def new(self) -> int:
+        return self.pool.id(("aux", self.pool.top + 1))
+
+    @property
+    def variables(self) -> int:
+        return self.pool.top
+
+    # -- gates (Tseitin) --------------------------------------------------
+    def or_(self, lits) -> int:
+        lits = [l for l in lits if l != -self.TRUE]
+        if any(l == self.TRUE for l in lits):
+            return self.TRUE
+        if not lits:
+            return -self.TRUE
+        if len(lits) == 1:
+            return lits[0]
+        g = self.new()
+        self.add([-g] + lits)
+        for l in lits:
+            self.add([g, -l])
+        return g
+
+    def and_(self, lits) -> int:
+        return -self.or_([-l for l in lits])
+
+    def iff(self, a: int, b: int) -> int:
+        g = self.new()
+        self.add([-g, -a, b]); self.add([-g, a, -b])
+        self.add([g, a, b]); self.add([g, -a, -b])
+        return g
+
+    def at_least(self, lits, k: int) -> int:
+        """A literal true iff at least ``k`` of ``lits`` are true (a unary counter)."""
+        if k <= 0:
+            return self.TRUE
+        if k > len(lits):
+            return -self.TRUE
+        # c[j]: at least j of the inputs seen so far (j = 1..k), both directions.
+        c = [self.TRUE] + [-self.TRUE] * k
+        for x in lits:
+            nxt = [self.TRUE]
+            for j in range(1, k + 1):
+                nxt.append(self.or_([c[j], self.and_([c[j - 1], x])]))
+            c = nxt
+        return c[k]
+
+    def formula(self, f, estimate: dict, groups) -> int:
+        """A literal equivalent to stipulation ``f`` on the estimate E.
+
+        ``estimate`` maps each world vertex that may be in E to its literal;
+        a vertex not in the map is not in E.
+        """
+        def lit(w):
+            return estimate.get(w, -self.TRUE)
+
+        def go(g) -> int:
+            if isinstance(g, Const):
+                return self.TRUE if g.value else -self.TRUE
+            if isinstance(g, Atom):
+                if g.name in groups:
+                    return self.or_([lit(w) for w in groups[g.name]])
+                return lit(g.name)
+            if isinstance(g, Not):
+                return -go(g.arg)
+            if isinstance(g, And):
+                return self.and_([go(a) for a in g.args])
+            if isinstance(g, Or):
+                return self.or_([go(a) for a in g.args])
+            if isinstance(g, Implies):
+                return self.or_([-go(g.left), go(g.right)])
+            if isinstance(g, Iff):
+                return self.iff(go(g.left), go(g.right))
+            S = members(g.names, groups)
+            inside = [lit(w) for w in sorted(S, key=str) if w in estimate]
+            if isinstance(g, SetTest):
+                if g.kind == "any":
+                    return self.or_(inside)
+                if g.kind == "all":
+                    return self.and_([lit(w) for w in S])
+                outside = [l for w, l in estimate.items() if w not in S]
+                return self.and_([-l for l in outside])           # only
+            if isinstance(g, Count):
+                if g.kind == "atleast":
+                    return self.at_least(inside, g.k)
+                if g.kind == "atmost":
+                    return -self.at_least(inside, g.k + 1)
+                return self.and_([self.at_least(inside, g.k), -self.at_least(inside, g.k + 1)])
+            raise TypeError(f"not a formula: {g!r}")   # pragma: no cover
+
+        return go(f)
+
+
+def _stipulation_clauses(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int,
+                         where, selectors: dict) -> None:
+    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (section *stipulations*)."""
+    groups = inst.problem.groups
+    for i, stip in enumerate(inst.problem.stipulations):
+        f = cnf.formula(stip.formula, estimate, groups)
+        if f == cnf.TRUE:
+            continue
+        key = (i, where)
+        sel = selectors.get(key)
+        if sel is None:
+            sel = selectors[key] = cnf.var("sel", i, where)
+        cnf.add([-sel, -active, f])
+
+
+class SatEncoding:
+    """Bounded D with at most ``capacity`` vertices (see ``encodings/sat.md``).
+
+    Parameters
+    ----------
+    inst : Instance
+    capacity : int
+        N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    solver : str
+        Any python-sat solver name (default CaDiCaL 1.9.5).
+    plausible, allow_equal : bool
+        SPEC §4 conditions 4 and 2.
+    """
+
+    name = "sat"
+
+    def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
+                 plausible: bool = False, allow_equal: bool = False):
+        self.inst = inst
+        self.N = capacity
+        self.plausible = plausible
+        self.allow_equal = allow_equal
+        self.cnf = CnfBuilder(solver)
+        self.selectors: dict = {}       # (stipulation index, where) -> literal
+        self.exact: list = []           # (tag, StateGraph) with exact reachability
+        self.streams: list = []
+        self.vertex_slots()
+        self.transitions()
+        self.bfs_symmetry_breaking()
+        self.joint_reachability()
+        self.cover()
+        self.strictness()
+        self.observer_reachability()
+        self.plausibility()
+        self.observer_stipulations()
+
+    # -- D: vertices, types, transitions -----------------------------------
+    def u(self, d):      # vertex slot d is used
+        return self.cnf.var("u", d)
+
+    def a(self, d):      # vertex d is an act vertex
+        return self.cnf.var("a", d)
+
+    def delta(self, d, e, d2):
+        return self.cnf.var("delta", d, e, d2)
+
+    def t(self, d, e):   # d has an e-edge
+        return self.cnf.var("t", d, e)
+
+    def vertex_slots(self):
+        cnf, N = self.cnf, self.N
+        cnf.add([self.u(0)])
+        cnf.add([self.a(0) if self.inst.initial_act else -self.a(0)])
+        for d in range(N - 1):
+            cnf.add([-self.u(d + 1), self.u(d)])
+
+    def transitions(self):
+        cnf, N, inst = self.cnf, self.N, self.inst
+        for e, is_act in enumerate(inst.is_action):
+            for d in range(N):
+                row = [self.delta(d, e, d2) for d2 in range(N)]
+                for d2, x in enumerate(row):
+                    cnf.add([-x, self.u(d)]); cnf.add([-x, self.u(d2)])
+                    if is_act:
+                        cnf.add([-x, self.a(d)]); cnf.add([-x, -self.a(d2)])
+                    else:
+                        cnf.add([-x, -self.a(d)]); cnf.add([-x, self.a(d2)])
+                if N > 1:   # state-determined: at most one target per (d, e)
+                    amo = CardEnc.atmost(row, bound=1, vpool=cnf.pool,
+                                         encoding=EncType.seqcounter if N > 6 else EncType.pairwise)
+                    for c in amo.clauses:
+                        cnf.add(c)
+                t = self.t(d, e)
+                cnf.add([-t] + row)
+                for x in row:
+                    cnf.add([t, -x])
+
+    def bfs_symmetry_breaking(self):
+        """Vertices numbered in BFS order from vertex 0, events in index order [2]."""
+        cnf, N, E = self.cnf, self.N, len(self.inst.events)
+        if N <= 1:
+            return
+        edge = {}   # (i, j): some transition i -> j
+        for i in range(N):
+            for j in range(1, N):
+                edge[i, j] = cnf.or_([self.delta(i, e, j) for e in range(E)])
+        par = {}
+        for j in range(1, N):
+            for i in range(j):
+                p = par[j, i] = cnf.var("par", j, i)
+                earlier = [edge[k, j] for k in range(i)]
+                # p <-> edge(i, j) and no edge(k, j) for k < i
+                cnf.add([-p, edge[i, j]])
+                for x in earlier:
+                    cnf.add([-p, -x])
+                cnf.add([p, -edge[i, j]] + earlier)
+            cnf.add([-self.u(j)] + [par[j, i] for i in range(j)])
+        for j in range(1, N - 1):
+            for i in range(j):
+                for k in range(i):
+                    cnf.add([-par[j, i], -par[j + 1, k]])
+        # minimal event from i to j
+        mins = {}
+        for i in range(N):
+            for j in range(i + 1, N):
+                for e in range(E):
+                    m = mins[i, e, j] = cnf.var("min", i, e, j)
+                    prior = [self.delta(i, f, j) for f in range(e)]
+                    cnf.add([-m, self.delta(i, e, j)])
+                    for x in prior:
+                        cnf.add([-m, -x])
+                    cnf.add([m, -self.delta(i, e, j)] + prior)
+        for j in range(1, N - 1):
+            for i in range(j):
+                for e in range(E):
+                    for f in range(e):
+                        cnf.add([-par[j, i], -par[j + 1, i], -mins[i, e, j], -mins[i, f, j + 1]])
+
+    # -- reachability in (graph ⊗ D) -----------------------------------------
+    def r(self, tag, s, d):
+        return self.cnf.var(tag, s, d)
+
+    def _par(self, tag, k, d, d2):
+        return self.cnf.var(tag + "/par", k, d, d2)
+
+    def reachability(self, tag: str, g: StateGraph, state_act, exact: bool):
+        """r(s, d): (s, d) is reached in g ⊗ D.  Closure always; completion if ``exact``."""
+        cnf, N = self.cnf, self.N
+        cnf.add([self.r(tag, g.initial, 0)])
+        for s, st in enumerate(g.states):
+            act = state_act(st)
+            for d in range(N):
+                x = self.r(tag, s, d)
+                cnf.add([-x, self.u(d)])
+                cnf.add([-x, self.a(d) if act else -self.a(d)])
+        for k, (s, e, t) in enumerate(g.edges):
+            for d in range(N):
+                rs = self.r(tag, s, d)
+                for d2 in range(N):
+                    cnf.add([-rs, -self.delta(d, e, d2), self.r(tag, t, d2)])
+        if not exact:
+            return
+        self.exact.append((tag, g))
+        for t in range(len(g.states)):
+            for d2 in range(N):
+                if t == g.initial and d2 == 0:
+                    continue
+                support = []
+                for k in g.incoming[t]:
+                    s, e, _ = g.edges[k]
+                    for d in range(N):
+                        p = self._par(tag, k, d, d2)
+                        cnf.add([-p, self.r(tag, s, d)])
+                        cnf.add([-p, self.delta(d, e, d2)])
+                        support.append(p)
+                cnf.add([-self.r(tag, t, d2)] + support)
+
+    def joint_reachability(self):
+        W = self.inst.world
+        self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
+                          exact=not self.allow_equal)
+
+    def cover(self):
+        """L(P) ∩ L(W) ⊆ L(D): every joint step has a D transition."""
+        g = self.inst.joint
+        for s, e, _ in g.edges:
+            for d in range(self.N):
+                self.cnf.add([-self.r("y", s, d), self.t(d, e)])
+
+    def strictness(self):
+        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): some escape is taken."""
+        if self.allow_equal:
+            return
+        lits = []
+        for s, e in self.inst.escapes:
+            for d in range(self.N):
+                lits.append(self.cnf.and_([self.r("y", s, d), self.t(d, e)]))
+        self.cnf.add(lits if lits else [-self.cnf.TRUE])
+
+    def observer_reachability(self):
+        inst = self.inst
+        W = inst.world
+        if inst.model is not None:
+            self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act", exact=True)
+        elif self.plausible:
+            self._world_graph = _world_graph(inst)
+            self.reachability("x", self._world_graph, lambda w: W.types[w] == "act", exact=False)
+
+    def plausibility(self):
+        """L(D) ∩ L(W) ⊆ L(P*): only green world vertices are reached."""
+        if not self.plausible:
+            return
+        inst = self.inst
+        g = inst.model if inst.model is not None else self._world_graph
+        for s, st in enumerate(g.states):
+            w = st[0] if inst.model is not None else st
+            if w not in inst.green:
+                for d in range(self.N):
+                    self.cnf.add([-self.r("x", s, d)])
+
+    def observer_stipulations(self):
+        """Explicit or world observer: Φ on the estimate of every observer state B."""
+        inst = self.inst
+        if inst.model is None:
+            return
+        cnf, N = self.cnf, self.N
+        by_b: dict = {}
+        for m, (w, B) in enumerate(inst.model.states):
+            if B:
+                by_b.setdefault(B, []).append((m, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
+            active = cnf.or_(list(est.values()))
+            _stipulation_clauses(cnf, inst, est, active, B, self.selectors)
+
+    # -- perfect observer: stream cuts -------------------------------------
+    def add_stream(self, stream: tuple) -> None:
+        """Exact constraint for one disclosed stream x (perfect observer, CEGAR).
+
+        q(i, w, d): some s with h(s) = x[:i] reaches (w, d) in W ⊗ D; layered,
+        so completion makes it exact.  Then (sel ∧ active(x)) → Φ(E_x).
+        """
+        if stream in self.streams:
+            return
+        self.streams.append(stream)
+        cnf, N, inst = self.cnf, self.N, self.inst
+        W, prob = inst.world, inst.problem
+        k = len(self.streams) - 1
+        layer = {inst.w0: {0: cnf.TRUE}}
+        for i, x in enumerate(stream):
+            incoming: dict = {}
+            for w, lits in layer.items():
+                for ename in W.labels_at(w):
+                    if prob.h(ename) != x:
+                        continue
+                    e = inst.event_index(ename)
+                    w2 = W.succ(w, ename)[0]
+                    for d, q in lits.items():
+                        for d2 in range(N):
+                            g = cnf.and_([q, self.delta(d, e, d2)])
+                            incoming.setdefault(w2, {}).setdefault(d2, []).append(g)
+            layer = {}
+            for w2, per_d in incoming.items():
+                layer[w2] = {}
+                for d2, gs in per_d.items():
+                    layer[w2][d2] = cnf.or_(gs)
+            if not layer:
+                break
+        est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
+        active = cnf.or_(list(est.values()))
+        _stipulation_clauses(cnf, inst, est, active, ("stream", k), self.selectors)
+
+    # -- solving ------------------------------------------------------------
+    def size_assumptions(self, n: int | None) -> list[int]:
+        if n is None:
+            return []
+        lits = [self.u(n - 1)]
+        if n < self.N:
+            lits.append(-self.u(n))
+        return lits
+
+    def solve(self, n: int | None, deadline: float | None = None, without=()) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
+        assumptions = self.size_assumptions(n) + [s for key, s in self.selectors.items()
+                                                  if key[0] not in without]
+        return solve_limited(self.cnf.solver, assumptions, deadline)
+
+    def core_selectors(self) -> list:
+        core = set(self.cnf.solver.get_core() or ())
+        return [key for key, s in self.selectors.items() if s in core]
+
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """Solve with only the selectors in ``keys`` switched on."""
+        assumptions = self.size_assumptions(n) + [self.selectors[k] for k in keys]
+        return solve_limited(self.cnf.solver, assumptions, deadline)
+
+    def decode(self) -> dict:
+        """The model's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
+        model = self.cnf.solver.get_model()
+        val = set(l for l in model if l > 0)
+        n = sum(1 for d in range(self.N) if self.u(d) in val)
+        act = [self.a(d) in val for d in range(n)]
+        delta = {}
+        for d in range(n):
+            for e in range(len(self.inst.events)):
+                for d2 in range(n):
+                    if self.delta(d, e, d2) in val:
+                        delta[d, e] = d2
+        self._val = val
+        return {"n": n, "act": act, "delta": delta}
+
+    def cut_unfounded(self, D: dict) -> int:
+        """Add loop formulas for reached pairs the model claims but D does not reach.
+
+        Returns the number of unfounded pairs found (0: the model's exact
+        reachability is the real one).
+        """
+        total = 0
+        for tag, g in self.exact:
+            claimed = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
+                       if self.r(tag, s, d) in self._val}
+            real = _real_reach(g, D)
+            unfounded = claimed - real
+            if not unfounded:
+                continue
+            total += len(unfounded)
+            external = []
+            for (t, d2) in unfounded:
+                for k in g.incoming[t]:
+                    s = g.edges[k][0]
+                    for d in range(self.N):
+                        if (s, d) not in unfounded:
+                            external.append(self._par(tag, k, d, d2))
+            for (t, d2) in unfounded:
+                self.cnf.add([-self.r(tag, t, d2)] + external)
+        return total
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.cnf.variables, self.cnf.clauses
+
+    def close(self):
+        self.cnf.solver.delete()
+
+
+def _world_graph(inst: Instance) -> StateGraph:
+    W = inst.world
+    index = {inst.w0: 0}
+    states = [inst.w0]
+    edges = []
+    queue = deque([inst.w0])
+    while queue:
+        w = queue.popleft()
+        for ename in sorted(W.labels_at(w)):
+            w2 = W.succ(w, ename)[0]
+            if w2 not in index:
+                index[w2] = len(states)
+                states.append(w2)
+                queue.append(w2)
+            edges.append((index[w], inst.event_index(ename), index[w2]))
+    return StateGraph(tuple(states), 0, tuple(edges))
+
+
+def _real_reach(g: StateGraph, D: dict) -> set:
+    delta = D["delta"]
+    start = (g.initial, 0)
+    seen = {start}
+    queue = deque([start])
+    while queue:
+        s, d = queue.popleft()
+        for k in g.outgoing[s]:
+            _, e, t = g.edges[k]
+            d2 = delta.get((d, e))
+            if d2 is not None and (t, d2) not in seen:
+                seen.add((t, d2))
+                queue.append((t, d2))
+    return seen
+
+
+class SatReachedSets:
+    """Existence at any size (explicit or ``world`` observer), SPEC §4's facts.
+
+    r(m) for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R contains
+    the states L(P) ∩ L(W) reaches, every state of R is reached from the
+    start through R (completion + lazy loop formulas), R meets the escapes
+    (strictness), R stays green (plausible), and Φ holds on every estimate
+    E_B = { w : (w, B) ∈ R }.  R is realised by the sub-graph of M on R.
+    """
+
+    def __init__(self, inst: Instance, *, solver: str = "cadical195",
+                 plausible: bool = False, allow_equal: bool = False):
+        assert inst.model is not None
+        self.inst = inst
+        self.cnf = cnf = CnfBuilder(solver)
+        self.selectors: dict = {}
+        g = inst.model
+        self.g = g
+        r = self.r
+        cnf.add([r(g.initial)])
+        for m in inst.model_plan:
+            cnf.add([r(m)])
+        for t in range(len(g.states)):
+            if t == g.initial:
+                continue
+            support = []
+            for k in g.incoming[t]:
+                p = cnf.var("par", k)
+                cnf.add([-p, r(g.edges[k][0])])
+                support.append(p)
+            cnf.add([-r(t)] + support)
+        if not allow_equal:
+            cnf.add([r(m) for m in inst.model_escapes] or [-cnf.TRUE])
+        if plausible:
+            for m, (w, _) in enumerate(g.states):
+                if w not in inst.green:
+                    cnf.add([-r(m)])
+        by_b: dict = {}
+        for m, (w, B) in enumerate(g.states):
+            if B:
+                by_b.setdefault(B, []).append((m, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: r(m) for m, w in ms}
+            _stipulation_clauses(cnf, inst, est, cnf.or_(list(est.values())), B, self.selectors)
+
+    def r(self, m):
+        return self.cnf.var("r", m)
+
+    def solve(self, deadline=None, keys=None) -> bool | None:
+        sels = self.selectors if keys is None else {k: self.selectors[k] for k in keys}
+        while True:
+            res = solve_limited(self.cnf.solver, list(sels.values()), deadline)
+            if not res:
+                return res
+            if not self._cut():
+                return True
+
+    def _cut(self) -> bool:
+        val = set(l for l in self.cnf.solver.get_model() if l > 0)
+        g = self.g
+        R = {m for m in range(len(g.states)) if self.r(m) in val}
+        seen = {g.initial}
+        queue = deque([g.initial])
+        while queue:
+            s = queue.popleft()
+            for k in g.outgoing[s]:
+                t = g.edges[k][2]
+                if t in R and t not in seen:
+                    seen.add(t)
+                    queue.append(t)
+        unfounded = R - seen
+        if not unfounded:
+            self.R = R
+            return False
+        external = [self.cnf.var("par", k) for t in unfounded for k in g.incoming[t]
+                    if g.edges[k][0] not in unfounded]
+        for t in unfounded:
+            self.cnf.add([-self.r(t)] + external)
+        return True
+
+    def core_selectors(self) -> list:
+        core = set(self.cnf.solver.get_core() or ())
+        return [key for key, s in self.selectors.items() if s in core]
+
+    def realise(self):
+        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
+        from ..pgraph import PGraph
+        g, inst, W = self.g, self.inst, self.inst.world
+        R = self.R
+        types = {g.states[m]: W.types[g.states[m][0]] for m in sorted(R)}
+        edges = [(g.states[s], g.states[t], inst.events[e]) for s, e, t in g.edges
+                 if s in R and t in R]
+        return PGraph.build(types, [g.states[g.initial]], edges)
+
+    @property
+    def size(self):
+        return self.cnf.variables, self.cnf.clauses
+
+    def close(self):
+        self.cnf.solver.delete()

@@ -1,0 +1,381 @@
+"""What the observer infers: observer states, estimates and ``check`` (SPEC §3).
+
+The observer holds a filter I and the divulged plan D and sees the disclosed
+stream h(s) of each execution s.  For a set B of filter states, the estimate
+is W^D_B = { w : s ∈ L(W) ∩ L(D), V^I_{h(s)} = B, s reaches w }, the seed's
+product W ⊗ D ⊗ h⁻¹⟨I⟩ read state by state.
+
+One breadth-first search over *stream states* does it all.  A stream state
+after a disclosed stream x is the triple (T, B, Q):
+
+- T, the (world, D) vertex pairs reached by the executions s ∈ L(W) ∩ L(D)
+  with h(s) = x (the search only follows streams with T ≠ ∅);
+- B = V^I_x, the observer state: T itself for the ``perfect`` observer
+  (I = h⟨W ⊗ D⟩), the world vertices reached by any s ∈ L(W) with h(s) = x for
+  the ``world`` observer (I = h⟨W⟩), I's reached set for an explicit filter;
+- Q, the (world, P) vertex pairs reached by L(W) ∩ L(P), which decides
+  whether B is checked under scope ``executed``.
+
+The estimate of B is the union of the world parts of the T of every stream
+state with that B.  Streams whose image leaves L(I) (B = ∅) are outside the
+model: they impose nothing, and the shortest one is reported.
+
+Functions
+---------
+check, observer_states, divulged_from_spec
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Mapping
+
+from .errors import InputError
+from .pgraph import Filter, PGraph
+from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+
+__all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
+           "divulged_from_spec", "executions_behind"]
+
+MAX_EXECUTIONS = 10
+
+
+@dataclass(frozen=True)
+class ObserverState:
+    """An observer state B, its estimate W^D_B, the shortest stream reaching it,
+    and whether the scope checks it."""
+
+    state: frozenset
+    estimate: frozenset
+    stream: tuple
+    checked: bool
+
+
+@dataclass(frozen=True)
+class Violation:
+    """Stipulation ``stipulation`` fails on the estimate of observer state ``state``.
+
+    ``stream`` is a shortest checked disclosed stream reaching ``state``;
+    ``executions`` are executions of L(W) ∩ L(D) behind it (at most
+    ``MAX_EXECUTIONS``).
+    """
+
+    stipulation: Stipulation
+    state: frozenset
+    stream: tuple
+    estimate: frozenset
+    executions: tuple
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The outcome of :func:`check`: ``ok`` iff there are no violations."""
+
+    ok: bool
+    observer_states: tuple[ObserverState, ...]
+    violations: tuple[Violation, ...]
+    outside: tuple | None = None
+    outside_execution: tuple | None = None
+    observer: str = PERFECT
+    scope: str = DIVULGED
+    _names: Mapping = field(default_factory=dict, repr=False, compare=False)
+
+    def to_json(self) -> dict:
+        """The JSON object of SPEC §6 (``ok``, ``observer_states``, ``violations``, ...)."""
+        def name_state(b):
+            return sorted((self._describe(v) for v in b), key=str)
+
+        return {
+            "ok": self.ok,
+            "observer": self.observer,
+            "scope": self.scope,
+            "observer_states": [
+                {"state": name_state(o.state), "estimate": sorted(map(str, o.estimate)),
+                 "stream": list(o.stream), "checked": o.checked}
+                for o in self.observer_states],
+            "violations": [
+                {"stipulation": v.stipulation.text, "state": name_state(v.state),
+                 "stream": list(v.stream), "estimate": sorted(map(str, v.estimate)),
+                 "executions": [list(s) for s in v.executions]}
+                for v in self.violations],
+            "outside": None if self.outside is None else list(self.outside),
+        }
+
+    def _describe(self, v):
+        if isinstance(v, tuple) and len(v) == 2:   # perfect observer: (world, D) pair
+            w, d = v
+            return [str(w), self._names.get(d, str(d))]
+        return self._names.get(v, str(v))
+
+
+def _inverse(problem: Problem, events: Iterable[str]) -> dict[str, tuple[str, ...]]:
+    inv: dict[str, list[str]] = {}
+    for e in sorted(events):
+        inv.setdefault(problem.h(e), []).append(e)
+    return {x: tuple(es) for x, es in inv.items()}
+
+
+def _step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
+    """Pairs (g', h') reached from ``pairs`` by one of ``events`` in G ⊗ H."""
+    out = set()
+    for g, k in pairs:
+        og, oh = G.out(g), H.out(k)
+        for e in events:
+            tg = og.get(e)
+            if tg:
+                th = oh.get(e)
+                if th:
+                    out.update((a, b) for a in tg for b in th)
+    return frozenset(out)
+
+
+def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
+    out = set()
+    for v in states:
+        o = G.out(v)
+        for x in labels:
+            t = o.get(x)
+            if t:
+                out.update(t)
+    return frozenset(out)
+
+
+def _images_at(problem: Problem, W: PGraph, D: PGraph, T: frozenset) -> list[str]:
+    xs = set()
+    for w, d in T:
+        ow, od = W.out(w), D.out(d)
+        small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
+        xs.update(problem.h(e) for e in small if e in big)
+    return sorted(xs)
+
+
+@dataclass(frozen=True)
+class _Search:
+    """The raw stream-state search (internal): states, parents, estimates."""
+
+    order: tuple            # observer states B in the order first reached
+    estimate: Mapping       # B -> frozenset of world vertices
+    stream: Mapping         # B -> shortest stream reaching B
+    checked_stream: Mapping  # B -> shortest checked stream (checked states only)
+    outside: tuple | None
+
+
+def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
+    W, P = problem.world, problem.plan
+    observer = problem.observer if observer is None else observer
+    scope = problem.scope if scope is None else scope
+    inv = _inverse(problem, W.events | D.events | P.events)
+    track_q = scope == EXECUTED
+
+    T0 = frozenset((w, d) for w in W.initial for d in D.initial)
+    if observer == PERFECT:
+        def b_of(T, B, x):
+            return T
+        B0 = T0
+    elif observer == WORLD:
+        def b_of(T, B, x):
+            return _step_set(W, B, inv.get(x, ()))
+        B0 = frozenset(W.initial)
+    elif isinstance(observer, Filter):
+        def b_of(T, B, x):
+            return _step_set(observer, B, (x,))
+        B0 = frozenset(observer.initial)
+    else:
+        raise InputError("unknown observer", key="observer", value=observer)
+    Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
+
+    start = (T0, B0, Q0)
+    parent: dict = {start: None}
+    queue = deque([start])
+    estimate: dict = {}
+    stream: dict = {}
+    checked_stream: dict = {}
+    order: list = []
+    outside = None
+
+    def stream_of(m):
+        word = []
+        while parent[m] is not None:
+            m, x = parent[m]
+            word.append(x)
+        return tuple(reversed(word))
+
+    if not T0:
+        return _Search((), {}, {}, {}, None)
+    while queue:
+        m = queue.popleft()
+        T, B, Q = m
+        if B not in estimate:
+            estimate[B] = set()
+            order.append(B)
+            stream[B] = stream_of(m)
+        estimate[B].update(w for w, _ in T)
+        if (not track_q or Q) and B not in checked_stream:
+            checked_stream[B] = stream_of(m)
+        for x in _images_at(problem, W, D, T):
+            es = inv[x]
+            T2 = _step_pairs(W, D, T, es)
+            if not T2:
+                continue
+            B2 = b_of(T2, B, x)
+            Q2 = _step_pairs(W, P, Q, es) if track_q and Q else frozenset()
+            m2 = (T2, B2, Q2)
+            if m2 in parent:
+                continue
+            if not B2:
+                if outside is None:
+                    outside = stream_of(m) + (x,)
+                continue
+            parent[m2] = (m, x)
+            queue.append(m2)
+    return _Search(tuple(order), {b: frozenset(e) for b, e in estimate.items()}, stream,
+                   checked_stream, outside)
+
+
+def observer_states(problem: Problem, divulged: PGraph, *, observer=None,
+                    scope=None) -> tuple[ObserverState, ...]:
+    """Every observer state reached by a stream of L(W) ∩ L(D), with its estimate.
+
+    Parameters
+    ----------
+    problem : Problem
+        Supplies W, P, h, and (unless overridden) the observer and scope.
+    divulged : PGraph
+        The divulged plan D.
+
+    Returns
+    -------
+    tuple of ObserverState
+        In breadth-first order of their shortest streams.
+    """
+    s = _search(problem, divulged, observer, scope)
+    return tuple(ObserverState(b, s.estimate[b], s.stream[b], b in s.checked_stream)
+                 for b in s.order)
+
+
+def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
+                      limit: int = MAX_EXECUTIONS) -> tuple[tuple, ...]:
+    """Executions s ∈ L(W) ∩ L(D) with h(s) = ``stream`` (at most ``limit``, sorted)."""
+    W, D = problem.world, divulged
+    inv = _inverse(problem, W.events | D.events)
+    layers = [frozenset((w, d) for w in W.initial for d in D.initial)]
+    for x in stream:
+        layers.append(_step_pairs(W, D, layers[-1], inv.get(x, ())))
+    found: list[tuple] = []
+    # Depth-first from the start, pruned to pairs that can still complete the stream.
+    alive = [set() for _ in layers]
+    alive[-1] = set(layers[-1])
+    for i in range(len(stream) - 1, -1, -1):
+        es = inv.get(stream[i], ())
+        for pair in layers[i]:
+            if _step_pairs(W, D, frozenset([pair]), es) & alive[i + 1]:
+                alive[i].add(pair)
+
+    def walk(i, pair, prefix):
+        if len(found) >= limit:
+            return
+        if i == len(stream):
+            found.append(tuple(prefix))
+            return
+        w, d = pair
+        for e in inv.get(stream[i], ()):
+            for w2 in W.succ(w, e):
+                for d2 in D.succ(d, e):
+                    if (w2, d2) in alive[i + 1]:
+                        prefix.append(e)
+                        walk(i + 1, (w2, d2), prefix)
+                        prefix.pop()
+
+    for pair in sorted(alive[0], key=str):
+        walk(0, pair, [])
+    return tuple(sorted(set(found)))
+
+
+def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None) -> CheckResult:
+    """Check the stipulations on every checked estimate (SPEC §3).
+
+    Parameters
+    ----------
+    problem : Problem
+        W, P, h, observer, scope and stipulations.
+    divulged : PGraph
+        The divulged plan D.
+    observer, scope : optional
+        Override the problem's observer (``"perfect"``, ``"world"`` or a
+        Filter) and scope (``"divulged"`` or ``"executed"``).
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` is true iff every stipulation holds on every checked estimate;
+        ``violations`` lists every violated (stipulation, observer state) with
+        a shortest checked stream, the estimate and executions behind the
+        stream; ``outside`` is a shortest stream whose image leaves L(I).
+
+    Notes
+    -----
+    Breadth-first search over stream states (T, B, Q) (see the module
+    docstring): linear in their number, which for a state-determined W and
+    D and an injective h is at most |W ⊗ D|.
+    """
+    observer = problem.observer if observer is None else observer
+    scope = problem.scope if scope is None else scope
+    s = _search(problem, divulged, observer, scope)
+    states = tuple(ObserverState(b, s.estimate[b], s.stream[b], b in s.checked_stream)
+                   for b in s.order)
+    violations = []
+    for o in states:
+        if not o.checked:
+            continue
+        for stip in problem.stipulations:
+            if not stip.formula.evaluate(o.estimate, problem.groups):
+                word = s.checked_stream[o.state]
+                violations.append(Violation(stip, o.state, word, o.estimate,
+                                            executions_behind(problem, divulged, word)))
+    outside_exec = None
+    if s.outside is not None:
+        ex = executions_behind(problem, divulged, s.outside, limit=1)
+        outside_exec = ex[0] if ex else None
+    try:
+        from .io import vertex_names
+        names = vertex_names(divulged)
+    except Exception:   # pragma: no cover - io not importable only while bootstrapping
+        names = {}
+    obs_name = observer if isinstance(observer, str) else "filter"
+    return CheckResult(not violations, states, tuple(violations), s.outside, outside_exec,
+                       obs_name, scope, names)
+
+
+def divulged_from_spec(problem: Problem, specs: Iterable[str],
+                       base_dir: str | Path | None = None) -> PGraph:
+    """The D named by ``--divulged`` values: ``plan``, ``closure``, ``world`` or files.
+
+    Several values give their union (seed case II).  Raises InputError for a
+    closure that is empty (no plan solves the problem) or a bad file.
+    """
+    from .io import load_pgraph
+    from .ops import union
+
+    graphs = []
+    for spec in specs:
+        if spec == "plan":
+            graphs.append(problem.plan)
+        elif spec == "world":
+            graphs.append(problem.world)
+        elif spec == "closure":
+            from .closure import closure
+            c = closure(problem.world, problem.goal)
+            if not c.solvable:
+                raise InputError("the plan closure is empty: no plan solves the problem",
+                                 key="--divulged", value=spec)
+            graphs.append(c.graph)
+        else:
+            path = Path(spec)
+            if base_dir is not None and not path.is_absolute() and not path.exists():
+                path = Path(base_dir) / path
+            graphs.append(load_pgraph(path))
+    if not graphs:
+        raise InputError("name at least one divulged plan", key="--divulged", value=[])
+    return graphs[0] if len(graphs) == 1 else union(*graphs)

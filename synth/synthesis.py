@@ -1,0 +1,326 @@
+"""``find_divulged``: the synthesis problem of SPEC §4, end to end.
+
+Given (W, V_goal, P, V_term, h, observer, scope, stipulations), find a
+p-graph D with L(P) ∩ L(W) ⊆ L(D), L(D) ∩ L(W) ⊋ L(P) ∩ L(W) (unless
+``allow_equal``), the stipulations holding on every checked estimate, and
+optionally L(D) ∩ L(W) ⊆ L(P*) (``plausible``); with as few vertices as
+possible.
+
+The search:
+
+1. With an explicit or ``world`` observer, existence at any size is decided
+   first by the reached-set encoding (:class:`~synth.encodings.sat.SatReachedSets`):
+   unsat is ``none`` within ``"any"``; sat gives a D whose minimised size
+   bounds n.
+2. Bounded D is searched for n = 1, 2, … on one solver (assumptions on the
+   vertex-slot literals), so the first n found is the minimum and the
+   answer is ``optimal``.
+3. Each model is decoded, checked for unfounded reachability (loop cuts),
+   trimmed to the executions of L(W), and verified by
+   :func:`synth.verify.verify` before it is returned.  With the ``perfect``
+   observer, the violations verification returns become stream cuts
+   (CEGAR); a D failing verification otherwise is a :class:`VerificationError`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+from .errors import InputError, VerificationError
+from .io import pgraph_to_json, vertex_names
+from .ops import minimise
+from .pgraph import ACT, OBS, PGraph
+from .problem import PERFECT, Problem
+from .verify import trim_to_world, verify
+
+__all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
+
+DEFAULT_SOLVER = "cadical195"
+ENCODINGS = ("sat", "cpsat")
+INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
+
+
+@dataclass(frozen=True)
+class Result:
+    """The answer of :func:`find_divulged` (SPEC §4, §6).
+
+    ``status`` is ``found``, ``none`` or ``unknown``.  ``states`` is the size
+    of D (found) or of the smallest verified D known (unknown); ``optimal``
+    means no D with one fewer vertex exists; ``within`` is, for ``none``, the
+    vertex bound it was proven for or ``"any"``; ``impossible_below``: no D
+    with fewer vertices exists.  ``explanation`` (for ``none``): a smallest
+    set of (stipulation, where) that cannot hold together.
+    """
+
+    status: str
+    states: int | None
+    optimal: bool
+    divulged: PGraph | None
+    within: int | str | None
+    encoding: str
+    seconds: float
+    verified: bool
+    impossible_below: int = 1
+    explanation: tuple = ()
+    steps: tuple = ()
+    message: str = ""
+
+    def to_json(self) -> dict:
+        return {
+            "status": self.status,
+            "states": self.states,
+            "optimal": self.optimal,
+            "divulged": None if self.divulged is None else pgraph_to_json(self.divulged),
+            "within": self.within,
+            "encoding": self.encoding,
+            "seconds": round(self.seconds, 4),
+            "verified": self.verified,
+            "impossible_below": self.impossible_below,
+            "explanation": [dict(e) for e in self.explanation],
+            "steps": [dict(s) for s in self.steps],
+            "message": self.message,
+        }
+
+
+def _encoding_class(encoding: str):
+    if encoding == "sat":
+        from .encodings.sat import SatEncoding
+        return SatEncoding
+    if encoding == "cpsat":
+        from .encodings.cpsat import CpSatEncoding
+        return CpSatEncoding
+    raise InputError(f"unknown encoding; choose one of {', '.join(ENCODINGS)}",
+                     key="--encoding", value=encoding)
+
+
+def _check_solver(encoding: str, solver: str | None) -> str | None:
+    if encoding != "sat":
+        if solver not in (None, "cp-sat", "cpsat"):
+            raise InputError("the cpsat encoding has one solver, CP-SAT", key="--solver",
+                             value=solver)
+        return None
+    from pysat.solvers import SolverNames
+    name = solver or DEFAULT_SOLVER
+    known = {n for names in vars(SolverNames).values() if isinstance(names, tuple) for n in names}
+    if name not in known:
+        raise InputError(f"unknown python-sat solver; choose one of {', '.join(sorted(known))}",
+                         key="--solver", value=name)
+    if name.startswith("kissat"):
+        raise InputError("kissat ignores assumptions, which the incremental search needs",
+                         key="--solver", value=name)
+    return name
+
+
+def _to_pgraph(inst, D: dict) -> PGraph:
+    names = [f"d{i}" for i in range(D["n"])]
+    types = {names[i]: (ACT if D["act"][i] else OBS) for i in range(D["n"])}
+    edges = [(names[d], names[d2], inst.events[e]) for (d, e), d2 in sorted(D["delta"].items())]
+    return PGraph.build(types, [names[0]], edges)
+
+
+def _describe(inst, key, streams=()) -> dict:
+    i, where = key
+    stip = inst.problem.stipulations[i].text
+    if isinstance(where, tuple) and where and where[0] == "stream":
+        return {"stipulation": stip, "stream": list(streams[where[1]])}
+    return {"stipulation": stip, "observer_state": sorted(map(str, where))}
+
+
+def _explain(solve_with, core_keys, deadline) -> list:
+    """Deletion-based minimisation of an unsatisfiable set of selector keys."""
+    keys = list(core_keys)
+    i = 0
+    while i < len(keys):
+        trial = keys[:i] + keys[i + 1:]
+        if solve_with(trial, deadline) is False:
+            keys = trial
+        else:
+            i += 1
+    return keys
+
+
+def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: str = "sat",
+                  solver: str | None = None, timeout: float | None = None,
+                  plausible: bool = False, allow_equal: bool = False,
+                  progress: Callable[[str], None] | None = None) -> Result:
+    """Find a divulged plan D for ``problem`` (SPEC §4).
+
+    Parameters
+    ----------
+    problem : Problem
+    max_states : int, optional
+        Search D with at most this many vertices.  Without it, the bound is
+        the size of the reached-set solution (explicit or ``world``
+        observer) or |V(W)| (``perfect``), stated in ``within``.
+    encoding : {"sat", "cpsat"}
+    solver : str, optional
+        A python-sat solver name for ``sat`` (default ``cadical195``).
+    timeout : float, optional
+        Seconds; past it the answer is ``unknown`` with the best bounds known.
+    plausible, allow_equal : bool
+        SPEC §4 conditions 4 and 2.
+    progress : callable, optional
+        Called with one line of text per step.
+
+    Returns
+    -------
+    Result
+        Every ``found`` D has been verified by :func:`synth.verify.verify`.
+
+    Raises
+    ------
+    InputError
+        For an unknown encoding or solver, or ``max_states`` < 1.
+    VerificationError
+        If a decoded D fails verification: a bug in an encoding.
+    """
+    t0 = time.monotonic()
+    deadline = None if timeout is None else t0 + timeout
+    say = progress or (lambda _msg: None)
+    cls = _encoding_class(encoding)
+    solver_name = _check_solver(encoding, solver)
+    if max_states is not None and max_states < 1:
+        raise InputError("must be at least 1", key="--max-states", value=max_states)
+    from .encodings.instance import build_instance
+
+    inst = build_instance(problem)
+    W = problem.world
+    steps: list = []
+    best: PGraph | None = None
+
+    def result(status, **kw) -> Result:
+        kw.setdefault("states", None if kw.get("divulged") is None else len(kw["divulged"].vertices))
+        return Result(status=status, encoding=encoding, seconds=time.monotonic() - t0,
+                      steps=tuple(steps), **kw)
+
+    def unknown(impossible_below):
+        say(f"time limit reached: no D below {impossible_below} vertices"
+            + (f", best D found has {len(best.vertices)}" if best is not None else ""))
+        return result("unknown", optimal=False, divulged=best, within=None,
+                      verified=best is not None, impossible_below=impossible_below,
+                      message="time limit reached")
+
+    if not allow_equal and not inst.escapes:
+        return result("none", optimal=False, divulged=None, within="any", verified=False,
+                      message="P already takes every execution W allows from where it goes: "
+                              "no D dilutes it (use --allow-equal to admit L(D) ∩ L(W) = L(P) ∩ L(W))")
+
+    upper = None
+    if inst.model is not None:
+        from .encodings.sat import SatReachedSets
+        rs = SatReachedSets(inst, solver=solver_name or DEFAULT_SOLVER, plausible=plausible,
+                            allow_equal=allow_equal)
+        v, c = rs.size
+        t = time.monotonic()
+        r = rs.solve(deadline)
+        steps.append({"step": "any size", "variables": v, "clauses": c,
+                      "seconds": round(time.monotonic() - t, 4), "result": _word(r)})
+        say(f"any size: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s")
+        if r is None:
+            rs.close()
+            return unknown(1)
+        if r is False:
+            keys = _explain(lambda ks, dl: rs.solve(dl, ks), rs.core_selectors(), deadline)
+            rs.close()
+            return result("none", optimal=False, divulged=None, within="any", verified=False,
+                          explanation=tuple(_describe(inst, k) for k in keys),
+                          message="no D of any size satisfies the stipulations")
+        D_R = trim_to_world(W, rs.realise())
+        rs.close()
+        check_R = verify(problem, D_R, plausible=plausible, allow_equal=allow_equal)
+        if not check_R.ok:
+            raise VerificationError(f"the reached-set D fails verification: {check_R.failures}")
+        best = minimise(D_R)
+        upper = len(best.vertices)
+        say(f"a D with {upper} vertices exists (minimised reached-set solution)")
+
+    if max_states is not None:
+        cap = max_states if upper is None else min(max_states, upper)
+    elif upper is not None:
+        cap = upper
+    else:
+        cap = max(len(W.vertices), 1)
+    within = cap
+
+    capacity = min(cap, INITIAL_CAPACITY)
+    streams: list = []
+    n = 1
+    while True:
+        enc = cls(inst, capacity, solver=solver_name, plausible=plausible,
+                  allow_equal=allow_equal) if encoding == "sat" else \
+            cls(inst, capacity, plausible=plausible, allow_equal=allow_equal)
+        for s in streams:
+            enc.add_stream(s)
+        while n <= capacity:
+            t = time.monotonic()
+            while True:
+                if deadline is not None and time.monotonic() >= deadline:
+                    enc.close()
+                    return unknown(n)
+                r = enc.solve(n, deadline)
+                if r is not True:
+                    break
+                D = enc.decode()
+                if enc.cut_unfounded(D):
+                    continue
+                G = trim_to_world(W, _to_pgraph(inst, D))
+                ver = verify(problem, G, plausible=plausible, allow_equal=allow_equal)
+                if ver.ok:
+                    if len(G.vertices) != n:
+                        raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
+                                                f"after trimming, expected {n}")
+                    v, c = enc.size
+                    steps.append({"step": f"n={n}", "variables": v, "clauses": c,
+                                  "seconds": round(time.monotonic() - t, 4), "result": "sat",
+                                  "cuts": len(enc.streams)})
+                    say(f"n={n}: {v} variables, {c} clauses, sat in {time.monotonic() - t:.2f} s"
+                        " — verified")
+                    enc.close()
+                    return result("found", optimal=True, divulged=G, within=None,
+                                  verified=True, impossible_below=n)
+                if problem.observer == PERFECT and ver.failures == ("stipulations",):
+                    new = [x.stream for x in ver.check.violations]
+                    for s in new:
+                        if s not in streams:
+                            streams.append(s)
+                        enc.add_stream(s)
+                    say(f"n={n}: candidate violates {len(new)} estimate(s); "
+                        f"{len(enc.streams)} stream cut(s)")
+                    continue
+                raise VerificationError(
+                    f"encoding {encoding} produced a D that fails {', '.join(ver.failures)}: "
+                    f"{pgraph_to_json(G)}")
+            v, c = enc.size
+            steps.append({"step": f"n={n}", "variables": v, "clauses": c,
+                          "seconds": round(time.monotonic() - t, 4), "result": _word(r),
+                          "cuts": len(enc.streams)})
+            say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s")
+            if r is None:
+                enc.close()
+                return unknown(n)
+            n += 1
+        if capacity >= cap:
+            break
+        enc.close()
+        capacity = min(2 * capacity, cap)
+        say(f"growing the vertex capacity to {capacity}")
+
+    if upper is not None and cap == upper:
+        enc.close()
+        raise VerificationError(f"no D found with {upper} vertices although one exists")
+    # none within cap: explain with the smallest unsatisfiable set of stipulations
+    keys: list = []
+    if enc.solve(None, deadline) is False:
+        keys = _explain(lambda ks, dl: enc.solve_with(None, ks, dl), enc.core_selectors(),
+                        deadline)
+    enc.close()
+    return result("none", optimal=False, divulged=None, within=within, verified=False,
+                  impossible_below=cap + 1,
+                  explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
+                  message=f"no D with at most {cap} vertices")
+
+
+def _word(r) -> str:
+    return {True: "sat", False: "unsat", None: "unknown"}[r]

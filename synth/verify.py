@@ -1,0 +1,86 @@
+"""Verification of a divulged plan by the section 2–3 algorithms (SPEC §4).
+
+Shares no code with the encodings: it uses only products, language
+inclusion, the plan closure and :func:`synth.observers.check`.
+
+>>> from synth.io import load_problem, load_pgraph
+>>> prob = load_problem("examples/wheelchair/problem.json")
+>>> verify(prob, prob.plan).failures
+('strict',)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .closure import closure
+from .observers import CheckResult, check
+from .ops import inclusion_witness, product, trim
+from .pgraph import PGraph
+from .problem import Problem
+
+__all__ = ["Verification", "verify", "trim_to_world"]
+
+
+@dataclass(frozen=True)
+class Verification:
+    """``ok`` iff every condition of SPEC §4 holds; ``failures`` names the others.
+
+    Conditions: ``cover`` (L(P) ∩ L(W) ⊆ L(D)), ``strict``
+    (L(D) ∩ L(W) ⊋ L(P) ∩ L(W)), ``plausible`` (L(D) ∩ L(W) ⊆ L(P*)),
+    ``stipulations`` (``check``), ``size`` (at most ``max_states`` vertices).
+    """
+
+    ok: bool
+    failures: tuple[str, ...]
+    check: CheckResult
+    witnesses: dict
+
+
+def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal: bool = False,
+           max_states: int | None = None) -> Verification:
+    """Verify D against every condition of SPEC §4; see :class:`Verification`."""
+    W, P = problem.world, problem.plan
+    failures = []
+    witnesses = {}
+    joint_p = product(P, W)
+    joint_d = product(D, W)
+    s = inclusion_witness(joint_p, D)
+    if s is not None:
+        failures.append("cover")
+        witnesses["cover"] = s
+    if not allow_equal:
+        s = inclusion_witness(joint_d, P)
+        if s is None:
+            failures.append("strict")
+        else:
+            witnesses["strict"] = s
+    if plausible:
+        c = closure(W, problem.goal)
+        s = inclusion_witness(joint_d, c.graph) if c.solvable else ()
+        if s is not None:
+            failures.append("plausible")
+            witnesses["plausible"] = s
+    result = check(problem, D)
+    if not result.ok:
+        failures.append("stipulations")
+    if max_states is not None and len(D.vertices) > max_states:
+        failures.append("size")
+    return Verification(not failures, tuple(failures), result, witnesses)
+
+
+def trim_to_world(W: PGraph, D: PGraph) -> PGraph:
+    """D without the vertices and labels that no execution of L(W) ∩ L(D) uses.
+
+    L(D') ∩ L(W) = L(D) ∩ L(W), and D' is a sub-graph of D.
+    """
+    joint = trim(product(W, D))
+    used_vertices = {d for (_, d) in joint.vertices}
+    used = {}
+    for e in joint.edges:
+        (_, d), (_, d2) = e.source, e.target
+        used.setdefault((d, d2), set()).update(e.labels)
+    types = {d: D.types[d] for d in D.vertices if d in used_vertices}
+    edges = [(d, d2, sorted(ls)) for (d, d2), ls in used.items()]
+    initial = [d for d in D.initial if d in used_vertices]
+    return PGraph.build(types, initial, edges)

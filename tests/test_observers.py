@@ -1,0 +1,179 @@
+"""Observers, estimates and ``check`` (SPEC §3, §7).
+
+The oracle enumerates every execution of L(W) ∩ L(D) on acyclic worlds and
+computes each observer state with ``ops.reached`` on the observer's filter
+(h⟨W ⊗ D⟩, h⟨W⟩ or an explicit one): no code shared with ``observers``.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from synth.formula import parse
+from synth.io import load_pgraph, load_problem
+from synth.observers import check, divulged_from_spec, executions_behind, observer_states
+from synth.ops import image, product, reached
+from synth.pgraph import ACT, OBS, Filter, PGraph
+from synth.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from tests.strategies import pgraphs
+
+from .conftest import WHEELCHAIR
+
+
+# -- SPEC §7's table --------------------------------------------------------
+
+@pytest.mark.parametrize("problem, divulged, ok", [
+    ("problem.json", ["plan"], False),
+    ("problem.json", ["closure"], True),
+    ("problem.json", ["world"], True),
+    ("problem-quiet-yard.json", ["plan"], False),
+    ("problem-quiet-yard.json", ["closure"], False),
+    ("problem-quiet-yard.json", ["world"], False),
+    ("problem-quiet-yard.json", ["plan", str(WHEELCHAIR / "decoy-quiet-yard.json")], True),
+])
+def test_wheelchair_table(problem, divulged, ok):
+    prob = load_problem(WHEELCHAIR / problem)
+    D = divulged_from_spec(prob, divulged)
+    assert check(prob, D).ok is ok
+
+
+def test_plan_reveals_the_guest_room():
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    res = check(prob, prob.plan)
+    texts = {v.stipulation.text for v in res.violations}
+    assert texts == {"not only(guest_M)", "not only(guest_S)"}
+    v = next(v for v in res.violations if v.stipulation.text == "not only(guest_M)")
+    # checking M and seeing it occupied tells the guest is in M
+    assert v.stream == ("act", "occ")
+    assert v.estimate == frozenset({"at_L_M"})
+    assert v.executions == (("check_M", "occ"),)
+
+
+def test_quiet_yard_closure_violates_the_yard_stipulation():
+    prob = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
+    res = check(prob, divulged_from_spec(prob, ["closure"]))
+    assert {v.stipulation.text for v in res.violations} == {"any(yard) -> only(yard)"}
+    for v in res.violations:
+        assert v.estimate & prob.groups["yard"] and not v.estimate <= prob.groups["yard"]
+
+
+def test_json_shape():
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    js = check(prob, prob.plan).to_json()
+    assert js["ok"] is False
+    assert {"stipulation", "stream", "estimate", "executions", "state"} <= set(js["violations"][0])
+    assert all({"state", "estimate", "stream", "checked"} <= set(o) for o in js["observer_states"])
+
+
+def test_outside_the_filter_is_reported():
+    # a filter that only knows the image 'a': the stream 'a x' leaves L(I)
+    W = PGraph.build({"w0": ACT, "w1": OBS, "w2": ACT}, ["w0"], [("w0", "w1", "a"), ("w1", "w2", "x")])
+    I = Filter.build(["i0", "i1"], ["i0"], [("i0", "i1", "a")])
+    prob = Problem(W, frozenset({"w2"}), W, frozenset({"w2"}), observer=I,
+                   stipulations=(Stipulation("false", parse("false")),))
+    res = check(prob, W)
+    assert res.outside == ("a", "x")
+    assert res.outside_execution == ("a", "x")
+    # the states inside the model are still checked (and 'false' fails there)
+    assert len(res.violations) == 2
+
+
+def test_unknown_divulged_spec_is_a_file_error(tmp_path):
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    from synth.errors import InputError
+    with pytest.raises(InputError):
+        divulged_from_spec(prob, [str(tmp_path / "nope.json")])
+    with pytest.raises(InputError):
+        divulged_from_spec(prob, [])
+
+
+# -- brute force oracle --------------------------------------------------------
+
+def _executions(G: PGraph, max_len: int):
+    """Every execution of an acyclic p-graph (ε included)."""
+    out = [()]
+    frontier = [((), frozenset(G.initial))]
+    for _ in range(max_len):
+        nxt = []
+        for word, vs in frontier:
+            for x in sorted({x for v in vs for x in G.out(v)}):
+                vs2 = frozenset(t for v in vs for t in G.succ(v, x))
+                if vs2:
+                    nxt.append((word + (x,), vs2))
+        out.extend(w for w, _ in nxt)
+        frontier = nxt
+    return out
+
+
+def _oracle(prob: Problem, D: PGraph, observer, scope):
+    """{B: estimate} and the set of checked B, by enumeration."""
+    W, P = prob.world, prob.plan
+    h = dict(prob.disclosure)
+    if observer == PERFECT:
+        I = image(product(W, D), h)
+    elif observer == WORLD:
+        I = image(W, h)
+    else:
+        I = observer
+    WD = product(W, D)
+    est: dict = {}
+    checked = set()
+    n = len(W.vertices) + 1
+    p_streams = {tuple(h.get(e, e) for e in s) for s in _executions(product(W, P), n)}
+    for s in _executions(WD, n):
+        x = tuple(h.get(e, e) for e in s)
+        B = reached(I, x)
+        if not B:
+            continue
+        est.setdefault(B, set()).update(reached(W, s))
+        if scope == DIVULGED or x in p_streams:
+            checked.add(B)
+    return {B: frozenset(e) for B, e in est.items()}, checked
+
+
+def _random_filter(rng: random.Random, alphabet) -> Filter:
+    n = rng.randint(1, 3)
+    vs = [f"i{k}" for k in range(n)]
+    edges = [(a, rng.choice(vs), x) for a in vs for x in alphabet if rng.random() < 0.7]
+    return Filter.build(vs, ["i0"], edges, alphabet=alphabet)
+
+
+@settings(max_examples=60, deadline=None)
+@given(W=pgraphs(max_vertices=6, state_determined=True, acyclic=True, initial_type=ACT),
+       D=pgraphs(max_vertices=4, acyclic=True, initial_type=ACT),
+       kind=st.sampled_from([PERFECT, WORLD, "filter"]),
+       scope=st.sampled_from([DIVULGED, EXECUTED]),
+       merge=st.booleans(), seed=st.integers(0, 10_000))
+def test_estimates_match_enumeration(W, D, kind, scope, merge, seed):
+    rng = random.Random(seed)
+    h = {"b": "a", "y": "x"} if merge else {}
+    images = sorted({h.get(e, e) for e in ("a", "b", "x", "y")})
+    observer = _random_filter(rng, images) if kind == "filter" else kind
+    prob = Problem(W, frozenset(), D, frozenset(), disclosure=h, observer=observer, scope=scope)
+    expected, checked = _oracle(prob, D, observer, scope)
+    got = observer_states(prob, D)
+    assert {o.state: o.estimate for o in got} == expected
+    assert {o.state for o in got if o.checked} == checked
+    for o in got:   # the shortest stream reaches the state
+        x = o.stream
+        execs = executions_behind(prob, D, x, limit=1000)
+        assert execs, "a stream of an observer state has executions behind it"
+        for s in execs:
+            assert tuple(h.get(e, e) for e in s) == x
+            assert reached(W, s) and reached(D, s)
+
+
+@settings(max_examples=40, deadline=None)
+@given(W=pgraphs(max_vertices=6, state_determined=True, acyclic=True, initial_type=ACT),
+       names=st.lists(st.sampled_from([f"v{i}" for i in range(6)]), min_size=1, max_size=3))
+def test_violations_are_exactly_the_failing_estimates(W, names):
+    names = [n for n in names if n in W.types] or [W.vertices[0]]
+    text = f"not only({{{', '.join(names)}}})"
+    prob = Problem(W, frozenset(), W, frozenset(), stipulations=(Stipulation(text, parse(text)),))
+    res = check(prob, W)
+    bad = {o.state for o in res.observer_states if o.estimate <= set(names)}
+    assert {v.state for v in res.violations} == bad
+    assert res.ok is (not bad)
