@@ -38,7 +38,7 @@ from .verify import trim_to_world, verify
 __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
 
 DEFAULT_SOLVER = "cadical195"
-ENCODINGS = ("sat", "cpsat")
+ENCODINGS = ("sat", "cpsat", "ilp")
 INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
 
 
@@ -91,15 +91,18 @@ def _encoding_class(encoding: str):
     if encoding == "cpsat":
         from .encodings.cpsat import CpSatEncoding
         return CpSatEncoding
+    if encoding == "ilp":
+        from .encodings.ilp import IlpEncoding
+        return IlpEncoding
     raise InputError(f"unknown encoding; choose one of {', '.join(ENCODINGS)}",
                      key="--encoding", value=encoding)
 
 
 def _check_solver(encoding: str, solver: str | None) -> str | None:
     if encoding != "sat":
-        if solver not in (None, "cp-sat", "cpsat"):
-            raise InputError("the cpsat encoding has one solver, CP-SAT", key="--solver",
-                             value=solver)
+        if solver is not None:
+            raise InputError(f"the {encoding} encoding has one solver; --solver is for sat",
+                             key="--solver", value=solver)
         return None
     from pysat.solvers import SolverNames
     name = solver or DEFAULT_SOLVER

@@ -3,10 +3,13 @@
 Shares no code with the encodings: it uses only products, language
 inclusion, the plan closure and :func:`synth.observers.check`.
 
->>> from synth.io import load_problem, load_pgraph
->>> prob = load_problem("examples/wheelchair/problem.json")
->>> verify(prob, prob.plan).failures
-('strict',)
+>>> from pathlib import Path
+>>> import synth
+>>> from synth.io import load_problem
+>>> home = Path(synth.__file__).parent.parent / "examples" / "wheelchair"
+>>> prob = load_problem(home / "problem.json")
+>>> verify(prob, prob.plan).failures       # D = P: no dilution, and the guest's room leaks
+('strict', 'stipulations')
 """
 
 from __future__ import annotations

@@ -213,6 +213,7 @@ class SatEncoding:
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
+        self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
         self.vertex_slots()
         self.transitions()
         self.bfs_symmetry_breaking()
@@ -414,32 +415,51 @@ class SatEncoding:
         if stream in self.streams:
             return
         self.streams.append(stream)
-        cnf, N, inst = self.cnf, self.N, self.inst
-        W, prob = inst.world, inst.problem
+        cnf, inst = self.cnf, self.inst
         k = len(self.streams) - 1
-        layer = {inst.w0: {0: cnf.TRUE}}
-        for i, x in enumerate(stream):
-            incoming: dict = {}
-            for w, lits in layer.items():
-                for ename in W.labels_at(w):
-                    if prob.h(ename) != x:
-                        continue
-                    e = inst.event_index(ename)
-                    w2 = W.succ(w, ename)[0]
-                    for d, q in lits.items():
-                        for d2 in range(N):
-                            g = cnf.and_([q, self.delta(d, e, d2)])
-                            incoming.setdefault(w2, {}).setdefault(d2, []).append(g)
-            layer = {}
-            for w2, per_d in incoming.items():
-                layer[w2] = {}
-                for d2, gs in per_d.items():
-                    layer[w2][d2] = cnf.or_(gs)
-            if not layer:
-                break
+        cache = self._layers
+        i = len(stream)
+        while stream[:i] not in cache:
+            i -= 1
+        layer = cache[stream[:i]]
+        for i in range(i, len(stream)):
+            layer = cache[stream[:i + 1]] = self._next_layer(layer, stream[i]) if layer else {}
         est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
         active = cnf.or_(list(est.values()))
         _stipulation_clauses(cnf, inst, est, active, ("stream", k), self.selectors)
+
+    def _next_layer(self, layer: dict, x: str) -> dict:
+        """q(i+1, ·, ·) from q(i, ·, ·): closure, support gates and completion."""
+        cnf, N, inst = self.cnf, self.N, self.inst
+        W, prob, TRUE = inst.world, inst.problem, self.cnf.TRUE
+        support: dict = {}
+        for w, lits in layer.items():
+            for ename in W.labels_at(w):
+                if prob.h(ename) != x:
+                    continue
+                e = inst.event_index(ename)
+                w2 = W.succ(w, ename)[0]
+                row = support.setdefault(w2, {})
+                for d, q in lits.items():
+                    for d2 in range(N):
+                        row.setdefault(d2, []).append((q, self.delta(d, e, d2)))
+        nxt: dict = {}
+        for w2, row in support.items():
+            nxt[w2] = {}
+            for d2, pairs in row.items():
+                q2 = nxt[w2][d2] = cnf.new()
+                gates = []
+                for q, dl in pairs:
+                    if q == TRUE:
+                        cnf.add([-dl, q2])
+                        gates.append(dl)
+                    else:
+                        cnf.add([-q, -dl, q2])
+                        g = cnf.new()
+                        cnf.add([-g, q]); cnf.add([-g, dl])
+                        gates.append(g)
+                cnf.add([-q2] + gates)
+        return nxt
 
     # -- solving ------------------------------------------------------------
     def size_assumptions(self, n: int | None) -> list[int]:

@@ -1,0 +1,632 @@
+"""The ``synth`` command line (SPEC §6): a thin layer over the library.
+
+Each command parses its arguments, calls one library function and formats
+the answer: human output with rich on stdout, progress on stderr, or, with
+``--json``, exactly one JSON object on stdout.  Exit codes are part of the
+contract: ``check`` 0 holds / 1 violated, ``solves`` 0 yes / 1 no,
+``find-divulged`` 0 found / 1 none / 3 unknown, the others 0; bad input or
+usage is always 2 with a one-paragraph message on stderr and no traceback.
+"""
+
+import json
+import sys
+from contextlib import contextmanager
+from enum import Enum
+from pathlib import Path
+from typing import Any, Iterable, Iterator, List, Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from .errors import InputError, SynthError, VerificationError
+from .pgraph import Filter, PGraph
+
+__all__ = ["app", "main"]
+
+EXIT_OK, EXIT_NO, EXIT_USAGE, EXIT_UNKNOWN = 0, 1, 2, 3
+
+app = typer.Typer(
+    name="synth",
+    help=("Which plan should a robot divulge so that what an observer infers obeys "
+          "privacy stipulations?  P-graphs, plan closure, observer estimates and the "
+          "synthesis of a divulged plan (see SPEC.md and README.md)."),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+out = Console(highlight=False, soft_wrap=False)
+err = Console(stderr=True, highlight=False)
+
+JsonOpt = typer.Option(False, "--json", help="Print exactly one JSON object on stdout instead "
+                                           "of the human report.")
+
+
+class Encoding(str, Enum):
+    sat = "sat"
+    cpsat = "cpsat"
+
+
+# --------------------------------------------------------------------------- helpers
+
+@contextmanager
+def _guard() -> Iterator[None]:
+    """Bad input → message on stderr and exit 2, never a traceback."""
+    try:
+        yield
+    except typer.Exit:
+        raise
+    except VerificationError as e:
+        _fail(f"internal error (a bug in synth, please report it): {e}")
+    except SynthError as e:
+        _fail(str(e))
+    except FileNotFoundError as e:
+        _fail(f"{e.filename or e}: no such file")
+    except IsADirectoryError as e:
+        _fail(f"{e.filename or e}: is a directory, not a file")
+    except PermissionError as e:
+        _fail(f"{e.filename or e}: permission denied")
+    except UnicodeDecodeError as e:
+        _fail(f"a file is not UTF-8 text: {e}")
+    except json.JSONDecodeError as e:
+        _fail(f"not valid JSON: {e}")
+    except OSError as e:
+        _fail(f"{e.filename or ''}: {e.strerror or e}".lstrip(": "))
+
+
+def _fail(message: str) -> None:
+    sys.stderr.write(f"synth: error: {message}\n")
+    sys.stderr.flush()
+    raise typer.Exit(EXIT_USAGE)
+
+
+def _need_file(path: str, what: str = "file") -> str:
+    p = Path(path)
+    if not p.exists():
+        raise InputError(f"no such {what}", file=path)
+    if p.is_dir():
+        raise InputError(f"is a directory, not a {what}", file=path)
+    return path
+
+
+def _number(text: str, option: str, kind: type, least: float):
+    """``text`` as an int or float ≥ ``least``; a usage error (exit 2) naming it otherwise."""
+    try:
+        value = kind(text)
+    except (TypeError, ValueError):
+        noun = "an integer" if kind is int else "a number"
+        raise typer.BadParameter(f"must be {noun}, got {text!r}") from None
+    if value < least:
+        raise typer.BadParameter(f"must be at least {least}, got {text!r}")
+    return value
+
+
+def _emit_json(obj: Any) -> None:
+    sys.stdout.write(json.dumps(_plain(obj), indent=2, ensure_ascii=False) + "\n")
+    sys.stdout.flush()
+
+
+def _plain(x: Any) -> Any:
+    """``x`` with sets, tuples, graphs and odd vertex ids turned into JSON values."""
+    if x is None or isinstance(x, (bool, int, float, str)):
+        return x
+    if isinstance(x, dict) or hasattr(x, "items") and not isinstance(x, (PGraph, Filter)):
+        return {_show(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (PGraph, Filter)):
+        return _graph_json(x)
+    if isinstance(x, (set, frozenset)):
+        items = [_plain(v) for v in x]
+        return sorted(items, key=lambda v: json.dumps(v, sort_keys=True))
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, Enum):
+        return _plain(x.value)
+    return str(x)
+
+
+def _graph_json(G) -> dict:
+    from . import io
+    if isinstance(G, Filter):
+        return io.filter_to_json(G)
+    return io.pgraph_to_json(G)
+
+
+def _names(G) -> dict:
+    from .render import _names as names
+    return names(G)
+
+
+def _show(v: Any) -> str:
+    """A vertex id, set or word as short readable text."""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (set, frozenset)):
+        return "{" + ", ".join(sorted(_show(x) for x in v)) + "}"
+    if isinstance(v, tuple):
+        return "(" + ", ".join(_show(x) for x in v) + ")"
+    return str(v)
+
+
+def _word(w: Optional[Iterable[str]]) -> str:
+    if w is None:
+        return "—"
+    w = list(w)
+    return " ".join(map(str, w)) if w else "ε"
+
+
+def _estimate(e: Iterable) -> str:
+    return "{" + ", ".join(sorted(_show(x) for x in e)) + "}"
+
+
+def _t(s: Any) -> Text:
+    return Text(str(s))
+
+
+def _say(text: str, style: Optional[str] = None) -> None:
+    out.print(Text(text, style=style or ""), soft_wrap=True)
+
+
+def _titled(title: str) -> Table:
+    """A table whose title is printed on its own line first (never squeezed)."""
+    out.print()
+    _say(title, "bold")
+    return Table()
+
+
+def _progress(message: str) -> None:
+    err.print(Text(str(message), style="dim"))
+
+
+def _write_graph(G, path: str) -> None:
+    from . import io
+    try:
+        io.save_pgraph(G, path)
+    except OSError as e:            # name the user's path, not a temporary file
+        raise InputError(f"cannot write the file: {e.strerror or e}", file=path) from None
+
+
+def _summary(G) -> str:
+    return f"{len(G.vertices)} vertices, {len(G.edges)} edges"
+
+
+def _load_problem(path: str):
+    from . import io
+    return io.load_problem(_need_file(path, "problem file"))
+
+
+def _load_pgraph(path: str):
+    from . import io
+    return io.load_pgraph(_need_file(path, "p-graph file"))
+
+
+def _graph_report(G, output: Optional[str], json_out: bool, what: str) -> None:
+    """sde / union / product: write ``G`` to ``output`` or print its JSON."""
+    if output:
+        _write_graph(G, output)
+        if json_out:
+            _emit_json({"output": output, "vertices": len(G.vertices), "edges": len(G.edges)})
+        else:
+            _say(f"wrote {output}: {what} with {_summary(G)}")
+    else:
+        _emit_json(_graph_json(G))
+
+
+# --------------------------------------------------------------------------- commands
+
+@app.command()
+def check(
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    divulged: Optional[List[str]] = typer.Option(
+        None, "--divulged", "-d", metavar="plan|closure|world|FILE",
+        help="The divulged plan D: 'plan' (D = P, the default), 'closure' (D = P*), 'world' "
+             "(D = W) or a p-graph file (relative to the current directory, else to the "
+             "problem file's).  Repeat it to divulge the union."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Check the stipulations against what the observer infers from D (SPEC §3).
+
+    Lists every observer state with its estimate and a shortest stream reaching
+    it, then each violated stipulation with a witness stream.  Exit 0 if every
+    stipulation holds, 1 if one is violated.
+    """
+    with _guard():
+        from . import observers
+        prob = _load_problem(problem)
+        specs = list(divulged or ["plan"])
+        base = Path(problem).parent
+        for spec in specs:
+            if spec not in ("plan", "closure", "world"):
+                if not (Path(spec).is_file() or (base / spec).is_file()):
+                    raise InputError("must be 'plan', 'closure', 'world' or an existing p-graph "
+                                     "file", key="--divulged", value=spec)
+        D = observers.divulged_from_spec(prob, specs, base)
+        result = observers.check(prob, D)
+        if json_out:
+            _emit_json(_check_json(result))
+        else:
+            _check_human(result, specs)
+    raise typer.Exit(EXIT_OK if result.ok else EXIT_NO)
+
+
+def _check_json(result) -> dict:
+    if hasattr(result, "to_json"):
+        return result.to_json()
+    return {
+        "ok": result.ok,
+        "observer_states": [{"state": s.state, "estimate": s.estimate, "stream": list(s.stream),
+                             "checked": s.checked} for s in result.observer_states],
+        "violations": [{"stipulation": v.stipulation.text, "stream": list(v.stream),
+                        "estimate": v.estimate, "executions": [list(x) for x in v.executions],
+                        "state": v.state} for v in result.violations],
+        "outside": None if result.outside is None else list(result.outside),
+    }
+
+
+def _check_human(result, specs: List[str]) -> None:
+    table = _titled(f"Observer estimates (D = {' ⊎ '.join(specs)})")
+    table.add_column("#", justify="right")
+    table.add_column("stream (shortest)")
+    table.add_column("estimate")
+    table.add_column("checked")
+    for i, s in enumerate(result.observer_states):
+        table.add_row(_t(i), _t(_word(s.stream)), _t(_estimate(s.estimate)),
+                      _t("yes" if s.checked else "no"))
+    out.print(table)
+    if result.violations:
+        vt = _titled("Violations")
+        vt.add_column("stipulation")
+        vt.add_column("stream")
+        vt.add_column("estimate")
+        vt.add_column("e.g. execution")
+        for v in result.violations:
+            ex = _word(v.executions[0]) if v.executions else "—"
+            vt.add_row(_t(v.stipulation.text), _t(_word(v.stream)), _t(_estimate(v.estimate)),
+                       _t(ex))
+        out.print(vt)
+    if result.outside is not None:
+        _say(f"some executions leave the observer's filter (outside the model), e.g. "
+             f"{_word(result.outside)}", "yellow")
+    if result.ok:
+        _say("holds: every stipulation holds on every checked estimate", "bold green")
+    else:
+        _say(f"violated: {len(result.violations)} violation(s)", "bold red")
+
+
+@app.command()
+def closure(
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         help="Write P* to FILE as a p-graph."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Compute the plan closure P* of the world and goal, with a policy π (SPEC §2).
+
+    P* is the sub-graph of W on the vertices from which the goal can be forced;
+    π picks, at each green act vertex, an action leading to green.  Exit 0.
+    """
+    with _guard():
+        prob = _load_problem(problem)
+        from . import closure as closure_mod
+        c = closure_mod.closure(prob.world, prob.goal)
+        if output and c.graph is not None:
+            _write_graph(c.graph, output)
+        names = _names(prob.world)
+        policy = {names.get(v, _show(v)): a for v, a in
+                  sorted(c.policy.items(), key=lambda kv: names.get(kv[0], _show(kv[0])))}
+        if json_out:
+            _emit_json({"closure": None if c.graph is None else _graph_json(c.graph),
+                        "policy": policy, "solvable": c.solvable})
+        else:
+            if c.solvable and c.graph is not None:
+                _say(f"solvable: P* has {_summary(c.graph)}", "bold green")
+            else:
+                _say("not solvable: the start is not green, P* is empty", "bold red")
+            if policy:
+                t = _titled("Policy π (green act vertex → action)")
+                t.add_column("vertex")
+                t.add_column("action")
+                for v, a in policy.items():
+                    t.add_row(_t(v), _t(a))
+                out.print(t)
+            if output:
+                if c.graph is not None:
+                    _say(f"wrote {output}")
+                else:
+                    err.print(Text(f"nothing written to {output}: P* is empty"))
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
+def solves(
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (SPEC §2).
+
+    Exit 0 if it does, 1 if it does not.
+    """
+    with _guard():
+        prob = _load_problem(problem)
+        from . import solves as solves_mod
+        s = solves_mod.solves(prob.world, prob.goal, prob.plan, prob.terminal)
+        state = getattr(s, "state", None)
+        if json_out:
+            _emit_json({"ok": s.ok, "reason": s.reason,
+                        "witness": None if s.witness is None else list(s.witness),
+                        "state": None if state is None else _plain(state)})
+        elif s.ok:
+            _say("yes: the plan solves the problem", "bold green")
+        else:
+            _say(f"no: {s.reason}", "bold red")
+            _say(f"witness execution: {_word(s.witness)}")
+            if state is not None:
+                _say(f"joint state: {_show(state)}")
+    raise typer.Exit(EXIT_OK if s.ok else EXIT_NO)
+
+
+@app.command("find-divulged")
+def find_divulged(
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         help="Write the divulged plan D to FILE."),
+    max_states: Optional[int] = typer.Option(None, "--max-states", metavar="N",
+                                             parser=lambda s: _number(s, "--max-states", int, 1),
+                                             help="Allow at most N vertices in D (N ≥ 1)."),
+    encoding: Encoding = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
+                                      help="Encoding of the search: sat or cpsat."),
+    solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
+                                         help="SAT solver (a python-sat name, e.g. cadical195) "
+                                              "for --encoding sat."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
+                                            parser=lambda s: _number(s, "--timeout", float, 0),
+                                            help="Give up after S seconds (answer 'unknown')."),
+    plausible: bool = typer.Option(False, "--plausible",
+                                   help="Require L(D) ∩ L(W) ⊆ L(P*): D only reveals "
+                                        "goal-directed behaviour."),
+    allow_equal: bool = typer.Option(False, "--allow-equal",
+                                     help="Allow L(D) ∩ L(W) = L(P) ∩ L(W) (no strict "
+                                          "dilution)."),
+    render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
+                                            help="Also draw D to this picture."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Find a plan D to divulge whose every observer inference obeys the stipulations (SPEC §4).
+
+    D contains every execution of the plan, strictly more inside the world
+    (unless --allow-equal), and as few vertices as possible; the answer says
+    whether that size is proven minimal.  A found D is re-verified by the
+    section 3 checker.  Exit 0 found, 1 none (proven), 3 unknown (time limit).
+    """
+    with _guard():
+        if render_to is not None:
+            _check_picture_name(render_to)
+        prob = _load_problem(problem)
+        from . import synthesis
+        result = synthesis.find_divulged(prob, max_states=max_states, encoding=encoding.value,
+                                         solver=solver, timeout=timeout, plausible=plausible,
+                                         allow_equal=allow_equal, progress=_progress)
+        D = result.divulged
+        if D is not None and output:
+            _write_graph(D, output)
+        if D is not None and render_to:
+            from .render import render
+            render(D, render_to, title=f"D for {problem}")
+        if json_out:
+            _emit_json(_result_json(result))
+        else:
+            _result_human(result, output, render_to)
+    code = {"found": EXIT_OK, "none": EXIT_NO}.get(result.status, EXIT_UNKNOWN)
+    raise typer.Exit(code)
+
+
+def _result_json(result) -> dict:
+    if hasattr(result, "to_json"):
+        obj = dict(result.to_json())
+    else:
+        obj = {k: getattr(result, k) for k in ("status", "states", "optimal", "within",
+                                              "encoding", "seconds", "verified", "explanation")
+               if hasattr(result, k)}
+    D = result.divulged
+    obj["divulged"] = None if D is None else _graph_json(D)
+    return obj
+
+
+def _result_human(result, output: Optional[str], render_to: Optional[str]) -> None:
+    style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
+    _say(result.status, style)
+    t = Table(show_header=False, box=None)
+    t.add_column()
+    t.add_column()
+    rows = [("states", result.states), ("optimal", result.optimal),
+            ("within", getattr(result, "within", None)), ("encoding", result.encoding),
+            ("seconds", f"{result.seconds:.2f}" if isinstance(result.seconds, (int, float))
+             else result.seconds),
+            ("verified", result.verified)]
+    for k, v in rows:
+        if v is not None:
+            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
+                                else v))
+    out.print(t)
+    message = getattr(result, "message", "")
+    if message:
+        _say(str(message))
+    explanation = getattr(result, "explanation", None) or ()
+    if explanation:
+        _say("why: these cannot hold together:")
+        for item in explanation:
+            if isinstance(item, dict):
+                item = "; ".join(f"{k}: {_word(v) if isinstance(v, (list, tuple)) else v}"
+                                 for k, v in item.items())
+            _say(f"  - {item}")
+    D = result.divulged
+    if D is not None:
+        names = _names(D)
+        et = _titled(f"D ({_summary(D)}; initial: "
+                     f"{', '.join(sorted(names[v] for v in D.initial))})")
+        et.add_column("from")
+        et.add_column("labels")
+        et.add_column("to")
+        for e in D.edges:
+            et.add_row(_t(f"{names[e.source]} ({D.types[e.source]})"),
+                       _t(", ".join(sorted(e.labels))),
+                       _t(f"{names[e.target]} ({D.types[e.target]})"))
+        out.print(et)
+        if output:
+            _say(f"wrote {output}")
+        if render_to:
+            _say(f"drew {render_to}")
+
+
+@app.command()
+def sde(
+    file: str = typer.Argument(..., metavar="FILE", help="P-graph file."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         help="Write the result to FILE (default: print its "
+                                              "JSON)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (SPEC §1).  Exit 0."""
+    with _guard():
+        from . import ops
+        G = ops.sde(_load_pgraph(file))
+        _graph_report(G, output, json_out, "SDE")
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
+def union(
+    files: List[str] = typer.Argument(..., metavar="FILE...", help="P-graph files."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         help="Write the result to FILE (default: print its "
+                                              "JSON)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """The union G ⊎ H ⊎ ...: L is the union of the languages (SPEC §1).  Exit 0."""
+    with _guard():
+        from . import ops
+        G = ops.union(*[_load_pgraph(f) for f in files])
+        _graph_report(G, output, json_out, "union")
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
+def product(
+    a: str = typer.Argument(..., metavar="A", help="First p-graph file."),
+    b: str = typer.Argument(..., metavar="B", help="Second p-graph file."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         help="Write the result to FILE (default: print its "
+                                              "JSON)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """The product G ⊗ H: L is the intersection of the languages (SPEC §1).  Exit 0."""
+    with _guard():
+        from . import ops
+        G = ops.product(_load_pgraph(a), _load_pgraph(b))
+        _graph_report(G, output, json_out, "product")
+    raise typer.Exit(EXIT_OK)
+
+
+_RELATION_TEXT = {
+    "equal": "L(A) = L(B)",
+    "subset": "L(A) ⊂ L(B)",
+    "superset": "L(B) ⊂ L(A)",
+    "incomparable": "neither language includes the other",
+}
+
+
+@app.command()
+def compare(
+    a: str = typer.Argument(..., metavar="A", help="First p-graph file."),
+    b: str = typer.Argument(..., metavar="B", help="Second p-graph file."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Compare the languages of two p-graphs: equal, A ⊂ B, B ⊂ A or incomparable.
+
+    Gives a shortest execution of A not in B and one of B not in A, when
+    there is one.  Exit 0.
+    """
+    with _guard():
+        from . import ops
+        c = ops.compare(_load_pgraph(a), _load_pgraph(b))
+        relation = c.relation.value if isinstance(c.relation, Enum) else c.relation
+        if json_out:
+            _emit_json({"relation": relation,
+                        "a_not_b": None if c.a_not_b is None else list(c.a_not_b),
+                        "b_not_a": None if c.b_not_a is None else list(c.b_not_a)})
+        else:
+            _say(f"{relation}: {_RELATION_TEXT.get(str(relation), str(relation))}", "bold")
+            if c.a_not_b is not None:
+                _say(f"in {a}, not in {b}: {_word(c.a_not_b)}")
+            if c.b_not_a is not None:
+                _say(f"in {b}, not in {a}: {_word(c.b_not_a)}")
+    raise typer.Exit(EXIT_OK)
+
+
+def _check_picture_name(path: str) -> None:
+    from .render import FORMATS
+    if Path(path).suffix.lower() not in FORMATS:
+        raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
+                         key="--render/-o", value=path)
+
+
+def _load_any_graph(path: str):
+    """A p-graph, or a filter when ``vertices`` is a list (SPEC §5)."""
+    from . import io
+    _need_file(path, "p-graph file")
+    try:
+        obj = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError):
+        obj = None                      # let load_pgraph word the error
+    if isinstance(obj, dict) and isinstance(obj.get("vertices"), list):
+        return io.load_filter(path)
+    return io.load_pgraph(path)
+
+
+@app.command()
+def render(
+    file: str = typer.Argument(..., metavar="FILE", help="P-graph or filter file."),
+    output: str = typer.Option(..., "-o", "--output", metavar="OUT",
+                               help="Picture to write: .svg or .png (needs Graphviz's 'dot') "
+                                    "or .dot."),
+    title: Optional[str] = typer.Option(None, "--title", help="A title drawn above the graph."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Draw a p-graph: squares for act vertices, circles for obs vertices (ellipses for a
+    filter), an arrow into each initial vertex.  Exit 0."""
+    with _guard():
+        from .render import render as draw
+        _check_picture_name(output)
+        G = _load_any_graph(file)
+        draw(G, output, title=title)
+        if json_out:
+            _emit_json({"output": output, "format": Path(output).suffix.lower().lstrip("."),
+                        "vertices": len(G.vertices), "edges": len(G.edges)})
+        else:
+            _say(f"drew {output}: {_summary(G)}")
+    raise typer.Exit(EXIT_OK)
+
+
+def _version(value: bool) -> None:
+    if value:
+        from . import __version__
+        typer.echo(f"synth {__version__}")
+        raise typer.Exit(EXIT_OK)
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="Print the version and exit.")) -> None:
+    """synth: which plan should a robot divulge so that an observer's inferences obey
+    privacy stipulations?  See SPEC.md and README.md."""
+
+
+def main() -> None:
+    """Entry point of the ``synth`` console script."""
+    app(prog_name="synth")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,642 @@
+"""Files: p-graphs, filters and problems as JSON (SPEC §5).
+
+Reading validates everything before anything is built: an unknown key, an
+unknown vertex, a mistyped edge, an event that is both an action and an
+observation, a malformed stipulation are :class:`~synth.errors.InputError`\\ s
+that name the file, the key (``edges[3]``, ``vertices.a0``, ``groups.yard``,
+``stipulations[1]``) and the offending value; nothing is half-loaded.
+Indices in keys are 0-based positions in the JSON lists.
+
+Writing turns any vertex ids (pairs after a product, frozensets after SDE)
+into unique strings with :func:`vertex_names`, so that
+``pgraph_from_json(pgraph_to_json(G))`` has the same vertices (by name),
+types, initial vertices, edges, alphabets and groups as ``G``.
+
+Functions
+---------
+pgraph_from_json, filter_from_json, problem_from_json,
+load_pgraph, load_filter, load_problem, read_json,
+vertex_names, pgraph_to_json, filter_to_json, problem_to_json,
+save_pgraph, save_json
+
+>>> g = pgraph_from_json({"vertices": {"a0": "act", "o1": "obs"}, "initial": ["a0"],
+...                       "edges": [["a0", "o1", ["go", "wait"]], ["o1", "a0", "ok"]]})
+>>> sorted(g.actions), sorted(g.observations)
+(['go', 'wait'], ['ok'])
+>>> pgraph_to_json(g)["edges"]
+[['a0', 'o1', ['go', 'wait']], ['o1', 'a0', 'ok']]
+>>> pgraph_from_json({"vertices": {"a0": "act"}, "initial": ["a0"],
+...                   "edges": [["a0", "a0", "go"]]}, file="w.json")
+Traceback (most recent call last):
+...
+synth.errors.InputError: w.json: edges[0]: an edge must join an 'act' and an 'obs' vertex, both ends are 'act' (got ['a0', 'a0'])
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import tempfile
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Iterable, Mapping
+
+from .errors import FormulaError, InputError
+from .pgraph import ACT, OBS, Filter, PGraph, Vertex
+from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+
+__all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
+           "load_filter", "load_problem", "read_json", "vertex_names", "pgraph_to_json",
+           "filter_to_json", "problem_to_json", "save_pgraph", "save_json"]
+
+PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
+FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
+PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "observer", "scope",
+                "groups", "stipulations")
+_REQUIRED = ("vertices", "initial", "edges")
+
+
+# --------------------------------------------------------------------- helpers
+
+class _Short:
+    """A stand-in for a long value in a message: its repr, cut short."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def _short(value: object, limit: int = 80) -> object:
+    text = repr(value)
+    return value if len(text) <= limit else _Short(text[:limit - 3] + "...")
+
+
+def _json_type(value: object) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, (list, tuple)):
+        return "a list"
+    if isinstance(value, Mapping):
+        return "an object"
+    return type(value).__name__
+
+
+_PLAIN = re.compile(r"[A-Za-z0-9_\-]+\Z")
+
+
+def _sub(prefix: str, name: str) -> str:
+    """The key of member ``name`` of object ``prefix``: ``vertices.a0`` or ``vertices["a b"]``."""
+    return f"{prefix}.{name}" if isinstance(name, str) and _PLAIN.match(name) else f"{prefix}[{json.dumps(name)}]"
+
+
+class _Checker:
+    """Raises located :class:`InputError`\\ s for one JSON document (file)."""
+
+    def __init__(self, file: str | None):
+        self.file = file
+
+    def fail(self, message: str, key: str | None = None, value: object = InputError._UNSET):
+        if value is not InputError._UNSET:
+            value = _short(value)
+        raise InputError(message, file=self.file, key=key, value=value)
+
+    def obj(self, obj: object, what: str, allowed: tuple[str, ...],
+            required: tuple[str, ...]) -> Mapping:
+        """``obj`` checked to be a JSON object with only ``allowed`` and all ``required`` keys."""
+        if not isinstance(obj, Mapping):
+            self.fail(f"{what} must be a JSON object, not {_json_type(obj)}", None, obj)
+        for k in obj:
+            if k not in allowed:
+                self.fail(f"unknown key; allowed keys: {', '.join(allowed)}", k, k)
+        for k in required:
+            if k not in obj:
+                self.fail(f"missing key '{k}' (required: {', '.join(required)})")
+        return obj
+
+    def strings(self, value: object, key: str, what: str) -> list[str]:
+        """A JSON list of non-empty strings (``what`` names them in messages)."""
+        if not isinstance(value, (list, tuple)):
+            self.fail(f"must be a list of {what}, not {_json_type(value)}", key, value)
+        for i, x in enumerate(value):
+            if not isinstance(x, str):
+                self.fail(f"must be a list of {what}; this item is {_json_type(x)}",
+                          f"{key}[{i}]", x)
+            if not x:
+                self.fail(f"{what} cannot be empty strings", f"{key}[{i}]", x)
+        return list(value)
+
+    def members(self, value: object, key: str, vertices: Mapping | set, owner: str) -> list[str]:
+        """A JSON list of ids of vertices of ``owner`` (``vertices``)."""
+        if not isinstance(value, (list, tuple)):
+            self.fail(f"must be a list of vertex ids, not {_json_type(value)}", key, value)
+        for i, x in enumerate(value):
+            if not isinstance(x, str):
+                self.fail(f"must be a list of vertex ids (strings); this item is {_json_type(x)}",
+                          f"{key}[{i}]", x)
+            if x not in vertices:
+                self.fail(f"not a vertex of the {owner}", f"{key}[{i}]", x)
+        return list(value)
+
+    def labels(self, raw: object, key: str) -> list[str]:
+        """An edge label: a non-empty string or a non-empty list of them."""
+        if isinstance(raw, str):
+            raw = [raw]
+        elif not isinstance(raw, (list, tuple)):
+            self.fail(f"an edge label must be a string or a list of strings, not {_json_type(raw)}",
+                      key, raw)
+        if not raw:
+            self.fail("an edge needs at least one label (the label list is empty)", key, [])
+        for x in raw:
+            if not isinstance(x, str):
+                self.fail(f"a label must be a string, not {_json_type(x)}", key, x)
+            if not x:
+                self.fail("a label cannot be the empty string", key, x)
+        return list(raw)
+
+    def edge(self, e: object, i: int, vertices: Mapping | set) -> tuple[str, str, list[str]]:
+        """Edge ``i``: ``[from, to, label or [labels]]`` between known vertices."""
+        key = f"edges[{i}]"
+        if not isinstance(e, (list, tuple)) or len(e) != 3:
+            self.fail("an edge must be a list [from, to, label or [labels]]", key, e)
+        u, v, raw = e
+        for end in (u, v):
+            if not isinstance(end, str):
+                self.fail(f"an edge end must be a vertex id (a string), not {_json_type(end)}",
+                          key, end)
+            if end not in vertices:
+                self.fail("edge names an unknown vertex", key, end)
+        return u, v, self.labels(raw, key)
+
+    def groups(self, raw: object, key: str, vertices: Mapping | set) -> dict[str, list[str]]:
+        """``groups``: an object of name → list of known vertex ids."""
+        if not isinstance(raw, Mapping):
+            self.fail(f"groups must be an object (name → list of vertex ids), not {_json_type(raw)}",
+                      key, raw)
+        out = {}
+        for name, members in raw.items():
+            gkey = _sub(key, name)
+            if not isinstance(members, (list, tuple)):
+                self.fail(f"a group must be a list of vertex ids, not {_json_type(members)}",
+                          gkey, members)
+            for x in members:
+                if not isinstance(x, str):
+                    self.fail(f"a group member must be a vertex id (a string), not {_json_type(x)}",
+                              gkey, x)
+                if x not in vertices:
+                    self.fail("group names an unknown vertex", gkey, x)
+            out[name] = list(members)
+        return out
+
+
+# ---------------------------------------------------------------------- reading
+
+def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
+    """The p-graph described by the JSON value ``obj`` (SPEC §5); raises located InputErrors.
+
+    Keys: ``vertices`` (id → ``"act"``/``"obs"``), ``initial``, ``edges``
+    (``[from, to, label or [labels]]``), optional ``groups`` (name → ids),
+    ``actions`` and ``observations`` (declared alphabets: when one is given,
+    every label of that kind must be in it).
+    """
+    c = _Checker(file)
+    obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
+    raw_types = obj["vertices"]
+    if not isinstance(raw_types, Mapping):
+        c.fail(f"vertices must be an object (id → 'act' or 'obs'), not {_json_type(raw_types)}",
+               "vertices", raw_types)
+    if not raw_types:
+        c.fail("a p-graph needs at least one vertex", "vertices", {})
+    for v, t in raw_types.items():
+        if not isinstance(v, str) or not v:
+            c.fail("vertex ids must be non-empty strings", "vertices", v)
+        if t not in (ACT, OBS):
+            c.fail("a vertex type must be 'act' or 'obs'", _sub("vertices", v), t)
+    types: dict[str, str] = dict(raw_types)
+
+    declared: dict[str, set[str] | None] = {}
+    for k in ("actions", "observations"):
+        declared[k] = set(c.strings(obj[k], k, "event names")) if k in obj else None
+    both = (declared["actions"] or set()) & (declared["observations"] or set())
+    if both:
+        c.fail("an event cannot be both an action and an observation", "observations",
+               sorted(both)[0])
+
+    initial = c.members(obj["initial"], "initial", types, "p-graph")
+    if not initial:
+        c.fail("a p-graph needs at least one initial vertex", "initial", [])
+    init_types = {types[v] for v in initial}
+    if len(init_types) > 1:
+        c.fail("initial vertices must all have one type (all 'act' or all 'obs')", "initial",
+               sorted(set(initial)))
+
+    raw_edges = obj["edges"]
+    if not isinstance(raw_edges, (list, tuple)):
+        c.fail(f"edges must be a list, not {_json_type(raw_edges)}", "edges", raw_edges)
+    first_use: dict[str, tuple[str, int]] = {}   # event → (kind, first edge index)
+    edges = []
+    for i, e in enumerate(raw_edges):
+        u, v, labels = c.edge(e, i, types)
+        key = f"edges[{i}]"
+        tu = types[u]
+        if tu == types[v]:
+            c.fail(f"an edge must join an 'act' and an 'obs' vertex, both ends are '{tu}'",
+                   key, [u, v])
+        kind, other = ("actions", "observations") if tu == ACT else ("observations", "actions")
+        for x in labels:
+            if declared[other] is not None and x in declared[other]:
+                c.fail(f"an edge leaving an '{tu}' vertex carries a declared {other[:-1]}", key, x)
+            if declared[kind] is not None and x not in declared[kind]:
+                c.fail(f"label is not in the declared {kind}", key, x)
+            seen = first_use.setdefault(x, (kind, i))
+            if seen[0] != kind:
+                c.fail(f"an event cannot be both an action and an observation: it is one of the "
+                       f"{seen[0]} on edges[{seen[1]}] and one of the {kind} here", key, x)
+        edges.append((u, v, labels))
+
+    groups = c.groups(obj["groups"], "groups", types) if "groups" in obj else {}
+    try:
+        return PGraph.build(types, initial, edges, actions=declared["actions"] or (),
+                            observations=declared["observations"] or (), groups=groups)
+    except InputError as err:   # pragma: no cover - everything is checked above
+        raise err.at(file=file) from None
+
+
+def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
+    """The filter described by ``obj`` (SPEC §5); raises located InputErrors.
+
+    Like a p-graph, but ``vertices`` is a plain list of ids (no types, edges
+    need not alternate) and the optional ``alphabet`` list declares the image
+    alphabet (then every label must be in it).
+    """
+    c = _Checker(file)
+    obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
+    raw = obj["vertices"]
+    if isinstance(raw, Mapping):
+        c.fail("a filter lists its vertices as a plain list of ids "
+               "(an object of typed vertices is a p-graph)", "vertices", raw)
+    vertices = c.strings(raw, "vertices", "vertex ids")
+    if not vertices:
+        c.fail("a filter needs at least one vertex", "vertices", [])
+    seen: set[str] = set()
+    for i, v in enumerate(vertices):
+        if v in seen:
+            c.fail("a vertex is listed twice", f"vertices[{i}]", v)
+        seen.add(v)
+    alphabet = set(c.strings(obj["alphabet"], "alphabet", "image names")) \
+        if "alphabet" in obj else None
+    initial = c.members(obj["initial"], "initial", seen, "filter")
+    if not initial:
+        c.fail("a filter needs at least one initial vertex", "initial", [])
+    raw_edges = obj["edges"]
+    if not isinstance(raw_edges, (list, tuple)):
+        c.fail(f"edges must be a list, not {_json_type(raw_edges)}", "edges", raw_edges)
+    edges = []
+    for i, e in enumerate(raw_edges):
+        u, v, labels = c.edge(e, i, seen)
+        for x in labels:
+            if alphabet is not None and x not in alphabet:
+                c.fail("label is not in the declared alphabet", f"edges[{i}]", x)
+        edges.append((u, v, labels))
+    return Filter.build(vertices, initial, edges, alphabet=alphabet or ())
+
+
+class _DuplicateKey(Exception):
+    pass
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
+    out: dict = {}
+    for k, v in pairs:
+        if k in out:
+            raise _DuplicateKey(k)
+        out[k] = v
+    return out
+
+
+def read_json(path: str | os.PathLike) -> object:
+    """The JSON value in the file ``path``; InputError naming the file if missing or invalid.
+
+    Invalid JSON is reported with its line and column; a key given twice in
+    one object is an error too (JSON would silently keep the last one).
+    """
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", file=name) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, not a file", file=name) from None
+    except UnicodeDecodeError as err:
+        raise InputError(f"not UTF-8 text ({err.reason} at byte {err.start})", file=name) from None
+    except OSError as err:
+        raise InputError(f"cannot read the file: {err.strerror or err}", file=name) from None
+    try:
+        return json.loads(text, object_pairs_hook=_no_duplicates)
+    except json.JSONDecodeError as err:
+        raise InputError(f"invalid JSON: {err.msg} at line {err.lineno}, column {err.colno}",
+                         file=name) from None
+    except _DuplicateKey as err:
+        raise InputError("a key appears twice in one JSON object", file=name,
+                         value=err.args[0]) from None
+
+
+def load_pgraph(path: str | os.PathLike) -> PGraph:
+    """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
+    return pgraph_from_json(read_json(path), file=str(path))
+
+
+def load_filter(path: str | os.PathLike) -> Filter:
+    """The filter in the JSON file ``path`` (see :func:`filter_from_json`)."""
+    return filter_from_json(read_json(path), file=str(path))
+
+
+def load_problem(path: str | os.PathLike) -> Problem:
+    """The problem in the JSON file ``path``; relative paths inside resolve against its directory."""
+    return problem_from_json(read_json(path), file=str(path), base_dir=Path(path).parent)
+
+
+def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, from_json):
+    """The graph at ``key`` of a problem: a path relative to ``base`` or an inline object.
+
+    Returns ``(graph, file_it_came_from)``.
+    """
+    raw = obj[key]
+    if isinstance(raw, str):
+        path = base / raw
+        if not path.is_file():
+            c.fail(f"no such file: {path}", key, raw)
+        return loader(path), str(path)
+    if isinstance(raw, Mapping):
+        try:
+            return from_json(raw), c.file
+        except InputError as err:
+            raise err.at(file=c.file, key_prefix=key) from None
+    c.fail(f"must be a file name or an inline object, not {_json_type(raw)}", key, raw)
+
+
+def problem_from_json(obj: object, *, file: str | None = None,
+                      base_dir: str | os.PathLike | None = None) -> Problem:
+    """The problem described by ``obj`` (SPEC §4, §5); raises located InputErrors.
+
+    ``world``, ``plan`` (and a filter ``observer``) are file names relative to
+    ``base_dir`` (default: the directory of ``file``, else the current one) or
+    inline objects.  The world must be state-determined; the plan must start
+    at vertices of the world's initial type and use no world action as an
+    observation or vice versa.  The problem's ``groups`` merge with the
+    world's (a name in both is an error); each stipulation is parsed and its
+    names checked against the world vertices and the merged groups.
+    """
+    from .formula import check_names, parse
+    from .ops import reached, state_determined_witness
+
+    c = _Checker(file)
+    obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal", "plan"))
+    if base_dir is None:
+        base_dir = Path(file).parent if file is not None else Path(".")
+    base = Path(base_dir)
+
+    world, world_file = _sub_graph(c, obj, "world", base, load_pgraph, pgraph_from_json)
+    witness = state_determined_witness(world)
+    if witness is not None:
+        word = list(witness)
+        vertices = tuple(sorted(reached(world, word), key=str))
+        raise InputError(f"the world is not state-determined: execution {word} reaches "
+                         f"{len(vertices)} vertices {vertices}", file=world_file, key="world")
+    plan, plan_file = _sub_graph(c, obj, "plan", base, load_pgraph, pgraph_from_json)
+    if plan.initial_type != world.initial_type:
+        c.fail(f"the plan starts at '{plan.initial_type}' vertices but the world starts at "
+               f"'{world.initial_type}' vertices", "plan", sorted(plan.initial, key=str))
+    for mine, theirs, a, b in ((world.actions, plan.observations, "an action", "an observation"),
+                               (world.observations, plan.actions, "an observation", "an action")):
+        both = mine & theirs
+        if both:
+            c.fail(f"an event cannot be both an action and an observation: it is {a} of the "
+                   f"world ({world_file}) and {b} of the plan ({plan_file})", "plan",
+                   sorted(both)[0])
+
+    goal = c.members(obj["goal"], "goal", world.types, "world")
+    if "terminal" in obj:
+        terminal = c.members(obj["terminal"], "terminal", plan.types, "plan")
+    else:
+        terminal = [v for v in plan.vertices if not plan.out(v)]
+
+    disclosure: dict[str, str] = {}
+    if "disclosure" in obj:
+        raw = obj["disclosure"]
+        if not isinstance(raw, Mapping):
+            c.fail(f"disclosure must be an object (event → image), not {_json_type(raw)}",
+                   "disclosure", raw)
+        events = world.alphabet | plan.alphabet
+        for e, x in raw.items():
+            key = _sub("disclosure", e)
+            if e not in events:
+                c.fail("not an event of the world or the plan", key, e)
+            if not isinstance(x, str):
+                c.fail(f"an image must be a string, not {_json_type(x)}", key, x)
+            if not x:
+                c.fail("an image cannot be the empty string", key, x)
+            disclosure[e] = x
+
+    observer: str | Filter = PERFECT
+    if "observer" in obj:
+        raw = obj["observer"]
+        if raw in (PERFECT, WORLD):
+            observer = raw
+        elif isinstance(raw, str):
+            if not (base / raw).is_file():
+                c.fail(f"must be '{PERFECT}', '{WORLD}', an inline filter or a filter file "
+                       f"(no such file: {base / raw})", "observer", raw)
+            observer = load_filter(base / raw)
+        elif isinstance(raw, Mapping):
+            try:
+                observer = filter_from_json(raw)
+            except InputError as err:
+                raise err.at(file=file, key_prefix="observer") from None
+        else:
+            c.fail(f"must be '{PERFECT}', '{WORLD}', a filter file name or an inline filter, "
+                   f"not {_json_type(raw)}", "observer", raw)
+
+    scope = obj.get("scope", DIVULGED)
+    if scope not in (DIVULGED, EXECUTED):
+        c.fail(f"scope must be '{DIVULGED}' or '{EXECUTED}'", "scope", scope)
+
+    groups = {name: frozenset(vs) for name, vs in world.groups.items()}
+    if "groups" in obj:
+        for name, members in c.groups(obj["groups"], "groups", world.types).items():
+            if name in groups:
+                c.fail(f"group is defined both here and in the world ({world_file})",
+                       _sub("groups", name), name)
+            groups[name] = frozenset(members)
+
+    stipulations = []
+    raw = obj.get("stipulations", [])
+    if not isinstance(raw, (list, tuple)):
+        c.fail(f"stipulations must be a list of formulas (strings), not {_json_type(raw)}",
+               "stipulations", raw)
+    for i, text in enumerate(raw):
+        key = f"stipulations[{i}]"
+        if not isinstance(text, str):
+            c.fail(f"a stipulation must be a string, not {_json_type(text)}", key, text)
+        try:
+            formula = parse(text)
+            check_names(formula, world.vertex_set, groups)
+        except (FormulaError, InputError) as err:
+            raise err.at(file=file, key_prefix=key) from None
+        stipulations.append(Stipulation(text, formula))
+
+    return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=frozenset(terminal),
+                   disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
+                   groups=MappingProxyType(groups), stipulations=tuple(stipulations),
+                   source=file)
+
+
+# ---------------------------------------------------------------------- writing
+
+def _base_name(v: object) -> str:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, tuple):
+        return "|".join(_base_name(x) for x in v)
+    if isinstance(v, frozenset):
+        return "{" + ",".join(sorted(_base_name(x) for x in v)) + "}"
+    return str(v)
+
+
+def vertex_names(g: PGraph | Filter) -> dict[Vertex, str]:
+    """A unique string per vertex of ``g``, in vertex order.
+
+    String ids keep their names; a tuple becomes ``"a|b"`` and a frozenset
+    ``"{a,b}"`` (members sorted by name), recursively; other ids (ints)
+    become ``str(v)``.  A name already taken gets ``#2``, ``#3``, … (the
+    first free one, in vertex order), so the result is deterministic.
+
+    >>> from synth.pgraph import Filter
+    >>> I = Filter.build([("a", 1), frozenset({"b", "a"}), "a|1", ("a", "1")], [("a", 1)], [])
+    >>> list(vertex_names(I).values())
+    ['a|1#2', '{a,b}', 'a|1', 'a|1#3']
+    """
+    names: dict[Vertex, str] = {v: v for v in g.vertices if isinstance(v, str)}
+    taken = set(names.values())
+    for v in g.vertices:
+        if v in names:
+            continue
+        base = name = _base_name(v)
+        k = 2
+        while name in taken:
+            name = f"{base}#{k}"
+            k += 1
+        names[v] = name
+        taken.add(name)
+    return {v: names[v] for v in g.vertices}
+
+
+def _label_json(labels: Iterable[str]) -> str | list[str]:
+    labels = sorted(labels)
+    return labels[0] if len(labels) == 1 else labels
+
+
+def _edges_json(g: PGraph | Filter, names: Mapping) -> list:
+    return [[names[e.source], names[e.target], _label_json(e.labels)] for e in g.edges]
+
+
+def pgraph_to_json(g: PGraph) -> dict:
+    """``g`` as a JSON object in the SPEC §5 format (names from :func:`vertex_names`).
+
+    Vertices keep their order, ``initial`` and group members are sorted, an
+    edge's label is a string when single and a sorted list otherwise.
+    ``actions`` / ``observations`` are written (whole, sorted) only when the
+    alphabet holds an event that no edge carries, so that reading the
+    object back gives the same alphabets.
+    """
+    names = vertex_names(g)
+    out: dict[str, Any] = {
+        "vertices": {names[v]: g.types[v] for v in g.vertices},
+        "initial": sorted(names[v] for v in g.initial),
+        "edges": _edges_json(g, names),
+    }
+    if g.groups:
+        out["groups"] = {n: sorted(names[v] for v in vs) for n, vs in g.groups.items()}
+    used = g.events
+    for key, alphabet in (("actions", g.actions), ("observations", g.observations)):
+        if alphabet - used:
+            out[key] = sorted(alphabet)
+    return out
+
+
+def filter_to_json(f: Filter) -> dict:
+    """``f`` as a JSON object (SPEC §5 filter format); ``alphabet`` only if some event is unused."""
+    names = vertex_names(f)
+    out: dict[str, Any] = {
+        "vertices": [names[v] for v in f.vertices],
+        "initial": sorted(names[v] for v in f.initial),
+        "edges": _edges_json(f, names),
+    }
+    if f.alphabet - f.events:
+        out["alphabet"] = sorted(f.alphabet)
+    return out
+
+
+def problem_to_json(problem: Problem) -> dict:
+    """``problem`` as a JSON object with the world, plan and a filter observer inline.
+
+    The world's groups stay in the inline world; ``groups`` holds the others.
+    """
+    wnames, pnames = vertex_names(problem.world), vertex_names(problem.plan)
+    out: dict[str, Any] = {
+        "world": pgraph_to_json(problem.world),
+        "goal": sorted(wnames[v] for v in problem.goal),
+        "plan": pgraph_to_json(problem.plan),
+        "terminal": sorted(pnames[v] for v in problem.terminal),
+        "disclosure": dict(problem.disclosure),
+        "observer": (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
+                     else problem.observer),
+        "scope": problem.scope,
+    }
+    extra = {n: sorted(wnames[v] for v in vs) for n, vs in problem.groups.items()
+             if n not in problem.world.groups}
+    if extra:
+        out["groups"] = extra
+    out["stipulations"] = [s.text for s in problem.stipulations]
+    return out
+
+
+def _file_mode(path: Path) -> int:
+    """The mode a rewritten ``path`` should get: its own, or what ``open`` would give."""
+    try:
+        return path.stat().st_mode & 0o777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def save_json(obj: object, path: str | os.PathLike) -> None:
+    """Write ``obj`` as JSON (indent 1, final newline) to ``path`` atomically (temp file + rename)."""
+    path = Path(path)
+    text = json.dumps(obj, indent=1, ensure_ascii=False) + "\n"
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, _file_mode(path))
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
+    """Write the p-graph (or filter) ``g`` to ``path`` in the SPEC §5 format, atomically."""
+    save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)

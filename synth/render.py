@@ -1,0 +1,145 @@
+"""Pictures of p-graphs and filters (SPEC §6, ``synth render``).
+
+:func:`to_dot` writes Graphviz DOT text in pure Python, drawn as in the seed
+paper: ``act`` vertices are squares (``shape=box``), ``obs`` vertices
+circles, a filter's untyped vertices ellipses; every initial vertex gets an
+incoming arrow from an invisible point; an edge is labelled with its label
+set, sorted and joined by ``", "``.  :func:`render` writes ``.dot`` itself
+and pipes the text through Graphviz's ``dot`` for ``.svg`` and ``.png``.
+
+Vertex names are those :mod:`synth.io` writes to files, so a picture and a
+file agree; DOT node ids are synthetic (``n0``, ``n1``, ...) and names only
+appear, escaped, in labels, so any name is safe.
+
+>>> from synth.pgraph import PGraph, ACT, OBS
+>>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "stay"]), ("o", "a", "ok")])
+>>> print(to_dot(g))                                  # doctest: +NORMALIZE_WHITESPACE
+digraph "p-graph" {
+  rankdir=LR;
+  node [fontname="Helvetica", fontsize=11, width=0.4, height=0.4, margin=0.06];
+  edge [fontname="Helvetica", fontsize=10];
+  n0 [label="a", shape=box];
+  n1 [label="o", shape=circle];
+  init0 [shape=point, style=invis, width=0, height=0, label=""];
+  init0 -> n0;
+  n0 -> n1 [label="go, stay"];
+  n1 -> n0 [label="ok"];
+}
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Iterable, Union
+
+from .errors import InputError
+from .pgraph import ACT, OBS, Filter, PGraph
+
+__all__ = ["to_dot", "render", "dot_quote", "FORMATS"]
+
+FORMATS = (".svg", ".png", ".dot")
+_SHAPES = {ACT: "box", OBS: "circle"}
+_NO_DOT = ("Graphviz's 'dot' is not installed; install it (Debian: apt-get install graphviz) "
+           "or write .dot")
+
+
+def dot_quote(text: str) -> str:
+    """``text`` as a DOT double-quoted string, shown literally in a label.
+
+    >>> print(dot_quote('say "hi"\\\\now'))
+    "say \\"hi\\"\\\\now"
+    """
+    out = (str(text).replace("\\", "\\\\").replace('"', '\\"')
+           .replace("\r\n", "\n").replace("\r", "\n").replace("\n", "\\n"))
+    return f'"{out}"'
+
+
+def _names(G) -> dict:
+    """Vertex → the string synth.io writes for it (``str`` until io exists)."""
+    try:
+        from .io import vertex_names
+    except ImportError:  # pragma: no cover - io not written yet
+        vertex_names = None
+    if vertex_names is not None:
+        names = vertex_names(G)
+        if isinstance(names, dict) or hasattr(names, "__getitem__"):
+            try:
+                return {v: str(names[v]) for v in G.vertices}
+            except (KeyError, TypeError, IndexError):
+                pass
+    return {v: str(v) for v in G.vertices}
+
+
+def _order(vs: Iterable, names: dict) -> list:
+    return sorted(vs, key=lambda v: names[v])
+
+
+def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
+           highlight: Iterable | None = None) -> str:
+    """Graphviz DOT text for the p-graph or filter ``G``.
+
+    ``title`` is drawn above the graph; vertices in ``highlight`` are filled.
+    The output depends only on ``G`` (vertices in ``G``'s order, edges in
+    ``G``'s order), so it repeats.
+    """
+    names = _names(G)
+    ids = {v: f"n{i}" for i, v in enumerate(G.vertices)}
+    marked = set(highlight or ())
+    typed = isinstance(G, PGraph)
+    lines = [f"digraph {dot_quote(title or ('p-graph' if typed else 'filter'))} {{",
+             "  rankdir=LR;",
+             '  node [fontname="Helvetica", fontsize=11, width=0.4, height=0.4, margin=0.06];',
+             '  edge [fontname="Helvetica", fontsize=10];']
+    if title:
+        lines.append(f"  labelloc=t; label={dot_quote(title)};")
+    for v in G.vertices:
+        shape = _SHAPES.get(G.types[v], "ellipse") if typed else "ellipse"
+        attrs = [f"label={dot_quote(names[v])}", f"shape={shape}"]
+        if v in marked:
+            attrs.append('style=filled, fillcolor="#ffd27f"')
+        lines.append(f"  {ids[v]} [{', '.join(attrs)}];")
+    for k, v in enumerate(_order(G.initial, names)):
+        lines.append(f'  init{k} [shape=point, style=invis, width=0, height=0, label=""];')
+        lines.append(f"  init{k} -> {ids[v]};")
+    for e in G.edges:
+        label = ", ".join(sorted(e.labels))
+        lines.append(f"  {ids[e.source]} -> {ids[e.target]} [label={dot_quote(label)}];")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def render(G: Union[PGraph, Filter], path, *, title: str | None = None,
+           highlight: Iterable | None = None) -> Path:
+    """Write a picture of ``G`` to ``path``; the suffix picks the format.
+
+    ``.dot`` writes :func:`to_dot`'s text; ``.svg`` and ``.png`` run Graphviz's
+    ``dot``.  Raises :class:`InputError` for an unknown suffix, a missing
+    ``dot``, a failing ``dot`` or a file that cannot be written.
+    """
+    path = Path(path)
+    fmt = path.suffix.lower()
+    if fmt not in FORMATS:
+        raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
+                         key="output", value=str(path))
+    text = to_dot(G, title=title, highlight=highlight)
+    if fmt == ".dot":
+        try:
+            path.write_text(text, encoding="utf-8")
+        except OSError as err:
+            raise InputError(f"cannot write the picture: {err.strerror or err}",
+                             file=str(path)) from None
+        return path
+    dot = shutil.which("dot")
+    if dot is None:
+        raise InputError(_NO_DOT, key="output", value=str(path))
+    try:
+        done = subprocess.run([dot, f"-T{fmt[1:]}", "-o", str(path)], input=text.encode("utf-8"),
+                              capture_output=True, timeout=120)
+    except (OSError, subprocess.SubprocessError) as err:
+        raise InputError(f"running Graphviz's 'dot' failed: {err}", file=str(path)) from None
+    if done.returncode != 0:
+        message = done.stderr.decode("utf-8", "replace").strip() or f"exit code {done.returncode}"
+        raise InputError(f"Graphviz's 'dot' failed: {message}", file=str(path))
+    return path
