@@ -48,6 +48,7 @@ JsonOpt = typer.Option(False, "--json", help="Print exactly one JSON object on s
 class Encoding(str, Enum):
     sat = "sat"
     cpsat = "cpsat"
+    ilp = "ilp"
 
 
 # --------------------------------------------------------------------------- helpers
@@ -376,7 +377,7 @@ def find_divulged(
                                              parser=lambda s: _number(s, "--max-states", int, 1),
                                              help="Allow at most N vertices in D (N ≥ 1)."),
     encoding: Encoding = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
-                                      help="Encoding of the search: sat or cpsat."),
+                                      help="Encoding of the search: sat (python-sat), cpsat (OR-Tools CP-SAT) or ilp (OR-Tools MIP, SCIP)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
                                          help="SAT solver (a python-sat name, e.g. cadical195) "
                                               "for --encoding sat."),

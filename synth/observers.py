@@ -293,7 +293,8 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
     return tuple(sorted(set(found)))
 
 
-def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None) -> CheckResult:
+def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
+          witnesses: bool = True) -> CheckResult:
     """Check the stipulations on every checked estimate (SPEC §3).
 
     Parameters
@@ -305,6 +306,8 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None) -> C
     observer, scope : optional
         Override the problem's observer (``"perfect"``, ``"world"`` or a
         Filter) and scope (``"divulged"`` or ``"executed"``).
+    witnesses : bool
+        Compute the executions behind each violation's stream (default).
 
     Returns
     -------
@@ -332,10 +335,10 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None) -> C
         for stip in problem.stipulations:
             if not stip.formula.evaluate(o.estimate, problem.groups):
                 word = s.checked_stream[o.state]
-                violations.append(Violation(stip, o.state, word, o.estimate,
-                                            executions_behind(problem, divulged, word)))
+                behind = executions_behind(problem, divulged, word) if witnesses else ()
+                violations.append(Violation(stip, o.state, word, o.estimate, behind))
     outside_exec = None
-    if s.outside is not None:
+    if s.outside is not None and witnesses:
         ex = executions_behind(problem, divulged, s.outside, limit=1)
         outside_exec = ex[0] if ex else None
     try:

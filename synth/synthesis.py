@@ -40,6 +40,7 @@ __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
 DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
 INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
+MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
 
 
 @dataclass(frozen=True)
@@ -269,7 +270,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                 if enc.cut_unfounded(D):
                     continue
                 G = trim_to_world(W, _to_pgraph(inst, D))
-                ver = verify(problem, G, plausible=plausible, allow_equal=allow_equal)
+                ver = verify(problem, G, plausible=plausible, allow_equal=allow_equal,
+                             witnesses=False)
                 if ver.ok:
                     if len(G.vertices) != n:
                         raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
@@ -284,8 +286,10 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                     return result("found", optimal=True, divulged=G, within=None,
                                   verified=True, impossible_below=n)
                 if problem.observer == PERFECT and ver.failures == ("stipulations",):
-                    new = [x.stream for x in ver.check.violations]
-                    for s in new:
+                    new = list(dict.fromkeys(x.stream for x in ver.check.violations))
+                    for s in new[:MAX_CUTS_PER_ROUND]:
+                        if deadline is not None and time.monotonic() >= deadline:
+                            break
                         if s not in streams:
                             streams.append(s)
                         enc.add_stream(s)

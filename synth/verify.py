@@ -41,8 +41,11 @@ class Verification:
 
 
 def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal: bool = False,
-           max_states: int | None = None) -> Verification:
-    """Verify D against every condition of SPEC §4; see :class:`Verification`."""
+           max_states: int | None = None, witnesses: bool = True) -> Verification:
+    """Verify D against every condition of SPEC §4; see :class:`Verification`.
+
+    ``witnesses=False`` skips the executions behind each violated stream.
+    """
     W, P = problem.world, problem.plan
     failures = []
     witnesses = {}
@@ -64,7 +67,7 @@ def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal:
         if s is not None:
             failures.append("plausible")
             witnesses["plausible"] = s
-    result = check(problem, D)
+    result = check(problem, D, witnesses=witnesses)
     if not result.ok:
         failures.append("stipulations")
     if max_states is not None and len(D.vertices) > max_states:

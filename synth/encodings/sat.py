@@ -40,7 +40,7 @@ from .instance import Instance, StateGraph
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
-CONFLICT_CHUNK = 2000
+CONFLICT_CHUNK = 500
 
 
 def solve_limited(solver: Solver, assumptions, deadline: float | None):

@@ -1,0 +1,657 @@
+"""The ``ilp`` encoding: bounded divulged plans as a mixed-integer program.
+
+The write-up is ``encodings/ilp.md``; the methods of :class:`IlpEncoding`
+follow its sections in order and carry their names.
+
+The same model as the ``sat`` and ``cpsat`` encodings, written as a
+feasibility MIP over binaries with linear constraints and solved by SCIP
+through OR-Tools' ``pywraplp`` (HiGHS or CBC when the wheel lacks SCIP):
+
+- D's transitions are binaries ``delta[d, e, d2]`` with at most one target
+  per (d, e); typing and slot use are linear implications;
+- BFS symmetry breaking: parent binaries ``p[j, i]`` (the smallest vertex
+  with an edge into j), non-decreasing in j, siblings ordered by their
+  smallest label (a big-M comparison of the label sums);
+- reachability in (graph ⊗ D) is exact by construction: closure rows, a
+  support binary per (graph edge, d, d2), and continuous Miller–Tucker–Zemlin
+  ranks that increase along every support, so no loop cuts are needed
+  (:meth:`IlpEncoding.cut_unfounded` returns 0);
+- formulas are linearised gate by gate (a binary per compound sub-formula),
+  cardinalities with the indicator big-M rows.
+
+The model is built once per capacity; each ``solve`` only changes bounds
+(the vertex slots for the size n, the selector binaries) and re-runs the
+solver, which restarts from scratch (MIP solvers keep no learnt state
+across bound changes here).
+
+References
+----------
+[1] V. Ulyantsev, I. Zakirzyanov, A. Shalyto, "BFS-based symmetry breaking
+    predicates for DFA identification", LATA 2015.
+[2] C. E. Miller, A. W. Tucker, R. A. Zemlin, "Integer programming
+    formulation of traveling salesman problems", J. ACM 7, 1960.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+
+from ortools.linear_solver import pywraplp
+
+from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from .instance import Instance, StateGraph
+
+__all__ = ["IlpEncoding", "BACKENDS", "backend"]
+
+#: MIP backends of pywraplp, in order of preference.
+BACKENDS = ("SCIP", "HIGHS", "CBC")
+
+_BACKEND: list = []
+
+
+def backend() -> str:
+    """The first backend of :data:`BACKENDS` that this OR-Tools wheel provides."""
+    if not _BACKEND:
+        for name in BACKENDS:
+            if pywraplp.Solver.CreateSolver(name) is not None:
+                _BACKEND.append(name)
+                break
+        else:   # pragma: no cover - every ortools wheel has one of them
+            raise RuntimeError(f"OR-Tools provides none of the MIP backends {BACKENDS}")
+    return _BACKEND[0]
+
+
+class _Neg:
+    """The negation 1 − v of a binary variable v."""
+
+    __slots__ = ("v",)
+
+    def __init__(self, v):
+        self.v = v
+
+
+def neg(x):
+    """¬x for a literal: a Python bool, a binary variable or a :class:`_Neg`."""
+    if isinstance(x, bool):
+        return not x
+    if isinstance(x, _Neg):
+        return x.v
+    return _Neg(x)
+
+
+class _Mip:
+    """Binaries, linear rows and the gates of the formula linearisation.
+
+    A *literal* is ``True``/``False``, a binary variable, or ``_Neg(v)``.  A
+    row is a list of (coefficient, literal-or-variable) terms with bounds.
+    """
+
+    def __init__(self, solver: pywraplp.Solver):
+        self.s = solver
+        self.inf = solver.infinity()
+
+    def bool(self, name: str = ""):
+        return self.s.BoolVar(name)
+
+    def num(self, lo: float, hi: float, name: str = ""):
+        return self.s.NumVar(lo, hi, name)
+
+    def row(self, terms, lo=None, hi=None) -> None:
+        """lo ≤ Σ coef·term ≤ hi (None: unbounded on that side)."""
+        const = 0.0
+        coefs: dict = {}
+        for c, x in terms:
+            if x.__class__ is _Neg:
+                const += c
+                c, x = -c, x.v
+            elif x is True or x is False:
+                const += c * x
+                continue
+            k = id(x)
+            if k in coefs:
+                coefs[k][1] += c
+            else:
+                coefs[k] = [x, c]
+        lo = -self.inf if lo is None else lo - const
+        hi = self.inf if hi is None else hi - const
+        ct = self.s.Constraint(lo, hi)
+        set_coef = ct.SetCoefficient
+        for x, c in coefs.values():
+            if c:
+                set_coef(x, c)
+
+    def le(self, terms, hi) -> None:
+        self.row(terms, hi=hi)
+
+    def ge(self, terms, lo) -> None:
+        self.row(terms, lo=lo)
+
+    def implies(self, a, b) -> None:
+        """a → b, i.e. a ≤ b."""
+        if a is False or b is True:
+            return
+        self.le([(1, a), (-1, b)], 0)
+
+    # -- gates ---------------------------------------------------------------
+    def or_(self, lits):
+        lits = [x for x in lits if x is not False]
+        if any(x is True for x in lits):
+            return True
+        if not lits:
+            return False
+        if len(lits) == 1:
+            return lits[0]
+        g = self.bool()
+        for x in lits:                                   # x → g
+            self.le([(1, x), (-1, g)], 0)
+        self.le([(1, g)] + [(-1, x) for x in lits], 0)   # g → ∨ x
+        return g
+
+    def and_(self, lits):
+        return neg(self.or_([neg(x) for x in lits]))
+
+    def or_of_ands(self, pairs):
+        """A binary ⇔ ∨ (q ∧ x) over ``pairs`` (q a literal or True, x a binary).
+
+        Per pair: q + x − 1 ≤ g (one row), and g ≤ Σ over pairs of
+        (q ∧ x) with an AND binary bounded above by q and x (two rows) —
+        one row per pair fewer than AND gates fed into an OR gate.
+        """
+        if len(pairs) == 1 and pairs[0][0] is True:
+            return pairs[0][1]
+        g = self.bool()
+        support = []
+        for q, x in pairs:
+            if q is True:
+                self.le([(1, x), (-1, g)], 0)
+                support.append((-1, x))
+                continue
+            z = self.bool()
+            self.le([(1, z), (-1, q)], 0)
+            self.le([(1, z), (-1, x)], 0)
+            self.le([(1, q), (1, x), (-1, g)], 1)
+            support.append((-1, z))
+        self.le([(1, g)] + support, 0)
+        return g
+
+    def iff(self, a, b):
+        if isinstance(a, bool):
+            return b if a else neg(b)
+        if isinstance(b, bool):
+            return a if b else neg(a)
+        g = self.bool()
+        # g ↔ (a ↔ b): g ≥ 1 − a − b, g ≥ a + b − 1, g ≤ 1 − a + b, g ≤ 1 + a − b
+        self.ge([(1, g), (1, a), (1, b)], 1)
+        self.ge([(1, g), (-1, a), (-1, b)], -1)
+        self.le([(1, g), (1, a), (-1, b)], 1)
+        self.le([(1, g), (-1, a), (1, b)], 1)
+        return g
+
+    def at_least(self, lits, k: int):
+        """A literal true iff at least ``k`` of ``lits`` are true (indicator big-M)."""
+        k -= sum(1 for x in lits if x is True)
+        var = [x for x in lits if not isinstance(x, bool)]
+        if k <= 0:
+            return True
+        if k > len(var):
+            return False
+        if k == 1:
+            return self.or_(var)
+        if k == len(var):
+            return self.and_(var)
+        g = self.bool()
+        n = len(var)
+        # g → Σ ≥ k:    Σ − k·g ≥ 0
+        self.ge([(1, x) for x in var] + [(-k, g)], 0)
+        # ¬g → Σ ≤ k−1: Σ − (n − k + 1)·g ≤ k − 1
+        self.le([(1, x) for x in var] + [(-(n - k + 1), g)], k - 1)
+        return g
+
+
+class IlpEncoding:
+    """Bounded D with at most ``capacity`` vertices (see ``encodings/ilp.md``).
+
+    Parameters
+    ----------
+    inst : Instance
+    capacity : int
+        N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    plausible, allow_equal : bool
+        SPEC §4 conditions 4 and 2.
+    """
+
+    name = "ilp"
+
+    def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
+                 allow_equal: bool = False):
+        if capacity < 1:
+            raise ValueError("capacity must be at least 1")
+        self.inst = inst
+        self.N = capacity
+        self.E = len(inst.events)
+        self.plausible = plausible
+        self.allow_equal = allow_equal
+        self.backend = backend()
+        self.solver = pywraplp.Solver.CreateSolver(self.backend)
+        self.m = _Mip(self.solver)
+        self.selectors: dict = {}       # (stipulation index, where) -> binary
+        self.streams: list = []
+        self.exact: list = []           # (tag, StateGraph) with exact reachability
+        self._reach: dict = {}          # tag -> {(s, d): binary}
+        self._infeasible = False        # strictness with no escape at all
+        self._status = None
+        self._world = None
+        self.vertex_slots()
+        self.transitions()
+        self.bfs_symmetry_breaking()
+        self.joint_reachability()
+        self.cover()
+        self.strictness()
+        self.observer_reachability()
+        self.plausibility()
+        self.observer_stipulations()
+
+    # -- D: vertex slots, transitions ------------------------------------------
+    def vertex_slots(self):
+        """u[d] (slot used), a[d] (act vertex): u[0] = 1, u[d+1] ≤ u[d], a[d] ≤ u[d]."""
+        m, N = self.m, self.N
+        self.u = [m.bool(f"u{d}") for d in range(N)]
+        self.a = [m.bool(f"a{d}") for d in range(N)]
+        self.u[0].SetBounds(1, 1)
+        v = int(self.inst.initial_act)
+        self.a[0].SetBounds(v, v)
+        for d in range(N - 1):
+            m.implies(self.u[d + 1], self.u[d])
+        for d in range(1, N):
+            m.implies(self.a[d], self.u[d])
+
+    def transitions(self):
+        """delta[d, e, d2]; Σ_d2 delta ≤ [d used and of e's source type]; target typed.
+
+        Action e: Σ_d2 delta[d,e,d2] ≤ a[d] and delta[d,e,d2] ≤ u[d2] − a[d2];
+        observation e: Σ_d2 delta[d,e,d2] ≤ u[d] − a[d] and delta[d,e,d2] ≤ a[d2].
+        """
+        m, N = self.m, self.N
+        self.delta = {}
+        for e, is_act in enumerate(self.inst.is_action):
+            for d in range(N):
+                row = []
+                for d2 in range(N):
+                    x = self.delta[d, e, d2] = m.bool(f"delta{d},{e},{d2}")
+                    row.append((1, x))
+                    if is_act:
+                        m.le([(1, x), (-1, self.u[d2]), (1, self.a[d2])], 0)
+                    else:
+                        m.le([(1, x), (-1, self.a[d2])], 0)
+                if is_act:
+                    m.le(row + [(-1, self.a[d])], 0)
+                else:
+                    m.le(row + [(-1, self.u[d]), (1, self.a[d])], 0)
+
+    def has(self, d, e):
+        """The linear terms of "d has an e-edge" (Σ_d2 delta[d, e, d2] ∈ {0, 1})."""
+        return [(1, self.delta[d, e, d2]) for d2 in range(self.N)]
+
+    def bfs_symmetry_breaking(self):
+        """Vertices numbered in BFS order from 0, events in index order [1].
+
+        eps[i, j] (i < j) ⇔ some edge i → j; p[j, i]: i is the smallest vertex
+        with an edge into j, Σ_i p[j, i] = u[j]; parents non-decreasing in j;
+        min[i, e, j]: e is the smallest label from i to j, and two consecutive
+        siblings j, j+1 of i have increasing smallest labels.
+        """
+        m, N, E = self.m, self.N, self.E
+        if N <= 1 or E == 0:
+            return
+        eps, p, mins = {}, {}, {}
+        for j in range(1, N):
+            for i in range(j):
+                x = eps[i, j] = m.bool(f"eps{i},{j}")
+                ds = [self.delta[i, e, j] for e in range(E)]
+                for y in ds:
+                    m.implies(y, x)
+                m.le([(1, x)] + [(-1, y) for y in ds], 0)
+                # smallest label from i to j
+                for e in range(E):
+                    z = mins[i, e, j] = m.bool(f"min{i},{e},{j}")
+                    m.implies(z, ds[e])
+                    if e:
+                        m.le([(1, y) for y in ds[:e]] + [(e, z)], e)
+                m.row([(1, mins[i, e, j]) for e in range(E)] + [(-1, x)], 0, 0)
+        for j in range(1, N):
+            for i in range(j):
+                q = p[j, i] = m.bool(f"par{j},{i}")
+                m.implies(q, eps[i, j])
+                for k in range(i):
+                    m.le([(1, q), (1, eps[k, j])], 1)
+            m.row([(1, p[j, i]) for i in range(j)] + [(-1, self.u[j])], 0, 0)
+        for j in range(1, N - 1):
+            for i in range(1, j):
+                # p[j, i] → p[j+1, k] = 0 for k < i
+                m.le([(1, p[j, i])] + [(1, p[j + 1, k]) for k in range(i)], 1)
+            for i in range(j):
+                # p[j,i] ∧ p[j+1,i] → label(i, j) < label(i, j+1), labels Σ e·min
+                terms = [(e, mins[i, e, j + 1]) for e in range(E)] + \
+                        [(-e, mins[i, e, j]) for e in range(E)] + \
+                        [(-E, p[j, i]), (-E, p[j + 1, i])]
+                m.ge(terms, 1 - 2 * E)
+        self.eps, self.par, self.mins = eps, p, mins
+
+    # -- reachability in (graph ⊗ D) -----------------------------------------
+    def reachability(self, tag: str, g: StateGraph, state_act, exact: bool) -> dict:
+        """r[s, d]: (s, d) is reached in g ⊗ D.  Closure always; support + ranks if ``exact``."""
+        m, N = self.m, self.N
+        r = {}
+        for s, st in enumerate(g.states):
+            act = state_act(st)
+            for d in range(N):
+                x = r[s, d] = m.bool(f"{tag}{s},{d}")
+                if act:
+                    m.implies(x, self.a[d])
+                else:
+                    m.le([(1, x), (-1, self.u[d]), (1, self.a[d])], 0)
+        r[g.initial, 0].SetBounds(1, 1)
+        self._reach[tag] = r
+        # closure: r[s,d] + delta[d,e,d2] − 1 ≤ r[t,d2]
+        for s, e, t in g.edges:
+            for d in range(N):
+                for d2 in range(N):
+                    m.le([(1, r[s, d]), (1, self.delta[d, e, d2]), (-1, r[t, d2])], 1)
+        if not exact:
+            return r
+        self.exact.append((tag, g))
+        ranked = not g.acyclic
+        rank = {}
+        big = len(g.states) * N
+        if ranked:
+            for s in range(len(g.states)):
+                for d in range(N):
+                    rank[s, d] = m.num(0, big - 1, f"{tag}rank{s},{d}")
+            rank[g.initial, 0].SetBounds(0, 0)
+        for t in range(len(g.states)):
+            for d2 in range(N):
+                if t == g.initial and d2 == 0:
+                    continue
+                support = []
+                for k in g.incoming[t]:
+                    s, e, _ = g.edges[k]
+                    for d in range(N):
+                        z = m.bool()
+                        m.implies(z, r[s, d])
+                        m.implies(z, self.delta[d, e, d2])
+                        if ranked:
+                            # z → rank[t,d2] ≥ rank[s,d] + 1
+                            m.ge([(1, rank[t, d2]), (-1, rank[s, d]), (-big, z)], 1 - big)
+                        support.append((1, z))
+                m.le([(1, r[t, d2])] + [(-c, z) for c, z in support], 0)
+        return r
+
+    def joint_reachability(self):
+        """y: reachability in J ⊗ D (J = SDE(P) ⊗ W); exact unless ``allow_equal``."""
+        W = self.inst.world
+        self.y = self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
+                                   exact=not self.allow_equal)
+
+    def cover(self):
+        """L(P) ∩ L(W) ⊆ L(D): y[j, d] ≤ Σ_d2 delta[d, e, d2] for each J edge (j, e, ·)."""
+        for s, e, _ in self.inst.joint.edges:
+            for d in range(self.N):
+                self.m.le([(1, self.y[s, d])] + [(-c, x) for c, x in self.has(d, e)], 0)
+
+    def strictness(self):
+        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): Σ w[j, e, d] ≥ 1 over escapes (j, e) and slots d."""
+        if self.allow_equal:
+            return
+        m = self.m
+        ws = []
+        for s, e in self.inst.escapes:
+            for d in range(self.N):
+                w = m.bool(f"w{s},{e},{d}")
+                m.implies(w, self.y[s, d])
+                m.le([(1, w)] + [(-c, x) for c, x in self.has(d, e)], 0)
+                ws.append((1, w))
+        if not ws:
+            self._infeasible = True
+            return
+        m.ge(ws, 1)
+
+    def observer_reachability(self):
+        """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
+        inst, W = self.inst, self.inst.world
+        self.x = None
+        if inst.model is not None:
+            self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
+                                       exact=True)
+        elif self.plausible:
+            self._world = _world_graph(inst)
+            self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
+                                       exact=False)
+
+    def plausibility(self):
+        """L(D) ∩ L(W) ⊆ L(P*): x[s, d] = 0 where the world vertex of s is not green."""
+        if not self.plausible:
+            return
+        inst = self.inst
+        g = inst.model if inst.model is not None else self._world
+        for s, st in enumerate(g.states):
+            w = st[0] if inst.model is not None else st
+            if w not in inst.green:
+                for d in range(self.N):
+                    self.x[s, d].SetBounds(0, 0)
+
+    # -- stipulations ----------------------------------------------------------
+    def formula(self, f, estimate: dict):
+        """A literal equivalent to Φ on E; ``estimate``: world vertex → literal."""
+        groups, m = self.inst.problem.groups, self.m
+
+        def lit(w):
+            return estimate.get(w, False)
+
+        def go(h):
+            if isinstance(h, Const):
+                return bool(h.value)
+            if isinstance(h, Atom):
+                if h.name in groups:
+                    return m.or_([lit(w) for w in sorted(groups[h.name], key=str)])
+                return lit(h.name)
+            if isinstance(h, Not):
+                return neg(go(h.arg))
+            if isinstance(h, And):
+                return m.and_([go(a) for a in h.args])
+            if isinstance(h, Or):
+                return m.or_([go(a) for a in h.args])
+            if isinstance(h, Implies):
+                return m.or_([neg(go(h.left)), go(h.right)])
+            if isinstance(h, Iff):
+                return m.iff(go(h.left), go(h.right))
+            S = members(h.names, groups)
+            inside = [lit(w) for w in sorted(S, key=str)]
+            if isinstance(h, SetTest):
+                if h.kind == "any":
+                    return m.or_(inside)
+                if h.kind == "all":
+                    return m.and_(inside)
+                if h.kind == "only":
+                    return m.and_([neg(x) for w, x in estimate.items() if w not in S])
+            if isinstance(h, Count):
+                if h.kind == "atleast":
+                    return m.at_least(inside, h.k)
+                if h.kind == "atmost":
+                    return neg(m.at_least(inside, h.k + 1))
+                return m.and_([m.at_least(inside, h.k), neg(m.at_least(inside, h.k + 1))])
+            raise TypeError(f"not a formula: {h!r}")   # pragma: no cover
+
+        return go(f)
+
+    def stipulation_constraints(self, estimate: dict, active, where) -> None:
+        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i."""
+        if active is False:
+            return
+        for i, stip in enumerate(self.inst.problem.stipulations):
+            f = self.formula(stip.formula, estimate)
+            if f is True:
+                continue
+            key = (i, where)
+            sel = self.selectors.get(key)
+            if sel is None:
+                sel = self.selectors[key] = self.m.bool(f"sel{i}")
+            self.m.le([(1, sel), (1, active), (-1, f)], 1)
+
+    def observer_stipulations(self):
+        """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
+        inst = self.inst
+        if inst.model is None:
+            return
+        by_b: dict = {}
+        for s, (w, B) in enumerate(inst.model.states):
+            if B:
+                by_b.setdefault(B, []).append((s, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: self.m.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
+            self.stipulation_constraints(est, self.m.or_(list(est.values())), B)
+
+    def add_stream(self, stream: tuple) -> None:
+        """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
+
+        q(i, w, d) ⇔ some s with h(s) = x[:i] reaches (w, d), with AND/OR gates
+        (exact both ways); E_x(w) = ∨_d q(|x|, w, d); active = ∨_w E_x(w);
+        sel_i ∧ active → Φ_i(E_x).
+        """
+        stream = tuple(stream)
+        if stream in self.streams:
+            return
+        self.streams.append(stream)
+        k = len(self.streams) - 1
+        inst, m = self.inst, self.m
+        W, prob = inst.world, inst.problem
+        layer = {(inst.w0, 0): True}
+        for x in stream:
+            incoming: dict = {}
+            for (w, d), q in layer.items():
+                for ename in sorted(W.labels_at(w)):
+                    if prob.h(ename) != x:
+                        continue
+                    e = inst.event_index(ename)
+                    w2 = W.succ(w, ename)[0]
+                    for d2 in range(self.N):
+                        incoming.setdefault((w2, d2), []).append((q, self.delta[d, e, d2]))
+            layer = {key: m.or_of_ands(pairs) for key, pairs in incoming.items()}
+            if not layer:
+                break
+        per_w: dict = {}
+        for (w, d), q in layer.items():
+            per_w.setdefault(w, []).append(q)
+        est = {w: m.or_(qs) for w, qs in per_w.items()}
+        self.stipulation_constraints(est, m.or_(list(est.values())), ("stream", k))
+
+    # -- solving ---------------------------------------------------------------
+    def _run(self, n: int | None, on: set, deadline: float | None) -> bool | None:
+        if n is not None and not 1 <= n <= self.N:
+            raise ValueError(f"n must be in 1..{self.N}, not {n}")
+        self._status = None
+        if self._infeasible:
+            return False
+        for d in range(1, self.N):
+            if n is None:
+                self.u[d].SetBounds(0, 1)
+            else:
+                v = int(d < n)
+                self.u[d].SetBounds(v, v)
+        for key, sel in self.selectors.items():
+            sel.SetBounds(*((1, 1) if key in on else (0, 0)))
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return None
+            self.solver.SetTimeLimit(max(1, int(left * 1000)))
+        else:
+            self.solver.SetTimeLimit(0)   # no limit
+        status = self.solver.Solve()
+        self._status = status
+        if status in (pywraplp.Solver.OPTIMAL, pywraplp.Solver.FEASIBLE):
+            return True
+        if status == pywraplp.Solver.INFEASIBLE:
+            return False
+        if status == pywraplp.Solver.MODEL_INVALID:   # pragma: no cover - a bug
+            raise RuntimeError("ilp: the MIP model is invalid")
+        return None
+
+    def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
+        return self._run(n, set(self.selectors), deadline)
+
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """Solve with only the selectors in ``keys`` switched on (the others off)."""
+        return self._run(n, set(keys), deadline)
+
+    def core_selectors(self) -> list:
+        """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
+        return list(self.selectors)
+
+    def decode(self) -> dict:
+        """The last solution's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
+        def val(x) -> bool:
+            return x.solution_value() > 0.5
+
+        n = sum(1 for d in range(self.N) if val(self.u[d]))
+        act = [val(self.a[d]) for d in range(n)]
+        delta = {}
+        for (d, e, d2), x in self.delta.items():
+            if d < n and d2 < n and val(x):
+                delta[d, e] = d2
+        self._claimed = {tag: {sd for sd, x in r.items() if val(x)}
+                         for tag, r in self._reach.items()}
+        return {"n": n, "act": act, "delta": delta}
+
+    def cut_unfounded(self, D: dict) -> int:
+        """0: reachability is exact by construction (checked here against D)."""
+        for tag, g in self.exact:
+            real = _real_reach(g, D)
+            if self._claimed[tag] != real:   # pragma: no cover - would be a bug
+                raise RuntimeError(f"ilp: reachability {tag} is not exact: "
+                                   f"{sorted(self._claimed[tag] ^ real)[:5]}")
+        return 0
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.solver.NumVariables(), self.solver.NumConstraints()
+
+    def close(self) -> None:
+        self.solver = None
+        self.m = None
+
+
+def _world_graph(inst: Instance) -> StateGraph:
+    """W as a StateGraph (its reachable part, breadth first)."""
+    W = inst.world
+    index = {inst.w0: 0}
+    states, edges = [inst.w0], []
+    queue = deque([inst.w0])
+    while queue:
+        w = queue.popleft()
+        for ename in sorted(W.labels_at(w)):
+            w2 = W.succ(w, ename)[0]
+            if w2 not in index:
+                index[w2] = len(states)
+                states.append(w2)
+                queue.append(w2)
+            edges.append((index[w], inst.event_index(ename), index[w2]))
+    return StateGraph(tuple(states), 0, tuple(edges))
+
+
+def _real_reach(g: StateGraph, D: dict) -> set:
+    delta = D["delta"]
+    seen = {(g.initial, 0)}
+    queue = deque(seen)
+    while queue:
+        s, d = queue.popleft()
+        for k in g.outgoing[s]:
+            _, e, t = g.edges[k]
+            d2 = delta.get((d, e))
+            if d2 is not None and (t, d2) not in seen:
+                seen.add((t, d2))
+                queue.append((t, d2))
+    return seen

@@ -1,0 +1,579 @@
+"""Scalable, seeded families of synthesis problems (SPEC §4, §5, §7).
+
+Two hand-made families grow the reference example in one direction each,
+plus the random problems of :mod:`synth.generators`:
+
+- :func:`home_problem`: the wheelchair home of SPEC §7 with k bedrooms (each
+  with a motion sensor) and r kitchen-like rooms; the world records what the
+  robot has learnt about the guest.  ``home_problem(2, 1)`` *is* the shipped
+  ``examples/wheelchair/problem-quiet-yard.json``, up to vertex and edge order.
+- :func:`grid_problem`: a robot on a width × height grid whose observer sees
+  only whether a move was vertical or horizontal, and whether it bumped.
+- :data:`FAMILIES`: name → ``f(size, seed)``; :func:`generate` writes a
+  family's problems to disk with :func:`write_problem`.
+
+The seed shuffles only choices that do not change the problem's meaning
+(vertex and edge order; which of several equivalent rooms or shortest routes
+the plan uses; where walls and guarded cells go in a grid): the same
+arguments always give the same problem, in every process (no iteration over
+hashed sets).
+
+Functions
+---------
+home_problem, grid_problem, write_problem, generate
+
+>>> from synth.solves import solves
+>>> p = home_problem(3, 2, seed=1)
+>>> len(p.world.vertices), solves(p.world, p.goal, p.plan, p.terminal).ok
+(102, True)
+>>> sorted(FAMILIES)
+['grids', 'homes', 'random']
+"""
+
+from __future__ import annotations
+
+import os
+import random
+from collections import deque
+from pathlib import Path
+from types import MappingProxyType
+from typing import Callable, Iterable, Sequence
+
+from .formula import check_names, parse
+from .pgraph import ACT, OBS, PGraph
+from .problem import DIVULGED, PERFECT, Problem, Stipulation
+
+__all__ = ["home_problem", "grid_problem", "write_problem", "generate", "FAMILIES"]
+
+
+# ------------------------------------------------------------------ helpers
+
+def _stipulations(texts: Iterable[str], world: PGraph, groups) -> tuple[Stipulation, ...]:
+    out = []
+    for text in texts:
+        formula = parse(text)
+        check_names(formula, world.vertex_set, groups)
+        out.append(Stipulation(text, formula))
+    return tuple(out)
+
+
+def _shuffled_graph(types: dict, initial: Sequence, edges: list, groups: dict,
+                    rng: random.Random, *, actions=(), observations=()) -> PGraph:
+    """A p-graph with its vertex order and edge order shuffled by ``rng``."""
+    order = list(types)
+    rng.shuffle(order)
+    edges = list(edges)
+    rng.shuffle(edges)
+    return PGraph.build({v: types[v] for v in order}, initial, edges, actions=actions,
+                        observations=observations, groups=groups)
+
+
+def _chain_plan(steps: Sequence[tuple[str, str]]) -> tuple[PGraph, frozenset]:
+    """The plan p0 -a1-> p1 -y1-> p2 …: one (action, observation) pair per step."""
+    types, edges = {"p0": ACT}, []
+    for i, (action, observation) in enumerate(steps):
+        types[f"p{2 * i + 1}"] = OBS
+        types[f"p{2 * i + 2}"] = ACT
+        edges.append((f"p{2 * i}", f"p{2 * i + 1}", action))
+        edges.append((f"p{2 * i + 1}", f"p{2 * i + 2}", observation))
+    return PGraph.build(types, ["p0"], edges), frozenset({f"p{2 * len(steps)}"})
+
+
+# ------------------------------------------------------------------ homes
+
+def _home_names(bedrooms: int, rooms: int) -> tuple[list[str], list[str]]:
+    beds = ["M", "S"] if bedrooms == 2 else ["M"] + [f"S{i}" for i in range(1, bedrooms)]
+    kitchens = ["K"] if rooms == 1 else [f"K{i}" for i in range(1, rooms + 1)]
+    return beds, kitchens
+
+
+def home_problem(bedrooms: int = 2, rooms: int = 3, *, seed: int = 0, quiet_yard: bool = True,
+                 enterable: int = 1) -> Problem:
+    """The wheelchair home of SPEC §7 with ``bedrooms`` bedrooms and ``rooms`` kitchens.
+
+    The robot starts in the living room ``L`` and must reach the back yard
+    ``B``.  One guest is in exactly one bedroom; every bedroom has a motion
+    sensor that the robot reads from ``L`` (action ``check_<bedroom>``,
+    observation ``occ`` or ``empty``).  The first ``enterable`` bedrooms are
+    passages between ``L`` and ``B`` (like ``M``); the others are never
+    entered (like ``S``).  Entering the occupied bedroom is a dead end
+    (observation ``intrude``, vertex ``at_<bedroom>_intruded``).  The kitchens
+    are passages between ``L`` and ``B`` too, and the front yard ``F`` is
+    reached from ``L`` only.  Moves are actions ``go_<room>``; arriving
+    emits ``arrive`` (with ``quiet_yard=False``, arriving at a yard emits
+    ``fresh_air`` instead).
+
+    World states record what the execution has revealed about the guest:
+    the set C of bedrooms the guest may still be in.  A state is named
+    ``at_<room>_<C>`` (act) or ``to_<room>_<C>`` / ``sense_<bedroom>_<C>``
+    (obs), where ``<C>`` is ``u`` when nothing is known, the bedroom when
+    one is left (``at_L_M``: the guest is known to be in M), and the
+    candidates joined by ``.`` otherwise (``at_L_S1.S2``).  ``occ`` on a
+    candidate makes it known; ``empty`` removes it (so with one candidate
+    left, it is known); entering a bedroom that is not a candidate is safe,
+    entering a candidate may intrude, and otherwise removes it.  Only
+    reachable states are built, so there are up to 2^k − 1 knowledge sets.
+
+    Parameters
+    ----------
+    bedrooms : int, optional (default 2)
+        k ≥ 2.  Named ``M``, ``S`` when k = 2, else ``M``, ``S1`` … ``S{k-1}``.
+    rooms : int, optional (default 3)
+        r ≥ 1 kitchens: ``K`` when r = 1, else ``K1`` … ``Kr``.
+    seed : int, optional (default 0)
+        Shuffles vertex and edge order, and chooses the kitchen (and, when
+        ``enterable`` > 1, the bedroom) on the plan's route.
+    quiet_yard : bool, optional (default True)
+        Whether the yards look like any room (``arrive``) or announce
+        themselves (``fresh_air``), as ``problem-quiet-yard.json`` vs
+        ``problem.json``.
+    enterable : int, optional (default 1)
+        How many bedrooms (the first ones) are passages; 1 ≤ enterable ≤ k.
+
+    Returns
+    -------
+    Problem
+        Goal: every ``at_B_*``.  Plan (``p0`` … ``p7``, terminal ``p7``):
+        check bedroom 1; if empty go through it, else through one kitchen;
+        then to ``B`` (it solves the problem).  Disclosure: every action →
+        ``act``, ``intrude`` → ``arrive``.  Groups (in the world):
+        ``guest_<bedroom>`` (the states where the guest is known to be in
+        that bedroom, including ``at_<bedroom>_intruded``), ``yard`` (every
+        ``at_B_*`` and ``at_F_*``) and ``back_yard`` (every ``at_B_*``).
+        Stipulations: ``not only(guest_<bedroom>)`` for each bedroom, then
+        ``any(yard) -> only(yard)``.  Observer ``perfect``, scope
+        ``divulged``.
+
+    Raises
+    ------
+    ValueError
+        If ``bedrooms`` < 2, ``rooms`` < 1 or ``enterable`` is out of range.
+
+    Notes
+    -----
+    ``home_problem(2, 1)`` has exactly the vertices, edges, groups, goal,
+    plan, terminal vertices, disclosure and stipulations of the shipped
+    ``examples/wheelchair/problem-quiet-yard.json`` (and
+    ``home_problem(2, 1, quiet_yard=False)`` those of ``problem.json``);
+    only the order of vertices and edges differs (it depends on the seed).
+    For k ≥ 3 a knowledge set with several candidates is neither ``u`` nor a
+    bedroom: the u/M/S bookkeeping of the example generalised to sets.
+
+    Examples
+    --------
+    >>> p = home_problem(2, 1)
+    >>> len(p.world.vertices), len(p.world.edges)
+    (35, 56)
+    >>> [s.text for s in p.stipulations]
+    ['not only(guest_M)', 'not only(guest_S)', 'any(yard) -> only(yard)']
+    >>> sorted(p.groups["back_yard"])
+    ['at_B_M', 'at_B_S', 'at_B_u']
+    >>> p3 = home_problem(3, 1)
+    >>> "at_L_S1.S2" in p3.world.types, len(p3.world.vertices)
+    (True, 88)
+    """
+    if bedrooms < 2:
+        raise ValueError(f"a home needs at least 2 bedrooms (got {bedrooms})")
+    if rooms < 1:
+        raise ValueError(f"a home needs at least 1 kitchen-like room (got {rooms})")
+    if not 1 <= enterable <= bedrooms:
+        raise ValueError(f"enterable must be between 1 and bedrooms={bedrooms} (got {enterable})")
+    rng = random.Random(seed)
+    beds, kitchens = _home_names(bedrooms, rooms)
+    passages = beds[:enterable]
+    everyone = tuple(beds)
+
+    def label(cands: tuple) -> str:
+        if cands == everyone:
+            return "u"
+        return ".".join(cands)
+
+    def without(cands: tuple, room: str) -> tuple:
+        return tuple(b for b in cands if b != room)
+
+    def arrival(room: str) -> str:
+        return "fresh_air" if not quiet_yard and room in ("B", "F") else "arrive"
+
+    def name(state) -> str:
+        kind = state[0]
+        if kind == "intruded":
+            return f"at_{state[1]}_intruded"
+        return f"{kind}_{state[1]}_{label(state[2])}"
+
+    moves = {"L": passages + kitchens + ["F"], "F": ["L"], "B": passages + kitchens}
+    for r in passages + kitchens:
+        moves[r] = ["L", "B"]
+
+    def successors(state):
+        """(event, next state) pairs, in a fixed order."""
+        kind = state[0]
+        if kind == "intruded":
+            return []
+        _, room, cands = state
+        if kind == "at":
+            out = [(f"go_{r}", ("to", r, cands)) for r in moves[room]]
+            if room == "L":
+                out += [(f"check_{b}", ("sense", b, cands)) for b in beds]
+            return out
+        if kind == "sense":
+            out = []
+            if room in cands:
+                out.append(("occ", ("at", "L", (room,))))
+            if without(cands, room):
+                out.append(("empty", ("at", "L", without(cands, room))))
+            return out
+        # kind == "to": moving into `room`
+        if room in beds:
+            out = []
+            if room in cands:
+                out.append(("intrude", ("intruded", room)))
+            if without(cands, room):
+                out.append(("arrive", ("at", room, without(cands, room))))
+            return out
+        return [(arrival(room), ("at", room, cands))]
+
+    start = ("at", "L", everyone)
+    types: dict[str, str] = {}
+    edges: list[tuple[str, str, str]] = []
+    knowledge: dict[str, tuple] = {}
+    queue = deque([start])
+    seen = {start}
+    while queue:
+        s = queue.popleft()
+        n = name(s)
+        types[n] = ACT if s[0] in ("at", "intruded") else OBS
+        knowledge[n] = (s[1],) if s[0] == "intruded" else s[2]
+        for event, t in successors(s):
+            edges.append((n, name(t), event))
+            if t not in seen:
+                seen.add(t)
+                queue.append(t)
+
+    back = sorted(v for v in types if v.startswith("at_B_"))
+    groups = {f"guest_{b}": sorted(v for v in types if knowledge[v] == (b,)) for b in beds}
+    groups["yard"] = sorted(v for v in types if v.startswith(("at_B_", "at_F_")))
+    groups["back_yard"] = back
+    world = _shuffled_graph(types, [name(start)], edges, groups, rng)
+
+    bed = rng.choice(passages)
+    kitchen = rng.choice(kitchens)
+    plan = PGraph.build(
+        {"p0": ACT, "p1": OBS, "p2": ACT, "p3": ACT, "p4": OBS, "p5": ACT, "p6": OBS, "p7": ACT},
+        ["p0"],
+        [("p0", "p1", f"check_{bed}"), ("p1", "p2", "occ"), ("p1", "p3", "empty"),
+         ("p2", "p4", f"go_{kitchen}"), ("p3", "p4", f"go_{bed}"), ("p4", "p5", "arrive"),
+         ("p5", "p6", "go_B"), ("p6", "p7", arrival("B"))])
+    disclosure = {a: "act" for a in sorted(world.actions)}
+    disclosure["intrude"] = "arrive"
+    merged = MappingProxyType(dict(world.groups))
+    texts = [f"not only(guest_{b})" for b in beds] + ["any(yard) -> only(yard)"]
+    return Problem(world=world, goal=frozenset(back), plan=plan, terminal=frozenset({"p7"}),
+                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
+                   groups=merged, stipulations=_stipulations(texts, world, merged))
+
+
+# ------------------------------------------------------------------ grids
+
+_MOVES = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
+
+
+def grid_problem(width: int, height: int, *, guarded: int = 2, seed: int = 0,
+                 walls: int = 0) -> Problem:
+    """A robot crossing a ``width`` × ``height`` grid under a coarse observer.
+
+    Cells are (x, y), x growing east and y north; the robot starts at the
+    south-west corner (0, 0) and must reach the north-east corner
+    (width−1, height−1).  Actions ``N``, ``S``, ``E``, ``W`` move one cell;
+    a move into the border or a wall leaves the robot where it is and emits
+    ``bump``, any other emits ``ok``.  World vertices (only reachable ones):
+    ``c{x}_{y}`` (act: the robot is in the cell), ``to_c{x}_{y}`` (obs: it
+    is moving into the cell, ``ok`` follows) and ``bump_c{x}_{y}`` (obs: it
+    bumped and stays in the cell, ``bump`` follows).  The world is
+    deterministic, hence state-determined.
+
+    Parameters
+    ----------
+    width, height : int
+        At least 1 each, with at least 2 cells.
+    guarded : int, optional (default 2)
+        How many cells (never the start or the goal) are guarded.  When the
+        plan's route has cells between start and goal, the first guarded
+        cell is one of them (so divulging the plan itself reveals it),
+        preferably one where the route's disclosed stream also fits another
+        cell (so that a decoy may hide it); the others are off the route
+        while there are enough such cells.
+    seed : int, optional (default 0)
+        Chooses the walls, the guarded cells and the plan's shortest route
+        (ties), and shuffles vertex and edge order.
+    walls : int, optional (default 0)
+        Internal walls between neighbouring cells, placed at random without
+        disconnecting the grid (fewer when no more fit).
+
+    Returns
+    -------
+    Problem
+        Goal ``{c{w-1}_{h-1}}``; plan ``p0 …``: a shortest route, one
+        (move, ``ok``) pair per step, solving the problem.  Disclosure:
+        ``N``, ``S`` → ``vertical``; ``E``, ``W`` → ``horizontal``
+        (``ok``/``bump`` are seen as they are).  Groups (in the world):
+        ``guarded`` and ``goal_region`` (the goal cell), each holding the
+        cells' three kinds of vertex.  Stipulations ``not only(guarded)``
+        and ``any(goal_region) -> only(goal_region)``.  Observer
+        ``perfect``, scope ``divulged``.
+
+    Raises
+    ------
+    ValueError
+        For a grid with fewer than 2 cells, or a negative ``guarded`` or
+        ``walls``.
+
+    Examples
+    --------
+    >>> p = grid_problem(3, 3)
+    >>> len(p.world.vertices), len(p.world.edges), len(p.plan.vertices)
+    (26, 49, 9)
+    >>> p.h("N"), p.h("W"), p.h("ok")
+    ('vertical', 'horizontal', 'ok')
+    >>> [s.text for s in p.stipulations]
+    ['not only(guarded)', 'any(goal_region) -> only(goal_region)']
+    """
+    if width < 1 or height < 1 or width * height < 2:
+        raise ValueError(f"a grid needs at least 2 cells (got {width} x {height})")
+    if guarded < 0 or walls < 0:
+        raise ValueError(f"guarded and walls cannot be negative (got {guarded}, {walls})")
+    rng = random.Random(seed)
+    cells = [(x, y) for y in range(height) for x in range(width)]
+    start, goal = (0, 0), (width - 1, height - 1)
+
+    def inside(c) -> bool:
+        return 0 <= c[0] < width and 0 <= c[1] < height
+
+    def step(c, d):
+        dx, dy = _MOVES[d]
+        return (c[0] + dx, c[1] + dy)
+
+    blocked: set[frozenset] = set()
+
+    def open_moves(c) -> list:
+        return [(d, step(c, d)) for d in _MOVES
+                if inside(step(c, d)) and frozenset((c, step(c, d))) not in blocked]
+
+    def connected() -> bool:
+        seen, todo = {start}, [start]
+        while todo:
+            for _, t in open_moves(todo.pop()):
+                if t not in seen:
+                    seen.add(t)
+                    todo.append(t)
+        return len(seen) == len(cells)
+
+    candidates = [(c, step(c, d)) for c in cells for d in ("E", "N") if inside(step(c, d))]
+    rng.shuffle(candidates)
+    for a, b in candidates:
+        if len(blocked) >= walls:
+            break
+        blocked.add(frozenset((a, b)))
+        if not connected():
+            blocked.discard(frozenset((a, b)))
+
+    # a shortest route, ties broken at random
+    parent: dict = {start: None}
+    queue = deque([start])
+    while queue:
+        c = queue.popleft()
+        nxt = open_moves(c)
+        rng.shuffle(nxt)
+        for d, t in nxt:
+            if t not in parent:
+                parent[t] = (c, d)
+                queue.append(t)
+    route, c = [], goal
+    while parent[c] is not None:
+        c, d = parent[c]
+        route.append(d)
+    route.reverse()
+    visited, c = [], start
+    for d in route[:-1]:
+        c = step(c, d)
+        visited.append(c)
+
+    # cells where a decoy could hide the robot: the route's stream, as the
+    # observer sees it, also fits another cell there
+    image = {"N": "vertical", "S": "vertical", "E": "horizontal", "W": "horizontal"}
+    hideable, here, c = [], {start}, start
+    for d in route[:-1]:
+        c = step(c, d)
+        here = {t for u in here for e, t in open_moves(u) if image[e] == image[d]}
+        if len(here) > 1:
+            hideable.append(c)
+    chosen: list = []
+    if guarded and visited:
+        chosen.append(rng.choice(hideable or visited))
+    on_route = set(visited)
+    off = [c for c in cells if c not in (start, goal) and c not in on_route]
+    more = [c for c in visited if c not in chosen]   # only when `off` runs out
+    rng.shuffle(off)
+    rng.shuffle(more)
+    chosen += (off + more)[:max(0, guarded - len(chosen))]
+
+    def cname(c) -> str:
+        return f"c{c[0]}_{c[1]}"
+
+    types: dict[str, str] = {}
+    edges: list[tuple[str, str, str]] = []
+    owner: dict[str, tuple] = {}
+    queue = deque([start])
+    seen = {start}
+    while queue:
+        c = queue.popleft()
+        types[cname(c)] = ACT
+        owner[cname(c)] = c
+        moves = dict(open_moves(c))
+        for d in _MOVES:
+            if d in moves:
+                t = moves[d]
+                o = "to_" + cname(t)
+                if o not in types:
+                    types[o] = OBS
+                    owner[o] = t
+                    edges.append((o, cname(t), "ok"))
+                edges.append((cname(c), o, d))
+                if t not in seen:
+                    seen.add(t)
+                    queue.append(t)
+            else:
+                o = "bump_" + cname(c)
+                if o not in types:
+                    types[o] = OBS
+                    owner[o] = c
+                    edges.append((o, cname(c), "bump"))
+                edges.append((cname(c), o, d))
+
+    chosen_set = set(chosen)
+    groups = {"guarded": sorted(v for v in types if owner[v] in chosen_set),
+              "goal_region": sorted(v for v in types if owner[v] == goal)}
+    world = _shuffled_graph(types, [cname(start)], edges, groups, rng)
+    plan, terminal = _chain_plan([(d, "ok") for d in route])
+    disclosure = {"E": "horizontal", "N": "vertical", "S": "vertical", "W": "horizontal"}
+    merged = MappingProxyType(dict(world.groups))
+    texts = ["not only(guarded)", "any(goal_region) -> only(goal_region)"]
+    return Problem(world=world, goal=frozenset({cname(goal)}), plan=plan, terminal=terminal,
+                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
+                   groups=merged, stipulations=_stipulations(texts, world, merged))
+
+
+# ------------------------------------------------------------------ families
+
+def _homes(size: int, seed: int) -> Problem:
+    return home_problem(size, size, seed=seed)
+
+
+def _grids(size: int, seed: int) -> Problem:
+    return grid_problem(size, size, seed=seed)
+
+
+def _random(size: int, seed: int) -> Problem:
+    from .generators import random_problem   # lazily: an optional, separately written module
+
+    return random_problem(seed, world_vertices=size)
+
+
+_homes.__doc__ = "``home_problem(size, size, seed=seed)``: size bedrooms and size kitchens."
+_grids.__doc__ = "``grid_problem(size, size, seed=seed)``: a size × size grid."
+_random.__doc__ = ("``synth.generators.random_problem(seed, world_vertices=size)``: "
+                   "about size world vertices.")
+
+FAMILIES: dict[str, Callable[[int, int], Problem]] = {
+    "homes": _homes,
+    "grids": _grids,
+    "random": _random,
+}
+"""Family name → ``f(size, seed) -> Problem``.
+
+- ``"homes"``: :func:`home_problem` with ``size`` bedrooms (≥ 2) and
+  ``size`` kitchens; the world has 2^size − 1 knowledge sets.
+- ``"grids"``: :func:`grid_problem` on a ``size`` × ``size`` grid (2 guarded
+  cells, no internal walls).
+- ``"random"``: :func:`synth.generators.random_problem` with
+  ``world_vertices=size`` (imported when called).
+"""
+
+
+def write_problem(problem: Problem, directory: str | os.PathLike, name: str) -> Path:
+    """Write ``problem`` to ``directory/name/`` as three SPEC §5 files.
+
+    Parameters
+    ----------
+    problem : Problem
+    directory : path
+        Created if missing.
+    name : str
+        The sub-directory holding ``problem.json``, ``world.json`` and
+        ``plan.json`` (existing files are replaced atomically).
+
+    Returns
+    -------
+    Path
+        The ``problem.json`` file; it names ``world.json`` and ``plan.json``
+        by relative paths, so the directory can be moved, and
+        :func:`synth.io.load_problem` reads it back.  The world's groups stay
+        in ``world.json``; an explicit filter observer stays inline.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from synth.io import load_problem
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = write_problem(home_problem(2, 1), tmp, "home")
+    ...     sorted(f.name for f in path.parent.iterdir()), len(load_problem(path).world.vertices)
+    (['plan.json', 'problem.json', 'world.json'], 35)
+    """
+    from .io import problem_to_json, save_json
+
+    folder = Path(directory) / name
+    folder.mkdir(parents=True, exist_ok=True)
+    obj = problem_to_json(problem)
+    save_json(obj["world"], folder / "world.json")
+    save_json(obj["plan"], folder / "plan.json")
+    obj["world"], obj["plan"] = "world.json", "plan.json"
+    path = folder / "problem.json"
+    save_json(obj, path)
+    return path
+
+
+def generate(family: str, sizes: Iterable[int], seeds: Iterable[int],
+             out_dir: str | os.PathLike) -> list[Path]:
+    """Write one problem per (size, seed) of a family.
+
+    Parameters
+    ----------
+    family : str
+        A key of :data:`FAMILIES`.
+    sizes, seeds : iterables of int
+    out_dir : path
+        Problems go to ``out_dir/{family}-{size}-{seed}/problem.json``.
+
+    Returns
+    -------
+    list of Path
+        The ``problem.json`` files, sizes outermost, in the order given.
+
+    Raises
+    ------
+    ValueError
+        For an unknown family.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     paths = generate("grids", [2, 3], [0], tmp)
+    ...     [p.parent.name for p in paths]
+    ['grids-2-0', 'grids-3-0']
+    """
+    if family not in FAMILIES:
+        raise ValueError(f"unknown family {family!r}; known: {', '.join(sorted(FAMILIES))}")
+    make = FAMILIES[family]
+    seeds = list(seeds)
+    return [write_problem(make(size, seed), out_dir, f"{family}-{size}-{seed}")
+            for size in sizes for seed in seeds]
