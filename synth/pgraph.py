@@ -30,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
-from typing import Hashable, Iterable, Iterator, Mapping
+from typing import Hashable, Iterable, Iterator, Mapping, NamedTuple
 
 from .errors import InputError
 
@@ -42,8 +42,7 @@ Vertex = Hashable
 _EMPTY: frozenset = frozenset()
 
 
-@dataclass(frozen=True)
-class Edge:
+class Edge(NamedTuple):
     """An edge ``source → target`` carrying the non-empty label set ``labels``."""
 
     source: Vertex
@@ -251,22 +250,20 @@ def pgraph_problems(g: PGraph) -> Iterator[tuple[str, object, str]]:
     if both:
         yield "actions", sorted(both)[0], "an event cannot be both an action and an observation"
     for i, e in enumerate(g.edges):
-        key = f"edges[{i}]"
-        bad_end = next((x for x in (e.source, e.target) if x not in types), None)
-        if bad_end is not None:
-            yield key, bad_end, "edge names an unknown vertex"
+        ts, tt = types.get(e.source), types.get(e.target)
+        if ts is None or tt is None:
+            yield f"edges[{i}]", e.source if ts is None else e.target, "edge names an unknown vertex"
             continue
         if not e.labels:
-            yield key, [], "edge has an empty label set"
+            yield f"edges[{i}]", [], "edge has an empty label set"
             continue
-        ts, tt = types[e.source], types[e.target]
         if ts == tt:
-            yield key, [e.source, e.target], f"an edge must join an act and an obs vertex, both are '{ts}'"
+            yield f"edges[{i}]", [e.source, e.target], f"an edge must join an act and an obs vertex, both are '{ts}'"
             continue
         alphabet, kind = (g.actions, "action") if ts == ACT else (g.observations, "observation")
-        for x in sorted(e.labels):
-            if x not in alphabet:
-                yield key, x, f"an edge leaving a '{ts}' vertex must carry {kind}s only"
+        if not e.labels <= alphabet:
+            x = min(e.labels - alphabet)
+            yield f"edges[{i}]", x, f"an edge leaving a '{ts}' vertex must carry {kind}s only"
     for name, members in g.groups.items():
         for v in members:
             if v not in types:

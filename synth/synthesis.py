@@ -40,6 +40,8 @@ __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
 DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
 INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
+NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
+                  "whatever the stipulations")
 MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
 
 
@@ -127,18 +129,41 @@ def _to_pgraph(inst, D: dict) -> PGraph:
 def _describe(inst, key, streams=()) -> dict:
     i, where = key
     stip = inst.problem.stipulations[i].text
+    if where is None:
+        return {"stipulation": stip}
     if isinstance(where, tuple) and where and where[0] == "stream":
         return {"stipulation": stip, "stream": list(streams[where[1]])}
     return {"stipulation": stip, "observer_state": sorted(map(str, where))}
 
 
-def _explain(solve_with, core_keys, deadline) -> list:
-    """Deletion-based minimisation of an unsatisfiable set of selector keys."""
-    keys = list(core_keys)
+def _explain(sat_with, enc, count: int, deadline) -> list:
+    """A smallest unsatisfiable set of stipulations, and where each bites.
+
+    ``sat_with(indices, deadline)`` decides the problem exactly with only
+    those stipulations (True, False, None on time-out).  First the set of
+    stipulations is shrunk by deletion (exact: each trial is a full
+    decision), then, within it, the (stipulation, place) selectors of the
+    solver's core are shrunk by deletion (each trial an unsat proof of the
+    encoding with fewer constraints, so every set kept is unsatisfiable).
+    """
+    keep = list(range(count))
+    if sat_with([], deadline) is not False:
+        for i in range(count):
+            trial = [j for j in keep if j != i]
+            if sat_with(trial, deadline) is False:
+                keep = trial
+    else:
+        keep = []
+    if not keep:
+        return []
+    if enc.solve_with(None, [k for k in enc.selectors if k[0] in keep], deadline) is not False:
+        return [(i, None) for i in keep]
+    keys = [k for k in enc.core_selectors() if k[0] in keep]
     i = 0
     while i < len(keys):
         trial = keys[:i] + keys[i + 1:]
-        if solve_with(trial, deadline) is False:
+        if {k[0] for k in trial} == set(keep) and \
+                enc.solve_with(None, trial, deadline) is False:
             keys = trial
         else:
             i += 1
@@ -226,11 +251,13 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
             rs.close()
             return unknown(1)
         if r is False:
-            keys = _explain(lambda ks, dl: rs.solve(dl, ks), rs.core_selectors(), deadline)
+            keys = _explain(lambda idx, dl: rs.solve(dl, [k for k in rs.selectors if k[0] in idx]),
+                            rs, len(problem.stipulations), deadline)
             rs.close()
             return result("none", optimal=False, divulged=None, within="any", verified=False,
                           explanation=tuple(_describe(inst, k) for k in keys),
-                          message="no D of any size satisfies the stipulations")
+                          message="no D of any size satisfies the stipulations"
+                          + ("" if keys else NO_STIPULATION))
         D_R = trim_to_world(W, rs.realise())
         rs.close()
         check_R = verify(problem, D_R, plausible=plausible, allow_equal=allow_equal)
@@ -257,56 +284,26 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
             cls(inst, capacity, plausible=plausible, allow_equal=allow_equal)
         for s in streams:
             enc.add_stream(s)
+        search = _Cegar(enc, inst, problem, plausible, allow_equal, deadline, say, streams)
         while n <= capacity:
             t = time.monotonic()
-            while True:
-                if deadline is not None and time.monotonic() >= deadline:
-                    enc.close()
-                    return unknown(n)
-                r = enc.solve(n, deadline)
-                if r is not True:
-                    break
-                D = enc.decode()
-                if enc.cut_unfounded(D):
-                    continue
-                G = trim_to_world(W, _to_pgraph(inst, D))
-                ver = verify(problem, G, plausible=plausible, allow_equal=allow_equal,
-                             witnesses=False)
-                if ver.ok:
-                    if len(G.vertices) != n:
-                        raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
-                                                f"after trimming, expected {n}")
-                    v, c = enc.size
-                    steps.append({"step": f"n={n}", "variables": v, "clauses": c,
-                                  "seconds": round(time.monotonic() - t, 4), "result": "sat",
-                                  "cuts": len(enc.streams)})
-                    say(f"n={n}: {v} variables, {c} clauses, sat in {time.monotonic() - t:.2f} s"
-                        " — verified")
-                    enc.close()
-                    return result("found", optimal=True, divulged=G, within=None,
-                                  verified=True, impossible_below=n)
-                if problem.observer == PERFECT and ver.failures == ("stipulations",):
-                    new = list(dict.fromkeys(x.stream for x in ver.check.violations))
-                    for s in new[:MAX_CUTS_PER_ROUND]:
-                        if deadline is not None and time.monotonic() >= deadline:
-                            break
-                        if s not in streams:
-                            streams.append(s)
-                        enc.add_stream(s)
-                    say(f"n={n}: candidate violates {len(new)} estimate(s); "
-                        f"{len(enc.streams)} stream cut(s)")
-                    continue
-                raise VerificationError(
-                    f"encoding {encoding} produced a D that fails {', '.join(ver.failures)}: "
-                    f"{pgraph_to_json(G)}")
+            r, G = search.run(n)
             v, c = enc.size
             steps.append({"step": f"n={n}", "variables": v, "clauses": c,
                           "seconds": round(time.monotonic() - t, 4), "result": _word(r),
                           "cuts": len(enc.streams)})
-            say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s")
+            say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s"
+                + (" — verified" if r else ""))
             if r is None:
                 enc.close()
                 return unknown(n)
+            if r:
+                if len(G.vertices) != n:
+                    raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
+                                            f"after trimming, expected {n}")
+                enc.close()
+                return result("found", optimal=True, divulged=G, within=None,
+                              verified=True, impossible_below=n)
             n += 1
         if capacity >= cap:
             break
@@ -317,16 +314,65 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     if upper is not None and cap == upper:
         enc.close()
         raise VerificationError(f"no D found with {upper} vertices although one exists")
-    # none within cap: explain with the smallest unsatisfiable set of stipulations
-    keys: list = []
-    if enc.solve(None, deadline) is False:
-        keys = _explain(lambda ks, dl: enc.solve_with(None, ks, dl), enc.core_selectors(),
-                        deadline)
+    keys = _explain(search.run_with, enc, len(problem.stipulations), deadline)
     enc.close()
     return result("none", optimal=False, divulged=None, within=within, verified=False,
                   impossible_below=cap + 1,
                   explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
-                  message=f"no D with at most {cap} vertices")
+                  message=f"no D with at most {cap} vertices" + ("" if keys else NO_STIPULATION))
+
+
+class _Cegar:
+    """Solve, decode, cut unfounded reachability, verify; refine with stream cuts."""
+
+    def __init__(self, enc, inst, problem, plausible, allow_equal, deadline, say, streams):
+        self.enc, self.inst, self.problem = enc, inst, problem
+        self.plausible, self.allow_equal = plausible, allow_equal
+        self.deadline, self.say, self.streams = deadline, say, streams
+
+    def run(self, n, stipulations=None):
+        """(True, D) | (False, None) | (None, None) for exactly n vertices (None: at most N).
+
+        ``stipulations`` (indices) switches only those stipulations on.
+        """
+        enc, problem = self.enc, self.problem
+        sub = problem if stipulations is None else problem.with_(
+            stipulations=tuple(problem.stipulations[i] for i in stipulations))
+        while True:
+            if self.deadline is not None and time.monotonic() >= self.deadline:
+                return None, None
+            if stipulations is None:
+                r = enc.solve(n, self.deadline)
+            else:
+                keys = [k for k in enc.selectors if k[0] in stipulations]
+                r = enc.solve_with(n, keys, self.deadline)
+            if r is not True:
+                return r, None
+            D = enc.decode()
+            if enc.cut_unfounded(D):
+                continue
+            G = trim_to_world(problem.world, _to_pgraph(self.inst, D))
+            ver = verify(sub, G, plausible=self.plausible, allow_equal=self.allow_equal,
+                         witnesses=False)
+            if ver.ok:
+                return True, G
+            if problem.observer == PERFECT and ver.failures == ("stipulations",):
+                new = list(dict.fromkeys(x.stream for x in ver.check.violations))
+                for s in new[:MAX_CUTS_PER_ROUND]:
+                    if self.deadline is not None and time.monotonic() >= self.deadline:
+                        break
+                    if s not in self.streams:
+                        self.streams.append(s)
+                    enc.add_stream(s)
+                self.say(f"candidate violates {len(new)} estimate(s); "
+                         f"{len(enc.streams)} stream cut(s)")
+                continue
+            raise VerificationError(
+                f"encoding {enc.name} produced a D that fails {', '.join(ver.failures)}: "
+                f"{pgraph_to_json(G)}")
+
+    def run_with(self, stipulations, deadline=None):
+        return self.run(None, stipulations)[0]
 
 
 def _word(r) -> str:

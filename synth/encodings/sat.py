@@ -627,6 +627,10 @@ class SatReachedSets:
             if not self._cut():
                 return True
 
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
+        return self.solve(deadline, keys)
+
     def _cut(self) -> bool:
         val = set(l for l in self.cnf.solver.get_model() if l > 0)
         g = self.g

@@ -1,0 +1,185 @@
+"""Plan closure P* of a planning problem (SPEC §2, the seed's Algorithm 1).
+
+Given a state-determined world W and goal vertices V_goal, colour every
+vertex green (it lies on some plan that solves (W, V_goal)), red (it lies on
+none) or leave it grey, compute P* = the sub-graph of W on the green vertices
+and a policy π choosing, at each green ``act`` vertex, an action that leads
+to green.
+
+Functions
+---------
+closure, Closure
+
+>>> from synth.pgraph import ACT, OBS, PGraph
+>>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "d": OBS}, ["s"],
+...                  [("s", "o", "go"), ("s", "d", "jump"), ("o", "g", "ok")])
+>>> c = closure(w, ["g"])
+>>> c.solvable, sorted(c.green), sorted(c.red), dict(c.policy)
+(True, ['g', 'o', 's'], ['d'], {'s': 'go'})
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Iterable, Mapping
+
+from .errors import InputError
+from .ops import _new_pgraph, state_determined_witness
+from .pgraph import ACT, PGraph, Vertex
+
+__all__ = ["closure", "Closure"]
+
+_GREY, _GREEN, _RED = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class Closure:
+    """The plan closure of (W, V_goal) (SPEC §2).
+
+    ``graph`` is P* (a :class:`PGraph`), or None when no initial vertex of
+    W is green (then ``solvable`` is False: no plan solves the problem);
+    ``policy`` maps each green ``act`` vertex that is not a goal to the
+    action π chose for it; ``green`` and ``red`` are the coloured vertices
+    (the rest are grey).
+    """
+
+    graph: PGraph | None
+    policy: Mapping[Vertex, str] = field(repr=False)
+    green: frozenset = field(repr=False)
+    red: frozenset = field(repr=False)
+    solvable: bool = True
+
+
+def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
+    """The plan closure P* and the policy π of (W, V_goal) (SPEC §2, seed Alg. 1).
+
+    Parameters
+    ----------
+    world : PGraph
+        W, state-determined.
+    goal : iterable of vertices
+        V_goal ⊆ V(W).
+
+    Returns
+    -------
+    Closure
+        ``green``: the least set containing V_goal and closed under the
+        rules below; ``red`` likewise for the red rules; ``graph`` = P*, the
+        sub-graph of W on the green vertices (edges with both ends green,
+        W's alphabets, W's groups restricted to green vertices, the green
+        initial vertices), or None when no initial vertex is green;
+        ``policy`` = π; ``solvable`` = some initial vertex is green.
+
+        Rules: goal vertices are green; non-goal vertices without out-edges
+        are red; an ``act`` vertex is green if some action leads to green,
+        red if all lead to red; an ``obs`` vertex is green if all its
+        observations lead to green, red if some leads to red.  π[v] is the
+        smallest action leading from v to a green vertex at the moment v
+        turns green.
+
+        Lemma (seed, Thm. 1): L(P*) = ⋃ { L(P) ∩ L(W) : P solves (W, V_goal) }.
+        (A plan may stop at a terminal vertex; it need not handle the
+        observations there, see :func:`synth.solves.solves`.)
+
+    Raises
+    ------
+    InputError
+        If W is not state-determined (the message names a witness execution
+        reaching two vertices) or a goal vertex is not a vertex of W.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "b": ACT}, ["s"],
+    ...                  [("s", "o", "go"), ("o", "g", "ok"), ("o", "b", "bump")])
+    >>> c = closure(w, ["g"])          # o may emit "bump" to a dead end
+    >>> c.solvable, c.graph, sorted(c.red)
+    (False, None, ['b', 'o', 's'])
+    >>> closure(w, ["g", "b"]).graph.vertices
+    ('s', 'o', 'g', 'b')
+
+    Notes
+    -----
+    A backward attractor computation: reverse adjacency built once; each
+    uncoloured vertex keeps a counter (``act``: out-transitions not yet
+    red; ``obs``: out-transitions not yet green); a worklist of newly
+    coloured vertices decrements the counters of their predecessors.  Every
+    transition (v, x, v') is looked at O(1) times, so the time is
+    O(|V| + |E|) (plus O(deg v) once per vertex turning green, to choose π).
+    The worklist is seeded in W's vertex order, so π repeats.
+    """
+    if not isinstance(world, PGraph):
+        raise InputError("the world must be a p-graph", key="world", value=type(world).__name__)
+    w = state_determined_witness(world)
+    if w is not None:
+        raise InputError("the world is not state-determined: this execution reaches "
+                         "two or more vertices", key="world", value=list(w))
+    goal = frozenset(goal)
+    types = world.types
+    for v in goal:
+        if v not in types:
+            raise InputError("goal vertex is not a world vertex", key="goal", value=v)
+    out = world._out
+    colour: dict = {}
+    count: dict = {}
+    pred: dict = {v: [] for v in world.vertices}
+    for v in world.vertices:
+        row = out[v]
+        n = 0
+        for ts in row.values():
+            for t in ts:
+                pred[t].append(v)
+                n += 1
+        count[v] = n
+    policy: dict = {}
+    queue: deque = deque()
+    for v in world.vertices:
+        if v in goal:
+            colour[v] = _GREEN
+            queue.append(v)
+        elif count[v] == 0:
+            colour[v] = _RED
+            queue.append(v)
+    while queue:
+        t = queue.popleft()
+        c = colour[t]
+        for u in pred[t]:
+            if u in colour:
+                continue
+            if types[u] == ACT:
+                if c == _GREEN:
+                    colour[u] = _GREEN
+                    best = None
+                    for x, ts in out[u].items():
+                        if (best is None or x < best) and any(colour.get(s) == _GREEN
+                                                              for s in ts):
+                            best = x
+                    policy[u] = best
+                    queue.append(u)
+                else:
+                    count[u] -= 1
+                    if count[u] == 0:
+                        colour[u] = _RED
+                        queue.append(u)
+            else:
+                if c == _RED:
+                    colour[u] = _RED
+                    queue.append(u)
+                else:
+                    count[u] -= 1
+                    if count[u] == 0:
+                        colour[u] = _GREEN
+                        queue.append(u)
+    green = frozenset(v for v, c in colour.items() if c == _GREEN)
+    red = frozenset(v for v, c in colour.items() if c == _RED)
+    initial = [v for v in world.initial if v in green]
+    pol = MappingProxyType(policy)
+    if not initial:
+        return Closure(None, pol, green, red, False)
+    vs = {v: types[v] for v in world.vertices if v in green}
+    edges = [e for e in world.edges if e.source in green and e.target in green]
+    groups = {n: [v for v in m if v in green] for n, m in world.groups.items()}
+    graph = _new_pgraph(vs, initial, edges, world.actions, world.observations, groups)
+    return Closure(graph, pol, green, red, True)

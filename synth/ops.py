@@ -1,0 +1,879 @@
+"""Operations on p-graphs and filters (SPEC §1).
+
+Reached sets and executions, state-determinacy and the subset construction
+SDE, disjoint union, product, image and preimage under a label map, language
+inclusion with shortest witnesses, comparison, trimming and minimisation.
+
+Every function works on :class:`~synth.pgraph.PGraph` and on
+:class:`~synth.pgraph.Filter` unless its docstring says otherwise; none
+mutates its arguments.  Languages are prefix-closed: L(G) is the set of words
+s with a non-empty reached set V_s.
+
+Determinism
+-----------
+Searches are breadth-first, so witnesses are shortest.  Initial vertices are
+visited in the graph's vertex order and the labels at a vertex in sorted
+order, so results (witnesses, vertex orders of constructed graphs) repeat
+from run to run, independently of ``PYTHONHASHSEED``.
+
+Functions
+---------
+reached, is_execution, state_determined_witness, is_state_determined, sde,
+union, product, image, preimage, inclusion_witness, compare, Comparison,
+trim, minimise
+
+>>> from synth.pgraph import ACT, OBS, PGraph
+>>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
+...                  [("a", "o1", "go"), ("a", "o2", "go")])
+>>> state_determined_witness(g)
+('go',)
+>>> d = sde(g)
+>>> is_state_determined(d), compare(g, d).relation
+(True, 'equal')
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Hashable, Iterable, Mapping
+
+from .errors import InputError
+from .pgraph import ACT, OBS, Edge, Filter, PGraph, Vertex
+
+__all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
+           "sde", "union", "product", "image", "preimage", "inclusion_witness", "compare",
+           "Comparison", "trim", "minimise"]
+
+Word = tuple
+
+
+# ----------------------------------------------------------------------------
+# helpers
+
+def _ordered_initial(G) -> list:
+    """V0 in the graph's vertex order (deterministic, hash-seed independent)."""
+    init = G.initial
+    if len(init) == 1:
+        return list(init)
+    return [v for v in G.vertices if v in init]
+
+
+def _word(parent: dict, state) -> Word:
+    """The word labelling the BFS-tree path from a root to ``state``."""
+    out = []
+    while True:
+        p = parent[state]
+        if p is None:
+            break
+        state, x = p
+        out.append(x)
+    out.reverse()
+    return tuple(out)
+
+
+def _check_graph(G, name: str = "G") -> None:
+    if not isinstance(G, (PGraph, Filter)):
+        raise InputError(f"{name} must be a PGraph or a Filter", key=name,
+                         value=type(G).__name__)
+
+
+def _alphabet(G) -> frozenset:
+    return G.alphabet
+
+
+def _step(G, S: Iterable, x: str) -> frozenset:
+    """V_{s·x} from S = V_s."""
+    out = set()
+    for v in S:
+        ts = G.out(v).get(x)
+        if ts:
+            out.update(ts)
+    return frozenset(out)
+
+
+def _merged(triples: Iterable) -> list:
+    """Edges from (u, v, x) triples, one Edge per (u, v) with the united labels."""
+    by: dict = {}
+    for u, v, x in triples:
+        key = (u, v)
+        ls = by.get(key)
+        if ls is None:
+            by[key] = [x]
+        else:
+            ls.append(x)
+    return [Edge(u, v, frozenset(xs)) for (u, v), xs in by.items()]
+
+
+def _new_pgraph(types: dict, initial, edges, actions, observations, groups=None) -> PGraph:
+    """A PGraph from already merged edges (one Edge per (u, v)); still validated.
+
+    Calls the dataclass constructor directly: ``PGraph.build`` would merge
+    the edges again, which dominates the cost on large graphs.
+    """
+    groups = MappingProxyType({g: frozenset(vs) for g, vs in (groups or {}).items()})
+    return PGraph(MappingProxyType(types), frozenset(initial), tuple(edges),
+                  frozenset(actions), frozenset(observations), groups)
+
+
+def _new_filter(vertices, initial, edges, alphabet) -> Filter:
+    """A Filter from already merged edges; the alphabet is extended by the labels."""
+    edges = tuple(edges)
+    alpha = set(alphabet)
+    for e in edges:
+        if not e.labels <= alpha:
+            alpha.update(e.labels)
+    return Filter(tuple(vertices), frozenset(initial), edges, frozenset(alpha))
+
+
+# ----------------------------------------------------------------------------
+# reached sets, executions
+
+def reached(G, word: Iterable[str]) -> frozenset:
+    """The reached set V_s of ``word`` in ``G`` (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+    word : iterable of str
+        The word s, e.g. a tuple of event names.
+
+    Returns
+    -------
+    frozenset
+        V_s = the vertices some run on s ends at; empty iff s ∉ L(G).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go"), ("o", "a", "ok")])
+    >>> sorted(reached(g, ("go",)))
+    ['o']
+    >>> reached(g, ("ok",))
+    frozenset()
+    >>> reached(g, ()) == g.initial
+    True
+
+    Notes
+    -----
+    V_ε = V0, V_{s·e} = ⋃_{v ∈ V_s} succ(v, e).  Time O(|s| · |V| · d) with
+    d the largest number of e-successors of a vertex; it stops early once
+    the set is empty.
+    """
+    S = frozenset(G.initial)
+    for x in word:
+        if not S:
+            break
+        S = _step(G, S, x)
+    return S
+
+
+def is_execution(G, word: Iterable[str]) -> bool:
+    """Whether ``word`` is an execution of ``G``, i.e. s ∈ L(G) (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+    word : iterable of str
+
+    Returns
+    -------
+    bool
+        True iff the reached set V_s is non-empty.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go"), ("o", "a", "ok")])
+    >>> is_execution(g, ("go", "ok", "go")), is_execution(g, ("ok",)), is_execution(g, ())
+    (True, False, True)
+
+    Notes
+    -----
+    Same as ``bool(reached(G, word))``; O(|s| · |V| · d).
+    """
+    return bool(reached(G, word))
+
+
+# ----------------------------------------------------------------------------
+# state-determinacy and SDE
+
+def state_determined_witness(G) -> Word | None:
+    """A shortest execution reaching two or more vertices, or None (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+
+    Returns
+    -------
+    tuple of str or None
+        A shortest s with |V_s| ≥ 2 (``()`` when |V0| ≥ 2), ties broken by
+        the sorted order of labels; None when G is state-determined.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS, "b": ACT}, ["a"],
+    ...                  [("a", "o1", "go"), ("o1", "b", "ok"), ("b", "o1", "go"),
+    ...                   ("b", "o2", "go")])
+    >>> state_determined_witness(g)
+    ('go', 'ok', 'go')
+    >>> state_determined_witness(PGraph.build({"a": ACT, "b": ACT}, ["a", "b"], []))
+    ()
+    >>> state_determined_witness(PGraph.build({"a": ACT}, ["a"], [])) is None
+    True
+
+    Notes
+    -----
+    Breadth-first search over reached sets.  Until a witness is found every
+    reached set is a singleton, so the search visits each vertex at most
+    once: O(|V| + |E|·log d) time (labels at a vertex are sorted once).
+    """
+    init = _ordered_initial(G)
+    if len(init) >= 2:
+        return ()
+    root = init[0]
+    parent: dict = {root: None}
+    queue = deque([root])
+    while queue:
+        v = queue.popleft()
+        row = G.out(v)
+        for x in sorted(row):
+            ts = row[x]
+            if len(ts) >= 2:
+                return _word(parent, v) + (x,)
+            t = ts[0]
+            if t not in parent:
+                parent[t] = (v, x)
+                queue.append(t)
+    return None
+
+
+def is_state_determined(G) -> bool:
+    """Whether |V_s| ≤ 1 for every word s (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> is_state_determined(PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")]))
+    True
+
+    Notes
+    -----
+    ``state_determined_witness(G) is None``; O(|V| + |E|·log d).
+    """
+    return state_determined_witness(G) is None
+
+
+def sde(G):
+    """The state-determined expansion SDE(G): the subset construction (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+
+    Returns
+    -------
+    PGraph or Filter
+        Same class as ``G``.  Vertices are the non-empty reached sets V_s
+        (as ``frozenset``s of G's vertices) reachable from V0, in
+        breadth-first order; the initial vertex is ``frozenset(G.initial)``;
+        an edge S → T carries x iff T = V_{s·x} for S = V_s.  For a p-graph
+        the type of S is the common type of its members; the alphabets are
+        kept; groups are dropped (they name G's vertices, not sets of them).
+        L(SDE(G)) = L(G) and SDE(G) is state-determined.
+
+    Raises
+    ------
+    InputError
+        If a reached set of a p-graph mixes types (impossible in a valid
+        p-graph, whose V0 has one type and whose edges alternate).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
+    ...                  [("a", "o1", "go"), ("a", "o2", ["go", "run"])])
+    >>> d = sde(g)
+    >>> [sorted(v) for v in d.vertices]
+    [['a'], ['o1', 'o2'], ['o2']]
+    >>> sorted(d.succ(frozenset({"a"}), "go")) == [frozenset({"o1", "o2"})]
+    True
+
+    Notes
+    -----
+    Breadth-first subset construction with the labels of each set sorted
+    once.  Time O(Σ_S Σ_{v∈S} deg(v)) over the constructed sets S — at most
+    exponential in |V|, linear when G is already state-determined.
+    """
+    _check_graph(G)
+    is_pg = isinstance(G, PGraph)
+    root = frozenset(G.initial)
+    seen = {root: None}
+    order = [root]
+    queue = deque([root])
+    edges = []
+    out = G._out
+    while queue:
+        S = queue.popleft()
+        if len(S) == 1:
+            for v in S:
+                rows = out[v]
+        else:
+            rows = {}
+            for v in S:
+                for x, ts in out[v].items():
+                    acc = rows.get(x)
+                    if acc is None:
+                        rows[x] = set(ts)
+                    else:
+                        acc.update(ts)
+        by: dict = {}
+        for x in sorted(rows):
+            T = frozenset(rows[x])
+            if T not in seen:
+                seen[T] = None
+                order.append(T)
+                queue.append(T)
+            xs = by.get(T)
+            if xs is None:
+                by[T] = [x]
+            else:
+                xs.append(x)
+        for T, xs in by.items():
+            edges.append(Edge(S, T, frozenset(xs)))
+    if is_pg:
+        types = {}
+        for S in order:
+            ts = {G.types[v] for v in S}
+            if len(ts) != 1:
+                raise InputError("a reached set mixes act and obs vertices", key="vertices",
+                                 value=sorted(map(str, S)))
+            types[S] = ts.pop()
+        return _new_pgraph(types, [root], edges, G.actions, G.observations)
+    return _new_filter(order, [root], edges, G.alphabet)
+
+
+# ----------------------------------------------------------------------------
+# union, product
+
+def union(*graphs):
+    """The disjoint union G_0 ⊎ G_1 ⊎ … (SPEC §1).
+
+    Parameters
+    ----------
+    *graphs : PGraph or Filter
+        At least one; all of one class.  P-graphs must share the type of
+        their initial vertices.
+
+    Returns
+    -------
+    PGraph or Filter
+        Vertices ``(i, v)`` for v a vertex of ``graphs[i]``; V0 the union of
+        the V0's; alphabets united; for p-graphs, groups of the same name are
+        united (lifted to ``(i, v)``).  L = ⋃ L(G_i).
+
+    Raises
+    ------
+    InputError
+        With no graphs, mixed classes, initial types that differ, or an event
+        that is an action in one operand and an observation in another.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
+    >>> h = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "run")])
+    >>> u = union(g, h)
+    >>> sorted(u.initial), sorted(u.actions)
+    ([(0, 'a'), (1, 'a')], ['go', 'run'])
+
+    Notes
+    -----
+    O(Σ |V_i| + |E_i|).
+    """
+    if not graphs:
+        raise InputError("union needs at least one graph", key="graphs", value=0)
+    for i, G in enumerate(graphs):
+        _check_graph(G, f"graphs[{i}]")
+    kinds = {type(G) for G in graphs}
+    if len(kinds) > 1:
+        raise InputError("union of p-graphs and filters", key="graphs",
+                         value=sorted(k.__name__ for k in kinds))
+    vertices = [(i, v) for i, G in enumerate(graphs) for v in G.vertices]
+    initial = [(i, v) for i, G in enumerate(graphs) for v in _ordered_initial(G)]
+    edges = [Edge((i, e.source), (i, e.target), e.labels)
+             for i, G in enumerate(graphs) for e in G.edges]
+    if isinstance(graphs[0], PGraph):
+        itypes = [G.initial_type for G in graphs]
+        if len(set(itypes)) > 1:
+            raise InputError("the operands of a union must have initial vertices of one type",
+                             key="initial", value=itypes)
+        types = {(i, v): t for i, G in enumerate(graphs) for v, t in G.types.items()}
+        acts = frozenset().union(*(G.actions for G in graphs))
+        obss = frozenset().union(*(G.observations for G in graphs))
+        groups: dict = {}
+        for i, G in enumerate(graphs):
+            for name, members in G.groups.items():
+                groups.setdefault(name, set()).update((i, v) for v in members)
+        return _new_pgraph(types, initial, edges, acts, obss, groups)
+    alpha = frozenset().union(*(G.alphabet for G in graphs))
+    return _new_filter(vertices, initial, edges, alpha)
+
+
+def product(G, H):
+    """The product G ⊗ H, reachable part only (SPEC §1).
+
+    Parameters
+    ----------
+    G, H : PGraph or Filter
+
+    Returns
+    -------
+    PGraph or Filter
+        Vertices are pairs ``(g, h)`` reachable from V0(G) × V0(H); an edge
+        (g, h) → (g', h') carries L ∩ L' for edges g → g' (L) and h → h'
+        (L'), kept only when non-empty.  L(G ⊗ H) = L(G) ∩ L(H).
+
+        - PGraph ⊗ PGraph → PGraph; alphabets are intersected.
+        - PGraph ⊗ Filter → PGraph with G's types and alphabets (and
+          Filter ⊗ PGraph likewise with H's).
+        - Filter ⊗ Filter → Filter over the intersected alphabet.
+
+        Groups are dropped.
+
+    Raises
+    ------
+    InputError
+        When G and H are p-graphs whose initial types differ.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
+    >>> h = PGraph.build({"b": ACT, "p": OBS}, ["b"], [("b", "p", ["go", "fly"])])
+    >>> p = product(g, h)
+    >>> p.vertices, [sorted(e.labels) for e in p.edges]
+    ((('a', 'b'), ('o', 'p')), [['go']])
+
+    Notes
+    -----
+    Breadth-first from V0(G) × V0(H); at each pair the smaller label row is
+    scanned and looked up in the other.  Time O(Σ over reachable pairs of
+    min(deg_G, deg_H) · branching), i.e. O(size of the reachable product).
+    For p-graphs with equal initial types every reachable pair has equal
+    types, since both sides alternate in step.
+    """
+    _check_graph(G, "G")
+    _check_graph(H, "H")
+    gp, hp = isinstance(G, PGraph), isinstance(H, PGraph)
+    if gp and hp and G.initial_type != H.initial_type:
+        raise InputError("the operands of a product must have initial vertices of one type",
+                         key="initial", value=[G.initial_type, H.initial_type])
+    roots = [(g, h) for g in _ordered_initial(G) for h in _ordered_initial(H)]
+    seen = dict.fromkeys(roots)
+    order = list(roots)
+    queue = deque(roots)
+    edges: list = []
+    Gout, Hout = G._out, H._out
+    while queue:
+        pair = queue.popleft()
+        g, h = pair
+        rg, rh = Gout[g], Hout[h]
+        if len(rg) <= len(rh):
+            small, other = rg, rh
+            swap = False
+        else:
+            small, other = rh, rg
+            swap = True
+        by: dict = {}
+        for x in sorted(small):
+            to = other.get(x)
+            if to is None:
+                continue
+            ts = small[x]
+            gs, hs = (to, ts) if swap else (ts, to)
+            for g2 in gs:
+                for h2 in hs:
+                    t = (g2, h2)
+                    if t not in seen:
+                        seen[t] = None
+                        order.append(t)
+                        queue.append(t)
+                    xs = by.get(t)
+                    if xs is None:
+                        by[t] = [x]
+                    else:
+                        xs.append(x)
+        for t, xs in by.items():
+            edges.append(Edge(pair, t, frozenset(xs)))
+    if gp or hp:
+        if gp:
+            types = {p: G.types[p[0]] for p in order}
+            acts, obss = G.actions, G.observations
+            if hp:
+                acts, obss = acts & H.actions, obss & H.observations
+        else:
+            types = {p: H.types[p[1]] for p in order}
+            acts, obss = H.actions, H.observations
+        return _new_pgraph(types, roots, edges, acts, obss)
+    return _new_filter(order, roots, edges, G.alphabet & H.alphabet)
+
+
+# ----------------------------------------------------------------------------
+# label maps
+
+def image(G, h: Mapping[str, str]) -> Filter:
+    """The image h⟨G⟩ of G under the label map h (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+    h : Mapping[str, str]
+        The label map; events it does not list map to themselves.
+
+    Returns
+    -------
+    Filter
+        Same vertices (and order) and initial vertices; every label x
+        replaced by ``h.get(x, x)``; the alphabet is the image of G's.
+        L(h⟨G⟩) = h(L(G)).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
+    >>> f = image(g, {"go": "act", "run": "act"})
+    >>> sorted(f.alphabet), [sorted(e.labels) for e in f.edges]
+    (['act', 'ok'], [['act'], ['ok']])
+
+    Notes
+    -----
+    O(|V| + Σ|L|) over the edges.
+    """
+    _check_graph(G)
+    get = h.get
+    edges = [Edge(e.source, e.target, frozenset(get(x, x) for x in e.labels)) for e in G.edges]
+    alpha = frozenset(get(x, x) for x in G.alphabet)
+    return _new_filter(G.vertices, G.initial, edges, alpha)
+
+
+def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
+    """The preimage h⁻¹⟨I⟩ of a filter under the label map h (SPEC §1).
+
+    Parameters
+    ----------
+    I : Filter (or PGraph, treated as a filter)
+    h : Mapping[str, str]
+        The label map; events it does not list map to themselves.
+    events : iterable of str
+        The domain of h (e.g. a world's actions and observations).
+
+    Returns
+    -------
+    Filter
+        Same vertices and initial vertices; every label x replaced by
+        { e ∈ events : h.get(e, e) == x }; edges whose preimage is empty are
+        dropped.  The alphabet is ``events``.  s ∈ L(h⁻¹⟨I⟩) iff s is a word
+        over ``events`` with h(s) ∈ L(I).
+
+    Examples
+    --------
+    >>> from synth.pgraph import Filter
+    >>> i = Filter.build(["q", "r"], ["q"], [("q", "r", "act"), ("r", "q", "zz")])
+    >>> p = preimage(i, {"go": "act", "run": "act"}, ["go", "run", "ok"])
+    >>> [(e.source, e.target, sorted(e.labels)) for e in p.edges]
+    [('q', 'r', ['go', 'run'])]
+
+    Notes
+    -----
+    Builds the inverse map once: O(|events| + |V| + Σ|L|·|h⁻¹|).
+    """
+    _check_graph(I, "I")
+    events = frozenset(events)
+    inv: dict = {}
+    for e in events:
+        inv.setdefault(h.get(e, e), set()).add(e)
+    edges = []
+    for e in I.edges:
+        pre = set()
+        for x in e.labels:
+            s = inv.get(x)
+            if s:
+                pre.update(s)
+        if pre:
+            edges.append(Edge(e.source, e.target, frozenset(pre)))
+    return _new_filter(I.vertices, I.initial, edges, events)
+
+
+# ----------------------------------------------------------------------------
+# inclusion, comparison
+
+def inclusion_witness(A, B) -> Word | None:
+    """A shortest word of L(A) \\ L(B), or None when L(A) ⊆ L(B) (SPEC §1).
+
+    Parameters
+    ----------
+    A, B : PGraph or Filter
+        Either may be nondeterministic.
+
+    Returns
+    -------
+    tuple of str or None
+        A shortest s ∈ L(A) with V^B_s = ∅, ties broken by sorted label
+        order; None if there is none.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
+    >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
+    >>> inclusion_witness(a, b)
+    ('go', 'ok')
+    >>> inclusion_witness(b, a) is None
+    True
+
+    Notes
+    -----
+    Breadth-first search on the fly over pairs (a, V^B_s) with a ∈ V^A_s,
+    never building SDE(B) in full; B's subset steps are memoised per
+    (set, label).  Time O(|V_A| · k · d) where k is the number of reached
+    sets of B that are visited (k ≤ |V_B| when B is state-determined).
+    """
+    _check_graph(A, "A")
+    _check_graph(B, "B")
+    b0 = frozenset(B.initial)
+    roots = [(a, b0) for a in _ordered_initial(A)]
+    parent: dict = dict.fromkeys(roots)
+    queue = deque(roots)
+    memo: dict = {}
+    Aout = A._out
+    Bout = B._out
+    sorted_labels: dict = {}
+    while queue:
+        state = queue.popleft()
+        a, S = state
+        row = Aout[a]
+        labs = sorted_labels.get(a)
+        if labs is None:
+            labs = sorted_labels[a] = sorted(row)
+        for x in labs:
+            key = (S, x)
+            T = memo.get(key)
+            if T is None:
+                if len(S) == 1:
+                    for v in S:
+                        T = frozenset(Bout[v].get(x, ()))
+                else:
+                    acc = set()
+                    for v in S:
+                        ts = Bout[v].get(x)
+                        if ts:
+                            acc.update(ts)
+                    T = frozenset(acc)
+                memo[key] = T
+            if not T:
+                return _word(parent, state) + (x,)
+            for a2 in row[x]:
+                t = (a2, T)
+                if t not in parent:
+                    parent[t] = (state, x)
+                    queue.append(t)
+    return None
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The result of :func:`compare` (SPEC §6 ``synth compare``).
+
+    ``relation`` is ``"equal"`` (L(A) = L(B)), ``"subset"`` (L(A) ⊂ L(B)),
+    ``"superset"`` (L(A) ⊃ L(B)) or ``"incomparable"``; ``a_not_b`` and
+    ``b_not_a`` are shortest witnesses of L(A) \\ L(B) and L(B) \\ L(A), or None.
+    """
+
+    relation: str
+    a_not_b: Word | None
+    b_not_a: Word | None
+
+
+def compare(A, B) -> Comparison:
+    """Compare the languages of A and B (SPEC §1, §6).
+
+    Parameters
+    ----------
+    A, B : PGraph or Filter
+
+    Returns
+    -------
+    Comparison
+        ``relation`` ∈ {"equal", "subset", "superset", "incomparable"} and
+        the two shortest witnesses (or None).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
+    >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
+    >>> compare(a, b)
+    Comparison(relation='subset', a_not_b=None, b_not_a=('run',))
+    >>> compare(a, a).relation
+    'equal'
+
+    Notes
+    -----
+    Two calls of :func:`inclusion_witness`.
+    """
+    ab = inclusion_witness(A, B)
+    ba = inclusion_witness(B, A)
+    if ab is None and ba is None:
+        rel = "equal"
+    elif ab is None:
+        rel = "subset"
+    elif ba is None:
+        rel = "superset"
+    else:
+        rel = "incomparable"
+    return Comparison(rel, ab, ba)
+
+
+# ----------------------------------------------------------------------------
+# trim, minimise
+
+def trim(G):
+    """The sub-graph of G reachable from V0 (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+
+    Returns
+    -------
+    PGraph or Filter
+        Same class; the reachable vertices in G's vertex order, the edges
+        leaving them, alphabets kept, groups restricted to the kept
+        vertices.  L(trim(G)) = L(G).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o": OBS, "z": ACT}, ["a"], [("a", "o", "go"), ("z", "o", "go")])
+    >>> trim(g).vertices
+    ('a', 'o')
+
+    Notes
+    -----
+    Breadth-first search, O(|V| + |E|).
+    """
+    _check_graph(G)
+    seen = set(G.initial)
+    queue = deque(seen)
+    out = G._out
+    while queue:
+        v = queue.popleft()
+        for ts in out[v].values():
+            for t in ts:
+                if t not in seen:
+                    seen.add(t)
+                    queue.append(t)
+    if len(seen) == len(G.vertices):
+        return G
+    vertices = [v for v in G.vertices if v in seen]
+    edges = [e for e in G.edges if e.source in seen]
+    if isinstance(G, PGraph):
+        types = {v: G.types[v] for v in vertices}
+        groups = {n: [v for v in m if v in seen] for n, m in G.groups.items()}
+        return _new_pgraph(types, G.initial, edges, G.actions, G.observations, groups)
+    return _new_filter(vertices, G.initial, edges, G.alphabet)
+
+
+def minimise(G):
+    """The smallest state-determined graph with the language of G (SPEC §1).
+
+    Parameters
+    ----------
+    G : PGraph or Filter
+        Normally state-determined; if not, SDE(G) is minimised.
+
+    Returns
+    -------
+    PGraph or Filter
+        Same class.  Vertices are representatives (the first member, in the
+        vertex order of trim(G) or SDE(G)) of the classes of equivalent
+        states; alphabets kept; groups dropped.  For a p-graph, states of
+        different types are never merged (a p-graph must stay well-typed),
+        and the result is the smallest state-determined p-graph with
+        language L(G).
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> g = PGraph.build({"a": ACT, "o1": OBS, "b": ACT, "o2": OBS}, ["a"],
+    ...                  [("a", "o1", "go"), ("o1", "b", "ok"), ("b", "o2", "go"),
+    ...                   ("o2", "a", "ok")])
+    >>> m = minimise(g)
+    >>> m.vertices, compare(m, g).relation
+    (('a', 'o1'), 'equal')
+
+    Notes
+    -----
+    Trim (or SDE), then Moore partition refinement for a partial DFA whose
+    states are all accepting (the language is prefix-closed; the missing
+    transitions go to an implicit rejecting sink).  The initial partition is
+    by type (p-graphs) or trivial (filters); a round splits every block by
+    the signature (block, ((x, block(succ(v, x))) for x in sorted labels)).
+    Each round costs O(|V| + |E|); at most |V| rounds, typically few.
+    """
+    _check_graph(G)
+    G = trim(G) if is_state_determined(G) else sde(G)
+    verts = G.vertices
+    index = {v: i for i, v in enumerate(verts)}
+    n = len(verts)
+    out = G._out
+    rows = []
+    for v in verts:
+        r = out[v]
+        rows.append([(x, index[r[x][0]]) for x in sorted(r)])
+    if isinstance(G, PGraph):
+        block = [0 if G.types[v] == ACT else 1 for v in verts]
+    else:
+        block = [0] * n
+    nblocks = len(set(block))
+    while True:
+        sigs: dict = {}
+        new = [0] * n
+        for i in range(n):
+            sig = (block[i], tuple((x, block[j]) for x, j in rows[i]))
+            b = sigs.get(sig)
+            if b is None:
+                b = sigs[sig] = len(sigs)
+            new[i] = b
+        block = new
+        if len(sigs) == nblocks:
+            break
+        nblocks = len(sigs)
+    rep: dict = {}
+    for i in range(n):
+        rep.setdefault(block[i], verts[i])
+    reps = list(rep.values())
+    edges = []
+    for i in range(n):
+        if verts[i] == rep[block[i]]:  # one representative per block
+            u = verts[i]
+            for x, j in rows[i]:
+                edges.append((u, rep[block[j]], x))
+    edges = _merged(edges)
+    initial = [rep[block[index[v]]] for v in G.initial]
+    if isinstance(G, PGraph):
+        types = {v: G.types[v] for v in reps}
+        return _new_pgraph(types, initial, edges, G.actions, G.observations)
+    return _new_filter(reps, initial, edges, G.alphabet)

@@ -1,0 +1,195 @@
+"""Does a plan (P, V_term) solve a planning problem (W, V_goal)?  (SPEC §2)
+
+The joint states are the pairs (p, w) reachable in P ⊗ W.  P solves
+(W, V_goal) iff it is *safe* (at an ``act`` p every action P may take is
+available at w; at a non-terminal ``obs`` p every observation W can emit at w
+is handled by P), every joint state with p ∈ V_term has w ∈ V_goal, and every
+maximal joint execution is finite and ends at V_term (no dead end outside
+V_term, no reachable cycle of joint states that avoids V_term).
+
+A joint state with p ∈ V_term *may stop there*: the plan is allowed to end,
+so observations P does not handle at a terminal vertex simply end the
+execution; those it does handle, and any actions it takes, continue it and
+are checked like any other.
+
+Functions
+---------
+solves, Solves
+
+>>> from synth.pgraph import ACT, OBS, PGraph
+>>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+>>> p = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"], [("p0", "p1", "go"), ("p1", "p2", "ok")])
+>>> solves(w, ["g"], p, ["p2"])
+Solves(ok=True, reason=None, witness=None, state=None, event=None)
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Iterable
+
+import networkx as nx
+
+from .errors import InputError
+from .ops import _ordered_initial, _word
+from .pgraph import ACT, PGraph, Vertex
+
+__all__ = ["solves", "Solves", "REASONS"]
+
+REASONS = ("unsafe-action", "unhandled-observation", "terminal-not-goal", "cycle", "dead-end",
+           "type-mismatch")
+
+
+@dataclass(frozen=True)
+class Solves:
+    """The verdict of :func:`solves`.
+
+    ``ok`` is True iff P solves (W, V_goal).  Otherwise ``reason`` is one of
+    :data:`REASONS`, ``witness`` a shortest joint execution reaching the
+    offending joint state ``state`` = (p, w); for ``"unsafe-action"`` and
+    ``"unhandled-observation"``, ``event`` is the offending action or
+    observation at that state (else None).
+    """
+
+    ok: bool
+    reason: str | None = None
+    witness: tuple | None = None
+    state: tuple | None = None
+    event: str | None = None
+
+
+def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
+           terminal: Iterable[Vertex]) -> Solves:
+    """Whether the plan (P, V_term) solves the problem (W, V_goal) (SPEC §2).
+
+    Parameters
+    ----------
+    world : PGraph
+        W (state-determined in a planning problem; not required here).
+    goal : iterable of vertices
+        V_goal ⊆ V(W).
+    plan : PGraph
+        P (may be nondeterministic).
+    terminal : iterable of vertices
+        V_term ⊆ V(P).
+
+    Returns
+    -------
+    Solves
+        ``ok=True`` or the first failure found, with ``reason``:
+
+        - ``"type-mismatch"``: an initial joint state pairs vertices of
+          different types (witness ``()``);
+        - ``"unsafe-action"``: at an ``act`` p, P may take an action that
+          is not available at w;
+        - ``"unhandled-observation"``: at a non-terminal ``obs`` p, W can
+          emit an observation P has no edge for;
+        - ``"terminal-not-goal"``: p ∈ V_term but w ∉ V_goal;
+        - ``"dead-end"``: p ∉ V_term and (p, w) has no successor;
+        - ``"cycle"``: (p, w) lies on a cycle of non-terminal joint states.
+
+        The first four are looked for in breadth-first order, in the order
+        listed at each state, so the witness is a shortest joint execution
+        to a violating state; a cycle is reported only when nothing else is
+        wrong, with a shortest witness to a state on such a cycle.
+
+    Raises
+    ------
+    InputError
+        If a goal vertex is not a world vertex or a terminal vertex not a
+        plan vertex.
+
+    Examples
+    --------
+    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "b": ACT}, ["s"],
+    ...                  [("s", "o", "go"), ("o", "g", "ok"), ("o", "b", "bump")])
+    >>> p = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"],
+    ...                  [("p0", "p1", "go"), ("p1", "p2", "ok")])
+    >>> solves(w, ["g"], p, ["p2"])
+    Solves(ok=False, reason='unhandled-observation', witness=('go',), state=('p1', 'o'), event='bump')
+
+    Notes
+    -----
+    One breadth-first search over P ⊗ W (labels at a joint state in sorted
+    order), then strongly connected components (networkx, iterative) of the
+    sub-graph on the non-terminal joint states.  Time and space
+    O(size of the reachable part of P ⊗ W).
+    """
+    goal = frozenset(goal)
+    terminal = frozenset(terminal)
+    for v in goal:
+        if v not in world.types:
+            raise InputError("goal vertex is not a world vertex", key="goal", value=v)
+    for v in terminal:
+        if v not in plan.types:
+            raise InputError("terminal vertex is not a plan vertex", key="terminal", value=v)
+    ptypes, wtypes = plan.types, world.types
+    pout, wout = plan._out, world._out
+    roots = [(p, w) for p in _ordered_initial(plan) for w in _ordered_initial(world)]
+    for r in roots:
+        if ptypes[r[0]] != wtypes[r[1]]:
+            return Solves(False, "type-mismatch", (), r)
+    parent: dict = dict.fromkeys(roots)
+    order = list(roots)
+    queue = deque(roots)
+    succ: dict = {}
+    while queue:
+        state = queue.popleft()
+        p, w = state
+        prow, wrow = pout[p], wout[w]
+        term = p in terminal
+        if ptypes[p] == ACT:
+            for x in sorted(prow):
+                if x not in wrow:
+                    return Solves(False, "unsafe-action", _word(parent, state), state, x)
+            labels = sorted(prow)
+        else:
+            labels = sorted(wrow)
+            if not term:
+                for x in labels:
+                    if x not in prow:
+                        return Solves(False, "unhandled-observation",
+                                      _word(parent, state), state, x)
+        if term:
+            if w not in goal:
+                return Solves(False, "terminal-not-goal", _word(parent, state), state)
+        nxt = []
+        for x in labels:
+            ps = prow.get(x)
+            ws = wrow.get(x)
+            if not ps or not ws:
+                continue
+            for p2 in ps:
+                for w2 in ws:
+                    t = (p2, w2)
+                    nxt.append(t)
+                    if t not in parent:
+                        parent[t] = (state, x)
+                        order.append(t)
+                        queue.append(t)
+        if not nxt and not term:
+            return Solves(False, "dead-end", _word(parent, state), state)
+        if not term:
+            succ[state] = nxt
+    # cycles avoiding V_term: SCCs of the non-terminal joint states
+    g = nx.DiGraph()
+    g.add_nodes_from(succ)
+    for s, ts in succ.items():
+        for t in ts:
+            if t in succ:
+                g.add_edge(s, t)
+    cyclic = set()
+    for comp in nx.strongly_connected_components(g):
+        if len(comp) > 1:
+            cyclic.update(comp)
+        else:
+            (s,) = comp
+            if g.has_edge(s, s):
+                cyclic.add(s)
+    if cyclic:
+        for state in order:
+            if state in cyclic:
+                return Solves(False, "cycle", _word(parent, state), state)
+    return Solves(True)
