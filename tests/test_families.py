@@ -245,11 +245,7 @@ def test_find_divulged_grid_3x3(seed, tmp_path):
 
 # --------------------------------------------------------- families, generate
 
-def test_families_random_is_lazy():
-    try:
-        from synth.generators import random_problem  # noqa: F401
-    except ImportError:
-        pytest.skip("synth.generators.random_problem is not there yet")
+def test_families_random_is_seeded():
     p = FAMILIES["random"](6, 3)
     assert pgraph_to_json(p.world) == pgraph_to_json(FAMILIES["random"](6, 3).world)
 

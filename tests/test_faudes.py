@@ -16,7 +16,7 @@ import pytest
 from hypothesis import given, settings
 
 with contextlib.redirect_stdout(io.StringIO()):  # it prints warnings about matplotlib/pillow
-    faudes = pytest.importorskip("faudes")
+    import faudes
 
 from synth.ops import compare, inclusion_witness, is_state_determined, product, sde  # noqa: E402
 from synth.pgraph import ACT  # noqa: E402

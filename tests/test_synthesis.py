@@ -40,13 +40,7 @@ from synth.verify import verify
 
 from .conftest import WHEELCHAIR
 
-try:
-    import synth.encodings.cpsat  # noqa: F401
-    HAVE_CPSAT = True
-except Exception:   # pragma: no cover - the encoding is optional while being written
-    HAVE_CPSAT = False
-
-needs_cpsat = pytest.mark.skipif(not HAVE_CPSAT, reason="synth.encodings.cpsat does not import")
+import synth.encodings.cpsat  # noqa: F401  (the cpsat encoding must import)
 
 OBSERVERS = ("perfect", "world", "filter")
 SCOPES = ("divulged", "executed")
@@ -314,7 +308,6 @@ def test_existence_matches_reached_sets(observer, scope, family, seeds):
 # --------------------------------------------------------- oracle 3: sat vs cpsat
 
 
-@needs_cpsat
 @pytest.mark.parametrize("scope", SCOPES)
 @pytest.mark.parametrize("observer", OBSERVERS)
 def test_sat_and_cpsat_agree(observer, scope):
@@ -346,7 +339,7 @@ def wheelchair(name: str) -> Problem:
     return load_problem(WHEELCHAIR / name)
 
 
-@pytest.mark.parametrize("encoding", ["sat", pytest.param("cpsat", marks=needs_cpsat)])
+@pytest.mark.parametrize("encoding", ["sat", "cpsat"])
 @pytest.mark.parametrize("name", ["problem.json", "problem-quiet-yard.json"])
 def test_wheelchair_found(name, encoding):
     problem = wheelchair(name)
@@ -357,7 +350,7 @@ def test_wheelchair_found(name, encoding):
         assert r.optimal
 
 
-@pytest.mark.parametrize("encoding", ["sat", pytest.param("cpsat", marks=needs_cpsat)])
+@pytest.mark.parametrize("encoding", ["sat", "cpsat"])
 @pytest.mark.parametrize("name,plausible,allow_equal", [
     ("problem.json", False, True),
     ("problem.json", True, False),
@@ -365,8 +358,6 @@ def test_wheelchair_found(name, encoding):
     ("problem-quiet-yard.json", True, True),
 ])
 def test_wheelchair_variants(name, plausible, allow_equal, encoding):
-    if encoding == "cpsat" and plausible and name == "problem-quiet-yard.json":
-        pytest.skip("about 12 s with CP-SAT; the sat run covers the variant")
     problem = wheelchair(name)
     r = find_divulged(problem, encoding=encoding, plausible=plausible, allow_equal=allow_equal)
     assert r.status in ("found", "none")
@@ -375,8 +366,6 @@ def test_wheelchair_variants(name, plausible, allow_equal, encoding):
 
 
 def test_wheelchair_sat_and_cpsat_same_size():
-    if not HAVE_CPSAT:
-        pytest.skip("synth.encodings.cpsat does not import")
     for name in ("problem.json", "problem-quiet-yard.json"):
         a = find_divulged(wheelchair(name))
         b = find_divulged(wheelchair(name), encoding="cpsat")
@@ -404,7 +393,7 @@ def _run_with_guard(fn, seconds=60):
     return out["result"]
 
 
-@pytest.mark.parametrize("encoding", ["sat", pytest.param("cpsat", marks=needs_cpsat)])
+@pytest.mark.parametrize("encoding", ["sat", "cpsat"])
 @pytest.mark.parametrize("name", ["problem.json", "problem-quiet-yard.json"])
 def test_tiny_timeout_is_unknown(name, encoding):
     problem = wheelchair(name)

@@ -159,6 +159,7 @@ class CpSatEncoding:
         self._solver = None
         self._status = None
         self._world = None
+        self._layers: dict = {}         # stream prefix -> {(w, d): literal}
         self.vertex_slots()
         self.successors()
         self.typing()
@@ -420,38 +421,64 @@ class CpSatEncoding:
         """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
 
         q(i, w, d) ⇔ some s with h(s) = x[:i] reaches (w, d); E_x(w) = ∨_d q(|x|, w, d);
-        active = ∨_w E_x(w); sel_i ∧ active → Φ_i(E_x).
+        active = ∨_w E_x(w); sel_i ∧ active → Φ_i(E_x).  Layers are shared between
+        streams with a common prefix (the unrolling of a prefix does not depend on
+        what follows it).
         """
         stream = tuple(stream)
         if stream in self.streams:
             return
         self.streams.append(stream)
         k = len(self.streams) - 1
-        inst, g = self.inst, self.g
-        W, prob = inst.world, inst.problem
-        layer = {(inst.w0, 0): True}
-        for x in stream:
-            incoming: dict = {}
-            for (w, d), q in layer.items():
-                for ename in sorted(W.labels_at(w)):
-                    if prob.h(ename) != x:
-                        continue
-                    e = inst.event_index(ename)
-                    w2 = W.succ(w, ename)[0]
-                    for d2 in range(self.N):
-                        incoming.setdefault((w2, d2), []).append(g.and_([q, self.b[d, e, d2]]))
-            layer = {}
-            for key, gs in incoming.items():
-                q2 = g.or_(gs)
-                if q2 is not False:
-                    layer[key] = q2
-            if not layer:
-                break
+        layer = self.stream_layer(stream)
+        g = self.g
         per_w: dict = {}
         for (w, d), q in layer.items():
             per_w.setdefault(w, []).append(q)
-        est = {w: g.or_(qs) for w, qs in per_w.items()}
+        est = {w: g.or_(qs) for w, qs in sorted(per_w.items(), key=lambda kv: str(kv[0]))}
         self.stipulation_constraints(est, g.or_(list(est.values())), ("stream", k))
+
+    def stream_layer(self, prefix: tuple) -> dict:
+        """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
+        layers = self._layers
+        if prefix in layers:
+            return layers[prefix]
+        if not prefix:
+            layers[prefix] = {(self.inst.w0, 0): True}
+            return layers[prefix]
+        before = self.stream_layer(prefix[:-1])
+        inst, m, x = self.inst, self.model, prefix[-1]
+        W, prob = inst.world, inst.problem
+        incoming: dict = {}
+        for (w, d), q in before.items():
+            for ename in sorted(W.labels_at(w)):
+                if prob.h(ename) != x:
+                    continue
+                e = inst.event_index(ename)
+                w2 = W.succ(w, ename)[0]
+                for d2 in range(self.N):
+                    incoming.setdefault((w2, d2), []).append((q, self.b[d, e, d2]))
+        layer = {}
+        for key, pairs in incoming.items():
+            # q2 ⇔ ∨ (q ∧ b): the clauses q ∧ b → q2, and q2 → ∨ p with p → q ∧ b
+            if len(pairs) == 1 and pairs[0][0] is True:
+                layer[key] = pairs[0][1]
+                continue
+            q2 = m.new_bool_var("")
+            support = []
+            for q, b in pairs:
+                if q is True:
+                    m.add_implication(b, q2)
+                    support.append(b)
+                    continue
+                m.add_bool_or([~q, ~b, q2])
+                p = m.new_bool_var("")
+                m.add_bool_and([q, b]).only_enforce_if(p)
+                support.append(p)
+            m.add_bool_or(support).only_enforce_if(q2)
+            layer[key] = q2
+        layers[prefix] = layer
+        return layer
 
     # -- solving ---------------------------------------------------------------
     def _fixed_size(self, n: int | None) -> cp_model.CpModel:
@@ -488,7 +515,6 @@ class CpSatEncoding:
         status = solver.solve(model)
         model.clear_assumptions()
         self._solver, self._status = solver, status
-        self._assumed = assumptions
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return True
         if status == cp_model.INFEASIBLE:
