@@ -9,6 +9,7 @@ usage is always 2 with a one-paragraph message on stderr and no traceback.
 """
 
 import json
+import re
 import sys
 from contextlib import contextmanager
 from enum import Enum
@@ -16,6 +17,7 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator, List, Optional
 
 import typer
+from typer.core import TyperCommand
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
@@ -607,6 +609,195 @@ def render(
                         "vertices": len(G.vertices), "edges": len(G.edges)})
         else:
             _say(f"drew {output}: {_summary(G)}")
+    raise typer.Exit(EXIT_OK)
+
+
+# --------------------------------------------------------------------------- bench, generate
+
+_INTS = re.compile(r"^\d+(-\d+)?(,\d+(-\d+)?)*,?$")
+
+
+class _ListOptions(TyperCommand):
+    """Lets ``--sizes 2 3 4`` stand for ``--sizes 2,3,4`` (and likewise for the other
+    list options of the command): the values after such an option, up to the next
+    option, are joined with commas before click parses them."""
+
+    numeric = ("--sizes", "--size", "--seeds", "--seed")
+    words = ("--family", "--encodings", "--solvers")
+
+    def parse_args(self, ctx, args):
+        joined, i = [], 0
+        while i < len(args):
+            a = args[i]
+            joined.append(a)
+            i += 1
+            if a == "--":
+                joined += args[i:]
+                break
+            if a in self.numeric or (a in self.words and not self.params_positional()):
+                test = _INTS.match if a in self.numeric else (lambda t: not t.startswith("-"))
+                values = []
+                while i < len(args) and test(args[i]):
+                    values.append(args[i])
+                    i += 1
+                if values:
+                    joined.append(",".join(values))
+        return super().parse_args(ctx, joined)
+
+    def params_positional(self) -> bool:
+        return any(getattr(p, "param_type_name", "") == "argument" for p in self.params)
+
+
+def _split(values: Optional[List[str]]) -> List[str]:
+    """Repeated and comma-separated option values as one flat list."""
+    items: List[str] = []
+    for v in values or []:
+        items += [x.strip() for x in str(v).split(",") if x.strip()]
+    return items
+
+
+def _ints(values: Optional[List[str]], option: str, least: int) -> List[int]:
+    """``2 3``, ``2,3`` and ranges ``2-4`` as a list of integers ≥ ``least``."""
+    out_: List[int] = []
+    for item in _split(values):
+        lo, sep, hi = item.partition("-")
+        try:
+            a, b = int(lo), int(hi) if sep else int(lo)
+        except ValueError:
+            raise InputError("must be integers (a list such as '2 3 4' or '2,3' or a range "
+                             "'2-4')", key=option, value=item) from None
+        if b < a:
+            raise InputError("a range must not decrease", key=option, value=item)
+        for x in range(a, b + 1):
+            if x < least:
+                raise InputError(f"must be at least {least}", key=option, value=x)
+            out_.append(x)
+    return out_
+
+
+@app.command(cls=_ListOptions)
+def bench(
+    family: Optional[List[str]] = typer.Option(
+        None, "--family", metavar="F", help="Problem family (homes, grids, random); repeat it "
+                                            "or give several.  Default: all."),
+    sizes: Optional[List[str]] = typer.Option(
+        None, "--sizes", metavar="N...", help="Sizes, e.g. '--sizes 2 3 4', '2,3' or '2-4'.  "
+                                              "Default per family: homes/grids 2-4, random 4,6,8."),
+    seeds: Optional[List[str]] = typer.Option(None, "--seeds", metavar="S...",
+                                              help="Generator seeds (default 0)."),
+    encodings: Optional[List[str]] = typer.Option(
+        None, "--encodings", metavar="E,...", help="Comma-separated: sat, cpsat, ilp, baseline "
+                                                   "(default: all four)."),
+    solvers: Optional[List[str]] = typer.Option(
+        None, "--solvers", metavar="NAME,...", help="python-sat solvers for the sat encoding, "
+                                                    "one run each (default cadical195)."),
+    timeout: Optional[float] = typer.Option(
+        None, "--timeout", metavar="S", parser=lambda s: _number(s, "--timeout", float, 0.001),
+        help="Seconds per run (default 60); a run is killed a grace period later."),
+    repeat: Optional[int] = typer.Option(None, "--repeat", metavar="R",
+                                         parser=lambda s: _number(s, "--repeat", int, 1),
+                                         help="Repetitions of every run (default 1)."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", metavar="N",
+                                       parser=lambda s: _number(s, "--jobs", int, 1),
+                                       help="Runs at once, each in its own process (default 1)."),
+    out_dir: str = typer.Option("bench-out", "--out", "-o", metavar="DIR",
+                                help="Directory for results.csv, results.md and "
+                                     "time-<family>.png."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                            help="Run on this Dask scheduler (tcp://host:port) "
+                                                 "instead of locally."),
+    quick: bool = typer.Option(False, "--quick",
+                               help="A small preset (homes 2-3, grids 2-3, random 4-6; all "
+                                    "encodings; 10 s; 2 jobs); options given override it."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Benchmark find-divulged: every instance × encoding × solver × repetition in its own
+    process, under a time limit.
+
+    Writes DIR/results.csv (one row per run: status, n, wall and CPU seconds, peak
+    memory, variables, constraints, ...), DIR/results.md (a table, one row per instance,
+    one column per encoding) and DIR/time-<family>.png.  A progress bar goes to stderr.
+    Exit 0 when the sweep ran, even if some runs timed out or failed (see the status
+    column); 2 on bad input.
+    """
+    with _guard():
+        from . import bench as bench_mod
+        preset = bench_mod.QUICK if quick else {}
+        fams = _split(family) or list(preset.get("families", ("homes", "grids", "random")))
+        size_list = _ints(sizes, "--sizes", 1)
+        size_arg = size_list or dict(preset.get("sizes", bench_mod.DEFAULT_SIZES))
+        encs = _split(encodings) or list(preset.get("encodings", bench_mod.BENCH_ENCODINGS))
+        rows = bench_mod.run_sweep(
+            fams, size_arg, encs, solvers=_split(solvers) or None,
+            timeout=timeout if timeout is not None else preset.get("timeout", 60.0),
+            repeat=repeat or 1, jobs=jobs or preset.get("jobs", 1), out_dir=out_dir,
+            scheduler=scheduler, seeds=_ints(seeds, "--seeds", 0) or [0],
+            progress=True)
+        files = [str(Path(out_dir) / "results.csv"), str(Path(out_dir) / "results.md")]
+        files += sorted(str(p) for p in Path(out_dir).glob("time-*.png")
+                        if p.stem[len("time-"):] in set(fams))
+        if json_out:
+            _emit_json({"out": out_dir, "files": files, "runs": rows})
+        else:
+            _bench_human(rows, files)
+    raise typer.Exit(EXIT_OK)
+
+
+def _bench_human(rows, files: List[str]) -> None:
+    t = _titled(f"Benchmark ({len(rows)} runs)")
+    for c in ("instance", "encoding", "status", "n", "seconds", "CPU s", "MiB"):
+        t.add_column(c, justify="right" if c in ("n", "seconds", "CPU s", "MiB") else "left")
+    for r in rows:
+        enc = r["encoding"] + (f" ({r['solver']})" if r["solver"] else "")
+        status = "killed" if r.get("killed") else str(r["status"])
+        fmt = lambda v, f: "" if v is None else f.format(v)   # noqa: E731
+        t.add_row(_t(r["instance"]), _t(enc), _t(status[:60]), _t(fmt(r["states"], "{}")),
+                  _t(fmt(r["wall_seconds"], "{:.2f}")), _t(fmt(r["cpu_seconds"], "{:.2f}")),
+                  _t(fmt(None if r["max_rss_kib"] is None else r["max_rss_kib"] / 1024,
+                         "{:.0f}")))
+    out.print(t)
+    errors = sum(str(r["status"]).startswith("error") for r in rows)
+    if errors:
+        _say(f"{errors} run(s) failed; see the status and message columns of results.csv",
+             "yellow")
+    for f in files:
+        _say(f"wrote {f}")
+
+
+@app.command(cls=_ListOptions)
+def generate(
+    family: str = typer.Argument(..., metavar="FAMILY", help="homes, grids or random."),
+    size: List[str] = typer.Option(..., "--size", metavar="N",
+                                   help="A size; repeat it (or give several) for more."),
+    seed: Optional[List[str]] = typer.Option(None, "--seed", metavar="S",
+                                             help="A generator seed (default 0); repeatable."),
+    output: str = typer.Option(..., "-o", "--output", metavar="DIR",
+                               help="Write DIR/FAMILY-SIZE-SEED/{problem,world,plan}.json."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Write problems of a family as problem files (SPEC §5), one directory per (size, seed).
+
+    Exit 0; 2 on an unknown family or a size the family does not have.
+    """
+    with _guard():
+        from . import families
+        if family not in families.FAMILIES:
+            raise InputError(f"unknown family; choose from {', '.join(sorted(families.FAMILIES))}",
+                             key="FAMILY", value=family)
+        sizes_ = _ints(size, "--size", 1)
+        seeds_ = _ints(seed, "--seed", 0) or [0]
+        try:
+            paths = families.generate(family, sizes_, seeds_, output)
+        except ValueError as e:
+            raise InputError(f"cannot generate this {family} problem: {e}", key="--size") from None
+        except OSError as e:
+            raise InputError(f"cannot write the problems: {e.strerror or e}",
+                             file=output) from None
+        if json_out:
+            _emit_json({"family": family, "problems": [str(p) for p in paths]})
+        else:
+            for p in paths:
+                _say(f"wrote {p}")
     raise typer.Exit(EXIT_OK)
 
 

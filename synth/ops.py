@@ -37,10 +37,10 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Hashable, Iterable, Mapping
+from typing import Iterable, Mapping
 
 from .errors import InputError
-from .pgraph import ACT, OBS, Edge, Filter, PGraph, Vertex
+from .pgraph import ACT, Edge, Filter, PGraph
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
            "sde", "union", "product", "image", "preimage", "inclusion_witness", "compare",

@@ -25,11 +25,11 @@ The search:
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 from .errors import InputError, VerificationError
-from .io import pgraph_to_json, vertex_names
+from .io import pgraph_to_json
 from .ops import minimise
 from .pgraph import ACT, OBS, PGraph
 from .problem import PERFECT, Problem

@@ -12,7 +12,6 @@ from __future__ import annotations
 import contextlib
 import io
 
-import pytest
 from hypothesis import given, settings
 
 with contextlib.redirect_stdout(io.StringIO()):  # it prints warnings about matplotlib/pillow

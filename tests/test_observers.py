@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.formula import parse
-from synth.io import load_pgraph, load_problem
+from synth.io import load_problem
 from synth.observers import check, divulged_from_spec, executions_behind, observer_states
 from synth.ops import image, product, reached
 from synth.pgraph import ACT, OBS, Filter, PGraph

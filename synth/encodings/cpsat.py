@@ -31,12 +31,11 @@ References
 from __future__ import annotations
 
 import time
-from collections import deque
 
 from ortools.sat.python import cp_model
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph
+from .instance import Instance, StateGraph, reached_pairs
 
 __all__ = ["CpSatEncoding"]
 
@@ -330,7 +329,7 @@ class CpSatEncoding:
             self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
                                        exact=True)
         elif self.plausible:
-            self._world = _world_graph(inst)
+            self._world = inst.world_graph
             self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
                                        exact=False)
 
@@ -556,7 +555,7 @@ class CpSatEncoding:
     def cut_unfounded(self, D: dict) -> int:
         """0: reachability is exact by construction (checked here against D)."""
         for tag, g in self.exact:
-            real = _real_reach(g, D)
+            real = reached_pairs(g, D["delta"])
             if self._claimed[tag] != real:   # pragma: no cover - would be a bug
                 raise RuntimeError(f"cpsat: reachability {tag} is not exact: "
                                    f"{sorted(self._claimed[tag] ^ real)[:5]}")
@@ -570,35 +569,3 @@ class CpSatEncoding:
     def close(self) -> None:
         self._solver = None
 
-
-def _world_graph(inst: Instance) -> StateGraph:
-    """W as a StateGraph (its reachable part, breadth first)."""
-    W = inst.world
-    index = {inst.w0: 0}
-    states, edges = [inst.w0], []
-    queue = deque([inst.w0])
-    while queue:
-        w = queue.popleft()
-        for ename in sorted(W.labels_at(w)):
-            w2 = W.succ(w, ename)[0]
-            if w2 not in index:
-                index[w2] = len(states)
-                states.append(w2)
-                queue.append(w2)
-            edges.append((index[w], inst.event_index(ename), index[w2]))
-    return StateGraph(tuple(states), 0, tuple(edges))
-
-
-def _real_reach(g: StateGraph, D: dict) -> set:
-    delta = D["delta"]
-    seen = {(g.initial, 0)}
-    queue = deque(seen)
-    while queue:
-        s, d = queue.popleft()
-        for k in g.outgoing[s]:
-            _, e, t = g.edges[k]
-            d2 = delta.get((d, e))
-            if d2 is not None and (t, d2) not in seen:
-                seen.add((t, d2))
-                queue.append((t, d2))
-    return seen

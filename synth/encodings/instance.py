@@ -26,7 +26,7 @@ from ..closure import closure
 from ..pgraph import ACT, Filter, PGraph
 from ..problem import EXECUTED, PERFECT, WORLD, Problem
 
-__all__ = ["StateGraph", "Instance", "build_instance"]
+__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs"]
 
 
 @dataclass(frozen=True)
@@ -117,8 +117,30 @@ class Instance:
         return self._event_index[e]
 
     @cached_property
+    def world_graph(self) -> StateGraph:
+        """W itself (its reachable part) as a StateGraph, breadth first."""
+        W = self.world
+        return _explore(self.w0, lambda w: ((self.event_index(e), W.succ(w, e)[0])
+                                            for e in sorted(W.labels_at(w))))[0]
+
+    @cached_property
     def _event_index(self) -> dict:
         return {e: i for i, e in enumerate(self.events)}
+
+
+def reached_pairs(g: StateGraph, delta) -> set:
+    """The pairs (state, D vertex) reached in g ⊗ D; ``delta[(d, e)]`` is D's successor."""
+    seen = {(g.initial, 0)}
+    queue = deque(seen)
+    while queue:
+        s, d = queue.popleft()
+        for k in g.outgoing[s]:
+            _, e, t = g.edges[k]
+            d2 = delta.get((d, e))
+            if d2 is not None and (t, d2) not in seen:
+                seen.add((t, d2))
+                queue.append((t, d2))
+    return seen
 
 
 def _world_succ(W: PGraph, w, e):

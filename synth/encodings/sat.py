@@ -36,7 +36,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph
+from .instance import Instance, StateGraph, reached_pairs
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -373,7 +373,7 @@ class SatEncoding:
         if inst.model is not None:
             self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act", exact=True)
         elif self.plausible:
-            self._world_graph = _world_graph(inst)
+            self._world_graph = inst.world_graph
             self.reachability("x", self._world_graph, lambda w: W.types[w] == "act", exact=False)
 
     def plausibility(self):
@@ -510,7 +510,7 @@ class SatEncoding:
         for tag, g in self.exact:
             claimed = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
                        if self.r(tag, s, d) in self._val}
-            real = _real_reach(g, D)
+            real = reached_pairs(g, D["delta"])
             unfounded = claimed - real
             if not unfounded:
                 continue
@@ -533,39 +533,6 @@ class SatEncoding:
     def close(self):
         self.cnf.solver.delete()
 
-
-def _world_graph(inst: Instance) -> StateGraph:
-    W = inst.world
-    index = {inst.w0: 0}
-    states = [inst.w0]
-    edges = []
-    queue = deque([inst.w0])
-    while queue:
-        w = queue.popleft()
-        for ename in sorted(W.labels_at(w)):
-            w2 = W.succ(w, ename)[0]
-            if w2 not in index:
-                index[w2] = len(states)
-                states.append(w2)
-                queue.append(w2)
-            edges.append((index[w], inst.event_index(ename), index[w2]))
-    return StateGraph(tuple(states), 0, tuple(edges))
-
-
-def _real_reach(g: StateGraph, D: dict) -> set:
-    delta = D["delta"]
-    start = (g.initial, 0)
-    seen = {start}
-    queue = deque([start])
-    while queue:
-        s, d = queue.popleft()
-        for k in g.outgoing[s]:
-            _, e, t = g.edges[k]
-            d2 = delta.get((d, e))
-            if d2 is not None and (t, d2) not in seen:
-                seen.add((t, d2))
-                queue.append((t, d2))
-    return seen
 
 
 class SatReachedSets:
