@@ -17,10 +17,10 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator, List, Optional
 
 import typer
-from typer.core import TyperCommand
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
+from typer.core import TyperCommand
 
 from .errors import InputError, SynthError, VerificationError
 from .pgraph import Filter, PGraph
@@ -711,14 +711,14 @@ def bench(
                                     "encodings; 10 s; 2 jobs); options given override it."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Benchmark find-divulged: every instance × encoding × solver × repetition in its own
-    process, under a time limit.
+    """Benchmark find-divulged: each instance × encoding × solver × repetition
+    in its own process, under a time limit.
 
-    Writes DIR/results.csv (one row per run: status, n, wall and CPU seconds, peak
-    memory, variables, constraints, ...), DIR/results.md (a table, one row per instance,
-    one column per encoding) and DIR/time-<family>.png.  A progress bar goes to stderr.
-    Exit 0 when the sweep ran, even if some runs timed out or failed (see the status
-    column); 2 on bad input.
+    Writes DIR/results.csv (one row per run: status, n, wall and CPU seconds,
+    peak memory, variables, constraints, ...), DIR/results.md (one row per
+    instance, one column per encoding) and DIR/time-<family>.png; a progress
+    bar goes to stderr.  Exit 0 when the sweep ran, even if some runs timed
+    out or failed (see the status column).
     """
     with _guard():
         from . import bench as bench_mod
@@ -747,10 +747,13 @@ def _bench_human(rows, files: List[str]) -> None:
     t = _titled(f"Benchmark ({len(rows)} runs)")
     for c in ("instance", "encoding", "status", "n", "seconds", "CPU s", "MiB"):
         t.add_column(c, justify="right" if c in ("n", "seconds", "CPU s", "MiB") else "left")
+
+    def fmt(v, f: str) -> str:
+        return "" if v is None else f.format(v)
+
     for r in rows:
         enc = r["encoding"] + (f" ({r['solver']})" if r["solver"] else "")
         status = "killed" if r.get("killed") else str(r["status"])
-        fmt = lambda v, f: "" if v is None else f.format(v)   # noqa: E731
         t.add_row(_t(r["instance"]), _t(enc), _t(status[:60]), _t(fmt(r["states"], "{}")),
                   _t(fmt(r["wall_seconds"], "{:.2f}")), _t(fmt(r["cpu_seconds"], "{:.2f}")),
                   _t(fmt(None if r["max_rss_kib"] is None else r["max_rss_kib"] / 1024,

@@ -473,15 +473,26 @@ def _grids(size: int, seed: int) -> Problem:
 
 
 def _random(size: int, seed: int) -> Problem:
-    from .generators import random_problem   # lazily: an optional, separately written module
+    from .generators import random_problem
+    from .encodings.instance import build_instance
+    from .observers import check
 
-    return random_problem(seed, world_vertices=size)
+    # The first of the seeds 1000·seed, 1000·seed + 1, … whose problem is not
+    # trivial: P leaves part of W out, and D = W (hence the universal two-vertex
+    # D, with the same L(D) ∩ L(W)) violates the stipulations.
+    for k in range(1000):
+        p = random_problem(1000 * seed + k, world_vertices=size, actions=("a", "b", "c"),
+                           disclosure="merge", stipulations=2)
+        if build_instance(p).escapes and not check(p, p.world, witnesses=False).ok:
+            return p
+    raise ValueError(f"no non-trivial random problem of size {size} near seed {seed}")
 
 
 _homes.__doc__ = "``home_problem(size, size, seed=seed)``: size bedrooms and size kitchens."
 _grids.__doc__ = "``grid_problem(size, size, seed=seed)``: a size × size grid."
-_random.__doc__ = ("``synth.generators.random_problem(seed, world_vertices=size)``: "
-                   "about size world vertices.")
+_random.__doc__ = ("``synth.generators.random_problem(s, world_vertices=size, actions=3, "
+                   "merged disclosure, 2 stipulations)`` for the first s ≥ 1000·seed whose "
+                   "problem is not trivial (P leaves part of W out, D = W fails).")
 
 FAMILIES: dict[str, Callable[[int, int], Problem]] = {
     "homes": _homes,
@@ -495,7 +506,9 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
 - ``"grids"``: :func:`grid_problem` on a ``size`` × ``size`` grid (2 guarded
   cells, no internal walls).
 - ``"random"``: :func:`synth.generators.random_problem` with
-  ``world_vertices=size`` (imported when called).
+  ``world_vertices=size``, three actions, merged disclosure and two
+  stipulations, at the first seed (from ``1000·seed`` on) whose problem is
+  not trivial: P leaves part of W out and D = W violates the stipulations.
 """
 
 

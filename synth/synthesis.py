@@ -9,7 +9,8 @@ possible.
 The search:
 
 1. With an explicit or ``world`` observer, existence at any size is decided
-   first by the reached-set encoding (:class:`~synth.encodings.sat.SatReachedSets`):
+   first by the encoding's reached-set model (``SatReachedSets``,
+   ``CpSatReachedSets`` or ``IlpReachedSets``):
    unsat is ``none`` within ``"any"``; sat gives a D whose minimised size
    bounds n.
 2. Bounded D is searched for n = 1, 2, … on one solver (assumptions on the
@@ -173,6 +174,7 @@ def _explain(sat_with, enc, count: int, deadline) -> list:
 def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: str = "sat",
                   solver: str | None = None, timeout: float | None = None,
                   plausible: bool = False, allow_equal: bool = False,
+                  explain: bool = True,
                   progress: Callable[[str], None] | None = None) -> Result:
     """Find a divulged plan D for ``problem`` (SPEC §4).
 
@@ -183,13 +185,16 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         Search D with at most this many vertices.  Without it, the bound is
         the size of the reached-set solution (explicit or ``world``
         observer) or |V(W)| (``perfect``), stated in ``within``.
-    encoding : {"sat", "cpsat"}
+    encoding : {"sat", "cpsat", "ilp"}
     solver : str, optional
         A python-sat solver name for ``sat`` (default ``cadical195``).
     timeout : float, optional
         Seconds; past it the answer is ``unknown`` with the best bounds known.
     plausible, allow_equal : bool
         SPEC §4 conditions 4 and 2.
+    explain : bool
+        For ``none``, compute the explanation (a smallest unsatisfiable set
+        of stipulations); benchmarks switch it off to time the decision alone.
     progress : callable, optional
         Called with one line of text per step.
 
@@ -238,9 +243,16 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
 
     upper = None
     if inst.model is not None:
-        from .encodings.sat import SatReachedSets
-        rs = SatReachedSets(inst, solver=solver_name or DEFAULT_SOLVER, plausible=plausible,
-                            allow_equal=allow_equal)
+        if encoding == "sat":
+            from .encodings.sat import SatReachedSets
+            rs = SatReachedSets(inst, solver=solver_name or DEFAULT_SOLVER, plausible=plausible,
+                                allow_equal=allow_equal)
+        else:
+            if encoding == "cpsat":
+                from .encodings.cpsat import CpSatReachedSets as RS
+            else:
+                from .encodings.ilp import IlpReachedSets as RS
+            rs = RS(inst, plausible=plausible, allow_equal=allow_equal)
         v, c = rs.size
         t = time.monotonic()
         r = rs.solve(deadline)
@@ -252,12 +264,12 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
             return unknown(1)
         if r is False:
             keys = _explain(lambda idx, dl: rs.solve(dl, [k for k in rs.selectors if k[0] in idx]),
-                            rs, len(problem.stipulations), deadline)
+                            rs, len(problem.stipulations), deadline) if explain else []
             rs.close()
             return result("none", optimal=False, divulged=None, within="any", verified=False,
                           explanation=tuple(_describe(inst, k) for k in keys),
                           message="no D of any size satisfies the stipulations"
-                          + ("" if keys else NO_STIPULATION))
+                          + ("" if keys or not explain else NO_STIPULATION))
         D_R = trim_to_world(W, rs.realise())
         rs.close()
         check_R = verify(problem, D_R, plausible=plausible, allow_equal=allow_equal)
@@ -314,12 +326,13 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     if upper is not None and cap == upper:
         enc.close()
         raise VerificationError(f"no D found with {upper} vertices although one exists")
-    keys = _explain(search.run_with, enc, len(problem.stipulations), deadline)
+    keys = _explain(search.run_with, enc, len(problem.stipulations), deadline) if explain else []
     enc.close()
     return result("none", optimal=False, divulged=None, within=within, verified=False,
                   impossible_below=cap + 1,
                   explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
-                  message=f"no D with at most {cap} vertices" + ("" if keys else NO_STIPULATION))
+                  message=f"no D with at most {cap} vertices"
+                  + ("" if keys or not explain else NO_STIPULATION))
 
 
 class _Cegar:

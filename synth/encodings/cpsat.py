@@ -17,6 +17,10 @@ two can check each other:
   integer rank (``rank`` IntVars with enforcement literals), so no loop cuts
   are ever needed (:meth:`CpSatEncoding.cut_unfounded` returns 0).
 
+:class:`CpSatReachedSets` is the any-size step (SPEC §4's facts) in CP-SAT:
+a reached set R of M = W ⊗ h⁻¹⟨SDE(I)⟩ with integer ranks, independent of
+``sat.SatReachedSets`` (which uses lazy loop formulas).
+
 CP-SAT is stateless: the model is kept, and each ``solve`` runs a fresh
 :class:`CpSolver` on it with the size and selector literals as assumptions,
 one worker and seed 0 (repeatable runs, minimised cores).
@@ -35,9 +39,9 @@ import time
 from ortools.sat.python import cp_model
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs
+from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
 
-__all__ = ["CpSatEncoding"]
+__all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
 #: A fixed seed: runs repeat exactly.
 SEED = 0
@@ -569,3 +573,142 @@ class CpSatEncoding:
     def close(self) -> None:
         self._solver = None
 
+
+class CpSatReachedSets:
+    """Existence at any size (explicit or ``world`` observer) as a CP-SAT model.
+
+    r[m] for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R holds
+    M's start and the states L(P) ∩ L(W) reaches; every other m ∈ R has a
+    support edge (s → m) with s ∈ R and rank[s] < rank[m] (integer ranks
+    under enforcement literals: R is exactly reachable through R, no cuts);
+    R meets the escapes (strictness) unless ``allow_equal``, stays green if
+    ``plausible``, and sel ∧ active_B → Φ(E_B) with E_B(w) = r[(w, B)] for
+    every observer state B ≠ ∅ (only the checked ones, scope ``executed``).
+    See ``encodings/cpsat.md``, *Existence at any size*.  Same interface as
+    :class:`synth.encodings.sat.SatReachedSets`.
+    """
+
+    name = "cpsat"
+
+    # the stipulation helpers of the bounded encoding (they use inst, g, model, selectors)
+    formula = CpSatEncoding.formula
+    stipulation_constraints = CpSatEncoding.stipulation_constraints
+
+    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
+        assert inst.model is not None
+        self.inst = inst
+        self.model = m = cp_model.CpModel()
+        self.g = _Lits(m)
+        self.selectors: dict = {}
+        self._solver = None
+        self._status = None
+        self.R = None
+        g = self.graph = inst.model
+        size = len(g.states)
+        r = self.r = [m.new_bool_var(f"r{s}") for s in range(size)]
+        m.add(r[g.initial] == 1)
+        for s in inst.model_plan:
+            m.add(r[s] == 1)
+        # foundedness: r[t] → some support (s → t) with r[s] and rank[s] < rank[t].
+        # An acyclic M needs no ranks: supports alone are founded.
+        ranked = not g.acyclic
+        if ranked:
+            self.rank = [m.new_int_var(0, max(size - 1, 0), f"rank{s}") for s in range(size)]
+            m.add(self.rank[g.initial] == 0)
+        for t in range(size):
+            if t == g.initial:
+                continue
+            support = []
+            for k in g.incoming[t]:
+                s = g.edges[k][0]
+                if s == t:          # a self-loop never founds its own target
+                    continue
+                p = m.new_bool_var(f"par{k}")
+                m.add_implication(p, r[s])
+                if ranked:
+                    m.add(self.rank[s] < self.rank[t]).only_enforce_if(p)
+                support.append(p)
+            m.add_bool_or(support).only_enforce_if(r[t])     # empty: r[t] false
+        if not allow_equal:
+            m.add_bool_or([r[s] for s in sorted(inst.model_escapes)])   # empty: infeasible
+        if plausible:
+            for s, (w, _) in enumerate(g.states):
+                if w not in inst.green:
+                    m.add(r[s] == 0)
+        by_b: dict = {}
+        for s, (w, B) in enumerate(g.states):
+            if B:
+                by_b.setdefault(B, []).append((s, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: r[s] for s, w in ms}
+            self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
+
+    def solve(self, deadline: float | None = None, keys=None) -> bool | None:
+        """Is there such an R, with the selectors ``keys`` on (None: all)?"""
+        sels = list(self.selectors.values()) if keys is None else \
+            [self.selectors[k] for k in keys]
+        self.R = None
+        solver = cp_model.CpSolver()
+        solver.parameters.random_seed = SEED
+        solver.parameters.num_workers = 1
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                self._solver, self._status = None, None
+                return None
+            solver.parameters.max_time_in_seconds = left
+        m = self.model
+        m.clear_assumptions()
+        m.add_assumptions(sels)
+        status = solver.solve(m)
+        m.clear_assumptions()
+        self._solver, self._status = solver, status
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            self.R = {s for s, x in enumerate(self.r) if solver.boolean_value(x)}
+            self._check_founded()
+            return True
+        if status == cp_model.INFEASIBLE:
+            return False
+        if status == cp_model.UNKNOWN:
+            return None
+        raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {m.validate()}")
+
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
+        return self.solve(deadline, keys)
+
+    def _check_founded(self) -> None:
+        """Every state of R is reached from the start through R (exact by the ranks)."""
+        g, R = self.graph, self.R
+        seen = {g.initial}
+        stack = [g.initial]
+        while stack:
+            s = stack.pop()
+            for k in g.outgoing[s]:
+                t = g.edges[k][2]
+                if t in R and t not in seen:
+                    seen.add(t)
+                    stack.append(t)
+        if seen != R:   # pragma: no cover - would be a bug
+            raise RuntimeError(f"cpsat reached sets: unfounded states {sorted(R - seen)[:5]}")
+
+    def core_selectors(self) -> list:
+        """Keys whose selectors are in the infeasibility core of the last unsat solve."""
+        if self._solver is None or self._status != cp_model.INFEASIBLE:
+            return []
+        core = set(self._solver.sufficient_assumptions_for_infeasibility())
+        return [key for key, s in self.selectors.items() if s.index in core]
+
+    def realise(self):
+        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
+        return realise_reached_set(self.inst, self.R)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        p = self.model.proto
+        return len(p.variables), len(p.constraints)
+
+    def close(self) -> None:
+        self._solver = None

@@ -19,6 +19,10 @@ through OR-Tools' ``pywraplp`` (HiGHS or CBC when the wheel lacks SCIP):
 - formulas are linearised gate by gate (a binary per compound sub-formula),
   cardinalities with the indicator big-M rows.
 
+:class:`IlpReachedSets` is the any-size step (SPEC §4's facts) as a MIP: a
+reached set R of M = W ⊗ h⁻¹⟨SDE(I)⟩ with MTZ ranks, independent of
+``sat.SatReachedSets`` (lazy loop formulas) and ``cpsat.CpSatReachedSets``.
+
 The model is built once per capacity; each ``solve`` only changes bounds
 (the vertex slots for the size n, the selector binaries) and re-runs the
 solver, which restarts from scratch (MIP solvers keep no learnt state
@@ -39,9 +43,9 @@ import time
 from ortools.linear_solver import pywraplp
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs
+from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
 
-__all__ = ["IlpEncoding", "BACKENDS", "backend"]
+__all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
 
 #: MIP backends of pywraplp, in order of preference.
 BACKENDS = ("SCIP", "HIGHS", "CBC")
@@ -622,3 +626,144 @@ class IlpEncoding:
         self.solver = None
         self.m = None
 
+
+class IlpReachedSets:
+    """Existence at any size (explicit or ``world`` observer) as a feasibility MIP.
+
+    Binaries r[m] for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.
+    R holds M's start and the states L(P) ∩ L(W) reaches; every other m ∈ R
+    has a support z_k for an edge k = (s → m) with z_k ≤ r[s] and, on a
+    cyclic M, the MTZ row rank[m] ≥ rank[s] + 1 − |M|·(1 − z_k) over
+    continuous ranks in [0, |M| − 1] (exact, no cuts); strictness
+    Σ r[escape] ≥ 1 unless ``allow_equal``; r[m] = 0 off green if
+    ``plausible``; sel + active_B − 1 ≤ Φ(E_B) with E_B(w) = r[(w, B)] for
+    every observer state B ≠ ∅ (only the checked ones, scope ``executed``).
+    See ``encodings/ilp.md``, *Existence at any size*.  Same interface as
+    :class:`synth.encodings.sat.SatReachedSets`.
+    """
+
+    name = "ilp"
+
+    # the stipulation helpers of the bounded encoding (they use inst, m, selectors)
+    formula = IlpEncoding.formula
+    stipulation_constraints = IlpEncoding.stipulation_constraints
+
+    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
+        assert inst.model is not None
+        self.inst = inst
+        self.backend = backend()
+        self.solver = pywraplp.Solver.CreateSolver(self.backend)
+        self.m = m = _Mip(self.solver)
+        self.selectors: dict = {}
+        self._infeasible = False
+        self._status = None
+        self.R = None
+        g = self.graph = inst.model
+        size = len(g.states)
+        r = self.r = [m.bool(f"r{s}") for s in range(size)]
+        r[g.initial].SetBounds(1, 1)
+        for s in inst.model_plan:
+            r[s].SetBounds(1, 1)
+        ranked = not g.acyclic
+        big = size
+        if ranked:
+            self.rank = [m.num(0, big - 1, f"rank{s}") for s in range(size)]
+            self.rank[g.initial].SetBounds(0, 0)
+        for t in range(size):
+            if t == g.initial:
+                continue
+            support = []
+            for k in g.incoming[t]:
+                s = g.edges[k][0]
+                if s == t:          # a self-loop never founds its own target
+                    continue
+                z = m.bool(f"par{k}")
+                m.implies(z, r[s])
+                if ranked:
+                    # z → rank[t] ≥ rank[s] + 1
+                    m.ge([(1, self.rank[t]), (-1, self.rank[s]), (-big, z)], 1 - big)
+                support.append((-1, z))
+            m.le([(1, r[t])] + support, 0)                    # r[t] ≤ Σ z
+        if not allow_equal:
+            if inst.model_escapes:
+                m.ge([(1, r[s]) for s in sorted(inst.model_escapes)], 1)
+            else:
+                self._infeasible = True
+        if plausible:
+            for s, (w, _) in enumerate(g.states):
+                if w not in inst.green:
+                    if s == g.initial or s in inst.model_plan:
+                        self._infeasible = True
+                    else:
+                        r[s].SetBounds(0, 0)
+        by_b: dict = {}
+        for s, (w, B) in enumerate(g.states):
+            if B:
+                by_b.setdefault(B, []).append((s, w))
+        for B, ms in by_b.items():
+            if inst.checked is not None and B not in inst.checked:
+                continue
+            est = {w: r[s] for s, w in ms}
+            self.stipulation_constraints(est, m.or_(list(est.values())), B)
+
+    def solve(self, deadline: float | None = None, keys=None) -> bool | None:
+        """Is there such an R, with the selectors ``keys`` fixed to 1 (the others 0; None: all)?"""
+        on = set(self.selectors) if keys is None else set(keys)
+        self.R = None
+        self._status = None
+        if self._infeasible:
+            return False
+        for key, sel in self.selectors.items():
+            sel.SetBounds(*((1, 1) if key in on else (0, 0)))
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return None
+            self.solver.SetTimeLimit(max(1, int(left * 1000)))
+        else:
+            self.solver.SetTimeLimit(0)   # no limit
+        status = self._status = self.solver.Solve()
+        if status in (pywraplp.Solver.OPTIMAL, pywraplp.Solver.FEASIBLE):
+            self.R = {s for s, x in enumerate(self.r) if x.solution_value() > 0.5}
+            self._check_founded()
+            return True
+        if status == pywraplp.Solver.INFEASIBLE:
+            return False
+        if status == pywraplp.Solver.MODEL_INVALID:   # pragma: no cover - a bug
+            raise RuntimeError("ilp: the reached-set MIP is invalid")
+        return None
+
+    def solve_with(self, n, keys, deadline=None) -> bool | None:
+        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
+        return self.solve(deadline, keys)
+
+    def _check_founded(self) -> None:
+        """Every state of R is reached from the start through R (exact by the ranks)."""
+        g, R = self.graph, self.R
+        seen = {g.initial}
+        stack = [g.initial]
+        while stack:
+            s = stack.pop()
+            for k in g.outgoing[s]:
+                t = g.edges[k][2]
+                if t in R and t not in seen:
+                    seen.add(t)
+                    stack.append(t)
+        if seen != R:   # pragma: no cover - would be a bug
+            raise RuntimeError(f"ilp reached sets: unfounded states {sorted(R - seen)[:5]}")
+
+    def core_selectors(self) -> list:
+        """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
+        return list(self.selectors)
+
+    def realise(self):
+        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
+        return realise_reached_set(self.inst, self.R)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.solver.NumVariables(), self.solver.NumConstraints()
+
+    def close(self) -> None:
+        self.solver = None
+        self.m = None

@@ -26,7 +26,7 @@ from ..closure import closure
 from ..pgraph import ACT, Filter, PGraph
 from ..problem import EXECUTED, PERFECT, WORLD, Problem
 
-__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs"]
+__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs", "realise_reached_set"]
 
 
 @dataclass(frozen=True)
@@ -141,6 +141,21 @@ def reached_pairs(g: StateGraph, delta) -> set:
                 seen.add((t, d2))
                 queue.append((t, d2))
     return seen
+
+
+def realise_reached_set(inst: Instance, R) -> PGraph:
+    """The p-graph D_R: the sub-graph of M on the reached set ``R`` (SPEC §4).
+
+    Vertex ids are the M states (w, B) of ``R``; each is typed like its world
+    vertex w, the start is M's initial state, and the edges are M's edges
+    with both ends in ``R``.  Shared by the reached-set encodings of every
+    back end (``SatReachedSets``, ``CpSatReachedSets``, ``IlpReachedSets``).
+    """
+    g, W = inst.model, inst.world
+    types = {g.states[m]: W.types[g.states[m][0]] for m in sorted(R)}
+    edges = [(g.states[s], g.states[t], inst.events[e]) for s, e, t in g.edges
+             if s in R and t in R]
+    return PGraph.build(types, [g.states[g.initial]], edges)
 
 
 def _world_succ(W: PGraph, w, e):

@@ -36,7 +36,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs
+from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -627,13 +627,7 @@ class SatReachedSets:
 
     def realise(self):
         """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
-        from ..pgraph import PGraph
-        g, inst, W = self.g, self.inst, self.inst.world
-        R = self.R
-        types = {g.states[m]: W.types[g.states[m][0]] for m in sorted(R)}
-        edges = [(g.states[s], g.states[t], inst.events[e]) for s, e, t in g.edges
-                 if s in R and t in R]
-        return PGraph.build(types, [g.states[g.initial]], edges)
+        return realise_reached_set(self.inst, self.R)
 
     @property
     def size(self):

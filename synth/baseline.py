@@ -1,0 +1,249 @@
+"""A solver-free baseline for ``find_divulged`` (SPEC §4): exhaustive search.
+
+:func:`exhaustive_divulged` enumerates typed, state-determined p-graphs D with
+n = 1, 2, … vertices and returns the first one that
+:func:`synth.verify.verify` accepts, so its answers carry the same meaning
+as :func:`synth.synthesis.find_divulged`'s (same :class:`~synth.synthesis.Result`
+type, encoding ``"baseline"``) without any SAT, CP or MIP solver.  It is the
+yardstick of ``synth bench``: correct, and exponential.
+
+How the candidates are enumerated
+---------------------------------
+Only L(D) ∩ L(W) matters (every condition of SPEC §4 depends on D only
+through the executions it shares with W, and with the ``perfect`` observer
+through the reachable part of W ⊗ D), so D is grown *lazily* along the
+product W ⊗ D, explored breadth first from (w0, 0) in a fixed order (world
+states in W's vertex order, events sorted).  The first time the
+exploration meets a pair (d, e) that W enables and D has not decided yet,
+the search branches: no edge, an edge to an existing vertex of the opposite
+type, or an edge to the next new vertex (while fewer than n exist).  Hence
+
+- vertex 0 is initial and has W's initial type, every edge goes to the
+  opposite type, every (vertex, event) has at most one target;
+- vertices are numbered in the order the exploration creates them (a BFS
+  numbering), so no two isomorphic numberings of one D are both tried;
+- every candidate is already *trimmed to the world*: D's edges are exactly
+  the (d, e) pairs the product uses, so no two candidates share L(D) ∩ L(W)
+  through irrelevant edges;
+- the plan is tracked alongside (states (p, w, d), p = ``None`` once the
+  execution has left L(P)): where P ∩ W takes e, D must take it too
+  (condition 1, cover, is forced instead of tested), and with ``plausible``
+  D may not take e where W leaves the plan closure P* (condition 4).
+
+Each complete candidate with exactly n vertices that dilutes P (some
+product state has p = ``None``, unless ``allow_equal``) is trimmed by
+:func:`synth.verify.trim_to_world` and verified by
+:func:`synth.verify.verify`; the first that passes is returned.  Because
+every n' < n was exhausted first, its size is the minimum (``optimal``).
+
+Complexity
+----------
+With Σ_t the events of W of type t and k = max |Σ_t|, a D with n vertices
+has at most n·k decision slots with at most n + 1 choices each, so the
+search visits O((n + 1)^(n·k)) candidates per n (far fewer in practice: only
+slots the product reaches are decided, and cover fixes many).  Each search
+node re-explores the product (P + 1) × W × D in O((|P| + 1)·|W|·n·k), and
+each candidate pays one ``verify``: polynomial in |W|·n for an explicit or
+``world`` observer, and exponential in the worst case for the ``perfect``
+observer (the SDE of W ⊗ D).  Memory is O(n·k) for the search path plus one
+exploration.  Use it for small worlds and n ≤ 3; the deadline makes it
+answer ``unknown`` instead of running on.
+
+>>> from synth.families import grid_problem
+>>> r = exhaustive_divulged(grid_problem(1, 2), max_states=3)
+>>> r.status, r.states, r.optimal, r.encoding
+('found', 2, True, 'baseline')
+>>> exhaustive_divulged(grid_problem(2, 2), max_states=2).within    # none within the bound
+2
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+
+from .closure import closure
+from .pgraph import ACT, OBS, PGraph
+from .problem import Problem
+from .synthesis import Result
+from .verify import trim_to_world, verify
+
+__all__ = ["exhaustive_divulged"]
+
+_NONE = -1        # the decision "no edge" for a (vertex, event) slot
+
+
+def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: bool = False,
+                        allow_equal: bool = False, deadline: float | None = None) -> Result:
+    """The smallest D of SPEC §4 with at most ``max_states`` vertices, by enumeration.
+
+    Parameters
+    ----------
+    problem : Problem
+    max_states : int, optional (default 3)
+        Largest n tried (≥ 1).
+    plausible, allow_equal : bool
+        SPEC §4 conditions 4 and 2, as for :func:`~synth.synthesis.find_divulged`.
+    deadline : float, optional
+        A :func:`time.monotonic` instant; past it the answer is ``unknown``.
+
+    Returns
+    -------
+    Result
+        ``found`` (the first verified D at the smallest n, ``optimal=True``),
+        ``none`` (``within=max_states``: no D with at most that many
+        vertices) or ``unknown`` (deadline; ``impossible_below`` is the n
+        being searched).  ``encoding`` is ``"baseline"``; ``steps`` has one
+        entry per n with the number of ``candidates`` verified (``variables``
+        and ``clauses`` are ``None``: there is no solver).
+
+    Raises
+    ------
+    ValueError
+        If ``max_states`` < 1.
+    """
+    if max_states < 1:
+        raise ValueError(f"max_states must be at least 1 (got {max_states})")
+    t0 = time.monotonic()
+    W, P = problem.world, problem.plan
+    steps: list = []
+
+    def result(status, **kw) -> Result:
+        D = kw.get("divulged")
+        return Result(status=status, states=None if D is None else len(D.vertices),
+                      encoding="baseline", seconds=time.monotonic() - t0, steps=tuple(steps),
+                      **kw)
+
+    if len(W.initial) != 1:
+        return result("none", optimal=False, divulged=None, within=max_states, verified=False,
+                      message="the world has no initial vertex")
+    (w0,) = W.initial      # W is state-determined: one initial vertex
+    t_init = W.types[w0]
+    green = None
+    if plausible:
+        c = closure(W, problem.goal)
+        green = c.graph if c.solvable and c.graph is not None else None
+        if green is None:
+            return result("none", optimal=False, divulged=None, within="any", verified=False,
+                          message="no plan solves the problem: P* is empty")
+    # events W enables at each world state, sorted; and its (unique) successor
+    enabled = {w: sorted(e for e in W.out(w) if W.succ(w, e)) for w in W.vertices}
+    p_init = tuple(sorted(P.initial, key=str)) or (None,)
+
+    def p_next(p, e):
+        if p is None:
+            return (None,)
+        ts = P.succ(p, e)
+        return tuple(ts) if ts else (None,)
+
+    counter = {"nodes": 0}
+
+    def explore(delta: dict, types: list):
+        """BFS of (P+1) ⊗ W ⊗ D under the partial D ``delta``.
+
+        Returns ``("open", d, e, forced, banned)`` for the first undecided slot
+        met, ``("bad",)`` if a decided slot breaks cover (no edge where P ∩ W
+        goes on) or plausibility (an edge where W leaves P*), else
+        ``("done", escapes)``.
+        """
+        start = [(p, w0, 0) for p in p_init]
+        seen = set(start)
+        queue = deque(start)
+        escapes = False
+        while queue:
+            p, w, d = queue.popleft()
+            if p is None:
+                escapes = True
+            for e in enabled[w]:
+                (w2,) = W.succ(w, e)[:1]
+                key = (d, e)
+                in_plan = p is not None and bool(P.succ(p, e))
+                banned = green is not None and not (w in green.types
+                                                    and w2 in green.succ(w, e))
+                if key not in delta:
+                    return ("open", d, e, in_plan, banned)
+                d2 = delta[key]
+                if d2 == _NONE:
+                    if in_plan:
+                        return ("bad",)
+                    continue
+                if banned:
+                    return ("bad",)
+                for p2 in p_next(p, e):
+                    s = (p2, w2, d2)
+                    if s not in seen:
+                        seen.add(s)
+                        queue.append(s)
+        return ("done", escapes)
+
+    def to_pgraph(delta: dict, types: list) -> PGraph:
+        names = [f"d{i}" for i in range(len(types))]
+        edges = [(names[d], names[d2], e) for (d, e), d2 in sorted(delta.items())
+                 if d2 != _NONE]
+        return PGraph.build({names[i]: types[i] for i in range(len(types))}, [names[0]], edges)
+
+    class _Timeout(Exception):
+        pass
+
+    for n in range(1, max_states + 1):
+        t_n = time.monotonic()
+        tried = 0
+
+        def search(delta: dict, types: list, n: int = n):
+            nonlocal tried
+            counter["nodes"] += 1
+            if deadline is not None and counter["nodes"] % 16 == 0 \
+                    and time.monotonic() >= deadline:
+                raise _Timeout
+            r = explore(delta, types)
+            if r[0] == "bad":
+                return None
+            if r[0] == "done":
+                if len(types) != n or not (r[1] or allow_equal):
+                    return None
+                if deadline is not None and time.monotonic() >= deadline:
+                    raise _Timeout
+                tried += 1
+                D = trim_to_world(W, to_pgraph(delta, types))
+                if verify(problem, D, plausible=plausible, allow_equal=allow_equal).ok:
+                    return D
+                return None
+            _, d, e, forced, banned = r
+            if forced and banned:
+                return None
+            want = OBS if types[d] == ACT else ACT
+            choices = [] if forced else [_NONE]
+            if not banned:
+                choices += [j for j in range(len(types)) if types[j] == want]
+                if len(types) < n:
+                    choices.append(len(types))
+            for d2 in choices:
+                delta[(d, e)] = d2
+                grown = d2 == len(types)
+                if grown:
+                    types.append(want)
+                found = search(delta, types, n)
+                if grown:
+                    types.pop()
+                del delta[(d, e)]
+                if found is not None:
+                    return found
+            return None
+
+        try:
+            D = search({}, [t_init])
+        except _Timeout:
+            steps.append({"step": f"n={n}", "variables": None, "clauses": None,
+                          "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
+                          "result": "unknown"})
+            return result("unknown", optimal=False, divulged=None, within=None, verified=False,
+                          impossible_below=n, message="time limit reached")
+        steps.append({"step": f"n={n}", "variables": None, "clauses": None,
+                      "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
+                      "result": "unsat" if D is None else "sat"})
+        if D is not None:
+            return result("found", optimal=True, divulged=D, within=None, verified=True,
+                          impossible_below=n)
+    return result("none", optimal=False, divulged=None, within=max_states, verified=False,
+                  impossible_below=max_states + 1,
+                  message=f"no D with at most {max_states} vertices")

@@ -1,0 +1,635 @@
+"""Benchmark sweeps of ``find_divulged`` and the baseline (SPEC §4), for ``synth bench``.
+
+:func:`run_sweep` runs every (instance, encoding, solver, repetition) of a
+sweep, where an instance is (family, size, seed) of :data:`synth.families.FAMILIES`
+and an encoding is one of :data:`synth.synthesis.ENCODINGS` or ``"baseline"``
+(:func:`synth.baseline.exhaustive_divulged`).  It writes
+
+- ``out_dir/results.csv``: one row per run, the columns of :data:`FIELDS`;
+- ``out_dir/results.md``: a Markdown table, one row per instance and one
+  column per encoding, each cell the median wall time and the size n of D
+  (``> T s`` when the time limit T was reached);
+- ``out_dir/time-<family>.png``: wall time against size, one line per
+  encoding, log scale (needs matplotlib).
+
+Isolation and limits
+--------------------
+Every run has its own process: a fresh interpreter, ``python -m synth.bench``,
+fed the run as JSON on stdin (like ``multiprocessing``'s ``spawn`` context,
+but without re-importing the caller's ``__main__``, and allowed inside a
+daemonic process such as a Dask worker, where ``multiprocessing`` may not
+start children).  The child builds
+the problem from (family, size, seed), reports that it is ready, and only
+then does the clock start: ``timeout`` is passed to ``find_divulged`` (as a
+deadline to the baseline; ``find_divulged`` runs with ``explain=False``, so a
+``none`` is timed as the decision alone, without its explanation), and the parent kills the child if no answer
+arrives within ``timeout`` + :func:`grace` seconds (status ``unknown``,
+``killed`` true).  The child measures its own wall time, CPU time
+(``getrusage(RUSAGE_SELF)``: user + system, all threads, solve only) and
+peak resident memory (``ru_maxrss``, KiB on Linux; the whole child).  Any
+exception in a run (an encoding that cannot be imported, a crash) becomes a
+status ``error: …`` for that run; the sweep goes on.
+
+``jobs`` runs that many children at once (threads in the parent each wait
+for one child).  With ``scheduler`` (a ``tcp://`` address, a
+``distributed.LocalCluster`` or a ``distributed.Client``) the runs are
+submitted to a Dask cluster instead (``client.map(..., pure=False)``): the
+worker function starts the child process, so each run is still isolated,
+and the rows are the same.  The workers need synth installed.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import queue
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from .errors import InputError
+
+__all__ = [
+    "BENCH_ENCODINGS",
+    "DEFAULT_SIZES",
+    "FIELDS",
+    "QUICK",
+    "grace",
+    "plan_runs",
+    "run_one",
+    "run_sweep",
+    "write_csv",
+    "write_markdown",
+    "write_plots",
+]
+
+#: Encodings a sweep accepts: the solver-based ones and the exhaustive baseline.
+BENCH_ENCODINGS = ("sat", "cpsat", "ilp", "baseline")
+
+#: Columns of ``results.csv``, in order.
+FIELDS = ("instance", "family", "size", "seed", "encoding", "solver", "repetition", "status",
+          "states", "optimal", "within", "verified", "wall_seconds", "cpu_seconds",
+          "max_rss_kib", "variables", "constraints", "world_vertices", "timeout", "killed",
+          "message")
+
+#: Sizes per family when none are given.
+DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8)}
+
+#: The ``synth bench --quick`` preset (about a minute and a half on two cores).
+QUICK = {
+    "families": ("homes", "grids", "random"),
+    "sizes": {"homes": (2, 3), "grids": (2, 3), "random": (4, 5, 6)},
+    "encodings": BENCH_ENCODINGS,
+    "timeout": 10.0,
+    "jobs": 2,
+}
+
+STARTUP_LIMIT = 300.0    # seconds a child may take to import synth and build its problem
+_MARK = "@@synth-bench "  # prefix of the subprocess child's protocol lines on stdout
+
+
+def grace(timeout: float) -> float:
+    """Seconds a run may overrun ``timeout`` before it is killed: max(2, timeout / 4)."""
+    return max(2.0, 0.25 * float(timeout))
+
+
+# --------------------------------------------------------------------------- planning
+
+def _label(run: Mapping) -> str:
+    return run["encoding"] if not run.get("solver_label") else f"{run['encoding']} ({run['solver']})"
+
+
+def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
+              solvers: Sequence[str] | None = None, seeds: Sequence[int] = (0,),
+              repeat: int = 1, timeout: float = 60) -> list[dict]:
+    """The runs of a sweep, validated: one dict per (instance, encoding, solver, repetition).
+
+    ``sizes`` is a sequence of ints (for every family) or a mapping family →
+    sizes.  ``solvers`` applies to ``sat`` only (default: synth's default
+    solver); the other encodings run once per instance and repetition.
+    Raises :class:`~synth.errors.InputError` for an unknown family,
+    encoding or solver, or a size, seed, repeat or timeout out of range.
+    """
+    from .families import FAMILIES
+    from .synthesis import DEFAULT_SOLVER, _check_solver
+
+    families = list(families)
+    if not families:
+        raise InputError("give at least one family", key="--family")
+    for f in families:
+        if f not in FAMILIES:
+            raise InputError(f"unknown family; choose from {', '.join(sorted(FAMILIES))}",
+                             key="--family", value=f)
+    encodings = list(encodings)
+    if not encodings:
+        raise InputError("give at least one encoding", key="--encodings")
+    for e in encodings:
+        if e not in BENCH_ENCODINGS:
+            raise InputError(f"unknown encoding; choose from {', '.join(BENCH_ENCODINGS)}",
+                             key="--encodings", value=e)
+    if len(set(encodings)) != len(encodings):
+        raise InputError("an encoding is listed twice", key="--encodings", value=",".join(encodings))
+    solvers = list(solvers) if solvers else [DEFAULT_SOLVER]
+    for s in solvers:
+        _check_solver("sat", s)
+    if isinstance(sizes, Mapping):
+        per_family = {f: list(sizes.get(f, DEFAULT_SIZES.get(f, ()))) for f in families}
+    else:
+        per_family = {f: list(sizes) for f in families}
+    for f, ss in per_family.items():
+        if not ss:
+            raise InputError(f"no sizes for family {f}", key="--sizes")
+        for s in ss:
+            if not isinstance(s, int) or s < 1:
+                raise InputError("sizes must be integers ≥ 1", key="--sizes", value=s)
+    seeds = list(seeds)
+    if not seeds or any(not isinstance(s, int) or s < 0 for s in seeds):
+        raise InputError("seeds must be integers ≥ 0", key="--seeds", value=seeds)
+    if not isinstance(repeat, int) or repeat < 1:
+        raise InputError("must be at least 1", key="--repeat", value=repeat)
+    if timeout is None or not timeout > 0:
+        raise InputError("must be a positive number of seconds", key="--timeout", value=timeout)
+    several = len(solvers) > 1
+    runs = []
+    for f in families:
+        for size in per_family[f]:
+            for seed in seeds:
+                for e in encodings:
+                    for s in (solvers if e == "sat" else [""]):
+                        for r in range(repeat):
+                            runs.append({"instance": f"{f}-{size}-{seed}", "family": f,
+                                         "size": size, "seed": seed, "encoding": e,
+                                         "solver": s, "repetition": r,
+                                         "timeout": float(timeout),
+                                         "solver_label": several and e == "sat"})
+    return runs
+
+
+# --------------------------------------------------------------------------- the child
+
+def _error_text(e: BaseException) -> str:
+    text = f"{type(e).__name__}: {e}".replace("\n", " ")
+    return "error: " + (text if len(text) <= 300 else text[:297] + "...")
+
+
+def _build(run: Mapping):
+    from .families import FAMILIES
+    return FAMILIES[run["family"]](run["size"], run["seed"])
+
+
+def _preload(encoding: str) -> None:
+    """Import what a run needs before its clock starts (a missing encoding fails here)."""
+    import importlib
+
+    importlib.import_module("synth.verify")
+    if encoding == "baseline":
+        importlib.import_module("synth.baseline")
+        return
+    importlib.import_module("synth.synthesis")
+    importlib.import_module("synth.encodings.instance")
+    importlib.import_module(f"synth.encodings.{encoding}")
+    if encoding != "sat":
+        importlib.import_module("synth.encodings.sat")   # the reached-set step uses it
+
+
+def _solve(run: Mapping, problem) -> dict:
+    """Solve one run in this process; the measured part of a row."""
+    import resource
+
+    from .verify import verify
+
+    timeout = run["timeout"]
+    r0 = resource.getrusage(resource.RUSAGE_SELF)
+    t0 = time.monotonic()
+    try:
+        if run["encoding"] == "baseline":
+            from .baseline import exhaustive_divulged
+            result = exhaustive_divulged(problem, deadline=t0 + timeout)
+        else:
+            from .synthesis import find_divulged
+            result = find_divulged(problem, encoding=run["encoding"],
+                                   solver=run["solver"] or None, timeout=timeout,
+                                   explain=False)
+    except Exception as e:          # an encoding that cannot be imported, a bug: one bad run
+        return {"status": _error_text(e), "wall_seconds": round(time.monotonic() - t0, 4)}
+    wall = time.monotonic() - t0
+    r1 = resource.getrusage(resource.RUSAGE_SELF)
+    cpu = (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime)
+    last = result.steps[-1] if result.steps else {}
+    verified = bool(result.verified)
+    if result.divulged is not None:     # re-check, outside the measured time
+        verified = verified and verify(problem, result.divulged).ok
+    return {"status": result.status, "states": result.states, "optimal": result.optimal,
+            "within": result.within, "verified": verified, "wall_seconds": round(wall, 4),
+            "cpu_seconds": round(cpu, 4), "max_rss_kib": r1.ru_maxrss,
+            "variables": last.get("variables"), "constraints": last.get("clauses"),
+            "message": result.message}
+
+
+def _child_main() -> None:
+    """``python -m synth.bench``: the same protocol, a run as JSON on stdin, lines on stdout."""
+    run = json.loads(sys.stdin.read())
+    real_stdout = sys.stdout
+    sys.stdout = sys.stderr         # nothing but protocol lines on the real stdout
+
+    def send(obj):
+        real_stdout.write(_MARK + json.dumps(obj) + "\n")
+        real_stdout.flush()
+    try:
+        _preload(run["encoding"])
+        problem = _build(run)
+    except Exception as e:
+        send({"status": _error_text(e)})
+        return
+    send({"ready": True, "world_vertices": len(problem.world.vertices)})
+    send(_solve(run, problem))
+
+
+# --------------------------------------------------------------------------- the parent
+
+_EOF = object()
+
+
+class _Child:
+    """``python -m synth.bench`` fed one run on stdin; its protocol lines arrive on a queue."""
+
+    def __init__(self, run: dict):
+        self.err = tempfile.TemporaryFile()
+        env = dict(os.environ)
+        root = str(Path(__file__).resolve().parent.parent)     # synth importable, installed or not
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+        self.proc = subprocess.Popen([sys.executable, "-m", "synth.bench"], stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=self.err, text=True, env=env)
+        self.q: queue.Queue = queue.Queue()
+        self.proc.stdin.write(json.dumps(run))
+        self.proc.stdin.close()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            if line.startswith(_MARK):
+                try:
+                    self.q.put(json.loads(line[len(_MARK):]))
+                except ValueError:
+                    pass
+        self.q.put(_EOF)
+
+    def recv(self, timeout: float):
+        try:
+            return self.q.get(timeout=timeout)
+        except queue.Empty:
+            return None
+
+    def exit_code(self):
+        try:
+            code = self.proc.wait(5)
+        except subprocess.TimeoutExpired:
+            return "still running"
+        self.err.seek(0)
+        tail = self.err.read().decode("utf-8", "replace").strip().splitlines()[-1:]
+        return f"{code}" + (f"; {tail[0][:200]}" if tail else "")
+
+    def kill(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.wait()
+
+    def close(self) -> None:
+        self.kill()
+        self.err.close()
+
+
+def run_one(run: dict, grace_seconds: float | None = None) -> dict:
+    """One run in its own process, killed past ``timeout`` + grace; a full row of :data:`FIELDS`."""
+    row = {k: run.get(k) for k in FIELDS}
+    row.update(states=None, optimal=None, within=None, verified=False, wall_seconds=None,
+               cpu_seconds=None, max_rss_kib=None, variables=None, constraints=None,
+               world_vertices=None, killed=False, message="")
+    limit = run["timeout"] + (grace(run["timeout"]) if grace_seconds is None else grace_seconds)
+    try:
+        child = _Child(run)
+    except Exception as e:
+        row["status"] = _error_text(e)
+        return row
+    try:
+        msg = child.recv(STARTUP_LIMIT)
+        if msg is None or msg is _EOF:
+            row["status"] = ("error: the run did not start within "
+                             f"{STARTUP_LIMIT:g} s" if msg is None else
+                             f"error: the process died while starting (exit code "
+                             f"{child.exit_code()})")
+            return row
+        if "ready" not in msg:
+            row.update(msg)
+            return row
+        row["world_vertices"] = msg.get("world_vertices")
+        t0 = time.monotonic()
+        msg = child.recv(limit)
+        if msg is None:
+            child.kill()
+            row.update(status="unknown", killed=True, wall_seconds=round(time.monotonic() - t0, 4),
+                       message=f"killed: no answer within {limit:g} s "
+                               f"(time limit {run['timeout']:g} s + grace)")
+        elif msg is _EOF:
+            row.update(status=f"error: the process died (exit code {child.exit_code()})",
+                       wall_seconds=round(time.monotonic() - t0, 4))
+        else:
+            row.update(msg)
+        return row
+    finally:
+        child.close()
+
+
+def _progress_bar(enabled: bool, total: int):
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+    return Progress(TextColumn("[progress.description]{task.description}"), BarColumn(),
+                    MofNCompleteColumn(), TimeElapsedColumn(),
+                    console=Console(stderr=True), disable=not enabled, transient=False)
+
+
+def _describe(row: Mapping) -> str:
+    wall = row.get("wall_seconds")
+    t = "" if wall is None else f" {wall:.2f} s"
+    return f"{row['instance']} {row['encoding']}: {str(row['status'])[:40]}{t}"
+
+
+def _execute_local(runs: list[dict], jobs: int, grace_seconds, tick) -> list[dict]:
+    rows: list = [None] * len(runs)
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(run_one, r, grace_seconds): i for i, r in enumerate(runs)}
+        for f in as_completed(futures):
+            i = futures[f]
+            try:
+                rows[i] = f.result()
+            except Exception as e:      # pragma: no cover - run_one catches what it can
+                rows[i] = _failed(runs[i], e)
+            tick(rows[i])
+    return rows
+
+
+def _failed(run: Mapping, e: BaseException) -> dict:
+    row = {k: run.get(k) for k in FIELDS}
+    row.update(status=_error_text(e), verified=False, killed=False, message="")
+    return row
+
+
+def _execute_dask(runs: list[dict], scheduler, grace_seconds, tick) -> list[dict]:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError:
+        raise InputError("the Dask scheduler needs dask[distributed]: pip install 'synth[bench]'",
+                         key="--scheduler", value=str(scheduler)) from None
+    own = not isinstance(scheduler, Client)
+    if own:
+        address = getattr(scheduler, "scheduler_address", scheduler)
+        try:
+            client = Client(address, timeout="15s")
+        except Exception as e:
+            raise InputError(f"cannot connect to the Dask scheduler: {e}",
+                             key="--scheduler", value=str(address)) from None
+    else:
+        client = scheduler
+    rows: list = [None] * len(runs)
+    try:
+        futures = client.map(run_one, runs, grace_seconds=grace_seconds, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for f in dask_completed(futures):
+            i = index[f.key]
+            try:
+                rows[i] = f.result()
+            except Exception as e:      # a worker that died, a missing synth on a worker
+                rows[i] = _failed(runs[i], e)
+            tick(rows[i])
+    finally:
+        if own:
+            client.close()
+    return rows
+
+
+def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
+              solvers: Sequence[str] | None = None, timeout: float = 60, repeat: int = 1,
+              jobs: int = 1, out_dir: str | os.PathLike = "bench-out", scheduler: Any = None,
+              seeds: Sequence[int] = (0,), progress: bool = True,
+              grace_seconds: float | None = None) -> list[dict]:
+    """Run a benchmark sweep and write ``results.csv``, ``results.md`` and the plots.
+
+    Parameters
+    ----------
+    family : str or sequence of str
+        Keys of :data:`synth.families.FAMILIES`.
+    sizes : sequence of int, or mapping family → sequence of int
+    encodings : sequence of str
+        Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search).
+    solvers : sequence of str, optional
+        python-sat solvers for ``sat``: one run per solver (default: the
+        default solver).  The other encodings ignore it.
+    timeout : float
+        Seconds per run; a run is killed at ``timeout`` + :func:`grace`.
+    repeat : int
+        Repetitions of every run.
+    jobs : int
+        Runs at once, locally (ignored with ``scheduler``).
+    out_dir : path
+        Created if missing; ``results.csv``, ``results.md``, ``time-<family>.png``.
+    scheduler : str, LocalCluster or Client, optional
+        Run on this Dask cluster instead.
+    seeds : sequence of int
+        Seeds of every family's generator.
+    progress : bool
+        A rich progress bar on stderr.
+    grace_seconds : float, optional
+        Overrides :func:`grace` (tests).
+
+    Returns
+    -------
+    list of dict
+        One row per run (the keys of :data:`FIELDS`), in sweep order.
+    """
+    families = [family] if isinstance(family, str) else list(family)
+    runs = plan_runs(families, sizes, encodings, solvers, seeds, repeat, timeout)
+    if not isinstance(jobs, int) or jobs < 1:
+        raise InputError("must be at least 1", key="--jobs", value=jobs)
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot create the output directory: {e.strerror or e}",
+                         file=str(out)) from None
+    labels = {id(r): _label(r) for r in runs}
+    with _progress_bar(progress, len(runs)) as bar:
+        task = bar.add_task(f"{len(runs)} runs", total=len(runs))
+
+        def tick(row):
+            bar.update(task, advance=1, description=_describe(row))
+        if scheduler is not None:
+            rows = _execute_dask(runs, scheduler, grace_seconds, tick)
+        else:
+            rows = _execute_local(runs, jobs, grace_seconds, tick)
+    for run, row in zip(runs, rows):
+        row["_label"] = labels[id(run)]
+    write_csv(rows, out / "results.csv")
+    write_markdown(rows, out / "results.md")
+    write_plots(rows, out)
+    for row in rows:
+        row.pop("_label", None)
+    return rows
+
+
+# --------------------------------------------------------------------------- reports
+
+def write_csv(rows: Iterable[Mapping], path: str | os.PathLike) -> Path:
+    """``results.csv``: the columns of :data:`FIELDS`, one row per run."""
+    path = Path(path)
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: "" if row.get(k) is None else row.get(k) for k in FIELDS})
+    return path
+
+
+def _censored(row: Mapping) -> bool:
+    return row["status"] == "unknown"
+
+
+def _ok(row: Mapping) -> bool:
+    return row["status"] in ("found", "none")
+
+
+def _cell(rows: list[Mapping]) -> str:
+    """One table cell: the runs of one (instance, encoding) over the repetitions."""
+    if not rows:
+        return "—"
+    if any(str(r["status"]).startswith("error") for r in rows):
+        return "error"
+    if any(_censored(r) for r in rows):
+        return f"> {rows[0]['timeout']:g} s"
+    t = statistics.median(float(r["wall_seconds"]) for r in rows)
+    r = rows[0]
+    what = f"n = {r['states']}" if r["status"] == "found" else "none"
+    if r["status"] == "none" and r.get("within") not in (None, "", "any"):
+        what = f"none ≤ {r['within']}"
+    return f"{t:.2f} s, {what}"
+
+
+def _labels_in_order(rows: list[Mapping]) -> list[str]:
+    labels: list = []
+    for r in rows:
+        lab = r.get("_label") or r["encoding"]
+        if lab not in labels:
+            labels.append(lab)
+    return labels
+
+
+def write_markdown(rows: Sequence[Mapping], path: str | os.PathLike) -> Path:
+    """``results.md``: one row per instance, one column per encoding (time and n of D)."""
+    rows = list(rows)
+    labels = _labels_in_order(rows)
+    instances: dict = {}
+    for r in rows:
+        instances.setdefault(r["instance"], []).append(r)
+    timeouts = sorted({r["timeout"] for r in rows})
+    reps = max((int(r["repetition"]) for r in rows), default=0) + 1
+    lines = ["| instance | family | size | seed | world vertices | " + " | ".join(labels) + " |",
+             "|---|---|--:|--:|--:|" + "--:|" * len(labels)]
+    for name, rs in instances.items():
+        r0 = rs[0]
+        wv = next((r["world_vertices"] for r in rs if r.get("world_vertices") is not None), "")
+        cells = [_cell([r for r in rs if (r.get("_label") or r["encoding"]) == lab])
+                 for lab in labels]
+        lines.append(f"| {name} | {r0['family']} | {r0['size']} | {r0['seed']} | {wv} | "
+                     + " | ".join(cells) + " |")
+    limit = ", ".join(f"{t:g}" for t in timeouts)
+    lines += ["", f"Wall-clock seconds ({'median of ' + str(reps) + ' runs' if reps > 1 else 'one run'}"
+              f" each, own process) and the number of vertices n of the smallest D found; "
+              f"\"none\": proven that no D exists (\"none ≤ k\": none with at most k vertices); "
+              f"\"> T s\": time limit T = {limit} s reached; \"error\": the run failed (see "
+              f"results.csv)."]
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return Path(path)
+
+
+def write_plots(rows: Sequence[Mapping], out_dir: str | os.PathLike) -> list[Path]:
+    """``time-<family>.png``: wall time against size, one line per encoding, log y.
+
+    Runs at the time limit are drawn at the limit with hollow markers;
+    failed runs are left out.  Returns the files written ([] without
+    matplotlib).
+    """
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        sys.stderr.write("synth: warning: matplotlib is missing, no plots "
+                         "(pip install 'synth[bench]')\n")
+        return []
+    rows = list(rows)
+    paths = []
+    labels = _labels_in_order(rows)
+    markers = "osD^vP*X"
+    families: list = []
+    for r in rows:
+        if r["family"] not in families:
+            families.append(r["family"])
+    for fam in families:
+        fr = [r for r in rows if r["family"] == fam]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        limit = max(float(r["timeout"]) for r in fr)
+        for k, lab in enumerate(labels):
+            xs, ys, cx, cy = [], [], [], []
+            for size in sorted({int(r["size"]) for r in fr}):
+                rs = [r for r in fr if int(r["size"]) == size
+                      and (r.get("_label") or r["encoding"]) == lab]
+                done = [r for r in rs if _ok(r)]
+                if any(_censored(r) for r in rs):
+                    cx.append(size)
+                    cy.append(float(rs[0]["timeout"]))
+                elif done:
+                    xs.append(size)
+                    ys.append(max(1e-3, statistics.median(float(r["wall_seconds"])
+                                                          for r in done)))
+            if not xs and not cx:
+                continue
+            m = markers[k % len(markers)]
+            line, = ax.plot(xs, ys, marker=m, label=lab)
+            if cx:
+                allx = sorted(xs + cx)
+                ally = [dict(zip(xs + cx, ys + cy))[x] for x in allx]
+                ax.plot(allx, ally, color=line.get_color(), alpha=0.35)
+                ax.plot(cx, cy, linestyle="none", marker=m, markerfacecolor="none",
+                        color=line.get_color())
+        ax.axhline(limit, color="grey", linestyle=":", linewidth=1, label="time limit")
+        ax.set_yscale("log")
+        ax.set_xlabel("size")
+        ax.set_ylabel("wall time (s)")
+        ax.set_title(f"find-divulged on {fam}")
+        ax.set_xticks(sorted({int(r["size"]) for r in fr}))
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="small")
+        fig.tight_layout()
+        p = Path(out_dir) / f"time-{fam}.png"
+        fig.savefig(p, dpi=150)
+        plt.close(fig)
+        paths.append(p)
+    return paths
+
+
+if __name__ == "__main__":
+    _child_main()
