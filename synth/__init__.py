@@ -1,11 +1,37 @@
 """synth: which plan should a robot divulge so that an observer's inferences obey
 privacy stipulations?  See SPEC §1–§4 and the seed paper (Zhang, Shell, O'Kane,
 "What does my knowing your plans tell me?").
+
+The library in one screen:
+
+>>> import synth
+>>> problem = synth.load_problem(synth.EXAMPLES / "wheelchair" / "problem-quiet-yard.json")
+>>> synth.check(problem, problem.plan).ok          # D = P: the guest's room leaks
+False
+>>> result = synth.find_divulged(problem)
+>>> result.status, result.states, result.optimal, result.verified
+('found', 2, True, True)
+
+The modules ``synth.closure`` (plan closure) and ``synth.solves`` keep their
+functions under their own names: ``synth.closure.closure(W, goal)``.
 """
 
-from .errors import FormulaError, InputError, SynthError, VerificationError
-from .pgraph import ACT, OBS, Edge, Filter, PGraph
+from pathlib import Path
 
-__all__ = ["ACT", "OBS", "Edge", "Filter", "PGraph", "SynthError", "InputError",
-           "FormulaError", "VerificationError"]
+from .errors import FormulaError, InputError, SynthError, VerificationError
+from .io import load_filter, load_pgraph, load_problem, pgraph_to_json, save_pgraph
+from .observers import CheckResult, check
+from .ops import compare, inclusion_witness, product, sde, union
+from .pgraph import ACT, OBS, Edge, Filter, PGraph
+from .problem import Problem, Stipulation
+from .synthesis import Result, find_divulged
+from .verify import verify
+
+#: The example problems shipped with the source tree (``examples/``).
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+__all__ = ["ACT", "OBS", "Edge", "Filter", "PGraph", "Problem", "Stipulation",
+           "SynthError", "InputError", "FormulaError", "VerificationError",
+           "load_pgraph", "load_filter", "load_problem", "save_pgraph", "pgraph_to_json",
+           "sde", "union", "product", "compare", "inclusion_witness", "check", "CheckResult", "find_divulged", "Result", "verify", "EXAMPLES"]
 __version__ = "0.1.0"

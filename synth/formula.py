@@ -47,7 +47,7 @@ from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, Un
 from .errors import FormulaError, InputError
 
 __all__ = ["Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
-           "SetTest", "Count", "parse", "members", "check_names", "KEYWORDS"]
+           "SetTest", "Count", "parse", "members", "check_names", "predicate", "KEYWORDS"]
 
 #: The reserved words of the grammar.
 KEYWORDS = frozenset({"true", "false", "any", "all", "only", "atleast", "atmost",
@@ -338,6 +338,58 @@ class Count(Formula):
 
     def __str__(self) -> str:
         return f"{self.kind}({self.k}, {_set_text(self.names)})"
+
+
+def predicate(formula: Formula, groups: Mapping[str, Iterable] = _EMPTY_GROUPS):
+    """``formula`` as a function of the estimate, with every set expanded once.
+
+    ``predicate(f, groups)(E) == f.evaluate(E, groups)`` for every E; use it
+    to evaluate one formula on many estimates (``check`` does).
+
+    >>> p = predicate(parse("any(yard) -> only(yard)"), {"yard": {"B", "F"}})
+    >>> p(frozenset({"B"})), p(frozenset({"B", "K"})), p(frozenset({"K"}))
+    (True, False, True)
+    """
+    def go(f):
+        if isinstance(f, Const):
+            v = f.value
+            return lambda E: v
+        if isinstance(f, Atom):
+            name = f.name
+            if name in groups:
+                g = frozenset(groups[name])
+                return lambda E: not E.isdisjoint(g)
+            return lambda E: name in E
+        if isinstance(f, Not):
+            a = go(f.arg)
+            return lambda E: not a(E)
+        if isinstance(f, And):
+            args = [go(x) for x in f.args]
+            return lambda E: all(a(E) for a in args)
+        if isinstance(f, Or):
+            args = [go(x) for x in f.args]
+            return lambda E: any(a(E) for a in args)
+        if isinstance(f, Implies):
+            a, b = go(f.left), go(f.right)
+            return lambda E: (not a(E)) or b(E)
+        if isinstance(f, Iff):
+            a, b = go(f.left), go(f.right)
+            return lambda E: a(E) == b(E)
+        S = members(f.names, groups)
+        if isinstance(f, SetTest):
+            if f.kind == "any":
+                return lambda E: not E.isdisjoint(S)
+            if f.kind == "all":
+                return lambda E: S <= E
+            return lambda E: E <= S
+        k, kind = f.k, f.kind
+        if kind == "atleast":
+            return lambda E: len(E & S) >= k
+        if kind == "atmost":
+            return lambda E: len(E & S) <= k
+        return lambda E: len(E & S) == k
+
+    return go(formula)
 
 
 # ---------------------------------------------------------------------------

@@ -29,10 +29,12 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
 
 from .errors import InputError
+from .formula import predicate
 from .pgraph import Filter, PGraph
 from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
@@ -44,13 +46,27 @@ MAX_EXECUTIONS = 10
 
 @dataclass(frozen=True)
 class ObserverState:
-    """An observer state B, its estimate W^D_B, the shortest stream reaching it,
-    and whether the scope checks it."""
+    """An observer state B, its estimate W^D_B, whether the scope checks it,
+    and (``stream``) the shortest stream reaching it."""
 
     state: frozenset
     estimate: frozenset
-    stream: tuple
     checked: bool
+    _node: tuple | None = field(default=None, repr=False, compare=False)
+
+    @cached_property
+    def stream(self) -> tuple:
+        """A shortest disclosed stream reaching this state (built on demand)."""
+        return _materialise(self._node)
+
+
+def _materialise(node) -> tuple:
+    """The stream of a search node: nodes are ``None`` (ε) or ``(parent node, image)``."""
+    word = []
+    while node is not None:
+        node, x = node
+        word.append(x)
+    return tuple(reversed(word))
 
 
 @dataclass(frozen=True)
@@ -157,8 +173,8 @@ class _Search:
 
     order: tuple            # observer states B in the order first reached
     estimate: Mapping       # B -> frozenset of world vertices
-    stream: Mapping         # B -> shortest stream reaching B
-    checked_stream: Mapping  # B -> shortest checked stream (checked states only)
+    stream: Mapping         # B -> node of a shortest stream reaching B
+    checked_stream: Mapping  # B -> node of a shortest checked stream (checked states only)
     outside: tuple | None
 
 
@@ -187,20 +203,13 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
     Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
 
     start = (T0, B0, Q0)
-    parent: dict = {start: None}
+    node: dict = {start: None}      # stream state -> node of its shortest stream
     queue = deque([start])
     estimate: dict = {}
     stream: dict = {}
     checked_stream: dict = {}
     order: list = []
     outside = None
-
-    def stream_of(m):
-        word = []
-        while parent[m] is not None:
-            m, x = parent[m]
-            word.append(x)
-        return tuple(reversed(word))
 
     if not T0:
         return _Search((), {}, {}, {}, None)
@@ -210,10 +219,10 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
         if B not in estimate:
             estimate[B] = set()
             order.append(B)
-            stream[B] = stream_of(m)
+            stream[B] = node[m]
         estimate[B].update(w for w, _ in T)
         if (not track_q or Q) and B not in checked_stream:
-            checked_stream[B] = stream_of(m)
+            checked_stream[B] = node[m]
         for x in _images_at(problem, W, D, T):
             es = inv[x]
             T2 = _step_pairs(W, D, T, es)
@@ -222,13 +231,13 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
             B2 = b_of(T2, B, x)
             Q2 = _step_pairs(W, P, Q, es) if track_q and Q else frozenset()
             m2 = (T2, B2, Q2)
-            if m2 in parent:
+            if m2 in node:
                 continue
             if not B2:
                 if outside is None:
-                    outside = stream_of(m) + (x,)
+                    outside = _materialise((node[m], x))
                 continue
-            parent[m2] = (m, x)
+            node[m2] = (node[m], x)
             queue.append(m2)
     return _Search(tuple(order), {b: frozenset(e) for b, e in estimate.items()}, stream,
                    checked_stream, outside)
@@ -251,7 +260,7 @@ def observer_states(problem: Problem, divulged: PGraph, *, observer=None,
         In breadth-first order of their shortest streams.
     """
     s = _search(problem, divulged, observer, scope)
-    return tuple(ObserverState(b, s.estimate[b], s.stream[b], b in s.checked_stream)
+    return tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                  for b in s.order)
 
 
@@ -273,23 +282,20 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
             if _step_pairs(W, D, frozenset([pair]), es) & alive[i + 1]:
                 alive[i].add(pair)
 
-    def walk(i, pair, prefix):
-        if len(found) >= limit:
-            return
+    # Depth first, with an explicit stack of (position, pair, node of the execution so far).
+    stack = [(0, pair, None) for pair in sorted(alive[0], key=str, reverse=True)]
+    while stack and len(found) < limit:
+        i, (w, d), prefix = stack.pop()
         if i == len(stream):
-            found.append(tuple(prefix))
-            return
-        w, d = pair
+            found.append(_materialise(prefix))
+            continue
+        nexts = []
         for e in inv.get(stream[i], ()):
             for w2 in W.succ(w, e):
                 for d2 in D.succ(d, e):
                     if (w2, d2) in alive[i + 1]:
-                        prefix.append(e)
-                        walk(i + 1, (w2, d2), prefix)
-                        prefix.pop()
-
-    for pair in sorted(alive[0], key=str):
-        walk(0, pair, [])
+                        nexts.append((i + 1, (w2, d2), (prefix, e)))
+        stack.extend(reversed(nexts))
     return tuple(sorted(set(found)))
 
 
@@ -326,15 +332,16 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     observer = problem.observer if observer is None else observer
     scope = problem.scope if scope is None else scope
     s = _search(problem, divulged, observer, scope)
-    states = tuple(ObserverState(b, s.estimate[b], s.stream[b], b in s.checked_stream)
+    states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
+    tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations]
     violations = []
     for o in states:
         if not o.checked:
             continue
-        for stip in problem.stipulations:
-            if not stip.formula.evaluate(o.estimate, problem.groups):
-                word = s.checked_stream[o.state]
+        for stip, holds in tests:
+            if not holds(o.estimate):
+                word = _materialise(s.checked_stream[o.state])
                 behind = executions_behind(problem, divulged, word) if witnesses else ()
                 violations.append(Violation(stip, o.state, word, o.estimate, behind))
     outside_exec = None

@@ -370,3 +370,11 @@ def test_parse_token_soup_only_raises_formula_error(text):
         assert 1 <= e.column <= len(text) + 1
     else:
         assert parse(str(f)) == f
+
+
+@settings(max_examples=300, deadline=None)
+@given(formulas, st.lists(worlds(), min_size=1, max_size=5))
+def test_predicate_agrees_with_evaluate(f, cases):
+    from synth.formula import predicate
+    for estimate, groups in cases:
+        assert predicate(f, groups)(estimate) == f.evaluate(estimate, groups)
