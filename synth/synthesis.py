@@ -377,7 +377,8 @@ class _Cegar:
                     if s not in self.streams:
                         self.streams.append(s)
                     enc.add_stream(s)
-                self.say(f"candidate violates {len(new)} estimate(s); "
+                where = f"n={n}" if n is not None else f"n≤{enc.N}"
+                self.say(f"{where}: candidate violates {len(new)} estimate(s); "
                          f"{len(enc.streams)} stream cut(s)")
                 continue
             raise VerificationError(
