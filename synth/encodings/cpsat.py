@@ -39,7 +39,7 @@ import time
 from ortools.sat.python import cp_model
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
+from .instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
@@ -682,15 +682,7 @@ class CpSatReachedSets:
     def _check_founded(self) -> None:
         """Every state of R is reached from the start through R (exact by the ranks)."""
         g, R = self.graph, self.R
-        seen = {g.initial}
-        stack = [g.initial]
-        while stack:
-            s = stack.pop()
-            for k in g.outgoing[s]:
-                t = g.edges[k][2]
-                if t in R and t not in seen:
-                    seen.add(t)
-                    stack.append(t)
+        seen = reached_within(g, R)
         if seen != R:   # pragma: no cover - would be a bug
             raise RuntimeError(f"cpsat reached sets: unfounded states {sorted(R - seen)[:5]}")
 

@@ -43,7 +43,7 @@ import time
 from ortools.linear_solver import pywraplp
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
+from .instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
 
@@ -740,15 +740,7 @@ class IlpReachedSets:
     def _check_founded(self) -> None:
         """Every state of R is reached from the start through R (exact by the ranks)."""
         g, R = self.graph, self.R
-        seen = {g.initial}
-        stack = [g.initial]
-        while stack:
-            s = stack.pop()
-            for k in g.outgoing[s]:
-                t = g.edges[k][2]
-                if t in R and t not in seen:
-                    seen.add(t)
-                    stack.append(t)
+        seen = reached_within(g, R)
         if seen != R:   # pragma: no cover - would be a bug
             raise RuntimeError(f"ilp reached sets: unfounded states {sorted(R - seen)[:5]}")
 

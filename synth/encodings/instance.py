@@ -26,7 +26,7 @@ from ..closure import closure
 from ..pgraph import ACT, Filter, PGraph
 from ..problem import EXECUTED, PERFECT, WORLD, Problem
 
-__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs", "realise_reached_set"]
+__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs", "reached_within", "realise_reached_set"]
 
 
 @dataclass(frozen=True)
@@ -156,6 +156,20 @@ def realise_reached_set(inst: Instance, R) -> PGraph:
     edges = [(g.states[s], g.states[t], inst.events[e]) for s, e, t in g.edges
              if s in R and t in R]
     return PGraph.build(types, [g.states[g.initial]], edges)
+
+
+def reached_within(g: StateGraph, R) -> set:
+    """The states of ``R`` reached from g's start through states of ``R`` only."""
+    seen = {g.initial} if g.initial in R else set()
+    stack = list(seen)
+    while stack:
+        s = stack.pop()
+        for k in g.outgoing[s]:
+            t = g.edges[k][2]
+            if t in R and t not in seen:
+                seen.add(t)
+                stack.append(t)
+    return seen
 
 
 def _world_succ(W: PGraph, w, e):

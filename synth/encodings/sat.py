@@ -29,14 +29,13 @@ References
 from __future__ import annotations
 
 import time
-from collections import deque
 
 from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, realise_reached_set
+from .instance import Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -602,16 +601,7 @@ class SatReachedSets:
         val = set(l for l in self.cnf.solver.get_model() if l > 0)
         g = self.g
         R = {m for m in range(len(g.states)) if self.r(m) in val}
-        seen = {g.initial}
-        queue = deque([g.initial])
-        while queue:
-            s = queue.popleft()
-            for k in g.outgoing[s]:
-                t = g.edges[k][2]
-                if t in R and t not in seen:
-                    seen.add(t)
-                    queue.append(t)
-        unfounded = R - seen
+        unfounded = R - reached_within(g, R)
         if not unfounded:
             self.R = R
             return False
