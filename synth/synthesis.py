@@ -13,9 +13,12 @@ The search:
    ``CpSatReachedSets`` or ``IlpReachedSets``):
    unsat is ``none`` within ``"any"``; sat gives a D whose minimised size
    bounds n.
-2. Bounded D is searched for n = 1, 2, … on one solver (assumptions on the
-   vertex-slot literals), so the first n found is the minimum and the
-   answer is ``optimal``.
+2. Bounded D is searched on one solver per capacity N (N = 8, 16, … up to
+   the bound): first "at most N vertices" (no size assumption); if that is
+   unsat, every n ≤ N is ruled out at once; if it gives a D with m
+   vertices, n = smallest not ruled out, …, m − 1 are asked exactly (size
+   assumptions on the vertex-slot literals).  The first n found is the
+   minimum and the answer is ``optimal``.
 3. Each model is decoded, checked for unfounded reachability (loop cuts),
    trimmed to the executions of L(W), and verified by
    :func:`synth.verify.verify` before it is returned.  With the ``perfect``
