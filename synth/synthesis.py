@@ -13,12 +13,9 @@ The search:
    ``CpSatReachedSets`` or ``IlpReachedSets``):
    unsat is ``none`` within ``"any"``; sat gives a D whose minimised size
    bounds n.
-2. Bounded D is searched on one solver per capacity N (N = 8, 16, … up to
-   the bound): first "at most N vertices" (no size assumption); if that is
-   unsat, every n ≤ N is ruled out at once; if it gives a D with m
-   vertices, n = smallest not ruled out, …, m − 1 are asked exactly (size
-   assumptions on the vertex-slot literals).  The first n found is the
-   minimum and the answer is ``optimal``.
+2. Bounded D is searched for n = 1, 2, … on one solver per capacity N
+   (N = 8, 16, … up to the bound; assumptions on the vertex-slot literals),
+   so the first n found is the minimum and the answer is ``optimal``.
 3. Each model is decoded, checked for unfounded reachability (loop cuts),
    trimmed to the executions of L(W), and verified by
    :func:`synth.verify.verify` before it is returned.  With the ``perfect``
@@ -46,7 +43,7 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
-MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
+MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
 
 
 @dataclass(frozen=True)
@@ -300,43 +297,26 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         for s in streams:
             enc.add_stream(s)
         search = _Cegar(enc, inst, problem, plausible, allow_equal, deadline, say, streams)
-
-        def step(label, r, t):
+        while n <= capacity:
+            t = time.monotonic()
+            r, G = search.run(n)
             v, c = enc.size
-            steps.append({"step": label, "variables": v, "clauses": c,
+            steps.append({"step": f"n={n}", "variables": v, "clauses": c,
                           "seconds": round(time.monotonic() - t, 4), "result": _word(r),
                           "cuts": len(enc.streams)})
-            say(f"{label}: {v} variables, {c} clauses, {_word(r)} in "
-                f"{time.monotonic() - t:.2f} s" + (" — verified" if r else ""))
-
-        # The whole block first: is there any D with at most `capacity` vertices?
-        t = time.monotonic()
-        r, G = search.run(None)
-        step(f"n≤{capacity}", r, t)
-        if r is None:
-            enc.close()
-            return unknown(n)
-        if r:
-            best = G
-            # A D with m vertices exists: look for a smaller one, n = n, …, m − 1.
-            while n < len(best.vertices):
-                t = time.monotonic()
-                r, G = search.run(n)
-                step(f"n={n}", r, t)
-                if r is None:
-                    enc.close()
-                    return unknown(n)
-                if r:
-                    if len(G.vertices) != n:
-                        raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
-                                                f"after trimming, expected {n}")
-                    best = G
-                    break
-                n += 1
-            enc.close()
-            return result("found", optimal=True, divulged=best, within=None,
-                          verified=True, impossible_below=len(best.vertices))
-        n = capacity + 1
+            say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s"
+                + (" — verified" if r else ""))
+            if r is None:
+                enc.close()
+                return unknown(n)
+            if r:
+                if len(G.vertices) != n:
+                    raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
+                                            f"after trimming, expected {n}")
+                enc.close()
+                return result("found", optimal=True, divulged=G, within=None,
+                              verified=True, impossible_below=n)
+            n += 1
         if capacity >= cap:
             break
         enc.close()
