@@ -130,6 +130,30 @@ class _Lits:
         return g
 
 
+
+def _solve_cp(model, assumptions: list, deadline: float | None):
+    """Solve ``model`` under ``assumptions`` with one worker and seed ``SEED``.
+
+    Returns (True | False | None, the solver, its status); None: time limit.
+    """
+    solver = cp_model.CpSolver()
+    solver.parameters.random_seed = SEED
+    solver.parameters.num_workers = 1
+    if deadline is not None:
+        solver.parameters.max_time_in_seconds = max(deadline - time.monotonic(), 0.001)
+    model.clear_assumptions()
+    model.add_assumptions(assumptions)
+    status = solver.solve(model)
+    model.clear_assumptions()
+    if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        return True, solver, status
+    if status == cp_model.INFEASIBLE:
+        return False, solver, status
+    if status == cp_model.UNKNOWN:
+        return None, solver, status
+    raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {model.validate()}")
+
+
 class CpSatEncoding:
     """Bounded D with at most ``capacity`` vertices (see ``encodings/cpsat.md``).
 
@@ -503,28 +527,11 @@ class CpSatEncoding:
         return m
 
     def _run(self, n: int | None, assumptions: list, deadline: float | None) -> bool | None:
-        solver = cp_model.CpSolver()
-        solver.parameters.random_seed = SEED
-        solver.parameters.num_workers = 1
-        if deadline is not None:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                self._solver, self._status = None, None
-                return None
-            solver.parameters.max_time_in_seconds = left
-        model = self._fixed_size(n)
-        model.clear_assumptions()
-        model.add_assumptions(assumptions)
-        status = solver.solve(model)
-        model.clear_assumptions()
-        self._solver, self._status = solver, status
-        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return True
-        if status == cp_model.INFEASIBLE:
-            return False
-        if status == cp_model.UNKNOWN:
+        if deadline is not None and deadline <= time.monotonic():
+            self._solver, self._status = None, None
             return None
-        raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {self.model.validate()}")
+        r, self._solver, self._status = _solve_cp(self._fixed_size(n), assumptions, deadline)
+        return r
 
     def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
         """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
@@ -650,30 +657,15 @@ class CpSatReachedSets:
         sels = list(self.selectors.values()) if keys is None else \
             [self.selectors[k] for k in keys]
         self.R = None
-        solver = cp_model.CpSolver()
-        solver.parameters.random_seed = SEED
-        solver.parameters.num_workers = 1
-        if deadline is not None:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                self._solver, self._status = None, None
-                return None
-            solver.parameters.max_time_in_seconds = left
-        m = self.model
-        m.clear_assumptions()
-        m.add_assumptions(sels)
-        status = solver.solve(m)
-        m.clear_assumptions()
-        self._solver, self._status = solver, status
-        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        if deadline is not None and deadline <= time.monotonic():
+            self._solver, self._status = None, None
+            return None
+        r, solver, self._status = _solve_cp(self.model, sels, deadline)
+        self._solver = solver
+        if r:
             self.R = {s for s, x in enumerate(self.r) if solver.boolean_value(x)}
             self._check_founded()
-            return True
-        if status == cp_model.INFEASIBLE:
-            return False
-        if status == cp_model.UNKNOWN:
-            return None
-        raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {m.validate()}")
+        return r
 
     def solve_with(self, n, keys, deadline=None) -> bool | None:
         """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""

@@ -212,6 +212,31 @@ class _Mip:
         return g
 
 
+
+def _solve_mip(solver, selectors: dict, on: set, deadline: float | None):
+    """Fix the selectors (``on`` to 1, the rest to 0), solve within the deadline.
+
+    Returns (True | False | None, the solver's status); None: time limit.
+    """
+    for key, sel in selectors.items():
+        sel.SetBounds(*((1, 1) if key in on else (0, 0)))
+    if deadline is not None:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return None, None
+        solver.SetTimeLimit(max(1, int(left * 1000)))
+    else:
+        solver.SetTimeLimit(0)   # no limit
+    status = solver.Solve()
+    if status in (pywraplp.Solver.OPTIMAL, pywraplp.Solver.FEASIBLE):
+        return True, status
+    if status == pywraplp.Solver.INFEASIBLE:
+        return False, status
+    if status == pywraplp.Solver.MODEL_INVALID:   # pragma: no cover - a bug
+        raise RuntimeError("ilp: the MIP model is invalid")
+    return None, status
+
+
 class IlpEncoding:
     """Bounded D with at most ``capacity`` vertices (see ``encodings/ilp.md``).
 
@@ -563,24 +588,8 @@ class IlpEncoding:
             else:
                 v = int(d < n)
                 self.u[d].SetBounds(v, v)
-        for key, sel in self.selectors.items():
-            sel.SetBounds(*((1, 1) if key in on else (0, 0)))
-        if deadline is not None:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return None
-            self.solver.SetTimeLimit(max(1, int(left * 1000)))
-        else:
-            self.solver.SetTimeLimit(0)   # no limit
-        status = self.solver.Solve()
-        self._status = status
-        if status in (pywraplp.Solver.OPTIMAL, pywraplp.Solver.FEASIBLE):
-            return True
-        if status == pywraplp.Solver.INFEASIBLE:
-            return False
-        if status == pywraplp.Solver.MODEL_INVALID:   # pragma: no cover - a bug
-            raise RuntimeError("ilp: the MIP model is invalid")
-        return None
+        r, self._status = _solve_mip(self.solver, self.selectors, on, deadline)
+        return r
 
     def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
         """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
@@ -713,25 +722,11 @@ class IlpReachedSets:
         self._status = None
         if self._infeasible:
             return False
-        for key, sel in self.selectors.items():
-            sel.SetBounds(*((1, 1) if key in on else (0, 0)))
-        if deadline is not None:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                return None
-            self.solver.SetTimeLimit(max(1, int(left * 1000)))
-        else:
-            self.solver.SetTimeLimit(0)   # no limit
-        status = self._status = self.solver.Solve()
-        if status in (pywraplp.Solver.OPTIMAL, pywraplp.Solver.FEASIBLE):
+        r, self._status = _solve_mip(self.solver, self.selectors, on, deadline)
+        if r:
             self.R = {s for s, x in enumerate(self.r) if x.solution_value() > 0.5}
             self._check_founded()
-            return True
-        if status == pywraplp.Solver.INFEASIBLE:
-            return False
-        if status == pywraplp.Solver.MODEL_INVALID:   # pragma: no cover - a bug
-            raise RuntimeError("ilp: the reached-set MIP is invalid")
-        return None
+        return r
 
     def solve_with(self, n, keys, deadline=None) -> bool | None:
         """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
