@@ -12,10 +12,10 @@ state-determined plan D inside W (a sub-graph), a label map h and a
 nondeterministic p-graph N (W plus a few extra same-label edges), then times,
 best of ``--repeat`` with ``time.perf_counter``:
 
-- ``closure(W, goal)``                      (SPEC §2)
-- ``sde(N)``                                (SPEC §1), and ``faudes.Deterministic``
-- ``product(W, D)``                         (SPEC §1), and ``faudes.Product``
-- ``check(problem, D)``, perfect observer   (SPEC §3)
+- ``closure(W, goal)``                      (MODEL §2)
+- ``sde(N)``                                (MODEL §1), and ``faudes.Deterministic``
+- ``product(W, D)``                         (MODEL §1), and ``faudes.Product``
+- ``check(problem, D)``, perfect observer   (MODEL §3)
 
 plus closure on one more world with about ``--closure-edges`` transitions.
 The faudes timings exclude the conversion of our graphs to ``faudes.Generator``
@@ -47,12 +47,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from synth.closure import closure
-from synth.formula import parse
-from synth.observers import check
-from synth.ops import is_state_determined, product, sde
-from synth.pgraph import ACT, OBS, PGraph
-from synth.problem import Problem, Stipulation
+from synth.model.closure import closure
+from synth.model.formula import parse
+from synth.inference.observers import check
+from synth.model.ops import is_state_determined, product, sde
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem, Stipulation
 
 with contextlib.redirect_stdout(io.StringIO()):   # faudes prints matplotlib/pillow warnings
     try:

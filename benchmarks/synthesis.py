@@ -26,8 +26,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from synth.io import load_problem  # noqa: E402
-from synth.synthesis import find_divulged  # noqa: E402
+from synth.files.io import load_problem  # noqa: E402
+from synth.synthesis.divulged import find_divulged  # noqa: E402
 
 PROBLEMS = [
     ROOT / "examples" / "wheelchair" / "problem-quiet-yard.json",

@@ -1,5 +1,5 @@
 """synth: which plan should a robot divulge so that an observer's inferences obey
-privacy stipulations?  See SPEC §1–§4 and the seed paper (Zhang, Shell, O'Kane,
+privacy stipulations?  See MODEL §1–§4 and the seed paper (Zhang, Shell, O'Kane,
 "What does my knowing your plans tell me?").
 
 The library in one screen:
@@ -12,20 +12,20 @@ False
 >>> result.status, result.states, result.optimal, result.verified
 ('found', 2, True, True)
 
-The modules ``synth.closure`` (plan closure) and ``synth.solves`` keep their
-functions under their own names: ``synth.closure.closure(W, goal)``.
+The modules ``synth.model.closure`` (plan closure) and ``synth.model.solves`` keep their
+functions under their own names: ``synth.model.closure.closure(W, goal)``.
 """
 
 from pathlib import Path
 
-from .errors import FormulaError, InputError, SynthError, VerificationError
-from .io import load_filter, load_pgraph, load_problem, pgraph_to_json, save_pgraph
-from .observers import CheckResult, check
-from .ops import compare, inclusion_witness, product, sde, union
-from .pgraph import ACT, OBS, Edge, Filter, PGraph
-from .problem import Problem, Stipulation
-from .synthesis import Result, find_divulged
-from .verify import verify
+from synth.errors import FormulaError, InputError, SynthError, VerificationError
+from synth.files.io import load_filter, load_pgraph, load_problem, pgraph_to_json, save_pgraph
+from synth.inference.observers import CheckResult, check
+from synth.model.ops import compare, inclusion_witness, product, sde, union
+from synth.model.pgraph import ACT, OBS, Edge, Filter, PGraph
+from synth.model.problem import Problem, Stipulation
+from synth.synthesis.divulged import Result, find_divulged
+from synth.inference.verify import verify
 
 #: The example problems shipped with the source tree (``examples/``).
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"

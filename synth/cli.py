@@ -1,4 +1,4 @@
-"""The ``synth`` command line (SPEC §6): a thin layer over the library.
+"""The ``synth`` command line (MODEL §6): a thin layer over the library.
 
 Each command parses its arguments, calls one library function and formats
 the answer: human output with rich on stdout, progress on stderr, or, with
@@ -22,8 +22,8 @@ from rich.table import Table
 from rich.text import Text
 from typer.core import TyperCommand
 
-from .errors import InputError, SynthError, VerificationError
-from .pgraph import Filter, PGraph
+from synth.errors import InputError, SynthError, VerificationError
+from synth.model.pgraph import Filter, PGraph
 
 __all__ = ["app", "main"]
 
@@ -33,7 +33,7 @@ app = typer.Typer(
     name="synth",
     help=("Which plan should a robot divulge so that what an observer infers obeys "
           "privacy stipulations?  P-graphs, plan closure, observer estimates and the "
-          "synthesis of a divulged plan (see SPEC.md and README.md)."),
+          "synthesis of a divulged plan (see docs/MODEL.md and README.md)."),
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -131,14 +131,14 @@ def _plain(x: Any) -> Any:
 
 
 def _graph_json(G) -> dict:
-    from . import io
+    import synth.files.io as io
     if isinstance(G, Filter):
         return io.filter_to_json(G)
     return io.pgraph_to_json(G)
 
 
 def _names(G) -> dict:
-    from .render import _names as names
+    from synth.files.render import _names as names
     return names(G)
 
 
@@ -184,7 +184,7 @@ def _progress(message: str) -> None:
 
 
 def _write_graph(G, path: str) -> None:
-    from . import io
+    import synth.files.io as io
     try:
         io.save_pgraph(G, path)
     except OSError as e:            # name the user's path, not a temporary file
@@ -196,12 +196,12 @@ def _summary(G) -> str:
 
 
 def _load_problem(path: str):
-    from . import io
+    import synth.files.io as io
     return io.load_problem(_need_file(path, "problem file"))
 
 
 def _load_pgraph(path: str):
-    from . import io
+    import synth.files.io as io
     return io.load_pgraph(_need_file(path, "p-graph file"))
 
 
@@ -221,7 +221,7 @@ def _graph_report(G, output: Optional[str], json_out: bool, what: str) -> None:
 
 @app.command()
 def check(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
     divulged: Optional[List[str]] = typer.Option(
         None, "--divulged", "-d", metavar="plan|closure|world|FILE",
         help="The divulged plan D: 'plan' (D = P, the default), 'closure' (D = P*), 'world' "
@@ -229,14 +229,14 @@ def check(
              "problem file's).  Repeat it to divulge the union."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Check the stipulations against what the observer infers from D (SPEC §3).
+    """Check the stipulations against what the observer infers from D (MODEL §3).
 
     Lists every observer state with its estimate and a shortest stream reaching
     it, then each violated stipulation with a witness stream.  Exit 0 if every
     stipulation holds, 1 if one is violated.
     """
     with _guard():
-        from . import observers
+        import synth.inference.observers as observers
         prob = _load_problem(problem)
         specs = list(divulged or ["plan"])
         base = Path(problem).parent
@@ -300,19 +300,19 @@ def _check_human(result, specs: List[str]) -> None:
 
 @app.command()
 def closure(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
                                          help="Write P* to FILE as a p-graph."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Compute the plan closure P* of the world and goal, with a policy π (SPEC §2).
+    """Compute the plan closure P* of the world and goal, with a policy π (MODEL §2).
 
     P* is the sub-graph of W on the vertices from which the goal can be forced;
     π picks, at each green act vertex, an action leading to green.  Exit 0.
     """
     with _guard():
         prob = _load_problem(problem)
-        from . import closure as closure_mod
+        import synth.model.closure as closure_mod
         c = closure_mod.closure(prob.world, prob.goal)
         if output and c.graph is not None:
             _write_graph(c.graph, output)
@@ -344,16 +344,16 @@ def closure(
 
 @app.command()
 def solves(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (SPEC §2).
+    """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (MODEL §2).
 
     Exit 0 if it does, 1 if it does not.
     """
     with _guard():
         prob = _load_problem(problem)
-        from . import solves as solves_mod
+        import synth.model.solves as solves_mod
         s = solves_mod.solves(prob.world, prob.goal, prob.plan, prob.terminal)
         state = getattr(s, "state", None)
         if json_out:
@@ -372,7 +372,7 @@ def solves(
 
 @app.command("find-divulged")
 def find_divulged(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, SPEC §5)."),
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
                                          help="Write the divulged plan D to FILE."),
     max_states: Optional[int] = typer.Option(None, "--max-states", metavar="N",
@@ -396,7 +396,7 @@ def find_divulged(
                                             help="Also draw D to this picture."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Find a plan D to divulge whose every observer inference obeys the stipulations (SPEC §4).
+    """Find a plan D to divulge whose every observer inference obeys the stipulations (MODEL §4).
 
     D contains every execution of the plan, strictly more inside the world
     (unless --allow-equal), and as few vertices as possible; the answer says
@@ -407,7 +407,7 @@ def find_divulged(
         if render_to is not None:
             _check_picture_name(render_to)
         prob = _load_problem(problem)
-        from . import synthesis
+        import synth.synthesis.divulged as synthesis
         result = synthesis.find_divulged(prob, max_states=max_states, encoding=encoding.value,
                                          solver=solver, timeout=timeout, plausible=plausible,
                                          allow_equal=allow_equal, progress=_progress)
@@ -415,7 +415,7 @@ def find_divulged(
         if D is not None and output:
             _write_graph(D, output)
         if D is not None and render_to:
-            from .render import render
+            from synth.files.render import render
             render(D, render_to, title=f"D for {problem}")
         if json_out:
             _emit_json(_result_json(result))
@@ -491,9 +491,9 @@ def sde(
                                               "JSON)."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (SPEC §1).  Exit 0."""
+    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (MODEL §1).  Exit 0."""
     with _guard():
-        from . import ops
+        import synth.model.ops as ops
         G = ops.sde(_load_pgraph(file))
         _graph_report(G, output, json_out, "SDE")
     raise typer.Exit(EXIT_OK)
@@ -507,9 +507,9 @@ def union(
                                               "JSON)."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """The union G ⊎ H ⊎ ...: L is the union of the languages (SPEC §1).  Exit 0."""
+    """The union G ⊎ H ⊎ ...: L is the union of the languages (MODEL §1).  Exit 0."""
     with _guard():
-        from . import ops
+        import synth.model.ops as ops
         G = ops.union(*[_load_pgraph(f) for f in files])
         _graph_report(G, output, json_out, "union")
     raise typer.Exit(EXIT_OK)
@@ -524,9 +524,9 @@ def product(
                                               "JSON)."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """The product G ⊗ H: L is the intersection of the languages (SPEC §1).  Exit 0."""
+    """The product G ⊗ H: L is the intersection of the languages (MODEL §1).  Exit 0."""
     with _guard():
-        from . import ops
+        import synth.model.ops as ops
         G = ops.product(_load_pgraph(a), _load_pgraph(b))
         _graph_report(G, output, json_out, "product")
     raise typer.Exit(EXIT_OK)
@@ -552,7 +552,7 @@ def compare(
     there is one.  Exit 0.
     """
     with _guard():
-        from . import ops
+        import synth.model.ops as ops
         c = ops.compare(_load_pgraph(a), _load_pgraph(b))
         relation = c.relation.value if isinstance(c.relation, Enum) else c.relation
         if json_out:
@@ -569,15 +569,15 @@ def compare(
 
 
 def _check_picture_name(path: str) -> None:
-    from .render import FORMATS
+    from synth.files.render import FORMATS
     if Path(path).suffix.lower() not in FORMATS:
         raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
                          key="--render/-o", value=path)
 
 
 def _load_any_graph(path: str):
-    """A p-graph, or a filter when ``vertices`` is a list (SPEC §5)."""
-    from . import io
+    """A p-graph, or a filter when ``vertices`` is a list (MODEL §5)."""
+    import synth.files.io as io
     _need_file(path, "p-graph file")
     try:
         obj = json.loads(Path(path).read_text(encoding="utf-8"))
@@ -600,7 +600,7 @@ def render(
     """Draw a p-graph: squares for act vertices, circles for obs vertices (ellipses for a
     filter), an arrow into each initial vertex.  Exit 0."""
     with _guard():
-        from .render import render as draw
+        from synth.files.render import render as draw
         _check_picture_name(output)
         G = _load_any_graph(file)
         draw(G, output, title=title)
@@ -721,7 +721,7 @@ def bench(
     out or failed (see the status column).
     """
     with _guard():
-        from . import bench as bench_mod
+        import synth.bench.runner as bench_mod
         preset = bench_mod.QUICK if quick else {}
         fams = _split(family) or list(preset.get("families", ("homes", "grids", "random")))
         size_list = _ints(sizes, "--sizes", 1)
@@ -778,12 +778,12 @@ def generate(
                                help="Write DIR/FAMILY-SIZE-SEED/{problem,world,plan}.json."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Write problems of a family as problem files (SPEC §5), one directory per (size, seed).
+    """Write problems of a family as problem files (MODEL §5), one directory per (size, seed).
 
     Exit 0; 2 on an unknown family or a size the family does not have.
     """
     with _guard():
-        from . import families
+        import synth.bench.families as families
         if family not in families.FAMILIES:
             raise InputError(f"unknown family; choose from {', '.join(sorted(families.FAMILIES))}",
                              key="FAMILY", value=family)
@@ -806,7 +806,7 @@ def generate(
 
 def _version(value: bool) -> None:
     if value:
-        from . import __version__
+        from synth import __version__
         typer.echo(f"synth {__version__}")
         raise typer.Exit(EXIT_OK)
 
@@ -815,7 +815,7 @@ def _version(value: bool) -> None:
 def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
                                        help="Print the version and exit.")) -> None:
     """synth: which plan should a robot divulge so that an observer's inferences obey
-    privacy stipulations?  See SPEC.md and README.md."""
+    privacy stipulations?  See docs/MODEL.md and README.md."""
 
 
 def main() -> None:

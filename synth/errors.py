@@ -1,7 +1,7 @@
 """Exceptions of synth.
 
 One base, :class:`SynthError`; :class:`InputError` is every kind of bad input
-(the CLI turns it into exit code 2 and a one-paragraph message, SPEC §6).
+(the CLI turns it into exit code 2 and a one-paragraph message, MODEL §6).
 
 >>> e = InputError("not a vertex type", file="w.json", key="vertices.a0", value="ack")
 >>> str(e)
@@ -18,7 +18,7 @@ class SynthError(Exception):
 
 
 class InputError(SynthError):
-    """Bad input: names the file, the key and the offending value (SPEC §5)."""
+    """Bad input: names the file, the key and the offending value (MODEL §5)."""
 
     _UNSET = object()
 
@@ -46,7 +46,7 @@ class InputError(SynthError):
 
 
 class FormulaError(InputError):
-    """A malformed stipulation; ``column`` is 1-based (SPEC §3 grammar)."""
+    """A malformed stipulation; ``column`` is 1-based (MODEL §3 grammar)."""
 
     def __init__(self, message: str, *, text: str = "", column: int | None = None,
                  file: str | None = None, key: str | None = None):

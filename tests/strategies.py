@@ -11,7 +11,7 @@ from itertools import product as _cartesian
 
 from hypothesis import strategies as st
 
-from synth.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
 __all__ = ["pgraphs", "filters", "words", "all_words", "language"]
 

@@ -1,14 +1,14 @@
-"""The solver-free baseline ``exhaustive_divulged`` (SPEC §4) against ``find_divulged``."""
+"""The solver-free baseline ``exhaustive_divulged`` (MODEL §4) against ``find_divulged``."""
 
 import time
 
 import pytest
 
-from synth.baseline import exhaustive_divulged
-from synth.families import grid_problem, home_problem
-from synth.generators import random_problem
-from synth.synthesis import find_divulged
-from synth.verify import verify
+from synth.synthesis.baseline import exhaustive_divulged
+from synth.bench.families import grid_problem, home_problem
+from synth.bench.generators import random_problem
+from synth.synthesis.divulged import find_divulged
+from synth.inference.verify import verify
 
 TINY = [
     ("grid 1x2", lambda: grid_problem(1, 2)),

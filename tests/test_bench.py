@@ -1,4 +1,4 @@
-"""Benchmark sweeps (``synth.bench``, ``synth bench``) and ``synth generate``.
+"""Benchmark sweeps (``synth.bench.runner``, ``synth bench``) and ``synth generate``.
 
 Never asserts timings: the machine is shared and slow runs are legitimate.
 """
@@ -10,9 +10,9 @@ import sys
 import pytest
 from typer.testing import CliRunner
 
-from synth import bench
+import synth.bench.runner as bench
 from synth.cli import app
-from synth.io import load_problem
+from synth.files.io import load_problem
 
 TINY = dict(family="homes", sizes=[2, 3], encodings=["sat", "baseline"], timeout=10)
 

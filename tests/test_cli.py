@@ -1,4 +1,4 @@
-"""The ``synth`` command line (SPEC §6) on the wheelchair example (SPEC §7)."""
+"""The ``synth`` command line (MODEL §6) on the wheelchair example (MODEL §7)."""
 
 import json
 import os
@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from synth.cli import app
-from synth.io import load_pgraph, pgraph_from_json
+from synth.files.io import load_pgraph, pgraph_from_json
 
 HAVE_DOT = shutil.which("dot") is not None
 
@@ -70,7 +70,7 @@ def test_find_divulged_help_documents_its_options(run):
         assert opt in text
 
 
-# ---------------------------------------------------------------- check: SPEC §7
+# ---------------------------------------------------------------- check: MODEL §7
 
 SECTION_7 = [
     ("problem.json", ["plan"], 1),

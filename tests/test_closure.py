@@ -1,4 +1,4 @@
-"""Tests of synth.closure (SPEC §2, seed Algorithm 1): the colouring rules on
+"""Tests of synth.model.closure (MODEL §2, seed Algorithm 1): the colouring rules on
 hand-made worlds, the closure lemma by brute force, and the policy π."""
 
 from __future__ import annotations
@@ -9,11 +9,11 @@ from itertools import product as cartesian
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from synth.closure import Closure, closure
+from synth.model.closure import Closure, closure
 from synth.errors import InputError
-from synth.ops import compare, is_execution, reached
-from synth.pgraph import ACT, OBS, PGraph
-from synth.solves import solves
+from synth.model.ops import compare, is_execution, reached
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.solves import solves
 from tests.strategies import language, pgraphs
 
 SETTINGS = settings(max_examples=60, deadline=None)

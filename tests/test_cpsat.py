@@ -12,9 +12,9 @@ from ortools.sat.python import cp_model
 
 from synth.encodings.cpsat import CpSatEncoding, _Lits
 from synth.encodings.instance import build_instance
-from synth.formula import parse
-from synth.pgraph import ACT, OBS, Filter, PGraph
-from synth.problem import WORLD, Problem, Stipulation
+from synth.model.formula import parse
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import WORLD, Problem, Stipulation
 
 # ---------------------------------------------------------------------------
 # tiny worlds
@@ -317,7 +317,7 @@ def test_formula_semantics(text):
 
 
 def test_driver_tiny_agrees_with_sat():
-    from synth.synthesis import find_divulged
+    from synth.synthesis.divulged import find_divulged
     for stips in [(), ("not o2",), ("not g2",)]:
         prob = fork_problem(*stips)
         r_sat = find_divulged(prob, encoding="sat")
@@ -327,8 +327,8 @@ def test_driver_tiny_agrees_with_sat():
 
 
 def test_quiet_yard_found_like_sat(wheelchair):
-    from synth.io import load_problem
-    from synth.synthesis import find_divulged
+    from synth.files.io import load_problem
+    from synth.synthesis.divulged import find_divulged
     prob = load_problem(wheelchair / "problem-quiet-yard.json")
     r_sat = find_divulged(prob, encoding="sat")
     r_cp = find_divulged(prob, encoding="cpsat")

@@ -1,4 +1,4 @@
-"""Tests of synth.families: seeded home and grid problems, writing them to disk."""
+"""Tests of synth.bench.families: seeded home and grid problems, writing them to disk."""
 
 from __future__ import annotations
 
@@ -9,13 +9,13 @@ import sys
 
 import pytest
 
-from synth.families import FAMILIES, generate, grid_problem, home_problem, write_problem
-from synth.io import load_problem, pgraph_to_json, problem_to_json
-from synth.observers import check, divulged_from_spec
-from synth.ops import is_state_determined, reached
-from synth.solves import solves
-from synth.synthesis import find_divulged
-from synth.verify import verify
+from synth.bench.families import FAMILIES, generate, grid_problem, home_problem, write_problem
+from synth.files.io import load_problem, pgraph_to_json, problem_to_json
+from synth.inference.observers import check, divulged_from_spec
+from synth.model.ops import is_state_determined, reached
+from synth.model.solves import solves
+from synth.synthesis.divulged import find_divulged
+from synth.inference.verify import verify
 
 from .conftest import ROOT, WHEELCHAIR
 
@@ -84,8 +84,8 @@ def test_same_seed_same_json(make):
 
 
 def test_same_seed_same_json_across_processes():
-    code = ("import json; from synth.families import home_problem, grid_problem; "
-            "from synth.io import problem_to_json; "
+    code = ("import json; from synth.bench.families import home_problem, grid_problem; "
+            "from synth.files.io import problem_to_json; "
             "print(json.dumps([problem_to_json(home_problem(3, 3, seed=4)), "
             "problem_to_json(grid_problem(4, 3, seed=4, walls=2))]))")
     outs = set()
@@ -122,7 +122,7 @@ def test_home_2_1_is_the_wheelchair_example(quiet, file, seed):
 
 
 def test_home_2_1_seed_case_table():
-    """SPEC §7, quiet yard: plan violates the guest's room, closure and world the yard."""
+    """MODEL §7, quiet yard: plan violates the guest's room, closure and world the yard."""
     p = home_problem(2, 1)
     violated = lambda spec: {v.stipulation.text for v in check(p, divulged_from_spec(p, [spec])).violations}
     assert "not only(guest_M)" in violated("plan")

@@ -1,4 +1,4 @@
-"""Differential tests against libFAUDES (SPEC §1): determinisation, product and
+"""Differential tests against libFAUDES (MODEL §1): determinisation, product and
 language inclusion on random automata.
 
 A faudes generator with every state marked has, as its marked language,
@@ -17,8 +17,8 @@ from hypothesis import given, settings
 with contextlib.redirect_stdout(io.StringIO()):  # it prints warnings about matplotlib/pillow
     import faudes
 
-from synth.ops import compare, inclusion_witness, is_state_determined, product, sde  # noqa: E402
-from synth.pgraph import ACT  # noqa: E402
+from synth.model.ops import compare, inclusion_witness, is_state_determined, product, sde  # noqa: E402
+from synth.model.pgraph import ACT  # noqa: E402
 from tests.strategies import filters, pgraphs  # noqa: E402
 
 SETTINGS = settings(max_examples=50, deadline=None)

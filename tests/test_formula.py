@@ -1,4 +1,4 @@
-"""Tests of synth.formula: the stipulation grammar and semantics (SPEC §3)."""
+"""Tests of synth.model.formula: the stipulation grammar and semantics (MODEL §3)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.errors import FormulaError, InputError
-from synth.formula import (KEYWORDS, And, Atom, Const, Count, Formula, Iff, Implies, Not, Or,
+from synth.model.formula import (KEYWORDS, And, Atom, Const, Count, Formula, Iff, Implies, Not, Or,
                            SetTest, check_names, members, parse)
 
 a, b, c, d = (Atom(x) for x in "abcd")
@@ -375,6 +375,6 @@ def test_parse_token_soup_only_raises_formula_error(text):
 @settings(max_examples=300, deadline=None)
 @given(formulas, st.lists(worlds(), min_size=1, max_size=5))
 def test_predicate_agrees_with_evaluate(f, cases):
-    from synth.formula import predicate
+    from synth.model.formula import predicate
     for estimate, groups in cases:
         assert predicate(f, groups)(estimate) == f.evaluate(estimate, groups)

@@ -1,4 +1,4 @@
-"""synth.generators.random_problem: seeded, and its problems are what it says."""
+"""synth.bench.generators.random_problem: seeded, and its problems are what it says."""
 
 from __future__ import annotations
 
@@ -7,12 +7,12 @@ import json
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from synth.formula import check_names
-from synth.generators import DISCLOSURE_KINDS, OBSERVER_KINDS, random_problem
-from synth.io import problem_from_json, problem_to_json
-from synth.ops import is_state_determined, reached
-from synth.pgraph import ACT, OBS, Filter
-from synth.problem import PERFECT, WORLD
+from synth.model.formula import check_names
+from synth.bench.generators import DISCLOSURE_KINDS, OBSERVER_KINDS, random_problem
+from synth.files.io import problem_from_json, problem_to_json
+from synth.model.ops import is_state_determined, reached
+from synth.model.pgraph import ACT, OBS, Filter
+from synth.model.problem import PERFECT, WORLD
 
 params = st.fixed_dictionaries({
     "world_vertices": st.integers(1, 7),
@@ -102,7 +102,7 @@ def test_json_round_trip(seed, kw):
 
 def test_filter_observers_vary():
     """Filters are h⟨W⟩ coarsened (no stream of W leaves L(I)) or random (some may)."""
-    from synth.observers import check
+    from synth.inference.observers import check
     inside = outside = 0
     for seed in range(60):
         p = random_problem(seed, observer="filter")

@@ -13,12 +13,12 @@ from ortools.linear_solver import pywraplp
 from synth.encodings.ilp import BACKENDS, IlpEncoding, _Mip, backend
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
-from synth.formula import parse
-from synth.generators import random_problem
-from synth.pgraph import ACT, OBS, Filter, PGraph
-from synth.problem import PERFECT, WORLD, Problem, Stipulation
-from synth.synthesis import ENCODINGS, _to_pgraph, find_divulged
-from synth.verify import trim_to_world, verify
+from synth.model.formula import parse
+from synth.bench.generators import random_problem
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import PERFECT, WORLD, Problem, Stipulation
+from synth.synthesis.divulged import ENCODINGS, _to_pgraph, find_divulged
+from synth.inference.verify import trim_to_world, verify
 
 # ---------------------------------------------------------------------------
 # tiny worlds
@@ -376,7 +376,7 @@ def test_driver_tiny():
 
 
 def test_quiet_yard_found_like_sat(wheelchair):
-    from synth.io import load_problem
+    from synth.files.io import load_problem
     prob = load_problem(wheelchair / "problem-quiet-yard.json")
     r_sat = find_divulged(prob, encoding="sat")
     r_ilp = find_divulged(prob, encoding="ilp")

@@ -1,4 +1,4 @@
-"""Tests of synth.io: reading, validating and writing the SPEC §5 files."""
+"""Tests of synth.files.io: reading, validating and writing the MODEL §5 files."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from synth.errors import FormulaError, InputError
-from synth.io import (filter_from_json, filter_to_json, load_filter, load_pgraph, load_problem,
+from synth.files.io import (filter_from_json, filter_to_json, load_filter, load_pgraph, load_problem,
                       pgraph_from_json, pgraph_to_json, problem_from_json, problem_to_json,
                       read_json, save_json, save_pgraph, vertex_names)
-from synth.ops import is_state_determined
-from synth.pgraph import ACT, OBS, Filter, PGraph
-from synth.problem import DIVULGED, EXECUTED, PERFECT, WORLD
+from synth.model.ops import is_state_determined
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD
 
 from tests.conftest import WHEELCHAIR
 from tests.strategies import filters, pgraphs

@@ -1,4 +1,4 @@
-"""Observers, estimates and ``check`` (SPEC §3, §7).
+"""Observers, estimates and ``check`` (MODEL §3, §7).
 
 The oracle enumerates every execution of L(W) ∩ L(D) on acyclic worlds and
 computes each observer state with ``ops.reached`` on the observer's filter
@@ -12,18 +12,18 @@ import random
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from synth.formula import parse
-from synth.io import load_problem
-from synth.observers import check, divulged_from_spec, executions_behind, observer_states
-from synth.ops import image, product, reached
-from synth.pgraph import ACT, OBS, Filter, PGraph
-from synth.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.formula import parse
+from synth.files.io import load_problem
+from synth.inference.observers import check, divulged_from_spec, executions_behind, observer_states
+from synth.model.ops import image, product, reached
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 from tests.strategies import pgraphs
 
 from .conftest import WHEELCHAIR
 
 
-# -- SPEC §7's table --------------------------------------------------------
+# -- MODEL §7's table --------------------------------------------------------
 
 @pytest.mark.parametrize("problem, divulged, ok", [
     ("problem.json", ["plan"], False),

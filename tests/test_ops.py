@@ -1,4 +1,4 @@
-"""Tests of synth.ops (SPEC §1): unit tests and hypothesis laws, checked both by
+"""Tests of synth.model.ops (MODEL §1): unit tests and hypothesis laws, checked both by
 bounded enumeration of words and by ``compare``."""
 
 from __future__ import annotations
@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.errors import InputError
-from synth.ops import (Comparison, compare, image, inclusion_witness, is_execution,
+from synth.model.ops import (Comparison, compare, image, inclusion_witness, is_execution,
                        is_state_determined, minimise, preimage, product, reached, sde,
                        state_determined_witness, trim, union)
-from synth.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from tests.strategies import all_words, filters, language, pgraphs
 
 N = 5  # bound on word length for enumeration

@@ -1,10 +1,10 @@
-"""The any-size step (SPEC §4's facts) in three independent encodings.
+"""The any-size step (MODEL §4's facts) in three independent encodings.
 
 ``SatReachedSets`` (CNF, completion + lazy loop formulas), ``CpSatReachedSets``
 (CP-SAT, integer ranks under enforcement literals) and ``IlpReachedSets``
 (MIP, MTZ ranks with big-M) decide whether a reached set R of
 M = W ⊗ h⁻¹⟨SDE(I)⟩ exists.  They must agree on every random problem, each
-realised D_R must pass :func:`synth.verify.verify` (which shares no code
+realised D_R must pass :func:`synth.inference.verify.verify` (which shares no code
 with them), and ``find_divulged`` must give the same status and minimum
 whichever encoding runs it — now that the any-size step is the encoding's
 own, that is a real cross-check.
@@ -23,10 +23,10 @@ from synth.encodings.cpsat import CpSatReachedSets
 from synth.encodings.ilp import IlpReachedSets
 from synth.encodings.instance import build_instance, realise_reached_set
 from synth.encodings.sat import SatReachedSets
-from synth.generators import random_problem
-from synth.io import pgraph_to_json, problem_to_json
-from synth.synthesis import find_divulged
-from synth.verify import trim_to_world, verify
+from synth.bench.generators import random_problem
+from synth.files.io import pgraph_to_json, problem_to_json
+from synth.synthesis.divulged import find_divulged
+from synth.inference.verify import trim_to_world, verify
 
 from .test_cpsat import loop_problem
 from .test_synthesis import CONTRA, contradictory_problem

@@ -1,4 +1,4 @@
-"""synth.render: DOT text and real Graphviz pictures."""
+"""synth.files.render: DOT text and real Graphviz pictures."""
 
 import re
 import shutil
@@ -7,8 +7,8 @@ import subprocess
 import pytest
 
 from synth.errors import InputError
-from synth.pgraph import ACT, OBS, Filter, PGraph
-from synth.render import dot_quote, render, to_dot
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.files.render import dot_quote, render, to_dot
 
 HAVE_DOT = shutil.which("dot") is not None
 
@@ -71,7 +71,7 @@ def test_odd_names_are_escaped():
 def test_non_string_vertex_ids_use_io_names():
     g = PGraph.build({("a", 1): ACT, frozenset({"x", "y"}): OBS}, [("a", 1)],
                      [(("a", 1), frozenset({"x", "y"}), "go")])
-    from synth.io import vertex_names
+    from synth.files.io import vertex_names
     names = vertex_names(g)
     nodes = node_lines(to_dot(g))
     assert set(nodes) == set(names.values())
@@ -127,7 +127,7 @@ def test_render_reports_a_failing_dot(tmp_path, monkeypatch):
 @pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
 @pytest.mark.parametrize("suffix", [".svg", ".png"])
 def test_real_render(tmp_path, suffix, wheelchair):
-    from synth.io import load_pgraph
+    from synth.files.io import load_pgraph
     world = load_pgraph(wheelchair / "world-quiet-yard.json")
     odd = PGraph.build({'a "q"\\': ACT, "o{}": OBS}, ['a "q"\\'], [('a "q"\\', "o{}", "x")])
     for name, g in (("world", world), ("odd", odd), ("filter", Filter.build(["i"], ["i"], []))):

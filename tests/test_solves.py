@@ -1,4 +1,4 @@
-"""Tests of synth.solves (SPEC §2): every failure reason with its witness, success,
+"""Tests of synth.model.solves (MODEL §2): every failure reason with its witness, success,
 and the wheelchair example."""
 
 from __future__ import annotations
@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from synth.closure import closure
+from synth.model.closure import closure
 from synth.errors import InputError
-from synth.pgraph import ACT, OBS, PGraph
-from synth.solves import REASONS, Solves, solves
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.solves import REASONS, Solves, solves
 from tests.strategies import pgraphs
 
 WHEELCHAIR = Path(__file__).resolve().parent.parent / "examples" / "wheelchair"
@@ -20,7 +20,7 @@ GOAL = ["at_B_M", "at_B_S", "at_B_u"]
 
 
 def load(path: Path) -> PGraph:
-    """A p-graph from the SPEC §5 JSON (a tiny local reader, not synth.io)."""
+    """A p-graph from the MODEL §5 JSON (a tiny local reader, not synth.files.io)."""
     d = json.loads(path.read_text())
     return PGraph.build(d["vertices"], d["initial"], [tuple(e) for e in d["edges"]],
                         actions=d.get("actions", ()), observations=d.get("observations", ()),
@@ -177,6 +177,6 @@ def test_witness_reaches_state(w, data):
     if r.ok:
         return
     assert r.reason in REASONS
-    from synth.ops import product, reached
+    from synth.model.ops import product, reached
     joint = product(p, w)
     assert r.state in reached(joint, r.witness)

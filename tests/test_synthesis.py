@@ -1,7 +1,7 @@
-"""find_divulged (SPEC §4) against oracles that share no code with the encodings.
+"""find_divulged (MODEL §4) against oracles that share no code with the encodings.
 
 1. Brute force on D: every typed, state-determined D with at most 3 vertices
-   over W's events, each judged by ``synth.verify.verify`` (the §3
+   over W's events, each judged by ``synth.inference.verify.verify`` (the §3
    algorithms); the smallest valid one must be what ``find_divulged`` finds.
 2. Existence at any size (explicit / ``world`` observer): every reached set R
    of M = W ⊗ h⁻¹⟨SDE(I)⟩, realised as a sub-graph D_R and judged by
@@ -13,7 +13,7 @@
 6. Time limits and bad names.
 7. Explanations of ``none`` are minimal unsatisfiable sets of stipulations.
 
-The random problems come from :func:`synth.generators.random_problem`; each
+The random problems come from :func:`synth.bench.generators.random_problem`; each
 oracle counts the problems it really exercised and asserts there were enough,
 so that no test passes vacuously.
 """
@@ -29,14 +29,14 @@ from functools import lru_cache
 import pytest
 
 from synth.errors import InputError
-from synth.formula import parse
-from synth.generators import random_problem
-from synth.io import load_problem, problem_to_json
-from synth.observers import check
-from synth.pgraph import ACT, OBS, PGraph
-from synth.problem import Problem, Stipulation
-from synth.synthesis import find_divulged
-from synth.verify import verify
+from synth.model.formula import parse
+from synth.bench.generators import random_problem
+from synth.files.io import load_problem, problem_to_json
+from synth.inference.observers import check
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem, Stipulation
+from synth.synthesis.divulged import find_divulged
+from synth.inference.verify import verify
 
 from .conftest import WHEELCHAIR
 
@@ -108,7 +108,7 @@ def _as_pgraph(types: tuple, edges) -> PGraph:
 def all_small_d(problem: Problem, max_vertices: int = MAX_D):
     """Every typed state-determined D with ≤ ``max_vertices`` vertices over W's
     events, reduced to the distinct parts L(W) ∩ L(D) uses (validity depends
-    on L(D) ∩ L(W) only, SPEC §3–§4).  Yields (raw D, trimmed key); ``None``
+    on L(D) ∩ L(W) only, MODEL §3–§4).  Yields (raw D, trimmed key); ``None``
     when there would be more than ``MAX_CANDIDATES`` raw D's."""
     W = problem.world
     t0 = W.initial_type

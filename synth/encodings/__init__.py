@@ -1,4 +1,4 @@
-"""The encodings of the synthesis problem (SPEC §4), one module each.
+"""The encodings of the synthesis problem (MODEL §4), one module each.
 
 - :mod:`synth.encodings.instance`: the fixed automata every encoding reads;
 - :mod:`synth.encodings.sat`: CNF for python-sat (``encodings/sat.md``);

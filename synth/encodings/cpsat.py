@@ -17,7 +17,7 @@ two can check each other:
   integer rank (``rank`` IntVars with enforcement literals), so no loop cuts
   are ever needed (:meth:`CpSatEncoding.cut_unfounded` returns 0).
 
-:class:`CpSatReachedSets` is the any-size step (SPEC §4's facts) in CP-SAT:
+:class:`CpSatReachedSets` is the any-size step (MODEL §4's facts) in CP-SAT:
 a reached set R of M = W ⊗ h⁻¹⟨SDE(I)⟩ with integer ranks, independent of
 ``sat.SatReachedSets`` (which uses lazy loop formulas).
 
@@ -38,8 +38,8 @@ import time
 
 from ortools.sat.python import cp_model
 
-from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
@@ -163,7 +163,7 @@ class CpSatEncoding:
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
     plausible, allow_equal : bool
-        SPEC §4 conditions 4 and 2.
+        MODEL §4 conditions 4 and 2.
     """
 
     name = "cpsat"

@@ -19,7 +19,7 @@ through OR-Tools' ``pywraplp`` (HiGHS or CBC when the wheel lacks SCIP):
 - formulas are linearised gate by gate (a binary per compound sub-formula),
   cardinalities with the indicator big-M rows.
 
-:class:`IlpReachedSets` is the any-size step (SPEC §4's facts) as a MIP: a
+:class:`IlpReachedSets` is the any-size step (MODEL §4's facts) as a MIP: a
 reached set R of M = W ⊗ h⁻¹⟨SDE(I)⟩ with MTZ ranks, independent of
 ``sat.SatReachedSets`` (lazy loop formulas) and ``cpsat.CpSatReachedSets``.
 
@@ -42,8 +42,8 @@ import time
 
 from ortools.linear_solver import pywraplp
 
-from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
 
@@ -246,7 +246,7 @@ class IlpEncoding:
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
     plausible, allow_equal : bool
-        SPEC §4 conditions 4 and 2.
+        MODEL §4 conditions 4 and 2.
     """
 
     name = "ilp"

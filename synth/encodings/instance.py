@@ -1,4 +1,4 @@
-"""The data every encoding starts from (SPEC §4), computed once per problem.
+"""The data every encoding starts from (MODEL §4), computed once per problem.
 
 An :class:`Instance` holds the fixed automata the encodings reason about:
 
@@ -22,9 +22,9 @@ from collections import deque
 from dataclasses import dataclass
 from functools import cached_property
 
-from ..closure import closure
-from ..pgraph import ACT, Filter, PGraph
-from ..problem import EXECUTED, PERFECT, WORLD, Problem
+from synth.model.closure import closure
+from synth.model.pgraph import ACT, Filter, PGraph
+from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem
 
 __all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs", "reached_within", "realise_reached_set"]
 
@@ -144,7 +144,7 @@ def reached_pairs(g: StateGraph, delta) -> set:
 
 
 def realise_reached_set(inst: Instance, R) -> PGraph:
-    """The p-graph D_R: the sub-graph of M on the reached set ``R`` (SPEC §4).
+    """The p-graph D_R: the sub-graph of M on the reached set ``R`` (MODEL §4).
 
     Vertex ids are the M states (w, B) of ``R``; each is typed like its world
     vertex w, the start is M's initial state, and the edges are M's edges

@@ -10,7 +10,7 @@ SatEncoding
     incremental solver; ``solve(n)`` asks for exactly n vertices under
     assumptions.
 SatReachedSets
-    The polynomial encoding of SPEC §4's facts for an explicit or ``world``
+    The polynomial encoding of MODEL §4's facts for an explicit or ``world``
     observer: a reached set R of W ⊗ h⁻¹⟨SDE(I)⟩, existence at any size.
 
 Reachability that feeds a positive literal is made exact by Clark
@@ -34,8 +34,8 @@ from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
 from pysat.solvers import Solver
 
-from ..formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
-from .instance import Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
+from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.instance import Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -197,7 +197,7 @@ class SatEncoding:
     solver : str
         Any python-sat solver name (default CaDiCaL 1.9.5).
     plausible, allow_equal : bool
-        SPEC §4 conditions 4 and 2.
+        MODEL §4 conditions 4 and 2.
     """
 
     name = "sat"
@@ -535,7 +535,7 @@ class SatEncoding:
 
 
 class SatReachedSets:
-    """Existence at any size (explicit or ``world`` observer), SPEC §4's facts.
+    """Existence at any size (explicit or ``world`` observer), MODEL §4's facts.
 
     r(m) for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R contains
     the states L(P) ∩ L(W) reaches, every state of R is reached from the

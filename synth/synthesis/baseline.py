@@ -1,15 +1,15 @@
-"""A solver-free baseline for ``find_divulged`` (SPEC §4): exhaustive search.
+"""A solver-free baseline for ``find_divulged`` (MODEL §4): exhaustive search.
 
 :func:`exhaustive_divulged` enumerates typed, state-determined p-graphs D with
 n = 1, 2, … vertices and returns the first one that
-:func:`synth.verify.verify` accepts, so its answers carry the same meaning
-as :func:`synth.synthesis.find_divulged`'s (same :class:`~synth.synthesis.Result`
+:func:`synth.inference.verify.verify` accepts, so its answers carry the same meaning
+as :func:`synth.synthesis.divulged.find_divulged`'s (same :class:`~synth.synthesis.divulged.Result`
 type, encoding ``"baseline"``) without any SAT, CP or MIP solver.  It is the
 yardstick of ``synth bench``: correct, and exponential.
 
 How the candidates are enumerated
 ---------------------------------
-Only L(D) ∩ L(W) matters (every condition of SPEC §4 depends on D only
+Only L(D) ∩ L(W) matters (every condition of MODEL §4 depends on D only
 through the executions it shares with W, and with the ``perfect`` observer
 through the reachable part of W ⊗ D), so D is grown *lazily* along the
 product W ⊗ D, explored breadth first from (w0, 0) in a fixed order (world
@@ -32,8 +32,8 @@ type, or an edge to the next new vertex (while fewer than n exist).  Hence
 
 Each complete candidate with exactly n vertices that dilutes P (some
 product state has p = ``None``, unless ``allow_equal``) is trimmed by
-:func:`synth.verify.trim_to_world` and verified by
-:func:`synth.verify.verify`; the first that passes is returned.  Because
+:func:`synth.inference.verify.trim_to_world` and verified by
+:func:`synth.inference.verify.verify`; the first that passes is returned.  Because
 every n' < n was exhausted first, its size is the minimum (``optimal``).
 
 Complexity
@@ -49,7 +49,7 @@ observer (the SDE of W ⊗ D).  Memory is O(n·k) for the search path plus one
 exploration.  Use it for small worlds and n ≤ 3; the deadline makes it
 answer ``unknown`` instead of running on.
 
->>> from synth.families import grid_problem
+>>> from synth.bench.families import grid_problem
 >>> r = exhaustive_divulged(grid_problem(1, 2), max_states=3)
 >>> r.status, r.states, r.optimal, r.encoding
 ('found', 2, True, 'baseline')
@@ -62,11 +62,11 @@ from __future__ import annotations
 import time
 from collections import deque
 
-from .closure import closure
-from .pgraph import ACT, OBS, PGraph
-from .problem import Problem
-from .synthesis import Result
-from .verify import trim_to_world, verify
+from synth.model.closure import closure
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem
+from synth.synthesis.divulged import Result
+from synth.inference.verify import trim_to_world, verify
 
 __all__ = ["exhaustive_divulged"]
 
@@ -75,7 +75,7 @@ _NONE = -1        # the decision "no edge" for a (vertex, event) slot
 
 def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: bool = False,
                         allow_equal: bool = False, deadline: float | None = None) -> Result:
-    """The smallest D of SPEC §4 with at most ``max_states`` vertices, by enumeration.
+    """The smallest D of MODEL §4 with at most ``max_states`` vertices, by enumeration.
 
     Parameters
     ----------
@@ -83,7 +83,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
     max_states : int, optional (default 3)
         Largest n tried (≥ 1).
     plausible, allow_equal : bool
-        SPEC §4 conditions 4 and 2, as for :func:`~synth.synthesis.find_divulged`.
+        MODEL §4 conditions 4 and 2, as for :func:`~synth.synthesis.divulged.find_divulged`.
     deadline : float, optional
         A :func:`time.monotonic` instant; past it the answer is ``unknown``.
 

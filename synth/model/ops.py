@@ -1,11 +1,11 @@
-"""Operations on p-graphs and filters (SPEC §1).
+"""Operations on p-graphs and filters (MODEL §1).
 
 Reached sets and executions, state-determinacy and the subset construction
 SDE, disjoint union, product, image and preimage under a label map, language
 inclusion with shortest witnesses, comparison, trimming and minimisation.
 
-Every function works on :class:`~synth.pgraph.PGraph` and on
-:class:`~synth.pgraph.Filter` unless its docstring says otherwise; none
+Every function works on :class:`~synth.model.pgraph.PGraph` and on
+:class:`~synth.model.pgraph.Filter` unless its docstring says otherwise; none
 mutates its arguments.  Languages are prefix-closed: L(G) is the set of words
 s with a non-empty reached set V_s.
 
@@ -22,7 +22,7 @@ reached, is_execution, state_determined_witness, is_state_determined, sde,
 union, product, image, preimage, inclusion_witness, compare, Comparison,
 trim, minimise
 
->>> from synth.pgraph import ACT, OBS, PGraph
+>>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
 ...                  [("a", "o1", "go"), ("a", "o2", "go")])
 >>> state_determined_witness(g)
@@ -39,8 +39,8 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Iterable, Mapping
 
-from .errors import InputError
-from .pgraph import ACT, Edge, Filter, PGraph
+from synth.errors import InputError
+from synth.model.pgraph import ACT, Edge, Filter, PGraph
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
            "sde", "union", "product", "image", "preimage", "inclusion_witness", "compare",
@@ -131,7 +131,7 @@ def _new_filter(vertices, initial, edges, alphabet) -> Filter:
 # reached sets, executions
 
 def reached(G, word: Iterable[str]) -> frozenset:
-    """The reached set V_s of ``word`` in ``G`` (SPEC §1).
+    """The reached set V_s of ``word`` in ``G`` (MODEL §1).
 
     Parameters
     ----------
@@ -146,7 +146,7 @@ def reached(G, word: Iterable[str]) -> frozenset:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go"), ("o", "a", "ok")])
     >>> sorted(reached(g, ("go",)))
     ['o']
@@ -170,7 +170,7 @@ def reached(G, word: Iterable[str]) -> frozenset:
 
 
 def is_execution(G, word: Iterable[str]) -> bool:
-    """Whether ``word`` is an execution of ``G``, i.e. s ∈ L(G) (SPEC §1).
+    """Whether ``word`` is an execution of ``G``, i.e. s ∈ L(G) (MODEL §1).
 
     Parameters
     ----------
@@ -184,7 +184,7 @@ def is_execution(G, word: Iterable[str]) -> bool:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go"), ("o", "a", "ok")])
     >>> is_execution(g, ("go", "ok", "go")), is_execution(g, ("ok",)), is_execution(g, ())
     (True, False, True)
@@ -200,7 +200,7 @@ def is_execution(G, word: Iterable[str]) -> bool:
 # state-determinacy and SDE
 
 def state_determined_witness(G) -> Word | None:
-    """A shortest execution reaching two or more vertices, or None (SPEC §1).
+    """A shortest execution reaching two or more vertices, or None (MODEL §1).
 
     Parameters
     ----------
@@ -214,7 +214,7 @@ def state_determined_witness(G) -> Word | None:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS, "b": ACT}, ["a"],
     ...                  [("a", "o1", "go"), ("o1", "b", "ok"), ("b", "o1", "go"),
     ...                   ("b", "o2", "go")])
@@ -252,7 +252,7 @@ def state_determined_witness(G) -> Word | None:
 
 
 def is_state_determined(G) -> bool:
-    """Whether |V_s| ≤ 1 for every word s (SPEC §1).
+    """Whether |V_s| ≤ 1 for every word s (MODEL §1).
 
     Parameters
     ----------
@@ -264,7 +264,7 @@ def is_state_determined(G) -> bool:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> is_state_determined(PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")]))
     True
 
@@ -276,7 +276,7 @@ def is_state_determined(G) -> bool:
 
 
 def sde(G):
-    """The state-determined expansion SDE(G): the subset construction (SPEC §1).
+    """The state-determined expansion SDE(G): the subset construction (MODEL §1).
 
     Parameters
     ----------
@@ -301,7 +301,7 @@ def sde(G):
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
     ...                  [("a", "o1", "go"), ("a", "o2", ["go", "run"])])
     >>> d = sde(g)
@@ -368,7 +368,7 @@ def sde(G):
 # union, product
 
 def union(*graphs):
-    """The disjoint union G_0 ⊎ G_1 ⊎ … (SPEC §1).
+    """The disjoint union G_0 ⊎ G_1 ⊎ … (MODEL §1).
 
     Parameters
     ----------
@@ -391,7 +391,7 @@ def union(*graphs):
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
     >>> h = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "run")])
     >>> u = union(g, h)
@@ -432,7 +432,7 @@ def union(*graphs):
 
 
 def product(G, H):
-    """The product G ⊗ H, reachable part only (SPEC §1).
+    """The product G ⊗ H, reachable part only (MODEL §1).
 
     Parameters
     ----------
@@ -459,7 +459,7 @@ def product(G, H):
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
     >>> h = PGraph.build({"b": ACT, "p": OBS}, ["b"], [("b", "p", ["go", "fly"])])
     >>> p = product(g, h)
@@ -534,7 +534,7 @@ def product(G, H):
 # label maps
 
 def image(G, h: Mapping[str, str]) -> Filter:
-    """The image h⟨G⟩ of G under the label map h (SPEC §1).
+    """The image h⟨G⟩ of G under the label map h (MODEL §1).
 
     Parameters
     ----------
@@ -551,7 +551,7 @@ def image(G, h: Mapping[str, str]) -> Filter:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
     >>> f = image(g, {"go": "act", "run": "act"})
     >>> sorted(f.alphabet), [sorted(e.labels) for e in f.edges]
@@ -569,7 +569,7 @@ def image(G, h: Mapping[str, str]) -> Filter:
 
 
 def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
-    """The preimage h⁻¹⟨I⟩ of a filter under the label map h (SPEC §1).
+    """The preimage h⁻¹⟨I⟩ of a filter under the label map h (MODEL §1).
 
     Parameters
     ----------
@@ -589,7 +589,7 @@ def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
 
     Examples
     --------
-    >>> from synth.pgraph import Filter
+    >>> from synth.model.pgraph import Filter
     >>> i = Filter.build(["q", "r"], ["q"], [("q", "r", "act"), ("r", "q", "zz")])
     >>> p = preimage(i, {"go": "act", "run": "act"}, ["go", "run", "ok"])
     >>> [(e.source, e.target, sorted(e.labels)) for e in p.edges]
@@ -620,7 +620,7 @@ def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
 # inclusion, comparison
 
 def inclusion_witness(A, B) -> Word | None:
-    """A shortest word of L(A) \\ L(B), or None when L(A) ⊆ L(B) (SPEC §1).
+    """A shortest word of L(A) \\ L(B), or None when L(A) ⊆ L(B) (MODEL §1).
 
     Parameters
     ----------
@@ -635,7 +635,7 @@ def inclusion_witness(A, B) -> Word | None:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
     >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
     >>> inclusion_witness(a, b)
@@ -694,7 +694,7 @@ def inclusion_witness(A, B) -> Word | None:
 
 @dataclass(frozen=True)
 class Comparison:
-    """The result of :func:`compare` (SPEC §6 ``synth compare``).
+    """The result of :func:`compare` (MODEL §6 ``synth compare``).
 
     ``relation`` is ``"equal"`` (L(A) = L(B)), ``"subset"`` (L(A) ⊂ L(B)),
     ``"superset"`` (L(A) ⊃ L(B)) or ``"incomparable"``; ``a_not_b`` and
@@ -707,7 +707,7 @@ class Comparison:
 
 
 def compare(A, B) -> Comparison:
-    """Compare the languages of A and B (SPEC §1, §6).
+    """Compare the languages of A and B (MODEL §1, §6).
 
     Parameters
     ----------
@@ -721,7 +721,7 @@ def compare(A, B) -> Comparison:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
     >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
     >>> compare(a, b)
@@ -750,7 +750,7 @@ def compare(A, B) -> Comparison:
 # trim, minimise
 
 def trim(G):
-    """The sub-graph of G reachable from V0 (SPEC §1).
+    """The sub-graph of G reachable from V0 (MODEL §1).
 
     Parameters
     ----------
@@ -765,7 +765,7 @@ def trim(G):
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o": OBS, "z": ACT}, ["a"], [("a", "o", "go"), ("z", "o", "go")])
     >>> trim(g).vertices
     ('a', 'o')
@@ -797,7 +797,7 @@ def trim(G):
 
 
 def minimise(G):
-    """The smallest state-determined graph with the language of G (SPEC §1).
+    """The smallest state-determined graph with the language of G (MODEL §1).
 
     Parameters
     ----------
@@ -816,7 +816,7 @@ def minimise(G):
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> g = PGraph.build({"a": ACT, "o1": OBS, "b": ACT, "o2": OBS}, ["a"],
     ...                  [("a", "o1", "go"), ("o1", "b", "ok"), ("b", "o2", "go"),
     ...                   ("o2", "a", "ok")])

@@ -1,11 +1,11 @@
-"""Verification of a divulged plan by the section 2–3 algorithms (SPEC §4).
+"""Verification of a divulged plan by the section 2–3 algorithms (MODEL §4).
 
 Shares no code with the encodings: it uses only products, language
-inclusion, the plan closure and :func:`synth.observers.check`.
+inclusion, the plan closure and :func:`synth.inference.observers.check`.
 
 >>> from pathlib import Path
 >>> import synth
->>> from synth.io import load_problem
+>>> from synth.files.io import load_problem
 >>> home = Path(synth.__file__).parent.parent / "examples" / "wheelchair"
 >>> prob = load_problem(home / "problem.json")
 >>> verify(prob, prob.plan).failures       # D = P: no dilution, and the guest's room leaks
@@ -16,18 +16,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .closure import closure
-from .observers import CheckResult, check
-from .ops import inclusion_witness, product, trim
-from .pgraph import PGraph
-from .problem import Problem
+from synth.model.closure import closure
+from synth.inference.observers import CheckResult, check
+from synth.model.ops import inclusion_witness, product, trim
+from synth.model.pgraph import PGraph
+from synth.model.problem import Problem
 
 __all__ = ["Verification", "verify", "trim_to_world"]
 
 
 @dataclass(frozen=True)
 class Verification:
-    """``ok`` iff every condition of SPEC §4 holds; ``failures`` names the others.
+    """``ok`` iff every condition of MODEL §4 holds; ``failures`` names the others.
 
     Conditions: ``cover`` (L(P) ∩ L(W) ⊆ L(D)), ``strict``
     (L(D) ∩ L(W) ⊋ L(P) ∩ L(W)), ``plausible`` (L(D) ∩ L(W) ⊆ L(P*)),
@@ -42,7 +42,7 @@ class Verification:
 
 def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal: bool = False,
            max_states: int | None = None, witnesses: bool = True) -> Verification:
-    """Verify D against every condition of SPEC §4; see :class:`Verification`.
+    """Verify D against every condition of MODEL §4; see :class:`Verification`.
 
     ``witnesses=False`` skips the executions behind each violated stream.
     """

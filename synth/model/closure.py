@@ -1,4 +1,4 @@
-"""Plan closure P* of a planning problem (SPEC §2, the seed's Algorithm 1).
+"""Plan closure P* of a planning problem (MODEL §2, the seed's Algorithm 1).
 
 Given a state-determined world W and goal vertices V_goal, colour every
 vertex green (it lies on some plan that solves (W, V_goal)), red (it lies on
@@ -10,7 +10,7 @@ Functions
 ---------
 closure, Closure
 
->>> from synth.pgraph import ACT, OBS, PGraph
+>>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "d": OBS}, ["s"],
 ...                  [("s", "o", "go"), ("s", "d", "jump"), ("o", "g", "ok")])
 >>> c = closure(w, ["g"])
@@ -25,9 +25,9 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Iterable, Mapping
 
-from .errors import InputError
-from .ops import _new_pgraph, state_determined_witness
-from .pgraph import ACT, PGraph, Vertex
+from synth.errors import InputError
+from synth.model.ops import _new_pgraph, state_determined_witness
+from synth.model.pgraph import ACT, PGraph, Vertex
 
 __all__ = ["closure", "Closure"]
 
@@ -36,7 +36,7 @@ _GREY, _GREEN, _RED = 0, 1, 2
 
 @dataclass(frozen=True)
 class Closure:
-    """The plan closure of (W, V_goal) (SPEC §2).
+    """The plan closure of (W, V_goal) (MODEL §2).
 
     ``graph`` is P* (a :class:`PGraph`), or None when no initial vertex of
     W is green (then ``solvable`` is False: no plan solves the problem);
@@ -53,7 +53,7 @@ class Closure:
 
 
 def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
-    """The plan closure P* and the policy π of (W, V_goal) (SPEC §2, seed Alg. 1).
+    """The plan closure P* and the policy π of (W, V_goal) (MODEL §2, seed Alg. 1).
 
     Parameters
     ----------
@@ -81,7 +81,7 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
 
         Lemma (seed, Thm. 1): L(P*) = ⋃ { L(P) ∩ L(W) : P solves (W, V_goal) }.
         (A plan may stop at a terminal vertex; it need not handle the
-        observations there, see :func:`synth.solves.solves`.)
+        observations there, see :func:`synth.model.solves.solves`.)
 
     Raises
     ------
@@ -91,7 +91,7 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "b": ACT}, ["s"],
     ...                  [("s", "o", "go"), ("o", "g", "ok"), ("o", "b", "bump")])
     >>> c = closure(w, ["g"])          # o may emit "bump" to a dead end

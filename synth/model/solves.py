@@ -1,4 +1,4 @@
-"""Does a plan (P, V_term) solve a planning problem (W, V_goal)?  (SPEC §2)
+"""Does a plan (P, V_term) solve a planning problem (W, V_goal)?  (MODEL §2)
 
 The joint states are the pairs (p, w) reachable in P ⊗ W.  P solves
 (W, V_goal) iff it is *safe* (at an ``act`` p every action P may take is
@@ -16,7 +16,7 @@ Functions
 ---------
 solves, Solves
 
->>> from synth.pgraph import ACT, OBS, PGraph
+>>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
 >>> p = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"], [("p0", "p1", "go"), ("p1", "p2", "ok")])
 >>> solves(w, ["g"], p, ["p2"])
@@ -31,9 +31,9 @@ from typing import Iterable
 
 import networkx as nx
 
-from .errors import InputError
-from .ops import _ordered_initial, _word
-from .pgraph import ACT, PGraph, Vertex
+from synth.errors import InputError
+from synth.model.ops import _ordered_initial, _word
+from synth.model.pgraph import ACT, PGraph, Vertex
 
 __all__ = ["solves", "Solves", "REASONS"]
 
@@ -61,7 +61,7 @@ class Solves:
 
 def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
            terminal: Iterable[Vertex]) -> Solves:
-    """Whether the plan (P, V_term) solves the problem (W, V_goal) (SPEC §2).
+    """Whether the plan (P, V_term) solves the problem (W, V_goal) (MODEL §2).
 
     Parameters
     ----------
@@ -102,7 +102,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
 
     Examples
     --------
-    >>> from synth.pgraph import ACT, OBS, PGraph
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "b": ACT}, ["s"],
     ...                  [("s", "o", "go"), ("o", "g", "ok"), ("o", "b", "bump")])
     >>> p = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"],

@@ -1,4 +1,4 @@
-"""What the observer infers: observer states, estimates and ``check`` (SPEC §3).
+"""What the observer infers: observer states, estimates and ``check`` (MODEL §3).
 
 The observer holds a filter I and the divulged plan D and sees the disclosed
 stream h(s) of each execution s.  For a set B of filter states, the estimate
@@ -33,10 +33,10 @@ from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
 
-from .errors import InputError
-from .formula import predicate
-from .pgraph import Filter, PGraph
-from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.errors import InputError
+from synth.model.formula import predicate
+from synth.model.pgraph import Filter, PGraph
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
            "divulged_from_spec", "executions_behind"]
@@ -99,7 +99,7 @@ class CheckResult:
     _names: Mapping = field(default_factory=dict, repr=False, compare=False)
 
     def to_json(self) -> dict:
-        """The JSON object of SPEC §6 (``ok``, ``observer_states``, ``violations``, ...)."""
+        """The JSON object of MODEL §6 (``ok``, ``observer_states``, ``violations``, ...)."""
         def name_state(b):
             return sorted((self._describe(v) for v in b), key=str)
 
@@ -301,7 +301,7 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
 
 def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
           witnesses: bool = True) -> CheckResult:
-    """Check the stipulations on every checked estimate (SPEC §3).
+    """Check the stipulations on every checked estimate (MODEL §3).
 
     Parameters
     ----------
@@ -349,7 +349,7 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         ex = executions_behind(problem, divulged, s.outside, limit=1)
         outside_exec = ex[0] if ex else None
     try:
-        from .io import vertex_names
+        from synth.files.io import vertex_names
         names = vertex_names(divulged)
     except Exception:   # pragma: no cover - io not importable only while bootstrapping
         names = {}
@@ -365,8 +365,8 @@ def divulged_from_spec(problem: Problem, specs: Iterable[str],
     Several values give their union (seed case II).  Raises InputError for a
     closure that is empty (no plan solves the problem) or a bad file.
     """
-    from .io import load_pgraph
-    from .ops import union
+    from synth.files.io import load_pgraph
+    from synth.model.ops import union
 
     graphs = []
     for spec in specs:
@@ -375,7 +375,7 @@ def divulged_from_spec(problem: Problem, specs: Iterable[str],
         elif spec == "world":
             graphs.append(problem.world)
         elif spec == "closure":
-            from .closure import closure
+            from synth.model.closure import closure
             c = closure(problem.world, problem.goal)
             if not c.solvable:
                 raise InputError("the plan closure is empty: no plan solves the problem",

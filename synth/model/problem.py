@@ -1,8 +1,8 @@
-"""A synthesis problem: world, goal, plan, disclosure, observer, stipulations (SPEC §4, §5).
+"""A synthesis problem: world, goal, plan, disclosure, observer, stipulations (MODEL §4, §5).
 
 ``Problem`` holds the paper's objects: the world W with goal V_goal, the plan
 P with V_term, the label map h (``disclosure``), the observer, the scope and
-the stipulations.  Load one from a file with :func:`synth.io.load_problem`.
+the stipulations.  Load one from a file with :func:`synth.files.io.load_problem`.
 """
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Mapping, Union
 
-from .pgraph import Filter, PGraph, Vertex
+from synth.model.pgraph import Filter, PGraph, Vertex
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .formula import Formula
+    from synth.model.formula import Formula
 
 __all__ = ["Problem", "Stipulation", "PERFECT", "WORLD", "DIVULGED", "EXECUTED", "Observer"]
 
@@ -39,7 +39,7 @@ class Stipulation:
 
 @dataclass(frozen=True, eq=False)
 class Problem:
-    """(W, V_goal, P, V_term, h, observer, scope, stipulations) of SPEC §4.
+    """(W, V_goal, P, V_term, h, observer, scope, stipulations) of MODEL §4.
 
     ``disclosure`` is h: events it does not list map to themselves (use
     :meth:`h`).  ``groups`` merges the world's groups and the problem's.

@@ -1,4 +1,4 @@
-"""Random synthesis problems for tests and experiments (SPEC §1–§4).
+"""Random synthesis problems for tests and experiments (MODEL §1–§4).
 
 Every generator takes a ``seed`` and uses its own ``random.Random(seed)``, so
 the same seed (and the same parameters) always gives the same problem, on
@@ -26,9 +26,9 @@ import random
 from types import MappingProxyType
 from typing import Sequence
 
-from .formula import KEYWORDS, parse
-from .pgraph import ACT, OBS, Filter, PGraph
-from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.formula import KEYWORDS, parse
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["random_problem", "OBSERVER_KINDS", "DISCLOSURE_KINDS"]
 
@@ -78,7 +78,7 @@ def _random_world(rng: random.Random, n: int, actions: Sequence[str],
 
 
 def _formula_text(rng: random.Random, names: list, depth: int) -> str:
-    """A random formula of the SPEC §3 grammar over ``names``."""
+    """A random formula of the MODEL §3 grammar over ``names``."""
 
     def name():
         return rng.choice(names)
@@ -120,7 +120,7 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
                    observations: Sequence[str] = ("x", "y"), branching: int = 2,
                    observer: str = "perfect", scope: str = "divulged", stipulations: int = 1,
                    disclosure: str = "identity") -> Problem:
-    """A random synthesis problem (SPEC §4), the same for the same arguments.
+    """A random synthesis problem (MODEL §4), the same for the same arguments.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""``find_divulged``: the synthesis problem of SPEC §4, end to end.
+"""``find_divulged``: the synthesis problem of MODEL §4, end to end.
 
 Given (W, V_goal, P, V_term, h, observer, scope, stipulations), find a
 p-graph D with L(P) ∩ L(W) ⊆ L(D), L(D) ∩ L(W) ⊋ L(P) ∩ L(W) (unless
@@ -18,7 +18,7 @@ The search:
    so the first n found is the minimum and the answer is ``optimal``.
 3. Each model is decoded, checked for unfounded reachability (loop cuts),
    trimmed to the executions of L(W), and verified by
-   :func:`synth.verify.verify` before it is returned.  With the ``perfect``
+   :func:`synth.inference.verify.verify` before it is returned.  With the ``perfect``
    observer, the violations verification returns become stream cuts
    (CEGAR); a D failing verification otherwise is a :class:`VerificationError`.
 """
@@ -29,12 +29,12 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
-from .errors import InputError, VerificationError
-from .io import pgraph_to_json
-from .ops import minimise
-from .pgraph import ACT, OBS, PGraph
-from .problem import PERFECT, Problem
-from .verify import trim_to_world, verify
+from synth.errors import InputError, VerificationError
+from synth.files.io import pgraph_to_json
+from synth.model.ops import minimise
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import PERFECT, Problem
+from synth.inference.verify import trim_to_world, verify
 
 __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
 
@@ -48,7 +48,7 @@ MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest s
 
 @dataclass(frozen=True)
 class Result:
-    """The answer of :func:`find_divulged` (SPEC §4, §6).
+    """The answer of :func:`find_divulged` (MODEL §4, §6).
 
     ``status`` is ``found``, ``none`` or ``unknown``.  ``states`` is the size
     of D (found) or of the smallest verified D known (unknown); ``optimal``
@@ -90,13 +90,13 @@ class Result:
 
 def _encoding_class(encoding: str):
     if encoding == "sat":
-        from .encodings.sat import SatEncoding
+        from synth.encodings.sat import SatEncoding
         return SatEncoding
     if encoding == "cpsat":
-        from .encodings.cpsat import CpSatEncoding
+        from synth.encodings.cpsat import CpSatEncoding
         return CpSatEncoding
     if encoding == "ilp":
-        from .encodings.ilp import IlpEncoding
+        from synth.encodings.ilp import IlpEncoding
         return IlpEncoding
     raise InputError(f"unknown encoding; choose one of {', '.join(ENCODINGS)}",
                      key="--encoding", value=encoding)
@@ -176,7 +176,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                   plausible: bool = False, allow_equal: bool = False,
                   explain: bool = True,
                   progress: Callable[[str], None] | None = None) -> Result:
-    """Find a divulged plan D for ``problem`` (SPEC §4).
+    """Find a divulged plan D for ``problem`` (MODEL §4).
 
     Parameters
     ----------
@@ -191,7 +191,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     timeout : float, optional
         Seconds; past it the answer is ``unknown`` with the best bounds known.
     plausible, allow_equal : bool
-        SPEC §4 conditions 4 and 2.
+        MODEL §4 conditions 4 and 2.
     explain : bool
         For ``none``, compute the explanation (a smallest unsatisfiable set
         of stipulations); benchmarks switch it off to time the decision alone.
@@ -201,7 +201,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     Returns
     -------
     Result
-        Every ``found`` D has been verified by :func:`synth.verify.verify`.
+        Every ``found`` D has been verified by :func:`synth.inference.verify.verify`.
 
     Raises
     ------
@@ -217,7 +217,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
-    from .encodings.instance import build_instance
+    from synth.encodings.instance import build_instance
 
     inst = build_instance(problem)
     W = problem.world
@@ -244,14 +244,14 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     upper = None
     if inst.model is not None:
         if encoding == "sat":
-            from .encodings.sat import SatReachedSets
+            from synth.encodings.sat import SatReachedSets
             rs = SatReachedSets(inst, solver=solver_name or DEFAULT_SOLVER, plausible=plausible,
                                 allow_equal=allow_equal)
         else:
             if encoding == "cpsat":
-                from .encodings.cpsat import CpSatReachedSets as RS
+                from synth.encodings.cpsat import CpSatReachedSets as RS
             else:
-                from .encodings.ilp import IlpReachedSets as RS
+                from synth.encodings.ilp import IlpReachedSets as RS
             rs = RS(inst, plausible=plausible, allow_equal=allow_equal)
         v, c = rs.size
         t = time.monotonic()

@@ -1,9 +1,9 @@
-"""Benchmark sweeps of ``find_divulged`` and the baseline (SPEC §4), for ``synth bench``.
+"""Benchmark sweeps of ``find_divulged`` and the baseline (MODEL §4), for ``synth bench``.
 
 :func:`run_sweep` runs every (instance, encoding, solver, repetition) of a
-sweep, where an instance is (family, size, seed) of :data:`synth.families.FAMILIES`
-and an encoding is one of :data:`synth.synthesis.ENCODINGS` or ``"baseline"``
-(:func:`synth.baseline.exhaustive_divulged`).  It writes
+sweep, where an instance is (family, size, seed) of :data:`synth.bench.families.FAMILIES`
+and an encoding is one of :data:`synth.synthesis.divulged.ENCODINGS` or ``"baseline"``
+(:func:`synth.synthesis.baseline.exhaustive_divulged`).  It writes
 
 - ``out_dir/results.csv``: one row per run, the columns of :data:`FIELDS`;
 - ``out_dir/results.md``: a Markdown table, one row per instance and one
@@ -14,7 +14,7 @@ and an encoding is one of :data:`synth.synthesis.ENCODINGS` or ``"baseline"``
 
 Isolation and limits
 --------------------
-Every run has its own process: a fresh interpreter, ``python -m synth.bench``,
+Every run has its own process: a fresh interpreter, ``python -m synth.bench.runner``,
 fed the run as JSON on stdin (like ``multiprocessing``'s ``spawn`` context,
 but without re-importing the caller's ``__main__``, and allowed inside a
 daemonic process such as a Dask worker, where ``multiprocessing`` may not
@@ -55,7 +55,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from .errors import InputError
+from synth.errors import InputError
 
 __all__ = [
     "BENCH_ENCODINGS",
@@ -118,8 +118,8 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     Raises :class:`~synth.errors.InputError` for an unknown family,
     encoding or solver, or a size, seed, repeat or timeout out of range.
     """
-    from .families import FAMILIES
-    from .synthesis import DEFAULT_SOLVER, _check_solver
+    from synth.bench.families import FAMILIES
+    from synth.synthesis.divulged import DEFAULT_SOLVER, _check_solver
 
     families = list(families)
     if not families:
@@ -181,7 +181,7 @@ def _error_text(e: BaseException) -> str:
 
 
 def _build(run: Mapping):
-    from .families import FAMILIES
+    from synth.bench.families import FAMILIES
     return FAMILIES[run["family"]](run["size"], run["seed"])
 
 
@@ -189,11 +189,11 @@ def _preload(encoding: str) -> None:
     """Import what a run needs before its clock starts (a missing encoding fails here)."""
     import importlib
 
-    importlib.import_module("synth.verify")
+    importlib.import_module("synth.inference.verify")
     if encoding == "baseline":
-        importlib.import_module("synth.baseline")
+        importlib.import_module("synth.synthesis.baseline")
         return
-    importlib.import_module("synth.synthesis")
+    importlib.import_module("synth.synthesis.divulged")
     importlib.import_module("synth.encodings.instance")
     importlib.import_module(f"synth.encodings.{encoding}")
     if encoding != "sat":
@@ -204,17 +204,17 @@ def _solve(run: Mapping, problem) -> dict:
     """Solve one run in this process; the measured part of a row."""
     import resource
 
-    from .verify import verify
+    from synth.inference.verify import verify
 
     timeout = run["timeout"]
     r0 = resource.getrusage(resource.RUSAGE_SELF)
     t0 = time.monotonic()
     try:
         if run["encoding"] == "baseline":
-            from .baseline import exhaustive_divulged
+            from synth.synthesis.baseline import exhaustive_divulged
             result = exhaustive_divulged(problem, deadline=t0 + timeout)
         else:
-            from .synthesis import find_divulged
+            from synth.synthesis.divulged import find_divulged
             result = find_divulged(problem, encoding=run["encoding"],
                                    solver=run["solver"] or None, timeout=timeout,
                                    explain=False)
@@ -235,7 +235,7 @@ def _solve(run: Mapping, problem) -> dict:
 
 
 def _child_main() -> None:
-    """``python -m synth.bench``: the same protocol, a run as JSON on stdin, lines on stdout."""
+    """``python -m synth.bench.runner``: the same protocol, a run as JSON on stdin, lines on stdout."""
     run = json.loads(sys.stdin.read())
     real_stdout = sys.stdout
     sys.stdout = sys.stderr         # nothing but protocol lines on the real stdout
@@ -259,14 +259,14 @@ _EOF = object()
 
 
 class _Child:
-    """``python -m synth.bench`` fed one run on stdin; its protocol lines arrive on a queue."""
+    """``python -m synth.bench.runner`` fed one run on stdin; its protocol lines arrive on a queue."""
 
     def __init__(self, run: dict):
         self.err = tempfile.TemporaryFile()
         env = dict(os.environ)
-        root = str(Path(__file__).resolve().parent.parent)     # synth importable, installed or not
+        root = str(Path(__file__).resolve().parents[2])     # synth importable, installed or not
         env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
-        self.proc = subprocess.Popen([sys.executable, "-m", "synth.bench"], stdin=subprocess.PIPE,
+        self.proc = subprocess.Popen([sys.executable, "-m", "synth.bench.runner"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.err, text=True, env=env)
         self.q: queue.Queue = queue.Queue()
         self.proc.stdin.write(json.dumps(run))
@@ -432,7 +432,7 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
     Parameters
     ----------
     family : str or sequence of str
-        Keys of :data:`synth.families.FAMILIES`.
+        Keys of :data:`synth.bench.families.FAMILIES`.
     sizes : sequence of int, or mapping family → sequence of int
     encodings : sequence of str
         Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search).

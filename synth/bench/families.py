@@ -1,9 +1,9 @@
-"""Scalable, seeded families of synthesis problems (SPEC §4, §5, §7).
+"""Scalable, seeded families of synthesis problems (MODEL §4, §5, §7).
 
 Two hand-made families grow the reference example in one direction each,
-plus the random problems of :mod:`synth.generators`:
+plus the random problems of :mod:`synth.bench.generators`:
 
-- :func:`home_problem`: the wheelchair home of SPEC §7 with k bedrooms (each
+- :func:`home_problem`: the wheelchair home of MODEL §7 with k bedrooms (each
   with a motion sensor) and r kitchen-like rooms; the world records what the
   robot has learnt about the guest.  ``home_problem(2, 1)`` *is* the shipped
   ``examples/wheelchair/problem-quiet-yard.json``, up to vertex and edge order.
@@ -22,7 +22,7 @@ Functions
 ---------
 home_problem, grid_problem, write_problem, generate
 
->>> from synth.solves import solves
+>>> from synth.model.solves import solves
 >>> p = home_problem(3, 2, seed=1)
 >>> len(p.world.vertices), solves(p.world, p.goal, p.plan, p.terminal).ok
 (102, True)
@@ -39,9 +39,9 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Callable, Iterable, Sequence
 
-from .formula import check_names, parse
-from .pgraph import ACT, OBS, PGraph
-from .problem import DIVULGED, PERFECT, Problem, Stipulation
+from synth.model.formula import check_names, parse
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import DIVULGED, PERFECT, Problem, Stipulation
 
 __all__ = ["home_problem", "grid_problem", "write_problem", "generate", "FAMILIES"]
 
@@ -89,7 +89,7 @@ def _home_names(bedrooms: int, rooms: int) -> tuple[list[str], list[str]]:
 
 def home_problem(bedrooms: int = 2, rooms: int = 3, *, seed: int = 0, quiet_yard: bool = True,
                  enterable: int = 1) -> Problem:
-    """The wheelchair home of SPEC §7 with ``bedrooms`` bedrooms and ``rooms`` kitchens.
+    """The wheelchair home of MODEL §7 with ``bedrooms`` bedrooms and ``rooms`` kitchens.
 
     The robot starts in the living room ``L`` and must reach the back yard
     ``B``.  One guest is in exactly one bedroom; every bedroom has a motion
@@ -473,9 +473,9 @@ def _grids(size: int, seed: int) -> Problem:
 
 
 def _random(size: int, seed: int) -> Problem:
-    from .generators import random_problem
-    from .encodings.instance import build_instance
-    from .observers import check
+    from synth.bench.generators import random_problem
+    from synth.encodings.instance import build_instance
+    from synth.inference.observers import check
 
     # The first of the seeds 1000·seed, 1000·seed + 1, … whose problem is not
     # trivial: P leaves part of W out, and D = W (hence the universal two-vertex
@@ -490,7 +490,7 @@ def _random(size: int, seed: int) -> Problem:
 
 _homes.__doc__ = "``home_problem(size, size, seed=seed)``: size bedrooms and size kitchens."
 _grids.__doc__ = "``grid_problem(size, size, seed=seed)``: a size × size grid."
-_random.__doc__ = ("``synth.generators.random_problem(s, world_vertices=size, actions=3, "
+_random.__doc__ = ("``synth.bench.generators.random_problem(s, world_vertices=size, actions=3, "
                    "merged disclosure, 2 stipulations)`` for the first s ≥ 1000·seed whose "
                    "problem is not trivial (P leaves part of W out, D = W fails).")
 
@@ -505,7 +505,7 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
   ``size`` kitchens; the world has 2^size − 1 knowledge sets.
 - ``"grids"``: :func:`grid_problem` on a ``size`` × ``size`` grid (2 guarded
   cells, no internal walls).
-- ``"random"``: :func:`synth.generators.random_problem` with
+- ``"random"``: :func:`synth.bench.generators.random_problem` with
   ``world_vertices=size``, three actions, merged disclosure and two
   stipulations, at the first seed (from ``1000·seed`` on) whose problem is
   not trivial: P leaves part of W out and D = W violates the stipulations.
@@ -513,7 +513,7 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
 
 
 def write_problem(problem: Problem, directory: str | os.PathLike, name: str) -> Path:
-    """Write ``problem`` to ``directory/name/`` as three SPEC §5 files.
+    """Write ``problem`` to ``directory/name/`` as three MODEL §5 files.
 
     Parameters
     ----------
@@ -529,19 +529,19 @@ def write_problem(problem: Problem, directory: str | os.PathLike, name: str) -> 
     Path
         The ``problem.json`` file; it names ``world.json`` and ``plan.json``
         by relative paths, so the directory can be moved, and
-        :func:`synth.io.load_problem` reads it back.  The world's groups stay
+        :func:`synth.files.io.load_problem` reads it back.  The world's groups stay
         in ``world.json``; an explicit filter observer stays inline.
 
     Examples
     --------
     >>> import tempfile
-    >>> from synth.io import load_problem
+    >>> from synth.files.io import load_problem
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     path = write_problem(home_problem(2, 1), tmp, "home")
     ...     sorted(f.name for f in path.parent.iterdir()), len(load_problem(path).world.vertices)
     (['plan.json', 'problem.json', 'world.json'], 35)
     """
-    from .io import problem_to_json, save_json
+    from synth.files.io import problem_to_json, save_json
 
     folder = Path(directory) / name
     folder.mkdir(parents=True, exist_ok=True)

@@ -1,4 +1,4 @@
-"""Pictures of p-graphs and filters (SPEC §6, ``synth render``).
+"""Pictures of p-graphs and filters (MODEL §6, ``synth render``).
 
 :func:`to_dot` writes Graphviz DOT text in pure Python, drawn as in the seed
 paper: ``act`` vertices are squares (``shape=box``), ``obs`` vertices
@@ -7,11 +7,11 @@ incoming arrow from an invisible point; an edge is labelled with its label
 set, sorted and joined by ``", "``.  :func:`render` writes ``.dot`` itself
 and pipes the text through Graphviz's ``dot`` for ``.svg`` and ``.png``.
 
-Vertex names are those :mod:`synth.io` writes to files, so a picture and a
+Vertex names are those :mod:`synth.files.io` writes to files, so a picture and a
 file agree; DOT node ids are synthetic (``n0``, ``n1``, ...) and names only
 appear, escaped, in labels, so any name is safe.
 
->>> from synth.pgraph import PGraph, ACT, OBS
+>>> from synth.model.pgraph import PGraph, ACT, OBS
 >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "stay"]), ("o", "a", "ok")])
 >>> print(to_dot(g))                                  # doctest: +NORMALIZE_WHITESPACE
 digraph "p-graph" {
@@ -34,8 +34,8 @@ import subprocess
 from pathlib import Path
 from typing import Iterable, Union
 
-from .errors import InputError
-from .pgraph import ACT, OBS, Filter, PGraph
+from synth.errors import InputError
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
 __all__ = ["to_dot", "render", "dot_quote", "FORMATS"]
 
@@ -57,9 +57,9 @@ def dot_quote(text: str) -> str:
 
 
 def _names(G) -> dict:
-    """Vertex → the string synth.io writes for it (``str`` until io exists)."""
+    """Vertex → the string synth.files.io writes for it (``str`` until io exists)."""
     try:
-        from .io import vertex_names
+        from synth.files.io import vertex_names
     except ImportError:  # pragma: no cover - io not written yet
         vertex_names = None
     if vertex_names is not None:

@@ -1,4 +1,4 @@
-"""Stipulation formulas: the grammar and semantics of SPEC §3.
+"""Stipulation formulas: the grammar and semantics of MODEL §3.
 
 A stipulation is a formula over the estimate E, a set of world vertices.
 Lowest precedence first: ``<->`` (a chain, grouped to the left), ``->``
@@ -44,7 +44,7 @@ import lark
 from lark import Lark, Transformer, v_args
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
-from .errors import FormulaError, InputError
+from synth.errors import FormulaError, InputError
 
 __all__ = ["Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
            "SetTest", "Count", "parse", "members", "check_names", "predicate", "KEYWORDS"]
@@ -114,7 +114,7 @@ def members(names: Iterable[str], groups: Mapping[str, Iterable]) -> frozenset:
 
 
 class Formula:
-    """A stipulation formula (SPEC §3); the subclasses are frozen dataclasses."""
+    """A stipulation formula (MODEL §3); the subclasses are frozen dataclasses."""
 
     __slots__ = ()
     _prec = _ATOM
@@ -508,7 +508,7 @@ def _parser() -> Lark:
 
 
 def parse(text: str) -> Formula:
-    """Parse a stipulation (SPEC §3 grammar).
+    """Parse a stipulation (MODEL §3 grammar).
 
     Parameters
     ----------

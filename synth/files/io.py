@@ -1,4 +1,4 @@
-"""Files: p-graphs, filters and problems as JSON (SPEC §5).
+"""Files: p-graphs, filters and problems as JSON (MODEL §5).
 
 Reading validates everything before anything is built: an unknown key, an
 unknown vertex, a mistyped edge, an event that is both an action and an
@@ -42,9 +42,9 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
-from .errors import FormulaError, InputError
-from .pgraph import ACT, OBS, Filter, PGraph, Vertex
-from .problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.errors import FormulaError, InputError
+from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
            "load_filter", "load_problem", "read_json", "vertex_names", "pgraph_to_json",
@@ -200,7 +200,7 @@ class _Checker:
 # ---------------------------------------------------------------------- reading
 
 def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
-    """The p-graph described by the JSON value ``obj`` (SPEC §5); raises located InputErrors.
+    """The p-graph described by the JSON value ``obj`` (MODEL §5); raises located InputErrors.
 
     Keys: ``vertices`` (id → ``"act"``/``"obs"``), ``initial``, ``edges``
     (``[from, to, label or [labels]]``), optional ``groups`` (name → ids),
@@ -271,7 +271,7 @@ def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
 
 
 def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
-    """The filter described by ``obj`` (SPEC §5); raises located InputErrors.
+    """The filter described by ``obj`` (MODEL §5); raises located InputErrors.
 
     Like a p-graph, but ``vertices`` is a plain list of ids (no types, edges
     need not alternate) and the optional ``alphabet`` list declares the image
@@ -385,7 +385,7 @@ def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, from_jso
 
 def problem_from_json(obj: object, *, file: str | None = None,
                       base_dir: str | os.PathLike | None = None) -> Problem:
-    """The problem described by ``obj`` (SPEC §4, §5); raises located InputErrors.
+    """The problem described by ``obj`` (MODEL §4, §5); raises located InputErrors.
 
     ``world``, ``plan`` (and a filter ``observer``) are file names relative to
     ``base_dir`` (default: the directory of ``file``, else the current one) or
@@ -395,8 +395,8 @@ def problem_from_json(obj: object, *, file: str | None = None,
     world's (a name in both is an error); each stipulation is parsed and its
     names checked against the world vertices and the merged groups.
     """
-    from .formula import check_names, parse
-    from .ops import reached, state_determined_witness
+    from synth.model.formula import check_names, parse
+    from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
     obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal", "plan"))
@@ -519,7 +519,7 @@ def vertex_names(g: PGraph | Filter) -> dict[Vertex, str]:
     become ``str(v)``.  A name already taken gets ``#2``, ``#3``, … (the
     first free one, in vertex order), so the result is deterministic.
 
-    >>> from synth.pgraph import Filter
+    >>> from synth.model.pgraph import Filter
     >>> I = Filter.build([("a", 1), frozenset({"b", "a"}), "a|1", ("a", "1")], [("a", 1)], [])
     >>> list(vertex_names(I).values())
     ['a|1#2', '{a,b}', 'a|1', 'a|1#3']
@@ -549,7 +549,7 @@ def _edges_json(g: PGraph | Filter, names: Mapping) -> list:
 
 
 def pgraph_to_json(g: PGraph) -> dict:
-    """``g`` as a JSON object in the SPEC §5 format (names from :func:`vertex_names`).
+    """``g`` as a JSON object in the MODEL §5 format (names from :func:`vertex_names`).
 
     Vertices keep their order, ``initial`` and group members are sorted, an
     edge's label is a string when single and a sorted list otherwise.
@@ -573,7 +573,7 @@ def pgraph_to_json(g: PGraph) -> dict:
 
 
 def filter_to_json(f: Filter) -> dict:
-    """``f`` as a JSON object (SPEC §5 filter format); ``alphabet`` only if some event is unused."""
+    """``f`` as a JSON object (MODEL §5 filter format); ``alphabet`` only if some event is unused."""
     names = vertex_names(f)
     out: dict[str, Any] = {
         "vertices": [names[v] for v in f.vertices],
@@ -638,5 +638,5 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
 
 
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
-    """Write the p-graph (or filter) ``g`` to ``path`` in the SPEC §5 format, atomically."""
+    """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
     save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)

@@ -1,4 +1,4 @@
-"""P-graphs and filters: the data model of SPEC §1.
+"""P-graphs and filters: the data model of MODEL §1.
 
 A *p-graph* G = (V, type, E, V0) has vertices typed ``act`` or ``obs``;
 an edge (u, v, L) carries a non-empty label set L, of actions when u is
@@ -32,7 +32,7 @@ from functools import cached_property
 from types import MappingProxyType
 from typing import Hashable, Iterable, Iterator, Mapping, NamedTuple
 
-from .errors import InputError
+from synth.errors import InputError
 
 __all__ = ["ACT", "OBS", "Edge", "PGraph", "Filter", "Vertex"]
 
@@ -116,7 +116,7 @@ class _Graph:
 
 @dataclass(frozen=True, eq=False)
 class PGraph(_Graph):
-    """A p-graph (SPEC §1).  Build it with :meth:`PGraph.build`.
+    """A p-graph (MODEL §1).  Build it with :meth:`PGraph.build`.
 
     ``types`` maps each vertex to ``ACT`` or ``OBS`` (its key order is the
     vertex order); ``actions`` and ``observations`` are the alphabets (at
@@ -190,7 +190,7 @@ class PGraph(_Graph):
 
 @dataclass(frozen=True, eq=False)
 class Filter(_Graph):
-    """A filter (SPEC §1): an untyped graph over the image alphabet X."""
+    """A filter (MODEL §1): an untyped graph over the image alphabet X."""
 
     vertices: tuple
     initial: frozenset
@@ -227,7 +227,7 @@ class Filter(_Graph):
 def pgraph_problems(g: PGraph) -> Iterator[tuple[str, object, str]]:
     """Every way ``g`` is not a well-typed p-graph, as (key, value, message).
 
-    Checks SPEC §1: vertex types, non-empty V0 of one type, edges between
+    Checks MODEL §1: vertex types, non-empty V0 of one type, edges between
     known vertices with non-empty label sets, act→obs edges carrying actions
     and obs→act edges carrying observations, disjoint alphabets, groups of
     known vertices.

@@ -1,0 +1,8 @@
+"""Scalable problem families, random problems and benchmark sweeps.
+
+Modules
+-------
+families    seeded, scalable families (homes, grids, random, ...)
+generators  random problems (the oracle tests' input)
+runner      ``run_sweep``: each run in its own process, CSV/Markdown/plots, Dask
+"""

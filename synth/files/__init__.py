@@ -1,0 +1,7 @@
+"""Reading and writing: the JSON files of docs/MODEL.md §5 and pictures.
+
+Modules
+-------
+io      load and save p-graphs, filters and problems, with full validation (§5)
+render  DOT, SVG and PNG pictures of p-graphs and filters
+"""

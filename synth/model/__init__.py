@@ -1,0 +1,12 @@
+"""The formal model: p-graphs and their operations, plans and the plan closure,
+stipulation formulas, and the synthesis problem (docs/MODEL.md §1–§3, §5).
+
+Modules
+-------
+pgraph   p-graphs and filters (§1)
+ops      SDE, union, product, images, language comparison (§1)
+closure  the plan closure P* and its policy π (§2)
+solves   does a plan solve a planning problem? (§2)
+formula  the stipulation grammar and its evaluation (§3)
+problem  the synthesis problem (§4, §5)
+"""

@@ -1,0 +1,11 @@
+"""The synthesis problems of docs/MODEL.md §4: the search drivers.
+
+Modules
+-------
+divulged  ``find_divulged``: a plan D to divulge for a given plan P (§4)
+baseline  the solver-free exhaustive search over small D
+"""
+
+from synth.synthesis.divulged import DEFAULT_SOLVER, ENCODINGS, Result, find_divulged
+
+__all__ = ["DEFAULT_SOLVER", "ENCODINGS", "Result", "find_divulged"]
