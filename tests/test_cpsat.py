@@ -11,6 +11,7 @@ import pytest
 from ortools.sat.python import cp_model
 
 from synth.encodings.cpsat import CpSatEncoding, _Lits
+from synth.encodings.gates import compile_formula
 from synth.encodings.instance import build_instance
 from synth.model.formula import parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
@@ -128,8 +129,8 @@ def test_no_dilution_is_unsat_with_a_core():
     assert enc.solve(None) is False
     core = enc.core_selectors()
     assert core == [(0, frozenset({"o2"}))]
-    assert enc.solve_with(None, []) is True
-    assert enc.solve_with(None, core) is False
+    assert enc.solve(None, []) is True
+    assert enc.solve(None, core) is False
 
 
 def test_no_dilution_perfect_stream_cut():
@@ -298,13 +299,11 @@ def test_formula_semantics(text):
     universe = ["A", "B", "C"]        # D is a vertex that is never in the estimate
     for bits in itertools.product((0, 1), repeat=len(universe)):
         model = cp_model.CpModel()
-        enc = SimpleNamespace(inst=SimpleNamespace(problem=SimpleNamespace(groups=groups)),
-                              g=_Lits(model), model=model)
         est = {}
         for w, v in zip(universe, bits):
             x = est[w] = model.new_bool_var(w)
             model.add(x == v)
-        lit = CpSatEncoding.formula(enc, f, est)
+        lit = compile_formula(_Lits(model), f, est, groups)
         solver = cp_model.CpSolver()
         assert solver.solve(model) == cp_model.OPTIMAL
         got = lit if isinstance(lit, bool) else bool(solver.boolean_value(lit))

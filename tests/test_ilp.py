@@ -11,6 +11,7 @@ import pytest
 from ortools.linear_solver import pywraplp
 
 from synth.encodings.ilp import BACKENDS, IlpEncoding, _Mip, backend
+from synth.encodings.gates import compile_formula
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
 from synth.model.formula import parse
@@ -120,8 +121,8 @@ def test_no_dilution_is_unsat_and_selectors_switch():
     assert enc.solve(None) is False
     keys = enc.core_selectors()
     assert (0, frozenset({"o2"})) in keys and set(keys) == set(enc.selectors)
-    assert enc.solve_with(None, []) is True
-    assert enc.solve_with(None, [(0, frozenset({"o2"}))]) is False
+    assert enc.solve(None, []) is True
+    assert enc.solve(None, [(0, frozenset({"o2"}))]) is False
     assert enc.solve(2) is False           # every selector on again
 
 
@@ -134,7 +135,7 @@ def test_no_dilution_perfect_stream_cut():
     assert enc.streams == [("b",)]
     assert set(enc.selectors) == {(0, ("stream", 0))}
     assert [enc.solve(n) for n in (1, 2, 3)] == [False] * 3
-    assert enc.solve_with(2, []) is True
+    assert enc.solve(2, []) is True
 
 
 def test_stream_cut_on_a_longer_stream():
@@ -293,8 +294,7 @@ def test_formula_semantics(text):
         for w, v in zip(universe, bits):
             x = est[w] = m.bool(w)
             x.SetBounds(v, v)
-        enc = SimpleNamespace(inst=SimpleNamespace(problem=SimpleNamespace(groups=groups)), m=m)
-        lit = IlpEncoding.formula(enc, f, est)
+        lit = compile_formula(m, f, est, groups)
         assert solver.Solve() == pywraplp.Solver.OPTIMAL
         if isinstance(lit, bool):
             got = lit

@@ -89,11 +89,11 @@ def test_classes_agree_and_realisations_verify():
                     assert r is False
                     core = rs.core_selectors()
                     assert set(core) <= set(rs.selectors)
-                    assert rs.solve_with(None, core) is False, \
+                    assert rs.solve(None, core) is False, \
                         reproducer(problem, **kw, cls=cls.__name__, core=str(core))
                 # with one stipulation only, and with none
                 first = [k for k in rs.selectors if k[0] == 0]
-                answers.append((r, rs.solve(None, first), rs.solve_with(7, [])))
+                answers.append((r, rs.solve(None, first), rs.solve(7, [])))
                 rs.close()
             assert len(set(answers)) == 1, reproducer(problem, **kw, answers=answers)
             outcomes[answers[0][0]] += 1
@@ -137,8 +137,8 @@ def test_strictness_needs_an_escape_and_plausible_stays_green(cls):
 def test_deadline_in_the_past_is_unknown(cls):
     inst = build_instance(problem_for(1))
     rs = cls(inst)
-    assert rs.solve(time.monotonic() - 1) is None
-    assert rs.solve(time.monotonic() + 30) in (True, False)
+    assert rs.solve(deadline=time.monotonic() - 1) is None
+    assert rs.solve(deadline=time.monotonic() + 30) in (True, False)
 
 
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)

@@ -38,7 +38,8 @@ import time
 
 from ortools.sat.python import cp_model
 
-from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.gates import require_stipulations
+from synth.model.problem import EXECUTED
 from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
@@ -96,6 +97,22 @@ class _Lits:
         self.m.add(a == b).only_enforce_if(g)
         self.m.add(a != b).only_enforce_if(~g)
         return g
+
+    @staticmethod
+    def const(value: bool):
+        return bool(value)
+
+    @staticmethod
+    def value_of(x):
+        return x if isinstance(x, bool) else None
+
+    def clause(self, lits) -> None:
+        lits = [x for x in lits if x is not False]
+        if not any(x is True for x in lits):
+            self.m.add_bool_or(lits)        # empty: infeasible
+
+    def at_least(self, lits, k: int):
+        return self.count(lits, k, "ge")
 
     def count(self, lits, k: int, kind: str):
         """A literal true iff |{true lits}| ≥ k (``ge``), ≤ k (``le``) or = k (``eq``)."""
@@ -169,9 +186,11 @@ class CpSatEncoding:
     name = "cpsat"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False):
+                 allow_equal: bool = False, slots=None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
+        self.slots = None if slots is None or inst.model is not None else dict(slots)
+        self.overflow = None
         self.inst = inst
         self.N = capacity
         self.E = len(inst.events)
@@ -197,6 +216,8 @@ class CpSatEncoding:
         self.observer_reachability()
         self.plausibility()
         self.observer_stipulations()
+        if self.slots is not None:
+            self.knowledge_slots()
 
     # -- D: vertex slots, successors, types --------------------------------
     def vertex_slots(self):
@@ -367,82 +388,118 @@ class CpSatEncoding:
             return
         inst = self.inst
         g = inst.model if inst.model is not None else self._world
-        for s, st in enumerate(g.states):
-            w = st[0] if inst.model is not None else st
-            if w not in inst.green:
-                for d in range(self.N):
-                    self.model.add(self.x[s, d] == 0)
+        for s in inst.off_green(g):
+            for d in range(self.N):
+                self.model.add(self.x[s, d] == 0)
 
     # -- stipulations --------------------------------------------------------
-    def formula(self, f, estimate: dict):
-        """A literal (or Python bool) equivalent to Φ on E; ``estimate``: w → literal."""
-        groups, g = self.inst.problem.groups, self.g
-
-        def lit(w):
-            return estimate.get(w, False)
-
-        def go(h):
-            if isinstance(h, Const):
-                return bool(h.value)
-            if isinstance(h, Atom):
-                if h.name in groups:
-                    return g.or_([lit(w) for w in sorted(groups[h.name], key=str)])
-                return lit(h.name)
-            if isinstance(h, Not):
-                return g.neg(go(h.arg))
-            if isinstance(h, And):
-                return g.and_([go(a) for a in h.args])
-            if isinstance(h, Or):
-                return g.or_([go(a) for a in h.args])
-            if isinstance(h, Implies):
-                return g.or_([g.neg(go(h.left)), go(h.right)])
-            if isinstance(h, Iff):
-                return g.iff(go(h.left), go(h.right))
-            S = members(h.names, groups)
-            inside = [lit(w) for w in sorted(S, key=str)]
-            if isinstance(h, SetTest):
-                if h.kind == "any":
-                    return g.or_(inside)
-                if h.kind == "all":
-                    return g.and_(inside)
-                if h.kind == "only":
-                    return g.and_([g.neg(x) for w, x in estimate.items() if w not in S])
-            if isinstance(h, Count):
-                kind = {"atleast": "ge", "atmost": "le", "exactly": "eq"}[h.kind]
-                return g.count(inside, h.k, kind)
-            raise TypeError(f"not a formula: {h!r}")   # pragma: no cover
-
-        return go(f)
-
     def stipulation_constraints(self, estimate: dict, active, where) -> None:
         """sel_(i, where) ∧ active → Φ_i(E) for every stipulation i."""
-        if active is False:
-            return
-        for i, stip in enumerate(self.inst.problem.stipulations):
-            f = self.formula(stip.formula, estimate)
-            if f is True:
-                continue
-            key = (i, where)
-            sel = self.selectors.get(key)
-            if sel is None:
-                sel = self.selectors[key] = self.model.new_bool_var(f"sel{i}")
-            enf = [sel] if active is True else [sel, active]
-            self.model.add_bool_or([] if f is False else [f]).only_enforce_if(enf)
+        problem = self.inst.problem
+        require_stipulations(self.g, problem.stipulations, problem.groups, estimate, active,
+                             where, self.selectors,
+                             lambda key: self.model.new_bool_var(f"sel{key[0]}"))
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
         inst = self.inst
         if inst.model is None:
             return
-        by_b: dict = {}
-        for s, (w, B) in enumerate(inst.model.states):
-            if B:
-                by_b.setdefault(B, []).append((s, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+        for B, ms in inst.estimate_groups:
             est = {w: self.g.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
             self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
+
+    def knowledge_slots(self):
+        """Symbolic observer states per stream class, with integer successors (section 11).
+
+        Slot s = (c, i) (``slots[c]`` of them for class c) holds T[s, w, d]
+        for w ∈ B_c: the pairs of W ⊗ D in its observer state; the root slot
+        holds {(w0, 0)}.  For a used slot and each image x leading to class
+        c', ``nxt[s, x]`` ∈ {-2, -1, 0, …} is the slot of the next observer
+        state (-1: the stream stops, i.e. the post is empty; -2: overflow, no
+        slot holds it); ``nxt[s, x] = j`` enforces T[(c', j), ·] = post(s, x)
+        with post(w', d') = max over the steps w –e→ w', h(e) = x, of
+        T[s, w, d] ∧ b[d, e, d'].  The stipulations hold on every used slot
+        of a checked class.  ``overflow`` is true iff some ``nxt`` is -2: the
+        exact model assumes it false, the relaxation does not.
+        """
+        m, N, inst, g = self.model, self.N, self.inst, self.g
+        sc = inst.stream_classes
+        checked_all = inst.problem.scope != EXECUTED
+        self.overflow = m.new_bool_var("overflow")
+        self._nxt = {}
+        K = {c: self.slots.get(c, 1) for c in range(len(sc.states))}
+        use, T = {}, {}
+        for c, (B, _) in enumerate(sc.states):
+            for i in range(K[c]):
+                use[c, i] = u = m.new_bool_var(f"use{c},{i}")
+                if i > 0:
+                    m.add_implication(u, use[c, i - 1])
+                for w in B:
+                    for d in range(N):
+                        T[c, i, w, d] = t = m.new_bool_var("")
+                        m.add_implication(t, u)
+                        m.add_implication(t, self.u[d])
+        m.add(use[0, 0] == 1)
+        for (c, i, w, d), t in T.items():
+            if c == 0 and i == 0:
+                m.add(t == int(w == inst.w0 and d == 0))
+        overflows = []
+        for c, (B, q) in enumerate(sc.states):
+            succ = sorted((x, c2) for (c0, x), c2 in sc.delta.items() if c0 == c)
+            for i in range(K[c]):
+                for x, c2 in succ:
+                    step = inst.stream_step([(w, d) for w in B for d in range(N)], x)
+                    post = {}
+                    for w2, srcs in step.items():
+                        for d2 in range(N):
+                            post[w2, d2] = g.or_([g.and_([T[c, i, w, d], self.b[d, e, d2]])
+                                                  for w, d, e in srcs])
+                    nonempty = g.or_(list(post.values()))
+                    if nonempty is False:
+                        continue
+                    nxt = self._nxt[c, i, x] = m.new_int_var(-2, K[c2] - 1, f"nxt{c},{i},{x}")
+                    m.add(nxt == -1).only_enforce_if(g.neg(nonempty))
+                    if nonempty is not True:
+                        m.add(nxt != -1).only_enforce_if(nonempty)
+                    else:
+                        m.add(nxt != -1)
+                    over = m.new_bool_var("")
+                    m.add(nxt == -2).only_enforce_if(over)
+                    m.add(nxt != -2).only_enforce_if(~over)
+                    overflows.append(over)
+                    B2 = sc.states[c2][0]
+                    for j in range(K[c2]):
+                        eq = m.new_bool_var("")
+                        m.add(nxt == j).only_enforce_if(eq)
+                        m.add(nxt != j).only_enforce_if(~eq)
+                        m.add_implication(eq, use[c2, j])
+                        for w2 in B2:
+                            for d2 in range(N):
+                                p = post.get((w2, d2), False)
+                                t = T[c2, j, w2, d2]
+                                if isinstance(p, bool):
+                                    m.add(t == int(p)).only_enforce_if(eq)
+                                else:
+                                    m.add(t == p).only_enforce_if(eq)
+                if checked_all or q is not None:
+                    est = {w: g.or_([T[c, i, w, d] for d in range(N)]) for w in B}
+                    self.stipulation_constraints(est, use[c, i], ("slot", c, i))
+        m.add_max_equality(self.overflow, overflows) if overflows else m.add(self.overflow == 0)
+        self._T, self._use = T, use
+
+    def overflow_in_core(self) -> bool:
+        """Whether the last infeasible answer needed the assumption "no overflow"."""
+        if self.overflow is None or self._solver is None or self._status != cp_model.INFEASIBLE:
+            return False
+        core = set(self._solver.sufficient_assumptions_for_infeasibility())
+        return self.overflow.Not().index in core
+
+    def overflowing(self) -> list:
+        """The (class, slot, image, next class) whose post overflowed in the last solution."""
+        sc, s = self.inst.stream_classes, self._solver
+        return [(c, i, x, sc.delta[c, x]) for (c, i, x), v in self._nxt.items()
+                if s.value(v) == -2]
 
     def add_stream(self, stream: tuple) -> None:
         """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
@@ -533,13 +590,16 @@ class CpSatEncoding:
         r, self._solver, self._status = _solve_cp(self._fixed_size(n), assumptions, deadline)
         return r
 
-    def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
-        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
-        return self._run(n, list(self.selectors.values()), deadline)
+    def solve(self, n: int | None = None, keys=None, deadline: float | None = None,
+              relax: bool = False) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?
 
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """Solve with only the selectors in ``keys`` switched on."""
-        return self._run(n, [self.selectors[k] for k in keys], deadline)
+        ``keys``: the stipulation selectors switched on (None: all).  With
+        knowledge slots, ``relax`` allows observer states without a slot.
+        """
+        sels = self.selectors.values() if keys is None else [self.selectors[k] for k in keys]
+        extra = [] if self.overflow is None or relax else [self.overflow.Not()]
+        return self._run(n, extra + list(sels), deadline)
 
     def core_selectors(self) -> list:
         """Keys whose selectors are in the infeasibility core of the last unsat solve."""
@@ -597,8 +657,7 @@ class CpSatReachedSets:
 
     name = "cpsat"
 
-    # the stipulation helpers of the bounded encoding (they use inst, g, model, selectors)
-    formula = CpSatEncoding.formula
+    # the stipulation helper of the bounded encoding (it uses inst, g, model, selectors)
     stipulation_constraints = CpSatEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
@@ -639,21 +698,14 @@ class CpSatReachedSets:
         if not allow_equal:
             m.add_bool_or([r[s] for s in sorted(inst.model_escapes)])   # empty: infeasible
         if plausible:
-            for s, (w, _) in enumerate(g.states):
-                if w not in inst.green:
-                    m.add(r[s] == 0)
-        by_b: dict = {}
-        for s, (w, B) in enumerate(g.states):
-            if B:
-                by_b.setdefault(B, []).append((s, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+            for s in inst.off_green(g):
+                m.add(r[s] == 0)
+        for B, ms in inst.estimate_groups:
             est = {w: r[s] for s, w in ms}
             self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
 
-    def solve(self, deadline: float | None = None, keys=None) -> bool | None:
-        """Is there such an R, with the selectors ``keys`` on (None: all)?"""
+    def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
+        """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
         sels = list(self.selectors.values()) if keys is None else \
             [self.selectors[k] for k in keys]
         self.R = None
@@ -666,10 +718,6 @@ class CpSatReachedSets:
             self.R = {s for s, x in enumerate(self.r) if solver.boolean_value(x)}
             self._check_founded()
         return r
-
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
-        return self.solve(deadline, keys)
 
     def _check_founded(self) -> None:
         """Every state of R is reached from the start through R (exact by the ranks)."""

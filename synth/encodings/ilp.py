@@ -42,7 +42,7 @@ import time
 
 from ortools.linear_solver import pywraplp
 
-from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.gates import require_stipulations
 from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
@@ -136,7 +136,25 @@ class _Mip:
             return
         self.le([(1, a), (-1, b)], 0)
 
-    # -- gates ---------------------------------------------------------------
+    # -- gates (the Gates interface of synth.encodings.gates) ----------------
+    @staticmethod
+    def const(value: bool):
+        return bool(value)
+
+    @staticmethod
+    def value_of(x):
+        return x if isinstance(x, bool) else None
+
+    @staticmethod
+    def neg(x):
+        return neg(x)
+
+    def clause(self, lits) -> None:
+        """Σ lits ≥ 1 (empty: an infeasible row)."""
+        lits = [x for x in lits if x is not False]
+        if not any(x is True for x in lits):
+            self.ge([(1, x) for x in lits], 1)
+
     def or_(self, lits):
         lits = [x for x in lits if x is not False]
         if any(x is True for x in lits):
@@ -462,82 +480,25 @@ class IlpEncoding:
             return
         inst = self.inst
         g = inst.model if inst.model is not None else self._world
-        for s, st in enumerate(g.states):
-            w = st[0] if inst.model is not None else st
-            if w not in inst.green:
-                for d in range(self.N):
-                    self.x[s, d].SetBounds(0, 0)
+        for s in inst.off_green(g):
+            for d in range(self.N):
+                # a row, not a bound: a bound would override the start's bound 1
+                # (an empty closure makes the problem infeasible, as it must)
+                self.m.le([(1, self.x[s, d])], 0)
 
     # -- stipulations ----------------------------------------------------------
-    def formula(self, f, estimate: dict):
-        """A literal equivalent to Φ on E; ``estimate``: world vertex → literal."""
-        groups, m = self.inst.problem.groups, self.m
-
-        def lit(w):
-            return estimate.get(w, False)
-
-        def go(h):
-            if isinstance(h, Const):
-                return bool(h.value)
-            if isinstance(h, Atom):
-                if h.name in groups:
-                    return m.or_([lit(w) for w in sorted(groups[h.name], key=str)])
-                return lit(h.name)
-            if isinstance(h, Not):
-                return neg(go(h.arg))
-            if isinstance(h, And):
-                return m.and_([go(a) for a in h.args])
-            if isinstance(h, Or):
-                return m.or_([go(a) for a in h.args])
-            if isinstance(h, Implies):
-                return m.or_([neg(go(h.left)), go(h.right)])
-            if isinstance(h, Iff):
-                return m.iff(go(h.left), go(h.right))
-            S = members(h.names, groups)
-            inside = [lit(w) for w in sorted(S, key=str)]
-            if isinstance(h, SetTest):
-                if h.kind == "any":
-                    return m.or_(inside)
-                if h.kind == "all":
-                    return m.and_(inside)
-                if h.kind == "only":
-                    return m.and_([neg(x) for w, x in estimate.items() if w not in S])
-            if isinstance(h, Count):
-                if h.kind == "atleast":
-                    return m.at_least(inside, h.k)
-                if h.kind == "atmost":
-                    return neg(m.at_least(inside, h.k + 1))
-                return m.and_([m.at_least(inside, h.k), neg(m.at_least(inside, h.k + 1))])
-            raise TypeError(f"not a formula: {h!r}")   # pragma: no cover
-
-        return go(f)
-
     def stipulation_constraints(self, estimate: dict, active, where) -> None:
         """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i."""
-        if active is False:
-            return
-        for i, stip in enumerate(self.inst.problem.stipulations):
-            f = self.formula(stip.formula, estimate)
-            if f is True:
-                continue
-            key = (i, where)
-            sel = self.selectors.get(key)
-            if sel is None:
-                sel = self.selectors[key] = self.m.bool(f"sel{i}")
-            self.m.le([(1, sel), (1, active), (-1, f)], 1)
+        problem = self.inst.problem
+        require_stipulations(self.m, problem.stipulations, problem.groups, estimate, active,
+                             where, self.selectors, lambda key: self.m.bool(f"sel{key[0]}"))
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
         inst = self.inst
         if inst.model is None:
             return
-        by_b: dict = {}
-        for s, (w, B) in enumerate(inst.model.states):
-            if B:
-                by_b.setdefault(B, []).append((s, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+        for B, ms in inst.estimate_groups:
             est = {w: self.m.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
             self.stipulation_constraints(est, self.m.or_(list(est.values())), B)
 
@@ -591,13 +552,12 @@ class IlpEncoding:
         r, self._status = _solve_mip(self.solver, self.selectors, on, deadline)
         return r
 
-    def solve(self, n: int | None, deadline: float | None = None) -> bool | None:
-        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
-        return self._run(n, set(self.selectors), deadline)
+    def solve(self, n: int | None = None, keys=None, deadline: float | None = None) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?
 
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """Solve with only the selectors in ``keys`` switched on (the others off)."""
-        return self._run(n, set(keys), deadline)
+        ``keys``: the stipulation selectors switched on, the others off (None: all).
+        """
+        return self._run(n, set(self.selectors if keys is None else keys), deadline)
 
     def core_selectors(self) -> list:
         """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
@@ -653,8 +613,7 @@ class IlpReachedSets:
 
     name = "ilp"
 
-    # the stipulation helpers of the bounded encoding (they use inst, m, selectors)
-    formula = IlpEncoding.formula
+    # the stipulation helper of the bounded encoding (it uses inst, m, selectors)
     stipulation_constraints = IlpEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
@@ -699,24 +658,20 @@ class IlpReachedSets:
             else:
                 self._infeasible = True
         if plausible:
-            for s, (w, _) in enumerate(g.states):
-                if w not in inst.green:
-                    if s == g.initial or s in inst.model_plan:
-                        self._infeasible = True
-                    else:
-                        r[s].SetBounds(0, 0)
-        by_b: dict = {}
-        for s, (w, B) in enumerate(g.states):
-            if B:
-                by_b.setdefault(B, []).append((s, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+            for s in inst.off_green(g):
+                if s == g.initial or s in inst.model_plan:
+                    self._infeasible = True
+                else:
+                    r[s].SetBounds(0, 0)
+        for B, ms in inst.estimate_groups:
             est = {w: r[s] for s, w in ms}
             self.stipulation_constraints(est, m.or_(list(est.values())), B)
 
-    def solve(self, deadline: float | None = None, keys=None) -> bool | None:
-        """Is there such an R, with the selectors ``keys`` fixed to 1 (the others 0; None: all)?"""
+    def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
+        """Is there such an R, with the selectors ``keys`` fixed to 1 (the others 0; None: all)?
+
+        ``n`` is ignored (any size).
+        """
         on = set(self.selectors) if keys is None else set(keys)
         self.R = None
         self._status = None
@@ -727,10 +682,6 @@ class IlpReachedSets:
             self.R = {s for s, x in enumerate(self.r) if x.solution_value() > 0.5}
             self._check_founded()
         return r
-
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
-        return self.solve(deadline, keys)
 
     def _check_founded(self) -> None:
         """Every state of R is reached from the start through R (exact by the ranks)."""

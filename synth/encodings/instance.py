@@ -1,6 +1,7 @@
-"""The data every encoding starts from (MODEL §4), computed once per problem.
+"""The views every encoding and every search starts from (MODEL §4), computed once.
 
-An :class:`Instance` holds the fixed automata the encodings reason about:
+An :class:`Instance` holds the fixed automata that the encodings and the
+knowledge game (:mod:`synth.synthesis.strategy`) reason about:
 
 - ``joint``: J, the reachable part of SDE(P) ⊗ W.  Every execution of
   L(P) ∩ L(W) follows J; its ``escapes`` are the (state, event) pairs where W
@@ -10,9 +11,16 @@ An :class:`Instance` holds the fixed automata the encodings reason about:
   W ⊗ h⁻¹⟨SDE(I)⟩, whose states are (w, B); B is the observer state
   (``frozenset()`` once the stream has left L(I)).  ``None`` for ``perfect``.
 - ``green``: the world vertices of the plan closure (for ``--plausible``).
+- ``plan_observer``: what the observer knows of the plan part of every
+  execution, which no D changes (MODEL §4.1): the subset construction of J
+  over disclosed images, with the escape targets of each state.
+- ``stream_classes``: the D-independent classes of disclosed streams, the
+  reachable states (B, q) of the world observer h⟨W⟩'s subset construction
+  paired with the plan observer's state; the exact perfect-observer encodings
+  keep one or more symbolic observer states per class.
 
-All three are :class:`StateGraph` s: numbered states, numbered events, edges
-as (source, event, target) integer triples.  W is state-determined, so every
+``StateGraph`` s have numbered states, numbered events and edges as
+(source, event, target) integer triples.  W is state-determined, so every
 graph here is deterministic.
 """
 
@@ -26,7 +34,8 @@ from synth.model.closure import closure
 from synth.model.pgraph import ACT, Filter, PGraph
 from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem
 
-__all__ = ["StateGraph", "Instance", "build_instance", "reached_pairs", "reached_within", "realise_reached_set"]
+__all__ = ["StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
+           "reached_pairs", "reached_within", "realise_reached_set"]
 
 
 @dataclass(frozen=True)
@@ -91,6 +100,45 @@ def _explore(start, successors) -> tuple[StateGraph, list]:
     return StateGraph(tuple(states), 0, tuple(edges)), misses
 
 
+@dataclass(frozen=True)
+class PlanObserver:
+    """The plan part of the perfect observer's knowledge (MODEL §4.1).
+
+    State ``q`` is a set of J-state indices: those that the executions of
+    L(P) ∩ L(W) with one disclosed stream reach; state 0 is {J's start}.
+    ``delta[q, x]`` is the state after image index ``x`` (absent: no
+    execution of L(P) ∩ L(W) continues the stream with x).  ``world[q]`` is
+    the set of world vertices of q, ``escapes[q]`` maps an image index to the
+    world vertices that one escape (a W event P does not take) with that image
+    leads to from q.
+    """
+
+    states: tuple            # frozensets of joint-state indices
+    delta: dict              # (q, image index) -> q'
+    world: tuple             # q -> frozenset of world vertices
+    escapes: tuple           # q -> {image index: frozenset of world vertices}
+    stream: tuple            # q -> a shortest stream (image indices) reaching q
+
+    def images(self, q: int) -> tuple:
+        """The image indices x with delta[q, x] defined, sorted."""
+        return tuple(sorted(x for (p, x) in self.delta if p == q))
+
+
+@dataclass(frozen=True)
+class StreamClasses:
+    """D-independent classes of disclosed streams: (B, q) states (see module docstring).
+
+    ``states[c] = (B, q)``: B the world vertices some execution of L(W) with
+    the stream reaches, q the plan observer's state (``None`` when no
+    execution of L(P) ∩ L(W) has the stream).  ``delta[c, x]`` the class
+    after image index x; ``stream[c]`` a shortest stream (image indices).
+    """
+
+    states: tuple
+    delta: dict
+    stream: tuple
+
+
 @dataclass(frozen=True, eq=False)
 class Instance:
     """Everything fixed about a synthesis problem (see the module docstring)."""
@@ -117,15 +165,149 @@ class Instance:
         return self._event_index[e]
 
     @cached_property
-    def world_graph(self) -> StateGraph:
-        """W itself (its reachable part) as a StateGraph, breadth first."""
-        W = self.world
-        return _explore(self.w0, lambda w: ((self.event_index(e), W.succ(w, e)[0])
-                                            for e in sorted(W.labels_at(w))))[0]
-
-    @cached_property
     def _event_index(self) -> dict:
         return {e: i for i, e in enumerate(self.events)}
+
+    # -- images -----------------------------------------------------------
+    @cached_property
+    def images(self) -> tuple:
+        """The disclosed images h(e) of W's events, sorted; index = image number."""
+        return tuple(sorted({self.problem.h(e) for e in self.events}))
+
+    @cached_property
+    def image_of(self) -> tuple:
+        """Image number of each event number."""
+        index = {x: i for i, x in enumerate(self.images)}
+        return tuple(index[self.problem.h(e)] for e in self.events)
+
+    @cached_property
+    def world_steps(self) -> dict:
+        """w → ((event, image, w'), ...): W's transitions, events in index order."""
+        W, img = self.world, self.image_of
+        idx = self._event_index
+        return {w: tuple(sorted((idx[e], img[idx[e]], W.succ(w, e)[0]) for e in W.labels_at(w)))
+                for w in W.vertices}
+
+    @cached_property
+    def world_posts(self) -> dict:
+        """w → {image: (w', ...)}: the world vertices one event with that image leads to."""
+        out = {}
+        for w, steps in self.world_steps.items():
+            row: dict = {}
+            for _, x, w2 in steps:
+                row.setdefault(x, []).append(w2)
+            out[w] = {x: tuple(ts) for x, ts in row.items()}
+        return out
+
+    @cached_property
+    def world_graph(self) -> StateGraph:
+        """W itself (its reachable part) as a StateGraph, breadth first."""
+        steps = self.world_steps
+        return _explore(self.w0, lambda w: ((e, w2) for e, _, w2 in steps[w]))[0]
+
+    # -- what several encodings read --------------------------------------
+    @cached_property
+    def estimate_groups(self) -> tuple:
+        """((B, ((m, w), ...)), ...): the M states of each checked observer state B ≠ ∅.
+
+        The estimate of B is { w : (w, B) is reached }; scope ``executed``
+        keeps only the B that L(P) ∩ L(W) reaches (MODEL §3).
+        """
+        if self.model is None:
+            return ()
+        by_b: dict = {}
+        for m, (w, B) in enumerate(self.model.states):
+            if B and (self.checked is None or B in self.checked):
+                by_b.setdefault(B, []).append((m, w))
+        return tuple((B, tuple(ms)) for B, ms in by_b.items())
+
+    def off_green(self, g: StateGraph) -> tuple:
+        """The states of ``g`` (M, or W's own graph) whose world vertex is not green."""
+        if g is self.model:
+            return tuple(s for s, (w, _) in enumerate(g.states) if w not in self.green)
+        return tuple(s for s, w in enumerate(g.states) if w not in self.green)
+
+    def stream_step(self, pairs, x: int) -> dict:
+        """{(w', d'): [(w, d, e), ...]} for one image: the W steps with image ``x``.
+
+        ``pairs`` are (w, d) pairs; every (w, e, w') with h(e) = x is listed
+        for every D vertex d' (the encodings guard it with their edge
+        literal for d –e→ d').  Used by the stream layers of the perfect
+        observer (CEGAR and knowledge slots).
+        """
+        out: dict = {}
+        posts = self.world_steps
+        for w, d in pairs:
+            for e, xe, w2 in posts[w]:
+                if xe == x:
+                    out.setdefault(w2, []).append((w, d, e))
+        return out
+
+    @cached_property
+    def plan_observer(self) -> PlanObserver:
+        J, img, steps = self.joint, self.image_of, self.world_steps
+        escape_events: dict = {}
+        for j, e in self.escapes:
+            escape_events.setdefault(j, set()).add(e)
+        start = frozenset([J.initial])
+        index = {start: 0}
+        states, stream = [start], [()]
+        delta: dict = {}
+        queue = deque([start])
+        while queue:
+            q = queue.popleft()
+            qi = index[q]
+            nxt: dict = {}
+            for j in q:
+                for k in J.outgoing[j]:
+                    _, e, j2 = J.edges[k]
+                    nxt.setdefault(img[e], set()).add(j2)
+            for x in sorted(nxt):
+                q2 = frozenset(nxt[x])
+                if q2 not in index:
+                    index[q2] = len(states)
+                    states.append(q2)
+                    stream.append(stream[qi] + (x,))
+                    queue.append(q2)
+                delta[qi, x] = index[q2]
+        world = tuple(frozenset(J.states[j][1] for j in q) for q in states)
+        escapes = []
+        for q in states:
+            row: dict = {}
+            for j in q:
+                w = J.states[j][1]
+                for e, x, w2 in steps[w]:
+                    if e in escape_events.get(j, ()):
+                        row.setdefault(x, set()).add(w2)
+            escapes.append({x: frozenset(ws) for x, ws in row.items()})
+        return PlanObserver(tuple(states), delta, world, tuple(escapes), tuple(stream))
+
+    @cached_property
+    def stream_classes(self) -> StreamClasses:
+        po, posts = self.plan_observer, self.world_posts
+        start = (frozenset([self.w0]), 0)
+        index = {start: 0}
+        states, stream = [start], [()]
+        delta: dict = {}
+        queue = deque([start])
+        while queue:
+            c = queue.popleft()
+            ci = index[c]
+            B, q = c
+            nxt: dict = {}
+            for w in B:
+                for x, ws in posts[w].items():
+                    nxt.setdefault(x, set()).update(ws)
+            for x in sorted(nxt):
+                q2 = po.delta.get((q, x)) if q is not None else None
+                c2 = (frozenset(nxt[x]), q2)
+                if c2 not in index:
+                    index[c2] = len(states)
+                    states.append(c2)
+                    stream.append(stream[ci] + (x,))
+                    queue.append(c2)
+                delta[ci, x] = index[c2]
+        return StreamClasses(tuple(states), delta, tuple(stream))
 
 
 def reached_pairs(g: StateGraph, delta) -> set:
@@ -203,19 +385,25 @@ def build_instance(problem: Problem) -> Instance:
         inv: dict = {}
         for e in events:
             inv.setdefault(problem.h(e), []).append(e)
+        memo: dict = {}
 
         if observer == WORLD:
-            def b_next(B, e):
-                x = problem.h(e)
+            def b_step(B, x):
                 return frozenset(t for v in B for e2 in inv[x] for t in W.succ(v, e2))
             b0 = frozenset(W.initial)
         else:
             assert isinstance(observer, Filter)
 
-            def b_next(B, e):
-                x = problem.h(e)
+            def b_step(B, x):
                 return frozenset(t for v in B for t in observer.succ(v, x))
             b0 = frozenset(observer.initial)
+
+        def b_next(B, e):
+            key = (B, problem.h(e))
+            out = memo.get(key)
+            if out is None:
+                out = memo[key] = b_step(B, key[1])
+            return out
 
         def model_succ(state):
             w, B = state
@@ -224,7 +412,6 @@ def build_instance(problem: Problem) -> Instance:
 
         model, _ = _explore((w0, b0), model_succ)
         # SDE(P) ⊗ M: which M states L(P) ∩ L(W) reaches, and where it is left first.
-        mindex = {s: i for i, s in enumerate(model.states)}
         start = (p0, 0)
         seen = {start}
         queue = deque([start])
@@ -240,7 +427,6 @@ def build_instance(problem: Problem) -> Instance:
                 if (ps2, m2) not in seen:
                     seen.add((ps2, m2))
                     queue.append((ps2, m2))
-        del mindex
         if problem.scope == EXECUTED:
             checked = frozenset(model.states[m][1] for m in model_plan) - {frozenset()}
 

@@ -34,7 +34,8 @@ from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
 from pysat.solvers import Solver
 
-from synth.model.formula import And, Atom, Const, Count, Iff, Implies, Not, Or, SetTest, members
+from synth.encodings.gates import require_stipulations
+from synth.model.problem import EXECUTED
 from synth.encodings.instance import Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
@@ -88,7 +89,7 @@ class CnfBuilder:
 
     # -- gates (Tseitin) --------------------------------------------------
     def or_(self, lits) -> int:
-        lits = [l for l in lits if l != -self.TRUE]
+        lits = list(dict.fromkeys(l for l in lits if l != -self.TRUE))
         if any(l == self.TRUE for l in lits):
             return self.TRUE
         if not lits:
@@ -125,65 +126,29 @@ class CnfBuilder:
             c = nxt
         return c[k]
 
-    def formula(self, f, estimate: dict, groups) -> int:
-        """A literal equivalent to stipulation ``f`` on the estimate E.
+    # -- the rest of the Gates interface (synth.encodings.gates) -----------
+    def const(self, value: bool) -> int:
+        return self.TRUE if value else -self.TRUE
 
-        ``estimate`` maps each world vertex that may be in E to its literal;
-        a vertex not in the map is not in E.
-        """
-        def lit(w):
-            return estimate.get(w, -self.TRUE)
+    def value_of(self, lit: int):
+        return True if lit == self.TRUE else False if lit == -self.TRUE else None
 
-        def go(g) -> int:
-            if isinstance(g, Const):
-                return self.TRUE if g.value else -self.TRUE
-            if isinstance(g, Atom):
-                if g.name in groups:
-                    return self.or_([lit(w) for w in groups[g.name]])
-                return lit(g.name)
-            if isinstance(g, Not):
-                return -go(g.arg)
-            if isinstance(g, And):
-                return self.and_([go(a) for a in g.args])
-            if isinstance(g, Or):
-                return self.or_([go(a) for a in g.args])
-            if isinstance(g, Implies):
-                return self.or_([-go(g.left), go(g.right)])
-            if isinstance(g, Iff):
-                return self.iff(go(g.left), go(g.right))
-            S = members(g.names, groups)
-            inside = [lit(w) for w in sorted(S, key=str) if w in estimate]
-            if isinstance(g, SetTest):
-                if g.kind == "any":
-                    return self.or_(inside)
-                if g.kind == "all":
-                    return self.and_([lit(w) for w in S])
-                outside = [l for w, l in estimate.items() if w not in S]
-                return self.and_([-l for l in outside])           # only
-            if isinstance(g, Count):
-                if g.kind == "atleast":
-                    return self.at_least(inside, g.k)
-                if g.kind == "atmost":
-                    return -self.at_least(inside, g.k + 1)
-                return self.and_([self.at_least(inside, g.k), -self.at_least(inside, g.k + 1)])
-            raise TypeError(f"not a formula: {g!r}")   # pragma: no cover
+    @staticmethod
+    def neg(lit: int) -> int:
+        return -lit
 
-        return go(f)
+    def clause(self, lits) -> None:
+        self.add(list(lits))
+
+    def selector(self, key) -> int:
+        return self.var("sel", *key)
 
 
-def _stipulation_clauses(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int,
-                         where, selectors: dict) -> None:
+def _require(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int, where,
+             selectors: dict) -> None:
     """(sel_i ∧ active) → Φ_i(E) for every stipulation i (section *stipulations*)."""
-    groups = inst.problem.groups
-    for i, stip in enumerate(inst.problem.stipulations):
-        f = cnf.formula(stip.formula, estimate, groups)
-        if f == cnf.TRUE:
-            continue
-        key = (i, where)
-        sel = selectors.get(key)
-        if sel is None:
-            sel = selectors[key] = cnf.var("sel", i, where)
-        cnf.add([-sel, -active, f])
+    require_stipulations(cnf, inst.problem.stipulations, inst.problem.groups, estimate, active,
+                         where, selectors, cnf.selector)
 
 
 class SatEncoding:
@@ -198,12 +163,17 @@ class SatEncoding:
         Any python-sat solver name (default CaDiCaL 1.9.5).
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
+    slots : mapping, optional
+        Perfect observer only: the exact knowledge-slot model (family 11 of
+        the write-up), with ``slots[c]`` symbolic observer states for stream
+        class c (classes not listed get one).  Without it, the perfect
+        observer is refined by stream cuts (:meth:`add_stream`).
     """
 
     name = "sat"
 
     def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
-                 plausible: bool = False, allow_equal: bool = False):
+                 plausible: bool = False, allow_equal: bool = False, slots=None):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
@@ -213,6 +183,8 @@ class SatEncoding:
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
+        self.slots = None if slots is None or inst.model is not None else dict(slots)
+        self.overflow = None            # the literal "some observer state has no slot"
         self.vertex_slots()
         self.transitions()
         self.bfs_symmetry_breaking()
@@ -222,6 +194,8 @@ class SatEncoding:
         self.observer_reachability()
         self.plausibility()
         self.observer_stipulations()
+        if self.slots is not None:
+            self.knowledge_slots()
 
     # -- D: vertices, types, transitions -----------------------------------
     def u(self, d):      # vertex slot d is used
@@ -381,11 +355,9 @@ class SatEncoding:
             return
         inst = self.inst
         g = inst.model if inst.model is not None else self._world_graph
-        for s, st in enumerate(g.states):
-            w = st[0] if inst.model is not None else st
-            if w not in inst.green:
-                for d in range(self.N):
-                    self.cnf.add([-self.r("x", s, d)])
+        for s in inst.off_green(g):
+            for d in range(self.N):
+                self.cnf.add([-self.r("x", s, d)])
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on the estimate of every observer state B."""
@@ -393,16 +365,91 @@ class SatEncoding:
         if inst.model is None:
             return
         cnf, N = self.cnf, self.N
-        by_b: dict = {}
-        for m, (w, B) in enumerate(inst.model.states):
-            if B:
-                by_b.setdefault(B, []).append((m, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+        for B, ms in inst.estimate_groups:
             est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
             active = cnf.or_(list(est.values()))
-            _stipulation_clauses(cnf, inst, est, active, B, self.selectors)
+            _require(cnf, inst, est, active, B, self.selectors)
+
+    # -- perfect observer, exact: knowledge slots ----------------------------
+    def knowledge_slots(self):
+        """Symbolic observer states, ``slots[c]`` per stream class c (family 11).
+
+        T(s, w, d): pair (w, d) of W ⊗ D is in the observer state of slot s =
+        (c, i), over w ∈ B_c.  The root slot holds {(w0, 0)}.  For a used slot
+        and an image x leading to class c', post(s, x, w', d') is exactly
+        ∨ T(s, w, d) ∧ delta(d, e, d') over the W steps w –e→ w' with
+        h(e) = x; when the post is not empty, some slot (c', j) is chosen and
+        its T equals the post, pair by pair, or the overflow literal of
+        (s, x) is true.  Every used slot of a checked class satisfies the
+        stipulations on its estimate E(w) = ∨_d T(s, w, d).  Assuming no
+        overflow, a model is a D whose every observer state has a slot: the
+        model is exact.  Allowing overflow, it is a relaxation (only the
+        states with a slot are checked): unsat then proves that no D with n
+        vertices exists.
+        """
+        cnf, N, inst = self.cnf, self.N, self.inst
+        sc = inst.stream_classes
+        checked_all = inst.problem.scope != EXECUTED
+        TRUE = cnf.TRUE
+        self.overflow = cnf.var("overflow")
+        self._slot_overflow = {}
+        slots = [(c, i) for c in range(len(sc.states)) for i in range(self.slots.get(c, 1))]
+        use = {s: cnf.var("use", *s) for s in slots}
+        T = {}
+        for (c, i) in slots:
+            B, _ = sc.states[c]
+            for w in B:
+                for d in range(N):
+                    T[c, i, w, d] = x = cnf.var("T", c, i, w, d)
+                    cnf.add([-x, use[c, i]])
+                    cnf.add([-x, self.u(d)])
+            if i > 0:
+                cnf.add([-use[c, i], use[c, i - 1]])
+        cnf.add([use[0, 0]])
+        for w in sc.states[0][0]:
+            for d in range(N):
+                cnf.add([T[0, 0, w, d] if (w == inst.w0 and d == 0) else -T[0, 0, w, d]])
+        self._use, self._T = use, T
+        for (c, i) in slots:
+            B, q = sc.states[c]
+            by_x: dict = {}
+            for (c0, x), c2 in sc.delta.items():
+                if c0 == c:
+                    by_x[x] = c2
+            for x, c2 in sorted(by_x.items()):
+                step = inst.stream_step([(w, d) for w in B for d in range(N)], x)
+                post = {}
+                for w2, srcs in step.items():
+                    for d2 in range(N):
+                        post[w2, d2] = cnf.or_([cnf.and_([T[c, i, w, d], self.delta(d, e, d2)])
+                                                for w, d, e in srcs])
+                nonempty = cnf.or_(list(post.values()))
+                if cnf.value_of(nonempty) is False:
+                    continue
+                ovf = cnf.var("ovf", c, i, x)
+                self._slot_overflow[ovf] = (c, i, x, c2)
+                cnf.add([-ovf, self.overflow])
+                choice = [ovf]
+                B2, _ = sc.states[c2]
+                for j in range(self.slots.get(c2, 1)):
+                    sel = cnf.var("next", c, i, x, j)
+                    choice.append(sel)
+                    cnf.add([-sel, use[c2, j]])
+                    for w2 in B2:
+                        for d2 in range(N):
+                            p = post.get((w2, d2), -TRUE)
+                            t = T[c2, j, w2, d2]
+                            cnf.add([-sel, -p, t])
+                            cnf.add([-sel, p, -t])
+                cnf.add([-nonempty] + choice)
+            if checked_all or q is not None:
+                est = {w: cnf.or_([T[c, i, w, d] for d in range(N)]) for w in B}
+                _require(cnf, inst, est, use[c, i], ("slot", c, i), self.selectors)
+
+    def overflowing(self) -> list:
+        """The (class, slot, image, next class) whose post overflowed in the last model."""
+        val = set(l for l in self.cnf.solver.get_model() if l > 0)
+        return [v for k, v in self._slot_overflow.items() if k in val]
 
     # -- perfect observer: stream cuts -------------------------------------
     def add_stream(self, stream: tuple) -> None:
@@ -425,7 +472,7 @@ class SatEncoding:
             layer = cache[stream[:i + 1]] = self._next_layer(layer, stream[i]) if layer else {}
         est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
         active = cnf.or_(list(est.values()))
-        _stipulation_clauses(cnf, inst, est, active, ("stream", k), self.selectors)
+        _require(cnf, inst, est, active, ("stream", k), self.selectors)
 
     def _next_layer(self, layer: dict, x: str) -> dict:
         """q(i+1, ·, ·) from q(i, ·, ·): closure, support gates and completion."""
@@ -469,20 +516,26 @@ class SatEncoding:
             lits.append(-self.u(n))
         return lits
 
-    def solve(self, n: int | None, deadline: float | None = None, without=()) -> bool | None:
-        """Is there a D with exactly n vertices (at most N if ``n`` is None)?"""
-        assumptions = self.size_assumptions(n) + [s for key, s in self.selectors.items()
-                                                  if key[0] not in without]
-        return solve_limited(self.cnf.solver, assumptions, deadline)
+    def solve(self, n: int | None = None, keys=None, deadline: float | None = None,
+              relax: bool = False) -> bool | None:
+        """Is there a D with exactly n vertices (at most N if ``n`` is None)?
+
+        ``keys``: the stipulation selectors switched on (None: all).  With
+        knowledge slots, ``relax`` allows observer states without a slot
+        (the relaxation); otherwise none may overflow (exact).
+        """
+        sels = self.selectors.values() if keys is None else [self.selectors[k] for k in keys]
+        extra = [] if self.overflow is None or relax else [-self.overflow]
+        return solve_limited(self.cnf.solver, self.size_assumptions(n) + extra + list(sels),
+                             deadline)
+
+    def overflow_in_core(self) -> bool:
+        """Whether the last unsat answer needed the assumption "no overflow"."""
+        return self.overflow is not None and -self.overflow in set(self.cnf.solver.get_core() or ())
 
     def core_selectors(self) -> list:
         core = set(self.cnf.solver.get_core() or ())
         return [key for key, s in self.selectors.items() if s in core]
-
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """Solve with only the selectors in ``keys`` switched on."""
-        assumptions = self.size_assumptions(n) + [self.selectors[k] for k in keys]
-        return solve_limited(self.cnf.solver, assumptions, deadline)
 
     def decode(self) -> dict:
         """The model's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
@@ -568,23 +621,17 @@ class SatReachedSets:
         if not allow_equal:
             cnf.add([r(m) for m in inst.model_escapes] or [-cnf.TRUE])
         if plausible:
-            for m, (w, _) in enumerate(g.states):
-                if w not in inst.green:
-                    cnf.add([-r(m)])
-        by_b: dict = {}
-        for m, (w, B) in enumerate(g.states):
-            if B:
-                by_b.setdefault(B, []).append((m, w))
-        for B, ms in by_b.items():
-            if inst.checked is not None and B not in inst.checked:
-                continue
+            for m in inst.off_green(g):
+                cnf.add([-r(m)])
+        for B, ms in inst.estimate_groups:
             est = {w: r(m) for m, w in ms}
-            _stipulation_clauses(cnf, inst, est, cnf.or_(list(est.values())), B, self.selectors)
+            _require(cnf, inst, est, cnf.or_(list(est.values())), B, self.selectors)
 
     def r(self, m):
         return self.cnf.var("r", m)
 
-    def solve(self, deadline=None, keys=None) -> bool | None:
+    def solve(self, n=None, keys=None, deadline=None) -> bool | None:
+        """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
         sels = self.selectors if keys is None else {k: self.selectors[k] for k in keys}
         while True:
             res = solve_limited(self.cnf.solver, list(sels.values()), deadline)
@@ -592,10 +639,6 @@ class SatReachedSets:
                 return res
             if not self._cut():
                 return True
-
-    def solve_with(self, n, keys, deadline=None) -> bool | None:
-        """As :meth:`solve` with the selectors ``keys`` on (``n`` is ignored: any size)."""
-        return self.solve(deadline, keys)
 
     def _cut(self) -> bool:
         val = set(l for l in self.cnf.solver.get_model() if l > 0)

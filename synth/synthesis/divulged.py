@@ -8,19 +8,24 @@ possible.
 
 The search:
 
-1. With an explicit or ``world`` observer, existence at any size is decided
-   first by the encoding's reached-set model (``SatReachedSets``,
-   ``CpSatReachedSets`` or ``IlpReachedSets``):
-   unsat is ``none`` within ``"any"``; sat gives a D whose minimised size
-   bounds n.
-2. Bounded D is searched for n = 1, 2, … on one solver per capacity N
-   (N = 8, 16, … up to the bound; assumptions on the vertex-slot literals),
-   so the first n found is the minimum and the answer is ``optimal``.
+1. Existence at any size is decided first.  With an explicit or ``world``
+   observer, by the encoding's reached-set model (``SatReachedSets``,
+   ``CpSatReachedSets`` or ``IlpReachedSets``, MODEL §4); with the
+   ``perfect`` observer, by the knowledge game
+   (:mod:`synth.synthesis.strategy`, MODEL §4.1), after its early
+   refutation.  ``none`` there is ``none`` within ``"any"``; a D found there
+   (minimised) bounds the size search.
+2. Bounded D is searched for n = 1, 2, … below that bound on one solver per
+   capacity N (N = 8, 16, …; assumptions on the vertex-slot literals), so
+   the first n found is the minimum; if every n below the bound is
+   impossible, the any-size D is the minimum.  Either way the answer is
+   ``optimal``.  With the ``perfect`` observer the bounded model is exact
+   (knowledge slots, ``observer_encoding="exact"``) or refined by stream
+   cuts (``"cegar"``).
 3. Each model is decoded, checked for unfounded reachability (loop cuts),
    trimmed to the executions of L(W), and verified by
-   :func:`synth.inference.verify.verify` before it is returned.  With the ``perfect``
-   observer, the violations verification returns become stream cuts
-   (CEGAR); a D failing verification otherwise is a :class:`VerificationError`.
+   :func:`synth.inference.verify.verify` before it is returned; a D failing
+   verification is a :class:`VerificationError` (a bug), never an answer.
 """
 
 from __future__ import annotations
@@ -31,16 +36,20 @@ from typing import Callable
 
 from synth.errors import InputError, VerificationError
 from synth.files.io import pgraph_to_json
+from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import PERFECT, Problem
-from synth.inference.verify import trim_to_world, verify
 
-__all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER"]
+__all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER", "OBSERVER_ENCODINGS",
+           "DEFAULT_OBSERVER_ENCODING", "solver_names"]
 
 DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
-INITIAL_CAPACITY = 8   # vertex slots of the first solver; doubled while no D is found
+#: How the bounded search models the perfect observer (``ilp`` always refines).
+OBSERVER_ENCODINGS = ("exact", "cegar")
+DEFAULT_OBSERVER_ENCODING = "exact"
+INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
 MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
@@ -102,20 +111,35 @@ def _encoding_class(encoding: str):
                      key="--encoding", value=encoding)
 
 
+def _reached_sets_class(encoding: str):
+    if encoding == "sat":
+        from synth.encodings.sat import SatReachedSets
+        return SatReachedSets
+    if encoding == "cpsat":
+        from synth.encodings.cpsat import CpSatReachedSets
+        return CpSatReachedSets
+    from synth.encodings.ilp import IlpReachedSets
+    return IlpReachedSets
+
+
+def solver_names() -> tuple[str, ...]:
+    """The python-sat solver names ``--solver`` accepts (every one but Kissat,
+    which ignores the assumptions the incremental search needs)."""
+    from pysat.solvers import SolverNames
+    known = {n for names in vars(SolverNames).values() if isinstance(names, tuple)
+             for n in names}
+    return tuple(sorted(n for n in known if not n.startswith("kissat")))
+
+
 def _check_solver(encoding: str, solver: str | None) -> str | None:
     if encoding != "sat":
         if solver is not None:
             raise InputError(f"the {encoding} encoding has one solver; --solver is for sat",
                              key="--solver", value=solver)
         return None
-    from pysat.solvers import SolverNames
     name = solver or DEFAULT_SOLVER
-    known = {n for names in vars(SolverNames).values() if isinstance(names, tuple) for n in names}
-    if name not in known:
-        raise InputError(f"unknown python-sat solver; choose one of {', '.join(sorted(known))}",
-                         key="--solver", value=name)
-    if name.startswith("kissat"):
-        raise InputError("kissat ignores assumptions, which the incremental search needs",
+    if name not in solver_names():
+        raise InputError(f"unknown python-sat solver; choose one of {', '.join(solver_names())}",
                          key="--solver", value=name)
     return name
 
@@ -127,6 +151,11 @@ def _to_pgraph(inst, D: dict) -> PGraph:
     return PGraph.build(types, [names[0]], edges)
 
 
+def _plural(k: int, word: str, words: str | None = None) -> str:
+    """``1 vertex``, ``2 vertices``: ``k`` and the word in the right number."""
+    return f"{k} {word if k == 1 else (words or word + 's')}"
+
+
 def _describe(inst, key, streams=()) -> dict:
     i, where = key
     stip = inst.problem.stipulations[i].text
@@ -134,6 +163,10 @@ def _describe(inst, key, streams=()) -> dict:
         return {"stipulation": stip}
     if isinstance(where, tuple) and where and where[0] == "stream":
         return {"stipulation": stip, "stream": list(streams[where[1]])}
+    if isinstance(where, tuple) and where and where[0] == "slot":
+        sc = inst.stream_classes
+        return {"stipulation": stip,
+                "stream": [inst.images[x] for x in sc.stream[where[1]]]}
     return {"stipulation": stip, "observer_state": sorted(map(str, where))}
 
 
@@ -146,6 +179,7 @@ def _explain(sat_with, enc, count: int, deadline) -> list:
     decision), then, within it, the (stipulation, place) selectors of the
     solver's core are shrunk by deletion (each trial an unsat proof of the
     encoding with fewer constraints, so every set kept is unsatisfiable).
+    ``enc`` is None when there is no solver core to shrink.
     """
     keep = list(range(count))
     if sat_with([], deadline) is not False:
@@ -157,14 +191,14 @@ def _explain(sat_with, enc, count: int, deadline) -> list:
         keep = []
     if not keep:
         return []
-    if enc.solve_with(None, [k for k in enc.selectors if k[0] in keep], deadline) is not False:
+    if enc is None or enc.solve(None, [k for k in enc.selectors if k[0] in keep],
+                                deadline) is not False:
         return [(i, None) for i in keep]
     keys = [k for k in enc.core_selectors() if k[0] in keep]
     i = 0
     while i < len(keys):
         trial = keys[:i] + keys[i + 1:]
-        if {k[0] for k in trial} == set(keep) and \
-                enc.solve_with(None, trial, deadline) is False:
+        if {k[0] for k in trial} == set(keep) and enc.solve(None, trial, deadline) is False:
             keys = trial
         else:
             i += 1
@@ -174,7 +208,8 @@ def _explain(sat_with, enc, count: int, deadline) -> list:
 def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: str = "sat",
                   solver: str | None = None, timeout: float | None = None,
                   plausible: bool = False, allow_equal: bool = False,
-                  explain: bool = True,
+                  explain: bool = True, observer_encoding: str = DEFAULT_OBSERVER_ENCODING,
+                  node_budget: int | None = None,
                   progress: Callable[[str], None] | None = None) -> Result:
     """Find a divulged plan D for ``problem`` (MODEL §4).
 
@@ -182,9 +217,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     ----------
     problem : Problem
     max_states : int, optional
-        Search D with at most this many vertices.  Without it, the bound is
-        the size of the reached-set solution (explicit or ``world``
-        observer) or |V(W)| (``perfect``), stated in ``within``.
+        Search D with at most this many vertices.  Without it, the search is
+        complete: existence at any size is decided first (MODEL §4, §4.1).
     encoding : {"sat", "cpsat", "ilp"}
     solver : str, optional
         A python-sat solver name for ``sat`` (default ``cadical195``).
@@ -195,6 +229,14 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     explain : bool
         For ``none``, compute the explanation (a smallest unsatisfiable set
         of stipulations); benchmarks switch it off to time the decision alone.
+    observer_encoding : {"exact", "cegar"}
+        Perfect observer, bounded search: the exact knowledge-slot model
+        (``sat``, ``cpsat``) or refinement by stream cuts (always for ``ilp``).
+    node_budget : int, optional
+        Knowledge nodes the perfect observer's any-size decision may explore
+        (default :data:`synth.synthesis.strategy.DEFAULT_NODE_BUDGET`); past
+        it, the bounded search goes on alone (``unknown`` unless it finds D
+        or ``max_states`` bounds it).
     progress : callable, optional
         Called with one line of text per step.
 
@@ -206,188 +248,351 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     Raises
     ------
     InputError
-        For an unknown encoding or solver, or ``max_states`` < 1.
+        For an unknown encoding, solver or observer encoding, or
+        ``max_states`` < 1.
     VerificationError
         If a decoded D fails verification: a bug in an encoding.
     """
     t0 = time.monotonic()
     deadline = None if timeout is None else t0 + timeout
-    say = progress or (lambda _msg: None)
     cls = _encoding_class(encoding)
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
+    if observer_encoding not in OBSERVER_ENCODINGS:
+        raise InputError(f"unknown observer encoding; choose one of "
+                         f"{', '.join(OBSERVER_ENCODINGS)}", key="--observer-encoding",
+                         value=observer_encoding)
     from synth.encodings.instance import build_instance
+    from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
 
-    inst = build_instance(problem)
-    W = problem.world
-    steps: list = []
-    best: PGraph | None = None
+    run = _Run(problem, build_instance(problem), cls, encoding, solver_name, plausible,
+               allow_equal, explain, deadline, t0, progress or (lambda _msg: None),
+               observer_encoding if problem.observer == PERFECT and encoding != "ilp"
+               else "cegar",
+               DEFAULT_NODE_BUDGET if node_budget is None else node_budget)
+    return run.go(max_states)
 
-    def result(status, **kw) -> Result:
-        kw.setdefault("states", None if kw.get("divulged") is None else len(kw["divulged"].vertices))
-        return Result(status=status, encoding=encoding, seconds=time.monotonic() - t0,
-                      steps=tuple(steps), **kw)
 
-    def unknown(impossible_below):
-        say(f"time limit reached: no D below {impossible_below} vertices"
-            + (f", best D found has {len(best.vertices)}" if best is not None else ""))
-        return result("unknown", optimal=False, divulged=best, within=None,
-                      verified=best is not None, impossible_below=impossible_below,
-                      message="time limit reached")
+class _Run:
+    """One call of :func:`find_divulged`: its settings, its steps and its best D."""
 
-    if not allow_equal and not inst.escapes:
-        return result("none", optimal=False, divulged=None, within="any", verified=False,
-                      message="P already takes every execution W allows from where it goes: "
-                              "no D dilutes it (use --allow-equal to admit L(D) ∩ L(W) = L(P) ∩ L(W))")
+    def __init__(self, problem, inst, cls, encoding, solver_name, plausible, allow_equal,
+                 explain, deadline, t0, say, observer_encoding, node_budget):
+        self.problem, self.inst, self.cls, self.encoding = problem, inst, cls, encoding
+        self.solver_name, self.plausible, self.allow_equal = solver_name, plausible, allow_equal
+        self.explain, self.deadline, self.t0, self.say = explain, deadline, t0, say
+        self.exact = observer_encoding == "exact"
+        self.node_budget = node_budget
+        self.steps: list = []
+        self.best: PGraph | None = None
 
-    upper = None
-    if inst.model is not None:
-        if encoding == "sat":
-            from synth.encodings.sat import SatReachedSets
-            rs = SatReachedSets(inst, solver=solver_name or DEFAULT_SOLVER, plausible=plausible,
-                                allow_equal=allow_equal)
+    # -- answers -------------------------------------------------------------
+    def result(self, status, **kw) -> Result:
+        D = kw.get("divulged")
+        kw.setdefault("states", None if D is None else len(D.vertices))
+        return Result(status=status, encoding=self.encoding,
+                      seconds=time.monotonic() - self.t0, steps=tuple(self.steps), **kw)
+
+    def unknown(self, impossible_below: int, why: str = "time limit reached") -> Result:
+        best = self.best
+        self.say(f"{why}: no D below {_plural(impossible_below, 'vertex', 'vertices')}"
+                 + (f", best D found has {len(best.vertices)}" if best is not None else ""))
+        return self.result("unknown", optimal=False,
+                           divulged=None if best is None else self.verified_best(),
+                           within=None, verified=best is not None,
+                           impossible_below=impossible_below, message=why)
+
+    def none_any(self, message: str, explanation=()) -> Result:
+        return self.result("none", optimal=False, divulged=None, within="any", verified=False,
+                           explanation=tuple(explanation), message=message)
+
+    def timed_out(self) -> bool:
+        return self.deadline is not None and time.monotonic() >= self.deadline
+
+    # -- the search ----------------------------------------------------------
+    def go(self, max_states: int | None) -> Result:
+        inst = self.inst
+        if not self.allow_equal and not inst.escapes:
+            return self.none_any("P already takes every execution W allows from where it goes: "
+                                 "no D dilutes it (use --allow-equal to admit "
+                                 "L(D) ∩ L(W) = L(P) ∩ L(W))")
+        if inst.model is not None:
+            early = self.reached_sets()
         else:
-            if encoding == "cpsat":
-                from synth.encodings.cpsat import CpSatReachedSets as RS
-            else:
-                from synth.encodings.ilp import IlpReachedSets as RS
-            rs = RS(inst, plausible=plausible, allow_equal=allow_equal)
+            early = self.knowledge_game()
+        if isinstance(early, Result):
+            return early
+        upper = None if self.best is None else len(self.best.vertices)
+        hi = upper - 1 if upper is not None else None
+        if max_states is not None:
+            hi = max_states if hi is None else min(hi, max_states)
+        if hi is None:      # the any-size decision ran out of budget: search without a bound
+            hi = max(len(inst.world.vertices) * len(inst.joint.states), INITIAL_CAPACITY)
+        if hi < 1:      # the any-size D has one vertex: nothing smaller to look for
+            return self.result("found", optimal=True, divulged=self.verified_best(),
+                               within=None, verified=True, impossible_below=upper)
+        status, D, n, enc_info = self.bounded(hi)
+        if status == "found":
+            return self.result("found", optimal=True, divulged=D, within=None, verified=True,
+                               impossible_below=n)
+        if status == "unknown":
+            return self.unknown(n)
+        # every n ≤ hi is impossible
+        if upper is not None and upper <= (max_states if max_states is not None else upper):
+            self.say(f"no D below {_plural(upper, 'vertex', 'vertices')}: the any-size D is "
+                     f"the minimum")
+            return self.result("found", optimal=True, divulged=self.verified_best(),
+                               within=None, verified=True, impossible_below=upper)
+        if max_states is None:
+            return self.unknown(hi + 1, "no D within the search's own bound and the "
+                                "any-size decision ran out of budget")
+        enc, search = enc_info
+        keys = _explain(search.run_with, enc, len(self.problem.stipulations),
+                        self.deadline) if self.explain else []
+        enc.close()
+        return self.result("none", optimal=False, divulged=None, within=max_states,
+                           verified=False, impossible_below=max_states + 1,
+                           explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
+                           message=f"no D with at most {_plural(max_states, 'vertex', 'vertices')}"
+                           + ("" if keys or not self.explain else NO_STIPULATION))
+
+    def reached_sets(self):
+        """Explicit or world observer: the reached-set model decides any size (MODEL §4)."""
+        RS = _reached_sets_class(self.encoding)
+        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal)
+        if self.encoding == "sat":
+            kw["solver"] = self.solver_name
+        t = time.monotonic()
+        rs = RS(self.inst, **kw)
+        build = time.monotonic() - t
         v, c = rs.size
         t = time.monotonic()
-        r = rs.solve(deadline)
-        steps.append({"step": "any size", "variables": v, "clauses": c,
-                      "seconds": round(time.monotonic() - t, 4), "result": _word(r)})
-        say(f"any size: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s")
+        r = rs.solve(None, None, self.deadline)
+        self.steps.append({"step": "any size", "variables": v, "clauses": c,
+                           "build_seconds": round(build, 4),
+                           "seconds": round(time.monotonic() - t, 4), "result": _word(r)})
+        self.say(f"any size: {v} variables, {c} clauses, {_word(r)} in "
+                 f"{time.monotonic() - t:.2f} s")
         if r is None:
             rs.close()
-            return unknown(1)
+            return self.unknown(1)
         if r is False:
-            keys = _explain(lambda idx, dl: rs.solve(dl, [k for k in rs.selectors if k[0] in idx]),
-                            rs, len(problem.stipulations), deadline) if explain else []
+            keys = _explain(lambda idx, dl: rs.solve(None, [k for k in rs.selectors
+                                                           if k[0] in idx], dl),
+                            rs, len(self.problem.stipulations), self.deadline) \
+                if self.explain else []
             rs.close()
-            return result("none", optimal=False, divulged=None, within="any", verified=False,
-                          explanation=tuple(_describe(inst, k) for k in keys),
-                          message="no D of any size satisfies the stipulations"
-                          + ("" if keys or not explain else NO_STIPULATION))
-        D_R = trim_to_world(W, rs.realise())
+            return self.none_any("no D of any size satisfies the stipulations"
+                                 + ("" if keys or not self.explain else NO_STIPULATION),
+                                 [_describe(self.inst, k) for k in keys])
+        D_R = trim_to_world(self.problem.world, rs.realise())
         rs.close()
-        check_R = verify(problem, D_R, plausible=plausible, allow_equal=allow_equal)
-        if not check_R.ok:
-            raise VerificationError(f"the reached-set D fails verification: {check_R.failures}")
-        best = minimise(D_R)
-        upper = len(best.vertices)
-        say(f"a D with {upper} vertices exists (minimised reached-set solution)")
+        self.adopt(D_R, "reached-set")
+        return None
 
-    if max_states is not None:
-        cap = max_states if upper is None else min(max_states, upper)
-    elif upper is not None:
-        cap = upper
-    else:
-        cap = max(len(W.vertices), 1)
-    within = cap
+    def knowledge_game(self):
+        """Perfect observer: early refutation, then the knowledge game (MODEL §4.1)."""
+        from synth.synthesis.strategy import (SafeSubsets, decide, early_refutation,
+                                              strategy_divulged)
+        inst, problem = self.inst, self.problem
+        oracle = SafeSubsets(problem.stipulations, problem.groups)
+        t = time.monotonic()
+        refuted = early_refutation(inst, oracle, plausible=self.plausible,
+                                   deadline=self.deadline, budget=self.node_budget)
+        if refuted is not None:
+            stream, reason, bad = refuted
+            self.steps.append({"step": "early refutation", "seconds":
+                               round(time.monotonic() - t, 4), "result": "none"})
+            self.say(f"early refutation: {reason} (stream {' '.join(stream) or 'ε'})")
+            return self.none_any(f"no D of any size: {reason}",
+                                 [{"stipulation": problem.stipulations[i].text,
+                                   "stream": list(stream)} for i in bad])
+        t = time.monotonic()
+        d = decide(inst, oracle, plausible=self.plausible, allow_equal=self.allow_equal,
+                   deadline=self.deadline, budget=self.node_budget)
+        self.steps.append({"step": "any size", "nodes": d.explored, "lost": d.lost,
+                           "seconds": round(time.monotonic() - t, 4),
+                           "result": {"found": "sat", "none": "unsat"}.get(d.status, "unknown")})
+        self.say(f"any size: {_plural(d.explored, 'knowledge node')} explored, {d.status} in "
+                 f"{time.monotonic() - t:.2f} s")
+        if d.status == "none":
+            keys = []
+            if self.explain:
+                def none_with(idx, dl):
+                    sub = SafeSubsets([problem.stipulations[i] for i in idx], problem.groups)
+                    r = decide(inst, sub, plausible=self.plausible,
+                               allow_equal=self.allow_equal, deadline=dl,
+                               budget=self.node_budget).status
+                    return {"found": True, "none": False}.get(r)
+                keys = _explain(none_with, None, len(problem.stipulations), self.deadline)
+            message = f"no D of any size: {d.reason}"
+            if not keys and self.explain:
+                message += NO_STIPULATION
+            explanation = [{"stipulation": problem.stipulations[i].text} for i, _ in keys]
+            if d.stream is not None:
+                explanation = [{"stipulation": problem.stipulations[i].text,
+                                "stream": [inst.images[x] for x in d.stream]}
+                               for i in d.stipulations]
+            return self.none_any(message, explanation)
+        if d.status == "unknown":
+            if self.timed_out():
+                return self.unknown(1)
+            self.say(f"the any-size decision stopped ({d.reason}); searching by size alone")
+            return None
+        self.adopt(trim_to_world(problem.world, strategy_divulged(inst, d.strategy)),
+                   "strategy")
+        return None
 
-    capacity = min(cap, INITIAL_CAPACITY)
-    streams: list = []
-    n = 1
-    while True:
-        enc = cls(inst, capacity, solver=solver_name, plausible=plausible,
-                  allow_equal=allow_equal) if encoding == "sat" else \
-            cls(inst, capacity, plausible=plausible, allow_equal=allow_equal)
+    def adopt(self, D: PGraph, what: str) -> None:
+        """Keep an any-size D, minimised, as the bound of the size search.
+
+        It is verified when it is returned (:meth:`verified_best`); as a bound
+        it needs no check: a smaller D found instead is verified itself.
+        """
+        self.best = minimise(D)
+        self.best_from = what
+        self.say(f"a D with {_plural(len(self.best.vertices), 'vertex', 'vertices')} exists "
+                 f"(minimised {what} D)")
+
+    def verified_best(self) -> PGraph:
+        """The any-size D, verified now that it is the answer (a bug if it fails)."""
+        check = verify(self.problem, self.best, plausible=self.plausible,
+                       allow_equal=self.allow_equal, witnesses=False)
+        if not check.ok:
+            raise VerificationError(f"the {self.best_from} D fails verification: "
+                                    f"{check.failures}")
+        return self.best
+
+    def bounded(self, hi: int):
+        """n = 1 … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
+        capacity = min(hi, INITIAL_CAPACITY)
+        streams: list = []
+        slots: dict = {}
+        n = 1
+        while True:
+            search = self.model(capacity, streams, slots)
+            while n <= capacity and n <= hi:
+                t = time.monotonic()
+                r, G = search.run(n)
+                v, c = search.enc.size
+                self.steps.append({"step": f"n={n}", "variables": v, "clauses": c,
+                                   "seconds": round(time.monotonic() - t, 4),
+                                   "result": _word(r) if r != "grow" else "more slots",
+                                   "cuts": len(search.enc.streams),
+                                   "slots": sum(slots.values()) if self.exact else None})
+                if r == "grow":
+                    break
+                self.say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in "
+                         f"{time.monotonic() - t:.2f} s" + (" — verified" if r else ""))
+                if r is None:
+                    search.enc.close()
+                    return "unknown", None, n, None
+                if r:
+                    if len(G.vertices) != n:
+                        raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
+                                                f"after trimming, expected {n}")
+                    search.enc.close()
+                    return "found", G, n, None
+                n += 1
+            else:
+                if capacity >= hi:
+                    return "none", None, hi, (search.enc, search)
+                search.enc.close()
+                capacity = min(2 * capacity, hi)
+                self.say(f"growing the vertex capacity to {capacity}")
+                continue
+            search.enc.close()           # more knowledge slots: rebuild at this capacity
+            self.say(f"n={n}: the observer needs more states than the model has slots "
+                     f"({sum(slots.values())} now)")
+
+    def model(self, capacity: int, streams: list, slots: dict) -> "_Search":
+        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal)
+        if self.encoding == "sat":
+            kw["solver"] = self.solver_name
+        if self.exact:
+            if not slots:
+                slots.update({c: 1 for c in range(len(self.inst.stream_classes.states))})
+            kw["slots"] = slots
+        t = time.monotonic()
+        enc = self.cls(self.inst, capacity, **kw)
         for s in streams:
             enc.add_stream(s)
-        search = _Cegar(enc, inst, problem, plausible, allow_equal, deadline, say, streams)
-        while n <= capacity:
-            t = time.monotonic()
-            r, G = search.run(n)
-            v, c = enc.size
-            steps.append({"step": f"n={n}", "variables": v, "clauses": c,
-                          "seconds": round(time.monotonic() - t, 4), "result": _word(r),
-                          "cuts": len(enc.streams)})
-            say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in {time.monotonic() - t:.2f} s"
-                + (" — verified" if r else ""))
-            if r is None:
-                enc.close()
-                return unknown(n)
-            if r:
-                if len(G.vertices) != n:
-                    raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
-                                            f"after trimming, expected {n}")
-                enc.close()
-                return result("found", optimal=True, divulged=G, within=None,
-                              verified=True, impossible_below=n)
-            n += 1
-        if capacity >= cap:
-            break
-        enc.close()
-        capacity = min(2 * capacity, cap)
-        say(f"growing the vertex capacity to {capacity}")
-
-    if upper is not None and cap == upper:
-        enc.close()
-        raise VerificationError(f"no D found with {upper} vertices although one exists")
-    keys = _explain(search.run_with, enc, len(problem.stipulations), deadline) if explain else []
-    enc.close()
-    return result("none", optimal=False, divulged=None, within=within, verified=False,
-                  impossible_below=cap + 1,
-                  explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
-                  message=f"no D with at most {cap} vertices"
-                  + ("" if keys or not explain else NO_STIPULATION))
+        v, c = enc.size
+        self.steps.append({"step": "build", "capacity": capacity, "variables": v, "clauses": c,
+                           "seconds": round(time.monotonic() - t, 4)})
+        return _Search(self, enc, streams, slots)
 
 
-class _Cegar:
-    """Solve, decode, cut unfounded reachability, verify; refine with stream cuts."""
+class _Search:
+    """Solve, decode, cut unfounded reachability, verify; refine (stream cuts) or ask for slots."""
 
-    def __init__(self, enc, inst, problem, plausible, allow_equal, deadline, say, streams):
-        self.enc, self.inst, self.problem = enc, inst, problem
-        self.plausible, self.allow_equal = plausible, allow_equal
-        self.deadline, self.say, self.streams = deadline, say, streams
+    def __init__(self, run: _Run, enc, streams: list, slots: dict):
+        self.r, self.enc, self.streams, self.slots = run, enc, streams, slots
 
     def run(self, n, stipulations=None):
-        """(True, D) | (False, None) | (None, None) for exactly n vertices (None: at most N).
+        """(True, D) | (False, None) | (None, None) | ("grow", None) for exactly n vertices.
 
-        ``stipulations`` (indices) switches only those stipulations on.
+        ``n`` None: at most N.  ``stipulations`` (indices) switches only those
+        on.  "grow": the exact model needs more knowledge slots (``slots``
+        has been raised; rebuild the model).
         """
-        enc, problem = self.enc, self.problem
+        run, enc, problem = self.r, self.enc, self.r.problem
         sub = problem if stipulations is None else problem.with_(
             stipulations=tuple(problem.stipulations[i] for i in stipulations))
+        keys = None if stipulations is None else \
+            [k for k in enc.selectors if k[0] in stipulations]
+        relax = False
         while True:
-            if self.deadline is not None and time.monotonic() >= self.deadline:
+            if run.timed_out():
                 return None, None
-            if stipulations is None:
-                r = enc.solve(n, self.deadline)
-            else:
+            if keys is not None:
                 keys = [k for k in enc.selectors if k[0] in stipulations]
-                r = enc.solve_with(n, keys, self.deadline)
+            r = enc.solve(n, keys, run.deadline, **({"relax": True} if relax else {}))
+            if r is False and run.exact and not relax and enc.overflow_in_core():
+                relax = True             # exact is unsat, but maybe only for want of slots
+                continue
             if r is not True:
                 return r, None
             D = enc.decode()
             if enc.cut_unfounded(D):
                 continue
-            G = trim_to_world(problem.world, _to_pgraph(self.inst, D))
-            ver = verify(sub, G, plausible=self.plausible, allow_equal=self.allow_equal,
+            G = trim_to_world(problem.world, _to_pgraph(run.inst, D))
+            ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
                          witnesses=False)
             if ver.ok:
                 return True, G
-            if problem.observer == PERFECT and ver.failures == ("stipulations",):
+            if relax and ver.failures == ("stipulations",):
+                # The relaxation's D has an observer state without a slot, and it
+                # fails there.  More slots where it overflowed, and the exact cut of
+                # each violated stream (so that this D never comes back: the loop ends).
+                for c, i, x, c2 in enc.overflowing():
+                    self.slots[c2] = self.slots.get(c2, 1) + 1
+                for s in dict.fromkeys(x.stream for x in ver.check.violations):
+                    if s not in self.streams:
+                        self.streams.append(s)
+                return "grow", None
+            if problem.observer == PERFECT and not run.exact \
+                    and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
                 for s in new[:MAX_CUTS_PER_ROUND]:
-                    if self.deadline is not None and time.monotonic() >= self.deadline:
+                    if run.timed_out():
                         break
                     if s not in self.streams:
                         self.streams.append(s)
                     enc.add_stream(s)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
-                self.say(f"{where}: candidate violates {len(new)} estimate(s); "
-                         f"{len(enc.streams)} stream cut(s)")
+                run.say(f"{where}: candidate violates {_plural(len(new), 'estimate')}; "
+                        f"{_plural(len(enc.streams), 'stream cut')}")
                 continue
             raise VerificationError(
                 f"encoding {enc.name} produced a D that fails {', '.join(ver.failures)}: "
                 f"{pgraph_to_json(G)}")
 
     def run_with(self, stipulations, deadline=None):
-        return self.run(None, stipulations)[0]
+        r = self.run(None, stipulations)[0]
+        return None if r == "grow" else r
 
 
 def _word(r) -> str:
-    return {True: "sat", False: "unsat", None: "unknown"}[r]
+    return {True: "sat", False: "unsat", None: "unknown"}.get(r, str(r))

@@ -1,0 +1,198 @@
+"""Stipulations as solver literals: one compiler for every back end (MODEL §3).
+
+A back end (CNF for ``sat``, CP-SAT literals for ``cpsat``, MIP binaries for
+``ilp``) provides the small :class:`Gates` interface; :func:`compile_formula`
+turns a stipulation into one literal of that back end, equivalent to the
+formula on an estimate whose membership is given by literals, and
+:func:`require_stipulations` adds ``sel ∧ active → Φ_i(E)`` for every
+stipulation i of a problem.  The traversal of the formula is iterative, so
+deep formulas compile without recursion.
+
+The estimate is a mapping ``w → literal`` over the world vertices that may be
+in E (a vertex not in the mapping is not in E).  Several vertices may share
+one literal (the knowledge game does so for vertices it treats alike).
+
+Classes
+-------
+Gates
+
+Functions
+---------
+compile_formula, require_stipulations
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
+
+from synth.model.formula import And, Atom, Const, Count, Formula, Iff, Implies, Not, Or, SetTest, members
+
+__all__ = ["Gates", "compile_formula", "require_stipulations"]
+
+Lit = Any
+
+
+class Gates(Protocol):
+    """What :func:`compile_formula` needs from a back end.
+
+    Constants are back-end literals too (``const(True)``); every gate may
+    simplify (``or_`` of a true literal is the true constant, and so on).
+    """
+
+    def const(self, value: bool) -> Lit:
+        """The constant literal ``value``."""
+
+    def value_of(self, lit: Lit) -> bool | None:
+        """``True``/``False`` when ``lit`` is a constant, else ``None``."""
+
+    def neg(self, lit: Lit) -> Lit:
+        """The negation of ``lit``."""
+
+    def or_(self, lits: Iterable[Lit]) -> Lit:
+        """A literal equivalent to the disjunction of ``lits``."""
+
+    def and_(self, lits: Iterable[Lit]) -> Lit:
+        """A literal equivalent to the conjunction of ``lits``."""
+
+    def iff(self, a: Lit, b: Lit) -> Lit:
+        """A literal equivalent to ``a ↔ b``."""
+
+    def at_least(self, lits: list, k: int) -> Lit:
+        """A literal equivalent to "at least ``k`` of ``lits`` are true" (repeats count)."""
+
+    def clause(self, lits: list) -> None:
+        """Require the disjunction of ``lits`` (empty: unsatisfiable)."""
+
+
+def _children(f: Formula) -> tuple:
+    if isinstance(f, Not):
+        return (f.arg,)
+    if isinstance(f, (And, Or)):
+        return tuple(f.args)
+    if isinstance(f, (Implies, Iff)):
+        return (f.left, f.right)
+    return ()
+
+
+def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit],
+                    groups: Mapping[str, Iterable]) -> Lit:
+    """A literal of ``g`` equivalent to ``formula`` on the estimate E.
+
+    Parameters
+    ----------
+    g : Gates
+    formula : Formula
+    estimate : mapping
+        World vertex → literal "the vertex is in E", for every vertex that
+        may be in E; any other vertex is not in E.
+    groups : mapping
+        Group name → members (a NAME in it is a group, MODEL §3).
+
+    Returns
+    -------
+    A literal (possibly a constant) of ``g``.
+
+    Examples
+    --------
+    With plain Python booleans as the back end:
+
+    >>> class Bools:
+    ...     const = staticmethod(bool); value_of = staticmethod(bool)
+    ...     neg = staticmethod(lambda a: not a)
+    ...     or_ = staticmethod(any); and_ = staticmethod(all)
+    ...     iff = staticmethod(lambda a, b: a == b)
+    ...     at_least = staticmethod(lambda lits, k: sum(lits) >= k)
+    >>> from synth.model.formula import parse
+    >>> f = parse("any(yard) -> only(yard)")
+    >>> compile_formula(Bools(), f, {"B": True, "K": False}, {"yard": {"B", "F"}})
+    True
+    >>> compile_formula(Bools(), f, {"B": True, "K": True}, {"yard": {"B", "F"}})
+    False
+    """
+    false = g.const(False)
+
+    def lit(w):
+        return estimate.get(w, false)
+
+    def leaf(f: Formula) -> Lit:
+        if isinstance(f, Const):
+            return g.const(bool(f.value))
+        if isinstance(f, Atom):
+            if f.name in groups:
+                return g.or_([lit(w) for w in _sorted(groups[f.name])])
+            return lit(f.name)
+        S = members(f.names, groups)
+        if isinstance(f, SetTest):
+            if f.kind == "any":
+                return g.or_([lit(w) for w in _sorted(S) if w in estimate])
+            if f.kind == "all":
+                return g.and_([lit(w) for w in _sorted(S)])
+            return g.and_([g.neg(x) for w, x in estimate.items() if w not in S])   # only
+        if isinstance(f, Count):
+            inside = [lit(w) for w in _sorted(S) if w in estimate]
+            if f.kind == "atleast":
+                return g.at_least(inside, f.k)
+            if f.kind == "atmost":
+                return g.neg(g.at_least(inside, f.k + 1))
+            return g.and_([g.at_least(inside, f.k), g.neg(g.at_least(inside, f.k + 1))])
+        raise TypeError(f"not a formula: {f!r}")   # pragma: no cover
+
+    # post-order with an explicit stack: (node, children done?)
+    done: dict[int, Lit] = {}
+    stack = [(formula, False)]
+    while stack:
+        f, expanded = stack.pop()
+        kids = _children(f)
+        if not kids:
+            if not isinstance(f, (And, Or)):
+                done[id(f)] = leaf(f)
+                continue
+        if not expanded:
+            stack.append((f, True))
+            stack.extend((c, False) for c in reversed(kids) if id(c) not in done)
+            continue
+        vals = [done[id(c)] for c in kids]
+        if isinstance(f, Not):
+            done[id(f)] = g.neg(vals[0])
+        elif isinstance(f, And):
+            done[id(f)] = g.and_(vals)
+        elif isinstance(f, Or):
+            done[id(f)] = g.or_(vals)
+        elif isinstance(f, Implies):
+            done[id(f)] = g.or_([g.neg(vals[0]), vals[1]])
+        else:
+            done[id(f)] = g.iff(vals[0], vals[1])
+    return done[id(formula)]
+
+
+def _sorted(ws: Iterable) -> list:
+    return sorted(ws, key=str)
+
+
+def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, active: Lit,
+                         where: Hashable, selectors: dict,
+                         new_selector: Callable[[tuple], Lit]) -> None:
+    """``sel(i, where) ∧ active → Φ_i(E)`` for every stipulation i.
+
+    ``selectors`` maps (i, where) to the selector literal (an assumption the
+    driver switches on), created with ``new_selector((i, where))`` the first
+    time; ``active`` says that the observer state exists (a constant
+    ``True`` for one that always does).  Stipulations that hold on E whatever
+    the literals get no constraint.
+    """
+    if g.value_of(active) is False:
+        return
+    for i, stip in enumerate(stipulations):
+        f = compile_formula(g, stip.formula, estimate, groups)
+        if g.value_of(f) is True:
+            continue
+        key = (i, where)
+        sel = selectors.get(key)
+        if sel is None:
+            sel = selectors[key] = new_selector(key)
+        clause = [g.neg(sel)]
+        if g.value_of(active) is not True:
+            clause.append(g.neg(active))
+        if g.value_of(f) is not False:
+            clause.append(f)
+        g.clause(clause)

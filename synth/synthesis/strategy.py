@@ -1,0 +1,624 @@
+"""The knowledge game: does a divulged plan exist at any size? (perfect observer, MODEL §4.1)
+
+With the perfect observer, the observer's knowledge after a disclosed stream
+u is a knowledge node: the (world vertex, plan state) pairs of the
+executions of L(W) ∩ L(D) with stream u, the plan state being ⊥ once the
+execution has left L(P).  Its plan part (the pairs with a plan state) is the
+same for every D that covers P: the plan observer's state q(u)
+(:attr:`synth.encodings.instance.Instance.plan_observer`).  What D chooses is
+the decoy part F(u), the world vertices of the executions that have left
+L(P).  So a node is a pair (q, F), and:
+
+1. From (q, F), the stream may continue with an image x; the next node is
+   (q·x, F') for any F' ⊆ T_x(q, F), the world vertices one event with image
+   x leads to from F or by an escape from q (the decoy part may keep any of
+   its continuations and drop the others, MODEL §4.1: a choice per pair).
+   The choices for different images are independent.
+2. Monotonicity: if (q, F₁) wins (some strategy keeps every reached estimate
+   within the stipulations) and F₁ ⊆ F₂ with (q, F₂) itself safe, then
+   (q, F₂) wins (it offers every continuation that F₁ offers).  Hence from
+   (q, F) the only successors worth trying are the *maximal* safe subsets
+   of T_x(q, F).
+3. Images x after which the plan part is empty (q·x = ∅) lead only to pure
+   decoy nodes, which the strategy may always stop; they never constrain a
+   node, and serve strictness only.
+4. A D exists iff the root (q₀, ∅) wins and some reached node has a decoy
+   (F ≠ ∅) or offers a pure decoy node that is safe (scope ``divulged``;
+   under ``executed`` such nodes are not checked).  Maximal successors are
+   non-empty whenever a non-empty safe one exists, so the maximal strategy
+   is strict whenever any winning strategy is.
+
+The search explores the nodes that candidate strategies reach, marking a
+node lost when some image has no successor left that is not lost (the
+greatest fixpoint of safety, computed on the fly), and a lost node makes
+every safe node below it at the same q lost too (by 2).  It is exact: a
+``found`` comes with a positional strategy, and D is its graph on the
+triples (node, world vertex, plan state or ⊥), state-determined, whose
+observer's nodes are exactly the strategy's (:func:`strategy_divulged`); a
+``none`` means no D of any size.  The node space is finite (q ranges over
+the plan observer, F over sets of world vertices), so the search ends; a
+budget of explored nodes or a deadline gives ``unknown``.
+
+Also here: :func:`early_refutation`, the cheap test that runs first: along
+each stream of P, the decoy part of any D is contained in that of D = W
+(F_max); if no subset of F_max makes the estimate safe, no D exists.
+
+Functions
+---------
+decide, early_refutation, strategy_divulged
+
+Classes
+-------
+SafeSubsets, Strategy, Decision
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Iterator
+
+from pysat.solvers import Solver
+
+from synth.encodings.gates import require_stipulations
+from synth.encodings.instance import Instance
+from synth.model.formula import And, Atom, Count, Iff, Implies, Not, Or, SetTest, members, predicate
+from synth.model.pgraph import PGraph
+from synth.model.problem import EXECUTED
+
+__all__ = ["SafeSubsets", "Strategy", "Decision", "decide", "early_refutation",
+           "strategy_divulged", "DEFAULT_NODE_BUDGET"]
+
+#: Explored knowledge nodes after which :func:`decide` answers ``unknown``.
+DEFAULT_NODE_BUDGET = 200_000
+_ORACLE_SOLVER = "minisat22"
+
+
+# --------------------------------------------------------------------- safe subsets
+
+def _base_sets(stipulations, groups) -> tuple[list, set]:
+    """The sets the formulas test (as frozensets), and the indices of those that
+    ``all`` or a count looks at element by element."""
+    sets, exact = [], set()
+    seen: dict = {}
+
+    def add(s, exact_=False):
+        s = frozenset(s)
+        if s not in seen:
+            seen[s] = len(sets)
+            sets.append(s)
+        if exact_:
+            exact.add(seen[s])
+
+    for stip in stipulations:
+        stack = [stip.formula]
+        while stack:
+            f = stack.pop()
+            if isinstance(f, Not):
+                stack.append(f.arg)
+            elif isinstance(f, (And, Or)):
+                stack.extend(f.args)
+            elif isinstance(f, (Implies, Iff)):
+                stack.extend((f.left, f.right))
+            elif isinstance(f, Atom):
+                add(groups[f.name] if f.name in groups else {f.name})
+            elif isinstance(f, SetTest):
+                add(members(f.names, groups), f.kind == "all")
+                for n in f.names:
+                    add(groups[n] if n in groups else {n})
+            elif isinstance(f, Count):
+                add(members(f.names, groups), True)
+    return sets, exact
+
+
+class _Cnf:
+    """A tiny Tseitin builder on a python-sat solver (the :class:`Gates` of the oracle)."""
+
+    def __init__(self):
+        self.solver = Solver(name=_ORACLE_SOLVER)
+        self.top = 1
+        self.solver.add_clause([1])          # variable 1 is the constant true
+
+    def new(self) -> int:
+        self.top += 1
+        return self.top
+
+    def const(self, value: bool) -> int:
+        return 1 if value else -1
+
+    def value_of(self, lit: int):
+        return True if lit == 1 else False if lit == -1 else None
+
+    def neg(self, lit: int) -> int:
+        return -lit
+
+    def clause(self, lits) -> None:
+        self.solver.add_clause(list(lits))
+
+    def or_(self, lits) -> int:
+        lits = list(dict.fromkeys(l for l in lits if l != -1))
+        if 1 in lits:
+            return 1
+        if not lits:
+            return -1
+        if len(lits) == 1:
+            return lits[0]
+        g = self.new()
+        self.clause([-g] + lits)
+        for l in lits:
+            self.clause([g, -l])
+        return g
+
+    def and_(self, lits) -> int:
+        return -self.or_([-l for l in lits])
+
+    def iff(self, a: int, b: int) -> int:
+        g = self.new()
+        self.clause([-g, -a, b])
+        self.clause([-g, a, -b])
+        self.clause([g, a, b])
+        self.clause([g, -a, -b])
+        return g
+
+    def at_least(self, lits, k: int) -> int:
+        if k <= 0:
+            return 1
+        if k > len(lits):
+            return -1
+        c = [1] + [-1] * k
+        for x in lits:
+            c = [1] + [self.or_([c[j], self.and_([c[j - 1], x])]) for j in range(1, k + 1)]
+        return c[k]
+
+
+class SafeSubsets:
+    """Which subsets of candidate world vertices keep an estimate within the stipulations.
+
+    ``holds(E)``: every stipulation holds on E.  ``maximal(E0, T)`` yields
+    the maximal C ⊆ T (by inclusion) with every stipulation holding on
+    E0 ∪ C, lazily, each once.  Vertices that no stipulation tells apart
+    (same membership in every set a formula tests, and in no set that
+    ``all`` or a count looks at element by element) are taken or left together, so the enumeration works on
+    classes of vertices rather than vertices; a vertex of E0 is always taken
+    (it does not change the estimate).
+
+    >>> from synth.model.formula import parse
+    >>> from synth.model.problem import Stipulation
+    >>> stips = [Stipulation(t, parse(t)) for t in ("not only(g)", "any(y) -> only(y)")]
+    >>> oracle = SafeSubsets(stips, {"g": {"a"}, "y": {"b", "c"}})
+    >>> sorted(sorted(c) for c in oracle.maximal(frozenset(), frozenset({"b", "c", "d"})))
+    [['b', 'c'], ['d']]
+    >>> sorted(sorted(c) for c in oracle.maximal(frozenset({"a"}), frozenset({"b", "c", "d"})))
+    [['d']]
+    >>> oracle.holds(frozenset({"a", "d"})), oracle.holds(frozenset({"a"}))
+    (True, False)
+    """
+
+    def __init__(self, stipulations, groups):
+        self.stipulations = tuple(stipulations)
+        self.groups = groups
+        self._tests = [predicate(s.formula, groups) for s in self.stipulations]
+        self._sets, exact = _base_sets(self.stipulations, groups)
+        self._exact_sets = [self._sets[i] for i in sorted(exact)]
+        self._cell: dict = {}
+        self._cache: dict = {}
+
+    def holds(self, estimate: frozenset) -> bool:
+        return all(t(estimate) for t in self._tests)
+
+    def failing(self, estimate: frozenset) -> list[int]:
+        """The indices of the stipulations that fail on ``estimate``."""
+        return [i for i, t in enumerate(self._tests) if not t(estimate)]
+
+    def cell(self, w):
+        """(signature, exact?) of w: its membership in every tested set, and whether
+        it is in a set that ``all`` or a count looks at (then it is its own class)."""
+        c = self._cell.get(w)
+        if c is None:
+            c = self._cell[w] = (tuple(w in s for s in self._sets),
+                                 any(w in s for s in self._exact_sets))
+        return c
+
+    def maximal(self, E0: frozenset, T: frozenset, only=None) -> Iterator[frozenset]:
+        """The maximal C ⊆ T with the stipulations (all, or those in ``only``) on E0 ∪ C."""
+        T = frozenset(T)
+        free = T - E0
+        classes: dict = {}
+        singles = []
+        for w in free:
+            sig, counted = self.cell(w)
+            if counted:
+                singles.append(w)
+            else:
+                classes.setdefault(sig, []).append(w)
+        present = {self.cell(w)[0] for w in E0 if not self.cell(w)[1]}
+        # a class already present in E0 changes nothing: take it whole
+        always = set(T & E0)
+        units = []
+        for sig in sorted(classes):
+            if sig in present:
+                always.update(classes[sig])
+            else:
+                units.append(tuple(sorted(classes[sig], key=str)))
+        units += [(w,) for w in sorted(singles, key=str)]
+        key = None
+        if not singles:
+            key = (frozenset(self.cell(w)[0] for w in E0 if not self.cell(w)[1]),
+                   frozenset(w for w in E0 if self.cell(w)[1]),
+                   tuple(self.cell(u[0])[0] for u in units), only)
+            hit = self._cache.get(key)
+            if hit is not None:
+                for pick in hit:
+                    yield frozenset(always).union(*(units[i] for i in pick))
+                return
+        found = []
+        for pick in self._enumerate(E0, units, only):
+            found.append(pick)
+            yield frozenset(always).union(*(units[i] for i in pick))
+        if key is not None:
+            self._cache[key] = tuple(found)
+
+    def _enumerate(self, E0, units, only) -> Iterator[tuple]:
+        picked = range(len(self.stipulations)) if only is None else only
+        stips = [self.stipulations[i] for i in picked]
+        if not units:
+            E = frozenset(E0)
+            if all(self._tests[i](E) for i in picked):
+                yield ()
+            return
+        cnf = _Cnf()
+        try:
+            z = [cnf.new() for _ in units]
+            estimate = {w: 1 for w in E0}
+            for lit, unit in zip(z, units):
+                for w in unit:
+                    estimate[w] = lit
+            selectors: dict = {}
+            require_stipulations(cnf, stips, self.groups, estimate, 1, None, selectors,
+                                 lambda key: 1)
+            solver = cnf.solver
+            while solver.solve():
+                chosen = _true(solver, z)
+                for i in range(len(z)):          # grow to a maximal model
+                    if i in chosen:
+                        continue
+                    if solver.solve(assumptions=[z[j] for j in chosen] + [z[i]]):
+                        chosen = _true(solver, z)
+                yield tuple(sorted(chosen))
+                rest = [z[i] for i in range(len(z)) if i not in chosen]
+                if not rest:
+                    return
+                solver.add_clause(rest)          # the next one is no subset of this one
+        finally:
+            cnf.solver.delete()
+
+
+def _true(solver, z) -> set:
+    """The positions of the variables ``z`` that the solver's model makes true."""
+    pos = {l for l in solver.get_model() if l > 0}
+    return {i for i, v in enumerate(z) if v in pos}
+
+
+# --------------------------------------------------------------------- the game
+
+@dataclass(frozen=True)
+class Strategy:
+    """A positional strategy: its reached nodes and, per node and image, the next node.
+
+    ``nodes[i] = (q, F)`` (``q`` a plan observer state, ``None`` for a pure
+    decoy node; ``F`` a frozenset of world vertices); node 0 is the root.
+    ``next[i]`` maps an image index to the index of the next node.
+    ``stream[i]`` is a shortest stream (image indices) reaching node i.
+    """
+
+    nodes: tuple
+    next: tuple
+    stream: tuple
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The answer of :func:`decide`.
+
+    ``status`` is ``found`` (``strategy`` wins, and is strict unless allowed
+    otherwise), ``none`` (no D of any size; ``reason`` says why, ``stream``
+    and ``stipulations`` locate it when one estimate is to blame) or
+    ``unknown`` (budget or deadline; ``explored`` nodes were explored).
+    """
+
+    status: str
+    strategy: Strategy | None = None
+    reason: str = ""
+    stream: tuple | None = None
+    stipulations: tuple = ()
+    explored: int = 0
+    lost: int = 0
+    seconds: float = 0.0
+
+
+class _Game:
+    def __init__(self, inst: Instance, oracle: SafeSubsets, plausible: bool):
+        self.inst = inst
+        self.po = inst.plan_observer
+        self.oracle = oracle
+        self.posts = inst.world_posts
+        self.green = inst.green if plausible else None
+        self.divulged_scope = inst.problem.scope != EXECUTED
+
+    def targets(self, q: int, F: frozenset, x: int) -> frozenset:
+        """T_x(q, F): where one event with image x leads from F or by an escape from q."""
+        out = set(self.po.escapes[q].get(x, ()))
+        posts = self.posts
+        for w in F:
+            out.update(posts[w].get(x, ()))
+        if self.green is not None:
+            out &= self.green
+        return frozenset(out)
+
+
+def early_refutation(inst: Instance, oracle: SafeSubsets, *, plausible: bool = False,
+                     deadline: float | None = None, budget: int = DEFAULT_NODE_BUDGET):
+    """A stream of P whose estimate fails for every D, or ``None`` (MODEL §4.1).
+
+    Follows each stream of L(P) ∩ L(W) with the largest decoy part any D can
+    have (that of D = W, restricted to the closure with ``plausible``).  If
+    at some stream no subset of it makes the estimate safe, no D exists.
+
+    Returns
+    -------
+    (stream, reason, stipulation indices) or None
+        ``stream`` as image names; the stipulations form a smallest set that
+        already fails there.  ``None`` also when the budget or the deadline
+        stops the search before it is complete.
+    """
+    game = _Game(inst, oracle, plausible)
+    po = game.po
+    if plausible:
+        for q, ws in enumerate(po.world):
+            if not ws <= inst.green:
+                return (_names(inst, po.stream[q]), "the plan itself leaves the plan closure "
+                        "(it reaches a world state from which no plan reaches the goal), so "
+                        "no D is plausible", ())
+    start = (0, frozenset())
+    stream = {start: ()}
+    queue = [start]
+    for node in queue:
+        if len(stream) > budget or (deadline is not None and time.monotonic() > deadline):
+            return None
+        q, F = node
+        E0 = po.world[q]
+        if next(oracle.maximal(E0, F), None) is None:
+            bad = _smallest_failing(oracle, E0, F)
+            return (_names(inst, stream[node]), "the estimate here fails whatever D divulges",
+                    bad)
+        for x in po.images(q):
+            child = (po.delta[q, x], game.targets(q, F, x))
+            if child not in stream:
+                stream[child] = stream[node] + (x,)
+                queue.append(child)
+    return None
+
+
+def _smallest_failing(oracle: SafeSubsets, E0, F) -> tuple:
+    keep = list(range(len(oracle.stipulations)))
+    for i in list(keep):
+        trial = tuple(j for j in keep if j != i)
+        if next(oracle.maximal(E0, F, only=trial), None) is None:
+            keep = list(trial)
+    return tuple(keep)
+
+
+def _names(inst: Instance, stream: tuple) -> tuple:
+    return tuple(inst.images[x] for x in stream)
+
+
+def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
+           allow_equal: bool = False, deadline: float | None = None,
+           budget: int = DEFAULT_NODE_BUDGET) -> Decision:
+    """Decide whether a D exists at any size (perfect observer), MODEL §4.1.
+
+    Parameters
+    ----------
+    inst : Instance
+        The problem's views (its observer should be ``perfect``; the game is
+        the perfect observer's).
+    oracle : SafeSubsets, optional
+        Built from the problem's stipulations when not given.
+    plausible, allow_equal : bool
+        MODEL §4 conditions 4 and 2.
+    deadline : float, optional
+        ``time.monotonic()`` value past which the answer is ``unknown``.
+    budget : int
+        Explored nodes past which the answer is ``unknown``.
+
+    Returns
+    -------
+    Decision
+    """
+    t0 = time.monotonic()
+    problem = inst.problem
+    if oracle is None:
+        oracle = SafeSubsets(problem.stipulations, problem.groups)
+    game = _Game(inst, oracle, plausible)
+    po = game.po
+
+    def answer(status, **kw):
+        return Decision(status, seconds=time.monotonic() - t0, **kw)
+
+    if plausible and not all(ws <= inst.green for ws in po.world):
+        return answer("none", reason="the plan itself leaves the plan closure")
+    if not allow_equal and not inst.escapes:
+        return answer("none", reason="P takes every execution W allows from where it goes")
+    E_root = po.world[0]
+    if not oracle.holds(E_root):
+        return answer("none", reason="the initial estimate fails whatever D divulges",
+                      stream=(), stipulations=tuple(oracle.failing(E_root)))
+
+    # Node table: key (q, F) -> index; per node: per image, a candidate iterator
+    # and the candidates produced so far; the current choice is the first
+    # candidate not lost.
+    index: dict = {}
+    keys: list = []
+    cands: list = []          # node -> {x: [child keys]}
+    gens: list = []           # node -> {x: iterator or None when exhausted}
+    choice: list = []         # node -> {x: position in cands}
+    lost_at: dict = {}        # q -> list of F known to lose (safe sets)
+    lost: set = set()
+
+    def node(key) -> int:
+        i = index.get(key)
+        if i is None:
+            i = index[key] = len(keys)
+            keys.append(key)
+            q, F = key
+            cands.append({})
+            gens.append({})
+            choice.append({})
+            for x in po.images(q):
+                q2 = po.delta[q, x]
+                T = game.targets(q, F, x)
+                gens[i][x] = _children(q2, oracle.maximal(po.world[q2], T))
+                cands[i][x] = []
+                choice[i][x] = 0
+        return i
+
+    def is_lost(key) -> bool:
+        if key in lost:
+            return True
+        q, F = key
+        return any(F <= G for G in lost_at.get(q, ()))
+
+    def current(i: int, x: int):
+        """The first candidate of node i for image x that is not lost (None: none left)."""
+        lst = cands[i][x]
+        k = choice[i][x]
+        while True:
+            while k < len(lst):
+                if not is_lost(lst[k]):
+                    choice[i][x] = k
+                    return lst[k]
+                k += 1
+            gen = gens[i][x]
+            if gen is None:
+                choice[i][x] = k
+                return None
+            nxt = next(gen, None)
+            if nxt is None:
+                gens[i][x] = None
+            else:
+                lst.append(nxt)
+
+    root = (0, frozenset())
+    node(root)
+    while True:
+        if deadline is not None and time.monotonic() > deadline:
+            return answer("unknown", reason="time limit", explored=len(keys), lost=len(lost))
+        if len(keys) > budget:
+            return answer("unknown", reason=f"more than {budget} knowledge nodes explored",
+                          explored=len(keys), lost=len(lost))
+        reached = {0: None}
+        order = [0]
+        bad = None
+        for i in order:
+            q, _ = keys[i]
+            for x in po.images(q):
+                child = current(i, x)
+                if child is None:
+                    bad = i
+                    break
+                j = node(child)
+                if j not in reached:
+                    reached[j] = (i, x)
+                    order.append(j)
+            if bad is not None:
+                break
+        if bad is None:
+            break
+        key = keys[bad]
+        lost.add(key)
+        lost_at.setdefault(key[0], []).append(key[1])
+        if bad == 0:
+            return answer("none", reason="every strategy reaches an estimate that fails",
+                          explored=len(keys), lost=len(lost))
+
+    # the strategy: the reached nodes with their current choices
+    remap = {i: k for k, i in enumerate(order)}
+    nodes = [keys[i] for i in order]
+    nexts = [{x: remap[node(current(i, x))] for x in po.images(keys[i][0])} for i in order]
+    streams = [()] * len(order)
+    for i in order[1:]:
+        p, x = reached[i]
+        streams[remap[i]] = streams[remap[p]] + (x,)
+    strict = any(F for _, F in nodes)
+    if not strict and not allow_equal:
+        decoy = _pure_decoy(game, nodes)
+        if decoy is None:
+            return answer("none", reason="no strategy can leave the plan while keeping every "
+                          "estimate within the stipulations",
+                          explored=len(keys), lost=len(lost))
+        k, x, C = decoy
+        nodes.append((None, C))
+        nexts.append({})
+        nexts[k][x] = len(nodes) - 1
+        streams.append(streams[k] + (x,))
+    return answer("found", strategy=Strategy(tuple(nodes), tuple(nexts), tuple(streams)),
+                  explored=len(keys), lost=len(lost))
+
+
+def _children(q2: int, subsets) -> Iterator[tuple]:
+    for C in subsets:
+        yield q2, C
+
+
+def _pure_decoy(game: _Game, nodes):
+    """(node, image, C): a non-empty safe pure decoy node some reached node can offer."""
+    po = game.po
+    for k, (q, F) in enumerate(nodes):
+        for x in sorted(set(po.escapes[q]) | {y for w in F for y in game.posts[w]}):
+            if (q, x) in po.delta:
+                continue
+            T = game.targets(q, F, x)
+            if not T:
+                continue
+            if not game.divulged_scope:
+                return k, x, T
+            for C in game.oracle.maximal(frozenset(), T):
+                if C:
+                    return k, x, C
+    return None
+
+
+def strategy_divulged(inst: Instance, strategy: Strategy) -> PGraph:
+    """The D of a strategy: its graph on (node, world vertex, plan state or ⊥) (MODEL §4.1).
+
+    D's vertices are ``(i, "p", j)`` for each J state j of node i's plan part
+    and ``(i, "d", w)`` for each world vertex w of its decoy part, typed like
+    their world vertex; the edges follow P inside the plan part, and leave it
+    (escapes) or continue a decoy exactly where the next node's decoy part
+    has the world vertex they lead to.  D is state-determined, and the
+    observer's knowledge after each stream is the strategy's node.
+    """
+    J, W = inst.joint, inst.world
+    po = inst.plan_observer
+    img, events = inst.image_of, inst.events
+    escape = set(inst.escapes)
+    types: dict = {}
+    edges = []
+    for i, (q, F) in enumerate(strategy.nodes):
+        nxt = strategy.next[i]
+        plan = po.states[q] if q is not None else ()
+        for j in plan:
+            w = J.states[j][1]
+            types[(i, "p", j)] = W.types[w]
+            for k in J.outgoing[j]:
+                _, e, j2 = J.edges[k]
+                edges.append(((i, "p", j), (nxt[img[e]], "p", j2), events[e]))
+            for e, x, w2 in inst.world_steps[w]:
+                if (j, e) in escape and x in nxt and w2 in strategy.nodes[nxt[x]][1]:
+                    edges.append(((i, "p", j), (nxt[x], "d", w2), events[e]))
+        for w in F:
+            types[(i, "d", w)] = W.types[w]
+            for e, x, w2 in inst.world_steps[w]:
+                if x in nxt and w2 in strategy.nodes[nxt[x]][1]:
+                    edges.append(((i, "d", w), (nxt[x], "d", w2), events[e]))
+    return PGraph.build(types, [(0, "p", J.initial)], edges)
