@@ -53,6 +53,19 @@ class Encoding(str, Enum):
     ilp = "ilp"
 
 
+class ObserverEncoding(str, Enum):
+    exact = "exact"
+    cegar = "cegar"
+
+
+def _default_observer_encoding() -> "ObserverEncoding":
+    from synth.synthesis.divulged import DEFAULT_OBSERVER_ENCODING
+    return ObserverEncoding(DEFAULT_OBSERVER_ENCODING)
+
+
+_DEFAULT_OBSERVER_ENCODING = _default_observer_encoding()
+
+
 # --------------------------------------------------------------------------- helpers
 
 @contextmanager
@@ -392,6 +405,16 @@ def find_divulged(
     allow_equal: bool = typer.Option(False, "--allow-equal",
                                      help="Allow L(D) ∩ L(W) = L(P) ∩ L(W) (no strict "
                                           "dilution)."),
+    observer_encoding: ObserverEncoding = typer.Option(
+        _DEFAULT_OBSERVER_ENCODING, "--observer-encoding", case_sensitive=False,
+        help="Perfect observer, size search: 'exact' models the observer's knowledge in the "
+             "solver (symbolic observer states per class of streams; sat and cpsat); "
+             "'cegar' refines the model with the streams of each rejected candidate "
+             "(always for ilp)."),
+    node_budget: Optional[int] = typer.Option(
+        None, "--node-budget", metavar="N", parser=lambda s: _number(s, "--node-budget", int, 1),
+        help="Perfect observer: knowledge nodes the any-size decision may explore (default "
+             "200000); past it the size search goes on alone and may end 'unknown'."),
     render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
                                             help="Also draw D to this picture."),
     json_out: bool = JsonOpt,
@@ -400,8 +423,10 @@ def find_divulged(
 
     D contains every execution of the plan, strictly more inside the world
     (unless --allow-equal), and as few vertices as possible; the answer says
-    whether that size is proven minimal.  A found D is re-verified by the
-    section 3 checker.  Exit 0 found, 1 none (proven), 3 unknown (time limit).
+    whether that size is proven minimal.  Existence at any size is decided
+    first, so 'none' means no D of any size (within: any), or none with at
+    most --max-states vertices.  A found D is re-verified by the section 3
+    checker.  Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
     """
     with _guard():
         if render_to is not None:
@@ -410,7 +435,9 @@ def find_divulged(
         import synth.synthesis.divulged as synthesis
         result = synthesis.find_divulged(prob, max_states=max_states, encoding=encoding.value,
                                          solver=solver, timeout=timeout, plausible=plausible,
-                                         allow_equal=allow_equal, progress=_progress)
+                                         allow_equal=allow_equal,
+                                         observer_encoding=observer_encoding.value,
+                                         node_budget=node_budget, progress=_progress)
         D = result.divulged
         if D is not None and output:
             _write_graph(D, output)

@@ -331,6 +331,35 @@ def test_sat_and_cpsat_agree(observer, scope):
     assert compared >= 20
 
 
+@pytest.mark.parametrize("scope", SCOPES)
+def test_exact_and_cegar_agree(scope):
+    """The perfect observer's two bounded models, in sat and cpsat, give one answer."""
+    compared, found, grown = 0, 0, 0
+    for seed in range(200, 300):
+        problem = random_problem(seed, world_vertices=6 + seed % 7, observer="perfect",
+                                 scope=scope, stipulations=1 + seed % 2,
+                                 actions=("a", "b", "c")[:2 + seed % 2],
+                                 observations=("x", "y", "z")[:2 + seed % 2], disclosure="merge")
+        flags = [(False, False)] + ([(seed % 2 == 0, seed % 3 == 0)] if seed % 4 == 0 else [])
+        for plausible, allow_equal in flags:
+            kw = dict(seed=seed, plausible=plausible, allow_equal=allow_equal)
+            answers = {}
+            for encoding in ("sat", "cpsat"):
+                for how in ("exact", "cegar"):
+                    r = find_divulged(problem, plausible=plausible, allow_equal=allow_equal,
+                                      encoding=encoding, observer_encoding=how, explain=False)
+                    answers[encoding, how] = (r.status, r.states, r.within)
+                    if r.status == "found":
+                        assert_found_is_sound(problem, r, plausible, allow_equal, kw)
+                        assert r.optimal
+                    grown += any(st.get("result") == "more slots" for st in r.steps)
+            assert len(set(answers.values())) == 1, reproducer(problem, **kw, answers=str(answers))
+            compared += 1
+            found += answers["sat", "exact"][0] == "found"
+    assert compared >= 100 and found >= 15, (compared, found)
+    assert grown >= 2, grown       # some problems needed more than one slot per class
+
+
 # ----------------------------------------------------------------- 5: wheelchair
 
 

@@ -45,34 +45,37 @@ def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal:
     """Verify D against every condition of MODEL §4; see :class:`Verification`.
 
     ``witnesses=False`` skips the executions behind each violated stream.
+    ``Verification.witnesses`` maps each condition that has one to an
+    execution: the one D misses (``cover``), one of D beyond P (``strict``,
+    when it holds), one outside P* (``plausible``).
     """
     W, P = problem.world, problem.plan
     failures = []
-    witnesses = {}
+    found: dict = {}
     joint_p = product(P, W)
     joint_d = product(D, W)
     s = inclusion_witness(joint_p, D)
     if s is not None:
         failures.append("cover")
-        witnesses["cover"] = s
+        found["cover"] = s
     if not allow_equal:
         s = inclusion_witness(joint_d, P)
         if s is None:
             failures.append("strict")
         else:
-            witnesses["strict"] = s
+            found["strict"] = s
     if plausible:
         c = closure(W, problem.goal)
         s = inclusion_witness(joint_d, c.graph) if c.solvable else ()
         if s is not None:
             failures.append("plausible")
-            witnesses["plausible"] = s
+            found["plausible"] = s
     result = check(problem, D, witnesses=witnesses)
     if not result.ok:
         failures.append("stipulations")
     if max_states is not None and len(D.vertices) > max_states:
         failures.append("size")
-    return Verification(not failures, tuple(failures), result, witnesses)
+    return Verification(not failures, tuple(failures), result, found)
 
 
 def trim_to_world(W: PGraph, D: PGraph) -> PGraph:

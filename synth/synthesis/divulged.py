@@ -48,7 +48,7 @@ DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
 #: How the bounded search models the perfect observer (``ilp`` always refines).
 OBSERVER_ENCODINGS = ("exact", "cegar")
-DEFAULT_OBSERVER_ENCODING = "exact"
+DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
@@ -500,7 +500,6 @@ class _Run:
                     return "none", None, hi, (search.enc, search)
                 search.enc.close()
                 capacity = min(2 * capacity, hi)
-                self.say(f"growing the vertex capacity to {capacity}")
                 continue
             search.enc.close()           # more knowledge slots: rebuild at this capacity
             self.say(f"n={n}: the observer needs more states than the model has slots "
@@ -521,6 +520,8 @@ class _Run:
         v, c = enc.size
         self.steps.append({"step": "build", "capacity": capacity, "variables": v, "clauses": c,
                            "seconds": round(time.monotonic() - t, 4)})
+        self.say(f"model of D with at most {_plural(capacity, 'vertex', 'vertices')}: "
+                 f"{v} variables, {c} clauses, built in {time.monotonic() - t:.2f} s")
         return _Search(self, enc, streams, slots)
 
 

@@ -1,0 +1,183 @@
+"""The knowledge game (``synth.synthesis.strategy``, MODEL §4.1) against oracles.
+
+1. Any-size decision against exhaustive enumeration: every D with at most
+   three vertices (``test_synthesis.brute_force``, judged by ``verify``); when
+   enumeration finds one, ``decide`` must say ``found``; every D a strategy
+   yields passes ``verify``; ``early_refutation`` never refutes a problem that
+   has a D.
+2. The construction on its own: random positional strategies (safe or not)
+   yield a state-determined D whose observer (``check``'s own search) has
+   exactly the strategy's nodes as estimates, stream by stream.
+3. ``SafeSubsets.maximal`` against brute force over every subset.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+from collections import Counter
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from synth.bench.generators import random_problem
+from synth.encodings.instance import build_instance
+from synth.inference.observers import observer_states
+from synth.inference.verify import trim_to_world, verify
+from synth.model.formula import parse
+from synth.model.ops import is_state_determined
+from synth.model.problem import Stipulation
+from synth.synthesis.strategy import (SafeSubsets, Strategy, decide, early_refutation,
+                                      strategy_divulged)
+
+from .test_synthesis import FLAGS, brute_force, reproducer, tiny_problem
+
+SCOPES = ("divulged", "executed")
+
+
+# ------------------------------------------------------- 1. against enumeration
+
+@pytest.mark.parametrize("scope", SCOPES)
+def test_decision_agrees_with_enumeration(scope):
+    outcomes: Counter = Counter()
+    for seed in range(70):
+        problem = tiny_problem(seed, "perfect", scope)
+        inst = build_instance(problem)
+        best = brute_force(problem)
+        for plausible, allow_equal in FLAGS:
+            kw = dict(seed=seed, plausible=plausible, allow_equal=allow_equal)
+            d = decide(inst, plausible=plausible, allow_equal=allow_equal)
+            assert d.status in ("found", "none"), reproducer(problem, **kw)
+            if d.status == "found":
+                D = trim_to_world(problem.world, strategy_divulged(inst, d.strategy))
+                ver = verify(problem, D, plausible=plausible, allow_equal=allow_equal)
+                assert ver.ok, reproducer(problem, **kw, failures=list(ver.failures))
+            oracle = SafeSubsets(problem.stipulations, problem.groups)
+            refuted = early_refutation(inst, oracle, plausible=plausible)
+            if refuted is not None:
+                assert d.status == "none", reproducer(problem, **kw)
+                outcomes["early"] += 1
+            if best is None:
+                continue
+            if best[plausible, allow_equal] is not None:
+                assert d.status == "found", reproducer(problem, **kw, brute_force=best)
+                outcomes["found"] += 1
+            else:
+                outcomes[d.status + " (none ≤ 3)"] += 1
+    assert outcomes["found"] >= 30 and outcomes["none (none ≤ 3)"] >= 30, outcomes
+    assert outcomes["early"] >= 10, outcomes
+
+
+# ------------------------------------------------------- 2. the construction
+
+def random_strategy(inst, rng: random.Random, max_nodes: int = 25) -> Strategy:
+    """A positional strategy choosing random subsets of the targets (safe or not)."""
+    po, posts = inst.plan_observer, inst.world_posts
+
+    def targets(q, F, x):
+        out = set(po.escapes[q].get(x, ()) if q is not None else ())
+        for w in F:
+            out.update(posts[w].get(x, ()))
+        return sorted(out, key=str)
+
+    index = {(0, frozenset()): 0}
+    nodes, nexts, streams = [(0, frozenset())], [{}], [()]
+    for i in itertools.count():
+        if i >= len(nodes):
+            break
+        q, F = nodes[i]
+        images = {x for w in F for x in posts[w]}
+        if q is not None:
+            images |= set(po.escapes[q]) | set(po.images(q))
+        for x in sorted(images):
+            T = targets(q, F, x)
+            C = frozenset(w for w in T if rng.random() < 0.6)
+            q2 = po.delta.get((q, x)) if q is not None else None
+            if q2 is None and (not C or rng.random() < 0.3):
+                continue                  # a pure decoy node, or the decoy stops here
+            key = (q2, C)
+            if key not in index:
+                if len(nodes) >= max_nodes:          # close the strategy: reuse a node
+                    same_q = [k for k, (p, G) in enumerate(nodes) if p == q2 and G <= set(T)]
+                    key = nodes[rng.choice(same_q)] if same_q else key
+            if key not in index:
+                index[key] = len(nodes)
+                nodes.append(key)
+                nexts.append({})
+                streams.append(streams[i] + (x,))
+            nexts[i][x] = index[key]
+    return Strategy(tuple(nodes), tuple(nexts), tuple(streams))
+
+
+def estimate_after(problem, D, word) -> frozenset:
+    """{ w : s ∈ L(W) ∩ L(D), h(s) = word, s reaches w }, by a direct walk of W ⊗ D."""
+    W = problem.world
+    pairs = {(w, d) for w in W.initial for d in D.initial}
+    for x in word:
+        pairs = {(w2, d2) for w, d in pairs for e in W.labels_at(w) if problem.h(e) == x
+                 for w2 in W.succ(w, e) for d2 in D.succ(d, e)}
+    return frozenset(w for w, _ in pairs)
+
+
+def node_estimate(inst, node) -> frozenset:
+    q, F = node
+    plan = inst.plan_observer.world[q] if q is not None else frozenset()
+    return plan | F
+
+
+@pytest.mark.parametrize("scope", SCOPES)
+def test_strategy_graph_has_the_nodes_as_estimates(scope):
+    checked = 0
+    rng = random.Random(7)
+    for seed in range(40):
+        problem = random_problem(seed, world_vertices=6 + seed % 6, actions=("a", "b", "c"),
+                                 observations=("x", "y"), branching=2, scope=scope,
+                                 disclosure="merge" if seed % 2 else "identity",
+                                 stipulations=1)
+        inst = build_instance(problem)
+        for _ in range(3):
+            S = random_strategy(inst, rng)
+            D = strategy_divulged(inst, S)
+            assert is_state_determined(D), reproducer(problem)
+            # D covers P: every execution of L(P) ∩ L(W) is one of D
+            assert verify(problem, D, allow_equal=True).failures in ((), ("stipulations",))
+            got = {o.stream: o.estimate for o in observer_states(problem, D)}
+            # the estimate after each node's stream is the node's estimate ...
+            for node, stream in zip(S.nodes, S.stream):
+                word = tuple(inst.images[x] for x in stream)
+                assert estimate_after(problem, D, word) == node_estimate(inst, node), \
+                    reproducer(problem)
+            # ... and the observer's estimates are exactly the nodes' (the non-empty ones)
+            want = {node_estimate(inst, n) for n in S.nodes if node_estimate(inst, n)}
+            assert set(got.values()) == want, reproducer(problem)
+            checked += 1
+    assert checked >= 100
+
+
+# ------------------------------------------------------- 3. maximal safe subsets
+
+FORMULAS = ["not only(g)", "any(y) -> only(y)", "atmost(1, y)", "all(g) | not any(g)",
+            "exactly(2, {a, b, c})", "a <-> not b", "atleast(2, y) -> only(g)"]
+UNIVERSE = ("a", "b", "c", "d", "e")
+
+
+@settings(max_examples=300, deadline=None)
+@given(texts=st.lists(st.sampled_from(FORMULAS), min_size=1, max_size=3),
+       E0=st.frozensets(st.sampled_from(UNIVERSE), max_size=2),
+       T=st.frozensets(st.sampled_from(UNIVERSE), max_size=5))
+def test_maximal_safe_subsets_are_the_brute_force_ones(texts, E0, T):
+    groups = {"g": frozenset({"a", "b"}), "y": frozenset({"c", "d", "e"})}
+    stips = [Stipulation(t, parse(t)) for t in texts]
+    oracle = SafeSubsets(stips, groups)
+    safe = [frozenset(c) for k in range(len(T) + 1) for c in itertools.combinations(sorted(T), k)
+            if all(s.formula.evaluate(E0 | frozenset(c), groups) for s in stips)]
+    # a subset that differs from a safe one only by vertices no formula tells
+    # apart is the same choice: compare the maximal ones up to E0's vertices
+    want = {c | (T & E0) for c in safe if not any(c < o for o in safe)}
+    got = list(oracle.maximal(E0, T))
+    assert len(got) == len(set(got))
+    for C in got:
+        assert C <= T and all(s.formula.evaluate(E0 | C, groups) for s in stips)
+        assert not any(C < o for o in safe), (texts, E0, T, C)
+    assert set(got) == want, (texts, sorted(E0), sorted(T))
