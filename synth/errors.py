@@ -72,3 +72,15 @@ class FormulaError(InputError):
 
 class VerificationError(SynthError):
     """A synthesised D failed the section 3 verification: a bug, never an answer."""
+
+
+class Timeout(SynthError):
+    """The time limit passed while ``phase`` ran (docs/MODEL.md §6: the answer is ``unknown``).
+
+    >>> str(Timeout("loading the problem (stipulations[3])"))
+    'time limit reached while loading the problem (stipulations[3])'
+    """
+
+    def __init__(self, phase: str):
+        self.phase = phase
+        super().__init__(f"time limit reached while {phase}")

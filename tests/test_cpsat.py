@@ -242,6 +242,7 @@ def test_bfs_canonical_form_counts_each_d_once(n, is_action):
     enc.inst, enc.N, enc.E = inst, n, E
     enc.model = cp_model.CpModel()
     enc.g = _Lits(enc.model)
+    enc.clock = enc.g.clock
     enc.vertex_slots()
     enc.successors()
     enc.typing()

@@ -383,3 +383,32 @@ def test_quiet_yard_found_like_sat(wheelchair):
     assert r_ilp.status == "found" and r_ilp.verified and r_ilp.optimal
     assert r_ilp.states == r_sat.states == 2
     assert verify(prob, r_ilp.divulged).ok
+
+
+# ---------------------------------------------------------------------------
+# --plausible when the plan closure is empty (no plan solves the problem)
+
+
+@pytest.mark.parametrize("observer", ["perfect", "world"])
+def test_ilp_plausible_with_an_empty_closure(observer):
+    """Every D fails plausibility when P* is empty: each back end must say unsat,
+    and the driver none; the MIP once accepted such a D (a bound overrode the
+    start's bound)."""
+    from synth.bench.generators import random_problem
+    from synth.encodings.cpsat import CpSatEncoding
+    from synth.encodings.sat import SatEncoding
+    from synth.synthesis.divulged import find_divulged
+    checked = 0
+    for seed in range(30):
+        problem = random_problem(seed, world_vertices=4 + seed % 4, observer=observer)
+        problem = problem.with_(goal=frozenset())        # nothing is green
+        inst = build_instance(problem)
+        assert not inst.green
+        for cls in (IlpEncoding, SatEncoding, CpSatEncoding):
+            enc = cls(inst, 3, plausible=True, allow_equal=True)
+            assert all(enc.solve(n) is False for n in (1, 2, 3)), (cls.__name__, seed)
+        for encoding in ("sat", "cpsat", "ilp"):
+            r = find_divulged(problem, encoding=encoding, plausible=True, max_states=3)
+            assert r.status == "none", (encoding, seed, r.status)
+        checked += 1
+    assert checked == 30

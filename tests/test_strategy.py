@@ -181,3 +181,34 @@ def test_maximal_safe_subsets_are_the_brute_force_ones(texts, E0, T):
         assert C <= T and all(s.formula.evaluate(E0 | C, groups) for s in stips)
         assert not any(C < o for o in safe), (texts, E0, T, C)
     assert set(got) == want, (texts, sorted(E0), sorted(T))
+
+
+# ------------------------------------------------------- 4. early refutation, end to end
+
+def test_a_stipulation_false_everywhere_is_refuted_before_any_size():
+    from synth.files.io import load_problem
+    from synth.synthesis.divulged import find_divulged
+
+    from .conftest import WHEELCHAIR
+    problem = load_problem(WHEELCHAIR / "problem.json")
+    for text in ("false", "not at_L_u", "any(yard)"):
+        p = problem.with_(stipulations=problem.stipulations + (Stipulation(text, parse(text)),))
+        r = find_divulged(p)
+        assert r.status == "none" and r.within == "any", text
+        assert not any(s["step"].startswith("n=") for s in r.steps), text
+        assert {"stipulation": text, "stream": []} in [dict(e) for e in r.explanation], text
+
+
+def test_a_guarded_state_that_only_the_plan_reaches_is_refuted():
+    from synth.files.io import load_problem
+    from synth.synthesis.divulged import find_divulged
+
+    from .conftest import WHEELCHAIR
+    problem = load_problem(WHEELCHAIR / "problem.json")
+    # every event disclosed as itself: the stream of checking M and seeing it
+    # occupied identifies the state, whatever D divulges
+    p = problem.with_(disclosure={})
+    r = find_divulged(p)
+    assert r.status == "none" and r.within == "any"
+    streams = [e.get("stream") for e in r.explanation]
+    assert ["check_M", "occ"] in streams or ["check_M", "empty"] in streams, r.explanation

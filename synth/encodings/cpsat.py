@@ -40,7 +40,7 @@ from ortools.sat.python import cp_model
 
 from synth.encodings.gates import require_stipulations
 from synth.model.problem import EXECUTED
-from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
@@ -51,10 +51,12 @@ SEED = 0
 class _Lits:
     """Boolean gates over CP-SAT literals; Python ``True``/``False`` are constants."""
 
-    def __init__(self, model: cp_model.CpModel):
+    def __init__(self, model: cp_model.CpModel, clock: Clock | None = None):
         self.m = model
+        self.clock = clock or Clock(None, "")
 
     def new(self):
+        self.clock.tick()
         return self.m.new_bool_var("")
 
     @staticmethod
@@ -186,7 +188,7 @@ class CpSatEncoding:
     name = "cpsat"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, slots=None):
+                 allow_equal: bool = False, slots=None, deadline: float | None = None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.slots = None if slots is None or inst.model is not None else dict(slots)
@@ -197,7 +199,8 @@ class CpSatEncoding:
         self.plausible = plausible
         self.allow_equal = allow_equal
         self.model = cp_model.CpModel()
-        self.g = _Lits(self.model)
+        self.clock = Clock(deadline, "building the cpsat model")
+        self.g = _Lits(self.model, self.clock)
         self.selectors: dict = {}
         self.streams: list = []
         self.exact: list = []           # (tag, StateGraph) with exact reachability
@@ -206,6 +209,7 @@ class CpSatEncoding:
         self._status = None
         self._world = None
         self._layers: dict = {}         # stream prefix -> {(w, d): literal}
+        self.clock.check()
         self.vertex_slots()
         self.successors()
         self.typing()
@@ -237,6 +241,7 @@ class CpSatEncoding:
         self.b = {}
         for d in range(N):
             for e in range(E):
+                self.clock.tick()
                 x = self.succ[d, e] = m.new_int_var(-1, N - 1, f"succ{d},{e}")
                 row = []
                 for d2 in range(-1, N):
@@ -308,6 +313,7 @@ class CpSatEncoding:
         for s, st in enumerate(g.states):
             act = state_act(st)
             for d in range(N):
+                self.clock.tick()
                 x = r[s, d] = m.new_bool_var(f"{tag}r{s},{d}")
                 m.add_implication(x, self.u[d])
                 m.add_implication(x, self.act[d] if act else ~self.act[d])
@@ -315,6 +321,7 @@ class CpSatEncoding:
         self._reach[tag] = r
         # closure: reached(s, d) ∧ succ[d, e] = d2 → reached(t, d2)
         for s, e, t in g.edges:
+            self.clock.tick()
             for d in range(N):
                 for d2 in range(N):
                     m.add_bool_or([~r[s, d], ~self.b[d, e, d2], r[t, d2]])
@@ -339,6 +346,7 @@ class CpSatEncoding:
                 for k in g.incoming[t]:
                     s, e, _ = g.edges[k]
                     for d in range(N):
+                        self.clock.tick()
                         p = m.new_bool_var("")
                         m.add_bool_and([r[s, d], self.b[d, e, d2]]).only_enforce_if(p)
                         if ranked:
@@ -660,11 +668,13 @@ class CpSatReachedSets:
     # the stipulation helper of the bounded encoding (it uses inst, g, model, selectors)
     stipulation_constraints = CpSatEncoding.stipulation_constraints
 
-    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
+    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
+                 deadline: float | None = None):
         assert inst.model is not None
         self.inst = inst
         self.model = m = cp_model.CpModel()
-        self.g = _Lits(m)
+        self.clock = Clock(deadline, "building the cpsat model")
+        self.g = _Lits(m, self.clock)
         self.selectors: dict = {}
         self._solver = None
         self._status = None
@@ -672,6 +682,7 @@ class CpSatReachedSets:
         g = self.graph = inst.model
         size = len(g.states)
         r = self.r = [m.new_bool_var(f"r{s}") for s in range(size)]
+        self.clock.check()
         m.add(r[g.initial] == 1)
         for s in inst.model_plan:
             m.add(r[s] == 1)
@@ -689,6 +700,7 @@ class CpSatReachedSets:
                 s = g.edges[k][0]
                 if s == t:          # a self-loop never founds its own target
                     continue
+                self.clock.tick()
                 p = m.new_bool_var(f"par{k}")
                 m.add_implication(p, r[s])
                 if ranked:

@@ -43,7 +43,7 @@ import time
 from ortools.linear_solver import pywraplp
 
 from synth.encodings.gates import require_stipulations
-from synth.encodings.instance import Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
 
@@ -90,11 +90,13 @@ class _Mip:
     row is a list of (coefficient, literal-or-variable) terms with bounds.
     """
 
-    def __init__(self, solver: pywraplp.Solver):
+    def __init__(self, solver: pywraplp.Solver, clock: Clock | None = None):
         self.s = solver
         self.inf = solver.infinity()
+        self.clock = clock or Clock(None, "")
 
     def bool(self, name: str = ""):
+        self.clock.tick()
         return self.s.BoolVar(name)
 
     def num(self, lo: float, hi: float, name: str = ""):
@@ -116,6 +118,7 @@ class _Mip:
                 coefs[k][1] += c
             else:
                 coefs[k] = [x, c]
+        self.clock.tick()
         lo = -self.inf if lo is None else lo - const
         hi = self.inf if hi is None else hi - const
         ct = self.s.Constraint(lo, hi)
@@ -270,7 +273,7 @@ class IlpEncoding:
     name = "ilp"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False):
+                 allow_equal: bool = False, deadline: float | None = None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.inst = inst
@@ -280,7 +283,7 @@ class IlpEncoding:
         self.allow_equal = allow_equal
         self.backend = backend()
         self.solver = pywraplp.Solver.CreateSolver(self.backend)
-        self.m = _Mip(self.solver)
+        self.m = _Mip(self.solver, Clock(deadline, "building the ilp model"))
         self.selectors: dict = {}       # (stipulation index, where) -> binary
         self.streams: list = []
         self.exact: list = []           # (tag, StateGraph) with exact reachability
@@ -616,12 +619,13 @@ class IlpReachedSets:
     # the stipulation helper of the bounded encoding (it uses inst, m, selectors)
     stipulation_constraints = IlpEncoding.stipulation_constraints
 
-    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False):
+    def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
+                 deadline: float | None = None):
         assert inst.model is not None
         self.inst = inst
         self.backend = backend()
         self.solver = pywraplp.Solver.CreateSolver(self.backend)
-        self.m = m = _Mip(self.solver)
+        self.m = m = _Mip(self.solver, Clock(deadline, "building the ilp model"))
         self.selectors: dict = {}
         self._infeasible = False
         self._status = None

@@ -26,15 +26,17 @@ graph here is deterministic.
 
 from __future__ import annotations
 
+import time
 from collections import deque
 from dataclasses import dataclass
 from functools import cached_property
 
+from synth.errors import Timeout
 from synth.model.closure import closure
 from synth.model.pgraph import ACT, Filter, PGraph
 from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem
 
-__all__ = ["StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
+__all__ = ["Clock", "StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
            "reached_pairs", "reached_within", "realise_reached_set"]
 
 
@@ -79,7 +81,39 @@ class StateGraph:
         return seen == len(self.states)
 
 
-def _explore(start, successors) -> tuple[StateGraph, list]:
+class Clock:
+    """A deadline checked every ``every`` ticks: past it, :class:`synth.errors.Timeout`.
+
+    Model building calls :meth:`tick` in its loops, so that a time limit is
+    honoured while a large model is built, not only while it is solved.
+
+    >>> Clock(None, "building").tick()         # no deadline: never raises
+    >>> import time
+    >>> Clock(time.monotonic() - 1, "building", every=1).tick()
+    Traceback (most recent call last):
+    ...
+    synth.errors.Timeout: time limit reached while building
+    """
+
+    __slots__ = ("deadline", "phase", "every", "n")
+
+    def __init__(self, deadline: float | None, phase: str, every: int = 4096):
+        self.deadline, self.phase, self.every, self.n = deadline, phase, every, 0
+
+    def tick(self) -> None:
+        if self.deadline is None:
+            return
+        self.n += 1
+        if self.n % self.every == 0 and time.monotonic() > self.deadline:
+            raise Timeout(self.phase)
+
+    def check(self) -> None:
+        """Raise now if the deadline has passed."""
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            raise Timeout(self.phase)
+
+
+def _explore(start, successors, clock: Clock | None = None) -> tuple[StateGraph, list]:
     """Breadth-first reachable part: ``successors(state)`` yields (event, state|None)."""
     index = {start: 0}
     states = [start]
@@ -87,6 +121,8 @@ def _explore(start, successors) -> tuple[StateGraph, list]:
     misses = []
     queue = deque([start])
     while queue:
+        if clock is not None:
+            clock.tick()
         s = queue.popleft()
         for e, t in successors(s):
             if t is None:
@@ -359,8 +395,13 @@ def _world_succ(W: PGraph, w, e):
     return ts[0] if ts else None
 
 
-def build_instance(problem: Problem) -> Instance:
-    """Compute J, M, the escapes and the closure's green set for ``problem``."""
+def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
+    """Compute J, M, the escapes and the closure's green set for ``problem``.
+
+    Past ``deadline`` (a ``time.monotonic()`` value) it raises
+    :class:`synth.errors.Timeout`.
+    """
+    clock = Clock(deadline, "building the instance (the joint graph and the observer's model)")
     W, P = problem.world, problem.plan
     events = tuple(sorted(W.events))
     eidx = {e: i for i, e in enumerate(events)}
@@ -374,7 +415,7 @@ def build_instance(problem: Problem) -> Instance:
             yield eidx[e], ((ps2, w2) if ps2 else None)
 
     p0 = frozenset(P.initial)
-    joint, escapes = _explore((p0, w0), joint_succ)
+    joint, escapes = _explore((p0, w0), joint_succ, clock)
 
     observer = problem.observer
     model = None
@@ -410,12 +451,13 @@ def build_instance(problem: Problem) -> Instance:
             for e in sorted(W.labels_at(w)):
                 yield eidx[e], (_world_succ(W, w, e), b_next(B, e) if B else frozenset())
 
-        model, _ = _explore((w0, b0), model_succ)
+        model, _ = _explore((w0, b0), model_succ, clock)
         # SDE(P) ⊗ M: which M states L(P) ∩ L(W) reaches, and where it is left first.
         start = (p0, 0)
         seen = {start}
         queue = deque([start])
         while queue:
+            clock.tick()
             ps, m = queue.popleft()
             model_plan.add(m)
             for k in model.outgoing[m]:
@@ -430,7 +472,9 @@ def build_instance(problem: Problem) -> Instance:
         if problem.scope == EXECUTED:
             checked = frozenset(model.states[m][1] for m in model_plan) - {frozenset()}
 
+    clock.check()
     c = closure(W, problem.goal)
+    clock.check()
     return Instance(problem, events, tuple(e in W.actions for e in events),
                     W.types[w0] == ACT, w0, joint, tuple(escapes), model,
                     frozenset(model_escapes), frozenset(model_plan), checked,

@@ -36,7 +36,7 @@ from pysat.solvers import Solver
 
 from synth.encodings.gates import require_stipulations
 from synth.model.problem import EXECUTED
-from synth.encodings.instance import Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
+from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -63,10 +63,11 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
 class CnfBuilder:
     """Variables keyed by tuples, clauses straight into a solver, counted."""
 
-    def __init__(self, solver_name: str):
+    def __init__(self, solver_name: str, clock: Clock | None = None):
         self.pool = IDPool()
         self.solver = Solver(name=solver_name)
         self.clauses = 0
+        self.clock = clock or Clock(None, "")
         self.TRUE = self.var("true")
         self.add([self.TRUE])
 
@@ -79,6 +80,7 @@ class CnfBuilder:
     def add(self, clause) -> None:
         self.solver.add_clause(clause)
         self.clauses += 1
+        self.clock.tick()
 
     def new(self) -> int:
         return self.pool.id(("aux", self.pool.top + 1))
@@ -173,12 +175,13 @@ class SatEncoding:
     name = "sat"
 
     def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
-                 plausible: bool = False, allow_equal: bool = False, slots=None):
+                 plausible: bool = False, allow_equal: bool = False, slots=None,
+                 deadline: float | None = None):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
         self.allow_equal = allow_equal
-        self.cnf = CnfBuilder(solver)
+        self.cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"))
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
@@ -597,11 +600,14 @@ class SatReachedSets:
     E_B = { w : (w, B) ∈ R }.  R is realised by the sub-graph of M on R.
     """
 
+    name = "sat"
+
     def __init__(self, inst: Instance, *, solver: str = "cadical195",
-                 plausible: bool = False, allow_equal: bool = False):
+                 plausible: bool = False, allow_equal: bool = False,
+                 deadline: float | None = None):
         assert inst.model is not None
         self.inst = inst
-        self.cnf = cnf = CnfBuilder(solver)
+        self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"))
         self.selectors: dict = {}
         g = inst.model
         self.g = g

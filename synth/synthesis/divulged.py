@@ -34,7 +34,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
-from synth.errors import InputError, VerificationError
+from synth.errors import InputError, Timeout, VerificationError
 from synth.files.io import pgraph_to_json
 from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
@@ -266,12 +266,23 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     from synth.encodings.instance import build_instance
     from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
 
-    run = _Run(problem, build_instance(problem), cls, encoding, solver_name, plausible,
-               allow_equal, explain, deadline, t0, progress or (lambda _msg: None),
+    say = progress or (lambda _msg: None)
+    try:
+        inst = build_instance(problem, deadline)
+    except Timeout as e:
+        say(str(e))
+        return Result(status="unknown", states=None, optimal=False, divulged=None, within=None,
+                      encoding=encoding, seconds=time.monotonic() - t0, verified=False,
+                      message=str(e))
+    run = _Run(problem, inst, cls, encoding, solver_name, plausible,
+               allow_equal, explain, deadline, t0, say,
                observer_encoding if problem.observer == PERFECT and encoding != "ilp"
                else "cegar",
                DEFAULT_NODE_BUDGET if node_budget is None else node_budget)
-    return run.go(max_states)
+    try:
+        return run.go(max_states)
+    except Timeout as e:
+        return run.unknown(run.proven_below, str(e))
 
 
 class _Run:
@@ -286,6 +297,7 @@ class _Run:
         self.node_budget = node_budget
         self.steps: list = []
         self.best: PGraph | None = None
+        self.proven_below = 1          # no D with fewer vertices exists
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -360,7 +372,7 @@ class _Run:
     def reached_sets(self):
         """Explicit or world observer: the reached-set model decides any size (MODEL §4)."""
         RS = _reached_sets_class(self.encoding)
-        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal)
+        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
         t = time.monotonic()
@@ -495,6 +507,7 @@ class _Run:
                     search.enc.close()
                     return "found", G, n, None
                 n += 1
+                self.proven_below = n
             else:
                 if capacity >= hi:
                     return "none", None, hi, (search.enc, search)
@@ -506,7 +519,7 @@ class _Run:
                      f"({sum(slots.values())} now)")
 
     def model(self, capacity: int, streams: list, slots: dict) -> "_Search":
-        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal)
+        kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
         if self.exact:

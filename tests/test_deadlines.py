@@ -1,0 +1,49 @@
+"""Time limits are honoured while models are built, not only while they are solved.
+
+The clock is read in the building loops (``synth.encodings.instance.Clock``); a
+deadline that has passed makes every builder stop with ``Timeout``, and
+``find_divulged`` answer ``unknown`` naming the phase.  No test measures time:
+deadlines here are already in the past.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from synth.bench.families import grid_problem, home_problem
+from synth.encodings.cpsat import CpSatEncoding, CpSatReachedSets
+from synth.encodings.ilp import IlpEncoding, IlpReachedSets
+from synth.encodings.instance import build_instance
+from synth.encodings.sat import SatEncoding, SatReachedSets
+from synth.errors import Timeout
+from synth.synthesis.divulged import find_divulged
+
+
+@pytest.mark.parametrize("cls", [SatEncoding, CpSatEncoding, IlpEncoding])
+def test_bounded_builders_stop_at_the_deadline(cls):
+    inst = build_instance(grid_problem(4, 4))
+    with pytest.raises(Timeout, match="building the"):
+        cls(inst, 8, deadline=time.monotonic() - 1)
+    cls(inst, 2, deadline=time.monotonic() + 600)          # a later deadline builds
+
+
+@pytest.mark.parametrize("cls", [SatReachedSets, CpSatReachedSets, IlpReachedSets])
+def test_reached_set_builders_stop_at_the_deadline(cls):
+    inst = build_instance(home_problem(4, 4).with_(observer="world"))
+    with pytest.raises(Timeout, match="building the"):
+        cls(inst, deadline=time.monotonic() - 1)
+
+
+def test_instance_stops_at_the_deadline():
+    with pytest.raises(Timeout, match="building the instance"):
+        build_instance(home_problem(5, 5).with_(observer="world"), time.monotonic() - 1)
+
+
+@pytest.mark.parametrize("observer", ["perfect", "world"])
+def test_find_divulged_is_unknown_when_time_runs_out_anywhere(observer):
+    problem = home_problem(5, 5).with_(observer=observer)
+    r = find_divulged(problem, timeout=1e-9)
+    assert r.status == "unknown" and "time limit" in r.message
+    assert r.divulged is None and not r.optimal
