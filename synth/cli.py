@@ -415,6 +415,15 @@ def find_divulged(
         None, "--node-budget", metavar="N", parser=lambda s: _number(s, "--node-budget", int, 1),
         help="Perfect observer: knowledge nodes the any-size decision may explore (default "
              "200000); past it the size search goes on alone and may end 'unknown'."),
+    certify: bool = typer.Option(
+        False, "--certify",
+        help="sat only: re-solve every unsat step the answer rests on with a proof-logging "
+             "solver and check its DRAT proof in-process (dratify); the answer says "
+             "whether it is certified."),
+    dimacs_dir: Optional[str] = typer.Option(
+        None, "--dimacs", metavar="DIR",
+        help="sat only: write every SAT call to DIR as a DIMACS file (comment header: the "
+             "size asked, what sat and unsat mean; the assumptions as unit clauses)."),
     render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
                                             help="Also draw D to this picture."),
     json_out: bool = JsonOpt,
@@ -437,7 +446,8 @@ def find_divulged(
                                          solver=solver, timeout=timeout, plausible=plausible,
                                          allow_equal=allow_equal,
                                          observer_encoding=observer_encoding.value,
-                                         node_budget=node_budget, progress=_progress)
+                                         node_budget=node_budget, certify=certify,
+                                         dimacs=dimacs_dir, progress=_progress)
         D = result.divulged
         if D is not None and output:
             _write_graph(D, output)
@@ -474,7 +484,8 @@ def _result_human(result, output: Optional[str], render_to: Optional[str]) -> No
             ("within", getattr(result, "within", None)), ("encoding", result.encoding),
             ("seconds", f"{result.seconds:.2f}" if isinstance(result.seconds, (int, float))
              else result.seconds),
-            ("verified", result.verified)]
+            ("verified", result.verified),
+            ("certified", getattr(result, "certified", None))]
     for k, v in rows:
         if v is not None:
             t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)

@@ -63,11 +63,13 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
 class CnfBuilder:
     """Variables keyed by tuples, clauses straight into a solver, counted."""
 
-    def __init__(self, solver_name: str, clock: Clock | None = None):
+    def __init__(self, solver_name: str, clock: Clock | None = None, record: bool = False):
         self.pool = IDPool()
         self.solver = Solver(name=solver_name)
         self.clauses = 0
         self.clock = clock or Clock(None, "")
+        self.formula: list | None = [] if record else None   # the clauses, when recorded
+        self.observer = None            # called with (assumptions, result) after each solve
         self.TRUE = self.var("true")
         self.add([self.TRUE])
 
@@ -80,7 +82,22 @@ class CnfBuilder:
     def add(self, clause) -> None:
         self.solver.add_clause(clause)
         self.clauses += 1
+        if self.formula is not None:
+            self.formula.append(list(clause))
         self.clock.tick()
+
+    def solve(self, assumptions: list, deadline: float | None):
+        """``solve_limited`` on this builder's solver, remembering the assumptions."""
+        self.last_assumptions = list(assumptions)
+        result = solve_limited(self.solver, assumptions, deadline)
+        if self.observer is not None:
+            self.observer(self.last_assumptions, result)
+        return result
+
+    def refutation(self) -> list:
+        """Assumptions that, with the clauses, are unsat after the last unsat solve (its core)."""
+        core = self.solver.get_core()
+        return list(core) if core is not None else list(self.last_assumptions)
 
     def new(self) -> int:
         return self.pool.id(("aux", self.pool.top + 1))
@@ -176,12 +193,12 @@ class SatEncoding:
 
     def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
                  plausible: bool = False, allow_equal: bool = False, slots=None,
-                 deadline: float | None = None):
+                 deadline: float | None = None, record: bool = False):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
         self.allow_equal = allow_equal
-        self.cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"))
+        self.cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
@@ -529,8 +546,7 @@ class SatEncoding:
         """
         sels = self.selectors.values() if keys is None else [self.selectors[k] for k in keys]
         extra = [] if self.overflow is None or relax else [-self.overflow]
-        return solve_limited(self.cnf.solver, self.size_assumptions(n) + extra + list(sels),
-                             deadline)
+        return self.cnf.solve(self.size_assumptions(n) + extra + list(sels), deadline)
 
     def overflow_in_core(self) -> bool:
         """Whether the last unsat answer needed the assumption "no overflow"."""
@@ -604,10 +620,10 @@ class SatReachedSets:
 
     def __init__(self, inst: Instance, *, solver: str = "cadical195",
                  plausible: bool = False, allow_equal: bool = False,
-                 deadline: float | None = None):
+                 deadline: float | None = None, record: bool = False):
         assert inst.model is not None
         self.inst = inst
-        self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"))
+        self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
         self.selectors: dict = {}
         g = inst.model
         self.g = g
@@ -640,7 +656,7 @@ class SatReachedSets:
         """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
         sels = self.selectors if keys is None else {k: self.selectors[k] for k in keys}
         while True:
-            res = solve_limited(self.cnf.solver, list(sels.values()), deadline)
+            res = self.cnf.solve(list(sels.values()), deadline)
             if not res:
                 return res
             if not self._cut():

@@ -30,8 +30,10 @@ The search:
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable
 
 from synth.errors import InputError, Timeout, VerificationError
@@ -79,6 +81,7 @@ class Result:
     explanation: tuple = ()
     steps: tuple = ()
     message: str = ""
+    certified: bool | None = None
 
     def to_json(self) -> dict:
         return {
@@ -94,6 +97,7 @@ class Result:
             "explanation": [dict(e) for e in self.explanation],
             "steps": [dict(s) for s in self.steps],
             "message": self.message,
+            "certified": self.certified,
         }
 
 
@@ -209,7 +213,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                   solver: str | None = None, timeout: float | None = None,
                   plausible: bool = False, allow_equal: bool = False,
                   explain: bool = True, observer_encoding: str = DEFAULT_OBSERVER_ENCODING,
-                  node_budget: int | None = None,
+                  node_budget: int | None = None, certify: bool = False,
+                  dimacs: str | os.PathLike | None = None,
                   progress: Callable[[str], None] | None = None) -> Result:
     """Find a divulged plan D for ``problem`` (MODEL §4).
 
@@ -237,6 +242,14 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         (default :data:`synth.synthesis.strategy.DEFAULT_NODE_BUDGET`); past
         it, the bounded search goes on alone (``unknown`` unless it finds D
         or ``max_states`` bounds it).
+    certify : bool
+        ``sat`` only: re-solve every unsat step the answer rests on with a
+        proof-logging solver and check the DRAT proof
+        (:mod:`synth.encodings.certify`); ``Result.certified`` says whether
+        the whole answer rests on checked proofs.
+    dimacs : path, optional
+        ``sat`` only: write every SAT call of the encoding to this directory
+        as a DIMACS file with a comment header (created if missing).
     progress : callable, optional
         Called with one line of text per step.
 
@@ -259,6 +272,14 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
+    if (certify or dimacs is not None) and encoding != "sat":
+        raise InputError("certified answers and DIMACS files need the sat encoding",
+                         key="--certify" if certify else "--dimacs", value=encoding)
+    if dimacs is not None:
+        dimacs = Path(dimacs)
+        if dimacs.exists() and not dimacs.is_dir():
+            raise InputError("exists and is not a directory", key="--dimacs", value=str(dimacs))
+        dimacs.mkdir(parents=True, exist_ok=True)
     if observer_encoding not in OBSERVER_ENCODINGS:
         raise InputError(f"unknown observer encoding; choose one of "
                          f"{', '.join(OBSERVER_ENCODINGS)}", key="--observer-encoding",
@@ -279,6 +300,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                observer_encoding if problem.observer == PERFECT and encoding != "ilp"
                else "cegar",
                DEFAULT_NODE_BUDGET if node_budget is None else node_budget)
+    run.certify, run.dimacs = certify, dimacs
     try:
         return run.go(max_states)
     except Timeout as e:
@@ -298,13 +320,50 @@ class _Run:
         self.steps: list = []
         self.best: PGraph | None = None
         self.proven_below = 1          # no D with fewer vertices exists
+        self.certify, self.dimacs = False, None
+        self.uncertified = False       # the answer rests on a step that is no SAT call
+        self.calls = 0                 # SAT calls written as DIMACS
+        self.label = ""                # what the current SAT call decides
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
         D = kw.get("divulged")
         kw.setdefault("states", None if D is None else len(D.vertices))
+        certified = None
+        if self.certify:
+            certified = status != "unknown" and not self.uncertified
         return Result(status=status, encoding=self.encoding,
-                      seconds=time.monotonic() - self.t0, steps=tuple(self.steps), **kw)
+                      seconds=time.monotonic() - self.t0, steps=tuple(self.steps),
+                      certified=certified, **kw)
+
+    # -- checkable answers ----------------------------------------------------
+    def watch(self, enc) -> None:
+        """Write every SAT call of ``enc`` as DIMACS (``--dimacs``)."""
+        if self.dimacs is None or getattr(enc, "cnf", None) is None:
+            return
+        from synth.encodings.certify import dimacs
+
+        def write(assumptions, result):
+            self.calls += 1
+            path = self.dimacs / f"call-{self.calls:04d}.cnf"
+            comments = [f"synth find-divulged, sat encoding, SAT call {self.calls}: {self.label}",
+                        "sat: the constraints written so far have a model (a candidate, "
+                        "verified next); unsat: they have none",
+                        f"this solver answered: {_word(result)}"]
+            path.write_text(dimacs(enc.cnf.formula, assumptions, comments), encoding="utf-8")
+        enc.cnf.observer = write
+
+    def certificate(self, enc, step: dict) -> None:
+        """Certify the last unsat answer of ``enc`` (``--certify``) into ``step``."""
+        if not self.certify:
+            return
+        from synth.encodings.certify import certify_unsat
+        t = time.monotonic()
+        cert = certify_unsat(enc.cnf.formula, enc.cnf.refutation())
+        step["certificate"] = cert.to_json()
+        self.say(f"{step['step']}: unsat certified (DRAT proof of "
+                 f"{_plural(cert.proof_lines, 'line')}, checked in "
+                 f"{time.monotonic() - t:.2f} s)")
 
     def unknown(self, impossible_below: int, why: str = "time limit reached") -> Result:
         best = self.best
@@ -315,7 +374,11 @@ class _Run:
                            within=None, verified=best is not None,
                            impossible_below=impossible_below, message=why)
 
-    def none_any(self, message: str, explanation=()) -> Result:
+    def none_any(self, message: str, explanation=(), game: bool = False) -> Result:
+        """``none`` within "any"; ``game``: it rests on the knowledge game (no SAT call,
+        so ``--certify`` cannot certify it)."""
+        if game:
+            self.uncertified = True
         return self.result("none", optimal=False, divulged=None, within="any", verified=False,
                            explanation=tuple(explanation), message=message)
 
@@ -360,6 +423,7 @@ class _Run:
             return self.unknown(hi + 1, "no D within the search's own bound and the "
                                 "any-size decision ran out of budget")
         enc, search = enc_info
+        self.label = "explaining none: a trial with fewer stipulations"
         keys = _explain(search.run_with, enc, len(self.problem.stipulations),
                         self.deadline) if self.explain else []
         enc.close()
@@ -375,21 +439,28 @@ class _Run:
         kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
+            kw["record"] = self.certify or self.dimacs is not None
         t = time.monotonic()
         rs = RS(self.inst, **kw)
+        self.watch(rs)
         build = time.monotonic() - t
         v, c = rs.size
         t = time.monotonic()
+        self.label = "any size: is there a reached set R (a D of any size)?"
         r = rs.solve(None, None, self.deadline)
-        self.steps.append({"step": "any size", "variables": v, "clauses": c,
-                           "build_seconds": round(build, 4),
-                           "seconds": round(time.monotonic() - t, 4), "result": _word(r)})
+        step = {"step": "any size", "variables": v, "clauses": c,
+                "build_seconds": round(build, 4),
+                "seconds": round(time.monotonic() - t, 4), "result": _word(r)}
+        self.steps.append(step)
+        if r is False:
+            self.certificate(rs, step)
         self.say(f"any size: {v} variables, {c} clauses, {_word(r)} in "
                  f"{time.monotonic() - t:.2f} s")
         if r is None:
             rs.close()
             return self.unknown(1)
         if r is False:
+            self.label = "explaining none: a trial with fewer stipulations"
             keys = _explain(lambda idx, dl: rs.solve(None, [k for k in rs.selectors
                                                            if k[0] in idx], dl),
                             rs, len(self.problem.stipulations), self.deadline) \
@@ -419,7 +490,7 @@ class _Run:
             self.say(f"early refutation: {reason} (stream {' '.join(stream) or 'ε'})")
             return self.none_any(f"no D of any size: {reason}",
                                  [{"stipulation": problem.stipulations[i].text,
-                                   "stream": list(stream)} for i in bad])
+                                   "stream": list(stream)} for i in bad], game=True)
         t = time.monotonic()
         d = decide(inst, oracle, plausible=self.plausible, allow_equal=self.allow_equal,
                    deadline=self.deadline, budget=self.node_budget)
@@ -446,7 +517,7 @@ class _Run:
                 explanation = [{"stipulation": problem.stipulations[i].text,
                                 "stream": [inst.images[x] for x in d.stream]}
                                for i in d.stipulations]
-            return self.none_any(message, explanation)
+            return self.none_any(message, explanation, game=True)
         if d.status == "unknown":
             if self.timed_out():
                 return self.unknown(1)
@@ -486,17 +557,21 @@ class _Run:
             search = self.model(capacity, streams, slots)
             while n <= capacity and n <= hi:
                 t = time.monotonic()
+                self.label = f"n={n}: is there a D with exactly {_plural(n, 'vertex', 'vertices')}?"
                 r, G = search.run(n)
                 v, c = search.enc.size
-                self.steps.append({"step": f"n={n}", "variables": v, "clauses": c,
-                                   "seconds": round(time.monotonic() - t, 4),
-                                   "result": _word(r) if r != "grow" else "more slots",
-                                   "cuts": len(search.enc.streams),
-                                   "slots": sum(slots.values()) if self.exact else None})
+                step = {"step": f"n={n}", "variables": v, "clauses": c,
+                        "seconds": round(time.monotonic() - t, 4),
+                        "result": _word(r) if r != "grow" else "more slots",
+                        "cuts": len(search.enc.streams),
+                        "slots": sum(slots.values()) if self.exact else None}
+                self.steps.append(step)
                 if r == "grow":
                     break
                 self.say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in "
                          f"{time.monotonic() - t:.2f} s" + (" — verified" if r else ""))
+                if r is False:
+                    self.certificate(search.enc, step)
                 if r is None:
                     search.enc.close()
                     return "unknown", None, n, None
@@ -522,12 +597,14 @@ class _Run:
         kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
+            kw["record"] = self.certify or self.dimacs is not None
         if self.exact:
             if not slots:
                 slots.update({c: 1 for c in range(len(self.inst.stream_classes.states))})
             kw["slots"] = slots
         t = time.monotonic()
         enc = self.cls(self.inst, capacity, **kw)
+        self.watch(enc)
         for s in streams:
             enc.add_stream(s)
         v, c = enc.size
