@@ -424,6 +424,16 @@ def find_divulged(
         None, "--dimacs", metavar="DIR",
         help="sat only: write every SAT call to DIR as a DIMACS file (comment header: the "
              "size asked, what sat and unsat mean; the assumptions as unit clauses)."),
+    portfolio: bool = typer.Option(
+        False, "--portfolio",
+        help="Race several configurations (sat with CaDiCaL and Glucose, exact and cegar "
+             "observer models, cpsat), each in its own process; the first verified answer "
+             "wins and the others are stopped (--encoding, --solver, --observer-encoding, "
+             "--certify and --dimacs do not apply)."),
+    scheduler: Optional[str] = typer.Option(
+        None, "--scheduler", metavar="ADDRESS",
+        help="With --portfolio: race on this Dask scheduler (tcp://host:port) instead of "
+             "local processes."),
     render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
                                             help="Also draw D to this picture."),
     json_out: bool = JsonOpt,
@@ -442,12 +452,18 @@ def find_divulged(
             _check_picture_name(render_to)
         prob = _load_problem(problem)
         import synth.synthesis.divulged as synthesis
-        result = synthesis.find_divulged(prob, max_states=max_states, encoding=encoding.value,
-                                         solver=solver, timeout=timeout, plausible=plausible,
-                                         allow_equal=allow_equal,
-                                         observer_encoding=observer_encoding.value,
-                                         node_budget=node_budget, certify=certify,
-                                         dimacs=dimacs_dir, progress=_progress)
+        if scheduler is not None and not portfolio:
+            raise InputError("--scheduler races a portfolio: add --portfolio",
+                             key="--scheduler", value=scheduler)
+        common = dict(max_states=max_states, timeout=timeout, plausible=plausible,
+                      allow_equal=allow_equal, node_budget=node_budget, progress=_progress)
+        if portfolio:
+            from synth.synthesis.portfolio import find_divulged_portfolio
+            result = find_divulged_portfolio(prob, scheduler=scheduler, **common)
+        else:
+            result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
+                                             observer_encoding=observer_encoding.value,
+                                             certify=certify, dimacs=dimacs_dir, **common)
         D = result.divulged
         if D is not None and output:
             _write_graph(D, output)

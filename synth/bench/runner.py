@@ -389,24 +389,10 @@ def _failed(run: Mapping, e: BaseException) -> dict:
 
 
 def _execute_dask(runs: list[dict], scheduler, grace_seconds, tick) -> list[dict]:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError:
-        raise InputError("the Dask scheduler needs dask[distributed]: pip install 'synth[bench]'",
-                         key="--scheduler", value=str(scheduler)) from None
-    own = not isinstance(scheduler, Client)
-    if own:
-        address = getattr(scheduler, "scheduler_address", scheduler)
-        try:
-            client = Client(address, timeout="15s")
-        except Exception as e:
-            raise InputError(f"cannot connect to the Dask scheduler: {e}",
-                             key="--scheduler", value=str(address)) from None
-    else:
-        client = scheduler
+    from synth.cluster import dask_client
     rows: list = [None] * len(runs)
-    try:
+    with dask_client(scheduler) as client:
+        from distributed import as_completed as dask_completed
         futures = client.map(run_one, runs, grace_seconds=grace_seconds, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
         for f in dask_completed(futures):
@@ -416,9 +402,6 @@ def _execute_dask(runs: list[dict], scheduler, grace_seconds, tick) -> list[dict
             except Exception as e:      # a worker that died, a missing synth on a worker
                 rows[i] = _failed(runs[i], e)
             tick(rows[i])
-    finally:
-        if own:
-            client.close()
     return rows
 
 

@@ -1,0 +1,55 @@
+"""The portfolio (``synth.synthesis.portfolio``): the first verified answer of a race wins."""
+
+from __future__ import annotations
+
+import psutil
+import pytest
+
+from synth.errors import InputError
+from synth.files.io import load_problem
+from synth.inference.verify import verify
+from synth.synthesis.divulged import find_divulged
+from synth.synthesis.portfolio import find_divulged_portfolio
+
+from .conftest import WHEELCHAIR
+
+CONFIGS = [{"encoding": "sat", "solver": "cadical195", "observer_encoding": "cegar"},
+           {"encoding": "cpsat", "observer_encoding": "exact"}]
+
+
+def test_local_race_answers_as_one_configuration_does():
+    problem = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
+    one = find_divulged(problem)
+    before = {c.pid for c in psutil.Process().children(recursive=True)}
+    r = find_divulged_portfolio(problem, configs=CONFIGS, timeout=120)
+    after = {c.pid for c in psutil.Process().children(recursive=True)}
+    assert (r.status, r.states, r.optimal) == (one.status, one.states, one.optimal)
+    assert r.encoding in ("sat/cadical195/cegar", "cpsat/exact")
+    assert verify(problem, r.divulged).ok
+    assert not after - before                                  # the losers were killed
+
+
+def test_a_none_wins_too():
+    problem = load_problem(WHEELCHAIR / "problem.json").with_(disclosure={})
+    r = find_divulged_portfolio(problem, configs=CONFIGS, timeout=120, plausible=True)
+    assert r.status == "none" and r.within == "any"
+
+
+def test_bad_configurations_fail_before_the_race():
+    problem = load_problem(WHEELCHAIR / "problem.json")
+    with pytest.raises(InputError):
+        find_divulged_portfolio(problem, configs=[{"encoding": "smt"}])
+    with pytest.raises(InputError):
+        find_divulged_portfolio(problem, configs=[{"encoding": "sat", "solver": "kissat"}])
+    with pytest.raises(InputError):
+        find_divulged_portfolio(problem, configs=[])
+
+
+def test_race_on_a_dask_local_cluster():
+    from distributed import LocalCluster
+    problem = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        r = find_divulged_portfolio(problem, configs=CONFIGS, timeout=120, scheduler=cluster)
+    assert r.status == "found" and r.states == 2 and r.optimal
+    assert verify(problem, r.divulged).ok
