@@ -282,6 +282,8 @@ class Instance:
     @cached_property
     def plan_observer(self) -> PlanObserver:
         J, img, steps = self.joint, self.image_of, self.world_steps
+        if not J.states:                      # no plan: the observer knows no plan part
+            return PlanObserver((), {}, (), (), ())
         escape_events: dict = {}
         for j, e in self.escapes:
             escape_events.setdefault(j, set()).add(e)
@@ -321,7 +323,7 @@ class Instance:
     @cached_property
     def stream_classes(self) -> StreamClasses:
         po, posts = self.plan_observer, self.world_posts
-        start = (frozenset([self.w0]), 0)
+        start = (frozenset([self.w0]), 0 if po.states else None)
         index = {start: 0}
         states, stream = [start], [()]
         delta: dict = {}
@@ -402,7 +404,10 @@ def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
     :class:`synth.errors.Timeout`.
     """
     clock = Clock(deadline, "building the instance (the joint graph and the observer's model)")
-    W, P = problem.world, problem.plan
+    W = problem.world
+    # Without a plan (find-pair searches one, MODEL §4.3) the joint graph is empty:
+    # no execution is the plan's, and nothing is an escape.
+    P = problem.plan
     events = tuple(sorted(W.events))
     eidx = {e: i for i, e in enumerate(events)}
     (w0,) = tuple(W.initial)
@@ -414,8 +419,12 @@ def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
             ps2 = frozenset(q for p in ps for q in P.succ(p, e))
             yield eidx[e], ((ps2, w2) if ps2 else None)
 
-    p0 = frozenset(P.initial)
-    joint, escapes = _explore((p0, w0), joint_succ, clock)
+    if P is None:
+        joint, escapes = StateGraph((), 0, ()), []
+        p0 = frozenset()
+    else:
+        p0 = frozenset(P.initial)
+        joint, escapes = _explore((p0, w0), joint_succ, clock)
 
     observer = problem.observer
     model = None
@@ -454,8 +463,8 @@ def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
         model, _ = _explore((w0, b0), model_succ, clock)
         # SDE(P) ⊗ M: which M states L(P) ∩ L(W) reaches, and where it is left first.
         start = (p0, 0)
-        seen = {start}
-        queue = deque([start])
+        seen = {start} if P is not None else set()
+        queue = deque(seen)
         while queue:
             clock.tick()
             ps, m = queue.popleft()

@@ -35,6 +35,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from synth.encodings.gates import require_stipulations
+from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
 
@@ -193,11 +194,15 @@ class SatEncoding:
 
     def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
                  plausible: bool = False, allow_equal: bool = False, slots=None,
-                 deadline: float | None = None, record: bool = False):
+                 deadline: float | None = None, record: bool = False, pair: str | None = None,
+                 strict_inside: bool = False, decoy: bool = False):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
         self.allow_equal = allow_equal
+        self.pair = pair                # find-pair: "cover", "decoy" or "plan" (no P given)
+        self.strict_inside = strict_inside
+        self.decoy = decoy              # find-divulged --decoy: D a decoy cover of P
         self.cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
@@ -208,11 +213,19 @@ class SatEncoding:
         self.vertex_slots()
         self.transitions()
         self.bfs_symmetry_breaking()
-        self.joint_reachability()
-        self.cover()
-        self.strictness()
+        if pair is None:
+            self.joint_reachability()
+            self.cover()
+            self.strictness()
         self.observer_reachability()
         self.plausibility()
+        if pair in ("cover", "decoy"):
+            self.plan_inside()
+        elif pair == "plan":
+            self.solves_itself()
+        elif decoy:
+            self.green_policy()
+            self.decoy_cover()
         self.observer_stipulations()
         if self.slots is not None:
             self.knowledge_slots()
@@ -365,9 +378,155 @@ class SatEncoding:
         W = inst.world
         if inst.model is not None:
             self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act", exact=True)
-        elif self.plausible:
+        elif self.plausible or self.pair is not None or self.decoy:
             self._world_graph = inst.world_graph
-            self.reachability("x", self._world_graph, lambda w: W.types[w] == "act", exact=False)
+            self.reachability("x", self._world_graph, lambda w: W.types[w] == "act",
+                              exact=self.pair is not None)
+
+    # -- find-pair: a plan inside D, or D a plan itself (MODEL §4.3) ----------
+    def _pair_graph(self):
+        """The graph that D's pairs are reached in: M (explicit/world observer) or W."""
+        inst = self.inst
+        g = inst.model if inst.model is not None else self._world_graph
+        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        goal = inst.problem.goal
+        return g, [world_of(st) in goal for st in g.states], \
+            [inst.world.types[world_of(st)] == "act" for st in g.states]
+
+    def green_policy(self):
+        """green(s, d): a plan inside D from the pair (s, d) reaches the goal (family 13).
+
+        pol(s, d, e): the action it takes at a non-goal act pair (D must have
+        it); a green non-goal obs pair needs every observation of W in D, each
+        leading to a green pair.  A policy cycle among green pairs is cut
+        lazily (:meth:`cut_unfounded`), so green is the plan closure of W ⊗ D.
+        """
+        cnf, N = self.cnf, self.N
+        g, goal, act = self._pair_graph()
+        green = lambda s, d: cnf.var("green", s, d)           # noqa: E731
+        pol = lambda s, d, e: cnf.var("pol", s, d, e)          # noqa: E731
+        self._green, self._pol = green, pol
+        self._pair_cuts = "policy"
+        for s in range(len(g.states)):
+            out = [g.edges[k] for k in g.outgoing[s]]
+            for d in range(N):
+                G = green(s, d)
+                cnf.add([-G, self.r("x", s, d)])
+                if goal[s]:
+                    continue
+                if not out:
+                    cnf.add([-G])
+                    continue
+                if act[s]:
+                    choices = []
+                    for _, e, t in out:
+                        p = pol(s, d, e)
+                        choices.append(p)
+                        cnf.add([-p, self.t(d, e)])
+                        for d2 in range(N):
+                            cnf.add([-p, -self.delta(d, e, d2), green(t, d2)])
+                    cnf.add([-G] + choices)
+                else:
+                    for _, e, t in out:
+                        cnf.add([-G, self.t(d, e)])
+                        for d2 in range(N):
+                            cnf.add([-G, -self.delta(d, e, d2), green(t, d2)])
+
+    def decoy_cover(self):
+        """D is a decoy cover (MODEL §4.2): every pair W ⊗ D reaches is green."""
+        g, _, _ = self._pair_graph()
+        for s in range(len(g.states)):
+            for d in range(self.N):
+                self.cnf.add([-self.r("x", s, d), self._green(s, d)])
+
+    def plan_inside(self):
+        """A solving plan inside D, positional in (state, d) (family 13, ``pair.md``).
+
+        On :meth:`green_policy`: S(s, d), the pairs the plan from the start
+        reaches (exact: completion), all green; decoy mode: every reached
+        pair is green.  Strictness: D has an event the plan does not take at a
+        pair S reaches.
+        """
+        cnf, N = self.cnf, self.N
+        g, goal, act = self._pair_graph()
+        self.green_policy()
+        green, pol = self._green, self._pol
+        S = lambda s, d: cnf.var("S", s, d)                    # noqa: E731
+        self._S = S
+        for s in range(len(g.states)):
+            for d in range(N):
+                cnf.add([-S(s, d), green(s, d)])
+        cnf.add([S(g.initial, 0)])
+        if self.pair == "decoy":
+            self.decoy_cover()
+        # S: the plan's reached pairs, closure and completion
+        support: dict = {}
+        for k, (s, e, t) in enumerate(g.edges):
+            if goal[s]:
+                continue
+            for d in range(N):
+                for d2 in range(N):
+                    via = [S(s, d), self.delta(d, e, d2)] + ([pol(s, d, e)] if act[s] else [])
+                    cnf.add([-x for x in via] + [S(t, d2)])
+                    sup = cnf.var("S/par", k, d, d2)
+                    for x in via:
+                        cnf.add([-sup, x])
+                    support.setdefault((t, d2), []).append(sup)
+        for t in range(len(g.states)):
+            for d2 in range(N):
+                if (t, d2) != (g.initial, 0):
+                    cnf.add([-S(t, d2)] + support.get((t, d2), []))
+        if not self.allow_equal:
+            beyond = []
+            for s in range(len(g.states)):
+                for _, e, _t in (g.edges[k] for k in g.outgoing[s]):
+                    for d in range(N):
+                        if goal[s]:
+                            beyond.append(cnf.and_([S(s, d), self.t(d, e)]))
+                        elif act[s]:
+                            beyond.append(cnf.and_([S(s, d), self.t(d, e), -pol(s, d, e)]))
+            cnf.add(beyond or [-cnf.TRUE])
+
+    def solves_itself(self):
+        """D is itself a plan that solves the problem (family 14, ``pair.md``).
+
+        At every reached pair (s, d): D takes only actions W allows at s, and
+        a non-terminal d at an obs s handles every observation of W there;
+        d is terminal (no out-edge) only at the goal, and nowhere but at the
+        goal may an execution stop.  Cycles of the reached part are cut
+        lazily (:meth:`cut_unfounded`).  With ``strict_inside`` some reached
+        pair also leaves out an event of the (derived) world that does not
+        lead to a vertex named ``⊥``: P strictly inside the D it was derived
+        from.
+        """
+        cnf, N, inst = self.cnf, self.N, self.inst
+        g, goal, act = self._pair_graph()
+        E = len(inst.events)
+        terminal = [cnf.and_([-self.t(d, e) for e in range(E)]) for d in range(N)]
+        self._terminal = terminal
+        leave_out = []
+        for s in range(len(g.states)):
+            events = {e: t for _, e, t in (g.edges[k] for k in g.outgoing[s])}
+            for d in range(N):
+                x = self.r("x", s, d)
+                if act[s]:
+                    for e in range(E):
+                        if inst.is_action[e] and e not in events:
+                            cnf.add([-x, -self.t(d, e)])
+                else:
+                    for e in events:
+                        cnf.add([-x, terminal[d], self.t(d, e)])
+                    if not events:
+                        cnf.add([-x, terminal[d]])
+                if not goal[s]:
+                    cnf.add([-x, -terminal[d]])
+                if self.strict_inside:
+                    for e, t in events.items():
+                        if not _is_bottom(g.states[t]):
+                            leave_out.append(cnf.and_([x, -self.t(d, e)]))
+        if self.strict_inside:
+            cnf.add(leave_out or [-cnf.TRUE])
+        self._pair_cuts = "cycles"
 
     def plausibility(self):
         """L(D) ∩ L(W) ⊆ L(P*): only green world vertices are reached."""
@@ -385,7 +544,28 @@ class SatEncoding:
         if inst.model is None:
             return
         cnf, N = self.cnf, self.N
-        for B, ms in inst.estimate_groups:
+        executed = inst.problem.scope == EXECUTED
+        if self.pair in ("cover", "decoy") and executed:
+            # the plan is searched too: B is checked iff the plan reaches some (w, B)
+            groups: dict = {}
+            for m, (w, B) in enumerate(inst.model.states):
+                if B:
+                    groups.setdefault(B, []).append((m, w))
+            for B, ms in groups.items():
+                est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
+                seen = cnf.or_([self._S(m, d) for m, _ in ms for d in range(N)])
+                _require(cnf, inst, est, cnf.and_([cnf.or_(list(est.values())), seen]), B,
+                         self.selectors)
+            return
+        if self.pair == "plan":
+            groups = {}
+            for m, (w, B) in enumerate(inst.model.states):
+                if B:
+                    groups.setdefault(B, []).append((m, w))
+            estimate_groups = groups.items()
+        else:
+            estimate_groups = inst.estimate_groups
+        for B, ms in estimate_groups:
             est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
             active = cnf.or_(list(est.values()))
             _require(cnf, inst, est, active, B, self.selectors)
@@ -571,12 +751,115 @@ class SatEncoding:
         self._val = val
         return {"n": n, "act": act, "delta": delta}
 
+    def block(self, D: dict, used) -> None:
+        """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
+        clause = []
+        for d, e in used:
+            d2 = D["delta"].get((d, e))
+            clause.append(self.t(d, e) if d2 is None else -self.delta(d, e, d2))
+        self.cnf.add(clause)
+
+    def policy_plan(self, D: dict):
+        """The plan of family 13 in the last model: from the start, the policy's action at
+        each non-goal act pair, every observation at a non-goal obs pair, stopping at goals.
+
+        Vertex ids are (state of the pair graph, D vertex); a PGraph over W's events.
+        """
+        from synth.model.pgraph import PGraph
+        g, goal, act = self._pair_graph()
+        inst, val, delta = self.inst, self._val, D["delta"]
+        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        start = (g.initial, 0)
+        types, edges, stack = {}, [], [start]
+        seen = {start}
+        while stack:
+            s, d = stack.pop()
+            types[(s, d)] = inst.world.types[world_of(g.states[s])]
+            if goal[s]:
+                continue
+            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
+                if act[s] and self._pol(s, d, e) not in val:
+                    continue
+                d2 = delta.get((d, e))
+                if d2 is None:
+                    continue
+                edges.append(((s, d), (t, d2), inst.events[e]))
+                if (t, d2) not in seen:
+                    seen.add((t, d2))
+                    stack.append((t, d2))
+        return PGraph.build(types, [start], edges)
+
     def cut_unfounded(self, D: dict) -> int:
         """Add loop formulas for reached pairs the model claims but D does not reach.
 
         Returns the number of unfounded pairs found (0: the model's exact
-        reachability is the real one).
+        reachability is the real one).  For find-pair, also the lazy cycle
+        cuts of families 13 and 14.
         """
+        total = self._loop_cuts(D)
+        if total:
+            return total
+        cuts = getattr(self, "_pair_cuts", None)
+        if cuts == "policy":
+            return self._cut_policy_cycle(D)
+        if cuts == "cycles":
+            return self._cut_reached_cycle(D)
+        return 0
+
+    def _cut_policy_cycle(self, D: dict) -> int:
+        """Family 13: a cycle of the policy among green pairs (a plan that never ends)."""
+        g, goal, act = self._pair_graph()
+        val, delta = self._val, D["delta"]
+        green = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
+                 if self._green(s, d) in val}
+
+        def succ(node):
+            s, d = node
+            if goal[s]:
+                return []
+            out = []
+            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
+                if act[s] and self._pol(s, d, e) not in val:
+                    continue
+                d2 = delta.get((d, e))
+                if d2 is not None and (t, d2) in green:
+                    out.append((e, (t, d2)))
+            return out
+
+        cycle = _find_cycle(green, succ)
+        if cycle is None:
+            return 0
+        clause = []
+        for (s, d), e, (t, d2) in cycle:
+            clause += [-self._green(s, d), -self.delta(d, e, d2)]
+            if act[s]:
+                clause.append(-self._pol(s, d, e))
+        self.cnf.add(clause)
+        return 1
+
+    def _cut_reached_cycle(self, D: dict) -> int:
+        """Family 14: a cycle of W ⊗ D that D reaches (a plan that never ends)."""
+        g = self._world_graph if self.inst.model is None else self.inst.model
+        delta = D["delta"]
+        reached = reached_pairs(g, delta)
+
+        def succ(node):
+            s, d = node
+            out = []
+            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
+                d2 = delta.get((d, e))
+                if d2 is not None:
+                    out.append((e, (t, d2)))
+            return out
+
+        cycle = _find_cycle(reached, succ, roots=[(g.initial, 0)])
+        if cycle is None:
+            return 0
+        self.cnf.add([l for (s, d), e, (t, d2) in cycle
+                      for l in (-self.r("x", s, d), -self.delta(d, e, d2))])
+        return 1
+
+    def _loop_cuts(self, D: dict) -> int:
         total = 0
         for tag, g in self.exact:
             claimed = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
@@ -604,6 +887,45 @@ class SatEncoding:
     def close(self):
         self.cnf.solver.delete()
 
+
+
+def _is_bottom(state) -> bool:
+    """Whether a world vertex is a sink ``⊥`` of a derived world (find-pair, MODEL §4.3)."""
+    return isinstance(state, tuple) and len(state) == 2 and state[0] is BOTTOM
+
+
+def _find_cycle(nodes, succ, roots=None):
+    """A cycle [(node, event, next node), ...] of the graph ``succ`` reachable from
+    ``roots`` (default: every node), or None.  Iterative depth-first search."""
+    colour: dict = {}
+    for root in (sorted(nodes, key=str) if roots is None else roots):
+        if root in colour:
+            continue
+        stack = [(root, iter(succ(root)))]
+        path = [root]
+        via: list = []
+        colour[root] = 1
+        while stack:
+            node, it = stack[-1]
+            step = next(it, None)
+            if step is None:
+                colour[node] = 2
+                stack.pop()
+                path.pop()
+                if via:
+                    via.pop()
+                continue
+            e, nxt = step
+            if colour.get(nxt) == 1:
+                i = path.index(nxt)
+                edges = list(zip(path[i:], via[i:] + [e], path[i + 1:] + [nxt]))
+                return edges
+            if nxt not in colour:
+                colour[nxt] = 1
+                path.append(nxt)
+                via.append(e)
+                stack.append((nxt, iter(succ(nxt))))
+    return None
 
 
 class SatReachedSets:

@@ -52,6 +52,8 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
+#: The bound on D's size for ``decoy=True`` without ``max_states``.
+DEFAULT_DECOY_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
 MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
@@ -214,7 +216,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                   plausible: bool = False, allow_equal: bool = False,
                   explain: bool = True, observer_encoding: str = DEFAULT_OBSERVER_ENCODING,
                   node_budget: int | None = None, certify: bool = False,
-                  dimacs: str | os.PathLike | None = None,
+                  dimacs: str | os.PathLike | None = None, decoy: bool = False,
                   progress: Callable[[str], None] | None = None) -> Result:
     """Find a divulged plan D for ``problem`` (MODEL §4).
 
@@ -250,6 +252,11 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     dimacs : path, optional
         ``sat`` only: write every SAT call of the encoding to this directory
         as a DIMACS file with a comment header (created if missing).
+    decoy : bool
+        ``sat`` only: D must also be a decoy cover of P (MODEL §4.2).  The
+        any-size decisions do not know decoys, so only their ``none`` is
+        used: without ``max_states`` the size search is bounded by
+        :data:`DEFAULT_DECOY_STATES` (stated in ``within``).
     progress : callable, optional
         Called with one line of text per step.
 
@@ -272,6 +279,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
+    if decoy and encoding != "sat":
+        raise InputError("decoy covers need the sat encoding", key="--decoy", value=encoding)
     if (certify or dimacs is not None) and encoding != "sat":
         raise InputError("certified answers and DIMACS files need the sat encoding",
                          key="--certify" if certify else "--dimacs", value=encoding)
@@ -300,7 +309,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                observer_encoding if problem.observer == PERFECT and encoding != "ilp"
                else "cegar",
                DEFAULT_NODE_BUDGET if node_budget is None else node_budget)
-    run.certify, run.dimacs = certify, dimacs
+    run.certify, run.dimacs, run.decoy = certify, dimacs, decoy
     try:
         return run.go(max_states)
     except Timeout as e:
@@ -320,7 +329,7 @@ class _Run:
         self.steps: list = []
         self.best: PGraph | None = None
         self.proven_below = 1          # no D with fewer vertices exists
-        self.certify, self.dimacs = False, None
+        self.certify, self.dimacs, self.decoy = False, None, False
         self.uncertified = False       # the answer rests on a step that is no SAT call
         self.calls = 0                 # SAT calls written as DIMACS
         self.label = ""                # what the current SAT call decides
@@ -398,6 +407,10 @@ class _Run:
             early = self.knowledge_game()
         if isinstance(early, Result):
             return early
+        if self.decoy:            # the any-size D need not be a decoy: no bound from it
+            self.best = None
+            if max_states is None:
+                max_states = DEFAULT_DECOY_STATES
         upper = None if self.best is None else len(self.best.vertices)
         hi = upper - 1 if upper is not None else None
         if max_states is not None:
@@ -598,6 +611,7 @@ class _Run:
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
+            kw["decoy"] = self.decoy
         if self.exact:
             if not slots:
                 slots.update({c: 1 for c in range(len(self.inst.stream_classes.states))})
@@ -651,6 +665,11 @@ class _Search:
             G = trim_to_world(problem.world, _to_pgraph(run.inst, D))
             ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
                          witnesses=False)
+            if ver.ok and run.decoy:
+                from synth.inference.decoy import is_decoy
+                if not is_decoy(problem.world, G, problem.goal):
+                    raise VerificationError(f"encoding {enc.name} produced a D that is no "
+                                            f"decoy cover: {pgraph_to_json(G)}")
             if ver.ok:
                 return True, G
             if relax and ver.failures == ("stipulations",):

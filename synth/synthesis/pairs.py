@@ -1,0 +1,449 @@
+"""``find_pair``: a plan to execute and a plan to divulge, found together (MODEL §4.3).
+
+Given (W, V_goal, h, observer, scope, stipulations) and no plan, find P that
+solves (W, V_goal) and D for it, in one of three modes:
+
+- ``cover``: D satisfies MODEL §4 for P (cover, strictness, stipulations);
+- ``plan``: D = P, published as it is;
+- ``decoy``: D is a decoy cover of P (MODEL §4.2) and satisfies §4.
+
+Minimality is lexicographic: the fewest D vertices, then the fewest P
+vertices for that D.  The search (written up in ``encodings/pair.md``):
+
+1. **D first.**  In modes ``cover`` and ``decoy``, any plan that solves the
+   problem inside D (strictly, unless ``allow_equal``) does, when the scope
+   is ``divulged``: the stipulations only look at D.  Such a plan exists iff
+   one exists that is positional in the pairs (world state, D vertex) (the
+   plan closure's policy on W ⊗ D), so D with n vertices is searched
+   together with such a policy, in one solver model (family 13 of
+   ``sat.md``); for an explicit or ``world`` observer the pairs carry the
+   observer's state, which keeps the argument valid in scope ``executed``
+   too.  With the perfect observer and scope ``executed``, the model finds D
+   with a plan inside and then asks exactly whether some plan inside D
+   avoids every observer state that fails (a closure on W ⊗ D ⊗ observer);
+   a D for which none does is excluded and the search goes on.  In mode
+   ``plan`` D must solve the problem itself (family 14).  n = 1, 2, …: the
+   first n found is the minimum.
+2. **Then P.**  For the D found, the smallest P: a plan that solves the
+   derived world W ⊗ D in which the events D lacks (and, in scope
+   ``executed``, the steps into a failing observer state) lead to a dead end
+   ``⊥`` (:func:`synth.inference.decoy.inside_world`) is exactly a plan
+   inside D; it is searched by size like D in mode ``plan``, below the size
+   of the policy plan of step 1, which bounds it.
+3. Every answer is verified: P by :func:`synth.model.solves.solves`, D by
+   :func:`synth.inference.verify.verify` for P, and in mode ``decoy`` by
+   :func:`synth.inference.decoy.is_decoy`.
+
+Without an any-size decision (step 1 is bounded), ``none`` holds within a
+bound on D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in
+``within``; with an explicit or ``world`` observer, existence at any size is
+decided first by a reached-set model (``within: "any"``).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from synth.errors import InputError, Timeout, VerificationError
+from synth.files.io import pgraph_to_json, vertex_names
+from synth.inference.decoy import inside_world, is_decoy, plan_inside
+from synth.inference.observers import check
+from synth.inference.verify import trim_to_world, verify
+from synth.model.closure import closure
+from synth.model.ops import minimise
+from synth.model.pgraph import PGraph
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
+from synth.model.solves import solves
+
+__all__ = ["PairResult", "find_pair", "MODES", "DEFAULT_MAX_STATES", "sinks"]
+
+MODES = ("cover", "plan", "decoy")
+#: The bound on D's size when nothing decides existence at any size (perfect observer).
+DEFAULT_MAX_STATES = 12
+_INITIAL_CAPACITY = 1
+
+
+def sinks(P: PGraph) -> frozenset:
+    """P's vertices without out-edges: its terminal vertices (MODEL §4.3)."""
+    out = {e.source for e in P.edges}
+    return frozenset(v for v in P.vertices if v not in out)
+
+
+@dataclass(frozen=True)
+class PairResult:
+    """The answer of :func:`find_pair` (MODEL §4.3, §6).
+
+    ``plan`` (P, terminal vertices: those without out-edges) and
+    ``divulged`` (D) for ``found``; ``states`` and ``plan_states`` their
+    sizes; ``optimal``: no pair with a smaller D exists, and no smaller P for
+    this D; ``within``: for ``none``, the bound on D's size it was proven for,
+    or ``"any"``.
+    """
+
+    status: str
+    mode: str
+    plan: PGraph | None
+    divulged: PGraph | None
+    states: int | None
+    plan_states: int | None
+    optimal: bool
+    within: int | str | None
+    encoding: str
+    seconds: float
+    verified: bool
+    steps: tuple = ()
+    message: str = ""
+
+    def to_json(self) -> dict:
+        return {
+            "status": self.status, "mode": self.mode,
+            "plan": None if self.plan is None else pgraph_to_json(self.plan),
+            "terminal": None if self.plan is None else
+            sorted(vertex_names(self.plan)[v] for v in sinks(self.plan)),
+            "divulged": None if self.divulged is None else pgraph_to_json(self.divulged),
+            "plan_states": self.plan_states, "states": self.states, "optimal": self.optimal,
+            "within": self.within, "encoding": self.encoding,
+            "seconds": round(self.seconds, 4), "verified": self.verified,
+            "steps": [dict(s) for s in self.steps], "message": self.message,
+        }
+
+
+def _renamed(G: PGraph, prefix: str) -> PGraph:
+    """G with vertices p0, p1, … (breadth-first from the start, edges sorted)."""
+    order, seen = [], set()
+    queue = sorted(G.initial, key=str)
+    seen.update(queue)
+    while queue:
+        v = queue.pop(0)
+        order.append(v)
+        for e in sorted(G.out_edges(v), key=lambda e: (sorted(e.labels), str(e.target))):
+            if e.target not in seen:
+                seen.add(e.target)
+                queue.append(e.target)
+    order += [v for v in G.vertices if v not in seen]
+    name = {v: f"{prefix}{i}" for i, v in enumerate(order)}
+    return PGraph.build({name[v]: G.types[v] for v in order}, [name[v] for v in G.initial],
+                        [(name[e.source], name[e.target], sorted(e.labels)) for e in G.edges])
+
+
+def _with_plan(problem: Problem, P: PGraph) -> Problem:
+    return problem.with_(plan=P, terminal=sinks(P))
+
+
+def verify_pair(problem: Problem, P: PGraph, D: PGraph, mode: str,
+                allow_equal: bool = False) -> tuple[str, ...]:
+    """The conditions of MODEL §4.3 that (P, D) fails (empty: a valid pair)."""
+    failures = []
+    s = solves(problem.world, problem.goal, P, sinks(P))
+    if not s.ok:
+        failures.append("solves")
+    v = verify(_with_plan(problem, P), D, allow_equal=allow_equal or mode == "plan",
+               witnesses=False)
+    failures += list(v.failures)
+    if mode == "decoy" and not is_decoy(problem.world, D, problem.goal):
+        failures.append("decoy")
+    return tuple(failures)
+
+
+def _observer_tracker(problem: Problem, D: PGraph):
+    """(label, bad) for :func:`inside_world`: the perfect observer's state and its failure."""
+    W = problem.world
+    (w0,) = W.initial
+    (d0,) = D.initial
+    groups = problem.groups
+    tests = [s.formula for s in problem.stipulations]
+
+    def label(T, e):
+        if T is None:
+            return frozenset({(w0, d0)})
+        x = problem.h(e)
+        return frozenset((w2, d2) for w, d in T for e2 in W.labels_at(w) if problem.h(e2) == x
+                         for w2 in W.succ(w, e2) for d2 in D.succ(d, e2))
+
+    def bad(T):
+        E = frozenset(w for w, _ in T)
+        return not all(f.evaluate(E, groups) for f in tests)
+
+    return label, bad
+
+
+def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | None = None,
+              encoding: str = "sat", solver: str | None = None, timeout: float | None = None,
+              allow_equal: bool = False, observer_encoding: str = "cegar",
+              progress: Callable[[str], None] | None = None) -> PairResult:
+    """Find a plan P and a plan D to divulge for it (MODEL §4.3).
+
+    Parameters
+    ----------
+    problem : Problem
+        Its ``plan``, if any, is ignored: P is searched.
+    divulge : {"cover", "plan", "decoy"}
+    max_states : int, optional
+        At most this many D vertices (default: decided at any size for an
+        explicit or ``world`` observer, :data:`DEFAULT_MAX_STATES` for the
+        perfect observer).
+    encoding : {"sat", "cpsat"}
+    solver, timeout, allow_equal, observer_encoding, progress
+        As for :func:`synth.synthesis.divulged.find_divulged` (``allow_equal``
+        in mode ``cover`` admits L(D) ∩ L(W) = L(P) ∩ L(W)).
+
+    Returns
+    -------
+    PairResult
+        Every ``found`` pair has been verified by :func:`verify_pair`.
+    """
+    from synth.synthesis.divulged import _check_solver
+    t0 = time.monotonic()
+    deadline = None if timeout is None else t0 + timeout
+    say = progress or (lambda _m: None)
+    if divulge not in MODES:
+        raise InputError(f"unknown mode; choose one of {', '.join(MODES)}", key="--divulge",
+                         value=divulge)
+    if encoding not in ("sat", "cpsat"):
+        raise InputError("find-pair has the sat and cpsat encodings", key="--encoding",
+                         value=encoding)
+    solver_name = _check_solver(encoding, solver)
+    if max_states is not None and max_states < 1:
+        raise InputError("must be at least 1", key="--max-states", value=max_states)
+    problem = problem.with_(plan=None, terminal=frozenset())
+    run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
+                   deadline, t0, say)
+    try:
+        return run.go(max_states)
+    except Timeout as e:
+        return run.result("unknown", message=str(e))
+
+
+class _PairRun:
+    def __init__(self, problem, mode, encoding, solver_name, allow_equal, observer_encoding,
+                 deadline, t0, say):
+        self.problem, self.mode, self.encoding = problem, mode, encoding
+        self.solver_name, self.allow_equal = solver_name, allow_equal
+        self.exact = observer_encoding == "exact" and problem.observer == PERFECT
+        self.deadline, self.t0, self.say = deadline, t0, say
+        self.steps: list = []
+
+    def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
+               message="") -> PairResult:
+        return PairResult(status, self.mode, plan, divulged,
+                          None if divulged is None else len(divulged.vertices),
+                          None if plan is None else len(plan.vertices), optimal, within,
+                          self.encoding, time.monotonic() - self.t0,
+                          plan is not None, tuple(self.steps), message)
+
+    def timed_out(self) -> bool:
+        return self.deadline is not None and time.monotonic() >= self.deadline
+
+    def model(self, inst, capacity: int, mode: str, strict_inside: bool = False,
+              streams=()):
+        from synth.synthesis.divulged import _encoding_class
+        cls = _encoding_class(self.encoding)
+        kw = dict(allow_equal=self.allow_equal, deadline=self.deadline, pair=mode,
+                  strict_inside=strict_inside)
+        if self.encoding == "sat":
+            kw["solver"] = self.solver_name
+        t = time.monotonic()
+        enc = cls(inst, capacity, **kw)
+        for s in streams:
+            enc.add_stream(s)
+        self.steps.append({"step": "build", "capacity": capacity, "mode": mode,
+                           "variables": enc.size[0], "clauses": enc.size[1],
+                           "seconds": round(time.monotonic() - t, 4)})
+        return enc
+
+    # -- the search ------------------------------------------------------------
+    def go(self, max_states):
+        from synth.encodings.instance import build_instance
+        problem = self.problem
+        if not closure(problem.world, problem.goal).solvable:
+            return self.result("none", within="any",
+                               message="no plan solves the problem (the plan closure is empty)")
+        inst = build_instance(problem, self.deadline)
+        hi = max_states if max_states is not None else DEFAULT_MAX_STATES
+        D, P0, n = self.divulged_first(inst, hi)
+        if D is None:
+            if n is None:
+                return self.result("unknown", message="time limit reached")
+            return self.result("none", within=hi,
+                               message=f"no pair with a D of at most {hi} vertices")
+        if self.mode == "plan":
+            P = D
+        else:
+            P = self.plan_for(D, P0)
+            if P is None:
+                return self.result("unknown", divulged=D, message="time limit reached "
+                                   "while the smallest plan for D was searched")
+        P, D = _renamed(P, "p"), _renamed(D, "d")
+        failures = verify_pair(problem, P, D, self.mode, self.allow_equal)
+        if failures:
+            raise VerificationError(f"find-pair produced a pair that fails "
+                                    f"{', '.join(failures)}")
+        return self.result("found", plan=P, divulged=D, optimal=True)
+
+    def divulged_first(self, inst, hi: int):
+        """Step 1: (D, a plan inside it, n) for the smallest n ≤ hi; (None, None, hi) for
+        none; (None, None, None) on the time limit."""
+        problem, mode = self.problem, self.mode
+        perfect = problem.observer == PERFECT
+        executed = problem.scope == EXECUTED
+        capacity = min(_INITIAL_CAPACITY, hi)
+        streams: list = []
+        n = 1
+        while n <= hi:
+            enc = self.model(inst, capacity, mode, streams=streams)
+            try:
+                while n <= capacity:
+                    t = time.monotonic()
+                    found = self.solve_at(enc, inst, n, streams,
+                                          perfect and executed and mode != "plan")
+                    self.steps.append({"step": f"n={n}", "seconds":
+                                       round(time.monotonic() - t, 4),
+                                       "result": "sat" if found else
+                                       "unknown" if found is None else "unsat",
+                                       "cuts": len(enc.streams)})
+                    self.say(f"D with n={n}: {'found' if found else 'unknown' if found is None else 'none'}"
+                             f" in {time.monotonic() - t:.2f} s")
+                    if found is None:
+                        return None, None, None
+                    if found:
+                        return found[0], found[1], n
+                    n += 1
+            finally:
+                enc.close()
+            capacity = min(2 * capacity, hi)
+        return None, None, hi
+
+    def solve_at(self, enc, inst, n, streams, blocking):
+        """(D, P) with exactly n D vertices, False, or None (time limit)."""
+        from synth.synthesis.divulged import _to_pgraph
+        problem, mode = self.problem, self.mode
+        W = problem.world
+        while True:
+            if self.timed_out():
+                return None
+            r = enc.solve(n, None, self.deadline)
+            if r is not True:
+                return r
+            raw = enc.decode()
+            if enc.cut_unfounded(raw):
+                continue
+            D = trim_to_world(W, _to_pgraph(inst, raw))
+            P = D if mode == "plan" else enc.policy_plan(raw)
+            sub = _with_plan(problem, P)
+            if blocking:
+                # perfect observer, scope executed: is there a plan inside D whose
+                # streams avoid every failing observer state?
+                label, bad = _observer_tracker(problem, D)
+                P = plan_inside(W, D, problem.goal, label=label, bad=bad) \
+                    if mode != "plan" else P
+                good = P is not None and not verify_pair(problem, P, D, mode,
+                                                         self.allow_equal)
+                if good:
+                    return D, P
+                self.block(enc, raw)
+                continue
+            ver = verify(sub, D, allow_equal=self.allow_equal or mode == "plan",
+                         witnesses=False)
+            if ver.ok:
+                failures = verify_pair(problem, P, D, mode, self.allow_equal)
+                if failures:
+                    raise VerificationError(f"find-pair: the model's pair fails "
+                                            f"{', '.join(failures)}")
+                return D, P
+            if ver.failures == ("stipulations",) and problem.observer == PERFECT:
+                new = list(dict.fromkeys(x.stream for x in ver.check.violations))
+                for s in new[:64]:
+                    if s not in streams:
+                        streams.append(s)
+                    enc.add_stream(s)
+                continue
+            raise VerificationError(f"find-pair: encoding {enc.name} produced a D that fails "
+                                    f"{', '.join(ver.failures)}")
+
+    def block(self, enc, raw: dict) -> None:
+        """Exclude this D (its transitions on the pairs W ⊗ D uses) from the model."""
+        used = _used_transitions(self.problem.world, enc.inst, raw)
+        enc.block(raw, used)
+
+    def plan_for(self, D: PGraph, P0: PGraph):
+        """Step 2: the smallest plan inside D (below the policy plan P0's size)."""
+        from synth.encodings.instance import build_instance
+        problem = self.problem
+        kw = {}
+        if problem.scope == EXECUTED:
+            if problem.observer == PERFECT:
+                kw = dict(zip(("label", "bad"), _observer_tracker(problem, D)))
+            else:
+                kw = dict(zip(("label", "bad"), _filter_tracker(problem, D)))
+        G, goals = inside_world(problem.world, D, problem.goal, **kw)
+        derived = Problem(world=G, goal=goals, plan=None, terminal=frozenset(),
+                          observer=PERFECT, scope=DIVULGED)
+        dinst = build_instance(derived, self.deadline)
+        best = minimise(P0)
+        hi = len(best.vertices) - 1
+        capacity = min(_INITIAL_CAPACITY, max(hi, 1))
+        n = 1
+        from synth.synthesis.divulged import _to_pgraph
+        while n <= hi:
+            enc = self.model(dinst, capacity, "plan", strict_inside=not self.allow_equal)
+            try:
+                while n <= capacity and n <= hi:
+                    if self.timed_out():
+                        return None
+                    while True:
+                        r = enc.solve(n, None, self.deadline)
+                        if r is None:
+                            return None
+                        if not r:
+                            break
+                        raw = enc.decode()
+                        if not enc.cut_unfounded(raw):
+                            break
+                    self.steps.append({"step": f"plan n={n}", "result": "sat" if r else "unsat"})
+                    self.say(f"P with {n} vertices inside D: {'found' if r else 'none'}")
+                    if r:
+                        # a plan of the derived world is a plan of W: its events are W's
+                        return trim_to_world(problem.world, _to_pgraph(dinst, raw))
+                    n += 1
+            finally:
+                enc.close()
+            capacity = min(2 * capacity, hi)
+        return best
+
+
+def _filter_tracker(problem: Problem, D: PGraph):
+    """(label, bad) for an explicit or ``world`` observer: its state B, and whether the
+    stipulations fail on D's estimate of B (MODEL §3)."""
+    from synth.inference.observers import observer_states
+    from synth.model.problem import WORLD
+    W, obs = problem.world, problem.observer
+    groups, tests = problem.groups, [s.formula for s in problem.stipulations]
+    inv: dict = {}
+    for e in W.events:
+        inv.setdefault(problem.h(e), []).append(e)
+    failing = {o.state for o in observer_states(problem.with_(plan=D), D, scope=DIVULGED)
+               if not all(f.evaluate(o.estimate, groups) for f in tests)}
+
+    def label(B, e):
+        if B is None:
+            return frozenset(W.initial if obs == WORLD else obs.initial)
+        x = problem.h(e)
+        if obs == WORLD:
+            return frozenset(t for v in B for e2 in inv[x] for t in W.succ(v, e2))
+        return frozenset(t for v in B for t in obs.succ(v, x))
+
+    return label, failing.__contains__
+
+
+def _used_transitions(W: PGraph, inst, raw: dict) -> list:
+    """The (d, e) pairs that W ⊗ D uses, with their targets (None: no edge)."""
+    from synth.encodings.instance import reached_pairs
+    g = inst.world_graph
+    delta = raw["delta"]
+    used = set()
+    for s, d in reached_pairs(g, delta):
+        for k in g.outgoing[s]:
+            used.add((d, g.edges[k][1]))
+    return sorted(used)

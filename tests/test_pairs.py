@@ -1,0 +1,119 @@
+"""find_pair (MODEL §4.3) against exhaustive enumeration of plans and divulged plans.
+
+The oracle enumerates every typed, state-determined P and D with at most three
+vertices over W's events (the candidates of ``test_synthesis.all_small_d``),
+keeps the P that solve the problem (``synth.model.solves``) and judges each
+pair by ``verify_pair`` (``solves``, ``verify``, ``is_decoy``: the §2–§4
+algorithms, no encoding).  find_pair's D is the smallest of any size within
+its bound, its P the smallest for that D, so:
+
+- when the oracle finds a pair, find_pair finds one, with |D| no larger;
+- when find_pair's pair has |D| ≤ 3 and |P| ≤ 3, the oracle has a pair with
+  that |D|, and no P smaller than find_pair's works with its D;
+- every found pair is valid, a plan-mode answer is a cover-mode answer with
+  ``allow_equal``, and a decoy answer passes the closure test.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from functools import lru_cache
+
+import pytest
+
+from synth.bench.generators import random_problem
+from synth.inference.decoy import is_decoy
+from synth.model.solves import solves
+from synth.synthesis.pairs import find_pair, sinks, verify_pair
+
+from .test_synthesis import _as_pgraph, _trimmed, all_small_d, reproducer
+
+MODES = ("cover", "plan", "decoy")
+
+
+def pair_problem(seed: int, observer: str, scope: str):
+    return random_problem(seed, world_vertices=3 + seed % 3, actions=("a", "b")[:1 + (seed % 3 > 0)],
+                          observations=("x", "y")[:1 + (seed // 2) % 2], branching=2,
+                          observer=observer, scope=scope, stipulations=1 + (seed // 3) % 2,
+                          disclosure="merge" if seed % 4 == 3 else "identity")
+
+
+@lru_cache(maxsize=None)
+def candidates(seed: int, observer: str, scope: str):
+    problem = pair_problem(seed, observer, scope)
+    raw = all_small_d(problem)
+    if raw is None:
+        return problem, None
+    W = problem.world
+    graphs = {}
+    for types, delta in raw:
+        key = _trimmed(W, types, delta)
+        graphs.setdefault(key, _as_pgraph(*key))
+    ds = list(graphs.values())
+    plans = [g for g in ds if solves(W, problem.goal, g, sinks(g)).ok]
+    return problem, (ds, plans)
+
+
+def oracle(problem, ds, plans, mode):
+    """{|D|: smallest |P|} over valid pairs, from every (P, D) with ≤ 3 vertices each."""
+    best: dict = {}
+    for D in ds:
+        for P in plans:
+            if mode == "plan" and P is not D:
+                continue
+            if not verify_pair(problem, P, D, mode):
+                n = len(D.vertices)
+                best[n] = min(best.get(n, 99), len(P.vertices))
+    return best
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+@pytest.mark.parametrize("observer", ["perfect", "world"])
+def test_pairs_agree_with_enumeration(observer, scope):
+    seen: Counter = Counter()
+    for seed in range(40):
+        problem, cands = candidates(seed, observer, scope)
+        if cands is None:
+            continue
+        ds, plans = cands
+        for mode in MODES:
+            kw = dict(seed=seed, mode=mode)
+            r = find_pair(problem, divulge=mode, max_states=3)
+            best = oracle(problem, ds, plans, mode)
+            if r.status == "found":
+                assert not verify_pair(problem, r.plan, r.divulged, mode), reproducer(problem, **kw)
+                assert r.optimal
+                if mode == "decoy":
+                    assert is_decoy(problem.world, r.divulged, problem.goal)
+                if mode == "plan":
+                    assert not verify_pair(problem, r.plan, r.divulged, "cover", allow_equal=True)
+                if r.plan_states <= 3:
+                    assert r.states in best, reproducer(problem, **kw, got=r.states)
+                # no smaller P works with this D (every candidate P of ≤ 3 vertices)
+                for P in plans:
+                    if len(P.vertices) < r.plan_states and (mode != "plan"):
+                        assert verify_pair(problem, P, r.divulged, mode), \
+                            reproducer(problem, **kw, smaller=len(P.vertices))
+                seen["found"] += 1
+            else:
+                assert r.status == "none", reproducer(problem, **kw)
+                seen["none"] += 1
+            if best:
+                assert r.status == "found" and r.states <= min(best), \
+                    reproducer(problem, **kw, oracle=best, got=r.states)
+                seen["oracle"] += 1
+    assert seen["found"] >= 15 and seen["none"] >= 5 and seen["oracle"] >= 10, seen
+
+
+def test_plan_answers_are_cover_answers_with_allow_equal():
+    checked = 0
+    for seed in range(40):
+        problem = pair_problem(seed, "perfect", "divulged")
+        r = find_pair(problem, divulge="plan", max_states=4)
+        if r.status != "found":
+            continue
+        assert not verify_pair(problem, r.plan, r.plan, "cover", allow_equal=True)
+        c = find_pair(problem, divulge="cover", allow_equal=True, max_states=4)
+        assert c.status == "found" and c.states <= r.states
+        checked += 1
+    assert checked >= 10, checked
