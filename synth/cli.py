@@ -415,6 +415,10 @@ def find_divulged(
         None, "--node-budget", metavar="N", parser=lambda s: _number(s, "--node-budget", int, 1),
         help="Perfect observer: knowledge nodes the any-size decision may explore (default "
              "200000); past it the size search goes on alone and may end 'unknown'."),
+    decoy: bool = typer.Option(
+        False, "--decoy",
+        help="D must also be a decoy cover of P: a union of plans that solve the problem "
+             "(sat only; the size search is then bounded by --max-states, default 12)."),
     certify: bool = typer.Option(
         False, "--certify",
         help="sat only: re-solve every unsat step the answer rests on with a proof-logging "
@@ -463,7 +467,8 @@ def find_divulged(
         else:
             result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
                                              observer_encoding=observer_encoding.value,
-                                             certify=certify, dimacs=dimacs_dir, **common)
+                                             certify=certify, dimacs=dimacs_dir, decoy=decoy,
+                                             **common)
         D = result.divulged
         if D is not None and output:
             _write_graph(D, output)
@@ -535,6 +540,129 @@ def _result_human(result, output: Optional[str], render_to: Optional[str]) -> No
             _say(f"wrote {output}")
         if render_to:
             _say(f"drew {render_to}")
+
+
+class PairMode(str, Enum):
+    cover = "cover"
+    plan = "plan"
+    decoy = "decoy"
+
+
+class PairEncoding(str, Enum):
+    sat = "sat"
+    cpsat = "cpsat"
+
+
+@app.command("find-pair")
+def find_pair(
+    problem: str = typer.Argument(..., metavar="PROBLEM",
+                                  help="Problem file (JSON, docs/MODEL.md §5); its plan, if "
+                                       "any, is ignored."),
+    divulge: PairMode = typer.Option(
+        PairMode.cover, "--divulge", case_sensitive=False,
+        help="cover: D strictly dilutes P inside the world; plan: D = P, the plan is "
+             "published as it is; decoy: D dilutes P and is a union of plans that solve the "
+             "problem (the observer cannot tell it from a genuine plan)."),
+    output: Optional[str] = typer.Option(
+        None, "-o", "--output", metavar="FILE",
+        help="Write a complete problem file with the plan found (synth check and synth "
+             "solves run on it), and D beside it as <FILE stem>-divulged.json."),
+    max_states: Optional[int] = typer.Option(
+        None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
+        help="At most N vertices in D (default: any size for an explicit or world observer, "
+             "12 for the perfect observer, stated in 'within')."),
+    encoding: PairEncoding = typer.Option(PairEncoding.sat, "--encoding", case_sensitive=False,
+                                          help="sat (python-sat) or cpsat (OR-Tools CP-SAT)."),
+    solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
+                                         help="python-sat solver for --encoding sat "
+                                              "(default cadical195)."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
+                                            parser=lambda s: _number(s, "--timeout", float, 0),
+                                            help="Give up after S seconds (answer 'unknown')."),
+    allow_equal: bool = typer.Option(False, "--allow-equal",
+                                     help="cover and decoy: allow L(D) ∩ L(W) = L(P) ∩ L(W)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Find a plan P that solves the problem and a plan D to divulge for it (MODEL §4.3).
+
+    The fewest D vertices first, then the fewest P vertices for that D; the
+    answer says whether both are proven minimal.  P is verified by the
+    section 2 algorithms, D by the section 3 checker (and the decoy test).
+    Exit 0 found, 1 none (proven within the bound stated), 3 unknown.
+    """
+    with _guard():
+        if output:
+            _check_output_path(output)
+        prob = _load_problem(problem)
+        import synth.synthesis.pairs as pairs
+        result = pairs.find_pair(prob, divulge=divulge.value, max_states=max_states,
+                                 encoding=encoding.value, solver=solver, timeout=timeout,
+                                 allow_equal=allow_equal, progress=_progress)
+        if result.plan is not None and output:
+            _write_pair(prob, result, output)
+        if json_out:
+            _emit_json(result.to_json())
+        else:
+            _pair_human(result, output)
+    raise typer.Exit({"found": EXIT_OK, "none": EXIT_NO}.get(result.status, EXIT_UNKNOWN))
+
+
+def _check_output_path(output: str) -> None:
+    """A file to write: its folder must exist, and it must not be a directory."""
+    path = Path(output)
+    if path.is_dir():
+        raise InputError("is a directory, not a file to write", file=output)
+    if not path.parent.is_dir():
+        raise InputError("the folder to write into does not exist", file=output)
+
+
+def _write_pair(prob, result, output: str) -> None:
+    import synth.files.io as io
+    import synth.synthesis.pairs as pairs
+    path = Path(output)
+    divulged = path.with_name(path.stem + "-divulged.json")
+    obj = io.problem_to_json(prob.with_(plan=result.plan,
+                                        terminal=pairs.sinks(result.plan)))
+    try:
+        io.save_json(obj, path)
+    except OSError as e:
+        raise InputError(f"cannot write the file: {e.strerror or e}", file=output) from None
+    _write_graph(result.divulged, str(divulged))
+
+
+def _pair_human(result, output: Optional[str]) -> None:
+    style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
+    _say(f"{result.status} ({result.mode})", style)
+    t = Table(show_header=False, box=None)
+    t.add_column()
+    t.add_column()
+    for k, v in (("D states", result.states), ("P states", result.plan_states),
+                 ("optimal", result.optimal), ("within", result.within),
+                 ("encoding", result.encoding), ("seconds", f"{result.seconds:.2f}"),
+                 ("verified", result.verified)):
+        if v is not None:
+            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
+                                else v))
+    out.print(t)
+    if result.message:
+        _say(result.message)
+    for title, G in (("P", result.plan), ("D", result.divulged)):
+        if G is None:
+            continue
+        names = _names(G)
+        et = _titled(f"{title} ({_summary(G)}; initial: "
+                     f"{', '.join(sorted(names[v] for v in G.initial))})")
+        et.add_column("from")
+        et.add_column("labels")
+        et.add_column("to")
+        for e in G.edges:
+            et.add_row(_t(f"{names[e.source]} ({G.types[e.source]})"),
+                       _t(", ".join(sorted(e.labels))),
+                       _t(f"{names[e.target]} ({G.types[e.target]})"))
+        out.print(et)
+    if output and result.plan is not None:
+        stem = Path(output)
+        _say(f"wrote {output} and {stem.with_name(stem.stem + '-divulged.json')}")
 
 
 @app.command()

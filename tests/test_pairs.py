@@ -117,3 +117,48 @@ def test_plan_answers_are_cover_answers_with_allow_equal():
         assert c.status == "found" and c.states <= r.states
         checked += 1
     assert checked >= 10, checked
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_sat_and_cpsat_pairs_agree(mode):
+    compared = 0
+    for seed in range(60, 80):
+        for observer, scope in (("perfect", "divulged"), ("world", "executed"),
+                                ("perfect", "executed")):
+            problem = pair_problem(seed, observer, scope)
+            a = find_pair(problem, divulge=mode, max_states=3)
+            b = find_pair(problem, divulge=mode, max_states=3, encoding="cpsat")
+            assert (a.status, a.states, a.plan_states) == (b.status, b.states, b.plan_states), \
+                reproducer(problem, seed=seed, mode=mode)
+            compared += a.status == "found"
+    assert compared >= 10, compared
+
+
+def test_decoy_divulged_agrees_with_enumeration():
+    """find-divulged --decoy: the smallest D that is a decoy cover, against all D ≤ 3."""
+    from synth.synthesis.divulged import find_divulged
+
+    from .test_synthesis import tiny_problem
+    seen: Counter = Counter()
+    for seed in range(120):
+        problem = tiny_problem(seed, "perfect", ("divulged", "executed")[seed % 2])
+        raw = all_small_d(problem)
+        if raw is None:
+            continue
+        W = problem.world
+        sizes = set()
+        for types, delta in raw:
+            D = _as_pgraph(*_trimmed(W, types, delta))
+            from synth.inference.verify import verify
+            if verify(problem, D).ok and is_decoy(W, D, problem.goal):
+                sizes.add(len(D.vertices))
+        for encoding in ("sat", "cpsat"):
+            r = find_divulged(problem, decoy=True, max_states=3, encoding=encoding)
+            if sizes:
+                assert r.status == "found" and r.states == min(sizes), reproducer(problem, seed=seed)
+                assert is_decoy(W, r.divulged, problem.goal)
+                seen["found"] += 1
+            else:
+                assert r.status == "none", reproducer(problem, seed=seed)
+                seen["none"] += 1
+    assert seen["found"] >= 10 and seen["none"] >= 10, seen

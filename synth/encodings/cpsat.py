@@ -188,9 +188,11 @@ class CpSatEncoding:
     name = "cpsat"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, slots=None, deadline: float | None = None):
+                 allow_equal: bool = False, slots=None, deadline: float | None = None,
+                 pair: str | None = None, strict_inside: bool = False, decoy: bool = False):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
+        self.pair, self.strict_inside, self.decoy = pair, strict_inside, decoy
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None
         self.inst = inst
@@ -214,11 +216,19 @@ class CpSatEncoding:
         self.successors()
         self.typing()
         self.bfs_canonical_form()
-        self.joint_reachability()
-        self.cover()
-        self.strictness()
+        if pair is None:
+            self.joint_reachability()
+            self.cover()
+            self.strictness()
         self.observer_reachability()
         self.plausibility()
+        if pair in ("cover", "decoy"):
+            self.plan_inside()
+        elif pair == "plan":
+            self.solves_itself()
+        elif decoy:
+            self.green_policy()
+            self.decoy_cover()
         self.observer_stipulations()
         if self.slots is not None:
             self.knowledge_slots()
@@ -385,10 +395,180 @@ class CpSatEncoding:
         if inst.model is not None:
             self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
                                        exact=True)
-        elif self.plausible:
+        elif self.plausible or self.pair is not None or self.decoy:
             self._world = inst.world_graph
             self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
-                                       exact=False)
+                                       exact=self.pair is not None)
+
+    # -- find-pair and decoys: plans inside D, D a plan (sections 13, 14) ------
+    def _pair_graph(self):
+        inst = self.inst
+        g = inst.model if inst.model is not None else self._world
+        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        goal = inst.problem.goal
+        return g, [world_of(st) in goal for st in g.states], \
+            [inst.world.types[world_of(st)] == "act" for st in g.states]
+
+    def green_policy(self):
+        """green[s, d] with an integer rank: the plan closure of W ⊗ D (section 13).
+
+        A green non-goal act pair picks an action ``pol[s, d, e]`` that D has,
+        whose successor is green with a smaller rank; a green non-goal obs pair
+        needs every observation of W in D, each successor green with a smaller
+        rank.  Ranks make it exact: no cycle of green pairs supports itself.
+        """
+        m, N = self.model, self.N
+        g, goal, act = self._pair_graph()
+        top = len(g.states) * N
+        self.green, self.pol, self.grank = {}, {}, {}
+        for s in range(len(g.states)):
+            for d in range(N):
+                self.green[s, d] = G = m.new_bool_var("")
+                m.add_implication(G, self.x[s, d])
+                self.grank[s, d] = m.new_int_var(0, top, "")
+        for s in range(len(g.states)):
+            out = [g.edges[k] for k in g.outgoing[s]]
+            for d in range(N):
+                self.clock.tick()
+                G = self.green[s, d]
+                if goal[s]:
+                    continue
+                if not out:
+                    m.add(G == 0)
+                    continue
+                if act[s]:
+                    choices = []
+                    for _, e, t in out:
+                        p = self.pol[s, d, e] = m.new_bool_var("")
+                        choices.append(p)
+                        m.add_implication(p, self.has(d, e))
+                        for d2 in range(N):
+                            both = [p, self.b[d, e, d2]]
+                            m.add_implication(self.g.and_(both), self.green[t, d2])
+                            m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
+                    m.add_bool_or(choices).only_enforce_if(G)
+                else:
+                    for _, e, t in out:
+                        m.add_implication(G, self.has(d, e))
+                        for d2 in range(N):
+                            both = [G, self.b[d, e, d2]]
+                            m.add_implication(self.g.and_(both), self.green[t, d2])
+                            m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
+
+    def decoy_cover(self):
+        """Every pair W ⊗ D reaches is green: D is a decoy cover (MODEL §4.2)."""
+        for key, x in self.x.items():
+            self.model.add_implication(x, self.green[key])
+
+    def plan_inside(self):
+        """A solving plan inside D from the start (section 13): S, its reached pairs.
+
+        S[root] and S closed under the policy (non-goal act pairs) and every
+        observation (non-goal obs pairs), S → green; exact by supports from a
+        pair of smaller rank (the green ranks decrease along the plan).
+        Strictness: at a pair S reaches, D has an event the plan does not
+        take (an unchosen action, or any event after a goal).
+        """
+        m, N = self.model, self.N
+        g, goal, act = self._pair_graph()
+        self.green_policy()
+        self.S = S = {(s, d): m.new_bool_var("") for s in range(len(g.states)) for d in range(N)}
+        for key, v in S.items():
+            m.add_implication(v, self.green[key])
+        m.add(S[g.initial, 0] == 1)
+        if self.pair == "decoy":
+            self.decoy_cover()
+        support: dict = {}
+        for s, e, t in g.edges:
+            if goal[s]:
+                continue
+            for d in range(N):
+                for d2 in range(N):
+                    via = [S[s, d], self.b[d, e, d2]] + ([self.pol[s, d, e]] if act[s] else [])
+                    sup = self.g.and_(via)
+                    m.add_implication(sup, S[t, d2])
+                    support.setdefault((t, d2), []).append(sup)
+        for key, v in S.items():
+            if key != (g.initial, 0):
+                m.add_bool_or(support.get(key, [])).only_enforce_if(v)
+        if not self.allow_equal:
+            beyond = []
+            for s in range(len(g.states)):
+                for _, e, _t in (g.edges[k] for k in g.outgoing[s]):
+                    for d in range(N):
+                        if goal[s]:
+                            beyond.append(self.g.and_([S[s, d], self.has(d, e)]))
+                        elif act[s]:
+                            beyond.append(self.g.and_([S[s, d], self.has(d, e),
+                                                       ~self.pol[s, d, e]]))
+            m.add_bool_or(beyond)
+
+    def solves_itself(self):
+        """D is itself a plan that solves the problem (section 14): at every reached pair,
+        only actions W allows, every observation at a non-terminal obs pair, terminal only
+        at the goal; the reached part is acyclic by integer ranks.  ``strict_inside``: some
+        reached pair leaves out an event that does not lead to ``⊥``."""
+        from synth.inference.decoy import BOTTOM
+        m, N, inst = self.model, self.N, self.inst
+        g, goal, act = self._pair_graph()
+        terminal = [self.g.and_([self.b[d, e, -1] for e in range(self.E)]) for d in range(N)]
+        top = len(g.states) * N
+        rank = {(s, d): m.new_int_var(0, top, "") for s in range(len(g.states)) for d in range(N)}
+        leave_out = []
+        for s in range(len(g.states)):
+            events = {e: t for _, e, t in (g.edges[k] for k in g.outgoing[s])}
+            for d in range(N):
+                self.clock.tick()
+                x = self.x[s, d]
+                if act[s]:
+                    for e in range(self.E):
+                        if inst.is_action[e] and e not in events:
+                            m.add_implication(x, self.b[d, e, -1])
+                else:
+                    for e in events:
+                        m.add_bool_or([terminal[d], self.has(d, e)]).only_enforce_if(x)
+                    if not events:
+                        m.add_implication(x, terminal[d])
+                if not goal[s]:
+                    m.add_implication(x, self.g.neg(terminal[d]))
+                for e, t in events.items():
+                    for d2 in range(N):
+                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, self.b[d, e, d2]])
+                    st = g.states[t]
+                    bottom = isinstance(st, tuple) and len(st) == 2 and st[0] is BOTTOM
+                    if self.strict_inside and not bottom:
+                        leave_out.append(self.g.and_([x, self.b[d, e, -1]]))
+        if self.strict_inside:
+            m.add_bool_or(leave_out)
+
+    def block(self, D: dict, used) -> None:
+        """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
+        self.model.add_bool_or([self.b[d, e, D["delta"].get((d, e), -1)].Not() for d, e in used])
+
+    def policy_plan(self, D: dict):
+        """The plan of section 13 in the last solution (vertex ids (pair-graph state, d))."""
+        from synth.model.pgraph import PGraph
+        g, goal, act = self._pair_graph()
+        inst, sol, delta = self.inst, self._solver, D["delta"]
+        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        start = (g.initial, 0)
+        types, edges, stack, seen = {}, [], [start], {start}
+        while stack:
+            s, d = stack.pop()
+            types[(s, d)] = inst.world.types[world_of(g.states[s])]
+            if goal[s]:
+                continue
+            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
+                if act[s] and not sol.boolean_value(self.pol[s, d, e]):
+                    continue
+                d2 = delta.get((d, e))
+                if d2 is None:
+                    continue
+                edges.append(((s, d), (t, d2), inst.events[e]))
+                if (t, d2) not in seen:
+                    seen.add((t, d2))
+                    stack.append((t, d2))
+        return PGraph.build(types, [start], edges)
 
     def plausibility(self):
         """L(D) ∩ L(W) ⊆ L(P*): no reached pair on a world vertex outside the closure."""
@@ -410,12 +590,25 @@ class CpSatEncoding:
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
-        inst = self.inst
+        inst, g = self.inst, self.g
         if inst.model is None:
             return
-        for B, ms in inst.estimate_groups:
-            est = {w: self.g.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
-            self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
+        if self.pair is None:
+            groups = inst.estimate_groups
+        else:                       # find-pair: the plan is searched, every B may be checked
+            by_b: dict = {}
+            for m, (w, B) in enumerate(inst.model.states):
+                if B:
+                    by_b.setdefault(B, []).append((m, w))
+            groups = by_b.items()
+        executed = self.pair in ("cover", "decoy") and inst.problem.scope == EXECUTED
+        for B, ms in groups:
+            est = {w: g.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
+            active = g.or_(list(est.values()))
+            if executed:            # checked iff the plan reaches some (w, B)
+                active = g.and_([active, g.or_([self.S[s, d] for s, _ in ms
+                                                for d in range(self.N)])])
+            self.stipulation_constraints(est, active, B)
 
     def knowledge_slots(self):
         """Symbolic observer states per stream class, with integer successors (section 11).

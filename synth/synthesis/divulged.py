@@ -253,7 +253,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         ``sat`` only: write every SAT call of the encoding to this directory
         as a DIMACS file with a comment header (created if missing).
     decoy : bool
-        ``sat`` only: D must also be a decoy cover of P (MODEL §4.2).  The
+        ``sat`` and ``cpsat``: D must also be a decoy cover of P (MODEL §4.2).  The
         any-size decisions do not know decoys, so only their ``none`` is
         used: without ``max_states`` the size search is bounded by
         :data:`DEFAULT_DECOY_STATES` (stated in ``within``).
@@ -279,8 +279,9 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
-    if decoy and encoding != "sat":
-        raise InputError("decoy covers need the sat encoding", key="--decoy", value=encoding)
+    if decoy and encoding == "ilp":
+        raise InputError("decoy covers need the sat or cpsat encoding", key="--decoy",
+                         value=encoding)
     if (certify or dimacs is not None) and encoding != "sat":
         raise InputError("certified answers and DIMACS files need the sat encoding",
                          key="--certify" if certify else "--dimacs", value=encoding)
@@ -611,7 +612,8 @@ class _Run:
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
-            kw["decoy"] = self.decoy
+        if self.decoy:
+            kw["decoy"] = True
         if self.exact:
             if not slots:
                 slots.update({c: 1 for c in range(len(self.inst.stream_classes.states))})
