@@ -942,9 +942,11 @@ class SatReachedSets:
 
     def __init__(self, inst: Instance, *, solver: str = "cadical195",
                  plausible: bool = False, allow_equal: bool = False,
-                 deadline: float | None = None, record: bool = False):
+                 deadline: float | None = None, record: bool = False,
+                 pair: str | None = None):
         assert inst.model is not None
         self.inst = inst
+        self.pair = pair
         self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
         self.selectors: dict = {}
         g = inst.model
@@ -962,14 +964,93 @@ class SatReachedSets:
                 cnf.add([-p, r(g.edges[k][0])])
                 support.append(p)
             cnf.add([-r(t)] + support)
-        if not allow_equal:
-            cnf.add([r(m) for m in inst.model_escapes] or [-cnf.TRUE])
         if plausible:
             for m in inst.off_green(g):
                 cnf.add([-r(m)])
+        if pair is not None:
+            self.pair_families(allow_equal)
+            return
+        if not allow_equal:
+            cnf.add([r(m) for m in inst.model_escapes] or [-cnf.TRUE])
         for B, ms in inst.estimate_groups:
             est = {w: r(m) for m, w in ms}
             _require(cnf, inst, est, cnf.or_(list(est.values())), B, self.selectors)
+
+    def pair_families(self, allow_equal: bool) -> None:
+        """find-pair at any size (``pair.md``): a plan inside R (modes cover and decoy).
+
+        green(m): the plan closure computed inside R (an act state picks an
+        action ``pol(m, e)`` into a green state of R; an obs state needs every
+        successor in R and green); S(m): the states the policy plan reaches
+        from the start (exact: completion); decoy: every state of R green.
+        Strictness and the stipulations (on R, or in scope ``executed`` on the
+        states S reaches) as in the bounded model.  Policy cycles are cut
+        lazily.
+        """
+        cnf, inst, g = self.cnf, self.inst, self.g
+        r = self.r
+        goal = [w in inst.problem.goal for w, _ in g.states]
+        act = [inst.world.types[w] == "act" for w, _ in g.states]
+        green = lambda m: cnf.var("green", m)       # noqa: E731
+        pol = lambda m, e: cnf.var("pol", m, e)     # noqa: E731
+        S = lambda m: cnf.var("S", m)               # noqa: E731
+        self._green, self._pol, self._S, self._goal, self._act = green, pol, S, goal, act
+        out = [[g.edges[k] for k in g.outgoing[m]] for m in range(len(g.states))]
+        if self.pair not in ("cover", "decoy"):
+            # D = P is no reached-set property: D_R may add edges between reached
+            # states that make it loop, so mode "plan" has no any-size model
+            raise ValueError(f"no reached-set model for mode {self.pair!r}")
+        for m in range(len(g.states)):
+            G = green(m)
+            cnf.add([-G, r(m)])
+            cnf.add([-S(m), G])
+            if self.pair == "decoy":
+                cnf.add([-r(m), G])
+            if goal[m]:
+                continue
+            if not out[m]:
+                cnf.add([-G])
+            elif act[m]:
+                for _, e, t in out[m]:
+                    cnf.add([-pol(m, e), r(t)])
+                    cnf.add([-pol(m, e), green(t)])
+                cnf.add([-G] + [pol(m, e) for _, e, _ in out[m]])
+            else:
+                for _, e, t in out[m]:
+                    cnf.add([-G, r(t)])
+                    cnf.add([-G, green(t)])
+        cnf.add([S(g.initial)])
+        support: dict = {}
+        for k, (m, e, t) in enumerate(g.edges):
+            if goal[m]:
+                continue
+            via = [S(m)] + ([pol(m, e)] if act[m] else [])
+            cnf.add([-x for x in via] + [S(t)])
+            sup = cnf.var("S/par", k)
+            for x in via:
+                cnf.add([-sup, x])
+            support.setdefault(t, []).append(sup)
+        for t in range(len(g.states)):
+            if t != g.initial:
+                cnf.add([-S(t)] + support.get(t, []))
+        if not allow_equal:
+            beyond = []
+            for m in range(len(g.states)):
+                for _, e, t in out[m]:
+                    if goal[m]:
+                        beyond.append(cnf.and_([S(m), r(t)]))
+                    elif act[m]:
+                        beyond.append(cnf.and_([S(m), r(t), -pol(m, e)]))
+            cnf.add(beyond or [-cnf.TRUE])
+        seen_by = S if inst.problem.scope == EXECUTED else r
+        groups: dict = {}
+        for m, (w, B) in enumerate(g.states):
+            if B:
+                groups.setdefault(B, []).append((m, w))
+        for B, ms in groups.items():
+            est = {w: r(m) for m, w in ms}
+            active = cnf.and_([cnf.or_(list(est.values())), cnf.or_([seen_by(m) for m, _ in ms])])
+            _require(cnf, inst, est, active, B, self.selectors)
 
     def r(self, m):
         return self.cnf.var("r", m)
@@ -986,16 +1067,34 @@ class SatReachedSets:
 
     def _cut(self) -> bool:
         val = set(l for l in self.cnf.solver.get_model() if l > 0)
+        self._val = val
         g = self.g
         R = {m for m in range(len(g.states)) if self.r(m) in val}
         unfounded = R - reached_within(g, R)
         if not unfounded:
             self.R = R
-            return False
+            return self.pair is not None and self._cut_pair_cycle(R)
         external = [self.cnf.var("par", k) for t in unfounded for k in g.incoming[t]
                     if g.edges[k][0] not in unfounded]
         for t in unfounded:
             self.cnf.add([-self.r(t)] + external)
+        return True
+
+    def _cut_pair_cycle(self, R: set) -> bool:
+        """A cycle of the policy among green states (a plan that never ends): cut it."""
+        g, val = self.g, self._val
+        nodes = {m for m in range(len(g.states)) if self._green(m) in val}
+
+        def succ(m):
+            if self._goal[m]:
+                return []
+            return [(e, t) for _, e, t in (g.edges[k] for k in g.outgoing[m])
+                    if t in nodes and (not self._act[m] or self._pol(m, e) in val)]
+        cycle = _find_cycle(nodes, succ)
+        if cycle is None:
+            return False
+        self.cnf.add([l for m, e, _ in cycle
+                      for l in [-self._green(m)] + ([-self._pol(m, e)] if self._act[m] else [])])
         return True
 
     def core_selectors(self) -> list:
@@ -1005,6 +1104,26 @@ class SatReachedSets:
     def realise(self):
         """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
         return realise_reached_set(self.inst, self.R)
+
+    def policy_plan(self):
+        """find-pair: the policy plan from the start inside R (vertex ids are M states)."""
+        from synth.model.pgraph import PGraph
+        g, val, inst = self.g, self._val, self.inst
+        start = g.initial
+        types, edges, stack, seen = {}, [], [start], {start}
+        while stack:
+            m = stack.pop()
+            types[g.states[m]] = inst.world.types[g.states[m][0]]
+            if self._goal[m]:
+                continue
+            for _, e, t in (g.edges[k] for k in g.outgoing[m]):
+                if self._act[m] and self._pol(m, e) not in val:
+                    continue
+                edges.append((g.states[m], g.states[t], inst.events[e]))
+                if t not in seen:
+                    seen.add(t)
+                    stack.append(t)
+        return PGraph.build(types, [g.states[start]], edges)
 
     @property
     def size(self):

@@ -262,12 +262,28 @@ class _PairRun:
                                message="no plan solves the problem (the plan closure is empty)")
         inst = build_instance(problem, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
-        D, P0, n = self.divulged_first(inst, hi)
+        best = None             # (D, a plan inside it) of any size, bounding the search
+        if inst.model is not None and self.mode in ("cover", "decoy"):
+            early = self.any_size(inst)
+            if early is None:
+                return self.result("unknown", message="time limit reached")
+            if early is False:
+                return self.result("none", within="any",
+                                   message="no pair of any size: no reached set holds a plan "
+                                           "and satisfies the stipulations")
+            best = early
+            upper = len(best[0].vertices)
+            hi = upper - 1 if max_states is None else min(max_states, upper - 1)
+        D, P0, n = self.divulged_first(inst, hi) if hi >= 1 else (None, None, 0)
+        if D is None and best is not None and n is not None and \
+                (max_states is None or len(best[0].vertices) <= max_states):
+            D, P0 = best
         if D is None:
             if n is None:
                 return self.result("unknown", message="time limit reached")
-            return self.result("none", within=hi,
-                               message=f"no pair with a D of at most {hi} vertices")
+            bound = hi if best is None else max_states
+            return self.result("none", within=bound,
+                               message=f"no pair with a D of at most {bound} vertices")
         if self.mode == "plan":
             P = D
         else:
@@ -281,6 +297,28 @@ class _PairRun:
             raise VerificationError(f"find-pair produced a pair that fails "
                                     f"{', '.join(failures)}")
         return self.result("found", plan=P, divulged=D, optimal=True)
+
+    def any_size(self, inst):
+        """Explicit or world observer, modes cover and decoy: a reached set R of
+        W ⊗ h⁻¹⟨SDE(I)⟩ holding a plan (``pair.md``).  (D_R minimised, its policy
+        plan), False (no pair of any size) or None (time limit)."""
+        from synth.encodings.sat import SatReachedSets
+        t = time.monotonic()
+        rs = SatReachedSets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
+                            pair=self.mode, solver=self.solver_name or "cadical195")
+        try:
+            r = rs.solve(None, None, self.deadline)
+            self.steps.append({"step": "any size", "variables": rs.size[0],
+                               "clauses": rs.size[1], "seconds": round(time.monotonic() - t, 4),
+                               "result": {True: "sat", False: "unsat"}.get(r, "unknown")})
+            self.say(f"any size: {'a pair exists' if r else 'none' if r is False else 'unknown'}"
+                     f" in {time.monotonic() - t:.2f} s")
+            if not r:
+                return r
+            D = minimise(trim_to_world(self.problem.world, rs.realise()))
+            return D, rs.policy_plan()
+        finally:
+            rs.close()
 
     def divulged_first(self, inst, hi: int):
         """Step 1: (D, a plan inside it, n) for the smallest n ≤ hi; (None, None, hi) for
