@@ -858,6 +858,64 @@ def generate(
     raise typer.Exit(EXIT_OK)
 
 
+@app.command("import-pddl")
+def import_pddl(
+    domain: str = typer.Argument(..., metavar="DOMAIN", help="PDDL domain file (STRIPS/ADL, "
+                                 "oneof effects allowed)."),
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="PDDL problem file."),
+    output: str = typer.Option(..., "-o", "--output", metavar="DIR",
+                               help="Write DIR/problem.json, DIR/world.json and DIR/states.json "
+                                    "(DIR is created if missing; the files are replaced)."),
+    observations: Optional[str] = typer.Option(
+        None, "--observations", metavar="FILE",
+        help='Sensor file (JSON): {"reveals": PATTERNS, "actions": {SCHEMA: PATTERNS}}, '
+             'PATTERNS a list of globs over predicate names (at) and group names (at_*): '
+             'every action reveals the atoms "reveals" matches, an action of SCHEMA also '
+             'those of its list; an observation is then the revealed atoms true in the '
+             'successor.  Without it, an observation is the outcome itself: the atoms '
+             'added and deleted.'),
+    max_states: int = typer.Option(100_000, "--max-states", metavar="N",
+                                   parser=lambda s: _number(s, "--max-states", int, 1),
+                                   help="Refuse problems with more than N reachable states "
+                                        "(exit 2); it also bounds the outcomes of one action."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Import a PDDL domain and problem (FOND: oneof effects) as a synth problem (MODEL §1–§2).
+
+    Grounds the actions and explores the states reachable from the initial
+    state.  Each state is an act vertex s<i> (s0 the initial state); each
+    ground action applicable there, an event like move(hall,kitchen), leads
+    to an obs vertex s<i>.<action>; each outcome of its oneof (one for a
+    deterministic action) is an observation edge to the successor state.
+    The goal vertices are the states satisfying the PDDL goal.  Each fluent
+    ground atom is a group named like at_r_kitchen for (at r kitchen)
+    ('_' inside a name is doubled, '-' becomes '.'), holding the act
+    vertices where it is true and the obs vertices after them, so
+    stipulations can name it: only(at_r_kitchen).  states.json lists each
+    state's true atoms.  The problem has no plan: add stipulations,
+    disclosure and observer to problem.json, then run synth closure, check,
+    find-pair.  Exit 0; 2 on bad PDDL (file, place and value named), an
+    unsupported feature (named), a bad sensor file, a sensor file under which
+    two outcomes look alike but differ, or more than N states.
+    """
+    with _guard():
+        from synth.files.pddl import import_pddl as import_pddl_, write_imported
+        imported = import_pddl_(domain, problem, observations=observations,
+                                max_states=max_states)
+        path = write_imported(imported, output)
+        summary = imported.summary()
+        if json_out:
+            _emit_json({"output": str(path), **summary})
+        else:
+            _say(f"wrote {path}: {summary['domain']}/{summary['problem']} with "
+                 f"{summary['states']} states, {summary['vertices']} vertices, "
+                 f"{summary['edges']} edges, {summary['goal']} goal states, "
+                 f"{summary['groups']} groups")
+            if not imported.goal:
+                err.print(Text("no reachable state satisfies the goal", style="yellow"))
+    raise typer.Exit(EXIT_OK)
+
+
 def _version(value: bool) -> None:
     if value:
         from synth import __version__

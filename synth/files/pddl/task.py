@@ -1,0 +1,695 @@
+"""A PDDL domain and problem, read, checked and grounded (input of MODEL §1–§2).
+
+The files are parsed by the ``pddl`` package; this module checks what that
+package lets through (undeclared predicates, wrong arities, unbound
+variables, unknown objects and types, a problem for another domain) and
+refuses what synth cannot model (numeric fluents, derived predicates,
+durative actions, …), always with an :class:`~synth.errors.InputError` that
+names the file, the place (``action move``, ``init``, ``goal``) and the
+offending value.
+
+Grounding binds each action schema's parameters to every tuple of objects
+of the right types and compiles precondition, effect and goal into ground
+formulas over *fluent* atoms (atoms of predicates that some effect
+changes): static atoms are decided at once from the initial state, so a
+ground action whose precondition is statically false is dropped.
+Quantifiers are expanded over the objects, ``imply`` is rewritten, ``=``
+compares object names.
+
+Ground formulas are ``True``, ``False``, ``("atom", atom)``,
+``("not", f)``, ``("and", (f, …))`` and ``("or", (f, …))``.  Ground effects
+are ``("add", atom)``, ``("del", atom)``, ``("and", (e, …))``,
+``("oneof", (e, …))`` and ``("when", formula, e)``.  An atom is a tuple of
+lowercased names ``(predicate, arg, …)``.
+
+Functions
+---------
+load_task, parse_task, holds, outcomes, successor
+
+Classes
+-------
+Task, GroundAction
+
+>>> domain = '''(define (domain d) (:requirements :non-deterministic)
+...   (:predicates (p) (q))
+...   (:action flip :parameters () :precondition (not (p))
+...    :effect (oneof (p) (and (p) (q)))))'''
+>>> problem = "(define (problem x) (:domain d) (:init) (:goal (q)))"
+>>> task = parse_task(domain, problem)
+>>> [a.event for a in task.actions], sorted(task.initial)
+(['flip'], [])
+>>> [sorted(successor(frozenset(), o)) for o in outcomes(task.actions[0].effect, frozenset())]
+[[('p',)], [('p',), ('q',)]]
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+from itertools import product
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+from synth.errors import InputError
+from synth.files.pddl.names import term_text
+
+__all__ = ["Task", "GroundAction", "Atom", "load_task", "parse_task", "holds", "outcomes",
+           "successor", "TooManyOutcomes", "MAX_GROUNDINGS"]
+
+Atom = tuple[str, ...]
+_NOTHING: tuple = ("and", ())
+
+#: How many parameter bindings grounding tries, over all action schemas, at most.
+MAX_GROUNDINGS = 1_000_000
+
+# Features the ``pddl`` grammar has no rule for: found by a scan of the text
+# so that the message can say which feature it is.
+_UNSUPPORTED_TEXT = (
+    (re.compile(r"\(\s*:durative-action\b"), "durative actions (:durative-action)"),
+    (re.compile(r":durative-actions\b|:duration-inequalities\b|:continuous-effects\b"
+                r"|:timed-initial-literals\b"), "temporal PDDL requirements"),
+    (re.compile(r"\(\s*:(?:process|event)\b"), "PDDL+ processes and events"),
+    (re.compile(r":constraints\b"), "constraints (:constraints)"),
+    (re.compile(r"\(\s*preference\b|:preferences\b"), "preferences"),
+    (re.compile(r":probabilistic-effects\b|\(\s*probabilistic\b"),
+     "probabilistic effects (PPDDL)"),
+)
+_SUPPORTED = ("STRIPS and ADL with non-deterministic effects: :strips, :typing, "
+              ":negative-preconditions, :disjunctive-preconditions, :equality, "
+              ":existential-preconditions, :universal-preconditions, "
+              ":conditional-effects, :non-deterministic (oneof)")
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """A ground action: ``term`` = ``(schema, arg, …)``, with ground precondition and effect."""
+
+    term: Atom
+    precondition: object
+    effect: object
+
+    @property
+    def event(self) -> str:
+        """The action's event name in the world: ``move(hall,kitchen)``."""
+        return term_text(self.term)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A grounded PDDL task.
+
+    ``initial`` holds the fluent atoms true at the start; ``actions`` the
+    ground actions whose precondition is not statically false, sorted by
+    event name; ``goal`` the ground goal formula; ``fluents`` the predicates
+    some effect changes; ``atoms`` the fluent atoms that can ever hold
+    (initially true or added by some ground action); ``schemas`` the action
+    schema names.
+    """
+
+    domain: str
+    problem: str
+    initial: frozenset
+    actions: tuple[GroundAction, ...]
+    goal: object
+    fluents: frozenset[str]
+    atoms: frozenset
+    schemas: frozenset[str]
+    domain_file: str | None = None
+    problem_file: str | None = None
+
+
+class TooManyOutcomes(Exception):
+    """Raised by :func:`outcomes` when an effect has more outcomes than its limit."""
+
+
+# ---------------------------------------------------------------- semantics
+
+def holds(formula: object, state: frozenset) -> bool:
+    """Whether the ground formula holds in ``state`` (a set of fluent atoms).
+
+    >>> holds(("or", (("atom", ("p",)), ("not", ("atom", ("q",))))), frozenset({("q",)}))
+    False
+    """
+    if formula is True or formula is False:
+        return formula
+    kind = formula[0]
+    if kind == "atom":
+        return formula[1] in state
+    if kind == "not":
+        return not holds(formula[1], state)
+    if kind == "and":
+        return all(holds(f, state) for f in formula[1])
+    return any(holds(f, state) for f in formula[1])
+
+
+def outcomes(effect: object, state: frozenset, limit: int | None = None) -> list[tuple[frozenset, frozenset]]:
+    """The outcomes of a ground effect in ``state``: distinct (adds, deletes) pairs, in order.
+
+    ``and`` combines one outcome of each part (all combinations), ``oneof``
+    offers the outcomes of each of its parts, ``when`` applies its effect
+    if its condition holds in ``state`` (else it does nothing).
+
+    Parameters
+    ----------
+    effect : ground effect
+    state : frozenset of atoms
+        Where the effect is applied (conditions are read there).
+    limit : int, optional
+        Raise :class:`TooManyOutcomes` as soon as more than ``limit``
+        distinct pairs arise at any step.
+
+    Returns
+    -------
+    list of (frozenset, frozenset)
+
+    Examples
+    --------
+    >>> e = ("and", (("oneof", (("add", ("p",)), ("add", ("q",)))), ("del", ("r",))))
+    >>> [(sorted(a), sorted(d)) for a, d in outcomes(e, frozenset())]
+    [([('p',)], [('r',)]), ([('q',)], [('r',)])]
+    """
+    kind = effect[0]
+    if kind == "add":
+        return [(frozenset([effect[1]]), frozenset())]
+    if kind == "del":
+        return [(frozenset(), frozenset([effect[1]]))]
+    if kind == "when":
+        return outcomes(effect[2], state, limit) if holds(effect[1], state) else \
+            [(frozenset(), frozenset())]
+    if kind == "oneof":
+        found: dict = {}
+        for part in effect[1]:
+            found.update(dict.fromkeys(outcomes(part, state, limit)))
+            _check_limit(found, limit)
+        return list(found)
+    combined: dict = {(frozenset(), frozenset()): None}
+    for part in effect[1]:
+        options = outcomes(part, state, limit)
+        combined = {(a | a2, d | d2): None for a, d in combined for a2, d2 in options}
+        _check_limit(combined, limit)
+    return list(combined)
+
+
+def _check_limit(found: Mapping, limit: int | None) -> None:
+    if limit is not None and len(found) > limit:
+        raise TooManyOutcomes(limit)
+
+
+def successor(state: frozenset, outcome: tuple[frozenset, frozenset]) -> frozenset:
+    """The state after an outcome: deletes first, then adds (an atom both added and deleted stays).
+
+    >>> sorted(successor(frozenset({("p",), ("q",)}), (frozenset({("p",)}), frozenset({("p",), ("q",)}))))
+    [('p',)]
+    """
+    adds, deletes = outcome
+    return (state - deletes) | adds
+
+
+# ------------------------------------------------------------------ parsing
+
+@lru_cache(maxsize=None)
+def _lark(kind: str):
+    """The ``pddl`` package's LALR parser for ``kind`` (its grammar), built once (it takes ~0.5 s)."""
+    from lark import Lark
+    from pddl.parser import GRAMMAR_FILE, PARSERS_DIRECTORY
+
+    return Lark(GRAMMAR_FILE.read_text(), parser="lalr", import_paths=[PARSERS_DIRECTORY],
+                start=kind)
+
+
+def _transformer(kind: str, requirements: frozenset = frozenset()):
+    """A fresh ``pddl`` domain or problem transformer, with two fixes of pddl 0.5.1.
+
+    - An action without ``:precondition`` or without ``:effect`` (both are
+      optional in PDDL) fails with a TypeError: the grammar's optional
+      parts come through as ``None`` placeholders.  The domain transformer
+      drops them and gives a missing part the empty ``(and)``.
+    - A problem's goal is checked against no requirements at all, so
+      ``or``, ``imply``, ``exists``, ``forall`` and ``=`` in a goal always
+      fail.  In PDDL a problem has the requirements of its domain
+      (``requirements``) and its own; the problem transformer is given both.
+      It also lacks the rules for the variables of a quantifier; they are
+      the domain transformer's.
+    """
+    from pddl.parser.domain import DomainTransformer
+    from pddl.parser.problem import ProblemTransformer
+    from pddl.requirements import _extend_domain_requirements
+
+    if kind == "domain":
+        class _Domain(DomainTransformer):
+            def action_def(self, args):
+                from pddl.logic.base import And
+
+                body = args[5]
+                parts = [c for c in body.children if c is not None]
+                for keyword in (":precondition", ":effect"):
+                    if keyword not in parts:
+                        parts += [keyword, And()]
+                body.children = parts
+                return super().action_def(args)
+        return _Domain()
+
+    class _Problem(ProblemTransformer):
+        def __init__(self):
+            super().__init__()
+            self._domain_transformer._extended_requirements = \
+                _extend_domain_requirements(requirements)
+
+        def requirements(self, args):
+            result = super().requirements(args)
+            self._domain_transformer._extended_requirements |= \
+                _extend_domain_requirements(result[1])
+            return result
+
+        def typed_list_variable(self, args):
+            return self._domain_transformer.typed_list_variable(args)
+
+        def type_def(self, args):
+            return self._domain_transformer.type_def(args)
+    return _Problem()
+
+
+def _read(path: str | Path, what: str) -> str:
+    name = str(path)
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"no such {what} file", file=name) from None
+    except IsADirectoryError:
+        raise InputError(f"is a directory, not a {what} file", file=name) from None
+    except UnicodeDecodeError as err:
+        raise InputError(f"not UTF-8 text ({err.reason} at byte {err.start})", file=name) from None
+    except OSError as err:
+        raise InputError(f"cannot read the file: {err.strerror or err}", file=name) from None
+
+
+def _line_of(text: str, index: int) -> int:
+    return text.count("\n", 0, index) + 1
+
+
+def _without_comments(text: str) -> str:
+    """``text`` lowercased with ``;`` comments blanked out (offsets kept)."""
+    return re.sub(r";[^\n]*", lambda m: " " * len(m.group()), text).lower()
+
+
+def _parse(text: str, kind: str, file: str | None, requirements: frozenset = frozenset()):
+    """The ``pddl`` package's Domain or Problem for ``text``; InputErrors otherwise.
+
+    ``requirements``: those of the domain, for a problem.
+    """
+    import lark
+    from pddl.exceptions import PDDLError, PDDLMissingRequirementError
+
+    plain = _without_comments(text)
+    for pattern, feature in _UNSUPPORTED_TEXT:
+        m = pattern.search(plain)
+        if m:
+            raise InputError(f"unsupported PDDL feature: {feature}, at line "
+                             f"{_line_of(text, m.start())}; synth reads {_SUPPORTED}",
+                             file=file, value=m.group().strip("( \t\n"))
+    other = "problem" if kind == "domain" else "domain"
+    m = re.match(r"\s*\(\s*define\s*\(\s*(domain|problem)\b", plain)
+    if m and m.group(1) == other:
+        raise InputError(f"this is a PDDL {other} file, not a {kind} file (are DOMAIN and "
+                         f"PROBLEM swapped?)", file=file)
+    try:
+        tree = _lark(kind).parse(text)
+    except lark.exceptions.UnexpectedInput as err:
+        raise InputError(_syntax_message(err, text, kind), file=file) from None
+    try:
+        try:
+            return _transformer(kind, requirements).transform(tree)
+        except lark.exceptions.VisitError as err:
+            raise err.orig_exc from None
+    except PDDLMissingRequirementError as err:
+        req = re.search(r":[\w-]+", str(err))
+        raise InputError(f"the {kind} uses a feature whose requirement is not declared: add "
+                         f"{req.group() if req else 'it'} to (:requirements …)", file=file,
+                         value=req.group() if req else str(err)) from None
+    except (PDDLError, lark.exceptions.LarkError) as err:
+        raise InputError(f"invalid PDDL {kind}: {_one_line(str(err))}", file=file) from None
+    except (TypeError, ValueError, KeyError, AttributeError, AssertionError, IndexError,
+            NotImplementedError) as err:
+        # the package's transformer fails this way on some malformed input
+        raise InputError(f"the PDDL parser could not read this {kind} "
+                         f"({type(err).__name__}: {_one_line(str(err))})", file=file) from None
+
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+def _syntax_message(err, text: str, kind: str) -> str:
+    import lark
+
+    where = f"at line {err.line}, column {err.column}" if getattr(err, "line", -1) > 0 \
+        else "at the end of the file"
+    if isinstance(err, lark.exceptions.UnexpectedToken):
+        got = "the end of the file" if err.token.type == "$END" else repr(str(err.token))
+        expected = sorted(getattr(err, "accepts", None) or err.expected)
+        names = ", ".join(_TOKEN_TEXT.get(t, t.lower()) for t in expected[:8])
+        return f"PDDL syntax error in the {kind} {where}: unexpected {got} (expected {names})"
+    if isinstance(err, lark.exceptions.UnexpectedCharacters):
+        return (f"PDDL syntax error in the {kind} {where}: unexpected character "
+                f"{text[err.pos_in_stream]!r}" if 0 <= err.pos_in_stream < len(text) else
+                f"PDDL syntax error in the {kind} {where}")
+    return f"PDDL syntax error in the {kind} {where}"
+
+
+_TOKEN_TEXT = {"LPAR": "'('", "RPAR": "')'", "NAME": "a name", "QMARK": "'?'",
+               "$END": "the end of the file", "TYPE_SEP": "'-'"}
+
+
+# ---------------------------------------------------------------- grounding
+
+class _Grounder:
+    """Checks a parsed domain and problem and grounds them (one use)."""
+
+    def __init__(self, domain, problem, domain_file: str | None, problem_file: str | None,
+                 max_groundings: int):
+        self.domain, self.problem = domain, problem
+        self.dfile, self.pfile = domain_file, problem_file
+        self.max_groundings = max_groundings
+        self._unsupported_features()
+        dname, pdname = str(domain.name).lower(), str(problem.domain_name).lower()
+        if dname != pdname:
+            raise InputError(f"the problem is for domain '{pdname}' but the domain file "
+                             f"defines domain '{dname}'", file=problem_file, key="domain",
+                             value=pdname)
+        self.parents = {str(t).lower(): (str(p).lower() if p is not None else None)
+                        for t, p in domain.types.items()}
+        self.predicates = {str(p.name).lower(): p.arity for p in domain.predicates}
+        self.objects: dict[str, str] = {}
+        for c in domain.constants:
+            self.objects[str(c.name).lower()] = self._type_of(c, domain_file, "constants")
+        for o in problem.objects:
+            name, typ = str(o.name).lower(), self._type_of(o, problem_file, "objects")
+            if self.objects.get(name, typ) != typ:
+                raise InputError(f"object is declared with type '{typ}' here and as a constant "
+                                 f"of type '{self.objects[name]}' in the domain",
+                                 file=problem_file, key="objects", value=name)
+            self.objects[name] = typ
+        self.fluents = frozenset(self._effect_predicates())
+        self.static: set[Atom] = set()
+        self.initial: set[Atom] = set()
+        self._where = (problem_file, "init")
+        for lit in problem.init:
+            self._init_literal(lit)
+
+    # -- checks
+    def _unsupported_features(self) -> None:
+        d, p = self.domain, self.problem
+        if d.derived_predicates:
+            raise InputError("unsupported PDDL feature: derived predicates (:derived)",
+                             file=self.dfile, value=str(next(iter(d.derived_predicates)).predicate.name))
+        if d.functions:
+            raise InputError("unsupported PDDL feature: numeric fluents and action costs "
+                             "(:functions); synth worlds have no numbers", file=self.dfile,
+                             value=str(next(iter(d.functions)).name))
+        if p.metric is not None:
+            raise InputError("unsupported PDDL feature: metrics (:metric); synth worlds have no "
+                             "numbers", file=self.pfile, key="metric")
+
+    def _type_of(self, obj, file, key) -> str:
+        tags = sorted(str(t).lower() for t in obj.type_tags)
+        typ = tags[0] if tags else "object"
+        if typ != "object" and typ not in self.domain_types:
+            raise InputError(f"type '{typ}' of object '{str(obj.name).lower()}' is not declared "
+                             f"in the domain's (:types …)", file=file, key=key, value=typ)
+        return typ
+
+    @property
+    def domain_types(self) -> set[str]:
+        return set(self.parents) | {p for p in self.parents.values() if p is not None}
+
+    def _effect_predicates(self) -> Iterable[str]:
+        from pddl.logic.base import And, Not, OneOf
+        from pddl.logic.effects import Forall, When
+        from pddl.logic.predicates import Predicate
+
+        stack = [a.effect for a in self.domain.actions if a.effect is not None]
+        while stack:
+            e = stack.pop()
+            if isinstance(e, Predicate):
+                yield str(e.name).lower()
+            elif isinstance(e, Not):
+                stack.append(e.argument)
+            elif isinstance(e, (And, OneOf)):
+                stack.extend(e.operands)
+            elif isinstance(e, (When, Forall)):
+                stack.append(e.effect)
+
+    def _init_literal(self, lit) -> None:
+        from pddl.logic.base import Not
+        from pddl.logic.predicates import Predicate
+
+        if isinstance(lit, Not):            # closed world: a negative literal adds nothing
+            lit = lit.argument
+            positive = False
+        else:
+            positive = True
+        if not isinstance(lit, Predicate):
+            raise InputError("unsupported PDDL feature in the initial state: only atoms "
+                             "(numeric fluents are not supported)", file=self.pfile,
+                             key="init", value=str(lit))
+        atom = self._atom(lit, {})
+        if positive:
+            (self.initial if atom[0] in self.fluents else self.static).add(atom)
+
+    def _fail(self, message: str, value: object = InputError._UNSET):
+        file, key = self._where
+        raise InputError(message, file=file, key=key, value=value)
+
+    def _atom(self, pred, binding: Mapping[str, str]) -> Atom:
+        name = str(pred.name).lower()
+        if name not in self.predicates:
+            self._fail("predicate is not declared in the domain's (:predicates …)", name)
+        args = tuple(self._term(t, binding) for t in pred.terms)
+        if len(args) != self.predicates[name]:
+            self._fail(f"predicate '{name}' takes {self.predicates[name]} argument(s), "
+                       f"not {len(args)}", str(pred))
+        return (name, *args)
+
+    def _term(self, term, binding: Mapping[str, str]) -> str:
+        from pddl.logic.terms import Variable
+
+        name = str(term.name).lower()
+        if isinstance(term, Variable):
+            if name not in binding:
+                self._fail("variable is neither a parameter nor bound by a quantifier",
+                           f"?{name}")
+            return binding[name]
+        if name not in self.objects:
+            self._fail("not an object of the problem nor a constant of the domain", name)
+        return name
+
+    # -- typed objects
+    def _is_a(self, typ: str, wanted: str) -> bool:
+        seen = set()
+        while typ is not None and typ not in seen:
+            if typ == wanted:
+                return True
+            seen.add(typ)
+            typ = self.parents.get(typ)
+        return wanted == "object"
+
+    def objects_of(self, type_tags) -> list[str]:
+        tags = [str(t).lower() for t in type_tags]
+        return sorted(o for o, t in self.objects.items()
+                      if not tags or any(self._is_a(t, w) for w in tags))
+
+    def _bindings(self, variables, binding: Mapping[str, str]) -> Iterable[dict[str, str]]:
+        names = [str(v.name).lower() for v in variables]
+        for values in product(*(self.objects_of(v.type_tags) for v in variables)):
+            yield {**binding, **dict(zip(names, values))}
+
+    # -- formulas and effects
+    def formula(self, f, binding: Mapping[str, str]) -> object:
+        from pddl.logic.base import And, ExistsCondition, ForallCondition, Imply, Not, Or
+        from pddl.logic.functions import FunctionExpression
+        from pddl.logic.predicates import EqualTo, Predicate
+
+        if f is None:
+            return True
+        if isinstance(f, Predicate):
+            atom = self._atom(f, binding)
+            if atom[0] in self.fluents:
+                return ("atom", atom)
+            return atom in self.static
+        if isinstance(f, EqualTo):
+            return self._term(f.left, binding) == self._term(f.right, binding)
+        if isinstance(f, Not):
+            return _not(self.formula(f.argument, binding))
+        if isinstance(f, And):
+            return _junction("and", (self.formula(g, binding) for g in f.operands))
+        if isinstance(f, Or):
+            return _junction("or", (self.formula(g, binding) for g in f.operands))
+        if isinstance(f, Imply):
+            left, right = f.operands
+            return _junction("or", (_not(self.formula(left, binding)),
+                                    self.formula(right, binding)))
+        if isinstance(f, (ExistsCondition, ForallCondition)):
+            kind = "or" if isinstance(f, ExistsCondition) else "and"
+            return _junction(kind, (self.formula(f.condition, b)
+                                    for b in self._bindings(sorted(f.variables, key=str), binding)))
+        if isinstance(f, FunctionExpression):
+            self._fail("unsupported PDDL feature: numeric conditions", str(f))
+        self._fail(f"unsupported PDDL condition ({type(f).__name__})", str(f))
+
+    def effect(self, e, binding: Mapping[str, str]) -> object:
+        from pddl.logic.base import And, Not, OneOf
+        from pddl.logic.effects import Forall, When
+        from pddl.logic.functions import FunctionExpression
+        from pddl.logic.predicates import Predicate
+
+        if e is None:
+            return _NOTHING
+        if isinstance(e, Predicate):
+            return ("add", self._atom(e, binding))
+        if isinstance(e, Not) and isinstance(e.argument, Predicate):
+            return ("del", self._atom(e.argument, binding))
+        if isinstance(e, And):
+            return _effects("and", (self.effect(x, binding) for x in e.operands))
+        if isinstance(e, OneOf):
+            return ("oneof", tuple(self.effect(x, binding) for x in e.operands))
+        if isinstance(e, When):
+            cond = self.formula(e.condition, binding)
+            if cond is False:
+                return _NOTHING
+            eff = self.effect(e.effect, binding)
+            return eff if cond is True else ("when", cond, eff)
+        if isinstance(e, Forall):
+            return _effects("and", (self.effect(e.effect, b)
+                                    for b in self._bindings(sorted(e.variables, key=str), binding)))
+        if isinstance(e, FunctionExpression):
+            self._fail("unsupported PDDL feature: numeric effects", str(e))
+        self._fail(f"unsupported PDDL effect ({type(e).__name__})", str(e))
+
+    # -- the task
+    def ground(self) -> Task:
+        self._where = (self.pfile, "goal")
+        goal = self.formula(self.problem.goal, {})
+        actions: list[GroundAction] = []
+        schemas = sorted(self.domain.actions, key=lambda a: str(a.name).lower())
+        sizes = {str(a.name).lower(): _count(self.objects_of(v.type_tags) for v in a.parameters)
+                 for a in schemas}
+        if sum(sizes.values()) > self.max_groundings:
+            worst = max(sizes, key=sizes.get)
+            raise InputError(f"grounding needs {sum(sizes.values())} parameter bindings, more "
+                             f"than the {self.max_groundings} synth tries (action '{worst}' alone "
+                             f"has {sizes[worst]}); use fewer objects or typed parameters",
+                             file=self.dfile, key=f"action {worst}", value=sizes[worst])
+        for schema in schemas:
+            name = str(schema.name).lower()
+            self._where = (self.dfile, f"action {name}")
+            params = [str(p.name).lower() for p in schema.parameters]
+            for values in product(*(self.objects_of(p.type_tags) for p in schema.parameters)):
+                binding = dict(zip(params, values))
+                pre = self.formula(schema.precondition, binding)
+                if pre is False:
+                    continue
+                actions.append(GroundAction((name, *values), pre, self.effect(schema.effect, binding)))
+        actions.sort(key=lambda a: a.event)
+        atoms = set(self.initial)
+        for a in actions:
+            atoms.update(_added(a.effect))
+        return Task(domain=str(self.domain.name).lower(), problem=str(self.problem.name).lower(),
+                    initial=frozenset(self.initial), actions=tuple(actions), goal=goal,
+                    fluents=self.fluents, atoms=frozenset(atoms),
+                    schemas=frozenset(str(a.name).lower() for a in schemas),
+                    domain_file=self.dfile, problem_file=self.pfile)
+
+
+def _count(sizes: Iterable[Sequence]) -> int:
+    n = 1
+    for s in sizes:
+        n *= len(s)
+    return n
+
+
+def _added(effect) -> Iterable[Atom]:
+    kind = effect[0]
+    if kind == "add":
+        yield effect[1]
+    elif kind == "when":
+        yield from _added(effect[2])
+    elif kind in ("and", "oneof"):
+        for part in effect[1]:
+            yield from _added(part)
+
+
+def _not(f: object) -> object:
+    if f is True or f is False:
+        return not f
+    return f[1] if f[0] == "not" else ("not", f)
+
+
+def _junction(kind: str, parts: Iterable[object]) -> object:
+    """``and``/``or`` of ``parts``, with constants folded and one-part junctions unwrapped."""
+    absorbing = kind == "or"
+    kept = []
+    for p in parts:
+        if p is absorbing:
+            return absorbing
+        if p is not (not absorbing):
+            kept.append(p)
+    if not kept:
+        return not absorbing
+    return kept[0] if len(kept) == 1 else (kind, tuple(kept))
+
+
+def _effects(kind: str, parts: Iterable[object]) -> object:
+    kept = tuple(p for p in parts if p != _NOTHING)
+    return kept[0] if len(kept) == 1 else (kind, kept)
+
+
+def parse_task(domain_text: str, problem_text: str, *, domain_file: str | None = None,
+               problem_file: str | None = None, max_groundings: int = MAX_GROUNDINGS) -> Task:
+    """The grounded task of a PDDL domain and problem given as text.
+
+    Parameters
+    ----------
+    domain_text, problem_text : str
+        PDDL source.
+    domain_file, problem_file : str, optional
+        Names used in error messages.
+    max_groundings : int
+        Refuse to try more parameter bindings than this, over all schemas.
+
+    Returns
+    -------
+    Task
+
+    Raises
+    ------
+    InputError
+        A syntax error (with line and column), an undeclared predicate or
+        type, a wrong arity, an unbound variable, an unknown object, a
+        problem for another domain, a missing requirement, an unsupported
+        feature (named), or too many bindings.
+
+    Examples
+    --------
+    >>> parse_task("(define (domain d) (:predicates (p)))",
+    ...            "(define (problem x) (:domain e) (:init) (:goal (p)))",
+    ...            problem_file="x.pddl")
+    Traceback (most recent call last):
+    ...
+    synth.errors.InputError: x.pddl: domain: the problem is for domain 'e' but the domain file defines domain 'd' (got 'e')
+    """
+    domain = _parse(domain_text, "domain", domain_file)
+    problem = _parse(problem_text, "problem", problem_file, frozenset(domain.requirements))
+    return _Grounder(domain, problem, domain_file, problem_file, max_groundings).ground()
+
+
+def load_task(domain_file: str | Path, problem_file: str | Path, *,
+              max_groundings: int = MAX_GROUNDINGS) -> Task:
+    """The grounded task of the PDDL files ``domain_file`` and ``problem_file``.
+
+    See :func:`parse_task`; a missing or unreadable file is an InputError too.
+    """
+    return parse_task(_read(domain_file, "domain"), _read(problem_file, "problem"),
+                      domain_file=str(domain_file), problem_file=str(problem_file),
+                      max_groundings=max_groundings)

@@ -1,0 +1,195 @@
+"""The world of a grounded PDDL task: reachable states as a p-graph (MODEL §1–§2).
+
+:func:`explore` searches the states reachable from the initial state,
+breadth first, and builds the planning problem (W, V_goal):
+
+- each reachable state s is an ``act`` vertex ``s<i>`` (``s0`` is the
+  initial state, the others numbered in breadth-first order);
+- each ground action a applicable at s leads, by the event
+  ``a`` (``move(hall,kitchen)``), to an ``obs`` vertex ``s<i>.<a>``
+  (``s0.move_hall_kitchen``: the action's group-style name);
+- each outcome of a's effect (one for a deterministic action, one per
+  choice of its ``oneof``\\ s otherwise) leads from that ``obs`` vertex to the
+  successor state, labelled by the observation model
+  (:mod:`synth.files.pddl.observations`); outcomes reaching the same
+  state share one edge;
+- V_goal: the ``act`` vertices whose state satisfies the problem's goal;
+- each fluent atom that holds in some reachable state is a group (named by
+  :func:`synth.files.pddl.names.group_name`, ``at_r_kitchen``) holding the
+  ``act`` vertices whose state has the atom and the ``obs`` vertices
+  (s, a) after them: while a's outcome is pending the world is still in s.
+
+Vertex names never equal a group name: if a group is called like
+``s<digits>`` (or ``s<digits>.…``), the letter is doubled until none is.
+The exploration stops with an InputError as soon as more than
+``max_states`` states are reached, and when one ground action has more
+than ``max_states`` outcomes in one state.
+
+Functions
+---------
+explore
+
+Classes
+-------
+Imported
+
+>>> from synth.files.pddl.task import parse_task
+>>> task = parse_task('''(define (domain coin) (:requirements :non-deterministic)
+...   (:predicates (heads) (tossed))
+...   (:action toss :parameters () :precondition (not (tossed))
+...    :effect (and (tossed) (oneof (heads) (not (heads))))))''',
+...   "(define (problem once) (:domain coin) (:init) (:goal (heads)))")
+>>> imp = explore(task)
+>>> imp.world.types["s0"], sorted(imp.world.out("s0.toss")), sorted(imp.goal)
+('act', ['[+heads,+tossed]', '[+tossed]'], ['s1'])
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping
+
+from synth.errors import InputError
+from synth.files.pddl.names import group_name, term_text
+from synth.files.pddl.observations import Sensors, outcome_label
+from synth.files.pddl.task import Task, TooManyOutcomes, holds, outcomes, successor
+from synth.model.pgraph import ACT, OBS, PGraph
+
+__all__ = ["explore", "Imported", "MAX_STATES"]
+
+#: The default bound on the number of reachable states.
+MAX_STATES = 100_000
+
+
+@dataclass(frozen=True, eq=False)
+class Imported:
+    """A PDDL task as a synth planning problem (W, V_goal) (MODEL §2).
+
+    ``world`` is W (state-determined, ``act`` vertices first in each
+    state's block), ``goal`` V_goal, ``states`` maps each ``act`` vertex
+    to the fluent atoms true in its state, ``task`` is the grounded task.
+    """
+
+    world: PGraph
+    goal: frozenset
+    states: Mapping[str, frozenset] = field(repr=False)
+    task: Task = field(repr=False)
+
+    def summary(self) -> dict:
+        """Counts for a report: states, vertices, edges, goal states, groups, events."""
+        w = self.world
+        return {"domain": self.task.domain, "problem": self.task.problem,
+                "states": len(self.states), "vertices": len(w.vertices), "edges": len(w.edges),
+                "goal": len(self.goal), "groups": len(w.groups), "actions": len(w.actions),
+                "observations": len(w.observations)}
+
+
+def _describe(state: frozenset, limit: int = 6) -> str:
+    atoms = sorted(term_text(a) for a in state)
+    shown = ", ".join(atoms[:limit]) + (f", … ({len(atoms)} atoms)" if len(atoms) > limit else "")
+    return "{" + shown + "}"
+
+
+def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX_STATES) -> Imported:
+    """The world, goal, groups and states of ``task`` (see the module docstring).
+
+    Parameters
+    ----------
+    task : Task
+        A grounded task (:func:`synth.files.pddl.task.load_task`).
+    sensors : Sensors, optional
+        The observation model; by default labels observe the outcome.
+    max_states : int
+        The most reachable states allowed.
+
+    Returns
+    -------
+    Imported
+
+    Raises
+    ------
+    InputError
+        More than ``max_states`` reachable states (named with the limit),
+        more than ``max_states`` outcomes of one action in one state, or
+        a sensor model under which two outcomes of one (s, a) with the same
+        label reach different states (naming the state, action and label).
+    """
+    index: dict[frozenset, int] = {task.initial: 0}
+    order: list[frozenset] = [task.initial]
+    moves: list[list[tuple]] = []           # per state: (action, {label: state index})
+    i = 0
+    while i < len(order):
+        s = order[i]
+        row = []
+        for a in task.actions:
+            if not holds(a.precondition, s):
+                continue
+            try:
+                outs = outcomes(a.effect, s, max_states)
+            except TooManyOutcomes:
+                raise InputError(f"action {a.event} has more than {max_states} outcomes in the "
+                                 f"state {_describe(s)} (the limit --max-states {max_states} "
+                                 f"bounds them too)", file=task.problem_file, key="--max-states",
+                                 value=max_states) from None
+            targets: dict[str, frozenset] = {}
+            for o in outs:
+                t = successor(s, o)
+                label = outcome_label(s, t) if sensors is None else sensors.label(a.term, t)
+                other = targets.setdefault(label, t)
+                if other != t:
+                    differ = ", ".join(sorted(term_text(x) for x in other ^ t)[:6])
+                    raise InputError(
+                        f"the sensor model makes the world not state-determined: in the state "
+                        f"{_describe(s)}, action {a.event} has two outcomes with the same "
+                        f"observation {label} that reach different states (they differ in "
+                        f"{differ}); reveal an atom that tells them apart",
+                        file=sensors.file if sensors else None, value=label)
+            succ = {}
+            for label, t in targets.items():
+                if t not in index:
+                    if len(order) >= max_states:
+                        raise InputError(f"the problem has more than {max_states} reachable "
+                                         f"states (the limit; raise it with --max-states)",
+                                         file=task.problem_file, key="--max-states",
+                                         value=max_states)
+                    index[t] = len(order)
+                    order.append(t)
+                succ[label] = index[t]
+            row.append((a, succ))
+        moves.append(row)
+        i += 1
+    return _build(task, order, moves)
+
+
+def _vertex_prefix(groups) -> str:
+    prefix = "s"
+    while any(re.fullmatch(re.escape(prefix) + r"[0-9]+(\..*)?", g, re.S) for g in groups):
+        prefix += "s"
+    return prefix
+
+
+def _build(task: Task, order: list[frozenset], moves: list[list[tuple]]) -> Imported:
+    atoms = sorted({a for s in order for a in s})
+    names = {a: group_name(a) for a in atoms}
+    prefix = _vertex_prefix(names.values())
+    act = [f"{prefix}{i}" for i in range(len(order))]
+    types: dict[str, str] = {}
+    edges = []
+    members: dict[str, list[str]] = {names[a]: [] for a in atoms}
+    for i, (s, row) in enumerate(zip(order, moves)):
+        types[act[i]] = ACT
+        here = [act[i]]
+        for a, succ in row:
+            o = f"{act[i]}.{group_name(a.term)}"
+            types[o] = OBS
+            here.append(o)
+            edges.append((act[i], o, a.event))
+            edges.extend((o, act[j], label) for label, j in succ.items())
+        for a in s:
+            members[names[a]].extend(here)
+    world = PGraph.build(types, [act[0]], edges, groups=members)
+    goal = frozenset(act[i] for i, s in enumerate(order) if holds(task.goal, s))
+    states = MappingProxyType({act[i]: s for i, s in enumerate(order)})
+    return Imported(world, goal, states, task)
