@@ -268,13 +268,13 @@ def test_sensing_with_the_sensor_file_matches_the_naive_expansion():
     imp = import_pddl(SENSING / "domain.pddl", SENSING / "problem.pddl",
                       observations=SENSING / "observations.json")
     naive = Naive(SENSING / "domain.pddl", SENSING / "problem.pddl")
-    # labels per action: at(...) always, occupied(...) after sense
+    # the file names predicates: an action's label lists its revealed predicates' true atoms
     W = imp.world
     for v, s in imp.states.items():
         for event in W.labels_at(v):
             (o,) = W.succ(v, event)
             schema = event.split("(")[0]
-            shown = {"at"} | ({"occupied"} if schema in obs["actions"] else set())
+            shown = set(obs.get("reveals", [])) | set(obs["actions"].get(schema, []))
             for x, (t,) in W.out(o).items():
                 assert x == "[" + ",".join(sorted(term_text(a) for a in imp.states[t]
                                                   if a[0] in shown)) + "]"
@@ -291,7 +291,7 @@ def test_a_blind_sensor_is_refused_naming_state_action_and_label():
                     observations=SENSING / "observations-blind.json")
     text = str(e.value)
     assert "observations-blind.json" in text and "not state-determined" in text
-    assert "sense(study)" in text and "[at(living)]" in text and "occupied(study)" in text
+    assert "sense(study)" in text and "observation []" in text and "occupied(study)" in text
     assert "{at(living)}" in text
 
 
@@ -738,7 +738,7 @@ def test_cli_import_with_observations(cli, tmp_path):
             SENSING / "observations.json", "-o", tmp_path, "--json")
     assert r.exit_code == 0, r.output
     W = load_pgraph(tmp_path / "world.json")
-    assert "[at(living),occupied(study)]" in W.observations
+    assert {"[occupied(study)]", "[]", "[at(kitchen)]"} <= W.observations
 
 
 @pytest.mark.parametrize("extra, words", [
@@ -774,3 +774,54 @@ def test_cli_help_explains_the_import(cli):
               "obs vertex", "oneof", "goal", "group", "only(at_r_kitchen)", "reveals",
               "states.json", "default: 100000"]:
         assert w in text, w
+
+
+# The loader on this branch still requires a plan (MODEL §5 makes it optional); the
+# imported problem gets a one-vertex plan here so that closure and check can load it.
+# Neither command uses it: closure reads W and the goal, check divulges D = W.
+TRIVIAL_PLAN = {"vertices": {"p0": "act"}, "initial": ["p0"], "edges": []}
+
+
+def _runnable(problem_json: Path, stipulations) -> Path:
+    obj = read_json(problem_json)
+    obj.setdefault("plan", TRIVIAL_PLAN)
+    obj["stipulations"] = list(stipulations)
+    path = problem_json.with_name("problem-check.json")
+    path.write_text(json.dumps(obj))
+    return path
+
+
+@pytest.mark.parametrize("folder, problem, observations, private, start", [
+    (HOME, "problem.pddl", None, "locked_front", "at_hall"),
+    (HOME, "problem-no-garden.pddl", None, "locked_front", "at_hall"),
+    (SENSING, "problem.pddl", "observations.json", "occupied_study", "at_living"),
+    (SENSING, "problem-no-kitchen.pddl", None, "occupied_study", "at_living"),
+])
+def test_cli_closure_and_check_run_on_the_imported_problem(cli, tmp_path, folder, problem,
+                                                           observations, private, start):
+    extra = ["--observations", folder / observations] if observations else []
+    r = cli("import-pddl", folder / "domain.pddl", folder / problem, "-o", tmp_path, *extra)
+    assert r.exit_code == 0, r.output
+    imp = import_pddl(folder / "domain.pddl", folder / problem,
+                      observations=folder / observations if observations else None)
+    path = _runnable(tmp_path / "problem.json",
+                     [f"not only({private})", f"any({start}) -> only({start})"])
+    r = cli("closure", path, "--json")
+    assert r.exit_code == 0, r.output
+    c = closure(imp.world, imp.goal)
+    out = json.loads(r.stdout)
+    assert out["solvable"] is c.solvable
+    assert (out["closure"] is None) is (not c.solvable)
+    if c.solvable:
+        assert set(out["closure"]["vertices"]) == set(c.green)
+    # D = W, identity disclosure, perfect observer: every estimate is one vertex, so
+    # "not only(g)" fails exactly when some reachable vertex is in g
+    r = cli("check", path, "--divulged", "world", "--json")
+    out = json.loads(r.stdout)
+    assert all(len(s["estimate"]) == 1 for s in out["observer_states"])
+    assert {s["estimate"][0] for s in out["observer_states"]} == set(imp.world.vertices)
+    violated = {v["stipulation"] for v in out["violations"]}
+    assert violated == {f"not only({private})"}
+    assert r.exit_code == 1
+    witness = next(v for v in out["violations"])
+    assert witness["estimate"][0] in imp.world.groups[private]

@@ -4,4 +4,5 @@ Modules
 -------
 io      load and save p-graphs, filters and problems, with full validation (§5)
 render  DOT, SVG and PNG pictures of p-graphs and filters
+pddl    PDDL import: a FOND domain and problem as a problem directory (§1–§2)
 """

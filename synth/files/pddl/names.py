@@ -30,6 +30,7 @@ is a ``-``.  :func:`split_group_name` is that inverse.
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 from typing import Sequence
 
 __all__ = ["term_text", "group_name", "split_group_name", "PDDL_NAME"]
@@ -38,7 +39,8 @@ __all__ = ["term_text", "group_name", "split_group_name", "PDDL_NAME"]
 PDDL_NAME = re.compile(r"[a-z][a-z0-9_-]*\Z")
 
 
-def term_text(term: Sequence[str]) -> str:
+@lru_cache(maxsize=1 << 16)
+def term_text(term: tuple[str, ...]) -> str:
     """``(name, arg, …)`` in functional notation: ``name(arg,…)``, or ``name`` alone.
 
     >>> term_text(("wait",)), term_text(("move", "hall", "kitchen"))

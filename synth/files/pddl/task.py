@@ -24,7 +24,7 @@ lowercased names ``(predicate, arg, …)``.
 
 Functions
 ---------
-load_task, parse_task, holds, outcomes, successor
+load_task, parse_task, holds, as_literals, outcomes, successor
 
 Classes
 -------
@@ -54,7 +54,8 @@ from typing import Iterable, Mapping, Sequence
 from synth.errors import InputError
 from synth.files.pddl.names import term_text
 
-__all__ = ["Task", "GroundAction", "Atom", "load_task", "parse_task", "holds", "outcomes",
+__all__ = ["Task", "GroundAction", "Atom", "load_task", "parse_task", "holds", "as_literals",
+           "outcomes",
            "successor", "TooManyOutcomes", "MAX_GROUNDINGS"]
 
 Atom = tuple[str, ...]
@@ -141,6 +142,30 @@ def holds(formula: object, state: frozenset) -> bool:
     if kind == "and":
         return all(holds(f, state) for f in formula[1])
     return any(holds(f, state) for f in formula[1])
+
+
+def as_literals(formula: object) -> tuple[frozenset, frozenset] | None:
+    """``(positive, negative)`` atoms if the ground formula is a conjunction of literals, else None.
+
+    Then ``formula`` holds in s iff ``positive <= s`` and ``not (negative & s)``.
+
+    >>> as_literals(("and", (("atom", ("p",)), ("not", ("atom", ("q",))))))
+    (frozenset({('p',)}), frozenset({('q',)}))
+    >>> as_literals(True), as_literals(("or", (("atom", ("p",)), ("atom", ("q",)))))
+    ((frozenset(), frozenset()), None)
+    """
+    if formula is True:
+        return frozenset(), frozenset()
+    parts = formula[1] if formula is not False and formula[0] == "and" else (formula,)
+    pos, neg = set(), set()
+    for f in parts:
+        if f is not False and f[0] == "atom":
+            pos.add(f[1])
+        elif f is not False and f[0] == "not" and f[1][0] == "atom":
+            neg.add(f[1][1])
+        else:
+            return None
+    return frozenset(pos), frozenset(neg)
 
 
 def outcomes(effect: object, state: frozenset, limit: int | None = None) -> list[tuple[frozenset, frozenset]]:

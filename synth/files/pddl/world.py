@@ -54,7 +54,7 @@ from typing import Mapping
 from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
 from synth.files.pddl.observations import Sensors, outcome_label
-from synth.files.pddl.task import Task, TooManyOutcomes, holds, outcomes, successor
+from synth.files.pddl.task import Task, TooManyOutcomes, as_literals, holds, outcomes, successor
 from synth.model.pgraph import ACT, OBS, PGraph
 
 __all__ = ["explore", "Imported", "MAX_STATES"]
@@ -119,15 +119,19 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
     index: dict[frozenset, int] = {task.initial: 0}
     order: list[frozenset] = [task.initial]
     moves: list[list[tuple]] = []           # per state: (action, {label: state index})
+    applicable = _applicability(task)
+    fixed: dict = {}                        # action → outcomes, when they do not depend on s
     i = 0
     while i < len(order):
         s = order[i]
         row = []
-        for a in task.actions:
-            if not holds(a.precondition, s):
-                continue
+        for a in applicable(s):
             try:
-                outs = outcomes(a.effect, s, max_states)
+                outs = fixed.get(a.term)
+                if outs is None:
+                    outs = outcomes(a.effect, s, max_states)
+                    if not _reads_state(a.effect):
+                        fixed[a.term] = outs
             except TooManyOutcomes:
                 raise InputError(f"action {a.event} has more than {max_states} outcomes in the "
                                  f"state {_describe(s)} (the limit --max-states {max_states} "
@@ -161,6 +165,41 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         moves.append(row)
         i += 1
     return _build(task, order, moves)
+
+
+def _reads_state(effect) -> bool:
+    """Whether the outcomes of ``effect`` depend on the state (it has a ``when``)."""
+    kind = effect[0]
+    return kind == "when" or (kind in ("and", "oneof") and any(map(_reads_state, effect[1])))
+
+
+def _applicability(task: Task):
+    """A function from a state to the ground actions applicable there, in ``task`` order.
+
+    Preconditions that are conjunctions of literals are tested as set
+    inclusions, and only when one of their positive atoms (the key) is in
+    the state; the others are evaluated by :func:`holds`.
+    """
+    by_key: dict = {}
+    free = []
+    for n, a in enumerate(task.actions):
+        lits = as_literals(a.precondition)
+        if lits is None:
+            free.append((n, a, None))
+        elif lits[0]:
+            by_key.setdefault(min(lits[0]), []).append((n, a, lits))
+        else:
+            free.append((n, a, lits))
+
+    def applicable(s: frozenset) -> list:
+        found = [x for x in free]
+        for atom in s:
+            found.extend(by_key.get(atom, ()))
+        found.sort(key=lambda x: x[0])
+        return [a for _, a, lits in found
+                if (holds(a.precondition, s) if lits is None
+                    else lits[0] <= s and not lits[1] & s)]
+    return applicable
 
 
 def _vertex_prefix(groups) -> str:
