@@ -31,7 +31,7 @@ from synth.errors import InputError
 from synth.files.pddl import import_pddl, write_imported
 from synth.files.pddl.names import group_name, split_group_name, term_text
 from synth.files.pddl.observations import Sensors, sensors_from_json
-from synth.files.pddl.task import _parse, outcomes, parse_task, successor
+from synth.files.pddl.task import _parse, load_task, outcomes, parse_task, successor
 from synth.files.pddl.world import explore
 from synth.files.io import load_pgraph, read_json
 from synth.model.closure import closure
@@ -825,3 +825,137 @@ def test_cli_closure_and_check_run_on_the_imported_problem(cli, tmp_path, folder
     assert r.exit_code == 1
     witness = next(v for v in out["violations"])
     assert witness["estimate"][0] in imp.world.groups[private]
+
+
+
+@pytest.mark.parametrize("text, message", [
+    ("(define (domain d) (:predicates (p))",
+     "PDDL syntax error in the domain at line 1, column 36: unexpected the end of the file "
+     "(expected '(', ')')"),
+    ("(define (domain d) (:predicates (p)) ) )",
+     "PDDL syntax error in the domain at line 1, column 40: unexpected ')' "
+     "(expected the end of the file)"),
+    ("(define (domain d)\n (:predicates (p)) @)",
+     "PDDL syntax error in the domain at line 2, column 20: unexpected character '@'"),
+    ("(define (domain d)\n  (:predicates (p))\n  (:action a :parameters ( :effect (p)))",
+     "PDDL syntax error in the domain at line 3, column 28: unexpected ':effect' "
+     "(expected '?', ')')"),
+    ("(define (domain d)\n ; (:durative-action in a comment\n (:predicates (p))\n"
+     " (:durative-action a))",
+     "unsupported PDDL feature: durative actions (:durative-action), at line 4; synth reads "
+     "STRIPS and ADL with non-deterministic effects: :strips, :typing, :negative-preconditions, "
+     ":disjunctive-preconditions, :equality, :existential-preconditions, "
+     ":universal-preconditions, :conditional-effects, :non-deterministic (oneof) "
+     "(got ':durative-action')"),
+])
+def test_syntax_and_feature_messages(text, message):
+    with pytest.raises(InputError) as e:
+        parse_task(text, PROBLEM, domain_file="d.pddl")
+    assert str(e.value) == f"d.pddl: {message}"
+
+
+def test_reading_errors_name_the_file(tmp_path):
+    missing = tmp_path / "none.pddl"
+    with pytest.raises(InputError) as e:
+        import_pddl(missing, HOME / "problem.pddl")
+    assert str(e.value) == f"{missing}: no such domain file"
+    with pytest.raises(InputError) as e:
+        import_pddl(HOME / "domain.pddl", tmp_path)
+    assert str(e.value) == f"{tmp_path}: is a directory, not a problem file"
+    latin = tmp_path / "latin.pddl"
+    latin.write_bytes("(define (domain é))".encode("latin-1"))
+    with pytest.raises(InputError) as e:
+        import_pddl(latin, HOME / "problem.pddl")
+    assert str(e.value).startswith(f"{latin}: not UTF-8 text (invalid continuation byte at byte 16")
+
+
+def test_load_task_passes_the_grounding_limit(tmp_path):
+    with pytest.raises(InputError, match="more than the 3 synth tries"):
+        load_task(HOME / "domain.pddl", HOME / "problem.pddl", max_groundings=3)
+
+
+@pytest.mark.parametrize("obj, message", [
+    ([], "a sensor file must be a JSON object with keys reveals, actions (got [])"),
+    ({"reveal": []}, "reveal: unknown key; allowed keys: reveals, actions (got 'reveal')"),
+    ({"reveals": "at"}, "reveals: must be a list of atom patterns (strings) (got 'at')"),
+    ({"reveals": [3]}, "reveals[0]: an atom pattern must be a non-empty string (got 3)"),
+    ({"reveals": ["link"]}, "reveals[0]: pattern matches no fluent atom that can hold (fluent "
+     "predicates: at, checked, occupied; static predicates never change, so revealing them "
+     "tells nothing) (got 'link')"),
+    ({"actions": {"fly": ["at"]}}, "actions.fly: not an action of the domain (actions: move, "
+     "sense) (got 'fly')"),
+    ({"actions": []}, "actions: must be an object (action schema → list of atom patterns) "
+     "(got [])"),
+])
+def test_sensor_file_messages(obj, message):
+    task = parse_task((SENSING / "domain.pddl").read_text(), (SENSING / "problem.pddl").read_text())
+    with pytest.raises(InputError) as e:
+        sensors_from_json(obj, task, file="obs.json")
+    assert str(e.value) == f"obs.json: {message}"
+
+
+def test_sensor_files_without_actions_and_with_keys_differing_in_case():
+    task = parse_task((SENSING / "domain.pddl").read_text(), (SENSING / "problem.pddl").read_text())
+    s = sensors_from_json({"reveals": ["at"]}, task)
+    assert s.reveals == ("at",) and dict(s.actions) == {}
+    s = sensors_from_json({"actions": {"Sense": ["occupied"], "sense": ["at"]}}, task)
+    assert dict(s.actions) == {"sense": ("occupied", "at")}
+    s = sensors_from_json({}, task)
+    assert s.reveals == () and dict(s.actions) == {}
+
+
+def test_summary_counts_everything():
+    imp = import_pddl(SENSING / "domain.pddl", SENSING / "problem.pddl")
+    W = imp.world
+    assert imp.summary() == {"domain": "sensing", "problem": "cross", "states": 10,
+                             "vertices": len(W.vertices), "edges": len(W.edges), "goal": 3,
+                             "groups": 6, "actions": len(W.actions),
+                             "observations": len(W.observations)}
+    assert (len(W.actions), len(W.observations)) == (5, 6)
+
+
+def test_long_states_are_cut_short_in_messages():
+    preds = " ".join(f"(p{i})" for i in range(9))
+    neg = " ".join(f"(not (p{i}))" for i in range(2, 9))
+    domain = (f"(define (domain m) (:requirements :non-deterministic) (:predicates {preds} (q))"
+              " (:action a :parameters () :precondition (not (q))"
+              " :effect (and (q) (oneof (p0) (p1))))"
+              f" (:action b :parameters () :precondition (q) :effect (and {neg})))")
+    init = " ".join(f"(p{i})" for i in range(2, 8))
+    task = parse_task(domain, f"(define (problem m) (:domain m) (:init {init}) (:goal (q)))")
+    with pytest.raises(InputError) as e:
+        explore(task, sensors_from_json({"reveals": ["q"]}, task, file="s.json"))
+    assert str(e.value) == (
+        "s.json: the sensor model makes the world not state-determined: in the state "
+        "{p2, p3, p4, p5, p6, p7}, action a has two outcomes with the same observation [q] that "
+        "reach different states (they differ in p0, p1); reveal an atom that tells them apart "
+        "(got '[q]')")
+    task = parse_task(domain, f"(define (problem m) (:domain m) (:init {init} (p8)) (:goal (q)))")
+    with pytest.raises(InputError, match=r"\{p2, p3, p4, p5, p6, p7, … \(7 atoms\)\}"):
+        explore(task, sensors_from_json({"reveals": ["q"]}, task, file="s.json"))
+
+
+def test_parameters_range_over_their_types_only():
+    domain = ("(define (domain t) (:requirements :typing :negative-preconditions) "
+              "(:types wall chair - furniture furniture) (:predicates (painted ?x))"
+              " (:action paint :parameters (?x - wall) :precondition (not (painted ?x))"
+              " :effect (painted ?x))"
+              " (:action dust :parameters (?x - furniture) :precondition (not (painted ?x))"
+              " :effect (painted ?x))"
+              " (:action look :parameters (?x) :precondition (not (painted ?x))"
+              " :effect (painted ?x)))")
+    task = parse_task(domain, "(define (problem t) (:domain t) (:objects w - wall c - chair "
+                              "z) (:init) (:goal (and)))")
+    assert [a.event for a in task.actions] == ["dust(c)", "dust(w)", "look(c)", "look(w)",
+                                               "look(z)", "paint(w)"]
+
+
+def test_write_imported_messages(tmp_path):
+    imp = import_pddl(HOME / "domain.pddl", HOME / "problem.pddl")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(InputError) as e:
+        write_imported(imp, tmp_path / "file")
+    assert str(e.value) == f"{tmp_path / 'file'}: -o: exists and is not a directory"
+    with pytest.raises(InputError) as e:
+        write_imported(imp, tmp_path / "file" / "below")
+    assert str(e.value).startswith(f"{tmp_path / 'file' / 'below'}: -o: cannot create the directory")

@@ -341,7 +341,7 @@ def _parse(text: str, kind: str, file: str | None, requirements: frozenset = fro
     try:
         tree = _lark(kind).parse(text)
     except lark.exceptions.UnexpectedInput as err:
-        raise InputError(_syntax_message(err, text, kind), file=file) from None
+        raise InputError(_syntax_message(err, kind), file=file) from None
     try:
         try:
             return _transformer(kind, requirements).transform(tree)
@@ -366,25 +366,22 @@ def _one_line(text: str) -> str:
     return " ".join(text.split())
 
 
-def _syntax_message(err, text: str, kind: str) -> str:
+def _syntax_message(err, kind: str) -> str:
     import lark
 
-    where = f"at line {err.line}, column {err.column}" if getattr(err, "line", -1) > 0 \
-        else "at the end of the file"
+    where = f"at line {err.line}, column {err.column}" if err.line > 0 else "at the end of the file"
+    head = f"PDDL syntax error in the {kind} {where}"
     if isinstance(err, lark.exceptions.UnexpectedToken):
         got = "the end of the file" if err.token.type == "$END" else repr(str(err.token))
-        expected = sorted(getattr(err, "accepts", None) or err.expected)
-        names = ", ".join(_TOKEN_TEXT.get(t, t.lower()) for t in expected[:8])
-        return f"PDDL syntax error in the {kind} {where}: unexpected {got} (expected {names})"
+        names = ", ".join(_TOKEN_TEXT.get(t, t.lower()) for t in sorted(err.expected))
+        return f"{head}: unexpected {got} (expected {names})"
     if isinstance(err, lark.exceptions.UnexpectedCharacters):
-        return (f"PDDL syntax error in the {kind} {where}: unexpected character "
-                f"{text[err.pos_in_stream]!r}" if 0 <= err.pos_in_stream < len(text) else
-                f"PDDL syntax error in the {kind} {where}")
-    return f"PDDL syntax error in the {kind} {where}"
+        return f"{head}: unexpected character {err.char!r}"
+    return head
 
 
 _TOKEN_TEXT = {"LPAR": "'('", "RPAR": "')'", "NAME": "a name", "QMARK": "'?'",
-               "$END": "the end of the file", "TYPE_SEP": "'-'"}
+               "<END-OF-FILE>": "the end of the file", "TYPE_SEP": "'-'"}
 
 
 # ---------------------------------------------------------------- grounding
@@ -416,6 +413,7 @@ class _Grounder:
                                  f"of type '{self.objects[name]}' in the domain",
                                  file=problem_file, key="objects", value=name)
             self.objects[name] = typ
+        self._typed: dict[tuple, list[str]] = {}
         self.fluents = frozenset(self._effect_predicates())
         self.static: set[Atom] = set()
         self.initial: set[Atom] = set()
@@ -521,9 +519,11 @@ class _Grounder:
         return wanted == "object"
 
     def objects_of(self, type_tags) -> list[str]:
-        tags = [str(t).lower() for t in type_tags]
-        return sorted(o for o, t in self.objects.items()
-                      if not tags or any(self._is_a(t, w) for w in tags))
+        tags = tuple(sorted(str(t).lower() for t in type_tags))
+        if tags not in self._typed:
+            self._typed[tags] = sorted(o for o, t in self.objects.items()
+                                       if not tags or any(self._is_a(t, w) for w in tags))
+        return self._typed[tags]
 
     def _bindings(self, variables, binding: Mapping[str, str]) -> Iterable[dict[str, str]]:
         names = [str(v.name).lower() for v in variables]
