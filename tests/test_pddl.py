@@ -463,8 +463,9 @@ def test_different_atoms_have_different_group_names(t1, t2):
 
 @pytest.mark.parametrize("bad", ["_a", "a_", "a_1b", "A", "a b", "", ".a"])
 def test_split_group_name_refuses_what_group_name_cannot_produce(bad):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError) as e:
         split_group_name(bad)
+    assert str(e.value) == f"not a group name of ground atoms: {bad!r}"
 
 
 def test_term_text():
@@ -844,8 +845,10 @@ def test_cli_closure_and_check_run_on_the_imported_problem(cli, tmp_path, folder
     ("(define (domain d)\n  (:predicates (p))\n  (:action a :parameters ( :effect (p)))",
      "PDDL syntax error in the domain at line 3, column 28: unexpected ':effect' "
      "(expected '?', ')')"),
-    ("(define (domain d)\n ; (:durative-action in a comment\n (:predicates (p))\n"
-     " (:durative-action a))",
+    ("(foo)", "PDDL syntax error in the domain at line 1, column 2: unexpected 'foo' "
+     "(expected define)"),
+    ("\n(define (domain d)\n ; (:durative-action in a comment\n (:durative-action a)\n"
+     " (:predicates (p)))",
      "unsupported PDDL feature: durative actions (:durative-action), at line 4; synth reads "
      "STRIPS and ADL with non-deterministic effects: :strips, :typing, :negative-preconditions, "
      ":disjunctive-preconditions, :equality, :existential-preconditions, "
@@ -866,6 +869,10 @@ def test_reading_errors_name_the_file(tmp_path):
     with pytest.raises(InputError) as e:
         import_pddl(HOME / "domain.pddl", tmp_path)
     assert str(e.value) == f"{tmp_path}: is a directory, not a problem file"
+    long_name = tmp_path / ("x" * 300)
+    with pytest.raises(InputError) as e:
+        import_pddl(long_name, HOME / "problem.pddl")
+    assert str(e.value) == f"{long_name}: cannot read the file: File name too long"
     latin = tmp_path / "latin.pddl"
     latin.write_bytes("(define (domain é))".encode("latin-1"))
     with pytest.raises(InputError) as e:
@@ -962,4 +969,14 @@ def test_write_imported_messages(tmp_path):
     assert str(e.value) == f"{tmp_path / 'file'}: -o: exists and is not a directory"
     with pytest.raises(InputError) as e:
         write_imported(imp, tmp_path / "file" / "below")
-    assert str(e.value).startswith(f"{tmp_path / 'file' / 'below'}: -o: cannot create the directory")
+    assert str(e.value) == (f"{tmp_path / 'file' / 'below'}: -o: cannot create the directory: "
+                            "Not a directory")
+
+
+def test_a_task_without_fluents_reveals_nothing():
+    task = parse_task("(define (domain s) (:predicates (p)) (:action a :parameters () "
+                      ":precondition (p) :effect (and)))",
+                      "(define (problem s) (:domain s) (:init (p)) (:goal (p)))")
+    with pytest.raises(InputError) as e:
+        sensors_from_json({"reveals": ["p"]}, task)
+    assert "(fluent predicates: none;" in str(e.value)

@@ -369,8 +369,7 @@ def _one_line(text: str) -> str:
 def _syntax_message(err, kind: str) -> str:
     import lark
 
-    where = f"at line {err.line}, column {err.column}" if err.line > 0 else "at the end of the file"
-    head = f"PDDL syntax error in the {kind} {where}"
+    head = f"PDDL syntax error in the {kind} at line {err.line}, column {err.column}"
     if isinstance(err, lark.exceptions.UnexpectedToken):
         got = "the end of the file" if err.token.type == "$END" else repr(str(err.token))
         names = ", ".join(_TOKEN_TEXT.get(t, t.lower()) for t in sorted(err.expected))
@@ -510,13 +509,12 @@ class _Grounder:
 
     # -- typed objects
     def _is_a(self, typ: str, wanted: str) -> bool:
-        seen = set()
-        while typ is not None and typ not in seen:
+        # the pddl package refuses cyclic hierarchies and parameters typed "object"
+        while typ is not None:
             if typ == wanted:
                 return True
-            seen.add(typ)
             typ = self.parents.get(typ)
-        return wanted == "object"
+        return False
 
     def objects_of(self, type_tags) -> list[str]:
         tags = tuple(sorted(str(t).lower() for t in type_tags))

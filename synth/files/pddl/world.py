@@ -204,7 +204,7 @@ def _applicability(task: Task):
 
 def _vertex_prefix(groups) -> str:
     prefix = "s"
-    while any(re.fullmatch(re.escape(prefix) + r"[0-9]+(\..*)?", g, re.S) for g in groups):
+    while any(re.fullmatch(re.escape(prefix) + r"[0-9]+(\..*)?", g) for g in groups):
         prefix += "s"
     return prefix
 
