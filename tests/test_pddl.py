@@ -31,7 +31,8 @@ from synth.errors import InputError
 from synth.files.pddl import import_pddl, write_imported
 from synth.files.pddl.names import group_name, split_group_name, term_text
 from synth.files.pddl.observations import Sensors, sensors_from_json
-from synth.files.pddl.task import _parse, load_task, outcomes, parse_task, successor
+from synth.files.pddl.task import (TooManyOutcomes, _parse, load_task, outcomes, parse_task,
+                                   successor)
 from synth.files.pddl.world import explore
 from synth.files.io import load_pgraph, read_json
 from synth.model.closure import closure
@@ -447,6 +448,7 @@ def test_random_sensor_models_label_the_revealed_atoms_or_are_refused(tmp_path, 
 pddl_names = st.from_regex(r"[a-z][a-z0-9_-]{0,5}", fullmatch=True)
 
 
+@settings(deadline=None)     # the first formula parse builds the grammar
 @given(st.lists(pddl_names, min_size=1, max_size=4))
 def test_group_names_are_injective_and_bare_formula_names(term):
     name = group_name(term)
@@ -456,6 +458,7 @@ def test_group_names_are_injective_and_bare_formula_names(term):
         assert parse(f"only({name})").names() == {name}
 
 
+@settings(deadline=None)
 @given(st.lists(pddl_names, min_size=1, max_size=3), st.lists(pddl_names, min_size=1, max_size=3))
 def test_different_atoms_have_different_group_names(t1, t2):
     assert (group_name(t1) == group_name(t2)) == (t1 == t2)
@@ -552,11 +555,17 @@ def test_outcome_limit():
               " (:action a :parameters () :precondition (not (d))"
               " :effect (and (d) (forall (?x) (oneof (p ?x) (and))))))")
     problem = "(define (problem f) (:domain f) (:objects a b c) (:init) (:goal (d)))"
-    task = parse_task(domain, problem)
-    assert len(outcomes(task.actions[0].effect, task.initial)) == 8
+    task = parse_task(domain, problem, problem_file="f.pddl")
+    effect = task.actions[0].effect
+    assert len(outcomes(effect, task.initial)) == 8
+    assert len(outcomes(effect, task.initial, limit=8)) == 8
+    with pytest.raises(TooManyOutcomes):
+        outcomes(effect, task.initial, limit=7)
     assert len(explore(task, max_states=9).states) == 9
-    with pytest.raises(InputError, match="action a has more than 7 outcomes"):
+    with pytest.raises(InputError) as e:
         explore(task, max_states=7)
+    assert str(e.value) == ("f.pddl: --max-states: action a has more than 7 outcomes in the "
+                            "state {} (the limit --max-states 7 bounds them too) (got 7)")
 
 
 def test_state_limit_is_exact():
@@ -565,7 +574,8 @@ def test_state_limit_is_exact():
     assert len(explore(task, max_states=3).states) == 3
     with pytest.raises(InputError) as e:
         explore(task, max_states=2)
-    assert "more than 2 reachable states" in str(e.value) and "--max-states" in str(e.value)
+    assert str(e.value) == ("--max-states: the problem has more than 2 reachable states (the "
+                            "limit; raise it with --max-states) (got 2)")
 
 
 def test_grounding_limit():
