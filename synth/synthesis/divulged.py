@@ -56,7 +56,7 @@ INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is
 DEFAULT_DECOY_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
-MAX_CUTS_PER_ROUND = 64   # stream cuts added per rejected candidate (shortest streams first)
+MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
 
 
 @dataclass(frozen=True)
@@ -565,6 +565,11 @@ class _Run:
         """n = 1 … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
         capacity = min(hi, INITIAL_CAPACITY)
         streams: list = []
+        if self.inst.model is None and not self.exact:
+            # the plan's own streams: whatever D is, the observer sees them, so
+            # their exact constraints are needed anyway (perfect observer, CEGAR)
+            po, images = self.inst.plan_observer, self.inst.images
+            streams += [tuple(images[x] for x in st) for st in po.stream if st]
         slots: dict = {}
         n = 1
         while True:
