@@ -1,7 +1,8 @@
 """Scalable, seeded families of synthesis problems (MODEL §4, §5, §7).
 
 Two hand-made families grow the reference example in one direction each,
-plus the random problems of :mod:`synth.bench.generators`:
+a third makes the smallest D grow, plus the random problems of
+:mod:`synth.bench.generators`:
 
 - :func:`home_problem`: the wheelchair home of MODEL §7 with k bedrooms (each
   with a motion sensor) and r kitchen-like rooms; the world records what the
@@ -9,25 +10,29 @@ plus the random problems of :mod:`synth.bench.generators`:
   ``examples/wheelchair/problem-quiet-yard.json``, up to vertex and edge order.
 - :func:`grid_problem`: a robot on a width × height grid whose observer sees
   only whether a move was vertical or horizontal, and whether it bumped.
+- :func:`corridor_problem`: two corridors, an observer who sees only that
+  time passes, and a plan that waits: the smallest D has 2·(length + waits
+  − 1) vertices (every home's has 2; the measured grids' have 5–8).
 - :data:`FAMILIES`: name → ``f(size, seed)``; :func:`generate` writes a
   family's problems to disk with :func:`write_problem`.
 
 The seed shuffles only choices that do not change the problem's meaning
 (vertex and edge order; which of several equivalent rooms or shortest routes
-the plan uses; where walls and guarded cells go in a grid): the same
+the plan uses; where walls and guarded cells go in a grid; which corridor
+the plan takes and which of its cells is guarded): the same
 arguments always give the same problem, in every process (no iteration over
 hashed sets).
 
 Functions
 ---------
-home_problem, grid_problem, write_problem, generate
+home_problem, grid_problem, corridor_problem, write_problem, generate
 
 >>> from synth.model.solves import solves
 >>> p = home_problem(3, 2, seed=1)
 >>> len(p.world.vertices), solves(p.world, p.goal, p.plan, p.terminal).ok
 (102, True)
 >>> sorted(FAMILIES)
-['grids', 'homes', 'random']
+['corridors', 'grids', 'homes', 'random']
 """
 
 from __future__ import annotations
@@ -43,7 +48,8 @@ from synth.model.formula import check_names, parse
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import DIVULGED, PERFECT, Problem, Stipulation
 
-__all__ = ["home_problem", "grid_problem", "write_problem", "generate", "FAMILIES"]
+__all__ = ["home_problem", "grid_problem", "corridor_problem", "write_problem", "generate",
+           "FAMILIES"]
 
 
 # ------------------------------------------------------------------ helpers
@@ -462,6 +468,144 @@ def grid_problem(width: int, height: int, *, guarded: int = 2, seed: int = 0,
                    groups=merged, stipulations=_stipulations(texts, world, merged))
 
 
+# ------------------------------------------------------------------ corridors
+
+def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Problem:
+    """Two corridors under an observer who sees time pass but not progress.
+
+    The robot starts at ``start`` and enters one of two corridors ``A``,
+    ``B`` (actions ``enter_A``, ``enter_B``), each a row of cells
+    ``X0`` … ``X{length}``.  In a cell ``Xp`` with p < ``length`` it may
+    ``move`` (to the next cell) or ``wait`` (stay); every action is
+    followed by the observation ``ok``.  The last cell ``X{length}`` is the
+    goal and has no action.  World vertices: ``start``, ``X{p}`` (act),
+    ``to_X{p}`` (obs: entering the cell, ``ok`` follows) and ``stay_X{p}``
+    (obs: waiting in it); 6·length + 5 vertices, 8·length + 4 edges, all
+    deterministic.  The observer sees ``enter`` for either entry and
+    ``step`` for a move or a wait, so after t steps every execution in
+    either corridor has the same stream.
+
+    The plan enters its corridor, moves ``length`` − 1 times, waits
+    ``waits`` times, and makes the last move: T = ``length`` + ``waits``
+    steps.  One cell of the plan's corridor between its ends is guarded;
+    the observer must never be sure the robot is there, and must know that
+    the goal is reached exactly when it is.
+
+    Parameters
+    ----------
+    length : int, optional (default 3)
+        Moves from a corridor's first cell to its goal, at least 2.
+    waits : int, optional (default 1)
+        Waits of the plan, at least 1, all in cell ``length`` − 1.
+    seed : int, optional (default 0)
+        Chooses the plan's corridor and its guarded cell (one of
+        1 … ``length`` − 1), and shuffles vertex and edge order.
+
+    Returns
+    -------
+    Problem
+        Goal ``{A{length}, B{length}}``; plan ``p0 …`` (one (action,
+        ``ok``) pair per step, terminal at the goal; it solves the
+        problem).  Disclosure: ``enter_A``, ``enter_B`` → ``enter``;
+        ``move``, ``wait`` → ``step``.  Groups (in the world): ``guarded``
+        (the guarded cell's three vertices) and ``goal_region`` (both goal
+        cells and the vertices entering them).  Stipulations
+        ``not only(guarded)`` and ``any(goal_region) -> only(goal_region)``.
+        Observer ``perfect``, scope ``divulged``.
+
+    Raises
+    ------
+    ValueError
+        If ``length`` < 2 or ``waits`` < 1.
+
+    Notes
+    -----
+    The smallest state-determined D is **2K vertices, K = length + waits − 1**
+    (``FAMILIES["corridors"]``: K = size).  None of the seed's cases works:
+    D = P tells where the robot is, so the guarded cell is revealed;
+    D = P\\* and D = W let the robot wait anywhere, so the observer cannot
+    tell when the goal is reached.
+
+    *Lower bound.*  Every corridor execution of t steps has the plan's
+    stream of t steps, so the estimate after it holds the plan's state.
+    Hence, with the goal stipulation, no execution of L(W) ∩ L(D) reaches
+    the goal region before the plan's T-th step, and every one that makes
+    T steps is at the goal then.  D covers P and is state-determined, so
+    each plan vertex ``p1`` … ``p{2K}`` (from the one after ``enter`` to
+    the one that takes the last wait) has one D vertex d(p), reached by
+    the same prefix.  If d(p_a) = d(p_b)
+    for a < b of one type, D also accepts the plan with the steps y between
+    them repeated or left out (x·y^k·z for every k ≥ 0).  If y is all
+    waits, leaving it out reaches the goal |y| steps early.  If y holds a
+    move, repeating it brings the goal early: at step ``length`` if y is all
+    moves, else y ends among the first ``waits`` − 1 waits and the first
+    move of its second copy (step ≤ T − 1) is the last one needed.  Either
+    way an estimate holds a goal and a non-goal state.  So the K act and K
+    obs vertices d(p1) … d(p{2K}) are distinct: |D| ≥ 2K.
+
+    *Upper bound.*  The lasso of the plan: ``e0 … e{K-1}`` (act),
+    ``o0 … o{K-1}`` (obs), ``e0`` initial, ``e0 –enter_A, enter_B→ o0``,
+    ``o_t –ok→ e_t``, ``e_t –(the plan's step t + 1)→ o_{t+1}`` for
+    t < K − 1, and ``e{K-1} –wait→ o0``: after the last wait, D starts over with a move,
+    which is the plan's last step.  In W its executions are the plan's in
+    both corridors, which reach the goal at step T together, and the other
+    corridor is never guarded: 2K vertices.
+
+    ``find_divulged`` proves 2K for small K (the tests check K ≤ 4;
+    ``benchmarks/README.md`` lists the measured sizes).  The minimum
+    exceeds |V(W)| = 6·length + 5, the bound ``find_divulged`` searches
+    by default with this observer, when ``waits`` > 2·length + 3.  A
+    wait pattern other than one block before the last move would let D
+    fold the plan (``M W M W M`` needs only 4 vertices), which is why the
+    seed does not move the waits.
+
+    Examples
+    --------
+    >>> p = corridor_problem(3)
+    >>> len(p.world.vertices), len(p.world.edges), len(p.plan.vertices)
+    (23, 28, 11)
+    >>> p.h("wait"), p.h("enter_B"), p.h("ok")
+    ('step', 'enter', 'ok')
+    >>> [s.text for s in p.stipulations]
+    ['not only(guarded)', 'any(goal_region) -> only(goal_region)']
+    >>> from synth.synthesis.divulged import find_divulged
+    >>> r = find_divulged(corridor_problem(2, seed=1))
+    >>> r.status, r.states, r.optimal
+    ('found', 4, True)
+    """
+    if length < 2:
+        raise ValueError(f"a corridor needs at least 2 moves (got length={length})")
+    if waits < 1:
+        raise ValueError(f"the plan must wait at least once (got waits={waits})")
+    rng = random.Random(seed)
+    ours = rng.choice(("A", "B"))
+    guard = rng.randrange(1, length)
+    types: dict[str, str] = {"start": ACT}
+    edges: list[tuple[str, str, str]] = []
+    for x in ("A", "B"):
+        types[f"to_{x}0"] = OBS
+        edges += [("start", f"to_{x}0", f"enter_{x}"), (f"to_{x}0", f"{x}0", "ok")]
+        for p in range(length + 1):
+            types[f"{x}{p}"] = ACT
+        for p in range(length):
+            types[f"to_{x}{p + 1}"] = OBS
+            types[f"stay_{x}{p}"] = OBS
+            edges += [(f"{x}{p}", f"to_{x}{p + 1}", "move"), (f"to_{x}{p + 1}", f"{x}{p + 1}", "ok"),
+                      (f"{x}{p}", f"stay_{x}{p}", "wait"), (f"stay_{x}{p}", f"{x}{p}", "ok")]
+    goal = frozenset({f"A{length}", f"B{length}"})
+    groups = {"guarded": sorted({f"{ours}{guard}", f"to_{ours}{guard}", f"stay_{ours}{guard}"}),
+              "goal_region": sorted(goal | {f"to_A{length}", f"to_B{length}"})}
+    world = _shuffled_graph(types, ["start"], edges, groups, rng)
+    schedule = ["move"] * (length - 1) + ["wait"] * waits + ["move"]
+    plan, terminal = _chain_plan([(f"enter_{ours}", "ok")] + [(a, "ok") for a in schedule])
+    disclosure = {"enter_A": "enter", "enter_B": "enter", "move": "step", "wait": "step"}
+    merged = MappingProxyType(dict(world.groups))
+    texts = ["not only(guarded)", "any(goal_region) -> only(goal_region)"]
+    return Problem(world=world, goal=goal, plan=plan, terminal=terminal,
+                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
+                   groups=merged, stipulations=_stipulations(texts, world, merged))
+
+
 # ------------------------------------------------------------------ families
 
 def _homes(size: int, seed: int) -> Problem:
@@ -470,6 +614,10 @@ def _homes(size: int, seed: int) -> Problem:
 
 def _grids(size: int, seed: int) -> Problem:
     return grid_problem(size, size, seed=seed)
+
+
+def _corridors(size: int, seed: int) -> Problem:
+    return corridor_problem(size, 1, seed=seed)
 
 
 def _random(size: int, seed: int) -> Problem:
@@ -490,6 +638,8 @@ def _random(size: int, seed: int) -> Problem:
 
 _homes.__doc__ = "``home_problem(size, size, seed=seed)``: size bedrooms and size kitchens."
 _grids.__doc__ = "``grid_problem(size, size, seed=seed)``: a size × size grid."
+_corridors.__doc__ = ("``corridor_problem(size, 1, seed=seed)``: corridors of size moves, "
+                      "one wait; the smallest D has 2·size vertices.")
 _random.__doc__ = ("``synth.bench.generators.random_problem(s, world_vertices=size, actions=3, "
                    "merged disclosure, 2 stipulations)`` for the first s ≥ 1000·seed whose "
                    "problem is not trivial (P leaves part of W out, D = W fails).")
@@ -497,6 +647,7 @@ _random.__doc__ = ("``synth.bench.generators.random_problem(s, world_vertices=si
 FAMILIES: dict[str, Callable[[int, int], Problem]] = {
     "homes": _homes,
     "grids": _grids,
+    "corridors": _corridors,
     "random": _random,
 }
 """Family name → ``f(size, seed) -> Problem``.
@@ -505,6 +656,9 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
   ``size`` kitchens; the world has 2^size − 1 knowledge sets.
 - ``"grids"``: :func:`grid_problem` on a ``size`` × ``size`` grid (2 guarded
   cells, no internal walls).
+- ``"corridors"``: :func:`corridor_problem` with corridors of ``size``
+  moves (≥ 2) and one wait; the smallest D has exactly 2·``size`` vertices
+  (4, 6, 8, 10, 12, … for sizes 2, 3, 4, 5, 6, …).
 - ``"random"``: :func:`synth.bench.generators.random_problem` with
   ``world_vertices=size``, three actions, merged disclosure and two
   stipulations, at the first seed (from ``1000·seed`` on) whose problem is
