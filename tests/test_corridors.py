@@ -166,11 +166,17 @@ def test_the_guarded_cell_is_inside_the_plans_corridor(seed):
     assert p.groups["guarded"] == {cell, f"to_{cell}", f"stay_{cell}"}
 
 
-@pytest.mark.parametrize("kwargs", [dict(length=1), dict(length=0), dict(waits=0),
-                                    dict(length=3, waits=-1)])
-def test_bad_arguments(kwargs):
-    with pytest.raises(ValueError):
+@pytest.mark.parametrize("kwargs,says", [(dict(length=1), "length=1"), (dict(length=0), "length=0"),
+                                         (dict(waits=0), "waits=0"),
+                                         (dict(length=3, waits=-1), "waits=-1")])
+def test_bad_arguments(kwargs, says):
+    with pytest.raises(ValueError, match=says):
         corridor_problem(**kwargs)
+
+
+def test_defaults():
+    assert problem_to_json(corridor_problem()) == problem_to_json(corridor_problem(3, 1, seed=0))
+    assert plan_actions(corridor_problem())[1:] == schedule(3, 1)
 
 
 # --------------------------------------------------------- not trivial

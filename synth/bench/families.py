@@ -471,7 +471,7 @@ def grid_problem(width: int, height: int, *, guarded: int = 2, seed: int = 0,
 # ------------------------------------------------------------------ corridors
 
 def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Problem:
-    """Two corridors under an observer who sees time pass but not progress.
+    """Two corridors under an observer who sees time pass but not progress (MODEL §3, §4).
 
     The robot starts at ``start`` and enters one of two corridors ``A``,
     ``B`` (actions ``enter_A``, ``enter_B``), each a row of cells
@@ -523,7 +523,7 @@ def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Probl
     The smallest state-determined D is **2K vertices, K = length + waits − 1**
     (``FAMILIES["corridors"]``: K = size).  None of the seed's cases works:
     D = P tells where the robot is, so the guarded cell is revealed;
-    D = P\\* and D = W let the robot wait anywhere, so the observer cannot
+    D = P* and D = W let the robot wait anywhere, so the observer cannot
     tell when the goal is reached.
 
     *Lower bound.*  Every corridor execution of t steps has the plan's
@@ -533,23 +533,23 @@ def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Probl
     T steps is at the goal then.  D covers P and is state-determined, so
     each plan vertex ``p1`` … ``p{2K}`` (from the one after ``enter`` to
     the one that takes the last wait) has one D vertex d(p), reached by
-    the same prefix.  If d(p_a) = d(p_b)
-    for a < b of one type, D also accepts the plan with the steps y between
-    them repeated or left out (x·y^k·z for every k ≥ 0).  If y is all
-    waits, leaving it out reaches the goal |y| steps early.  If y holds a
-    move, repeating it brings the goal early: at step ``length`` if y is all
-    moves, else y ends among the first ``waits`` − 1 waits and the first
-    move of its second copy (step ≤ T − 1) is the last one needed.  Either
-    way an estimate holds a goal and a non-goal state.  So the K act and K
-    obs vertices d(p1) … d(p{2K}) are distinct: |D| ≥ 2K.
+    the same prefix.  If d(p_a) = d(p_b) for a < b of one type, D also
+    accepts the plan with the steps y between them repeated or left out
+    (x·y^k·z for every k ≥ 0).  If y is all waits, leaving it out reaches
+    the goal |y| steps early.  If y holds a move, repeating it brings the
+    goal early: at step ``length`` if y is all moves; otherwise y ends
+    before the last wait, and the first move of its second copy (step
+    ≤ T − 1) is the last move needed.  Either way an estimate holds a goal
+    and a non-goal state.  So the K act and K obs vertices d(p1) …
+    d(p{2K}) are distinct: |D| ≥ 2K.
 
     *Upper bound.*  The lasso of the plan: ``e0 … e{K-1}`` (act),
     ``o0 … o{K-1}`` (obs), ``e0`` initial, ``e0 –enter_A, enter_B→ o0``,
     ``o_t –ok→ e_t``, ``e_t –(the plan's step t + 1)→ o_{t+1}`` for
-    t < K − 1, and ``e{K-1} –wait→ o0``: after the last wait, D starts over with a move,
-    which is the plan's last step.  In W its executions are the plan's in
-    both corridors, which reach the goal at step T together, and the other
-    corridor is never guarded: 2K vertices.
+    t < K − 1, and ``e{K-1} –wait→ o0``: after the last wait D starts
+    over with a move, the plan's last step.  In W its executions are the
+    plan's in both corridors, which reach the goal at step T together, and
+    the other corridor is never guarded: 2K vertices.
 
     ``find_divulged`` proves 2K for small K (the tests check K ≤ 4;
     ``benchmarks/README.md`` lists the measured sizes).  The minimum
@@ -590,8 +590,10 @@ def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Probl
         for p in range(length):
             types[f"to_{x}{p + 1}"] = OBS
             types[f"stay_{x}{p}"] = OBS
-            edges += [(f"{x}{p}", f"to_{x}{p + 1}", "move"), (f"to_{x}{p + 1}", f"{x}{p + 1}", "ok"),
-                      (f"{x}{p}", f"stay_{x}{p}", "wait"), (f"stay_{x}{p}", f"{x}{p}", "ok")]
+            edges += [(f"{x}{p}", f"to_{x}{p + 1}", "move"),
+                      (f"to_{x}{p + 1}", f"{x}{p + 1}", "ok"),
+                      (f"{x}{p}", f"stay_{x}{p}", "wait"),
+                      (f"stay_{x}{p}", f"{x}{p}", "ok")]
     goal = frozenset({f"A{length}", f"B{length}"})
     groups = {"guarded": sorted({f"{ours}{guard}", f"to_{ours}{guard}", f"stay_{ours}{guard}"}),
               "goal_region": sorted(goal | {f"to_A{length}", f"to_B{length}"})}
