@@ -18,9 +18,6 @@ has 2K vertices, K = length + waits − 1.  Three independent oracles:
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from itertools import combinations
 
 import pytest
@@ -38,7 +35,6 @@ from synth.model.solves import solves
 from synth.synthesis.baseline import exhaustive_divulged
 from synth.synthesis.divulged import find_divulged
 
-from .conftest import ROOT
 
 GOAL = "any(goal_region) -> only(goal_region)"
 GUARD = "not only(guarded)"
@@ -313,19 +309,7 @@ def test_same_seed_same_problem():
             problem_to_json(corridor_problem(5, 2, seed=seed))
         assert problem_to_json(FAMILIES["corridors"](4, seed)) == \
             problem_to_json(corridor_problem(4, 1, seed=seed))
-
-
-def test_same_seed_same_problem_across_processes():
-    code = ("import json; from synth.bench.families import corridor_problem; "
-            "from synth.files.io import problem_to_json; "
-            "print(json.dumps([problem_to_json(corridor_problem(4, 2, seed=s)) for s in (0, 9)]))")
-    outs = set()
-    for hash_seed in ("1", "2"):
-        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
-        run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             env=env, cwd=ROOT, check=True)
-        outs.add(run.stdout)
-    assert len(outs) == 1
+    # across processes (another PYTHONHASHSEED): test_families.py
 
 
 # --------------------------------------------------------- generate

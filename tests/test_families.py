@@ -84,10 +84,11 @@ def test_same_seed_same_json(make):
 
 
 def test_same_seed_same_json_across_processes():
-    code = ("import json; from synth.bench.families import home_problem, grid_problem; "
-            "from synth.files.io import problem_to_json; "
+    code = ("import json; from synth.bench.families import home_problem, grid_problem, "
+            "corridor_problem; from synth.files.io import problem_to_json; "
             "print(json.dumps([problem_to_json(home_problem(3, 3, seed=4)), "
-            "problem_to_json(grid_problem(4, 3, seed=4, walls=2))]))")
+            "problem_to_json(grid_problem(4, 3, seed=4, walls=2)), "
+            "problem_to_json(corridor_problem(4, 2, seed=4))]))")
     outs = set()
     for hash_seed in ("1", "2"):
         env = dict(os.environ, PYTHONHASHSEED=hash_seed)
