@@ -212,3 +212,35 @@ def test_a_guarded_state_that_only_the_plan_reaches_is_refuted():
     assert r.status == "none" and r.within == "any"
     streams = [e.get("stream") for e in r.explanation]
     assert ["check_M", "occ"] in streams or ["check_M", "empty"] in streams, r.explanation
+
+
+# ------------------------------------------------------- 5. the lower bound
+
+def test_lower_bound_never_exceeds_the_minimum():
+    """Against enumeration (D ≤ 3) and against the size search without the bound
+    (``certify=True`` refutes every smaller size by SAT instead)."""
+    from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.strategy import lower_bound
+    compared = 0
+    for seed in range(40):
+        scope = ("divulged", "executed")[seed % 2]
+        problem = tiny_problem(seed, "perfect", scope)
+        inst = build_instance(problem)
+        best = brute_force(problem)
+        for plausible in (False, True):
+            lb = lower_bound(inst, plausible=plausible)
+            if best is not None and best[plausible, False] is not None:
+                assert lb <= best[plausible, False], reproducer(problem, seed=seed)
+                compared += 1
+            r = find_divulged(problem, plausible=plausible, certify=True, max_states=4)
+            if r.status == "found":
+                assert lb <= r.states, reproducer(problem, seed=seed, lb=lb, n=r.states)
+    assert compared >= 20, compared
+
+
+def test_lower_bound_is_the_corridors_optimum():
+    from synth.bench.families import corridor_problem
+    from synth.synthesis.strategy import lower_bound
+    for length, waits in ((2, 1), (3, 1), (3, 2), (5, 1)):
+        p = corridor_problem(length, waits, seed=length)
+        assert lower_bound(build_instance(p)) == 2 * (length + waits - 1)

@@ -421,7 +421,16 @@ class _Run:
         if hi < 1:      # the any-size D has one vertex: nothing smaller to look for
             return self.result("found", optimal=True, divulged=self.verified_best(),
                                within=None, verified=True, impossible_below=upper)
-        status, D, n, enc_info = self.bounded(hi)
+        lo = self.lower_bound()
+        if lo > hi:
+            if upper is not None and upper <= (max_states if max_states is not None else upper):
+                return self.result("found", optimal=True, divulged=self.verified_best(),
+                                   within=None, verified=True, impossible_below=upper)
+            return self.result("none", optimal=False, divulged=None, within=max_states,
+                               verified=False, impossible_below=lo,
+                               message=f"every D needs at least "
+                                       f"{_plural(lo, 'vertex', 'vertices')}")
+        status, D, n, enc_info = self.bounded(hi, lo)
         if status == "found":
             return self.result("found", optimal=True, divulged=D, within=None, verified=True,
                                impossible_below=n)
@@ -561,9 +570,28 @@ class _Run:
                                     f"{check.failures}")
         return self.best
 
-    def bounded(self, hi: int):
-        """n = 1 … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
-        capacity = min(hi, INITIAL_CAPACITY)
+    def lower_bound(self) -> int:
+        """Perfect observer: plan executions no D can merge (a clique); 1 otherwise.
+
+        Not with ``--certify``: every size below the minimum is then refuted by
+        a SAT call, and certified.
+        """
+        if self.inst.model is not None or self.certify or self.decoy:
+            return 1
+        from synth.synthesis.strategy import lower_bound
+        t = time.monotonic()
+        lo = lower_bound(self.inst, plausible=self.plausible)
+        self.steps.append({"step": "lower bound", "states": lo,
+                           "seconds": round(time.monotonic() - t, 4)})
+        if lo > 1:
+            self.say(f"every D needs at least {_plural(lo, 'vertex', 'vertices')} (plan "
+                     f"executions no D can merge)")
+        self.proven_below = max(self.proven_below, lo)
+        return lo
+
+    def bounded(self, hi: int, lo: int = 1):
+        """n = lo … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
+        capacity = min(hi, max(INITIAL_CAPACITY, lo))
         streams: list = []
         if self.inst.model is None and not self.exact:
             # the plan's own streams: whatever D is, the observer sees them, so
@@ -571,7 +599,7 @@ class _Run:
             po, images = self.inst.plan_observer, self.inst.images
             streams += [tuple(images[x] for x in st) for st in po.stream if st]
         slots: dict = {}
-        n = 1
+        n = lo
         while True:
             search = self.model(capacity, streams, slots)
             while n <= capacity and n <= hi:

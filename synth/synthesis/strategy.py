@@ -622,3 +622,149 @@ def strategy_divulged(inst: Instance, strategy: Strategy) -> PGraph:
                 if x in nxt and w2 in strategy.nodes[nxt[x]][1]:
                     edges.append(((i, "d", w), (nxt[x], "d", w2), events[e]))
     return PGraph.build(types, [(0, "p", J.initial)], edges)
+
+
+# --------------------------------------------------------------------- lower bounds
+
+def _decoy_bound_along(game: _Game, stream: tuple):
+    """(plan part q or None, largest decoy part) after ``stream``, for any D (MODEL §4.1)."""
+    po = game.po
+    q, F = 0, frozenset()
+    for x in stream:
+        F = game.targets(q, F, x) if q is not None else _post(game, F, x)
+        q = po.delta.get((q, x)) if q is not None else None
+    return q, F
+
+
+def _post(game: _Game, F, x) -> frozenset:
+    out = set()
+    for w in F:
+        out.update(game.posts[w].get(x, ()))
+    if game.green is not None:
+        out &= game.green
+    return frozenset(out)
+
+
+def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
+                max_executions: int = 120, max_length: int = 40) -> int:
+    """A number of vertices every D needs (perfect observer): a clique of plan executions
+    that no D can map to one vertex.
+
+    If D maps two executions s₁, s₂ of L(P) ∩ L(W) to one vertex (D is
+    state-determined and covers P), then s₁·t is an execution of D for every
+    continuation t of s₂ in L(P) ∩ L(W) with s₁·t ∈ L(W), and likewise the
+    other way.  Each such forced execution e puts its world vertex in the
+    estimate of its stream u = h(e), next to the plan part of u, and nothing
+    outside the largest decoy part any D can have there; if no estimate
+    between those bounds satisfies the stipulations, s₁ and s₂ are
+    *incompatible*.  Executions of different types always are.  A clique of
+    pairwise incompatible executions needs one vertex each.
+
+    Up to ``max_executions`` shortest executions (prefixes of P's) of length
+    at most ``max_length`` are considered; the bound is sound whatever they
+    are.  Returns at least 1.
+    """
+    import networkx as nx
+
+    problem = inst.problem
+    if oracle is None:
+        oracle = SafeSubsets(problem.stipulations, problem.groups)
+    game = _Game(inst, oracle, plausible)
+    J, W = inst.joint, inst.world
+    if not J.states:
+        return 1
+    # shortest executions of L(P) ∩ L(W): (events, J state)
+    execs = [((), J.initial)]
+    for s, j in execs:
+        if len(execs) >= max_executions:
+            break
+        if len(s) >= max_length:
+            continue
+        for k in J.outgoing[j]:
+            _, e, j2 = J.edges[k]
+            execs.append((s + (e,), j2))
+            if len(execs) >= max_executions:
+                break
+    # continuations in L(P) ∩ L(W) from each J state (bounded length)
+    cont: dict = {}
+
+    def continuations(j):
+        if j not in cont:
+            out, frontier = [()], [((), j)]
+            while frontier:
+                t, i = frontier.pop()
+                if len(t) >= max_length:
+                    continue
+                for k in J.outgoing[i]:
+                    _, e, i2 = J.edges[k]
+                    out.append(t + (e,))
+                    if len(out) > 4 * max_executions:
+                        break
+                    frontier.append((t + (e,), i2))
+            cont[j] = out
+        return cont[j]
+
+    w0 = inst.w0
+    steps = inst.world_steps
+    img = inst.image_of
+    divulged = problem.scope != EXECUTED
+
+    def step(w, e):
+        for e2, _, w2 in steps[w]:
+            if e2 == e:
+                return w2
+        return None
+
+    def world_after(start, events):
+        w = start
+        for e in events:
+            w = step(w, e)
+            if w is None:
+                return None
+        return w
+
+    fails: dict = {}
+
+    def forced_fails(s, t) -> bool:
+        """Whether some prefix of s·t (beyond s) is an execution of W whose estimate no
+        D can make safe."""
+        w = world_after(w0, s)
+        stream = tuple(img[e] for e in s)
+        for e in t:
+            w = step(w, e)
+            if w is None:
+                return False
+            stream += (img[e],)
+            key = (stream, w)
+            if key not in fails:
+                q, F = _decoy_bound_along(game, stream)
+                if q is None and not divulged:
+                    fails[key] = False
+                else:
+                    plan = po_world(q)
+                    if plausible and w not in inst.green:
+                        fails[key] = True
+                    else:
+                        fails[key] = next(oracle.maximal(plan | {w}, F), None) is None
+            if fails[key]:
+                return True
+        return False
+
+    def po_world(q):
+        return game.po.world[q] if q is not None else frozenset()
+
+    def incompatible(a, b) -> bool:
+        (s1, j1), (s2, j2) = a, b
+        if W.types[J.states[j1][1]] != W.types[J.states[j2][1]]:
+            return True
+        return any(forced_fails(s1, t) for t in continuations(j2)) or \
+            any(forced_fails(s2, t) for t in continuations(j1))
+
+    G = nx.Graph()
+    G.add_nodes_from(range(len(execs)))
+    for i in range(len(execs)):
+        for k in range(i + 1, len(execs)):
+            if incompatible(execs[i], execs[k]):
+                G.add_edge(i, k)
+    clique, _ = nx.max_weight_clique(G, weight=None)
+    return max(1, len(clique))
