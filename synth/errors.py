@@ -1,7 +1,9 @@
 """Exceptions of synth.
 
 One base, :class:`SynthError`; :class:`InputError` is every kind of bad input
-(the CLI turns it into exit code 2 and a one-paragraph message, MODEL §6).
+(the CLI turns it into exit code 2 and a one-paragraph message, docs/MODEL.md
+§6); :class:`Timeout` is a time limit that passed (``find-divulged`` answers
+``unknown``, exit 3).
 
 >>> e = InputError("not a vertex type", file="w.json", key="vertices.a0", value="ack")
 >>> str(e)
@@ -10,7 +12,29 @@ One base, :class:`SynthError`; :class:`InputError` is every kind of bad input
 
 from __future__ import annotations
 
-__all__ = ["SynthError", "InputError", "FormulaError", "VerificationError"]
+__all__ = ["SynthError", "InputError", "FormulaError", "VerificationError", "Timeout",
+           "located"]
+
+_UNSET = object()
+
+
+def located(message: str, *, file: str | None = None, key: str | None = None,
+            value: object = _UNSET) -> str:
+    """``message`` prefixed by ``file`` and ``key`` and followed by the offending ``value``.
+
+    The one format of every error and warning about an input (docs/MODEL.md §6).
+
+    >>> located("not an event of the world or the plan", file="p.json", key="disclosure.fly",
+    ...         value="fly")
+    "p.json: disclosure.fly: not an event of the world or the plan (got 'fly')"
+    >>> located("missing key 'goal'", file="p.json")
+    "p.json: missing key 'goal'"
+    """
+    where = ": ".join(p for p in (file, key) if p)
+    text = f"{where}: {message}" if where else message
+    if value is not _UNSET:
+        text += f" (got {value!r})"
+    return text
 
 
 class SynthError(Exception):
@@ -20,7 +44,7 @@ class SynthError(Exception):
 class InputError(SynthError):
     """Bad input: names the file, the key and the offending value (MODEL §5)."""
 
-    _UNSET = object()
+    _UNSET = _UNSET
 
     def __init__(self, message: str, *, file: str | None = None, key: str | None = None,
                  value: object = _UNSET):
@@ -38,11 +62,7 @@ class InputError(SynthError):
         return type(self)(self.message, file=file or self.file, key=key, value=self.value)
 
     def __str__(self) -> str:
-        where = ": ".join(p for p in (self.file, self.key) if p)
-        text = f"{where}: {self.message}" if where else self.message
-        if self.value is not InputError._UNSET:
-            text += f" (got {self.value!r})"
-        return text
+        return located(self.message, file=self.file, key=self.key, value=self.value)
 
 
 class FormulaError(InputError):

@@ -379,7 +379,6 @@ def test_observer_filter_file(pdir):
     (dict(goal=["a1", "zz"]), "goal[1]", "zz", "not a vertex of the world"),
     (dict(terminal=["p2", "a1"]), "terminal[1]", "a1", "not a vertex of the plan"),
     (dict(disclosure=["go"]), "disclosure", ["go"], "must be an object"),
-    (dict(disclosure={"fly": "act"}), "disclosure.fly", "fly", "not an event of the world or"),
     (dict(disclosure={"go": ""}), "disclosure.go", "", "empty string"),
     (dict(disclosure={"go": 1}), "disclosure.go", 1, "must be a string"),
     (dict(observer="perfct"), "observer", "perfct", "must be 'perfect', 'world'"),

@@ -2,10 +2,13 @@
 
 Reading validates everything before anything is built: an unknown key, an
 unknown vertex, a mistyped edge, an event that is both an action and an
-observation, a malformed stipulation are :class:`~synth.errors.InputError`\\ s
-that name the file, the key (``edges[3]``, ``vertices.a0``, ``groups.yard``,
+observation, a malformed stipulation, a value beyond the limits of
+:mod:`synth.files.limits` are :class:`~synth.errors.InputError`\\ s that name
+the file, the key (``edges[3]``, ``vertices.a0``, ``groups.yard``,
 ``stipulations[1]``) and the offending value; nothing is half-loaded.
-Indices in keys are 0-based positions in the JSON lists.
+Indices in keys are 0-based positions in the JSON lists.  Loading a problem
+takes an optional ``deadline`` (a :func:`time.monotonic` value); past it,
+:class:`~synth.errors.Timeout`.
 
 Writing turns any vertex ids (pairs after a product, frozensets after SDE)
 into unique strings with :func:`vertex_names`, so that
@@ -17,7 +20,7 @@ Functions
 pgraph_from_json, filter_from_json, problem_from_json,
 load_pgraph, load_filter, load_problem, read_json,
 vertex_names, pgraph_to_json, filter_to_json, problem_to_json,
-save_pgraph, save_json
+save_pgraph, save_json, json_text
 
 >>> g = pgraph_from_json({"vertices": {"a0": "act", "o1": "obs"}, "initial": ["a0"],
 ...                       "edges": [["a0", "o1", ["go", "wait"]], ["o1", "a0", "ok"]]})
@@ -36,43 +39,31 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import tempfile
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
-from synth.errors import FormulaError, InputError
+from synth.errors import FormulaError, InputError, located
+from synth.files.limits import (MAX_STIPULATION_CHARS, check_document, check_formula_depth,
+                                check_formula_text, member_key, on_time, read_document, short)
 from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
            "load_filter", "load_problem", "read_json", "vertex_names", "pgraph_to_json",
-           "filter_to_json", "problem_to_json", "save_pgraph", "save_json"]
+           "filter_to_json", "problem_to_json", "save_pgraph", "save_json", "json_text"]
 
 PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
-PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "observer", "scope",
-                "groups", "stipulations")
+PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
+                "observer", "scope", "groups", "stipulations")
+OPTION_KEYS = ("label", "weight")
 _REQUIRED = ("vertices", "initial", "edges")
 
 
 # --------------------------------------------------------------------- helpers
-
-class _Short:
-    """A stand-in for a long value in a message: its repr, cut short."""
-
-    def __init__(self, text: str):
-        self.text = text
-
-    def __repr__(self) -> str:
-        return self.text
-
-
-def _short(value: object, limit: int = 80) -> object:
-    text = repr(value)
-    return value if len(text) <= limit else _Short(text[:limit - 3] + "...")
-
 
 def _json_type(value: object) -> str:
     if value is None:
@@ -90,12 +81,8 @@ def _json_type(value: object) -> str:
     return type(value).__name__
 
 
-_PLAIN = re.compile(r"[A-Za-z0-9_\-]+\Z")
-
-
-def _sub(prefix: str, name: str) -> str:
-    """The key of member ``name`` of object ``prefix``: ``vertices.a0`` or ``vertices["a b"]``."""
-    return f"{prefix}.{name}" if isinstance(name, str) and _PLAIN.match(name) else f"{prefix}[{json.dumps(name)}]"
+_sub = member_key
+_CHECK_EVERY = 4096      # edges between two looks at the clock
 
 
 class _Checker:
@@ -106,7 +93,7 @@ class _Checker:
 
     def fail(self, message: str, key: str | None = None, value: object = InputError._UNSET):
         if value is not InputError._UNSET:
-            value = _short(value)
+            value = short(value)
         raise InputError(message, file=self.file, key=key, value=value)
 
     def obj(self, obj: object, what: str, allowed: tuple[str, ...],
@@ -205,8 +192,14 @@ def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
     Keys: ``vertices`` (id → ``"act"``/``"obs"``), ``initial``, ``edges``
     (``[from, to, label or [labels]]``), optional ``groups`` (name → ids),
     ``actions`` and ``observations`` (declared alphabets: when one is given,
-    every label of that kind must be in it).
+    every label of that kind must be in it).  ``obj`` is first held to the
+    limits of :func:`synth.files.limits.check_document`.
     """
+    check_document(obj, file=file)
+    return _pgraph(obj, file)
+
+
+def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGraph:
     c = _Checker(file)
     obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
     raw_types = obj["vertices"]
@@ -244,6 +237,8 @@ def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
     first_use: dict[str, tuple[str, int]] = {}   # event → (kind, first edge index)
     edges = []
     for i, e in enumerate(raw_edges):
+        if i % _CHECK_EVERY == 0:
+            on_time(deadline, f"reading the edges of {file or 'a p-graph'}")
         u, v, labels = c.edge(e, i, types)
         key = f"edges[{i}]"
         tu = types[u]
@@ -277,6 +272,11 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
     need not alternate) and the optional ``alphabet`` list declares the image
     alphabet (then every label must be in it).
     """
+    check_document(obj, file=file)
+    return _filter(obj, file)
+
+
+def _filter(obj: object, file: str | None, deadline: float | None = None) -> Filter:
     c = _Checker(file)
     obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
     raw = obj["vertices"]
@@ -301,6 +301,8 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
         c.fail(f"edges must be a list, not {_json_type(raw_edges)}", "edges", raw_edges)
     edges = []
     for i, e in enumerate(raw_edges):
+        if i % _CHECK_EVERY == 0:
+            on_time(deadline, f"reading the edges of {file or 'a filter'}")
         u, v, labels = c.edge(e, i, seen)
         for x in labels:
             if alphabet is not None and x not in alphabet:
@@ -322,13 +324,17 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
     return out
 
 
-def read_json(path: str | os.PathLike) -> object:
+def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> object:
     """The JSON value in the file ``path``; InputError naming the file if missing or invalid.
 
     Invalid JSON is reported with its line and column; a key given twice in
-    one object is an error too (JSON would silently keep the last one).
+    one object is an error too (JSON would silently keep the last one), and
+    so is a value beyond the limits of :mod:`synth.files.limits` (nesting,
+    integer length, ``NaN``, lone surrogates).  Past ``deadline``,
+    :class:`~synth.errors.Timeout`.
     """
     name = str(path)
+    on_time(deadline, f"reading {name}")
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -339,131 +345,137 @@ def read_json(path: str | os.PathLike) -> object:
         raise InputError(f"not UTF-8 text ({err.reason} at byte {err.start})", file=name) from None
     except OSError as err:
         raise InputError(f"cannot read the file: {err.strerror or err}", file=name) from None
+    on_time(deadline, f"reading {name}")
     try:
-        return json.loads(text, object_pairs_hook=_no_duplicates)
+        return read_document(text, file=name, object_pairs_hook=_no_duplicates,
+                             deadline=deadline)
     except json.JSONDecodeError as err:
         raise InputError(f"invalid JSON: {err.msg} at line {err.lineno}, column {err.colno}",
                          file=name) from None
     except _DuplicateKey as err:
         raise InputError("a key appears twice in one JSON object", file=name,
-                         value=err.args[0]) from None
+                         value=short(err.args[0])) from None
 
 
-def load_pgraph(path: str | os.PathLike) -> PGraph:
+def load_pgraph(path: str | os.PathLike, *, deadline: float | None = None) -> PGraph:
     """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
-    return pgraph_from_json(read_json(path), file=str(path))
+    return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 
-def load_filter(path: str | os.PathLike) -> Filter:
+def load_filter(path: str | os.PathLike, *, deadline: float | None = None) -> Filter:
     """The filter in the JSON file ``path`` (see :func:`filter_from_json`)."""
-    return filter_from_json(read_json(path), file=str(path))
+    return _filter(read_json(path, deadline=deadline), str(path), deadline)
 
 
-def load_problem(path: str | os.PathLike) -> Problem:
-    """The problem in the JSON file ``path``; relative paths inside resolve against its directory."""
-    return problem_from_json(read_json(path), file=str(path), base_dir=Path(path).parent)
+def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> Problem:
+    """The problem in the JSON file ``path``; relative paths inside resolve against its directory.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The problem file (MODEL §5).
+    deadline : float, optional
+        A :func:`time.monotonic` value; loading past it raises
+        :class:`~synth.errors.Timeout` (checked between phases, between
+        stipulations and every few thousand edges).
+
+    Returns
+    -------
+    Problem
+        With ``warnings`` for accepted oddities (a disclosure key that is no
+        event of W or P).
+
+    Raises
+    ------
+    InputError
+        For anything malformed, naming the file, the key and the value.
+    Timeout
+        When ``deadline`` passes.
+
+    Examples
+    --------
+    >>> p = load_problem("examples/wheelchair/problem.json")
+    >>> len(p.stipulations), p.observer, p.warnings
+    (3, 'perfect', ())
+    """
+    return _problem(read_json(path, deadline=deadline), str(path), Path(path).parent, deadline)
 
 
-def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, from_json):
+def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, deadline):
     """The graph at ``key`` of a problem: a path relative to ``base`` or an inline object.
 
     Returns ``(graph, file_it_came_from)``.
     """
     raw = obj[key]
+    on_time(deadline, f"loading the problem ({key})")
     if isinstance(raw, str):
         path = base / raw
         if not path.is_file():
             c.fail(f"no such file: {path}", key, raw)
-        return loader(path), str(path)
+        return loader(path, deadline=deadline), str(path)
     if isinstance(raw, Mapping):
         try:
-            return from_json(raw), c.file
+            return build(raw, c.file, deadline), c.file
         except InputError as err:
             raise err.at(file=c.file, key_prefix=key) from None
     c.fail(f"must be a file name or an inline object, not {_json_type(raw)}", key, raw)
 
 
 def problem_from_json(obj: object, *, file: str | None = None,
-                      base_dir: str | os.PathLike | None = None) -> Problem:
+                      base_dir: str | os.PathLike | None = None,
+                      deadline: float | None = None) -> Problem:
     """The problem described by ``obj`` (MODEL §4, §5); raises located InputErrors.
 
     ``world``, ``plan`` (and a filter ``observer``) are file names relative to
     ``base_dir`` (default: the directory of ``file``, else the current one) or
-    inline objects.  The world must be state-determined; the plan must start
-    at vertices of the world's initial type and use no world action as an
-    observation or vice versa.  The problem's ``groups`` merge with the
-    world's (a name in both is an error); each stipulation is parsed and its
-    names checked against the world vertices and the merged groups.
+    inline objects; ``plan`` may be omitted (MODEL §4.3).  The world must be
+    state-determined; the plan must start at vertices of the world's initial
+    type and use no world action as an observation or vice versa.  The
+    problem's ``groups`` merge with the world's (a name in both is an
+    error); each stipulation is parsed and its names checked against the
+    world vertices and the merged groups.  A ``disclosure`` or
+    ``disclosure_options`` key that is no event of W or P is a warning
+    (``Problem.warnings``), not an error.  Past ``deadline`` (a
+    :func:`time.monotonic` value), :class:`~synth.errors.Timeout`.
     """
-    from synth.model.formula import check_names, parse
+    check_document(obj, file=file, deadline=deadline)
+    if base_dir is None:
+        base_dir = Path(file).parent if file is not None else Path(".")
+    return _problem(obj, file, Path(base_dir), deadline)
+
+
+def _problem(obj: object, file: str | None, base: Path, deadline: float | None) -> Problem:
     from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
-    obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal", "plan"))
-    if base_dir is None:
-        base_dir = Path(file).parent if file is not None else Path(".")
-    base = Path(base_dir)
+    obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal"))
 
-    world, world_file = _sub_graph(c, obj, "world", base, load_pgraph, pgraph_from_json)
+    world, world_file = _sub_graph(c, obj, "world", base, load_pgraph, _pgraph, deadline)
+    on_time(deadline, "loading the problem (checking that the world is state-determined)")
     witness = state_determined_witness(world)
     if witness is not None:
         word = list(witness)
         vertices = tuple(sorted(reached(world, word), key=str))
-        raise InputError(f"the world is not state-determined: execution {word} reaches "
-                         f"{len(vertices)} vertices {vertices}", file=world_file, key="world")
-    plan, plan_file = _sub_graph(c, obj, "plan", base, load_pgraph, pgraph_from_json)
-    if plan.initial_type != world.initial_type:
-        c.fail(f"the plan starts at '{plan.initial_type}' vertices but the world starts at "
-               f"'{world.initial_type}' vertices", "plan", sorted(plan.initial, key=str))
-    for mine, theirs, a, b in ((world.actions, plan.observations, "an action", "an observation"),
-                               (world.observations, plan.actions, "an observation", "an action")):
-        both = mine & theirs
-        if both:
-            c.fail(f"an event cannot be both an action and an observation: it is {a} of the "
-                   f"world ({world_file}) and {b} of the plan ({plan_file})", "plan",
-                   sorted(both)[0])
-
+        raise InputError(f"the world is not state-determined: execution {short(word)} reaches "
+                         f"{plural(len(vertices), 'vertex')} {short(vertices)}", file=world_file,
+                         key="world")
     goal = c.members(obj["goal"], "goal", world.types, "world")
-    if "terminal" in obj:
-        terminal = c.members(obj["terminal"], "terminal", plan.types, "plan")
-    else:
-        terminal = [v for v in plan.vertices if not plan.out(v)]
 
-    disclosure: dict[str, str] = {}
-    if "disclosure" in obj:
-        raw = obj["disclosure"]
-        if not isinstance(raw, Mapping):
-            c.fail(f"disclosure must be an object (event → image), not {_json_type(raw)}",
-                   "disclosure", raw)
-        events = world.alphabet | plan.alphabet
-        for e, x in raw.items():
-            key = _sub("disclosure", e)
-            if e not in events:
-                c.fail("not an event of the world or the plan", key, e)
-            if not isinstance(x, str):
-                c.fail(f"an image must be a string, not {_json_type(x)}", key, x)
-            if not x:
-                c.fail("an image cannot be the empty string", key, x)
-            disclosure[e] = x
+    plan, terminal = None, None
+    if "plan" in obj:
+        plan, plan_file = _sub_graph(c, obj, "plan", base, load_pgraph, _pgraph, deadline)
+        _check_plan(c, world, world_file, plan, plan_file)
+        if "terminal" in obj:
+            terminal = frozenset(c.members(obj["terminal"], "terminal", plan.types, "plan"))
+    elif "terminal" in obj:
+        c.fail("terminal names vertices of the plan, and the problem has no plan", "terminal",
+               obj["terminal"])
 
-    observer: str | Filter = PERFECT
-    if "observer" in obj:
-        raw = obj["observer"]
-        if raw in (PERFECT, WORLD):
-            observer = raw
-        elif isinstance(raw, str):
-            if not (base / raw).is_file():
-                c.fail(f"must be '{PERFECT}', '{WORLD}', an inline filter or a filter file "
-                       f"(no such file: {base / raw})", "observer", raw)
-            observer = load_filter(base / raw)
-        elif isinstance(raw, Mapping):
-            try:
-                observer = filter_from_json(raw)
-            except InputError as err:
-                raise err.at(file=file, key_prefix="observer") from None
-        else:
-            c.fail(f"must be '{PERFECT}', '{WORLD}', a filter file name or an inline filter, "
-                   f"not {_json_type(raw)}", "observer", raw)
+    events = world.alphabet | (plan.alphabet if plan is not None else frozenset())
+    warnings: list[str] = []
+    disclosure = _disclosure(c, obj, events, warnings)
+    options = _disclosure_options(c, obj, events, warnings)
+    observer = _observer(c, obj, base, deadline)
 
     scope = obj.get("scope", DIVULGED)
     if scope not in (DIVULGED, EXECUTED):
@@ -477,26 +489,156 @@ def problem_from_json(obj: object, *, file: str | None = None,
                        _sub("groups", name), name)
             groups[name] = frozenset(members)
 
-    stipulations = []
+    stipulations = _stipulations(c, obj, world, groups, deadline)
+    return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
+                   disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
+                   groups=MappingProxyType(groups), stipulations=stipulations, source=file,
+                   disclosure_options=MappingProxyType(options), warnings=tuple(warnings))
+
+
+def _check_plan(c: _Checker, world: PGraph, world_file, plan: PGraph, plan_file) -> None:
+    if plan.initial_type != world.initial_type:
+        c.fail(f"the plan starts at '{plan.initial_type}' vertices but the world starts at "
+               f"'{world.initial_type}' vertices", "plan", sorted(plan.initial, key=str))
+    for mine, theirs, a, b in ((world.actions, plan.observations, "an action", "an observation"),
+                               (world.observations, plan.actions, "an observation", "an action")):
+        both = mine & theirs
+        if both:
+            c.fail(f"an event cannot be both an action and an observation: it is {a} of the "
+                   f"world ({world_file}) and {b} of the plan ({plan_file})", "plan",
+                   sorted(both)[0])
+
+
+def _foreign_event(c: _Checker, key: str, event: str, events: frozenset, warnings: list) -> None:
+    """A label-map key that is no event of W or P: kept, with a warning (MODEL §5)."""
+    if event not in events:
+        warnings.append(located("not an event of the world or the plan; kept, since a "
+                                "disclosure policy belongs to the robot, not to one world",
+                                file=c.file, key=key, value=short(event)))
+
+
+def _label(c: _Checker, x: object, key: str, what: str) -> str:
+    if not isinstance(x, str):
+        c.fail(f"{what} must be a string, not {_json_type(x)}", key, x)
+    if not x:
+        c.fail(f"{what} cannot be the empty string", key, x)
+    return x
+
+
+def _disclosure(c: _Checker, obj: Mapping, events: frozenset, warnings: list) -> dict[str, str]:
+    """``disclosure``: event → image (h of MODEL §1)."""
+    raw = obj.get("disclosure", {})
+    if not isinstance(raw, Mapping):
+        c.fail(f"disclosure must be an object (event → image), not {_json_type(raw)}",
+               "disclosure", raw)
+    out = {}
+    for e, x in raw.items():
+        key = _sub("disclosure", e)
+        _label(c, e, key, "an event")
+        out[e] = _label(c, x, key, "an image")
+        _foreign_event(c, key, e, events, warnings)
+    return out
+
+
+def _disclosure_options(c: _Checker, obj: Mapping, events: frozenset,
+                        warnings: list) -> dict[str, tuple[tuple[str, int], ...]]:
+    """``disclosure_options``: event → non-empty list of labels or {label, weight} (MODEL §4.4).
+
+    The weight of a bare label is 1 if it is the event's own name, else 0.
+    """
+    raw = obj.get("disclosure_options", {})
+    if not isinstance(raw, Mapping):
+        c.fail(f"disclosure_options must be an object (event → list of labels), not "
+               f"{_json_type(raw)}", "disclosure_options", raw)
+    out = {}
+    for e, items in raw.items():
+        key = _sub("disclosure_options", e)
+        _label(c, e, key, "an event")
+        if not isinstance(items, (list, tuple)):
+            c.fail(f"the options of an event must be a list of labels, not {_json_type(items)}",
+                   key, items)
+        if not items:
+            c.fail("an event needs at least one option (the list is empty)", key, [])
+        options: dict[str, int] = {}
+        for i, item in enumerate(items):
+            ikey = f"{key}[{i}]"
+            if isinstance(item, Mapping):
+                for k in item:
+                    if k not in OPTION_KEYS:
+                        c.fail(f"unknown key; allowed keys: {', '.join(OPTION_KEYS)}",
+                               _sub(ikey, k), k)
+                if "label" not in item:
+                    c.fail("an option object needs a 'label'", ikey, item)
+                label = _label(c, item["label"], _sub(ikey, "label"), "a label")
+                weight = _weight(c, item.get("weight", int(label == e)), _sub(ikey, "weight"))
+            elif isinstance(item, str):
+                label, weight = _label(c, item, ikey, "a label"), int(item == e)
+            else:
+                c.fail(f"an option must be a label (a string) or an object {{\"label\": ..., "
+                       f"\"weight\": ...}}, not {_json_type(item)}", ikey, item)
+            if label in options:
+                c.fail("a label is listed twice for one event", ikey, label)
+            options[label] = weight
+        out[e] = tuple(options.items())
+        _foreign_event(c, key, e, events, warnings)
+    return out
+
+
+def _weight(c: _Checker, w: object, key: str) -> int:
+    if isinstance(w, bool) or not isinstance(w, int):
+        finite = not isinstance(w, float) or w - w == 0
+        c.fail(f"a weight must be {'an' if finite else 'a finite'} integer", key, w)
+    return w
+
+
+def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
+    raw = obj.get("observer", PERFECT)
+    if raw in (PERFECT, WORLD):
+        return raw
+    if isinstance(raw, str):
+        if not (base / raw).is_file():
+            c.fail(f"must be '{PERFECT}', '{WORLD}', an inline filter or a filter file "
+                   f"(no such file: {base / raw})", "observer", raw)
+        return load_filter(base / raw, deadline=deadline)
+    if isinstance(raw, Mapping):
+        try:
+            return _filter(raw, c.file, deadline)
+        except InputError as err:
+            raise err.at(file=c.file, key_prefix="observer") from None
+    c.fail(f"must be '{PERFECT}', '{WORLD}', a filter file name or an inline filter, "
+           f"not {_json_type(raw)}", "observer", raw)
+
+
+def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping,
+                  deadline) -> tuple[Stipulation, ...]:
+    """Each stipulation parsed, held to the limits, its names checked (MODEL §3)."""
+    from synth.model.formula import check_names, parse
+
     raw = obj.get("stipulations", [])
     if not isinstance(raw, (list, tuple)):
         c.fail(f"stipulations must be a list of formulas (strings), not {_json_type(raw)}",
                "stipulations", raw)
+    out, total = [], 0
     for i, text in enumerate(raw):
         key = f"stipulations[{i}]"
+        on_time(deadline, f"loading the problem (parsing {key})")
         if not isinstance(text, str):
             c.fail(f"a stipulation must be a string, not {_json_type(text)}", key, text)
+        total += len(text)
+        if total > MAX_STIPULATION_CHARS:
+            c.fail(f"the stipulations of a problem have at most {MAX_STIPULATION_CHARS} "
+                   f"characters together", key, text)
         try:
+            check_formula_text(text)
             formula = parse(text)
+            check_formula_depth(formula, text)
             check_names(formula, world.vertex_set, groups)
+        except RecursionError:
+            c.fail("the formula is nested too deeply to be read", key, short(text, 40))
         except (FormulaError, InputError) as err:
-            raise err.at(file=file, key_prefix=key) from None
-        stipulations.append(Stipulation(text, formula))
-
-    return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=frozenset(terminal),
-                   disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
-                   groups=MappingProxyType(groups), stipulations=tuple(stipulations),
-                   source=file)
+            raise err.at(file=c.file, key_prefix=key) from None
+        out.append(Stipulation(text, formula))
+    return tuple(out)
 
 
 # ---------------------------------------------------------------------- writing
@@ -589,18 +731,29 @@ def problem_to_json(problem: Problem) -> dict:
     """``problem`` as a JSON object with the world, plan and a filter observer inline.
 
     The world's groups stay in the inline world; ``groups`` holds the others.
+    ``plan`` and ``terminal`` are left out when there is no plan;
+    ``disclosure_options`` is written when there are some, an option as its
+    bare label when its weight is the default one (1 for the event's own
+    name, else 0).  Warnings are not written: reading the object back finds
+    them again.
     """
-    wnames, pnames = vertex_names(problem.world), vertex_names(problem.plan)
+    wnames = vertex_names(problem.world)
     out: dict[str, Any] = {
         "world": pgraph_to_json(problem.world),
         "goal": sorted(wnames[v] for v in problem.goal),
-        "plan": pgraph_to_json(problem.plan),
-        "terminal": sorted(pnames[v] for v in problem.terminal),
-        "disclosure": dict(problem.disclosure),
-        "observer": (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
-                     else problem.observer),
-        "scope": problem.scope,
     }
+    if problem.plan is not None:
+        pnames = vertex_names(problem.plan)
+        out["plan"] = pgraph_to_json(problem.plan)
+        out["terminal"] = sorted(pnames[v] for v in problem.terminal)
+    out["disclosure"] = dict(problem.disclosure)
+    if problem.disclosure_options:
+        out["disclosure_options"] = {
+            e: [x if w == int(x == e) else {"label": x, "weight": w} for x, w in options]
+            for e, options in problem.disclosure_options.items()}
+    out["observer"] = (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
+                       else problem.observer)
+    out["scope"] = problem.scope
     extra = {n: sorted(wnames[v] for v in vs) for n, vs in problem.groups.items()
              if n not in problem.world.groups}
     if extra:
@@ -619,10 +772,30 @@ def _file_mode(path: Path) -> int:
         return 0o666 & ~umask
 
 
+def json_text(obj: object, indent: int | None = 1) -> str:
+    """``obj`` as JSON text, non-ASCII characters as they are, lone surrogates escaped.
+
+    A string that is not Unicode text (a lone surrogate, from a name built in
+    code) cannot be written as UTF-8: then every non-ASCII character is
+    written as a ``\\u`` escape, which JSON reads back as the same string.
+
+    >>> json_text(["é", "\\ud800"], indent=None)
+    '["\\\\u00e9", "\\\\ud800"]'
+    >>> json_text(["é"], indent=None)
+    '["é"]'
+    """
+    text = json.dumps(obj, indent=indent, ensure_ascii=False)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        text = json.dumps(obj, indent=indent, ensure_ascii=True)
+    return text
+
+
 def save_json(obj: object, path: str | os.PathLike) -> None:
     """Write ``obj`` as JSON (indent 1, final newline) to ``path`` atomically (temp file + rename)."""
     path = Path(path)
-    text = json.dumps(obj, indent=1, ensure_ascii=False) + "\n"
+    text = json_text(obj) + "\n"
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:

@@ -182,8 +182,10 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
     W, P = problem.world, problem.plan
     observer = problem.observer if observer is None else observer
     scope = problem.scope if scope is None else scope
-    inv = _inverse(problem, W.events | D.events | P.events)
     track_q = scope == EXECUTED
+    if track_q:
+        P = problem.require_plan("scope 'executed' (it checks the streams of the plan)")
+    inv = _inverse(problem, W.events | D.events | (P.events if P is not None else frozenset()))
 
     T0 = frozenset((w, d) for w in W.initial for d in D.initial)
     if observer == PERFECT:
@@ -371,7 +373,7 @@ def divulged_from_spec(problem: Problem, specs: Iterable[str],
     graphs = []
     for spec in specs:
         if spec == "plan":
-            graphs.append(problem.plan)
+            graphs.append(problem.require_plan("divulging the plan"))
         elif spec == "world":
             graphs.append(problem.world)
         elif spec == "closure":

@@ -1,8 +1,10 @@
 """A synthesis problem: world, goal, plan, disclosure, observer, stipulations (MODEL §4, §5).
 
 ``Problem`` holds the paper's objects: the world W with goal V_goal, the plan
-P with V_term, the label map h (``disclosure``), the observer, the scope and
-the stipulations.  Load one from a file with :func:`synth.files.io.load_problem`.
+P with V_term (both optional: docs/MODEL.md §4.3 searches for P), the label
+map h (``disclosure``) and the options it may choose from
+(``disclosure_options``, §4.4), the observer, the scope and the
+stipulations.  Load one from a file with :func:`synth.files.io.load_problem`.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Mapping, Union
 
+from synth.errors import InputError
 from synth.model.pgraph import Filter, PGraph, Vertex
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -37,25 +40,55 @@ class Stipulation:
         return self.text
 
 
+def _empty() -> Mapping:
+    return MappingProxyType({})
+
+
 @dataclass(frozen=True, eq=False)
 class Problem:
     """(W, V_goal, P, V_term, h, observer, scope, stipulations) of MODEL §4.
 
-    ``disclosure`` is h: events it does not list map to themselves (use
-    :meth:`h`).  ``groups`` merges the world's groups and the problem's.
-    ``source`` is the file it came from, if any (used in messages).
+    ``plan`` may be None (no plan given, MODEL §4.3); ``terminal`` is then
+    None too, and otherwise defaults to the plan's vertices without
+    out-edges.  ``disclosure`` is h: events it does not list map to
+    themselves (use :meth:`h`).  ``disclosure_options`` maps an event to the
+    (label, weight) pairs it may be disclosed as (MODEL §4.4).  ``groups``
+    merges the world's groups and the problem's.  ``source`` is the file it
+    came from, if any (used in messages); ``warnings`` are the located
+    messages about inputs that were accepted but look wrong (MODEL §5).
+
+    Examples
+    --------
+    >>> W = PGraph.build({"w0": "act", "w1": "obs"}, ["w0"], [("w0", "w1", "go")])
+    >>> p = Problem(W, frozenset({"w1"}), W)
+    >>> sorted(p.terminal), p.h("go")
+    (['w1'], 'go')
+    >>> Problem(W, frozenset({"w1"})).require_plan("solves")
+    Traceback (most recent call last):
+    ...
+    synth.errors.InputError: plan: the problem has no plan, and solves needs one
     """
 
     world: PGraph
     goal: frozenset
-    plan: PGraph
-    terminal: frozenset
-    disclosure: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    plan: PGraph | None = None
+    terminal: frozenset | None = None
+    disclosure: Mapping[str, str] = field(default_factory=_empty)
     observer: Observer = PERFECT
     scope: str = DIVULGED
-    groups: Mapping[str, frozenset] = field(default_factory=lambda: MappingProxyType({}))
+    groups: Mapping[str, frozenset] = field(default_factory=_empty)
     stipulations: tuple[Stipulation, ...] = ()
     source: str | None = None
+    disclosure_options: Mapping[str, tuple[tuple[str, int], ...]] = field(default_factory=_empty)
+    warnings: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.plan is None:
+            if self.terminal is not None:
+                raise ValueError("terminal vertices need a plan")
+        elif self.terminal is None:
+            object.__setattr__(self, "terminal",
+                               frozenset(v for v in self.plan.vertices if not self.plan.out(v)))
 
     def h(self, event: str) -> str:
         """The disclosed image h(e) of an event."""
@@ -63,8 +96,19 @@ class Problem:
 
     @property
     def events(self) -> frozenset[str]:
-        """The events of W and P."""
-        return self.world.alphabet | self.plan.alphabet | self.world.events | self.plan.events
+        """The events of W and P (of W alone when there is no plan)."""
+        graphs = (self.world,) if self.plan is None else (self.world, self.plan)
+        return frozenset().union(*(g.alphabet | g.events for g in graphs))
+
+    def require_plan(self, what: str) -> PGraph:
+        """The plan P; an :class:`InputError` naming the problem file if there is none.
+
+        ``what`` (a command or function name) says who needs it.
+        """
+        if self.plan is None:
+            raise InputError(f"the problem has no plan, and {what} needs one", file=self.source,
+                             key="plan")
+        return self.plan
 
     def with_(self, **changes) -> "Problem":
         """A copy with some fields replaced."""

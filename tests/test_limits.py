@@ -1,0 +1,221 @@
+"""Tests of synth.files.limits: the input limits of MODEL §5, each at its boundary."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from synth.errors import InputError, Timeout
+from synth.files import limits
+from synth.files.limits import (MAX_DEPTH, MAX_FORMULA_CHARS, MAX_FORMULA_DEPTH, MAX_INT_DIGITS,
+                                check_document, check_formula_depth, check_formula_text,
+                                key_text, member_key, on_time, read_document, short)
+from synth.model.formula import parse
+
+
+def refused(fn, *args, **kwargs) -> InputError:
+    with pytest.raises(InputError) as info:
+        fn(*args, **kwargs)
+    return info.value
+
+
+def nested(depth: int, leaf=None):
+    """A list nested ``depth`` deep (the outer list is level 1), built without recursion."""
+    value = [] if leaf is None else [leaf]
+    for _ in range(depth - 1):
+        value = [value]
+    return value
+
+
+# ------------------------------------------------------------------ JSON documents
+
+def test_depth_limit_is_exact():
+    check_document(nested(MAX_DEPTH))
+    err = refused(check_document, nested(MAX_DEPTH + 1), file="g.json")
+    assert err.file == "g.json"
+    assert err.key == "[0]" * MAX_DEPTH
+    assert f"nest at most {MAX_DEPTH} levels" in str(err)
+
+
+def test_depth_counts_objects_too():
+    doc: object = {}
+    for k in range(MAX_DEPTH - 1):
+        doc = {f"k{k}": doc}
+    check_document(doc)
+    err = refused(check_document, {"top": doc})
+    assert err.key.startswith("top.k") and err.key.count(".") == MAX_DEPTH - 1
+
+
+def test_a_document_nested_far_too_deep_is_refused_without_recursion():
+    err = refused(check_document, nested(200_000))
+    assert len(repr(err.value)) < 100
+
+
+@pytest.mark.parametrize("value", [10 ** MAX_INT_DIGITS - 1, -(10 ** MAX_INT_DIGITS - 1), 0,
+                                   True, 1.5])
+def test_integers_within_the_limit_pass(value):
+    check_document({"weight": value})
+
+
+@pytest.mark.parametrize("value", [10 ** MAX_INT_DIGITS, -(10 ** MAX_INT_DIGITS), 10 ** 5000],
+                         ids=["limit", "-limit", "5001 digits"])
+def test_long_integers_are_refused_with_their_key(value):
+    err = refused(check_document, {"edges": [["a", "b", value]]}, file="g.json")
+    assert (err.file, err.key) == ("g.json", "edges[0][2]")
+    assert f"at most {MAX_INT_DIGITS} digits" in str(err)
+    assert len(str(err)) < 200
+
+
+def test_lone_surrogates_are_refused_in_values_and_member_names():
+    err = refused(check_document, {"vertices": {"a": "act", "b\udc80": "obs"}}, file="w.json")
+    assert err.key == "vertices" and "U+DC80" in str(err)
+    err = refused(check_document, {"groups": {"g": ["\ud800"]}})
+    assert err.key == "groups.g[0]" and "U+D800" in str(err)
+    str(err).encode("utf-8")          # the message itself is printable
+
+
+def test_surrogate_pairs_and_other_unicode_pass():
+    check_document({"vertices": {"😀": "act", "é": "obs", "\u2028": "act"}})
+    assert read_document('{"a": "\\ud83d\\ude00"}') == {"a": "😀"}
+
+
+def test_read_document_refuses_long_integers_at_their_key():
+    digits = "9" * (MAX_INT_DIGITS + 1)
+    err = refused(read_document, f'{{"edges": [1, {digits}]}}', file="g.json")
+    assert (err.file, err.key) == ("g.json", "edges[1]")
+    assert read_document(f'[{"9" * MAX_INT_DIGITS}, -{"9" * MAX_INT_DIGITS}]') == \
+        [10 ** MAX_INT_DIGITS - 1, -(10 ** MAX_INT_DIGITS - 1)]
+    err = refused(read_document, "[" + "1" * 5000 + "]")
+    assert err.key == "[0]" and "5000" in str(err)
+
+
+@pytest.mark.parametrize("constant", ["NaN", "Infinity", "-Infinity"])
+def test_read_document_refuses_non_json_constants(constant):
+    err = refused(read_document, f'{{"w": [{constant}]}}', file="p.json")
+    assert err.key == "w[0]" and constant in str(err)
+
+
+def test_read_document_refuses_deep_text_that_the_decoder_cannot_follow():
+    err = refused(read_document, "[" * 100_000 + "]" * 100_000, file="d.json")
+    assert err.file == "d.json" and "nested too deeply" in str(err)
+
+
+def test_read_document_propagates_invalid_json():
+    with pytest.raises(json.JSONDecodeError):
+        read_document("{")
+
+
+def test_the_deadline_stops_a_long_walk():
+    with pytest.raises(Timeout):
+        check_document(list(range(100_000)), deadline=time.monotonic() - 1)
+    check_document(list(range(100_000)), deadline=time.monotonic() + 600)
+
+
+# ------------------------------------------------------------------ keys and short values
+
+def test_keys():
+    assert key_text(()) is None
+    assert key_text((0, "a b", "c")) == '[0]["a b"].c'
+    assert key_text(("vertices", "\ud800")) == 'vertices["\\ud800"]'
+    assert member_key(None, "a b") == '["a b"]'
+    assert member_key("x", "a-b_1") == "x.a-b_1"
+
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6) | st.text(max_size=30)
+    | st.floats(allow_nan=False),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=5), inner,
+                                                               max_size=4)
+    | st.lists(inner, max_size=3).map(tuple),
+    max_leaves=30)
+
+
+@settings(max_examples=300, deadline=None)
+@given(json_values, st.integers(10, 120))
+def test_short_is_repr_or_a_prefix_of_it(value, limit):
+    text = repr(short(value, limit))
+    full = repr(value)
+    if len(full) <= limit:
+        assert short(value, limit) is value
+    else:
+        assert len(text) == limit and text.endswith("...")
+        assert full.startswith(text[:-3])
+
+
+def test_short_is_safe_for_huge_and_deep_values():
+    assert "digits" in repr(short(10 ** 5000))
+    assert repr(short(nested(100_000), 20)).startswith("[[[[")
+    assert len(repr(short({"k": "x" * 10 ** 6}))) == 80
+
+
+# ------------------------------------------------------------------ formulas
+
+def test_formula_length_limit_is_exact():
+    check_formula_text("a" * MAX_FORMULA_CHARS)
+    err = refused(check_formula_text, "a" * (MAX_FORMULA_CHARS + 1))
+    assert str(MAX_FORMULA_CHARS + 1) in str(err)
+
+
+@pytest.mark.parametrize("text", [f"atleast({'9' * MAX_INT_DIGITS}, S)",
+                                  f'any("{"1" * 40}")', "a" + "1" * 40, "1" * 20 + ".5",
+                                  "x_" + "1" * 30])
+def test_numbers_within_the_limit_and_names_pass(text):
+    check_formula_text(text)
+
+
+@pytest.mark.parametrize("text", [f"atleast({'9' * (MAX_INT_DIGITS + 1)}, S)",
+                                  "1" * (MAX_INT_DIGITS + 1), f"exactly(1, {{{'2' * 5000}}})"],
+                         ids=["count", "name", "set member"])
+def test_long_numbers_in_formulas_are_refused(text):
+    err = refused(check_formula_text, text)
+    assert f"at most {MAX_INT_DIGITS} digits" in str(err)
+    assert len(str(err)) < 200
+
+
+@pytest.mark.parametrize("make, per_level", [
+    (lambda d: "not " * d + "a", 1),
+    (lambda d: "a -> " * d + "a", 1),
+    (lambda d: "(" * 3 + "!" * d + "a" + ")" * 3, 1),
+    (lambda d: "!(a & " * d + "b" + ")" * d, 2),
+])
+def test_formula_depth_limit_is_exact(make, per_level):
+    def error_at(levels):
+        text = make(levels)
+        try:
+            check_formula_depth(parse(text), text)
+        except InputError as err:
+            return err
+        return None
+
+    deepest_ok = MAX_FORMULA_DEPTH // per_level
+    assert error_at(deepest_ok) is None
+    err = error_at(deepest_ok + 1)
+    assert err is not None and f"at most {MAX_FORMULA_DEPTH} operators" in str(err)
+    assert repr(err.value).startswith(repr(make(deepest_ok + 1))[:20])
+
+
+def test_flat_chains_and_parentheses_do_not_nest():
+    text = " & ".join(["a"] * 5000)
+    check_formula_depth(parse(text))
+    check_formula_depth(parse("(" * 2000 + "a" + ")" * 2000))
+
+
+def test_on_time():
+    on_time(None, "x")
+    on_time(time.monotonic() + 60, "x")
+    with pytest.raises(Timeout) as info:
+        on_time(time.monotonic() - 0.001, "loading the problem (stipulations[2])")
+    assert info.value.phase == "loading the problem (stipulations[2])"
+    assert "stipulations[2]" in str(info.value)
+
+
+def test_limits_are_the_documented_ones():
+    model = (limits.__file__.rsplit("/synth/", 1)[0]) + "/docs/MODEL.md"
+    text = open(model, encoding="utf-8").read()
+    for number in (MAX_DEPTH, MAX_INT_DIGITS, MAX_FORMULA_CHARS, limits.MAX_STIPULATION_CHARS,
+                   MAX_FORMULA_DEPTH):
+        assert f"{number:,}".replace(",", " ") in text or str(number) in text, number
