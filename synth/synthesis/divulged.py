@@ -30,6 +30,7 @@ The search:
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import time
 from dataclasses import dataclass
@@ -126,13 +127,33 @@ def _reached_sets_class(encoding: str):
     return IlpReachedSets
 
 
-def solver_names() -> tuple[str, ...]:
-    """The python-sat solver names ``--solver`` accepts (every one but Kissat,
-    which ignores the assumptions the incremental search needs)."""
+def _solver_groups() -> dict[str, tuple[str, ...]]:
+    """python-sat's solvers: group name → the names that select it."""
     from pysat.solvers import SolverNames
-    known = {n for names in vars(SolverNames).values() if isinstance(names, tuple)
-             for n in names}
-    return tuple(sorted(n for n in known if not n.startswith("kissat")))
+    return {g: names for g, names in vars(SolverNames).items() if isinstance(names, tuple)}
+
+
+def _refusal(group: str) -> str | None:
+    """Why the search cannot use a python-sat solver group, or None if it can."""
+    if group.startswith("kissat"):
+        return "kissat ignores assumptions, which the incremental search needs"
+    if group == "cryptosat" and importlib.util.find_spec("pycryptosat") is None:
+        return "CryptoMiniSat needs the package pycryptosat, which is not installed"
+    return None
+
+
+def solver_names() -> tuple[str, ...]:
+    """The python-sat solver names the ``sat`` encoding accepts, sorted.
+
+    Every name python-sat knows but kissat's (it ignores assumptions, which
+    the incremental search needs) and CryptoMiniSat's when pycryptosat is
+    not installed.
+
+    >>> "cadical195" in solver_names(), "kissat" in solver_names(), "ks" in solver_names()
+    (True, False, False)
+    """
+    return tuple(sorted(n for g, names in _solver_groups().items() if _refusal(g) is None
+                        for n in names))
 
 
 def _check_solver(encoding: str, solver: str | None) -> str | None:
@@ -142,9 +163,12 @@ def _check_solver(encoding: str, solver: str | None) -> str | None:
                              key="--solver", value=solver)
         return None
     name = solver or DEFAULT_SOLVER
-    if name not in solver_names():
-        raise InputError(f"unknown python-sat solver; choose one of {', '.join(solver_names())}",
-                         key="--solver", value=name)
+    accepted = solver_names()
+    if name not in accepted:
+        why = next((_refusal(g) for g, names in _solver_groups().items() if name in names),
+                   "unknown python-sat solver")
+        raise InputError(f"{why}; choose one of {', '.join(accepted)}", key="--solver",
+                         value=name)
     return name
 
 
