@@ -1,16 +1,25 @@
 """The ``synth`` command line (MODEL §6): a thin layer over the library.
 
 Each command parses its arguments, calls one library function and formats
-the answer: human output with rich on stdout, progress on stderr, or, with
-``--json``, exactly one JSON object on stdout.  Exit codes are part of the
-contract: ``check`` 0 holds / 1 violated, ``solves`` 0 yes / 1 no,
-``find-divulged`` 0 found / 1 none / 3 unknown, the others 0; bad input or
-usage is always 2 with a one-paragraph message on stderr and no traceback.
+the answer: human output with rich on stdout, progress and warnings on
+stderr, or, with ``--json``, exactly one JSON object on stdout.  Exit codes
+are part of the contract: ``check`` 0 holds / 1 violated, ``solves`` 0 yes /
+1 no, ``find-divulged`` 0 found / 1 none / 3 unknown, the others 0; bad input
+or usage is always 2 with a one-paragraph ``synth: error:`` message on stderr
+and no traceback; an unexpected exception (a bug) is 4 with a one-line
+``synth: internal error:`` message, the traceback only under ``--debug`` or
+``SYNTH_DEBUG=1``.  Output paths (and Graphviz, for pictures) are checked
+before any work.
 """
 
 import json
+import math
+import os
 import re
+import shutil
 import sys
+import time
+import traceback
 from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
@@ -20,24 +29,150 @@ import typer
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
-from typer.core import TyperCommand
+from typer.core import TyperCommand, TyperGroup
 
-from synth.errors import InputError, SynthError, VerificationError
+try:                                    # typer ≥ 0.20 carries its own copy of click
+    from typer._click import exceptions as _click_errors
+except ImportError:                     # pragma: no cover - older typer runs on click itself
+    from click import exceptions as _click_errors
+
+from synth.errors import InputError, SynthError, Timeout, VerificationError
+from synth.files.limits import MAX_INT_DIGITS, short
 from synth.model.pgraph import Filter, PGraph
+from synth.text import plural
 
-__all__ = ["app", "main"]
+__all__ = ["app", "main", "EXIT_OK", "EXIT_NO", "EXIT_USAGE", "EXIT_UNKNOWN", "EXIT_INTERNAL"]
 
-EXIT_OK, EXIT_NO, EXIT_USAGE, EXIT_UNKNOWN = 0, 1, 2, 3
+EXIT_OK, EXIT_NO, EXIT_USAGE, EXIT_UNKNOWN, EXIT_INTERNAL = 0, 1, 2, 3, 4
+DEBUG_VARIABLE = "SYNTH_DEBUG"
 
-app = typer.Typer(
+EPILOG = f"""\b
+Exit codes:
+  0  holds / yes / found (and success for the other commands)
+  1  violated / no / none
+  2  bad input or usage (a 'synth: error:' message naming file, key, value)
+  3  unknown: the time limit passed (find-divulged)
+  {EXIT_INTERNAL}  internal error: a bug in synth (--debug or {DEBUG_VARIABLE}=1 shows the traceback)
+
+The model, the file formats and the input limits: docs/MODEL.md."""
+
+
+# --------------------------------------------------------------------------- help and errors
+
+_PLACEHOLDER = re.compile(r" <[^<>\s]*>")
+
+
+class _Help:
+    """Help without typer's type placeholders (``<str>``, ``<bool>``): one name column,
+    the option's metavar, its help and its default."""
+
+    def format_options(self, ctx, formatter) -> None:
+        rows: dict = {"argument": [], "option": []}
+        for param in self.get_params(ctx):
+            record = param.get_help_record(ctx)
+            if record is not None:
+                name, text = record
+                shown = getattr(param, "show_default", None)
+                if isinstance(shown, str):      # click would write "[default: (text)]"
+                    head, found, tail = text.rpartition(f"({shown})")
+                    text = head + shown + tail if found else text
+                rows.get(param.param_type_name, rows["option"]).append(
+                    (_PLACEHOLDER.sub("", name), text))
+        for title, kind in (("Arguments", "argument"), ("Options", "option")):
+            if rows[kind]:
+                with formatter.section(title):
+                    formatter.write_dl(rows[kind])
+        if isinstance(self, TyperGroup):
+            self.format_commands(ctx, formatter)
+
+
+class _Command(_Help, TyperCommand):
+    pass
+
+
+def _debug(ctx=None) -> bool:
+    on = os.environ.get(DEBUG_VARIABLE, "").strip() not in ("", "0")
+    return on or bool(ctx is not None and ctx.find_root().params.get("debug"))
+
+
+def _internal_error(error: BaseException, debug: bool) -> int:
+    """Report an unexpected exception on one line (the traceback only when debugging)."""
+    if debug:
+        traceback.print_exception(error, file=sys.stderr)
+    first = (str(error).strip().splitlines() or [""])[0]
+    detail = f"{type(error).__name__}: {first}" if first else type(error).__name__
+    _line("internal error", f"{short(detail, 200)!s} (a bug in synth; run again with --debug "
+                            f"or {DEBUG_VARIABLE}=1 for the traceback, and please report it)")
+    return EXIT_INTERNAL
+
+
+def _usage_error(error) -> int:
+    """A click usage error as one ``synth: error:`` line (exit 2), like every input error."""
+    message = error.format_message().strip().rstrip(".")
+    if len(message) > 1 and message[0].isupper() and message[1].islower():
+        message = message[0].lower() + message[1:]
+    ctx = getattr(error, "ctx", None)
+    hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+    _line("error", message + hint)
+    return EXIT_USAGE
+
+
+_ABORT = tuple({typer.Abort, getattr(_click_errors, "Abort", typer.Abort)})
+_PASS_ON = _ABORT + tuple({typer.Exit, getattr(_click_errors, "Exit", typer.Exit),
+                           _click_errors.ClickException})
+
+
+class _Group(_Help, TyperGroup):
+    """The root command: one error style, and no traceback unless debugging."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except _PASS_ON:
+            raise
+        except Exception as error:        # a bug: never a verdict, never 0–3
+            raise typer.Exit(_internal_error(error, _debug(ctx))) from None
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        argv = list(sys.argv[1:] if args is None else args)
+        try:
+            code = super().main(argv, prog_name, complete_var, standalone_mode=False, **extra)
+        except getattr(_click_errors, "NoArgsIsHelpError", ()) as shown:
+            sys.stderr.write(_printable(shown.format_message()) + "\n")
+            code = EXIT_USAGE
+        except _click_errors.ClickException as error:
+            code = _usage_error(error)
+        except _ABORT:
+            _line("error", "aborted")
+            code = 130
+        except Exception as error:
+            code = _internal_error(error, _debug() or "--debug" in argv)
+        code = code if isinstance(code, int) else EXIT_OK
+        if standalone_mode:
+            sys.exit(code)
+        return code
+
+
+class _App(typer.Typer):
+    """A Typer whose commands use the placeholder-free help of :class:`_Command`."""
+
+    def command(self, *args, cls=None, **kwargs):
+        return super().command(*args, cls=cls or _Command, **kwargs)
+
+
+app = _App(
     name="synth",
+    cls=_Group,
     help=("Which plan should a robot divulge so that what an observer infers obeys "
           "privacy stipulations?  P-graphs, plan closure, observer estimates and the "
           "synthesis of a divulged plan (see docs/MODEL.md and README.md)."),
+    epilog=EPILOG,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
 )
 
 out = Console(highlight=False, soft_wrap=False)
@@ -66,17 +201,30 @@ def _default_observer_encoding() -> "ObserverEncoding":
 _DEFAULT_OBSERVER_ENCODING = _default_observer_encoding()
 
 
+def _default_node_budget() -> int:
+    from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
+    return DEFAULT_NODE_BUDGET
+
+
 # --------------------------------------------------------------------------- helpers
+
+def _printable(text: str) -> str:
+    """``text`` with anything UTF-8 cannot carry (lone surrogates) as backslash escapes."""
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
+def _line(kind: str, message: str) -> None:
+    sys.stderr.write(f"synth: {kind}: {_printable(message)}\n")
+    sys.stderr.flush()
+
 
 @contextmanager
 def _guard() -> Iterator[None]:
-    """Bad input → message on stderr and exit 2, never a traceback."""
+    """Bad input → message on stderr and exit 2, never a traceback; bugs go on to the root."""
     try:
         yield
-    except typer.Exit:
+    except (typer.Exit, VerificationError):
         raise
-    except VerificationError as e:
-        _fail(f"internal error (a bug in synth, please report it): {e}")
     except SynthError as e:
         _fail(str(e))
     except FileNotFoundError as e:
@@ -87,16 +235,18 @@ def _guard() -> Iterator[None]:
         _fail(f"{e.filename or e}: permission denied")
     except UnicodeDecodeError as e:
         _fail(f"a file is not UTF-8 text: {e}")
-    except json.JSONDecodeError as e:
-        _fail(f"not valid JSON: {e}")
     except OSError as e:
         _fail(f"{e.filename or ''}: {e.strerror or e}".lstrip(": "))
 
 
 def _fail(message: str) -> None:
-    sys.stderr.write(f"synth: error: {message}\n")
-    sys.stderr.flush()
+    _line("error", message)
     raise typer.Exit(EXIT_USAGE)
+
+
+def _warn(problem) -> None:
+    for w in problem.warnings:
+        _line("warning", w)
 
 
 def _need_file(path: str, what: str = "file") -> str:
@@ -110,18 +260,84 @@ def _need_file(path: str, what: str = "file") -> str:
 
 def _number(text: str, option: str, kind: type, least: float):
     """``text`` as an int or float ≥ ``least``; a usage error (exit 2) naming it otherwise."""
+    noun = "an integer" if kind is int else "a number"
+    if kind is int and len(text.strip().lstrip("+-")) > MAX_INT_DIGITS:
+        raise typer.BadParameter(f"must be {noun} of at most {MAX_INT_DIGITS} digits, got "
+                                 f"{short(text, 40)!r}")
     try:
         value = kind(text)
     except (TypeError, ValueError):
-        noun = "an integer" if kind is int else "a number"
-        raise typer.BadParameter(f"must be {noun}, got {text!r}") from None
+        raise typer.BadParameter(f"must be {noun}, got {short(text, 40)!r}") from None
     if value < least:
         raise typer.BadParameter(f"must be at least {least}, got {text!r}")
     return value
 
 
+def _seconds(text: str) -> float:
+    """A ``--timeout``: a finite number of seconds > 0 (the same rule in every command)."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise typer.BadParameter(f"must be a number of seconds, got {short(text, 40)!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise typer.BadParameter(f"must be a finite number of seconds greater than 0, got "
+                                 f"{text!r}")
+    return value
+
+
+def _writable(path: Optional[str], option: str) -> None:
+    """Refuse, before any work, an output file that cannot be written (MODEL §6)."""
+    if path is None:
+        return
+    p = Path(path)
+    folder = p.parent
+    if p.is_dir():
+        raise InputError("is a directory; name a file to write", key=option, value=path)
+    if not folder.exists():
+        raise InputError(f"cannot write the file: no such folder {str(folder)!r}", key=option,
+                         value=path)
+    if not folder.is_dir():
+        raise InputError(f"cannot write the file: {str(folder)!r} is not a folder", key=option,
+                         value=path)
+    if not os.access(folder, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise InputError("cannot write the file: permission denied", key=option, value=path)
+
+
+def _writable_folder(path: str, option: str) -> None:
+    """Refuse, before any work, an output folder that cannot be made or written."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError("is a file; name a folder to write into", key=option, value=path)
+    existing = p
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InputError(f"cannot make the folder: {str(existing)!r} is not a folder",
+                         key=option, value=path)
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError("cannot write into the folder: permission denied", key=option,
+                         value=path)
+
+
+def _picture(path: Optional[str], option: str) -> None:
+    """Refuse, before any work, a picture that cannot be drawn: format, Graphviz, folder."""
+    if path is None:
+        return
+    from synth.files.render import FORMATS
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
+                         key=option, value=path)
+    if suffix != ".dot" and shutil.which("dot") is None:
+        raise InputError(f"drawing {suffix} needs Graphviz's 'dot', which is not installed "
+                         f"(Debian: apt-get install graphviz); or write .dot", key=option,
+                         value=path)
+    _writable(path, option)
+
+
 def _emit_json(obj: Any) -> None:
-    sys.stdout.write(json.dumps(_plain(obj), indent=2, ensure_ascii=False) + "\n")
+    import synth.files.io as io
+    sys.stdout.write(io.json_text(_plain(obj), indent=2) + "\n")
     sys.stdout.flush()
 
 
@@ -178,11 +394,11 @@ def _estimate(e: Iterable) -> str:
 
 
 def _t(s: Any) -> Text:
-    return Text(str(s))
+    return Text(_printable(str(s)))
 
 
 def _say(text: str, style: Optional[str] = None) -> None:
-    out.print(Text(text, style=style or ""), soft_wrap=True)
+    out.print(Text(_printable(text), style=style or ""), soft_wrap=True)
 
 
 def _titled(title: str) -> Table:
@@ -193,7 +409,7 @@ def _titled(title: str) -> Table:
 
 
 def _progress(message: str) -> None:
-    err.print(Text(str(message), style="dim"))
+    err.print(Text(_printable(str(message)), style="dim"))
 
 
 def _write_graph(G, path: str) -> None:
@@ -205,12 +421,19 @@ def _write_graph(G, path: str) -> None:
 
 
 def _summary(G) -> str:
-    return f"{len(G.vertices)} vertices, {len(G.edges)} edges"
+    return f"{plural(len(G.vertices), 'vertex')}, {plural(len(G.edges), 'edge')}"
 
 
-def _load_problem(path: str):
+def _load_problem(path: str, deadline: Optional[float] = None):
     import synth.files.io as io
-    return io.load_problem(_need_file(path, "problem file"))
+    problem = io.load_problem(_need_file(path, "problem file"), deadline=deadline)
+    _warn(problem)
+    return problem
+
+
+def _with_warnings(problem, obj: dict) -> dict:
+    """A command's JSON answer with the warnings of loading ``problem`` (MODEL §5)."""
+    return {**obj, "warnings": list(problem.warnings)}
 
 
 def _load_pgraph(path: str):
@@ -232,17 +455,20 @@ def _graph_report(G, output: Optional[str], json_out: bool, what: str) -> None:
 
 # --------------------------------------------------------------------------- commands
 
+PROBLEM_ARG = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, docs/MODEL.md §5).")
+
+
 @app.command()
 def check(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
+    problem: str = PROBLEM_ARG,
     divulged: Optional[List[str]] = typer.Option(
-        None, "--divulged", "-d", metavar="plan|closure|world|FILE",
-        help="The divulged plan D: 'plan' (D = P, the default), 'closure' (D = P*), 'world' "
-             "(D = W) or a p-graph file (relative to the current directory, else to the "
-             "problem file's).  Repeat it to divulge the union."),
+        None, "--divulged", "-d", metavar="plan|closure|world|FILE", show_default="plan",
+        help="The divulged plan D: 'plan' (D = P), 'closure' (D = P*), 'world' (D = W) or a "
+             "p-graph file (relative to the current directory, else to the problem file's).  "
+             "Repeat it to divulge the union."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Check the stipulations against what the observer infers from D (MODEL §3).
+    """Check the stipulations against what the observer infers from D (docs/MODEL.md §3).
 
     Lists every observer state with its estimate and a shortest stream reaching
     it, then each violated stipulation with a witness stream.  Exit 0 if every
@@ -258,10 +484,12 @@ def check(
                 if not (Path(spec).is_file() or (base / spec).is_file()):
                     raise InputError("must be 'plan', 'closure', 'world' or an existing p-graph "
                                      "file", key="--divulged", value=spec)
+        if "plan" in specs:
+            prob.require_plan("check --divulged plan (the default)")
         D = observers.divulged_from_spec(prob, specs, base)
         result = observers.check(prob, D)
         if json_out:
-            _emit_json(_check_json(result))
+            _emit_json(_with_warnings(prob, _check_json(result)))
         else:
             _check_human(result, specs)
     raise typer.Exit(EXIT_OK if result.ok else EXIT_NO)
@@ -308,22 +536,25 @@ def _check_human(result, specs: List[str]) -> None:
     if result.ok:
         _say("holds: every stipulation holds on every checked estimate", "bold green")
     else:
-        _say(f"violated: {len(result.violations)} violation(s)", "bold red")
+        _say(f"violated: {plural(len(result.violations), 'violation')}", "bold red")
 
 
 @app.command()
 def closure(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
+    problem: str = PROBLEM_ARG,
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         show_default="none: P* is not written",
                                          help="Write P* to FILE as a p-graph."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Compute the plan closure P* of the world and goal, with a policy π (MODEL §2).
+    """Compute the plan closure P* of the world and goal, with a policy π (docs/MODEL.md §2).
 
     P* is the sub-graph of W on the vertices from which the goal can be forced;
-    π picks, at each green act vertex, an action leading to green.  Exit 0.
+    π picks, at each green act vertex, an action leading to green.  The plan
+    is not needed.  Exit 0.
     """
     with _guard():
+        _writable(output, "--output")
         prob = _load_problem(problem)
         import synth.model.closure as closure_mod
         c = closure_mod.closure(prob.world, prob.goal)
@@ -333,8 +564,9 @@ def closure(
         policy = {names.get(v, _show(v)): a for v, a in
                   sorted(c.policy.items(), key=lambda kv: names.get(kv[0], _show(kv[0])))}
         if json_out:
-            _emit_json({"closure": None if c.graph is None else _graph_json(c.graph),
-                        "policy": policy, "solvable": c.solvable})
+            _emit_json(_with_warnings(prob, {
+                "closure": None if c.graph is None else _graph_json(c.graph),
+                "policy": policy, "solvable": c.solvable}))
         else:
             if c.solvable and c.graph is not None:
                 _say(f"solvable: P* has {_summary(c.graph)}", "bold green")
@@ -351,28 +583,30 @@ def closure(
                 if c.graph is not None:
                     _say(f"wrote {output}")
                 else:
-                    err.print(Text(f"nothing written to {output}: P* is empty"))
+                    _progress(f"nothing written to {output}: P* is empty")
     raise typer.Exit(EXIT_OK)
 
 
 @app.command()
 def solves(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
+    problem: str = PROBLEM_ARG,
     json_out: bool = JsonOpt,
 ) -> None:
-    """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (MODEL §2).
+    """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (docs/MODEL.md §2).
 
     Exit 0 if it does, 1 if it does not.
     """
     with _guard():
         prob = _load_problem(problem)
+        plan = prob.require_plan("solves")
         import synth.model.solves as solves_mod
-        s = solves_mod.solves(prob.world, prob.goal, prob.plan, prob.terminal)
+        s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal)
         state = getattr(s, "state", None)
         if json_out:
-            _emit_json({"ok": s.ok, "reason": s.reason,
-                        "witness": None if s.witness is None else list(s.witness),
-                        "state": None if state is None else _plain(state)})
+            _emit_json(_with_warnings(prob, {
+                "ok": s.ok, "reason": s.reason,
+                "witness": None if s.witness is None else list(s.witness),
+                "state": None if state is None else _plain(state)}))
         elif s.ok:
             _say("yes: the plan solves the problem", "bold green")
         else:
@@ -383,22 +617,33 @@ def solves(
     raise typer.Exit(EXIT_OK if s.ok else EXIT_NO)
 
 
+OutputOpt = typer.Option(None, "-o", "--output", metavar="FILE",
+                         show_default="none: print the JSON on stdout",
+                         help="Write the result to FILE (a p-graph, docs/MODEL.md §5).")
+
+
 @app.command("find-divulged")
 def find_divulged(
-    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
+    problem: str = PROBLEM_ARG,
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
+                                         show_default="none: D is only printed",
                                          help="Write the divulged plan D to FILE."),
-    max_states: Optional[int] = typer.Option(None, "--max-states", metavar="N",
-                                             parser=lambda s: _number(s, "--max-states", int, 1),
-                                             help="Allow at most N vertices in D (N ≥ 1)."),
+    max_states: Optional[int] = typer.Option(
+        None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
+        show_default="|V(W)| for the perfect observer, else the size of a D found first",
+        help="Allow at most N vertices in D (N ≥ 1)."),
     encoding: Encoding = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
-                                      help="Encoding of the search: sat (python-sat), cpsat (OR-Tools CP-SAT) or ilp (OR-Tools MIP, SCIP)."),
+                                      metavar="sat|cpsat|ilp",
+                                      help="Encoding of the search: sat (python-sat), cpsat "
+                                           "(OR-Tools CP-SAT) or ilp (OR-Tools MIP, SCIP)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
-                                         help="SAT solver (a python-sat name, e.g. cadical195) "
-                                              "for --encoding sat."),
-    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
-                                            parser=lambda s: _number(s, "--timeout", float, 0),
-                                            help="Give up after S seconds (answer 'unknown')."),
+                                         show_default="cadical195",
+                                         help="SAT solver for --encoding sat: a python-sat name "
+                                              "(kissat excepted); a wrong one lists them all."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
+                                            show_default="no time limit",
+                                            help="Give up after S seconds (> 0), loading "
+                                                 "included: the answer is 'unknown'."),
     plausible: bool = typer.Option(False, "--plausible",
                                    help="Require L(D) ∩ L(W) ⊆ L(P*): D only reveals "
                                         "goal-directed behaviour."),
@@ -407,21 +652,23 @@ def find_divulged(
                                           "dilution)."),
     observer_encoding: ObserverEncoding = typer.Option(
         _DEFAULT_OBSERVER_ENCODING, "--observer-encoding", case_sensitive=False,
+        metavar="exact|cegar",
         help="Perfect observer, size search: 'exact' models the observer's knowledge in the "
              "solver (symbolic observer states per class of streams; sat and cpsat); "
              "'cegar' refines the model with the streams of each rejected candidate "
              "(always for ilp)."),
     node_budget: Optional[int] = typer.Option(
         None, "--node-budget", metavar="N", parser=lambda s: _number(s, "--node-budget", int, 1),
-        help="Perfect observer: knowledge nodes the any-size decision may explore (default "
-             "200000); past it the size search goes on alone and may end 'unknown'."),
+        show_default=str(_default_node_budget()),
+        help="Perfect observer: knowledge nodes the any-size decision may explore; past "
+             "it the size search goes on alone and may end 'unknown'."),
     certify: bool = typer.Option(
         False, "--certify",
         help="sat only: re-solve every unsat step the answer rests on with a proof-logging "
              "solver and check its DRAT proof in-process (dratify); the answer says "
              "whether it is certified."),
     dimacs_dir: Optional[str] = typer.Option(
-        None, "--dimacs", metavar="DIR",
+        None, "--dimacs", metavar="DIR", show_default="none: no files",
         help="sat only: write every SAT call to DIR as a DIMACS file (comment header: the "
              "size asked, what sat and unsat mean; the assumptions as unit clauses)."),
     portfolio: bool = typer.Option(
@@ -431,14 +678,16 @@ def find_divulged(
              "wins and the others are stopped (--encoding, --solver, --observer-encoding, "
              "--certify and --dimacs do not apply)."),
     scheduler: Optional[str] = typer.Option(
-        None, "--scheduler", metavar="ADDRESS",
+        None, "--scheduler", metavar="ADDRESS", show_default="none: local processes",
         help="With --portfolio: race on this Dask scheduler (tcp://host:port) instead of "
              "local processes."),
     render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
+                                            show_default="none: no picture",
                                             help="Also draw D to this picture."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Find a plan D to divulge whose every observer inference obeys the stipulations (MODEL §4).
+    """Find a plan D to divulge whose every observer inference obeys the stipulations
+    (docs/MODEL.md §4).
 
     D contains every execution of the plan, strictly more inside the world
     (unless --allow-equal), and as few vertices as possible; the answer says
@@ -448,22 +697,39 @@ def find_divulged(
     checker.  Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
     """
     with _guard():
-        if render_to is not None:
-            _check_picture_name(render_to)
-        prob = _load_problem(problem)
+        _writable(output, "--output")
+        _picture(render_to, "--render")
+        if dimacs_dir is not None:
+            _writable_folder(dimacs_dir, "--dimacs")
+        start = time.monotonic()
+        deadline = None if timeout is None else start + timeout
         import synth.synthesis.divulged as synthesis
-        if scheduler is not None and not portfolio:
-            raise InputError("--scheduler races a portfolio: add --portfolio",
-                             key="--scheduler", value=scheduler)
-        common = dict(max_states=max_states, timeout=timeout, plausible=plausible,
-                      allow_equal=allow_equal, node_budget=node_budget, progress=_progress)
-        if portfolio:
-            from synth.synthesis.portfolio import find_divulged_portfolio
-            result = find_divulged_portfolio(prob, scheduler=scheduler, **common)
-        else:
-            result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
-                                             observer_encoding=observer_encoding.value,
-                                             certify=certify, dimacs=dimacs_dir, **common)
+        warnings: tuple = ()
+        try:
+            prob = _load_problem(problem, deadline)
+            warnings = prob.warnings
+            prob.require_plan("find-divulged")
+            if scheduler is not None and not portfolio:
+                raise InputError("--scheduler races a portfolio: add --portfolio",
+                                 key="--scheduler", value=scheduler)
+            left = None if deadline is None else deadline - time.monotonic()
+            if left is not None and left <= 0:
+                raise Timeout("loading the problem")
+            common = dict(max_states=max_states, timeout=left, plausible=plausible,
+                          allow_equal=allow_equal, node_budget=node_budget, progress=_progress)
+            if portfolio:
+                from synth.synthesis.portfolio import find_divulged_portfolio
+                result = find_divulged_portfolio(prob, scheduler=scheduler, **common)
+            else:
+                result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
+                                                 observer_encoding=observer_encoding.value,
+                                                 certify=certify, dimacs=dimacs_dir, **common)
+        except Timeout as late:
+            _progress(str(late))
+            result = synthesis.Result(status="unknown", states=None, optimal=False,
+                                      divulged=None, within=None, encoding=encoding.value,
+                                      seconds=time.monotonic() - start, verified=False,
+                                      message=str(late))
         D = result.divulged
         if D is not None and output:
             _write_graph(D, output)
@@ -471,7 +737,7 @@ def find_divulged(
             from synth.files.render import render
             render(D, render_to, title=f"D for {problem}")
         if json_out:
-            _emit_json(_result_json(result))
+            _emit_json({**_result_json(result), "warnings": list(warnings)})
         else:
             _result_human(result, output, render_to)
     code = {"found": EXIT_OK, "none": EXIT_NO}.get(result.status, EXIT_UNKNOWN)
@@ -540,13 +806,12 @@ def _result_human(result, output: Optional[str], render_to: Optional[str]) -> No
 @app.command()
 def sde(
     file: str = typer.Argument(..., metavar="FILE", help="P-graph file."),
-    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
-                                         help="Write the result to FILE (default: print its "
-                                              "JSON)."),
+    output: Optional[str] = OutputOpt,
     json_out: bool = JsonOpt,
 ) -> None:
-    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (MODEL §1).  Exit 0."""
+    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (docs/MODEL.md §1).  Exit 0."""
     with _guard():
+        _writable(output, "--output")
         import synth.model.ops as ops
         G = ops.sde(_load_pgraph(file))
         _graph_report(G, output, json_out, "SDE")
@@ -556,13 +821,12 @@ def sde(
 @app.command()
 def union(
     files: List[str] = typer.Argument(..., metavar="FILE...", help="P-graph files."),
-    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
-                                         help="Write the result to FILE (default: print its "
-                                              "JSON)."),
+    output: Optional[str] = OutputOpt,
     json_out: bool = JsonOpt,
 ) -> None:
-    """The union G ⊎ H ⊎ ...: L is the union of the languages (MODEL §1).  Exit 0."""
+    """The union G ⊎ H ⊎ ...: L is the union of the languages (docs/MODEL.md §1).  Exit 0."""
     with _guard():
+        _writable(output, "--output")
         import synth.model.ops as ops
         G = ops.union(*[_load_pgraph(f) for f in files])
         _graph_report(G, output, json_out, "union")
@@ -573,13 +837,12 @@ def union(
 def product(
     a: str = typer.Argument(..., metavar="A", help="First p-graph file."),
     b: str = typer.Argument(..., metavar="B", help="Second p-graph file."),
-    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
-                                         help="Write the result to FILE (default: print its "
-                                              "JSON)."),
+    output: Optional[str] = OutputOpt,
     json_out: bool = JsonOpt,
 ) -> None:
-    """The product G ⊗ H: L is the intersection of the languages (MODEL §1).  Exit 0."""
+    """The product G ⊗ H: L is the intersection of the languages (docs/MODEL.md §1).  Exit 0."""
     with _guard():
+        _writable(output, "--output")
         import synth.model.ops as ops
         G = ops.product(_load_pgraph(a), _load_pgraph(b))
         _graph_report(G, output, json_out, "product")
@@ -622,24 +885,13 @@ def compare(
     raise typer.Exit(EXIT_OK)
 
 
-def _check_picture_name(path: str) -> None:
-    from synth.files.render import FORMATS
-    if Path(path).suffix.lower() not in FORMATS:
-        raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
-                         key="--render/-o", value=path)
-
-
 def _load_any_graph(path: str):
     """A p-graph, or a filter when ``vertices`` is a list (MODEL §5)."""
     import synth.files.io as io
-    _need_file(path, "p-graph file")
-    try:
-        obj = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (ValueError, UnicodeDecodeError):
-        obj = None                      # let load_pgraph word the error
+    obj = io.read_json(_need_file(path, "p-graph file"))
     if isinstance(obj, dict) and isinstance(obj.get("vertices"), list):
-        return io.load_filter(path)
-    return io.load_pgraph(path)
+        return io.filter_from_json(obj, file=path)
+    return io.pgraph_from_json(obj, file=path)
 
 
 @app.command()
@@ -648,14 +900,16 @@ def render(
     output: str = typer.Option(..., "-o", "--output", metavar="OUT",
                                help="Picture to write: .svg or .png (needs Graphviz's 'dot') "
                                     "or .dot."),
-    title: Optional[str] = typer.Option(None, "--title", help="A title drawn above the graph."),
+    title: Optional[str] = typer.Option(None, "--title", metavar="TEXT",
+                                        show_default="none",
+                                        help="A title drawn above the graph."),
     json_out: bool = JsonOpt,
 ) -> None:
     """Draw a p-graph: squares for act vertices, circles for obs vertices (ellipses for a
     filter), an arrow into each initial vertex.  Exit 0."""
     with _guard():
         from synth.files.render import render as draw
-        _check_picture_name(output)
+        _picture(output, "--output")
         G = _load_any_graph(file)
         draw(G, output, title=title)
         if json_out:
@@ -671,7 +925,7 @@ def render(
 _INTS = re.compile(r"^\d+(-\d+)?(,\d+(-\d+)?)*,?$")
 
 
-class _ListOptions(TyperCommand):
+class _ListOptions(_Command):
     """Lets ``--sizes 2 3 4`` stand for ``--sizes 2,3,4`` (and likewise for the other
     list options of the command): the values after such an option, up to the next
     option, are joined with commas before click parses them."""
@@ -732,32 +986,33 @@ def _ints(values: Optional[List[str]], option: str, least: int) -> List[int]:
 @app.command(cls=_ListOptions)
 def bench(
     family: Optional[List[str]] = typer.Option(
-        None, "--family", metavar="F", help="Problem family (homes, grids, random); repeat it "
-                                            "or give several.  Default: all."),
+        None, "--family", metavar="F", show_default="homes, grids, random",
+        help="Problem family (homes, grids, random); repeat it or give several."),
     sizes: Optional[List[str]] = typer.Option(
-        None, "--sizes", metavar="N...", help="Sizes, e.g. '--sizes 2 3 4', '2,3' or '2-4'.  "
-                                              "Default per family: homes/grids 2-4, random 4,6,8."),
+        None, "--sizes", metavar="N...", show_default="homes/grids 2-4, random 4,6,8",
+        help="Sizes, e.g. '--sizes 2 3 4', '2,3' or '2-4'."),
     seeds: Optional[List[str]] = typer.Option(None, "--seeds", metavar="S...",
-                                              help="Generator seeds (default 0)."),
+                                              show_default="0", help="Generator seeds."),
     encodings: Optional[List[str]] = typer.Option(
-        None, "--encodings", metavar="E,...", help="Comma-separated: sat, cpsat, ilp, baseline "
-                                                   "(default: all four)."),
+        None, "--encodings", metavar="E,...", show_default="sat, cpsat, ilp, baseline",
+        help="Comma-separated: sat, cpsat, ilp, baseline."),
     solvers: Optional[List[str]] = typer.Option(
-        None, "--solvers", metavar="NAME,...", help="python-sat solvers for the sat encoding, "
-                                                    "one run each (default cadical195)."),
+        None, "--solvers", metavar="NAME,...", show_default="cadical195",
+        help="python-sat solvers for the sat encoding, one run each."),
     timeout: Optional[float] = typer.Option(
-        None, "--timeout", metavar="S", parser=lambda s: _number(s, "--timeout", float, 0.001),
-        help="Seconds per run (default 60); a run is killed a grace period later."),
-    repeat: Optional[int] = typer.Option(None, "--repeat", metavar="R",
+        None, "--timeout", metavar="S", parser=_seconds, show_default="60",
+        help="Seconds per run (> 0); a run is killed a grace period later."),
+    repeat: Optional[int] = typer.Option(None, "--repeat", metavar="R", show_default="1",
                                          parser=lambda s: _number(s, "--repeat", int, 1),
-                                         help="Repetitions of every run (default 1)."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", metavar="N",
+                                         help="Repetitions of every run."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", metavar="N", show_default="1",
                                        parser=lambda s: _number(s, "--jobs", int, 1),
-                                       help="Runs at once, each in its own process (default 1)."),
+                                       help="Runs at once, each in its own process."),
     out_dir: str = typer.Option("bench-out", "--out", "-o", metavar="DIR",
                                 help="Directory for results.csv, results.md and "
                                      "time-<family>.png."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                            show_default="none: run locally",
                                             help="Run on this Dask scheduler (tcp://host:port) "
                                                  "instead of locally."),
     quick: bool = typer.Option(False, "--quick",
@@ -775,6 +1030,7 @@ def bench(
     out or failed (see the status column).
     """
     with _guard():
+        _writable_folder(out_dir, "--out")
         import synth.bench.runner as bench_mod
         preset = bench_mod.QUICK if quick else {}
         fams = _split(family) or list(preset.get("families", ("homes", "grids", "random")))
@@ -826,17 +1082,19 @@ def generate(
     family: str = typer.Argument(..., metavar="FAMILY", help="homes, grids or random."),
     size: List[str] = typer.Option(..., "--size", metavar="N",
                                    help="A size; repeat it (or give several) for more."),
-    seed: Optional[List[str]] = typer.Option(None, "--seed", metavar="S",
-                                             help="A generator seed (default 0); repeatable."),
+    seed: Optional[List[str]] = typer.Option(None, "--seed", metavar="S", show_default="0",
+                                             help="A generator seed; repeatable."),
     output: str = typer.Option(..., "-o", "--output", metavar="DIR",
                                help="Write DIR/FAMILY-SIZE-SEED/{problem,world,plan}.json."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Write problems of a family as problem files (MODEL §5), one directory per (size, seed).
+    """Write problems of a family as problem files (docs/MODEL.md §5), one directory per
+    (size, seed).
 
     Exit 0; 2 on an unknown family or a size the family does not have.
     """
     with _guard():
+        _writable_folder(output, "--output")
         import synth.bench.families as families
         if family not in families.FAMILIES:
             raise InputError(f"unknown family; choose from {', '.join(sorted(families.FAMILIES))}",
@@ -867,7 +1125,10 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
-                                       help="Print the version and exit.")) -> None:
+                                       help="Print the version and exit."),
+          debug: bool = typer.Option(False, "--debug",
+                                     help=f"On an internal error (exit {EXIT_INTERNAL}), print the "
+                                          f"traceback too (or set {DEBUG_VARIABLE}=1).")) -> None:
     """synth: which plan should a robot divulge so that an observer's inferences obey
     privacy stipulations?  See docs/MODEL.md and README.md."""
 

@@ -378,7 +378,7 @@ def test_console_script_bad_input(wheelchair):
 
 
 def test_find_divulged_unknown_on_time_limit(run):
-    r = run("find-divulged", "problem-quiet-yard.json", "--timeout", "0", "--json")
+    r = run("find-divulged", "problem-quiet-yard.json", "--timeout", "1e-9", "--json")
     assert r.exit_code == 3, r.output
     assert as_json(r)["status"] == "unknown"
 
