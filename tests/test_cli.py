@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -357,8 +358,9 @@ def test_bad_pgraph_names_file_and_key(run, tmp_path):
 # ---------------------------------------------------------------- the real console script
 
 def _synth() -> list[str]:
-    exe = shutil.which("synth")
-    return [exe] if exe else [sys.executable, "-m", "synth.cli"]
+    """The console script installed next to this interpreter (not another one on PATH)."""
+    exe = os.path.join(os.path.dirname(sys.executable), "synth")
+    return [exe] if os.path.exists(exe) else [sys.executable, "-m", "synth.cli"]
 
 
 def test_console_script_json(wheelchair):
@@ -408,3 +410,395 @@ def test_json_is_one_object_and_nothing_else(run):
                  ["compare", "plan.json", "plan.json", "--json"]):
         r = run(*args)
         assert isinstance(json.loads(r.stdout), dict), args
+
+
+# ---------------------------------------------------------------- help (MODEL §6)
+
+def _commands():
+    import typer.main
+    return sorted(typer.main.get_command(app).commands)
+
+
+PLACEHOLDER = re.compile(r"(?:^|\s)<(?:bool|str|int|float|path|list\[[^\]]*\]|[a-z|]+)>", re.M)
+FLAGS = {"--json", "--help", "-h", "--plausible", "--allow-equal", "--quick", "--version",
+         "--debug"}
+
+
+def _option_entries(help_text: str) -> list[tuple[str, str]]:
+    """(first option name, its whole entry) for each entry of the Options section."""
+    section = help_text.split("Options:", 1)[1].split("\n\n")[0]
+    entries, current = [], None
+    for line in section.splitlines():
+        m = re.match(r"  (-[\w-]+)(?:, (--[\w-]+))?", line)
+        if m:
+            current = [m.group(2) or m.group(1), line]
+            entries.append(current)
+        elif current is not None:
+            current[1] += " " + line.strip()
+    return [(name, re.sub(r"\s+", " ", text)) for name, text in entries]
+
+
+@pytest.mark.parametrize("command", [None] + _commands())
+def test_help_has_no_type_placeholders_and_shows_defaults(run, command):
+    r = run(*([] if command is None else [command]), "--help")
+    assert r.exit_code == 0
+    assert not PLACEHOLDER.search(r.stdout), r.stdout
+    assert "╭" not in r.stdout
+    for name, entry in _option_entries(r.stdout):
+        if name not in FLAGS:
+            assert "[default: " in entry or "[required]" in entry, entry
+            assert "[default: (" not in entry, entry
+
+
+def test_help_points_to_the_model_document(run):
+    assert "docs/MODEL.md" in run("--help").stdout
+    for command in ("check", "closure", "solves", "find-divulged", "sde", "generate"):
+        text = run(command, "--help").stdout
+        assert re.search(r"docs/MODEL\.md\s+§\d", text), command
+        assert not re.search(r"(?<!docs/)MODEL §", text), command
+
+
+def test_root_help_documents_the_exit_codes(run):
+    text = run("--help").stdout
+    for code, words in ((0, "found"), (1, "violated"), (2, "bad input"), (3, "unknown"),
+                        (4, "internal error")):
+        assert re.search(rf"^\s+{code}\s+.*{words}", text, re.M), code
+    assert "SYNTH_DEBUG=1" in text and "--debug" in text
+
+
+def test_find_divulged_help_shows_its_defaults(run):
+    text = re.sub(r"\s+", " ", run("find-divulged", "--help").stdout)
+    assert "[default: sat]" in text and "[default: cadical195]" in text
+    assert "[default: no time limit]" in text and "[default: |V(W)|" in text
+
+
+# ---------------------------------------------------------------- one error style
+
+@pytest.mark.parametrize("args, needle", [
+    (["check"], "missing argument 'PROBLEM'"),
+    (["check", "problem.json", "--frobnicate"], "--frobnicate"),
+    (["no-such-command"], "no-such-command"),
+    (["find-divulged", "problem.json", "--max-states", "three"], "three"),
+    (["find-divulged", "problem.json", "--encoding", "maxsat"], "maxsat"),
+    (["product", "plan.json"], "missing argument"),
+    (["render", "plan.json"], "--output"),
+])
+def test_usage_errors_are_one_synth_error_line(run, args, needle):
+    r = run(*args)
+    text = assert_bad_input(r, needle)
+    assert text.startswith("synth: error: ") and text.count("\n") == 1, text
+    assert "╭" not in text and "Usage:" not in text
+    assert "--help" in text
+
+
+def test_input_errors_have_the_same_style(run):
+    text = assert_bad_input(run("check", "nope.json"), "nope.json")
+    assert text.startswith("synth: error: ") and text.count("\n") == 1
+
+
+def test_no_arguments_shows_the_help(run):
+    r = run()
+    assert r.exit_code == 2 and "Usage:" in r.stderr + r.stdout
+
+
+# ---------------------------------------------------------------- internal errors: exit 4
+
+@pytest.fixture
+def broken_sde(monkeypatch):
+    import synth.model.ops as ops
+
+    def boom(G):
+        raise RuntimeError("boom\nsecond line")
+    monkeypatch.setattr(ops, "sde", boom)
+
+
+@pytest.mark.parametrize("error", [RuntimeError("boom"), RecursionError("deep"), MemoryError(),
+                                   KeyError("k")])
+def test_an_unexpected_exception_exits_4_with_one_line(run, monkeypatch, error):
+    import synth.model.ops as ops
+
+    def fail(G):
+        raise error
+    monkeypatch.setattr(ops, "sde", fail)
+    monkeypatch.delenv("SYNTH_DEBUG", raising=False)
+    r = run("sde", "plan.json")
+    assert r.exit_code == 4
+    assert r.stderr.startswith("synth: internal error: " + type(error).__name__)
+    assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+    assert "--debug" in r.stderr and r.stdout == ""
+
+
+def test_the_traceback_only_under_debug(run, broken_sde, monkeypatch):
+    monkeypatch.delenv("SYNTH_DEBUG", raising=False)
+    assert "second line" not in run("sde", "plan.json").stderr
+    r = run("--debug", "sde", "plan.json")
+    assert r.exit_code == 4 and "Traceback" in r.stderr and "boom" in r.stderr
+    monkeypatch.setenv("SYNTH_DEBUG", "1")
+    r = run("sde", "plan.json")
+    assert r.exit_code == 4 and "Traceback" in r.stderr
+    monkeypatch.setenv("SYNTH_DEBUG", "0")
+    assert "Traceback" not in run("sde", "plan.json").stderr
+
+
+def test_a_verification_error_is_an_internal_error(run, monkeypatch):
+    import synth.synthesis.divulged as synthesis
+    from synth.errors import VerificationError
+
+    def wrong(*args, **kwargs):
+        raise VerificationError("decoded D fails")
+    monkeypatch.setattr(synthesis, "find_divulged", wrong)
+    r = run("find-divulged", "problem.json")
+    assert r.exit_code == 4 and "internal error: VerificationError: decoded D fails" in r.stderr
+
+
+def test_console_script_internal_error(wheelchair):
+    code = ("import sys, synth.model.ops as ops; ops.sde = lambda g: 1 / 0; "
+            "from synth.cli import main; sys.argv = ['synth', 'sde', 'plan.json']; main()")
+    env = {k: v for k, v in os.environ.items() if k != "SYNTH_DEBUG"}
+    p = subprocess.run([sys.executable, "-c", code], cwd=wheelchair, capture_output=True,
+                       text=True, timeout=120, env=env)
+    assert p.returncode == 4, p.stderr
+    assert p.stderr.startswith("synth: internal error: ZeroDivisionError")
+    assert "Traceback" not in p.stderr
+
+
+# ---------------------------------------------------------------- outputs checked first
+
+@pytest.fixture
+def no_search(monkeypatch):
+    """find_divulged, closure and sde replaced by functions that record being called."""
+    import synth.model.closure as closure_mod
+    import synth.model.ops as ops
+    import synth.synthesis.divulged as synthesis
+    calls = []
+    for module, name in ((synthesis, "find_divulged"), (closure_mod, "closure"), (ops, "sde"),
+                         (ops, "union"), (ops, "product")):
+        monkeypatch.setattr(module, name, lambda *a, _n=name, **k: calls.append(_n))
+    return calls
+
+
+@pytest.mark.parametrize("args", [
+    ["find-divulged", "problem.json", "-o", "{missing}/D.json"],
+    ["find-divulged", "problem.json", "--render", "{missing}/D.dot"],
+    ["find-divulged", "problem.json", "-o", "{dir}"],
+    ["closure", "problem.json", "-o", "{missing}/c.json"],
+    ["closure", "problem.json", "-o", "{dir}"],
+    ["sde", "plan.json", "-o", "{missing}/s.json"],
+    ["union", "plan.json", "plan.json", "-o", "{dir}"],
+    ["product", "plan.json", "world.json", "-o", "{missing}/p.json"],
+    ["render", "plan.json", "-o", "{missing}/p.dot"],
+    ["render", "plan.json", "-o", "{dir}/p.gif"],
+    ["generate", "homes", "--size", "2", "-o", "{file}"],
+    ["bench", "--family", "homes", "--sizes", "2", "--out", "{file}"],
+    ["bench", "--family", "homes", "--sizes", "2", "--out", "{file}/sub"],
+])
+def test_output_paths_are_checked_before_any_work(run, tmp_path, no_search, args):
+    (tmp_path / "a-file").write_text("x")
+    places = {"missing": str(tmp_path / "no" / "such"), "dir": str(tmp_path),
+              "file": str(tmp_path / "a-file")}
+    args = [a.format(**places) for a in args]
+    text = assert_bad_input(run(*args))
+    assert no_search == []
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file"]
+    assert any(w in text for w in ("no such folder", "is a directory", "is a file",
+                                   "not a folder", "picture format")), text
+
+
+def test_svg_without_graphviz_is_refused_before_the_search(run, tmp_path, no_search,
+                                                           monkeypatch):
+    import synth.cli as cli
+    monkeypatch.setattr(cli.shutil, "which", lambda name: None)
+    out, pic = tmp_path / "D.json", tmp_path / "D.svg"
+    text = assert_bad_input(run("find-divulged", "problem.json", "-o", out, "--render", pic),
+                            "Graphviz", "D.svg")
+    assert no_search == [] and not out.exists()
+    assert "--render" in text
+    assert_bad_input(run("render", "plan.json", "-o", tmp_path / "p.png"), "Graphviz")
+    assert run("render", "plan.json", "-o", tmp_path / "p.dot").exit_code == 0
+
+
+def test_unwritable_folder_is_refused_first(run, tmp_path, no_search):
+    if os.geteuid() == 0:
+        locked = tmp_path / "file-as-parent"
+        locked.write_text("x")
+        target = locked / "D.json"          # root may write anywhere; a file is no folder
+    else:
+        locked = tmp_path / "locked"
+        locked.mkdir(mode=0o500)
+        target = locked / "D.json"
+    assert_bad_input(run("find-divulged", "problem.json", "-o", target), "--output")
+    assert no_search == []
+
+
+# ---------------------------------------------------------------- --solver, --timeout
+
+def test_the_solver_error_lists_exactly_the_accepted_solvers(run):
+    from synth.synthesis.divulged import _check_solver, sat_solvers
+    for bad in ("nosuchsat", "kissat", "ks"):
+        text = assert_bad_input(run("find-divulged", "problem.json", "--solver", bad), bad)
+        listed = text.split("choose one of ", 1)[1].split(" (got")[0].split(", ")
+        assert listed == list(sat_solvers())
+    assert not any(n.startswith("kissat") or n in ("ks", "ks4") for n in sat_solvers())
+    for name in sat_solvers():
+        assert _check_solver("sat", name) == name
+
+
+def test_every_listed_solver_runs_the_search(run):
+    from synth.synthesis.divulged import sat_solvers
+    groups = {"cadical195", "glucose4", "minisat22", "lingeling", "maplesat", "ergo"}
+    for name in sorted(groups & set(sat_solvers())):
+        r = run("find-divulged", "problem.json", "--solver", name, "--json")
+        assert r.exit_code == 0, (name, r.output)
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "inf", "nan", "soon", "-inf", "0.0"])
+def test_timeout_is_validated_the_same_way_everywhere(run, value, no_search):
+    texts = []
+    for args in (["find-divulged", "problem.json"], ["bench", "--family", "homes"]):
+        text = assert_bad_input(run(*args, "--timeout", value), "--timeout", value)
+        texts.append(text.split("(see")[0])
+    assert texts[0] == texts[1]
+    assert no_search == []
+
+
+def test_a_timeout_while_loading_answers_unknown(run):
+    r = run("find-divulged", "problem.json", "--timeout", "1e-9", "--json")
+    assert r.exit_code == 3
+    obj = as_json(r)
+    assert obj["status"] == "unknown" and obj["divulged"] is None
+    assert "time limit reached while reading" in obj["message"]
+    assert obj["warnings"] == []
+    h = run("find-divulged", "problem.json", "--timeout", "1e-9")
+    assert h.exit_code == 3 and "unknown" in h.stdout and "time limit" in h.stdout
+
+
+# ---------------------------------------------------------------- singular and plural
+
+def test_counts_agree_with_their_nouns(run, tmp_path):
+    one = tmp_path / "one.json"
+    one.write_text(json.dumps({"vertices": {"a": "act"}, "initial": ["a"], "edges": []}))
+    r = run("sde", one, "-o", tmp_path / "o.json")
+    assert "1 vertex, 0 edges" in r.stdout
+    two = tmp_path / "two.json"
+    two.write_text(json.dumps({"vertices": {"a": "act", "b": "obs"}, "initial": ["a"],
+                               "edges": [["a", "b", "x"]]}))
+    assert "2 vertices, 1 edge" in run("sde", two, "-o", tmp_path / "t.json").stdout
+
+
+def test_one_violation_is_singular(run, tmp_path, wheelchair):
+    obj = json.loads((wheelchair / "problem.json").read_text())
+    obj.update(world=str(wheelchair / "world.json"), plan=str(wheelchair / "plan.json"),
+               stipulations=["false"])
+    (tmp_path / "p.json").write_text(json.dumps(obj))
+    r = run("check", tmp_path / "p.json", "-d", "world")
+    assert r.exit_code == 1
+    n = len(as_json(run("check", tmp_path / "p.json", "-d", "world", "--json"))["violations"])
+    assert f"violated: {n} violation{'s' if n != 1 else ''}" in r.stdout
+    assert "(s)" not in r.stdout
+
+
+# ---------------------------------------------------------------- warnings
+
+def _variant(tmp_path, wheelchair, **changes) -> str:
+    obj = json.loads((wheelchair / "problem.json").read_text())
+    obj.update(world=str(wheelchair / "world.json"), plan=str(wheelchair / "plan.json"))
+    for k, v in changes.items():
+        if v is None:
+            obj.pop(k, None)
+        else:
+            obj[k] = v
+    path = tmp_path / "variant.json"
+    path.write_text(json.dumps(obj))
+    return str(path)
+
+
+@pytest.mark.parametrize("args", [["check"], ["check", "-d", "world"], ["closure"], ["solves"],
+                                  ["find-divulged"]])
+def test_foreign_disclosure_keys_warn_and_go_on(run, tmp_path, wheelchair, args):
+    obj = json.loads((wheelchair / "problem.json").read_text())
+    path = _variant(tmp_path, wheelchair,
+                    disclosure={**obj["disclosure"], "teleport": "act"})
+    r = run(*args[:1], path, *args[1:], "--json")
+    assert r.exit_code in (0, 1), r.output
+    assert "synth: warning: " in r.stderr and "disclosure.teleport" in r.stderr
+    warnings = as_json(r)["warnings"]
+    assert len(warnings) == 1 and "disclosure.teleport" in warnings[0]
+    plain = run(*args[:1], "problem.json", *args[1:], "--json")
+    assert as_json(plain)["warnings"] == [] and "warning" not in plain.stderr
+
+
+def test_a_label_that_is_not_a_string_is_still_an_error(run, tmp_path, wheelchair):
+    path = _variant(tmp_path, wheelchair, disclosure={"go_M": 3})
+    assert_bad_input(run("check", path), "disclosure.go_M", "must be a string")
+
+
+# ---------------------------------------------------------------- problems without a plan
+
+@pytest.mark.parametrize("args, code", [
+    (["solves"], 2), (["check"], 2), (["check", "-d", "plan"], 2),
+    (["check", "-d", "closure", "-d", "plan"], 2), (["find-divulged"], 2),
+    (["closure"], 0), (["check", "-d", "closure"], 0), (["check", "-d", "world"], 0),
+    (["check", "-d", "plan.json"], 1),
+])
+def test_commands_without_a_plan(run, tmp_path, wheelchair, args, code):
+    path = _variant(tmp_path, wheelchair, plan=None, terminal=None)
+    r = run(args[0], path, *[a if a != "plan.json" else str(wheelchair / a) for a in args[1:]])
+    assert r.exit_code == code, r.output
+    if code == 2:
+        assert_bad_input(r, "variant.json", "plan", "has no plan")
+
+
+def test_scope_executed_needs_the_plan(run, tmp_path, wheelchair):
+    path = _variant(tmp_path, wheelchair, plan=None, terminal=None, scope="executed")
+    assert_bad_input(run("check", path, "-d", "world"), "has no plan", "executed")
+    assert run("closure", path).exit_code == 0
+
+
+# ---------------------------------------------------------------- names that are not text
+
+SURROGATE_FILES = {
+    "vertex": lambda w: {**w, "vertices": {**w["vertices"], "x\ud800": "act"}},
+    "event": lambda w: {**w, "edges": w["edges"] + [[w["initial"][0], next(
+        v for v, t in w["vertices"].items() if t == "obs"), "e\udc00"]]},
+    "group": lambda w: {**w, "groups": {**w.get("groups", {}), "g\udfff": []}},
+}
+
+
+@pytest.mark.parametrize("what", sorted(SURROGATE_FILES))
+@pytest.mark.parametrize("args", [
+    ["check", "{problem}"], ["check", "{problem}", "--json"], ["closure", "{problem}", "-o",
+                                                                "{out}"],
+    ["closure", "{problem}", "--json"], ["solves", "{problem}"],
+    ["find-divulged", "{problem}", "-o", "{out}"], ["find-divulged", "{problem}", "--json"],
+    ["sde", "{world}"], ["sde", "{world}", "-o", "{out}"], ["union", "{world}", "{world}"],
+    ["product", "{world}", "{world}"], ["compare", "{world}", "{world}"],
+    ["render", "{world}", "-o", "{pic}"], ["check", "problem.json", "-d", "{world}"],
+])
+def test_lone_surrogates_are_refused_by_every_command(run, tmp_path, wheelchair, what, args):
+    world = SURROGATE_FILES[what](json.loads((wheelchair / "world.json").read_text()))
+    (tmp_path / "w.json").write_text(json.dumps(world))          # ASCII: "\\ud800" escapes
+    problem = _variant(tmp_path, wheelchair, world=str(tmp_path / "w.json"))
+    places = {"problem": problem, "world": str(tmp_path / "w.json"),
+              "out": str(tmp_path / "out.json"), "pic": str(tmp_path / "w.dot")}
+    r = run(*[a.format(**places) for a in args])
+    text = assert_bad_input(r, "w.json", "lone surrogate")
+    assert "\\ud" in text or "\\udc" in text or "\\udf" in text
+    assert not (tmp_path / "out.json").exists() and not (tmp_path / "w.dot").exists()
+
+
+def test_an_output_path_that_is_not_text_is_written_and_shown_escaped(run, tmp_path):
+    target = str(tmp_path / "s\udcff.json")                      # a byte 0xff in the name
+    r = run("sde", "plan.json", "-o", target)
+    assert r.exit_code == 0, r.output
+    assert "s\\udcff.json" in r.stdout
+    assert any(p.name.encode("utf-8", "surrogateescape") == b"s\xff.json"
+               for p in tmp_path.iterdir())
+
+
+def test_console_script_lone_surrogate(wheelchair, tmp_path):
+    world = SURROGATE_FILES["vertex"](json.loads((wheelchair / "world.json").read_text()))
+    (tmp_path / "w.json").write_text(json.dumps(world))
+    p = subprocess.run(_synth() + ["sde", str(tmp_path / "w.json"), "--json"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and p.stderr.startswith("synth: error: ")
+    assert "Traceback" not in p.stderr and p.stdout == ""

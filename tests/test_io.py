@@ -5,7 +5,9 @@ from __future__ import annotations
 import copy
 import json
 import os
+import time
 from pathlib import Path
+from types import MappingProxyType
 
 import pytest
 from hypothesis import given, settings
@@ -627,3 +629,278 @@ def test_filter_round_trip(f):
     assert {(e.source, e.target, e.labels) for e in g.edges} == \
         {(n[e.source], n[e.target], e.labels) for e in f.edges}
     assert g.alphabet == f.alphabet
+
+
+# ---------------------------------------------------------------- no plan (MODEL §4.3, §5)
+
+def test_problem_without_plan(pdir):
+    p = load_problem(write_problem(pdir, plan=None))
+    assert p.plan is None and p.terminal is None
+    assert p.events == p.world.alphabet | p.world.events
+    obj = problem_to_json(p)
+    assert "plan" not in obj and "terminal" not in obj
+    q = problem_from_json(obj)
+    assert q.plan is None and canon(q.world) == canon(p.world)
+    err = error(p.require_plan, "solves")
+    assert_located(err, str(pdir / "problem.json"), "plan")
+    assert "has no plan, and solves needs one" in str(err)
+
+
+def test_terminal_needs_a_plan(pdir):
+    err, file = problem_error(pdir, plan=None, terminal=["p2"])
+    assert_located(err, file, "terminal", ["p2"])
+    assert "no plan" in str(err)
+
+
+def test_problem_with_a_plan_defaults_terminal_in_code():
+    w = pgraph_from_json(WORLD_GRAPH)
+    from synth.model.problem import Problem
+    assert Problem(w, frozenset(), w).terminal == frozenset(
+        v for v in w.vertices if not w.out(v))
+    assert Problem(w, frozenset(), w).require_plan("x") is w
+    with pytest.raises(ValueError):
+        Problem(w, frozenset(), None, frozenset({"a1"}))
+
+
+# ---------------------------------------------------------------- warnings (MODEL §5)
+
+def test_foreign_disclosure_key_is_a_warning(pdir):
+    path = write_problem(pdir, disclosure={"fly": "act", "go": "move"})
+    p = load_problem(path)
+    assert p.h("fly") == "act" and p.h("go") == "move"
+    assert p.warnings == (f"{path}: disclosure.fly: not an event of the world or the plan; "
+                          "kept, since a disclosure policy belongs to the robot, not to one "
+                          "world (got 'fly')",)
+    assert load_problem(write_problem(pdir, disclosure={"go": "move"})).warnings == ()
+
+
+def test_warnings_name_every_foreign_key_once_in_file_order(pdir):
+    p = load_problem(write_problem(pdir, disclosure={"zz": "a", "go": "b", "aa": "c"},
+                                   disclosure_options={"yy": ["x"], "go": ["go"]}))
+    keys = [w.split(": ")[1] for w in p.warnings]
+    assert keys == ["disclosure.zz", "disclosure.aa", "disclosure_options.yy"]
+
+
+def test_events_of_the_plan_alone_are_events(pdir):
+    plan = copy.deepcopy(PLAN_GRAPH)
+    plan["edges"].append(["p2", "p1", "wave"])      # an action the world does not have
+    save_json(plan, pdir / "plan.json")
+    assert load_problem(write_problem(pdir, disclosure={"wave": "act"})).warnings == ()
+    assert load_problem(write_problem(pdir, plan=None, disclosure={"wave": "act"})).warnings
+
+
+# ---------------------------------------------------------------- disclosure_options (§4.4)
+
+def test_disclosure_options_default_weights_and_order(pdir):
+    p = load_problem(write_problem(pdir, disclosure_options={
+        "go": ["act", "go", {"label": "move", "weight": 5}, {"label": "g"}],
+        "ok": [{"label": "ok", "weight": -2}, {"label": "ok2", "weight": 0}]}))
+    assert dict(p.disclosure_options) == {
+        "go": (("act", 0), ("go", 1), ("move", 5), ("g", 0)),
+        "ok": (("ok", -2), ("ok2", 0))}
+    with pytest.raises(TypeError):
+        p.disclosure_options["bad"] = ()                # immutable
+    assert load_problem(write_problem(pdir)).disclosure_options == {}
+
+
+@pytest.mark.parametrize("options, key, value, words", [
+    (["go"], "disclosure_options", ["go"], "must be an object"),
+    ({"go": "act"}, "disclosure_options.go", "act", "must be a list of labels"),
+    ({"go": []}, "disclosure_options.go", [], "at least one option"),
+    ({"go": [3]}, "disclosure_options.go[0]", 3, "a label (a string) or an object"),
+    ({"go": ["act", None]}, "disclosure_options.go[1]", None, "a label (a string)"),
+    ({"go": [""]}, "disclosure_options.go[0]", "", "empty string"),
+    ({"go": ["act", "act"]}, "disclosure_options.go[1]", "act", "listed twice"),
+    ({"go": ["act", {"label": "act", "weight": 2}]}, "disclosure_options.go[1]", "act",
+     "listed twice"),
+    ({"go": [{"label": 7}]}, "disclosure_options.go[0].label", 7, "must be a string"),
+    ({"go": [{"weight": 1}]}, "disclosure_options.go[0]", {"weight": 1}, "needs a 'label'"),
+    ({"go": [{"label": "a", "wieght": 1}]}, "disclosure_options.go[0].wieght", "wieght",
+     "allowed keys: label, weight"),
+    ({"go": [{"label": "a", "weight": 1.5}]}, "disclosure_options.go[0].weight", 1.5,
+     "must be an integer"),
+    ({"go": [{"label": "a", "weight": True}]}, "disclosure_options.go[0].weight", True,
+     "must be an integer"),
+    ({"go": [{"label": "a", "weight": "3"}]}, "disclosure_options.go[0].weight", "3",
+     "must be an integer"),
+    ({"": ["a"]}, 'disclosure_options[""]', "", "empty string"),
+])
+def test_disclosure_options_errors(pdir, options, key, value, words):
+    err, file = problem_error(pdir, disclosure_options=options)
+    assert_located(err, file, key, value)
+    assert words in str(err)
+
+
+def test_disclosure_option_weights_must_be_finite_and_short(pdir):
+    obj = {**PROBLEM, "disclosure_options": {"go": [{"label": "a", "weight": float("inf")}]}}
+    err = error(problem_from_json, obj, file="p.json", base_dir=pdir)
+    assert_located(err, "p.json", "disclosure_options.go[0].weight", float("inf"))
+    assert "finite integer" in str(err)
+    path = pdir / "problem.json"
+    path.write_text(json.dumps(PROBLEM)[:-1] +
+                    ', "disclosure_options": {"go": [{"label": "a", "weight": 1e999}]}}')
+    assert "finite" in str(error(load_problem, path))
+    path.write_text(json.dumps(PROBLEM)[:-1] +
+                    ', "disclosure_options": {"go": [{"label": "a", "weight": 1234567890123}]}}')
+    assert_located(error(load_problem, path), str(path), "disclosure_options.go[0].weight")
+
+
+options_maps = st.dictionaries(
+    st.sampled_from(["go", "ok", "bad", "fly"]),
+    st.lists(st.tuples(st.sampled_from(["go", "ok", "act", "obs", "x"]),
+                       st.integers(-10 ** 12 + 1, 10 ** 12 - 1)),
+             min_size=1, max_size=4, unique_by=lambda t: t[0]).map(tuple),
+    max_size=4)
+
+
+@settings(max_examples=100, deadline=None)
+@given(options_maps)
+def test_disclosure_options_round_trip(options):
+    from synth.model.problem import Problem
+    w = pgraph_from_json(WORLD_GRAPH)
+    p = Problem(w, frozenset({"a1"}), pgraph_from_json(PLAN_GRAPH),
+                disclosure_options=MappingProxyType(options))
+    obj = json.loads(json.dumps(problem_to_json(p)))
+    q = problem_from_json(obj)
+    assert dict(q.disclosure_options) == options
+    for e, items in obj.get("disclosure_options", {}).items():
+        for item, (label, weight) in zip(items, options[e]):
+            # a bare label exactly when its weight is the default one
+            assert isinstance(item, str) is (weight == int(label == e))
+
+
+# ---------------------------------------------------------------- limits and odd text
+
+def test_lone_surrogates_are_refused_at_load_with_their_key(pdir):
+    world = copy.deepcopy(WORLD_GRAPH)
+    world["vertices"]["a\udc80"] = "act"
+    save_json(world, pdir / "world.json")
+    err = error(load_problem, pdir / "problem.json")
+    assert_located(err, str(pdir / "world.json"), "vertices")
+    assert "\\udc80" in str(err) and "lone surrogate" in str(err)
+    str(err).encode("utf-8")
+    save_json(WORLD_GRAPH, pdir / "world.json")
+    for changes, key in [(dict(stipulations=["any(\ud800)"]), "stipulations[0]"),
+                         (dict(groups={"\udfff": ["a1"]}), "groups"),
+                         (dict(disclosure={"go": "\ud800x"}), "disclosure.go")]:
+        err, file = problem_error(pdir, **changes)
+        assert_located(err, file, key)
+
+
+def test_surrogates_in_inline_objects_and_filters(pdir):
+    err = error(pgraph_from_json, {**GRAPH, "edges": [["a0", "o1", "g\ud800"]]}, file="g.json")
+    assert_located(err, "g.json", "edges[0][2]")
+    err = error(filter_from_json, {**FILTER, "vertices": ["q0", "\ud800"]}, file="f.json")
+    assert_located(err, "f.json", "vertices[1]")
+    err = error(problem_from_json, {**PROBLEM, "world": {**WORLD_GRAPH, "groups": {"\ud800": []}}},
+                file="p.json", base_dir=pdir)
+    assert_located(err, "p.json", "world.groups")
+
+
+def test_deep_and_huge_json_files_are_input_errors(tmp_path):
+    path = tmp_path / "deep.json"
+    path.write_text('{"vertices": ' + "[" * 10_000 + "]" * 10_000 + "}")
+    assert "nested too deeply" in str(error(load_pgraph, path))
+    path.write_text('{"vertices": ' + "[" * 40 + "]" * 40 + "}")
+    assert_located(error(load_pgraph, path), str(path), "vertices" + "[0]" * 31)  # level 33
+    path.write_text('{"vertices": ' + "9" * 5000 + "}")
+    err = error(load_pgraph, path)
+    assert_located(err, str(path), "vertices")
+    assert len(str(err)) < 250
+    path.write_text('{"vertices": {"a": NaN}}')
+    assert_located(error(load_pgraph, path), str(path), "vertices.a")
+
+
+@pytest.mark.parametrize("text, words", [
+    ("atleast(" + "9" * 5000 + ", {a1})", "at most 12 digits"),
+    ("not " * 2400 + "a1", "nests at most 100 operators"),
+    ("a1 -> " * 1500 + "a1", "nests at most 100 operators"),
+    ("a1 | " * 3000 + "a1", "at most 10000 characters"),
+])
+def test_stipulations_beyond_the_limits(pdir, text, words):
+    err, file = problem_error(pdir, stipulations=["true", text])
+    assert_located(err, file, "stipulations[1]")
+    assert words in str(err)
+    assert len(str(err)) < 300
+
+
+def test_all_stipulations_together_are_limited(pdir):
+    from synth.files.limits import MAX_FORMULA_CHARS, MAX_STIPULATION_CHARS
+    one = " | ".join(["a1"] * (MAX_FORMULA_CHARS // 5))
+    count = MAX_STIPULATION_CHARS // len(one)
+    err, file = problem_error(pdir, stipulations=[one] * (count + 1))
+    assert_located(err, file, f"stipulations[{count}]")
+    assert "together" in str(err)
+
+
+def test_a_recursion_error_while_parsing_is_an_input_error(pdir, monkeypatch):
+    import synth.model.formula as formula
+
+    def deep(text):
+        raise RecursionError("maximum recursion depth exceeded")
+    monkeypatch.setattr(formula, "parse", deep)
+    err, file = problem_error(pdir, stipulations=["(" * 50 + "a1" + ")" * 50])
+    assert_located(err, file, "stipulations[0]")
+    assert "nested too deeply" in str(err) and "(((((" in str(err)
+    assert len(str(err)) < 200
+
+
+def test_duplicate_key_message_is_short(tmp_path):
+    path = tmp_path / "dup.json"
+    long = "k" * 1000
+    path.write_text(f'{{"{long}": 1, "{long}": 2}}')
+    err = error(read_json, path)
+    assert "twice" in str(err) and len(str(err)) < 200
+
+
+# ---------------------------------------------------------------- the deadline
+
+def test_a_deadline_in_the_past_stops_loading(pdir):
+    from synth.errors import Timeout
+    with pytest.raises(Timeout) as info:
+        load_problem(pdir / "problem.json", deadline=time.monotonic() - 1)
+    assert "reading" in str(info.value)
+    p = load_problem(pdir / "problem.json", deadline=time.monotonic() + 600)
+    assert [s.text for s in p.stipulations] == ["not only(left)"]
+
+
+def test_every_phase_of_loading_looks_at_the_clock(pdir, monkeypatch):
+    """With a clock that ticks once per look, a deadline of k ticks stops loading at the
+    k-th look; the phases named run from reading the file to parsing the last stipulation."""
+    from synth.errors import Timeout
+    from synth.files import limits
+
+    path = write_problem(pdir, observer=FILTER, stipulations=["true", "not only(left)", "a1"])
+    ticks = iter(range(10 ** 6))
+    monkeypatch.setattr(limits.time, "monotonic", lambda: next(ticks))
+    phases = []
+    for k in range(200):
+        ticks = iter(range(10 ** 6))
+        try:
+            load_problem(path, deadline=k - 0.5)
+        except Timeout as late:
+            phases.append(late.phase)
+        else:
+            break
+    assert phases, "no look at the clock"
+    assert phases[0].startswith("reading") and phases[-1].endswith("(parsing stipulations[2])")
+    for needed in ("(world)", "(plan)", "state-determined", "(parsing stipulations[0])"):
+        assert any(needed in ph for ph in phases), needed
+    # past the last look, loading succeeds and is the same as without a deadline
+    ticks = iter(range(10 ** 6))
+    assert len(load_problem(path, deadline=len(phases) + 0.5).stipulations) == 3
+
+
+def test_json_text_escapes_only_when_it_must():
+    from synth.files.io import json_text
+    assert json_text({"a": "é"}) == '{\n "a": "é"\n}'
+    text = json_text({"a": "é\ud800"})
+    text.encode("utf-8")
+    assert json.loads(text) == {"a": "é\ud800"}
+
+
+def test_save_pgraph_writes_names_built_in_code(tmp_path):
+    g = PGraph.build({"a\ud800": ACT, "o": OBS}, ["a\ud800"], [("a\ud800", "o", "é")])
+    save_pgraph(g, tmp_path / "g.json")
+    assert json.loads((tmp_path / "g.json").read_text(encoding="utf-8"))["initial"] == \
+        ["a\ud800"]
