@@ -16,20 +16,26 @@ __all__ = ["SynthError", "InputError", "FormulaError", "VerificationError", "Tim
            "located"]
 
 _UNSET = object()
+MAX_KEY = 120
 
 
 def located(message: str, *, file: str | None = None, key: str | None = None,
             value: object = _UNSET) -> str:
     """``message`` prefixed by ``file`` and ``key`` and followed by the offending ``value``.
 
-    The one format of every error and warning about an input (docs/MODEL.md §6).
+    The one format of every error and warning about an input (docs/MODEL.md §6).  A
+    key longer than :data:`MAX_KEY` characters is cut short.
 
     >>> located("not an event of the world or the plan", file="p.json", key="disclosure.fly",
     ...         value="fly")
     "p.json: disclosure.fly: not an event of the world or the plan (got 'fly')"
     >>> located("missing key 'goal'", file="p.json")
     "p.json: missing key 'goal'"
+    >>> len(located("unknown key", key="k" * 5000))
+    133
     """
+    if key and len(key) > MAX_KEY:
+        key = key[:MAX_KEY - 3] + "..."
     where = ": ".join(p for p in (file, key) if p)
     text = f"{where}: {message}" if where else message
     if value is not _UNSET:

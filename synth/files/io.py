@@ -618,16 +618,19 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping,
     if not isinstance(raw, (list, tuple)):
         c.fail(f"stipulations must be a list of formulas (strings), not {_json_type(raw)}",
                "stipulations", raw)
-    out, total = [], 0
+    total = 0
     for i, text in enumerate(raw):
         key = f"stipulations[{i}]"
-        on_time(deadline, f"loading the problem (parsing {key})")
         if not isinstance(text, str):
             c.fail(f"a stipulation must be a string, not {_json_type(text)}", key, text)
         total += len(text)
         if total > MAX_STIPULATION_CHARS:
             c.fail(f"the stipulations of a problem have at most {MAX_STIPULATION_CHARS} "
                    f"characters together", key, text)
+    out = []
+    for i, text in enumerate(raw):
+        key = f"stipulations[{i}]"
+        on_time(deadline, f"loading the problem (parsing {key})")
         try:
             check_formula_text(text)
             formula = parse(text)
