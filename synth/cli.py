@@ -37,7 +37,7 @@ except ImportError:                     # pragma: no cover - older typer runs on
     from click import exceptions as _click_errors
 
 from synth.errors import InputError, SynthError, Timeout, VerificationError
-from synth.files.limits import MAX_INT_DIGITS, short
+from synth.files.limits import MAX_INT_DIGITS, SHOWN, short
 from synth.model.pgraph import Filter, PGraph
 from synth.text import plural
 
@@ -52,7 +52,7 @@ Exit codes:
   1  violated / no / none
   2  bad input or usage (a 'synth: error:' message naming file, key, value)
   3  unknown: the time limit passed (find-divulged)
-  {EXIT_INTERNAL}  internal error: a bug in synth (--debug or {DEBUG_VARIABLE}=1 shows the traceback)
+  {EXIT_INTERNAL}  internal error, a bug in synth (--debug or {DEBUG_VARIABLE}=1: the traceback)
 
 The model, the file formats and the input limits: docs/MODEL.md."""
 
@@ -263,11 +263,11 @@ def _number(text: str, option: str, kind: type, least: float):
     noun = "an integer" if kind is int else "a number"
     if kind is int and len(text.strip().lstrip("+-")) > MAX_INT_DIGITS:
         raise typer.BadParameter(f"must be {noun} of at most {MAX_INT_DIGITS} digits, got "
-                                 f"{short(text, 40)!r}")
+                                 f"{short(text, SHOWN)!r}")
     try:
         value = kind(text)
     except (TypeError, ValueError):
-        raise typer.BadParameter(f"must be {noun}, got {short(text, 40)!r}") from None
+        raise typer.BadParameter(f"must be {noun}, got {short(text, SHOWN)!r}") from None
     if value < least:
         raise typer.BadParameter(f"must be at least {least}, got {text!r}")
     return value
@@ -278,10 +278,11 @@ def _seconds(text: str) -> float:
     try:
         value = float(text)
     except (TypeError, ValueError):
-        raise typer.BadParameter(f"must be a number of seconds, got {short(text, 40)!r}") from None
+        raise typer.BadParameter(f"must be a number of seconds, got "
+                                 f"{short(text, SHOWN)!r}") from None
     if not math.isfinite(value) or value <= 0:
         raise typer.BadParameter(f"must be a finite number of seconds greater than 0, got "
-                                 f"{text!r}")
+                                 f"{short(text, SHOWN)!r}")
     return value
 
 
@@ -809,7 +810,8 @@ def sde(
     output: Optional[str] = OutputOpt,
     json_out: bool = JsonOpt,
 ) -> None:
-    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (docs/MODEL.md §1).  Exit 0."""
+    """The state-determined expansion SDE(G): same language, |V_s| ≤ 1 (docs/MODEL.md
+    §1).  Exit 0."""
     with _guard():
         _writable(output, "--output")
         import synth.model.ops as ops
@@ -970,10 +972,13 @@ def _ints(values: Optional[List[str]], option: str, least: int) -> List[int]:
     for item in _split(values):
         lo, sep, hi = item.partition("-")
         try:
+            if max(len(lo), len(hi)) > MAX_INT_DIGITS:
+                raise ValueError(item)
             a, b = int(lo), int(hi) if sep else int(lo)
         except ValueError:
-            raise InputError("must be integers (a list such as '2 3 4' or '2,3' or a range "
-                             "'2-4')", key=option, value=item) from None
+            raise InputError(f"must be integers of at most {MAX_INT_DIGITS} digits (a list such "
+                             f"as '2 3 4' or '2,3' or a range '2-4')", key=option,
+                             value=short(item, SHOWN)) from None
         if b < a:
             raise InputError("a range must not decrease", key=option, value=item)
         for x in range(a, b + 1):

@@ -904,3 +904,26 @@ def test_save_pgraph_writes_names_built_in_code(tmp_path):
     save_pgraph(g, tmp_path / "g.json")
     assert json.loads((tmp_path / "g.json").read_text(encoding="utf-8"))["initial"] == \
         ["a\ud800"]
+
+
+def test_error_messages_keep_their_parts():
+    from synth.errors import MAX_KEY, located
+    key = "k" * MAX_KEY
+    assert located("m", key=key) == f"{key}: m"
+    assert located("m", key=key + "x") == f"{key[:MAX_KEY - 3]}...: m"
+    err = InputError("bad", file="f.json", key="k", value=1)
+    assert err.args == (str(err),) and "bad" in repr(err)
+    f = FormulaError("unexpected", text="a &", column=4, key="k")
+    g = f.at(file="p.json", key_prefix="stipulations[0]")
+    assert (g.message, g.text, g.column, g.file, g.key) == \
+        ("unexpected", "a &", 4, "p.json", "stipulations[0].k")
+    assert FormulaError("unexpected").at(key_prefix="s").key == "s"
+    assert str(FormulaError("empty formula")) == "empty formula"
+    assert str(FormulaError("empty formula", text="")) == "empty formula"
+
+
+def test_a_problem_in_code_refuses_terminal_vertices_without_a_plan():
+    from synth.model.problem import Problem
+    w = pgraph_from_json(WORLD_GRAPH)
+    with pytest.raises(ValueError, match="^terminal vertices need a plan$"):
+        Problem(w, frozenset(), None, frozenset({"a1"}))

@@ -219,3 +219,81 @@ def test_limits_are_the_documented_ones():
     for number in (MAX_DEPTH, MAX_INT_DIGITS, MAX_FORMULA_CHARS, limits.MAX_STIPULATION_CHARS,
                    MAX_FORMULA_DEPTH):
         assert f"{number:,}".replace(",", " ") in text or str(number) in text, number
+
+
+# ------------------------------------------------------------------ what messages show
+
+def test_refusals_show_a_prefix_of_the_value():
+    digits = "9" * 5000
+    err = refused(read_document, f"[{digits}]")
+    assert repr(err.value).startswith("'9999") and len(repr(err.value)) == limits.SHOWN
+    err = refused(read_document, "[NaN]")
+    assert "(got 'NaN')" in str(err) and "NaN is not a JSON value" in str(err)
+    err = refused(read_document, "[" * 100_000)
+    assert repr(err.value).startswith("'[[[[") and len(repr(err.value)) == limits.SHOWN
+    err = refused(check_document, {"n": 10 ** MAX_INT_DIGITS})
+    assert f"(got {10 ** MAX_INT_DIGITS})" in str(err)
+    err = refused(check_document, nested(MAX_DEPTH + 40))
+    assert len(repr(err.value)) == limits.SHOWN
+    err = refused(check_formula_text, "a" * (MAX_FORMULA_CHARS + 1))
+    assert repr(err.value).startswith("'aaaa") and len(repr(err.value)) == limits.SHOWN
+    err = refused(check_formula_text, "any(" + "7" * 100 + ")")
+    assert repr(err.value).startswith("'7777") and len(repr(err.value)) == limits.SHOWN
+    text = "!" * (MAX_FORMULA_DEPTH + 50) + "a"
+    err = refused(check_formula_depth, parse(text), text)
+    assert len(repr(err.value)) == limits.SHOWN
+    assert refused(check_formula_depth, parse(text)).value is InputError._UNSET
+
+
+def test_short_of_other_objects_and_integers_at_the_threshold():
+    big = frozenset(range(100))
+    assert repr(short(big, 20)) == repr(big)[:17] + "..."
+    assert len(repr(short(big))) == 80
+    assert short(frozenset({1})) == frozenset({1})
+    assert short(2 ** 199 - 1) == 2 ** 199 - 1                  # 199 bits: shown
+    assert repr(short(2 ** 199)) == "<an integer of about 60 digits>"
+    assert repr(short(10 ** 5000)) == "<an integer of about 5001 digits>"
+    assert repr(short([10 ** 70])) == "[<an integer of about 71 digits>]"
+
+
+def test_the_deadline_is_seen_while_reading_text():
+    with pytest.raises(Timeout) as info:
+        read_document(json.dumps(list(range(20_000))), file="big.json",
+                      deadline=time.monotonic() - 1)
+    assert info.value.phase == "reading big.json"
+    with pytest.raises(Timeout) as info:
+        check_document(list(range(20_000)), deadline=time.monotonic() - 1)
+    assert info.value.phase == "reading the input"
+
+
+def test_on_time_is_strict(monkeypatch):
+    monkeypatch.setattr(limits.time, "monotonic", lambda: 5.0)
+    on_time(5.0, "x")
+    with pytest.raises(Timeout):
+        on_time(4.999, "x")
+
+
+class _Node:
+    """A formula-like tree that is not a dataclass (the depth check reads its ``__dict__``)."""
+
+    def __init__(self, *kids):
+        self.kids = kids
+
+
+def test_depth_of_trees_that_are_not_dataclasses():
+    from synth.model.formula import Atom, Not
+    tree = Atom("a")
+    for _ in range(MAX_FORMULA_DEPTH):
+        tree = Not(tree)
+    check_formula_depth(tree)
+    check_formula_depth(_Node(_Node(), _Node()))          # no dataclass children: depth 0
+    assert refused(check_formula_depth, Not(tree))
+
+
+def test_depth_is_seen_in_every_operand():
+    deep = "!" * MAX_FORMULA_DEPTH + "a"
+    for text in (f"({deep}) -> b", f"b -> ({deep})", f"({deep}) <-> b", f"b <-> ({deep})",
+                 f"({deep}) & b", f"b | ({deep})"):
+        assert refused(check_formula_depth, parse(text)), text
+        shallow = text.replace("!" * MAX_FORMULA_DEPTH, "!" * (MAX_FORMULA_DEPTH - 1))
+        check_formula_depth(parse(shallow))

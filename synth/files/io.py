@@ -45,8 +45,9 @@ from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
 from synth.errors import FormulaError, InputError, located
-from synth.files.limits import (MAX_STIPULATION_CHARS, check_document, check_formula_depth,
-                                check_formula_text, member_key, on_time, read_document, short)
+from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
+                                check_formula_depth, check_formula_text, member_key, on_time,
+                                read_document, short)
 from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 from synth.text import plural
@@ -637,7 +638,7 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping,
             check_formula_depth(formula, text)
             check_names(formula, world.vertex_set, groups)
         except RecursionError:
-            c.fail("the formula is nested too deeply to be read", key, short(text, 40))
+            c.fail("the formula is nested too deeply to be read", key, short(text, SHOWN))
         except (FormulaError, InputError) as err:
             raise err.at(file=c.file, key_prefix=key) from None
         out.append(Stipulation(text, formula))

@@ -28,6 +28,7 @@ synth.errors.InputError: g.json: edges[0][2]: a string holds a lone surrogate (U
 from __future__ import annotations
 
 import json
+import math
 import re
 import time
 from dataclasses import fields, is_dataclass
@@ -36,7 +37,7 @@ from typing import Any, Callable, Mapping
 from synth.errors import InputError, Timeout
 
 __all__ = ["MAX_DEPTH", "MAX_INT_DIGITS", "MAX_FORMULA_CHARS", "MAX_STIPULATION_CHARS",
-           "MAX_FORMULA_DEPTH", "read_document", "check_document", "check_formula_text",
+           "MAX_FORMULA_DEPTH", "SHOWN", "read_document", "check_document", "check_formula_text",
            "check_formula_depth", "on_time", "short", "member_key", "key_text"]
 
 MAX_DEPTH = 32
@@ -44,6 +45,7 @@ MAX_INT_DIGITS = 12
 MAX_FORMULA_CHARS = 10_000
 MAX_STIPULATION_CHARS = 1_000_000
 MAX_FORMULA_DEPTH = 100
+SHOWN = 40               # characters of an offending value a message shows at most
 
 _SURROGATE = re.compile("[\ud800-\udfff]")
 _PLAIN = re.compile(r"[A-Za-z0-9_\-]+\Z")
@@ -82,7 +84,7 @@ def _preview(value: object, limit: int) -> tuple[str, bool]:
         elif isinstance(item, bool) or item is None or isinstance(item, float):
             piece = repr(item)
         elif isinstance(item, int) and item.bit_length() >= 200:
-            piece = f"<an integer of about {int(item.bit_length() * 0.30103) + 1} digits>"
+            piece = f"<an integer of about {int(math.log10(abs(item))) + 1} digits>"
             whole = False
         elif isinstance(item, int):
             piece = repr(item)
@@ -92,8 +94,7 @@ def _preview(value: object, limit: int) -> tuple[str, bool]:
                 else ("(", ",)" if len(item) == 1 else ")")
             entries: list[object] = []
             for k, entry in enumerate(item.items() if is_map else item):
-                if k > limit:
-                    entries.append(_Piece("..."))
+                if k > limit:           # the text is cut before these would show
                     break
                 if k:
                     entries.append(_Piece(", "))
@@ -132,6 +133,8 @@ def member_key(prefix: str | None, name: object) -> str:
 
     >>> member_key("vertices", "a0"), member_key("vertices", "a b"), member_key(None, "world")
     ('vertices.a0', 'vertices["a b"]', 'world')
+    >>> member_key("edges", 3), member_key(None, 0)
+    ('edges[3]', '[0]')
     """
     plain = isinstance(name, str) and _PLAIN.match(name)
     if prefix is None:
@@ -147,7 +150,7 @@ def key_text(path: tuple) -> str | None:
     """
     key = None
     for part in path:
-        key = f"{key or ''}[{part}]" if isinstance(part, int) else member_key(key, part)
+        key = member_key(key, part)
     return key
 
 
@@ -161,7 +164,7 @@ class _Refused:
         self.message = message
 
     def __repr__(self) -> str:
-        return repr(short(self.text, 40))
+        return repr(short(self.text, SHOWN))
 
 
 def _parse_int(text: str) -> int | _Refused:
@@ -198,7 +201,7 @@ def read_document(text: str, *, file: str | None = None,
                          parse_constant=_parse_constant)
     except RecursionError:
         raise InputError(f"the JSON is nested too deeply (at most {MAX_DEPTH} levels of arrays "
-                         f"and objects)", file=file, value=short(text, 40)) from None
+                         f"and objects)", file=file, value=short(text, SHOWN)) from None
     check_document(doc, file=file, deadline=deadline)
     return doc
 
@@ -240,7 +243,7 @@ def check_document(doc: object, *, file: str | None = None,
         elif isinstance(value, (Mapping, list, tuple)):
             if depth > MAX_DEPTH:
                 raise InputError(f"arrays and objects nest at most {MAX_DEPTH} levels deep",
-                                 file=file, key=key_text(path), value=short(value, 20))
+                                 file=file, key=key_text(path), value=short(value, SHOWN))
             if isinstance(value, Mapping):
                 for name, member in value.items():
                     if isinstance(name, str):
@@ -275,12 +278,12 @@ def check_formula_text(text: str) -> None:
     """
     if len(text) > MAX_FORMULA_CHARS:
         raise InputError(f"a stipulation has at most {MAX_FORMULA_CHARS} characters; this one "
-                         f"has {len(text)}", value=short(text, 40))
+                         f"has {len(text)}", value=short(text, SHOWN))
     for word in _FORMULA_WORD.finditer(text):
         w = word.group()
         if len(w) > MAX_INT_DIGITS and w.isdigit() and w.isascii():
             raise InputError(f"a number in a formula has at most {MAX_INT_DIGITS} digits (quote "
-                             f"a name made of more digits)", value=short(w, 40))
+                             f"a name made of more digits)", value=short(w, SHOWN))
 
 
 def _children(formula: object) -> list:
@@ -313,7 +316,7 @@ def check_formula_depth(formula: Any, text: str | None = None) -> None:
         kids = _children(f)
         if kids and depth + 1 > MAX_FORMULA_DEPTH:
             raise InputError(f"a formula nests at most {MAX_FORMULA_DEPTH} operators deep",
-                             **({} if text is None else {"value": short(text, 40)}))
+                             **({} if text is None else {"value": short(text, SHOWN)}))
         todo.extend((k, depth + 1) for k in kids)
 
 
