@@ -420,8 +420,6 @@ def _commands():
 
 
 PLACEHOLDER = re.compile(r"(?:^|\s)<(?:bool|str|int|float|path|list\[[^\]]*\]|[a-z|]+)>", re.M)
-FLAGS = {"--json", "--help", "-h", "--plausible", "--allow-equal", "--quick", "--version",
-         "--debug"}
 
 
 def _option_entries(help_text: str) -> list[tuple[str, str]]:
@@ -438,14 +436,26 @@ def _option_entries(help_text: str) -> list[tuple[str, str]]:
     return [(name, re.sub(r"\s+", " ", text)) for name, text in entries]
 
 
+def _flags(command) -> set[str]:
+    """The option names of ``command`` (None: the root) that take no value."""
+    import typer.main
+    cmd = typer.main.get_command(app)
+    if command is not None:
+        cmd = cmd.commands[command]
+    return {o for p in cmd.params if getattr(p, "is_flag", False) for o in p.opts} | \
+        {"--help", "-h"}
+
+
 @pytest.mark.parametrize("command", [None] + _commands())
 def test_help_has_no_type_placeholders_and_shows_defaults(run, command):
     r = run(*([] if command is None else [command]), "--help")
     assert r.exit_code == 0
     assert not PLACEHOLDER.search(r.stdout), r.stdout
     assert "╭" not in r.stdout
+    flags = _flags(command)
+    assert "--json" in flags or command is None
     for name, entry in _option_entries(r.stdout):
-        if name not in FLAGS:
+        if name not in flags:
             assert "[default: " in entry or "[required]" in entry, entry
             assert "[default: (" not in entry, entry
 
@@ -633,20 +643,20 @@ def test_unwritable_folder_is_refused_first(run, tmp_path, no_search):
 # ---------------------------------------------------------------- --solver, --timeout
 
 def test_the_solver_error_lists_exactly_the_accepted_solvers(run):
-    from synth.synthesis.divulged import _check_solver, sat_solvers
+    from synth.synthesis.divulged import _check_solver, solver_names
     for bad in ("nosuchsat", "kissat", "ks"):
         text = assert_bad_input(run("find-divulged", "problem.json", "--solver", bad), bad)
         listed = text.split("choose one of ", 1)[1].split(" (got")[0].split(", ")
-        assert listed == list(sat_solvers())
-    assert not any(n.startswith("kissat") or n in ("ks", "ks4") for n in sat_solvers())
-    for name in sat_solvers():
+        assert listed == list(solver_names())
+    assert not any(n.startswith("kissat") or n in ("ks", "ks4") for n in solver_names())
+    for name in solver_names():
         assert _check_solver("sat", name) == name
 
 
 def test_every_listed_solver_runs_the_search(run):
-    from synth.synthesis.divulged import sat_solvers
+    from synth.synthesis.divulged import solver_names
     groups = {"cadical195", "glucose4", "minisat22", "lingeling", "maplesat", "ergo"}
-    for name in sorted(groups & set(sat_solvers())):
+    for name in sorted(groups & set(solver_names())):
         r = run("find-divulged", "problem.json", "--solver", name, "--json")
         assert r.exit_code == 0, (name, r.output)
 
