@@ -101,7 +101,9 @@ def _internal_error(error: BaseException, debug: bool) -> int:
         traceback.print_exception(error, file=sys.stderr)
     first = (str(error).strip().splitlines() or [""])[0]
     detail = f"{type(error).__name__}: {first}" if first else type(error).__name__
-    _line("internal error", f"{short(detail, 200)!s} (a bug in synth; run again with --debug "
+    if len(detail) > 200:
+        detail = detail[:197] + "..."
+    _line("internal error", f"{detail} (a bug in synth; run again with --debug "
                             f"or {DEBUG_VARIABLE}=1 for the traceback, and please report it)")
     return EXIT_INTERNAL
 

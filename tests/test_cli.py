@@ -6,6 +6,7 @@ import re
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -812,3 +813,206 @@ def test_console_script_lone_surrogate(wheelchair, tmp_path):
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and p.stderr.startswith("synth: error: ")
     assert "Traceback" not in p.stderr and p.stdout == ""
+
+
+# ---------------------------------------------------------------- messages, exactly
+
+HINT = " (see 'synth {} --help')\n"
+
+
+@pytest.mark.parametrize("args, line", [
+    (["check"], "synth: error: missing argument 'PROBLEM'" + HINT.format("check")),
+    (["check", "problem.json", "--frob"],
+     "synth: error: no such option: --frob" + HINT.format("check")),
+    (["find-divulged", "problem.json", "--max-states", "0"],
+     "synth: error: invalid value for '--max-states': must be at least 1, got '0'"
+     + HINT.format("find-divulged")),
+    (["find-divulged", "problem.json", "--max-states", "1.5"],
+     "synth: error: invalid value for '--max-states': must be an integer, got '1.5'"
+     + HINT.format("find-divulged")),
+    (["find-divulged", "problem.json", "--max-states", "1234567890123"],
+     "synth: error: invalid value for '--max-states': must be an integer of at most 12 digits, "
+     "got '1234567890123'" + HINT.format("find-divulged")),
+    (["find-divulged", "problem.json", "--timeout", "soon"],
+     "synth: error: invalid value for '--timeout': must be a number of seconds, got 'soon'"
+     + HINT.format("find-divulged")),
+    (["find-divulged", "problem.json", "--timeout", "-2"],
+     "synth: error: invalid value for '--timeout': must be a finite number of seconds greater "
+     "than 0, got '-2'" + HINT.format("find-divulged")),
+    (["bench", "--jobs", "0"],
+     "synth: error: invalid value for '--jobs' / '-j': must be at least 1, got '0'"
+     + HINT.format("bench")),
+])
+def test_usage_error_lines(run, args, line):
+    r = run(*args)
+    assert r.exit_code == 2 and r.stderr == line
+
+
+def test_long_option_values_are_shown_cut_short(run):
+    r = run("find-divulged", "problem.json", "--timeout", "x" * 500)
+    assert r.exit_code == 2 and "'xxxx" in r.stderr and len(r.stderr) < 200
+    r = run("find-divulged", "problem.json", "--max-states", "9" * 500)
+    assert r.exit_code == 2 and len(r.stderr) < 200
+
+
+@pytest.mark.parametrize("error, line", [
+    (RuntimeError("boom\nsecond line"), "RuntimeError: boom"),
+    (MemoryError(), "MemoryError"),
+    (KeyError(""), "KeyError: ''"),
+    (ValueError("  spaced  "), "ValueError: spaced"),
+])
+def test_internal_error_lines(run, monkeypatch, error, line):
+    import synth.model.ops as ops
+
+    def fail(G):
+        raise error
+    monkeypatch.setattr(ops, "sde", fail)
+    monkeypatch.delenv("SYNTH_DEBUG", raising=False)
+    r = run("sde", "plan.json")
+    assert r.stderr == (f"synth: internal error: {line} (a bug in synth; run again with --debug "
+                        f"or SYNTH_DEBUG=1 for the traceback, and please report it)\n")
+
+
+def test_internal_error_messages_are_cut_short(run, monkeypatch):
+    import synth.model.ops as ops
+
+    def fail(G):
+        raise RuntimeError("x" * 1000)
+    monkeypatch.setattr(ops, "sde", fail)
+    r = run("sde", "plan.json")
+    detail = "RuntimeError: " + "x" * 1000
+    assert r.stderr.startswith("synth: internal error: " + detail[:197] + "... (a bug")
+
+
+# ---------------------------------------------------------------- the human report of find-divulged
+
+def _human_agrees_with_json(run, *args):
+    """The human report shows what the JSON answer says (the JSON is the oracle)."""
+    obj = as_json(run(*args, "--json"))
+    text = run(*args).stdout
+    flat = re.sub(r" \n", "\n", re.sub(r"[ \t]+", " ", text))
+    assert obj["status"] in text.splitlines()[0]
+    shown = {True: "yes", False: "no"}
+    for key in ("states", "optimal", "within", "encoding", "verified"):
+        if obj[key] is not None:
+            value = shown[obj[key]] if isinstance(obj[key], bool) else obj[key]
+            assert f" {key} {value}\n" in flat, (key, flat)
+    for item in obj["explanation"]:
+        assert f"stipulation: {item['stipulation']}" in text
+    if obj["message"]:
+        assert obj["message"] in " ".join(text.split())
+    return obj, text
+
+
+def test_find_divulged_human_report_found(run, tmp_path):
+    out, pic = tmp_path / "D.json", tmp_path / "D.dot"
+    obj, text = _human_agrees_with_json(run, "find-divulged", "problem-quiet-yard.json",
+                                        "-o", out, "--render", pic)
+    D = pgraph_from_json(obj["divulged"])
+    assert f"D ({len(D.vertices)} vertices, {len(D.edges)} edges; initial: " \
+           f"{', '.join(sorted(D.initial))})" in text
+    for e in D.edges:
+        row = [f"{e.source} ({D.types[e.source]})", ", ".join(sorted(e.labels)),
+               f"{e.target} ({D.types[e.target]})"]
+        assert re.search(r"\s*│\s*".join(map(re.escape, row)), text), row
+    assert f"wrote {out}" in text and f"drew {pic}" in text
+    assert " seconds " in re.sub(r"[ \t]+", " ", text)
+
+
+def test_find_divulged_human_report_none(run):
+    obj, text = _human_agrees_with_json(run, "find-divulged", "problem-quiet-yard.json",
+                                        "--max-states", "1")
+    assert obj["status"] == "none" and "D (" not in text and "wrote" not in text
+    if obj["explanation"]:
+        assert "why: these cannot hold together:" in text
+
+
+def test_find_divulged_human_report_explains(run, tmp_path, wheelchair):
+    path = _variant(tmp_path, wheelchair, stipulations=["false"], observer="world")
+    obj, text = _human_agrees_with_json(run, "find-divulged", path)
+    assert obj["status"] == "none" and obj["explanation"]
+    assert "why: these cannot hold together:\n  - stipulation: false" in text
+
+
+# ---------------------------------------------------------------- graph reports
+
+def test_graph_report_json_and_text(run, tmp_path):
+    out = tmp_path / "s.json"
+    obj = as_json(run("sde", "world.json", "-o", out, "--json"))
+    G = load_pgraph(out)
+    assert obj == {"output": str(out), "vertices": len(G.vertices), "edges": len(G.edges)}
+    text = run("product", "plan.json", "world.json", "-o", out).stdout
+    P = load_pgraph(out)
+    assert text == f"wrote {out}: product with {len(P.vertices)} vertices, {len(P.edges)} edges\n"
+    r = run("union", "plan.json", "plan.json")
+    assert pgraph_from_json(json.loads(r.stdout)).vertices
+
+
+def test_graph_inputs_that_are_folders_or_missing(run, tmp_path):
+    assert_bad_input(run("sde", tmp_path), str(tmp_path), "is a directory, not a p-graph file")
+    assert_bad_input(run("sde", tmp_path / "x.json"), "no such p-graph file")
+    assert_bad_input(run("check", tmp_path), "is a directory, not a problem file")
+
+
+def test_render_reads_filters_and_reports_their_errors(run, tmp_path):
+    f = tmp_path / "filter.json"
+    f.write_text(json.dumps({"vertices": ["i", "i"], "initial": ["i"], "edges": []}))
+    assert_bad_input(run("render", f, "-o", tmp_path / "f.dot"), "filter.json", "vertices[1]",
+                     "listed twice")
+    f.write_text(json.dumps(["not", "an", "object"]))
+    assert_bad_input(run("render", f, "-o", tmp_path / "f.dot"), "filter.json",
+                     "must be a JSON object")
+    f.write_text("[" * 50 + "]" * 50)
+    assert_bad_input(run("render", f, "-o", tmp_path / "f.dot"), "filter.json", "nest at most")
+
+
+def test_write_failures_name_the_users_path(run, tmp_path, monkeypatch):
+    import synth.files.io as io
+
+    def full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(io, "save_json", full)
+    out = tmp_path / "s.json"
+    text = assert_bad_input(run("sde", "plan.json", "-o", out))
+    assert text == f"synth: error: {out}: cannot write the file: No space left on device\n"
+
+
+# ---------------------------------------------------------------- output folders
+
+@pytest.mark.parametrize("command", [["bench", "--family", "homes", "--sizes", "2", "--out"],
+                                     ["generate", "homes", "--size", "2", "-o"]])
+def test_output_folders(run, tmp_path, no_search, monkeypatch, command):
+    import synth.bench.families as families
+    import synth.bench.runner as runner
+    ran = []
+    monkeypatch.setattr(runner, "run_sweep", lambda *a, **k: ran.append("sweep") or [])
+    monkeypatch.setattr(families, "generate", lambda *a, **k: ran.append("generate") or [])
+    (tmp_path / "file").write_text("x")
+    option = {"-o": "--output"}.get(command[-1], command[-1])
+    text = assert_bad_input(run(*command, tmp_path / "file"))
+    assert text.startswith(f"synth: error: {option}: is a file; name a folder to write into")
+    text = assert_bad_input(run(*command, tmp_path / "file" / "a" / "b"))
+    assert "cannot make the folder" in text and "is not a folder" in text
+    assert ran == []
+    assert run(*command, tmp_path / "new" / "deeper").exit_code == 0
+    assert ran and not (tmp_path / "new").exists()      # nothing made before the work
+    import synth.cli as cli
+    monkeypatch.setattr(cli.os, "access", lambda path, mode: False)
+    ran.clear()
+    text = assert_bad_input(run(*command, tmp_path / "other"))
+    assert "permission denied" in text and ran == []
+
+
+def test_unwritable_files_and_folders_are_refused(run, tmp_path, no_search, monkeypatch):
+    import synth.cli as cli
+    existing = tmp_path / "D.json"
+    existing.write_text("{}")
+    monkeypatch.setattr(cli.os, "access", lambda path, mode: Path(path) != existing)
+    text = assert_bad_input(run("find-divulged", "problem.json", "-o", existing))
+    assert text.startswith("synth: error: --output: cannot write the file: permission denied")
+    monkeypatch.setattr(cli.os, "access", lambda path, mode: False)
+    assert_bad_input(run("sde", "plan.json", "-o", tmp_path / "new.json"), "permission denied")
+    assert no_search == []
+    (tmp_path / "f").write_text("x")
+    text = assert_bad_input(run("sde", "plan.json", "-o", tmp_path / "f" / "x.json"))
+    assert "is not a folder" in text

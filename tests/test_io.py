@@ -927,3 +927,41 @@ def test_a_problem_in_code_refuses_terminal_vertices_without_a_plan():
     w = pgraph_from_json(WORLD_GRAPH)
     with pytest.raises(ValueError, match="^terminal vertices need a plan$"):
         Problem(w, frozenset(), None, frozenset({"a1"}))
+
+
+@pytest.mark.parametrize("item, words", [
+    (True, "a boolean"), (None, "null"), (1.5, "a number"), (3, "a number"), (["a"], "a list"),
+    ({"a": 1}, "an object"), ((), "a list"),
+])
+def test_json_types_in_messages(item, words):
+    err = error(pgraph_from_json, graph(initial=[item]), file="g.json")
+    assert f"this item is {words}" in str(err)
+
+
+def test_problem_from_json_resolves_paths_and_honours_the_deadline(pdir, monkeypatch):
+    from synth.errors import Timeout
+    p = problem_from_json(PROBLEM, file=str(pdir / "problem.json"))      # beside the file
+    assert p.world.vertices == pgraph_from_json(WORLD_GRAPH).vertices
+    monkeypatch.chdir(pdir)
+    assert problem_from_json(PROBLEM).plan is not None                  # the current folder
+    with pytest.raises(Timeout):
+        problem_from_json(PROBLEM, base_dir=pdir, deadline=time.monotonic() - 1)
+
+
+def test_the_deadline_reaches_filter_files(pdir, monkeypatch):
+    from synth.errors import Timeout
+    from synth.files import limits
+    save_json(FILTER, pdir / "filter.json")
+    path = write_problem(pdir, observer="filter.json")
+    phases = []
+    for k in range(60):
+        ticks = iter(range(10 ** 6))
+        monkeypatch.setattr(limits.time, "monotonic", lambda: next(ticks))
+        try:
+            load_problem(path, deadline=k - 0.5)
+            break
+        except Timeout as late:
+            phases.append(late.phase)
+    assert f"reading {pdir / 'filter.json'}" in phases
+    assert any(ph.startswith("reading the edges of") and ph.endswith("filter.json")
+               for ph in phases)
