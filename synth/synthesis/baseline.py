@@ -62,6 +62,7 @@ from __future__ import annotations
 import time
 from collections import deque
 
+from synth.text import plural
 from synth.model.closure import closure
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
@@ -246,4 +247,4 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
                           impossible_below=n)
     return result("none", optimal=False, divulged=None, within=max_states, verified=False,
                   impossible_below=max_states + 1,
-                  message=f"no D with at most {max_states} vertices")
+                  message=f"no D with at most {plural(max_states, 'vertex')}")

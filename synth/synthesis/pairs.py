@@ -46,6 +46,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable
 
+from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.files.io import pgraph_to_json, vertex_names
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
@@ -207,7 +208,7 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     solver_name = _check_solver(encoding, solver)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
-    problem = problem.with_(plan=None, terminal=frozenset())
+    problem = problem.with_(plan=None, terminal=None)
     run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
                    deadline, t0, say)
     try:
@@ -283,7 +284,7 @@ class _PairRun:
                 return self.result("unknown", message="time limit reached")
             bound = hi if best is None else max_states
             return self.result("none", within=bound,
-                               message=f"no pair with a D of at most {bound} vertices")
+                               message=f"no pair with a D of at most {plural(bound, 'vertex')}")
         if self.mode == "plan":
             P = D
         else:
@@ -416,7 +417,7 @@ class _PairRun:
             else:
                 kw = dict(zip(("label", "bad"), _filter_tracker(problem, D)))
         G, goals = inside_world(problem.world, D, problem.goal, **kw)
-        derived = Problem(world=G, goal=goals, plan=None, terminal=frozenset(),
+        derived = Problem(world=G, goal=goals, plan=None, terminal=None,
                           observer=PERFECT, scope=DIVULGED)
         dinst = build_instance(derived, self.deadline)
         best = minimise(P0)
@@ -440,7 +441,7 @@ class _PairRun:
                         if not enc.cut_unfounded(raw):
                             break
                     self.steps.append({"step": f"plan n={n}", "result": "sat" if r else "unsat"})
-                    self.say(f"P with {n} vertices inside D: {'found' if r else 'none'}")
+                    self.say(f"P with {plural(n, 'vertex')} inside D: {'found' if r else 'none'}")
                     if r:
                         # a plan of the derived world is a plan of W: its events are W's
                         return trim_to_world(problem.world, _to_pgraph(dinst, raw))
