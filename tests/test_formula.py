@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import copy
 import itertools
+import pickle
 
 import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.errors import FormulaError, InputError
-from synth.model.formula import (KEYWORDS, And, Atom, Const, Count, Formula, Iff, Implies, Not, Or,
-                           SetTest, check_names, members, parse)
+from synth.model.formula import (KEYWORDS, And, Atom, Const, Count, Formula, Iff, Implies, Later,
+                                 Not, Or, SetTest, check_names, fold, members, parse, predicate)
 
 a, b, c, d = (Atom(x) for x in "abcd")
 
@@ -378,3 +380,503 @@ def test_predicate_agrees_with_evaluate(f, cases):
     from synth.model.formula import predicate
     for estimate, groups in cases:
         assert predicate(f, groups)(estimate) == f.evaluate(estimate, groups)
+
+
+# ---------------------------------------------------------------- later (MODEL §3.1)
+
+@pytest.mark.parametrize("text, tree", [
+    ("later(a)", Later(a)),
+    ("later(0, a)", Later(a, 0)),
+    ("later(12, a & b)", Later(And((a, b)), 12)),
+    ("later(007, a)", Later(a, 7)),
+    ("later(2)", Later(Atom("2"))),
+    ("later(2 & a)", Later(And((Atom("2"), a)))),
+    ("later(2, 3)", Later(Atom("3"), 2)),
+    ("later((a -> b) <-> c)", Later(Iff(Implies(a, b), c))),
+    (" later ( 3 , not any({a, b}) ) ", Later(Not(SetTest("any", ("a", "b"))), 3)),
+    ('later("later")', Later(Atom("later"))),
+    ('"later"', Atom("later")),
+])
+def test_later_forms(text, tree):
+    assert parse(text) == tree
+    assert parse(str(tree)) == tree
+
+
+@pytest.mark.parametrize("text, column, words", [
+    ("a & later(b)", 5, "cannot be combined"),
+    ("not later(a)", 5, "cannot be combined"),
+    ("(later(a))", 2, "cannot be combined"),
+    ("later(a) -> b", 1 + len("later(a) "), "nothing can follow"),
+    ("later(a) later(b)", 10, "nothing can follow"),
+    ("later(later(a))", 7, "cannot be nested"),
+    ("later(1, b | later(a))", 14, "cannot be nested"),
+    ("later(a))", 9, "unmatched ')'"),
+    ("later", 6, "expected '(' after 'later'"),
+    ("later a", 7, "expected '(' after 'later'"),
+    ("later(", 7, "expected a formula after 'later('"),
+    ("later(a", 6, "unclosed '('"),
+    ("later(2, a", 6, "unclosed '('"),
+    ("later()", 7, "expected a formula"),
+    ("later(2,)", 9, "expected a formula"),
+    ("later(-1, a)", 7, "non-negative"),
+    ("later(x, a)", 7, "non-negative integer"),
+    ("later(1.5, a)", 7, "non-negative integer"),
+    ("later(2 a)", 9, "expected an operator or ')' or ','"),
+    ("any(later)", 5, "reserved"),
+])
+def test_later_errors(text, column, words):
+    with pytest.raises(FormulaError) as info:
+        parse(text)
+    assert info.value.column == column, info.value.message
+    assert words in info.value.message
+
+
+def test_later_constructor_validation():
+    with pytest.raises(ValueError, match="whole stipulation"):
+        Not(Later(a))
+    with pytest.raises(ValueError, match="whole stipulation"):
+        And((a, Later(b)))
+    with pytest.raises(ValueError, match="whole stipulation"):
+        Implies(a, Later(b))
+    with pytest.raises(ValueError, match="whole stipulation"):
+        Iff(Later(a), b)
+    with pytest.raises(ValueError, match="whole stipulation"):
+        Later(Later(a))
+    with pytest.raises(ValueError):
+        Later(a, -1)
+    with pytest.raises(ValueError):
+        Later(a, True)
+    with pytest.raises(TypeError):
+        Not("a")
+    with pytest.raises(TypeError):
+        Or((a, "b"))
+
+
+def test_later_evaluates_its_argument_and_keeps_its_names():
+    f = parse("later(3, any(yard) -> only(yard))")
+    groups = {"yard": frozenset({"B", "F"})}
+    for E in (frozenset({"B"}), frozenset({"B", "K"}), frozenset({"K"})):
+        assert f.evaluate(E, groups) == f.arg.evaluate(E, groups)
+    assert f.names() == frozenset({"yard"})
+    assert str(f) == "later(3, any(yard) -> only(yard))"
+    assert str(Later(a)) == "later(a)"
+    assert repr(Later(a, 2)) == "Later(arg=Atom(name='a'), k=2)"
+    assert Later(a, 2) != Later(a, 3) and Later(a) != Later(a, 0) and Later(a) != a
+
+
+# ---------------------------------------------------------------- a reference parser
+
+class _RefError(Exception):
+    def __init__(self, pos):
+        self.pos = pos
+
+
+_REF_WORD = set("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.")
+
+
+def _ref_lex(text):
+    """Tokens (kind, value, pos) read character by character; ('bad', c, pos) stops it."""
+    out, i, n = [], 0, len(text)
+    while i < n:
+        c = text[i]
+        if c.isspace():
+            i += 1
+        elif text.startswith("<->", i) or text.startswith("->", i):
+            op = "<->" if c == "<" else "->"
+            out.append((op, op, i))
+            i += len(op)
+        elif c in "|&!~(){},":
+            out.append((c, c, i))
+            i += 1
+        elif c == '"':
+            j = text.find('"', i + 1)
+            if j < 0:
+                out.append(("bad", c, i))
+                return out, n
+            out.append(("name", text[i + 1:j], i))
+            i = j + 1
+        elif c in _REF_WORD:
+            j = i
+            while j < n and text[j] in _REF_WORD:
+                j += 1
+            w = text[i:j]
+            kind = w if w in KEYWORDS else ("int" if w.isdigit() else "name")
+            out.append((kind, w, i))
+            i = j
+        else:
+            out.append(("bad", c, i))
+            return out, n
+    return out, len(text.rstrip())
+
+
+def ref_parse(text):
+    """A recursive-descent reading of the MODEL §3 grammar (and §3.1's later)."""
+    toks, end = _ref_lex(text)
+    toks = toks + [("end", "", end)]
+    at = [0]
+
+    def peek(k=0):
+        return toks[min(at[0] + k, len(toks) - 1)]
+
+    def take(*kinds):
+        t = peek()
+        if t[0] not in kinds:
+            raise _RefError(t[2])
+        at[0] += 1
+        return t
+
+    def name():
+        t = take("name", "int")
+        return t[1]
+
+    def a_set():
+        if peek()[0] == "{":
+            take("{")
+            names = [name()]
+            while peek()[0] == ",":
+                take(",")
+                names.append(name())
+            take("}")
+            return tuple(names)
+        return (name(),)
+
+    def atom():
+        t = peek()
+        if t[0] in ("true", "false"):
+            take(t[0])
+            return Const(t[0] == "true")
+        if t[0] in ("name", "int"):
+            take(t[0])
+            return Atom(t[1])
+        if t[0] == "(":
+            take("(")
+            f = formula()
+            take(")")
+            return f
+        if t[0] in ("any", "all", "only"):
+            take(t[0])
+            take("(")
+            s = a_set()
+            take(")")
+            return SetTest(t[0], s)
+        if t[0] in ("atleast", "atmost", "exactly"):
+            take(t[0])
+            take("(")
+            k = int(take("int")[1])
+            take(",")
+            s = a_set()
+            take(")")
+            return Count(t[0], k, s)
+        raise _RefError(t[2])
+
+    def unary():
+        if peek()[0] in ("!", "~", "not"):
+            take(peek()[0])
+            return Not(unary())
+        return atom()
+
+    def chain(sub, ops, build):
+        args = [sub()]
+        while peek()[0] in ops:
+            take(peek()[0])
+            args.append(sub())
+        return args[0] if len(args) == 1 else build(tuple(args))
+
+    def conj():
+        return chain(unary, ("&", "and"), And)
+
+    def disj():
+        return chain(conj, ("|", "or"), Or)
+
+    def imp():
+        left = disj()
+        if peek()[0] == "->":
+            take("->")
+            return Implies(left, imp())
+        return left
+
+    def formula():
+        f = imp()
+        while peek()[0] == "<->":
+            take("<->")
+            f = Iff(f, imp())
+        return f
+
+    if peek()[0] == "later":
+        take("later")
+        take("(")
+        k = None
+        if peek()[0] == "int" and peek(1)[0] == ",":
+            k = int(take("int")[1])
+            take(",")
+        f = Later(formula(), k)
+        take(")")
+    else:
+        f = formula()
+    take("end")
+    return f
+
+
+SOUP = ["a", "b", '"q"', '"', "(", ")", "{", "}", ",", "&", "|", "->", "<->", "!", "~", "not",
+        "and", "or", "any", "all", "only", "atleast", "atmost", "exactly", "later", "2", "0",
+        "true", "false", " ", "\n", "-", "<", "é", "x.1", "-1", "<-"]
+soups = st.lists(st.sampled_from(SOUP), min_size=1, max_size=16).map("".join)
+
+
+@settings(max_examples=1500, deadline=None)
+@given(soups)
+def test_parser_agrees_with_the_reference(text):
+    """Same trees, same accepted texts, errors at the token the reference stops at."""
+    if not text.strip():
+        return
+    try:
+        expected, stop = ref_parse(text), None
+    except _RefError as e:
+        expected, stop = None, e.pos
+    try:
+        got = parse(text)
+    except FormulaError as e:
+        assert expected is None, f"rejected {text!r}: {e.message}"
+        if e.message.startswith("unclosed"):
+            assert stop == len(text.rstrip())        # the end; the column shows the bracket
+            assert text[e.column - 1] in "({"
+        elif "step bound" in e.message:
+            assert e.column - 1 < stop and text[stop] == ","
+        else:
+            assert e.column == stop + 1, e.message
+    else:
+        assert got == expected
+        assert str(got) == str(expected)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.one_of(st.builds(Later, st.deferred(lambda: formulas), st.none() | st.integers(0, 9)),
+                 st.deferred(lambda: formulas)))
+def test_reference_reads_the_canonical_text(f):
+    assert ref_parse(str(f)) == f == parse(str(f))
+
+
+long_soups = st.lists(st.sampled_from(SOUP + ["a & ", "not ", "(", "b)", " -> ", " <-> "]),
+                      min_size=20, max_size=200).map("".join)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.one_of(soups, long_soups))
+def test_fuzz_parse_returns_a_formula_or_raises_formula_error(text):
+    try:
+        f = parse(text)
+    except FormulaError as e:
+        assert 1 <= e.column <= len(text) + 1
+        assert e.message and "\n" not in e.message
+    else:
+        assert isinstance(f, Formula)
+        assert parse(str(f)) == f
+
+
+# ---------------------------------------------------------------- deep and long inputs
+
+def _nots(n):
+    return "not " * (n // 2) + "!~" * (n // 4) + "a"
+
+
+def _chain(step, start, n):
+    """The truth value after n steps: value = step(value), from ``start``."""
+    value = start
+    for _ in range(n):
+        value = step(value)
+    return value
+
+
+@pytest.mark.parametrize("text, depth, value", [
+    (_nots(100_000), 100_000, lambda a, b, c: a),
+    ("(" * 30_000 + "a" + ")" * 30_000, 0, lambda a, b, c: a),
+    (" -> ".join(["a"] * 10_000 + ["b"]), 10_000, lambda a, b, c: (not a) or b),
+    (" <-> ".join(["a", "b"] * 5_000), 9_999, lambda a, b, c: _iff_chain(a, b)),
+    ("not (" * 10_000 + "a | b" + ") & c" * 10_000, 20_001,
+     lambda a, b, c: _chain(lambda v: (not v) and c, a or b, 10_000)),
+])
+def test_deep_inputs_parse_and_evaluate(text, depth, value):
+    f = parse(text)
+    assert fold(f, lambda g: 0, lambda g, vs: 1 + max(vs, default=0)) == depth
+    holds = predicate(f, {})
+    for E in (frozenset(), frozenset({"a"}), frozenset({"b", "c"}), frozenset({"a", "c"})):
+        assert holds(E) is value("a" in E, "b" in E, "c" in E)
+    assert f.evaluate(frozenset({"a"})) is value(True, False, False)
+
+
+@pytest.mark.parametrize("text", [
+    _nots(20_000),
+    "(" * 20_000 + "a" + ")" * 20_000,
+    " -> ".join(["a"] * 10_000),
+    "not (" * 5_000 + "a | b" + ") & c" * 5_000,
+])
+def test_deep_inputs_print_compare_hash_and_pickle(text):
+    f = parse(text)
+    again = parse(str(f))
+    assert again == f and hash(again) == hash(f) and again is not f
+    assert str(again) == str(f) and repr(again) == repr(f)
+    assert f.names() == frozenset(n for n in "abc" if n in text)
+    assert pickle.loads(pickle.dumps(f)) == f
+    assert copy.deepcopy(f) == f
+    assert f != parse(text.replace("a", "z", 1))
+
+
+def _iff_chain(a, b):
+    """a <-> b <-> a <-> ... <-> b (10^4 terms), grouped to the left."""
+    v = a
+    for x in [b, a] * 4_999 + [b]:
+        v = v == x
+    return v
+
+
+def test_long_flat_formula_parses_in_linear_time_ish():
+    """A 10^5-term conjunction: parse, names, check_names and evaluation all work."""
+    n = 100_000
+    f = parse(" & ".join(f"any({{v{i}, w{i}}})" for i in range(n)))
+    assert isinstance(f, And) and len(f.args) == n
+    names = f.names()
+    assert len(names) == 2 * n
+    check_names(f, names, {})
+    assert not f.evaluate(frozenset({"v1"}))
+    assert f.evaluate(frozenset(f"w{i}" for i in range(n)))
+
+
+# ---------------------------------------------------------------- fold
+
+def _ref_post_order(f, out):
+    for c in f.children():
+        _ref_post_order(c, out)
+    out.append(f)
+    return out
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.deferred(lambda: formulas))
+def test_fold_calls_in_post_order_with_the_children_values(f):
+    seen = []
+
+    def leaf(g):
+        seen.append(g)
+        return (type(g).__name__,)
+
+    def node(g, values):
+        seen.append(g)
+        assert len(values) == len(g.children())
+        return (type(g).__name__, *values)
+
+    def ref(g):
+        return (type(g).__name__, *map(ref, g.children())) if not g._leaf else (type(g).__name__,)
+
+    assert fold(f, leaf, node) == ref(f)
+    order = _ref_post_order(f, [])
+    # each distinct object once, in the order of its first post-order occurrence
+    firsts = list({id(g): g for g in reversed(order)}.values())[::-1]
+    assert [id(g) for g in seen] == [id(g) for g in sorted(firsts, key=lambda g: next(
+        i for i, h in enumerate(order) if h is g))]
+
+
+def test_fold_folds_a_shared_subformula_once():
+    shared = parse("a & b")
+    f = Or((shared, Not(shared), Implies(shared, shared)))
+    calls = []
+    size = fold(f, lambda g: calls.append(g) or 1, lambda g, vs: calls.append(g) or 1 + sum(vs))
+    assert size == 1 + 3 + 4 + 7       # the value is reused wherever the object occurs
+    assert sum(1 for g in calls if g is shared) == 1
+    assert len(calls) == 6              # a, b, shared, Not, Implies, Or
+
+
+# ---------------------------------------------------------------- equality, hashing, pickling
+
+def _ref_tuple(f):
+    if isinstance(f, Const):
+        return ("C", f.value)
+    if isinstance(f, Atom):
+        return ("A", f.name)
+    if isinstance(f, SetTest):
+        return ("S", f.kind, tuple(f.names))
+    if isinstance(f, Count):
+        return ("N", f.kind, f.k, tuple(f.names))
+    if isinstance(f, Later):
+        return ("L", f.k, _ref_tuple(f.arg))
+    return (type(f).__name__, *map(_ref_tuple, f.children()))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.deferred(lambda: formulas), st.deferred(lambda: formulas))
+def test_equality_and_hash_are_structural(f, g):
+    assert (f == g) == (_ref_tuple(f) == _ref_tuple(g))
+    assert (f != g) == (_ref_tuple(f) != _ref_tuple(g))
+    assert f == f and not (f != f)
+    if f == g:
+        assert hash(f) == hash(g)
+    twin = parse(str(f))
+    assert twin == f and hash(twin) == hash(f)
+    assert pickle.loads(pickle.dumps(f)) == f
+    assert (f == "a") is False and f != 1
+
+
+def test_hash_differs_across_kinds_and_fields():
+    variants = [Const(True), Const(False), a, b, Not(a), Not(b), And((a, b)), Or((a, b)),
+                And((b, a)), And(()), Or(()), Implies(a, b), Implies(b, a), Iff(a, b),
+                SetTest("any", ("a",)), SetTest("all", ("a",)), Count("atleast", 1, ("a",)),
+                Count("atleast", 2, ("a",)), Count("atmost", 1, ("a",)), Later(a), Later(a, 0),
+                Later(a, 1), Later(b)]
+    for i, x in enumerate(variants):
+        for y in variants[i + 1:]:
+            assert x != y
+    assert len({hash(x) for x in variants}) >= len(variants) - 1   # collisions are rare
+
+
+def test_pickle_keeps_degenerate_trees_and_rehashes():
+    for f in (And((a,)), And(()), Or((Not(a),)), Later(And((a, b)), 3), Const(True)):
+        g = pickle.loads(pickle.dumps(f))
+        assert g == f and type(g) is type(f) and repr(g) == repr(f) and hash(g) == hash(f)
+
+
+# ---------------------------------------------------------------- evaluation, any depth
+
+def _ref_eval(f, E, groups):
+    """The MODEL §3 semantics, written out recursively (small formulas only)."""
+    def mem(names):
+        out = set()
+        for n in names:
+            out |= set(groups[n]) if n in groups else {n}
+        return out
+    if isinstance(f, Const):
+        return bool(f.value)
+    if isinstance(f, Atom):
+        return bool(E & set(groups[f.name])) if f.name in groups else f.name in E
+    if isinstance(f, Not):
+        return not _ref_eval(f.arg, E, groups)
+    if isinstance(f, And):
+        return all([_ref_eval(x, E, groups) for x in f.args])
+    if isinstance(f, Or):
+        return any([_ref_eval(x, E, groups) for x in f.args])
+    if isinstance(f, Implies):
+        return (not _ref_eval(f.left, E, groups)) or _ref_eval(f.right, E, groups)
+    if isinstance(f, Iff):
+        return _ref_eval(f.left, E, groups) == _ref_eval(f.right, E, groups)
+    if isinstance(f, Later):
+        return _ref_eval(f.arg, E, groups)
+    S = mem(f.names)
+    n = len(E & S)
+    return {"any": n > 0, "all": S <= E, "only": E <= S, "atleast": n >= getattr(f, "k", 0),
+            "atmost": n <= getattr(f, "k", 0), "exactly": n == getattr(f, "k", 0)}[f.kind]
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.deferred(lambda: formulas), st.lists(worlds(), min_size=1, max_size=4),
+       st.sampled_from([0, 1, 2, 3, 50]), st.booleans())
+def test_evaluation_agrees_with_the_reference_at_every_closure_depth(f, cases, depth, later):
+    from synth.model import formula as module
+    if later:
+        f = Later(f, 1)
+    old = module.CLOSURE_DEPTH
+    module.CLOSURE_DEPTH = depth
+    try:
+        for estimate, groups in cases:
+            expected = _ref_eval(f, estimate, groups)
+            assert predicate(f, groups)(estimate) is expected
+            assert f.evaluate(estimate, groups) is expected
+    finally:
+        module.CLOSURE_DEPTH = old

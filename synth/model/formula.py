@@ -1,4 +1,4 @@
-"""Stipulation formulas: the grammar and semantics of MODEL §3.
+"""Stipulation formulas: the grammar and semantics of MODEL §3 and §3.1.
 
 A stipulation is a formula over the estimate E, a set of world vertices.
 Lowest precedence first: ``<->`` (a chain, grouped to the left), ``->``
@@ -13,13 +13,23 @@ A NAME is a world vertex (true iff it is in E) or a group (true iff E meets
 it).  ``any(S)``: E ∩ S ≠ ∅; ``all(S)``: S ⊆ E; ``only(S)``: E ⊆ S;
 ``atleast(k, S)``: |E ∩ S| ≥ k, and likewise ``atmost`` and ``exactly``.
 
+A whole stipulation may be wrapped as ``later(φ)`` or ``later(k, φ)``
+(MODEL §3.1, :class:`Later`): φ must then hold on the hindsight estimates,
+which :mod:`synth.inference.hindsight` computes; ``later`` is not nested and
+not combined with other formulas.
+
+Parsing is one left-to-right pass over the tokens with an explicit stack,
+and every traversal of a formula (:func:`fold`, and through it ``str``,
+``repr``, ``==``, :meth:`Formula.names`, :meth:`Formula.evaluate`,
+:func:`predicate`) is iterative: there is no limit on nesting depth or length.
+
 Classes
 -------
-Formula, Const, Atom, Not, And, Or, Implies, Iff, SetTest, Count
+Formula, Const, Atom, Not, And, Or, Implies, Iff, SetTest, Count, Later
 
 Functions
 ---------
-parse, members, check_names
+parse, fold, members, check_names, predicate
 
 >>> f = parse("any(yard) -> only(yard)")
 >>> f
@@ -31,27 +41,25 @@ Implies(left=SetTest(kind='any', names=('yard',)), right=SetTest(kind='only', na
 '(not a & b) | c -> d'
 >>> sorted(parse('atleast(2, {M, "only", K.1})').names())
 ['K.1', 'M', 'only']
+>>> parse("later(3, not only(guest_M))")
+Later(arg=Not(arg=SetTest(kind='only', names=('guest_M',))), k=3)
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from functools import lru_cache
-from typing import Iterable, Mapping
-
-import lark
-from lark import Lark, Transformer, v_args
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from typing import Callable, Iterable, Iterator, Mapping, TypeVar
 
 from synth.errors import FormulaError, InputError
 
 __all__ = ["Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
-           "SetTest", "Count", "parse", "members", "check_names", "predicate", "KEYWORDS"]
+           "SetTest", "Count", "Later", "parse", "fold", "members", "check_names", "predicate",
+           "KEYWORDS"]
 
 #: The reserved words of the grammar.
 KEYWORDS = frozenset({"true", "false", "any", "all", "only", "atleast", "atmost",
-                      "exactly", "and", "or", "not"})
+                      "exactly", "and", "or", "not", "later"})
 SET_KINDS = ("any", "all", "only")
 COUNT_KINDS = ("atleast", "atmost", "exactly")
 
@@ -61,6 +69,8 @@ _EMPTY_GROUPS: Mapping[str, frozenset] = {}
 # Binding strength of each node kind, used to decide where ``__str__`` needs
 # parentheses (higher binds tighter).
 _IFF, _IMP, _OR, _AND, _NOT, _ATOM = range(6)
+
+T = TypeVar("T")
 
 
 def _name_text(name: str) -> str:
@@ -75,6 +85,15 @@ def _check_name(name: object) -> None:
         raise TypeError(f"a name must be a string, not {type(name).__name__}")
     if '"' in name:
         raise ValueError(f"a name cannot contain '\"': {name!r}")
+
+
+def _check_args(owner: str, args: Iterable) -> None:
+    for a in args:
+        if not isinstance(a, Formula):
+            raise TypeError(f"an argument of {owner} must be a Formula, not {type(a).__name__}")
+        if isinstance(a, Later):
+            raise ValueError(f"later(...) wraps a whole stipulation: it cannot be an argument "
+                             f"of {owner}")
 
 
 class _Names(tuple):
@@ -113,46 +132,123 @@ def members(names: Iterable[str], groups: Mapping[str, Iterable]) -> frozenset:
     return frozenset(out)
 
 
+# ---------------------------------------------------------------------------
+# The syntax tree.
+
 class Formula:
-    """A stipulation formula (MODEL §3); the subclasses are frozen dataclasses."""
+    """A stipulation formula (MODEL §3); the subclasses are frozen dataclasses.
+
+    Equality, hashing, ``str``, ``repr`` and pickling work without recursion
+    on formulas of any depth (the hash is computed once, at construction).
+    """
 
     __slots__ = ()
     _prec = _ATOM
+    _leaf = True
+
+    def children(self) -> tuple["Formula", ...]:
+        """The direct sub-formulas, in order (empty for a leaf)."""
+        return ()
+
+    def _key(self) -> tuple:
+        """The fields that are not sub-formulas."""
+        raise NotImplementedError
+
+    @classmethod
+    def _make(cls, key: tuple, kids: tuple) -> "Formula":
+        """The node of this class with fields ``key`` and sub-formulas ``kids``."""
+        return cls(*key)
+
+    def _seal(self, *parts) -> None:
+        """Store the hash: of the class and ``parts`` (own fields, children's hashes)."""
+        object.__setattr__(self, "_hash", hash((type(self), *parts)))
 
     def names(self) -> frozenset[str]:
         """Every NAME the formula uses."""
-        raise NotImplementedError
+        out: set = set()
+
+        def leaf(f):
+            out.update(f._leaf_names())
+
+        fold(self, leaf, _ignore)
+        return frozenset(out)
+
+    def _leaf_names(self) -> tuple:
+        return ()
 
     def evaluate(self, estimate: frozenset, groups: Mapping[str, frozenset] = _EMPTY_GROUPS) -> bool:
         """Whether the formula holds on the estimate E (a set of world vertices).
 
-        A name in ``groups`` is a group, any other name a vertex.
+        A name in ``groups`` is a group, any other name a vertex.  A
+        :class:`Later` is evaluated as its argument (E is then a hindsight
+        estimate).
         """
-        raise NotImplementedError
+        return predicate(self, groups)(estimate)
 
-    def _wrap(self, limit: int) -> str:
-        """``str(self)``, parenthesised when it binds less tightly than ``limit``."""
-        text = str(self)
-        return f"({text})" if self._prec < limit else text
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object):
+        if self is other:
+            return True
+        if type(other) is not type(self):
+            return NotImplemented
+        stack = [(self, other)]
+        while stack:
+            a, b = stack.pop()
+            if a is b:
+                continue
+            if type(a) is not type(b) or a._hash != b._hash or a._key() != b._key():
+                return False
+            ka, kb = a.children(), b.children()
+            if len(ka) != len(kb):
+                return False
+            stack.extend(zip(ka, kb))
+        return True
+
+    def __str__(self) -> str:
+        return _flatten(fold(self, _text_leaf, _text_node)[1])
+
+    def __repr__(self) -> str:
+        return _flatten(fold(self, _repr_leaf, _repr_node))
+
+    def __reduce__(self):
+        program: list = []
+
+        def emit(f, kids=()):
+            program.append((type(f), f._key(), kids))
+            return len(program) - 1
+
+        fold(self, emit, emit)
+        return _rebuild, (tuple(program),)
 
 
-@dataclass(frozen=True)
+def _rebuild(program: tuple) -> Formula:
+    """The formula of a ``__reduce__`` program (unpickling)."""
+    built: list = []
+    for cls, key, kids in program:
+        built.append(cls._make(key, tuple(built[i] for i in kids)))
+    return built[-1]
+
+
+def _ignore(f, values) -> None:
+    return None
+
+
+@dataclass(frozen=True, eq=False, repr=False)
 class Const(Formula):
     """``true`` or ``false``."""
 
     value: bool
 
-    def names(self) -> frozenset[str]:
-        return frozenset()
+    def __post_init__(self) -> None:
+        self._seal(self.value)
 
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return bool(self.value)
-
-    def __str__(self) -> str:
-        return "true" if self.value else "false"
+    def _key(self) -> tuple:
+        return (self.value,)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Atom(Formula):
     """A NAME: ``name ∈ E`` for a vertex, ``E ∩ group ≠ ∅`` for a group."""
 
@@ -160,128 +256,16 @@ class Atom(Formula):
 
     def __post_init__(self) -> None:
         _check_name(self.name)
+        self._seal(self.name)
 
-    def names(self) -> frozenset[str]:
-        return frozenset((self.name,))
+    def _key(self) -> tuple:
+        return (self.name,)
 
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        if self.name in groups:
-            return not estimate.isdisjoint(groups[self.name])
-        return self.name in estimate
-
-    def __str__(self) -> str:
-        return _name_text(self.name)
+    def _leaf_names(self) -> tuple:
+        return (self.name,)
 
 
-@dataclass(frozen=True)
-class Not(Formula):
-    """Negation: ``not arg``."""
-
-    arg: Formula
-    _prec = _NOT
-
-    def names(self) -> frozenset[str]:
-        return self.arg.names()
-
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return not self.arg.evaluate(estimate, groups)
-
-    def __str__(self) -> str:
-        return "not " + self.arg._wrap(_NOT)
-
-
-class _NAry(Formula):
-    __slots__ = ()
-    _op = ""
-    _unit = True
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "args", tuple(self.args))
-
-    def names(self) -> frozenset[str]:
-        return frozenset().union(*(a.names() for a in self.args))
-
-    def __str__(self) -> str:
-        if not self.args:
-            return str(Const(self._unit))
-        if len(self.args) == 1:
-            return str(self.args[0])
-        # A nested node of the same kind keeps its parentheses, so that the
-        # text parses back to the same tree; `&` inside `|` is bracketed too,
-        # for the reader.
-        return f" {self._op} ".join(a._wrap(_NOT) for a in self.args)
-
-    def _wrap(self, limit: int) -> str:
-        if len(self.args) == 1:
-            return self.args[0]._wrap(limit)
-        if not self.args:
-            return str(self)
-        return super()._wrap(limit)
-
-
-@dataclass(frozen=True)
-class And(_NAry):
-    """Conjunction of ``args`` (true when empty)."""
-
-    args: tuple[Formula, ...]
-    _prec = _AND
-    _op = "&"
-    _unit = True
-
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return all(a.evaluate(estimate, groups) for a in self.args)
-
-
-@dataclass(frozen=True)
-class Or(_NAry):
-    """Disjunction of ``args`` (false when empty)."""
-
-    args: tuple[Formula, ...]
-    _prec = _OR
-    _op = "|"
-    _unit = False
-
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return any(a.evaluate(estimate, groups) for a in self.args)
-
-
-@dataclass(frozen=True)
-class Implies(Formula):
-    """``left -> right``, that is ``not left or right``."""
-
-    left: Formula
-    right: Formula
-    _prec = _IMP
-
-    def names(self) -> frozenset[str]:
-        return self.left.names() | self.right.names()
-
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return (not self.left.evaluate(estimate, groups)) or self.right.evaluate(estimate, groups)
-
-    def __str__(self) -> str:
-        return f"{self.left._wrap(_IMP + 1)} -> {self.right._wrap(_IMP)}"
-
-
-@dataclass(frozen=True)
-class Iff(Formula):
-    """``left <-> right``: both sides have the same truth value."""
-
-    left: Formula
-    right: Formula
-    _prec = _IFF
-
-    def names(self) -> frozenset[str]:
-        return self.left.names() | self.right.names()
-
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        return self.left.evaluate(estimate, groups) == self.right.evaluate(estimate, groups)
-
-    def __str__(self) -> str:
-        return f"{self.left._wrap(_IFF)} <-> {self.right._wrap(_IFF + 1)}"
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class SetTest(Formula):
     """``any(S)`` (E ∩ S ≠ ∅), ``all(S)`` (S ⊆ E) or ``only(S)`` (E ⊆ S)."""
 
@@ -296,20 +280,16 @@ class SetTest(Formula):
             raise ValueError("a set needs at least one name")
         for n in self.names:
             _check_name(n)
+        self._seal(self.kind, self.names)
 
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        s = members(self.names, groups)
-        if self.kind == "any":
-            return not estimate.isdisjoint(s)
-        if self.kind == "all":
-            return s <= estimate
-        return estimate <= s
+    def _key(self) -> tuple:
+        return (self.kind, tuple(self.names))
 
-    def __str__(self) -> str:
-        return f"{self.kind}({_set_text(self.names)})"
+    def _leaf_names(self) -> tuple:
+        return self.names
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Count(Formula):
     """``atleast(k, S)``, ``atmost(k, S)`` or ``exactly(k, S)`` on |E ∩ S|."""
 
@@ -320,195 +300,501 @@ class Count(Formula):
     def __post_init__(self) -> None:
         if self.kind not in COUNT_KINDS:
             raise ValueError(f"kind must be one of {COUNT_KINDS}, not {self.kind!r}")
-        if isinstance(self.k, bool) or not isinstance(self.k, int) or self.k < 0:
-            raise ValueError(f"k must be a non-negative integer, not {self.k!r}")
+        _check_bound(self.k)
         object.__setattr__(self, "names", _Names(self.names))
         if not self.names:
             raise ValueError("a set needs at least one name")
         for n in self.names:
             _check_name(n)
+        self._seal(self.kind, self.k, self.names)
 
-    def evaluate(self, estimate, groups=_EMPTY_GROUPS) -> bool:
-        n = len(estimate & members(self.names, groups))
-        if self.kind == "atleast":
-            return n >= self.k
-        if self.kind == "atmost":
-            return n <= self.k
-        return n == self.k
-
-    def __str__(self) -> str:
-        return f"{self.kind}({self.k}, {_set_text(self.names)})"
+    def _key(self) -> tuple:
+        return (self.kind, self.k, tuple(self.names))
+    _leaf_names = SetTest._leaf_names
 
 
-def predicate(formula: Formula, groups: Mapping[str, Iterable] = _EMPTY_GROUPS):
+def _check_bound(k: object) -> None:
+    if isinstance(k, bool) or not isinstance(k, int) or k < 0:
+        raise ValueError(f"k must be a non-negative integer, not {k!r}")
+
+
+class _Connective(Formula):
+    """A node with sub-formulas; its fields are the sub-formulas (by default)."""
+
+    __slots__ = ()
+    _leaf = False
+
+    def _key(self) -> tuple:
+        return ()
+
+    @classmethod
+    def _make(cls, key, kids):
+        return cls(*kids)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Not(_Connective):
+    """Negation: ``not arg``."""
+
+    arg: Formula
+    _prec = _NOT
+
+    def __post_init__(self) -> None:
+        _check_args("not", (self.arg,))
+        self._seal(self.arg._hash)
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.arg,)
+
+
+class _NAry(_Connective):
+    __slots__ = ()
+    _op = ""
+    _unit = True
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "args", tuple(self.args))
+        _check_args(self._op, self.args)
+        self._seal(*[a._hash for a in self.args])
+
+    def children(self) -> tuple[Formula, ...]:
+        return self.args
+
+    @classmethod
+    def _make(cls, key, kids):
+        return cls(kids)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class And(_NAry):
+    """Conjunction of ``args`` (true when empty)."""
+
+    args: tuple[Formula, ...]
+    _prec = _AND
+    _op = "&"
+    _unit = True
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Or(_NAry):
+    """Disjunction of ``args`` (false when empty)."""
+
+    args: tuple[Formula, ...]
+    _prec = _OR
+    _op = "|"
+    _unit = False
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Implies(_Connective):
+    """``left -> right``, that is ``not left or right``."""
+
+    left: Formula
+    right: Formula
+    _prec = _IMP
+
+    def __post_init__(self) -> None:
+        _check_args("->", (self.left, self.right))
+        self._seal(self.left._hash, self.right._hash)
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.left, self.right)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Iff(_Connective):
+    """``left <-> right``: both sides have the same truth value."""
+
+    left: Formula
+    right: Formula
+    _prec = _IFF
+
+    def __post_init__(self) -> None:
+        _check_args("<->", (self.left, self.right))
+        self._seal(self.left._hash, self.right._hash)
+
+    children = Implies.children
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Later(_Connective):
+    """``later(arg)`` (``k`` is None) or ``later(k, arg)``: a stipulation in hindsight.
+
+    MODEL §3.1: ``arg`` must hold on every hindsight estimate H(u, u·v) with
+    |v| ≤ k (any v when ``k`` is None).  ``arg`` contains no ``Later``; a
+    ``Later`` is never the argument of another node.
+    """
+
+    arg: Formula
+    k: int | None = None
+
+    def __post_init__(self) -> None:
+        _check_args("later", (self.arg,))
+        if self.k is not None:
+            _check_bound(self.k)
+        self._seal(self.arg._hash, self.k)
+
+    children = Not.children
+
+    def _key(self) -> tuple:
+        return (self.k,)
+
+    @classmethod
+    def _make(cls, key, kids):
+        return cls(kids[0], *key)
+
+
+# ---------------------------------------------------------------------------
+# Traversal.
+
+def fold(formula: Formula, leaf: Callable[[Formula], T],
+         node: Callable[[Formula, tuple], T]) -> T:
+    """Fold ``formula`` bottom-up, without recursion.
+
+    Parameters
+    ----------
+    formula : Formula
+        The tree to fold.
+    leaf : callable
+        ``leaf(f)`` gives the value of a leaf: :class:`Const`, :class:`Atom`,
+        :class:`SetTest` or :class:`Count`.
+    node : callable
+        ``node(f, values)`` gives the value of any other node (:class:`Not`,
+        :class:`And`, :class:`Or`, :class:`Implies`, :class:`Iff`,
+        :class:`Later`, including an ``And``/``Or`` without arguments);
+        ``values`` is the tuple of the values of ``f.children()``, in order.
+
+    Returns
+    -------
+    The value of ``formula``.
+
+    Notes
+    -----
+    The calls come in post-order: every child (left to right) before its
+    parent, so ``leaf`` and ``node`` may also record things as they go.  A
+    sub-formula object that occurs several times in the tree is folded once
+    and its value reused.  Time and extra memory are linear in the number of
+    distinct nodes, whatever the depth.
+
+    Examples
+    --------
+    >>> f = parse("a & not (b | c) -> d")
+    >>> fold(f, lambda g: 1, lambda g, vs: 1 + sum(vs))       # number of nodes
+    8
+    >>> fold(f, lambda g: 0, lambda g, vs: 1 + max(vs, default=0))   # depth
+    4
+    >>> fold(f, str, lambda g, vs: f"{type(g).__name__}({', '.join(vs)})")
+    'Implies(And(a, Not(Or(b, c))), d)'
+    """
+    memo: dict[int, object] = {}
+    stack = [formula]
+    while stack:
+        f = stack[-1]
+        key = id(f)
+        if key in memo:
+            stack.pop()
+            continue
+        if f._leaf:
+            stack.pop()
+            memo[key] = leaf(f)
+            continue
+        kids = f.children()
+        pending = [c for c in kids if id(c) not in memo]
+        if pending:
+            stack.extend(reversed(pending))
+            continue
+        stack.pop()
+        memo[key] = node(f, tuple(memo[id(c)] for c in kids))
+    return memo[id(formula)]   # type: ignore[return-value]
+
+
+def _flatten(rope) -> str:
+    """The text of a rope: a string or a tuple of ropes (built in linear time)."""
+    out: list[str] = []
+    stack = [rope]
+    while stack:
+        r = stack.pop()
+        if isinstance(r, str):
+            out.append(r)
+        else:
+            stack.extend(reversed(r))
+    return "".join(out)
+
+
+def _text_leaf(f: Formula) -> tuple[int, str]:
+    if isinstance(f, Const):
+        return _ATOM, "true" if f.value else "false"
+    if isinstance(f, Atom):
+        return _ATOM, _name_text(f.name)
+    if isinstance(f, SetTest):
+        return _ATOM, f"{f.kind}({_set_text(f.names)})"
+    return _ATOM, f"{f.kind}({f.k}, {_set_text(f.names)})"
+
+
+def _wrapped(value: tuple, limit: int):
+    """A child's text, parenthesised when it binds less tightly than ``limit``."""
+    prec, rope = value
+    return rope if prec >= limit else ("(", rope, ")")
+
+
+def _text_node(f: Formula, values: tuple) -> tuple:
+    if isinstance(f, Not):
+        return _NOT, ("not ", _wrapped(values[0], _NOT))
+    if isinstance(f, _NAry):
+        if not values:
+            return _ATOM, "true" if f._unit else "false"
+        if len(values) == 1:
+            return values[0]
+        # A nested node of the same kind keeps its parentheses, so that the
+        # text parses back to the same tree; `&` inside `|` is bracketed too,
+        # for the reader.
+        parts: list = []
+        for v in values:
+            parts += (f" {f._op} ", _wrapped(v, _NOT))
+        return f._prec, tuple(parts[1:])
+    if isinstance(f, Implies):
+        return _IMP, (_wrapped(values[0], _IMP + 1), " -> ", _wrapped(values[1], _IMP))
+    if isinstance(f, Iff):
+        return _IFF, (_wrapped(values[0], _IFF), " <-> ", _wrapped(values[1], _IFF + 1))
+    bound = "" if f.k is None else f"{f.k}, "
+    return _ATOM, ("later(", bound, values[0][1], ")")
+
+
+def _repr_leaf(f: Formula) -> str:
+    fields = ", ".join(f"{name}={getattr(f, name)!r}" for name in f.__dataclass_fields__)
+    return f"{type(f).__name__}({fields})"
+
+
+def _repr_node(f: Formula, values: tuple):
+    name = type(f).__name__
+    if isinstance(f, _NAry):
+        items: list = []
+        for v in values:
+            items += (", ", v)
+        inner = tuple(items[1:]) + ((",",) if len(values) == 1 else ())
+        return (f"{name}(args=(", inner, "))")
+    if isinstance(f, (Implies, Iff)):
+        return (f"{name}(left=", values[0], ", right=", values[1], ")")
+    if isinstance(f, Later):
+        return (f"{name}(arg=", values[0], f", k={f.k!r})")
+    return (f"{name}(arg=", values[0], ")")
+
+
+# ---------------------------------------------------------------------------
+# Evaluation.
+
+_LEAF, _NEG, _ALL, _ANY, _IMPL, _EQV, _SAME = range(7)
+
+
+def _leaf_test(f: Formula, groups: Mapping[str, Iterable]) -> Callable[[frozenset], bool]:
+    if isinstance(f, Const):
+        v = bool(f.value)
+        return lambda E: v
+    if isinstance(f, Atom):
+        name = f.name
+        if name in groups:
+            g = frozenset(groups[name])
+            return lambda E: not E.isdisjoint(g)
+        return lambda E: name in E
+    S = members(f.names, groups)
+    if isinstance(f, SetTest):
+        if f.kind == "any":
+            return lambda E: not E.isdisjoint(S)
+        if f.kind == "all":
+            return lambda E: S <= E
+        return lambda E: E <= S
+    k, kind = f.k, f.kind
+    if kind == "atleast":
+        return lambda E: len(E & S) >= k
+    if kind == "atmost":
+        return lambda E: len(E & S) <= k
+    return lambda E: len(E & S) == k
+
+
+#: Sub-formulas at most this deep become nested closures (fast, short-circuiting);
+#: the nodes above them, in deeper formulas, become a straight-line program.
+CLOSURE_DEPTH = 50
+
+_OPCODE = {Not: _NEG, And: _ALL, Or: _ANY, Implies: _IMPL, Iff: _EQV, Later: _SAME}
+
+
+def _closure(f: Formula, tests: list) -> Callable[[frozenset], bool]:
+    """The test of node ``f`` from the tests of its children."""
+    if isinstance(f, Later):
+        return tests[0]
+    if isinstance(f, Not):
+        a = tests[0]
+        return lambda E: not a(E)
+    if isinstance(f, And):
+        args = tuple(tests)
+        return lambda E: all(a(E) for a in args)
+    if isinstance(f, Or):
+        args = tuple(tests)
+        return lambda E: any(a(E) for a in args)
+    a, b = tests
+    if isinstance(f, Implies):
+        return lambda E: (not a(E)) or b(E)
+    return lambda E: a(E) == b(E)
+
+
+def _run_program(code: tuple) -> Callable[[frozenset], bool]:
+    def holds(E) -> bool:
+        vals: list = []
+        push = vals.append
+        for op, a in code:
+            if op == _LEAF:
+                push(a(E))
+            elif op == _NEG:
+                push(not vals[a[0]])
+            elif op == _ALL:
+                push(all([vals[i] for i in a]))
+            elif op == _ANY:
+                push(any([vals[i] for i in a]))
+            elif op == _IMPL:
+                push((not vals[a[0]]) or vals[a[1]])
+            elif op == _EQV:
+                push(vals[a[0]] == vals[a[1]])
+            else:
+                push(vals[a[0]])
+        return vals[-1]
+
+    return holds
+
+
+def predicate(formula: Formula, groups: Mapping[str, Iterable] = _EMPTY_GROUPS
+              ) -> Callable[[frozenset], bool]:
     """``formula`` as a function of the estimate, with every set expanded once.
 
     ``predicate(f, groups)(E) == f.evaluate(E, groups)`` for every E; use it
-    to evaluate one formula on many estimates (``check`` does).
+    to evaluate one formula on many estimates (``check`` does).  Sub-formulas
+    up to :data:`CLOSURE_DEPTH` deep are compiled into closures; above that,
+    the nodes form a straight-line program (one instruction per node, in
+    post-order), so evaluation needs no deep recursion at any depth.
 
     >>> p = predicate(parse("any(yard) -> only(yard)"), {"yard": {"B", "F"}})
     >>> p(frozenset({"B"})), p(frozenset({"B", "K"})), p(frozenset({"K"}))
     (True, False, True)
     """
-    def go(f):
-        if isinstance(f, Const):
-            v = f.value
-            return lambda E: v
-        if isinstance(f, Atom):
-            name = f.name
-            if name in groups:
-                g = frozenset(groups[name])
-                return lambda E: not E.isdisjoint(g)
-            return lambda E: name in E
-        if isinstance(f, Not):
-            a = go(f.arg)
-            return lambda E: not a(E)
-        if isinstance(f, And):
-            args = [go(x) for x in f.args]
-            return lambda E: all(a(E) for a in args)
-        if isinstance(f, Or):
-            args = [go(x) for x in f.args]
-            return lambda E: any(a(E) for a in args)
-        if isinstance(f, Implies):
-            a, b = go(f.left), go(f.right)
-            return lambda E: (not a(E)) or b(E)
-        if isinstance(f, Iff):
-            a, b = go(f.left), go(f.right)
-            return lambda E: a(E) == b(E)
-        S = members(f.names, groups)
-        if isinstance(f, SetTest):
-            if f.kind == "any":
-                return lambda E: not E.isdisjoint(S)
-            if f.kind == "all":
-                return lambda E: S <= E
-            return lambda E: E <= S
-        k, kind = f.k, f.kind
-        if kind == "atleast":
-            return lambda E: len(E & S) >= k
-        if kind == "atmost":
-            return lambda E: len(E & S) <= k
-        return lambda E: len(E & S) == k
+    program: list = []
+    limit = CLOSURE_DEPTH
 
-    return go(formula)
+    def slot(value) -> int:
+        """The program slot of a child value, emitting a test instruction for a closure."""
+        depth, test, index = value
+        if index is None:
+            program.append((_LEAF, test))
+            return len(program) - 1
+        return index
+
+    def leaf(f):
+        return 0, _leaf_test(f, groups), None
+
+    def node(f, values):
+        depth = 1 + max((v[0] for v in values), default=0)
+        if depth <= limit:
+            return depth, _closure(f, [v[1] for v in values]), None
+        program.append((_OPCODE[type(f)], tuple(slot(v) for v in values)))
+        return depth, None, len(program) - 1
+
+    _, test, index = fold(formula, leaf, node)
+    return test if index is None else _run_program(tuple(program))
 
 
 # ---------------------------------------------------------------------------
-# The parser.
+# The parser: a lexer (one regular expression, lazily) and a shift-reduce
+# loop with one frame per open parenthesis.
 
-_GRAMMAR = r"""
-start: formula
+_TOKEN = re.compile(r"""\s*(?:
+    (?P<IFF><->) | (?P<IMP>->) | (?P<OR_SYM>\|) | (?P<AND_SYM>&) | (?P<BANG>!) | (?P<TILDE>~)
+  | (?P<LPAR>\() | (?P<RPAR>\)) | (?P<LBRACE>\{) | (?P<RBRACE>\}) | (?P<COMMA>,)
+  | (?P<QNAME>"[^"]*") | (?P<WORD>[A-Za-z0-9_.]+) | (?P<ERROR>.) )""", re.X | re.S)
 
-?formula: imp
-        | formula IFF imp             -> iff
-?imp: disj
-    | disj IMP imp                    -> implies
-?disj: conj ((OR_SYM | OR_KW) conj)+  -> or_
-     | conj
-?conj: unary ((AND_SYM | AND_KW) unary)+ -> and_
-     | unary
-?unary: (BANG | TILDE | NOT_KW) unary -> not_
-      | atom
-?atom: TRUE                           -> true
-     | FALSE                          -> false
-     | name                           -> atom
-     | LPAR formula RPAR              -> paren
-     | (ANY | ALL | ONLY) LPAR set RPAR -> settest
-     | (ATLEAST | ATMOST | EXACTLY) LPAR INT COMMA set RPAR -> count
-set: name
-   | LBRACE name (COMMA name)* RBRACE
-name: NAME | INT | QNAME
-
-IFF: "<->"
-IMP: "->"
-OR_SYM: "|"
-OR_KW: "or"
-AND_SYM: "&"
-AND_KW: "and"
-BANG: "!"
-TILDE: "~"
-NOT_KW: "not"
-TRUE: "true"
-FALSE: "false"
-ANY: "any"
-ALL: "all"
-ONLY: "only"
-ATLEAST: "atleast"
-ATMOST: "atmost"
-EXACTLY: "exactly"
-LPAR: "("
-RPAR: ")"
-LBRACE: "{"
-RBRACE: "}"
-COMMA: ","
-INT.2: /[0-9]+(?![A-Za-z0-9_.])/
-NAME: /[A-Za-z0-9_.]+/
-QNAME: /"[^"]*"/
-WS: /\s+/
-%ignore WS
-"""
-
-# Terminal name -> keyword (``and``/``or``/``not`` are AND_KW, OR_KW, NOT_KW).
-_KEYWORD_TERMINALS = {kw.upper() + ("_KW" if kw in ("and", "or", "not") else ""): kw
-                      for kw in KEYWORDS}
-_NAME_TERMINALS = {"NAME", "INT", "QNAME"}
-_OPERATORS = {"IFF", "IMP", "OR_SYM", "OR_KW", "AND_SYM", "AND_KW"}
+_KEYWORD_TYPE = {kw: kw.upper() + ("_KW" if kw in ("and", "or", "not") else "") for kw in KEYWORDS}
+_KEYWORD_TERMINALS = frozenset(_KEYWORD_TYPE.values())
+_NAME_TERMINALS = frozenset({"NAME", "INT", "QNAME"})
+_OPERATORS = frozenset({"IFF", "IMP", "OR_SYM", "OR_KW", "AND_SYM", "AND_KW"})
 _PUNCT = {"RPAR": "')'", "RBRACE": "'}'", "COMMA": "','", "LPAR": "'('", "LBRACE": "'{'"}
+_SET_TYPES = {"ANY": "any", "ALL": "all", "ONLY": "only"}
+_COUNT_TYPES = {"ATLEAST": "atleast", "ATMOST": "atmost", "EXACTLY": "exactly"}
+_NOT_TYPES = frozenset({"BANG", "TILDE", "NOT_KW"})
+_FORMULA_START = (_NAME_TERMINALS | _NOT_TYPES | {"LPAR", "TRUE", "FALSE"}
+                  | set(_SET_TYPES) | set(_COUNT_TYPES))
+
+# Parser states, each with the set of token types it accepts (for messages).
+(_START, _OPERAND, _LATER_OPEN, _AFTER, _SET_LPAR, _COUNT_LPAR, _LATER_LPAR, _SET, _INT,
+ _COMMA, _BRACE_NAME, _BRACE_AFTER, _SET_RPAR, _DONE) = range(14)
+_ACCEPTS = {
+    _START: _FORMULA_START | {"LATER"}, _OPERAND: _FORMULA_START, _LATER_OPEN: _FORMULA_START,
+    _SET_LPAR: {"LPAR"}, _COUNT_LPAR: {"LPAR"}, _LATER_LPAR: {"LPAR"},
+    _SET: _NAME_TERMINALS | {"LBRACE"}, _INT: {"INT"}, _COMMA: {"COMMA"},
+    _BRACE_NAME: _NAME_TERMINALS, _BRACE_AFTER: {"COMMA", "RBRACE"}, _SET_RPAR: {"RPAR"},
+    _DONE: {"$END"},
+}
+_TOP, _PAREN, _LATER = range(3)   # frame kinds
 
 
-@v_args(inline=True)
-class _ToFormula(Transformer):
-    def start(self, f):
+def _tokens(text: str) -> Iterator[tuple[str, str, int]]:
+    """(type, text, position) of each token, then ``("$END", "", end)``.
+
+    An ``ERROR`` token marks the first character that starts no token; the
+    parser stops there (so a syntax error before it is reported first).
+    """
+    end = len(text.rstrip())
+    for m in _TOKEN.finditer(text, 0, end):
+        kind = m.lastgroup
+        value, start = m.group(kind), m.start(kind)
+        if kind == "WORD":
+            kind = _KEYWORD_TYPE.get(value) or ("INT" if value.isdigit() else "NAME")
+        yield kind, value, start
+        if kind == "ERROR":
+            return
+    yield "$END", "", end
+
+
+class _Frame:
+    """One parenthesised level: the operands of each precedence level so far."""
+
+    __slots__ = ("kind", "iff", "imp", "or_", "and_", "nots")
+
+    def __init__(self, kind: int):
+        self.kind = kind
+        self.iff: list = []
+        self.imp: list = []
+        self.or_: list = []
+        self.and_: list = []
+        self.nots = 0
+
+    def close_and(self) -> None:
+        a = self.and_
+        self.or_.append(a[0] if len(a) == 1 else And(tuple(a)))
+        self.and_ = []
+
+    def close_or(self) -> None:
+        self.close_and()
+        o = self.or_
+        self.imp.append(o[0] if len(o) == 1 else Or(tuple(o)))
+        self.or_ = []
+
+    def close_imp(self) -> None:
+        self.close_or()
+        chain = self.imp
+        f = chain[-1]
+        for g in reversed(chain[:-1]):
+            f = Implies(g, f)
+        self.iff.append(f)
+        self.imp = []
+
+    def close(self) -> Formula:
+        self.close_imp()
+        chain = self.iff
+        f = chain[0]
+        for g in chain[1:]:
+            f = Iff(f, g)
         return f
-
-    def iff(self, left, _op, right):
-        return Iff(left, right)
-
-    def implies(self, left, _op, right):
-        return Implies(left, right)
-
-    def or_(self, *children):
-        return Or(children[::2])
-
-    def and_(self, *children):
-        return And(children[::2])
-
-    def not_(self, _op, arg):
-        return Not(arg)
-
-    def true(self, _tok):
-        return Const(True)
-
-    def false(self, _tok):
-        return Const(False)
-
-    def atom(self, name):
-        return Atom(name)
-
-    def paren(self, _l, f, _r):
-        return f
-
-    def settest(self, kind, _l, names, _r):
-        return SetTest(str(kind), names)
-
-    def count(self, kind, _l, k, _c, names, _r):
-        return Count(str(kind), int(k), names)
-
-    def set(self, *children):
-        return tuple(c for c in children if isinstance(c, str) and not isinstance(c, lark.Token))
-
-    def name(self, tok):
-        text = str(tok)
-        return text[1:-1] if tok.type == "QNAME" else text
-
-
-@lru_cache(maxsize=1)
-def _parser() -> Lark:
-    return Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_ToFormula(),
-                maybe_placeholders=False)
 
 
 def parse(text: str) -> Formula:
-    """Parse a stipulation (MODEL §3 grammar).
+    """Parse a stipulation (MODEL §3 grammar, and ``later`` of §3.1).
 
     Parameters
     ----------
@@ -520,6 +806,8 @@ def parse(text: str) -> Formula:
     Formula
         The syntax tree; chains of ``&`` (``|``) become one :class:`And`
         (:class:`Or`), ``->`` groups to the right and ``<->`` to the left.
+        ``later(φ)`` and ``later(k, φ)``, allowed only around a whole
+        stipulation, give a :class:`Later`.
 
     Raises
     ------
@@ -527,6 +815,11 @@ def parse(text: str) -> Formula:
         When ``text`` is not a formula; ``column`` (1-based, counted in
         characters from the start of ``text``) points at the offending
         character, or just past the end when the formula stops too early.
+
+    Notes
+    -----
+    One pass over the tokens, without recursion: time and memory are linear
+    in the length of ``text``, whatever the nesting depth.
 
     Examples
     --------
@@ -536,43 +829,175 @@ def parse(text: str) -> Formula:
     True
     >>> parse('only("only")')
     SetTest(kind='only', names=('only',))
+    >>> parse("later(a)")
+    Later(arg=Atom(name='a'), k=None)
     >>> parse("only(")
     Traceback (most recent call last):
     ...
     synth.errors.FormulaError: unexpected end of formula: expected a set after 'only(' (got 'only(') at column 6
         only(
              ^
+    >>> parse("a & later(b)")
+    Traceback (most recent call last):
+    ...
+    synth.errors.FormulaError: later(...) wraps a whole stipulation: it cannot be combined with other formulas (write two stipulations) (got 'a & later(b)') at column 5
+        a & later(b)
+            ^
     """
     if not isinstance(text, str):
         raise TypeError(f"a formula must be a string, not {type(text).__name__}")
     if not text.strip():
         raise FormulaError("empty formula", text=text, column=1)
-    try:
-        return _parser().parse(text)
-    except UnexpectedInput as e:
-        message, column = _explain(text, e)
-    except LarkError as e:  # pragma: no cover - lark raises UnexpectedInput for bad text
-        message, column = f"not a formula ({e})", 1
-    raise FormulaError(message, text=text, column=column) from None
+    formula, error = _parse_tokens(text)
+    if error is not None:
+        raise FormulaError(error[0], text=text, column=error[1])
+    return formula
+
+
+def _parse_tokens(text: str) -> tuple:
+    """``(formula, None)``, or ``(None, (message, column))`` at the first error."""
+    frame = _Frame(_TOP)
+    frames = [frame]
+    state = _START
+    tokens = _tokens(text)
+    lookahead = None
+    later_k: int | None = None
+    later_name = None    # position of a name read right after 'later(' (a bad k if ',' follows)
+    set_kind = count_k = None
+    set_names: list = []
+    result: Formula | None = None
+    while True:
+        if lookahead is not None:
+            tok, lookahead = lookahead, None
+        else:
+            tok = next(tokens)
+        kind, value, pos = tok
+        if state == _START or state == _OPERAND or state == _LATER_OPEN:
+            if kind in _NAME_TERMINALS:
+                if kind == "INT" and state == _LATER_OPEN:
+                    lookahead = next(tokens)
+                    if lookahead[0] == "COMMA":
+                        later_k, lookahead, state = int(value), None, _OPERAND
+                        continue
+                later_name = pos if state == _LATER_OPEN else None
+                operand = Atom(value[1:-1] if kind == "QNAME" else value)
+            elif kind in _NOT_TYPES:
+                frame.nots += 1
+                state = _OPERAND
+                continue
+            elif kind == "LPAR":
+                frame = _Frame(_PAREN)
+                frames.append(frame)
+                state = _OPERAND
+                continue
+            elif kind == "TRUE" or kind == "FALSE":
+                operand = Const(kind == "TRUE")
+            elif kind in _SET_TYPES:
+                set_kind, state = _SET_TYPES[kind], _SET_LPAR
+                continue
+            elif kind in _COUNT_TYPES:
+                set_kind, state = _COUNT_TYPES[kind], _COUNT_LPAR
+                continue
+            elif kind == "LATER" and state == _START:
+                state = _LATER_LPAR
+                continue
+            else:
+                break
+        elif state == _AFTER:
+            if kind == "AND_SYM" or kind == "AND_KW":
+                pass
+            elif kind == "OR_SYM" or kind == "OR_KW":
+                frame.close_and()
+            elif kind == "IMP":
+                frame.close_or()
+            elif kind == "IFF":
+                frame.close_imp()
+            elif kind == ("$END" if frame.kind == _TOP else "RPAR"):
+                operand = frame.close()
+                frames.pop()
+                if frame.kind == _TOP:
+                    return operand, None
+                if frame.kind == _LATER:
+                    result, state = Later(operand, later_k), _DONE
+                    continue
+                frame = frames[-1]
+            else:
+                break
+            if kind != "RPAR":
+                state = _OPERAND
+                later_name = None
+                continue
+        elif state == _SET_LPAR or state == _COUNT_LPAR or state == _LATER_LPAR:
+            if kind != "LPAR":
+                break
+            if state == _LATER_LPAR:
+                frame = _Frame(_LATER)
+                frames.append(frame)
+                state = _LATER_OPEN
+            else:
+                state = _SET if state == _SET_LPAR else _INT
+            continue
+        elif state == _INT:
+            if kind != "INT":
+                break
+            count_k, state = int(value), _COMMA
+            continue
+        elif state == _COMMA:
+            if kind != "COMMA":
+                break
+            state = _SET
+            continue
+        elif state == _SET or state == _BRACE_NAME:
+            if kind in _NAME_TERMINALS:
+                set_names.append(value[1:-1] if kind == "QNAME" else value)
+                state = _SET_RPAR if state == _SET else _BRACE_AFTER
+            elif kind == "LBRACE" and state == _SET:
+                state = _BRACE_NAME
+            else:
+                break
+            continue
+        elif state == _BRACE_AFTER:
+            if kind == "COMMA":
+                state = _BRACE_NAME
+            elif kind == "RBRACE":
+                state = _SET_RPAR
+            else:
+                break
+            continue
+        elif state == _SET_RPAR:
+            if kind != "RPAR":
+                break
+            names = tuple(set_names)
+            set_names = []
+            operand = (SetTest(set_kind, names) if count_k is None
+                       else Count(set_kind, count_k, names))
+            count_k = None
+        else:   # _DONE: after the ')' that closes later(...)
+            if kind != "$END":
+                break
+            return result, None
+        # An operand is complete: the pending negations apply to it, then it
+        # joins the conjunction being built.
+        for _ in range(frame.nots):
+            operand = Not(operand)
+        frame.nots = 0
+        frame.and_.append(operand)
+        state = _AFTER
+    return None, _explain(text, tok, state, frames, later_name)
 
 
 # ---------------------------------------------------------------------------
-# Turning lark's errors into one readable sentence.
+# Error messages: one sentence and a column.
 
-def _tokens_before(text: str, pos: int) -> list:
-    """The tokens that start before ``pos`` (as far as ``text`` can be lexed)."""
-    out = []
-    try:
-        for tok in _parser().lex(text):
-            if tok.start_pos >= pos:
-                break
-            out.append(tok)
-    except UnexpectedInput:
-        pass
-    return out
+def _expected(state: int, frames: list, later_name) -> frozenset:
+    """The token types the parser accepts in ``state``."""
+    if state != _AFTER:
+        return frozenset(_ACCEPTS[state])
+    closer = "$END" if frames[-1].kind == _TOP else "RPAR"
+    return _OPERATORS | {closer} | ({"COMMA"} if later_name is not None else set())
 
 
-def _expected_text(expected: set[str]) -> str:
+def _expected_text(expected: frozenset) -> str:
     if "NAME" in expected and "LPAR" in expected:
         return "a formula"
     if "NAME" in expected and "LBRACE" in expected:
@@ -587,8 +1012,6 @@ def _expected_text(expected: set[str]) -> str:
     parts += [_PUNCT[t] for t in ("RPAR", "RBRACE", "COMMA", "LPAR", "LBRACE") if t in expected]
     if "$END" in expected:
         parts.append("the end of the formula")
-    if not parts:  # pragma: no cover - every parser state expects one of the above
-        parts = sorted(expected)
     return " or ".join(parts)
 
 
@@ -597,76 +1020,80 @@ def _context(tokens: list) -> str:
     if not tokens:
         return ""
     last = tokens[-1]
-    if last.type == "LPAR" and len(tokens) >= 2 and tokens[-2].type in _KEYWORD_TERMINALS:
-        return f"{tokens[-2]}("
-    if (last.type == "COMMA" and len(tokens) >= 4 and tokens[-2].type == "INT"
-            and tokens[-3].type == "LPAR" and tokens[-4].type in _KEYWORD_TERMINALS):
-        return f"{tokens[-4]}({tokens[-2]},"
-    return str(last)
+    if last[0] == "LPAR" and len(tokens) >= 2 and tokens[-2][0] in _KEYWORD_TERMINALS:
+        return f"{tokens[-2][1]}("
+    if (last[0] == "COMMA" and len(tokens) >= 4 and tokens[-2][0] == "INT"
+            and tokens[-3][0] == "LPAR" and tokens[-4][0] in _KEYWORD_TERMINALS):
+        return f"{tokens[-4][1]}({tokens[-2][1]},"
+    return last[1]
 
 
 def _unclosed(tokens: list):
     """The innermost bracket token that is still open after ``tokens``."""
     stack = []
     for tok in tokens:
-        if tok.type in ("LPAR", "LBRACE"):
+        if tok[0] in ("LPAR", "LBRACE"):
             stack.append(tok)
-        elif tok.type in ("RPAR", "RBRACE") and stack:
+        elif tok[0] in ("RPAR", "RBRACE") and stack:
             stack.pop()
     return stack[-1] if stack else None
 
 
-def _explain(text: str, e: UnexpectedInput) -> tuple[str, int]:
-    """A one-sentence message and a 1-based column for a lark error."""
-    if isinstance(e, UnexpectedCharacters):
-        pos = e.pos_in_stream
-        char = text[pos]
-        nxt = text[pos + 1:pos + 2]
-        if char == '"':
-            return "unterminated quoted name (no closing '\"')", pos + 1
-        if char == "-" and nxt.isdigit():
-            return "unexpected '-': a count is a non-negative integer", pos + 1
-        if char == "-":
-            return "unexpected '-' (did you mean '->'?)", pos + 1
-        if char == "<":
-            return "unexpected '<' (did you mean '<->'?)", pos + 1
-        return f"unexpected character {char!r}", pos + 1
-    if isinstance(e, UnexpectedToken):
-        tok = e.token
-        try:
-            expected = set(e.interactive_parser.accepts())
-        except Exception:  # pragma: no cover - fall back on the LALR lookahead set
-            expected = set(e.expected)
-        at_end = tok.type == "$END"
-        pos = len(text.rstrip()) if at_end else tok.start_pos
-        tokens = _tokens_before(text, pos)
-        what = _expected_text(expected)
-        ctx = _context(tokens)
-        if at_end:
-            open_tok = _unclosed(tokens)
-            closer = {"LPAR": "RPAR", "LBRACE": "RBRACE"}.get(open_tok.type) if open_tok else None
-            if closer in expected and not (expected & _NAME_TERMINALS):
-                return (f"unclosed {str(open_tok)!r}: missing {_PUNCT[closer]}",
-                        open_tok.start_pos + 1)
-            got = "unexpected end of formula"
-        elif tok.type in _KEYWORD_TERMINALS and expected & _NAME_TERMINALS:
-            return (f"{str(tok)!r} is a reserved word; write \"{tok}\" to use it as a name",
-                    pos + 1)
-        elif tok.type in ("RPAR", "RBRACE") and _unclosed(tokens) is None:
-            return f"unmatched {str(tok)!r}", pos + 1
-        else:
-            got = f"unexpected {str(tok)!r}"
-        if tok.type == "COMMA" and expected == {"RPAR"}:
-            return (f"{got}: expected ')' after {ctx!r} (write several names as a set, "
-                    "{a, b})"), pos + 1
-        if expected == {"LPAR"} and tokens and tokens[-1].type in _KEYWORD_TERMINALS:
-            kw = str(tokens[-1])
-            return (f"{got}: expected '(' after {kw!r} (a reserved word; write \"{kw}\" "
-                    f"to use it as a name)"), pos + 1
-        if ctx and not expected & _OPERATORS:
-            return f"{got}: expected {what} after {ctx!r}", pos + 1
-        return f"{got}: expected {what}", pos + 1
-    return f"not a formula ({e.__class__.__name__})", getattr(e, "column", 1) or 1  # pragma: no cover
+def _lexical(text: str, pos: int) -> tuple[str, int]:
+    char, nxt = text[pos], text[pos + 1:pos + 2]
+    if char == '"':
+        return "unterminated quoted name (no closing '\"')", pos + 1
+    if char == "-" and nxt.isdigit():
+        return "unexpected '-': a count is a non-negative integer", pos + 1
+    if char == "-":
+        return "unexpected '-' (did you mean '->'?)", pos + 1
+    if char == "<":
+        return "unexpected '<' (did you mean '<->'?)", pos + 1
+    return f"unexpected character {char!r}", pos + 1
+
+
+def _explain(text: str, tok: tuple, state: int, frames: list, later_name) -> tuple[str, int]:
+    """A one-sentence message and a 1-based column for the unexpected token ``tok``."""
+    kind, value, pos = tok
+    if kind == "ERROR":
+        return _lexical(text, pos)
+    expected = _expected(state, frames, later_name)
+    tokens = [t for t in _tokens(text) if t[2] < pos and t[0] not in ("$END", "ERROR")]
+    open_tok = _unclosed(tokens)
+    if kind == "LATER" and "LPAR" in expected and "NAME" in expected:
+        if any(f.kind == _LATER for f in frames):
+            return "later(...) cannot be nested", pos + 1
+        return ("later(...) wraps a whole stipulation: it cannot be combined with other "
+                "formulas (write two stipulations)"), pos + 1
+    if state == _DONE and not (kind in ("RPAR", "RBRACE") and open_tok is None):
+        return ("later(...) wraps a whole stipulation: nothing can follow its closing ')' "
+                "(write two stipulations)"), pos + 1
+    if kind == "COMMA" and later_name is not None:
+        return ("the step bound k of later(k, φ) must be a non-negative integer",
+                later_name + 1)
+    what = _expected_text(expected)
+    ctx = _context(tokens)
+    if kind == "$END":
+        closer = {"LPAR": "RPAR", "LBRACE": "RBRACE"}.get(open_tok[0]) if open_tok else None
+        if closer in expected and not (expected & _NAME_TERMINALS):
+            return f"unclosed {open_tok[1]!r}: missing {_PUNCT[closer]}", open_tok[2] + 1
+        got = "unexpected end of formula"
+    elif kind in _KEYWORD_TERMINALS and expected & _NAME_TERMINALS:
+        return f"{value!r} is a reserved word; write \"{value}\" to use it as a name", pos + 1
+    elif kind in ("RPAR", "RBRACE") and open_tok is None:
+        return f"unmatched {value!r}", pos + 1
+    else:
+        got = f"unexpected {value!r}"
+    if kind == "COMMA" and expected == {"RPAR"}:
+        return (f"{got}: expected ')' after {ctx!r} (write several names as a set, "
+                "{a, b})"), pos + 1
+    if expected == {"LPAR"} and tokens and tokens[-1][0] in _KEYWORD_TERMINALS:
+        kw = tokens[-1][1]
+        return (f"{got}: expected '(' after {kw!r} (a reserved word; write \"{kw}\" "
+                f"to use it as a name)"), pos + 1
+    if ctx and not expected & _OPERATORS:
+        return f"{got}: expected {what} after {ctx!r}", pos + 1
+    return f"{got}: expected {what}", pos + 1
 
 
 def check_names(formula: Formula, vertices: Iterable, groups: Mapping[str, Iterable]) -> None:
