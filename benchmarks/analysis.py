@@ -16,8 +16,20 @@ best of ``--repeat`` with ``time.perf_counter``:
 - ``sde(N)``                                (MODEL §1), and ``faudes.Deterministic``
 - ``product(W, D)``                         (MODEL §1), and ``faudes.Product``
 - ``check(problem, D)``, perfect observer   (MODEL §3)
+- ``check`` on the same world with *twins* (below), first with the plain
+  stipulation, then with ``later(1, ·)`` and ``later(·)`` around it: the
+  hindsight construction of MODEL §3.1 (``synth.inference.hindsight``)
 
 plus closure on one more world with about ``--closure-edges`` transitions.
+
+Twins give the hindsight check something to do.  With h as above the
+perfect observer always knows the pair (w, d) exactly (u6 and u7 are never
+offered together), so every hindsight estimate is a single world state.
+The twin world adds, at ``TWIN_FRACTION`` of the act vertices that offer
+u6 (in W, and in D where D keeps u6), a u7 edge to a new obs vertex that
+emits only the new observation y8, back to a random act vertex: after the
+image u67 the observer hesitates between the two, and learns which it was
+from the next observation, one step later.
 The faudes timings exclude the conversion of our graphs to ``faudes.Generator``
 (every state marked, so the marked language is our prefix-closed L(G)); the
 conversion is timed and reported on its own.  synth's adjacency index
@@ -49,6 +61,7 @@ sys.path.insert(0, str(ROOT))
 
 from synth.model.closure import closure
 from synth.model.formula import parse
+from synth.inference.hindsight import hindsight_nodes
 from synth.inference.observers import check
 from synth.model.ops import is_state_determined, product, sde
 from synth.model.pgraph import ACT, OBS, PGraph
@@ -67,7 +80,11 @@ STIPULATION = "not only(watched)"                 # 'watched': 1% of the world's
 GOAL_FRACTION = 0.05                              # of the act vertices
 DEAD_FRACTION = 0.02                              # act vertices without out-edges
 OBS_DEGREE = (0.3, 0.4, 0.3)                      # an obs vertex emits 1, 2, 3 observations
-TARGETS = {"closure": 1.15, "check": 1.15}        # exponent targets of the issue
+TWIN_FRACTION = 0.25                              # of the act vertices offering u6
+OPS = ("closure", "sde", "product", "check", "check, twins", "check, twins, later(1, φ)",
+       "check, twins, later(φ)")
+TARGETS = {"closure": 1.15, "check": 1.15, "check, twins": 1.15,
+           "check, twins, later(1, φ)": 1.15, "check, twins, later(φ)": 1.15}
 RATIO_TARGET = 5.0                                # synth within 5x of libFAUDES
 
 
@@ -160,6 +177,30 @@ def make_world(n: int, seed: int) -> tuple[PGraph, frozenset, PGraph, PGraph]:
     N = PGraph.build(n_types, [acts[0]], edges + extra, actions=ACTIONS,
                      observations=OBSERVATIONS)
     return W, goal, D, N
+
+
+def twin_world(W: PGraph, D: PGraph, seed: int) -> tuple[PGraph, PGraph]:
+    """(W, D) with twins: see the module docstring (same vertices, plus ``z<j>``)."""
+    rng = random.Random(seed * 7_919 + len(W.vertices))
+    acts = [a for a in W.vertices if W.types[a] == ACT]
+    offering = [a for a in acts if "u6" in W.out(a)]
+    chosen = sorted(rng.sample(offering, max(1, int(len(offering) * TWIN_FRACTION))))
+    types = dict(W.types)
+    extra = []
+    for j, a in enumerate(chosen):
+        twin = f"z{j}"
+        types[twin] = OBS
+        extra.append((a, twin, "u7", twin, rng.choice(acts)))
+
+    def grow(G):
+        edges = [(e.source, e.target, lab) for e in G.edges for lab in sorted(e.labels)]
+        for a, twin, lab, _, back in extra:
+            if "u6" in G.out(a):
+                edges += [(a, twin, lab), (twin, back, "y8")]
+        return PGraph.build(types, list(G.initial), edges, actions=ACTIONS,
+                            observations=OBSERVATIONS + ("y8",), groups=G.groups)
+
+    return grow(W), grow(D)
 
 
 def transitions(G) -> int:
@@ -290,6 +331,29 @@ def run_size(n: int, seed: int, repeat: int, rows: list, closure_only: bool = Fa
                          f"{len(res.violations)} violations"))
     log(f"  check {t:.3f}s")
 
+    TW, TD = twin_world(W, D, seed)
+    t1 = time.perf_counter()
+    _ = TW._out, TD._out
+    twin_index = time.perf_counter() - t1
+    for op, text in (("check, twins", STIPULATION),
+                     ("check, twins, later(1, φ)", f"later(1, {STIPULATION})"),
+                     ("check, twins, later(φ)", f"later({STIPULATION})")):
+        twins = problem.with_(world=TW, plan=TD, groups=TW.groups,
+                              terminal=frozenset(v for v in TD.vertices if not TD.out(v)),
+                              stipulations=(Stipulation(text, parse(text)),))
+        t, res = best_of(repeat, lambda: check(twins, TD))
+        nodes = hindsight_nodes(twins, TD, max_steps=twins.stipulations[0].formula.k) \
+            if text.startswith("later") else ()
+        doubt = sum(1 for n in nodes if len(n.estimate) > 1)
+        rows.append(dict(op=op, world=vw, n=len(TW.vertices) + len(TD.vertices),
+                         edges=transitions(TW) + transitions(TD), size=size_of(TW, TD), synth=t,
+                         index=twin_index,
+                         out=f"{len(res.observer_states)} observer states, "
+                             + (f"{len(nodes)} triple sets ({doubt} with |H| > 1), "
+                                if nodes else "")
+                             + f"{len(res.violations)} violations"))
+        log(f"  {op} {t:.3f}s")
+
 
 def closure_size_for(edges: int, rows: list) -> int:
     """A world size whose transition count is close to ``edges``.
@@ -352,7 +416,13 @@ def report(rows: list, args, largest: int) -> str:
               "vertex) of the input (W and D together for product and check).  "
               "faudes times exclude the conversion to `faudes.Generator` (column *faudes "
               "convert*); synth times exclude building the graphs' cached adjacency index "
-              "`G._out` (column *synth index*), which every operation shares.",
+              "`G._out` (column *synth index*), which every operation shares.  "
+              f"*twins*: at {TWIN_FRACTION:.0%} of the act vertices offering u6, W and D also "
+              "offer u7 to a new obs vertex that emits only y8 (`twin_world`), so the observer "
+              "hesitates between the two after u67 and knows one observation later; "
+              "the three *twins* rows check the same world and D with the stipulation as it is "
+              "and wrapped in `later(1, ·)` and `later(·)` (MODEL §3.1); *triple sets* counts "
+              "the nodes of the hindsight construction (counted apart, not timed).",
               "", "| operation | input V | input E | synth s | faudes s | synth index s | "
               "faudes convert s | synth / faudes | synth output | faudes output |",
               "|---|---:|---:|---:|---:|---:|---:|---:|---|---|"]
@@ -367,7 +437,7 @@ def report(rows: list, args, largest: int) -> str:
               "| operation | exponent (synth) | exponent (faudes) | target | met |"
               f" synth / faudes at |V(W)| = {largest} |",
               "|---|---:|---:|---|---|---:|"]
-    for op in ("closure", "sde", "product", "check"):
+    for op in OPS:
         rs = [r for r in rows if r["op"] == op]
         if not rs:
             continue
@@ -385,6 +455,15 @@ def report(rows: list, args, largest: int) -> str:
                      f"{'n/a' if kf is None else f'{kf:.3f}'} | "
                      f"{'≤ ' + str(target) if target else ('≤ 5× faudes' if ratio else '—')} | "
                      f"{'; '.join(met) or '—'} | {'n/a' if ratio is None else f'{ratio:.2f}'} |")
+    plain = {r["world"]: r["synth"] for r in rows if r["op"] == "check, twins"}
+    later = [r for r in rows if r["op"].startswith("check, twins, later")]
+    if plain and later:
+        lines += ["", "Hindsight overhead on the twin worlds: time of the check with the `later` "
+                  "stipulation over the time of the plain check (same world, D and h).", "",
+                  "| operation | |V(W)| | later / plain |", "|---|---:|---:|"]
+        for r in later:
+            if r["world"] in plain:
+                lines.append(f"| {r['op']} | {r['world']} | {r['synth'] / plain[r['world']]:.2f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -406,7 +485,7 @@ def main(argv=None) -> int:
     if args.closure_edges:
         run_size(closure_size_for(args.closure_edges, rows), args.seed, args.repeat, rows,
                  closure_only=True)
-    rows.sort(key=lambda r: (("closure", "sde", "product", "check").index(r["op"]), r["n"]))
+    rows.sort(key=lambda r: (OPS.index(r["op"]), r["n"]))
     text = report(rows, args, largest=max(r["world"] for r in rows if r["op"] == "sde"))
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -292,15 +292,19 @@ def _check_human(result, specs: List[str]) -> None:
                       _t("yes" if s.checked else "no"))
     out.print(table)
     if result.violations:
+        hindsight = any(v.earlier_stream is not None for v in result.violations)
         vt = _titled("Violations")
         vt.add_column("stipulation")
+        if hindsight:   # later(...): the estimate is of the moment the earlier stream ended
+            vt.add_column("earlier stream")
         vt.add_column("stream")
         vt.add_column("estimate")
         vt.add_column("e.g. execution")
         for v in result.violations:
             ex = _word(v.executions[0]) if v.executions else "—"
-            vt.add_row(_t(v.stipulation.text), _t(_word(v.stream)), _t(_estimate(v.estimate)),
-                       _t(ex))
+            earlier = [_t(_word(v.earlier_stream))] if hindsight else []
+            vt.add_row(_t(v.stipulation.text), *earlier, _t(_word(v.stream)),
+                       _t(_estimate(v.estimate)), _t(ex))
         out.print(vt)
     if result.outside is not None:
         _say(f"some executions leave the observer's filter (outside the model), e.g. "

@@ -395,7 +395,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
     world's (a name in both is an error); each stipulation is parsed and its
     names checked against the world vertices and the merged groups.
     """
-    from synth.model.formula import check_names, parse
+    from synth.model.formula import Later, check_names, parse
     from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
@@ -491,6 +491,9 @@ def problem_from_json(obj: object, *, file: str | None = None,
             check_names(formula, world.vertex_set, groups)
         except (FormulaError, InputError) as err:
             raise err.at(file=file, key_prefix=key) from None
+        if isinstance(formula, Later) and observer != PERFECT:
+            which = f"'{observer}'" if isinstance(observer, str) else "an explicit filter"
+            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not {which}", key, text)
         stipulations.append(Stipulation(text, formula))
 
     return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=frozenset(terminal),

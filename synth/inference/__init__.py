@@ -4,5 +4,6 @@
 Modules
 -------
 observers  observer states, estimates and ``check`` (§3)
+hindsight  stipulations in hindsight, ``later(φ)`` and ``later(k, φ)`` (§3.1)
 verify     every condition on a divulged plan, checked by the §2–§3 algorithms (§4)
 """

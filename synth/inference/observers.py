@@ -28,7 +28,7 @@ check, observer_states, divulged_from_spec
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -75,7 +75,10 @@ class Violation:
 
     ``stream`` is a shortest checked disclosed stream reaching ``state``;
     ``executions`` are executions of L(W) ∩ L(D) behind it (at most
-    ``MAX_EXECUTIONS``).
+    ``MAX_EXECUTIONS``).  For a ``later`` stipulation (MODEL §3.1)
+    ``earlier_stream`` is the prefix u and ``stream`` the later stream u·v:
+    ``estimate`` is the hindsight estimate H(u, u·v), ``state`` the
+    observer state after u·v; ``earlier_stream`` is None otherwise.
     """
 
     stipulation: Stipulation
@@ -83,6 +86,7 @@ class Violation:
     stream: tuple
     estimate: frozenset
     executions: tuple
+    earlier_stream: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -114,7 +118,8 @@ class CheckResult:
             "violations": [
                 {"stipulation": v.stipulation.text, "state": name_state(v.state),
                  "stream": list(v.stream), "estimate": sorted(map(str, v.estimate)),
-                 "executions": [list(s) for s in v.executions]}
+                 "executions": [list(s) for s in v.executions],
+                 "earlier_stream": None if v.earlier_stream is None else list(v.earlier_stream)}
                 for v in self.violations],
             "outside": None if self.outside is None else list(self.outside),
         }
@@ -133,17 +138,23 @@ def _inverse(problem: Problem, events: Iterable[str]) -> dict[str, tuple[str, ..
     return {x: tuple(es) for x, es in inv.items()}
 
 
+def _successors(G: PGraph, H, g, k, events: tuple, out: set) -> set:
+    """Add to ``out`` the pairs (g', h') reached from (g, k) by one of ``events`` in G ⊗ H."""
+    og, oh = G.out(g), H.out(k)
+    for e in events:
+        tg = og.get(e)
+        if tg:
+            th = oh.get(e)
+            if th:
+                out.update((a, b) for a in tg for b in th)
+    return out
+
+
 def _step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
     """Pairs (g', h') reached from ``pairs`` by one of ``events`` in G ⊗ H."""
-    out = set()
+    out: set = set()
     for g, k in pairs:
-        og, oh = G.out(g), H.out(k)
-        for e in events:
-            tg = og.get(e)
-            if tg:
-                th = oh.get(e)
-                if th:
-                    out.update((a, b) for a in tg for b in th)
+        _successors(G, H, g, k, events, out)
     return frozenset(out)
 
 
@@ -176,6 +187,7 @@ class _Search:
     stream: Mapping         # B -> node of a shortest stream reaching B
     checked_stream: Mapping  # B -> node of a shortest checked stream (checked states only)
     outside: tuple | None
+    states: tuple = ()      # every stream state (T, B, Q) with the node of its shortest stream
 
 
 def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
@@ -210,11 +222,13 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
     checked_stream: dict = {}
     order: list = []
     outside = None
+    states: list = []
 
     if not T0:
         return _Search((), {}, {}, {}, None)
     while queue:
         m = queue.popleft()
+        states.append((m, node[m]))
         T, B, Q = m
         if B not in estimate:
             estimate[B] = set()
@@ -240,7 +254,7 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
             node[m2] = (node[m], x)
             queue.append(m2)
     return _Search(tuple(order), {b: frozenset(e) for b, e in estimate.items()}, stream,
-                   checked_stream, outside)
+                   checked_stream, outside, tuple(states))
 
 
 def observer_states(problem: Problem, divulged: PGraph, *, observer=None,
@@ -318,23 +332,42 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     Returns
     -------
     CheckResult
-        ``ok`` is true iff every stipulation holds on every checked estimate;
+        ``ok`` is true iff every stipulation holds on every checked estimate
+        (every hindsight estimate, for ``later``);
         ``violations`` lists every violated (stipulation, observer state) with
         a shortest checked stream, the estimate and executions behind the
-        stream; ``outside`` is a shortest stream whose image leaves L(I).
+        stream, then every violated ``later`` stipulation with its two
+        streams (``earlier_stream`` u, ``stream`` u·v) and the hindsight
+        estimate H(u, u·v) (see :func:`synth.inference.hindsight.hindsight_violations`);
+        ``outside`` is a shortest stream whose image leaves L(I).
+
+    Raises
+    ------
+    InputError
+        For a ``later`` stipulation with an observer other than ``perfect``.
 
     Notes
     -----
     Breadth-first search over stream states (T, B, Q) (see the module
     docstring): linear in their number, which for a state-determined W and
-    D and an injective h is at most |W ⊗ D|.
+    D and an injective h is at most |W ⊗ D|.  ``later`` stipulations add one
+    forward construction over sets of triples (MODEL §3.1), linear in the
+    number of triple sets it explores.
     """
+    from synth.inference.hindsight import _violations, is_hindsight
+
     observer = problem.observer if observer is None else observer
     scope = problem.scope if scope is None else scope
+    obs_name = observer if isinstance(observer, str) else "filter"
+    later = [stip for stip in problem.stipulations if is_hindsight(stip)]
+    if later and observer != PERFECT:
+        raise InputError(f"later(...) needs the perfect observer, not '{obs_name}' "
+                         f"(stipulation {later[0].text!r})", key="observer", value=obs_name)
     s = _search(problem, divulged, observer, scope)
     states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
-    tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations]
+    tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations
+             if not is_hindsight(stip)]
     violations = []
     for o in states:
         if not o.checked:
@@ -344,6 +377,9 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
                 word = _materialise(s.checked_stream[o.state])
                 behind = executions_behind(problem, divulged, word) if witnesses else ()
                 violations.append(Violation(stip, o.state, word, o.estimate, behind))
+    for v in _violations(problem, divulged, scope, s) if later else ():
+        behind = executions_behind(problem, divulged, v.stream) if witnesses else ()
+        violations.append(replace(v, executions=behind))
     outside_exec = None
     if s.outside is not None and witnesses:
         ex = executions_behind(problem, divulged, s.outside, limit=1)
@@ -353,7 +389,6 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         names = vertex_names(divulged)
     except Exception:   # pragma: no cover - io not importable only while bootstrapping
         names = {}
-    obs_name = observer if isinstance(observer, str) else "filter"
     return CheckResult(not violations, states, tuple(violations), s.outside, outside_exec,
                        obs_name, scope, names)
 
