@@ -242,6 +242,27 @@ def test_seed_stipulations():
     ("a <- b", 3, "'<->'"),
     ("a é", 3, "unexpected character"),
     ("a &\n &", 6, "unexpected '&'"),
+    # later (MODEL §3.1)
+    ("a & later(b)", 5, "cannot be combined"),
+    ("not later(a)", 5, "cannot be combined"),
+    ("(later(a))", 2, "cannot be combined"),
+    ("later(a) -> b", 1 + len("later(a) "), "nothing can follow"),
+    ("later(a) later(b)", 10, "nothing can follow"),
+    ("later(later(a))", 7, "cannot be nested"),
+    ("later(1, b | later(a))", 14, "cannot be nested"),
+    ("later(a))", 9, "unmatched ')'"),
+    ("later", 6, "expected '(' after 'later'"),
+    ("later a", 7, "expected '(' after 'later'"),
+    ("later(", 7, "expected a formula after 'later('"),
+    ("later(a", 6, "unclosed '('"),
+    ("later(2, a", 6, "unclosed '('"),
+    ("later()", 7, "expected a formula"),
+    ("later(2,)", 9, "expected a formula"),
+    ("later(-1, a)", 7, "non-negative"),
+    ("later(x, a)", 7, "non-negative integer"),
+    ("later(1.5, a)", 7, "non-negative integer"),
+    ("later(2 a)", 9, "expected an operator or ')' or ','"),
+    ("any(later)", 5, "reserved"),
 ])
 def test_errors(text, column, words):
     with pytest.raises(FormulaError) as info:
@@ -252,6 +273,118 @@ def test_errors(text, column, words):
     assert e.text == text
     assert isinstance(e, InputError)
     assert f"at column {column}" in str(e)
+
+
+@pytest.mark.parametrize("text, column, message", [
+    ('a b', 3,
+     "unexpected 'b': expected an operator or the end of the formula"),
+    ('a & ', 4,
+     "unexpected end of formula: expected a formula after '&'"),
+    ('not', 4,
+     "unexpected end of formula: expected a formula after 'not'"),
+    ('a and', 6,
+     "unexpected end of formula: expected a formula after 'and'"),
+    ('atleast(2,', 11,
+     "unexpected end of formula: expected a set after 'atleast(2,'"),
+    ('atleast(2, }', 12,
+     "unexpected '}': expected a set after 'atleast(2,'"),
+    ('atleast(2 a)', 11,
+     "unexpected 'a': expected ',' after '2'"),
+    ('atleast(x, a)', 9,
+     "unexpected 'x': expected a number after 'atleast('"),
+    ('any(2, a)', 6,
+     "unexpected ',': expected ')' after '2' (write several names as a set, {a, b})"),
+    ('any({a', 5,
+     "unclosed '{': missing '}'"),
+    ('(any({a', 6,
+     "unclosed '{': missing '}'"),
+    ('any({a)', 7,
+     "unexpected ')': expected '}' or ',' after 'a'"),
+    ('any a', 5,
+     'unexpected \'a\': expected \'(\' after \'any\' (a reserved word; write "any" to use it as a name)'),
+    ('a ( b', 3,
+     "unexpected '(': expected an operator or the end of the formula"),
+    ('(a b', 4,
+     "unexpected 'b': expected an operator or ')'"),
+    ('a }', 3,
+     "unmatched '}'"),
+    ('a )', 3,
+     "unmatched ')'"),
+    ('any({a,})', 8,
+     "unexpected '}': expected a name after ','"),
+    ('any({})', 6,
+     "unexpected '}': expected a name after '{'"),
+    ('any()', 5,
+     "unexpected ')': expected a set after 'any('"),
+    ('{a}', 1,
+     "unexpected '{': expected a formula"),
+    ('"abc', 1,
+     'unterminated quoted name (no closing \'"\')'),
+    ('a - b', 3,
+     "unexpected '-' (did you mean '->'?)"),
+    ('a -1', 3,
+     "unexpected '-': a count is a non-negative integer"),
+    ('a <- b', 3,
+     "unexpected '<' (did you mean '<->'?)"),
+    ('a é', 3,
+     "unexpected character 'é'"),
+    ('any(not)', 5,
+     '\'not\' is a reserved word; write "not" to use it as a name'),
+    ('a & or', 5,
+     '\'or\' is a reserved word; write "or" to use it as a name'),
+    ('true(', 5,
+     "unexpected '(': expected an operator or the end of the formula"),
+    ('(a', 1,
+     "unclosed '(': missing ')'"),
+    ('any(a', 4,
+     "unclosed '(': missing ')'"),
+    ('atleast(2', 10,
+     "unexpected end of formula: expected ',' after '2'"),
+    ('all', 4,
+     'unexpected end of formula: expected \'(\' after \'all\' (a reserved word; write "all" to use it as a name)'),
+    ('later(a) }', 10,
+     "unmatched '}'"),
+    ('later(a) {', 10,
+     "later(...) wraps a whole stipulation: nothing can follow its closing ')' (write two stipulations)"),
+    ('later(1, a) & b', 13,
+     "later(...) wraps a whole stipulation: nothing can follow its closing ')' (write two stipulations)"),
+    ('later(a) -> b', 10,
+     "later(...) wraps a whole stipulation: nothing can follow its closing ')' (write two stipulations)"),
+    ('a & later(b)', 5,
+     'later(...) wraps a whole stipulation: it cannot be combined with other formulas (write two stipulations)'),
+    ('later(later(a))', 7,
+     'later(...) cannot be nested'),
+    ('later(x, a)', 7,
+     'the step bound k of later(k, φ) must be a non-negative integer'),
+    ('later(2 a)', 9,
+     "unexpected 'a': expected an operator or ')' or ','"),
+    ('later a', 7,
+     'unexpected \'a\': expected \'(\' after \'later\' (a reserved word; write "later" to use it as a name)'),
+    ('later(', 7,
+     "unexpected end of formula: expected a formula after 'later('"),
+    ('later()', 7,
+     "unexpected ')': expected a formula after 'later('"),
+    ('any(later)', 5,
+     '\'later\' is a reserved word; write "later" to use it as a name'),
+    ('later(a', 6,
+     "unclosed '(': missing ')'"),
+    ('later(1, ', 9,
+     "unexpected end of formula: expected a formula after 'later(1,'"),
+    ('(only("q") b', 12,
+     "unexpected 'b': expected an operator or ')'"),
+    ('exactly(1, {a b})', 15,
+     "unexpected 'b': expected '}' or ',' after 'a'"),
+    ('any({a, 2 b})', 11,
+     "unexpected 'b': expected '}' or ',' after '2'"),
+    ('a | | b', 5,
+     "unexpected '|': expected a formula after '|'"),
+])
+def test_exact_error_messages(text, column, message):
+    """The whole sentence (these are the messages of the former lark-based parser,
+    and its wording for ``later``)."""
+    with pytest.raises(FormulaError) as info:
+        parse(text)
+    assert (info.value.column, info.value.message) == (column, message)
 
 
 def test_error_is_one_readable_line_with_a_caret():
@@ -400,35 +533,6 @@ def test_predicate_agrees_with_evaluate(f, cases):
 def test_later_forms(text, tree):
     assert parse(text) == tree
     assert parse(str(tree)) == tree
-
-
-@pytest.mark.parametrize("text, column, words", [
-    ("a & later(b)", 5, "cannot be combined"),
-    ("not later(a)", 5, "cannot be combined"),
-    ("(later(a))", 2, "cannot be combined"),
-    ("later(a) -> b", 1 + len("later(a) "), "nothing can follow"),
-    ("later(a) later(b)", 10, "nothing can follow"),
-    ("later(later(a))", 7, "cannot be nested"),
-    ("later(1, b | later(a))", 14, "cannot be nested"),
-    ("later(a))", 9, "unmatched ')'"),
-    ("later", 6, "expected '(' after 'later'"),
-    ("later a", 7, "expected '(' after 'later'"),
-    ("later(", 7, "expected a formula after 'later('"),
-    ("later(a", 6, "unclosed '('"),
-    ("later(2, a", 6, "unclosed '('"),
-    ("later()", 7, "expected a formula"),
-    ("later(2,)", 9, "expected a formula"),
-    ("later(-1, a)", 7, "non-negative"),
-    ("later(x, a)", 7, "non-negative integer"),
-    ("later(1.5, a)", 7, "non-negative integer"),
-    ("later(2 a)", 9, "expected an operator or ')' or ','"),
-    ("any(later)", 5, "reserved"),
-])
-def test_later_errors(text, column, words):
-    with pytest.raises(FormulaError) as info:
-        parse(text)
-    assert info.value.column == column, info.value.message
-    assert words in info.value.message
 
 
 def test_later_constructor_validation():

@@ -121,14 +121,12 @@ def test_hindsight_estimates_agree_with_enumeration_of_stream_pairs(case):
     for k in (0, 1, 2, 3, None):
         window = lambda steps: k is None or steps <= k   # noqa: E731
         expected = {est for (u, x), est in H.items() if x in checked and window(len(x) - len(u))}
-        got = {n.estimate for n in nodes if n.checked and window(n.steps)}
-        within = {n.estimate for n in nodes if n.checked and window(n.steps)
-                  and len(n.stream) <= bound}
+        got = {n.estimate for n in nodes if window(n.steps)}
+        within = {n.estimate for n in nodes if window(n.steps) and len(n.stream) <= bound}
         assert expected <= got, f"k={k}: estimates the construction misses"
         assert within <= expected, f"k={k}: estimates no stream pair has"
     if longest <= MAX_LEN:
-        assert {n.estimate for n in nodes if n.checked} == \
-            {est for (u, x), est in H.items() if x in checked}
+        assert {n.estimate for n in nodes} == {est for (u, x), est in H.items() if x in checked}
 
 
 @settings(max_examples=100, deadline=None)
@@ -142,7 +140,7 @@ def test_every_node_is_witnessed_by_its_two_streams(case):
         assert x[:len(u)] == u and len(x) - len(u) == n.steps
         H, checked = naive(problem, D, problem.scope, len(x))
         assert H[(u, x)] == n.estimate
-        assert n.checked == (x in checked)
+        assert x in checked
         assert naive_state(problem, D, x) == n.state
         assert {w for w, _, _ in n.triples} == n.estimate
         assert {(w, d) for _, w, d in n.triples} == n.state
@@ -400,3 +398,60 @@ def test_cli_check_shows_both_streams(tmp_path):
 def test_later_parses_into_a_stipulation_whose_formula_is_later():
     f = parse("later(2, not only(guest_M))")
     assert isinstance(f, Later) and f.k == 2
+
+
+# -- overrides, edge cases ---------------------------------------------------------------
+
+# W cycles w0 -a-> w1 -x-> w0; P unrolls it twice, so the same observer state is
+# reached with different plan states: one triple set, several (world, P) sets.
+CYCLE = PGraph.build({"w0": ACT, "w1": OBS}, ["w0"], [("w0", "w1", "a"), ("w1", "w0", "x")])
+UNROLLED = PGraph.build({f"p{i}": ACT if i % 2 == 0 else OBS for i in range(5)}, ["p0"],
+                        [(f"p{i}", f"p{i + 1}", "a" if i % 2 == 0 else "x") for i in range(4)])
+
+
+def _cycle(texts, scope=EXECUTED, observer=PERFECT):
+    return Problem(CYCLE, frozenset({"w0"}), UNROLLED, frozenset({"p4"}), scope=scope,
+                   observer=observer,
+                   stipulations=tuple(Stipulation(t, parse(t)) for t in texts))
+
+
+def test_one_violation_per_triple_set_whatever_the_plan_state():
+    plain = check(_cycle(["not w0"]), CYCLE)
+    later = check(_cycle(["later(0, not w0)"]), CYCLE)
+    assert [(v.stream, v.estimate) for v in plain.violations] == [((), frozenset({"w0"}))]
+    assert [(v.earlier_stream, v.stream, v.estimate) for v in later.violations] == \
+        [((), (), frozenset({"w0"}))]
+    unbounded = check(_cycle(["later(not w0)"]), CYCLE)
+    assert len(unbounded.violations) == 1
+    # with scope divulged every stream is checked, still one triple set
+    assert len(check(_cycle(["later(not w0)"], scope=DIVULGED), CYCLE).violations) == 1
+    # one node per (triple set, plan states), for the five streams P can produce
+    nodes = hindsight_nodes(_cycle([]), CYCLE)
+    assert [n.stream for n in nodes] == [("a", "x") * (i // 2) + ("a",) * (i % 2)
+                                         for i in range(5)]
+    assert len({n.triples for n in nodes}) == 2
+
+
+def test_scope_and_observer_overrides():
+    prob = _cycle(["later(not w0)"], scope=DIVULGED, observer=WORLD)
+    # hindsight_nodes and hindsight_violations use the perfect observer whatever the problem says
+    assert len(hindsight_nodes(prob, CYCLE)) == 2
+    assert len(hindsight_nodes(prob, CYCLE, scope=EXECUTED)) == 5
+    assert len(hindsight_nodes(prob.with_(scope=EXECUTED), CYCLE, scope=DIVULGED)) == 2
+    stop = Problem(CYCLE, frozenset(), PGraph.build({"p0": ACT}, ["p0"], []), frozenset(),
+                   stipulations=(Stipulation("later(not w1)", parse("later(not w1)")),))
+    # P stops at once: only ε is executed; with scope divulged w1 is seen too
+    assert hindsight_violations(stop, CYCLE, scope=EXECUTED) == ()
+    found = hindsight_violations(stop, CYCLE)
+    assert [(v.earlier_stream, v.stream, v.estimate, v.executions) for v in found] == \
+        [(("a",), ("a",), frozenset({"w1"}), ())]
+    assert found == hindsight_violations(stop.with_(scope=EXECUTED), CYCLE, scope=DIVULGED)
+    assert check(stop, CYCLE, scope=EXECUTED).ok and not check(stop, CYCLE).ok
+
+
+def test_hindsight_estimate_of_streams_outside_the_language():
+    p = _hand([])
+    assert hindsight_estimate(p, W, ("nope",), ("nope",)) == frozenset()
+    assert hindsight_estimate(p, W, ("a", "x", "x"), ("a", "x", "x", "y")) == frozenset()
+    with pytest.raises(ValueError, match="not a prefix"):
+        hindsight_estimate(p, W, ("a",), ())

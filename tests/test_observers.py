@@ -17,6 +17,7 @@ from synth.files.io import load_problem
 from synth.inference.observers import check, divulged_from_spec, executions_behind, observer_states
 from synth.model.ops import image, product, reached
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.errors import InputError
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 from tests.strategies import pgraphs
 
@@ -177,3 +178,102 @@ def test_violations_are_exactly_the_failing_estimates(W, names):
     bad = {o.state for o in res.observer_states if o.estimate <= set(names)}
     assert {v.state for v in res.violations} == bad
     assert res.ok is (not bad)
+
+
+# -- overrides, JSON and divulged plans ------------------------------------------
+
+def test_check_json_in_full():
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    res = check(prob, prob.plan)
+    js = res.to_json()
+    assert set(js) == {"ok", "observer", "scope", "observer_states", "violations", "outside"}
+    assert (js["ok"], js["observer"], js["scope"], js["outside"]) == (False, "perfect",
+                                                                     "divulged", None)
+    names = {v: v for v in prob.plan.vertices}
+    for o, j in zip(res.observer_states, js["observer_states"]):
+        assert j == {"state": sorted(([str(w), names[d]] for w, d in o.state), key=str),
+                     "estimate": sorted(map(str, o.estimate)), "stream": list(o.stream),
+                     "checked": o.checked}
+    for v, j in zip(res.violations, js["violations"]):
+        assert j == {"stipulation": v.stipulation.text,
+                     "state": sorted(([str(w), str(d)] for w, d in v.state), key=str),
+                     "stream": list(v.stream), "estimate": sorted(map(str, v.estimate)),
+                     "executions": [list(s) for s in v.executions], "earlier_stream": None}
+
+
+def _filter_problem():
+    W = PGraph.build({"w0": ACT, "w1": OBS, "w2": ACT}, ["w0"], [("w0", "w1", "a"),
+                                                              ("w1", "w2", "x")])
+    I = Filter.build(["i0", "i1"], ["i0"], [("i0", "i1", "a")])
+    return W, Problem(W, frozenset({"w2"}), W, frozenset({"w2"}), observer=I,
+                      stipulations=(Stipulation("not w1", parse("not w1")),))
+
+
+def test_check_json_names_the_filter_and_the_outside_stream():
+    W, prob = _filter_problem()
+    js = check(prob, W).to_json()
+    assert js["observer"] == "filter" and js["outside"] == ["a", "x"]
+    assert [o["state"] for o in js["observer_states"]] == [["i0"], ["i1"]]
+    assert check(prob, W, observer=WORLD).to_json()["observer"] == "world"
+
+
+def test_check_overrides_observer_and_scope():
+    W, prob = _filter_problem()
+    perfect = check(prob, W, observer=PERFECT)
+    assert [o.state for o in perfect.observer_states] == [
+        frozenset({("w0", "w0")}), frozenset({("w1", "w1")}), frozenset({("w2", "w2")})]
+    assert perfect.outside is None and perfect.observer == "perfect"
+    world = check(prob, W, observer=WORLD)
+    assert [o.state for o in world.observer_states] == [frozenset({"w0"}), frozenset({"w1"}),
+                                                        frozenset({"w2"})]
+    assert [o.stream for o in world.observer_states] == [(), ("a",), ("a", "x")]
+    assert [o.stream for o in world.observer_states] == \
+        [o.stream for o in observer_states(prob, W, observer=WORLD)]
+    # scope executed with a plan that stops at once: only the start is checked
+    stop = prob.with_(plan=PGraph.build({"p": ACT}, ["p"], []), observer=PERFECT)
+    assert [o.checked for o in check(stop, W, scope=EXECUTED).observer_states] == \
+        [True, False, False]
+    assert [o.checked for o in observer_states(stop, W, scope=EXECUTED)] == [True, False, False]
+    assert check(stop, W, scope=EXECUTED).scope == "executed"
+    assert check(stop, W).ok is False and check(stop, W, scope=EXECUTED).ok is True
+
+
+def test_check_without_witnesses():
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    res = check(prob, prob.plan, witnesses=False)
+    assert res.violations and all(v.executions == () for v in res.violations)
+    W, fprob = _filter_problem()
+    assert check(fprob, W, witnesses=False).outside_execution is None
+
+
+def test_executions_behind_an_unknown_image():
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    assert executions_behind(prob, prob.plan, ("no such image",)) == ()
+    assert executions_behind(prob, prob.plan, ("act", "no such image")) == ()
+    assert executions_behind(prob, prob.plan, ()) == ((),)
+
+
+def test_divulged_from_spec(tmp_path):
+    prob = load_problem(WHEELCHAIR / "problem.json")
+    assert divulged_from_spec(prob, ["plan"]) is prob.plan
+    assert divulged_from_spec(prob, ["world"]) is prob.world
+    from synth.model.closure import closure
+    from synth.model.ops import compare
+    c = divulged_from_spec(prob, ["closure"])
+    assert compare(c, closure(prob.world, prob.goal).graph).relation == "equal"
+    both = divulged_from_spec(prob, ["plan", "world"])
+    assert len(both.vertices) == len(prob.plan.vertices) + len(prob.world.vertices)
+    # a file name is read relative to the current directory, else to base_dir
+    d = divulged_from_spec(prob, ["plan.json"], base_dir=WHEELCHAIR)
+    assert compare(d, prob.plan).relation == "equal"
+    d = divulged_from_spec(prob, [str(WHEELCHAIR / "plan.json")], base_dir=tmp_path)
+    assert compare(d, prob.plan).relation == "equal"
+    with pytest.raises(InputError) as info:
+        divulged_from_spec(prob, ["plan.json"], base_dir=tmp_path)
+    stuck = prob.with_(goal=frozenset())
+    with pytest.raises(InputError) as info:
+        divulged_from_spec(stuck, ["closure"])
+    assert info.value.key == "--divulged" and info.value.value == "closure"
+    with pytest.raises(InputError) as info:
+        divulged_from_spec(prob, [])
+    assert info.value.key == "--divulged" and info.value.value == []

@@ -19,8 +19,9 @@ Triple sets are memoised, and the search is breadth-first from all starts
 at once, so each set is expanded once, at the least |v| that reaches it:
 that |v| decides every ``later(k, ·)`` together, and the work is linear in
 the number of triple sets explored.  For scope ``executed`` the key also
-holds the (world, P) pairs of the stream, which say whether u·v is one P
-can produce.  A triple set whose estimate is a single world state is not
+holds the (world, P) pairs of the stream, and only triple sets with some
+are followed: a stream P cannot produce is not checked, and neither is any
+continuation of it.  A triple set whose estimate is a single world state is not
 expanded: every later set has that same estimate (H only shrinks and is
 never empty), so nothing new can be learnt below it.
 
@@ -79,7 +80,7 @@ class HindsightNode:
 
     ``estimate`` is H(u, u·v), ``state`` the observer state X(u·v) (the
     current (world, D) pairs), ``steps`` the least |v| that reaches this
-    set, ``checked`` whether u·v is a checked stream of the scope.
+    set; u·v is a checked stream of the scope.
     ``earlier_stream`` (u) and ``stream`` (u·v) are built on demand: u is
     a shortest stream to its start, v a shortest continuation from there.
     """
@@ -87,7 +88,6 @@ class HindsightNode:
     estimate: frozenset
     state: frozenset
     steps: int
-    checked: bool
     _group: frozenset = field(repr=False)       # ((w, d), frozenset of earlier w) pairs
     _start: object = field(default=None, repr=False, compare=False)   # node of u
     _path: object = field(default=None, repr=False, compare=False)    # node of v
@@ -119,7 +119,7 @@ def _advance(W: PGraph, D: PGraph, group: dict, events: tuple) -> dict:
 
 
 def _construction(problem: Problem, D: PGraph, scope: str, max_steps: int | None, search):
-    """Yield (key, group, estimate, steps, checked, start node, path node) per triple set.
+    """Yield (key, group, estimate, steps, start node, path node) per checked triple set.
 
     ``key`` is the memo key (the grouped triple set, and the (world, P)
     pairs for scope ``executed``); ``group`` maps each current pair to the
@@ -133,14 +133,14 @@ def _construction(problem: Problem, D: PGraph, scope: str, max_steps: int | None
     for (T, _B, Q), start in search.states:       # u in breadth-first order
         group = {(w, d): frozenset((w,)) for w, d in T}
         key = (frozenset(group.items()), Q)
-        if key not in seen:
+        if key not in seen and (Q or not track_q):
             seen.add(key)
             queue.append((key, group, 0, start, None))
     while queue:
         key, group, steps, start, path = queue.popleft()
         Q = key[1]
         estimate = frozenset().union(*group.values())
-        yield key, group, estimate, steps, not track_q or bool(Q), start, path
+        yield key, group, estimate, steps, start, path
         if len(estimate) == 1 or (max_steps is not None and steps >= max_steps):
             continue
         for x in _images_at(problem, W, D, group):
@@ -148,9 +148,9 @@ def _construction(problem: Problem, D: PGraph, scope: str, max_steps: int | None
             group2 = _advance(W, D, group, es)
             if not group2:
                 continue
-            Q2 = _step_pairs(W, P, Q, es) if track_q and Q else frozenset()
+            Q2 = _step_pairs(W, P, Q, es) if track_q else frozenset()
             key2 = (frozenset(group2.items()), Q2)
-            if key2 not in seen:
+            if key2 not in seen and (Q2 or not track_q):
                 seen.add(key2)
                 queue.append((key2, group2, steps + 1, start, (path, x)))
 
@@ -171,15 +171,16 @@ def hindsight_nodes(problem: Problem, divulged: PGraph, *, scope: str | None = N
     Returns
     -------
     tuple of HindsightNode
-        In breadth-first order: by the least |v|, then by the start's
-        position in the observer's breadth-first order.  The estimates of
-        the nodes with ``steps ≤ k`` (and ``checked``) are exactly the
-        hindsight estimates H(u, u·v) with |v| ≤ k of the checked streams.
+        The triple sets of checked streams u·v, in breadth-first order: by
+        the least |v|, then by the start's position in the observer's
+        breadth-first order.  The estimates of the nodes with ``steps ≤ k``
+        are exactly the hindsight estimates H(u, u·v) with |v| ≤ k of the
+        checked streams.
     """
     scope = problem.scope if scope is None else scope
     search = _search(problem, divulged, PERFECT, scope)
-    return tuple(HindsightNode(estimate, frozenset(group), steps, checked, key[0], start, path)
-                 for key, group, estimate, steps, checked, start, path
+    return tuple(HindsightNode(estimate, frozenset(group), steps, key[0], start, path)
+                 for key, group, estimate, steps, start, path
                  in _construction(problem, divulged, scope, max_steps, search))
 
 
@@ -219,10 +220,8 @@ def _violations(problem: Problem, D: PGraph, scope: str, search) -> list[Violati
     max_steps = None if None in bounds else max(bounds)
     found: list = []
     reported: set = set()
-    for key, group, estimate, steps, checked, start, path in _construction(
+    for key, group, estimate, steps, start, path in _construction(
             problem, D, scope, max_steps, search):
-        if not checked:
-            continue
         for i, (stip, k, holds) in enumerate(tests):
             if (k is None or steps <= k) and (i, key[0]) not in reported and not holds(estimate):
                 reported.add((i, key[0]))
