@@ -490,7 +490,7 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
                        _sub("groups", name), name)
             groups[name] = frozenset(members)
 
-    stipulations = _stipulations(c, obj, world, groups, deadline)
+    stipulations = _stipulations(c, obj, world, groups, observer, deadline)
     return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
                    disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
                    groups=MappingProxyType(groups), stipulations=stipulations, source=file,
@@ -610,10 +610,11 @@ def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
            f"not {_json_type(raw)}", "observer", raw)
 
 
-def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping,
+def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, observer,
                   deadline) -> tuple[Stipulation, ...]:
-    """Each stipulation parsed, held to the limits, its names checked (MODEL §3)."""
-    from synth.model.formula import check_names, parse
+    """Each stipulation parsed, held to the limits, its names checked (MODEL §3);
+    ``later`` only with the perfect observer (MODEL §3.1)."""
+    from synth.model.formula import Later, check_names, parse
 
     raw = obj.get("stipulations", [])
     if not isinstance(raw, (list, tuple)):
@@ -641,6 +642,9 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping,
             c.fail("the formula is nested too deeply to be read", key, short(text, SHOWN))
         except (FormulaError, InputError) as err:
             raise err.at(file=c.file, key_prefix=key) from None
+        if isinstance(formula, Later) and observer != PERFECT:
+            which = f"'{observer}'" if isinstance(observer, str) else "an explicit filter"
+            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not {which}", key, text)
         out.append(Stipulation(text, formula))
     return tuple(out)
 
