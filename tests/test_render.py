@@ -143,3 +143,35 @@ def test_real_render(tmp_path, suffix, wheelchair):
     if suffix == ".svg":
         assert b"at_L_u" in svg and b"check_M" in svg
         assert b"<polygon" in svg and b"<ellipse" in svg     # boxes and circles
+
+
+def test_highlight_mapping_fills_stripes_and_wedges():
+    g = PGraph.build({"a": ACT, "o": OBS, "b": ACT, "p": OBS}, ["a"],
+                     [("a", "o", "go"), ("o", "b", "ok"), ("b", "p", "go")])
+    nodes = node_lines(to_dot(g, highlight={"a": "#ff0000", "o": ["red", "blue"],
+                                            "b": ("red", "blue", "green"), "p": ()}))
+    assert nodes["a"].endswith('style=filled, fillcolor="#ff0000"')
+    assert nodes["o"].endswith('style=wedged, fillcolor="red:blue"')       # a circle
+    assert nodes["b"].endswith('style=striped, fillcolor="red:blue:green"')  # a box
+    assert "fill" not in nodes["p"]                                          # no colour
+    f = Filter.build(["i", "j"], ["i"], [("i", "j", "x")])
+    assert node_lines(to_dot(f, highlight={"i": ["c", "d"]}))["i"].endswith(
+        'style=wedged, fillcolor="c:d"')                                    # an ellipse
+    # an iterable keeps the single default colour; a colour with a quote stays quoted
+    assert node_lines(to_dot(g, highlight=["a"]))["a"].endswith('fillcolor="#ffd27f"')
+    assert node_lines(to_dot(g, highlight={"a": 'x"y'}))["a"].endswith(r'fillcolor="x\"y"')
+
+
+def test_to_svg_without_dot_is_none(monkeypatch):
+    from synth.files.render import to_svg
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    assert to_svg(small()) is None
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+def test_to_svg_draws_the_highlight():
+    from synth.files.render import to_svg
+    svg = to_svg(small(), highlight={"a": ["#123456", "#654321"], "o": "#abcdef"})
+    assert svg.lstrip().startswith("<?xml") and svg.rstrip().endswith("</svg>")
+    for colour in ("#123456", "#654321", "#abcdef"):
+        assert f'fill="{colour}"' in svg

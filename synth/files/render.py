@@ -32,14 +32,15 @@ from __future__ import annotations
 import shutil
 import subprocess
 from pathlib import Path
-from typing import Iterable, Union
+from typing import Iterable, Mapping, Union
 
 from synth.errors import InputError
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
-__all__ = ["to_dot", "render", "dot_quote", "FORMATS"]
+__all__ = ["to_dot", "to_svg", "render", "dot_quote", "FORMATS", "HIGHLIGHT"]
 
 FORMATS = (".svg", ".png", ".dot")
+HIGHLIGHT = "#ffd27f"
 _SHAPES = {ACT: "box", OBS: "circle"}
 _NO_DOT = ("Graphviz's 'dot' is not installed; install it (Debian: apt-get install graphviz) "
            "or write .dot")
@@ -76,17 +77,47 @@ def _order(vs: Iterable, names: dict) -> list:
     return sorted(vs, key=lambda v: names[v])
 
 
+def _fill(shape: str, colours) -> str:
+    """The DOT attributes filling a vertex of ``shape`` with ``colours``.
+
+    One colour fills it; several split it into stripes (a box) or wedges
+    (a circle or an ellipse), one per colour, in the order given.
+
+    >>> _fill("box", "red")
+    'style=filled, fillcolor="red"'
+    >>> _fill("circle", ("red", "blue"))
+    'style=wedged, fillcolor="red:blue"'
+    """
+    colours = (colours,) if isinstance(colours, str) else tuple(colours)
+    if len(colours) == 1:
+        return f"style=filled, fillcolor={dot_quote(colours[0])}"
+    style = "striped" if shape == "box" else "wedged"
+    return f"style={style}, fillcolor={dot_quote(':'.join(colours))}"
+
+
 def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
-           highlight: Iterable | None = None) -> str:
+           highlight: Iterable | Mapping | None = None) -> str:
     """Graphviz DOT text for the p-graph or filter ``G``.
 
-    ``title`` is drawn above the graph; vertices in ``highlight`` are filled.
-    The output depends only on ``G`` (vertices in ``G``'s order, edges in
-    ``G``'s order), so it repeats.
+    ``title`` is drawn above the graph.  ``highlight`` fills vertices: an
+    iterable of vertices fills each with ``HIGHLIGHT``; a mapping from
+    vertices to a colour, or to a non-empty sequence of colours (Graphviz
+    colour names or ``#rrggbb``), fills each with its colours, split into
+    stripes or wedges when there are several.  The output depends only on
+    the arguments (vertices in ``G``'s order, edges in ``G``'s order), so it
+    repeats.
+
+    >>> from synth.model.pgraph import PGraph, ACT, OBS
+    >>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
+    >>> [l for l in to_dot(g, highlight={"a": ["red", "blue"]}).splitlines() if "fill" in l]
+    ['  n0 [label="a", shape=box, style=striped, fillcolor="red:blue"];']
     """
     names = _names(G)
     ids = {v: f"n{i}" for i, v in enumerate(G.vertices)}
-    marked = set(highlight or ())
+    if isinstance(highlight, Mapping):
+        marked = {v: c for v, c in highlight.items() if c}
+    else:
+        marked = dict.fromkeys(highlight or (), HIGHLIGHT)
     typed = isinstance(G, PGraph)
     lines = [f"digraph {dot_quote(title or ('p-graph' if typed else 'filter'))} {{",
              "  rankdir=LR;",
@@ -98,7 +129,7 @@ def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
         shape = _SHAPES.get(G.types[v], "ellipse") if typed else "ellipse"
         attrs = [f"label={dot_quote(names[v])}", f"shape={shape}"]
         if v in marked:
-            attrs.append('style=filled, fillcolor="#ffd27f"')
+            attrs.append(_fill(shape, marked[v]))
         lines.append(f"  {ids[v]} [{', '.join(attrs)}];")
     for k, v in enumerate(_order(G.initial, names)):
         lines.append(f'  init{k} [shape=point, style=invis, width=0, height=0, label=""];')
@@ -110,8 +141,36 @@ def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
     return "\n".join(lines) + "\n"
 
 
+def _run_dot(text: str, fmt: str, where: str) -> bytes:
+    """Graphviz's ``dot -T<fmt>`` output for the DOT ``text``; errors name ``where``."""
+    dot = shutil.which("dot")
+    if dot is None:
+        raise InputError(_NO_DOT, key="output", value=where)
+    try:
+        done = subprocess.run([dot, f"-T{fmt}"], input=text.encode("utf-8"),
+                              capture_output=True, timeout=120)
+    except (OSError, subprocess.SubprocessError) as err:
+        raise InputError(f"running Graphviz's 'dot' failed: {err}", file=where) from None
+    if done.returncode != 0:
+        message = done.stderr.decode("utf-8", "replace").strip() or f"exit code {done.returncode}"
+        raise InputError(f"Graphviz's 'dot' failed: {message}", file=where)
+    return done.stdout
+
+
+def to_svg(G: Union[PGraph, Filter], *, title: str | None = None,
+           highlight: Iterable | Mapping | None = None) -> str | None:
+    """The SVG text of :func:`to_dot`'s picture, or None without Graphviz's ``dot``.
+
+    Raises :class:`InputError` when ``dot`` is there but fails.
+    """
+    if shutil.which("dot") is None:
+        return None
+    text = to_dot(G, title=title, highlight=highlight)
+    return _run_dot(text, "svg", "SVG picture").decode("utf-8")
+
+
 def render(G: Union[PGraph, Filter], path, *, title: str | None = None,
-           highlight: Iterable | None = None) -> Path:
+           highlight: Iterable | Mapping | None = None) -> Path:
     """Write a picture of ``G`` to ``path``; the suffix picks the format.
 
     ``.dot`` writes :func:`to_dot`'s text; ``.svg`` and ``.png`` run Graphviz's
@@ -124,22 +183,10 @@ def render(G: Union[PGraph, Filter], path, *, title: str | None = None,
         raise InputError("unknown picture format; the output must end in .svg, .png or .dot",
                          key="output", value=str(path))
     text = to_dot(G, title=title, highlight=highlight)
-    if fmt == ".dot":
-        try:
-            path.write_text(text, encoding="utf-8")
-        except OSError as err:
-            raise InputError(f"cannot write the picture: {err.strerror or err}",
-                             file=str(path)) from None
-        return path
-    dot = shutil.which("dot")
-    if dot is None:
-        raise InputError(_NO_DOT, key="output", value=str(path))
+    data = text.encode("utf-8") if fmt == ".dot" else _run_dot(text, fmt[1:], str(path))
     try:
-        done = subprocess.run([dot, f"-T{fmt[1:]}", "-o", str(path)], input=text.encode("utf-8"),
-                              capture_output=True, timeout=120)
-    except (OSError, subprocess.SubprocessError) as err:
-        raise InputError(f"running Graphviz's 'dot' failed: {err}", file=str(path)) from None
-    if done.returncode != 0:
-        message = done.stderr.decode("utf-8", "replace").strip() or f"exit code {done.returncode}"
-        raise InputError(f"Graphviz's 'dot' failed: {message}", file=str(path))
+        path.write_bytes(data)
+    except OSError as err:
+        raise InputError(f"cannot write the picture: {err.strerror or err}",
+                         file=str(path)) from None
     return path
