@@ -119,6 +119,10 @@ class CheckResult:
             "outside": None if self.outside is None else list(self.outside),
         }
 
+    def _repr_html_(self) -> str:
+        from synth.files.display import check_html
+        return check_html(self)
+
     def _describe(self, v):
         if isinstance(v, tuple) and len(v) == 2:   # perfect observer: (world, D) pair
             w, d = v

@@ -100,6 +100,10 @@ class Result:
             "certified": self.certified,
         }
 
+    def _repr_html_(self) -> str:
+        from synth.files.display import result_html
+        return result_html(self)
+
 
 def _encoding_class(encoding: str):
     if encoding == "sat":

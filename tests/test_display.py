@@ -1,0 +1,260 @@
+"""synth.files.display and the notebook methods ``_repr_html_`` / ``_repr_svg_``."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from synth.errors import InputError
+from synth.files import display
+from synth.files.display import (MAX_ROWS, PALETTE, check_fragment, esc, graph_fragment,
+                                 graph_svg, inline_svg, stipulation_colours)
+from synth.files.io import load_problem, vertex_names
+from synth.inference.observers import check
+from synth.model.formula import parse as parse_formula
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.problem import Problem, Stipulation
+from synth.synthesis.divulged import Result, find_divulged
+
+from tests.html_tree import parse
+from tests.strategies import pgraphs
+
+HAVE_DOT = shutil.which("dot") is not None
+needs_dot = pytest.mark.skipif(not HAVE_DOT,
+                               reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+ODD = '<b>&"x'
+
+
+def odd_graph() -> PGraph:
+    return PGraph.build({ODD: ACT, "o<1>": OBS}, [ODD],
+                        [(ODD, "o<1>", "go<&>"), ("o<1>", ODD, "s'")], groups={"g&": [ODD]})
+
+
+def chain(n: int) -> PGraph:
+    names = [f"v{i}" for i in range(n)]
+    types = {v: (ACT if i % 2 == 0 else OBS) for i, v in enumerate(names)}
+    edges = [(names[i], names[i + 1], "a" if i % 2 == 0 else "x") for i in range(n - 1)]
+    return PGraph.build(types, [names[0]], edges)
+
+
+def no_dot(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+
+
+# ---------------------------------------------------------------- p-graphs
+
+def test_pgraph_repr_html_lists_vertices_and_edges():
+    g = odd_graph()
+    tree = parse(g._repr_html_())
+    assert not tree.find_all("b")
+    root = tree.find("div", cls="synth")
+    assert root.find("style")
+    rows = root.find("table", cls="vertices").rows()
+    assert rows == [[ODD, "act", "yes", "g&"], ["o<1>", "obs", "", ""]]
+    assert root.find("table", cls="edges").rows() == [[ODD, "go<&>", "o<1>"],
+                                                       ["o<1>", "s'", ODD]]
+
+
+@needs_dot
+def test_pgraph_repr_html_and_svg_draw_it():
+    g = odd_graph()
+    tree = parse(g._repr_html_())
+    svg = tree.find("figure").find("svg")
+    assert {t.text() for t in svg.find_all("text")} == {ODD, "o<1>", "go<&>", "s'"}
+    assert "open" not in tree.find("details").attrs       # tables fold under the picture
+    s = g._repr_svg_()
+    assert s.startswith("<svg") and s.endswith("</svg>")
+    assert {t.text() for t in parse(s).find_all("text")} == {ODD, "o<1>", "go<&>", "s'"}
+
+
+@needs_dot
+def test_filter_repr_svg():
+    f = Filter.build(["i", "j<"], ["i"], [("i", "j<", "x")])
+    s = f._repr_svg_()
+    assert s.startswith("<svg") and "j&lt;" in s and len(parse(s).find_all("ellipse")) == 2
+
+
+def test_without_graphviz_no_svg_and_a_note(monkeypatch):
+    no_dot(monkeypatch)
+    g = odd_graph()
+    assert g._repr_svg_() is None
+    assert Filter.build(["i"], ["i"], [])._repr_svg_() is None
+    tree = parse(g._repr_html_())
+    assert not tree.find_all("svg")
+    assert "Graphviz" in tree.find("p", cls="picture-missing").text()
+    assert "open" in tree.find("details").attrs            # the tables are all there is
+
+
+def test_big_graphs_are_not_drawn_and_tables_are_cut(monkeypatch):
+    calls = []
+    monkeypatch.setattr(display, "to_svg", lambda *a, **k: calls.append(a) or "<svg></svg>")
+    g = chain(display.MAX_PICTURE + 1)
+    assert g._repr_svg_() is None and not calls
+    tree = parse(g._repr_html_())
+    assert "too many to draw" in tree.find("p", cls="picture-missing").text()
+    rows = tree.find("table", cls="vertices").rows()
+    assert len(rows) == MAX_ROWS + 1
+    assert rows[-1] == [f"… and {len(g.vertices) - MAX_ROWS} more"]
+    assert chain(display.MAX_PICTURE)._repr_svg_() == "<svg></svg>" and len(calls) == 1
+    full = parse(graph_fragment(chain(MAX_ROWS + 3), picture=False)).find("table", cls="vertices")
+    assert len(full.rows()) == MAX_ROWS + 3               # the report lists everything
+
+
+def test_failing_dot_is_an_input_error(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: "/usr/bin/dot")
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(
+        a, 1, b"", b"Error: boom"))
+    with pytest.raises(InputError, match="boom"):
+        graph_svg(odd_graph())
+
+
+@settings(max_examples=60, deadline=None)
+@given(G=pgraphs(max_vertices=6),
+       names=st.lists(st.text(min_size=1, max_size=6), min_size=6, max_size=6, unique=True))
+def test_tables_read_back_the_graph(G, names):
+    """Law: parsing the tables gives back every vertex name, type and edge exactly."""
+    rename = dict(zip(G.vertices, names))
+    H = PGraph.build({rename[v]: G.types[v] for v in G.vertices}, [rename[v] for v in G.initial],
+                     [(rename[e.source], rename[e.target], e.labels) for e in G.edges])
+    tree = parse(graph_fragment(H, picture=False))
+    got = tree.find("table", cls="vertices").rows()
+    assert got == [[v, H.types[v], "yes" if v in H.initial else "", ""] for v in H.vertices]
+    edges = tree.find("table", cls="edges").rows()
+    names_ = vertex_names(H)
+    assert edges == [[names_[e.source], ", ".join(sorted(e.labels)), names_[e.target]]
+                     for e in H.edges]
+
+
+@given(st.text())
+def test_escaped_text_reads_back(text):
+    """Law: any text, escaped, parses back to itself and opens no element."""
+    tree = parse(f"<p>{esc(text)}</p><p title=\"{esc(text)}\"></p>")
+    ps = tree.find_all("p")
+    assert len(ps) == 2 and len(list(tree.iter())) == 3
+    assert ps[0].text() == text
+    assert ps[1].attrs["title"] == text
+
+
+@needs_dot
+def test_inline_svg_gives_each_picture_its_own_ids():
+    a = graph_svg(odd_graph())
+    b = graph_svg(chain(3))
+    ids_a = set(re.findall(r'\bid="([^"]+)"', a))
+    ids_b = set(re.findall(r'\bid="([^"]+)"', b))
+    assert ids_a and ids_b and not ids_a & ids_b
+    assert "<?xml" not in a and "<!DOCTYPE" not in a and "<!--" not in a
+    assert graph_svg(odd_graph()) == a                       # deterministic
+
+
+def test_inline_svg_prefixes_references():
+    svg = '<svg><defs><linearGradient id="l1"/></defs><g fill="url(#l1)"><a href="#x"/></g></svg>'
+    out = inline_svg(svg, "p")
+    assert 'id="p-l1"' in out and "url(#p-l1)" in out and 'href="#p-x"' in out
+    assert inline_svg(svg) == inline_svg(svg) != inline_svg(svg + " ")
+
+
+# ---------------------------------------------------------------- check results
+
+@pytest.fixture(scope="module")
+def wheelchair_check():
+    from pathlib import Path
+    prob = load_problem(Path(__file__).parent.parent / "examples/wheelchair/problem.json")
+    return prob, check(prob, prob.plan)
+
+
+def test_check_result_repr_html(wheelchair_check):
+    _, res = wheelchair_check
+    tree = parse(res._repr_html_())
+    assert "violated" in tree.find("span", cls="verdict").text()
+    est = tree.find("table", cls="estimates").rows()
+    assert len(est) == len(res.observer_states)
+    for row, o in zip(est, res.observer_states):
+        assert row[0] == str(res.observer_states.index(o))
+        assert row[1] == (" ".join(o.stream) or "ε")
+        assert row[4] == ("yes" if o.checked else "no")
+    vio = tree.find("table", cls="violations").rows()
+    assert [(r[0], r[1], r[2]) for r in vio] == [
+        (v.stipulation.text, " ".join(v.stream), "{" + ", ".join(sorted(v.estimate)) + "}")
+        for v in res.violations]
+
+
+def test_one_colour_per_stipulation_in_both_tables(wheelchair_check):
+    _, res = wheelchair_check
+    tree = parse(check_fragment(res))
+
+    def swatches(table):
+        out = []
+        for tr in table.find("tbody").find_all("tr"):
+            for sw in tr.find_all("span", cls="swatch"):
+                colour = sw.attrs["style"].split(":")[1]
+                out.append((colour, tr.find_all("td")[0 if table.attrs["class"] == "violations"
+                                                       else 5].text()))
+        return out
+
+    pairs = swatches(tree.find("table", cls="violations"))
+    by_text = {}
+    for colour, text in pairs:
+        by_text.setdefault(text, set()).add(colour)
+    assert all(len(cs) == 1 for cs in by_text.values())
+    assert len({c for cs in by_text.values() for c in cs}) == len(by_text) == 2
+    est_colours = {c for c, _ in swatches(tree.find("table", cls="estimates"))}
+    assert est_colours == {c for cs in by_text.values() for c in cs}
+    rows = tree.find("table", cls="estimates").find("tbody").find_all("tr")
+    violated = {v.state for v in res.violations}
+    assert [("violated" in tr.attrs.get("class", "")) for tr in rows] == \
+        [o.state in violated for o in res.observer_states]
+
+
+def test_check_that_holds_and_outside_the_filter():
+    W = PGraph.build({"a": ACT, "o": OBS, "b": ACT}, ["a"], [("a", "o", "go"), ("o", "b", "x")])
+    I = Filter.build(["i", "j"], ["i"], [("i", "j", "go")])        # cannot read x
+    text = "true"
+    prob = Problem(W, frozenset(), W, frozenset(), observer=I,
+                   stipulations=(Stipulation(text, parse_formula(text)),))
+    res = check(prob, W)
+    tree = parse(res._repr_html_())
+    assert "holds" in tree.find("span", cls="verdict").text()
+    assert "No violations" in tree.text()
+    assert "go x" in tree.find("p", cls="outside").text()
+
+
+def test_stipulation_colours_cycle():
+    texts = [f"s{i}" for i in range(len(PALETTE) + 1)]
+    c = stipulation_colours(texts)
+    assert list(c.values())[:len(PALETTE)] == list(PALETTE)
+    assert c[texts[-1]] == PALETTE[0]
+
+
+# ---------------------------------------------------------------- synthesis results
+
+def test_result_repr_html_found(wheelchair_check):
+    prob, _ = wheelchair_check
+    r = find_divulged(prob)
+    tree = parse(r._repr_html_())
+    fields = dict(tree.find("table", cls="answer").rows())
+    assert fields["status"] == "found" and fields["states"] == str(r.states)
+    assert fields["optimal"] == "yes" and fields["verified"] == "yes"
+    assert fields["impossible below"] == str(r.impossible_below)
+    assert len(tree.find("table", cls="edges").rows()) == len(r.divulged.edges)
+    steps = tree.find("table", cls="steps").rows()
+    assert len(steps) == len(r.steps) and steps[0][0] == r.steps[0]["step"]
+
+
+def test_result_repr_html_none_escapes_the_explanation():
+    r = Result("none", None, False, None, "any", "sat", 0.25, False,
+               explanation=({"stipulation": "not <x>", "stream": ["a&", "b"]},
+                            {"stipulation": "y", "observer_state": ["q"]}),
+               message="no D & <that>")
+    tree = parse(r._repr_html_())
+    assert not tree.find_all("x")
+    fields = dict(tree.find("table", cls="answer").rows())
+    assert fields["within"] == "any" and fields["states"] == "—"
+    assert fields["seconds"] == "0.25"
+    items = [li.text() for li in tree.find("ul", cls="explanation").find_all("li")]
+    assert items == ["stipulation: not <x>; stream: a& b", "stipulation: y; observer_state: q"]
+    assert "no D & <that>" in tree.find("p", cls="message").text()
+    assert not tree.find_all("table", cls="edges") and not tree.find_all("details")
