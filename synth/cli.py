@@ -666,6 +666,67 @@ def render(
     raise typer.Exit(EXIT_OK)
 
 
+@app.command()
+def report(
+    problem: str = typer.Argument(..., metavar="PROBLEM", help="Problem file (JSON, MODEL §5)."),
+    output: str = typer.Option(..., "-o", "--output", metavar="FILE.html",
+                               help="The HTML page to write (its folder must exist)."),
+    divulged: Optional[List[str]] = typer.Option(
+        None, "--divulged", "-d", metavar="plan|closure|world|FILE",
+        help="The divulged plan D to check, as for 'synth check' (default: plan); repeat it "
+             "to divulge the union."),
+    find: bool = typer.Option(False, "--find", help="Also run find-divulged and report its "
+                                                    "answer and the D it finds."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
+                                            parser=lambda s: _number(s, "--timeout", float, 0),
+                                            help="With --find: give up after S seconds."),
+    encoding: Optional[Encoding] = typer.Option(None, "--encoding", case_sensitive=False,
+                                                help="With --find: sat (default), cpsat or ilp."),
+    max_states: Optional[int] = typer.Option(None, "--max-states", metavar="N",
+                                             parser=lambda s: _number(s, "--max-states", int, 1),
+                                             help="With --find: at most N vertices in D."),
+    solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
+                                         help="With --find: the python-sat solver for sat."),
+    plausible: bool = typer.Option(False, "--plausible",
+                                   help="With --find: require L(D) ∩ L(W) ⊆ L(P*)."),
+    allow_equal: bool = typer.Option(False, "--allow-equal",
+                                     help="With --find: allow L(D) ∩ L(W) = L(P) ∩ L(W)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Write an HTML report: pictures of W, P and D (violating estimates coloured on W),
+    the estimates, the violations with streams and executions and, with --find, the
+    find-divulged answer (MODEL §3, §4).
+
+    One self-contained page (inline SVG and CSS, no scripts, no network).  Without
+    Graphviz the page says the pictures are missing and keeps every table.  Exit 0
+    when the page is written, whatever the stipulations; 2 on bad input.
+    """
+    with _guard():
+        import synth.files.report as report_mod
+        report_mod.check_output(output)
+        options = {k: v for k, v in (("timeout", timeout), ("max_states", max_states),
+                                     ("solver", solver), ("plausible", plausible or None),
+                                     ("allow_equal", allow_equal or None),
+                                     ("encoding", encoding and encoding.value)) if v is not None}
+        if options and not find:
+            raise InputError("is a find-divulged option; add --find",
+                             key="--" + sorted(options)[0].replace("_", "-"))
+        prob = _load_problem(problem)
+        rep = report_mod.build_report(
+            prob, divulged or ["plan"], find=find,
+            find_options={**options, "progress": _progress} if find else None,
+            base_dir=Path(problem).parent, source=problem)
+        report_mod.write_report(rep.html, output)
+        found = None if rep.answer is None else rep.answer.status
+        if json_out:
+            _emit_json({"output": output, "ok": rep.check.ok,
+                        "violations": len(rep.check.violations), "find": found})
+        else:
+            _say(f"wrote {output}: {'holds' if rep.check.ok else 'violated'}"
+                 + ("" if found is None else f"; find-divulged: {found}"))
+    raise typer.Exit(EXIT_OK)
+
+
 # --------------------------------------------------------------------------- bench, generate
 
 _INTS = re.compile(r"^\d+(-\d+)?(,\d+(-\d+)?)*,?$")

@@ -1,0 +1,445 @@
+"""synth.files.report and ``synth report``: the HTML page, in a parser and in Chromium."""
+
+from __future__ import annotations
+
+import io as _io
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings, strategies as st
+from typer.testing import CliRunner
+
+from synth.cli import app
+from synth.errors import InputError
+from synth.files.display import PALETTE, stipulation_colours
+from synth.files.io import load_pgraph, load_problem
+from synth.files.report import build_report, check_output, report_html, violation_highlight
+from synth.inference.observers import check
+from synth.model.formula import parse as parse_formula
+from synth.model.ops import reached
+from synth.model.pgraph import ACT
+from synth.model.problem import Problem, Stipulation
+from synth.synthesis.divulged import Result
+
+from tests import chromium
+from tests.html_tree import parse
+from tests.strategies import pgraphs
+
+HAVE_DOT = shutil.which("dot") is not None
+SECTIONS = ["summary", "problem", "pictures", "estimates", "violations", "find"]
+ODD = '<b>&"x'
+
+ODD_PROBLEM = {
+    "world": {"vertices": {ODD: "act", "o<1>": "obs", "g&'2": "act", "o2": "obs", "end": "act"},
+              "initial": [ODD],
+              "edges": [[ODD, "o<1>", "go<&>"], ["o<1>", "g&'2", 's"een'],
+                        ["o<1>", "end", "other"], [ODD, "o2", "stay"], ["o2", "end", "other"]]},
+    "goal": ["g&'2", "end"],
+    "plan": {"vertices": {"p0": "act", "p1": "obs", "p2": "act", "p3": "act"},
+             "initial": ["p0"],
+             "edges": [["p0", "p1", "go<&>"], ["p1", "p2", 's"een'], ["p1", "p3", "other"]]},
+    "groups": {"secret": ["g&'2"]},
+    "stipulations": ["not any(secret)", "not \"g&'2\" & true"],
+}
+
+
+@pytest.fixture(scope="module")
+def wheelchair_report():
+    """The report on problem.json, D = plan, with find-divulged (computed once)."""
+    prob = load_problem(Path(__file__).parent.parent / "examples/wheelchair/problem.json")
+    return prob, build_report(prob, find=True)
+
+
+@pytest.fixture
+def odd_problem(tmp_path) -> Problem:
+    path = tmp_path / "odd <&> problem.json"
+    path.write_text(json.dumps(ODD_PROBLEM), encoding="utf-8")
+    return load_problem(path)
+
+
+def section(tree, key):
+    return tree.find("section", id=key)
+
+
+# ---------------------------------------------------------------- the page
+
+def test_page_is_one_well_nested_document_with_every_section(wheelchair_report):
+    _, rep = wheelchair_report
+    tree = parse(rep.html)
+    assert tree.attrs["doctype"].lower() == "doctype html"
+    main = tree.find("main")
+    assert [s.attrs["id"] for s in main.find_all("section")] == SECTIONS
+    assert [a.attrs["href"] for a in tree.find("nav").find_all("a")] == \
+        [f"#{k}" for k in SECTIONS]
+
+
+def test_page_is_self_contained(wheelchair_report):
+    _, rep = wheelchair_report
+    tree = parse(rep.html)
+    assert not tree.find_all("script") and not tree.find_all("link")
+    assert not tree.find_all("img") and not tree.find_all("iframe")
+    for node in tree.iter():
+        for k, v in node.attrs.items():
+            if k in ("src", "href", "xlink:href") and v:
+                assert v.startswith("#"), (node.tag, k, v)     # in-page links only
+    csp = [m.attrs["content"] for m in tree.find_all("meta")
+           if m.attrs.get("http-equiv") == "Content-Security-Policy"]
+    assert csp and "default-src 'none'" in csp[0]
+
+
+def test_violations_of_the_wheelchair_plan(wheelchair_report):
+    """MODEL §7: divulging the plan gives the guest's room away, not the yard."""
+    prob, rep = wheelchair_report
+    tree = parse(rep.html)
+    rows = section(tree, "violations").find("table", cls="violations").rows()
+    assert rows, "D = plan violates the stipulations"
+    assert {r[0] for r in rows} == {"not only(guest_M)", "not only(guest_S)"}
+    W, P = prob.world, prob.plan
+    seen = set()
+    for stip, stream, estimate, executions in rows:
+        seen.add((stip, stream))
+        members = estimate.strip("{}").split(", ")
+        guest = "guest_M" if stip.endswith("(guest_M)") else "guest_S"
+        assert set(members) <= prob.groups[guest], "the estimate is sure of the room"
+        words = stream.split(" ")
+        execs = list(_executions_in(tree, stip, stream))
+        assert execs, "every violation lists the executions behind its stream"
+        for s in execs:     # independent oracle: s ∈ L(W) ∩ L(P) and h(s) is the stream
+            assert reached(W, s) and reached(P, s)
+            assert [prob.h(e) for e in s] == words
+            assert reached(W, s) <= set(members)
+    assert len(seen) == len(rows) == len(rep.check.violations)
+
+
+def _executions_in(tree, stip, stream):
+    table = section(tree, "violations").find("table", cls="violations")
+    for tr in table.find("tbody").find_all("tr"):
+        cells = tr.find_all("td")
+        if cells[0].text() == stip and cells[1].text() == stream:
+            yield from (tuple(c.text().split(" ")) for c in cells[3].find_all("code"))
+
+
+def test_estimates_table_lists_every_observer_state(wheelchair_report):
+    _, rep = wheelchair_report
+    rows = section(parse(rep.html), "estimates").find("table", cls="estimates").rows()
+    assert len(rows) == len(rep.check.observer_states) == 12
+    broken = {(v.stipulation.text, v.stream) for v in rep.check.violations}
+    for row, o in zip(rows, rep.check.observer_states):
+        assert row[1] == (" ".join(o.stream) or "ε")
+        assert row[3] == "{" + ", ".join(sorted(o.estimate)) + "}"
+        assert bool(row[5]) == any(s == o.stream for _, s in broken)
+
+
+def test_closure_holds_and_nothing_is_coloured(wheelchair):
+    """MODEL §7: divulging the closure of problem.json satisfies every stipulation."""
+    prob = load_problem(wheelchair / "problem.json")
+    rep = build_report(prob, ["closure"])
+    tree = parse(rep.html)
+    assert rep.check.ok
+    assert not section(tree, "violations").find_all("table", cls="violations")
+    assert "No violations" in section(tree, "violations").text()
+    assert "no world vertex is coloured" in section(tree, "pictures").text()
+    assert "holds" in section(tree, "summary").text()
+    assert "D = closure" in section(tree, "estimates").text()
+
+
+def test_find_answer_is_reported(wheelchair_report):
+    prob, rep = wheelchair_report
+    a = rep.answer
+    assert a.status == "found" and a.divulged is not None
+    fields = dict(section(parse(rep.html), "find").find("table", cls="answer").rows())
+    assert fields["status"] == "found"
+    assert fields["states"] == str(len(a.divulged.vertices))
+    assert fields["optimal"] == "yes" and fields["verified"] == "yes"
+    assert fields["within"] == "—"
+    assert fields["seconds"] == f"{a.seconds:.2f}"
+    D_rows = section(parse(rep.html), "find").find("table", cls="edges").rows()
+    assert len(D_rows) == len(a.divulged.edges)
+    # what the page reports holds: the D found satisfies the stipulations
+    assert check(prob, a.divulged).ok
+
+
+def test_find_none_with_an_explanation_and_odd_names(odd_problem):
+    rep = build_report(odd_problem, find=True, find_options={"max_states": 3})
+    assert rep.answer.status == "none"
+    find = section(parse(rep.html), "find")
+    fields = dict(find.find("table", cls="answer").rows())
+    assert fields["status"] == "none" and fields["within"] == "3"
+    assert fields["states"] == "—" and fields["verified"] == "no"
+    assert rep.answer.message in find.text()
+    for item in rep.answer.explanation:
+        assert item["stipulation"] in find.find("ul", cls="explanation").text()
+
+
+def test_a_given_result_is_reported_as_it_is(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    answer = Result("unknown", None, False, None, None, "cpsat", 1.5, False,
+                    message="time <limit> & more")
+    tree = parse(report_html(prob, find=answer, pictures=False))
+    fields = dict(section(tree, "find").find("table", cls="answer").rows())
+    assert fields["status"] == "unknown" and fields["encoding"] == "cpsat"
+    assert "time <limit> & more" in section(tree, "find").text()
+
+
+def test_without_find_the_section_says_so(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    tree = parse(report_html(prob, pictures=False))
+    assert "not run" in section(tree, "find").text()
+    with pytest.raises(InputError, match="find"):
+        report_html(prob, find_options={"timeout": 1})
+
+
+# ---------------------------------------------------------------- escaping
+
+def test_every_odd_name_is_escaped(odd_problem):
+    page = report_html(odd_problem, find=False)
+    tree = parse(page)              # a name that broke out would unbalance the tags
+    assert not tree.find_all("b"), "a vertex named <b>… must not become an element"
+    text = tree.text()
+    for name in (ODD, "o<1>", "g&'2", "go<&>", 's"een'):
+        assert name in text, name
+    assert "odd <&> problem.json" in tree.find("title").text()
+    vertices = section(tree, "pictures").find("table", cls="vertices").rows()
+    assert {r[0] for r in vertices} == set(ODD_PROBLEM["world"]["vertices"])
+    est = section(tree, "estimates").find("table", cls="estimates").rows()
+    assert est[0][3] == "{" + ODD + "}"
+    stips = {r[0] for r in section(tree, "violations").find("table", cls="violations").rows()}
+    assert stips == set(ODD_PROBLEM["stipulations"])
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+def test_odd_names_in_the_pictures(odd_problem):
+    tree = parse(report_html(odd_problem))
+    svg = section(tree, "pictures").find("svg")
+    labels = {t.text() for t in svg.find_all("text")}
+    assert {ODD, "o<1>", "g&'2", "go<&>", 's"een'} <= labels
+
+
+# ---------------------------------------------------------------- the highlight on W
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+def test_world_picture_colours_exactly_the_violating_vertices(wheelchair_report):
+    prob, rep = wheelchair_report
+    colours = stipulation_colours(s.text for s in prob.stipulations)
+    expected = {}
+    for v in rep.check.violations:
+        for w in v.estimate:
+            expected.setdefault(w, set()).add(colours[v.stipulation.text])
+    svg = section(parse(rep.html), "pictures").find("figure").find("svg")
+    got = {}
+    for g in svg.find_all("g", cls="node"):
+        fills = {n.attrs["fill"] for n in g.iter() if n.attrs.get("fill") in PALETTE}
+        if fills:
+            got[g.find("text").text()] = fills
+    assert got == expected
+    legend = section(parse(rep.html), "pictures").find("ul", cls="legend").text()
+    assert "not only(guest_M)" in legend and "any(yard)" not in legend
+
+
+@settings(max_examples=40, deadline=None)
+@given(W=pgraphs(max_vertices=6, state_determined=True, acyclic=True, initial_type=ACT),
+       picks=st.lists(st.lists(st.integers(0, 5), min_size=1, max_size=3), min_size=1,
+                      max_size=3))
+def test_highlight_is_the_union_of_violating_estimates(W, picks):
+    """Law: w gets the colour of stipulation s iff w is in an estimate violating s.
+
+    Oracle: 'not only(S)' fails on E iff E ⊆ S, evaluated on the estimates
+    directly (no formula code)."""
+    sets = [sorted({W.vertices[i % len(W.vertices)] for i in p}) for p in picks]
+    texts = [f"not only({{{', '.join(s)}}})" for s in sets]
+    prob = Problem(W, frozenset(), W, frozenset(),
+                   stipulations=tuple(Stipulation(t, parse_formula(t)) for t in texts))
+    result = check(prob, W)
+    colours = stipulation_colours(texts)
+    marks = violation_highlight(result, colours)
+    expected = {}
+    for o in result.observer_states:
+        for t, s in zip(texts, sets):
+            if o.estimate <= set(s):
+                for w in o.estimate:
+                    expected.setdefault(w, set()).add(colours[t])
+    assert {w: set(c) for w, c in marks.items()} == expected
+    order = list(colours.values())
+    for cs in marks.values():          # always in the stipulations' order
+        assert list(cs) == sorted(set(cs), key=order.index)
+
+
+# ---------------------------------------------------------------- without Graphviz, big graphs
+
+def test_without_graphviz_the_page_says_so_and_keeps_the_tables(wheelchair, monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    prob = load_problem(wheelchair / "problem.json")
+    tree = parse(report_html(prob, ["closure"]))
+    pictures = section(tree, "pictures")
+    assert not tree.find_all("svg")
+    notes = pictures.find_all("p", cls="picture-missing")
+    assert len(notes) == 3 and "Graphviz" in notes[0].text()       # W, P, D = P*
+    assert all("open" in d.attrs for d in pictures.find_all("details", cls="graph-tables"))
+    assert len(pictures.find("table", cls="vertices").rows()) == len(prob.world.vertices)
+
+
+def test_graphs_above_the_limit_are_listed_not_drawn(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    tree = parse(report_html(prob, max_vertices=10))
+    pictures = section(tree, "pictures")
+    notes = pictures.find_all("p", cls="picture-missing")
+    assert len(notes) == 1 and "35 vertices are too many" in notes[0].text()  # W, not P
+    assert len(pictures.find("table", cls="vertices").rows()) == 35
+
+
+def test_divulged_file_and_union(wheelchair):
+    prob = load_problem(wheelchair / "problem-quiet-yard.json")
+    rep = build_report(prob, ["decoy-quiet-yard.json", "plan"], pictures=False)
+    assert rep.check.ok        # MODEL §7: the plan hidden among the decoy holds
+    assert "D = decoy-quiet-yard.json ⊎ plan" in parse(rep.html).find("header").text()
+    D = load_pgraph(wheelchair / "decoy-quiet-yard.json")
+    rep2 = build_report(prob, D, pictures=False)
+    assert "the given p-graph" in parse(rep2.html).find("header").text()
+
+
+def test_output_path_checks(tmp_path):
+    assert check_output(tmp_path / "r.html") == tmp_path / "r.html"
+    with pytest.raises(InputError, match="does not exist"):
+        check_output(tmp_path / "nope" / "r.html")
+    with pytest.raises(InputError, match="directory"):
+        check_output(tmp_path)
+
+
+# ---------------------------------------------------------------- the command
+
+@pytest.fixture
+def run(wheelchair, monkeypatch):
+    monkeypatch.chdir(wheelchair)
+    runner = CliRunner()
+    return lambda *args: runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
+
+
+def test_cli_writes_the_report(run, tmp_path):
+    out = tmp_path / "report.html"
+    r = run("report", "problem.json", "-o", out, "--find", "--timeout", "60")
+    assert r.exit_code == 0, r.output
+    assert f"wrote {out}" in r.stdout and "violated" in r.stdout and "found" in r.stdout
+    tree = parse(out.read_text(encoding="utf-8"))
+    assert [s.attrs["id"] for s in tree.find_all("section")] == SECTIONS
+    assert "found" in section(tree, "find").text()
+
+
+def test_cli_json_and_divulged(run, tmp_path):
+    out = tmp_path / "r.html"
+    r = run("report", "problem.json", "-o", out, "--divulged", "world", "--json")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout) == {"output": str(out), "ok": True, "violations": 0,
+                                    "find": None}
+    assert "D = world" in out.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("where", ["missing-folder", "directory"])
+def test_cli_checks_the_output_before_any_work(run, tmp_path, where):
+    out = tmp_path / "nope" / "r.html" if where == "missing-folder" else tmp_path
+    r = run("report", "no-such-problem.json", "-o", out, "--find")
+    assert r.exit_code == 2
+    assert "-o/--output" in r.stderr and str(out) in r.stderr
+    assert "no-such-problem" not in r.stderr and "Traceback" not in r.output
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--timeout", "5"], "--timeout"),
+    (["--encoding", "ilp"], "--encoding"),
+    (["--plausible"], "--plausible"),
+    (["--divulged", "nope.json"], "nope.json"),
+    (["--find", "--solver", "nosuch"], "--solver"),
+])
+def test_cli_bad_input_exits_2_and_writes_nothing(run, tmp_path, args, needle):
+    out = tmp_path / "r.html"
+    r = run("report", "problem.json", "-o", out, *args)
+    assert r.exit_code == 2, r.output
+    assert needle in r.stderr and "Traceback" not in r.output
+    assert not out.exists()
+
+
+# ---------------------------------------------------------------- in a real browser
+
+def need_browser() -> None:
+    """Fail without Chromium, unless SYNTH_NO_BROWSER=1 says it is missing on purpose."""
+    if chromium.browser() is not None:
+        return
+    if os.environ.get("SYNTH_NO_BROWSER") == "1":
+        pytest.skip("SYNTH_NO_BROWSER=1: no browser on purpose")
+    pytest.fail("Chromium is not installed: install it (Debian: apt-get install chromium; "
+                ".ci/run does) or set SYNTH_NO_BROWSER=1 to leave the browser tests out")
+
+
+def test_a_missing_browser_fails_unless_declared(monkeypatch):
+    monkeypatch.setattr(chromium, "browser", lambda: None)
+    monkeypatch.delenv("SYNTH_NO_BROWSER", raising=False)
+    with pytest.raises(pytest.fail.Exception, match="apt-get install chromium"):
+        need_browser()
+    monkeypatch.setenv("SYNTH_NO_BROWSER", "1")
+    with pytest.raises(pytest.skip.Exception):
+        need_browser()
+
+
+def test_the_browser_is_found_from_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("SYNTH_CHROMIUM", str(tmp_path / "none"))
+    assert chromium.browser() is None
+    exe = tmp_path / "chrome"
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    monkeypatch.setenv("SYNTH_CHROMIUM", str(exe))
+    assert chromium.browser() == str(exe)
+
+
+PROBE = """({
+  sections: Array.from(document.querySelectorAll('main > section')).map(s => s.id),
+  svgs: Array.from(document.querySelectorAll('figure svg')).map(s => {
+    const r = s.getBoundingClientRect(); return [r.width, r.height]; }),
+  fills: Array.from(document.querySelectorAll('#pictures figure svg [fill]'))
+    .map(e => e.getAttribute('fill')),
+  violations: document.querySelectorAll('#violations table.violations tbody tr').length,
+  overflow: document.documentElement.scrollWidth > window.innerWidth,
+})"""
+
+
+def _pixels(png: bytes):
+    from matplotlib.image import imread
+    return imread(_io.BytesIO(png), format="png")
+
+
+@pytest.mark.parametrize("which", ["wheelchair", "odd"])
+def test_the_page_in_headless_chromium(which, wheelchair_report, odd_problem, tmp_path):
+    need_browser()
+    import numpy as np
+    if which == "wheelchair":
+        page, violations = wheelchair_report[1].html, len(wheelchair_report[1].check.violations)
+    else:
+        page, violations = report_html(odd_problem), 2
+    path = tmp_path / "report.html"
+    path.write_text(page, encoding="utf-8")
+    url = path.as_uri()
+    got = chromium.load(url, PROBE, width=1200, height=900)
+
+    assert got.requests == [url], "the page loads nothing but itself"
+    assert got.failed == [] and got.exceptions == [] and got.console == []
+    assert [e for e in got.log if e[0] == "error"] == []
+    v = got.value
+    assert v["sections"] == SECTIONS and v["violations"] == violations
+    assert not v["overflow"], "nothing is wider than the window"
+    if HAVE_DOT:
+        assert len(v["svgs"]) >= 2 and all(w > 50 and h > 30 for w, h in v["svgs"])
+        assert PALETTE[0] in v["fills"] and PALETTE[1] in v["fills"]
+    else:
+        assert v["svgs"] == []
+
+    png = got.screenshot
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    img = _pixels(png)[..., :3]
+    assert img.shape[1] == 1200 and img.shape[0] > 900, "the whole page, not the window"
+    ink = (img < 0.9).any(axis=2).mean()
+    assert ink > 0.02, f"the page looks blank ({ink:.1%} ink)"
+    rgb = (img * 255).round().astype(np.int64)
+    colours = set(np.unique((rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2]).tolist())
+    assert len(colours) > 50
+    assert int(PALETTE[0][1:], 16) in colours, "the first violation colour is drawn"
