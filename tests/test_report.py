@@ -317,6 +317,14 @@ def run(wheelchair, monkeypatch):
     return lambda *args: runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
 
 
+def test_cli_help_documents_the_options(run):
+    r = run("report", "--help")
+    assert r.exit_code == 0
+    for opt in ("--output", "--divulged", "--find", "--timeout", "--encoding", "--max-states",
+                "--solver", "--plausible", "--allow-equal", "--json"):
+        assert opt in r.stdout
+
+
 def test_cli_writes_the_report(run, tmp_path):
     out = tmp_path / "report.html"
     r = run("report", "problem.json", "-o", out, "--find", "--timeout", "60")
