@@ -258,3 +258,86 @@ def test_result_repr_html_none_escapes_the_explanation():
     assert items == ["stipulation: not <x>; stream: a& b", "stipulation: y; observer_state: q"]
     assert "no D & <that>" in tree.find("p", cls="message").text()
     assert not tree.find_all("table", cls="edges") and not tree.find_all("details")
+
+
+# ---------------------------------------------------------------- read-back laws, limits
+
+def _named(item) -> str:
+    return "(" + ", ".join(item) + ")" if isinstance(item, list) else item
+
+
+@settings(max_examples=40, deadline=None)
+@given(W=pgraphs(max_vertices=6, state_determined=True, acyclic=True, initial_type=ACT),
+       D=pgraphs(max_vertices=4, acyclic=True, initial_type=ACT),
+       picks=st.lists(st.integers(0, 5), min_size=1, max_size=3))
+def test_check_tables_read_back_the_json(W, D, picks):
+    """Law: the estimates and violations tables say what ``CheckResult.to_json`` says.
+
+    The JSON names states and estimates by its own code, a second
+    implementation of the naming."""
+    names = sorted({W.vertices[i % len(W.vertices)] for i in picks})
+    text = f"not only({{{', '.join(names)}}})"
+    prob = Problem(W, frozenset(), D, frozenset(),
+                   stipulations=(Stipulation(text, parse_formula(text)),))
+    res = check(prob, D)
+    js = res.to_json()
+    tree = parse(check_fragment(res))
+    rows = tree.find("table", cls="estimates").rows()
+    assert len(rows) == len(js["observer_states"])
+    for i, (row, o) in enumerate(zip(rows, js["observer_states"])):
+        assert row[:5] == [str(i), " ".join(o["stream"]) or "ε",
+                           "{" + ", ".join(sorted(_named(x) for x in o["state"])) + "}",
+                           "{" + ", ".join(o["estimate"]) + "}", "yes" if o["checked"] else "no"]
+        assert row[5] == (text if any(v["state"] == o["state"] for v in js["violations"])
+                          else "")
+    if js["violations"]:
+        vio = tree.find("table", cls="violations").rows()
+        assert vio == [[v["stipulation"], " ".join(v["stream"]) or "ε",
+                        "{" + ", ".join(v["estimate"]) + "}",
+                        "".join(" ".join(x) or "ε" for x in v["executions"]) or "—"]
+                       for v in js["violations"]]
+    else:
+        assert not tree.find_all("table", cls="violations")
+    assert [h.text() for h in tree.find_all("h3")] == ["Estimates", "Violations"]
+
+
+def test_check_html_cuts_long_tables_the_fragment_does_not():
+    W = chain(MAX_ROWS + 7)
+    res = check(Problem(W, frozenset(), W, frozenset()), W)
+    assert len(res.observer_states) == len(W.vertices)
+    cut = parse(res._repr_html_()).find("table", cls="estimates").rows()
+    assert len(cut) == MAX_ROWS + 1 and cut[-1] == ["… and 7 more"]
+    full = parse(check_fragment(res)).find("table", cls="estimates").rows()
+    assert len(full) == len(W.vertices)
+
+
+def test_result_html_cuts_long_tables():
+    D = chain(MAX_ROWS + 2)
+    r = Result("found", len(D.vertices), True, D, None, "sat", 0.5, True)
+    tree = parse(r._repr_html_())
+    assert tree.find("table", cls="vertices").rows()[-1] == ["… and 2 more"]
+    full = parse(display.result_fragment(r, picture=False)).find("table", cls="vertices")
+    assert len(full.rows()) == len(D.vertices)
+    assert not parse(display.result_fragment(r, picture=False)).find_all("figure")
+    assert tree.find("h3").text() == f"D found ({len(D.vertices)} vertices)"
+
+
+def test_picture_note_at_the_limit(monkeypatch):
+    no_dot(monkeypatch)
+    g = chain(5)
+    note = parse(graph_fragment(g, max_vertices=5)).find("p", cls="picture-missing").text()
+    assert note.startswith("Graphviz's dot is not installed")
+    note = parse(graph_fragment(g, max_vertices=4)).find("p", cls="picture-missing").text()
+    assert note == "5 vertices are too many to draw (at most 4); the tables list them."
+
+
+def test_result_fragment_plain_explanation_and_no_message():
+    r = Result("none", None, False, None, 4, "ilp", 2, False, explanation=("a<b",))
+    tree = parse(display.result_fragment(r))
+    assert [li.text() for li in tree.find("ul", cls="explanation").find_all("li")] == ["a<b"]
+    assert not tree.find_all("p", cls="message")
+    fields = dict(tree.find("table", cls="answer").rows())
+    assert fields == {"status": "none", "states": "—", "optimal": "no", "within": "4",
+                      "impossible below": "1", "encoding": "ilp", "seconds": "2.00",
+                      "verified": "no"}
+    assert tree.find("span", cls="verdict").attrs["class"] == "verdict none"

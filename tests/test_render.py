@@ -175,3 +175,28 @@ def test_to_svg_draws_the_highlight():
     assert svg.lstrip().startswith("<?xml") and svg.rstrip().endswith("</svg>")
     for colour in ("#123456", "#654321", "#abcdef"):
         assert f'fill="{colour}"' in svg
+
+
+def test_render_passes_title_and_highlight(tmp_path):
+    out = tmp_path / "g.dot"
+    render(small(), out, title="T<", highlight={"a": ["red", "blue"]})
+    assert out.read_text(encoding="utf-8") == to_dot(small(), title="T<",
+                                                     highlight={"a": ["red", "blue"]})
+
+
+def test_render_errors_name_the_path(tmp_path, monkeypatch):
+    bad = tmp_path / "g.gif"
+    with pytest.raises(InputError) as e:
+        render(small(), bad)
+    assert e.value.key == "output" and e.value.value == str(bad)
+    missing = tmp_path / "nope" / "g.dot"
+    with pytest.raises(InputError) as e:
+        render(small(), missing)
+    assert e.value.file == str(missing)
+    assert e.value.message.startswith("cannot write the picture: No such file")
+    monkeypatch.setattr(shutil, "which", lambda name: "/usr/bin/dot")
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(
+        a, 3, b"", b"Error: bad"))
+    with pytest.raises(InputError) as e:
+        render(small(), tmp_path / "g.svg")
+    assert e.value.file == str(tmp_path / "g.svg")

@@ -16,13 +16,14 @@ from synth.cli import app
 from synth.errors import InputError
 from synth.files.display import PALETTE, stipulation_colours
 from synth.files.io import load_pgraph, load_problem
-from synth.files.report import build_report, check_output, report_html, violation_highlight
+from synth.files.report import (build_report, check_output, report_html, violation_highlight,
+                                write_report)
 from synth.inference.observers import check
 from synth.model.formula import parse as parse_formula
 from synth.model.ops import reached
 from synth.model.pgraph import ACT
 from synth.model.problem import Problem, Stipulation
-from synth.synthesis.divulged import Result
+from synth.synthesis.divulged import Result, find_divulged
 
 from tests import chromium
 from tests.html_tree import parse
@@ -47,10 +48,17 @@ ODD_PROBLEM = {
 
 
 @pytest.fixture(scope="module")
-def wheelchair_report():
-    """The report on problem.json, D = plan, with find-divulged (computed once)."""
+def wheelchair_answer():
+    """problem.json and its find-divulged answer (the search runs once)."""
     prob = load_problem(Path(__file__).parent.parent / "examples/wheelchair/problem.json")
-    return prob, build_report(prob, find=True)
+    return prob, find_divulged(prob)
+
+
+@pytest.fixture
+def wheelchair_report(wheelchair_answer):
+    """The report on problem.json, D = plan, with the find-divulged answer."""
+    prob, answer = wheelchair_answer
+    return prob, build_report(prob, find=answer)
 
 
 @pytest.fixture
@@ -125,7 +133,7 @@ def _executions_in(tree, stip, stream):
 def test_estimates_table_lists_every_observer_state(wheelchair_report):
     _, rep = wheelchair_report
     rows = section(parse(rep.html), "estimates").find("table", cls="estimates").rows()
-    assert len(rows) == len(rep.check.observer_states) == 12
+    assert len(rows) == len(rep.check.observer_states)
     broken = {(v.stipulation.text, v.stream) for v in rep.check.violations}
     for row, o in zip(rows, rep.check.observer_states):
         assert row[1] == (" ".join(o.stream) or "ε")
@@ -187,9 +195,110 @@ def test_a_given_result_is_reported_as_it_is(wheelchair):
 def test_without_find_the_section_says_so(wheelchair):
     prob = load_problem(wheelchair / "problem.json")
     tree = parse(report_html(prob, pictures=False))
-    assert "not run" in section(tree, "find").text()
+    assert section(tree, "find").find("p").text() == (
+        "find-divulged was not run; synth report PROBLEM --find runs it.")
     with pytest.raises(InputError, match="find"):
         report_html(prob, find_options={"timeout": 1})
+
+
+def _items(node):
+    return [li.text() for li in node.find_all("li")]
+
+
+def test_summary_lines(wheelchair_report):
+    prob, rep = wheelchair_report
+    assert _items(section(parse(rep.html), "summary")) == [
+        f"D = plan: violated {len(rep.check.violations)} violation(s) (observer perfect, "
+        f"scope divulged, {len(rep.check.observer_states)} observer states)",
+        f"find-divulged: found, {rep.answer.states} states (optimal)"]
+    holds = build_report(prob, "world", pictures=False)
+    assert _items(section(parse(holds.html), "summary")) == [
+        "D = world: holds every stipulation holds on every checked estimate (observer "
+        f"perfect, scope divulged, {len(holds.check.observer_states)} observer states)",
+        "find-divulged: not run"]
+    unproven = Result("found", 3, False, None, None, "sat", 1.0, True)
+    unknown = Result("unknown", None, False, None, None, "sat", 1.0, False)
+    for answer, line in ((unproven, "find-divulged: found, 3 states"),
+                         (unknown, "find-divulged: unknown")):
+        tree = parse(report_html(prob, find=answer, pictures=False))
+        assert _items(section(tree, "summary"))[1] == line
+        badge = section(tree, "summary").find_all("span", cls="verdict")[-1]
+        assert badge.attrs["class"] == f"verdict {answer.status}"
+
+
+def test_problem_section(wheelchair_report):
+    prob, rep = wheelchair_report
+    sec = section(parse(rep.html), "problem")
+    W, P = prob.world, prob.plan
+    assert sec.find("table", cls="problem").rows() == [
+        ["world W", f"{len(W.vertices)} vertices, {len(W.edges)} edges; start {{at_L_u}}"],
+        ["goal", "{at_B_M, at_B_S, at_B_u}"],
+        ["plan P", f"{len(P.vertices)} vertices, {len(P.edges)} edges"], ["terminal", "{p7}"],
+        ["observer", "perfect"], ["scope", "divulged"]]
+    count = {s.text: sum(v.stipulation.text == s.text for v in rep.check.violations)
+             for s in prob.stipulations}
+    assert count["any(yard) -> only(yard)"] == 0 and count["not only(guest_M)"] > 0
+    assert _items(sec.find("ol", cls="stipulations")) == [
+        f"{t} — violated ({n}×)" if n else f"{t} — holds" for t, n in count.items()]
+    renamed = sorted((e, x) for e, x in prob.disclosure.items() if x != e)
+    assert [tuple(r) for r in sec.find("table", cls="disclosure").rows()] == renamed
+    same = sorted(e for e in prob.events if prob.h(e) == e)
+    assert f"Every other event is disclosed as itself: {', '.join(same)}." in sec.text()
+    assert sec.find("table", cls="groups").rows() == [
+        [g, "{" + ", ".join(sorted(vs)) + "}"] for g, vs in sorted(prob.groups.items())]
+
+
+def test_problem_section_without_renaming_or_groups_and_with_a_filter():
+    from synth.model.pgraph import Filter, PGraph
+    W = PGraph.build({"a": ACT, "o": "obs"}, ["a"], [("a", "o", "go")])
+    I = Filter.build(["i", "j"], ["i"], [("i", "j", "go")])
+    prob = Problem(W, frozenset({"o"}), W, frozenset({"o"}), observer=I, scope="executed")
+    tree = parse(report_html(prob, pictures=False))
+    sec = section(tree, "problem")
+    assert dict(sec.find("table", cls="problem").rows())["observer"] == "filter (2 states)"
+    assert dict(sec.find("table", cls="problem").rows())["scope"] == "executed"
+    assert not sec.find_all("table", cls="disclosure") and not sec.find_all("table", cls="groups")
+    assert "Every event is disclosed as itself: go." in sec.text()
+    assert _items(sec.find("ol", cls="stipulations")) == ["none"]
+    pictures = section(tree, "pictures")
+    assert [h.text() for h in pictures.find_all("h3")] == [
+        "World W", "Plan P", "Divulged plan (D = plan)", "Observer filter I"]
+    assert "D is P, drawn above." in pictures.text()
+    assert len(pictures.find_all("table", cls="vertices")) == 3     # W, P, I
+
+
+def test_pictures_and_legend(wheelchair_report, wheelchair):
+    prob, rep = wheelchair_report
+    pictures = section(parse(rep.html), "pictures")
+    assert [h.text() for h in pictures.find_all("h3")] == [
+        "World W", "Plan P", "Divulged plan (D = plan)"]
+    assert len(pictures.find_all("figure")) == 2                    # D = P is not drawn again
+    assert "D is P, drawn above." in pictures.text()
+    expected = []
+    for s in prob.stipulations:
+        mine = [v for v in rep.check.violations if v.stipulation.text == s.text]
+        if mine:
+            k = len(set().union(*(v.estimate for v in mine)))
+            expected.append(f"{s.text}: {len(mine)} violating estimate(s), {k} world vertices")
+    assert len(expected) == 2
+    assert _items(pictures.find("ul", cls="legend")) == expected
+    world = section(parse(report_html(prob, "world", pictures=False)), "pictures")
+    assert "D is W, drawn above." in world.text() and not world.find_all("figure")
+    closure = section(parse(report_html(prob, "closure")), "pictures")
+    assert len(closure.find_all("figure")) == 3 and "drawn above" not in closure.text()
+
+
+def test_world_highlight_is_passed_to_the_picture(wheelchair_report, monkeypatch):
+    import synth.files.display as display
+    seen = []
+    monkeypatch.setattr(display, "to_svg",
+                        lambda G, title=None, highlight=None: seen.append(highlight) or None)
+    prob, rep = wheelchair_report
+    report_html(prob, find=rep.answer)
+    marks = violation_highlight(rep.check, stipulation_colours(
+        s.text for s in prob.stipulations))
+    assert seen[0] == marks and marks
+    assert all(h is None for h in seen[1:])
 
 
 # ---------------------------------------------------------------- escaping
@@ -276,7 +385,10 @@ def test_without_graphviz_the_page_says_so_and_keeps_the_tables(wheelchair, monk
     pictures = section(tree, "pictures")
     assert not tree.find_all("svg")
     notes = pictures.find_all("p", cls="picture-missing")
-    assert len(notes) == 3 and "Graphviz" in notes[0].text()       # W, P, D = P*
+    assert len(notes) == 3                                          # W, P, D = P*
+    assert {p.text() for p in notes} == {
+        "Graphviz's dot is not installed (Debian: apt-get install graphviz), so there is no "
+        "picture; the tables list the graph."}
     assert all("open" in d.attrs for d in pictures.find_all("details", cls="graph-tables"))
     assert len(pictures.find("table", cls="vertices").rows()) == len(prob.world.vertices)
 
@@ -286,8 +398,12 @@ def test_graphs_above_the_limit_are_listed_not_drawn(wheelchair):
     tree = parse(report_html(prob, max_vertices=10))
     pictures = section(tree, "pictures")
     notes = pictures.find_all("p", cls="picture-missing")
-    assert len(notes) == 1 and "35 vertices are too many" in notes[0].text()  # W, not P
-    assert len(pictures.find("table", cls="vertices").rows()) == 35
+    n = len(prob.world.vertices)
+    assert n > 10 >= len(prob.plan.vertices)
+    assert len(notes) == 1                                                   # W, not P
+    assert notes[0].text() == (f"{n} vertices are too many to draw (at most 10); the tables "
+                               "list them.")
+    assert len(pictures.find("table", cls="vertices").rows()) == n
 
 
 def test_divulged_file_and_union(wheelchair):
@@ -302,10 +418,29 @@ def test_divulged_file_and_union(wheelchair):
 
 def test_output_path_checks(tmp_path):
     assert check_output(tmp_path / "r.html") == tmp_path / "r.html"
-    with pytest.raises(InputError, match="does not exist"):
+    with pytest.raises(InputError) as e:
         check_output(tmp_path / "nope" / "r.html")
-    with pytest.raises(InputError, match="directory"):
+    assert str(e.value) == (f"-o/--output: the folder to write the report in does not exist "
+                            f"(got '{tmp_path / 'nope' / 'r.html'}')")
+    with pytest.raises(InputError) as e:
         check_output(tmp_path)
+    assert str(e.value) == (f"-o/--output: is a directory; give the name of the HTML file to "
+                            f"write (got '{tmp_path}')")
+
+
+def test_write_report(tmp_path, monkeypatch):
+    out = write_report("<p>é ≠ e</p>", tmp_path / "r.html")
+    assert out == tmp_path / "r.html"
+    assert out.read_bytes() == "<p>é ≠ e</p>".encode("utf-8")
+    with pytest.raises(InputError, match="does not exist"):
+        write_report("x", tmp_path / "nope" / "r.html")
+
+    def refuse(self, *a, **k):
+        raise PermissionError(13, "Permission denied")
+    monkeypatch.setattr(Path, "write_text", refuse)
+    with pytest.raises(InputError) as e:
+        write_report("x", tmp_path / "r2.html")
+    assert str(e.value) == f"{tmp_path / 'r2.html'}: cannot write the report: Permission denied"
 
 
 # ---------------------------------------------------------------- the command

@@ -75,8 +75,7 @@ def check_output(path: str | Path) -> Path:
     if p.is_dir():
         raise InputError("is a directory; give the name of the HTML file to write",
                          key="-o/--output", value=str(path))
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
+    if not p.parent.is_dir():
         raise InputError("the folder to write the report in does not exist",
                          key="-o/--output", value=str(path))
     return p
