@@ -3,7 +3,8 @@
 :func:`parse` fails on a closing tag that does not match the open element
 and on elements left open, so a page that parses here is well nested
 (void elements such as ``<br>`` and ``<meta>`` need no closing tag; SVG
-elements may close themselves).  Entities are decoded, so ``text()`` is
+elements may close themselves), and that lists and tables hold no stray text
+and only the children they may hold.  Entities are decoded, so ``text()`` is
 what a reader sees.
 """
 
@@ -14,6 +15,9 @@ from html.parser import HTMLParser
 
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
         "track", "wbr"}
+NO_TEXT = {"ul", "ol", "table", "thead", "tbody", "tr"}     # elements that hold no text
+PARENTS = {"li": {"ul", "ol"}, "tr": {"table", "thead", "tbody"}, "td": {"tr"}, "th": {"tr"},
+           "thead": {"table"}, "tbody": {"table"}}
 
 
 @dataclass
@@ -23,6 +27,9 @@ class Node:
     children: list = field(default_factory=list)    # Node or str
 
     def text(self) -> str:
+        """The text inside, with a line break for each ``<br>``."""
+        if self.tag == "br":
+            return "\n"
         return "".join(c if isinstance(c, str) else c.text() for c in self.children)
 
     def iter(self):
@@ -81,10 +88,48 @@ class _Builder(HTMLParser):
 
 
 def parse(text: str) -> Node:
-    """The tree of ``text``; AssertionError when it is not well nested."""
+    """The tree of ``text``; AssertionError when it is not well nested, or when
+    lists and tables hold stray text or misplaced children."""
     b = _Builder()
     b.feed(text)
     b.close()
     assert len(b.stack) == 1, f"unclosed: {[n.tag for n in b.stack[1:]]}"
     b.root.attrs["doctype"] = b.decl
+    for node in b.root.iter():
+        for c in node.children:
+            if isinstance(c, str):
+                assert node.tag not in NO_TEXT or not c.strip(), f"text {c!r} in <{node.tag}>"
+            elif c.tag in PARENTS:
+                assert node.tag in PARENTS[c.tag], f"<{c.tag}> in <{node.tag}>"
     return b.root
+
+
+BLOCKS = {"p", "h1", "h2", "h3", "li", "summary", "figcaption", "title"}
+
+
+def outline(node: Node) -> list[str]:
+    """What a reader sees, one line per block: a paragraph, heading or list
+    item as its text; a table row as its cells joined by `` | ``; stray text
+    between blocks as itself.  Whitespace is collapsed; ``<style>`` is left out."""
+    out: list[str] = []
+
+    def norm(text: str) -> str:
+        return " ".join(text.split())
+
+    def walk(n: Node) -> None:
+        for c in n.children:
+            if isinstance(c, str):
+                if norm(c):
+                    out.append(norm(c))
+            elif c.tag == "style":
+                continue
+            elif c.tag in BLOCKS and not any(isinstance(g, Node) and g.tag in BLOCKS | {"ul"}
+                                               for g in c.iter() if g is not c):
+                out.append(norm(c.text()))
+            elif c.tag == "tr":
+                out.append(" | ".join(norm(d.text()) for d in c.children
+                                      if isinstance(d, Node)))
+            else:
+                walk(c)
+    walk(node)
+    return out

@@ -20,7 +20,7 @@ from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.problem import Problem, Stipulation
 from synth.synthesis.divulged import Result, find_divulged
 
-from tests.html_tree import parse
+from tests.html_tree import outline, parse
 from tests.strategies import pgraphs
 
 HAVE_DOT = shutil.which("dot") is not None
@@ -294,7 +294,7 @@ def test_check_tables_read_back_the_json(W, D, picks):
         vio = tree.find("table", cls="violations").rows()
         assert vio == [[v["stipulation"], " ".join(v["stream"]) or "ε",
                         "{" + ", ".join(v["estimate"]) + "}",
-                        "".join(" ".join(x) or "ε" for x in v["executions"]) or "—"]
+                        "\n".join(" ".join(x) or "ε" for x in v["executions"]) or "—"]
                        for v in js["violations"]]
     else:
         assert not tree.find_all("table", cls="violations")
@@ -303,12 +303,15 @@ def test_check_tables_read_back_the_json(W, D, picks):
 
 def test_check_html_cuts_long_tables_the_fragment_does_not():
     W = chain(MAX_ROWS + 7)
-    res = check(Problem(W, frozenset(), W, frozenset()), W)
-    assert len(res.observer_states) == len(W.vertices)
-    cut = parse(res._repr_html_()).find("table", cls="estimates").rows()
-    assert len(cut) == MAX_ROWS + 1 and cut[-1] == ["… and 7 more"]
-    full = parse(check_fragment(res)).find("table", cls="estimates").rows()
-    assert len(full) == len(W.vertices)
+    never = Stipulation("false", parse_formula("false"))
+    res = check(Problem(W, frozenset(), W, frozenset(), stipulations=(never,)), W,
+                witnesses=False)
+    assert len(res.observer_states) == len(res.violations) == len(W.vertices)
+    for table in ("estimates", "violations"):
+        cut = parse(res._repr_html_()).find("table", cls=table).rows()
+        assert len(cut) == MAX_ROWS + 1 and cut[-1] == ["… and 7 more"]
+        full = parse(check_fragment(res)).find("table", cls=table).rows()
+        assert len(full) == len(W.vertices)
 
 
 def test_result_html_cuts_long_tables():
@@ -341,3 +344,51 @@ def test_result_fragment_plain_explanation_and_no_message():
                       "impossible below": "1", "encoding": "ilp", "seconds": "2.00",
                       "verified": "no"}
     assert tree.find("span", cls="verdict").attrs["class"] == "verdict none"
+
+
+def small_check():
+    W = PGraph.build({"a": ACT, "o": OBS, "b": ACT, "c": ACT}, ["a"],
+                     [("a", "o", "go"), ("o", "b", "x"), ("o", "c", "y")])
+    text = "not b"
+    prob = Problem(W, frozenset(), W, frozenset(), disclosure={"x": "z", "y": "z"},
+                   stipulations=(Stipulation(text, parse_formula(text)),))
+    return check(prob, W)
+
+
+def test_check_fragment_reads_as_it_should():
+    """The whole text of a small check, block by block (x and y both look like z)."""
+    assert outline(parse(check_fragment(small_check()))) == [
+        "violated 1 violation(s) (observer perfect, scope divulged, 3 observer states)",
+        "Estimates",
+        "# | stream (shortest) | observer state | estimate | checked | violates",
+        "0 | ε | {(a, a)} | {a} | yes | ",
+        "1 | go | {(o, o)} | {o} | yes | ",
+        "2 | go z | {(b, b), (c, c)} | {b, c} | yes | not b",
+        "Violations",
+        "stipulation | stream | estimate | executions behind the stream",
+        "not b | go z | {b, c} | go x go y"]
+
+
+def test_result_fragment_reads_as_it_should():
+    r = Result("none", None, False, None, "any", "sat", 0.125, False, impossible_below=3,
+               explanation=({"stipulation": "s", "stream": ["go"]},),
+               steps=({"step": "any size", "result": "unsat"},), message="no D")
+    assert outline(parse(display.result_fragment(r))) == [
+        "status | none", "states | —", "optimal | no", "within | any", "impossible below | 3",
+        "encoding | sat", "seconds | 0.12", "verified | no", "no D",
+        "Why: these cannot hold together:", "stipulation: s; stream: go",
+        "search steps (1)", "step | result", "any size | unsat"]
+
+
+def test_result_fragment_draws_d_and_cuts_steps(monkeypatch):
+    monkeypatch.setattr(display, "to_svg", lambda G, **k: "<svg><g id='x'></g></svg>")
+    D = chain(3)
+    steps = tuple({"step": f"n={i}"} for i in range(MAX_ROWS + 4))
+    r = Result("found", 3, True, D, None, "sat", 1.0, True, steps=steps)
+    tree = parse(r._repr_html_())
+    assert tree.find("figure").find("svg")
+    assert tree.find("table", cls="steps").rows()[-1] == ["… and 4 more"]
+    assert len(parse(display.result_fragment(r)).find("table", cls="steps").rows()) == \
+        len(steps)
+    small = parse(display.result_fragment(r, max_vertices=2))
+    assert not small.find_all("svg") and "too many" in small.find("p", cls="picture-missing").text()

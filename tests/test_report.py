@@ -428,6 +428,22 @@ def test_output_path_checks(tmp_path):
                             f"write (got '{tmp_path}')")
 
 
+def test_the_page_is_utf8_whatever_the_locale(tmp_path):
+    import subprocess
+    import sys
+    out = tmp_path / "r.html"
+    env = {**os.environ, "LC_ALL": "C", "LANG": "C", "PYTHONUTF8": "0",
+           "PYTHONCOERCECLOCALE": "0"}
+    code = ("import sys, locale; from synth.files.report import write_report; "
+            "write_report('\\u00e9 \\u2260 e', sys.argv[1]); print(locale.getpreferredencoding(False))")
+    done = subprocess.run([sys.executable, "-c", code, str(out)], env=env, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().lower() in ("ansi_x3.4-1968", "ascii", "us-ascii"), \
+        "the test needs an ASCII locale"
+    assert out.read_bytes() == "é ≠ e".encode("utf-8")
+
+
 def test_write_report(tmp_path, monkeypatch):
     out = write_report("<p>é ≠ e</p>", tmp_path / "r.html")
     assert out == tmp_path / "r.html"

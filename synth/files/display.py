@@ -359,13 +359,11 @@ def result_fragment(result, *, max_rows: int | None = None, picture: bool = True
                     max_vertices: int = MAX_PICTURE) -> str:
     """The answer of find-divulged (MODEL §4, §6): status, the numbers, D, the search steps."""
     status = str(result.status)
-    seconds = f"{result.seconds:.2f}" if isinstance(result.seconds, (int, float)) else \
-        result.seconds
     fields = [("status", f'<span class="verdict {esc(status)}">{esc(status)}</span>'),
               ("states", esc(_dash(result.states))), ("optimal", _yes(result.optimal)),
               ("within", esc(_dash(result.within))),
-              ("impossible below", esc(_dash(getattr(result, "impossible_below", None)))),
-              ("encoding", esc(result.encoding)), ("seconds", esc(seconds)),
+              ("impossible below", esc(result.impossible_below)),
+              ("encoding", esc(result.encoding)), ("seconds", f"{result.seconds:.2f}"),
               ("verified", _yes(result.verified))]
     parts = ['<table class="answer"><tbody>'
              + "".join(f"<tr><th>{esc(k)}</th><td>{v}</td></tr>" for k, v in fields)
