@@ -3,8 +3,9 @@
 :func:`parse` fails on a closing tag that does not match the open element
 and on elements left open, so a page that parses here is well nested
 (void elements such as ``<br>`` and ``<meta>`` need no closing tag; SVG
-elements may close themselves), and that lists and tables hold no stray text
-and only the children they may hold.  Entities are decoded, so ``text()`` is
+elements may close themselves), that lists and tables hold only the
+children they may hold, and that no text stands loose in a list, table or
+container (``NO_TEXT``).  Entities are decoded, so ``text()`` is
 what a reader sees.
 """
 
@@ -15,7 +16,11 @@ from html.parser import HTMLParser
 
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
         "track", "wbr"}
-NO_TEXT = {"ul", "ol", "table", "thead", "tbody", "tr"}     # elements that hold no text
+# Elements that hold no text of their own: lists and tables by HTML's rules, the
+# containers by synth's (every piece of text sits in a paragraph, heading, list
+# item, cell or caption).
+NO_TEXT = {"ul", "ol", "table", "thead", "tbody", "tr", "#document", "html", "body", "main",
+           "header", "footer", "section", "figure", "details", "div", "nav"}
 PARENTS = {"li": {"ul", "ol"}, "tr": {"table", "thead", "tbody"}, "td": {"tr"}, "th": {"tr"},
            "thead": {"table"}, "tbody": {"table"}}
 

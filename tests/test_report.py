@@ -21,12 +21,12 @@ from synth.files.report import (build_report, check_output, report_html, violati
 from synth.inference.observers import check
 from synth.model.formula import parse as parse_formula
 from synth.model.ops import reached
-from synth.model.pgraph import ACT
+from synth.model.pgraph import ACT, Filter
 from synth.model.problem import Problem, Stipulation
 from synth.synthesis.divulged import Result, find_divulged
 
 from tests import chromium
-from tests.html_tree import parse
+from tests.html_tree import outline, parse
 from tests.strategies import pgraphs
 
 HAVE_DOT = shutil.which("dot") is not None
@@ -249,7 +249,7 @@ def test_problem_section(wheelchair_report):
 
 
 def test_problem_section_without_renaming_or_groups_and_with_a_filter():
-    from synth.model.pgraph import Filter, PGraph
+    from synth.model.pgraph import PGraph
     W = PGraph.build({"a": ACT, "o": "obs"}, ["a"], [("a", "o", "go")])
     I = Filter.build(["i", "j"], ["i"], [("i", "j", "go")])
     prob = Problem(W, frozenset({"o"}), W, frozenset({"o"}), observer=I, scope="executed")
@@ -299,6 +299,88 @@ def test_world_highlight_is_passed_to_the_picture(wheelchair_report, monkeypatch
         s.text for s in prob.stipulations))
     assert seen[0] == marks and marks
     assert all(h is None for h in seen[1:])
+
+
+def _swatch_colour(node) -> str:
+    return node.find("span", cls="swatch").attrs["style"].removeprefix("background:")
+
+
+def test_one_colour_per_stipulation_across_the_page(wheelchair_report):
+    """Legend, estimates and violations agree, in the problem's order of stipulations
+    (the first violation, on guest_S, comes before the first on guest_M)."""
+    prob, rep = wheelchair_report
+    assert rep.check.violations[0].stipulation.text == "not only(guest_S)"
+    tree = parse(rep.html)
+    legend = {li.find("code").text(): _swatch_colour(li)
+              for li in section(tree, "pictures").find("ul", cls="legend").find_all("li")}
+    order = stipulation_colours(s.text for s in prob.stipulations)
+    assert legend == {t: c for t, c in order.items() if t in legend}
+    for tr in section(tree, "violations").find("tbody").find_all("tr"):
+        cell = tr.find("td")
+        assert _swatch_colour(cell) == legend[cell.text()]
+    for tr in section(tree, "estimates").find("tbody").find_all("tr"):
+        for sw in tr.find_all("span", cls="swatch"):
+            assert sw.attrs["style"].removeprefix("background:") in legend.values()
+
+
+def test_violation_counts_per_stipulation(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    extra = Stipulation("not at_L_u", parse_formula("not at_L_u"))
+    prob = prob.with_(stipulations=prob.stipulations + (extra,))
+    rep = build_report(prob, pictures=False)
+    items = _items(section(parse(rep.html), "problem").find("ol", cls="stipulations"))
+    assert items[3] == "not at_L_u — violated (1×)"
+    assert sum(v.stipulation.text == "not at_L_u" for v in rep.check.violations) == 1
+    n = sum(v.stipulation.text == "not only(guest_M)" for v in rep.check.violations)
+    assert items[0] == f"not only(guest_M) — violated ({n}×)"
+
+
+def test_legend_and_captions_read_as_they_should(wheelchair_report, wheelchair):
+    _, rep = wheelchair_report
+    caption = section(parse(rep.html), "pictures").find("figcaption")
+    assert outline(caption)[0] == ("Coloured: the world vertices in an estimate that violates "
+                                   "a stipulation, one colour per stipulation (split when "
+                                   "several).")
+    prob = load_problem(wheelchair / "problem.json")
+    caption = section(parse(report_html(prob, "closure")), "pictures").find("figcaption")
+    assert caption.text() == "No estimate violates a stipulation: no world vertex is coloured."
+
+
+def test_picture_options_reach_every_picture(wheelchair_report, wheelchair, monkeypatch):
+    import synth.files.display as display
+    monkeypatch.setattr(display, "to_svg", lambda G, **k: "<svg><g></g></svg>")
+    prob, rep = wheelchair_report
+    on = parse(report_html(prob, "closure", find=rep.answer))
+    assert len(section(on, "pictures").find_all("figure")) == 3
+    assert len(section(on, "find").find_all("figure")) == 1
+    off = parse(report_html(prob, "closure", find=rep.answer, pictures=False))
+    assert not off.find_all("figure")
+    few = parse(report_html(prob, "closure", find=rep.answer, max_vertices=1))
+    assert len(few.find_all("p", cls="picture-missing")) == 4
+    I = Filter.build(["i"], ["i"], [("i", "i", "act")])
+    filt = parse(report_html(prob.with_(observer=I), find=rep.answer, pictures=False,
+                             max_vertices=0))
+    assert not filt.find_all("figure")
+    assert section(filt, "pictures").find_all("h3")[-1].text() == "Observer filter I"
+
+
+def test_names_of_unnamed_problems_and_graphs(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    tree = parse(report_html(prob.with_(source=None), prob.plan, pictures=False))
+    assert tree.find("title").text() == "synth report: problem"
+    assert outline(tree.find("header"))[:2] == ["synth report",
+                                                "Problem problem, D = the given p-graph."]
+
+
+def test_bad_requests(wheelchair):
+    prob = load_problem(wheelchair / "problem.json")
+    with pytest.raises(InputError) as e:
+        report_html(prob.with_(plan=None))
+    assert str(e.value) == f"{prob.source}: plan: a report needs the problem's plan"
+    with pytest.raises(InputError) as e:
+        report_html(prob, find_options={"timeout": 1, "encoding": "sat"})
+    assert str(e.value) == ("find_options: search options need find "
+                            "(got ['encoding', 'timeout'])")
 
 
 # ---------------------------------------------------------------- escaping

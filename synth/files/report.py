@@ -190,7 +190,7 @@ def build_report(problem: Problem, divulged: str | Sequence[str] | PGraph | None
 
     sections = {
         "summary": _summary(result, answer, label),
-        "problem": _problem(problem, result, colours),
+        "problem": _problem(problem, result),
         "pictures": _pictures(problem, D, result, colours, label, pictures, max_vertices),
         "estimates": f"<p>What the observer infers from each stream ({esc(label)}).</p>"
                      + estimates_fragment(result, colours=colours),
@@ -252,7 +252,7 @@ def _summary(result, answer, label: str) -> str:
     return f'<ul class="summary-list">{"".join(items)}</ul>'
 
 
-def _problem(problem: Problem, result, colours: Mapping[str, str]) -> str:
+def _problem(problem: Problem, result) -> str:
     W, P = problem.world, problem.plan
     observer = problem.observer
     obs_text = (f"filter ({len(observer.vertices)} states)" if isinstance(observer, Filter)
