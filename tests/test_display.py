@@ -344,6 +344,9 @@ def test_result_fragment_plain_explanation_and_no_message():
                       "impossible below": "1", "encoding": "ilp", "seconds": "2.00",
                       "verified": "no"}
     assert tree.find("span", cls="verdict").attrs["class"] == "verdict none"
+    certified = Result("none", None, False, None, 4, "sat", 2, False, certified=True)
+    assert dict(parse(display.result_fragment(certified)).find(
+        "table", cls="answer").rows())["certified"] == "yes"
 
 
 def small_check():

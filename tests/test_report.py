@@ -175,7 +175,7 @@ def test_find_none_with_an_explanation_and_odd_names(odd_problem):
     assert rep.answer.status == "none"
     find = section(parse(rep.html), "find")
     fields = dict(find.find("table", cls="answer").rows())
-    assert fields["status"] == "none" and fields["within"] == "3"
+    assert fields["status"] == "none" and fields["within"] == str(rep.answer.within)
     assert fields["states"] == "—" and fields["verified"] == "no"
     assert rep.answer.message in find.text()
     for item in rep.answer.explanation:

@@ -357,7 +357,10 @@ def check_fragment(result, *, colours: Mapping[str, str] | None = None,
 
 def result_fragment(result, *, max_rows: int | None = None, picture: bool = True,
                     max_vertices: int = MAX_PICTURE) -> str:
-    """The answer of find-divulged (MODEL §4, §6): status, the numbers, D, the search steps."""
+    """The answer of find-divulged (MODEL §4, §6): status, the numbers, D, the search steps.
+
+    ``certified`` is shown when the search was asked for certified answers.
+    """
     status = str(result.status)
     fields = [("status", f'<span class="verdict {esc(status)}">{esc(status)}</span>'),
               ("states", esc(_dash(result.states))), ("optimal", _yes(result.optimal)),
@@ -365,6 +368,8 @@ def result_fragment(result, *, max_rows: int | None = None, picture: bool = True
               ("impossible below", esc(result.impossible_below)),
               ("encoding", esc(result.encoding)), ("seconds", f"{result.seconds:.2f}"),
               ("verified", _yes(result.verified))]
+    if result.certified is not None:
+        fields.append(("certified", _yes(result.certified)))
     parts = ['<table class="answer"><tbody>'
              + "".join(f"<tr><th>{esc(k)}</th><td>{v}</td></tr>" for k, v in fields)
              + "</tbody></table>"]
