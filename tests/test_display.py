@@ -57,6 +57,7 @@ def test_pgraph_repr_html_lists_vertices_and_edges():
     assert rows == [[ODD, "act", "yes", "g&"], ["o<1>", "obs", "", ""]]
     assert root.find("table", cls="edges").rows() == [[ODD, "go<&>", "o<1>"],
                                                        ["o<1>", "s'", ODD]]
+    assert root.find("summary").text() == "2 vertices, 2 edges"
 
 
 @needs_dot

@@ -167,18 +167,17 @@ def inline_svg(svg: str, prefix: str | None = None) -> str:
     return body.strip()
 
 
-def graph_svg(G: PGraph | Filter, *, title: str | None = None,
-              highlight: Iterable | Mapping | None = None,
+def graph_svg(G: PGraph | Filter, *, highlight: Iterable | Mapping | None = None,
               max_vertices: int = MAX_PICTURE) -> str | None:
     """The picture of ``G`` as inline SVG (:func:`inline_svg`).
 
     Returns None without Graphviz's ``dot`` or when ``G`` has more than
-    ``max_vertices`` vertices (Jupyter then shows no SVG).  ``title`` and
-    ``highlight`` are those of :func:`synth.files.render.to_dot`.
+    ``max_vertices`` vertices (Jupyter then shows no SVG).  ``highlight`` is
+    that of :func:`synth.files.render.to_dot`.
     """
     if len(G.vertices) > max_vertices:
         return None
-    svg = to_svg(G, title=title, highlight=highlight)
+    svg = to_svg(G, highlight=highlight)
     return None if svg is None else inline_svg(svg)
 
 
@@ -192,9 +191,8 @@ def _picture_note(G, max_vertices: int) -> str:
     return f'<p class="note picture-missing">{esc(why)}.</p>'
 
 
-def graph_fragment(G: PGraph | Filter, *, title: str | None = None,
-                   highlight: Iterable | Mapping | None = None, caption: str = "",
-                   picture: bool = True, tables: bool = True, max_rows: int | None = None,
+def graph_fragment(G: PGraph | Filter, *, highlight: Iterable | Mapping | None = None,
+                   caption: str = "", picture: bool = True, max_rows: int | None = None,
                    max_vertices: int = MAX_PICTURE) -> str:
     """A figure with the picture of ``G`` (or a note why there is none), then its tables.
 
@@ -204,12 +202,12 @@ def graph_fragment(G: PGraph | Filter, *, title: str | None = None,
     Parameters
     ----------
     G : PGraph or Filter
-    title, highlight
+    highlight
         As in :func:`synth.files.render.to_dot`.
     caption : str
         HTML (escaped already) put under the picture.
-    picture, tables : bool
-        Draw the picture; list the vertices and the edges.
+    picture : bool
+        Draw the picture (else only the tables).
     max_rows : int, optional
         Rows per table before "… and k more" (default: all).
     max_vertices : int
@@ -217,15 +215,14 @@ def graph_fragment(G: PGraph | Filter, *, title: str | None = None,
     """
     parts, drawn = [], False
     if picture:
-        svg = graph_svg(G, title=title, highlight=highlight, max_vertices=max_vertices)
+        svg = graph_svg(G, highlight=highlight, max_vertices=max_vertices)
         drawn = svg is not None
         figure = svg if drawn else _picture_note(G, max_vertices)
         cap = f"<figcaption>{caption}</figcaption>" if caption else ""
         parts.append(f'<figure class="graph">{figure}{cap}</figure>')
-    if tables:
-        summary = f"{len(G.vertices)} vertices, {len(G.edges)} edges"
-        parts.append(f'<details class="graph-tables"{"" if drawn else " open"}>'
-                     f"<summary>{summary}</summary>{_graph_tables(G, max_rows)}</details>")
+    summary = f"{len(G.vertices)} vertices, {len(G.edges)} edges"
+    parts.append(f'<details class="graph-tables"{"" if drawn else " open"}>'
+                 f"<summary>{summary}</summary>{_graph_tables(G, max_rows)}</details>")
     return "\n".join(parts)
 
 
