@@ -109,8 +109,9 @@ def test_failing_dot_is_an_input_error(monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda name: "/usr/bin/dot")
     monkeypatch.setattr(subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(
         a, 1, b"", b"Error: boom"))
-    with pytest.raises(InputError, match="boom"):
+    with pytest.raises(InputError) as e:
         graph_svg(odd_graph())
+    assert str(e.value) == "SVG picture: Graphviz's 'dot' failed: Error: boom"
 
 
 @settings(max_examples=60, deadline=None)
@@ -156,6 +157,9 @@ def test_inline_svg_prefixes_references():
     out = inline_svg(svg, "p")
     assert 'id="p-l1"' in out and "url(#p-l1)" in out and 'href="#p-x"' in out
     assert inline_svg(svg) == inline_svg(svg) != inline_svg(svg + " ")
+    digest = __import__("hashlib").sha1(svg.encode("utf-8")).hexdigest()[:10]
+    assert inline_svg(svg) == inline_svg(svg, "g" + digest)
+    assert inline_svg("no picture <g/>", "p") == "no picture <g/>"
 
 
 # ---------------------------------------------------------------- check results
@@ -206,8 +210,9 @@ def test_one_colour_per_stipulation_in_both_tables(wheelchair_check):
     assert est_colours == {c for cs in by_text.values() for c in cs}
     rows = tree.find("table", cls="estimates").find("tbody").find_all("tr")
     violated = {v.state for v in res.violations}
-    assert [("violated" in tr.attrs.get("class", "")) for tr in rows] == \
-        [o.state in violated for o in res.observer_states]
+    assert [tr.attrs.get("class") for tr in rows] == \
+        ["violated" if o.state in violated else None for o in res.observer_states]
+    assert all(tr.find("td").attrs["class"] == "num" for tr in rows)
 
 
 def test_check_that_holds_and_outside_the_filter():
@@ -270,15 +275,16 @@ def _named(item) -> str:
 @settings(max_examples=40, deadline=None)
 @given(W=pgraphs(max_vertices=6, state_determined=True, acyclic=True, initial_type=ACT),
        D=pgraphs(max_vertices=4, acyclic=True, initial_type=ACT),
-       picks=st.lists(st.integers(0, 5), min_size=1, max_size=3))
-def test_check_tables_read_back_the_json(W, D, picks):
+       picks=st.lists(st.integers(0, 5), min_size=1, max_size=3),
+       observer=st.sampled_from(["perfect", "world"]))
+def test_check_tables_read_back_the_json(W, D, picks, observer):
     """Law: the estimates and violations tables say what ``CheckResult.to_json`` says.
 
     The JSON names states and estimates by its own code, a second
     implementation of the naming."""
     names = sorted({W.vertices[i % len(W.vertices)] for i in picks})
     text = f"not only({{{', '.join(names)}}})"
-    prob = Problem(W, frozenset(), D, frozenset(),
+    prob = Problem(W, frozenset(), D, frozenset(), observer=observer,
                    stipulations=(Stipulation(text, parse_formula(text)),))
     res = check(prob, D)
     js = res.to_json()

@@ -175,6 +175,7 @@ def test_to_svg_draws_the_highlight():
     assert svg.lstrip().startswith("<?xml") and svg.rstrip().endswith("</svg>")
     for colour in ("#123456", "#654321", "#abcdef"):
         assert f'fill="{colour}"' in svg
+    assert "<title>T&lt;</title>" in to_svg(small(), title="T<")
 
 
 def test_render_passes_title_and_highlight(tmp_path):
@@ -189,6 +190,7 @@ def test_render_errors_name_the_path(tmp_path, monkeypatch):
     with pytest.raises(InputError) as e:
         render(small(), bad)
     assert e.value.key == "output" and e.value.value == str(bad)
+    assert e.value.message == "unknown picture format; the output must end in .svg, .png or .dot"
     missing = tmp_path / "nope" / "g.dot"
     with pytest.raises(InputError) as e:
         render(small(), missing)

@@ -84,6 +84,16 @@ def test_page_is_one_well_nested_document_with_every_section(wheelchair_report):
         [f"#{k}" for k in SECTIONS]
 
 
+def test_section_titles_nav_and_footer(wheelchair_report):
+    import synth
+    tree = parse(wheelchair_report[1].html)
+    titles = ["Summary", "Problem", "Pictures", "Estimates", "Violations", "Find-divulged"]
+    assert [s.find("h2").text() for s in tree.find("main").find_all("section")] == titles
+    assert [a.text() for a in tree.find("nav").find_all("a")] == titles
+    assert tree.find("footer").text().strip() == (
+        f"Written by synth {synth.__version__}; the model is docs/MODEL.md.")
+
+
 def test_page_is_self_contained(wheelchair_report):
     _, rep = wheelchair_report
     tree = parse(rep.html)
@@ -244,6 +254,7 @@ def test_problem_section(wheelchair_report):
     assert [tuple(r) for r in sec.find("table", cls="disclosure").rows()] == renamed
     same = sorted(e for e in prob.events if prob.h(e) == e)
     assert f"Every other event is disclosed as itself: {', '.join(same)}." in sec.text()
+    assert [h.text() for h in sec.find_all("h3")] == ["Stipulations", "Disclosure h", "Groups"]
     assert sec.find("table", cls="groups").rows() == [
         [g, "{" + ", ".join(sorted(vs)) + "}"] for g, vs in sorted(prob.groups.items())]
 
@@ -318,9 +329,15 @@ def test_one_colour_per_stipulation_across_the_page(wheelchair_report):
     for tr in section(tree, "violations").find("tbody").find_all("tr"):
         cell = tr.find("td")
         assert _swatch_colour(cell) == legend[cell.text()]
+    marked = 0
     for tr in section(tree, "estimates").find("tbody").find_all("tr"):
-        for sw in tr.find_all("span", cls="swatch"):
-            assert sw.attrs["style"].removeprefix("background:") in legend.values()
+        cell = tr.find_all("td")[5]
+        texts = [t for t in cell.text().split("\n") if t]
+        swatches = [sw.attrs["style"].removeprefix("background:")
+                    for sw in cell.find_all("span", cls="swatch")]
+        assert swatches == [legend[t] for t in texts]
+        marked += bool(texts)
+    assert marked == len({v.state for v in rep.check.violations})
 
 
 def test_violation_counts_per_stipulation(wheelchair):
@@ -514,10 +531,13 @@ def test_the_page_is_utf8_whatever_the_locale(tmp_path):
     import subprocess
     import sys
     out = tmp_path / "r.html"
+    import synth
+    here = str(Path(synth.__file__).resolve().parent.parent)     # the synth this test imports
     env = {**os.environ, "LC_ALL": "C", "LANG": "C", "PYTHONUTF8": "0",
-           "PYTHONCOERCECLOCALE": "0"}
+           "PYTHONCOERCECLOCALE": "0", "PYTHONPATH": here}
     code = ("import sys, locale; from synth.files.report import write_report; "
-            "write_report('\\u00e9 \\u2260 e', sys.argv[1]); print(locale.getpreferredencoding(False))")
+            "write_report('\\u00e9 \\u2260 e', sys.argv[1]); "
+            "print(locale.getpreferredencoding(False))")
     done = subprocess.run([sys.executable, "-c", code, str(out)], env=env, capture_output=True,
                           text=True)
     assert done.returncode == 0, done.stderr

@@ -154,13 +154,12 @@ def inline_svg(svg: str, prefix: str | None = None) -> str:
     ``id`` and reference, so that several pictures on one page never share
     an id.
 
-    >>> inline_svg('<?xml version="1.0"?><!-- c --><svg><g id="node1"/></svg>', "w")
+    >>> inline_svg('<?xml version="1.0"?><svg><!-- a\\n b --> <g id="node1"/></svg>', "w")
     '<svg><g id="w-node1"/></svg>'
     """
     if prefix is None:
         prefix = "g" + hashlib.sha1(svg.encode("utf-8")).hexdigest()[:10]
-    start = svg.find("<svg")
-    body = svg[start:] if start >= 0 else svg
+    body = svg[max(svg.find("<svg"), 0):]
     body = re.sub(r"<!--.*?-->\s*", "", body, flags=re.S)
     body = _ID.sub(lambda m: f'id="{prefix}-{m.group(1)}"', body)
     body = _REF.sub(lambda m: f"{m.group(1)}{prefix}-", body)
@@ -296,8 +295,9 @@ def estimates_fragment(result, *, colours: Mapping[str, str] | None = None,
     """The table of observer states: shortest stream, state, estimate, checked, violated.
 
     A row whose estimate violates stipulations has class ``violated`` and a
-    swatch of each one's colour (``colours``: stipulation text → colour,
-    default :func:`stipulation_colours` in the order of the violations).
+    swatch of each one's colour (``colours``: stipulation text → colour for
+    every violated stipulation, default :func:`stipulation_colours` in the
+    order of the violations).
     """
     colours = _colours_of(result, colours)
     broken: dict = {}
@@ -306,7 +306,7 @@ def estimates_fragment(result, *, colours: Mapping[str, str] | None = None,
     rows, classes = [], []
     for i, o in enumerate(result.observer_states):
         texts = list(dict.fromkeys(broken.get(o.state, ())))
-        cell = "<br>".join(_swatch(colours.get(t, "#ffffff")) + esc(t) for t in texts)
+        cell = "<br>".join(_swatch(colours[t]) + esc(t) for t in texts)
         rows.append([(str(i), "num"), code(word(o.stream)), code(_state_text(result, o.state)),
                      code(set_text(o.estimate)), _yes(o.checked), cell])
         classes.append("violated" if texts else "")
@@ -324,7 +324,7 @@ def violations_fragment(result, *, colours: Mapping[str, str] | None = None,
     colours = _colours_of(result, colours)
     parts = []
     if result.violations:
-        rows = [[_swatch(colours.get(v.stipulation.text, "#ffffff")) + esc(v.stipulation.text),
+        rows = [[_swatch(colours[v.stipulation.text]) + esc(v.stipulation.text),
                  code(word(v.stream)), code(set_text(v.estimate)),
                  "<br>".join(code(word(x)) for x in v.executions) or "—"]
                 for v in result.violations]

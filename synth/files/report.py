@@ -103,7 +103,7 @@ def violation_highlight(result, colours: Mapping[str, str]) -> dict:
     for v in result.violations:
         for w in v.estimate:
             marks.setdefault(w, set()).add(v.stipulation.text)
-    return {w: tuple(colours[t] for t in sorted(ts, key=lambda t: rank.get(t, len(rank))))
+    return {w: tuple(colours[t] for t in sorted(ts, key=rank.__getitem__))
             for w, ts in marks.items()}
 
 
@@ -175,7 +175,7 @@ def build_report(problem: Problem, divulged: str | Sequence[str] | PGraph | None
     """
     from synth.inference.observers import check, divulged_from_spec
 
-    if getattr(problem, "plan", None) is None:
+    if problem.plan is None:
         raise InputError("a report needs the problem's plan", file=problem.source, key="plan")
     specs, D = _specs(divulged)
     if base_dir is None and problem.source:
