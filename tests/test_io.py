@@ -965,3 +965,15 @@ def test_the_deadline_reaches_filter_files(pdir, monkeypatch):
     assert f"reading {pdir / 'filter.json'}" in phases
     assert any(ph.startswith("reading the edges of") and ph.endswith("filter.json")
                for ph in phases)
+
+
+def test_a_new_plan_gets_its_own_terminal_vertices():
+    from synth.model.pgraph import PGraph
+    from synth.model.problem import Problem
+    W = PGraph.build({"w0": "act", "w1": "obs"}, ["w0"], [("w0", "w1", "go")])
+    P = PGraph.build({"p0": "act", "p1": "obs"}, ["p0"], [("p0", "p1", "go")])
+    prob = Problem(W, frozenset({"w1"}), W, terminal=frozenset({"w1"}))
+    assert prob.with_(plan=P).terminal == {"p1"}
+    assert prob.with_(plan=None).terminal is None and prob.with_(plan=None).plan is None
+    assert prob.with_(plan=P, terminal=frozenset()).terminal == frozenset()
+    assert prob.with_(goal=frozenset()).terminal == {"w1"}

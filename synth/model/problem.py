@@ -111,8 +111,11 @@ class Problem:
         return self.plan
 
     def with_(self, **changes) -> "Problem":
-        """A copy with some fields replaced."""
+        """A copy with some fields replaced; a new ``plan`` without ``terminal``
+        gets the default terminal vertices (its sinks), or none without a plan."""
         fields = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        if "plan" in changes and "terminal" not in changes:
+            fields["terminal"] = None
         fields.update(changes)
         return Problem(**fields)
 
