@@ -244,3 +244,23 @@ def test_lower_bound_is_the_corridors_optimum():
     for length, waits in ((2, 1), (3, 1), (3, 2), (5, 1)):
         p = corridor_problem(length, waits, seed=length)
         assert lower_bound(build_instance(p)) == 2 * (length + waits - 1)
+
+
+def test_large_clique_is_a_clique_and_exact_when_small():
+    import networkx as nx
+    from synth.synthesis.strategy import _large_clique
+    assert _large_clique(nx.complete_graph(45)) == 45
+    G = nx.disjoint_union(nx.complete_graph(7), nx.path_graph(50))
+    assert _large_clique(G) == 7
+    rnd = nx.gnp_random_graph(30, 0.5, seed=3)
+    assert _large_clique(rnd) == len(max(nx.find_cliques(rnd), key=len))
+    big = nx.gnp_random_graph(60, 0.5, seed=4)
+    assert 2 <= _large_clique(big) <= len(max(nx.find_cliques(big), key=len))
+
+
+def test_lower_bound_past_its_deadline_is_still_sound():
+    from synth.bench.families import corridor_problem
+    from synth.synthesis.strategy import lower_bound
+    inst = build_instance(corridor_problem(3, 2, seed=1))
+    assert lower_bound(inst, deadline=0.0) == 1
+    assert lower_bound(inst, max_executions=3) <= lower_bound(inst)

@@ -608,7 +608,7 @@ class _Run:
             return 1
         from synth.synthesis.strategy import lower_bound
         t = time.monotonic()
-        lo = lower_bound(self.inst, plausible=self.plausible)
+        lo = lower_bound(self.inst, plausible=self.plausible, deadline=self.deadline)
         self.steps.append({"step": "lower bound", "states": lo,
                            "seconds": round(time.monotonic() - t, 4)})
         if lo > 1:

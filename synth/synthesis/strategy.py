@@ -646,7 +646,8 @@ def _post(game: _Game, F, x) -> frozenset:
 
 
 def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
-                max_executions: int = 120, max_length: int = 40) -> int:
+                max_executions: int = 120, max_length: int = 40,
+                deadline: float | None = None) -> int:
     """A number of vertices every D needs (perfect observer): a clique of plan executions
     that no D can map to one vertex.
 
@@ -662,7 +663,10 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
 
     Up to ``max_executions`` shortest executions (prefixes of P's) of length
     at most ``max_length`` are considered; the bound is sound whatever they
-    are.  Returns at least 1.
+    are.  The clique is the largest of a greedy one from every start and, on
+    graphs of at most 40 executions, an exact one.  Past ``deadline`` the
+    pairs not yet compared count as compatible (the bound stays sound).
+    Returns at least 1.
     """
     import networkx as nx
 
@@ -763,8 +767,26 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     G = nx.Graph()
     G.add_nodes_from(range(len(execs)))
     for i in range(len(execs)):
+        if deadline is not None and time.monotonic() > deadline:
+            break
         for k in range(i + 1, len(execs)):
             if incompatible(execs[i], execs[k]):
                 G.add_edge(i, k)
-    clique, _ = nx.max_weight_clique(G, weight=None)
-    return max(1, len(clique))
+    return max(1, _large_clique(G))
+
+
+def _large_clique(G) -> int:
+    """The size of a clique of G: greedy from each vertex (by degree), exact when small."""
+    import networkx as nx
+
+    if len(G) <= 40:
+        return len(nx.max_weight_clique(G, weight=None)[0])
+    order = sorted(G, key=G.degree, reverse=True)
+    best = 0
+    for start in order:
+        clique = {start}
+        for v in order:
+            if v not in clique and all(G.has_edge(v, c) for c in clique):
+                clique.add(v)
+        best = max(best, len(clique))
+    return best
