@@ -101,9 +101,9 @@ def inside_world(W: PGraph, D: PGraph, goal: Iterable, *, label: Callable | None
                 types[nxt] = W.types[w2]
                 queue.append((w2, ds[0], tag2))
             edges.append((here, nxt, e))
-    for sink in sorted(used_sinks, key=str):
+    for sink in sorted(used_sinks):
         types[sink] = sink[1]
-    goals = frozenset(v for v in types if v[0] is not BOTTOM and v[0] in goal)
+    goals = frozenset(v for v in types if v[0] in goal)
     return PGraph.build(types, [start], edges), goals
 
 
