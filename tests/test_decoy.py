@@ -188,3 +188,9 @@ def test_labels_see_the_events():
     (q0,) = Q.initial
     assert Q.labels_at(q0) == {"short"}
     assert plan_inside(W, W, {"g"}, label=seen, bad=lambda tag: "ok" in tag) is None
+
+
+def test_bottom_survives_pickling():
+    import pickle
+    assert pickle.loads(pickle.dumps(BOTTOM)) is BOTTOM
+    assert pickle.loads(pickle.dumps((BOTTOM, OBS))) == (BOTTOM, OBS)
