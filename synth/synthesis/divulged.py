@@ -601,10 +601,10 @@ class _Run:
     def lower_bound(self) -> int:
         """Perfect observer: plan executions no D can merge (a clique); 1 otherwise.
 
-        Not with ``--certify``: every size below the minimum is then refuted by
-        a SAT call, and certified.
+        Not with ``--certify`` or ``--dimacs``: every size below the minimum is
+        then refuted by a SAT call, certified or written for re-checking.
         """
-        if self.inst.model is not None or self.certify or self.decoy:
+        if self.inst.model is not None or self.certify or self.dimacs is not None or self.decoy:
             return 1
         from synth.synthesis.strategy import lower_bound
         t = time.monotonic()
