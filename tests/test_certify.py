@@ -74,3 +74,39 @@ def test_dimacs_puts_assumptions_as_unit_clauses():
     assert text.splitlines()[-2:] == ["-1 0", "-2 0"]
     with Solver(name="glucose4", bootstrap_with=[[1, 2], [-1], [-2]]) as s:
         assert not s.solve()
+
+
+def test_dimacs_of_nothing_and_without_assumptions():
+    assert dimacs([]) == "c assumptions as unit clauses: none\np cnf 0 0\n"
+    assert dimacs([[3, -1]], [2, -4]).splitlines()[:2] == [
+        "c assumptions as unit clauses: 2 -4", "p cnf 4 3"]
+
+
+def test_certificate_fields_and_times():
+    import time
+    before = time.monotonic()
+    c = certify_unsat([[1, 2], [-1, 2], [1, -2]], [-2])
+    spent = time.monotonic() - before
+    assert 0 <= c.solve_seconds <= spent and 0 <= c.check_seconds <= spent
+    assert c.to_json() == {"proof_lines": c.proof_lines, "solve_seconds": round(c.solve_seconds, 4),
+                           "check_seconds": round(c.check_seconds, 4), "checked": True}
+    from synth.encodings.certify import Certificate
+    assert Certificate(3, 0.123456, 1.000049).to_json() == {
+        "proof_lines": 3, "solve_seconds": 0.1235, "check_seconds": 1.0, "checked": True}
+
+
+def test_satisfiable_and_unchecked_steps_say_why(monkeypatch):
+    with pytest.raises(VerificationError, match="^a step answered unsat is satisfiable for a "
+                                                "fresh solver$"):
+        certify_unsat([[1]], [])
+    # a proof that checks line by line but never derives the empty clause is no refutation
+    from pysat.solvers import Solver as RealSolver
+    import synth.encodings.certify as certify
+
+    class NoProof(RealSolver):
+        def get_proof(self):
+            return ["1 0"]
+
+    monkeypatch.setattr(certify, "Solver", NoProof)
+    with pytest.raises(VerificationError, match="^the DRAT proof of an unsat step does not check: "):
+        certify_unsat([[1, 2], [-1, 2], [1, -2], [-1, -2]], [])
