@@ -263,6 +263,7 @@ def _need_file(path: str, what: str = "file") -> str:
 def _number(text: str, option: str, kind: type, least: float):
     """``text`` as an int or float ≥ ``least``; a usage error (exit 2) naming it otherwise."""
     noun = "an integer" if kind is int else "a number"
+    text = text if isinstance(text, str) else str(text)   # typer passes defaults through
     if kind is int and len(text.strip().lstrip("+-")) > MAX_INT_DIGITS:
         raise typer.BadParameter(f"must be {noun} of at most {MAX_INT_DIGITS} digits, got "
                                  f"{short(text, SHOWN)!r}")
@@ -637,7 +638,7 @@ def find_divulged(
                                          help="Write the divulged plan D to FILE."),
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
-        show_default="|V(W)| for the perfect observer, else the size of a D found first",
+        show_default="none: any size (with --decoy: 12)",
         help="Allow at most N vertices in D (N ≥ 1)."),
     encoding: Encoding = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
                                       metavar="sat|cpsat|ilp",
@@ -837,20 +838,20 @@ def find_pair(
              "published as it is; decoy: D dilutes P and is a union of plans that solve the "
              "problem (the observer cannot tell it from a genuine plan)."),
     output: Optional[str] = typer.Option(
-        None, "-o", "--output", metavar="FILE",
+        None, "-o", "--output", metavar="FILE", show_default="none: the pair is only printed",
         help="Write a complete problem file with the plan found (synth check and synth "
              "solves run on it), and D beside it as <FILE stem>-divulged.json."),
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
-        help="At most N vertices in D (default: any size for an explicit or world observer, "
-             "12 for the perfect observer, stated in 'within')."),
+        show_default="any size for an explicit or world observer, 12 for the perfect one",
+        help="At most N vertices in D (the bound is stated in 'within')."),
     encoding: PairEncoding = typer.Option(PairEncoding.sat, "--encoding", case_sensitive=False,
                                           help="sat (python-sat) or cpsat (OR-Tools CP-SAT)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
-                                         help="python-sat solver for --encoding sat "
-                                              "(default cadical195)."),
-    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
-                                            parser=lambda s: _number(s, "--timeout", float, 0),
+                                         show_default="cadical195",
+                                         help="python-sat solver for --encoding sat."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
+                                            show_default="no time limit",
                                             help="Give up after S seconds (answer 'unknown')."),
     allow_equal: bool = typer.Option(False, "--allow-equal",
                                      help="cover and decoy: allow L(D) ∩ L(W) = L(P) ∩ L(W)."),
@@ -1070,20 +1071,23 @@ def report(
     output: str = typer.Option(..., "-o", "--output", metavar="FILE.html",
                                help="The HTML page to write (its folder must exist)."),
     divulged: Optional[List[str]] = typer.Option(
-        None, "--divulged", "-d", metavar="plan|closure|world|FILE",
-        help="The divulged plan D to check, as for 'synth check' (default: plan); repeat it "
-             "to divulge the union."),
+        None, "--divulged", "-d", metavar="plan|closure|world|FILE", show_default="plan",
+        help="The divulged plan D to check, as for 'synth check'; repeat it to divulge the "
+             "union."),
     find: bool = typer.Option(False, "--find", help="Also run find-divulged and report its "
                                                     "answer and the D it finds."),
-    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S",
-                                            parser=lambda s: _number(s, "--timeout", float, 0),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
+                                            show_default="no time limit",
                                             help="With --find: give up after S seconds."),
     encoding: Optional[Encoding] = typer.Option(None, "--encoding", case_sensitive=False,
-                                                help="With --find: sat (default), cpsat or ilp."),
+                                                show_default="sat",
+                                                help="With --find: sat, cpsat or ilp."),
     max_states: Optional[int] = typer.Option(None, "--max-states", metavar="N",
                                              parser=lambda s: _number(s, "--max-states", int, 1),
+                                             show_default="none: any size",
                                              help="With --find: at most N vertices in D."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
+                                         show_default="cadical195",
                                          help="With --find: the python-sat solver for sat."),
     plausible: bool = typer.Option(False, "--plausible",
                                    help="With --find: require L(D) ∩ L(W) ⊆ L(P*)."),
@@ -1333,7 +1337,7 @@ def import_pddl(
                                help="Write DIR/problem.json, DIR/world.json and DIR/states.json "
                                     "(DIR is created if missing; the files are replaced)."),
     observations: Optional[str] = typer.Option(
-        None, "--observations", metavar="FILE",
+        None, "--observations", metavar="FILE", show_default="none: observe the outcome",
         help='Sensor file (JSON): {"reveals": PATTERNS, "actions": {SCHEMA: PATTERNS}}, '
              'PATTERNS a list of globs over predicate names (at) and group names (at_*): '
              'every action reveals the atoms "reveals" matches, an action of SCHEMA also '
