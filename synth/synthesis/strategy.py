@@ -646,7 +646,7 @@ def _post(game: _Game, F, x) -> frozenset:
 
 
 def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
-                max_executions: int = 120, max_length: int = 40,
+                max_executions: int = 80, budget: int = 200_000,
                 deadline: float | None = None) -> int:
     """A number of vertices every D needs (perfect observer): a clique of plan executions
     that no D can map to one vertex.
@@ -661,12 +661,14 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     *incompatible*.  Executions of different types always are.  A clique of
     pairwise incompatible executions needs one vertex each.
 
-    Up to ``max_executions`` shortest executions (prefixes of P's) of length
-    at most ``max_length`` are considered; the bound is sound whatever they
-    are.  The clique is the largest of a greedy one from every start and, on
-    graphs of at most 40 executions, an exact one.  Past ``deadline`` the
-    pairs not yet compared count as compatible (the bound stays sound).
-    Returns at least 1.
+    An execution matters here only through its state (J state, plan part,
+    largest decoy part), so the candidates are up to ``max_executions``
+    distinct such states, breadth first, and the forced executions of a pair
+    are searched over states too (finite, no length limit).  The search
+    visits at most ``budget`` states in all; past it, or past ``deadline``,
+    the pairs not yet compared count as compatible, so the bound stays sound.
+    The clique is the largest of a greedy one from every start and, on graphs
+    of at most 40 executions, an exact one.  Returns at least 1.
     """
     import networkx as nx
 
@@ -677,97 +679,86 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     J, W = inst.joint, inst.world
     if not J.states:
         return 1
-    # shortest executions of L(P) ∩ L(W): (events, J state)
-    execs = [((), J.initial)]
-    for s, j in execs:
-        if len(execs) >= max_executions:
-            break
-        if len(s) >= max_length:
-            continue
-        for k in J.outgoing[j]:
-            _, e, j2 = J.edges[k]
-            execs.append((s + (e,), j2))
-            if len(execs) >= max_executions:
-                break
-    # continuations in L(P) ∩ L(W) from each J state (bounded length)
-    cont: dict = {}
-
-    def continuations(j):
-        if j not in cont:
-            out, frontier = [()], [((), j)]
-            while frontier:
-                t, i = frontier.pop()
-                if len(t) >= max_length:
-                    continue
-                for k in J.outgoing[i]:
-                    _, e, i2 = J.edges[k]
-                    out.append(t + (e,))
-                    if len(out) > 4 * max_executions:
-                        break
-                    frontier.append((t + (e,), i2))
-            cont[j] = out
-        return cont[j]
-
-    w0 = inst.w0
-    steps = inst.world_steps
-    img = inst.image_of
+    steps, img, po = inst.world_steps, inst.image_of, game.po
     divulged = problem.scope != EXECUTED
 
-    def step(w, e):
+    def after(q, F, x):
+        F2 = game.targets(q, F, x) if q is not None else _post(game, F, x)
+        return (po.delta.get((q, x)) if q is not None else None), F2
+
+    # distinct execution states of L(P) ∩ L(W), breadth first: (J state, q, F)
+    start = (J.initial, 0, frozenset())
+    execs, seen = [start], {start}
+    for j, q, F in execs:
+        if len(execs) >= max_executions:
+            break
+        for k in J.outgoing[j]:
+            _, e, j2 = J.edges[k]
+            nxt = (j2,) + after(q, F, img[e])
+            if nxt not in seen and len(execs) < max_executions:
+                seen.add(nxt)
+                execs.append(nxt)
+
+    fails: dict = {}
+
+    def safe_impossible(q, F, w) -> bool:
+        key = (q, F, w)
+        if key not in fails:
+            if q is None and not divulged:
+                fails[key] = False
+            elif plausible and w not in inst.green:
+                fails[key] = True
+            else:
+                plan = po.world[q] if q is not None else frozenset()
+                fails[key] = next(oracle.maximal(plan | {w}, F), None) is None
+        return fails[key]
+
+    def world_step(w, e):
         for e2, _, w2 in steps[w]:
             if e2 == e:
                 return w2
         return None
 
-    def world_after(start, events):
-        w = start
-        for e in events:
-            w = step(w, e)
-            if w is None:
-                return None
-        return w
+    work = [0]
+    forced: dict = {}
 
-    fails: dict = {}
-
-    def forced_fails(s, t) -> bool:
-        """Whether some prefix of s·t (beyond s) is an execution of W whose estimate no
-        D can make safe."""
-        w = world_after(w0, s)
-        stream = tuple(img[e] for e in s)
-        for e in t:
-            w = step(w, e)
-            if w is None:
-                return False
-            stream += (img[e],)
-            key = (stream, w)
-            if key not in fails:
-                q, F = _decoy_bound_along(game, stream)
-                if q is None and not divulged:
-                    fails[key] = False
-                else:
-                    plan = po_world(q)
-                    if plausible and w not in inst.green:
-                        fails[key] = True
-                    else:
-                        fails[key] = next(oracle.maximal(plan | {w}, F), None) is None
-            if fails[key]:
-                return True
-        return False
-
-    def po_world(q):
-        return game.po.world[q] if q is not None else frozenset()
+    def forced_fails(w, j, q, F) -> bool:
+        """Whether s₁·t fails for some continuation t (≥ 1 event) of J state j, with s₁
+        at world vertex w and bounds (q, F)."""
+        key = (w, j, q, F)
+        if key not in forced:
+            found = False
+            todo, visited = [key], {key}
+            while todo and not found and work[0] < budget:
+                w1, j1, q1, F1 = todo.pop()
+                work[0] += 1
+                for k in J.outgoing[j1]:
+                    _, e, j2 = J.edges[k]
+                    w2 = world_step(w1, e)
+                    if w2 is None:
+                        continue
+                    q2, F2 = after(q1, F1, img[e])
+                    if safe_impossible(q2, F2, w2):
+                        found = True
+                        break
+                    nxt = (w2, j2, q2, F2)
+                    if nxt not in visited:
+                        visited.add(nxt)
+                        todo.append(nxt)
+            forced[key] = found
+        return forced[key]
 
     def incompatible(a, b) -> bool:
-        (s1, j1), (s2, j2) = a, b
-        if W.types[J.states[j1][1]] != W.types[J.states[j2][1]]:
+        (j1, q1, F1), (j2, q2, F2) = a, b
+        w1, w2 = J.states[j1][1], J.states[j2][1]
+        if W.types[w1] != W.types[w2]:
             return True
-        return any(forced_fails(s1, t) for t in continuations(j2)) or \
-            any(forced_fails(s2, t) for t in continuations(j1))
+        return forced_fails(w1, j2, q1, F1) or forced_fails(w2, j1, q2, F2)
 
     G = nx.Graph()
     G.add_nodes_from(range(len(execs)))
     for i in range(len(execs)):
-        if deadline is not None and time.monotonic() > deadline:
+        if work[0] >= budget or (deadline is not None and time.monotonic() > deadline):
             break
         for k in range(i + 1, len(execs)):
             if incompatible(execs[i], execs[k]):
