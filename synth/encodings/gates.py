@@ -25,7 +25,8 @@ from __future__ import annotations
 
 from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
 
-from synth.model.formula import And, Atom, Const, Count, Formula, Iff, Implies, Not, Or, SetTest, members
+from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies, Later, Not, Or,
+                                 SetTest, members)
 
 __all__ = ["Gates", "compile_formula", "require_stipulations"]
 
@@ -92,6 +93,15 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
     -------
     A literal (possibly a constant) of ``g``.
 
+    Raises
+    ------
+    ValueError
+        For ``later(...)`` (MODEL §3.1): a hindsight estimate is no estimate
+        of one observer state, so no literal of E expresses it.  The search
+        gives the encodings the present-tense problem
+        (:func:`synth.inference.hindsight.present_tense`) and checks every
+        candidate in hindsight itself.
+
     Examples
     --------
     With plain Python booleans as the back end:
@@ -109,6 +119,9 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
     >>> compile_formula(Bools(), f, {"B": True, "K": True}, {"yard": {"B", "F"}})
     False
     """
+    if isinstance(formula, Later):
+        raise ValueError("later(...) has no encoding: give the encodings the present-tense "
+                         "problem (synth.inference.hindsight.present_tense)")
     false = g.const(False)
 
     def lit(w):

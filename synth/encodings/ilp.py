@@ -581,6 +581,14 @@ class IlpEncoding:
                          for tag, r in self._reach.items()}
         return {"n": n, "act": act, "delta": delta}
 
+    def block(self, D: dict, used) -> None:
+        """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
+        terms = []
+        for d, e in used:
+            d2 = D["delta"].get((d, e))
+            terms += self.has(d, e) if d2 is None else [(1, neg(self.delta[d, e, d2]))]
+        self.m.ge(terms, 1)
+
     def cut_unfounded(self, D: dict) -> int:
         """0: reachability is exact by construction (checked here against D)."""
         for tag, g in self.exact:

@@ -37,7 +37,7 @@ from synth.model.pgraph import ACT, Filter, PGraph
 from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem
 
 __all__ = ["Clock", "StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
-           "reached_pairs", "reached_within", "realise_reached_set"]
+           "reached_pairs", "reached_within", "realise_reached_set", "used_transitions"]
 
 
 @dataclass(frozen=True)
@@ -361,6 +361,26 @@ def reached_pairs(g: StateGraph, delta) -> set:
                 seen.add((t, d2))
                 queue.append((t, d2))
     return seen
+
+
+def used_transitions(g: StateGraph, delta) -> list:
+    """The (d, e) pairs that g ⊗ D uses: D vertex d reached with a state that has an e-edge.
+
+    Two D that agree on these (the same successor, or none) have the same
+    joint executions with g: a cut that asks some of them to differ
+    excludes exactly the D with this language inside g (``block``).
+
+    W: w0 –e0→ w1 –e1→ w0; D: d0 –e0→ d1, or nothing.
+
+    >>> g = StateGraph(states=("w0", "w1"), initial=0, edges=((0, 0, 1), (1, 1, 0)))
+    >>> used_transitions(g, {(0, 0): 1}), used_transitions(g, {})
+    ([(0, 0), (1, 1)], [(0, 0)])
+    """
+    used = set()
+    for s, d in reached_pairs(g, delta):
+        for k in g.outgoing[s]:
+            used.add((d, g.edges[k][1]))
+    return sorted(used)
 
 
 def realise_reached_set(inst: Instance, R) -> PGraph:

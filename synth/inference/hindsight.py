@@ -27,7 +27,7 @@ never empty), so nothing new can be learnt below it.
 
 Functions
 ---------
-hindsight_nodes, hindsight_estimate, hindsight_violations, is_hindsight
+hindsight_nodes, hindsight_estimate, hindsight_violations, is_hindsight, present_tense
 
 Examples
 --------
@@ -66,12 +66,37 @@ from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED, PERFECT, Problem, Stipulation
 
 __all__ = ["HindsightNode", "hindsight_nodes", "hindsight_estimate", "hindsight_violations",
-           "is_hindsight"]
+           "is_hindsight", "present_tense"]
 
 
 def is_hindsight(stipulation: Stipulation) -> bool:
     """Whether a stipulation is ``later(φ)`` or ``later(k, φ)`` (MODEL §3.1)."""
     return isinstance(stipulation.formula, Later)
+
+
+def present_tense(problem: Problem) -> Problem:
+    """``problem`` with every ``later(φ)`` and ``later(k, φ)`` replaced by φ (MODEL §3.1).
+
+    A relaxation: H(u, u) is the ordinary estimate of u, so a D that
+    satisfies ``later(k, φ)`` satisfies φ on every checked estimate.  Every
+    D of ``problem`` is a D of the result, which the encodings and the
+    knowledge game can take (they know no ``later``).  Each stipulation
+    keeps its text and its index, so explanations name what was written.
+    The problem itself is returned when it has no stipulation in hindsight.
+
+    >>> from synth.model.formula import parse
+    >>> from synth.model.pgraph import PGraph
+    >>> W = PGraph.build({"w0": "act"}, ["w0"], [])
+    >>> later = Stipulation("later(2, not w1)", parse("later(2, not w1)"))
+    >>> p = present_tense(Problem(W, frozenset(), W, frozenset(), stipulations=(later,)))
+    >>> [(s.text, s.formula) for s in p.stipulations]
+    [('later(2, not w1)', Not(arg=Atom(name='w1')))]
+    """
+    if not any(is_hindsight(s) for s in problem.stipulations):
+        return problem
+    return problem.with_(stipulations=tuple(
+        Stipulation(s.text, s.formula.arg) if is_hindsight(s) else s
+        for s in problem.stipulations))
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,20 @@ The search:
    trimmed to the executions of L(W), and verified by
    :func:`synth.inference.verify.verify` before it is returned; a D failing
    verification is a :class:`VerificationError` (a bug), never an answer.
+
+Stipulations in hindsight (``later``, MODEL §3.1) are known to neither the
+encodings nor the game: both get the present-tense problem
+(:func:`synth.inference.hindsight.present_tense`, each ``later(k, φ)``
+relaxed to φ).  Every candidate that passes is checked in hindsight
+(:func:`synth.inference.hindsight.hindsight_violations`); one that fails is
+excluded by a cut (its transitions on the pairs of W ⊗ D: every D with the
+same joint executions has the same hindsight estimates, and only those are
+excluded) and the solve at the same n repeats.  So ``none`` of the game or of
+the early refutation is still ``none`` of any size, every ``found`` D is
+verified in hindsight, and ``optimal`` still means every smaller n was
+refuted.  But a D of the game that fails in hindsight proves nothing: the
+size search is then bounded by ``max_states`` or
+:data:`DEFAULT_HINDSIGHT_STATES` (stated in ``within``).
 """
 
 from __future__ import annotations
@@ -39,13 +53,14 @@ from typing import Callable
 
 from synth.errors import InputError, Timeout, VerificationError
 from synth.files.io import pgraph_to_json
+from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
 from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import PERFECT, Problem
 
 __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER", "OBSERVER_ENCODINGS",
-           "DEFAULT_OBSERVER_ENCODING", "solver_names"]
+           "DEFAULT_OBSERVER_ENCODING", "DEFAULT_HINDSIGHT_STATES", "solver_names"]
 
 DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
@@ -55,6 +70,8 @@ DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
 #: The bound on D's size for ``decoy=True`` without ``max_states``.
 DEFAULT_DECOY_STATES = 12
+#: The bound on D's size with stipulations in hindsight when the game's D fails them.
+DEFAULT_HINDSIGHT_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
@@ -284,7 +301,9 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         ``sat`` and ``cpsat``: D must also be a decoy cover of P (MODEL §4.2).  The
         any-size decisions do not know decoys, so only their ``none`` is
         used: without ``max_states`` the size search is bounded by
-        :data:`DEFAULT_DECOY_STATES` (stated in ``within``).
+        :data:`DEFAULT_DECOY_STATES` (stated in ``within``).  Stipulations in
+        hindsight likewise (see the module docstring): a game's D that fails
+        them leaves a search bounded by :data:`DEFAULT_HINDSIGHT_STATES`.
     progress : callable, optional
         Called with one line of text per step.
 
@@ -296,8 +315,9 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     Raises
     ------
     InputError
-        For an unknown encoding, solver or observer encoding, or
-        ``max_states`` < 1.
+        For an unknown encoding, solver or observer encoding,
+        ``max_states`` < 1, or ``certify`` with a stipulation in hindsight
+        (its cuts rest on the hindsight check, not on a checkable proof).
     VerificationError
         If a decoded D fails verification: a bug in an encoding.
     """
@@ -318,6 +338,11 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         if dimacs.exists() and not dimacs.is_dir():
             raise InputError("exists and is not a directory", key="--dimacs", value=str(dimacs))
         dimacs.mkdir(parents=True, exist_ok=True)
+    later = next((st for st in problem.stipulations if is_hindsight(st)), None)
+    if certify and later is not None:
+        raise InputError(f"no certified answers with stipulations in hindsight (the candidates "
+                         f"they exclude are excluded by checking, not by a proof): "
+                         f"{later.text!r}", key="--certify", value=True)
     if observer_encoding not in OBSERVER_ENCODINGS:
         raise InputError(f"unknown observer encoding; choose one of "
                          f"{', '.join(OBSERVER_ENCODINGS)}", key="--observer-encoding",
@@ -327,7 +352,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
 
     say = progress or (lambda _msg: None)
     try:
-        inst = build_instance(problem, deadline)
+        inst = build_instance(present_tense(problem), deadline)
     except Timeout as e:
         say(str(e))
         return Result(status="unknown", states=None, optimal=False, divulged=None, within=None,
@@ -362,6 +387,10 @@ class _Run:
         self.uncertified = False       # the answer rests on a step that is no SAT call
         self.calls = 0                 # SAT calls written as DIMACS
         self.label = ""                # what the current SAT call decides
+        self.present = inst.problem    # the stipulations in hindsight relaxed (MODEL §3.1)
+        self.hindsight = self.present is not problem
+        self.cuts = 0                  # candidates excluded for failing in hindsight
+        self.bound_note = ""           # why the size search is bounded, when it is
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -370,6 +399,10 @@ class _Run:
         certified = None
         if self.certify:
             certified = status != "unknown" and not self.uncertified
+        if self.hindsight and status == "found" and not kw.get("message"):
+            kw["message"] = ("verified in hindsight" + (
+                f"; {_plural(self.cuts, 'smaller candidate')} excluded for failing in "
+                f"hindsight" if self.cuts else ""))
         return Result(status=status, encoding=self.encoding,
                       seconds=time.monotonic() - self.t0, steps=tuple(self.steps),
                       certified=certified, **kw)
@@ -440,6 +473,8 @@ class _Run:
             self.best = None
             if max_states is None:
                 max_states = DEFAULT_DECOY_STATES
+        if self.bound_note and max_states is None:
+            max_states = DEFAULT_HINDSIGHT_STATES
         upper = None if self.best is None else len(self.best.vertices)
         hi = upper - 1 if upper is not None else None
         if max_states is not None:
@@ -475,14 +510,17 @@ class _Run:
                                 "any-size decision ran out of budget")
         enc, search = enc_info
         self.label = "explaining none: a trial with fewer stipulations"
+        # the cuts of stipulations in hindsight are not switched off with them
+        explain = self.explain and not self.cuts
         keys = _explain(search.run_with, enc, len(self.problem.stipulations),
-                        self.deadline) if self.explain else []
+                        self.deadline) if explain else []
         enc.close()
         return self.result("none", optimal=False, divulged=None, within=max_states,
                            verified=False, impossible_below=max_states + 1,
                            explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
                            message=f"no D with at most {_plural(max_states, 'vertex', 'vertices')}"
-                           + ("" if keys or not self.explain else NO_STIPULATION))
+                           + ("" if keys or not explain else NO_STIPULATION)
+                           + (f" ({self.bound_note})" if self.bound_note else ""))
 
     def reached_sets(self):
         """Explicit or world observer: the reached-set model decides any size (MODEL §4)."""
@@ -529,7 +567,7 @@ class _Run:
         """Perfect observer: early refutation, then the knowledge game (MODEL §4.1)."""
         from synth.synthesis.strategy import (SafeSubsets, decide, early_refutation,
                                               strategy_divulged)
-        inst, problem = self.inst, self.problem
+        inst, problem = self.inst, self.present
         oracle = SafeSubsets(problem.stipulations, problem.groups)
         t = time.monotonic()
         refuted = early_refutation(inst, oracle, plausible=self.plausible,
@@ -574,8 +612,15 @@ class _Run:
                 return self.unknown(1)
             self.say(f"the any-size decision stopped ({d.reason}); searching by size alone")
             return None
-        self.adopt(trim_to_world(problem.world, strategy_divulged(inst, d.strategy)),
-                   "strategy")
+        D = trim_to_world(problem.world, strategy_divulged(inst, d.strategy))
+        if self.hindsight and hindsight_violations(self.problem, D):
+            self.bound_note = ("a D exists for the stipulations in the present tense, but the "
+                               "knowledge game's fails in hindsight, and the game cannot "
+                               "decide later(...) at any size")
+            self.say(f"any size: the game's D fails a stipulation in hindsight; the search is "
+                     f"bounded")
+            return None
+        self.adopt(D, "strategy")
         return None
 
     def adopt(self, D: PGraph, what: str) -> None:
@@ -705,9 +750,11 @@ class _Search:
         on.  "grow": the exact model needs more knowledge slots (``slots``
         has been raised; rebuild the model).
         """
-        run, enc, problem = self.r, self.enc, self.r.problem
+        run, enc, problem = self.r, self.enc, self.r.present
         sub = problem if stipulations is None else problem.with_(
             stipulations=tuple(problem.stipulations[i] for i in stipulations))
+        later = run.problem if stipulations is None else run.problem.with_(
+            stipulations=tuple(run.problem.stipulations[i] for i in stipulations))
         keys = None if stipulations is None else \
             [k for k in enc.selectors if k[0] in stipulations]
         relax = False
@@ -733,6 +780,14 @@ class _Search:
                 if not is_decoy(problem.world, G, problem.goal):
                     raise VerificationError(f"encoding {enc.name} produced a D that is no "
                                             f"decoy cover: {pgraph_to_json(G)}")
+            if ver.ok and run.hindsight and hindsight_violations(later, G):
+                from synth.encodings.instance import used_transitions
+                enc.block(D, used_transitions(run.inst.world_graph, D["delta"]))
+                run.cuts += 1
+                where = f"n={n}" if n is not None else f"n≤{enc.N}"
+                run.say(f"{where}: candidate fails a stipulation in hindsight; "
+                        f"{_plural(run.cuts, 'candidate')} excluded")
+                continue
             if ver.ok:
                 return True, G
             if relax and ver.failures == ("stipulations",):

@@ -38,6 +38,15 @@ Without an any-size decision (step 1 is bounded), ``none`` holds within a
 bound on D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in
 ``within``; with an explicit or ``world`` observer, existence at any size is
 decided first by a reached-set model (``within: "any"``).
+
+Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only, so
+the search is bounded anyway): the model gets the present-tense problem
+(:func:`synth.inference.hindsight.present_tense`) and every candidate D is
+checked in hindsight; one that fails is excluded by its transitions on the
+pairs of W ⊗ D (in scope ``divulged`` the hindsight estimates depend on D's
+joint executions with W alone, so the cut is sound) and the solve at the
+same n repeats.  Scope ``executed`` with a plan inside D is refused there:
+whether D passes in hindsight depends on the plan, so excluding D is not sound.
 """
 
 from __future__ import annotations
@@ -48,7 +57,9 @@ from typing import Callable
 
 from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
+from synth.encodings.instance import used_transitions
 from synth.files.io import pgraph_to_json, vertex_names
+from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
 from synth.inference.observers import check
 from synth.inference.verify import trim_to_world, verify
@@ -194,6 +205,12 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     -------
     PairResult
         Every ``found`` pair has been verified by :func:`verify_pair`.
+
+    Raises
+    ------
+    InputError
+        For an unknown mode or encoding, ``max_states`` < 1, or a stipulation
+        in hindsight with scope ``executed`` in mode ``cover`` or ``decoy``.
     """
     from synth.synthesis.divulged import _check_solver
     t0 = time.monotonic()
@@ -209,6 +226,12 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
     problem = problem.with_(plan=None, terminal=None)
+    later = next((st for st in problem.stipulations if is_hindsight(st)), None)
+    if later is not None and problem.scope == EXECUTED and divulge != "plan":
+        raise InputError(f"find-pair --divulge {divulge} cannot honour a stipulation in "
+                         f"hindsight ({later.text!r}) in scope 'executed': it depends on "
+                         f"the plan found inside D; use scope 'divulged' or --divulge plan",
+                         key="scope", value=EXECUTED)
     run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
                    deadline, t0, say)
     try:
@@ -225,6 +248,8 @@ class _PairRun:
         self.exact = observer_encoding == "exact" and problem.observer == PERFECT
         self.deadline, self.t0, self.say = deadline, t0, say
         self.steps: list = []
+        self.present = present_tense(problem)   # what the encodings get (MODEL §3.1)
+        self.cuts = 0                           # candidates excluded in hindsight
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
                message="") -> PairResult:
@@ -261,7 +286,7 @@ class _PairRun:
         if not closure(problem.world, problem.goal).solvable:
             return self.result("none", within="any",
                                message="no plan solves the problem (the plan closure is empty)")
-        inst = build_instance(problem, self.deadline)
+        inst = build_instance(self.present, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
         best = None             # (D, a plan inside it) of any size, bounding the search
         if inst.model is not None and self.mode in ("cover", "decoy"):
@@ -297,7 +322,10 @@ class _PairRun:
         if failures:
             raise VerificationError(f"find-pair produced a pair that fails "
                                     f"{', '.join(failures)}")
-        return self.result("found", plan=P, divulged=D, optimal=True)
+        message = "" if self.present is problem else "verified in hindsight" + (
+            f"; {plural(self.cuts, 'smaller candidate')} excluded for failing in hindsight"
+            if self.cuts else "")
+        return self.result("found", plan=P, divulged=D, optimal=True, message=message)
 
     def any_size(self, inst):
         """Explicit or world observer, modes cover and decoy: a reached set R of
@@ -357,7 +385,7 @@ class _PairRun:
     def solve_at(self, enc, inst, n, streams, blocking):
         """(D, P) with exactly n D vertices, False, or None (time limit)."""
         from synth.synthesis.divulged import _to_pgraph
-        problem, mode = self.problem, self.mode
+        problem, mode = self.present, self.mode
         W = problem.world
         while True:
             if self.timed_out():
@@ -377,7 +405,7 @@ class _PairRun:
                 label, bad = _observer_tracker(problem, D)
                 P = plan_inside(W, D, problem.goal, label=label, bad=bad) \
                     if mode != "plan" else P
-                good = P is not None and not verify_pair(problem, P, D, mode,
+                good = P is not None and not verify_pair(self.problem, P, D, mode,
                                                          self.allow_equal)
                 if good:
                     return D, P
@@ -385,8 +413,15 @@ class _PairRun:
                 continue
             ver = verify(sub, D, allow_equal=self.allow_equal or mode == "plan",
                          witnesses=False)
+            if ver.ok and problem is not self.problem and \
+                    hindsight_violations(_with_plan(self.problem, P), D):
+                self.block(enc, raw)
+                self.cuts += 1
+                self.say(f"D with n={n}: candidate fails a stipulation in hindsight; "
+                         f"{plural(self.cuts, 'candidate')} excluded")
+                continue
             if ver.ok:
-                failures = verify_pair(problem, P, D, mode, self.allow_equal)
+                failures = verify_pair(self.problem, P, D, mode, self.allow_equal)
                 if failures:
                     raise VerificationError(f"find-pair: the model's pair fails "
                                             f"{', '.join(failures)}")
@@ -403,13 +438,12 @@ class _PairRun:
 
     def block(self, enc, raw: dict) -> None:
         """Exclude this D (its transitions on the pairs W ⊗ D uses) from the model."""
-        used = _used_transitions(self.problem.world, enc.inst, raw)
-        enc.block(raw, used)
+        enc.block(raw, used_transitions(enc.inst.world_graph, raw["delta"]))
 
     def plan_for(self, D: PGraph, P0: PGraph):
         """Step 2: the smallest plan inside D (below the policy plan P0's size)."""
         from synth.encodings.instance import build_instance
-        problem = self.problem
+        problem = self.present
         kw = {}
         if problem.scope == EXECUTED:
             if problem.observer == PERFECT:
@@ -474,15 +508,3 @@ def _filter_tracker(problem: Problem, D: PGraph):
         return frozenset(t for v in B for t in obs.succ(v, x))
 
     return label, failing.__contains__
-
-
-def _used_transitions(W: PGraph, inst, raw: dict) -> list:
-    """The (d, e) pairs that W ⊗ D uses, with their targets (None: no edge)."""
-    from synth.encodings.instance import reached_pairs
-    g = inst.world_graph
-    delta = raw["delta"]
-    used = set()
-    for s, d in reached_pairs(g, delta):
-        for k in g.outgoing[s]:
-            used.add((d, g.edges[k][1]))
-    return sorted(used)

@@ -62,7 +62,8 @@ from pysat.solvers import Solver
 
 from synth.encodings.gates import require_stipulations
 from synth.encodings.instance import Instance
-from synth.model.formula import And, Atom, Count, Iff, Implies, Not, Or, SetTest, members, predicate
+from synth.model.formula import (And, Atom, Count, Iff, Implies, Later, Not, Or, SetTest, members,
+                                 predicate)
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED
 
@@ -196,6 +197,9 @@ class SafeSubsets:
 
     def __init__(self, stipulations, groups):
         self.stipulations = tuple(stipulations)
+        if any(isinstance(s.formula, Later) for s in self.stipulations):
+            raise ValueError("the knowledge game knows no later(...): give it the present-tense "
+                             "problem (synth.inference.hindsight.present_tense)")
         self.groups = groups
         self._tests = [predicate(s.formula, groups) for s in self.stipulations]
         self._sets, exact = _base_sets(self.stipulations, groups)
