@@ -22,10 +22,12 @@ from functools import lru_cache
 import pytest
 
 from synth.bench.generators import random_problem
+from synth.files.io import load_problem
 from synth.inference.decoy import is_decoy
 from synth.model.solves import solves
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
 
+from .conftest import WHEELCHAIR
 from .test_synthesis import _as_pgraph, _trimmed, all_small_d, reproducer
 
 MODES = ("cover", "plan", "decoy")
@@ -162,3 +164,19 @@ def test_decoy_divulged_agrees_with_enumeration():
                 assert r.status == "none", reproducer(problem, seed=seed)
                 seen["none"] += 1
     assert seen["found"] >= 10 and seen["none"] >= 10, seen
+
+
+@pytest.mark.parametrize("name", ["problem-pair.json", "problem-pair-quiet-yard.json"])
+def test_wheelchair_without_a_plan(name):
+    """examples/wheelchair: find-pair answers found in every mode, verified; the plan
+    found consults no sensor (no check_M, check_S), so it can be published as is."""
+    problem = load_problem(WHEELCHAIR / name)
+    assert problem.plan is None
+    sizes = {}
+    for mode in MODES:
+        r = find_pair(problem, divulge=mode)
+        assert r.status == "found" and r.optimal, (name, mode)
+        assert not verify_pair(problem, r.plan, r.divulged, mode)
+        assert not {"check_M", "check_S"} & r.plan.events
+        sizes[mode] = r.states
+    assert sizes["cover"] < sizes["plan"]

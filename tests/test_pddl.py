@@ -791,15 +791,11 @@ def test_cli_help_explains_the_import(cli):
         assert w in text, w
 
 
-# The loader on this branch still requires a plan (MODEL §5 makes it optional); the
-# imported problem gets a one-vertex plan here so that closure and check can load it.
-# Neither command uses it: closure reads W and the goal, check divulges D = W.
-TRIVIAL_PLAN = {"vertices": {"p0": "act"}, "initial": ["p0"], "edges": []}
-
-
 def _runnable(problem_json: Path, stipulations) -> Path:
+    """The imported problem (no plan: closure and check --divulged world need none)
+    with ``stipulations``."""
     obj = read_json(problem_json)
-    obj.setdefault("plan", TRIVIAL_PLAN)
+    assert "plan" not in obj
     obj["stipulations"] = list(stipulations)
     path = problem_json.with_name("problem-check.json")
     path.write_text(json.dumps(obj))
