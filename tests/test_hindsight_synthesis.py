@@ -35,7 +35,7 @@ from synth.model.formula import Later, parse
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED, Problem, Stipulation
 from synth.synthesis.baseline import exhaustive_divulged
-from synth.synthesis.divulged import DEFAULT_HINDSIGHT_STATES, find_divulged
+from synth.synthesis.divulged import DEFAULT_HINDSIGHT_STATES, NO_STIPULATION, find_divulged
 from synth.synthesis.pairs import find_pair, verify_pair
 from synth.synthesis.strategy import SafeSubsets
 
@@ -107,7 +107,7 @@ def test_the_encodings_and_the_game_refuse_later():
 # -- find_divulged ---------------------------------------------------------------
 
 def test_bounded_answers_agree_with_enumeration():
-    seen = {"found": 0, "none": 0, "cuts": 0}
+    seen = {"found": 0, "none": 0, "cuts": 0, "none after cuts": 0}
     for case in CASES:
         p = later_problem(*case)
         messages: list = []
@@ -117,9 +117,15 @@ def test_bounded_answers_agree_with_enumeration():
         if r.status == "found":
             _check_found(p, r)
             assert r.optimal and "verified in hindsight" in r.message
+        elif _cuts(messages):
+            # the cuts are not switched off with the stipulations: no explanation, and
+            # no claim that cover and strictness alone rule D out
+            assert r.explanation == () and NO_STIPULATION not in r.message
+            seen["none after cuts"] += 1
         seen[r.status] += 1
         seen["cuts"] += _cuts(messages) > 0
     assert seen["found"] >= 15 and seen["none"] >= 20 and seen["cuts"] >= 2, seen
+    assert seen["none after cuts"] >= 1, seen
 
 
 def test_any_size_answers_agree_with_enumeration():
