@@ -260,3 +260,33 @@ def test_pairs_refuse_later_in_scope_executed():
     with pytest.raises(InputError, match="hindsight"):
         find_pair(p, divulge="cover")
     assert find_pair(p, divulge="plan", max_states=3).status in ("found", "none")
+
+
+@pytest.mark.parametrize("encoding", ["cpsat", "ilp"])
+def test_block_excludes_exactly_the_same_D_in_every_encoding(encoding):
+    """Solve, block by the used transitions, repeat: every encoding lists the same D's."""
+    from synth.encodings.instance import build_instance, used_transitions
+    from synth.synthesis.divulged import _encoding_class
+
+    from .test_synthesis import _trimmed
+
+    inst = build_instance(present_tense(revealing()))
+
+    def listed(name):
+        enc = _encoding_class(name)(inst, 3)
+        keys = []
+        for n in (1, 2, 3):
+            while enc.solve(n) is True:
+                D = enc.decode()
+                if enc.cut_unfounded(D):
+                    continue
+                types = tuple("act" if a else "obs" for a in D["act"])
+                delta = {(d, inst.events[e]): d2 for (d, e), d2 in D["delta"].items()}
+                keys.append(_trimmed(inst.world, types, delta))
+                enc.block(D, used_transitions(inst.world_graph, D["delta"]))
+        enc.close()
+        return keys
+
+    sat = listed("sat")
+    assert len(sat) >= 3 and len(set(sat)) == len(sat)
+    assert set(listed(encoding)) == set(sat)
