@@ -706,7 +706,11 @@ def find_divulged(
     whether that size is proven minimal.  Existence at any size is decided
     first, so 'none' means no D of any size (within: any), or none with at
     most --max-states vertices.  A found D is re-verified by the section 3
-    checker.  Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
+    checker.  Stipulations in hindsight, later(...) (docs/MODEL.md §3.1): the
+    search sees them as their present-tense argument and cuts every candidate
+    that fails in hindsight; when the any-size D fails them, the search is
+    bounded by --max-states or 12 (within).  Not with --certify.
+    Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
     """
     with _guard():
         _writable(output, "--output")
@@ -862,6 +866,8 @@ def find_pair(
     The fewest D vertices first, then the fewest P vertices for that D; the
     answer says whether both are proven minimal.  P is verified by the
     section 2 algorithms, D by the section 3 checker (and the decoy test).
+    Stipulations in hindsight, later(...), are honoured by cutting every D
+    that fails them (scope executed: only with --divulge plan).
     Exit 0 found, 1 none (proven within the bound stated), 3 unknown.
     """
     with _guard():
