@@ -639,7 +639,9 @@ def find_divulged(
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
         show_default="none: any size (with --decoy: 12)",
-        help="Allow at most N vertices in D (N ≥ 1)."),
+        help="Allow at most N vertices in D (N ≥ 1).  Without it the search is also "
+             "bounded, by 12, when a later(...) stipulation fails on the D of the any-size "
+             "decision; 'within' states the bound."),
     encoding: Encoding = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
                                       metavar="sat|cpsat|ilp",
                                       help="Encoding of the search: sat (python-sat), cpsat "
