@@ -1,0 +1,316 @@
+"""The solver-free pair baselines (MODEL §4.3) against enumeration and against find_pair.
+
+Oracles, none sharing code with ``synth.synthesis.pair_baselines``:
+
+- every typed, state-determined graph with at most three vertices over W's
+  events (``test_synthesis.all_small_d``), reduced to the part L(W) uses and
+  judged by ``solves``: exactly the plans ``small_plans`` generates;
+- every pair (P, D) of those graphs judged by ``verify_pair`` (``solves``,
+  ``verify``, ``is_decoy``): the smallest D the enumeration baseline can find
+  with k = 3 and at most three D vertices, and the smallest D for the policy
+  plan;
+- ``find_pair`` (optimal): no baseline's D is smaller, and find_pair answers
+  whenever a baseline does.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from synth.bench.families import home_problem
+from synth.bench.generators import random_problem
+from synth.errors import InputError
+from synth.inference.decoy import is_decoy
+from synth.model.closure import closure
+from synth.model.ops import compare, minimise, product
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem
+from synth.model.solves import solves
+from synth.synthesis.pair_baselines import (BASELINES, enumerate_pair, policy_pair,
+                                            policy_plan, small_plans)
+from synth.synthesis.pairs import find_pair, sinks, verify_pair
+
+from .test_pairs import candidates, pair_problem
+from .test_synthesis import _trimmed, reproducer
+
+MODES = ("cover", "plan", "decoy")
+
+
+def key(W, P: PGraph):
+    """The canonical form (``_trimmed``) of a plan on vertices p0, p1, …"""
+    index = {v: int(str(v)[1:]) for v in P.vertices}
+    types = tuple(P.types[v] for v in sorted(P.vertices, key=index.get))
+    delta = {(index[e.source], x): index[e.target] for e in P.edges for x in e.labels}
+    return _trimmed(W, types, delta)
+
+
+def one_action(P: PGraph) -> bool:
+    return all(len(P.out(v)) <= 1 for v in P.vertices if P.types[v] == ACT)
+
+
+# ------------------------------------------------------------------ the plans
+
+
+@pytest.mark.parametrize("only_one", [False, True])
+def test_small_plans_are_every_solving_plan_of_three_vertices(only_one):
+    seen = Counter()
+    for seed in range(40):
+        problem, cands = candidates(seed, "perfect", "divulged")
+        if cands is None:
+            continue
+        W = problem.world
+        expected = {key(W, P) for P in cands[1] if not only_one or one_action(P)}
+        got = [key(W, P) for P in small_plans(problem, 3, one_action=only_one)]
+        assert len(got) == len(set(got)), reproducer(problem, seed=seed)   # each once
+        assert set(got) == expected, reproducer(problem, seed=seed)
+        sizes = [len(k[0]) for k in got]
+        assert sizes == sorted(sizes)
+        seen["plans"] += len(got)
+        seen["problems with a plan"] += bool(got)
+        seen["several actions"] += any(not one_action(P) for P in cands[1])
+    assert seen["problems with a plan"] >= 10 and seen["plans"] >= 30, seen
+    assert seen["several actions"] >= 3, seen
+
+
+def test_small_plans_respects_k_and_solves():
+    problem = home_problem(2, 2)
+    plans = list(small_plans(problem, 5, one_action=True))
+    assert plans and all(len(P.vertices) <= 5 for P in plans)
+    assert all(solves(problem.world, problem.goal, P, sinks(P)).ok for P in plans)
+    assert list(small_plans(problem, 4, one_action=True)) == []
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10 ** 6), st.integers(3, 12))
+def test_policy_plan_solves_iff_the_closure_is_solvable(seed, n):
+    problem = random_problem(seed, world_vertices=n, actions=("a", "b", "c"))
+    W = problem.world
+    c = closure(W, problem.goal)
+    P = policy_plan(problem)
+    if not c.solvable:
+        assert P is None
+        return
+    assert solves(W, problem.goal, P, sinks(P)).ok
+    # a sub-graph of W on green vertices, one action (π's) at each non-goal act vertex
+    assert set(P.vertices) <= set(c.green)
+    for e in P.edges:
+        assert e.target in {t for x in e.labels for t in W.succ(e.source, x)}
+    for v in P.vertices:
+        if v in problem.goal:
+            assert not P.out(v)
+        elif P.types[v] == ACT:
+            assert set(P.out(v)) == {c.policy[v]}
+        else:
+            assert set(P.out(v)) == set(W.labels_at(v))
+
+
+# ------------------------------------------------------------------ the pairs
+
+
+def smallest_d(problem, ds, P, mode, allow_equal=False):
+    """The fewest vertices of a D with ≤ 3 vertices that makes (P, D) valid (mode plan:
+    D = P, so P's minimal size if its stipulations hold)."""
+    if mode == "plan":
+        m = minimise(P)
+        ok = not verify_pair(problem, m, m, mode) and len(m.vertices) <= 3
+        return len(m.vertices) if ok else None
+    return min((len(D.vertices) for D in ds
+                if not verify_pair(problem, P, D, mode, allow_equal)), default=None)
+
+
+def check_pair(problem, r, mode, allow_equal=False):
+    """A found pair is valid, judged again here."""
+    assert r.verified and not verify_pair(problem, r.plan, r.divulged, mode, allow_equal)
+    assert (r.states, r.plan_states) == (len(r.divulged.vertices), len(r.plan.vertices))
+    if mode == "decoy":
+        assert is_decoy(problem.world, r.divulged, problem.goal)
+    if mode == "plan":
+        assert compare(r.plan, r.divulged).relation == "equal"
+
+
+@pytest.mark.parametrize("observer,scope", [("perfect", "divulged"), ("world", "executed"),
+                                            ("perfect", "executed")])
+def test_baselines_against_enumeration_of_pairs(observer, scope):
+    seen = Counter()
+    for seed in range(40):
+        problem, cands = candidates(seed, observer, scope)
+        if cands is None:
+            continue
+        ds, plans = cands
+        for mode in MODES:
+            kw = dict(seed=seed, mode=mode)
+            best = min((n for P in plans for n in [smallest_d(problem, ds, P, mode)]
+                        if n is not None), default=None)
+            e = enumerate_pair(problem, divulge=mode, max_states=3)
+            assert e.encoding == "baseline-enumerate"
+            if best is None:
+                assert e.status in ("unknown", "none"), reproducer(problem, **kw)
+                seen["no pair"] += 1
+            else:
+                assert e.status == "found" and e.states == best, \
+                    reproducer(problem, **kw, oracle=best, got=e.states)
+                check_pair(problem, e, mode)
+                seen["enumerate"] += 1
+            p = policy_pair(problem, divulge=mode, max_states=3)
+            P = policy_plan(problem)
+            if P is None:
+                assert p.status == "none" and p.within == "any"
+                continue
+            want = smallest_d(problem, ds, P, mode)
+            assert p.optimal is False
+            if want is None:
+                assert p.status == "unknown", reproducer(problem, **kw)
+            else:
+                assert p.status == "found" and p.states == want, \
+                    reproducer(problem, **kw, oracle=want, got=p.states)
+                check_pair(problem, p, mode)
+                assert compare(product(p.plan, problem.world),
+                               product(P, problem.world)).relation == "equal"
+                seen["policy"] += 1
+    assert seen["enumerate"] >= 10 and seen["policy"] >= 10 and seen["no pair"] >= 5, seen
+
+
+def compared_problem(seed: int):
+    return random_problem(seed, world_vertices=4 + seed % 4, actions=("a", "b", "c")[:2 + seed % 2],
+                          observer=("perfect", "world")[seed % 2],
+                          scope=("divulged", "executed")[(seed // 2) % 2],
+                          stipulations=1 + (seed // 3) % 2,
+                          disclosure="merge" if seed % 4 == 3 else "identity")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_find_pair_is_never_worse_than_a_baseline(mode):
+    seen = Counter()
+    for seed in range(60):
+        problem = compared_problem(seed)
+        fp = find_pair(problem, divulge=mode, max_states=4)
+        assert fp.status in ("found", "none")
+        for r in (policy_pair(problem, divulge=mode, max_states=4),
+                  enumerate_pair(problem, divulge=mode, max_states=4)):
+            assert r.encoding in BASELINES and r.mode == mode
+            if r.status == "found":
+                check_pair(problem, r, mode)
+                assert fp.status == "found" and fp.states <= r.states, \
+                    reproducer(problem, seed=seed, mode=mode, baseline=r.encoding)
+                seen[r.encoding] += 1
+            seen["only find_pair"] += fp.status == "found" and r.status != "found"
+            if r.optimal:
+                assert r.encoding == "baseline-enumerate"
+                assert r.states == fp.states and r.plan_states <= fp.plan_states, \
+                    reproducer(problem, seed=seed, mode=mode)
+                seen["optimal"] += 1
+            if r.status == "none":
+                assert fp.status == "none" and r.within == fp.within == "any"
+                seen["none"] += 1
+    assert seen["baseline-policy"] >= 8 and seen["baseline-enumerate"] >= 8, seen
+    assert seen["only find_pair"] >= 1 and seen["none"] >= 4, seen
+    if mode == "plan":
+        assert seen["optimal"] >= 8, seen
+
+
+def test_allow_equal_admits_the_one_vertex_d():
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+    problem = Problem(W, frozenset({"s", "g"}),
+                      stipulations=(Stipulation("true", parse("true")),))
+    r = enumerate_pair(problem, allow_equal=True)
+    assert (r.status, r.states, r.plan_states, r.optimal) == ("found", 1, 1, True)
+    check_pair(problem, r, "cover", allow_equal=True)
+    s = enumerate_pair(problem)
+    assert (s.status, s.states, s.optimal) == ("found", 2, True)
+
+
+def test_unsolvable_problem_is_none_for_both():
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "b": ACT}, ["s"],
+                     [("s", "o", "go"), ("o", "g", "ok"), ("o", "b", "bump")])
+    problem = Problem(W, frozenset({"g"}))
+    for f in (policy_pair, enumerate_pair):
+        r = f(problem)
+        assert (r.status, r.within, r.plan, r.optimal) == ("none", "any", None, False)
+    assert list(small_plans(problem, 3)) == [] and policy_plan(problem) is None
+
+
+def test_no_small_plan_is_unknown_not_none():
+    problem = home_problem(2, 2)
+    r = enumerate_pair(problem)                 # no plan of ≤ 3 vertices reaches the yard
+    assert r.status == "unknown" and "at most 3 vertices" in r.message
+    f = enumerate_pair(problem, max_plan_states=5)       # D has 2 vertices: optimal
+    fp = find_pair(problem)
+    assert (f.status, f.optimal) == ("found", True) and "smallest pair" in f.message
+    assert (f.states, f.plan_states) == (fp.states, fp.plan_states) == (2, 5)
+    check_pair(problem, f, "cover")
+
+
+def test_time_limit_is_unknown():
+    problem = home_problem(2, 2)
+    for f in (policy_pair, enumerate_pair):
+        r = f(problem, timeout=0)
+        assert r.status == "unknown" and "time limit" in r.message and r.plan is None
+
+
+def scripted(monkeypatch, script):
+    """Replace the D search of each plan by the next entry of ``script``: "real" (the
+    search), "real, unanswered" (its D, reported as if some search did not answer),
+    "padded" (its D with one more, unreachable vertex: the same language), "unanswered"
+    (no D, no answer) or "time" (the deadline passes)."""
+    import synth.synthesis.pair_baselines as pb
+    real = pb._Search.divulged_for
+    script = list(script)
+
+    def step(self, P, max_states):
+        what = script.pop(0)
+        if what == "time":
+            raise pb.Timeout("plans were tried")
+        if what == "unanswered":
+            return None, False
+        D, answered = real(self, P, max_states)
+        if what == "padded":
+            D = PGraph.build({**D.types, "pad": OBS}, list(D.initial),
+                             [(e.source, e.target, sorted(e.labels)) for e in D.edges])
+        return D, answered and what != "real, unanswered"
+    monkeypatch.setattr(pb._Search, "divulged_for", step)
+
+
+def test_time_limit_after_a_pair_keeps_it_not_optimal(monkeypatch):
+    problem = home_problem(2, 2)
+    scripted(monkeypatch, ["padded", "time"])
+    r = enumerate_pair(problem, max_plan_states=5)
+    assert (r.status, r.optimal, r.states) == ("found", False, 3)
+    assert "time limit" in r.message and "1 plans tried" in r.message
+    check_pair(problem, r, "cover")
+
+
+def test_an_unanswered_smaller_plan_forbids_optimal(monkeypatch):
+    problem = home_problem(2, 2)              # two plans of 5 vertices, both with D = 2
+    scripted(monkeypatch, ["unanswered", "real"])
+    r = enumerate_pair(problem, max_plan_states=5)
+    assert (r.status, r.optimal, r.states) == ("found", False, 2)
+    assert "not optimal" in r.message and "2 tried" in r.message
+    scripted(monkeypatch, ["unanswered", "unanswered"])
+    r = enumerate_pair(problem, max_plan_states=5)
+    assert r.status == "unknown" and "did not answer" in r.message
+
+
+@pytest.mark.parametrize("kw,needle", [
+    (dict(divulge="all"), "all"),
+    (dict(encoding="ilp", divulge="decoy"), "ilp"),
+    (dict(encoding="smt"), "smt"),
+    (dict(solver="nosuch"), "nosuch"),
+])
+def test_bad_arguments(kw, needle):
+    for f in (policy_pair, enumerate_pair):
+        with pytest.raises(InputError, match=needle):
+            f(home_problem(2, 2), **kw)
+
+
+@pytest.mark.parametrize("k", [0, -1, True, 2.5])
+def test_bad_plan_bound(k):
+    with pytest.raises(InputError, match="max_plan_states"):
+        enumerate_pair(home_problem(2, 2), max_plan_states=k)
+    with pytest.raises(InputError):
+        small_plans(home_problem(2, 2), k)
