@@ -1213,9 +1213,19 @@ def bench(
         help="Sizes, e.g. '--sizes 2 3 4', '2,3' or '2-4'."),
     seeds: Optional[List[str]] = typer.Option(None, "--seeds", metavar="S...",
                                               show_default="0", help="Generator seeds."),
+    task: str = typer.Option(
+        "divulged", "--task", metavar="T",
+        help="divulged: find-divulged for the family's plan; pair: find-pair and its "
+             "baselines, the plan dropped."),
+    divulge: Optional[str] = typer.Option(
+        None, "--divulge", metavar="MODE", show_default="cover",
+        help="With --task pair: cover, plan or decoy (as for find-pair)."),
     encodings: Optional[List[str]] = typer.Option(
-        None, "--encodings", metavar="E,...", show_default="sat, cpsat, ilp, baseline",
-        help="Comma-separated: sat, cpsat, ilp, baseline."),
+        None, "--encodings", metavar="E,...",
+        show_default="sat, cpsat, ilp, baseline; for pair: sat, cpsat, baseline-policy, "
+                     "baseline-enumerate",
+        help="Comma-separated: sat, cpsat, ilp, baseline; for --task pair: sat, cpsat, "
+             "baseline-policy, baseline-enumerate."),
     solvers: Optional[List[str]] = typer.Option(
         None, "--solvers", metavar="NAME,...", show_default="cadical195",
         help="python-sat solvers for the sat encoding, one run each."),
@@ -1240,7 +1250,8 @@ def bench(
                                     "encodings; 10 s; 2 jobs); options given override it."),
     json_out: bool = JsonOpt,
 ) -> None:
-    """Benchmark find-divulged: each instance × encoding × solver × repetition
+    """Benchmark find-divulged (or, with --task pair, find-pair against its
+    solver-free baselines): each instance × encoding × solver × repetition
     in its own process, under a time limit.
 
     Writes DIR/results.csv (one row per run: status, n, wall and CPU seconds,
@@ -1252,17 +1263,22 @@ def bench(
     with _guard():
         _writable_folder(out_dir, "--out")
         import synth.bench.runner as bench_mod
-        preset = bench_mod.QUICK if quick else {}
+        if divulge is not None and task != "pair":
+            raise InputError("only with --task pair", key="--divulge", value=divulge)
+        preset = dict(bench_mod.QUICK) if quick else {}
+        if task == "pair":
+            preset["encodings"] = bench_mod.PAIR_ENCODINGS
         fams = _split(family) or list(preset.get("families", ("homes", "grids", "random")))
         size_list = _ints(sizes, "--sizes", 1)
         size_arg = size_list or dict(preset.get("sizes", bench_mod.DEFAULT_SIZES))
-        encs = _split(encodings) or list(preset.get("encodings", bench_mod.BENCH_ENCODINGS))
+        encs = _split(encodings) or list(preset.get(
+            "encodings", bench_mod.PAIR_ENCODINGS if task == "pair" else bench_mod.BENCH_ENCODINGS))
         rows = bench_mod.run_sweep(
             fams, size_arg, encs, solvers=_split(solvers) or None,
             timeout=timeout if timeout is not None else preset.get("timeout", 60.0),
             repeat=repeat or 1, jobs=jobs or preset.get("jobs", 1), out_dir=out_dir,
             scheduler=scheduler, seeds=_ints(seeds, "--seeds", 0) or [0],
-            progress=True)
+            progress=True, task=task, mode=divulge or "cover")
         files = [str(Path(out_dir) / "results.csv"), str(Path(out_dir) / "results.md")]
         files += sorted(str(p) for p in Path(out_dir).glob("time-*.png")
                         if p.stem[len("time-"):] in set(fams))
@@ -1275,8 +1291,11 @@ def bench(
 
 def _bench_human(rows, files: List[str]) -> None:
     t = _titled(f"Benchmark ({len(rows)} runs)")
-    for c in ("instance", "encoding", "status", "n", "seconds", "CPU s", "MiB"):
-        t.add_column(c, justify="right" if c in ("n", "seconds", "CPU s", "MiB") else "left")
+    pair = any("plan_states" in r for r in rows)
+    columns = ("instance", "encoding", "status", "n") + (("P",) if pair else ()) + \
+        ("seconds", "CPU s", "MiB")
+    for c in columns:
+        t.add_column(c, justify="left" if c in ("instance", "encoding", "status") else "right")
 
     def fmt(v, f: str) -> str:
         return "" if v is None else f.format(v)
@@ -1285,6 +1304,7 @@ def _bench_human(rows, files: List[str]) -> None:
         enc = r["encoding"] + (f" ({r['solver']})" if r["solver"] else "")
         status = "killed" if r.get("killed") else str(r["status"])
         t.add_row(_t(r["instance"]), _t(enc), _t(status[:60]), _t(fmt(r["states"], "{}")),
+                  *([_t(fmt(r["plan_states"], "{}"))] if pair else []),
                   _t(fmt(r["wall_seconds"], "{:.2f}")), _t(fmt(r["cpu_seconds"], "{:.2f}")),
                   _t(fmt(None if r["max_rss_kib"] is None else r["max_rss_kib"] / 1024,
                          "{:.0f}")))

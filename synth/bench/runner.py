@@ -1,4 +1,5 @@
-"""Benchmark sweeps of ``find_divulged`` and the baseline (MODEL §4), for ``synth bench``.
+"""Benchmark sweeps of ``find_divulged``, ``find_pair`` and their baselines (MODEL §4, §4.3),
+for ``synth bench``.
 
 :func:`run_sweep` runs every (instance, encoding, solver, repetition) of a
 sweep, where an instance is (family, size, seed) of :data:`synth.bench.families.FAMILIES`
@@ -11,6 +12,19 @@ and an encoding is one of :data:`synth.synthesis.divulged.ENCODINGS` or ``"basel
   (``> T s`` when the time limit T was reached);
 - ``out_dir/time-<family>.png``: wall time against size, one line per
   encoding, log scale (needs matplotlib).
+
+Tasks
+-----
+``task="divulged"`` (the default) times ``find_divulged`` for the family's
+plan, as above.  ``task="pair"`` drops the plan and times
+:func:`synth.synthesis.pairs.find_pair` (encodings ``sat``, ``cpsat``) against
+the solver-free baselines of :mod:`synth.synthesis.pair_baselines`
+(``baseline-policy``, ``baseline-enumerate``; their D searches use
+``find_divulged``'s ``sat`` encoding), in one mode (``cover``, ``plan``,
+``decoy``).  Its rows have the columns of :data:`PAIR_FIELDS` (``mode`` and
+``plan_states`` too), its cells show |D| and |P| and whether the pair is
+proven optimal, and ``results.md`` ends with the instances that only
+find_pair answers and the time ratios of the baselines to find_pair.
 
 Isolation and limits
 --------------------
@@ -61,6 +75,9 @@ __all__ = [
     "BENCH_ENCODINGS",
     "DEFAULT_SIZES",
     "FIELDS",
+    "PAIR_ENCODINGS",
+    "PAIR_FIELDS",
+    "TASKS",
     "QUICK",
     "grace",
     "plan_runs",
@@ -79,6 +96,15 @@ FIELDS = ("instance", "family", "size", "seed", "encoding", "solver", "repetitio
           "states", "optimal", "within", "verified", "wall_seconds", "cpu_seconds",
           "max_rss_kib", "variables", "constraints", "world_vertices", "timeout", "killed",
           "message")
+
+#: What a sweep times: find_divulged for the family's plan, or find_pair without it.
+TASKS = ("divulged", "pair")
+
+#: Encodings of the ``pair`` task: find_pair's and the two solver-free baselines.
+PAIR_ENCODINGS = ("sat", "cpsat", "baseline-policy", "baseline-enumerate")
+
+#: Columns of ``results.csv`` for the ``pair`` task, in order.
+PAIR_FIELDS = FIELDS[:4] + ("task", "mode") + FIELDS[4:9] + ("plan_states",) + FIELDS[9:]
 
 #: Sizes per family when none are given.
 DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8)}
@@ -109,18 +135,36 @@ def _label(run: Mapping) -> str:
 
 def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
               solvers: Sequence[str] | None = None, seeds: Sequence[int] = (0,),
-              repeat: int = 1, timeout: float = 60) -> list[dict]:
+              repeat: int = 1, timeout: float = 60, task: str = "divulged",
+              mode: str = "cover") -> list[dict]:
     """The runs of a sweep, validated: one dict per (instance, encoding, solver, repetition).
 
     ``sizes`` is a sequence of ints (for every family) or a mapping family →
     sizes.  ``solvers`` applies to ``sat`` only (default: synth's default
     solver); the other encodings run once per instance and repetition.
-    Raises :class:`~synth.errors.InputError` for an unknown family,
-    encoding or solver, or a size, seed, repeat or timeout out of range.
+    ``task`` is one of :data:`TASKS`; for ``"pair"`` the encodings are those
+    of :data:`PAIR_ENCODINGS`, ``mode`` that of ``find_pair`` (``divulge``),
+    and each run carries ``task`` and ``mode``.
+    Raises :class:`~synth.errors.InputError` for an unknown task, mode,
+    family, encoding or solver, or a size, seed, repeat or timeout out of range.
+
+    Examples
+    --------
+    >>> [(r["instance"], r["encoding"], r["mode"]) for r in plan_runs(
+    ...     ["homes"], [2], ["sat", "baseline-policy"], task="pair", mode="decoy")]
+    [('homes-2-0', 'sat', 'decoy'), ('homes-2-0', 'baseline-policy', 'decoy')]
     """
     from synth.bench.families import FAMILIES
     from synth.synthesis.divulged import DEFAULT_SOLVER, _check_solver
+    from synth.synthesis.pairs import MODES
 
+    if task not in TASKS:
+        raise InputError(f"unknown task; choose from {', '.join(TASKS)}", key="--task",
+                         value=task)
+    if task == "pair" and mode not in MODES:
+        raise InputError(f"unknown mode; choose from {', '.join(MODES)}", key="--divulge",
+                         value=mode)
+    allowed = PAIR_ENCODINGS if task == "pair" else BENCH_ENCODINGS
     families = list(families)
     if not families:
         raise InputError("give at least one family", key="--family")
@@ -132,9 +176,9 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     if not encodings:
         raise InputError("give at least one encoding", key="--encodings")
     for e in encodings:
-        if e not in BENCH_ENCODINGS:
-            raise InputError(f"unknown encoding; choose from {', '.join(BENCH_ENCODINGS)}",
-                             key="--encodings", value=e)
+        if e not in allowed:
+            raise InputError(f"unknown encoding{' for the pair task' if task == 'pair' else ''}"
+                             f"; choose from {', '.join(allowed)}", key="--encodings", value=e)
     if len(set(encodings)) != len(encodings):
         raise InputError("an encoding is listed twice", key="--encodings", value=",".join(encodings))
     solvers = list(solvers) if solvers else [DEFAULT_SOLVER]
@@ -158,6 +202,7 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     if timeout is None or not timeout > 0:
         raise InputError("must be a positive number of seconds", key="--timeout", value=timeout)
     several = len(solvers) > 1
+    extra = {"task": task, "mode": mode} if task == "pair" else {}
     runs = []
     for f in families:
         for size in per_family[f]:
@@ -169,7 +214,7 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
                                          "size": size, "seed": seed, "encoding": e,
                                          "solver": s, "repetition": r,
                                          "timeout": float(timeout),
-                                         "solver_label": several and e == "sat"})
+                                         "solver_label": several and e == "sat", **extra})
     return runs
 
 
@@ -180,17 +225,30 @@ def _error_text(e: BaseException) -> str:
     return "error: " + (text if len(text) <= 300 else text[:297] + "...")
 
 
+def _pair(run: Mapping) -> bool:
+    return run.get("task") == "pair"
+
+
+def _fields(run: Mapping) -> tuple:
+    return PAIR_FIELDS if _pair(run) else FIELDS
+
+
 def _build(run: Mapping):
     from synth.bench.families import FAMILIES
-    return FAMILIES[run["family"]](run["size"], run["seed"])
+    problem = FAMILIES[run["family"]](run["size"], run["seed"])
+    return problem.with_(plan=None) if _pair(run) else problem
 
 
-def _preload(encoding: str) -> None:
+def _preload(encoding: str, task: str = "divulged") -> None:
     """Import what a run needs before its clock starts (a missing encoding fails here)."""
     import importlib
 
     importlib.import_module("synth.inference.verify")
-    if encoding == "baseline":
+    if task == "pair":
+        importlib.import_module("synth.synthesis.pairs")
+        importlib.import_module("synth.synthesis.pair_baselines")
+        encoding = "sat" if encoding.startswith("baseline-") else encoding
+    elif encoding == "baseline":
         importlib.import_module("synth.synthesis.baseline")
         return
     importlib.import_module("synth.synthesis.divulged")
@@ -200,38 +258,60 @@ def _preload(encoding: str) -> None:
         importlib.import_module("synth.encodings.sat")   # the reached-set step uses it
 
 
+def _call(run: Mapping, problem, t0: float):
+    """The answer of one run's search, started at ``t0``."""
+    encoding, timeout, solver = run["encoding"], run["timeout"], run["solver"] or None
+    if _pair(run):
+        from synth.synthesis.pair_baselines import enumerate_pair, policy_pair
+        from synth.synthesis.pairs import find_pair
+        search = {"baseline-policy": policy_pair,
+                  "baseline-enumerate": enumerate_pair}.get(encoding)
+        if search is not None:
+            return search(problem, divulge=run["mode"], timeout=timeout)
+        return find_pair(problem, divulge=run["mode"], encoding=encoding, solver=solver,
+                         timeout=timeout)
+    if encoding == "baseline":
+        from synth.synthesis.baseline import exhaustive_divulged
+        return exhaustive_divulged(problem, deadline=t0 + timeout)
+    from synth.synthesis.divulged import find_divulged
+    return find_divulged(problem, encoding=encoding, solver=solver, timeout=timeout,
+                         explain=False)
+
+
+def _reverified(run: Mapping, problem, result) -> bool:
+    """The answer checked again by the MODEL §3 algorithms (outside the measured time)."""
+    if result.divulged is None:
+        return bool(result.verified)
+    if _pair(run):
+        from synth.synthesis.pairs import verify_pair
+        return bool(result.verified) and result.plan is not None and \
+            not verify_pair(problem, result.plan, result.divulged, run["mode"])
+    from synth.inference.verify import verify
+    return bool(result.verified) and verify(problem, result.divulged).ok
+
+
 def _solve(run: Mapping, problem) -> dict:
     """Solve one run in this process; the measured part of a row."""
     import resource
 
-    from synth.inference.verify import verify
-
-    timeout = run["timeout"]
     r0 = resource.getrusage(resource.RUSAGE_SELF)
     t0 = time.monotonic()
     try:
-        if run["encoding"] == "baseline":
-            from synth.synthesis.baseline import exhaustive_divulged
-            result = exhaustive_divulged(problem, deadline=t0 + timeout)
-        else:
-            from synth.synthesis.divulged import find_divulged
-            result = find_divulged(problem, encoding=run["encoding"],
-                                   solver=run["solver"] or None, timeout=timeout,
-                                   explain=False)
+        result = _call(run, problem, t0)
     except Exception as e:          # an encoding that cannot be imported, a bug: one bad run
         return {"status": _error_text(e), "wall_seconds": round(time.monotonic() - t0, 4)}
     wall = time.monotonic() - t0
     r1 = resource.getrusage(resource.RUSAGE_SELF)
     cpu = (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime)
     last = result.steps[-1] if result.steps else {}
-    verified = bool(result.verified)
-    if result.divulged is not None:     # re-check, outside the measured time
-        verified = verified and verify(problem, result.divulged).ok
-    return {"status": result.status, "states": result.states, "optimal": result.optimal,
-            "within": result.within, "verified": verified, "wall_seconds": round(wall, 4),
-            "cpu_seconds": round(cpu, 4), "max_rss_kib": r1.ru_maxrss,
-            "variables": last.get("variables"), "constraints": last.get("clauses"),
-            "message": result.message}
+    row = {"status": result.status, "states": result.states, "optimal": result.optimal,
+           "within": result.within, "verified": _reverified(run, problem, result),
+           "wall_seconds": round(wall, 4), "cpu_seconds": round(cpu, 4),
+           "max_rss_kib": r1.ru_maxrss, "variables": last.get("variables"),
+           "constraints": last.get("clauses"), "message": result.message}
+    if _pair(run):
+        row["plan_states"] = result.plan_states
+    return row
 
 
 def _child_main() -> None:
@@ -244,7 +324,7 @@ def _child_main() -> None:
         real_stdout.write(_MARK + json.dumps(obj) + "\n")
         real_stdout.flush()
     try:
-        _preload(run["encoding"])
+        _preload(run["encoding"], run.get("task", "divulged"))
         problem = _build(run)
     except Exception as e:
         send({"status": _error_text(e)})
@@ -309,10 +389,12 @@ class _Child:
 
 def run_one(run: dict, grace_seconds: float | None = None) -> dict:
     """One run in its own process, killed past ``timeout`` + grace; a full row of :data:`FIELDS`."""
-    row = {k: run.get(k) for k in FIELDS}
+    row = {k: run.get(k) for k in _fields(run)}
     row.update(states=None, optimal=None, within=None, verified=False, wall_seconds=None,
                cpu_seconds=None, max_rss_kib=None, variables=None, constraints=None,
                world_vertices=None, killed=False, message="")
+    if _pair(run):
+        row["plan_states"] = None
     limit = run["timeout"] + (grace(run["timeout"]) if grace_seconds is None else grace_seconds)
     try:
         child = _Child(run)
@@ -383,7 +465,7 @@ def _execute_local(runs: list[dict], jobs: int, grace_seconds, tick) -> list[dic
 
 
 def _failed(run: Mapping, e: BaseException) -> dict:
-    row = {k: run.get(k) for k in FIELDS}
+    row = {k: run.get(k) for k in _fields(run)}
     row.update(status=_error_text(e), verified=False, killed=False, message="")
     return row
 
@@ -409,7 +491,8 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
               solvers: Sequence[str] | None = None, timeout: float = 60, repeat: int = 1,
               jobs: int = 1, out_dir: str | os.PathLike = "bench-out", scheduler: Any = None,
               seeds: Sequence[int] = (0,), progress: bool = True,
-              grace_seconds: float | None = None) -> list[dict]:
+              grace_seconds: float | None = None, task: str = "divulged",
+              mode: str = "cover") -> list[dict]:
     """Run a benchmark sweep and write ``results.csv``, ``results.md`` and the plots.
 
     Parameters
@@ -418,7 +501,8 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         Keys of :data:`synth.bench.families.FAMILIES`.
     sizes : sequence of int, or mapping family → sequence of int
     encodings : sequence of str
-        Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search).
+        Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search),
+        or of :data:`PAIR_ENCODINGS` for the ``pair`` task.
     solvers : sequence of str, optional
         python-sat solvers for ``sat``: one run per solver (default: the
         default solver).  The other encodings ignore it.
@@ -438,14 +522,20 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         A rich progress bar on stderr.
     grace_seconds : float, optional
         Overrides :func:`grace` (tests).
+    task : {"divulged", "pair"}
+        What is timed (:data:`TASKS`): ``find_divulged`` for the family's
+        plan, or ``find_pair`` and its baselines without it.
+    mode : {"cover", "plan", "decoy"}
+        The ``pair`` task's mode (``find_pair``'s ``divulge``).
 
     Returns
     -------
     list of dict
-        One row per run (the keys of :data:`FIELDS`), in sweep order.
+        One row per run (the keys of :data:`FIELDS`, or :data:`PAIR_FIELDS`
+        for the ``pair`` task), in sweep order.
     """
     families = [family] if isinstance(family, str) else list(family)
-    runs = plan_runs(families, sizes, encodings, solvers, seeds, repeat, timeout)
+    runs = plan_runs(families, sizes, encodings, solvers, seeds, repeat, timeout, task, mode)
     if not isinstance(jobs, int) or jobs < 1:
         raise InputError("must be at least 1", key="--jobs", value=jobs)
     out = Path(out_dir)
@@ -477,18 +567,27 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
 # --------------------------------------------------------------------------- reports
 
 def write_csv(rows: Iterable[Mapping], path: str | os.PathLike) -> Path:
-    """``results.csv``: the columns of :data:`FIELDS`, one row per run."""
+    """``results.csv``: the columns of :data:`FIELDS` (:data:`PAIR_FIELDS` for rows of the
+    ``pair`` task), one row per run."""
     path = Path(path)
+    rows = list(rows)
+    fields = PAIR_FIELDS if any(_pair(r) for r in rows) else FIELDS
     with open(path, "w", newline="", encoding="utf-8") as f:
-        w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         for row in rows:
-            w.writerow({k: "" if row.get(k) is None else row.get(k) for k in FIELDS})
+            w.writerow({k: "" if row.get(k) is None else row.get(k) for k in fields})
     return path
 
 
 def _censored(row: Mapping) -> bool:
-    return row["status"] == "unknown"
+    """The run reached its time limit.  A ``pair`` baseline may also give up early
+    (``unknown`` before the limit: incomplete), which is no censoring."""
+    if not _pair(row):
+        return row["status"] == "unknown"
+    return row["status"] == "unknown" and (
+        bool(row.get("killed")) or row.get("wall_seconds") in (None, "")
+        or float(row["wall_seconds"]) >= float(row["timeout"]))
 
 
 def _ok(row: Mapping) -> bool:
@@ -505,10 +604,72 @@ def _cell(rows: list[Mapping]) -> str:
         return f"> {rows[0]['timeout']:g} s"
     t = statistics.median(float(r["wall_seconds"]) for r in rows)
     r = rows[0]
+    if _pair(r):
+        return f"{t:.2f} s, {_pair_answer(r)}"
     what = f"n = {r['states']}" if r["status"] == "found" else "none"
     if r["status"] == "none" and r.get("within") not in (None, "", "any"):
         what = f"none ≤ {r['within']}"
     return f"{t:.2f} s, {what}"
+
+
+def _pair_answer(r: Mapping) -> str:
+    """A ``pair`` cell's answer: |D| and |P| (``opt.``: proven optimal), none, or no answer."""
+    if r["status"] == "found":
+        opt = str(r.get("optimal")) in ("True", "true", "1")
+        return f"D {r['states']}, P {r['plan_states']}" + (" opt." if opt else "")
+    if r["status"] == "none":
+        within = r.get("within")
+        return "none" if within in (None, "", "any") else f"none ≤ {within}"
+    return "no answer"
+
+
+def _pair_summary(rows: list[Mapping], labels: list[str]) -> list[str]:
+    """The lines after a ``pair`` table: instances only find_pair answers, the pairs
+    where it has the smaller D, and the time ratios baseline / find_pair."""
+    def lab(r):
+        return r.get("_label") or r["encoding"]
+    joint = [x for x in labels if not x.startswith("baseline")]
+    bases = [x for x in labels if x.startswith("baseline")]
+    by: dict = {}
+    for r in rows:
+        by.setdefault(r["instance"], {}).setdefault(lab(r), []).append(r)
+
+    def found(cell):
+        return bool(cell) and all(r["status"] == "found" for r in cell)
+
+    def seconds(cell):
+        return statistics.median(float(r["wall_seconds"]) for r in cell)
+
+    only, smaller = [], []
+    for name, cells in by.items():
+        fp = [cells.get(x) for x in joint if found(cells.get(x))]
+        if not fp:
+            continue
+        if not any(found(cells.get(b)) for b in bases):
+            only.append(name)
+        least = min(int(c[0]["states"]) for c in fp)
+        worse = [b for b in bases if found(cells.get(b))
+                 and int(cells[b][0]["states"]) > least]
+        if worse:
+            smaller.append(f"{name} ({', '.join(worse)})")
+    lines = ["", "Only find_pair answers (found by a joint encoding, by no baseline): "
+             + (", ".join(only) if only else "no instance") + ".",
+             "", "find_pair finds a smaller D than the baseline: "
+             + (", ".join(smaller) if smaller else "no instance") + "."]
+    ratio_rows = []
+    for b in bases:
+        for j in joint:
+            ratios = [seconds(cells[b]) / max(seconds(cells[j]), 1e-3) for cells in by.values()
+                      if found(cells.get(b)) and found(cells.get(j))]
+            if ratios:
+                ratio_rows.append(f"| {b} / {j} | {len(ratios)} | {statistics.median(ratios):.2g}"
+                                  f" | {min(ratios):.2g} | {max(ratios):.2g} |")
+    if ratio_rows:
+        lines += ["", "Time of a baseline over the time of find_pair, on the instances both "
+                      "found a pair for:", "",
+                  "| ratio | instances | median | min | max |", "|---|--:|--:|--:|--:|",
+                  *ratio_rows]
+    return lines
 
 
 def _labels_in_order(rows: list[Mapping]) -> list[str]:
@@ -539,6 +700,19 @@ def write_markdown(rows: Sequence[Mapping], path: str | os.PathLike) -> Path:
         lines.append(f"| {name} | {r0['family']} | {r0['size']} | {r0['seed']} | {wv} | "
                      + " | ".join(cells) + " |")
     limit = ", ".join(f"{t:g}" for t in timeouts)
+    if any(_pair(r) for r in rows):
+        modes = ", ".join(sorted({str(r.get("mode")) for r in rows if _pair(r)}))
+        lines += ["", f"find-pair, mode {modes}: wall-clock seconds "
+                      f"({'median of ' + str(reps) + ' runs' if reps > 1 else 'one run'} each, "
+                      f"own process), the number of vertices of D and of P (\"opt.\": proven "
+                      f"optimal, fewest D vertices, then fewest P vertices); \"none\": proven "
+                      f"that no pair exists (\"none ≤ k\": none with a D of at most k "
+                      f"vertices); \"no answer\": an incomplete baseline gave up before the "
+                      f"limit; \"> T s\": time limit T = {limit} s reached; \"error\": the "
+                      f"run failed (see results.csv)."]
+        lines += _pair_summary(rows, labels)
+        Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+        return Path(path)
     lines += ["", f"Wall-clock seconds ({'median of ' + str(reps) + ' runs' if reps > 1 else 'one run'}"
               f" each, own process) and the number of vertices n of the smallest D found; "
               f"\"none\": proven that no D exists (\"none ≤ k\": none with at most k vertices); "
@@ -602,7 +776,8 @@ def write_plots(rows: Sequence[Mapping], out_dir: str | os.PathLike) -> list[Pat
         ax.set_yscale("log")
         ax.set_xlabel("size")
         ax.set_ylabel("wall time (s)")
-        ax.set_title(f"find-divulged on {fam}")
+        ax.set_title(f"{'find-pair' if any(_pair(r) for r in fr) else 'find-divulged'} "
+                     f"on {fam}")
         ax.set_xticks(sorted({int(r["size"]) for r in fr}))
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize="small")
