@@ -196,3 +196,169 @@ def test_cli_generate_bad_input(args, needle, tmp_path):
     r = CliRunner().invoke(app, ["generate", *args, "-o", str(tmp_path)])
     assert r.exit_code == 2, r.output
     assert needle in r.stderr and "Traceback" not in r.output
+
+
+# ------------------------------------------------------------------ the pair task
+
+PAIR = dict(family=["homes", "random"], sizes={"homes": [2], "random": [2]},
+            encodings=list(bench.PAIR_ENCODINGS), timeout=30, task="pair")
+
+
+@pytest.fixture(scope="module")
+def pair_sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("pair")
+    rows = bench.run_sweep(**PAIR, jobs=2, out_dir=out, progress=False)
+    return out, rows
+
+
+def test_pair_sweep_runs_every_configuration_on_the_planless_problem(pair_sweep):
+    """Each row agrees with the same search run here, on the family's problem without
+    its plan, and every pair was verified again by the parent's child."""
+    from synth.bench.families import FAMILIES
+    from synth.synthesis.pair_baselines import enumerate_pair, policy_pair
+    from synth.synthesis.pairs import find_pair
+    out, rows = pair_sweep
+    assert [(r["instance"], r["encoding"]) for r in rows] == [
+        (i, e) for i in ("homes-2-0", "random-2-0") for e in bench.PAIR_ENCODINGS]
+    search = {"sat": lambda p: find_pair(p, encoding="sat"),
+              "cpsat": lambda p: find_pair(p, encoding="cpsat"),
+              "baseline-policy": policy_pair, "baseline-enumerate": enumerate_pair}
+    for r in rows:
+        assert set(r) == set(bench.PAIR_FIELDS) and (r["task"], r["mode"]) == ("pair", "cover")
+        problem = FAMILIES[r["family"]](r["size"], r["seed"])
+        assert problem.plan is not None
+        want = search[r["encoding"]](problem)
+        assert (r["status"], r["states"], r["plan_states"], r["optimal"], r["within"]) == (
+            want.status, want.states, want.plan_states, want.optimal, want.within), r
+        assert r["verified"] is (r["status"] == "found") and r["killed"] is False
+    assert {r["status"] for r in rows} >= {"found", "none", "unknown"}
+
+    with open(out / "results.csv", newline="") as f:
+        reader = csv.DictReader(f)
+        assert tuple(reader.fieldnames) == bench.PAIR_FIELDS
+        assert len(list(reader)) == len(rows)
+    md = (out / "results.md").read_text()
+    assert md.splitlines()[0].rstrip().endswith(
+        "| sat | cpsat | baseline-policy | baseline-enumerate |")
+    assert "find-pair, mode cover" in md and "| baseline-policy / sat | 1 |" in md
+    assert (out / "time-homes.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def _pair_row(instance, encoding, status, seconds, states=None, plan_states=None,
+              optimal=False, within=None, killed=False):
+    return dict(instance=instance, family="grids", size=3, seed=0, task="pair", mode="cover",
+                encoding=encoding, solver="", repetition=0, status=status, states=states,
+                plan_states=plan_states, optimal=optimal, within=within, timeout=10.0,
+                wall_seconds=seconds, killed=killed, world_vertices=26)
+
+
+def test_pair_markdown_cells_and_summary(tmp_path):
+    rows = [_pair_row("a", "sat", "found", 1.0, 3, 5, optimal=True),
+            _pair_row("a", "cpsat", "unknown", 9.9),
+            _pair_row("a", "baseline-policy", "found", 4.0, 4, 4),
+            _pair_row("a", "baseline-enumerate", "unknown", 0.5),
+            _pair_row("b", "sat", "found", 2.0, 2, 6, optimal=True),
+            _pair_row("b", "cpsat", "found", 5.0, 2, 6, optimal=True),
+            _pair_row("b", "baseline-policy", "unknown", 9.99),
+            _pair_row("e", "baseline-policy", "unknown", 10.0),
+            _pair_row("e", "baseline-enumerate", "unknown", None),
+            _pair_row("b", "baseline-enumerate", "unknown", 1.0, killed=True),
+            _pair_row("c", "sat", "none", 0.25, within="any"),
+            _pair_row("c", "cpsat", "none", 0.5, within=12),
+            _pair_row("c", "baseline-policy", "none", 0.1, within="any"),
+            _pair_row("c", "baseline-enumerate", "error: x", None),
+            _pair_row("f", "sat", "unknown", 10.0),
+            _pair_row("f", "cpsat", "none", 3.0, within=12),
+            _pair_row("f", "baseline-policy", "unknown", 0.1),
+            _pair_row("d", "sat", "found", 2.0, 2, 2, optimal=True),
+            _pair_row("d", "cpsat", "found", 1.0, 2, 2, optimal=True),
+            _pair_row("d", "baseline-policy", "found", 1.0, 2, 3),
+            _pair_row("d", "baseline-enumerate", "found", 3.0, 2, 2, optimal=True)]
+    text = bench.write_markdown(rows, tmp_path / "r.md").read_text()
+    lines = text.splitlines()
+    cells = {x.split(" | ")[0][2:]: x.split(" | ")[5:] for x in lines if x[:4] in (
+        "| a ", "| b ", "| c ", "| d ", "| e ")}
+    assert cells["a"] == ["1.00 s, D 3, P 5 opt.", "> 10 s", "4.00 s, D 4, P 4",
+                          "0.50 s, no answer |"]
+    assert cells["b"][2:] == ["9.99 s, no answer", "> 10 s |"]
+    assert cells["c"] == ["0.25 s, none", "0.50 s, none ≤ 12", "0.10 s, none", "error |"]
+    assert cells["e"] == ["—", "—", "> 10 s", "> 10 s |"]
+    assert ("Only find_pair answers (a pair found, or none proven, by a joint encoding and by "
+            "no baseline): b (D 2, P 6 opt.), f (none ≤ 12).") in lines
+    assert "find_pair finds a smaller D than the baseline: a (baseline-policy)." in lines
+    ratios = [x for x in lines if x.startswith("| baseline-")]
+    assert ratios == ["| baseline-policy / sat | 2 | 2.2 | 0.5 | 4 |",
+                      "| baseline-policy / cpsat | 1 | 1 | 1 | 1 |",
+                      "| baseline-enumerate / sat | 1 | 1.5 | 1.5 | 1.5 |",
+                      "| baseline-enumerate / cpsat | 1 | 3 | 3 | 3 |"]
+    assert bench.write_plots(rows, tmp_path)[0].name == "time-grids.png"
+    quiet = [r for r in rows if r["instance"] == "c"]
+    text = bench.write_markdown(quiet, tmp_path / "q.md").read_text()
+    assert "baseline: no instance." in text and "| ratio |" not in text
+    assert "and by no baseline): no instance." in text
+
+
+def test_pair_reverification_catches_a_bad_pair():
+    from dataclasses import replace
+
+    from synth.bench.families import FAMILIES
+    from synth.synthesis.pairs import find_pair
+    run = dict(bench.plan_runs(["homes"], [2], ["sat"], task="pair")[0])
+    problem = bench._build(run)
+    assert problem.plan is None and problem.terminal is None
+    assert FAMILIES["homes"](2, 0).plan is not None
+    r = find_pair(problem)
+    assert bench._reverified(run, problem, r)
+    same = replace(r, divulged=r.plan)          # D = P: not strict
+    assert not bench._reverified(run, problem, same)
+    assert bench._reverified(dict(run, mode="plan"), problem, same)
+    assert not bench._reverified(run, problem, replace(r, verified=False))
+
+
+@pytest.mark.parametrize("kw,key", [
+    (dict(task="pairs"), "--task"),
+    (dict(task="pair", mode="all"), "--divulge"),
+    (dict(task="pair", encodings=["ilp"]), "--encodings"),
+    (dict(encodings=["baseline-policy"]), "--encodings"),
+])
+def test_pair_plan_runs_bad_input(kw, key):
+    from synth.errors import InputError
+    args = dict(families=["homes"], sizes=[2], encodings=["sat"]) | kw
+    with pytest.raises(InputError) as e:
+        bench.plan_runs(**args)
+    assert e.value.key == key
+
+
+def test_divulged_runs_carry_no_pair_keys():
+    run = bench.plan_runs(["homes"], [2], ["sat"])[0]
+    assert "task" not in run and "mode" not in run
+    assert bench._build(run).plan is not None
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--task", "pairs"], "pairs"),
+    (["--task", "pair", "--divulge", "all"], "all"),
+    (["--divulge", "plan"], "--task pair"),
+    (["--task", "pair", "--encodings", "baseline"], "baseline"),
+])
+def test_cli_bench_pair_bad_input_exits_2(args, needle, tmp_path):
+    r = CliRunner().invoke(app, ["bench", *args, "-o", str(tmp_path)])
+    assert r.exit_code == 2, r.output
+    assert needle in r.stderr and "Traceback" not in r.output
+
+
+def test_cli_bench_pair(tmp_path):
+    r = CliRunner().invoke(app, ["bench", "--task", "pair", "--divulge", "plan", "--family",
+                                 "random", "--sizes", "2", "--encodings",
+                                 "sat,baseline-enumerate", "--timeout", "20", "-o",
+                                 str(tmp_path), "--json"])
+    assert r.exit_code == 0, r.output
+    runs = json.loads(r.stdout)["runs"]
+    assert [(x["encoding"], x["mode"], x["task"]) for x in runs] == [
+        ("sat", "plan", "pair"), ("baseline-enumerate", "plan", "pair")]
+    assert all("plan_states" in x for x in runs)
+    r = CliRunner().invoke(app, ["bench", "--task", "pair", "--quick", "--family", "random",
+                                 "--sizes", "2", "--encodings", "baseline-policy", "-o",
+                                 str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    assert "random-2-0" in r.stdout and "P" in r.stdout

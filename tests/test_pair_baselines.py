@@ -314,3 +314,47 @@ def test_bad_plan_bound(k):
         enumerate_pair(home_problem(2, 2), max_plan_states=k)
     with pytest.raises(InputError):
         small_plans(home_problem(2, 2), k)
+
+
+def test_a_d_found_before_the_time_limit_is_kept_not_proven(monkeypatch):
+    """find-divulged's ``unknown`` with a verified D (its time limit struck during the
+    size search): the pair is valid, kept, and neither optimal nor conclusive."""
+    from dataclasses import replace
+
+    import synth.synthesis.divulged as dv
+    real = dv.find_divulged
+    problem = home_problem(2, 2)
+    monkeypatch.setattr(dv, "find_divulged", lambda *a, **kw: replace(
+        real(*a, **kw), status="unknown", optimal=False))
+    p = policy_pair(problem)
+    assert (p.status, p.optimal, p.states) == ("found", False, 2)
+    check_pair(problem, p, "cover")
+    e = enumerate_pair(problem, max_plan_states=5)
+    assert (e.status, e.optimal, e.states) == ("found", False, 2)
+    assert "not optimal" in e.message
+    check_pair(problem, e, "cover")
+    monkeypatch.setattr(dv, "find_divulged", lambda *a, **kw: replace(
+        real(*a, **kw), status="unknown", optimal=False, states=None, divulged=None))
+    p = policy_pair(problem)
+    assert p.status == "unknown" and "did not answer" in p.message
+
+
+def test_a_d_above_the_bound_is_no_answer(monkeypatch):
+    """A D larger than ``max_states`` (as the best D of an ``unknown`` might be) is
+    never returned: here find-divulged ignores the bound and says ``unknown``."""
+    from dataclasses import replace
+
+    import synth.synthesis.divulged as dv
+    real = dv.find_divulged
+    problem = home_problem(2, 2)                # the policy plan's smallest D: 2 vertices
+    bounds = []
+
+    def unbounded(sub, **kw):
+        bounds.append(kw["max_states"])
+        return replace(real(sub, **{**kw, "max_states": None}), status="unknown",
+                       optimal=False)
+    monkeypatch.setattr(dv, "find_divulged", unbounded)
+    assert policy_pair(problem, max_states=1).status == "unknown"
+    r = policy_pair(problem, max_states=2)
+    assert (r.status, r.states) == ("found", 2)
+    assert bounds == [1, 2]

@@ -581,9 +581,10 @@ def write_csv(rows: Iterable[Mapping], path: str | os.PathLike) -> Path:
 
 
 def _censored(row: Mapping) -> bool:
-    """The run reached its time limit.  A ``pair`` baseline may also give up early
-    (``unknown`` before the limit: incomplete), which is no censoring."""
-    if not _pair(row):
+    """The run reached its time limit.  find_pair's ``unknown`` always means that (a
+    solver's own limit may stop it a little early), but a ``pair`` baseline may also
+    give up before the limit (incomplete), which is no censoring."""
+    if not _pair(row) or not str(row["encoding"]).startswith("baseline-"):
         return row["status"] == "unknown"
     return row["status"] == "unknown" and (
         bool(row.get("killed")) or row.get("wall_seconds") in (None, "")
@@ -637,23 +638,27 @@ def _pair_summary(rows: list[Mapping], labels: list[str]) -> list[str]:
     def found(cell):
         return bool(cell) and all(r["status"] == "found" for r in cell)
 
+    def answered(cell):
+        return bool(cell) and all(r["status"] in ("found", "none") for r in cell)
+
     def seconds(cell):
         return statistics.median(float(r["wall_seconds"]) for r in cell)
 
     only, smaller = [], []
     for name, cells in by.items():
-        fp = [cells.get(x) for x in joint if found(cells.get(x))]
+        fp = [cells[x] for x in joint if answered(cells.get(x))]
+        if fp and not any(answered(cells.get(b)) for b in bases):
+            only.append(f"{name} ({_pair_answer(fp[0][0])})")
+        fp = [c for c in fp if found(c)]
         if not fp:
             continue
-        if not any(found(cells.get(b)) for b in bases):
-            only.append(name)
         least = min(int(c[0]["states"]) for c in fp)
         worse = [b for b in bases if found(cells.get(b))
                  and int(cells[b][0]["states"]) > least]
         if worse:
             smaller.append(f"{name} ({', '.join(worse)})")
-    lines = ["", "Only find_pair answers (found by a joint encoding, by no baseline): "
-             + (", ".join(only) if only else "no instance") + ".",
+    lines = ["", "Only find_pair answers (a pair found, or none proven, by a joint encoding "
+                 "and by no baseline): " + (", ".join(only) if only else "no instance") + ".",
              "", "find_pair finds a smaller D than the baseline: "
              + (", ".join(smaller) if smaller else "no instance") + "."]
     ratio_rows = []
