@@ -358,3 +358,36 @@ def test_a_d_above_the_bound_is_no_answer(monkeypatch):
     r = policy_pair(problem, max_states=2)
     assert (r.status, r.states) == ("found", 2)
     assert bounds == [1, 2]
+
+
+def test_policy_pair_reports_what_it_did():
+    """The encoding name, the progress lines, allow_equal passed on, and a message that
+    claims no optimality."""
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    lines = []
+    r = policy_pair(home_problem(2, 2), progress=lines.append)
+    assert (r.encoding, r.status, r.optimal) == ("baseline-policy", "found", False)
+    assert lines == ["P with 5 vertices: D found with 2 vertices"]
+    assert r.message == ("P = the policy plan π, D the smallest for it; not optimal: another "
+                         "plan may admit a smaller D")
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+    problem = Problem(W, frozenset({"s", "g"}), stipulations=(Stipulation("true", parse("true")),))
+    equal = policy_pair(problem, allow_equal=True)     # π stops at the goal s: P = {s}
+    assert (equal.status, equal.states, equal.plan_states) == ("found", 1, 1)
+    strict = policy_pair(problem)
+    assert (strict.status, strict.states, strict.plan_states) == ("found", 2, 1)
+
+
+def test_policy_pair_says_why_it_has_no_answer(monkeypatch):
+    import synth.synthesis.pair_baselines as pb
+    problem = home_problem(2, 2)
+    tail = "; another plan may have a D (this baseline is incomplete)"
+    for answer, why in [((None, True), "find-divulged found no D for it"),
+                        ((None, False), "find-divulged did not answer for it (time limit)")]:
+        monkeypatch.setattr(pb._Search, "divulged_for", lambda self, P, n, a=answer: a)
+        r = policy_pair(problem)
+        assert (r.status, r.message) == ("unknown", "P = the policy plan π: " + why + tail)
+    monkeypatch.setattr(pb._Search, "divulged_for", lambda self, P, n: (None, True))
+    r = policy_pair(problem, divulge="plan")
+    assert r.message == "P = the policy plan π: the stipulations fail on D = P" + tail
