@@ -391,3 +391,19 @@ def test_policy_pair_says_why_it_has_no_answer(monkeypatch):
     monkeypatch.setattr(pb._Search, "divulged_for", lambda self, P, n: (None, True))
     r = policy_pair(problem, divulge="plan")
     assert r.message == "P = the policy plan π: the stipulations fail on D = P" + tail
+
+
+def test_plan_mode_bound_on_d_is_a_conclusive_no():
+    """Mode plan, D = P: a plan above ``max_states`` is ruled out, not left unanswered;
+    each check is a step."""
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+    problem = Problem(W, frozenset({"g"}))
+    r = enumerate_pair(problem, divulge="plan", max_states=2)
+    assert r.status == "unknown" and "has a D" in r.message and "did not answer" not in r.message
+    r = enumerate_pair(problem, divulge="plan")
+    assert (r.status, r.states, r.optimal) == ("found", 3, True)
+    assert [s["step"] for s in r.steps] == ["check D = P"]
+    assert (r.steps[0]["plan_states"], r.steps[0]["result"]) == (3, "holds")
+    p = policy_pair(problem, divulge="cover")         # W has nothing to dilute P with
+    assert p.status == "unknown" and "found no D" in p.message
+    assert [(s["step"], s["result"]) for s in p.steps] == [("find-divulged", "none")]
