@@ -407,3 +407,18 @@ def test_plan_mode_bound_on_d_is_a_conclusive_no():
     p = policy_pair(problem, divulge="cover")         # W has nothing to dilute P with
     assert p.status == "unknown" and "found no D" in p.message
     assert [(s["step"], s["result"]) for s in p.steps] == [("find-divulged", "none")]
+
+
+def test_plan_mode_violations_are_conclusive_and_recorded():
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+    problem = Problem(W, frozenset({"g"}), stipulations=(Stipulation("false", parse("false")),))
+    r = enumerate_pair(problem, divulge="plan")
+    assert r.status == "unknown" and "none of the 1 plans" in r.message
+    assert "did not answer" not in r.message
+    assert [(s["step"], s["result"]) for s in r.steps] == [("check D = P", "violated")]
+    p = policy_pair(problem)
+    for result in (r, p):                   # a step's time (rounded) is part of the call's
+        assert all(isinstance(s["seconds"], float) and 0 <= s["seconds"] <= result.seconds + 1e-4
+                   for s in result.steps)
