@@ -369,6 +369,8 @@ def test_policy_pair_reports_what_it_did():
     r = policy_pair(home_problem(2, 2), progress=lines.append)
     assert (r.encoding, r.status, r.optimal) == ("baseline-policy", "found", False)
     assert lines == ["P with 5 vertices: D found with 2 vertices"]
+    assert {str(v)[0] for v in r.plan.vertices} == {"p"}       # renamed p0 …, d0 …
+    assert {str(v)[0] for v in r.divulged.vertices} == {"d"}
     assert r.message == ("P = the policy plan π, D the smallest for it; not optimal: another "
                          "plan may admit a smaller D")
     W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
@@ -404,8 +406,10 @@ def test_plan_mode_bound_on_d_is_a_conclusive_no():
     assert (r.status, r.states, r.optimal) == ("found", 3, True)
     assert [s["step"] for s in r.steps] == ["check D = P"]
     assert (r.steps[0]["plan_states"], r.steps[0]["result"]) == (3, "holds")
-    p = policy_pair(problem, divulge="cover")         # W has nothing to dilute P with
+    lines = []
+    p = policy_pair(problem, divulge="cover", progress=lines.append)   # nothing dilutes P
     assert p.status == "unknown" and "found no D" in p.message
+    assert lines == ["P with 3 vertices: D none"]
     assert [(s["step"], s["result"]) for s in p.steps] == [("find-divulged", "none")]
 
 
