@@ -176,7 +176,9 @@ def test_hindsight_estimates_only_shrink_as_the_stream_grows(case, data):
 # -- check with later ------------------------------------------------------------
 
 def _key(v):
-    return v.stipulation.text, v.state, v.stream, v.estimate
+    """A totally ordered key (frozensets compare by inclusion, so they are sorted first)."""
+    return (v.stipulation.text, tuple(sorted(map(repr, v.state))), v.stream,
+            tuple(sorted(v.estimate, key=repr)))
 
 
 @settings(max_examples=100, deadline=None)
@@ -188,8 +190,8 @@ def test_later_zero_gives_exactly_the_verdicts_of_the_formula(case):
     later = check(_with(problem, [f"later(0, {t})" for t in texts]), D)
     assert later.ok == plain.ok
     rename = {f"later(0, {t})": t for t in texts}
-    assert sorted((rename[v.stipulation.text], v.state, v.stream, v.estimate)
-                  for v in later.violations) == sorted(map(_key, plain.violations))
+    assert sorted((rename[k[0]],) + k[1:] for k in map(_key, later.violations)) == \
+        sorted(map(_key, plain.violations))
     for v in later.violations:
         assert v.earlier_stream == v.stream
     for v, w in zip(sorted(later.violations, key=lambda v: (rename[v.stipulation.text],
