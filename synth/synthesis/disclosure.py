@@ -1,0 +1,383 @@
+"""``find_disclosure``: the heaviest disclosure policy that keeps the stipulations (MODEL §4.4).
+
+The problem's ``disclosure_options`` give each listed event the labels it
+may be disclosed as, with weights; the other events keep ``disclosure``.
+Find h (one option per listed event) of the largest total weight such that
+the stipulations hold for a given D (``plan``, ``closure``, ``world``, a
+file or a p-graph), or, with ``divulged="find"``, such that some D exists
+(then the smallest D for that h, as :func:`find_divulged` finds it).
+
+The search is a lazy-constraint loop (``encodings/disclosure.md``): an
+optimiser (:mod:`synth.encodings.policy`: RC2 or CP-SAT) proposes the
+heaviest h obeying the cuts so far; :func:`synth.inference.observers.check`
+(or :func:`find_divulged`) tries it; a failing h yields sound cuts (they
+never remove a policy that passes) and the loop goes on.  The first h that
+passes is therefore optimal; a time limit leaves the weight of the last
+relaxed optimum as the upper bound.
+
+The cuts, for a failing h and the set R of *relevant* events (those whose
+images can reach the observer, see :func:`relevant_events`):
+
+- ``assignment``: some relevant listed event takes another label (sound
+  for every observer: the check reads h only on R);
+- ``kernel``: some pair of relevant events is merged by one of h, h' and
+  split by the other (perfect and ``world`` observers: they depend on h
+  only through which events it merges);
+- ``finer`` / ``coarser`` (perfect observer): a violated stipulation that
+  is *increasing* (true on E ⇒ true on every superset) stays violated under
+  every refinement of h on R, when scope is ``divulged``; a *decreasing* one
+  under every coarsening (any scope).  The cut then only asks h' not to be
+  a refinement (some pair h splits is merged) or not a coarsening (some
+  pair h merges is split).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Callable, Mapping, Sequence
+
+from synth.encodings.policy import ENGINES, Proposal, Space, Term, optimiser
+from synth.errors import InputError, Timeout, VerificationError
+from synth.model.formula import Atom, Const, Count, Formula, Later, Not, SetTest, fold
+from synth.model.pgraph import Filter, PGraph
+from synth.model.problem import DIVULGED, PERFECT, WORLD, Problem
+
+__all__ = ["DisclosureResult", "find_disclosure", "polarity", "relevant_events", "policy_map",
+           "CUTS", "ENGINES"]
+
+#: Cut strengths, strongest first: ``monotone`` uses ``finer``/``coarser`` where they are sound.
+CUTS = ("monotone", "kernel", "assignment")
+
+_EMPTY: Mapping = MappingProxyType({})
+
+
+@dataclass(frozen=True)
+class DisclosureResult:
+    """The answer of :func:`find_disclosure` (MODEL §4.4, §6).
+
+    ``status``: ``found`` (``disclosure`` is the chosen h as the problem file
+    writes it, of total ``weight``; ``optimal``: no policy among the options
+    is heavier), ``none`` (proven: no policy works) or ``unknown`` (time
+    limit; ``bound`` is an upper bound on the best weight).  ``divulged`` is
+    D: the given one, or the one found with ``divulged="find"`` (``states``
+    vertices, ``states_optimal`` when minimal).  ``rounds`` counts the
+    policies tried, ``cuts`` the cuts added.
+    """
+
+    status: str
+    disclosure: Mapping[str, str] | None
+    weight: int | None
+    optimal: bool
+    bound: int | None
+    divulged: PGraph | None
+    mode: str
+    engine: str
+    seconds: float
+    verified: bool
+    rounds: int = 0
+    cuts: int = 0
+    states: int | None = None
+    states_optimal: bool | None = None
+    choice: Mapping[str, str] = field(default_factory=lambda: _EMPTY)
+    message: str = ""
+
+    def to_json(self) -> dict:
+        from synth.files.io import pgraph_to_json
+        return {
+            "status": self.status,
+            "disclosure": None if self.disclosure is None else dict(self.disclosure),
+            "weight": self.weight,
+            "optimal": self.optimal,
+            "bound": self.bound,
+            "divulged": None if self.divulged is None else pgraph_to_json(self.divulged),
+            "mode": self.mode,
+            "states": self.states,
+            "states_optimal": self.states_optimal,
+            "engine": self.engine,
+            "seconds": round(self.seconds, 4),
+            "verified": self.verified,
+            "rounds": self.rounds,
+            "cuts": self.cuts,
+            "message": self.message,
+        }
+
+
+def polarity(formula: Formula) -> tuple[bool, bool]:
+    """(increasing, decreasing): a sound syntactic test of monotonicity in the estimate.
+
+    Increasing: true on E implies true on every E' ⊇ E; decreasing: true on
+    E implies true on every E' ⊆ E.  ``later(φ)`` has the polarity of φ.
+    A False answer means "not shown", not "not monotone".
+
+    Examples
+    --------
+    >>> from synth.model.formula import parse
+    >>> [polarity(parse(t)) for t in ("not only(a)", "any(y) -> only(y)", "atmost(1, {a, b})",
+    ...                               "later(2, a & all({b}))", "true", "exactly(1, a)", "a <-> b")]
+    [(True, False), (False, True), (False, True), (True, False), (True, True), (False, False), (False, False)]
+    """
+    def leaf(f):
+        if isinstance(f, SetTest):
+            return (f.kind != "only", f.kind == "only")
+        if isinstance(f, Count):
+            return (f.kind == "atleast", f.kind == "atmost")
+        if isinstance(f, Const):
+            return (True, True)
+        assert isinstance(f, Atom), f
+        return (True, False)
+
+    def node(f, values):
+        kind = type(f).__name__
+        if isinstance(f, Not):
+            inc, dec = values[0]
+            return (dec, inc)
+        if kind in ("And", "Or"):
+            return (all(v[0] for v in values), all(v[1] for v in values))
+        if kind == "Implies":
+            (li, ld), (ri, rd) = values
+            return (ld and ri, li and rd)
+        if isinstance(f, Later):
+            return values[0]
+        (li, ld), (ri, rd) = values     # Iff: monotone only when both sides are constant
+        const = li and ld and ri and rd
+        return (const, const)
+
+    return fold(formula, leaf, node)
+
+
+def relevant_events(problem: Problem, divulged: PGraph | None) -> frozenset[str]:
+    """The events whose images the check can read (a superset is always safe).
+
+    For a fixed D: the events on the reachable part of W ⊗ D, with those of
+    W (``world`` observer) and of W ⊗ P (scope ``executed``).  With D to be
+    found (``divulged`` None): the events of W's reachable part.
+    """
+    from synth.model.ops import product, trim
+    W = problem.world
+    if divulged is None:
+        return trim(W).events
+    out = set(product(W, divulged).events)
+    if problem.observer == WORLD:
+        out |= trim(W).events
+    if problem.scope != DIVULGED and problem.plan is not None:
+        out |= product(W, problem.plan).events
+    return frozenset(out)
+
+
+def policy_map(problem: Problem, choice: Mapping[str, str]) -> dict[str, str]:
+    """The whole h as the problem file writes it: ``disclosure`` with the listed events
+    replaced by ``choice`` (an event disclosed as itself is left out)."""
+    h = {e: x for e, x in problem.disclosure.items() if e not in choice}
+    h.update({e: x for e, x in choice.items() if x != e})
+    return dict(sorted(h.items()))
+
+
+def _images(problem: Problem, choice: Mapping[str, str], events) -> dict[str, str]:
+    return {e: choice.get(e, problem.h(e)) for e in events}
+
+
+def _pair_terms(space: Space, problem: Problem, events, h: Mapping[str, str],
+                merged: bool) -> set[Term]:
+    """Terms "h' merges e, f" (``merged`` False: over the pairs h splits) or "h' splits
+    e, f" (``merged`` True: over the pairs h merges); pairs of fixed events never change."""
+    listed = set(space.events)
+    terms: set[Term] = set()
+    ordered = sorted(events)
+    for i, e in enumerate(ordered):
+        for f in ordered[i + 1:]:
+            if (h[e] == h[f]) != merged:
+                continue
+            if e in listed and f in listed:
+                if set(space.labels(e)) & set(space.labels(f)):
+                    terms.add(Term("same", e, f, positive=not merged))
+                continue
+            if e not in listed and f not in listed:
+                continue
+            free, fixed = (e, f) if e in listed else (f, e)
+            image = problem.h(fixed)
+            if image in space.labels(free):
+                terms.add(Term("pick", free, image, positive=not merged))
+    return terms
+
+
+def _cut(kind: str, space: Space, problem: Problem, events, choice) -> tuple[Term, ...]:
+    """The cut of strength ``kind`` for the failing ``choice`` (a sorted disjunction)."""
+    h = _images(problem, choice, events)
+    if kind == "assignment":
+        terms = {Term("pick", e, choice[e], positive=False) for e in space.events if e in events}
+    elif kind == "finer":           # h' is not a refinement of h: it merges a pair h splits
+        terms = _pair_terms(space, problem, events, h, merged=False)
+    elif kind == "coarser":         # h' is not a coarsening of h: it splits a pair h merges
+        terms = _pair_terms(space, problem, events, h, merged=True)
+    else:                           # kernel: h' differs from h in which pairs it merges
+        terms = (_pair_terms(space, problem, events, h, merged=False)
+                 | _pair_terms(space, problem, events, h, merged=True))
+    return tuple(sorted(terms, key=lambda t: (t.kind, t.a, t.b, t.positive)))
+
+
+def _kinds(problem: Problem, formulas: Sequence[Formula], cuts: str) -> tuple[str, ...]:
+    """The cut kinds sound when every one of ``formulas`` is the cause of failure."""
+    if cuts == "assignment" or isinstance(problem.observer, Filter):
+        return ("assignment",)
+    if cuts == "kernel" or problem.observer != PERFECT:
+        return ("kernel",)
+    inc = all(polarity(f)[0] for f in formulas) and problem.scope == DIVULGED
+    dec = all(polarity(f)[1] for f in formulas)
+    kinds = (("finer",) if inc else ()) + (("coarser",) if dec else ())
+    return kinds or ("kernel",)
+
+
+def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]" = "plan",
+                    engine: str = "maxsat", cuts: str = "monotone",
+                    timeout: float | None = None, max_states: int | None = None,
+                    plausible: bool = False, allow_equal: bool = False,
+                    base_dir=None, progress: Callable[[str], None] | None = None
+                    ) -> DisclosureResult:
+    """Choose the heaviest disclosure policy among ``problem.disclosure_options`` (MODEL §4.4).
+
+    Parameters
+    ----------
+    problem : Problem
+        Must list ``disclosure_options``.
+    divulged : PGraph, str or sequence of str
+        D: a p-graph, ``plan``, ``closure``, ``world``, a p-graph file (or
+        several of them: their union, as ``check --divulged``), or ``find``:
+        D is found with h (the best h for which a D exists, then the
+        smallest D for it).
+    engine : {"maxsat", "cpsat"}
+        The optimiser proposing policies (:mod:`synth.encodings.policy`).
+    cuts : {"monotone", "kernel", "assignment"}
+        The strongest cut kind allowed (module docstring); all are sound.
+    timeout : float, optional
+        Seconds; past it the answer is ``unknown`` with ``bound``.
+    max_states, plausible, allow_equal
+        With ``find``: passed to :func:`find_divulged` (``max_states`` bounds
+        D, and then ``none`` and ``optimal`` hold within that bound).
+    base_dir : path, optional
+        Where relative p-graph files in ``divulged`` are looked up.
+    progress : callable, optional
+        Called with one line of text per policy tried.
+
+    Returns
+    -------
+    DisclosureResult
+        A ``found`` h has been checked with :func:`synth.inference.observers.check`
+        on D under h (and, with ``find``, D verified by :func:`find_divulged`).
+
+    Raises
+    ------
+    InputError
+        For a problem without ``disclosure_options``, an unknown engine or
+        cut kind, or a bad ``divulged``.
+    VerificationError
+        If D found for the best h fails the check under h (a bug).
+
+    Examples
+    --------
+    >>> from synth.model.pgraph import PGraph
+    >>> from synth.model.formula import parse
+    >>> from synth.model.problem import Stipulation
+    >>> W = PGraph.build({"s": "act", "a": "obs", "b": "obs", "t": "act"}, ["s"],
+    ...                  [("s", "a", "left"), ("s", "b", "right"), ("a", "t", "ok"),
+    ...                   ("b", "t", "ok")])
+    >>> p = Problem(W, frozenset({"t"}), W, stipulations=(
+    ...     Stipulation("not only(a)", parse("not only(a)")),),
+    ...     disclosure_options={"left": (("left", 1), ("move", 0)),
+    ...                         "right": (("right", 1), ("move", 0))})
+    >>> r = find_disclosure(p, divulged="world")
+    >>> r.status, r.disclosure, r.weight, r.optimal
+    ('found', {'left': 'move', 'right': 'move'}, 0, True)
+    """
+    start = time.monotonic()
+    deadline = None if timeout is None else start + timeout
+    if not problem.disclosure_options:
+        raise InputError("the problem lists no disclosure_options, and find-disclosure needs "
+                         "them (event → labels it may be disclosed as)", file=problem.source,
+                         key="disclosure_options")
+    if cuts not in CUTS:
+        raise InputError(f"unknown cut kind; choose one of {', '.join(CUTS)}", key="--cuts",
+                         value=cuts)
+    say = progress or (lambda _message: None)
+    space = Space.of(problem.disclosure_options)
+    find = divulged == "find"
+    if find:
+        D = None
+    elif isinstance(divulged, PGraph):
+        D = divulged
+    else:
+        from synth.inference.observers import divulged_from_spec
+        specs = [divulged] if isinstance(divulged, str) else list(divulged)
+        D = divulged_from_spec(problem, specs, base_dir)
+    mode = "find" if find else "given"
+    events = relevant_events(problem, D)
+    opt = optimiser(engine, space)
+    rounds = ncuts = 0
+    bound = space.best_weight
+
+    def answer(status, **kw) -> DisclosureResult:
+        return DisclosureResult(status=status, mode=mode, engine=engine,
+                                seconds=time.monotonic() - start, rounds=rounds, cuts=ncuts,
+                                **{"disclosure": None, "weight": None, "optimal": False,
+                                   "bound": bound, "divulged": D, "verified": False, **kw})
+
+    try:
+        while True:
+            if deadline is not None and time.monotonic() >= deadline:
+                return answer("unknown", message="time limit reached")
+            proposal: Proposal = opt.best(deadline)
+            if proposal.status == "none":
+                return answer("none", optimal=True, bound=None,
+                              message="no policy among the options keeps the stipulations")
+            if proposal.status == "unknown":
+                bound = min(bound, proposal.bound)
+                return answer("unknown", bound=bound, message="time limit reached")
+            bound = proposal.weight
+            choice = dict(proposal.choice)
+            candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
+            rounds += 1
+            say(f"policy {rounds}: weight {proposal.weight}")
+            if find:
+                verdict = _try_find(candidate, deadline, max_states, plausible, allow_equal)
+                if verdict.status == "unknown":
+                    return answer("unknown", divulged=None, message=verdict.message or
+                                  "the search for D under a proposed policy gave no answer")
+                if verdict.status == "found":
+                    return _accept(answer, candidate, choice, proposal.weight, verdict)
+                failing = [s.formula for s in problem.stipulations]
+            else:
+                from synth.inference.observers import check
+                result = check(candidate, D, witnesses=False)
+                if result.ok:
+                    return answer("found", disclosure=policy_map(problem, choice),
+                                  weight=proposal.weight, optimal=True, verified=True,
+                                  choice=MappingProxyType(choice))
+                failing = list({v.stipulation.text: v.stipulation.formula
+                                for v in result.violations}.values())
+            for group in ([f] for f in failing) if not find else [failing]:
+                for kind in _kinds(problem, group, cuts):
+                    opt.add_cut(_cut(kind, space, problem, events, choice))
+                    ncuts += 1
+    except Timeout as late:
+        return answer("unknown", message=str(late))
+    finally:
+        opt.close()
+
+
+def _try_find(candidate: Problem, deadline, max_states, plausible, allow_equal):
+    from synth.synthesis.divulged import find_divulged
+    left = None if deadline is None else max(deadline - time.monotonic(), 0.001)
+    return find_divulged(candidate, max_states=max_states, timeout=left, plausible=plausible,
+                         allow_equal=allow_equal, explain=False)
+
+
+def _accept(answer, candidate: Problem, choice, weight: int, verdict) -> DisclosureResult:
+    from synth.inference.observers import check
+    D = verdict.divulged
+    if not check(candidate, D, witnesses=False).ok:
+        raise VerificationError("find-disclosure: the D found for the best policy fails the "
+                                "check under that policy")
+    return answer("found", disclosure=dict(candidate.disclosure), weight=weight, optimal=True,
+                  verified=True, divulged=D, states=verdict.states,
+                  states_optimal=verdict.optimal, choice=MappingProxyType(choice))
