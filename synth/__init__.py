@@ -25,6 +25,7 @@ from synth.model.ops import compare, inclusion_witness, product, sde, union
 from synth.model.pgraph import ACT, OBS, Edge, Filter, PGraph
 from synth.model.problem import Problem, Stipulation
 from synth.synthesis.divulged import Result, find_divulged
+from synth.synthesis.disclosure import DisclosureResult, find_disclosure
 from synth.inference.verify import verify
 
 #: The example problems shipped with the source tree (``examples/``).
@@ -33,5 +34,6 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 __all__ = ["ACT", "OBS", "Edge", "Filter", "PGraph", "Problem", "Stipulation",
            "SynthError", "InputError", "FormulaError", "VerificationError",
            "load_pgraph", "load_filter", "load_problem", "save_pgraph", "pgraph_to_json",
-           "sde", "union", "product", "compare", "inclusion_witness", "check", "CheckResult", "find_divulged", "Result", "verify", "EXAMPLES"]
+           "sde", "union", "product", "compare", "inclusion_witness", "check", "CheckResult", "find_divulged", "Result", "verify", "EXAMPLES",
+           "find_disclosure", "DisclosureResult"]
 __version__ = "0.1.0"

@@ -955,6 +955,132 @@ def _pair_human(result, output: Optional[str]) -> None:
         _say(f"wrote {output} and {stem.with_name(stem.stem + '-divulged.json')}")
 
 
+class PolicyEngine(str, Enum):
+    maxsat = "maxsat"
+    cpsat = "cpsat"
+
+
+@app.command("find-disclosure")
+def find_disclosure(
+    problem: str = typer.Argument(..., metavar="PROBLEM",
+                                  help="Problem file (JSON, docs/MODEL.md §5) with "
+                                       "disclosure_options."),
+    divulged: str = typer.Option(
+        "plan", "--divulged", "-d", metavar="plan|closure|world|FILE|find",
+        help="The divulged plan D: 'plan', 'closure', 'world', a p-graph file (relative to "
+             "the current directory, else to the problem file's), or 'find': D is found with "
+             "the policy (the smallest D for the best policy)."),
+    output: Optional[str] = typer.Option(
+        None, "-o", "--output", metavar="FILE", show_default="none: the policy is only printed",
+        help="Write the problem file with the chosen policy as its disclosure."),
+    engine: PolicyEngine = typer.Option(
+        PolicyEngine.maxsat, "--engine", case_sensitive=False, metavar="maxsat|cpsat",
+        help="The optimiser proposing policies: maxsat (python-sat's RC2) or cpsat (OR-Tools "
+             "CP-SAT); both are exact."),
+    max_states: Optional[int] = typer.Option(
+        None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
+        show_default="any size",
+        help="With --divulged find: allow at most N vertices in D (N ≥ 1)."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
+                                            show_default="no time limit",
+                                            help="Give up after S seconds (> 0), loading "
+                                                 "included: the answer is 'unknown' with the "
+                                                 "best upper bound on the weight."),
+    plausible: bool = typer.Option(False, "--plausible",
+                                   help="With --divulged find: require L(D) ∩ L(W) ⊆ L(P*)."),
+    allow_equal: bool = typer.Option(False, "--allow-equal",
+                                     help="With --divulged find: allow L(D) ∩ L(W) = "
+                                          "L(P) ∩ L(W)."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Choose the disclosure policy of the largest weight among the problem's
+    disclosure_options that keeps the stipulations (docs/MODEL.md §4.4).
+
+    Each listed event takes one of its labels; the others keep the problem's
+    disclosure.  The weight is proven optimal (MaxSAT or CP-SAT with sound
+    cuts from the section 3 checker); the policy is checked on D.  Exit 0
+    found, 1 none (no policy works), 3 unknown (time limit; 'bound' is an
+    upper bound on the best weight).
+    """
+    with _guard():
+        _writable(output, "--output")
+        start = time.monotonic()
+        deadline = None if timeout is None else start + timeout
+        import synth.synthesis.disclosure as disclosure
+        warnings: tuple = ()
+        try:
+            prob = _load_problem(problem, deadline)
+            warnings = prob.warnings
+            base = Path(problem).parent
+            if divulged not in ("plan", "closure", "world", "find"):
+                if not (Path(divulged).is_file() or (base / divulged).is_file()):
+                    raise InputError("must be 'plan', 'closure', 'world', 'find' or an existing "
+                                     "p-graph file", key="--divulged", value=divulged)
+            if divulged in ("plan", "find"):
+                prob.require_plan(f"find-disclosure --divulged {divulged}")
+            if not prob.disclosure_options:
+                raise InputError("the problem lists no disclosure_options, and find-disclosure "
+                                 "needs them (event → labels it may be disclosed as)",
+                                 file=problem, key="disclosure_options")
+            left = None if deadline is None else deadline - time.monotonic()
+            if left is not None and left <= 0:
+                raise Timeout("loading the problem")
+            result = disclosure.find_disclosure(
+                prob, divulged=divulged, engine=engine.value, timeout=left,
+                max_states=max_states, plausible=plausible, allow_equal=allow_equal,
+                base_dir=base, progress=_progress)
+        except Timeout as late:
+            _progress(str(late))
+            result = disclosure.DisclosureResult(
+                status="unknown", disclosure=None, weight=None, optimal=False, bound=None,
+                divulged=None, mode="find" if divulged == "find" else "given",
+                engine=engine.value, seconds=time.monotonic() - start, verified=False,
+                message=str(late))
+        if result.disclosure is not None and output:
+            _write_policy(prob, result, output)
+        if json_out:
+            _emit_json({**result.to_json(), "warnings": list(warnings)})
+        else:
+            _disclosure_human(result, output)
+    raise typer.Exit({"found": EXIT_OK, "none": EXIT_NO}.get(result.status, EXIT_UNKNOWN))
+
+
+def _write_policy(prob, result, output: str) -> None:
+    import synth.files.io as io
+    obj = io.problem_to_json(prob.with_(disclosure=result.disclosure))
+    try:
+        io.save_json(obj, output)
+    except OSError as e:
+        raise InputError(f"cannot write the file: {e.strerror or e}", file=output) from None
+
+
+def _disclosure_human(result, output: Optional[str]) -> None:
+    style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
+    _say(result.status, style)
+    t = Table(show_header=False, box=None)
+    t.add_column()
+    t.add_column()
+    for k, v in (("weight", result.weight), ("optimal", result.optimal),
+                 ("bound", result.bound), ("D states", result.states),
+                 ("engine", result.engine), ("policies tried", result.rounds),
+                 ("seconds", f"{result.seconds:.2f}"), ("verified", result.verified)):
+        if v is not None:
+            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
+                                else v))
+    out.print(t)
+    if result.message:
+        _say(result.message)
+    if result.disclosure is not None:
+        pt = _titled("disclosure (events not listed are disclosed as themselves)")
+        pt.add_column("event")
+        pt.add_column("disclosed as")
+        for e, x in result.disclosure.items():
+            pt.add_row(_t(e), _t(x))
+        out.print(pt)
+    if output and result.disclosure is not None:
+        _say(f"wrote {output}")
+
+
 @app.command()
 def sde(
     file: str = typer.Argument(..., metavar="FILE", help="P-graph file."),

@@ -62,7 +62,7 @@ class DisclosureResult:
     is heavier), ``none`` (proven: no policy works) or ``unknown`` (time
     limit; ``bound`` is an upper bound on the best weight).  ``divulged`` is
     D: the given one, or the one found with ``divulged="find"`` (``states``
-    vertices, ``states_optimal`` when minimal).  ``rounds`` counts the
+    vertices, ``states_optimal`` when minimal; only this D is in the JSON).  ``rounds`` counts the
     policies tried, ``cuts`` the cuts added.
     """
 
@@ -91,7 +91,8 @@ class DisclosureResult:
             "weight": self.weight,
             "optimal": self.optimal,
             "bound": self.bound,
-            "divulged": None if self.divulged is None else pgraph_to_json(self.divulged),
+            "divulged": (pgraph_to_json(self.divulged)
+                         if self.mode == "find" and self.divulged is not None else None),
             "mode": self.mode,
             "states": self.states,
             "states_optimal": self.states_optimal,
@@ -311,10 +312,17 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         specs = [divulged] if isinstance(divulged, str) else list(divulged)
         D = divulged_from_spec(problem, specs, base_dir)
     mode = "find" if find else "given"
+    if find:
+        from synth.inference.hindsight import is_hindsight
+        later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
+        if later:
+            raise InputError("--divulged find cannot honour later(...) stipulations yet "
+                             "(find-divulged does not search under them); give D instead",
+                             key="stipulations", value=later[0])
     events = relevant_events(problem, D)
     opt = optimiser(engine, space)
     rounds = ncuts = 0
-    bound = space.best_weight
+    bound = bound_said = space.best_weight
 
     def answer(status, **kw) -> DisclosureResult:
         return DisclosureResult(status=status, mode=mode, engine=engine,
@@ -333,11 +341,13 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
             if proposal.status == "unknown":
                 bound = min(bound, proposal.bound)
                 return answer("unknown", bound=bound, message="time limit reached")
-            bound = proposal.weight
+            bound = min(bound, proposal.weight)
             choice = dict(proposal.choice)
             candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
+            if rounds == 0 or proposal.weight < bound_said:
+                say(f"trying policies of weight {proposal.weight}")
+                bound_said = proposal.weight
             rounds += 1
-            say(f"policy {rounds}: weight {proposal.weight}")
             if find:
                 verdict = _try_find(candidate, deadline, max_states, plausible, allow_equal)
                 if verdict.status == "unknown":
@@ -355,7 +365,10 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                                   choice=MappingProxyType(choice))
                 failing = list({v.stipulation.text: v.stipulation.formula
                                 for v in result.violations}.values())
-            for group in ([f] for f in failing) if not find else [failing]:
+            if not failing:             # no stipulation: D is ruled out whatever h is
+                opt.add_cut(())
+                ncuts += 1
+            for group in ([f] for f in failing) if not find else [failing] * bool(failing):
                 for kind in _kinds(problem, group, cuts):
                     opt.add_cut(_cut(kind, space, problem, events, choice))
                     ncuts += 1
