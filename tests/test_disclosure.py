@@ -19,8 +19,8 @@ from synth.inference.observers import check, divulged_from_spec
 from synth.model.formula import parse
 from synth.model.problem import Stipulation
 from synth.synthesis.baseline import exhaustive_divulged
-from synth.synthesis.disclosure import (_cut, _kinds, find_disclosure, policy_map, polarity,
-                                        relevant_events)
+from synth.synthesis.disclosure import (_check_cuts, _cut, find_disclosure, policy_map,
+                                        polarity, relevant_events)
 
 POOL = ("h0", "h1")
 FIND_STATES = 2
@@ -93,24 +93,46 @@ def test_fixed_divulged_matches_enumeration(case, spec):
                                                   cuts=cuts), best)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
 @given(problems(), st.sampled_from(("plan", "world")))
 def test_every_cut_keeps_every_passing_policy(case, spec):
     """Soundness, directly: no cut derived from a failing policy removes a passing one."""
     base, opt_seed = case
     problem = with_options(base, opt_seed, events=4)
-    D = divulged_from_spec(problem, [spec])
+    assert_cuts_sound(problem, divulged_from_spec(problem, [spec]))
+
+
+@pytest.mark.parametrize("spec", ["plan", "closure", "world"])
+def test_cuts_on_the_wheelchair_keep_every_passing_policy(wheelchair, spec):
+    full = load_problem(wheelchair / "problem-options.json")
+    keep = ("check_M", "go_K", "go_M", "empty", "occ", "fresh_air")
+    problem = full.with_(disclosure_options=MappingProxyType(
+        {e: full.disclosure_options[e] for e in keep}))
+    assert_cuts_sound(problem, divulged_from_spec(problem, [spec]))
+
+
+def assert_cuts_sound(problem, D):
     space = Space.of(problem.disclosure_options)
     events = relevant_events(problem, D)
     results = [(c, check(under(problem, c), D, witnesses=False)) for c, _ in policies(problem)]
     passing = [c for c, r in results if r.ok]
     for choice, r in results:
-        for v in {v.stipulation.text: v for v in r.violations}.values():
-            for kind in _kinds(problem, [v.stipulation.formula], "monotone") + ("assignment",):
-                cut = _cut(kind, space, problem, events, choice)
-                assert not holds(cut, choice, problem)
-                for good in passing:
-                    assert holds(cut, good, problem), (kind, choice, good, v.stipulation.text)
+        if r.ok:
+            continue
+        cuts = [c for kind in ("monotone", "kernel")
+                for c in _check_cuts(problem, under(problem, choice), space, events, choice,
+                                     r.violations, D, kind)]
+        cuts += [_cut(kind, space, problem, events, choice)
+                 for kind in ("assignment", "kernel", "finer", "coarser")
+                 if kind == "assignment" or kind == "kernel" and isinstance(problem.observer, str)
+                 or problem.observer == "perfect"
+                 and (kind == "coarser" or problem.scope == "divulged")
+                 and all(polarity(v.stipulation.formula)[kind == "coarser"]
+                         for v in r.violations)]
+        for cut in cuts:
+            assert not holds(cut, choice, problem)
+            for good in passing:
+                assert holds(cut, good, problem), (cut, choice, good)
 
 
 def holds(cut, choice, problem):

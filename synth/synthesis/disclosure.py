@@ -179,28 +179,34 @@ def _images(problem: Problem, choice: Mapping[str, str], events) -> dict[str, st
     return {e: choice.get(e, problem.h(e)) for e in events}
 
 
-def _pair_terms(space: Space, problem: Problem, events, h: Mapping[str, str],
-                merged: bool) -> set[Term]:
-    """Terms "h' merges e, f" (``merged`` False: over the pairs h splits) or "h' splits
-    e, f" (``merged`` True: over the pairs h merges); pairs of fixed events never change."""
+def _pair_terms(space: Space, problem: Problem, pairs, merged: bool) -> set[Term]:
+    """Terms "h' merges e, f" (``merged`` False) or "h' splits e, f" (``merged`` True) for
+    ``pairs``; a pair of unlisted events never changes, so it gives no term."""
     listed = set(space.events)
     terms: set[Term] = set()
-    ordered = sorted(events)
-    for i, e in enumerate(ordered):
-        for f in ordered[i + 1:]:
-            if (h[e] == h[f]) != merged:
-                continue
-            if e in listed and f in listed:
-                if set(space.labels(e)) & set(space.labels(f)):
-                    terms.add(Term("same", e, f, positive=not merged))
-                continue
-            if e not in listed and f not in listed:
-                continue
-            free, fixed = (e, f) if e in listed else (f, e)
-            image = problem.h(fixed)
-            if image in space.labels(free):
-                terms.add(Term("pick", free, image, positive=not merged))
+    for e, f in pairs:
+        if e in listed and f in listed:
+            if set(space.labels(e)) & set(space.labels(f)):
+                terms.add(Term("same", *sorted((e, f)), positive=not merged))
+            continue
+        if e not in listed and f not in listed:
+            continue
+        free, fixed = (e, f) if e in listed else (f, e)
+        image = problem.h(fixed)
+        if image in space.labels(free):
+            terms.add(Term("pick", free, image, positive=not merged))
     return terms
+
+
+def _pairs(events, h: Mapping[str, str], merged: bool):
+    """The pairs of ``events`` that h merges (``merged``) or splits."""
+    ordered = sorted(events)
+    return [(e, f) for i, e in enumerate(ordered) for f in ordered[i + 1:]
+            if (h[e] == h[f]) == merged]
+
+
+def _sorted(terms) -> tuple[Term, ...]:
+    return tuple(sorted(terms, key=lambda t: (t.kind, t.a, t.b, t.positive)))
 
 
 def _cut(kind: str, space: Space, problem: Problem, events, choice) -> tuple[Term, ...]:
@@ -209,13 +215,13 @@ def _cut(kind: str, space: Space, problem: Problem, events, choice) -> tuple[Ter
     if kind == "assignment":
         terms = {Term("pick", e, choice[e], positive=False) for e in space.events if e in events}
     elif kind == "finer":           # h' is not a refinement of h: it merges a pair h splits
-        terms = _pair_terms(space, problem, events, h, merged=False)
+        terms = _pair_terms(space, problem, _pairs(events, h, False), merged=False)
     elif kind == "coarser":         # h' is not a coarsening of h: it splits a pair h merges
-        terms = _pair_terms(space, problem, events, h, merged=True)
+        terms = _pair_terms(space, problem, _pairs(events, h, True), merged=True)
     else:                           # kernel: h' differs from h in which pairs it merges
-        terms = (_pair_terms(space, problem, events, h, merged=False)
-                 | _pair_terms(space, problem, events, h, merged=True))
-    return tuple(sorted(terms, key=lambda t: (t.kind, t.a, t.b, t.positive)))
+        terms = (_pair_terms(space, problem, _pairs(events, h, False), merged=False)
+                 | _pair_terms(space, problem, _pairs(events, h, True), merged=True))
+    return _sorted(terms)
 
 
 def _kinds(problem: Problem, formulas: Sequence[Formula], cuts: str) -> tuple[str, ...]:
@@ -228,6 +234,119 @@ def _kinds(problem: Problem, formulas: Sequence[Formula], cuts: str) -> tuple[st
     dec = all(polarity(f)[1] for f in formulas)
     kinds = (("finer",) if inc else ()) + (("coarser",) if dec else ())
     return kinds or ("kernel",)
+
+
+def _witness(problem: Problem, D: PGraph, stream: tuple, at: int, world) -> tuple:
+    """An execution of L(W) ∩ L(D) with disclosed stream ``stream`` whose prefix of length
+    ``at`` reaches ``world`` (any world when None); () if there is none."""
+    W = problem.world
+    inv: dict = {}
+    for e in sorted(W.events | D.events):
+        inv.setdefault(problem.h(e), []).append(e)
+    layer = {(w, d): None for w in W.initial for d in D.initial}
+    for i in range(len(stream) + 1):
+        if i == at and world is not None:
+            layer = {k: v for k, v in layer.items() if k[0] == world}
+        if i == len(stream):
+            break
+        nxt: dict = {}
+        for (w, d), back in layer.items():
+            for e in inv.get(stream[i], ()):
+                for w2 in W.succ(w, e):
+                    for d2 in D.succ(d, e):
+                        nxt.setdefault((w2, d2), (back, e))
+        layer = nxt
+    if not layer:
+        return ()
+    back, word = min(layer.values(), key=str), []
+    while back is not None:
+        back, e = back
+        word.append(e)
+    return tuple(reversed(word))
+
+
+def _witness_cut(candidate: Problem, space: Space, D: PGraph, violation) -> tuple[Term, ...]:
+    """The cut of a violated *decreasing* stipulation φ at stream u (u·v for ``later``).
+
+    Take a subset F of the estimate on which φ still fails, one execution behind the
+    stream for each w ∈ F (its prefix of length |u| reaching w) and, for scope
+    ``executed``, one of P.  Every h' that merges the events these executions take at
+    each position gives them one stream, whose estimate (hindsight estimate) contains F,
+    checked under the scope: φ fails.  Cut: h' splits one of these pairs.
+    """
+    from synth.model.formula import predicate
+    formula = violation.stipulation.formula
+    holds = predicate(formula.arg if isinstance(formula, Later) else formula, candidate.groups)
+    F = sorted(violation.estimate, key=str)
+    for w in list(F):
+        rest = [v for v in F if v != w]
+        if rest and not holds(frozenset(rest)):
+            F = rest
+    stream = violation.stream
+    at = len(stream if violation.earlier_stream is None else violation.earlier_stream)
+    runs = [_witness(candidate, D, stream, at, w) for w in F]
+    if candidate.scope != DIVULGED:
+        runs.append(_witness(candidate, candidate.plan, stream, len(stream), None))
+    pairs = {(e, f) for i in range(len(stream)) for e in {r[i] for r in runs}
+             for f in {r[i] for r in runs} if e < f}
+    return _sorted(_pair_terms(space, candidate, sorted(pairs), merged=True))
+
+
+def _find_cuts(problem: Problem, space: Space, events, choice,
+               cuts: str) -> list[tuple[Term, ...]]:
+    """The cuts for a ``choice`` under which no D exists: each D violates *some*
+    stipulation, so the kinds sound for all of them at once; without stipulations,
+    the empty cut (what rules D out does not depend on h)."""
+    formulas = [stip.formula for stip in problem.stipulations]
+    if not formulas:
+        return [()]
+    return [_cut(kind, space, problem, events, choice) for kind in _kinds(problem, formulas, cuts)]
+
+
+def _local_finer_cut(candidate: Problem, space: Space, D: PGraph,
+                     violation) -> tuple[Term, ...]:
+    """The cut of a violated *increasing* stipulation φ at stream u (u·v for ``later``),
+    scope ``divulged``.
+
+    Take one execution s behind the stream and the observer's pair sets T_0, T_1, ...
+    along it.  An h' that merges no s_i with an event f enabled at T_i that h tells
+    apart from s_i gives every execution x with h'(x) = h'(s) the h-stream of s (by
+    induction on i), so its estimate (hindsight estimate) is within the violating one:
+    φ fails on it.  Cut: h' merges one of these pairs.
+    """
+    W, stream = candidate.world, violation.stream
+    s = _witness(candidate, D, stream, len(stream), None)
+    inv: dict = {}
+    for e in sorted(W.events | D.events):
+        inv.setdefault(candidate.h(e), []).append(e)
+    T = {(w, d) for w in W.initial for d in D.initial}
+    pairs = set()
+    for i, x in enumerate(stream):
+        enabled = {e for w, d in T for e in W.out(w) if D.succ(d, e)}
+        pairs |= {(s[i], f) for f in enabled if candidate.h(f) != x}
+        T = {(w2, d2) for w, d in T for e in inv.get(x, ()) for w2 in W.succ(w, e)
+             for d2 in D.succ(d, e)}
+    return _sorted(_pair_terms(space, candidate, sorted(pairs), merged=False))
+
+
+def _check_cuts(problem: Problem, candidate: Problem, space: Space, events, choice,
+                violations, D: PGraph, cuts: str) -> list[tuple[Term, ...]]:
+    """The cuts for a ``choice`` whose check on the given D found ``violations``: per
+    violated stipulation, the cuts of :func:`_kinds`, with the witness cuts in place of
+    ``coarser`` and ``finer`` (each implies the cut it replaces)."""
+    first = {}
+    for v in violations:
+        first.setdefault(v.stipulation.text, v)
+    out = []
+    for v in first.values():
+        for kind in _kinds(problem, [v.stipulation.formula], cuts):
+            if kind == "coarser":
+                out.append(_witness_cut(candidate, space, D, v))
+            elif kind == "finer":
+                out.append(_local_finer_cut(candidate, space, D, v))
+            else:
+                out.append(_cut(kind, space, problem, events, choice))
+    return out
 
 
 def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]" = "plan",
@@ -355,7 +474,7 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                                   "the search for D under a proposed policy gave no answer")
                 if verdict.status == "found":
                     return _accept(answer, candidate, choice, proposal.weight, verdict)
-                failing = [s.formula for s in problem.stipulations]
+                new_cuts = _find_cuts(problem, space, events, choice, cuts)
             else:
                 from synth.inference.observers import check
                 result = check(candidate, D, witnesses=False)
@@ -363,15 +482,11 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                     return answer("found", disclosure=policy_map(problem, choice),
                                   weight=proposal.weight, optimal=True, verified=True,
                                   choice=MappingProxyType(choice))
-                failing = list({v.stipulation.text: v.stipulation.formula
-                                for v in result.violations}.values())
-            if not failing:             # no stipulation: D is ruled out whatever h is
-                opt.add_cut(())
+                new_cuts = _check_cuts(problem, candidate, space, events, choice,
+                                       result.violations, D, cuts)
+            for cut in new_cuts:
+                opt.add_cut(cut)
                 ncuts += 1
-            for group in ([f] for f in failing) if not find else [failing] * bool(failing):
-                for kind in _kinds(problem, group, cuts):
-                    opt.add_cut(_cut(kind, space, problem, events, choice))
-                    ncuts += 1
     except Timeout as late:
         return answer("unknown", message=str(late))
     finally:
