@@ -356,6 +356,17 @@ def test_cli_none(run, wheelchair, tmp_path):
     assert r.exit_code == 1, r.stderr
     obj = json.loads(r.stdout)
     assert obj["status"] == "none" and obj["disclosure"] is None and obj["weight"] is None
+    human = run("find-disclosure", path)
+    assert human.exit_code == 1 and human.stdout.startswith("none")
+    assert "no policy among the options" in human.stdout
+
+
+def test_cli_divulged_file_is_read_beside_the_problem(run, wheelchair, monkeypatch, tmp_path):
+    by_name = json.loads(run("find-disclosure", "problem-options.json", "--json").stdout)
+    monkeypatch.chdir(tmp_path)
+    r = run("find-disclosure", wheelchair / "problem-options.json", "-d", "plan.json", "--json")
+    assert r.exit_code == 0, r.stderr
+    assert json.loads(r.stdout)["weight"] == by_name["weight"]
 
 
 def test_cli_bad_input(run):

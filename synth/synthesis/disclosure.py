@@ -28,7 +28,10 @@ images can reach the observer, see :func:`relevant_events`):
   every refinement of h on R, when scope is ``divulged``; a *decreasing* one
   under every coarsening (any scope).  The cut then only asks h' not to be
   a refinement (some pair h splits is merged) or not a coarsening (some
-  pair h merges is split).
+  pair h merges is split);
+- for a given D, local versions of these two, read off the violating
+  stream (:func:`_local_finer_cut`, :func:`_witness_cut`): only the pairs
+  that the executions behind it meet.
 """
 
 from __future__ import annotations
