@@ -3,6 +3,7 @@
 import itertools
 import json
 import random
+import time
 from types import MappingProxyType
 
 import pytest
@@ -19,8 +20,8 @@ from synth.inference.observers import check, divulged_from_spec
 from synth.model.formula import parse
 from synth.model.problem import Stipulation
 from synth.synthesis.baseline import exhaustive_divulged
-from synth.synthesis.disclosure import (_check_cuts, _cut, find_disclosure, policy_map,
-                                        polarity, relevant_events)
+from synth.synthesis.disclosure import (_check_cuts, _cut, _find_cuts, find_disclosure,
+                                        policy_map, polarity, relevant_events)
 
 POOL = ("h0", "h1")
 FIND_STATES = 2
@@ -269,12 +270,38 @@ def test_engines_agree_with_enumeration_on_random_cuts(seed):
         opt = cls(space)
         for cut in cuts:
             opt.add_cut(cut)
-        p = opt.best()
-        if not allowed:
-            assert p.status == "none"
-        else:
-            assert p.status == "optimal" and p.weight == max(allowed) == space.weight(p.choice)
+        for p in (opt.best(), opt.best(deadline=time.monotonic() + 60)):
+            if not allowed:
+                assert p.status == "none" and p.choice is None
+            else:
+                assert p.status == "optimal" and p.bound == p.weight == max(allowed)
+                assert space.weight(p.choice) == p.weight and set(p.choice) == set(events)
         opt.close()
+
+
+def test_find_cuts_follow_the_polarity_of_every_stipulation():
+    base = with_options(random_problem(0, world_vertices=5), 0, events=4)
+    space = Space.of(base.disclosure_options)
+    events = relevant_events(base, None)
+    kinds = ("finer", "coarser", "kernel", "assignment")
+    choice = next(c for c, _ in policies(base)   # one where the four cuts differ
+                  if len({_cut(k, space, base, events, c) for k in kinds}) == 4
+                  and all(_cut(k, space, base, events, c) for k in kinds))
+
+    def cuts_for(texts, cuts="monotone"):
+        problem = base.with_(stipulations=tuple(Stipulation(t, parse(t)) for t in texts))
+        return _find_cuts(problem, space, events, choice, cuts)
+
+    def cut(kind):
+        return _cut(kind, space, base, events, choice)
+    assert cuts_for(["not only(w0)", "any(w1)"]) == [cut("finer")]
+    assert cuts_for(["only({w0, w1})", "not w2"]) == [cut("coarser")]
+    assert cuts_for(["not only(w0)", "only({w0, w1})"]) == [cut("kernel")]
+    assert cuts_for(["true"]) == [cut("finer"), cut("coarser")]
+    assert cuts_for(["not only(w0)"], "assignment") == [cut("assignment")]
+    assert cuts_for(["not only(w0)"], "kernel") == [cut("kernel")]
+    assert cuts_for([]) == [()]
+    assert all(cut(k) for k in kinds)
 
 
 def test_policy_map_writes_the_whole_disclosure():

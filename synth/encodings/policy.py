@@ -186,7 +186,6 @@ class MaxSatPolicies:
             model = rc2.compute()
             cost = rc2.cost
         if model is None:
-            self._dead = True
             return Proposal("none")
         true = {v for v in model if v > 0}
         choice = {e: label for (e, label), v in self._var.items() if v in true}
@@ -272,7 +271,6 @@ class CpSatPolicies:
             weight = int(round(solver.ObjectiveValue()))
             return Proposal("optimal", choice, weight, weight)
         if status == cp.INFEASIBLE:
-            self._dead = True
             return Proposal("none")
         bound = solver.BestObjectiveBound()
         return Proposal("unknown", bound=int(math.floor(bound + 1e-9)) if math.isfinite(bound)
