@@ -906,6 +906,19 @@ def find_pair(
     raise typer.Exit({"found": EXIT_OK, "none": EXIT_NO}.get(result.status, EXIT_UNKNOWN))
 
 
+def _facts(rows) -> None:
+    """Print (name, value) rows without a header; None values are left out, booleans
+    are yes/no."""
+    t = Table(show_header=False, box=None)
+    t.add_column()
+    t.add_column()
+    for k, v in rows:
+        if v is not None:
+            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
+                                else v))
+    out.print(t)
+
+
 def _write_pair(prob, result, output: str) -> None:
     import synth.files.io as io
     import synth.synthesis.pairs as pairs
@@ -923,17 +936,10 @@ def _write_pair(prob, result, output: str) -> None:
 def _pair_human(result, output: Optional[str]) -> None:
     style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
     _say(f"{result.status} ({result.mode})", style)
-    t = Table(show_header=False, box=None)
-    t.add_column()
-    t.add_column()
-    for k, v in (("D states", result.states), ("P states", result.plan_states),
-                 ("optimal", result.optimal), ("within", result.within),
-                 ("encoding", result.encoding), ("seconds", f"{result.seconds:.2f}"),
-                 ("verified", result.verified)):
-        if v is not None:
-            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
-                                else v))
-    out.print(t)
+    _facts((("D states", result.states), ("P states", result.plan_states),
+            ("optimal", result.optimal), ("within", result.within),
+            ("encoding", result.encoding), ("seconds", f"{result.seconds:.2f}"),
+            ("verified", result.verified)))
     if result.message:
         _say(result.message)
     for title, G in (("P", result.plan), ("D", result.divulged)):
@@ -1057,17 +1063,10 @@ def _write_policy(prob, result, output: str) -> None:
 def _disclosure_human(result, output: Optional[str]) -> None:
     style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
     _say(result.status, style)
-    t = Table(show_header=False, box=None)
-    t.add_column()
-    t.add_column()
-    for k, v in (("weight", result.weight), ("optimal", result.optimal),
-                 ("bound", result.bound), ("D states", result.states),
-                 ("engine", result.engine), ("policies tried", result.rounds),
-                 ("seconds", f"{result.seconds:.2f}"), ("verified", result.verified)):
-        if v is not None:
-            t.add_row(_t(k), _t({True: "yes", False: "no"}.get(v, v) if isinstance(v, bool)
-                                else v))
-    out.print(t)
+    _facts((("weight", result.weight), ("optimal", result.optimal), ("bound", result.bound),
+            ("D states", result.states), ("engine", result.engine),
+            ("policies tried", result.rounds), ("seconds", f"{result.seconds:.2f}"),
+            ("verified", result.verified)))
     if result.message:
         _say(result.message)
     if result.disclosure is not None:
