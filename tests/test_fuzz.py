@@ -106,8 +106,10 @@ def mutated_documents(draw):
             parent.insert(last, draw(json_values))
         elif edit == "string":
             parent[last] = draw(names)
-        else:
+        elif isinstance(doc.get("stipulations", []), list):
             doc.setdefault("stipulations", []).append(draw(formulas))
+        else:   # an earlier edit made it a non-list: the loader must refuse that
+            doc["stipulations"] = [draw(formulas)] if draw(st.booleans()) else doc["stipulations"]
     return doc
 
 
@@ -199,6 +201,11 @@ def test_the_command_line_never_crashes_on_a_mutated_problem(text, command):
     assert r.exit_code in (0, 1, 2, 3), (r.exit_code, r.stderr)
     assert "Traceback" not in r.stderr and "Traceback" not in r.stdout
     if r.exit_code == 2:
-        assert r.stderr.startswith("synth: error: ") and r.stderr.count("\n") == 1, r.stderr
+        # one line, or for a formula error that line and the formula with a caret under
+        # the offending column
+        lines = r.stderr.splitlines()
+        assert r.stderr.startswith("synth: error: ") and r.stderr.endswith("\n"), r.stderr
+        assert len(lines) == 1 or (len(lines) == 3 and " at column " in lines[0]
+                                   and lines[2].strip() == "^"), r.stderr
     elif "--json" in command:
         assert isinstance(json.loads(r.stdout), dict)

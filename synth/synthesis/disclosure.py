@@ -439,7 +439,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
         if later:
             raise InputError("--divulged find cannot honour later(...) stipulations yet "
-                             "(find-divulged does not search under them); give D instead",
+                             "(under them find-divulged's 'none' is bounded, and the cuts "
+                             "of find need a 'none' at any size); give D instead",
                              key="stipulations", value=later[0])
     events = relevant_events(problem, D)
     opt = optimiser(engine, space)
