@@ -861,6 +861,11 @@ def find_pair(
                                             help="Give up after S seconds (answer 'unknown')."),
     allow_equal: bool = typer.Option(False, "--allow-equal",
                                      help="cover and decoy: allow L(D) ∩ L(W) = L(P) ∩ L(W)."),
+    certify: bool = typer.Option(
+        False, "--certify",
+        help="sat only: re-solve every unsat step the answer rests on (each size of D and "
+             "of P below its minimum, the any-size decision) with a proof-logging solver "
+             "and check the DRAT proof (JSON: certified, and a certificate per step)."),
     json_out: bool = JsonOpt,
 ) -> None:
     """Find a plan P that solves the problem and a plan D to divulge for it (MODEL §4.3).
@@ -889,7 +894,8 @@ def find_pair(
                 raise Timeout("loading the problem")
             result = pairs.find_pair(prob, divulge=divulge.value, max_states=max_states,
                                      encoding=encoding.value, solver=solver, timeout=left,
-                                     allow_equal=allow_equal, progress=_progress)
+                                     allow_equal=allow_equal, certify=certify,
+                                     progress=_progress)
         except Timeout as late:
             _progress(str(late))
             result = pairs.PairResult(status="unknown", mode=divulge.value, plan=None,
@@ -939,7 +945,7 @@ def _pair_human(result, output: Optional[str]) -> None:
     _facts((("D states", result.states), ("P states", result.plan_states),
             ("optimal", result.optimal), ("within", result.within),
             ("encoding", result.encoding), ("seconds", f"{result.seconds:.2f}"),
-            ("verified", result.verified)))
+            ("verified", result.verified), ("certified", result.certified)))
     if result.message:
         _say(result.message)
     for title, G in (("P", result.plan), ("D", result.divulged)):

@@ -180,3 +180,41 @@ def test_wheelchair_without_a_plan(name):
         assert not {"check_M", "check_S"} & r.plan.events
         sizes[mode] = r.states
     assert sizes["cover"] < sizes["plan"]
+
+
+@pytest.mark.parametrize("observer", ["perfect", "world"])
+def test_certified_pairs(observer):
+    """--certify: every unsat step of a pair answer carries a checked DRAT proof, and the
+    answer is the same as without it."""
+    from synth.errors import InputError
+    seen = Counter()
+    for seed in range(10):
+        problem = pair_problem(seed, observer, "divulged")
+        for mode in MODES:
+            plain = find_pair(problem, divulge=mode, max_states=3)
+            r = find_pair(problem, divulge=mode, max_states=3, certify=True)
+            assert (r.status, r.states, r.plan_states) == \
+                (plain.status, plain.states, plain.plan_states), (seed, mode)
+            assert plain.certified is None and r.to_json()["certified"] == r.certified
+            unsat = [s for s in r.steps if s.get("result") == "unsat"]
+            assert all(s["certificate"]["checked"] for s in unsat), (seed, mode)
+            closure_none = r.status == "none" and "closure is empty" in r.message
+            assert r.certified is (not closure_none), (seed, mode, r.message)
+            seen[bool(unsat)] += 1
+    assert seen[True] > 0
+    with pytest.raises(InputError, match="sat encoding"):
+        find_pair(pair_problem(0, observer, "divulged"), encoding="cpsat", certify=True)
+
+
+def test_find_pair_certify_on_the_command_line(wheelchair):
+    import json
+    from typer.testing import CliRunner
+    from synth.cli import app
+    r = CliRunner().invoke(app, ["find-pair", str(wheelchair / "problem-pair.json"),
+                                 "--certify", "--json"])
+    out = json.loads(r.stdout)
+    assert r.exit_code == 0 and out["certified"] is True and out["status"] == "found"
+    assert all("certificate" in s for s in out["steps"] if s.get("result") == "unsat")
+    r = CliRunner().invoke(app, ["find-pair", str(wheelchair / "problem-pair.json"),
+                                 "--certify", "--encoding", "cpsat"])
+    assert r.exit_code == 2 and "--certify" in r.stderr

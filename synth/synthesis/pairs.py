@@ -107,6 +107,7 @@ class PairResult:
     verified: bool
     steps: tuple = ()
     message: str = ""
+    certified: bool | None = None
 
     def to_json(self) -> dict:
         return {
@@ -119,6 +120,7 @@ class PairResult:
             "within": self.within, "encoding": self.encoding,
             "seconds": round(self.seconds, 4), "verified": self.verified,
             "steps": [dict(s) for s in self.steps], "message": self.message,
+            "certified": self.certified,
         }
 
 
@@ -184,6 +186,7 @@ def _observer_tracker(problem: Problem, D: PGraph):
 def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | None = None,
               encoding: str = "sat", solver: str | None = None, timeout: float | None = None,
               allow_equal: bool = False, observer_encoding: str = "cegar",
+              certify: bool = False,
               progress: Callable[[str], None] | None = None) -> PairResult:
     """Find a plan P and a plan D to divulge for it (MODEL §4.3).
 
@@ -200,6 +203,12 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     solver, timeout, allow_equal, observer_encoding, progress
         As for :func:`synth.synthesis.divulged.find_divulged` (``allow_equal``
         in mode ``cover`` admits L(D) ∩ L(W) = L(P) ∩ L(W)).
+    certify : bool
+        ``sat`` only: every unsat step (each size of D below the minimum, each
+        size of P below its minimum, the any-size decision) is re-solved with
+        proof logging and its DRAT proof checked (:mod:`synth.encodings.certify`);
+        ``PairResult.certified`` is False when the answer rests on a step that
+        is no SAT call (an unsolvable closure).
 
     Returns
     -------
@@ -210,7 +219,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     ------
     InputError
         For an unknown mode or encoding, ``max_states`` < 1, or a stipulation
-        in hindsight with scope ``executed`` in mode ``cover`` or ``decoy``.
+        in hindsight with scope ``executed`` in mode ``cover`` or ``decoy``,
+        or ``certify`` with ``cpsat`` or with a stipulation in hindsight.
     """
     from synth.synthesis.divulged import _check_solver
     t0 = time.monotonic()
@@ -232,8 +242,16 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
                          f"hindsight ({later.text!r}) in scope 'executed': it depends on "
                          f"the plan found inside D; use scope 'divulged' or --divulge plan",
                          key="scope", value=EXECUTED)
+    if certify and encoding != "sat":
+        raise InputError("certified answers need the sat encoding", key="--certify",
+                         value=encoding)
+    if certify and later is not None:
+        raise InputError(f"no certified answers with stipulations in hindsight (the candidates "
+                         f"they exclude rest on the hindsight check, not on a proof): "
+                         f"{later.text!r}", key="--certify", value=True)
     run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
                    deadline, t0, say)
+    run.certify = certify
     try:
         return run.go(max_states)
     except Timeout as e:
@@ -250,6 +268,8 @@ class _PairRun:
         self.steps: list = []
         self.present = present_tense(problem)   # what the encodings get (MODEL §3.1)
         self.cuts = 0                           # candidates excluded in hindsight
+        self.certify = False
+        self.uncertified = False                # the answer rests on a step no SAT call
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
                message="") -> PairResult:
@@ -257,7 +277,19 @@ class _PairRun:
                           None if divulged is None else len(divulged.vertices),
                           None if plan is None else len(plan.vertices), optimal, within,
                           self.encoding, time.monotonic() - self.t0,
-                          plan is not None, tuple(self.steps), message)
+                          plan is not None, tuple(self.steps), message,
+                          certified=(status != "unknown" and not self.uncertified)
+                          if self.certify else None)
+
+    def certificate(self, enc, step: dict) -> None:
+        """Certify the last unsat answer of ``enc`` into ``step`` (``certify``)."""
+        if not self.certify:
+            return
+        from synth.encodings.certify import certify_unsat
+        cert = certify_unsat(enc.cnf.formula, enc.cnf.refutation())
+        step["certificate"] = cert.to_json()
+        self.say(f"{step['step']}: unsat certified (DRAT proof of "
+                 f"{plural(cert.proof_lines, 'line')})")
 
     def timed_out(self) -> bool:
         return self.deadline is not None and time.monotonic() >= self.deadline
@@ -270,6 +302,7 @@ class _PairRun:
                   strict_inside=strict_inside)
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
+            kw["record"] = self.certify
         t = time.monotonic()
         enc = cls(inst, capacity, **kw)
         for s in streams:
@@ -284,6 +317,7 @@ class _PairRun:
         from synth.encodings.instance import build_instance
         problem = self.problem
         if not closure(problem.world, problem.goal).solvable:
+            self.uncertified = True     # Algorithm 1, no SAT call
             return self.result("none", within="any",
                                message="no plan solves the problem (the plan closure is empty)")
         inst = build_instance(self.present, self.deadline)
@@ -334,12 +368,15 @@ class _PairRun:
         from synth.encodings.sat import SatReachedSets
         t = time.monotonic()
         rs = SatReachedSets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
-                            pair=self.mode, solver=self.solver_name or "cadical195")
+                            pair=self.mode, solver=self.solver_name or "cadical195",
+                            record=self.certify)
         try:
             r = rs.solve(None, None, self.deadline)
             self.steps.append({"step": "any size", "variables": rs.size[0],
                                "clauses": rs.size[1], "seconds": round(time.monotonic() - t, 4),
                                "result": {True: "sat", False: "unsat"}.get(r, "unknown")})
+            if r is False:
+                self.certificate(rs, self.steps[-1])
             self.say(f"any size: {'a pair exists' if r else 'none' if r is False else 'unknown'}"
                      f" in {time.monotonic() - t:.2f} s")
             if not r:
@@ -370,6 +407,8 @@ class _PairRun:
                                        "result": "sat" if found else
                                        "unknown" if found is None else "unsat",
                                        "cuts": len(enc.streams)})
+                    if found is False:
+                        self.certificate(enc, self.steps[-1])
                     self.say(f"D with n={n}: {'found' if found else 'unknown' if found is None else 'none'}"
                              f" in {time.monotonic() - t:.2f} s")
                     if found is None:
@@ -475,6 +514,8 @@ class _PairRun:
                         if not enc.cut_unfounded(raw):
                             break
                     self.steps.append({"step": f"plan n={n}", "result": "sat" if r else "unsat"})
+                    if not r:
+                        self.certificate(enc, self.steps[-1])
                     self.say(f"P with {plural(n, 'vertex')} inside D: {'found' if r else 'none'}")
                     if r:
                         # a plan of the derived world is a plan of W: its events are W's
