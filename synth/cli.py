@@ -1332,9 +1332,10 @@ def _ints(values: Optional[List[str]], option: str, least: int) -> List[int]:
 def bench(
     family: Optional[List[str]] = typer.Option(
         None, "--family", metavar="F", show_default="homes, grids, random",
-        help="Problem family (homes, grids, random); repeat it or give several."),
+        help="Problem family (homes, grids, corridors, random); repeat it or give several."),
     sizes: Optional[List[str]] = typer.Option(
-        None, "--sizes", metavar="N...", show_default="homes/grids 2-4, random 4,6,8",
+        None, "--sizes", metavar="N...",
+        show_default="homes/grids/corridors 2-4, random 4,6,8",
         help="Sizes, e.g. '--sizes 2 3 4', '2,3' or '2-4'."),
     seeds: Optional[List[str]] = typer.Option(None, "--seeds", metavar="S...",
                                               show_default="0", help="Generator seeds."),
@@ -1349,11 +1350,16 @@ def bench(
         None, "--encodings", metavar="E,...",
         show_default="sat, cpsat, ilp, baseline; for pair: sat, cpsat, baseline-policy, "
                      "baseline-enumerate",
-        help="Comma-separated: sat, cpsat, ilp, baseline; for --task pair: sat, cpsat, "
-             "baseline-policy, baseline-enumerate."),
+        help="Comma-separated: sat, cpsat, ilp, baseline, portfolio (the default race of "
+             "find-divulged --portfolio); for --task pair: sat, cpsat, baseline-policy, "
+             "baseline-enumerate."),
     solvers: Optional[List[str]] = typer.Option(
         None, "--solvers", metavar="NAME,...", show_default="cadical195",
         help="python-sat solvers for the sat encoding, one run each."),
+    observer_encodings: Optional[List[str]] = typer.Option(
+        None, "--observer-encodings", metavar="O,...", show_default="find-divulged's default",
+        help="Comma-separated: exact, cegar; the perfect observer's size search in sat and "
+             "cpsat, one run each."),
     timeout: Optional[float] = typer.Option(
         None, "--timeout", metavar="S", parser=_seconds, show_default="60",
         help="Seconds per run (> 0); a run is killed a grace period later."),
@@ -1376,12 +1382,13 @@ def bench(
     json_out: bool = JsonOpt,
 ) -> None:
     """Benchmark find-divulged (or, with --task pair, find-pair against its
-    solver-free baselines): each instance × encoding × solver × repetition
-    in its own process, under a time limit.
+    solver-free baselines): each instance × encoding × solver × observer
+    encoding × repetition in its own process, under a time limit.
 
     Writes DIR/results.csv (one row per run: status, n, wall and CPU seconds,
-    peak memory, variables, constraints, ...), DIR/results.md (one row per
-    instance, one column per encoding) and DIR/time-<family>.png; a progress
+    their split into model building, any-size decision and size search, peak
+    memory, variables, constraints, ...), DIR/results.md (one row per
+    instance, one column per configuration) and DIR/time-<family>.png; a progress
     bar goes to stderr.  Exit 0 when the sweep ran, even if some runs timed
     out or failed (see the status column).
     """
@@ -1397,13 +1404,14 @@ def bench(
         size_list = _ints(sizes, "--sizes", 1)
         size_arg = size_list or dict(preset.get("sizes", bench_mod.DEFAULT_SIZES))
         encs = _split(encodings) or list(preset.get(
-            "encodings", bench_mod.PAIR_ENCODINGS if task == "pair" else bench_mod.BENCH_ENCODINGS))
+            "encodings", bench_mod.PAIR_ENCODINGS if task == "pair" else bench_mod.DEFAULT_ENCODINGS))
         rows = bench_mod.run_sweep(
             fams, size_arg, encs, solvers=_split(solvers) or None,
             timeout=timeout if timeout is not None else preset.get("timeout", 60.0),
             repeat=repeat or 1, jobs=jobs or preset.get("jobs", 1), out_dir=out_dir,
             scheduler=scheduler, seeds=_ints(seeds, "--seeds", 0) or [0],
-            progress=True, task=task, mode=divulge or "cover")
+            progress=True, task=task, mode=divulge or "cover",
+            observer_encodings=_split(observer_encodings) or None)
         files = [str(Path(out_dir) / "results.csv"), str(Path(out_dir) / "results.md")]
         files += sorted(str(p) for p in Path(out_dir).glob("time-*.png")
                         if p.stem[len("time-"):] in set(fams))
@@ -1426,7 +1434,8 @@ def _bench_human(rows, files: List[str]) -> None:
         return "" if v is None else f.format(v)
 
     for r in rows:
-        enc = r["encoding"] + (f" ({r['solver']})" if r["solver"] else "")
+        extra = [x for x in (r["solver"], r.get("observer_encoding")) if x]
+        enc = r["encoding"] + (f" ({', '.join(extra)})" if extra else "")
         status = "killed" if r.get("killed") else str(r["status"])
         t.add_row(_t(r["instance"]), _t(enc), _t(status[:60]), _t(fmt(r["states"], "{}")),
                   *([_t(fmt(r["plan_states"], "{}"))] if pair else []),

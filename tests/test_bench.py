@@ -8,6 +8,8 @@ import json
 import sys
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 import synth.bench.runner as bench
@@ -362,3 +364,113 @@ def test_cli_bench_pair(tmp_path):
                                  str(tmp_path)])
     assert r.exit_code == 0, r.output
     assert "random-2-0" in r.stdout and "P" in r.stdout
+
+
+# ---------------------------------------------------------------- configurations and the split
+
+def test_plan_runs_expands_observer_encodings_for_sat_and_cpsat_only():
+    runs = bench.plan_runs(["corridors"], [2], ["sat", "cpsat", "ilp", "baseline", "portfolio"],
+                           solvers=["cadical195", "glucose4"], observer_encodings=["exact", "cegar"])
+    got = [(r["encoding"], r["solver"], r["observer_encoding"]) for r in runs]
+    assert got == [("sat", s, o) for s in ("cadical195", "glucose4") for o in ("exact", "cegar")] \
+        + [("cpsat", "", "exact"), ("cpsat", "", "cegar"), ("ilp", "", ""), ("baseline", "", ""),
+           ("portfolio", "", "")]
+    assert [bench._label(r) for r in runs] == [
+        "sat (cadical195, exact)", "sat (cadical195, cegar)", "sat (glucose4, exact)",
+        "sat (glucose4, cegar)", "cpsat (exact)", "cpsat (cegar)", "ilp", "baseline", "portfolio"]
+
+
+def test_plan_runs_without_observer_encodings_keeps_the_default():
+    runs = bench.plan_runs(["grids"], [2], ["sat", "cpsat"])
+    assert [(r["observer_encoding"], bench._label(r)) for r in runs] == [("", "sat"),
+                                                                         ("", "cpsat")]
+    one = bench.plan_runs(["grids"], [2], ["cpsat"], observer_encodings=["exact"])
+    assert [(r["observer_encoding"], bench._label(r)) for r in one] == [("exact", "cpsat")]
+
+
+def test_default_sizes_cover_every_family():
+    from synth.bench.families import FAMILIES
+    assert set(bench.DEFAULT_SIZES) == set(FAMILIES)
+    runs = bench.plan_runs(["corridors"], bench.DEFAULT_SIZES, ["sat"])
+    assert [r["size"] for r in runs] == list(bench.DEFAULT_SIZES["corridors"])
+
+
+@pytest.mark.parametrize("observers,value,message", [
+    (["exakt"], "exakt", "unknown observer encoding; choose from exact, cegar"),
+    (["exact", "exact"], "exact,exact", "an observer encoding is listed twice")])
+def test_plan_runs_refuses_bad_observer_encodings(observers, value, message):
+    with pytest.raises(bench.InputError) as e:
+        bench.plan_runs(["grids"], [2], ["sat"], observer_encodings=observers)
+    assert (e.value.key, e.value.value) == ("--observer-encodings", value)
+    assert e.value.message == message
+
+
+_STEP = st.fixed_dictionaries(
+    {"step": st.sampled_from(["build", "any size", "early refutation", "lower bound", "n=1",
+                              "n=12", "explain", "certify"]),
+     "seconds": st.floats(0, 100, allow_nan=False)},
+    optional={"build_seconds": st.floats(0, 100, allow_nan=False)})
+
+
+@given(st.lists(_STEP, max_size=8), st.lists(_STEP, max_size=8))
+def test_step_split_adds_up_over_concatenation(a, b):
+    """The split of a run is the sum over its steps; steps of no kind count nowhere."""
+    sa, sb, sab = bench.step_split(a), bench.step_split(b), bench.step_split(a + b)
+    assert set(sab) == set(bench.SPLIT_FIELDS)
+    for k in bench.SPLIT_FIELDS:
+        assert sab[k] == pytest.approx(sa[k] + sb[k], abs=2e-4)
+    counted = sum(s["seconds"] for s in a if s["step"] not in ("explain", "certify")) \
+        + sum(s.get("build_seconds", 0) for s in a)
+    assert sum(sa.values()) == pytest.approx(counted, abs=3e-4)
+
+
+@pytest.mark.parametrize("step,column", [
+    ({"step": "build", "seconds": 1.5}, "build_seconds"),
+    ({"step": "any size", "seconds": 1.5}, "decide_seconds"),
+    ({"step": "early refutation", "seconds": 1.5}, "decide_seconds"),
+    ({"step": "lower bound", "seconds": 1.5}, "decide_seconds"),
+    ({"step": "n=3", "seconds": 1.5}, "search_seconds"),
+    ({"step": "any size", "build_seconds": 1.5, "seconds": 0}, "build_seconds"),
+    ({"step": "explain", "seconds": 1.5}, None),
+])
+def test_step_split_puts_each_kind_in_its_column(step, column):
+    split = bench.step_split([step])
+    assert split == {k: 1.5 if k == column else 0.0 for k in bench.SPLIT_FIELDS}
+
+
+def test_sweep_with_observer_encodings_and_the_portfolio(tmp_path):
+    rows = bench.run_sweep("corridors", [2], ["sat", "portfolio"], timeout=30,
+                           observer_encodings=["exact", "cegar"], out_dir=tmp_path,
+                           progress=False)
+    assert [(r["encoding"], r["observer_encoding"]) for r in rows] == [
+        ("sat", "exact"), ("sat", "cegar"), ("portfolio", "")]
+    for r in rows:
+        assert set(r) == set(bench.FIELDS)
+        assert (r["status"], r["states"], r["optimal"], r["verified"]) == ("found", 4, True, True)
+        assert all(r[k] >= 0 for k in bench.SPLIT_FIELDS)
+        assert sum(r[k] for k in bench.SPLIT_FIELDS) <= r["wall_seconds"]
+    exact, cegar, _ = rows
+    assert exact["build_seconds"] > 0 and exact["search_seconds"] > 0
+    # the observer encoding reaches find_divulged: the two last models differ
+    assert (exact["variables"], exact["constraints"]) != (cegar["variables"], cegar["constraints"])
+    header = (tmp_path / "results.md").read_text().splitlines()[0]
+    assert header.endswith("| sat (exact) | sat (cegar) | portfolio |")
+    with open(tmp_path / "results.csv", newline="") as f:
+        table = list(csv.DictReader(f))
+    assert [t["observer_encoding"] for t in table] == ["exact", "cegar", ""]
+
+
+def test_cli_bench_observer_encodings(tmp_path):
+    r = CliRunner().invoke(app, ["bench", "--family", "corridors", "--sizes", "2", "--encodings",
+                                 "sat", "--observer-encodings", "cegar,exact", "--timeout", "30",
+                                 "-o", str(tmp_path), "--json"])
+    assert r.exit_code == 0, r.output
+    runs = json.loads(r.stdout)["runs"]
+    assert [(x["observer_encoding"], x["status"], x["states"]) for x in runs] == [
+        ("cegar", "found", 4), ("exact", "found", 4)]
+    r = CliRunner().invoke(app, ["bench", "--family", "corridors", "--sizes", "2", "--encodings",
+                                 "sat", "--observer-encodings", "cegar", "--timeout", "30",
+                                 "-o", str(tmp_path)])
+    assert r.exit_code == 0 and "sat (cadical195, cegar)" in r.stdout, r.output
+    r = CliRunner().invoke(app, ["bench", "--observer-encodings", "symbolic", "-o", str(tmp_path)])
+    assert r.exit_code == 2 and "--observer-encodings" in r.stderr and "symbolic" in r.stderr

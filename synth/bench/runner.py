@@ -1,14 +1,17 @@
 """Benchmark sweeps of ``find_divulged``, ``find_pair`` and their baselines (MODEL §4, §4.3),
 for ``synth bench``.
 
-:func:`run_sweep` runs every (instance, encoding, solver, repetition) of a
+:func:`run_sweep` runs every (instance, configuration, repetition) of a
 sweep, where an instance is (family, size, seed) of :data:`synth.bench.families.FAMILIES`
-and an encoding is one of :data:`synth.synthesis.divulged.ENCODINGS` or ``"baseline"``
-(:func:`synth.synthesis.baseline.exhaustive_divulged`).  It writes
+and a configuration is an encoding (one of :data:`synth.synthesis.divulged.ENCODINGS`,
+``"baseline"``: :func:`synth.synthesis.baseline.exhaustive_divulged`, or
+``"portfolio"``: :func:`synth.synthesis.portfolio.find_divulged_portfolio` with its
+default configurations), a python-sat solver (``sat``) and an observer encoding
+(``sat``, ``cpsat``: ``exact`` or ``cegar``, MODEL §4.1).  It writes
 
 - ``out_dir/results.csv``: one row per run, the columns of :data:`FIELDS`;
 - ``out_dir/results.md``: a Markdown table, one row per instance and one
-  column per encoding, each cell the median wall time and the size n of D
+  column per configuration, each cell the median wall time and the size n of D
   (``> T s`` when the time limit T was reached);
 - ``out_dir/time-<family>.png``: wall time against size, one line per
   encoding, log scale (needs matplotlib).
@@ -39,7 +42,9 @@ deadline to the baseline; ``find_divulged`` runs with ``explain=False``, so a
 ``none`` is timed as the decision alone, without its explanation), and the parent kills the child if no answer
 arrives within ``timeout`` + :func:`grace` seconds (status ``unknown``,
 ``killed`` true).  The child measures its own wall time, CPU time
-(``getrusage(RUSAGE_SELF)``: user + system, all threads, solve only) and
+(``getrusage``: user + system, all threads and the processes it waited for,
+such as a portfolio's, solve only), how that time splits between building
+the models, the any-size decision and the size search (:func:`step_split`), and
 peak resident memory (``ru_maxrss``, KiB on Linux; the whole child).  Any
 exception in a run (an encoding that cannot be imported, a crash) becomes a
 status ``error: …`` for that run; the sweep goes on.
@@ -73,7 +78,9 @@ from synth.errors import InputError
 
 __all__ = [
     "BENCH_ENCODINGS",
+    "DEFAULT_ENCODINGS",
     "DEFAULT_SIZES",
+    "SPLIT_FIELDS",
     "FIELDS",
     "PAIR_ENCODINGS",
     "PAIR_FIELDS",
@@ -83,19 +90,32 @@ __all__ = [
     "plan_runs",
     "run_one",
     "run_sweep",
+    "step_split",
     "write_csv",
     "write_markdown",
     "write_plots",
 ]
 
-#: Encodings a sweep accepts: the solver-based ones and the exhaustive baseline.
-BENCH_ENCODINGS = ("sat", "cpsat", "ilp", "baseline")
+#: Encodings a sweep accepts: the solver-based ones, the exhaustive baseline and the
+#: portfolio (:func:`synth.synthesis.portfolio.find_divulged_portfolio`, its default race).
+BENCH_ENCODINGS = ("sat", "cpsat", "ilp", "baseline", "portfolio")
+
+#: Encodings of a sweep that names none (``synth bench`` and its ``--quick`` preset).
+DEFAULT_ENCODINGS = ("sat", "cpsat", "ilp", "baseline")
+
+#: Encodings whose perfect-observer size search has an observer encoding (exact or cegar).
+_OBSERVER_ENCODED = ("sat", "cpsat")
+
+#: Columns of the build/solve split of a run (:func:`step_split`).
+SPLIT_FIELDS = ("build_seconds", "decide_seconds", "search_seconds")
+
+_COMMON = ("instance", "family", "size", "seed", "encoding", "solver", "repetition", "status",
+           "states", "optimal", "within", "verified", "wall_seconds", "cpu_seconds",
+           "max_rss_kib", "variables", "constraints", "world_vertices", "timeout", "killed",
+           "message")
 
 #: Columns of ``results.csv``, in order.
-FIELDS = ("instance", "family", "size", "seed", "encoding", "solver", "repetition", "status",
-          "states", "optimal", "within", "verified", "wall_seconds", "cpu_seconds",
-          "max_rss_kib", "variables", "constraints", "world_vertices", "timeout", "killed",
-          "message")
+FIELDS = _COMMON[:6] + ("observer_encoding",) + _COMMON[6:14] + SPLIT_FIELDS + _COMMON[14:]
 
 #: What a sweep times: find_divulged for the family's plan, or find_pair without it.
 TASKS = ("divulged", "pair")
@@ -104,16 +124,17 @@ TASKS = ("divulged", "pair")
 PAIR_ENCODINGS = ("sat", "cpsat", "baseline-policy", "baseline-enumerate")
 
 #: Columns of ``results.csv`` for the ``pair`` task, in order.
-PAIR_FIELDS = FIELDS[:4] + ("task", "mode") + FIELDS[4:9] + ("plan_states",) + FIELDS[9:]
+PAIR_FIELDS = _COMMON[:4] + ("task", "mode") + _COMMON[4:9] + ("plan_states",) + _COMMON[9:]
 
 #: Sizes per family when none are given.
-DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8)}
+DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8),
+                 "corridors": (2, 3, 4)}
 
 #: The ``synth bench --quick`` preset (about a minute and a half on two cores).
 QUICK = {
     "families": ("homes", "grids", "random"),
     "sizes": {"homes": (2, 3), "grids": (2, 3), "random": (4, 5, 6)},
-    "encodings": BENCH_ENCODINGS,
+    "encodings": DEFAULT_ENCODINGS,
     "timeout": 10.0,
     "jobs": 2,
 }
@@ -130,32 +151,44 @@ def grace(timeout: float) -> float:
 # --------------------------------------------------------------------------- planning
 
 def _label(run: Mapping) -> str:
-    return run["encoding"] if not run.get("solver_label") else f"{run['encoding']} ({run['solver']})"
+    """The configuration's column: the encoding, with the solver and observer encoding
+    when the sweep has several."""
+    parts = [run["solver"]] if run.get("solver_label") else []
+    if run.get("observer_label"):
+        parts.append(run["observer_encoding"])
+    return run["encoding"] + (f" ({', '.join(parts)})" if parts else "")
 
 
 def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
               solvers: Sequence[str] | None = None, seeds: Sequence[int] = (0,),
               repeat: int = 1, timeout: float = 60, task: str = "divulged",
-              mode: str = "cover") -> list[dict]:
-    """The runs of a sweep, validated: one dict per (instance, encoding, solver, repetition).
+              mode: str = "cover",
+              observer_encodings: Sequence[str] | None = None) -> list[dict]:
+    """The runs of a sweep, validated: one dict per (instance, configuration, repetition).
 
     ``sizes`` is a sequence of ints (for every family) or a mapping family →
     sizes.  ``solvers`` applies to ``sat`` only (default: synth's default
-    solver); the other encodings run once per instance and repetition.
-    ``task`` is one of :data:`TASKS`; for ``"pair"`` the encodings are those
-    of :data:`PAIR_ENCODINGS`, ``mode`` that of ``find_pair`` (``divulge``),
-    and each run carries ``task`` and ``mode``.
+    solver); ``observer_encodings`` (``exact``, ``cegar``) to ``sat`` and
+    ``cpsat`` of the ``divulged`` task only (default: ``find_divulged``'s
+    default, recorded as ""); the other encodings run once per instance and
+    repetition.  ``task`` is one of :data:`TASKS`; for ``"pair"`` the
+    encodings are those of :data:`PAIR_ENCODINGS`, ``mode`` that of
+    ``find_pair`` (``divulge``), and each run carries ``task`` and ``mode``.
     Raises :class:`~synth.errors.InputError` for an unknown task, mode,
-    family, encoding or solver, or a size, seed, repeat or timeout out of range.
+    family, encoding, solver or observer encoding, or a size, seed, repeat
+    or timeout out of range.
 
     Examples
     --------
     >>> [(r["instance"], r["encoding"], r["mode"]) for r in plan_runs(
     ...     ["homes"], [2], ["sat", "baseline-policy"], task="pair", mode="decoy")]
     [('homes-2-0', 'sat', 'decoy'), ('homes-2-0', 'baseline-policy', 'decoy')]
+    >>> runs = plan_runs(["corridors"], [2], ["sat", "ilp"], observer_encodings=["exact", "cegar"])
+    >>> [(r["encoding"], r["observer_encoding"]) for r in runs]
+    [('sat', 'exact'), ('sat', 'cegar'), ('ilp', '')]
     """
     from synth.bench.families import FAMILIES
-    from synth.synthesis.divulged import DEFAULT_SOLVER, _check_solver
+    from synth.synthesis.divulged import DEFAULT_SOLVER, OBSERVER_ENCODINGS, _check_solver
     from synth.synthesis.pairs import MODES
 
     if task not in TASKS:
@@ -184,6 +217,15 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     solvers = list(solvers) if solvers else [DEFAULT_SOLVER]
     for s in solvers:
         _check_solver("sat", s)
+    observers = list(observer_encodings) if observer_encodings else [""]
+    for o in observers:
+        if o not in OBSERVER_ENCODINGS and o != "":
+            raise InputError(f"unknown observer encoding; choose from "
+                             f"{', '.join(OBSERVER_ENCODINGS)}",
+                             key="--observer-encodings", value=o)
+    if len(set(observers)) != len(observers):
+        raise InputError("an observer encoding is listed twice", key="--observer-encodings",
+                         value=",".join(observers))
     if isinstance(sizes, Mapping):
         per_family = {f: list(sizes.get(f, DEFAULT_SIZES.get(f, ()))) for f in families}
     else:
@@ -201,20 +243,25 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
         raise InputError("must be at least 1", key="--repeat", value=repeat)
     if timeout is None or not timeout > 0:
         raise InputError("must be a positive number of seconds", key="--timeout", value=timeout)
-    several = len(solvers) > 1
+    several, several_observers = len(solvers) > 1, len(observers) > 1
     extra = {"task": task, "mode": mode} if task == "pair" else {}
+    observed = () if task == "pair" else _OBSERVER_ENCODED
     runs = []
     for f in families:
         for size in per_family[f]:
             for seed in seeds:
                 for e in encodings:
                     for s in (solvers if e == "sat" else [""]):
-                        for r in range(repeat):
-                            runs.append({"instance": f"{f}-{size}-{seed}", "family": f,
-                                         "size": size, "seed": seed, "encoding": e,
-                                         "solver": s, "repetition": r,
-                                         "timeout": float(timeout),
-                                         "solver_label": several and e == "sat", **extra})
+                        for o in (observers if e in observed else [""]):
+                            for r in range(repeat):
+                                run = {"instance": f"{f}-{size}-{seed}", "family": f,
+                                       "size": size, "seed": seed, "encoding": e,
+                                       "solver": s, "repetition": r, "timeout": float(timeout),
+                                       "solver_label": several and e == "sat", **extra}
+                                if task != "pair":
+                                    run.update(observer_encoding=o, observer_label=(
+                                        several_observers and e in observed))
+                                runs.append(run)
     return runs
 
 
@@ -251,11 +298,51 @@ def _preload(encoding: str, task: str = "divulged") -> None:
     elif encoding == "baseline":
         importlib.import_module("synth.synthesis.baseline")
         return
+    if encoding == "portfolio":
+        importlib.import_module("synth.synthesis.portfolio")
+        importlib.import_module("synth.files.io")
+        return
     importlib.import_module("synth.synthesis.divulged")
+    importlib.import_module("synth.synthesis.strategy")     # the perfect observer's any-size step
+    importlib.import_module("networkx")                     # its lower bound imports it when called
     importlib.import_module("synth.encodings.instance")
     importlib.import_module(f"synth.encodings.{encoding}")
     if encoding != "sat":
         importlib.import_module("synth.encodings.sat")   # the reached-set step uses it
+
+
+def step_split(steps: Iterable[Mapping]) -> dict:
+    """Seconds of a ``find_divulged`` run by kind of step (``Result.steps``, MODEL §4).
+
+    ``build_seconds``: building solver models (``build`` steps, and the
+    ``build_seconds`` of a reached-set step); ``decide_seconds``: the
+    any-size decision (``any size``, ``early refutation``, ``lower bound``);
+    ``search_seconds``: the size search (the ``n=…`` steps: solving, decoding,
+    verifying candidates, stream cuts).  What the steps do not cover
+    (building the instance, verifying the any-size D) is the wall time less
+    the three.  Steps of other kinds are not counted.
+
+    Examples
+    --------
+    >>> step_split([{"step": "any size", "seconds": 0.5}, {"step": "build", "seconds": 1.0},
+    ...             {"step": "n=1", "seconds": 2.0}, {"step": "n=2", "seconds": 0.25}])
+    {'build_seconds': 1.0, 'decide_seconds': 0.5, 'search_seconds': 2.25}
+    """
+    split = dict.fromkeys(SPLIT_FIELDS, 0.0)
+    for s in steps:
+        name, seconds = s["step"], float(s.get("seconds") or 0.0)
+        split["build_seconds"] += float(s.get("build_seconds") or 0.0)
+        if name == "build":
+            split["build_seconds"] += seconds
+        elif name in ("any size", "early refutation", "lower bound"):
+            split["decide_seconds"] += seconds
+        elif name.startswith("n="):
+            split["search_seconds"] += seconds
+    return {k: round(v, 4) for k, v in split.items()}
+
+
+def _cpu(usage) -> float:
+    return usage.ru_utime + usage.ru_stime
 
 
 def _call(run: Mapping, problem, t0: float):
@@ -273,9 +360,14 @@ def _call(run: Mapping, problem, t0: float):
     if encoding == "baseline":
         from synth.synthesis.baseline import exhaustive_divulged
         return exhaustive_divulged(problem, deadline=t0 + timeout)
+    if encoding == "portfolio":
+        from synth.synthesis.portfolio import find_divulged_portfolio
+        return find_divulged_portfolio(problem, timeout=timeout, explain=False)
     from synth.synthesis.divulged import find_divulged
+    extra = {"observer_encoding": run["observer_encoding"]} \
+        if run.get("observer_encoding") else {}
     return find_divulged(problem, encoding=encoding, solver=solver, timeout=timeout,
-                         explain=False)
+                         explain=False, **extra)
 
 
 def _reverified(run: Mapping, problem, result) -> bool:
@@ -295,6 +387,7 @@ def _solve(run: Mapping, problem) -> dict:
     import resource
 
     r0 = resource.getrusage(resource.RUSAGE_SELF)
+    c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     try:
         result = _call(run, problem, t0)
@@ -302,7 +395,8 @@ def _solve(run: Mapping, problem) -> dict:
         return {"status": _error_text(e), "wall_seconds": round(time.monotonic() - t0, 4)}
     wall = time.monotonic() - t0
     r1 = resource.getrusage(resource.RUSAGE_SELF)
-    cpu = (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime)
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = _cpu(r1) - _cpu(r0) + _cpu(c1) - _cpu(c0)
     last = result.steps[-1] if result.steps else {}
     row = {"status": result.status, "states": result.states, "optimal": result.optimal,
            "within": result.within, "verified": _reverified(run, problem, result),
@@ -311,6 +405,8 @@ def _solve(run: Mapping, problem) -> dict:
            "constraints": last.get("clauses"), "message": result.message}
     if _pair(run):
         row["plan_states"] = result.plan_states
+    else:
+        row.update(step_split(result.steps))
     return row
 
 
@@ -339,14 +435,20 @@ _EOF = object()
 
 
 class _Child:
-    """``python -m synth.bench.runner`` fed one run on stdin; its protocol lines arrive on a queue."""
+    """``python -m synth.bench.runner`` fed one run on stdin; its protocol lines arrive on a queue.
 
-    def __init__(self, run: dict):
+    ``command`` replaces the child's arguments after the interpreter and
+    ``root`` the directory put first on its ``PYTHONPATH`` (this synth's
+    by default): ``benchmarks/scale.py`` runs another checkout's synth so.
+    """
+
+    def __init__(self, run: dict, command: Sequence[str] = ("-m", "synth.bench.runner"),
+                 root: str | os.PathLike | None = None):
         self.err = tempfile.TemporaryFile()
         env = dict(os.environ)
-        root = str(Path(__file__).resolve().parents[2])     # synth importable, installed or not
+        root = str(root or Path(__file__).resolve().parents[2])   # synth importable, installed or not
         env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
-        self.proc = subprocess.Popen([sys.executable, "-m", "synth.bench.runner"], stdin=subprocess.PIPE,
+        self.proc = subprocess.Popen([sys.executable, *command], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.err, text=True, env=env)
         self.q: queue.Queue = queue.Queue()
         self.proc.stdin.write(json.dumps(run))
@@ -395,6 +497,8 @@ def run_one(run: dict, grace_seconds: float | None = None) -> dict:
                world_vertices=None, killed=False, message="")
     if _pair(run):
         row["plan_states"] = None
+    else:
+        row.update(dict.fromkeys(SPLIT_FIELDS))
     limit = run["timeout"] + (grace(run["timeout"]) if grace_seconds is None else grace_seconds)
     try:
         child = _Child(run)
@@ -492,7 +596,8 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
               jobs: int = 1, out_dir: str | os.PathLike = "bench-out", scheduler: Any = None,
               seeds: Sequence[int] = (0,), progress: bool = True,
               grace_seconds: float | None = None, task: str = "divulged",
-              mode: str = "cover") -> list[dict]:
+              mode: str = "cover",
+              observer_encodings: Sequence[str] | None = None) -> list[dict]:
     """Run a benchmark sweep and write ``results.csv``, ``results.md`` and the plots.
 
     Parameters
@@ -501,8 +606,9 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         Keys of :data:`synth.bench.families.FAMILIES`.
     sizes : sequence of int, or mapping family → sequence of int
     encodings : sequence of str
-        Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search),
-        or of :data:`PAIR_ENCODINGS` for the ``pair`` task.
+        Of :data:`BENCH_ENCODINGS` (``"baseline"``: the solver-free search;
+        ``"portfolio"``: the default race of configurations), or of
+        :data:`PAIR_ENCODINGS` for the ``pair`` task.
     solvers : sequence of str, optional
         python-sat solvers for ``sat``: one run per solver (default: the
         default solver).  The other encodings ignore it.
@@ -527,6 +633,9 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         plan, or ``find_pair`` and its baselines without it.
     mode : {"cover", "plan", "decoy"}
         The ``pair`` task's mode (``find_pair``'s ``divulge``).
+    observer_encodings : sequence of str, optional
+        ``exact``, ``cegar`` for ``sat`` and ``cpsat``: one run each (default:
+        ``find_divulged``'s default).  The other encodings ignore it.
 
     Returns
     -------
@@ -535,7 +644,8 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         for the ``pair`` task), in sweep order.
     """
     families = [family] if isinstance(family, str) else list(family)
-    runs = plan_runs(families, sizes, encodings, solvers, seeds, repeat, timeout, task, mode)
+    runs = plan_runs(families, sizes, encodings, solvers, seeds, repeat, timeout, task, mode,
+                     observer_encodings)
     if not isinstance(jobs, int) or jobs < 1:
         raise InputError("must be at least 1", key="--jobs", value=jobs)
     out = Path(out_dir)
