@@ -1003,6 +1003,11 @@ def find_disclosure(
     allow_equal: bool = typer.Option(False, "--allow-equal",
                                      help="With --divulged find: allow L(D) ∩ L(W) = "
                                           "L(P) ∩ L(W)."),
+    certify: bool = typer.Option(
+        False, "--certify",
+        help="maxsat with a given D: refute 'a heavier policy obeys the cuts' once more "
+             "with a proof-logging solver and check the DRAT proof (JSON: certified, "
+             "certificate)."),
     json_out: bool = JsonOpt,
 ) -> None:
     """Choose the disclosure policy of the largest weight among the problem's
@@ -1040,7 +1045,7 @@ def find_disclosure(
             result = disclosure.find_disclosure(
                 prob, divulged=divulged, engine=engine.value, timeout=left,
                 max_states=max_states, plausible=plausible, allow_equal=allow_equal,
-                base_dir=base, progress=_progress)
+                base_dir=base, certify=certify, progress=_progress)
         except Timeout as late:
             _progress(str(late))
             result = disclosure.DisclosureResult(
@@ -1072,7 +1077,7 @@ def _disclosure_human(result, output: Optional[str]) -> None:
     _facts((("weight", result.weight), ("optimal", result.optimal), ("bound", result.bound),
             ("D states", result.states), ("engine", result.engine),
             ("policies tried", result.rounds), ("seconds", f"{result.seconds:.2f}"),
-            ("verified", result.verified)))
+            ("verified", result.verified), ("certified", result.certified)))
     if result.message:
         _say(result.message)
     if result.disclosure is not None:

@@ -7,6 +7,7 @@ import time
 from types import MappingProxyType
 
 import pytest
+from pysat.solvers import Solver
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
@@ -277,6 +278,40 @@ def test_engines_agree_with_enumeration_on_random_cuts(seed):
                 assert p.status == "optimal" and p.bound == p.weight == max(allowed)
                 assert space.weight(p.choice) == p.weight and set(p.choice) == set(events)
         opt.close()
+    # the CNF --certify refutes: satisfiable iff a policy obeying the cuts is heavier
+    opt = MaxSatPolicies(space)
+    for cut in cuts:
+        opt.add_cut(cut)
+    weights = sorted({w for p in itertools.product(*(options[e] for e in events))
+                      for w in [sum(w for _, w in p)]})
+    for w in [weights[0] - 1] + weights:
+        with Solver(name="glucose4", bootstrap_with=opt.heavier_cnf(w)) as s:
+            assert s.solve() == any(a > w for a in allowed), (seed, w, allowed)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
+@given(problems(), st.sampled_from(("plan", "world")))
+def test_certified_answers_match_the_uncertified_ones(case, spec):
+    base, opt_seed = case
+    problem = with_options(base, opt_seed)
+    D = divulged_from_spec(problem, [spec])
+    plain = find_disclosure(problem, divulged=D)
+    r = find_disclosure(problem, divulged=D, certify=True)
+    assert (r.status, r.weight, r.disclosure) == (plain.status, plain.weight, plain.disclosure)
+    assert plain.certified is None and plain.certificate is None
+    assert r.certified is True and r.certificate["checked"] and r.certificate["proof_lines"] > 0
+    assert r.to_json()["certified"] is True
+
+
+def test_certify_needs_maxsat_and_a_given_d(wheelchair):
+    problem = load_problem(wheelchair / "problem-options.json")
+    for kw in ({"engine": "cpsat"}, {"divulged": "find"}):
+        with pytest.raises(InputError, match="certified answers need"):
+            find_disclosure(problem, certify=True, **kw)
+    r = CliRunner().invoke(app, ["find-disclosure", str(wheelchair / "problem-options.json"),
+                                 "--certify", "--json"])
+    out = json.loads(r.stdout)
+    assert r.exit_code == 0 and out["certified"] is True and out["weight"] == 8
 
 
 def test_find_cuts_follow_the_polarity_of_every_stipulation():

@@ -192,6 +192,35 @@ class MaxSatPolicies:
         weight = self.space.best_weight - cost
         return Proposal("optimal", choice, weight, weight)
 
+    def heavier_cnf(self, weight: int) -> list[list[int]]:
+        """CNF that is satisfiable iff some policy obeying the cuts weighs more than
+        ``weight``: the hard clauses and "total penalty < best_weight − weight", the
+        penalties as a cardinality constraint over copies of the penalised choices
+        (``--certify`` refutes it with a checked DRAT proof)."""
+        from pysat.card import CardEnc, EncType
+
+        clauses = [list(c) for c in self._wcnf.hard]
+        top = max([self._top] + [abs(l) for c in clauses for l in c])
+        contradiction = [[top + 1], [-(top + 1)]]      # for a formula known to be unsat
+        top += 1
+        if self._dead:
+            clauses.extend(contradiction)
+        copies = []
+        for clause, w in zip(self._wcnf.soft, self._wcnf.wght):
+            (lit,) = clause                # [-x]: x costs w
+            for _ in range(w):
+                top += 1
+                clauses.append([-top, -lit])
+                clauses.append([top, lit])
+                copies.append(top)
+        room = self.space.best_weight - weight - 1
+        if room < 0:
+            clauses.extend(contradiction)
+        elif copies:
+            enc = CardEnc.atmost(lits=copies, bound=room, top_id=top, encoding=EncType.seqcounter)
+            clauses.extend(enc.clauses)
+        return clauses
+
     def close(self) -> None:
         pass
 

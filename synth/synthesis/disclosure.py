@@ -85,6 +85,8 @@ class DisclosureResult:
     states_optimal: bool | None = None
     choice: Mapping[str, str] = field(default_factory=lambda: _EMPTY)
     message: str = ""
+    certified: bool | None = None
+    certificate: Mapping | None = None
 
     def to_json(self) -> dict:
         from synth.files.io import pgraph_to_json
@@ -105,6 +107,8 @@ class DisclosureResult:
             "rounds": self.rounds,
             "cuts": self.cuts,
             "message": self.message,
+            "certified": self.certified,
+            "certificate": None if self.certificate is None else dict(self.certificate),
         }
 
 
@@ -356,7 +360,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                     engine: str = "maxsat", cuts: str = "monotone",
                     timeout: float | None = None, max_states: int | None = None,
                     plausible: bool = False, allow_equal: bool = False,
-                    base_dir=None, progress: Callable[[str], None] | None = None
+                    base_dir=None, certify: bool = False,
+                    progress: Callable[[str], None] | None = None
                     ) -> DisclosureResult:
     """Choose the heaviest disclosure policy among ``problem.disclosure_options`` (MODEL §4.4).
 
@@ -380,6 +385,12 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         D, and then ``none`` and ``optimal`` hold within that bound).
     base_dir : path, optional
         Where relative p-graph files in ``divulged`` are looked up.
+    certify : bool
+        ``maxsat`` with a given D only: the optimiser's last claim (no policy
+        obeying the cuts is heavier than the answer; for ``none``: no policy
+        obeys them) is refuted again as a CNF with a cardinality constraint by a
+        proof-logging solver, and the DRAT proof checked
+        (:mod:`synth.encodings.certify`).  The cuts themselves rest on ``check``.
     progress : callable, optional
         Called with one line of text per policy tried.
 
@@ -422,6 +433,10 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     if cuts not in CUTS:
         raise InputError(f"unknown cut kind; choose one of {', '.join(CUTS)}", key="--cuts",
                          value=cuts)
+    if certify and (engine != "maxsat" or divulged == "find"):
+        raise InputError("certified answers need the maxsat engine and a given D (with "
+                         "find, the cuts rest on find-divulged's answers)", key="--certify",
+                         value=engine if engine != "maxsat" else "find")
     say = progress or (lambda _message: None)
     space = Space.of(problem.disclosure_options)
     find = divulged == "find"
@@ -451,7 +466,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         return DisclosureResult(status=status, mode=mode, engine=engine,
                                 seconds=time.monotonic() - start, rounds=rounds, cuts=ncuts,
                                 **{"disclosure": None, "weight": None, "optimal": False,
-                                   "bound": bound, "divulged": D, "verified": False, **kw})
+                                   "bound": bound, "divulged": D, "verified": False,
+                                   "certified": False if certify else None, **kw})
 
     try:
         while True:
@@ -460,7 +476,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
             proposal: Proposal = opt.best(deadline)
             if proposal.status == "none":
                 return answer("none", optimal=True, bound=None,
-                              message="no policy among the options keeps the stipulations")
+                              message="no policy among the options keeps the stipulations",
+                              **_certificate(certify, opt, -1))
             if proposal.status == "unknown":
                 bound = min(bound, proposal.bound)
                 return answer("unknown", bound=bound, message="time limit reached")
@@ -485,7 +502,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                 if result.ok:
                     return answer("found", disclosure=policy_map(problem, choice),
                                   weight=proposal.weight, optimal=True, verified=True,
-                                  choice=MappingProxyType(choice))
+                                  choice=MappingProxyType(choice),
+                                  **_certificate(certify, opt, proposal.weight))
                 new_cuts = _check_cuts(problem, candidate, space, events, choice,
                                        result.violations, D, cuts)
             for cut in new_cuts:
@@ -495,6 +513,16 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         return answer("unknown", message=str(late))
     finally:
         opt.close()
+
+
+def _certificate(certify: bool, opt, weight: int) -> dict:
+    """``certified``/``certificate`` of an answer: no policy obeying the cuts weighs more
+    than ``weight`` (−1: none obeys them), by a checked DRAT proof."""
+    if not certify:
+        return {}
+    from synth.encodings.certify import certify_unsat
+    cert = certify_unsat(opt.heavier_cnf(weight))
+    return {"certified": True, "certificate": MappingProxyType(cert.to_json())}
 
 
 def _try_find(candidate: Problem, deadline, max_states, plausible, allow_equal):
