@@ -446,8 +446,10 @@ def test_cli_bad_input(run):
 
 
 def test_cli_timeout_is_unknown(run):
+    # a microsecond: past the deadline while loading, however fast the machine (0.05 s was
+    # enough to finish the whole search on a quiet machine)
     r = run("find-disclosure", "problem-options.json", "--divulged", "world", "--timeout",
-            "0.05", "--json")
+            "0.000001", "--json")
     assert r.exit_code == 3, r.stderr
     obj = json.loads(r.stdout)
     assert obj["status"] == "unknown" and not obj["optimal"] and obj["disclosure"] is None
