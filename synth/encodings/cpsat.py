@@ -40,7 +40,7 @@ from ortools.sat.python import cp_model
 
 from synth.encodings.gates import require_stipulations
 from synth.model.problem import EXECUTED
-from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
@@ -402,12 +402,7 @@ class CpSatEncoding:
 
     # -- find-pair and decoys: plans inside D, D a plan (sections 13, 14) ------
     def _pair_graph(self):
-        inst = self.inst
-        g = inst.model if inst.model is not None else self._world
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
-        goal = inst.problem.goal
-        return g, [world_of(st) in goal for st in g.states], \
-            [inst.world.types[world_of(st)] == "act" for st in g.states]
+        return pair_graph(self.inst)
 
     def green_policy(self):
         """green[s, d] with an integer rank: the plan closure of W ⊗ D (section 13).

@@ -363,6 +363,16 @@ def reached_pairs(g: StateGraph, delta) -> set:
     return seen
 
 
+def pair_graph(inst: "Instance"):
+    """Where find-pair's plans inside D are reached (MODEL §4.3): M for an explicit or
+    ``world`` observer, else W; with, per state, whether it is a goal and an ``act`` state."""
+    g = inst.model if inst.model is not None else inst.world_graph
+    world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+    goal = inst.problem.goal
+    return g, [world_of(st) in goal for st in g.states], \
+        [inst.world.types[world_of(st)] == "act" for st in g.states]
+
+
 def used_transitions(g: StateGraph, delta) -> list:
     """The (d, e) pairs that g ⊗ D uses: D vertex d reached with a state that has an e-edge.
 

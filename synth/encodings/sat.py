@@ -37,7 +37,7 @@ from pysat.solvers import Solver
 from synth.encodings.gates import require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
-from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, reached_within, realise_reached_set
+from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 
@@ -385,13 +385,7 @@ class SatEncoding:
 
     # -- find-pair: a plan inside D, or D a plan itself (MODEL §4.3) ----------
     def _pair_graph(self):
-        """The graph that D's pairs are reached in: M (explicit/world observer) or W."""
-        inst = self.inst
-        g = inst.model if inst.model is not None else self._world_graph
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
-        goal = inst.problem.goal
-        return g, [world_of(st) in goal for st in g.states], \
-            [inst.world.types[world_of(st)] == "act" for st in g.states]
+        return pair_graph(self.inst)
 
     def green_policy(self):
         """green(s, d): a plan inside D from the pair (s, d) reaches the goal (family 13).
