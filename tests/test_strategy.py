@@ -246,16 +246,48 @@ def test_lower_bound_is_the_corridors_optimum():
         assert lower_bound(build_instance(p)) == 2 * (length + waits - 1)
 
 
+def _adjacency(G) -> dict:
+    return {v: set(G[v]) for v in G}
+
+
 def test_large_clique_is_a_clique_and_exact_when_small():
     import networkx as nx
     from synth.synthesis.strategy import _large_clique
-    assert _large_clique(nx.complete_graph(45)) == 45
+    assert _large_clique({}) == 0
+    assert _large_clique(_adjacency(nx.empty_graph(5))) == 1
+    assert _large_clique(_adjacency(nx.complete_graph(45))) == 45
     G = nx.disjoint_union(nx.complete_graph(7), nx.path_graph(50))
-    assert _large_clique(G) == 7
+    assert _large_clique(_adjacency(G)) == 7
     rnd = nx.gnp_random_graph(30, 0.5, seed=3)
-    assert _large_clique(rnd) == len(max(nx.find_cliques(rnd), key=len))
+    assert _large_clique(_adjacency(rnd)) == len(max(nx.find_cliques(rnd), key=len))
     big = nx.gnp_random_graph(60, 0.5, seed=4)
-    assert 2 <= _large_clique(big) <= len(max(nx.find_cliques(big), key=len))
+    assert 2 <= _large_clique(_adjacency(big)) <= len(max(nx.find_cliques(big), key=len))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 40), st.floats(0.0, 1.0), st.integers(0, 10 ** 6))
+def test_large_clique_is_the_maximum_clique_up_to_40_vertices(n, density, seed):
+    import networkx as nx
+    from synth.synthesis.strategy import _large_clique
+    G = nx.gnp_random_graph(n, density, seed=seed)
+    assert _large_clique(_adjacency(G)) == len(max(nx.find_cliques(G), key=len))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(41, 70), st.floats(0.0, 1.0), st.integers(0, 10 ** 6))
+def test_large_clique_above_40_vertices_is_a_clique_found_greedily(n, density, seed):
+    import networkx as nx
+    from synth.synthesis.strategy import _large_clique
+    G = nx.gnp_random_graph(n, density, seed=seed)
+    found = _large_clique(_adjacency(G))
+    assert 1 <= found <= len(max(nx.find_cliques(G), key=len))
+    # the greedy clique from the vertex of highest degree is a lower bound on what it returns
+    top = max(G, key=G.degree)
+    clique = {top}
+    for v in sorted(G, key=G.degree, reverse=True):
+        if v not in clique and all(G.has_edge(v, c) for c in clique):
+            clique.add(v)
+    assert found >= len(clique)
 
 
 def test_lower_bound_past_its_deadline_is_still_sound():

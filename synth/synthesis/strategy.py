@@ -674,8 +674,6 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     The clique is the largest of a greedy one from every start and, on graphs
     of at most 40 executions, an exact one.  Returns at least 1.
     """
-    import networkx as nx
-
     problem = inst.problem
     if oracle is None:
         oracle = SafeSubsets(problem.stipulations, problem.groups)
@@ -759,29 +757,48 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
             return True
         return forced_fails(w1, j2, q1, F1) or forced_fails(w2, j1, q2, F2)
 
-    G = nx.Graph()
-    G.add_nodes_from(range(len(execs)))
+    adjacent: dict[int, set[int]] = {i: set() for i in range(len(execs))}
     for i in range(len(execs)):
         if work[0] >= budget or (deadline is not None and time.monotonic() > deadline):
             break
         for k in range(i + 1, len(execs)):
             if incompatible(execs[i], execs[k]):
-                G.add_edge(i, k)
-    return max(1, _large_clique(G))
+                adjacent[i].add(k)
+                adjacent[k].add(i)
+    return max(1, _large_clique(adjacent))
 
 
-def _large_clique(G) -> int:
-    """The size of a clique of G: greedy from each vertex (by degree), exact when small."""
-    import networkx as nx
+def _large_clique(adjacent: dict[int, set[int]], exact_up_to: int = 40) -> int:
+    """The size of a clique of the graph ``adjacent`` (vertex → neighbours, symmetric).
 
-    if len(G) <= 40:
-        return len(nx.max_weight_clique(G, weight=None)[0])
-    order = sorted(G, key=G.degree, reverse=True)
+    Exact (Bron–Kerbosch with pivoting, pruned by the best size so far) on
+    graphs of at most ``exact_up_to`` vertices; otherwise the largest of a
+    greedy clique from every vertex, in order of decreasing degree.
+    """
+    if not adjacent:
+        return 0
+    if len(adjacent) <= exact_up_to:
+        best = 0
+        todo = [(0, set(adjacent), set())]
+        while todo:
+            size, candidates, excluded = todo.pop()
+            if not candidates:
+                best = max(best, size)
+                continue
+            if size + len(candidates) <= best:
+                continue
+            pivot = max(candidates | excluded, key=lambda u: len(adjacent[u] & candidates))
+            for v in list(candidates - adjacent[pivot]):
+                todo.append((size + 1, candidates & adjacent[v], excluded & adjacent[v]))
+                candidates = candidates - {v}
+                excluded = excluded | {v}
+        return best
+    order = sorted(adjacent, key=lambda v: len(adjacent[v]), reverse=True)
     best = 0
     for start in order:
         clique = {start}
         for v in order:
-            if v not in clique and all(G.has_edge(v, c) for c in clique):
+            if v not in clique and clique <= adjacent[v]:
                 clique.add(v)
         best = max(best, len(clique))
     return best
