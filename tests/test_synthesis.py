@@ -425,8 +425,10 @@ def _run_with_guard(fn, seconds=60):
 @pytest.mark.parametrize("encoding", ["sat", "cpsat"])
 @pytest.mark.parametrize("name", ["problem.json", "problem-quiet-yard.json"])
 def test_tiny_timeout_is_unknown(name, encoding):
+    # a nanosecond: past before the first deadline check on any machine (a millisecond
+    # is a twelfth of the whole quiet-yard search today)
     problem = wheelchair(name)
-    r = _run_with_guard(lambda: find_divulged(problem, encoding=encoding, timeout=0.001))
+    r = _run_with_guard(lambda: find_divulged(problem, encoding=encoding, timeout=1e-9))
     assert r.status == "unknown"
 
 
