@@ -229,10 +229,17 @@ def main(argv=None) -> int:
     ap.add_argument("--homes", default="2-12")
     ap.add_argument("--corridors", default="2-8")
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
+    ap.add_argument("--configs", default="old,cegar,exact",
+                    help="which of old, cegar (new), exact (new) to run in parts 1 and 2")
     ap.add_argument("--quiet-rounds", type=int, default=3)
     ap.add_argument("--quiet-repeat", type=int, default=5)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "scale.md")
     args = ap.parse_args(argv)
+    chosen = {c.strip() for c in args.configs.split(",") if c.strip()}
+    known = {name.split()[-1] for name, _, _ in SCALE_CONFIGS}
+    if not chosen or chosen - known:
+        ap.error(f"--configs: choose among {', '.join(sorted(known))}")
+    configs = [c for c in SCALE_CONFIGS if c[0].split()[-1] in chosen]
     sys.path.insert(0, str(ROOT))
     from synth.bench.families import FAMILIES, write_problem
 
@@ -259,9 +266,10 @@ def main(argv=None) -> int:
         dead: set = set()
         for size in parse_sizes(spec):
             for seed in args.seeds:
-                alive = len(dead) < len(SCALE_CONFIGS)
+                alive = len(dead) < len(configs)
                 path = problem_file(fam, size, seed) if alive else ""
-                order = SCALE_CONFIGS[turn % 3:] + SCALE_CONFIGS[:turn % 3]
+                k = turn % len(configs)
+                order = configs[k:] + configs[:k]
                 turn += 1
                 for name, code, opts in order:
                     base = {"part": "scale", "instance": f"{fam}-{size}-{seed}", "family": fam,
@@ -279,10 +287,10 @@ def main(argv=None) -> int:
                     say(f"{base['instance']} {name}: {cell(row)}")
     loads.append(load_average())
 
-    quiet: dict = {name: [] for name, _, _ in SCALE_CONFIGS}
+    quiet: dict = {name: [] for name, _, _ in configs}
     quiet_runs: dict = {}
     for k in range(args.quiet_rounds):
-        for name, code, opts in SCALE_CONFIGS[k % 3:] + SCALE_CONFIGS[:k % 3]:
+        for name, code, opts in configs[k % len(configs):] + configs[:k % len(configs)]:
             job = {"problem": str(QUIET_YARD), "options": dict(encoding="sat", **opts),
                    "repeat": args.quiet_repeat}
             _, runs, failure = spawn(roots[code], job, limit * args.quiet_repeat)
@@ -309,11 +317,11 @@ def main(argv=None) -> int:
             say(f"{inst} {name}: {cell(row)}")
     loads.append(load_average())
 
-    write_report(args, rows, quiet, quiet_runs, started, loads)
+    write_report(args, rows, quiet, quiet_runs, started, loads, [c[0] for c in configs])
     return 0
 
 
-def write_report(args, rows, quiet, quiet_runs, started, loads) -> None:
+def write_report(args, rows, quiet, quiet_runs, started, loads, names) -> None:
     from synth.bench.runner import step_split
 
     out = args.out
@@ -341,7 +349,6 @@ def write_report(args, rows, quiet, quiet_runs, started, loads) -> None:
          "answered, but neither found with the optimality proof nor none within \"any\"; "
          "\"skipped\": the configuration did not answer an earlier instance of the family.", ""]
     scale = [r for r in rows if r["part"] == "scale"]
-    names = [n for n, _, _ in SCALE_CONFIGS]
     L += ["| instance | world vertices | " + " | ".join(names) + " |",
           "|---|--:|" + "--:|" * len(names)]
     by_inst: dict = {}
@@ -398,13 +405,13 @@ def write_report(args, rows, quiet, quiet_runs, started, loads) -> None:
               f"{sum(c['wall'] for c, _ in both):.1f} s (cegar).  Complete answers: "
               + ", ".join(f"{n} {sum(r['complete'] for r in scale if r['config'] == n)}"
                           for n in names) + f" of {len(by_inst)} instances.", ""]
-    L += ["## The quiet yard", "",
+    L += [] if not args.quiet_rounds else ["## The quiet yard", "",
           f"`examples/wheelchair/problem-quiet-yard.json`, default `find_divulged` call (sat, "
           f"CaDiCaL); {args.quiet_rounds} processes × {args.quiet_repeat} calls per "
           "configuration, interleaved; the split is that of the first call of the first process.",
           "", "| configuration | status | n | optimal | best s | median s | build | any size | "
           "size search |", "|---|---|--:|---|--:|--:|--:|--:|--:|"]
-    for n in names:
+    for n in names if args.quiet_rounds else []:
         runs = quiet[n]
         r0 = quiet_runs[n]
         sp = step_split(r0["steps"])
