@@ -1174,10 +1174,27 @@ def compare(
     raise typer.Exit(EXIT_OK)
 
 
-def _load_any_graph(path: str):
-    """A p-graph, or a filter when ``vertices`` is a list (MODEL §5)."""
+class GraphPart(str, Enum):
+    world = "world"
+    plan = "plan"
+
+
+def _load_any_graph(path: str, part: Optional[str] = None):
+    """A p-graph, a filter when ``vertices`` is a list, or a problem's world or plan
+    (``part``, default the plan) when the file is a problem (MODEL §5)."""
     import synth.files.io as io
     obj = io.read_json(_need_file(path, "p-graph file"))
+    if isinstance(obj, dict) and "world" in obj:
+        part = part or "plan"
+        problem = io.load_problem(path)
+        G = problem.world if part == "world" else problem.plan
+        if G is None:
+            raise InputError("the problem has no plan to draw; draw its world with "
+                             "--part world", file=path, key="plan")
+        return G
+    if part is not None:
+        raise InputError("--part applies to a problem file, and this is a p-graph or a "
+                         "filter", file=path, key="--part", value=part)
     if isinstance(obj, dict) and isinstance(obj.get("vertices"), list):
         return io.filter_from_json(obj, file=path)
     return io.pgraph_from_json(obj, file=path)
@@ -1185,21 +1202,27 @@ def _load_any_graph(path: str):
 
 @app.command()
 def render(
-    file: str = typer.Argument(..., metavar="FILE", help="P-graph or filter file."),
+    file: str = typer.Argument(..., metavar="FILE",
+                               help="P-graph, filter or problem file."),
     output: str = typer.Option(..., "-o", "--output", metavar="OUT",
                                help="Picture to write: .svg or .png (needs Graphviz's 'dot') "
                                     "or .dot."),
     title: Optional[str] = typer.Option(None, "--title", metavar="TEXT",
                                         show_default="none",
                                         help="A title drawn above the graph."),
+    part: Optional[GraphPart] = typer.Option(None, "--part", case_sensitive=False,
+                                             show_default="plan, for a problem file",
+                                             help="For a problem file: draw its world or "
+                                                  "its plan."),
     json_out: bool = JsonOpt,
 ) -> None:
     """Draw a p-graph: squares for act vertices, circles for obs vertices (ellipses for a
-    filter), an arrow into each initial vertex.  Exit 0."""
+    filter), an arrow into each initial vertex; for a problem file, its plan (or, with
+    --part world, its world).  Exit 0; 2 on bad input."""
     with _guard():
         from synth.files.render import render as draw
         _picture(output, "--output")
-        G = _load_any_graph(file)
+        G = _load_any_graph(file, None if part is None else part.value)
         draw(G, output, title=title)
         if json_out:
             _emit_json({"output": output, "format": Path(output).suffix.lower().lstrip("."),

@@ -286,6 +286,30 @@ def test_render_filter(run, tmp_path):
     assert "shape=ellipse" in out.read_text()
 
 
+def test_render_a_problem_draws_its_plan_or_its_world(run, tmp_path):
+    plan, world = tmp_path / "p.dot", tmp_path / "w.dot"
+    r = run("render", "problem-quiet-yard.json", "-o", plan, "--json")
+    assert r.exit_code == 0, r.output
+    assert as_json(r)["vertices"] == len(load_pgraph("plan-quiet-yard.json").vertices)
+    r = run("render", "problem-quiet-yard.json", "--part", "world", "-o", world, "--json")
+    assert r.exit_code == 0, r.output
+    assert as_json(r)["vertices"] == len(load_pgraph("world-quiet-yard.json").vertices)
+    assert plan.read_text() != world.read_text()
+
+
+def test_render_a_planless_problem_needs_part_world(run, tmp_path):
+    r = run("render", "problem-pair.json", "-o", tmp_path / "p.dot")
+    assert_bad_input(r, "problem-pair.json", "plan", "--part world")
+    assert run("render", "problem-pair.json", "--part", "world", "-o",
+               tmp_path / "w.dot").exit_code == 0
+
+
+def test_render_part_on_a_pgraph_is_bad_input(run, tmp_path):
+    r = run("render", "plan-quiet-yard.json", "--part", "world", "-o", tmp_path / "p.dot")
+    assert_bad_input(r, "plan-quiet-yard.json", "--part", "'world'")
+    assert not (tmp_path / "p.dot").exists()
+
+
 @pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
 def test_render_svg(run, tmp_path):
     out = tmp_path / "plan.svg"
