@@ -4,6 +4,7 @@ Run by hand from the repository root (never by CI):
 
     python benchmarks/scale.py [--old DIR] [--timeout 60] [--grace 5] [--seeds 0 1 2]
         [--grids 3-8] [--random 64,128,256,512,1024] [--homes 2-12] [--corridors 2-8]
+        [--feasible 64,256,1024]
         [--portfolio grids-4-0,...] [--quiet-rounds 3] [--quiet-repeat 5]
         [--out benchmarks/results/scale.md]
 
@@ -228,6 +229,8 @@ def main(argv=None) -> int:
     ap.add_argument("--random", default="64,128,256,512,1024")
     ap.add_argument("--homes", default="2-12")
     ap.add_argument("--corridors", default="2-8")
+    ap.add_argument("--feasible", default="64,256,1024",
+                    help="sizes of the 'feasible' family (random problems that have a D)")
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
     ap.add_argument("--configs", default="old,cegar,exact",
                     help="which of old, cegar (new), exact (new) to run in parts 1 and 2")
@@ -262,7 +265,7 @@ def main(argv=None) -> int:
     rows: list = []
     turn = 0
     for fam, spec in (("grids", args.grids), ("random", args.random), ("homes", args.homes),
-                      ("corridors", args.corridors)):
+                      ("corridors", args.corridors), ("feasible", args.feasible)):
         dead: set = set()
         for size in parse_sizes(spec):
             for seed in args.seeds:

@@ -1487,7 +1487,9 @@ def _bench_human(rows, files: List[str]) -> None:
 
 @app.command(cls=_ListOptions)
 def generate(
-    family: str = typer.Argument(..., metavar="FAMILY", help="homes, grids or random."),
+    family: str = typer.Argument(..., metavar="FAMILY",
+                                 help="homes, grids, corridors, random or feasible (random "
+                                      "problems that have a D)."),
     size: List[str] = typer.Option(..., "--size", metavar="N",
                                    help="A size; repeat it (or give several) for more."),
     seed: Optional[List[str]] = typer.Option(None, "--seed", metavar="S", show_default="0",

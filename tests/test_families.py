@@ -251,6 +251,20 @@ def test_families_random_is_seeded():
     assert pgraph_to_json(p.world) == pgraph_to_json(FAMILIES["random"](6, 3).world)
 
 
+@pytest.mark.parametrize("size, seed", [(6, 0), (8, 1), (12, 2)])
+def test_families_feasible_has_a_d_that_find_divulged_finds(size, seed):
+    from synth.encodings.instance import build_instance
+    p = FAMILIES["feasible"](size, seed)
+    assert pgraph_to_json(p.world) == pgraph_to_json(FAMILIES["feasible"](size, seed).world)
+    assert build_instance(p).escapes and not check(p, p.world, witnesses=False).ok
+    r = find_divulged(p, timeout=60, explain=False)
+    assert r.status == "found" and r.verified and r.optimal
+    assert check(p, r.divulged).ok
+    # and "random" at the same seed is the first non-trivial problem, feasible or not
+    q = FAMILIES["random"](size, seed)
+    assert len(q.world.vertices) == len(p.world.vertices) == size
+
+
 def test_generate(tmp_path):
     paths = generate("homes", [2, 3], [0, 1], tmp_path)
     assert [p.parent.name for p in paths] == ["homes-2-0", "homes-2-1", "homes-3-0", "homes-3-1"]

@@ -13,6 +13,7 @@ a third makes the smallest D grow, plus the random problems of
 - :func:`corridor_problem`: two corridors, an observer who sees only that
   time passes, and a plan that waits: the smallest D has 2·(length + waits
   − 1) vertices (every home's has 2; the measured grids' have 5–8).
+- ``FAMILIES["feasible"]``: random problems that have a D of some size.
 - :data:`FAMILIES`: name → ``f(size, seed)``; :func:`generate` writes a
   family's problems to disk with :func:`write_problem`.
 
@@ -32,7 +33,7 @@ home_problem, grid_problem, corridor_problem, write_problem, generate
 >>> len(p.world.vertices), solves(p.world, p.goal, p.plan, p.terminal).ok
 (102, True)
 >>> sorted(FAMILIES)
-['corridors', 'grids', 'homes', 'random']
+['corridors', 'feasible', 'grids', 'homes', 'random']
 """
 
 from __future__ import annotations
@@ -638,6 +639,26 @@ def _random(size: int, seed: int) -> Problem:
     raise ValueError(f"no non-trivial random problem of size {size} near seed {seed}")
 
 
+def _feasible(size: int, seed: int) -> Problem:
+    from synth.bench.generators import random_problem
+    from synth.encodings.instance import build_instance
+    from synth.inference.observers import check
+    from synth.synthesis.strategy import decide
+
+    # As _random, and a D exists at some size (the knowledge game finds one, MODEL
+    # §4.1), so the size search runs instead of the early refutation.
+    for k in range(1000):
+        p = random_problem(1000 * seed + k, world_vertices=size, actions=("a", "b", "c"),
+                           disclosure="merge", stipulations=2)
+        inst = build_instance(p)
+        if inst.escapes and not check(p, p.world, witnesses=False).ok and \
+                decide(inst).status == "found":
+            return p
+    raise ValueError(f"no feasible non-trivial random problem of size {size} near seed {seed}")
+
+
+_feasible.__doc__ = ("As ``random``, for the first s ≥ 1000·seed whose problem is not trivial "
+                     "and has a D of some size (the knowledge game finds one).")
 _homes.__doc__ = "``home_problem(size, size, seed=seed)``: size bedrooms and size kitchens."
 _grids.__doc__ = "``grid_problem(size, size, seed=seed)``: a size × size grid."
 _corridors.__doc__ = ("``corridor_problem(size, 1, seed=seed)``: corridors of size moves, "
@@ -651,6 +672,7 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
     "grids": _grids,
     "corridors": _corridors,
     "random": _random,
+    "feasible": _feasible,
 }
 """Family name → ``f(size, seed) -> Problem``.
 
@@ -665,6 +687,9 @@ FAMILIES: dict[str, Callable[[int, int], Problem]] = {
   ``world_vertices=size``, three actions, merged disclosure and two
   stipulations, at the first seed (from ``1000·seed`` on) whose problem is
   not trivial: P leaves part of W out and D = W violates the stipulations.
+- ``"feasible"``: as ``"random"``, at the first such seed where a D exists
+  at some size (so the size search runs; ``"random"`` problems are mostly
+  refuted before any size is tried).
 """
 
 

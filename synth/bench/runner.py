@@ -128,7 +128,7 @@ PAIR_FIELDS = _COMMON[:4] + ("task", "mode") + _COMMON[4:9] + ("plan_states",) +
 
 #: Sizes per family when none are given.
 DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8),
-                 "corridors": (2, 3, 4)}
+                 "corridors": (2, 3, 4), "feasible": (4, 6, 8)}
 
 #: The ``synth bench --quick`` preset (about a minute and a half on two cores).
 QUICK = {
