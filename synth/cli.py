@@ -874,7 +874,8 @@ def find_pair(
     answer says whether both are proven minimal.  P is verified by the
     section 2 algorithms, D by the section 3 checker (and the decoy test).
     Stipulations in hindsight, later(...), are honoured by cutting every D
-    that fails them (scope executed: only with --divulge plan).
+    that fails them (scope executed: every D inside which no plan's streams
+    pass them).
     Exit 0 found, 1 none (proven within the bound stated), 3 unknown.
     """
     with _guard():

@@ -255,11 +255,206 @@ def test_pairs_cut_candidates_that_fail_in_hindsight():
     assert not hindsight_violations(p.with_(plan=r.plan), r.divulged)
 
 
-def test_pairs_refuse_later_in_scope_executed():
+def executed_problem(seed: int, k=None) -> Problem:
+    """A random problem, perfect observer, scope executed, merged events, whose one
+    stipulation is later(k, not only(w))."""
+    p = random_problem(seed, world_vertices=4 + seed % 3, actions=("a", "b"),
+                       observations=("x", "y"), branching=2, observer="perfect",
+                       scope=EXECUTED, stipulations=1, disclosure="merge")
+    w = random.Random(seed).choice(sorted(map(str, p.world.vertices)))
+    bound = "" if k is None else f"{k}, "
+    return p.with_(stipulations=(stip(f"later({bound}not only({w}))"),))
+
+
+def _pairs_of(problem: Problem):
+    """Every D and every solving P with at most three vertices (tests/test_pairs.py)."""
+    from synth.model.solves import solves
+    from synth.synthesis.pairs import sinks
+
+    from .test_synthesis import _as_pgraph, _trimmed, all_small_d
+    raw = all_small_d(problem)
+    if raw is None:
+        return None
+    W = problem.world
+    graphs: dict = {}
+    for types, delta in raw:
+        key = _trimmed(W, types, delta)
+        graphs.setdefault(key, _as_pgraph(*key))
+    ds = list(graphs.values())
+    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g)).ok]
+
+
+#: seeds of executed_problem with pairs (|D|, |P| ≤ 3) valid in the present tense and
+#: not in hindsight (52, 73, 100, 254, 343, 375, 380 among them), and their neighbours
+EXECUTED_SEEDS = list(range(40, 110)) + list(range(240, 260)) + list(range(340, 385))
+
+
+@pytest.mark.parametrize("k", [None, 1])
+def test_pairs_in_scope_executed_agree_with_enumeration(k):
+    """Scope executed, modes cover and decoy (formerly refused): which hindsight estimates
+    are checked depends on P.  Against every pair with |D|, |P| ≤ 3 (``verify_pair``,
+    hindsight included), as the enumeration of tests/test_pairs.py."""
+    from synth.inference.decoy import is_decoy
+    seen = {"found": 0, "none": 0, "later bites": 0}
+    for seed in EXECUTED_SEEDS:
+        problem = executed_problem(seed, k)
+        cands = _pairs_of(problem)
+        if cands is None:
+            continue
+        ds, plans = cands
+        for mode in ("cover", "decoy"):
+            r = find_pair(problem, divulge=mode, max_states=3)
+            best = oracle(problem, ds, plans, mode)
+            kw = dict(seed=seed, mode=mode, k=k)
+            if r.status == "found":
+                assert not verify_pair(problem, r.plan, r.divulged, mode), reproducer(problem, **kw)
+                assert not hindsight_violations(problem.with_(plan=r.plan), r.divulged)
+                assert r.optimal and "verified in hindsight" in r.message
+                if mode == "decoy":
+                    assert is_decoy(problem.world, r.divulged, problem.goal)
+                if r.plan_states <= 3:
+                    assert r.states in best, reproducer(problem, **kw, got=r.states)
+                    assert r.plan_states == best[r.states], reproducer(problem, **kw)
+            else:
+                assert r.status == "none" and r.within in (3, "any"), reproducer(problem, **kw)
+            if best:
+                assert r.status == "found" and r.states == min(best), \
+                    reproducer(problem, **kw, oracle=best, got=r.states)
+            seen[r.status] += 1
+            present = present_tense(problem)
+            seen["later bites"] += any(
+                not verify_pair(present, P, D, mode) and verify_pair(problem, P, D, mode)
+                for D in ds for P in plans)
+    assert seen["found"] >= 20 and seen["none"] >= 20 and seen["later bites"] >= 5, seen
+
+
+@pytest.mark.parametrize("k", [None, 0, 1, 2])
+def test_the_tracker_judges_a_plan_as_check_does(k):
+    """The derived world of find-pair (W ⊗ D ⊗ observer with hindsight maps): a plan
+    inside D avoids its dead ends iff ``check`` (scope executed, the construction of
+    hindsight.py) passes it, for every P, D with at most three vertices."""
+    from synth.inference.decoy import inside_world
+    from synth.inference.observers import check
+    from synth.model.ops import inclusion_witness, product
+    from synth.model.solves import solves
+    from synth.synthesis.pairs import _observer_tracker, sinks
+    seen = {"pass": 0, "fail": 0}
+    for seed in EXECUTED_SEEDS[::4]:
+        base = executed_problem(seed, k)
+        extra = [t for t, needs in (("later(3, any(g0) -> only(g0))", "g0" in base.groups),
+                                    ("not w2", "w2" in base.world.vertices)) if needs]
+        problem = base.with_(stipulations=base.stipulations + tuple(map(stip, extra)))
+        cands = _pairs_of(problem)
+        if cands is None:
+            continue
+        ds, plans = cands
+        W = problem.world
+        for D in ds:
+            G, goals = inside_world(W, D, problem.goal, **dict(zip(
+                ("label", "bad"), _observer_tracker(problem, D))))
+            for P in plans:
+                if inclusion_witness(product(P, W), D) is not None:
+                    continue            # P is not inside D
+                sub = problem.with_(plan=P, terminal=sinks(P))
+                avoids = solves(G, goals, P, sinks(P)).ok
+                ok = check(sub, D, witnesses=False).ok
+                first = all(s.formula.evaluate(frozenset(W.initial), problem.groups)
+                            for s in problem.stipulations)
+                assert avoids == ok or (avoids and not first), reproducer(sub, seed=seed, k=k)
+                seen["pass" if ok else "fail"] += 1
+    assert seen["pass"] >= 20 and seen["fail"] >= 20, seen
+
+
+def delayed(m: int, k=None) -> Problem:
+    """Two branches that look alike (h merges a and b; the steps between are shared
+    names) until the m-th observation after the branch, where branch a emits ``x`` and
+    branch b ``y``: taking a, the observer learns 2m − 1 images late that it was at a1."""
+    types, edges = {"w0": "act", "g": "act"}, []
+    for side, last in (("a", "x"), ("b", "y")):
+        prev = "w0"
+        for i in range(1, m + 1):
+            o, n = f"{side}{i}", f"{side}{i}n"
+            types[o], types[n] = "obs", "act"
+            edges += [(prev, o, side if i == 1 else "go"), (o, n, "z")]
+            prev = n
+        edges[-1] = (f"{side}{m}", "g", last)
+    del types[f"a{m}n"], types[f"b{m}n"]
+    W = PGraph.build(types, ["w0"], edges)
+    bound = "" if k is None else f"{k}, "
+    return Problem(W, frozenset({"g"}), None, None, disclosure={"b": "a"}, scope=EXECUTED,
+                   stipulations=(stip(f"later({bound}not only(a1))"),))
+
+
+@pytest.mark.parametrize("m", [1, 2, 3])
+@pytest.mark.parametrize("k", [None, 0, 1, 2, 3, 4, 5])
+def test_a_late_reveal_counts_iff_within_k(m, k):
+    """delayed(m): the plan through a fails later(k, not only(a1)) iff k ≥ 2m − 1, the
+    images after a up to x (or no k),
+    for ``check``, for the tracker's derived world, and for find-pair's choice of P."""
+    from synth.inference.decoy import inside_world
+    from synth.inference.observers import check
+    from synth.model.solves import solves
+    from synth.synthesis.pairs import _observer_tracker, sinks
+    p = delayed(m, k)
+    W = p.world
+    side_a = PGraph.build({v: W.types[v] for v in W.vertices if not v.startswith("b")},
+                          ["w0"], [(e.source, e.target, sorted(e.labels)) for e in W.edges
+                                   if not (e.target.startswith("b") or e.source.startswith("b"))])
+    fails = k is None or k >= 2 * m - 1
+    sub = p.with_(plan=side_a, terminal=sinks(side_a))
+    assert check(sub, W, witnesses=False).ok is not fails
+    G, goals = inside_world(W, W, p.goal, **dict(zip(("label", "bad"),
+                                                    _observer_tracker(p, W))))
+    assert solves(G, goals, side_a, sinks(side_a)).ok is not fails
+    r = find_pair(p, divulge="cover", max_states=3)
+    assert r.status == "found" and not verify_pair(p, r.plan, r.divulged, "cover")
+    if fails:
+        assert "a" not in r.plan.events and "b" in r.plan.events
+
+
+def test_pairs_in_scope_executed_search_another_plan_inside_D():
+    """revealing() in scope executed: a D that takes b as well passes in hindsight only
+    with a plan that takes b (a then x reveals w1 once x is seen)."""
     p = revealing().with_(scope=EXECUTED)
-    with pytest.raises(InputError, match="hindsight"):
-        find_pair(p, divulge="cover")
+    for mode in ("cover", "decoy"):
+        r = find_pair(p, divulge=mode, max_states=3)
+        assert r.status == "found", mode
+        assert not verify_pair(p, r.plan, r.divulged, mode)
+        assert "b" in r.plan.events and "x" not in r.plan.events
     assert find_pair(p, divulge="plan", max_states=3).status in ("found", "none")
+
+
+def test_pairs_in_scope_executed_the_smallest_plan_passes_in_hindsight():
+    """The b branch of revealing() made longer: the smallest plan inside D (a x) passes
+    in the present tense and fails in hindsight, so P is the longer b y c z."""
+    W = PGraph.build({"w0": "act", "w1": "obs", "w2": "obs", "w3": "act", "w4": "act",
+                      "w5": "obs"}, ["w0"],
+                     [("w0", "w1", "a"), ("w0", "w2", "b"), ("w1", "w3", "x"),
+                      ("w2", "w4", "y"), ("w4", "w5", "c"), ("w5", "w3", "z")])
+    p = Problem(W, frozenset({"w3"}), None, None, disclosure={"b": "a"}, scope=EXECUTED,
+                stipulations=(stip("later(not only(w1))"),))
+    present = find_pair(present_tense(p), divulge="cover", max_states=3)
+    assert present.status == "found" and present.plan.events == {"a", "x"}
+    for encoding in ("sat", "cpsat"):
+        r = find_pair(p, divulge="cover", max_states=3, encoding=encoding)
+        assert r.status == "found" and r.plan.events == {"b", "y", "c", "z"}, encoding
+        assert r.states == present.states and r.plan_states == 4   # b and c share a vertex
+        assert not verify_pair(p, r.plan, r.divulged, "cover")
+
+
+def test_find_pair_cli_in_scope_executed(tmp_path):
+    """Formerly exit 2; now an answer, with the bound of a none in 'within'."""
+    path = tmp_path / "problem.json"
+    obj = problem_to_json(revealing().with_(scope=EXECUTED, plan=None, terminal=None))
+    path.write_text(json.dumps(obj))
+    runner = CliRunner()
+    for mode in ("cover", "decoy"):
+        r = runner.invoke(app, ["find-pair", str(path), "--divulge", mode, "--json"])
+        out = json.loads(r.stdout)
+        assert r.exit_code == 0 and out["status"] == "found" and out["verified"], r.stderr
+        r = runner.invoke(app, ["find-pair", str(path), "--divulge", mode, "--max-states", "1"])
+        assert r.exit_code == 1 and "Traceback" not in r.stderr
+        assert "within" in r.stdout and "at most 1 vertex" in r.stdout
 
 
 @pytest.mark.parametrize("encoding", ["cpsat", "ilp"])

@@ -45,8 +45,16 @@ the search is bounded anyway): the model gets the present-tense problem
 checked in hindsight; one that fails is excluded by its transitions on the
 pairs of W ⊗ D (in scope ``divulged`` the hindsight estimates depend on D's
 joint executions with W alone, so the cut is sound) and the solve at the
-same n repeats.  Scope ``executed`` with a plan inside D is refused there:
-whether D passes in hindsight depends on the plan, so excluding D is not sound.
+same n repeats.  In scope ``executed`` (modes ``cover`` and ``decoy``) the
+hindsight estimates still depend on D alone, but which of them are checked
+depends on the plan: a candidate D is kept iff some plan inside it produces
+only streams that pass, present tense and hindsight alike.  That is decided
+exactly, by the closure of W ⊗ D ⊗ tracker whose tag after a stream is the
+observer's state with the hindsight maps of its earlier moments
+(:func:`_observer_tracker`); a D with no such plan is excluded with every D of
+the same joint executions with W (they have the same plans inside, estimates
+and hindsight estimates), so no good pair is lost and ``none`` stays a proof
+within the bound.  Step 2 searches P in the same derived world.
 """
 
 from __future__ import annotations
@@ -162,23 +170,59 @@ def verify_pair(problem: Problem, P: PGraph, D: PGraph, mode: str,
 
 
 def _observer_tracker(problem: Problem, D: PGraph):
-    """(label, bad) for :func:`inside_world`: the perfect observer's state and its failure."""
+    """(label, bad) for :func:`inside_world`: the perfect observer's state, with what it
+    will learn about earlier moments, and whether a checked estimate fails (MODEL §3, §3.1).
+
+    The tag after a stream z is (X(z), groups): X(z) the (world, D) pairs behind z, and
+    for each prefix u of z whose hindsight estimate can still fail a stipulation, the
+    map from each pair of X(z) to the world states at the end of u behind it
+    (:func:`synth.inference.hindsight._advance`), with |z| − |u| (kept only up to the
+    largest bound k + 1, the least age kept when two prefixes give one map).  The tag
+    is a function of z, so a plan avoids the bad tags iff every stream it produces
+    passes.  ``bad``: a present-tense stipulation fails on X's estimate, or some
+    ``later(k, φ)`` fails on H(u, z) with |z| − |u| ≤ k.  A map whose estimate is one
+    world state is dropped once its tag has been judged: H(u, ·) only shrinks and is
+    never empty, so its later verdicts repeat that one.  The start's tag is not judged
+    by :func:`inside_world`; the verification of the pair judges the empty stream.
+    """
+    from synth.inference.hindsight import _advance
+    from synth.inference.observers import _inverse, _step_pairs
+    from synth.model.formula import predicate
     W = problem.world
     (w0,) = W.initial
     (d0,) = D.initial
-    groups = problem.groups
-    tests = [s.formula for s in problem.stipulations]
+    inv = _inverse(problem, W.events | D.events)
+    tests = [(s.formula.k if is_hindsight(s) else 0, predicate(s.formula, problem.groups))
+             for s in problem.stipulations]
+    bounds = [k for k, _ in tests]
+    cap = max((k for k in bounds if k is not None), default=-1) + 1   # ages ≥ cap: past every k
+    keep_old = None in bounds                   # an unbounded later(φ) reads every age
 
-    def label(T, e):
-        if T is None:
-            return frozenset({(w0, d0)})
-        x = problem.h(e)
-        return frozenset((w2, d2) for w, d in T for e2 in W.labels_at(w) if problem.h(e2) == x
-                         for w2 in W.succ(w, e2) for d2 in D.succ(d, e2))
+    def label(tag, e):
+        if tag is None:
+            X = frozenset({(w0, d0)})
+            return X, frozenset({(frozenset({((w0, d0), frozenset({w0}))}), 0)})
+        X, groups = tag
+        es = inv.get(problem.h(e), ())
+        X2 = _step_pairs(W, D, X, es)
+        ages: dict = {}
+        for group, age in groups:
+            if len(frozenset().union(*(ws for _, ws in group))) == 1:
+                continue
+            if age + 1 >= cap and not keep_old:
+                continue
+            g2 = frozenset(_advance(W, D, dict(group), es).items())
+            ages[g2] = min(ages.get(g2, cap), min(age + 1, cap))
+        start = frozenset((pair, frozenset({pair[0]})) for pair in X2)
+        ages[start] = 0
+        return X2, frozenset(ages.items())
 
-    def bad(T):
-        E = frozenset(w for w, _ in T)
-        return not all(f.evaluate(E, groups) for f in tests)
+    def bad(tag):
+        for group, age in tag[1]:
+            E = frozenset().union(*(ws for _, ws in group))
+            if any((k is None or age <= k) and not holds(E) for k, holds in tests):
+                return True
+        return False
 
     return label, bad
 
@@ -218,9 +262,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     Raises
     ------
     InputError
-        For an unknown mode or encoding, ``max_states`` < 1, or a stipulation
-        in hindsight with scope ``executed`` in mode ``cover`` or ``decoy``,
-        or ``certify`` with ``cpsat`` or with a stipulation in hindsight.
+        For an unknown mode or encoding, ``max_states`` < 1, or ``certify``
+        with ``cpsat`` or with a stipulation in hindsight.
     """
     from synth.synthesis.divulged import _check_solver
     t0 = time.monotonic()
@@ -237,11 +280,6 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
         raise InputError("must be at least 1", key="--max-states", value=max_states)
     problem = problem.with_(plan=None, terminal=None)
     later = next((st for st in problem.stipulations if is_hindsight(st)), None)
-    if later is not None and problem.scope == EXECUTED and divulge != "plan":
-        raise InputError(f"find-pair --divulge {divulge} cannot honour a stipulation in "
-                         f"hindsight ({later.text!r}) in scope 'executed': it depends on "
-                         f"the plan found inside D; use scope 'divulged' or --divulge plan",
-                         key="scope", value=EXECUTED)
     if certify and encoding != "sat":
         raise InputError("certified answers need the sat encoding", key="--certify",
                          value=encoding)
@@ -356,8 +394,11 @@ class _PairRun:
         if failures:
             raise VerificationError(f"find-pair produced a pair that fails "
                                     f"{', '.join(failures)}")
+        why = ("no plan inside them keeps the stipulations in hindsight"
+               if problem.scope == EXECUTED and self.mode != "plan"
+               else "for failing in hindsight")
         message = "" if self.present is problem else "verified in hindsight" + (
-            f"; {plural(self.cuts, 'smaller candidate')} excluded for failing in hindsight"
+            f"; {plural(self.cuts, 'smaller candidate')} excluded ({why})"
             if self.cuts else "")
         return self.result("found", plan=P, divulged=D, optimal=True, message=message)
 
@@ -440,8 +481,8 @@ class _PairRun:
             sub = _with_plan(problem, P)
             if blocking:
                 # perfect observer, scope executed: is there a plan inside D whose
-                # streams avoid every failing observer state?
-                label, bad = _observer_tracker(problem, D)
+                # streams avoid every failing observer state, in hindsight too?
+                label, bad = _observer_tracker(self.problem, D)
                 P = plan_inside(W, D, problem.goal, label=label, bad=bad) \
                     if mode != "plan" else P
                 good = P is not None and not verify_pair(self.problem, P, D, mode,
@@ -449,6 +490,11 @@ class _PairRun:
                 if good:
                     return D, P
                 self.block(enc, raw)
+                if problem is not self.problem:
+                    self.cuts += 1
+                    self.say(f"D with n={n}: no plan inside the candidate keeps the "
+                             f"stipulations, in hindsight included; "
+                             f"{plural(self.cuts, 'candidate')} excluded")
                 continue
             ver = verify(sub, D, allow_equal=self.allow_equal or mode == "plan",
                          witnesses=False)
@@ -485,8 +531,8 @@ class _PairRun:
         problem = self.present
         kw = {}
         if problem.scope == EXECUTED:
-            if problem.observer == PERFECT:
-                kw = dict(zip(("label", "bad"), _observer_tracker(problem, D)))
+            if problem.observer == PERFECT:    # the stipulations in hindsight included
+                kw = dict(zip(("label", "bad"), _observer_tracker(self.problem, D)))
             else:
                 kw = dict(zip(("label", "bad"), _filter_tracker(problem, D)))
         G, goals = inside_world(problem.world, D, problem.goal, **kw)
