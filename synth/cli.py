@@ -992,8 +992,10 @@ def find_disclosure(
              "CP-SAT); both are exact."),
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
-        show_default="any size",
-        help="With --divulged find: allow at most N vertices in D (N ≥ 1)."),
+        show_default="any size; 12 with later(...) when the any-size D fails them",
+        help="With --divulged find: allow at most N vertices in D (N ≥ 1); 'optimal' and "
+             "'none' then hold among the policies with such a D (the bound is stated in "
+             "'within')."),
     timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
                                             show_default="no time limit",
                                             help="Give up after S seconds (> 0), loading "
@@ -1016,9 +1018,12 @@ def find_disclosure(
 
     Each listed event takes one of its labels; the others keep the problem's
     disclosure.  The weight is proven optimal (MaxSAT or CP-SAT with sound
-    cuts from the section 3 checker); the policy is checked on D.  Exit 0
-    found, 1 none (no policy works), 3 unknown (time limit; 'bound' is an
-    upper bound on the best weight).
+    cuts from the section 3 checker); the policy is checked on D.  With
+    --divulged find it is optimal among the policies for which a D with at
+    most 'within' vertices exists ('any': every policy): --max-states, or
+    find-divulged's bound of 12 under later(...) stipulations.  Exit 0
+    found, 1 none (no policy works, within the bound stated), 3 unknown (time
+    limit; 'bound' is an upper bound on the best weight).
     """
     with _guard():
         _writable(output, "--output")
@@ -1075,8 +1080,8 @@ def _write_policy(prob, result, output: str) -> None:
 def _disclosure_human(result, output: Optional[str]) -> None:
     style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
     _say(result.status, style)
-    _facts((("weight", result.weight), ("optimal", result.optimal), ("bound", result.bound),
-            ("D states", result.states), ("engine", result.engine),
+    _facts((("weight", result.weight), ("optimal", result.optimal),
+            ("within", result.within), ("bound", result.bound), ("D states", result.states), ("engine", result.engine),
             ("policies tried", result.rounds), ("seconds", f"{result.seconds:.2f}"),
             ("verified", result.verified), ("certified", result.certified)))
     if result.message:

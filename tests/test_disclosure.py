@@ -173,10 +173,74 @@ def test_later_stipulations_are_honoured():
     assert lowered
 
 
-def test_later_with_find_is_refused():
-    problem = with_later(with_options(random_problem(1, world_vertices=5), 1), "later(true)")
-    with pytest.raises(InputError, match="later"):
-        find_disclosure(problem, divulged="find")
+def test_later_with_find_matches_enumeration_within_the_bound():
+    """--divulged find with later(...) (formerly refused): the weight is the best among
+    the policies for which enumeration finds a D of at most FIND_STATES vertices
+    (``exhaustive_divulged``, verified by ``check`` in hindsight), and ``within`` says
+    that bound (or "any"); some instance where the later stipulation lowers it."""
+    seen = {"found": 0, "none": 0, "lowered": 0}
+    for seed in range(60):
+        base = random_problem(seed, world_vertices=4 + seed % 2, stipulations=0,
+                              disclosure="merge")
+        if "g0" not in base.groups:
+            continue
+        problem = with_options(base, seed, events=2)
+        later = with_later(problem, LATER[seed % len(LATER)])
+
+        def exists(p):
+            return exhaustive_divulged(p, max_states=FIND_STATES).status == "found"
+
+        best = best_by_enumeration(later, exists)
+        r = find_disclosure(later, divulged="find", max_states=FIND_STATES)
+        assert r.within in (FIND_STATES, "any"), seed
+        if best is None:
+            assert (r.status, r.optimal) == ("none", True), seed
+        else:
+            assert (r.status, r.weight, r.optimal, r.verified) == ("found", best, True, True), seed
+            chosen = later.with_(disclosure=MappingProxyType(r.disclosure))
+            assert check(chosen, r.divulged, witnesses=False).ok
+            assert r.states == exhaustive_divulged(chosen, max_states=FIND_STATES).states
+            assert find_disclosure(later, divulged="find", max_states=FIND_STATES,
+                                   engine="cpsat").weight == best
+        seen[r.status] += 1
+        seen["lowered"] += best != best_by_enumeration(problem, exists)
+    assert seen["found"] >= 5 and seen["none"] >= 1 and seen["lowered"] >= 1, seen
+
+
+def revealing_options():
+    """tests/test_hindsight_synthesis.revealing() with options for b and x: keeping b
+    merged with a and disclosing x as y is the only way; under the heavier policy
+    (x as itself) find-divulged's none is bounded (the game's D fails in hindsight)."""
+    from .test_hindsight_synthesis import revealing
+    return revealing().with_(disclosure={}, disclosure_options=MappingProxyType(
+        {"b": (("a", 0), ("b", 1)), "x": (("x", 1), ("y", 0))}))
+
+
+def test_later_with_find_states_the_default_bound():
+    from synth.synthesis.divulged import DEFAULT_HINDSIGHT_STATES
+    r = find_disclosure(revealing_options(), divulged="find")
+    assert (r.status, r.weight, r.disclosure) == ("found", 0, {"b": "a", "x": "y"})
+    assert r.within == DEFAULT_HINDSIGHT_STATES and r.optimal
+    assert f"at most {DEFAULT_HINDSIGHT_STATES} vertices" in r.message
+    assert r.to_json()["within"] == DEFAULT_HINDSIGHT_STATES
+    r = find_disclosure(revealing_options(), divulged="find", max_states=3)
+    assert (r.status, r.weight, r.within) == ("found", 0, 3)
+    assert find_disclosure(revealing_options(), divulged="plan").within is None
+
+
+def test_later_with_find_on_the_command_line(tmp_path):
+    from synth.files.io import problem_to_json
+    path = tmp_path / "problem.json"
+    path.write_text(json.dumps(problem_to_json(revealing_options())))
+    runner = CliRunner()
+    r = runner.invoke(app, ["find-disclosure", str(path), "--divulged", "find", "--json",
+                            "--max-states", "3"])
+    out = json.loads(r.stdout)
+    assert r.exit_code == 0, r.stderr
+    assert (out["status"], out["weight"], out["within"], out["optimal"]) == ("found", 0, 3, True)
+    r = runner.invoke(app, ["find-disclosure", str(path), "--divulged", "find",
+                            "--max-states", "3"])
+    assert r.exit_code == 0 and "within" in r.stdout and "at most 3 vertices" in r.stdout
 
 
 # ---------------------------------------------------------------- D found with h
@@ -189,6 +253,7 @@ def test_find_matches_enumeration(case):
     best = best_by_enumeration(
         problem, lambda p: exhaustive_divulged(p, max_states=FIND_STATES).status == "found")
     r = find_disclosure(problem, divulged="find", max_states=FIND_STATES)
+    assert r.within in (FIND_STATES, "any")
     if best is None:
         assert r.status == "none"
         return

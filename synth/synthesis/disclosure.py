@@ -15,6 +15,14 @@ never remove a policy that passes) and the loop goes on.  The first h that
 passes is therefore optimal; a time limit leaves the weight of the last
 relaxed optimum as the upper bound.
 
+With ``find`` the cuts rest on :func:`find_divulged`'s ``none``, which is
+proven for D of at most N vertices (``max_states``; with ``later(...)``
+stipulations possibly its own bound) or at any size.  Every cut below is
+argued for one D at a time (a D that fails under h fails under every h'
+the cut removes), so a ``none`` within N removes only policies with no D of
+at most N vertices: the answer is optimal among the policies for which such
+a D exists, N being the smallest bound met (``within``).
+
 The cuts, for a failing h and the set R of *relevant* events (those whose
 images can reach the observer, see :func:`relevant_events`):
 
@@ -46,6 +54,7 @@ from synth.errors import InputError, Timeout, VerificationError
 from synth.model.formula import Atom, Const, Count, Formula, Later, Not, SetTest, fold
 from synth.model.pgraph import Filter, PGraph
 from synth.model.problem import DIVULGED, PERFECT, WORLD, Problem
+from synth.text import plural
 
 __all__ = ["DisclosureResult", "find_disclosure", "polarity", "relevant_events", "policy_map",
            "CUTS", "ENGINES"]
@@ -66,7 +75,10 @@ class DisclosureResult:
     limit; ``bound`` is an upper bound on the best weight).  ``divulged`` is
     D: the given one, or the one found with ``divulged="find"`` (``states``
     vertices, ``states_optimal`` when minimal; only this D is in the JSON).  ``rounds`` counts the
-    policies tried, ``cuts`` the cuts added.
+    policies tried, ``cuts`` the cuts added.  ``within`` (``find`` only, for ``found`` and
+    ``none``): the bound on D's size that ``optimal`` and ``none`` are proven for, or
+    ``"any"``; with a bound N, ``optimal`` means no heavier policy has a D with at most N
+    vertices, and ``none`` that no policy has one.
     """
 
     status: str
@@ -87,6 +99,7 @@ class DisclosureResult:
     message: str = ""
     certified: bool | None = None
     certificate: Mapping | None = None
+    within: int | str | None = None
 
     def to_json(self) -> dict:
         from synth.files.io import pgraph_to_json
@@ -96,6 +109,7 @@ class DisclosureResult:
             "weight": self.weight,
             "optimal": self.optimal,
             "bound": self.bound,
+            "within": self.within,
             "divulged": (pgraph_to_json(self.divulged)
                          if self.mode == "find" and self.divulged is not None else None),
             "mode": self.mode,
@@ -382,7 +396,12 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         Seconds; past it the answer is ``unknown`` with ``bound``.
     max_states, plausible, allow_equal
         With ``find``: passed to :func:`find_divulged` (``max_states`` bounds
-        D, and then ``none`` and ``optimal`` hold within that bound).
+        D, and then ``none`` and ``optimal`` hold within that bound).  With a
+        ``later(...)`` stipulation and no ``max_states``, a ``none`` of
+        :func:`find_divulged` may be bounded by its
+        :data:`~synth.synthesis.divulged.DEFAULT_HINDSIGHT_STATES`; the
+        answer's ``within`` is the smallest bound of the ``none`` answers its
+        cuts rest on (``"any"`` when all were at any size).
     base_dir : path, optional
         Where relative p-graph files in ``divulged`` are looked up.
     certify : bool
@@ -449,14 +468,7 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         specs = [divulged] if isinstance(divulged, str) else list(divulged)
         D = divulged_from_spec(problem, specs, base_dir)
     mode = "find" if find else "given"
-    if find:
-        from synth.inference.hindsight import is_hindsight
-        later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
-        if later:
-            raise InputError("--divulged find cannot honour later(...) stipulations yet "
-                             "(under them find-divulged's 'none' is bounded, and the cuts "
-                             "of find need a 'none' at any size); give D instead",
-                             key="stipulations", value=later[0])
+    within: int | str = "any"     # find: the D size the cuts so far are proven for
     events = relevant_events(problem, D)
     opt = optimiser(engine, space)
     rounds = ncuts = 0
@@ -475,8 +487,12 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                 return answer("unknown", message="time limit reached")
             proposal: Proposal = opt.best(deadline)
             if proposal.status == "none":
+                bounded = find and within != "any"
                 return answer("none", optimal=True, bound=None,
-                              message="no policy among the options keeps the stipulations",
+                              within=within if find else None,
+                              message="no policy among the options keeps the stipulations"
+                              + (f" with a D of at most {plural(within, 'vertex')}"
+                                 if bounded else ""),
                               **_certificate(certify, opt, -1))
             if proposal.status == "unknown":
                 bound = min(bound, proposal.bound)
@@ -494,7 +510,11 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                     return answer("unknown", divulged=None, message=verdict.message or
                                   "the search for D under a proposed policy gave no answer")
                 if verdict.status == "found":
-                    return _accept(answer, candidate, choice, proposal.weight, verdict)
+                    return _accept(answer, candidate, choice, proposal.weight, verdict, within)
+                if verdict.within is None:
+                    return answer("unknown", divulged=None, message="find-divulged's 'none' "
+                                  "under a proposed policy states no bound")
+                within = _tighter(within, verdict.within)
                 new_cuts = _find_cuts(problem, space, events, choice, cuts)
             else:
                 from synth.inference.observers import check
@@ -532,12 +552,26 @@ def _try_find(candidate: Problem, deadline, max_states, plausible, allow_equal):
                          allow_equal=allow_equal, explain=False)
 
 
-def _accept(answer, candidate: Problem, choice, weight: int, verdict) -> DisclosureResult:
+def _tighter(a: int | str, b: int | str) -> int | str:
+    """The smaller of two D-size bounds ("any" is none)."""
+    if a == "any":
+        return b
+    return a if b == "any" else min(a, b)
+
+
+def _accept(answer, candidate: Problem, choice, weight: int, verdict,
+            within: int | str) -> DisclosureResult:
+    """``found`` for the policy of ``candidate``; every heavier one was cut on a
+    find-divulged ``none`` proven for D of at most ``within`` vertices."""
     from synth.inference.observers import check
     D = verdict.divulged
     if not check(candidate, D, witnesses=False).ok:
         raise VerificationError("find-disclosure: the D found for the best policy fails the "
                                 "check under that policy")
+    message = "" if within == "any" else (
+        f"optimal among the policies for which a D with at most "
+        f"{plural(within, 'vertex')} exists")
     return answer("found", disclosure=dict(candidate.disclosure), weight=weight, optimal=True,
                   verified=True, divulged=D, states=verdict.states,
-                  states_optimal=verdict.optimal, choice=MappingProxyType(choice))
+                  states_optimal=verdict.optimal, choice=MappingProxyType(choice),
+                  within=within, message=message)
