@@ -61,6 +61,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 from synth.text import plural
@@ -198,12 +199,20 @@ def _observer_tracker(problem: Problem, D: PGraph):
     cap = max((k for k in bounds if k is not None), default=-1) + 1   # ages ≥ cap: past every k
     keep_old = None in bounds                   # an unbounded later(φ) reads every age
 
+    memo: dict = {}
+
     def label(tag, e):
         if tag is None:
             X = frozenset({(w0, d0)})
             return X, frozenset({(frozenset({((w0, d0), frozenset({w0}))}), 0)})
+        key = (tag, problem.h(e))
+        out = memo.get(key)
+        if out is None:
+            out = memo[key] = step(tag, inv.get(key[1], ()))
+        return out
+
+    def step(tag, es):
         X, groups = tag
-        es = inv.get(problem.h(e), ())
         X2 = _step_pairs(W, D, X, es)
         ages: dict = {}
         for group, age in groups:
@@ -217,6 +226,7 @@ def _observer_tracker(problem: Problem, D: PGraph):
         ages[start] = 0
         return X2, frozenset(ages.items())
 
+    @lru_cache(maxsize=None)
     def bad(tag):
         for group, age in tag[1]:
             E = frozenset().union(*(ws for _, ws in group))
@@ -481,13 +491,10 @@ class _PairRun:
             sub = _with_plan(problem, P)
             if blocking:
                 # perfect observer, scope executed: is there a plan inside D whose
-                # streams avoid every failing observer state, in hindsight too?
-                label, bad = _observer_tracker(self.problem, D)
-                P = plan_inside(W, D, problem.goal, label=label, bad=bad) \
-                    if mode != "plan" else P
-                good = P is not None and not verify_pair(self.problem, P, D, mode,
-                                                         self.allow_equal)
-                if good:
+                # streams avoid every failing observer state, in hindsight too?  The
+                # present tense first (a smaller closure; its plan may pass anyway)
+                P = self.plan_passing(D)
+                if P is not None:
                     return D, P
                 self.block(enc, raw)
                 if problem is not self.problem:
@@ -521,33 +528,76 @@ class _PairRun:
             raise VerificationError(f"find-pair: encoding {enc.name} produced a D that fails "
                                     f"{', '.join(ver.failures)}")
 
+    def plan_passing(self, D: PGraph):
+        """A plan inside D whose pair with D passes :func:`verify_pair`, or None when no
+        plan inside D produces only streams that pass (perfect observer, scope
+        ``executed``; see ``_observer_tracker``).  With stipulations in hindsight the
+        closure of the present tense is tried first: its plan, if it passes, will do."""
+        W, goal = self.problem.world, self.problem.goal
+        problems = (self.present, self.problem) if self.present is not self.problem \
+            else (self.problem,)
+        for problem in problems:
+            label, bad = _observer_tracker(problem, D)
+            P = plan_inside(W, D, goal, label=label, bad=bad)
+            if P is None:
+                return None         # the relaxation has none: nor has the problem
+            if not verify_pair(self.problem, P, D, self.mode, self.allow_equal):
+                return P
+        return None
+
     def block(self, enc, raw: dict) -> None:
         """Exclude this D (its transitions on the pairs W ⊗ D uses) from the model."""
         enc.block(raw, used_transitions(enc.inst.world_graph, raw["delta"]))
 
     def plan_for(self, D: PGraph, P0: PGraph):
-        """Step 2: the smallest plan inside D (below the policy plan P0's size)."""
-        from synth.encodings.instance import build_instance
+        """Step 2: the smallest plan inside D (below the policy plan P0's size); None on
+        the time limit.
+
+        In scope ``executed`` the plan must avoid the failing observer states too.  With
+        stipulations in hindsight (perfect observer) the search runs first in the
+        derived world of the present tense, which is smaller and admits every plan the
+        full one admits: if its smallest plan passes in hindsight, it is the smallest;
+        else the full derived world is searched from that size on.
+        """
+        best = minimise(P0)
+        hi = len(best.vertices) - 1
         problem = self.present
-        kw = {}
-        if problem.scope == EXECUTED:
-            if problem.observer == PERFECT:    # the stipulations in hindsight included
-                kw = dict(zip(("label", "bad"), _observer_tracker(self.problem, D)))
-            else:
-                kw = dict(zip(("label", "bad"), _filter_tracker(problem, D)))
+        if problem.scope != EXECUTED:
+            found = self.smallest_inside(D, None, 1, hi)
+        elif problem.observer != PERFECT:
+            found = self.smallest_inside(D, _filter_tracker(problem, D), 1, hi)
+        else:
+            found = self.smallest_inside(D, _observer_tracker(problem, D), 1, hi)
+            if problem is not self.problem and found and \
+                    verify_pair(self.problem, found[0], D, self.mode, self.allow_equal):
+                self.say(f"P with {plural(found[1], 'vertex')} inside D fails in hindsight; "
+                         f"searching again among the plans that pass")
+                found = self.smallest_inside(D, _observer_tracker(self.problem, D),
+                                             found[1], hi)
+        if found is None:
+            return None
+        return found[0] if found else best
+
+    def smallest_inside(self, D: PGraph, tracker, lo: int, hi: int):
+        """(P, n): a plan with the least n in lo..hi vertices that solves the derived
+        world (:func:`inside_world` with ``tracker``, a (label, bad) pair, or None);
+        False when there is none; None on the time limit."""
+        from synth.encodings.instance import build_instance
+        from synth.synthesis.divulged import _to_pgraph
+        if lo > hi:
+            return False
+        problem = self.present
+        kw = {} if tracker is None else dict(zip(("label", "bad"), tracker))
         G, goals = inside_world(problem.world, D, problem.goal, **kw)
         derived = Problem(world=G, goal=goals, plan=None, terminal=None,
                           observer=PERFECT, scope=DIVULGED)
         dinst = build_instance(derived, self.deadline)
-        best = minimise(P0)
-        hi = len(best.vertices) - 1
-        capacity = min(_INITIAL_CAPACITY, max(hi, 1))
-        n = 1
-        from synth.synthesis.divulged import _to_pgraph
+        capacity = min(max(_INITIAL_CAPACITY, lo), hi)
+        n = lo
         while n <= hi:
             enc = self.model(dinst, capacity, "plan", strict_inside=not self.allow_equal)
             try:
-                while n <= capacity and n <= hi:
+                while n <= capacity:
                     if self.timed_out():
                         return None
                     while True:
@@ -565,12 +615,12 @@ class _PairRun:
                     self.say(f"P with {plural(n, 'vertex')} inside D: {'found' if r else 'none'}")
                     if r:
                         # a plan of the derived world is a plan of W: its events are W's
-                        return trim_to_world(problem.world, _to_pgraph(dinst, raw))
+                        return trim_to_world(problem.world, _to_pgraph(dinst, raw)), n
                     n += 1
             finally:
                 enc.close()
             capacity = min(2 * capacity, hi)
-        return best
+        return False
 
 
 def _filter_tracker(problem: Problem, D: PGraph):
