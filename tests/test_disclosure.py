@@ -207,6 +207,24 @@ def test_later_with_find_matches_enumeration_within_the_bound():
     assert seen["found"] >= 5 and seen["none"] >= 1 and seen["lowered"] >= 1, seen
 
 
+@settings(max_examples=10, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.integers(0, 10**6), st.sampled_from(LATER))
+def test_later_with_find_never_weighs_more_than_its_present_tense(seed, text):
+    """later(φ) implies φ (MODEL §3.1): within one bound, the best weight can only drop."""
+    from synth.inference.hindsight import present_tense
+    base = random_problem(seed, world_vertices=4 + seed % 2, stipulations=0,
+                          disclosure="merge")
+    if "g0" not in base.groups:
+        return
+    later = with_later(with_options(base, seed, events=2), text)
+    r = find_disclosure(later, divulged="find", max_states=FIND_STATES)
+    plain = find_disclosure(present_tense(later), divulged="find", max_states=FIND_STATES)
+    if r.status == "found":
+        assert plain.status == "found" and plain.weight >= r.weight
+    if plain.status == "none":
+        assert r.status == "none"
+
+
 def revealing_options():
     """tests/test_hindsight_synthesis.revealing() with options for b and x: keeping b
     merged with a and disclosing x as y is the only way; under the heavier policy

@@ -412,6 +412,20 @@ def test_a_late_reveal_counts_iff_within_k(m, k):
         assert "a" not in r.plan.events and "b" in r.plan.events
 
 
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 10_000), k=st.sampled_from([None, 1, 2]),
+       mode=st.sampled_from(["cover", "decoy"]))
+def test_relaxing_later_never_needs_a_larger_pair_in_scope_executed(seed, k, mode):
+    p = executed_problem(seed, k)
+    r = find_pair(p, divulge=mode, max_states=3)
+    relaxed = find_pair(present_tense(p), divulge=mode, max_states=3)
+    if relaxed.status == "none":
+        assert r.status == "none"
+    if r.status == "found":
+        assert not verify_pair(p, r.plan, r.divulged, mode)
+        assert relaxed.status == "found" and relaxed.states <= r.states
+
+
 def test_pairs_in_scope_executed_search_another_plan_inside_D():
     """revealing() in scope executed: a D that takes b as well passes in hindsight only
     with a plan that takes b (a then x reveals w1 once x is seen)."""
