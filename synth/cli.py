@@ -1081,9 +1081,10 @@ def _disclosure_human(result, output: Optional[str]) -> None:
     style = {"found": "bold green", "none": "bold red"}.get(result.status, "bold yellow")
     _say(result.status, style)
     _facts((("weight", result.weight), ("optimal", result.optimal),
-            ("within", result.within), ("bound", result.bound), ("D states", result.states), ("engine", result.engine),
-            ("policies tried", result.rounds), ("seconds", f"{result.seconds:.2f}"),
-            ("verified", result.verified), ("certified", result.certified)))
+            ("within", result.within), ("bound", result.bound), ("D states", result.states),
+            ("engine", result.engine), ("policies tried", result.rounds),
+            ("seconds", f"{result.seconds:.2f}"), ("verified", result.verified),
+            ("certified", result.certified)))
     if result.message:
         _say(result.message)
     if result.disclosure is not None:
