@@ -456,6 +456,31 @@ def test_pairs_in_scope_executed_the_smallest_plan_passes_in_hindsight():
         assert not verify_pair(p, r.plan, r.divulged, "cover")
 
 
+def test_a_plan_that_leaves_out_only_failing_steps_is_strictly_inside():
+    """Step 2's derived world: a step of D into a failing observer state leads to a sink
+    of its own, so the plan a x, which leaves out only c (into the failing w3), counts
+    as strictly inside D = W for the plan models' ``strict_inside``."""
+    from synth.encodings.cpsat import CpSatEncoding
+    from synth.encodings.instance import build_instance
+    from synth.encodings.sat import SatEncoding
+    from synth.inference.decoy import BOTTOM, inside_world
+    from synth.synthesis.pairs import _observer_tracker
+    W = PGraph.build({"w0": "act", "w1": "obs", "w3": "obs", "g": "act"}, ["w0"],
+                     [("w0", "w1", "a"), ("w0", "w3", "c"), ("w1", "g", "x"), ("w3", "g", "x")])
+    p = Problem(W, frozenset({"g"}), None, None, scope=EXECUTED,
+                stipulations=(stip("later(1, not w3)"),))
+    G, goals = inside_world(W, W, p.goal, **dict(zip(("label", "bad"),
+                                                    _observer_tracker(p, W))))
+    assert (BOTTOM, "obs", "bad") in G.vertices and (BOTTOM, "obs") not in G.vertices
+    inst = build_instance(Problem(G, goals, None, None))
+    for cls in (SatEncoding, CpSatEncoding):
+        enc = cls(inst, 3, pair="plan", strict_inside=True)
+        assert enc.solve(2) is False and enc.solve(3) is True, cls.__name__
+        enc.close()
+    r = find_pair(p, divulge="cover")
+    assert (r.status, r.states, r.plan_states) == ("found", 2, 3)
+
+
 def test_find_pair_cli_in_scope_executed(tmp_path):
     """Formerly exit 2; now an answer, with the bound of a none in 'within'."""
     path = tmp_path / "problem.json"

@@ -59,15 +59,17 @@ def inside_world(W: PGraph, D: PGraph, goal: Iterable, *, label: Callable | None
         every event by its image (e.g. the observer's state); ``None``: none.
         The start's tag is ``label(None, None)``.
     bad : callable, optional
-        ``bad(tag)``: an event into a vertex whose tag is bad leads to ``⊥``
-        instead (a plan may not go there).
+        ``bad(tag)``: an event of D into a vertex whose tag is bad leads to a
+        sink of its own, ``(BOTTOM, type, "bad")``, instead (a plan may not go
+        there; the event is D's, so a plan that leaves it out is strictly
+        inside D).
 
     Returns
     -------
     (PGraph, frozenset)
         The derived world (state-determined; vertices (w, d) or (w, d, tag),
-        and the sinks ``(BOTTOM, "act")``, ``(BOTTOM, "obs")``) and its goal
-        vertices.  A plan solves it iff it solves (W, V_goal), lies inside D
+        and the sinks ``(BOTTOM, "act")``, ``(BOTTOM, "obs")`` of the events D
+        lacks, and those of the bad tags) and its goal vertices.  A plan solves it iff it solves (W, V_goal), lies inside D
         and avoids the bad tags.
     """
     goal = frozenset(goal)
@@ -92,7 +94,7 @@ def inside_world(W: PGraph, D: PGraph, goal: Iterable, *, label: Callable | None
             ds = D.succ(d, e)
             tag2 = label(tag, e) if label is not None else None
             if not ds or (bad is not None and bad(tag2)):
-                sink = sinks[W.types[w2]]
+                sink = sinks[W.types[w2]] if not ds else (BOTTOM, W.types[w2], "bad")
                 used_sinks.add(sink)
                 edges.append((here, sink, e))
                 continue
