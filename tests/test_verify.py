@@ -30,3 +30,43 @@ def test_witnesses_name_each_condition():
     assert problem.world.types and v.witnesses["strict"]      # an execution beyond P
     w = verify(problem, problem.plan)
     assert "strict" in w.failures and "strict" not in w.witnesses
+
+
+# ---------------------------------------------------------------- trim_to_world
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from synth.files.io import pgraph_to_json  # noqa: E402
+from synth.inference.verify import trim_to_world  # noqa: E402
+from synth.model.ops import product, trim  # noqa: E402
+from synth.model.pgraph import ACT, OBS, PGraph  # noqa: E402
+
+from .strategies import all_words, pgraphs  # noqa: E402
+
+
+def _by_product(W: PGraph, D: PGraph) -> PGraph:
+    """trim_to_world's definition: D's part that the trimmed product W ⊗ D uses."""
+    joint = trim(product(W, D))
+    used_vertices = {d for (_, d) in joint.vertices}
+    used: dict = {}
+    for e in joint.edges:
+        (_, d), (_, d2) = e.source, e.target
+        used.setdefault((d, d2), set()).update(e.labels)
+    types = {d: D.types[d] for d in D.vertices if d in used_vertices}
+    return PGraph.build(types, [d for d in D.initial if d in used_vertices],
+                        [(d, d2, sorted(ls)) for (d, d2), ls in used.items()])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from((ACT, OBS)).flatmap(
+    lambda t: st.tuples(pgraphs(initial_type=t), pgraphs(initial_type=t))))
+def test_trim_to_world_is_the_part_of_d_the_product_uses(graphs):
+    W, D = graphs
+    got = trim_to_world(W, D)
+    assert pgraph_to_json(got) == pgraph_to_json(_by_product(W, D))
+    # and the law it stands for: L(D') ∩ L(W) = L(D) ∩ L(W), up to length 4
+    from synth.model.ops import is_execution
+    for word in all_words(sorted(W.events | D.events), 4):
+        assert (is_execution(W, word) and is_execution(D, word)) == \
+            (is_execution(W, word) and is_execution(got, word))

@@ -173,6 +173,32 @@ def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
     return frozenset(out)
 
 
+def _posts_by_image(W: PGraph, D: PGraph, T: frozenset, image: Mapping[str, str],
+                    memo: dict) -> dict:
+    """image x → the pairs of W ⊗ D reached from ``T`` by one event e with h(e) = x.
+
+    ``memo`` keeps each pair's own successors by image across calls.
+    """
+    out: dict = {}
+    for pair in T:
+        row = memo.get(pair)
+        if row is None:
+            w, d = pair
+            ow, od = W.out(w), D.out(d)
+            small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
+            by: dict = {}
+            for e in small:
+                if e in big:
+                    by.setdefault(image[e], []).extend((a, b) for a in ow[e] for b in od[e])
+            row = memo[pair] = tuple(by.items())
+        for x, targets in row:
+            s = out.get(x)
+            if s is None:
+                s = out[x] = set()
+            s.update(targets)
+    return out
+
+
 def _images_at(problem: Problem, W: PGraph, D: PGraph, T: frozenset) -> list[str]:
     xs = set()
     for w, d in T:
@@ -202,6 +228,8 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
     if track_q:
         P = problem.require_plan("scope 'executed' (it checks the streams of the plan)")
     inv = _inverse(problem, W.events | D.events | (P.events if P is not None else frozenset()))
+    image = {e: x for x, es in inv.items() for e in es}
+    memo: dict = {}
 
     T0 = frozenset((w, d) for w in W.initial for d in D.initial)
     if observer == PERFECT:
@@ -243,13 +271,11 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
         estimate[B].update(w for w, _ in T)
         if (not track_q or Q) and B not in checked_stream:
             checked_stream[B] = node[m]
-        for x in _images_at(problem, W, D, T):
-            es = inv[x]
-            T2 = _step_pairs(W, D, T, es)
-            if not T2:
-                continue
+        posts = _posts_by_image(W, D, T, image, memo)
+        for x in sorted(posts):
+            T2 = frozenset(posts[x])
             B2 = b_of(T2, B, x)
-            Q2 = _step_pairs(W, P, Q, es) if track_q and Q else frozenset()
+            Q2 = _step_pairs(W, P, Q, inv[x]) if track_q and Q else frozenset()
             m2 = (T2, B2, Q2)
             if m2 in node:
                 continue
