@@ -189,9 +189,15 @@ def parse_sizes(text: str) -> list[int]:
     return out
 
 
+#: (name, code, options); ``--configs`` picks them by the last word of the name.
 SCALE_CONFIGS = [("old", "old", {}),
                  ("new cegar", "new", {"observer_encoding": "cegar"}),
-                 ("new exact", "new", {"observer_encoding": "exact"})]
+                 ("new exact", "new", {"observer_encoding": "exact"}),
+                 ("new cegar cadical195", "new", {"observer_encoding": "cegar",
+                                                  "solver": "cadical195"}),
+                 ("new cegar glucose4", "new", {"observer_encoding": "cegar", "solver": "glucose4"}),
+                 ("new cegar minisat22", "new", {"observer_encoding": "cegar",
+                                                 "solver": "minisat22"})]
 PORTFOLIO_CONFIGS = [("sat cadical195 cegar", {"solver": "cadical195", "observer_encoding": "cegar"}),
                      ("sat cadical195 exact", {"solver": "cadical195", "observer_encoding": "exact"}),
                      ("sat glucose4 cegar", {"solver": "glucose4", "observer_encoding": "cegar"}),
@@ -233,7 +239,9 @@ def main(argv=None) -> int:
                     help="sizes of the 'feasible' family (random problems that have a D)")
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
     ap.add_argument("--configs", default="old,cegar,exact",
-                    help="which of old, cegar (new), exact (new) to run in parts 1 and 2")
+                    help="which of old, cegar, exact (the new code's default solver), "
+                         "cadical195, glucose4, minisat22 (new, cegar, that solver) to run "
+                         "in parts 1 and 2")
     ap.add_argument("--quiet-rounds", type=int, default=3)
     ap.add_argument("--quiet-repeat", type=int, default=5)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "scale.md")
