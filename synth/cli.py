@@ -970,6 +970,7 @@ def _pair_human(result, output: Optional[str]) -> None:
 class PolicyEngine(str, Enum):
     maxsat = "maxsat"
     cpsat = "cpsat"
+    cpsat_model = "cpsat-model"
 
 
 @app.command("find-disclosure")
@@ -986,9 +987,12 @@ def find_disclosure(
         None, "-o", "--output", metavar="FILE", show_default="none: the policy is only printed",
         help="Write the problem file with the chosen policy as its disclosure."),
     engine: PolicyEngine = typer.Option(
-        PolicyEngine.maxsat, "--engine", case_sensitive=False, metavar="maxsat|cpsat",
-        help="The optimiser proposing policies: maxsat (python-sat's RC2) or cpsat (OR-Tools "
-             "CP-SAT); both are exact."),
+        PolicyEngine.maxsat, "--engine", case_sensitive=False,
+        metavar="maxsat|cpsat|cpsat-model",
+        help="The optimiser proposing policies to the cut loop: maxsat (python-sat's RC2) or "
+             "cpsat (OR-Tools CP-SAT); or cpsat-model: no cut loop, one CP-SAT model of the "
+             "perfect observer under a symbolic policy (a given D, no later(...)). All are "
+             "exact."),
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
         show_default="any size",

@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Callable, Mapping, Sequence
 
-from synth.encodings.policy import ENGINES, Proposal, Space, Term, optimiser
+from synth.encodings.policy import ENGINES as OPTIMISERS, Proposal, Space, Term, optimiser
 from synth.errors import InputError, Timeout, VerificationError
 from synth.model.formula import Atom, Const, Count, Formula, Later, Not, SetTest, fold
 from synth.model.pgraph import Filter, PGraph
@@ -49,6 +49,10 @@ from synth.model.problem import DIVULGED, PERFECT, WORLD, Problem
 
 __all__ = ["DisclosureResult", "find_disclosure", "polarity", "relevant_events", "policy_map",
            "CUTS", "ENGINES"]
+
+#: The engines: the optimisers of the cut loop, then the exact model (the first is the default).
+MODEL_ENGINE = "cpsat-model"
+ENGINES = OPTIMISERS + (MODEL_ENGINE,)
 
 #: Cut strengths, strongest first: ``monotone`` uses ``finer``/``coarser`` where they are sound.
 CUTS = ("monotone", "kernel", "assignment")
@@ -374,10 +378,13 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         several of them: their union, as ``check --divulged``), or ``find``:
         D is found with h (the best h for which a D exists, then the
         smallest D for it).
-    engine : {"maxsat", "cpsat"}
-        The optimiser proposing policies (:mod:`synth.encodings.policy`).
+    engine : {"maxsat", "cpsat", "cpsat-model"}
+        The optimiser proposing policies (:mod:`synth.encodings.policy`), or
+        ``cpsat-model``: no cut loop, one CP-SAT model of the perfect observer
+        under a symbolic h (:func:`_find_by_model`; a given D only).
     cuts : {"monotone", "kernel", "assignment"}
         The strongest cut kind allowed (module docstring); all are sound.
+        Not used by ``cpsat-model``.
     timeout : float, optional
         Seconds; past it the answer is ``unknown`` with ``bound``.
     max_states, plausible, allow_equal
@@ -430,6 +437,9 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         raise InputError("the problem lists no disclosure_options, and find-disclosure needs "
                          "them (event → labels it may be disclosed as)", file=problem.source,
                          key="disclosure_options")
+    if engine not in ENGINES:
+        raise InputError(f"unknown engine; choose one of {', '.join(ENGINES)}", key="--engine",
+                         value=engine)
     if cuts not in CUTS:
         raise InputError(f"unknown cut kind; choose one of {', '.join(CUTS)}", key="--cuts",
                          value=cuts)
@@ -437,6 +447,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         raise InputError("certified answers need the maxsat engine and a given D (with "
                          "find, the cuts rest on find-divulged's answers)", key="--certify",
                          value=engine if engine != "maxsat" else "find")
+    if engine == MODEL_ENGINE:
+        _model_applies(problem, divulged)
     say = progress or (lambda _message: None)
     space = Space.of(problem.disclosure_options)
     find = divulged == "find"
@@ -457,6 +469,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                              "(under them find-divulged's 'none' is bounded, and the cuts "
                              "of find need a 'none' at any size); give D instead",
                              key="stipulations", value=later[0])
+    if engine == MODEL_ENGINE:
+        return _find_by_model(problem, D, space, start, deadline, say)
     events = relevant_events(problem, D)
     opt = optimiser(engine, space)
     rounds = ncuts = 0
@@ -541,3 +555,97 @@ def _accept(answer, candidate: Problem, choice, weight: int, verdict) -> Disclos
     return answer("found", disclosure=dict(candidate.disclosure), weight=weight, optimal=True,
                   verified=True, divulged=D, states=verdict.states,
                   states_optimal=verdict.optimal, choice=MappingProxyType(choice))
+
+
+def _model_applies(problem: Problem, divulged) -> None:
+    """Refuse what ``cpsat-model`` does not model: D found, other observers, ``later``."""
+    from synth.inference.hindsight import is_hindsight
+    if divulged == "find":
+        raise InputError(f"the {MODEL_ENGINE} engine needs a given D (plan, closure, world or "
+                         "a file); use maxsat or cpsat with --divulged find", key="--engine",
+                         value=MODEL_ENGINE)
+    if problem.observer != PERFECT:
+        name = problem.observer if isinstance(problem.observer, str) else "filter"
+        raise InputError(f"the {MODEL_ENGINE} engine models the perfect observer only; use "
+                         "maxsat or cpsat", key="observer", value=name)
+    later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
+    if later:
+        raise InputError(f"the {MODEL_ENGINE} engine has no model of later(...) "
+                         "stipulations; use maxsat or cpsat", key="stipulations",
+                         value=later[0])
+
+
+def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, deadline,
+                   say) -> DisclosureResult:
+    """``cpsat-model``: the exact and the relaxed :class:`PolicyModel` with K = 1, 2, 4, ...
+    slots (``encodings/disclosure.md``, "An exact model under a symbolic h").
+
+    K grows to the number of observer states of the last relaxed optimum's policy (it
+    fails, so it has more than K), at least by one and at most to 2K.  Each relaxed
+    optimum is an upper bound on the best weight; each model asks for more
+    than the heaviest verified policy so far, and a relaxed one that is infeasible proves
+    that policy optimal (``none`` when there is none yet); each policy of a solution that ``check`` passes (every exact one must) is a
+    lower bound.  They meet at the latest when K reaches the number of observer states of
+    the relaxed optimum's policy; K never passes 2^|G|, which bounds that number.
+    """
+    from synth.encodings.instance import Clock
+    from synth.encodings.policy_model import PolicyModel, knowledge_graph
+    from synth.inference.observers import check
+
+    graph = knowledge_graph(problem, D)
+    cap = 2 ** len(graph.states)
+    best = None                                 # (weight, choice) of a verified policy
+    bound, K, rounds, grow = space.best_weight, 1, 0, 2
+
+    def verdict(choice):
+        candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
+        return check(candidate, D, witnesses=False)
+
+    def answer(status, message, **kw) -> DisclosureResult:
+        found = {} if best is None else {
+            "disclosure": policy_map(problem, best[1]), "weight": best[0], "verified": True,
+            "choice": MappingProxyType(best[1])}
+        return DisclosureResult(**{"status": status, "mode": "given", "engine": MODEL_ENGINE,
+                                   "seconds": time.monotonic() - start, "rounds": rounds,
+                                   "disclosure": None, "weight": None, "optimal": False,
+                                   "bound": bound, "divulged": D, "verified": False,
+                                   "message": message, **found, **kw})
+
+    clock = Clock(deadline, "model building")
+    try:
+        while True:
+            for relaxed in (True, False):
+                say(f"{'relaxed' if relaxed else 'exact'} model, {K} knowledge slots "
+                    f"(weight {'?' if best is None else best[0]} .. {bound})")
+                above = None if best is None else best[0]
+                solved = PolicyModel(problem, graph, space, K, relaxed, clock,
+                                     above).solve(deadline)
+                rounds += 1
+                if solved.status == "infeasible" and relaxed:
+                    if best is None:
+                        return answer("none", "no policy among the options keeps the "
+                                      "stipulations", optimal=True, bound=None)
+                    bound = best[0]
+                    return answer("found", f"proven with {K} knowledge slots", optimal=True)
+                if relaxed and solved.bound is not None:
+                    bound = min(bound, solved.bound)
+                if solved.choice is not None:
+                    checked = verdict(solved.choice)
+                    ok = checked.ok
+                    if relaxed and not ok:      # it has more than K observer states
+                        grow = len(checked.observer_states)
+                    if not ok and not relaxed:
+                        raise VerificationError(f"find-disclosure: the {MODEL_ENGINE} "
+                                                "policy fails the check")
+                    if ok and (best is None or solved.weight > best[0]):
+                        best = (solved.weight, dict(solved.choice))
+                if best is not None and best[0] >= bound:
+                    return answer("found", f"proven with {K} knowledge slots", optimal=True)
+                if solved.status in ("unknown", "feasible"):
+                    return answer("unknown", "time limit reached")
+            if K >= cap:                        # pragma: no cover - the bounds met before
+                raise VerificationError(f"find-disclosure: {MODEL_ENGINE} bounds apart at "
+                                        "2^|G| slots")
+            K = min(max(grow, K + 1), 2 * K, cap)
+    except Timeout as late:
+        return answer("unknown", str(late))

@@ -1,0 +1,152 @@
+"""``find-disclosure --engine cpsat-model`` (MODEL §4.4): the observer under a symbolic h.
+
+Oracles: enumeration of every policy with ``check``, the ``maxsat`` cut loop, and, for
+the model itself, every policy fixed in it (exact with as many slots as ``check`` finds
+observer states: feasible iff the policy passes; with one slot fewer: infeasible).
+"""
+
+import itertools
+import json
+from types import MappingProxyType
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from synth.bench.generators import random_problem
+from synth.cli import app
+from synth.encodings.policy import Space
+from synth.encodings.policy_model import PolicyModel, knowledge_graph
+from synth.errors import InputError
+from synth.files.io import load_problem
+from synth.inference.observers import _search, check, divulged_from_spec
+from synth.synthesis.disclosure import find_disclosure
+from tests.test_disclosure import (assert_answer, best_by_enumeration, policies, problems,
+                                   under, with_later, with_options)
+
+ENGINE = "cpsat-model"
+
+
+def given_d(case, spec, events=3):
+    base, opt_seed = case
+    problem = with_options(base, opt_seed, events=events)
+    try:
+        return problem, divulged_from_spec(problem, [spec])
+    except InputError:
+        return problem, None                        # an empty closure
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@given(problems(observers=("perfect",)), st.sampled_from(("plan", "world", "closure")))
+def test_model_matches_enumeration_and_the_cut_loop(case, spec):
+    problem, D = given_d(case, spec)
+    if D is None:
+        return
+    best = best_by_enumeration(problem, lambda p: check(p, D, witnesses=False).ok)
+    r = find_disclosure(problem, divulged=D, engine=ENGINE)
+    assert_answer(problem, D, r, best)
+    assert r.weight == find_disclosure(problem, divulged=D).weight
+
+
+def test_random_instances_need_slots_and_lose_weight():
+    """The sweep the property test samples, made to fail if it tested nothing: some
+    optimum needs more than one slot and some lies below the options' best weight."""
+    grew = lowered = 0
+    for seed, spec in itertools.product(range(30), ("plan", "world")):
+        problem = with_options(random_problem(seed, world_vertices=6,
+                                              scope=("divulged", "executed")[seed % 2]),
+                               seed, events=4)
+        D = divulged_from_spec(problem, [spec])
+        best = best_by_enumeration(problem, lambda p: check(p, D, witnesses=False).ok)
+        r = find_disclosure(problem, divulged=D, engine=ENGINE)
+        assert_answer(problem, D, r, best)
+        grew += r.status == "found" and "with 1 knowledge" not in r.message
+        lowered += best is not None and best < Space.of(problem.disclosure_options).best_weight
+    assert grew and lowered
+
+
+def fixed(problem, graph, choice, K, relaxed):
+    model = PolicyModel(problem, graph, Space.of(problem.disclosure_options), K, relaxed)
+    for e, x in choice.items():
+        if (e, x) in model.h and model.h[e, x] is not True:
+            model.model.add(model.h[e, x] == 1)
+    return model.solve()
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
+@given(problems(observers=("perfect",)), st.sampled_from(("plan", "world")))
+def test_every_fixed_policy_is_modelled_exactly(case, spec):
+    problem, D = given_d(case, spec, events=2)
+    graph = knowledge_graph(problem, D)
+    for choice, _ in policies(problem):
+        chosen = under(problem, choice)
+        ok = check(chosen, D, witnesses=False).ok
+        n = max(len(_search(chosen, D).states), 1)      # stream states (T, T, Q)
+        exact = fixed(problem, graph, choice, n, relaxed=False)
+        assert (exact.status == "optimal") == ok, choice
+        if ok:
+            assert exact.slots == n and not exact.overflow
+            assert all(exact.choice[e] == x for e, x in choice.items() if e in graph.events)
+            assert exact.weight == Space.of(problem.disclosure_options).weight(exact.choice)
+        if n > 1:
+            assert fixed(problem, graph, choice, n - 1, relaxed=False).status == "infeasible"
+            if ok:                                       # the relaxation keeps every pass
+                relaxed = fixed(problem, graph, choice, n - 1, relaxed=True)
+                assert relaxed.status == "optimal" and relaxed.overflow
+
+
+@pytest.mark.parametrize("spec", ["plan"])
+def test_wheelchair_agrees_with_maxsat(wheelchair, spec):
+    problem = load_problem(wheelchair / "problem-options.json")
+    D = divulged_from_spec(problem, [spec])
+    r = find_disclosure(problem, divulged=spec, engine=ENGINE)
+    assert (r.status, r.optimal, r.verified) == ("found", True, True)
+    assert r.weight == r.bound == find_disclosure(problem, divulged=spec).weight
+    assert check(problem.with_(disclosure=MappingProxyType(r.disclosure)), D).ok
+
+
+def test_what_the_model_does_not_cover_is_refused():
+    problem = with_options(random_problem(3, world_vertices=5), 3)
+    with pytest.raises(InputError, match="given D"):
+        find_disclosure(problem, divulged="find", engine=ENGINE)
+    for observer in ("world", "filter"):
+        other = with_options(random_problem(3, world_vertices=5, observer=observer), 3)
+        with pytest.raises(InputError, match="perfect observer") as err:
+            find_disclosure(other, engine=ENGINE)
+        assert err.value.key == "observer"
+    with pytest.raises(InputError, match="later"):
+        find_disclosure(with_later(problem, "later(true)"), engine=ENGINE)
+    with pytest.raises(InputError, match="cpsat-model"):
+        find_disclosure(problem, engine="cpsat-models")
+
+
+def test_time_limit_gives_unknown_with_a_bound(wheelchair):
+    problem = load_problem(wheelchair / "problem-options.json")
+    r = find_disclosure(problem, divulged="world", engine=ENGINE, timeout=1e-6)
+    assert r.status == "unknown" and not r.optimal
+    assert r.bound == Space.of(problem.disclosure_options).best_weight
+    if r.disclosure is not None:
+        assert r.verified and check(problem.with_(disclosure=r.disclosure), problem.world).ok
+
+
+@pytest.fixture
+def run(wheelchair, monkeypatch):
+    monkeypatch.chdir(wheelchair)
+    runner = CliRunner()
+    return lambda *args: runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
+
+
+def test_cli_accepts_the_engine_and_refuses_bad_combinations(run):
+    r = run("find-disclosure", "problem-options.json", "--engine", ENGINE, "--json")
+    assert r.exit_code == 0, r.stderr
+    obj = json.loads(r.stdout)
+    assert obj["engine"] == ENGINE and obj["status"] == "found" and obj["optimal"]
+    assert obj["weight"] == json.loads(run("find-disclosure", "problem-options.json",
+                                           "--json").stdout)["weight"]
+    bad = run("find-disclosure", "problem-options.json", "--engine", ENGINE, "-d", "find")
+    assert bad.exit_code == 2 and "--engine" in bad.stderr and "Traceback" not in bad.stderr
+    bad = run("find-disclosure", "problem-options.json", "--engine", ENGINE, "--certify")
+    assert bad.exit_code == 2 and "--certify" in bad.stderr
+    text = " ".join(run("find-disclosure", "--help").stdout.split())
+    assert "maxsat|cpsat|cpsat-model" in text and "[default: maxsat]" in text
