@@ -1019,7 +1019,8 @@ def find_disclosure(
 
     Each listed event takes one of its labels; the others keep the problem's
     disclosure.  The weight is proven optimal (MaxSAT or CP-SAT with sound
-    cuts from the section 3 checker); the policy is checked on D.  Exit 0
+    cuts from the section 3 checker, or cpsat-model's exact and relaxed
+    models of the observer); the policy is checked on D.  Exit 0
     found, 1 none (no policy works), 3 unknown (time limit; 'bound' is an
     upper bound on the best weight).
     """

@@ -12,10 +12,8 @@ from types import MappingProxyType
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from typer.testing import CliRunner
 
 from synth.bench.generators import random_problem
-from synth.cli import app
 from synth.encodings.policy import Space
 from synth.encodings.policy_model import PolicyModel, knowledge_graph
 from synth.errors import InputError
@@ -24,6 +22,7 @@ from synth.inference.observers import _search, check, divulged_from_spec
 from synth.synthesis.disclosure import find_disclosure
 from tests.test_disclosure import (assert_answer, best_by_enumeration, policies, problems,
                                    under, with_later, with_options)
+from tests.test_disclosure import run  # noqa: F401  (the CLI fixture, in the wheelchair's folder)
 
 ENGINE = "cpsat-model"
 
@@ -128,13 +127,6 @@ def test_time_limit_gives_unknown_with_a_bound(wheelchair):
     assert r.bound == Space.of(problem.disclosure_options).best_weight
     if r.disclosure is not None:
         assert r.verified and check(problem.with_(disclosure=r.disclosure), problem.world).ok
-
-
-@pytest.fixture
-def run(wheelchair, monkeypatch):
-    monkeypatch.chdir(wheelchair)
-    runner = CliRunner()
-    return lambda *args: runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
 
 
 def test_cli_accepts_the_engine_and_refuses_bad_combinations(run):
