@@ -289,6 +289,13 @@ def test_engines_agree_with_enumeration_on_random_cuts(seed):
             assert s.solve() == any(a > w for a in allowed), (seed, w, allowed)
 
 
+def test_cpsat_stopped_before_a_solution_bounds_by_the_best_weight():
+    """CP-SAT reports an objective bound of 0 when stopped before any solution: not a bound."""
+    space = Space.of({f"e{i}": ((f"e{i}", 5), ("x", 0)) for i in range(30)})
+    p = CpSatPolicies(space).best(deadline=time.monotonic() - 1)
+    assert p.status == "unknown" and p.bound == space.best_weight
+
+
 @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
 @given(problems(), st.sampled_from(("plan", "world")))
 def test_certified_answers_match_the_uncertified_ones(case, spec):

@@ -301,8 +301,9 @@ class CpSatPolicies:
             return Proposal("optimal", choice, weight, weight)
         if status == cp.INFEASIBLE:
             return Proposal("none")
-        bound = solver.BestObjectiveBound()
-        return Proposal("unknown", bound=int(math.floor(bound + 1e-9)) if math.isfinite(bound)
+        bound = solver.BestObjectiveBound()     # a stop before any solution reports 0
+        return Proposal("unknown", bound=int(math.floor(bound + 1e-9))
+                        if status == cp.FEASIBLE and math.isfinite(bound)
                         else self.space.best_weight)
 
     def close(self) -> None:
