@@ -577,16 +577,16 @@ def _model_applies(problem: Problem, divulged) -> None:
 
 def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, deadline,
                    say) -> DisclosureResult:
-    """``cpsat-model``: the exact and the relaxed :class:`PolicyModel` with K = 1, 2, 4, ...
+    """``cpsat-model``: the exact and the relaxed :class:`PolicyModel` with K = 1, 2, ...
     slots (``encodings/disclosure.md``, "An exact model under a symbolic h").
 
-    K grows to the number of observer states of the last relaxed optimum's policy (it
-    fails, so it has more than K), at least by one and at most to 2K.  Each relaxed
-    optimum is an upper bound on the best weight; each model asks for more
-    than the heaviest verified policy so far, and a relaxed one that is infeasible proves
-    that policy optimal (``none`` when there is none yet); each policy of a solution that ``check`` passes (every exact one must) is a
-    lower bound.  They meet at the latest when K reaches the number of observer states of
-    the relaxed optimum's policy; K never passes 2^|G|, which bounds that number.
+    Each relaxed optimum is an upper bound on the best weight; each policy of a solution
+    that ``check`` passes (every exact one must) is a lower bound.  Each model asks for
+    more than the heaviest verified policy so far, so an infeasible relaxation proves that
+    policy optimal (``none`` when there is none yet).  A failing relaxed policy has more
+    than K observer states: K grows to their number, at least by one, at most to 2K.  The
+    bounds meet at the latest when K reaches the number of observer states of the relaxed
+    optimum's policy; K never passes 2^|G|, which bounds that number.
     """
     from synth.encodings.instance import Clock
     from synth.encodings.policy_model import PolicyModel, knowledge_graph
