@@ -142,3 +142,28 @@ def test_cli_accepts_the_engine_and_refuses_bad_combinations(run):
     assert bad.exit_code == 2 and "--certify" in bad.stderr
     text = " ".join(run("find-disclosure", "--help").stdout.split())
     assert "maxsat|cpsat|cpsat-model" in text and "[default: maxsat]" in text
+
+
+def test_driver_reports_what_it_verified_and_refuses_a_failing_exact_answer(wheelchair,
+                                                                            monkeypatch):
+    """The driver around the model, with its answers replaced: a time limit after a
+    verified policy gives that policy (not proven), and an exact answer that ``check``
+    refutes is a bug, never an answer."""
+    import synth.encodings.policy_model as pm
+    from synth.errors import VerificationError
+    problem = load_problem(wheelchair / "problem-options.json")
+    good = dict(find_disclosure(problem).choice)
+    bad = {e: opts[0][0] for e, opts in problem.disclosure_options.items()}
+    space = Space.of(problem.disclosure_options)
+    assert not check(under(problem, bad), problem.plan, witnesses=False).ok
+    w = space.weight(good)
+    monkeypatch.setattr(pm.PolicyModel, "solve", lambda self, deadline=None: pm.ModelAnswer(
+        "feasible", good, w, w + 1))
+    r = find_disclosure(problem, engine=ENGINE)
+    assert (r.status, r.weight, r.bound, r.optimal, r.verified) == ("unknown", w, w + 1,
+                                                                    False, True)
+    assert dict(r.choice) == good
+    monkeypatch.setattr(pm.PolicyModel, "solve", lambda self, deadline=None: pm.ModelAnswer(
+        "optimal", bad, space.weight(bad), space.weight(bad)))
+    with pytest.raises(VerificationError):
+        find_disclosure(problem, engine=ENGINE)
