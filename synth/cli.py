@@ -1081,7 +1081,8 @@ def _disclosure_human(result, output: Optional[str]) -> None:
     _say(result.status, style)
     _facts((("weight", result.weight), ("optimal", result.optimal), ("bound", result.bound),
             ("D states", result.states), ("engine", result.engine),
-            ("policies tried", result.rounds), ("seconds", f"{result.seconds:.2f}"),
+            ("models solved" if result.engine == "cpsat-model" else "policies tried",
+             result.rounds), ("seconds", f"{result.seconds:.2f}"),
             ("verified", result.verified), ("certified", result.certified)))
     if result.message:
         _say(result.message)

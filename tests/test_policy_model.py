@@ -136,6 +136,9 @@ def test_cli_accepts_the_engine_and_refuses_bad_combinations(run):
     assert obj["engine"] == ENGINE and obj["status"] == "found" and obj["optimal"]
     assert obj["weight"] == json.loads(run("find-disclosure", "problem-options.json",
                                            "--json").stdout)["weight"]
+    human = run("find-disclosure", "problem-options.json", "--engine", ENGINE)
+    assert human.exit_code == 0 and "models solved" in human.stdout
+    assert "proven with" in human.stdout
     bad = run("find-disclosure", "problem-options.json", "--engine", ENGINE, "-d", "find")
     assert bad.exit_code == 2 and "--engine" in bad.stderr and "Traceback" not in bad.stderr
     bad = run("find-disclosure", "problem-options.json", "--engine", ENGINE, "--certify")
