@@ -971,6 +971,7 @@ def _pair_human(result, output: Optional[str]) -> None:
 class PolicyEngine(str, Enum):
     maxsat = "maxsat"
     cpsat = "cpsat"
+    cpsat_model = "cpsat-model"
 
 
 @app.command("find-disclosure")
@@ -987,9 +988,12 @@ def find_disclosure(
         None, "-o", "--output", metavar="FILE", show_default="none: the policy is only printed",
         help="Write the problem file with the chosen policy as its disclosure."),
     engine: PolicyEngine = typer.Option(
-        PolicyEngine.maxsat, "--engine", case_sensitive=False, metavar="maxsat|cpsat",
-        help="The optimiser proposing policies: maxsat (python-sat's RC2) or cpsat (OR-Tools "
-             "CP-SAT); both are exact."),
+        PolicyEngine.maxsat, "--engine", case_sensitive=False,
+        metavar="maxsat|cpsat|cpsat-model",
+        help="The optimiser proposing policies to the cut loop: maxsat (python-sat's RC2) or "
+             "cpsat (OR-Tools CP-SAT); or cpsat-model: no cut loop, one CP-SAT model of the "
+             "perfect observer under a symbolic policy (a given D, no later(...)). All are "
+             "exact."),
     max_states: Optional[int] = typer.Option(
         None, "--max-states", metavar="N", parser=lambda s: _number(s, "--max-states", int, 1),
         show_default="any size; 12 with later(...) when the any-size D fails them",
@@ -1018,7 +1022,8 @@ def find_disclosure(
 
     Each listed event takes one of its labels; the others keep the problem's
     disclosure.  The weight is proven optimal (MaxSAT or CP-SAT with sound
-    cuts from the section 3 checker); the policy is checked on D.  With
+    cuts from the section 3 checker, or cpsat-model's exact and relaxed
+    models of the observer); the policy is checked on D.  With
     --divulged find it is optimal among the policies for which a D with at
     most 'within' vertices exists ('any': every policy): --max-states, or
     find-divulged's bound of 12 under later(...) stipulations.  Exit 0
@@ -1082,9 +1087,10 @@ def _disclosure_human(result, output: Optional[str]) -> None:
     _say(result.status, style)
     _facts((("weight", result.weight), ("optimal", result.optimal),
             ("within", result.within), ("bound", result.bound), ("D states", result.states),
-            ("engine", result.engine), ("policies tried", result.rounds),
-            ("seconds", f"{result.seconds:.2f}"), ("verified", result.verified),
-            ("certified", result.certified)))
+            ("engine", result.engine),
+            ("models solved" if result.engine == "cpsat-model" else "policies tried",
+             result.rounds), ("seconds", f"{result.seconds:.2f}"),
+            ("verified", result.verified), ("certified", result.certified)))
     if result.message:
         _say(result.message)
     if result.disclosure is not None:
