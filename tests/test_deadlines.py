@@ -47,3 +47,46 @@ def test_find_divulged_is_unknown_when_time_runs_out_anywhere(observer):
     r = find_divulged(problem, timeout=1e-9)
     assert r.status == "unknown" and "time limit" in r.message
     assert r.divulged is None and not r.optimal
+
+
+# ------------------------------------------------------ solve_limited: interrupt or chunks
+
+def _pigeonhole(holes: int) -> list:
+    """holes + 1 pigeons in ``holes`` holes: unsat, and hard for CDCL solvers."""
+    from pysat.examples.genhard import PHP
+    return PHP(holes).clauses
+
+
+@pytest.mark.parametrize("name", ["glucose4", "minisat22", "cadical195"])
+def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name):
+    import threading
+
+    from pysat.solvers import Solver
+
+    from synth.encodings.sat import solve_limited
+
+    clauses = _pigeonhole(11)
+    top = max(abs(x) for c in clauses for x in c)
+    with Solver(name=name, bootstrap_with=clauses) as s:
+        out = {}
+        t = threading.Thread(target=lambda: out.setdefault(
+            "r", solve_limited(s, [], time.monotonic() + 0.3)), daemon=True)
+        t.start()
+        t.join(120)                             # a guard against a hang, not a timing
+        assert not t.is_alive() and out["r"] is None
+        # the interrupt is cleared: an easy question on the same solver is answered
+        s.add_clause([top + 1])
+        assert solve_limited(s, [-(top + 1)], time.monotonic() + 60) is False
+        assert solve_limited(s, [-(top + 1)], None) is False
+        assert solve_limited(s, [], time.monotonic() - 1) is None   # already past
+
+
+def test_solve_limited_within_its_deadline_is_the_plain_answer():
+    from pysat.solvers import Solver
+
+    from synth.encodings.sat import solve_limited
+    for name in ("glucose4", "cadical195"):
+        with Solver(name=name, bootstrap_with=[[1, 2], [-1, 2], [1, -2]]) as s:
+            assert solve_limited(s, [], time.monotonic() + 60) is True
+            assert solve_limited(s, [-2], time.monotonic() + 60) is False
+            assert solve_limited(s, [], None) is True

@@ -28,6 +28,7 @@ References
 
 from __future__ import annotations
 
+import threading
 import time
 
 from pysat.card import CardEnc, EncType
@@ -44,14 +45,41 @@ __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
 CONFLICT_CHUNK = 500
 
 
+def _interruptible(solver: Solver) -> bool:
+    """Whether python-sat implements ``interrupt()`` for this solver (not for CaDiCaL)."""
+    known = getattr(solver, "_synth_interruptible", None)
+    if known is None:
+        try:
+            solver.clear_interrupt()
+            known = True
+        except NotImplementedError:
+            known = False
+        solver._synth_interruptible = known
+    return known
+
+
 def solve_limited(solver: Solver, assumptions, deadline: float | None):
     """``True``/``False``, or ``None`` when ``deadline`` (time.monotonic) passes.
 
-    CaDiCaL has no ``interrupt()`` in python-sat, so the search runs in
-    chunks of conflicts and the clock is read between chunks.
+    A solver with ``interrupt()`` (Glucose, MiniSat, …) runs in one call and a
+    timer interrupts it at the deadline.  CaDiCaL has none in python-sat, so
+    its search runs in chunks of conflicts and the clock is read between
+    chunks.
     """
     if deadline is None:
         return solver.solve(assumptions=assumptions)
+    if time.monotonic() >= deadline:
+        return None
+    if _interruptible(solver):
+        timer = threading.Timer(max(0.0, deadline - time.monotonic()), solver.interrupt)
+        timer.daemon = True
+        timer.start()
+        try:
+            return solver.solve_limited(assumptions=assumptions, expect_interrupt=True)
+        finally:
+            timer.cancel()
+            timer.join()
+            solver.clear_interrupt()
     while True:
         if time.monotonic() >= deadline:
             return None
