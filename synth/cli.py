@@ -647,7 +647,7 @@ def find_divulged(
                                       help="Encoding of the search: sat (python-sat), cpsat "
                                            "(OR-Tools CP-SAT) or ilp (OR-Tools MIP, SCIP)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
-                                         show_default="cadical195",
+                                         show_default="glucose4",
                                          help="SAT solver for --encoding sat: a python-sat name "
                                               "(kissat excepted); a wrong one lists them all."),
     timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
@@ -687,8 +687,9 @@ def find_divulged(
              "size asked, what sat and unsat mean; the assumptions as unit clauses)."),
     portfolio: bool = typer.Option(
         False, "--portfolio",
-        help="Race several configurations (sat with CaDiCaL and Glucose, exact and cegar "
-             "observer models, cpsat), each in its own process; the first verified answer "
+        help="Race several configurations (sat with Glucose, MiniSat and CaDiCaL, cpsat, "
+             "the exact observer model; as many as there are cores, at least two), each in "
+             "its own process; the first verified answer "
              "wins and the others are stopped (--encoding, --solver, --observer-encoding, "
              "--certify and --dimacs do not apply)."),
     scheduler: Optional[str] = typer.Option(
@@ -854,7 +855,7 @@ def find_pair(
     encoding: PairEncoding = typer.Option(PairEncoding.sat, "--encoding", case_sensitive=False,
                                           help="sat (python-sat) or cpsat (OR-Tools CP-SAT)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
-                                         show_default="cadical195",
+                                         show_default="glucose4",
                                          help="python-sat solver for --encoding sat."),
     timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
                                             show_default="no time limit",
@@ -1267,7 +1268,7 @@ def report(
                                              show_default="none: any size",
                                              help="With --find: at most N vertices in D."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
-                                         show_default="cadical195",
+                                         show_default="glucose4",
                                          help="With --find: the python-sat solver for sat."),
     plausible: bool = typer.Option(False, "--plausible",
                                    help="With --find: require L(D) ∩ L(W) ⊆ L(P*)."),
@@ -1401,7 +1402,7 @@ def bench(
              "find-divulged --portfolio); for --task pair: sat, cpsat, baseline-policy, "
              "baseline-enumerate."),
     solvers: Optional[List[str]] = typer.Option(
-        None, "--solvers", metavar="NAME,...", show_default="cadical195",
+        None, "--solvers", metavar="NAME,...", show_default="glucose4",
         help="python-sat solvers for the sat encoding, one run each."),
     observer_encodings: Optional[List[str]] = typer.Option(
         None, "--observer-encodings", metavar="O,...", show_default="find-divulged's default",

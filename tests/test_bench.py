@@ -43,7 +43,8 @@ def test_sweep_writes_csv_md_png(local_sweep):
         assert r["world_vertices"] > 0 and r["killed"] is False
     sat = [r for r in rows if r["encoding"] == "sat"]
     assert all(r["variables"] > 0 and r["constraints"] > 0 for r in sat)
-    assert all(r["solver"] == "cadical195" for r in sat)
+    from synth.encodings import DEFAULT_SOLVER
+    assert DEFAULT_SOLVER == "glucose4" and all(r["solver"] == DEFAULT_SOLVER for r in sat)
 
     with open(out / "results.csv", newline="") as f:
         reader = csv.DictReader(f)
@@ -471,6 +472,6 @@ def test_cli_bench_observer_encodings(tmp_path):
     r = CliRunner().invoke(app, ["bench", "--family", "corridors", "--sizes", "2", "--encodings",
                                  "sat", "--observer-encodings", "cegar", "--timeout", "30",
                                  "-o", str(tmp_path)])
-    assert r.exit_code == 0 and "sat (cadical195, cegar)" in r.stdout, r.output
+    assert r.exit_code == 0 and "sat (glucose4, cegar)" in r.stdout, r.output
     r = CliRunner().invoke(app, ["bench", "--observer-encodings", "symbolic", "-o", str(tmp_path)])
     assert r.exit_code == 2 and "--observer-encodings" in r.stderr and "symbolic" in r.stderr

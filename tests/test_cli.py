@@ -503,7 +503,8 @@ def test_root_help_documents_the_exit_codes(run):
 
 def test_find_divulged_help_shows_its_defaults(run):
     text = re.sub(r"\s+", " ", run("find-divulged", "--help").stdout)
-    assert "[default: sat]" in text and "[default: cadical195]" in text
+    from synth.encodings import DEFAULT_SOLVER
+    assert "[default: sat]" in text and f"[default: {DEFAULT_SOLVER}]" in text
     assert "[default: no time limit]" in text and "[default: none: any size (with --decoy: 12)]" in text
 
 

@@ -264,6 +264,32 @@ def test_large_clique_is_a_clique_and_exact_when_small():
     assert 2 <= _large_clique(_adjacency(big)) <= len(max(nx.find_cliques(big), key=len))
 
 
+def test_large_clique_is_exact_at_40_vertices_where_greedy_fails():
+    """A 5-clique whose members each touch one hub; 5 hubs joined to 30 leaves.
+
+    Greedy, by degree, always takes a hub first and is stuck at 2; the exact
+    search (up to 40 vertices) finds the 5-clique.
+    """
+    from synth.synthesis.strategy import _large_clique
+    clique, hubs, leaves = range(5), range(5, 10), range(10, 40)
+    adj = {v: set() for v in range(40)}
+
+    def join(a, b):
+        adj[a].add(b)
+        adj[b].add(a)
+    for a in clique:
+        for b in clique:
+            if a < b:
+                join(a, b)
+        join(a, a + 5)
+    for h in hubs:
+        for leaf in leaves:
+            join(h, leaf)
+    assert _large_clique(adj) == 5
+    adj[40] = set()                                 # 41 vertices: greedy, a clique still
+    assert 2 <= _large_clique(adj) <= 5
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.integers(1, 40), st.floats(0.0, 1.0), st.integers(0, 10 ** 6))
 def test_large_clique_is_the_maximum_clique_up_to_40_vertices(n, density, seed):

@@ -60,7 +60,8 @@ def _by_product(W: PGraph, D: PGraph) -> PGraph:
 
 @settings(max_examples=300, deadline=None)
 @given(st.sampled_from((ACT, OBS)).flatmap(
-    lambda t: st.tuples(pgraphs(initial_type=t), pgraphs(initial_type=t))))
+    lambda t: st.tuples(pgraphs(initial_type=t, actions=("a", "b", "c")),
+                        pgraphs(initial_type=t, actions=("a", "b", "c")))))
 def test_trim_to_world_is_the_part_of_d_the_product_uses(graphs):
     W, D = graphs
     got = trim_to_world(W, D)
@@ -70,3 +71,14 @@ def test_trim_to_world_is_the_part_of_d_the_product_uses(graphs):
     for word in all_words(sorted(W.events | D.events), 4):
         assert (is_execution(W, word) and is_execution(D, word)) == \
             (is_execution(W, word) and is_execution(got, word))
+
+
+def test_trim_to_world_refuses_initial_vertices_of_different_types():
+    import pytest
+
+    from synth.errors import InputError
+    W = PGraph.build({"w": ACT, "v": OBS}, ["w"], [("w", "v", "a")])
+    D = PGraph.build({"d": OBS, "e": ACT}, ["d"], [("d", "e", "x")])
+    with pytest.raises(InputError, match="initial"):
+        trim_to_world(W, D)
+    assert pgraph_to_json(trim_to_world(W, W)) == pgraph_to_json(W)

@@ -35,12 +35,13 @@ from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
 from pysat.solvers import Solver
 
+from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.gates import require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
-__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder"]
+__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder", "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
 
@@ -220,7 +221,7 @@ class SatEncoding:
 
     name = "sat"
 
-    def __init__(self, inst: Instance, capacity: int, *, solver: str = "cadical195",
+    def __init__(self, inst: Instance, capacity: int, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False, slots=None,
                  deadline: float | None = None, record: bool = False, pair: str | None = None,
                  strict_inside: bool = False, decoy: bool = False):
@@ -962,7 +963,7 @@ class SatReachedSets:
 
     name = "sat"
 
-    def __init__(self, inst: Instance, *, solver: str = "cadical195",
+    def __init__(self, inst: Instance, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False,
                  deadline: float | None = None, record: bool = False,
                  pair: str | None = None):

@@ -51,6 +51,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError, Timeout, VerificationError
 from synth.files.io import pgraph_to_json
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
@@ -62,7 +63,6 @@ from synth.model.problem import PERFECT, Problem
 __all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER", "OBSERVER_ENCODINGS",
            "DEFAULT_OBSERVER_ENCODING", "DEFAULT_HINDSIGHT_STATES", "solver_names"]
 
-DEFAULT_SOLVER = "cadical195"
 ENCODINGS = ("sat", "cpsat", "ilp")
 #: How the bounded search models the perfect observer (``ilp`` always refines).
 OBSERVER_ENCODINGS = ("exact", "cegar")
@@ -273,7 +273,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         complete: existence at any size is decided first (MODEL §4, §4.1).
     encoding : {"sat", "cpsat", "ilp"}
     solver : str, optional
-        A python-sat solver name for ``sat`` (default ``cadical195``).
+        A python-sat solver name for ``sat`` (default ``glucose4``, :data:`DEFAULT_SOLVER`).
     timeout : float, optional
         Seconds; past it the answer is ``unknown`` with the best bounds known.
     plausible, allow_equal : bool

@@ -67,6 +67,7 @@ from typing import Callable
 from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.encodings.instance import used_transitions
+from synth.encodings import DEFAULT_SOLVER
 from synth.files.io import pgraph_to_json, vertex_names
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
@@ -419,7 +420,7 @@ class _PairRun:
         from synth.encodings.sat import SatReachedSets
         t = time.monotonic()
         rs = SatReachedSets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
-                            pair=self.mode, solver=self.solver_name or "cadical195",
+                            pair=self.mode, solver=self.solver_name or DEFAULT_SOLVER,
                             record=self.certify)
         try:
             r = rs.solve(None, None, self.deadline)

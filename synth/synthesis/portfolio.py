@@ -41,10 +41,11 @@ __all__ = ["DEFAULT_CONFIGS", "find_divulged_portfolio", "run_config"]
 #: The configurations raced by default, in order of preference (the first
 #: ``os.cpu_count()`` of them, at least two, race locally).
 DEFAULT_CONFIGS: tuple[Mapping[str, str], ...] = (
-    {"encoding": "sat", "solver": "cadical195", "observer_encoding": "cegar"},
     {"encoding": "sat", "solver": "glucose4", "observer_encoding": "cegar"},
-    {"encoding": "sat", "solver": "cadical195", "observer_encoding": "exact"},
+    {"encoding": "sat", "solver": "minisat22", "observer_encoding": "cegar"},
+    {"encoding": "sat", "solver": "cadical195", "observer_encoding": "cegar"},
     {"encoding": "cpsat", "observer_encoding": "cegar"},
+    {"encoding": "sat", "solver": "glucose4", "observer_encoding": "exact"},
 )
 _MARK = "@@synth-portfolio "
 _GRACE = 5.0          # seconds after the time limit before a silent child is killed
