@@ -62,8 +62,9 @@ def test_sweep_writes_csv_md_png(local_sweep):
 
 
 def test_overrun_is_unknown(tmp_path):
-    """A tiny time limit on a harder instance: the run answers unknown or is killed."""
-    rows = bench.run_sweep("grids", [4], ["sat", "baseline"], timeout=0.05, out_dir=tmp_path,
+    """A tiny time limit on a harder instance (grids 5 × 5 seed 0 takes seconds with either):
+    the run answers unknown or is killed."""
+    rows = bench.run_sweep("grids", [5], ["sat", "baseline"], timeout=0.05, out_dir=tmp_path,
                            progress=False, grace_seconds=0.0)
     assert [r["status"] for r in rows] == ["unknown", "unknown"], rows
     assert "> 0.05 s" in (tmp_path / "results.md").read_text()

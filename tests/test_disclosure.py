@@ -375,8 +375,31 @@ def test_engines_agree_with_enumeration_on_random_cuts(seed):
 def test_cpsat_stopped_before_a_solution_bounds_by_the_best_weight():
     """CP-SAT reports an objective bound of 0 when stopped before any solution: not a bound."""
     space = Space.of({f"e{i}": ((f"e{i}", 5), ("x", 0)) for i in range(30)})
-    p = CpSatPolicies(space).best(deadline=time.monotonic() - 1)
+    opt = CpSatPolicies(space)
+    real = opt._cp
+
+    class Stopped:                  # a CP-SAT stopped by its time limit before any solution
+        def __init__(self):
+            self.parameters = real.CpSolver().parameters
+
+        def Solve(self, model):
+            return real.UNKNOWN
+
+        def BestObjectiveBound(self):
+            return 0.0
+
+    class Fake:
+        def __getattr__(self, name):
+            return getattr(real, name)
+        CpSolver = Stopped
+    opt._cp = Fake()
+    p = opt.best(deadline=time.monotonic() + 60)
+    assert p.status == "unknown" and p.bound == space.best_weight == 150
+    # past its deadline it answers unknown, with the same bound, without solving
+    opt._cp = real
+    p = opt.best(deadline=time.monotonic() - 1)
     assert p.status == "unknown" and p.bound == space.best_weight
+    assert opt.best(deadline=time.monotonic() + 60).weight == 150
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))

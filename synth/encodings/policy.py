@@ -289,6 +289,8 @@ class CpSatPolicies:
         """The heaviest policy obeying the cuts; ``unknown`` with a bound past ``deadline``."""
         if self._dead:
             return Proposal("none")
+        if deadline is not None and time.monotonic() >= deadline:
+            return Proposal("unknown", bound=self.space.best_weight)
         cp = self._cp
         solver = cp.CpSolver()
         solver.parameters.num_workers = 1
