@@ -623,38 +623,33 @@ def _corridors(size: int, seed: int) -> Problem:
     return corridor_problem(size, 1, seed=seed)
 
 
-def _random(size: int, seed: int) -> Problem:
-    from synth.bench.generators import random_problem
-    from synth.encodings.instance import build_instance
-    from synth.inference.observers import check
-
-    # The first of the seeds 1000·seed, 1000·seed + 1, … whose problem is not
-    # trivial: P leaves part of W out, and D = W (hence the universal two-vertex
-    # D, with the same L(D) ∩ L(W)) violates the stipulations.
-    for k in range(1000):
-        p = random_problem(1000 * seed + k, world_vertices=size, actions=("a", "b", "c"),
-                           disclosure="merge", stipulations=2)
-        if build_instance(p).escapes and not check(p, p.world, witnesses=False).ok:
-            return p
-    raise ValueError(f"no non-trivial random problem of size {size} near seed {seed}")
-
-
-def _feasible(size: int, seed: int) -> Problem:
+def _first_random(size: int, seed: int, *, feasible: bool) -> Problem:
+    """The first of the seeds 1000·seed, 1000·seed + 1, … whose random problem is not
+    trivial: P leaves part of W out, and D = W (hence the universal two-vertex D, with
+    the same L(D) ∩ L(W)) violates the stipulations; with ``feasible``, also a D exists
+    at some size (the knowledge game finds one, MODEL §4.1), so the size search runs."""
     from synth.bench.generators import random_problem
     from synth.encodings.instance import build_instance
     from synth.inference.observers import check
     from synth.synthesis.strategy import decide
 
-    # As _random, and a D exists at some size (the knowledge game finds one, MODEL
-    # §4.1), so the size search runs instead of the early refutation.
     for k in range(1000):
         p = random_problem(1000 * seed + k, world_vertices=size, actions=("a", "b", "c"),
                            disclosure="merge", stipulations=2)
         inst = build_instance(p)
         if inst.escapes and not check(p, p.world, witnesses=False).ok and \
-                decide(inst).status == "found":
+                (not feasible or decide(inst).status == "found"):
             return p
-    raise ValueError(f"no feasible non-trivial random problem of size {size} near seed {seed}")
+    raise ValueError(f"no {'feasible ' if feasible else ''}non-trivial random problem of "
+                     f"size {size} near seed {seed}")
+
+
+def _random(size: int, seed: int) -> Problem:
+    return _first_random(size, seed, feasible=False)
+
+
+def _feasible(size: int, seed: int) -> Problem:
+    return _first_random(size, seed, feasible=True)
 
 
 _feasible.__doc__ = ("As ``random``, for the first s ≥ 1000·seed whose problem is not trivial "

@@ -14,12 +14,11 @@ inclusion, the plan closure and :func:`synth.inference.observers.check`.
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 
 from synth.model.closure import closure
 from synth.inference.observers import CheckResult, check
-from synth.model.ops import _ordered_initial, inclusion_witness, product
+from synth.model.ops import inclusion_witness, joint_steps, product
 from synth.model.pgraph import PGraph
 from synth.model.problem import Problem
 
@@ -83,37 +82,17 @@ def trim_to_world(W: PGraph, D: PGraph) -> PGraph:
     """D without the vertices and labels that no execution of L(W) ∩ L(D) uses.
 
     L(D') ∩ L(W) = L(D) ∩ L(W), and D' is a sub-graph of D.  The pairs of
-    W ⊗ D are explored breadth first as :func:`~synth.model.ops.product`
-    does (same order, so the same D'), without building the product.
+    W ⊗ D are read off :func:`~synth.model.ops.joint_steps`, the traversal of
+    :func:`~synth.model.ops.product`, without building the product.
     """
     if W.initial_type != D.initial_type:
         product(W, D)                      # raises the product's InputError
-    roots = [(w, d) for w in _ordered_initial(W) for d in _ordered_initial(D)]
-    seen = set(roots)
-    queue = deque(roots)
     used: dict = {}
-    Wout, Dout = W._out, D._out
-    while queue:
-        w, d = queue.popleft()
-        rw, rd = Wout[w], Dout[d]
-        swap = len(rw) > len(rd)
-        small, other = (rd, rw) if swap else (rw, rd)
-        by: dict = {}
-        for x in sorted(small):
-            to = other.get(x)
-            if to is None:
-                continue
-            ws, ds = (to, small[x]) if swap else (small[x], to)
-            for w2 in ws:
-                for d2 in ds:
-                    t = (w2, d2)
-                    if t not in seen:
-                        seen.add(t)
-                        queue.append(t)
-                    by.setdefault(d2, set()).add(x)
-        for d2, xs in by.items():
+    used_vertices = set()
+    for (_, d), by in joint_steps(W, D):
+        used_vertices.add(d)
+        for (_, d2), xs in by.items():
             used.setdefault((d, d2), set()).update(xs)
-    used_vertices = {d for _, d in seen}
     types = {d: D.types[d] for d in D.vertices if d in used_vertices}
     edges = [(d, d2, sorted(ls)) for (d, d2), ls in used.items()]
     initial = [d for d in D.initial if d in used_vertices]

@@ -19,7 +19,7 @@ from run to run, independently of ``PYTHONHASHSEED``.
 Functions
 ---------
 reached, is_execution, state_determined_witness, is_state_determined, sde,
-union, product, image, preimage, inclusion_witness, compare, Comparison,
+union, product, joint_steps, image, preimage, inclusion_witness, compare, Comparison,
 trim, minimise
 
 >>> from synth.model.pgraph import ACT, OBS, PGraph
@@ -37,13 +37,13 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Iterable, Mapping
+from typing import Iterable, Iterator, Mapping
 
 from synth.errors import InputError
 from synth.model.pgraph import ACT, Edge, Filter, PGraph
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
-           "sde", "union", "product", "image", "preimage", "inclusion_witness", "compare",
+           "sde", "union", "product", "joint_steps", "image", "preimage", "inclusion_witness", "compare",
            "Comparison", "trim", "minimise"]
 
 Word = tuple
@@ -431,6 +431,49 @@ def union(*graphs):
     return _new_filter(vertices, initial, edges, alpha)
 
 
+def joint_steps(G, H) -> Iterator[tuple[tuple, dict]]:
+    """The reachable pairs of G ⊗ H, breadth first, each with its steps (MODEL §1).
+
+    Yields ``((g, h), {(g', h'): [label, ...]})`` for every pair reachable from
+    V0(G) × V0(H), in the order :func:`product` lists its vertices; the labels
+    of each step are in sorted order.  Nothing is built: :func:`product` and
+    :func:`synth.inference.verify.trim_to_world` read the same traversal.
+    """
+    roots = [(g, h) for g in _ordered_initial(G) for h in _ordered_initial(H)]
+    seen = set(roots)
+    queue = deque(roots)
+    Gout, Hout = G._out, H._out
+    while queue:
+        pair = queue.popleft()
+        g, h = pair
+        rg, rh = Gout[g], Hout[h]
+        if len(rg) <= len(rh):
+            small, other = rg, rh
+            swap = False
+        else:
+            small, other = rh, rg
+            swap = True
+        by: dict = {}
+        for x in sorted(small):
+            to = other.get(x)
+            if to is None:
+                continue
+            ts = small[x]
+            gs, hs = (to, ts) if swap else (ts, to)
+            for g2 in gs:
+                for h2 in hs:
+                    t = (g2, h2)
+                    if t not in seen:
+                        seen.add(t)
+                        queue.append(t)
+                    xs = by.get(t)
+                    if xs is None:
+                        by[t] = [x]
+                    else:
+                        xs.append(x)
+        yield pair, by
+
+
 def product(G, H):
     """The product G ⊗ H, reachable part only (MODEL §1).
 
@@ -481,40 +524,9 @@ def product(G, H):
         raise InputError("the operands of a product must have initial vertices of one type",
                          key="initial", value=[G.initial_type, H.initial_type])
     roots = [(g, h) for g in _ordered_initial(G) for h in _ordered_initial(H)]
-    seen = dict.fromkeys(roots)
-    order = list(roots)
-    queue = deque(roots)
-    edges: list = []
-    Gout, Hout = G._out, H._out
-    while queue:
-        pair = queue.popleft()
-        g, h = pair
-        rg, rh = Gout[g], Hout[h]
-        if len(rg) <= len(rh):
-            small, other = rg, rh
-            swap = False
-        else:
-            small, other = rh, rg
-            swap = True
-        by: dict = {}
-        for x in sorted(small):
-            to = other.get(x)
-            if to is None:
-                continue
-            ts = small[x]
-            gs, hs = (to, ts) if swap else (ts, to)
-            for g2 in gs:
-                for h2 in hs:
-                    t = (g2, h2)
-                    if t not in seen:
-                        seen[t] = None
-                        order.append(t)
-                        queue.append(t)
-                    xs = by.get(t)
-                    if xs is None:
-                        by[t] = [x]
-                    else:
-                        xs.append(x)
+    order, edges = [], []
+    for pair, by in joint_steps(G, H):
+        order.append(pair)
         for t, xs in by.items():
             edges.append(Edge(pair, t, frozenset(xs)))
     if gp or hp:
