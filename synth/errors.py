@@ -71,14 +71,38 @@ class InputError(SynthError):
         return located(self.message, file=self.file, key=self.key, value=self.value)
 
 
+#: Characters of a formula shown on each side of an error's column.
+FORMULA_WINDOW = 60
+
+
+def _window(text: str, column: int) -> tuple[str, int]:
+    """The part of ``text`` around ``column`` (1-based) that an error shows, with "..."
+    where it is cut, and the column's place in it (0-based)."""
+    start = max(0, column - 1 - FORMULA_WINDOW)
+    end = min(len(text), column - 1 + FORMULA_WINDOW)
+    head = "..." if start else ""
+    tail = "..." if end < len(text) else ""
+    return head + text[start:end] + tail, len(head) + column - 1 - start
+
+
 class FormulaError(InputError):
-    """A malformed stipulation; ``column`` is 1-based (MODEL §3 grammar)."""
+    """A malformed stipulation; ``column`` is 1-based (MODEL §3 grammar).
+
+    The message shows the formula, or for a long one the part around the
+    column (:data:`FORMULA_WINDOW` characters each side), once as the value
+    and once with a caret under the column; ``text`` keeps it whole.
+
+    >>> e = FormulaError("unexpected character '['", text="a & " * 500 + "[", column=2001)
+    >>> len(str(e)) < 400, str(e).splitlines()[-1].index("^") == str(e).splitlines()[-2].index("[")
+    (True, True)
+    """
 
     def __init__(self, message: str, *, text: str = "", column: int | None = None,
                  file: str | None = None, key: str | None = None):
         self.text = text
         self.column = column
-        super().__init__(message, file=file, key=key, value=text if text else InputError._UNSET)
+        shown = _window(text, column or 1)[0] if text else InputError._UNSET
+        super().__init__(message, file=file, key=key, value=shown)
 
     def at(self, *, file: str | None = None, key_prefix: str | None = None) -> "FormulaError":
         key = self.key
@@ -92,7 +116,8 @@ class FormulaError(InputError):
         if self.column is not None:
             base += f" at column {self.column}"
             if self.text:
-                base += "\n    " + self.text + "\n    " + " " * (self.column - 1) + "^"
+                shown, at = _window(self.text, self.column)
+                base += "\n    " + shown + "\n    " + " " * at + "^"
         return base
 
 

@@ -43,8 +43,8 @@ from synth.errors import InputError
 from synth.model.pgraph import ACT, Edge, Filter, PGraph
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
-           "sde", "union", "product", "joint_steps", "image", "preimage", "inclusion_witness", "compare",
-           "Comparison", "trim", "minimise"]
+           "sde", "union", "product", "joint_steps", "image", "preimage", "inclusion_witness",
+           "compare", "Comparison", "trim", "minimise"]
 
 Word = tuple
 
