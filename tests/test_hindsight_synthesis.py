@@ -456,6 +456,43 @@ def test_pairs_in_scope_executed_the_smallest_plan_passes_in_hindsight():
         assert not verify_pair(p, r.plan, r.divulged, "cover")
 
 
+def test_the_tracker_steps_every_map_of_a_tag_and_keeps_the_least_age():
+    """One step of the tracker on a tag holding many hindsight maps at once: maps whose
+    estimate is one world state are dropped, maps past the largest bound too, every
+    other map is advanced (only pairs with an x step survive, into (g, g)) one age
+    older, and two maps that advance to the same map keep the younger age."""
+    from synth.synthesis.pairs import _observer_tracker
+    m = 24
+    types = {"w0": "act", "g": "act", **{f"o{i}": "obs" for i in range(m)}}
+    edges = [("w0", f"o{i}", f"a{i}") for i in range(m)]
+    edges += [(f"o{i}", "g", "x" if i % 2 == 0 else "y") for i in range(m)]
+    W = PGraph.build(types, ["w0"], edges)
+    p = Problem(W, frozenset({"g"}), None, None, disclosure={f"a{i}": "a" for i in range(m)},
+                scope=EXECUTED, stipulations=(stip("later(5, not g)"),))   # cap: ages < 6
+    label, _ = _observer_tracker(p, W)
+    pair = {i: (f"o{i}", f"o{i}") for i in range(m)}      # x survives at even i only
+
+    def group(*entries):
+        return frozenset((pair[i], frozenset(ws)) for i, ws in entries)
+
+    groups, expected = {}, {}
+    for i in range(0, m, 2):
+        groups[group((i, {"s"}), (i + 1, {"s"}))] = 1         # one world state: dropped
+        groups[group((i, {f"old{i}", "q"}), (i + 1, {"r"}))] = 5   # age 6: dropped
+        young = group((i, {f"y{i}", "q"}), (i + 1, {"z"}))
+        groups[young] = i % 4 + 1
+        expected[frozenset({(("g", "g"), frozenset({f"y{i}", "q"}))})] = i % 4 + 2
+    for i in range(0, m - 2, 4):                 # both advance to {(g, g): {c_i, q}}
+        groups[group((i, {f"c{i}", "q"}), (i + 1, {"u"}))] = 1
+        groups[group((i + 2, {f"c{i}", "q"}), (i + 3, {"v"}))] = 4
+        expected[frozenset({(("g", "g"), frozenset({f"c{i}", "q"}))})] = 2
+    expected[frozenset({(("g", "g"), frozenset({"g"}))})] = 0     # the new moment
+    tag = (frozenset(pair.values()), frozenset(groups.items()))
+    X2, groups2 = label(tag, "x")
+    assert X2 == {("g", "g")}
+    assert dict(groups2) == expected
+
+
 def test_a_plan_that_leaves_out_only_failing_steps_is_strictly_inside():
     """Step 2's derived world: a step of D into a failing observer state leads to a sink
     of its own, so the plan a x, which leaves out only c (into the failing w3), counts
