@@ -17,7 +17,7 @@ Three parts, all in one run on the same machine:
    (``--configs``): the old code (the checkout at ``--old``, its defaults),
    this code with ``--observer-encoding cegar`` and ``exact`` (its default
    solver), and this code with ``cegar`` and a named solver (``cadical195``,
-   ``glucose4``, ``minisat22``).  Each run has its own
+   ``glucose4``, ``minisat22``, or the race ``glucose4+minisat22``).  Each run has its own
    process (the child of :class:`synth.bench.runner._Child`, with
    ``PYTHONPATH`` set to the code's checkout; the child reports which
    ``synth`` it imported, and the run stops if it is not the expected one),
@@ -199,7 +199,9 @@ SCALE_CONFIGS = [("old", "old", {}),
                                                   "solver": "cadical195"}),
                  ("new cegar glucose4", "new", {"observer_encoding": "cegar", "solver": "glucose4"}),
                  ("new cegar minisat22", "new", {"observer_encoding": "cegar",
-                                                 "solver": "minisat22"})]
+                                                 "solver": "minisat22"}),
+                 ("new cegar glucose4+minisat22", "new", {"observer_encoding": "cegar",
+                                                          "solver": "glucose4+minisat22"})]
 PORTFOLIO_CONFIGS = [("sat cadical195 cegar", {"solver": "cadical195", "observer_encoding": "cegar"}),
                      ("sat cadical195 exact", {"solver": "cadical195", "observer_encoding": "exact"}),
                      ("sat glucose4 cegar", {"solver": "glucose4", "observer_encoding": "cegar"}),
@@ -242,7 +244,8 @@ def main(argv=None) -> int:
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
     ap.add_argument("--configs", default="old,cegar,exact",
                     help="which of old, cegar, exact (the new code's default solver), "
-                         "cadical195, glucose4, minisat22 (new, cegar, that solver) to run "
+                         "cadical195, glucose4, minisat22, glucose4+minisat22 (new, cegar, that "
+                         "solver or race of solvers) to run "
                          "in parts 1 and 2")
     ap.add_argument("--quiet-rounds", type=int, default=3)
     ap.add_argument("--quiet-repeat", type=int, default=5)
@@ -351,7 +354,12 @@ def write_report(args, rows, quiet, quiet_runs, started, loads, names) -> None:
                             capture_output=True, text=True).stdout.strip()
     old = subprocess.run(["git", "-C", str(args.old), "rev-parse", "--short", "HEAD"],
                          capture_output=True, text=True).stdout.strip()
-    L = [f"# Perfect observer at scale: old ({old}) and new ({commit}) in one run", "",
+    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--", "synth"],
+                      capture_output=True, text=True).stdout.strip():
+        commit += " with uncommitted changes"
+    title = (f"old ({old}) and new ({commit}) in one run" if "old" in names
+             else f"configurations of {commit} in one run")
+    L = [f"# Perfect observer at scale: {title}", "",
          f"Machine: {machine()}; started {started}; load average (1, 5, 15 min) "
          f"at the start, after the scale part, after the quiet yard and at the end: "
          f"{'; '.join(loads)}.  Command: `python benchmarks/scale.py "

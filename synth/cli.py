@@ -649,7 +649,11 @@ def find_divulged(
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
                                          show_default="glucose4",
                                          help="SAT solver for --encoding sat: a python-sat name "
-                                              "(kissat excepted); a wrong one lists them all."),
+                                              "(kissat excepted); a wrong one lists them all.  "
+                                              "NAME+NAME races solvers in threads on one "
+                                              "formula (e.g. glucose4+minisat22; each with "
+                                              "interrupt(), so not CaDiCaL): the first answer "
+                                              "of each call counts."),
     timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
                                             show_default="no time limit",
                                             help="Give up after S seconds (> 0), loading "
@@ -856,7 +860,8 @@ def find_pair(
                                           help="sat (python-sat) or cpsat (OR-Tools CP-SAT)."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
                                          show_default="glucose4",
-                                         help="python-sat solver for --encoding sat."),
+                                         help="python-sat solver for --encoding sat (NAME+NAME: a race, as in "
+                                              "find-divulged)."),
     timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
                                             show_default="no time limit",
                                             help="Give up after S seconds (answer 'unknown')."),
@@ -1269,7 +1274,8 @@ def report(
                                              help="With --find: at most N vertices in D."),
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
                                          show_default="glucose4",
-                                         help="With --find: the python-sat solver for sat."),
+                                         help="With --find: the python-sat solver for sat (NAME+NAME: a "
+                                              "race, as in find-divulged)."),
     plausible: bool = typer.Option(False, "--plausible",
                                    help="With --find: require L(D) ∩ L(W) ⊆ L(P*)."),
     allow_equal: bool = typer.Option(False, "--allow-equal",

@@ -57,17 +57,22 @@ def _pigeonhole(holes: int) -> list:
     return PHP(holes).clauses
 
 
-@pytest.mark.parametrize("name", ["glucose4", "minisat22", "cadical195"])
+@pytest.mark.parametrize("name", ["glucose4", "minisat22", "cadical195", "glucose4+minisat22"])
 def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name):
+    """One solver, or a race of solvers (``A+B``, synth.encodings.race)."""
     import threading
 
     from pysat.solvers import Solver
 
+    from synth.encodings.race import SolverRace, race_members
     from synth.encodings.sat import solve_limited
 
     clauses = _pigeonhole(11)
     top = max(abs(x) for c in clauses for x in c)
-    with Solver(name=name, bootstrap_with=clauses) as s:
+    members = race_members(name)
+    with (Solver(name=name) if len(members) == 1 else SolverRace(members)) as s:
+        for c in clauses:
+            s.add_clause(c)
         out = {}
         t = threading.Thread(target=lambda: out.setdefault(
             "r", solve_limited(s, [], time.monotonic() + 0.3)), daemon=True)

@@ -39,6 +39,7 @@ from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.gates import require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
+from synth.encodings.race import SolverRace, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder", "DEFAULT_SOLVER"]
@@ -95,7 +96,8 @@ class CnfBuilder:
 
     def __init__(self, solver_name: str, clock: Clock | None = None, record: bool = False):
         self.pool = IDPool()
-        self.solver = Solver(name=solver_name)
+        members = race_members(solver_name)
+        self.solver = Solver(name=solver_name) if len(members) == 1 else SolverRace(members)
         self.clauses = 0
         self.clock = clock or Clock(None, "")
         self.formula: list | None = [] if record else None   # the clauses, when recorded

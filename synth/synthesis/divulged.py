@@ -185,13 +185,27 @@ def _check_solver(encoding: str, solver: str | None) -> str | None:
             raise InputError(f"the {encoding} encoding has one solver; --solver is for sat",
                              key="--solver", value=solver)
         return None
+    from synth.encodings.race import RACE_SEPARATOR, interruptible_name, race_members
     name = solver or DEFAULT_SOLVER
     accepted = solver_names()
-    if name not in accepted:
-        why = next((_refusal(g) for g, names in _solver_groups().items() if name in names),
-                   "unknown python-sat solver")
-        raise InputError(f"{why}; choose one of {', '.join(accepted)}", key="--solver",
-                         value=name)
+    members = race_members(name)
+    for member in members:
+        if member not in accepted:
+            why = next((_refusal(g) for g, names in _solver_groups().items()
+                        if member in names), "unknown python-sat solver")
+            what = f"{why}; choose one of {', '.join(accepted)}"
+            if len(members) > 1:
+                what = f"{member!r} in the race {name!r}: {what}"
+            raise InputError(what, key="--solver", value=name)
+    if len(members) > 1:
+        if len(set(members)) < len(members):
+            raise InputError("a race names each solver once", key="--solver",
+                             value=name)
+        slow = [m for m in members if not interruptible_name(m)]
+        if slow:
+            raise InputError(f"a race ({RACE_SEPARATOR}) stops its losers with interrupt(), "
+                             f"which python-sat does not have for {', '.join(slow)}",
+                             key="--solver", value=name)
     return name
 
 
