@@ -76,7 +76,15 @@ QUIET_YARD = ROOT / "examples" / "wheelchair" / "problem-quiet-yard.json"
 
 def _child() -> None:
     import resource
+    import threading
 
+    parent = int(os.environ.get("SYNTH_BENCH_PARENT") or os.getppid())
+
+    def orphaned() -> None:        # synth.bench.runner.exit_with_parent, which old code lacks
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(3)
+    threading.Thread(target=orphaned, daemon=True).start()
     job = json.loads(sys.stdin.read())
     out, sys.stdout = sys.stdout, sys.stderr
 

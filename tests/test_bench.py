@@ -476,3 +476,49 @@ def test_cli_bench_observer_encodings(tmp_path):
     assert r.exit_code == 0 and "sat (glucose4, cegar)" in r.stdout, r.output
     r = CliRunner().invoke(app, ["bench", "--observer-encodings", "symbolic", "-o", str(tmp_path)])
     assert r.exit_code == 2 and "--observer-encodings" in r.stderr and "symbolic" in r.stderr
+
+
+def test_a_run_child_ends_when_its_parent_is_killed(tmp_path):
+    """A killed ``synth bench`` leaves no child behind: the child's watch thread sees its
+    parent change and ends it.  The parent here starts a child that would sleep for
+    10 minutes, prints its pid and is killed with SIGKILL at once, before the child
+    has started its watch: the parent's pid comes through the environment, as
+    ``_Child`` passes it."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    child = ("from synth.bench.runner import exit_with_parent; exit_with_parent(0.05); "
+             "import time; time.sleep(600)")
+    parent = subprocess.Popen(
+        [sys.executable, "-c",
+         "import subprocess, sys, time; "
+         "import os; os.environ['SYNTH_BENCH_PARENT'] = str(os.getpid()); "
+         f"c = subprocess.Popen([sys.executable, '-c', {child!r}]); "
+         "print(c.pid, flush=True); time.sleep(600)"],
+        stdout=subprocess.PIPE, text=True)
+    pid = int(parent.stdout.readline())
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    def ended() -> bool:                     # gone, or a zombie that init has not reaped
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+        except FileNotFoundError:
+            return True
+        except OSError:
+            try:
+                os.kill(pid, 0)
+            except ProcessLookupError:
+                return True
+            return False
+
+    for _ in range(600):                     # a guard against a hang, not a timing
+        if ended():
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(pid, signal.SIGKILL)
+        raise AssertionError("the child outlived its killed parent by 30 s")

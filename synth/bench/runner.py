@@ -410,8 +410,31 @@ def _solve(run: Mapping, problem) -> dict:
     return row
 
 
+#: The environment variable through which :class:`_Child` tells a child its parent's pid.
+PARENT_VARIABLE = "SYNTH_BENCH_PARENT"
+
+
+def exit_with_parent(poll: float = 0.5) -> None:
+    """End this process as soon as its parent has gone (a watch thread reads ``os.getppid``).
+
+    A run's child must not outlive a ``synth bench`` (or ``benchmarks/scale.py``)
+    that was killed: its parent changes (to init or a subreaper) when the
+    parent dies, whatever signal killed it.  The parent's pid comes from the
+    environment variable :data:`PARENT_VARIABLE` when :class:`_Child` set it,
+    so that a parent killed before this call is noticed too.
+    """
+    parent = int(os.environ.get(PARENT_VARIABLE) or os.getppid())
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(poll)
+        os._exit(3)
+    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
+
+
 def _child_main() -> None:
     """``python -m synth.bench.runner``: the same protocol, a run as JSON on stdin, lines on stdout."""
+    exit_with_parent()
     run = json.loads(sys.stdin.read())
     real_stdout = sys.stdout
     sys.stdout = sys.stderr         # nothing but protocol lines on the real stdout
@@ -448,6 +471,7 @@ class _Child:
         env = dict(os.environ)
         root = str(root or Path(__file__).resolve().parents[2])   # synth importable, installed or not
         env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+        env[PARENT_VARIABLE] = str(os.getpid())
         self.proc = subprocess.Popen([sys.executable, *command], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.err, text=True, env=env)
         self.q: queue.Queue = queue.Queue()
