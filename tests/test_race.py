@@ -147,3 +147,25 @@ def test_bad_races_exit_2_naming_the_option_and_value(tmp_path, name, says):
     assert "Traceback" not in r.stderr
     with pytest.raises(InputError):
         find_divulged(grid_problem(3, 3), solver=name)
+
+
+@pytest.mark.parametrize("kw, starts", [
+    ({"solver": "nosuch"}, "--solver: unknown python-sat solver; choose one of cadical"),
+    ({"solver": "glucose4+nosuch"},
+     "--solver: 'nosuch' in the race 'glucose4+nosuch': unknown python-sat solver; choose"),
+    ({"solver": "minisat22+minisat22"}, "--solver: a race names each solver once (got"),
+    ({"solver": "glucose4+cadical195"}, "--solver: a race (+) stops its losers with "
+                                         "interrupt(), which python-sat does not have for "
+                                         "cadical195 (got"),
+    ({"solver": "glucose4", "encoding": "cpsat"},
+     "--solver: the cpsat encoding has one solver; --solver is for sat (got"),
+])
+def test_solver_errors_name_the_option_and_say_why(kw, starts):
+    with pytest.raises(InputError) as err:
+        find_divulged(grid_problem(2, 2), **kw)
+    assert str(err.value).startswith(starts), str(err.value)
+    assert "race" not in str(err.value) or "+" in kw["solver"]
+
+
+def test_cpsat_without_a_solver_name_is_fine():
+    assert find_divulged(grid_problem(3, 3, seed=1), encoding="cpsat").status == "found"
