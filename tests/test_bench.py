@@ -522,3 +522,100 @@ def test_a_run_child_ends_when_its_parent_is_killed(tmp_path):
     else:
         os.kill(pid, signal.SIGKILL)
         raise AssertionError("the child outlived its killed parent by 30 s")
+
+
+def _expected_runs(families, sizes, seeds, encodings, solvers, observers, repeat, timeout,
+                   pair=None):
+    """plan_runs' documented expansion, written out independently: every instance, then
+    every encoding, solver (sat only), observer encoding (sat and cpsat of the divulged
+    task only) and repetition, in that order."""
+    out = []
+    for f in families:
+        for size in sizes[f]:
+            for seed in seeds:
+                for e in encodings:
+                    for s in (solvers if e == "sat" else [""]):
+                        for o in (observers if e in ("sat", "cpsat") and not pair else [""]):
+                            for r in range(repeat):
+                                run = {"instance": f"{f}-{size}-{seed}", "family": f,
+                                       "size": size, "seed": seed, "encoding": e, "solver": s,
+                                       "repetition": r, "timeout": float(timeout),
+                                       "solver_label": len(solvers) > 1 and e == "sat"}
+                                if pair:
+                                    run.update(task="pair", mode=pair)
+                                else:
+                                    run.update(observer_encoding=o, observer_label=(
+                                        len(observers) > 1 and e in ("sat", "cpsat")))
+                                out.append(run)
+    return out
+
+
+def test_plan_runs_is_the_product_of_its_axes():
+    sizes = {"homes": [3, 2], "grids": [2]}
+    runs = bench.plan_runs(["homes", "grids"], sizes, ["sat", "cpsat", "baseline"],
+                           solvers=["glucose4", "minisat22"], seeds=[1, 0], repeat=2,
+                           timeout=5, observer_encodings=["exact", "cegar"])
+    assert runs == _expected_runs(["homes", "grids"], sizes, [1, 0],
+                                  ["sat", "cpsat", "baseline"], ["glucose4", "minisat22"],
+                                  ["exact", "cegar"], 2, 5)
+    assert all(type(r["timeout"]) is float for r in runs)
+    one = bench.plan_runs(["corridors"], [2], ["sat", "ilp"], solvers=["minisat22"])
+    assert one == _expected_runs(["corridors"], {"corridors": [2]}, [0], ["sat", "ilp"],
+                                 ["minisat22"], [""], 1, 60)
+    pair = bench.plan_runs(["homes"], [2], ["sat", "baseline-policy"], task="pair",
+                           mode="plan", solvers=["glucose4", "minisat22"], repeat=2)
+    assert pair == _expected_runs(["homes"], {"homes": [2]}, [0], ["sat", "baseline-policy"],
+                                  ["glucose4", "minisat22"], [""], 2, 60, pair="plan")
+    # observer encodings are for the divulged task: a pair sweep does not multiply by them
+    assert bench.plan_runs(["homes"], [2], ["sat", "baseline-policy"], task="pair",
+                           mode="plan", solvers=["glucose4", "minisat22"], repeat=2,
+                           observer_encodings=["exact", "cegar"]) == pair
+    default = bench.plan_runs(["grids", "random"], {"grids": [5]}, ["baseline"])
+    assert [r["instance"] for r in default] == ["grids-5-0"] + [
+        f"random-{s}-0" for s in bench.DEFAULT_SIZES["random"]]
+    from synth.encodings import DEFAULT_SOLVER
+    assert bench.plan_runs(["homes"], [2], ["sat"])[0]["solver"] == DEFAULT_SOLVER
+
+
+@pytest.mark.parametrize("kw, key, value, says", [
+    (dict(task="all"), "--task", "all", "unknown task; choose from divulged, pair"),
+    (dict(task="pair", mode="every"), "--divulge", "every", "unknown mode; choose from"),
+    (dict(families=[]), "--family", None, "give at least one family"),
+    (dict(families=["homes", "towns"]), "--family", "towns", "unknown family; choose from "
+     "corridors, feasible, grids, homes, random"),
+    (dict(encodings=[]), "--encodings", None, "give at least one encoding"),
+    (dict(encodings=["sat", "smt"]), "--encodings", "smt",
+     "unknown encoding; choose from sat, cpsat, ilp, baseline, portfolio"),
+    (dict(task="pair", encodings=["ilp"]), "--encodings", "ilp",
+     "unknown encoding for the pair task; choose from sat, cpsat, baseline-policy"),
+    (dict(encodings=["sat", "ilp", "sat"]), "--encodings", "sat,ilp,sat",
+     "an encoding is listed twice"),
+    (dict(solvers=["glucose4", "nosuch"]), "--solver", "nosuch", "unknown python-sat solver"),
+    (dict(observer_encodings=["exact", "lazy"]), "--observer-encodings", "lazy",
+     "unknown observer encoding; choose from"),
+    (dict(observer_encodings=["cegar", "cegar"]), "--observer-encodings", "cegar,cegar",
+     "an observer encoding is listed twice"),
+    (dict(sizes={"homes": []}), "--sizes", None, "no sizes for family homes"),
+    (dict(sizes=[2, 0]), "--sizes", 0, "sizes must be integers ≥ 1"),
+    (dict(sizes=[2.5]), "--sizes", 2.5, "sizes must be integers ≥ 1"),
+    (dict(seeds=[]), "--seeds", [], "seeds must be integers ≥ 0"),
+    (dict(seeds=[0, -1]), "--seeds", [0, -1], "seeds must be integers ≥ 0"),
+    (dict(seeds=[0.5]), "--seeds", [0.5], "seeds must be integers ≥ 0"),
+    (dict(repeat=0), "--repeat", 0, "must be at least 1"),
+    (dict(repeat=1.5), "--repeat", 1.5, "must be at least 1"),
+    (dict(timeout=0), "--timeout", 0, "must be a positive number of seconds"),
+    (dict(timeout=None), "--timeout", None, "must be a positive number of seconds"),
+    (dict(timeout=float("nan")), "--timeout", "nan", "must be a positive number of seconds"),
+])
+def test_plan_runs_bad_input_names_key_value_and_why(kw, key, value, says):
+    from synth.errors import InputError
+    args = dict(families=["homes"], sizes=[2], encodings=["sat"]) | kw
+    with pytest.raises(InputError) as e:
+        bench.plan_runs(**args)
+    assert e.value.key == key and says in str(e.value), str(e.value)
+    if value == "nan":
+        assert e.value.value != e.value.value
+    elif value is not None:
+        assert e.value.value == value
+    # the edges of the ranges are accepted
+    assert bench.plan_runs(["homes"], [1], ["baseline"], seeds=[0], repeat=1, timeout=1e-3)
