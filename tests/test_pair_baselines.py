@@ -253,27 +253,48 @@ def test_time_limit_is_unknown():
         assert r.status == "unknown" and "time limit" in r.message and r.plan is None
 
 
-def scripted(monkeypatch, script):
+def scripted(monkeypatch, script, bounds=None):
     """Replace the D search of each plan by the next entry of ``script``: "real" (the
     search), "real, unanswered" (its D, reported as if some search did not answer),
-    "padded" (its D with one more, unreachable vertex: the same language), "unanswered"
-    (no D, no answer) or "time" (the deadline passes)."""
+    "padded" (its D with one more, unreachable vertex: the same language), "padded2"
+    (two more), "unanswered" (no D, no answer) or "time" (the deadline passes).  The
+    bound each search is given is appended to ``bounds``."""
     import synth.synthesis.pair_baselines as pb
     real = pb._Search.divulged_for
     script = list(script)
 
     def step(self, P, max_states):
+        if bounds is not None:
+            bounds.append(max_states)
         what = script.pop(0)
         if what == "time":
             raise pb.Timeout("plans were tried")
         if what == "unanswered":
             return None, False
         D, answered = real(self, P, max_states)
-        if what == "padded":
-            D = PGraph.build({**D.types, "pad": OBS}, list(D.initial),
+        pads = {"padded": 1, "padded2": 2}.get(what, 0)
+        if pads:
+            D = PGraph.build({**D.types, **{f"pad{i}": OBS for i in range(pads)}},
+                             list(D.initial),
                              [(e.source, e.target, sorted(e.labels)) for e in D.edges])
         return D, answered and what != "real, unanswered"
     monkeypatch.setattr(pb._Search, "divulged_for", step)
+
+
+@pytest.mark.parametrize("max_states, script, bounds", [
+    (None, ["padded", "real"], [None, 2]),        # below the best D so far: 3 − 1
+    (2, ["padded2", "real"], [2, 2]),            # and never above --max-states
+    (5, ["padded2", "real"], [5, 3]),
+])
+def test_each_plan_is_searched_below_the_best_d_so_far(monkeypatch, max_states, script,
+                                                       bounds):
+    problem = home_problem(2, 2)              # two plans of 5 vertices, both with D = 2
+    seen: list = []
+    scripted(monkeypatch, script, seen)
+    r = enumerate_pair(problem, max_plan_states=5, max_states=max_states)
+    assert seen == bounds
+    assert (r.status, r.states, r.optimal) == ("found", 2, True)
+    assert "no D has fewer than 2 vertices" in r.message
 
 
 def test_time_limit_after_a_pair_keeps_it_not_optimal(monkeypatch):
@@ -291,6 +312,7 @@ def test_an_unanswered_smaller_plan_forbids_optimal(monkeypatch):
     r = enumerate_pair(problem, max_plan_states=5)
     assert (r.status, r.optimal, r.states) == ("found", False, 2)
     assert "not optimal" in r.message and "2 tried" in r.message
+    assert "the best pair among the plans with at most 5 vertices" in r.message
     scripted(monkeypatch, ["unanswered", "unanswered"])
     r = enumerate_pair(problem, max_plan_states=5)
     assert r.status == "unknown" and "did not answer" in r.message
@@ -426,3 +448,67 @@ def test_plan_mode_violations_are_conclusive_and_recorded():
     for result in (r, p):                   # a step's time (rounded) is part of the call's
         assert all(isinstance(s["seconds"], float) and 0 <= s["seconds"] <= result.seconds + 1e-4
                    for s in result.steps)
+
+
+def test_enumerate_pair_reports_progress_per_plan():
+    lines: list = []
+    r = enumerate_pair(home_problem(2, 2), max_plan_states=5, progress=lines.append)
+    assert r.status == "found"
+    assert any(line.startswith("P with 5 vertices: D found with 2 vertices") for line in lines), lines
+
+
+@pytest.mark.parametrize("kw, key, says", [
+    (dict(divulge="all"), "--divulge", "--divulge: unknown mode; choose one of cover, plan, "
+                                       "decoy (got 'all')"),
+    (dict(encoding="ilp", divulge="decoy"), "--encoding",
+     "--encoding: the D search has the sat and cpsat encodings (got 'ilp')"),
+    (dict(encoding="smt"), "--encoding", "--encoding: the D search has the sat and cpsat "
+                                         "encodings, and ilp outside mode decoy (got 'smt')"),
+    (dict(encoding="cpsat", solver="glucose4"), "--solver",
+     "--solver: the cpsat encoding has one solver"),
+])
+def test_bad_arguments_name_the_option_and_say_why(kw, key, says):
+    for f in (policy_pair, enumerate_pair):
+        with pytest.raises(InputError) as e:
+            f(home_problem(2, 2), **kw)
+        assert e.value.key == key and str(e.value).startswith(says), str(e.value)
+
+
+def test_small_plans_bound_and_defaults():
+    from synth.synthesis.pair_baselines import small_plans
+    W = PGraph.build({"g": ACT}, ["g"], [])
+    one = Problem(W, frozenset({"g"}), None, None)
+    assert [len(P.vertices) for P in small_plans(one, 1)] == [1]   # k = 1 is allowed
+    with pytest.raises(InputError) as e:
+        list(small_plans(one, 0))
+    assert (e.value.key, e.value.value) == ("max_plan_states", 0)
+    assert str(e.value).startswith("max_plan_states: must be an integer of at least 1")
+    more = 0                                    # by default, every action of a vertex
+    for seed in range(20):
+        problem = random_problem(seed, world_vertices=4)
+        every = [key(problem.world, P) for P in small_plans(problem, 3)]
+        assert every == [key(problem.world, P) for P in small_plans(problem, 3,
+                                                                    one_action=False)]
+        more += len(every) > len(list(small_plans(problem, 3, one_action=True)))
+    assert more >= 1
+
+
+def test_the_d_search_gets_the_callers_settings(monkeypatch):
+    """Each plan's D search is find_divulged with the caller's encoding, solver, bound and
+    mode, without explanations; a time limit that has not passed leaves the answer."""
+    import synth.synthesis.divulged as dv
+    calls: list = []
+    real = dv.find_divulged
+
+    def spy(problem, **kw):
+        calls.append(kw)
+        return real(problem, **kw)
+    monkeypatch.setattr(dv, "find_divulged", spy)
+    for mode in ("cover", "decoy"):
+        calls.clear()
+        r = enumerate_pair(home_problem(2, 2), divulge=mode, max_plan_states=5, max_states=4,
+                           solver="minisat22", timeout=600)
+        assert r.status == "found" and calls
+        assert all(c["solver"] == "minisat22" and c["encoding"] == "sat"
+                   and c["explain"] is False and c["decoy"] is (mode == "decoy")
+                   and c["max_states"] <= 4 and 0 < c["timeout"] <= 600 for c in calls), calls
