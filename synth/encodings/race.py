@@ -19,7 +19,8 @@ import threading
 
 from pysat.solvers import Solver
 
-__all__ = ["SolverRace", "RACE_SEPARATOR", "race_members", "interruptible_name"]
+__all__ = ["SolverRace", "RACE_SEPARATOR", "race_members", "interruptible",
+           "interruptible_name"]
 
 RACE_SEPARATOR = "+"
 
@@ -33,14 +34,25 @@ def race_members(name: str) -> list[str]:
     return name.split(RACE_SEPARATOR)
 
 
+def interruptible(solver) -> bool:
+    """Whether python-sat implements ``interrupt()`` for this solver (not for CaDiCaL);
+    remembered on the solver."""
+    known = getattr(solver, "_synth_interruptible", None)
+    if known is None:
+        try:
+            solver.clear_interrupt()
+            known = True
+        except NotImplementedError:
+            known = False
+        solver._synth_interruptible = known
+    return known
+
+
 def interruptible_name(name: str) -> bool:
     """Whether python-sat implements ``interrupt()`` for the solver called ``name``."""
     s = Solver(name=name)
     try:
-        s.clear_interrupt()
-        return True
-    except NotImplementedError:
-        return False
+        return interruptible(s)
     finally:
         s.delete()
 
@@ -57,8 +69,7 @@ class SolverRace:
     def __init__(self, names):
         if len(names) < 2:
             raise ValueError(f"a race needs at least two solvers (got {list(names)})")
-        self.names = list(names)
-        self.members = [Solver(name=n) for n in self.names]
+        self.members = [Solver(name=n) for n in names]
         self.winner: int | None = None      # member that answered the last call
         self.wins = [0] * len(self.members)
 

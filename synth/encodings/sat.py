@@ -39,25 +39,12 @@ from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.gates import require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
-from synth.encodings.race import SolverRace, race_members
+from synth.encodings.race import SolverRace, interruptible, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder", "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
-
-
-def _interruptible(solver: Solver) -> bool:
-    """Whether python-sat implements ``interrupt()`` for this solver (not for CaDiCaL)."""
-    known = getattr(solver, "_synth_interruptible", None)
-    if known is None:
-        try:
-            solver.clear_interrupt()
-            known = True
-        except NotImplementedError:
-            known = False
-        solver._synth_interruptible = known
-    return known
 
 
 def solve_limited(solver: Solver, assumptions, deadline: float | None):
@@ -72,7 +59,7 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
         return solver.solve(assumptions=assumptions)
     if time.monotonic() >= deadline:
         return None
-    if _interruptible(solver):
+    if interruptible(solver):
         timer = threading.Timer(max(0.0, deadline - time.monotonic()), solver.interrupt)
         timer.daemon = True
         timer.start()
