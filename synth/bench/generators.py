@@ -10,6 +10,9 @@ Functions
 random_problem
     A random state-determined world W, a goal set, a plan P inside W, a label
     map h, an observer, groups and stipulations from the §3 grammar.
+random_plan
+    A plan of any shape over a world's events, drawn from the caller's
+    ``random.Random`` (the one generator that takes one instead of a seed).
 
 Examples
 --------
@@ -30,7 +33,7 @@ from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
-__all__ = ["random_problem", "OBSERVER_KINDS", "DISCLOSURE_KINDS"]
+__all__ = ["random_problem", "random_plan", "OBSERVER_KINDS", "DISCLOSURE_KINDS"]
 
 #: The values of ``random_problem(observer=...)``.
 OBSERVER_KINDS = ("perfect", "world", "filter")
@@ -299,3 +302,30 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
     return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
                    disclosure=MappingProxyType(h), observer=obs, scope=scope,
                    groups=MappingProxyType(groups), stipulations=tuple(stips))
+
+
+def random_plan(rng: random.Random, world: PGraph, max_vertices: int = 6) -> PGraph:
+    """A random plan over ``world``'s events, of any shape MODEL §2 allows.
+
+    1 to ``max_vertices`` vertices ``p0 …``; ``p0`` has W's initial type and is
+    initial, and each other vertex of that type is initial with probability 0.2;
+    each label of a vertex's type has, with probability 0.6, edges to one or two
+    vertices of the other type.  So the plan may be nondeterministic, cyclic and
+    have several initial vertices, and it is no sub-graph of W (unlike the plans
+    of :func:`random_problem`); it need not solve anything.
+    """
+    acts, obss = sorted(world.events & world.actions), sorted(world.events & world.observations)
+    t0 = world.initial_type
+    types = {f"p{i}": t0 if i == 0 else rng.choice((ACT, OBS))
+             for i in range(rng.randint(1, max_vertices))}
+    names = list(types)
+    initial = ["p0"] + [v for v in names[1:] if types[v] == t0 and rng.random() < 0.2]
+    edges = []
+    for v in names:
+        targets = [u for u in names if types[u] != types[v]]
+        for e in (acts if types[v] == ACT else obss):
+            if targets and rng.random() < 0.6:
+                for u in rng.sample(targets, min(len(targets), rng.choice((1, 1, 2)))):
+                    edges.append((v, u, e))
+    return PGraph.build(types, initial, edges, actions=world.actions,
+                        observations=world.observations)
