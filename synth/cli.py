@@ -714,9 +714,10 @@ def find_divulged(
     first, so 'none' means no D of any size (within: any), or none with at
     most --max-states vertices.  A found D is re-verified by the section 3
     checker.  Stipulations in hindsight, later(...) (docs/MODEL.md §3.1): the
-    search sees them as their present-tense argument and cuts every candidate
-    that fails in hindsight; when the any-size D fails them, the search is
-    bounded by --max-states or 12 (within).  Not with --certify.
+    search sees them as their present-tense argument and, for a candidate
+    that fails in hindsight, adds the exact constraint of each pair of streams
+    where it fails; when the any-size D fails them, the search is bounded by
+    --max-states or 12 (within).
     Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
     """
     with _guard():

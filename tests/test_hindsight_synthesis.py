@@ -76,7 +76,8 @@ def revealing() -> Problem:
 
 
 def _cuts(messages) -> int:
-    return sum("fails a stipulation in hindsight" in m for m in messages)
+    """Candidates that failed in hindsight: cut exactly (sat) or excluded one by one."""
+    return sum("in hindsight;" in m for m in messages)
 
 
 def _check_found(problem, r):
@@ -107,7 +108,7 @@ def test_the_encodings_and_the_game_refuse_later():
 # -- find_divulged ---------------------------------------------------------------
 
 def test_bounded_answers_agree_with_enumeration():
-    seen = {"found": 0, "none": 0, "cuts": 0, "none after cuts": 0}
+    seen = {"found": 0, "none": 0, "cuts": 0, "none after cuts": 0, "explained in hindsight": 0}
     for case in CASES:
         p = later_problem(*case)
         messages: list = []
@@ -118,14 +119,19 @@ def test_bounded_answers_agree_with_enumeration():
             _check_found(p, r)
             assert r.optimal and "verified in hindsight" in r.message
         elif _cuts(messages):
-            # the cuts are not switched off with the stipulations: no explanation, and
-            # no claim that cover and strictness alone rule D out
-            assert r.explanation == () and NO_STIPULATION not in r.message
+            # sat's hindsight cuts are switched off with their stipulation: the
+            # explanation names stipulations that rule D out on their own, and no
+            # claim that cover and strictness alone do
+            assert r.explanation and NO_STIPULATION not in r.message, reproducer(p, case=case)
+            texts = {x["stipulation"] for x in r.explanation}
+            alone = p.with_(stipulations=tuple(st for st in p.stipulations if st.text in texts))
+            assert find_divulged(alone, max_states=3).status == "none", reproducer(p, case=case)
             seen["none after cuts"] += 1
+            seen["explained in hindsight"] += any("earlier_stream" in x for x in r.explanation)
         seen[r.status] += 1
         seen["cuts"] += _cuts(messages) > 0
     assert seen["found"] >= 15 and seen["none"] >= 20 and seen["cuts"] >= 2, seen
-    assert seen["none after cuts"] >= 1, seen
+    assert seen["none after cuts"] >= 1 and seen["explained in hindsight"] >= 1, seen
 
 
 def test_any_size_answers_agree_with_enumeration():
@@ -199,9 +205,13 @@ def test_later_zero_is_the_present_tense(seed):
     assert (a.status, a.states) == (b.status, b.states)
 
 
-def test_certify_is_refused_with_later():
-    with pytest.raises(InputError, match="hindsight"):
-        find_divulged(revealing(), certify=True)
+def test_certify_with_later_checks_a_proof_for_every_size_below():
+    """The cuts in hindsight are clauses of the model: every unsat step is certified."""
+    r = find_divulged(revealing(), certify=True, max_states=3)
+    assert (r.status, r.within, r.certified) == ("none", 3, True)
+    refuted = [s for s in r.steps if s.get("result") == "unsat"]
+    assert [s["step"] for s in refuted] == ["n=1", "n=2", "n=3"]
+    assert all(s["certificate"]["checked"] for s in refuted)
 
 
 def test_cli(tmp_path):
@@ -211,7 +221,12 @@ def test_cli(tmp_path):
     r = runner.invoke(app, ["find-divulged", str(path), "--json"])
     out = json.loads(r.stdout)
     assert r.exit_code == 1 and (out["status"], out["within"]) == ("none", 12)
-    r = runner.invoke(app, ["find-divulged", str(path), "--certify"])
+    r = runner.invoke(app, ["find-divulged", str(path), "--certify", "--max-states", "2",
+                            "--json"])
+    out = json.loads(r.stdout)
+    assert r.exit_code == 1 and (out["status"], out["within"], out["certified"]) == \
+        ("none", 2, True)
+    r = runner.invoke(app, ["find-pair", str(path), "--certify"])
     assert r.exit_code == 2 and "--certify" in r.stderr and "Traceback" not in r.stderr
 
 
@@ -561,3 +576,89 @@ def test_block_excludes_exactly_the_same_D_in_every_encoding(encoding):
     sat = listed("sat")
     assert len(sat) >= 3 and len(set(sat)) == len(sat)
     assert set(listed(encoding)) == set(sat)
+
+
+# -- the exact cut in hindsight (gates.hindsight_estimate) -------------------------
+
+class _Truth:
+    """The Gates interface over Python booleans: literals are their own values."""
+
+    const = staticmethod(bool)
+    value_of = staticmethod(lambda x: x)
+    neg = staticmethod(lambda x: not x)
+    or_ = staticmethod(lambda lits: any(lits))
+    and_ = staticmethod(lambda lits: all(lits))
+
+
+def _streams_of(W, h, D_delta, w0, length):
+    """Every (execution's world path, D path, stream) of W ⊗ D with at most ``length``
+    events, by brute force (D_delta: (d, e) -> d2, vertex 0 initial)."""
+    out, todo = [], [((w0,), (0,), ())]
+    while todo:
+        ws, ds, x = todo.pop()
+        out.append((ws, ds, x))
+        if len(x) == length:
+            continue
+        for e in sorted(W.labels_at(ws[-1])):
+            d2 = D_delta.get((ds[-1], e))
+            if d2 is not None:
+                todo.append((ws + (W.succ(ws[-1], e)[0],), ds + (d2,), x + (h(e),)))
+    return out
+
+
+def _everything(W, events, n):
+    """A D-less walk: every event from one vertex to itself (so W alone moves)."""
+    return {(0, e): 0 for e in events}
+
+
+def test_the_hindsight_estimate_is_the_definition_on_every_small_D():
+    """For concrete D's, the literals of ``hindsight_estimate`` evaluate to H(u, u·v) of
+    MODEL §3.1 (from every execution, by brute force), and to the estimate that
+    ``hindsight_violations`` reports for a violated pair."""
+    from synth.encodings.gates import hindsight_estimate
+    from synth.encodings.instance import build_instance
+
+    from .test_synthesis import all_small_d
+
+    compared = nonempty = reported = 0
+    for seed in range(12):
+        p = later_problem(seed, 4 + seed % 3, 2)
+        inst = build_instance(present_tense(p))
+        W, events = p.world, inst.events
+        cands = all_small_d(p, 3) or all_small_d(p, 2) or []
+        for types, delta in cands[:: max(1, len(cands) // 25)]:
+            runs = _streams_of(W, p.h, delta, inst.w0, 4)
+            world_runs = _streams_of(W, p.h, _everything(W, events, len(types)), inst.w0, 4)
+
+            def world_reach(prefix):
+                return {ws[-1] for ws, _, x in world_runs if x == prefix}
+            streams = {x for _, _, x in runs}
+
+            def layer(prefix):
+                # as in the encodings: a literal for every pair whose world vertex W
+                # reaches with the stream, true iff W ⊗ D reaches the pair
+                wanted = {w: False for w in world_reach(prefix)}
+                out = {(w, d): False for w in wanted for d in range(len(types))}
+                out.update({(ws[-1], ds[-1]): True for ws, ds, x in runs if x == prefix})
+                return out
+
+            def edge(d, e, d2):
+                return delta.get((d, events[e])) == d2
+
+            for x in sorted(streams, key=lambda s: (len(s), s)):
+                for m in range(len(x) + 1):
+                    H, active = hindsight_estimate(_Truth, inst, layer, edge, len(types),
+                                                   x[:m], x)
+                    want = {ws[m] for ws, _, y in runs if y == x}
+                    assert {w for w, v in H.items() if v} == want and active == bool(want)
+                    compared += 1
+                    nonempty += bool(want)
+            D = PGraph.build({f"d{i}": t for i, t in enumerate(types)}, ["d0"],
+                             [(f"d{d}", f"d{d2}", e) for (d, e), d2 in delta.items()])
+            for v in hindsight_violations(p, D):
+                if len(v.stream) <= 4:
+                    H, _ = hindsight_estimate(_Truth, inst, layer, edge, len(types),
+                                              v.earlier_stream, v.stream)
+                    assert {w for w, val in H.items() if val} == set(v.estimate)
+                    reported += 1
+    assert compared >= 500 and nonempty >= 200 and reported >= 5, (compared, nonempty, reported)

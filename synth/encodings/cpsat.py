@@ -38,7 +38,7 @@ import time
 
 from ortools.sat.python import cp_model
 
-from synth.encodings.gates import require_stipulations
+from synth.encodings.gates import cut_in_hindsight, require_stipulations
 from synth.model.problem import EXECUTED
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
 
@@ -205,6 +205,7 @@ class CpSatEncoding:
         self.g = _Lits(self.model, self.clock)
         self.selectors: dict = {}
         self.streams: list = []
+        self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self._reach: dict = {}          # tag -> {(s, d): literal}
         self._solver = None
@@ -576,12 +577,12 @@ class CpSatEncoding:
                 self.model.add(self.x[s, d] == 0)
 
     # -- stipulations --------------------------------------------------------
-    def stipulation_constraints(self, estimate: dict, active, where) -> None:
-        """sel_(i, where) ∧ active → Φ_i(E) for every stipulation i."""
+    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
+        """sel_(i, where) ∧ active → Φ_i(E) for every stipulation i (in ``only``, if given)."""
         problem = self.inst.problem
         require_stipulations(self.g, problem.stipulations, problem.groups, estimate, active,
                              where, self.selectors,
-                             lambda key: self.model.new_bool_var(f"sel{key[0]}"))
+                             lambda key: self.model.new_bool_var(f"sel{key[0]}"), only=only)
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
@@ -717,6 +718,12 @@ class CpSatEncoding:
             per_w.setdefault(w, []).append(q)
         est = {w: g.or_(qs) for w, qs in sorted(per_w.items(), key=lambda kv: str(kv[0]))}
         self.stipulation_constraints(est, g.or_(list(est.values())), ("stream", k))
+
+    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
+        """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,
+        u·v = ``stream``: (sel ∧ H ≠ ∅) → φ(H(u, u·v)) (``sat.md``, family 10)."""
+        cut_in_hindsight(self, self.g, lambda d, e, d2: self.b[d, e, d2], index, earlier,
+                         stream)
 
     def stream_layer(self, prefix: tuple) -> dict:
         """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""

@@ -18,7 +18,7 @@ Gates
 
 Functions
 ---------
-compile_formula, require_stipulations
+compile_formula, require_stipulations, hindsight_estimate, cut_in_hindsight
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
 from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies, Later, Not, Or,
                                  SetTest, members)
 
-__all__ = ["Gates", "compile_formula", "require_stipulations"]
+__all__ = ["Gates", "compile_formula", "require_stipulations", "hindsight_estimate",
+           "cut_in_hindsight"]
 
 Lit = Any
 
@@ -184,8 +185,9 @@ def _sorted(ws: Iterable) -> list:
 
 def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, active: Lit,
                          where: Hashable, selectors: dict,
-                         new_selector: Callable[[tuple], Lit]) -> None:
-    """``sel(i, where) ∧ active → Φ_i(E)`` for every stipulation i.
+                         new_selector: Callable[[tuple], Lit], only=None) -> None:
+    """``sel(i, where) ∧ active → Φ_i(E)`` for every stipulation i (the indices in
+    ``only``, if given).
 
     ``selectors`` maps (i, where) to the selector literal (an assumption the
     driver switches on), created with ``new_selector((i, where))`` the first
@@ -195,7 +197,8 @@ def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, acti
     """
     if g.value_of(active) is False:
         return
-    for i, stip in enumerate(stipulations):
+    for i in range(len(stipulations)) if only is None else only:
+        stip = stipulations[i]
         f = compile_formula(g, stip.formula, estimate, groups)
         if g.value_of(f) is True:
             continue
@@ -209,3 +212,56 @@ def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, acti
         if g.value_of(f) is not False:
             clause.append(f)
         g.clause(clause)
+
+
+def hindsight_estimate(g: Gates, inst, layer: Callable[[tuple], Mapping], edge: Callable,
+                       N: int, earlier: tuple, stream: tuple) -> tuple[dict, Lit]:
+    """The hindsight estimate H(u, u·v) of MODEL §3.1 as literals, u = ``earlier`` a
+    prefix of the disclosed stream u·v = ``stream`` (``encodings/sat.md``, family 10,
+    *in hindsight*).
+
+    ``layer(prefix)`` is the back end's stream layer ``{(w, d): q}`` (q: some s with
+    h(s) = prefix reaches (w, d) in W ⊗ D, exact); ``edge(d, e, d2)`` its literal of
+    D's edge d –e→ d2.  Backwards from the end of u·v, c(w, d) says that from (w, d)
+    the rest of the stream can still be produced; H(w) ⇔ ∨_d q(|u|, w, d) ∧ c(w, d).
+    Returns ({w: H(w)}, active) with active ⇔ H ≠ ∅ ⇔ u·v is a stream of W ⊗ D.
+    """
+    index = {x: i for i, x in enumerate(inst.images)}
+    true = g.const(True)
+    reach = {wd: true for wd in layer(stream)}
+    for j in range(len(stream) - 1, len(earlier) - 1, -1):
+        support: dict = {}
+        steps = inst.stream_step(list(layer(stream[:j])), index[stream[j]])
+        for w2, preds in steps.items():
+            for d2 in range(N):
+                c = reach.get((w2, d2))
+                if c is None:
+                    continue
+                for w, d, e in preds:
+                    support.setdefault((w, d), []).append(g.and_([edge(d, e, d2), c]))
+        reach = {wd: g.or_(lits) for wd, lits in support.items()}
+    parts: dict = {}
+    for (w, d), q in layer(earlier).items():
+        if (w, d) in reach:
+            parts.setdefault(w, []).append(g.and_([q, reach[w, d]]))
+    estimate = {w: g.or_(lits) for w, lits in parts.items()}
+    return estimate, g.or_(list(estimate.values()))
+
+
+def cut_in_hindsight(model, g: Gates, edge: Callable, index: int, earlier: tuple,
+                     stream: tuple) -> None:
+    """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,
+    u·v = ``stream``: (sel ∧ H ≠ ∅) → φ(H(u, u·v)), φ its present tense, once per
+    pair (the ``add_hindsight`` of every bounded model; ``sat.md``, family 10).
+
+    ``model`` has ``inst``, ``N``, ``hindsight_cuts`` (the pairs cut so far),
+    ``stream_layer(prefix)`` and ``stipulation_constraints(estimate, active, where,
+    only)``; ``g`` and ``edge`` as for :func:`hindsight_estimate`.
+    """
+    key = (index, tuple(earlier), tuple(stream))
+    if key in model.hindsight_cuts:
+        return
+    model.hindsight_cuts.append(key)
+    estimate, active = hindsight_estimate(g, model.inst, model.stream_layer, edge, model.N,
+                                          key[1], key[2])
+    model.stipulation_constraints(estimate, active, ("hindsight",) + key[1:], only=(index,))

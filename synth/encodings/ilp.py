@@ -42,7 +42,7 @@ import time
 
 from ortools.linear_solver import pywraplp
 
-from synth.encodings.gates import require_stipulations
+from synth.encodings.gates import cut_in_hindsight, require_stipulations
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
@@ -286,6 +286,8 @@ class IlpEncoding:
         self.m = _Mip(self.solver, Clock(deadline, "building the ilp model"))
         self.selectors: dict = {}       # (stipulation index, where) -> binary
         self.streams: list = []
+        self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
+        self._layers: dict = {(): {(inst.w0, 0): True}}   # stream prefix -> {(w, d): q}
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self._reach: dict = {}          # tag -> {(s, d): binary}
         self._infeasible = False        # strictness with no escape at all
@@ -490,11 +492,12 @@ class IlpEncoding:
                 self.m.le([(1, self.x[s, d])], 0)
 
     # -- stipulations ----------------------------------------------------------
-    def stipulation_constraints(self, estimate: dict, active, where) -> None:
-        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i."""
+    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
+        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i (in ``only``, if given)."""
         problem = self.inst.problem
         require_stipulations(self.m, problem.stipulations, problem.groups, estimate, active,
-                             where, self.selectors, lambda key: self.m.bool(f"sel{key[0]}"))
+                             where, self.selectors, lambda key: self.m.bool(f"sel{key[0]}"),
+                             only=only)
 
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
@@ -517,27 +520,41 @@ class IlpEncoding:
             return
         self.streams.append(stream)
         k = len(self.streams) - 1
-        inst, m = self.inst, self.m
-        W, prob = inst.world, inst.problem
-        layer = {(inst.w0, 0): True}
-        for x in stream:
-            incoming: dict = {}
-            for (w, d), q in layer.items():
-                for ename in sorted(W.labels_at(w)):
-                    if prob.h(ename) != x:
-                        continue
-                    e = inst.event_index(ename)
-                    w2 = W.succ(w, ename)[0]
-                    for d2 in range(self.N):
-                        incoming.setdefault((w2, d2), []).append((q, self.delta[d, e, d2]))
-            layer = {key: m.or_of_ands(pairs) for key, pairs in incoming.items()}
-            if not layer:
-                break
+        m = self.m
+        layer = self.stream_layer(stream)
         per_w: dict = {}
         for (w, d), q in layer.items():
             per_w.setdefault(w, []).append(q)
         est = {w: m.or_(qs) for w, qs in per_w.items()}
         self.stipulation_constraints(est, m.or_(list(est.values())), ("stream", k))
+
+    def stream_layer(self, prefix: tuple) -> dict:
+        """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
+        layers = self._layers
+        i = len(prefix)
+        while prefix[:i] not in layers:
+            i -= 1
+        layer = layers[prefix[:i]]
+        inst, W, prob = self.inst, self.inst.world, self.inst.problem
+        for i in range(i, len(prefix)):
+            incoming: dict = {}
+            for (w, d), q in layer.items():
+                for ename in sorted(W.labels_at(w)):
+                    if prob.h(ename) != prefix[i]:
+                        continue
+                    e = inst.event_index(ename)
+                    w2 = W.succ(w, ename)[0]
+                    for d2 in range(self.N):
+                        incoming.setdefault((w2, d2), []).append((q, self.delta[d, e, d2]))
+            layer = layers[prefix[:i + 1]] = {key: self.m.or_of_ands(pairs)
+                                              for key, pairs in incoming.items()}
+        return layer
+
+    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
+        """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,
+        u·v = ``stream``: (sel ∧ H ≠ ∅) → φ(H(u, u·v)) (``sat.md``, family 10)."""
+        cut_in_hindsight(self, self.m, lambda d, e, d2: self.delta[d, e, d2], index, earlier,
+                         stream)
 
     # -- solving ---------------------------------------------------------------
     def _run(self, n: int | None, on: set, deadline: float | None) -> bool | None:

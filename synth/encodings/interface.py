@@ -64,3 +64,7 @@ class BoundedModel(SolverModel, Protocol):
 
     def add_stream(self, stream: tuple) -> None:
         """The exact constraint of the perfect observer on one disclosed stream (CEGAR)."""
+
+    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
+        """The exact constraint of stipulation ``index`` in hindsight on one pair of
+        streams u = ``earlier``, u·v = ``stream`` (MODEL §3.1), under its selector."""

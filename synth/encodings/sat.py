@@ -36,7 +36,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
-from synth.encodings.gates import require_stipulations
+from synth.encodings.gates import cut_in_hindsight, require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, interruptible, race_members
@@ -183,10 +183,10 @@ class CnfBuilder:
 
 
 def _require(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int, where,
-             selectors: dict) -> None:
-    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (section *stipulations*)."""
+             selectors: dict, only=None) -> None:
+    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given)."""
     require_stipulations(cnf, inst.problem.stipulations, inst.problem.groups, estimate, active,
-                         where, selectors, cnf.selector)
+                         where, selectors, cnf.selector, only=only)
 
 
 class SatEncoding:
@@ -225,6 +225,7 @@ class SatEncoding:
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
+        self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
@@ -675,6 +676,13 @@ class SatEncoding:
         self.streams.append(stream)
         cnf, inst = self.cnf, self.inst
         k = len(self.streams) - 1
+        layer = self._layer(stream)
+        est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
+        active = cnf.or_(list(est.values()))
+        _require(cnf, inst, est, active, ("stream", k), self.selectors)
+
+    def _layer(self, stream: tuple) -> dict:
+        """q(len(stream), ·, ·), the layers of its prefixes built once (cached)."""
         cache = self._layers
         i = len(stream)
         while stream[:i] not in cache:
@@ -682,9 +690,20 @@ class SatEncoding:
         layer = cache[stream[:i]]
         for i in range(i, len(stream)):
             layer = cache[stream[:i + 1]] = self._next_layer(layer, stream[i]) if layer else {}
-        est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
-        active = cnf.or_(list(est.values()))
-        _require(cnf, inst, est, active, ("stream", k), self.selectors)
+        return layer
+
+    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
+        """Exact constraint for stipulation ``index`` in hindsight on one pair of streams
+        u = ``earlier``, u·v = ``stream`` (family 10, *in hindsight*):
+        (sel ∧ H ≠ ∅) → φ(H), H = H(u, u·v) and φ the stipulation's present tense."""
+        cut_in_hindsight(self, self.cnf, self.delta, index, earlier, stream)
+
+    def stream_layer(self, prefix: tuple) -> dict:
+        """{(w, d): q} of the stream layer after ``prefix`` (the shape other back ends use)."""
+        return {(w, d): q for w, lits in self._layer(prefix).items() for d, q in lits.items()}
+
+    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
+        _require(self.cnf, self.inst, estimate, active, where, self.selectors, only=only)
 
     def _next_layer(self, layer: dict, x: str) -> dict:
         """q(i+1, ·, ·) from q(i, ·, ·): closure, support gates and completion."""

@@ -32,9 +32,13 @@ encodings nor the game: both get the present-tense problem
 (:func:`synth.inference.hindsight.present_tense`, each ``later(k, φ)``
 relaxed to φ).  Every candidate that passes is checked in hindsight
 (:func:`synth.inference.hindsight.hindsight_violations`); one that fails is
-excluded by a cut (its transitions on the pairs of W ⊗ D: every D with the
-same joint executions has the same hindsight estimates, and only those are
-excluded) and the solve at the same n repeats.  So ``none`` of the game or of
+excluded by a cut and the solve at the same n repeats.  With ``sat`` the cut
+is the exact constraint of each violated pair of streams (u, u·v) (family 10
+*in hindsight* of ``encodings/sat.md``: every D whose hindsight estimate
+fails there is excluded, under the stipulation's selector); the other
+encodings exclude the candidate's transitions on the pairs of W ⊗ D (every D
+with the same joint executions has the same hindsight estimates, and only
+those are excluded).  So ``none`` of the game or of
 the early refutation is still ``none`` of any size, every ``found`` D is
 verified in hindsight, and ``optimal`` still means every smaller n was
 refuted.  But a D of the game that fails in hindsight proves nothing: the
@@ -54,7 +58,7 @@ from typing import Callable
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError, Timeout, VerificationError
 from synth.files.io import pgraph_to_json
-from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
+from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
@@ -228,6 +232,9 @@ def _describe(inst, key, streams=()) -> dict:
         return {"stipulation": stip}
     if isinstance(where, tuple) and where and where[0] == "stream":
         return {"stipulation": stip, "stream": list(streams[where[1]])}
+    if isinstance(where, tuple) and where and where[0] == "hindsight":
+        return {"stipulation": stip, "earlier_stream": list(where[1]),
+                "stream": list(where[2])}
     if isinstance(where, tuple) and where and where[0] == "slot":
         sc = inst.stream_classes
         return {"stipulation": stip,
@@ -329,9 +336,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     Raises
     ------
     InputError
-        For an unknown encoding, solver or observer encoding,
-        ``max_states`` < 1, or ``certify`` with a stipulation in hindsight
-        (its cuts rest on the hindsight check, not on a checkable proof).
+        For an unknown encoding, solver or observer encoding, or
+        ``max_states`` < 1.
     VerificationError
         If a decoded D fails verification: a bug in an encoding.
     """
@@ -352,11 +358,6 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         if dimacs.exists() and not dimacs.is_dir():
             raise InputError("exists and is not a directory", key="--dimacs", value=str(dimacs))
         dimacs.mkdir(parents=True, exist_ok=True)
-    later = next((st for st in problem.stipulations if is_hindsight(st)), None)
-    if certify and later is not None:
-        raise InputError(f"no certified answers with stipulations in hindsight (the candidates "
-                         f"they exclude are excluded by checking, not by a proof): "
-                         f"{later.text!r}", key="--certify", value=True)
     if observer_encoding not in OBSERVER_ENCODINGS:
         raise InputError(f"unknown observer encoding; choose one of "
                          f"{', '.join(OBSERVER_ENCODINGS)}", key="--observer-encoding",
@@ -403,7 +404,7 @@ class _Run:
         self.label = ""                # what the current SAT call decides
         self.present = inst.problem    # the stipulations in hindsight relaxed (MODEL §3.1)
         self.hindsight = self.present is not problem
-        self.cuts = 0                  # candidates excluded for failing in hindsight
+        self.hindsight_cuts: list = []  # (stipulation, u, u·v): the cuts in hindsight
         self.bound_note = ""           # why the size search is bounded, when it is
 
     # -- answers -------------------------------------------------------------
@@ -415,8 +416,8 @@ class _Run:
             certified = status != "unknown" and not self.uncertified
         if self.hindsight and status == "found" and not kw.get("message"):
             kw["message"] = ("verified in hindsight" + (
-                f"; {_plural(self.cuts, 'smaller candidate')} excluded for failing in "
-                f"hindsight" if self.cuts else ""))
+                f"; {_plural(len(self.hindsight_cuts), 'pair')} of streams cut for failing "
+                f"in hindsight" if self.hindsight_cuts else ""))
         return Result(status=status, encoding=self.encoding,
                       seconds=time.monotonic() - self.t0, steps=tuple(self.steps),
                       certified=certified, **kw)
@@ -524,16 +525,14 @@ class _Run:
                                 "any-size decision ran out of budget")
         enc, search = enc_info
         self.label = "explaining none: a trial with fewer stipulations"
-        # the cuts of stipulations in hindsight are not switched off with them
-        explain = self.explain and not self.cuts
         keys = _explain(search.run_with, enc, len(self.problem.stipulations),
-                        self.deadline) if explain else []
+                        self.deadline) if self.explain else []
         enc.close()
         return self.result("none", optimal=False, divulged=None, within=max_states,
                            verified=False, impossible_below=max_states + 1,
                            explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
                            message=f"no D with at most {_plural(max_states, 'vertex', 'vertices')}"
-                           + ("" if keys or not explain else NO_STIPULATION)
+                           + ("" if keys or not self.explain else NO_STIPULATION)
                            + (f" ({self.bound_note})" if self.bound_note else ""))
 
     def reached_sets(self):
@@ -743,6 +742,8 @@ class _Run:
         self.watch(enc)
         for s in streams:
             enc.add_stream(s)
+        for cut in self.hindsight_cuts:
+            enc.add_hindsight(*cut)
         v, c = enc.size
         self.steps.append({"step": "build", "capacity": capacity, "variables": v, "clauses": c,
                            "seconds": round(time.monotonic() - t, 4)})
@@ -794,13 +795,19 @@ class _Search:
                 if not is_decoy(problem.world, G, problem.goal):
                     raise VerificationError(f"encoding {enc.name} produced a D that is no "
                                             f"decoy cover: {pgraph_to_json(G)}")
-            if ver.ok and run.hindsight and hindsight_violations(later, G):
-                from synth.encodings.instance import used_transitions
-                enc.block(D, used_transitions(run.inst.world_graph, D["delta"]))
-                run.cuts += 1
+            late = hindsight_violations(later, G) if ver.ok and run.hindsight else ()
+            if late:
+                index = dict(zip(map(id, later.stipulations),
+                                 range(len(later.stipulations)) if stipulations is None
+                                 else stipulations))   # the problem's own numbering
+                for v in late:
+                    cut = (index[id(v.stipulation)], v.earlier_stream, v.stream)
+                    if cut not in run.hindsight_cuts:
+                        run.hindsight_cuts.append(cut)
+                    enc.add_hindsight(*cut)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
-                run.say(f"{where}: candidate fails a stipulation in hindsight; "
-                        f"{_plural(run.cuts, 'candidate')} excluded")
+                run.say(f"{where}: candidate fails {_plural(len(late), 'estimate')} in "
+                        f"hindsight; {_plural(len(run.hindsight_cuts), 'hindsight cut')}")
                 continue
             if ver.ok:
                 return True, G
