@@ -662,3 +662,41 @@ def test_the_hindsight_estimate_is_the_definition_on_every_small_D():
                     assert {w for w, val in H.items() if val} == set(v.estimate)
                     reported += 1
     assert compared >= 500 and nonempty >= 200 and reported >= 5, (compared, nonempty, reported)
+
+
+def _three_options() -> Problem:
+    """h merges a, b and c; w1 emits x, w2 x or y, w5 only y; P takes a x.  On the
+    stream a·x the hindsight estimate drops w5, so not only({w1, w2}), true of every
+    present estimate of the D taking a, b and c, fails on H(a, a·x)."""
+    W = PGraph.build({"w0": "act", "w1": "obs", "w2": "obs", "w5": "obs", "w3": "act",
+                      "w4": "act"}, ["w0"],
+                     [("w0", "w1", "a"), ("w0", "w2", "b"), ("w0", "w5", "c"),
+                      ("w1", "w3", "x"), ("w2", "w3", "x"), ("w2", "w4", "y"),
+                      ("w5", "w4", "y")])
+    P = PGraph.build({"p0": "act", "p1": "obs", "p2": "act"}, ["p0"],
+                     [("p0", "p1", "a"), ("p1", "p2", "x")])
+    return Problem(W, frozenset({"w3", "w4"}), P, frozenset({"p2"}),
+                   disclosure={"b": "a", "c": "a"},
+                   stipulations=(stip("later(not only(w1))"), stip("not only({w1, w2})")))
+
+
+@pytest.mark.parametrize("encoding", ["sat", "cpsat", "ilp"])
+def test_a_cut_in_hindsight_constrains_its_own_stipulation_once(encoding):
+    from synth.encodings.instance import build_instance
+    from synth.synthesis.divulged import _encoding_class
+
+    p = _three_options()
+    inst = build_instance(present_tense(p))
+    enc = _encoding_class(encoding)(inst, 4)
+    before = enc.size
+    enc.add_hindsight(0, ("a",), ("a", "x"))
+    once = enc.size
+    enc.add_hindsight(0, ("a",), ("a", "x"))
+    assert enc.size == once != before                 # the same pair adds nothing twice
+    assert [k for k in enc.selectors if k[1] and k[1][0] == "hindsight"] == \
+        [(0, ("hindsight", ("a",), ("a", "x")))]      # the other stipulation is not cut
+    assert enc.solve(None) is True                    # D = a, b, c passes both
+    enc.close()
+    r = find_divulged(p, max_states=4, encoding=encoding)
+    assert r.status == "found" and not hindsight_violations(p, r.divulged)
+    assert verify(p, r.divulged).ok
