@@ -3,7 +3,7 @@
 Run by hand from the repository root (never by CI):
 
     python benchmarks/hindsight.py --old DIR [--seeds 0-199] [--timeout 20]
-        [--out benchmarks/results/hindsight.md]
+        [--task divulged|pair] [--out benchmarks/results/hindsight.md]
 
 The problems (:func:`problem`): for each seed s, the world, disclosure and
 stipulations of ``random_problem(s, world_vertices=4 + s % 4, ...)``, a plan of
@@ -13,7 +13,8 @@ over one or two random world vertices, k drawn from {none, 0, 1, 2, 3}; scope
 by ``find_divulged`` (``sat``, ``explain=False``) with no flag and with
 ``allow_equal``, once by the checkout at ``--old`` and once by this one (one
 worker process per checkout, ``PYTHONPATH`` set to it), one call after the
-other, each with ``--timeout`` seconds.  The report lists, per code, how many calls
+other, each with ``--timeout`` seconds.  With ``--task pair`` each problem is
+solved by ``find_pair(divulge="cover", max_states=4)`` instead (its plan unused).  The report lists, per code, how many calls
 answered (found or none) and how many were ``unknown``, the summed and the
 largest wall time, and every call where the two differ in status or size or
 where one took over a second.
@@ -38,12 +39,18 @@ CHILD = """
 import json, sys, time
 from synth.files.io import load_problem
 from synth.synthesis.divulged import find_divulged
+from synth.synthesis.pairs import find_pair
 import synth
 for line in sys.stdin:
     job = json.loads(line)
     p = load_problem(job["problem"])
     t = time.monotonic()
-    r = find_divulged(p, timeout=job["timeout"], explain=False, allow_equal=job["allow_equal"])
+    if job["task"] == "pair":
+        r = find_pair(p, divulge="cover", timeout=job["timeout"],
+                      allow_equal=job["allow_equal"], max_states=job["max_states"])
+    else:
+        r = find_divulged(p, timeout=job["timeout"], explain=False,
+                          allow_equal=job["allow_equal"])
     print(json.dumps({"synth": synth.__file__, "status": r.status, "states": r.states,
                       "within": r.within, "wall": time.monotonic() - t}), flush=True)
 """
@@ -87,9 +94,9 @@ class Worker:
                                   env=dict(os.environ, PYTHONPATH=str(code)),
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE)
 
-    def run(self, path: Path, allow_equal: bool, timeout: float) -> dict:
-        self.p.stdin.write(json.dumps({"problem": str(path), "timeout": timeout,
-                                       "allow_equal": allow_equal}) + "\n")
+    def run(self, path: Path, allow_equal: bool, timeout: float, task: str) -> dict:
+        self.p.stdin.write(json.dumps({"problem": str(path), "timeout": timeout, "task": task,
+                                       "allow_equal": allow_equal, "max_states": 4}) + "\n")
         self.p.stdin.flush()
         r = json.loads(self.p.stdout.readline())
         if not r["synth"].startswith(str(self.code)):
@@ -106,6 +113,8 @@ def main() -> None:
     ap.add_argument("--old", type=Path, required=True, help="a checkout of the old code")
     ap.add_argument("--seeds", default="0-199", help="a range a-b of seeds")
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--task", choices=("divulged", "pair"), default="divulged",
+                    help="find-divulged, or find-pair --divulge cover --max-states 4")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks/results/hindsight.md")
     args = ap.parse_args()
     lo, hi = map(int, args.seeds.split("-"))
@@ -120,7 +129,8 @@ def main() -> None:
             path = Path(tmp) / f"later-{seed}.json"
             path.write_text(json.dumps(problem_to_json(problem(seed))))
             for allow_equal in (False, True):
-                got = {c: workers[c].run(path, allow_equal, args.timeout) for c in codes}
+                got = {c: workers[c].run(path, allow_equal, args.timeout, args.task)
+                       for c in codes}
                 for c, r in got.items():
                     t = totals[c]
                     t["answered" if r["status"] in ("found", "none") else "unknown"] += 1
@@ -141,7 +151,9 @@ def main() -> None:
                                 capture_output=True, text=True).stdout.strip()
     dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "synth"],
                            capture_output=True, text=True).stdout.strip()
-    lines = [f"# Stipulations in hindsight: old ({old_commit}) and new ({new_commit}"
+    task = "find-divulged" if args.task == "divulged" else \
+        "find-pair --divulge cover --max-states 4"
+    lines = [f"# Stipulations in hindsight, {task}: old ({old_commit}) and new ({new_commit}"
              f"{', with uncommitted changes' if dirty else ''}) in one run", "",
              f"{started}, {machine()}, nproc {os.cpu_count()}, "
              f"Python {platform.python_version()}; seeds {lo}–{hi}, with and without "

@@ -265,7 +265,8 @@ def test_pairs_cut_candidates_that_fail_in_hindsight():
     p = revealing()
     messages: list = []
     r = find_pair(p, divulge="cover", max_states=3, progress=messages.append)
-    assert r.status == "found" and _cuts(messages) >= 1 and "excluded" in r.message
+    assert r.status == "found" and _cuts(messages) >= 1
+    assert "of streams cut for failing in hindsight" in r.message
     assert not verify_pair(p, r.plan, r.divulged, "cover")
     assert not hindsight_violations(p.with_(plan=r.plan), r.divulged)
 

@@ -42,10 +42,11 @@ decided first by a reached-set model (``within: "any"``).
 Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only, so
 the search is bounded anyway): the model gets the present-tense problem
 (:func:`synth.inference.hindsight.present_tense`) and every candidate D is
-checked in hindsight; one that fails is excluded by its transitions on the
-pairs of W ⊗ D (in scope ``divulged`` the hindsight estimates depend on D's
-joint executions with W alone, so the cut is sound) and the solve at the
-same n repeats.  In scope ``executed`` (modes ``cover`` and ``decoy``) the
+checked in hindsight; one that fails is cut by the exact constraint of each
+pair of streams where it fails (``encodings/sat.md``, family 10, *in
+hindsight*: in scope ``divulged``, and in mode ``plan`` where D = P, the
+checked streams are D's, so the constraint holds for every D) and the solve
+at the same n repeats.  In scope ``executed`` (modes ``cover`` and ``decoy``) the
 hindsight estimates still depend on D alone, but which of them are checked
 depends on the plan: a candidate D is kept iff some plan inside it produces
 only streams that pass, present tense and hindsight alike.  That is decided
@@ -317,6 +318,7 @@ class _PairRun:
         self.steps: list = []
         self.present = present_tense(problem)   # what the encodings get (MODEL §3.1)
         self.cuts = 0                           # candidates excluded in hindsight
+        self.hindsight_cuts: list = []          # (stipulation, u, u·v) cut exactly
         self.certify = False
         self.uncertified = False                # the answer rests on a step no SAT call
 
@@ -405,12 +407,11 @@ class _PairRun:
         if failures:
             raise VerificationError(f"find-pair produced a pair that fails "
                                     f"{', '.join(failures)}")
-        why = ("no plan inside them keeps the stipulations in hindsight"
-               if problem.scope == EXECUTED and self.mode != "plan"
-               else "for failing in hindsight")
         message = "" if self.present is problem else "verified in hindsight" + (
-            f"; {plural(self.cuts, 'smaller candidate')} excluded ({why})"
-            if self.cuts else "")
+            f"; {plural(self.cuts, 'smaller candidate')} excluded (no plan inside them "
+            f"keeps the stipulations in hindsight)" if self.cuts else "") + (
+            f"; {plural(len(self.hindsight_cuts), 'pair')} of streams cut for failing in "
+            f"hindsight" if self.hindsight_cuts else "")
         return self.result("found", plan=P, divulged=D, optimal=True, message=message)
 
     def any_size(self, inst):
@@ -449,6 +450,8 @@ class _PairRun:
         n = 1
         while n <= hi:
             enc = self.model(inst, capacity, mode, streams=streams)
+            for cut in self.hindsight_cuts:
+                enc.add_hindsight(*cut)
             try:
                 while n <= capacity:
                     t = time.monotonic()
@@ -506,12 +509,19 @@ class _PairRun:
                 continue
             ver = verify(sub, D, allow_equal=self.allow_equal or mode == "plan",
                          witnesses=False)
-            if ver.ok and problem is not self.problem and \
-                    hindsight_violations(_with_plan(self.problem, P), D):
-                self.block(enc, raw)
-                self.cuts += 1
-                self.say(f"D with n={n}: candidate fails a stipulation in hindsight; "
-                         f"{plural(self.cuts, 'candidate')} excluded")
+            late = hindsight_violations(_with_plan(self.problem, P), D) \
+                if ver.ok and problem is not self.problem else ()
+            if late:
+                # the checked streams are D's here (scope divulged, or D = P): the
+                # exact constraint of each failing pair of streams holds for every D
+                index = {id(st): i for i, st in enumerate(self.problem.stipulations)}
+                for v in late:
+                    cut = (index[id(v.stipulation)], v.earlier_stream, v.stream)
+                    if cut not in self.hindsight_cuts:
+                        self.hindsight_cuts.append(cut)
+                    enc.add_hindsight(*cut)
+                self.say(f"D with n={n}: candidate fails {plural(len(late), 'estimate')} in "
+                         f"hindsight; {plural(len(self.hindsight_cuts), 'hindsight cut')}")
                 continue
             if ver.ok:
                 failures = verify_pair(self.problem, P, D, mode, self.allow_equal)
