@@ -14,6 +14,8 @@ every D with at most three vertices, each judged by ``verify`` (the §3 algorith
   answer's size; when there is none, the answer is ``none`` within ``"any"`` or
   a D larger than three vertices, which verifies.
 - Stipulations in hindsight (``later``) the same way, with the perfect observer.
+- ``find_divulged --decoy`` (MODEL §4.2) against the smallest enumerated D that
+  verifies and is a decoy cover.
 - ``find_disclosure`` (MODEL §4.4) against enumeration of every policy, for a
   fixed D (the plan, W, the closure) with every engine and cut, and with D found
   (at most two vertices), as tests/test_disclosure.py does for sub-graph plans.
@@ -187,3 +189,34 @@ def test_general_plans_best_disclosure_agrees_with_enumeration(observer):
                                        engine="cpsat").weight == best
     assert min(seen[s] for s in ("not state-determined", "cyclic", "several initial")) >= 2, seen
     assert outcomes["found"] >= 10 and outcomes["none"] >= 3, outcomes
+
+
+@pytest.mark.parametrize("observer", ("perfect", "world"))
+def test_general_plans_decoy_cover_agrees_with_enumeration(observer):
+    """find-divulged --decoy (MODEL §4.2): the smallest D that passes ``verify`` and is a
+    decoy cover (``is_decoy``), against every D with at most three vertices."""
+    from synth.inference.decoy import is_decoy
+
+    from .test_synthesis import _as_pgraph, _trimmed, all_small_d
+    outcomes, seen = Counter(), Counter()
+    for seed in range(30):
+        problem = general_problem(seed, observer, ("divulged", "executed")[seed % 2])
+        raw = all_small_d(problem)
+        if raw is None:
+            continue
+        seen.update(shapes(problem.plan))
+        W = problem.world
+        sizes = {len(D.vertices) for D in {_as_pgraph(*_trimmed(W, t, d)) for t, d in raw}
+                 if verify(problem, D).ok and is_decoy(W, D, problem.goal)}
+        for encoding in ("sat", "cpsat"):
+            r = find_divulged(problem, decoy=True, max_states=MAX_D, encoding=encoding,
+                              explain=False)
+            if sizes:
+                assert (r.status, r.states) == ("found", min(sizes)), \
+                    reproducer(problem, seed=seed, encoding=encoding, sizes=sorted(sizes))
+                assert is_decoy(W, r.divulged, problem.goal) and verify(problem, r.divulged).ok
+            else:
+                assert r.status == "none", reproducer(problem, seed=seed, encoding=encoding)
+            outcomes["found" if sizes else "none"] += 1
+    assert min(seen[s] for s in ("not state-determined", "cyclic", "several initial")) >= 2, seen
+    assert outcomes["found"] >= 10 and outcomes["none"] >= 10, outcomes
