@@ -880,9 +880,10 @@ def find_pair(
     The fewest D vertices first, then the fewest P vertices for that D; the
     answer says whether both are proven minimal.  P is verified by the
     section 2 algorithms, D by the section 3 checker (and the decoy test).
-    Stipulations in hindsight, later(...), are honoured by cutting every D
-    that fails them (scope executed: every D inside which no plan's streams
-    pass them).
+    Stipulations in hindsight, later(...), are honoured by cuts: the exact
+    constraint of each pair of streams where a candidate D fails them (scope
+    executed, --divulge cover|decoy: every D inside which no plan's streams
+    pass them is excluded, and --certify is refused).
     Exit 0 found, 1 none (proven within the bound stated), 3 unknown.
     """
     with _guard():

@@ -226,8 +226,22 @@ def test_cli(tmp_path):
     out = json.loads(r.stdout)
     assert r.exit_code == 1 and (out["status"], out["within"], out["certified"]) == \
         ("none", 2, True)
+    path.write_text(json.dumps(problem_to_json(revealing().with_(scope=EXECUTED))))
     r = runner.invoke(app, ["find-pair", str(path), "--certify"])
     assert r.exit_code == 2 and "--certify" in r.stderr and "Traceback" not in r.stderr
+    assert "scope executed" in r.stderr
+
+
+def test_find_pair_certifies_with_later_where_its_cuts_are_exact():
+    """Scope divulged (and mode plan): the cuts in hindsight are clauses, so every unsat
+    step of the D search carries a checked DRAT proof."""
+    for mode in ("cover", "plan"):
+        r = find_pair(revealing(), divulge=mode, max_states=3, certify=True)
+        assert r.certified is True, mode
+        if r.status == "found":
+            assert not verify_pair(revealing(), r.plan, r.divulged, mode)
+        certified = [s for s in r.steps if s.get("result") == "unsat"]
+        assert certified and all(s["certificate"]["checked"] for s in certified), r.steps
 
 
 # -- find_pair -------------------------------------------------------------------

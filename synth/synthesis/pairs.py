@@ -275,7 +275,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     ------
     InputError
         For an unknown mode or encoding, ``max_states`` < 1, or ``certify``
-        with ``cpsat`` or with a stipulation in hindsight.
+        with ``cpsat``, or with a stipulation in hindsight in scope ``executed``
+        (modes ``cover`` and ``decoy``).
     """
     from synth.synthesis.divulged import _check_solver
     t0 = time.monotonic()
@@ -295,9 +296,10 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     if certify and encoding != "sat":
         raise InputError("certified answers need the sat encoding", key="--certify",
                          value=encoding)
-    if certify and later is not None:
-        raise InputError(f"no certified answers with stipulations in hindsight (the candidates "
-                         f"they exclude rest on the hindsight check, not on a proof): "
+    if certify and later is not None and problem.scope == EXECUTED and divulge != "plan":
+        raise InputError(f"no certified answers with stipulations in hindsight in scope "
+                         f"executed (a candidate D is excluded when the check finds no plan "
+                         f"inside it, not by a proof): "
                          f"{later.text!r}", key="--certify", value=True)
     run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
                    deadline, t0, say)
