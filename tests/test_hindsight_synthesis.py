@@ -715,3 +715,15 @@ def test_a_cut_in_hindsight_constrains_its_own_stipulation_once(encoding):
     r = find_divulged(p, max_states=4, encoding=encoding)
     assert r.status == "found" and not hindsight_violations(p, r.divulged)
     assert verify(p, r.divulged).ok
+
+
+def test_cuts_in_hindsight_keep_the_problem_numbering_in_explanations():
+    """The stipulation in hindsight second: the trials of the explanation switch
+    stipulations off by their index in the problem, and so must its cuts."""
+    base = revealing()
+    p = base.with_(stipulations=(stip("not all({w1, w2, w3})"),) + base.stipulations)
+    messages: list = []
+    r = find_divulged(p, max_states=2, progress=messages.append)
+    assert (r.status, r.within) == ("none", 2) and _cuts(messages) >= 1
+    assert {x["stipulation"] for x in r.explanation} == {"later(not only(w1))"}
+    assert any("earlier_stream" in x for x in r.explanation)
