@@ -5,17 +5,18 @@ Run by hand from the repository root (never by CI):
     python benchmarks/hindsight.py --old DIR [--seeds 0-199] [--timeout 20]
         [--task divulged|pair] [--out benchmarks/results/hindsight.md]
 
-The problems (:func:`problem`): for each seed s, the world, disclosure and
-stipulations of ``random_problem(s, world_vertices=4 + s % 4, ...)``, a plan of
-any shape (``random_plan``) and a first stipulation ``later(k, not only(S))``
-over one or two random world vertices, k drawn from {none, 0, 1, 2, 3}; scope
-``divulged`` for even seeds, ``executed`` for odd ones.  Each problem is solved
-by ``find_divulged`` (``sat``, ``explain=False``) with no flag and with
-``allow_equal``, once by the checkout at ``--old`` and once by this one (one
-worker process per checkout, ``PYTHONPATH`` set to it), one call after the
-other, each with ``--timeout`` seconds.  With ``--task pair`` each problem is
-solved by ``find_pair(divulge="cover", max_states=4)`` instead (its plan unused).  The report lists, per code, how many calls
-answered (found or none) and how many were ``unknown``, the summed and the
+The problems (:func:`problem`): for each seed s, the world and disclosure of
+``random_problem(s, world_vertices=4 + s % 4, ...)``, a plan of any shape
+(``random_plan``), a stipulation ``later(k, not only(S))`` over one or two
+random world vertices, k drawn from {none, 0, 1, 2, 3}, and, half the time,
+the first of ``random_problem``'s stipulations; scope ``divulged`` for even
+seeds, ``executed`` for odd ones.  Each problem is solved by ``find_divulged``
+(``sat``, ``explain=False``) with no flag and with ``allow_equal``, once by the
+checkout at ``--old`` and once by this one (one worker process per checkout,
+``PYTHONPATH`` set to it), one call after the other, each with ``--timeout``
+seconds.  With ``--task pair`` each problem is solved by
+``find_pair(divulge="cover", max_states=4)`` instead (its plan unused).  The
+report lists, per code, how many calls answered (found or none) and how many were ``unknown``, the summed and the
 largest wall time, and every call where the two differ in status or size or
 where one took over a second.
 """

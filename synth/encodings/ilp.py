@@ -493,7 +493,8 @@ class IlpEncoding:
 
     # -- stipulations ----------------------------------------------------------
     def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
-        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i (in ``only``, if given)."""
+        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i (in ``only``,
+        if given)."""
         problem = self.inst.problem
         require_stipulations(self.m, problem.stipulations, problem.groups, estimate, active,
                              where, self.selectors, lambda key: self.m.bool(f"sel{key[0]}"),

@@ -703,6 +703,7 @@ class SatEncoding:
         return {(w, d): q for w, lits in self._layer(prefix).items() for d, q in lits.items()}
 
     def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
+        """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given)."""
         _require(self.cnf, self.inst, estimate, active, where, self.selectors, only=only)
 
     def _next_layer(self, layer: dict, x: str) -> dict:

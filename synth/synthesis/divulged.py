@@ -32,13 +32,11 @@ encodings nor the game: both get the present-tense problem
 (:func:`synth.inference.hindsight.present_tense`, each ``later(k, φ)``
 relaxed to φ).  Every candidate that passes is checked in hindsight
 (:func:`synth.inference.hindsight.hindsight_violations`); one that fails is
-excluded by a cut and the solve at the same n repeats.  With ``sat`` the cut
-is the exact constraint of each violated pair of streams (u, u·v) (family 10
-*in hindsight* of ``encodings/sat.md``: every D whose hindsight estimate
-fails there is excluded, under the stipulation's selector); the other
-encodings exclude the candidate's transitions on the pairs of W ⊗ D (every D
-with the same joint executions has the same hindsight estimates, and only
-those are excluded).  So ``none`` of the game or of
+excluded by a cut and the solve at the same n repeats: the exact constraint
+of each violated pair of streams (u, u·v) (family 10 *in hindsight* of
+``encodings/sat.md``, in every encoding: every D whose hindsight estimate
+fails there is excluded, under the stipulation's selector; see
+:func:`add_hindsight_cuts`).  So ``none`` of the game or of
 the early refutation is still ``none`` of any size, every ``found`` D is
 verified in hindsight, and ``optimal`` still means every smaller n was
 refuted.  But a D of the game that fails in hindsight proves nothing: the
@@ -797,14 +795,8 @@ class _Search:
                                             f"decoy cover: {pgraph_to_json(G)}")
             late = hindsight_violations(later, G) if ver.ok and run.hindsight else ()
             if late:
-                index = dict(zip(map(id, later.stipulations),
-                                 range(len(later.stipulations)) if stipulations is None
-                                 else stipulations))   # the problem's own numbering
-                for v in late:
-                    cut = (index[id(v.stipulation)], v.earlier_stream, v.stream)
-                    if cut not in run.hindsight_cuts:
-                        run.hindsight_cuts.append(cut)
-                    enc.add_hindsight(*cut)
+                add_hindsight_cuts(enc, late, later.stipulations, run.hindsight_cuts,
+                                   numbering=stipulations)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
                 run.say(f"{where}: candidate fails {_plural(len(late), 'estimate')} in "
                         f"hindsight; {_plural(len(run.hindsight_cuts), 'hindsight cut')}")
@@ -841,6 +833,21 @@ class _Search:
     def run_with(self, stipulations, deadline=None):
         r = self.run(None, stipulations)[0]
         return None if r == "grow" else r
+
+
+def add_hindsight_cuts(enc, violations, stipulations, cuts: list, numbering=None) -> None:
+    """Cut each violation in hindsight (``hindsight_violations``) out of ``enc`` by the
+    exact constraint of its pair of streams, and record the cut in ``cuts`` (to be
+    added again to a rebuilt model).  ``stipulations`` are those the violations were
+    found with; ``numbering[j]`` is the problem's index of the j-th (default: j), so
+    that each cut sits under its own stipulation's selector."""
+    index = dict(zip(map(id, stipulations),
+                     range(len(stipulations)) if numbering is None else numbering))
+    for v in violations:
+        cut = (index[id(v.stipulation)], v.earlier_stream, v.stream)
+        if cut not in cuts:
+            cuts.append(cut)
+        enc.add_hindsight(*cut)
 
 
 def _word(r) -> str:

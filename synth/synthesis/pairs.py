@@ -480,7 +480,7 @@ class _PairRun:
 
     def solve_at(self, enc, inst, n, streams, blocking):
         """(D, P) with exactly n D vertices, False, or None (time limit)."""
-        from synth.synthesis.divulged import _to_pgraph
+        from synth.synthesis.divulged import _to_pgraph, add_hindsight_cuts
         problem, mode = self.present, self.mode
         W = problem.world
         while True:
@@ -516,12 +516,7 @@ class _PairRun:
             if late:
                 # the checked streams are D's here (scope divulged, or D = P): the
                 # exact constraint of each failing pair of streams holds for every D
-                index = {id(st): i for i, st in enumerate(self.problem.stipulations)}
-                for v in late:
-                    cut = (index[id(v.stipulation)], v.earlier_stream, v.stream)
-                    if cut not in self.hindsight_cuts:
-                        self.hindsight_cuts.append(cut)
-                    enc.add_hindsight(*cut)
+                add_hindsight_cuts(enc, late, self.problem.stipulations, self.hindsight_cuts)
                 self.say(f"D with n={n}: candidate fails {plural(len(late), 'estimate')} in "
                          f"hindsight; {plural(len(self.hindsight_cuts), 'hindsight cut')}")
                 continue
