@@ -253,15 +253,15 @@ def _adjacency(G) -> dict:
 def test_large_clique_is_a_clique_and_exact_when_small():
     import networkx as nx
     from synth.synthesis.strategy import _large_clique
-    assert _large_clique({}) == 0
-    assert _large_clique(_adjacency(nx.empty_graph(5))) == 1
-    assert _large_clique(_adjacency(nx.complete_graph(45))) == 45
+    assert len(_large_clique({})) == 0
+    assert len(_large_clique(_adjacency(nx.empty_graph(5)))) == 1
+    assert len(_large_clique(_adjacency(nx.complete_graph(45)))) == 45
     G = nx.disjoint_union(nx.complete_graph(7), nx.path_graph(50))
-    assert _large_clique(_adjacency(G)) == 7
+    assert len(_large_clique(_adjacency(G))) == 7
     rnd = nx.gnp_random_graph(30, 0.5, seed=3)
-    assert _large_clique(_adjacency(rnd)) == len(max(nx.find_cliques(rnd), key=len))
+    assert len(_large_clique(_adjacency(rnd))) == len(max(nx.find_cliques(rnd), key=len))
     big = nx.gnp_random_graph(60, 0.5, seed=4)
-    assert 2 <= _large_clique(_adjacency(big)) <= len(max(nx.find_cliques(big), key=len))
+    assert 2 <= len(_large_clique(_adjacency(big))) <= len(max(nx.find_cliques(big), key=len))
 
 
 def test_large_clique_is_exact_at_40_vertices_where_greedy_fails():
@@ -285,9 +285,9 @@ def test_large_clique_is_exact_at_40_vertices_where_greedy_fails():
     for h in hubs:
         for leaf in leaves:
             join(h, leaf)
-    assert _large_clique(adj) == 5
+    assert len(_large_clique(adj)) == 5
     adj[40] = set()                                 # 41 vertices: greedy, a clique still
-    assert 2 <= _large_clique(adj) <= 5
+    assert 2 <= len(_large_clique(adj)) <= 5
 
 
 @settings(max_examples=60, deadline=None)
@@ -296,7 +296,9 @@ def test_large_clique_is_the_maximum_clique_up_to_40_vertices(n, density, seed):
     import networkx as nx
     from synth.synthesis.strategy import _large_clique
     G = nx.gnp_random_graph(n, density, seed=seed)
-    assert _large_clique(_adjacency(G)) == len(max(nx.find_cliques(G), key=len))
+    clique = _large_clique(_adjacency(G))
+    assert len(clique) == len(max(nx.find_cliques(G), key=len))
+    assert all(G.has_edge(a, b) for a in clique for b in clique if a != b)
 
 
 @settings(max_examples=30, deadline=None)
@@ -305,7 +307,9 @@ def test_large_clique_above_40_vertices_is_a_clique_found_greedily(n, density, s
     import networkx as nx
     from synth.synthesis.strategy import _large_clique
     G = nx.gnp_random_graph(n, density, seed=seed)
-    found = _large_clique(_adjacency(G))
+    clique = _large_clique(_adjacency(G))
+    assert all(G.has_edge(a, b) for a in clique for b in clique if a != b)
+    found = len(clique)
     assert 1 <= found <= len(max(nx.find_cliques(G), key=len))
     # the greedy clique from the vertex of highest degree is a lower bound on what it returns
     top = max(G, key=G.degree)

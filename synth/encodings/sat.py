@@ -213,7 +213,7 @@ class SatEncoding:
     def __init__(self, inst: Instance, capacity: int, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False, slots=None,
                  deadline: float | None = None, record: bool = False, pair: str | None = None,
-                 strict_inside: bool = False, decoy: bool = False):
+                 strict_inside: bool = False, decoy: bool = False, anchors=None):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
@@ -229,9 +229,13 @@ class SatEncoding:
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
+        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.vertex_slots()
         self.transitions()
-        self.bfs_symmetry_breaking()
+        if self.anchors is None:
+            self.bfs_symmetry_breaking()
+        else:
+            self.anchored_executions()
         if pair is None:
             self.joint_reachability()
             self.cover()
@@ -330,6 +334,48 @@ class SatEncoding:
                 for e in range(E):
                     for f in range(e):
                         cnf.add([-par[j, i], -par[j + 1, i], -mins[i, e, j], -mins[i, f, j + 1]])
+
+    def anchored_executions(self):
+        """Anchor i of ``anchors`` ends at its own vertex (instead of the BFS numbering).
+
+        ``anchors`` are executions of L(P) ∩ L(W) (words of event indices) that
+        every D maps to pairwise distinct vertices
+        (:func:`synth.synthesis.strategy.plan_clique`).  Vertex 0 is D's
+        initial vertex; it holds at most one anchor (the empty word, if it is
+        one): ``z(i)`` says anchor i is there, and the others take 1, 2, …
+        in list order.  Every D with at most N vertices has such a
+        numbering.  ``run(i, t, d)``: D's run on anchor i is at d after t
+        events (D is state-determined and covers P, so the run exists and
+        is unique); the forward closure makes the true run's literals true,
+        and the placement forbids every other end.
+        """
+        cnf, N = self.cnf, self.N
+        below = -cnf.TRUE           # g(i): the anchor at vertex 0 comes before i
+        for i, word in enumerate(self.anchors):
+            run = [[cnf.var("run", i, t, d) for d in range(N)] for t in range(len(word) + 1)]
+            cnf.add([run[0][0]])
+            for t, e in enumerate(word):
+                for d in range(N):
+                    for d2 in range(N):
+                        cnf.add([-run[t][d], -self.delta(d, e, d2), run[t + 1][d2]])
+            end = run[-1]
+            z = cnf.var("anchor0", i)
+            if not word:
+                cnf.add([z])
+            cnf.add([-z, -below])
+            places = ((z, 0), (below, i), (None, i + 1))
+            for d in range(N):
+                if d not in (0, i, i + 1):
+                    cnf.add([-end[d]])
+            for cond, d in places:
+                lits = [-cond] if cond is not None else [z, below]
+                for _, d2 in places:
+                    if d2 != d and d2 < N:
+                        cnf.add(lits + [-end[d2]])
+                cnf.add(lits + ([end[d]] if d < N else []))
+            nxt = cnf.new()
+            cnf.add([-nxt, below, z]); cnf.add([nxt, -below]); cnf.add([nxt, -z])
+            below = nxt
 
     # -- reachability in (graph ⊗ D) -----------------------------------------
     def r(self, tag, s, d):

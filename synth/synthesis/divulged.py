@@ -70,6 +70,11 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
+#: ``sat``: a lower-bound clique of at least MIN_ANCHORS executions numbers D's
+#: vertices for the sizes up to its size + ANCHOR_SLACK (``encodings/sat.md``,
+#: family 3); larger sizes use the BFS numbering.
+MIN_ANCHORS = 3
+ANCHOR_SLACK = 1
 #: The bound on D's size for ``decoy=True`` without ``max_states``.
 DEFAULT_DECOY_STATES = 12
 #: The bound on D's size with stipulations in hindsight when the game's D fails them.
@@ -404,6 +409,7 @@ class _Run:
         self.hindsight = self.present is not problem
         self.hindsight_cuts: list = []  # (stipulation, u, u·v): the cuts in hindsight
         self.bound_note = ""           # why the size search is bounded, when it is
+        self.anchors = None            # the lower bound's clique, numbering sat's first sizes
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -502,10 +508,13 @@ class _Run:
             if upper is not None and upper <= (max_states if max_states is not None else upper):
                 return self.result("found", optimal=True, divulged=self.verified_best(),
                                    within=None, verified=True, impossible_below=upper)
+            keys = self.explain_bound(hi) if self.explain else []
             return self.result("none", optimal=False, divulged=None, within=max_states,
                                verified=False, impossible_below=lo,
+                               explanation=tuple(_describe(inst, k) for k in keys),
                                message=f"every D needs at least "
-                                       f"{_plural(lo, 'vertex', 'vertices')}")
+                                       f"{_plural(lo, 'vertex', 'vertices')}"
+                                       + ("" if keys or not self.explain else NO_STIPULATION))
         status, D, n, enc_info = self.bounded(hi, lo)
         if status == "found":
             return self.result("found", optimal=True, divulged=D, within=None, verified=True,
@@ -522,6 +531,11 @@ class _Run:
             return self.unknown(hi + 1, "no D within the search's own bound and the "
                                 "any-size decision ran out of budget")
         enc, search = enc_info
+        if self.explain and getattr(enc, "anchors", None) is not None:
+            # the anchors rest on every stipulation, and the trials drop some
+            enc.close()
+            search = self.model(enc.N, search.streams, search.slots)
+            enc = search.enc
         self.label = "explaining none: a trial with fewer stipulations"
         keys = _explain(search.run_with, enc, len(self.problem.stipulations),
                         self.deadline) if self.explain else []
@@ -662,9 +676,12 @@ class _Run:
         """
         if self.inst.model is not None or self.certify or self.dimacs is not None or self.decoy:
             return 1
-        from synth.synthesis.strategy import lower_bound
+        from synth.synthesis.strategy import plan_clique
         t = time.monotonic()
-        lo = lower_bound(self.inst, plausible=self.plausible, deadline=self.deadline)
+        clique = plan_clique(self.inst, plausible=self.plausible, deadline=self.deadline)
+        lo = max(1, len(clique))
+        if self.encoding == "sat" and len(clique) >= MIN_ANCHORS:
+            self.anchors = clique
         self.steps.append({"step": "lower bound", "states": lo,
                            "seconds": round(time.monotonic() - t, 4)})
         if lo > 1:
@@ -672,6 +689,24 @@ class _Run:
                      f"executions no D can merge)")
         self.proven_below = max(self.proven_below, lo)
         return lo
+
+    def explain_bound(self, hi: int) -> list:
+        """Keys (i, None) of a set of stipulations whose lower bound alone exceeds ``hi``.
+
+        Shrunk by deletion, each trial a new clique (:meth:`lower_bound`) with
+        fewer stipulations: every set kept has no D within ``hi`` vertices,
+        though a smaller one may have none either.
+        """
+        from synth.synthesis.strategy import SafeSubsets, plan_clique
+        problem = self.inst.problem
+        keep = list(range(len(problem.stipulations)))
+        for i in range(len(problem.stipulations)):
+            trial = [j for j in keep if j != i]
+            oracle = SafeSubsets([problem.stipulations[j] for j in trial], problem.groups)
+            if len(plan_clique(self.inst, oracle, plausible=self.plausible,
+                               deadline=self.deadline)) > hi:
+                keep = trial
+        return [(i, None) for i in keep]
 
     def bounded(self, hi: int, lo: int = 1):
         """n = lo … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
@@ -684,8 +719,11 @@ class _Run:
             streams += [tuple(images[x] for x in st) for st in po.stream if st]
         slots: dict = {}
         n = lo
+        anchors = self.anchors
         while True:
-            search = self.model(capacity, streams, slots)
+            if anchors is not None:
+                capacity = min(hi, len(anchors) + ANCHOR_SLACK)
+            search = self.model(capacity, streams, slots, anchors)
             while n <= capacity and n <= hi:
                 t = time.monotonic()
                 self.label = f"n={n}: is there a D with exactly {_plural(n, 'vertex', 'vertices')}?"
@@ -718,14 +756,20 @@ class _Run:
                 if capacity >= hi:
                     return "none", None, hi, (search.enc, search)
                 search.enc.close()
-                capacity = min(2 * capacity, hi)
+                if anchors is not None:     # past the anchored sizes: the BFS numbering
+                    anchors = None
+                    capacity = min(max(2 * lo, n), hi)
+                else:
+                    capacity = min(2 * capacity, hi)
                 continue
             search.enc.close()           # more knowledge slots: rebuild at this capacity
             self.say(f"n={n}: the observer needs more states than the model has slots "
                      f"({sum(slots.values())} now)")
 
-    def model(self, capacity: int, streams: list, slots: dict) -> "_Search":
+    def model(self, capacity: int, streams: list, slots: dict, anchors=None) -> "_Search":
         kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
+        if anchors is not None:
+            kw["anchors"] = anchors
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
@@ -744,6 +788,7 @@ class _Run:
             enc.add_hindsight(*cut)
         v, c = enc.size
         self.steps.append({"step": "build", "capacity": capacity, "variables": v, "clauses": c,
+                           "anchors": 0 if anchors is None else len(anchors),
                            "seconds": round(time.monotonic() - t, 4)})
         self.say(f"model of D with at most {_plural(capacity, 'vertex', 'vertices')}: "
                  f"{v} variables, {c} clauses, built in {time.monotonic() - t:.2f} s")

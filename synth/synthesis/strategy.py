@@ -68,7 +68,7 @@ from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED
 
 __all__ = ["SafeSubsets", "Strategy", "Decision", "decide", "early_refutation",
-           "strategy_divulged", "DEFAULT_NODE_BUDGET"]
+           "strategy_divulged", "lower_bound", "plan_clique", "DEFAULT_NODE_BUDGET"]
 
 #: Explored knowledge nodes after which :func:`decide` answers ``unknown``.
 DEFAULT_NODE_BUDGET = 200_000
@@ -652,8 +652,17 @@ def _post(game: _Game, F, x) -> frozenset:
 def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
                 max_executions: int = 80, budget: int = 200_000,
                 deadline: float | None = None) -> int:
-    """A number of vertices every D needs (perfect observer): a clique of plan executions
-    that no D can map to one vertex.
+    """A number of vertices every D needs (perfect observer): the size of
+    :func:`plan_clique`, at least 1."""
+    return max(1, len(plan_clique(inst, oracle, plausible=plausible,
+                                  max_executions=max_executions, budget=budget,
+                                  deadline=deadline)))
+
+
+def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
+                max_executions: int = 80, budget: int = 200_000,
+                deadline: float | None = None) -> tuple[tuple[int, ...], ...]:
+    """Executions of L(P) ∩ L(W) that every D maps to distinct vertices (perfect observer).
 
     If D maps two executions s₁, s₂ of L(P) ∩ L(W) to one vertex (D is
     state-determined and covers P), then s₁·t is an execution of D for every
@@ -672,7 +681,10 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     visits at most ``budget`` states in all; past it, or past ``deadline``,
     the pairs not yet compared count as compatible, so the bound stays sound.
     The clique is the largest of a greedy one from every start and, on graphs
-    of at most 40 executions, an exact one.  Returns at least 1.
+    of at most 40 executions, an exact one; of the largest found, one with
+    the empty execution is preferred.  Returns the executions as words of
+    event indices (``inst.events``), the empty word first when it is one of
+    them, the others breadth first; ``()`` when P has no execution in W.
     """
     problem = inst.problem
     if oracle is None:
@@ -680,7 +692,7 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     game = _Game(inst, oracle, plausible)
     J, W = inst.joint, inst.world
     if not J.states:
-        return 1
+        return ()
     steps, img, po = inst.world_steps, inst.image_of, game.po
     divulged = problem.scope != EXECUTED
 
@@ -690,8 +702,8 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
 
     # distinct execution states of L(P) ∩ L(W), breadth first: (J state, q, F)
     start = (J.initial, 0, frozenset())
-    execs, seen = [start], {start}
-    for j, q, F in execs:
+    execs, seen, words = [start], {start}, [()]
+    for i, (j, q, F) in enumerate(execs):
         if len(execs) >= max_executions:
             break
         for k in J.outgoing[j]:
@@ -700,6 +712,7 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
             if nxt not in seen and len(execs) < max_executions:
                 seen.add(nxt)
                 execs.append(nxt)
+                words.append(words[i] + (e,))
 
     fails: dict = {}
 
@@ -765,40 +778,48 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
             if incompatible(execs[i], execs[k]):
                 adjacent[i].add(k)
                 adjacent[k].add(i)
-    return max(1, _large_clique(adjacent))
+    clique = _large_clique(adjacent)
+    if 0 not in clique:     # as large a clique with the empty execution, if there is one
+        near = {v: adjacent[v] & adjacent[0] for v in adjacent[0]}
+        with_start = _large_clique(near) | {0}
+        if len(with_start) >= len(clique):
+            clique = with_start
+    return tuple(words[i] for i in sorted(clique))
 
 
-def _large_clique(adjacent: dict[int, set[int]], exact_up_to: int = 40) -> int:
-    """The size of a clique of the graph ``adjacent`` (vertex → neighbours, symmetric).
+def _large_clique(adjacent: dict[int, set[int]], exact_up_to: int = 40) -> frozenset:
+    """A clique of the graph ``adjacent`` (vertex → neighbours, symmetric).
 
     Exact (Bron–Kerbosch with pivoting, pruned by the best size so far) on
     graphs of at most ``exact_up_to`` vertices; otherwise the largest of a
     greedy clique from every vertex, in order of decreasing degree.
     """
     if not adjacent:
-        return 0
+        return frozenset()
     if len(adjacent) <= exact_up_to:
-        best = 0
-        todo = [(0, set(adjacent), set())]
+        best: frozenset = frozenset()
+        todo = [(frozenset(), set(adjacent), set())]
         while todo:
-            size, candidates, excluded = todo.pop()
+            members, candidates, excluded = todo.pop()
             if not candidates:
-                best = max(best, size)
+                if len(members) > len(best):
+                    best = members
                 continue
-            if size + len(candidates) <= best:
+            if len(members) + len(candidates) <= len(best):
                 continue
             pivot = max(candidates | excluded, key=lambda u: len(adjacent[u] & candidates))
             for v in list(candidates - adjacent[pivot]):
-                todo.append((size + 1, candidates & adjacent[v], excluded & adjacent[v]))
+                todo.append((members | {v}, candidates & adjacent[v], excluded & adjacent[v]))
                 candidates = candidates - {v}
                 excluded = excluded | {v}
         return best
     order = sorted(adjacent, key=lambda v: len(adjacent[v]), reverse=True)
-    best = 0
+    best = frozenset()
     for start in order:
         clique = {start}
         for v in order:
             if v not in clique and clique <= adjacent[v]:
                 clique.add(v)
-        best = max(best, len(clique))
+        if len(clique) > len(best):
+            best = frozenset(clique)
     return best

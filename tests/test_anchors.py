@@ -1,0 +1,247 @@
+"""Anchored numbering of D in the ``sat`` encoding (``encodings/sat.md``, family 3).
+
+The lower bound's clique (``plan_clique``) names executions of L(P) ∩ L(W) that
+every D maps to distinct vertices; the ``sat`` model of the first sizes numbers
+D by them instead of breadth first.  Checked here: every D that keeps a set of
+executions apart has a numbering the anchored model accepts (and none when two
+share a vertex), the clique is kept apart by every valid D, and the whole
+search with anchors at every size agrees with enumeration.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+from collections import Counter, deque
+
+import pytest
+
+import synth.synthesis.divulged as divulged
+from synth.bench.families import corridor_problem
+from synth.encodings.instance import build_instance
+from synth.encodings.sat import SatEncoding
+from synth.inference.verify import verify
+from synth.model.formula import parse
+from synth.model.pgraph import ACT
+from synth.model.problem import Problem, Stipulation
+from synth.synthesis.divulged import find_divulged
+from synth.synthesis.strategy import plan_clique
+
+from .test_general_plans import general_problem
+from .test_synthesis import MAX_D, _as_pgraph, _trimmed, all_small_d, brute_force, \
+    reproducer, tiny_problem
+
+
+def _executions(inst, longest: int = 4) -> list:
+    """The words (event indices) of L(P) ∩ L(W) up to ``longest`` events, shortest first."""
+    J = inst.joint
+    out, queue = [], deque([(J.initial, ())])
+    while queue:
+        j, word = queue.popleft()
+        out.append(word)
+        if len(word) < longest:
+            for k in J.outgoing[j]:
+                _, e, j2 = J.edges[k]
+                queue.append((j2, word + (e,)))
+    return out
+
+
+def _end(inst, edges: dict, word: tuple) -> int | None:
+    d = 0
+    for e in word:
+        d = edges.get((d, inst.events[e]))
+        if d is None:
+            return None
+    return d
+
+
+def _valid_ds(problem, plausible: bool, allow_equal: bool) -> list:
+    """The distinct trimmed D's with at most MAX_D vertices that verify."""
+    cands = all_small_d(problem)
+    if cands is None:
+        return []
+    out = {}
+    for types, delta in cands:
+        key = _trimmed(problem.world, types, delta)
+        if key not in out:
+            out[key] = verify(problem, _as_pgraph(*key), plausible=plausible,
+                              allow_equal=allow_equal, witnesses=False).ok
+    return [key for key, ok in out.items() if ok]
+
+
+def _accepts(inst, key, anchors, capacity: int, flags) -> bool:
+    """Whether the anchored model, with no stream cut, has D = ``key`` under some
+    numbering that keeps vertex 0 (D's initial vertex) in place."""
+    types, edges = key
+    n = len(types)
+    enc = SatEncoding(inst, capacity, anchors=anchors, **flags)
+    try:
+        for perm in itertools.permutations(range(1, capacity), n - 1):
+            place = (0,) + perm
+            lits = [enc.u(d) if d < n else -enc.u(d) for d in range(capacity)]
+            lits += [enc.a(place[d]) if types[d] == ACT else -enc.a(place[d]) for d in range(n)]
+            present = {(place[d], inst.event_index(e), place[d2]) for d, e, d2 in edges}
+            lits += [enc.delta(d, e, d2) if (d, e, d2) in present else -enc.delta(d, e, d2)
+                     for d in range(capacity) for e in range(len(inst.events))
+                     for d2 in range(capacity)]
+            if enc.cnf.solve(lits, None):
+                return True
+        return False
+    finally:
+        enc.close()
+
+
+def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
+    """For valid D's of tiny problems and random sets of executions: the anchored model
+    accepts D exactly when D maps the set to distinct vertices, with or without the
+    empty execution among them and with a spare vertex slot or none."""
+    rng = random.Random(7)
+    seen = Counter()
+    for seed in range(60):
+        problem = tiny_problem(seed, "perfect", ("divulged", "executed")[seed % 2])
+        inst = build_instance(problem)
+        flags = dict(plausible=bool(seed % 3 == 0), allow_equal=True)
+        words = _executions(inst)
+        for key in _valid_ds(problem, **flags)[:3]:
+            edges = {(d, e): d2 for d, e, d2 in key[1]}
+            ends = {w: _end(inst, edges, w) for w in words}
+            for _ in range(4):
+                chosen = rng.sample(words, min(len(words), rng.randint(1, len(key[0]) + 1)))
+                apart = len({ends[w] for w in chosen}) == len(chosen)
+                capacity = len(key[0]) + rng.randint(0, 1)
+                got = _accepts(inst, key, chosen, capacity, flags)
+                assert got == apart, reproducer(problem, D=key, anchors=chosen,
+                                                capacity=capacity, **flags)
+                seen["apart" if apart else "shared"] += 1
+                seen["no empty word" if () not in chosen and apart else "empty word"] += 1
+    assert seen["apart"] >= 100 and seen["shared"] >= 25, seen
+    assert seen["no empty word"] >= 20, seen
+
+
+def test_every_valid_d_keeps_the_clique_apart():
+    """The anchors are sound: each valid D (enumerated) maps the clique's executions to
+    distinct vertices."""
+    checked = 0
+    for seed in range(60):
+        problem = tiny_problem(seed, "perfect", ("divulged", "executed")[seed % 2])
+        inst = build_instance(problem)
+        for plausible in (False, True):
+            clique = plan_clique(inst, plausible=plausible)
+            for key in _valid_ds(problem, plausible, True):
+                edges = {(d, e): d2 for d, e, d2 in key[1]}
+                ends = [_end(inst, edges, w) for w in clique]
+                assert None not in ends and len(set(ends)) == len(ends), \
+                    reproducer(problem, D=key, clique=clique, plausible=plausible)
+                checked += len(clique) >= 2
+    assert checked >= 50, checked
+
+
+@pytest.fixture
+def anchors_everywhere(monkeypatch):
+    """Anchors from a clique of one execution on, at every size up to MAX_D."""
+    monkeypatch.setattr(divulged, "MIN_ANCHORS", 1)
+    monkeypatch.setattr(divulged, "ANCHOR_SLACK", MAX_D)
+
+
+@pytest.mark.parametrize("scope", ("divulged", "executed"))
+def test_anchored_search_agrees_with_enumeration(anchors_everywhere, scope):
+    outcomes = Counter()
+    for seed in range(120):
+        problem = (tiny_problem if seed % 2 else general_problem)(seed, "perfect", scope)
+        best = brute_force(problem)
+        if best is None:
+            continue
+        for (plausible, allow_equal), bf in best.items():
+            flags = dict(plausible=plausible, allow_equal=allow_equal)
+            r = find_divulged(problem, max_states=MAX_D, explain=False, **flags)
+            got = (r.status, r.states if r.status == "found" else None)
+            assert got == (("found", bf) if bf is not None else ("none", None)), \
+                reproducer(problem, seed=seed, **flags, brute_force=bf, got=got)
+            if r.status == "found":
+                assert verify(problem, r.divulged, **flags).ok
+            anchored = [s["anchors"] for s in r.steps if s["step"] == "build"]
+            outcomes["anchored"] += any(a >= 2 for a in anchored)
+            outcomes["found" if bf is not None else "none"] += 1
+    assert outcomes["anchored"] >= 10 and outcomes["found"] >= 30, outcomes
+
+
+def test_corridors_are_solved_at_the_clique_size_with_anchors():
+    for length, waits, seed in ((3, 1, 0), (4, 2, 1), (6, 1, 2)):
+        p = corridor_problem(length, waits, seed=seed)
+        r = find_divulged(p, explain=False)
+        k = 2 * (length + waits - 1)
+        assert (r.status, r.states, r.optimal) == ("found", k, True)
+        assert verify(p, r.divulged).ok
+        builds = [s for s in r.steps if s["step"] == "build"]
+        assert builds[0]["anchors"] == k, r.steps
+
+
+def corridor_variant(seed: int) -> Problem:
+    """A small corridor problem with random stipulations, scope and sizes: lower-bound
+    cliques of 4–8 executions, optima at the clique's size and above, and none."""
+    rng = random.Random(seed)
+    p = corridor_problem(rng.randint(2, 4), rng.randint(1, 2), seed=seed)
+    ws = sorted(map(str, p.world.vertices))
+    S = "{" + ", ".join(rng.sample(ws, rng.randint(1, 4))) + "}"
+    T = "{" + ", ".join(rng.sample(ws, rng.randint(1, 3))) + "}"
+    texts = [rng.choice(["any(goal_region) -> only(goal_region)", f"any({S}) -> only({S})",
+                         f"atmost(1, {S})"])]
+    if rng.random() < 0.7:
+        texts.append(rng.choice(["not only(guarded)", f"not only({T})"]))
+    return p.with_(scope=rng.choice(["divulged", "executed"]),
+                   stipulations=tuple(Stipulation(x, parse(x)) for x in texts))
+
+
+def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
+    """A second encoding as oracle: anchors at every size, the default (anchors at the
+    clique's size and one more, then BFS), anchors at the clique's size only, and BFS
+    alone give one answer (the observer by stream cuts, and on every fourth problem by
+    knowledge slots)."""
+    outcomes = Counter()
+    numberings = (("everywhere", 1, 8), ("default", divulged.MIN_ANCHORS, divulged.ANCHOR_SLACK),
+                  ("at the clique size", divulged.MIN_ANCHORS, 0), ("bfs", 10 ** 9, 0))
+    for seed in range(100):
+        problem = corridor_variant(seed)
+        flags = dict(plausible=seed % 3 == 1, allow_equal=seed % 3 == 2,
+                     observer_encoding="exact" if seed % 4 == 0 else "cegar")
+        answers = {}
+        for how, least, slack in numberings:
+            monkeypatch.setattr(divulged, "MIN_ANCHORS", least)
+            monkeypatch.setattr(divulged, "ANCHOR_SLACK", slack)
+            r = find_divulged(problem, max_states=8, explain=False, **flags)
+            answers[how] = (r.status, r.states)
+            builds = [s["anchors"] for s in r.steps if s["step"] == "build"]
+            if how != "everywhere" and builds and builds[0] >= 3:
+                outcomes["anchored"] += 1
+                outcomes["then bfs"] += 0 in builds[1:]
+        assert len(set(answers.values())) == 1, reproducer(problem, **flags, answers=answers)
+        outcomes[answers["bfs"][0]] += 1
+    assert outcomes["anchored"] >= 80 and outcomes["then bfs"] >= 6, outcomes
+    assert outcomes["found"] >= 60 and outcomes["none"] >= 10, outcomes
+
+
+def test_an_explanation_after_an_anchored_none_holds_without_the_anchors(anchors_everywhere,
+                                                                         monkeypatch):
+    """The anchors rest on every stipulation, and an explanation's trials drop some: a
+    `none` found on an anchored model is explained on a BFS one, and one that the lower
+    bound gives is shrunk with the bound.  Each explained set of stipulations alone has
+    no D within the bound (BFS numbering, no anchors)."""
+    explained, paths = 0, Counter()
+    for seed in range(100):
+        problem = corridor_variant(seed)
+        r = find_divulged(problem, max_states=6)
+        if r.status != "none" or r.within == "any":
+            continue
+        paths["bound" if r.message.startswith("every D needs") else "search"] += 1
+        builds = [s["anchors"] for s in r.steps if s["step"] == "build"]
+        if builds and builds[0]:        # the trials ran on a model rebuilt without anchors
+            assert builds[-1] == 0 and len(builds) >= 2, r.steps
+        stipulations = {e["stipulation"] for e in r.explanation}
+        alone = problem.with_(stipulations=tuple(s for s in problem.stipulations
+                                                 if s.text in stipulations))
+        monkeypatch.setattr(divulged, "MIN_ANCHORS", 10 ** 9)
+        check = find_divulged(alone, max_states=6, explain=False)
+        monkeypatch.setattr(divulged, "MIN_ANCHORS", 1)
+        assert check.status == "none", reproducer(problem, explanation=list(r.explanation))
+        explained += len(stipulations) < len(problem.stipulations)
+    assert explained >= 3 and paths["bound"] >= 5 and paths["search"] >= 3, (explained, paths)
