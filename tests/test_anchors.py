@@ -18,12 +18,11 @@ import pytest
 
 import synth.synthesis.divulged as divulged
 from synth.bench.families import corridor_problem
+from synth.bench.generators import corridor_variant
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
 from synth.inference.verify import verify
-from synth.model.formula import parse
 from synth.model.pgraph import ACT
-from synth.model.problem import Problem, Stipulation
 from synth.synthesis.divulged import find_divulged
 from synth.synthesis.strategy import plan_clique
 
@@ -176,30 +175,15 @@ def test_corridors_are_solved_at_the_clique_size_with_anchors():
         assert builds[0]["anchors"] == k, r.steps
 
 
-def corridor_variant(seed: int) -> Problem:
-    """A small corridor problem with random stipulations, scope and sizes: lower-bound
-    cliques of 4–8 executions, optima at the clique's size and above, and none."""
-    rng = random.Random(seed)
-    p = corridor_problem(rng.randint(2, 4), rng.randint(1, 2), seed=seed)
-    ws = sorted(map(str, p.world.vertices))
-    S = "{" + ", ".join(rng.sample(ws, rng.randint(1, 4))) + "}"
-    T = "{" + ", ".join(rng.sample(ws, rng.randint(1, 3))) + "}"
-    texts = [rng.choice(["any(goal_region) -> only(goal_region)", f"any({S}) -> only({S})",
-                         f"atmost(1, {S})"])]
-    if rng.random() < 0.7:
-        texts.append(rng.choice(["not only(guarded)", f"not only({T})"]))
-    return p.with_(scope=rng.choice(["divulged", "executed"]),
-                   stipulations=tuple(Stipulation(x, parse(x)) for x in texts))
-
-
 def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
-    """A second encoding as oracle: anchors at every size, the default (anchors at the
-    clique's size and one more, then BFS), anchors at the clique's size only, and BFS
-    alone give one answer (the observer by stream cuts, and on every fourth problem by
-    knowledge slots)."""
+    """A second encoding as oracle: anchors from a clique of one execution on, the
+    default (cliques of 3 or more, capacities k + 2, k + 4, …), the same with
+    capacities k + 1, k + 2, k + 4, …, and BFS alone give one answer (the observer by
+    stream cuts, and on every fourth problem by knowledge slots)."""
     outcomes = Counter()
-    numberings = (("everywhere", 1, 8), ("default", divulged.MIN_ANCHORS, divulged.ANCHOR_SLACK),
-                  ("at the clique size", divulged.MIN_ANCHORS, 0), ("bfs", 10 ** 9, 0))
+    numberings = (("from one", 1, divulged.ANCHOR_SLACK),
+                  ("default", divulged.MIN_ANCHORS, divulged.ANCHOR_SLACK),
+                  ("slack 1", divulged.MIN_ANCHORS, 1), ("bfs", 10 ** 9, 0))
     for seed in range(100):
         problem = corridor_variant(seed)
         flags = dict(plausible=seed % 3 == 1, allow_equal=seed % 3 == 2,
@@ -210,13 +194,14 @@ def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
             monkeypatch.setattr(divulged, "ANCHOR_SLACK", slack)
             r = find_divulged(problem, max_states=8, explain=False, **flags)
             answers[how] = (r.status, r.states)
-            builds = [s["anchors"] for s in r.steps if s["step"] == "build"]
-            if how != "everywhere" and builds and builds[0] >= 3:
+            builds = [(s["anchors"], s["capacity"]) for s in r.steps if s["step"] == "build"]
+            if how != "bfs" and builds and builds[0][0] >= 3:
                 outcomes["anchored"] += 1
-                outcomes["then bfs"] += 0 in builds[1:]
+                outcomes["grown"] += len({c for _, c in builds}) > 1
+                assert all(a == builds[0][0] for a, _ in builds), r.steps
         assert len(set(answers.values())) == 1, reproducer(problem, **flags, answers=answers)
         outcomes[answers["bfs"][0]] += 1
-    assert outcomes["anchored"] >= 80 and outcomes["then bfs"] >= 6, outcomes
+    assert outcomes["anchored"] >= 120 and outcomes["grown"] >= 4, outcomes
     assert outcomes["found"] >= 60 and outcomes["none"] >= 10, outcomes
 
 

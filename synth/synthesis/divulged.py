@@ -70,11 +70,11 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
-#: ``sat``: a lower-bound clique of at least MIN_ANCHORS executions numbers D's
-#: vertices for the sizes up to its size + ANCHOR_SLACK (``encodings/sat.md``,
-#: family 3); larger sizes use the BFS numbering.
+#: ``sat``: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
+#: vertices instead of BFS (``encodings/sat.md``, family 3), on models of
+#: capacity k + ANCHOR_SLACK, then k + 2·ANCHOR_SLACK, k + 4·ANCHOR_SLACK, …
 MIN_ANCHORS = 3
-ANCHOR_SLACK = 1
+ANCHOR_SLACK = 2
 #: The bound on D's size for ``decoy=True`` without ``max_states``.
 DEFAULT_DECOY_STATES = 12
 #: The bound on D's size with stipulations in hindsight when the game's D fails them.
@@ -719,10 +719,10 @@ class _Run:
             streams += [tuple(images[x] for x in st) for st in po.stream if st]
         slots: dict = {}
         n = lo
-        anchors = self.anchors
+        anchors, slack = self.anchors, max(1, ANCHOR_SLACK)
+        if anchors is not None:
+            capacity = min(hi, len(anchors) + slack)
         while True:
-            if anchors is not None:
-                capacity = min(hi, len(anchors) + ANCHOR_SLACK)
             search = self.model(capacity, streams, slots, anchors)
             while n <= capacity and n <= hi:
                 t = time.monotonic()
@@ -756,9 +756,9 @@ class _Run:
                 if capacity >= hi:
                     return "none", None, hi, (search.enc, search)
                 search.enc.close()
-                if anchors is not None:     # past the anchored sizes: the BFS numbering
-                    anchors = None
-                    capacity = min(max(2 * lo, n), hi)
+                if anchors is not None:
+                    slack *= 2
+                    capacity = min(len(anchors) + slack, hi)
                 else:
                     capacity = min(2 * capacity, hi)
                 continue
