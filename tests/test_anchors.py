@@ -117,6 +117,48 @@ def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
     assert seen["no empty word"] >= 20, seen
 
 
+def _complete_d(rng: random.Random, inst, n: int):
+    """A random D with n vertices (vertex 0 of W's initial type, every type present)
+    that has every event of its type at every vertex, so it covers every plan; as
+    (types, edges) like ``_trimmed``'s keys."""
+    first = ACT if inst.initial_act else "obs"
+    other = "obs" if first == ACT else ACT
+    types = (first, other) + tuple(rng.choice((ACT, "obs")) for _ in range(n - 2))
+    edges = []
+    for d, t in enumerate(types):
+        targets = [j for j in range(n) if types[j] != t]
+        for e, is_action in zip(inst.events, inst.is_action):
+            if is_action == (t == ACT):
+                edges.append((d, e, rng.choice(targets)))
+    return types, tuple(edges)
+
+
+def test_anchored_numbering_of_larger_ds_and_branching_executions():
+    """As above on D's of 4–5 vertices that cover everything, with executions of
+    branching plans (not prefixes of one another): the anchored model accepts D
+    exactly when D keeps the chosen executions apart."""
+    rng = random.Random(11)
+    seen = Counter()
+    for seed in range(40):
+        problem = general_problem(seed, "perfect", "divulged")
+        inst = build_instance(problem)
+        words = _executions(inst, longest=5)
+        if len({len(w) for w in words}) == len(words):
+            continue                                    # one path: no branching to test
+        key = _complete_d(rng, inst, rng.randint(4, 5))
+        edges = {(d, e): d2 for d, e, d2 in key[1]}
+        for _ in range(3):
+            chosen = rng.sample(words, min(len(words), rng.randint(2, len(key[0]))))
+            ends = [_end(inst, edges, w) for w in chosen]
+            apart = len(set(ends)) == len(chosen)
+            got = _accepts(inst, key, chosen, len(key[0]), dict(allow_equal=True))
+            assert got == apart, reproducer(problem, D=key, anchors=chosen)
+            lengths = [len(w) for w in chosen]
+            seen["apart" if apart else "shared"] += 1
+            seen["same length"] += len(set(lengths)) < len(lengths)
+    assert seen["apart"] >= 10 and seen["shared"] >= 10 and seen["same length"] >= 10, seen
+
+
 def test_every_valid_d_keeps_the_clique_apart():
     """The anchors are sound: each valid D (enumerated) maps the clique's executions to
     distinct vertices."""
