@@ -22,7 +22,9 @@ from synth.bench.generators import corridor_variant
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
 from synth.inference.verify import verify
+from synth.model.formula import parse
 from synth.model.pgraph import ACT
+from synth.model.problem import Stipulation
 from synth.synthesis.divulged import find_divulged
 from synth.synthesis.strategy import plan_clique
 
@@ -272,3 +274,41 @@ def test_an_explanation_after_an_anchored_none_holds_without_the_anchors(anchors
         assert check.status == "none", reproducer(problem, explanation=list(r.explanation))
         explained += len(stipulations) < len(problem.stipulations)
     assert explained >= 3 and paths["bound"] >= 5 and paths["search"] >= 3, (explained, paths)
+
+
+def test_an_explanation_by_the_bound_is_sound_and_minimal_just_below_it():
+    """With ``max_states`` N below the lower bound (one below it, and the bound of each
+    smaller set of stipulations), the bound answers `none`; with the stipulations of
+    its explanation alone the bound still exceeds N, and without any one of them it
+    is N or less."""
+    from synth.synthesis.strategy import SafeSubsets, lower_bound
+    checked = Counter()
+    for seed in range(60):
+        problem = corridor_variant(seed)
+        extra = "atmost(1, goal_region)" if seed % 2 else "any(goal_region) -> only(goal_region)"
+        if extra in {s.text for s in problem.stipulations}:
+            extra = "atmost(1, goal_region)"
+        problem = problem.with_(stipulations=problem.stipulations + (
+            Stipulation(extra, parse(extra)),))
+        inst = build_instance(problem)
+        stips = problem.stipulations
+
+        def bound(kept):
+            return lower_bound(inst, SafeSubsets(kept, problem.groups))
+        k = bound(stips)
+        sizes = {k - 1} | {bound([s for j, s in enumerate(stips) if j != i])
+                           for i in range(len(stips))}
+        for N in sorted(n for n in sizes if 2 <= n < k):
+            r = find_divulged(problem, max_states=N)
+            if r.within == "any":       # refuted before the bound, whatever the size
+                break
+            assert (r.status, r.impossible_below) == ("none", k), r.steps
+            kept = [s for s in stips if s.text in {e["stipulation"] for e in r.explanation}]
+            assert bound(kept) > N, reproducer(problem, N=N, kept=[s.text for s in kept])
+            for i in range(len(kept)):
+                assert bound(kept[:i] + kept[i + 1:]) <= N, reproducer(problem, N=N, drop=i)
+            checked["explained"] += 1
+            checked["shrunk"] += len(kept) < len(stips)
+            checked["at a smaller bound"] += N != k - 1
+    assert checked["explained"] >= 30 and checked["shrunk"] >= 10, checked
+    assert checked["at a smaller bound"] >= 5, checked

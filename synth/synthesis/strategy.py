@@ -681,10 +681,9 @@ def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     visits at most ``budget`` states in all; past it, or past ``deadline``,
     the pairs not yet compared count as compatible, so the bound stays sound.
     The clique is the largest of a greedy one from every start and, on graphs
-    of at most 40 executions, an exact one; of the largest found, one with
-    the empty execution is preferred.  Returns the executions as words of
-    event indices (``inst.events``), the empty word first when it is one of
-    them, the others breadth first; ``()`` when P has no execution in W.
+    of at most 40 executions, an exact one.  Returns the executions as words
+    of event indices (``inst.events``), breadth first (so the empty word
+    first when it is one of them); ``()`` when P has no execution in W.
     """
     problem = inst.problem
     if oracle is None:
@@ -778,13 +777,7 @@ def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
             if incompatible(execs[i], execs[k]):
                 adjacent[i].add(k)
                 adjacent[k].add(i)
-    clique = _large_clique(adjacent)
-    if 0 not in clique:     # as large a clique with the empty execution, if there is one
-        near = {v: adjacent[v] & adjacent[0] for v in adjacent[0]}
-        with_start = _large_clique(near) | {0}
-        if len(with_start) >= len(clique):
-            clique = with_start
-    return tuple(words[i] for i in sorted(clique))
+    return tuple(words[i] for i in sorted(_large_clique(adjacent)))
 
 
 def _large_clique(adjacent: dict[int, set[int]], exact_up_to: int = 40) -> frozenset:
