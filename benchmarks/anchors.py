@@ -3,12 +3,13 @@
 Run by hand from the repository root (never by CI):
 
     python benchmarks/anchors.py [--seeds 0-99] [--timeout 30] [--lengths 3-7]
-        [--waits 1-3] [--out benchmarks/results/anchors.md]
+        [--waits 1-3] [--encoding sat|cpsat] [--out benchmarks/results/anchors.md]
 
 The problems: ``corridor_variant(s, lengths=..., waits=...)`` for each seed
 (a corridor problem of random length, waits, scope and stipulations whose
 lower-bound clique has several executions; ``synth.bench.generators``).  Each
-is solved by ``find_divulged`` (``sat``, its default solver, ``explain=False``,
+is solved by ``find_divulged`` (``--encoding``, default ``sat`` with its
+default solver; ``explain=False``,
 ``--timeout`` seconds) under every numbering of ``CONFIGS``, one call after the
 other in one process (the numbering is two module constants of
 ``synth.synthesis.divulged``, set before each call):
@@ -65,8 +66,13 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--lengths", default="3-7")
     ap.add_argument("--waits", default="1-3")
-    ap.add_argument("--out", default=str(ROOT / "benchmarks/results/anchors.md"))
+    ap.add_argument("--encoding", default="sat", choices=("sat", "cpsat"))
+    ap.add_argument("--out", default=None,
+                    help="default: benchmarks/results/anchors.md (anchors-cpsat.md for cpsat)")
     args = ap.parse_args()
+    if args.out is None:
+        args.out = str(ROOT / "benchmarks/results" /
+                       ("anchors.md" if args.encoding == "sat" else f"anchors-{args.encoding}.md"))
     lo, hi = _range(args.seeds)
     lengths, waits = _range(args.lengths), _range(args.waits)
     started = time.strftime("%Y-%m-%d %H:%M")
@@ -77,7 +83,8 @@ def main() -> None:
         for name, least, slack in CONFIGS:
             divulged.MIN_ANCHORS, divulged.ANCHOR_SLACK = least, slack
             t = time.monotonic()
-            r = find_divulged(problem, timeout=args.timeout, explain=False)
+            r = find_divulged(problem, timeout=args.timeout, explain=False,
+                              encoding=args.encoding)
             wall = time.monotonic() - t
             k = next((s["states"] for s in r.steps if s["step"] == "lower bound"), None)
             row[name] = (r.status, r.states, wall)
@@ -95,7 +102,8 @@ def main() -> None:
     lines = [f"# Numbering D: anchors against breadth first (`benchmarks/anchors.py`)", "",
              f"Machine: {_cpu()}, nproc {os.cpu_count()}, Python {platform.python_version()}; "
              f"started {started}. Command: `python benchmarks/anchors.py --seeds {args.seeds} "
-             f"--timeout {args.timeout:g} --lengths {args.lengths} --waits {args.waits}`. "
+             f"--timeout {args.timeout:g} --lengths {args.lengths} --waits {args.waits} "
+             f"--encoding {args.encoding}`. "
              f"One process, the numberings one after the other on each problem.", "",
              "| numbering | answered | unknown | summed wall (s) | largest (s) | "
              "minimum at k (s) | minimum above k (s) | none (s) |", "|---|---|---|---|---|---|---|---|"]

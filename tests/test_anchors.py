@@ -20,6 +20,7 @@ import synth.synthesis.divulged as divulged
 from synth.bench.families import corridor_problem
 from synth.bench.generators import corridor_variant
 from synth.encodings.instance import build_instance
+from synth.encodings.cpsat import CpSatEncoding
 from synth.encodings.sat import SatEncoding
 from synth.inference.verify import verify
 from synth.model.formula import parse
@@ -92,6 +93,24 @@ def _accepts(inst, key, anchors, capacity: int, flags) -> bool:
         enc.close()
 
 
+def _accepts_cpsat(inst, key, anchors, capacity: int, flags) -> bool:
+    """As :func:`_accepts`, for the ``cpsat`` model (one model per numbering)."""
+    types, edges = key
+    n = len(types)
+    for perm in itertools.permutations(range(1, capacity), n - 1):
+        place = (0,) + perm
+        enc = CpSatEncoding(inst, capacity, anchors=anchors, **flags)
+        target = {(place[d], inst.event_index(e)): place[d2] for d, e, d2 in edges}
+        for d in range(capacity):
+            for e in range(len(inst.events)):
+                enc.model.add(enc.succ[d, e] == target.get((d, e), -1))
+        for d in range(n):
+            enc.model.add(enc.act[place[d]] == int(types[d] == ACT))
+        if enc.solve(n):
+            return True
+    return False
+
+
 def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
     """For valid D's of tiny problems and random sets of executions: the anchored model
     accepts D exactly when D maps the set to distinct vertices, with or without the
@@ -113,9 +132,14 @@ def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
                 got = _accepts(inst, key, chosen, capacity, flags)
                 assert got == apart, reproducer(problem, D=key, anchors=chosen,
                                                 capacity=capacity, **flags)
+                if seen["apart"] + seen["shared"] < 60:       # the cpsat model, more slowly
+                    assert _accepts_cpsat(inst, key, chosen, capacity, flags) == apart, \
+                        reproducer(problem, D=key, anchors=chosen, capacity=capacity,
+                                   encoding="cpsat", **flags)
+                    seen["cpsat"] += 1
                 seen["apart" if apart else "shared"] += 1
                 seen["no empty word" if () not in chosen and apart else "empty word"] += 1
-    assert seen["apart"] >= 100 and seen["shared"] >= 25, seen
+    assert seen["apart"] >= 100 and seen["shared"] >= 25 and seen["cpsat"] >= 50, seen
     assert seen["no empty word"] >= 20, seen
 
 
@@ -155,10 +179,16 @@ def test_anchored_numbering_of_larger_ds_and_branching_executions():
             apart = len(set(ends)) == len(chosen)
             got = _accepts(inst, key, chosen, len(key[0]), dict(allow_equal=True))
             assert got == apart, reproducer(problem, D=key, anchors=chosen)
+            if seen["apart"] + seen["shared"] < 15:
+                assert _accepts_cpsat(inst, key, chosen, len(key[0]),
+                                      dict(allow_equal=True)) == apart, \
+                    reproducer(problem, D=key, anchors=chosen, encoding="cpsat")
+                seen["cpsat"] += 1
             lengths = [len(w) for w in chosen]
             seen["apart" if apart else "shared"] += 1
             seen["same length"] += len(set(lengths)) < len(lengths)
     assert seen["apart"] >= 10 and seen["shared"] >= 10 and seen["same length"] >= 10, seen
+    assert seen["cpsat"] >= 12, seen
 
 
 def test_every_valid_d_keeps_the_clique_apart():
@@ -208,10 +238,11 @@ def test_anchored_search_agrees_with_enumeration(anchors_everywhere, scope):
     assert outcomes["anchored"] >= 10 and outcomes["found"] >= 30, outcomes
 
 
-def test_corridors_are_solved_at_the_clique_size_with_anchors():
-    for length, waits, seed in ((3, 1, 0), (4, 2, 1), (6, 1, 2)):
+@pytest.mark.parametrize("encoding", ("sat", "cpsat"))
+def test_corridors_are_solved_at_the_clique_size_with_anchors(encoding):
+    for length, waits, seed in ((3, 1, 0), (4, 2, 1), (6, 1, 2))[:3 if encoding == "sat" else 2]:
         p = corridor_problem(length, waits, seed=seed)
-        r = find_divulged(p, explain=False)
+        r = find_divulged(p, explain=False, encoding=encoding)
         k = 2 * (length + waits - 1)
         assert (r.status, r.states, r.optimal) == ("found", k, True)
         assert verify(p, r.divulged).ok
@@ -223,7 +254,8 @@ def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
     """A second encoding as oracle: anchors from a clique of one execution on, the
     default (cliques of 3 or more, capacities k + 2, k + 4, …), the same with
     capacities k + 1, k + 2, k + 4, …, and BFS alone give one answer (the observer by
-    stream cuts, and on every fourth problem by knowledge slots)."""
+    stream cuts, and on every fourth problem by knowledge slots); on every fifth, so
+    do ``cpsat`` with anchors and with its BFS form."""
     outcomes = Counter()
     numberings = (("from one", 1, divulged.ANCHOR_SLACK),
                   ("default", divulged.MIN_ANCHORS, divulged.ANCHOR_SLACK),
@@ -243,10 +275,20 @@ def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
                 outcomes["anchored"] += 1
                 outcomes["grown"] += len({c for _, c in builds}) > 1
                 assert all(a == builds[0][0] for a, _ in builds), r.steps
+        if seed % 5 == 0:           # cpsat, anchored by default and with BFS
+            for how, (_, least, slack) in (("cpsat", numberings[1]), ("cpsat bfs", numberings[3])):
+                monkeypatch.setattr(divulged, "MIN_ANCHORS", least)
+                monkeypatch.setattr(divulged, "ANCHOR_SLACK", slack)
+                r = find_divulged(problem, max_states=8, explain=False, encoding="cpsat",
+                                  **flags)
+                answers[how] = (r.status, r.states)
+                outcomes[how] += any(s["step"] == "build" and s["anchors"] >= 3
+                                     for s in r.steps)
         assert len(set(answers.values())) == 1, reproducer(problem, **flags, answers=answers)
         outcomes[answers["bfs"][0]] += 1
     assert outcomes["anchored"] >= 120 and outcomes["grown"] >= 4, outcomes
     assert outcomes["found"] >= 60 and outcomes["none"] >= 10, outcomes
+    assert outcomes["cpsat"] >= 8 and outcomes["cpsat bfs"] == 0, outcomes
 
 
 def test_an_explanation_after_an_anchored_none_holds_without_the_anchors(anchors_everywhere,

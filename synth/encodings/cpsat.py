@@ -189,7 +189,8 @@ class CpSatEncoding:
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
                  allow_equal: bool = False, slots=None, deadline: float | None = None,
-                 pair: str | None = None, strict_inside: bool = False, decoy: bool = False):
+                 pair: str | None = None, strict_inside: bool = False, decoy: bool = False,
+                 anchors=None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.pair, self.strict_inside, self.decoy = pair, strict_inside, decoy
@@ -216,7 +217,11 @@ class CpSatEncoding:
         self.vertex_slots()
         self.successors()
         self.typing()
-        self.bfs_canonical_form()
+        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        if self.anchors is None:
+            self.bfs_canonical_form()
+        else:
+            self.anchored_executions()
         if pair is None:
             self.joint_reachability()
             self.cover()
@@ -315,6 +320,41 @@ class CpSatEncoding:
                     m.add(k <= E * i + e).only_enforce_if(self.b[i, e, j])
         for j in range(1, N - 1):
             m.add(self.key[j] < self.key[j + 1]).only_enforce_if(self.u[j + 1])
+
+    def anchored_executions(self):
+        """Anchor i of ``anchors`` ends at its own vertex, instead of the BFS form.
+
+        As family 3 of ``encodings/sat.md`` (*anchored numbering*): the run of
+        D on anchor i is ``pos[i][t]`` (an element constraint on ``succ`` per
+        event; D covers P, so the run never leaves the slots), ``zero`` is the
+        anchor at vertex 0 (−1: none; the empty word, if it is an anchor),
+        and anchor i ends at 0 if it is ``zero``, at i if ``zero`` comes
+        before it, at i + 1 otherwise.
+        """
+        m, N, k = self.model, self.N, len(self.anchors)
+        zero = m.new_int_var(-1, max(k - 1, 0), "anchor0")
+        for i, word in enumerate(self.anchors):
+            if not word:
+                m.add(zero == i)
+            pos = m.new_constant(0)
+            for t, e in enumerate(word):
+                nxt = m.new_int_var(0, N - 1, f"run{i},{t + 1}")
+                m.add_element(pos, [self.succ[d, e] for d in range(N)], nxt)
+                pos = nxt
+            here = m.new_bool_var(f"anchor0={i}")
+            before = m.new_bool_var(f"anchor0<{i}")
+            m.add(zero == i).only_enforce_if(here)
+            m.add(zero != i).only_enforce_if(~here)
+            if i:
+                m.add_linear_constraint(zero, 0, i - 1).only_enforce_if(before)
+                m.add_linear_expression_in_domain(
+                    zero, cp_model.Domain.from_values([-1, *range(i, k)])
+                ).only_enforce_if(~before)
+            else:
+                m.add(before == 0)
+            m.add(pos == 0).only_enforce_if(here)
+            m.add(pos == i).only_enforce_if(before)
+            m.add(pos == i + 1).only_enforce_if(~here, ~before)
 
     # -- reachability in (graph ⊗ D) ---------------------------------------
     def reachability(self, tag: str, g: StateGraph, state_act, exact: bool) -> dict:

@@ -70,7 +70,7 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
-#: ``sat``: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
+#: ``sat``, ``cpsat``: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
 #: vertices instead of BFS (``encodings/sat.md``, family 3), on models of
 #: capacity k + ANCHOR_SLACK, then k + 2·ANCHOR_SLACK, k + 4·ANCHOR_SLACK, …
 MIN_ANCHORS = 3
@@ -680,7 +680,7 @@ class _Run:
         t = time.monotonic()
         clique = plan_clique(self.inst, plausible=self.plausible, deadline=self.deadline)
         lo = max(1, len(clique))
-        if self.encoding == "sat" and len(clique) >= MIN_ANCHORS:
+        if self.encoding in ("sat", "cpsat") and len(clique) >= MIN_ANCHORS:
             self.anchors = clique
         self.steps.append({"step": "lower bound", "states": lo,
                            "seconds": round(time.monotonic() - t, 4)})
