@@ -271,6 +271,7 @@ class IlpEncoding:
     """
 
     name = "ilp"
+    anchors = None          # no anchored numbering (sat.md, family 3) in this encoding
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
                  allow_equal: bool = False, deadline: float | None = None):

@@ -55,6 +55,8 @@ class BoundedModel(SolverModel, Protocol):
 
     N: int
     streams: list
+    #: executions numbered by the lower bound's clique, or None (``sat.md``, family 3)
+    anchors: tuple | None
 
     def decode(self) -> dict:
         """The last model's D: ``{"n", "act": [...], "delta": {(d, e): d2}}``."""

@@ -531,7 +531,7 @@ class _Run:
             return self.unknown(hi + 1, "no D within the search's own bound and the "
                                 "any-size decision ran out of budget")
         enc, search = enc_info
-        if self.explain and getattr(enc, "anchors", None) is not None:
+        if self.explain and enc.anchors is not None:
             # the anchors rest on every stipulation, and the trials drop some
             enc.close()
             search = self.model(enc.N, search.streams, search.slots)
