@@ -71,12 +71,14 @@ def _valid_ds(problem, plausible: bool, allow_equal: bool) -> list:
     return [key for key, ok in out.items() if ok]
 
 
-def _accepts(inst, key, anchors, capacity: int, flags) -> bool:
+def _accepts(inst, key, anchors, capacity: int, flags, count: bool = False):
     """Whether the anchored model, with no stream cut, has D = ``key`` under some
-    numbering that keeps vertex 0 (D's initial vertex) in place."""
+    numbering that keeps vertex 0 (D's initial vertex) in place; with ``count``, under
+    how many."""
     types, edges = key
     n = len(types)
     enc = SatEncoding(inst, capacity, anchors=anchors, **flags)
+    found = 0
     try:
         for perm in itertools.permutations(range(1, capacity), n - 1):
             place = (0,) + perm
@@ -87,16 +89,19 @@ def _accepts(inst, key, anchors, capacity: int, flags) -> bool:
                      for d in range(capacity) for e in range(len(inst.events))
                      for d2 in range(capacity)]
             if enc.cnf.solve(lits, None):
-                return True
-        return False
+                found += 1
+                if not count:
+                    break
+        return found if count else found > 0
     finally:
         enc.close()
 
 
-def _accepts_cpsat(inst, key, anchors, capacity: int, flags) -> bool:
+def _accepts_cpsat(inst, key, anchors, capacity: int, flags, count: bool = False):
     """As :func:`_accepts`, for the ``cpsat`` model (one model per numbering)."""
     types, edges = key
     n = len(types)
+    found = 0
     for perm in itertools.permutations(range(1, capacity), n - 1):
         place = (0,) + perm
         enc = CpSatEncoding(inst, capacity, anchors=anchors, **flags)
@@ -107,8 +112,10 @@ def _accepts_cpsat(inst, key, anchors, capacity: int, flags) -> bool:
         for d in range(n):
             enc.model.add(enc.act[place[d]] == int(types[d] == ACT))
         if enc.solve(n):
-            return True
-    return False
+            found += 1
+            if not count:
+                break
+    return found if count else found > 0
 
 
 def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
@@ -132,14 +139,21 @@ def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
                 got = _accepts(inst, key, chosen, capacity, flags)
                 assert got == apart, reproducer(problem, D=key, anchors=chosen,
                                                 capacity=capacity, **flags)
-                if seen["apart"] + seen["shared"] < 60:       # the cpsat model, more slowly
+                if seen["apart"] + seen["shared"] < 150:      # the cpsat model, more slowly
                     assert _accepts_cpsat(inst, key, chosen, capacity, flags) == apart, \
                         reproducer(problem, D=key, anchors=chosen, capacity=capacity,
                                    encoding="cpsat", **flags)
                     seen["cpsat"] += 1
+                    seen["cpsat, no anchor at 0"] += apart and 0 not in {ends[w] for w in chosen}
+                if apart and len(chosen) == len(key[0]) == capacity:
+                    # every vertex an anchor's: one numbering only, in either model
+                    assert _accepts(inst, key, chosen, capacity, flags, count=True) == 1
+                    assert _accepts_cpsat(inst, key, chosen, capacity, flags, count=True) == 1
+                    seen["one numbering"] += 1
                 seen["apart" if apart else "shared"] += 1
                 seen["no empty word" if () not in chosen and apart else "empty word"] += 1
-    assert seen["apart"] >= 100 and seen["shared"] >= 25 and seen["cpsat"] >= 50, seen
+    assert seen["apart"] >= 100 and seen["shared"] >= 25 and seen["cpsat"] >= 100, seen
+    assert seen["cpsat, no anchor at 0"] >= 10 and seen["one numbering"] >= 10, seen
     assert seen["no empty word"] >= 20, seen
 
 
