@@ -106,7 +106,8 @@ def main() -> None:
              f"--encoding {args.encoding}`. "
              f"One process, the numberings one after the other on each problem.", "",
              "| numbering | answered | unknown | summed wall (s) | largest (s) | "
-             "minimum at k (s) | minimum above k (s) | none (s) |", "|---|---|---|---|---|---|---|---|"]
+             "minimum at k (s) | minimum above k (s) | none (s) |",
+             "|---|---|---|---|---|---|---|---|"]
     for name, *_ in CONFIGS:
         done = [r for r in rows if r[name][0] in ("found", "none")]
         by = defaultdict(float)

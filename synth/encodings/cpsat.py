@@ -38,7 +38,7 @@ import time
 
 from ortools.sat.python import cp_model
 
-from synth.encodings.gates import cut_in_hindsight, require_stipulations
+from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.model.problem import EXECUTED
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
 
@@ -212,7 +212,7 @@ class CpSatEncoding:
         self._solver = None
         self._status = None
         self._world = None
-        self._layers: dict = {}         # stream prefix -> {(w, d): literal}
+        self._layers: dict = {(): {(inst.w0, 0): True}}   # stream prefix -> {(w, d): literal}
         self.clock.check()
         self.vertex_slots()
         self.successors()
@@ -767,14 +767,11 @@ class CpSatEncoding:
 
     def stream_layer(self, prefix: tuple) -> dict:
         """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
-        layers = self._layers
-        if prefix in layers:
-            return layers[prefix]
-        if not prefix:
-            layers[prefix] = {(self.inst.w0, 0): True}
-            return layers[prefix]
-        before = self.stream_layer(prefix[:-1])
-        inst, m, x = self.inst, self.model, prefix[-1]
+        return memoised_layer(self._layers, prefix, self._next_layer)
+
+    def _next_layer(self, before: dict, x) -> dict:
+        """The stream layer one image ``x`` after ``before``."""
+        inst, m = self.inst, self.model
         W, prob = inst.world, inst.problem
         incoming: dict = {}
         for (w, d), q in before.items():
@@ -804,7 +801,6 @@ class CpSatEncoding:
                 support.append(p)
             m.add_bool_or(support).only_enforce_if(q2)
             layer[key] = q2
-        layers[prefix] = layer
         return layer
 
     # -- solving ---------------------------------------------------------------

@@ -28,8 +28,8 @@ from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
 from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies, Later, Not, Or,
                                  SetTest, members)
 
-__all__ = ["Gates", "compile_formula", "require_stipulations", "hindsight_estimate",
-           "cut_in_hindsight"]
+__all__ = ["Gates", "compile_formula", "require_stipulations", "memoised_layer",
+           "hindsight_estimate", "cut_in_hindsight"]
 
 Lit = Any
 
@@ -212,6 +212,20 @@ def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, acti
         if g.value_of(f) is not False:
             clause.append(f)
         g.clause(clause)
+
+
+def memoised_layer(cache: dict, stream: tuple, step: Callable[[Mapping, Any], Mapping]
+                   ) -> Mapping:
+    """The stream layer of ``stream``, unrolled from its longest prefix in ``cache``
+    (which holds the empty stream's) by ``step(layer, image)``, each new prefix's
+    layer cached: the counterexamples of one round share prefixes."""
+    i = len(stream)
+    while stream[:i] not in cache:
+        i -= 1
+    layer = cache[stream[:i]]
+    for i in range(i, len(stream)):
+        layer = cache[stream[:i + 1]] = step(layer, stream[i])
+    return layer
 
 
 def hindsight_estimate(g: Gates, inst, layer: Callable[[tuple], Mapping], edge: Callable,

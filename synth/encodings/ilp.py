@@ -42,7 +42,7 @@ import time
 
 from ortools.linear_solver import pywraplp
 
-from synth.encodings.gates import cut_in_hindsight, require_stipulations
+from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
@@ -532,25 +532,20 @@ class IlpEncoding:
 
     def stream_layer(self, prefix: tuple) -> dict:
         """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
-        layers = self._layers
-        i = len(prefix)
-        while prefix[:i] not in layers:
-            i -= 1
-        layer = layers[prefix[:i]]
         inst, W, prob = self.inst, self.inst.world, self.inst.problem
-        for i in range(i, len(prefix)):
+
+        def step(layer, x):
             incoming: dict = {}
             for (w, d), q in layer.items():
                 for ename in sorted(W.labels_at(w)):
-                    if prob.h(ename) != prefix[i]:
+                    if prob.h(ename) != x:
                         continue
                     e = inst.event_index(ename)
                     w2 = W.succ(w, ename)[0]
                     for d2 in range(self.N):
                         incoming.setdefault((w2, d2), []).append((q, self.delta[d, e, d2]))
-            layer = layers[prefix[:i + 1]] = {key: self.m.or_of_ands(pairs)
-                                              for key, pairs in incoming.items()}
-        return layer
+            return {key: self.m.or_of_ands(pairs) for key, pairs in incoming.items()}
+        return memoised_layer(self._layers, prefix, step)
 
     def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
         """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,

@@ -36,7 +36,7 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
-from synth.encodings.gates import cut_in_hindsight, require_stipulations
+from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, interruptible, race_members
@@ -729,14 +729,8 @@ class SatEncoding:
 
     def _layer(self, stream: tuple) -> dict:
         """q(len(stream), ·, ·), the layers of its prefixes built once (cached)."""
-        cache = self._layers
-        i = len(stream)
-        while stream[:i] not in cache:
-            i -= 1
-        layer = cache[stream[:i]]
-        for i in range(i, len(stream)):
-            layer = cache[stream[:i + 1]] = self._next_layer(layer, stream[i]) if layer else {}
-        return layer
+        return memoised_layer(self._layers, stream,
+                              lambda layer, x: self._next_layer(layer, x) if layer else {})
 
     def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
         """Exact constraint for stipulation ``index`` in hindsight on one pair of streams

@@ -409,7 +409,7 @@ class _Run:
         self.hindsight = self.present is not problem
         self.hindsight_cuts: list = []  # (stipulation, u, u·v): the cuts in hindsight
         self.bound_note = ""           # why the size search is bounded, when it is
-        self.anchors = None            # the lower bound's clique, numbering sat's first sizes
+        self.anchors = None            # the lower bound's clique, numbering D (sat, cpsat)
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -670,6 +670,7 @@ class _Run:
 
     def lower_bound(self) -> int:
         """Perfect observer: plan executions no D can merge (a clique); 1 otherwise.
+        A clique of at least MIN_ANCHORS executions becomes ``self.anchors``.
 
         Not with ``--certify`` or ``--dimacs``: every size below the minimum is
         then refuted by a SAT call, certified or written for re-checking.
