@@ -1,4 +1,5 @@
-"""Anchored numbering of D in the ``sat`` encoding (``encodings/sat.md``, family 3).
+"""Anchored numbering of D in the ``sat`` encoding (``encodings/sat.md``, family 3),
+and its forms in ``cpsat`` and ``ilp``.
 
 The lower bound's clique (``plan_clique``) names executions of L(P) ∩ L(W) that
 every D maps to distinct vertices; the ``sat`` model of the first sizes numbers
@@ -21,6 +22,7 @@ from synth.bench.families import corridor_problem
 from synth.bench.generators import corridor_variant
 from synth.encodings.instance import build_instance
 from synth.encodings.cpsat import CpSatEncoding
+from synth.encodings.ilp import IlpEncoding
 from synth.encodings.sat import SatEncoding
 from synth.inference.verify import verify
 from synth.model.formula import parse
@@ -118,6 +120,31 @@ def _accepts_cpsat(inst, key, anchors, capacity: int, flags, count: bool = False
     return found if count else found > 0
 
 
+def _accepts_ilp(inst, key, anchors, capacity: int, flags, count: bool = False):
+    """As :func:`_accepts`, for the ``ilp`` model (D fixed by the bounds of its binaries)."""
+    types, edges = key
+    n = len(types)
+    enc = IlpEncoding(inst, capacity, anchors=anchors, **flags)
+    found = 0
+    for perm in itertools.permutations(range(1, capacity), n - 1):
+        place = (0,) + perm
+        present = {(place[d], inst.event_index(e), place[d2]) for d, e, d2 in edges}
+        for (d, e, d2), x in enc.delta.items():
+            v = int((d, e, d2) in present)
+            x.SetBounds(v, v)
+        for d in range(capacity):
+            enc.a[d].SetBounds(0, 1)
+        for d in range(n):
+            v = int(types[d] == ACT)
+            enc.a[place[d]].SetBounds(v, v)
+        if enc.solve(n):
+            found += 1
+            if not count:
+                break
+    enc.close()
+    return found if count else found > 0
+
+
 def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
     """For valid D's of tiny problems and random sets of executions: the anchored model
     accepts D exactly when D maps the set to distinct vertices, with or without the
@@ -145,15 +172,23 @@ def test_a_d_that_keeps_executions_apart_has_an_anchored_numbering():
                                    encoding="cpsat", **flags)
                     seen["cpsat"] += 1
                     seen["cpsat, no anchor at 0"] += apart and 0 not in {ends[w] for w in chosen}
+                if seen["apart"] + seen["shared"] < 100:      # and the ilp model
+                    assert _accepts_ilp(inst, key, chosen, capacity, flags) == apart, \
+                        reproducer(problem, D=key, anchors=chosen, capacity=capacity,
+                                   encoding="ilp", **flags)
+                    seen["ilp"] += 1
+                    seen["ilp, no anchor at 0"] += apart and 0 not in {ends[w] for w in chosen}
                 if apart and len(chosen) == len(key[0]) == capacity:
                     # every vertex an anchor's: one numbering only, in either model
                     assert _accepts(inst, key, chosen, capacity, flags, count=True) == 1
                     assert _accepts_cpsat(inst, key, chosen, capacity, flags, count=True) == 1
+                    assert _accepts_ilp(inst, key, chosen, capacity, flags, count=True) == 1
                     seen["one numbering"] += 1
                 seen["apart" if apart else "shared"] += 1
                 seen["no empty word" if () not in chosen and apart else "empty word"] += 1
     assert seen["apart"] >= 100 and seen["shared"] >= 25 and seen["cpsat"] >= 100, seen
     assert seen["cpsat, no anchor at 0"] >= 10 and seen["one numbering"] >= 10, seen
+    assert seen["ilp"] >= 80 and seen["ilp, no anchor at 0"] >= 5, seen
     assert seen["no empty word"] >= 20, seen
 
 
@@ -198,11 +233,15 @@ def test_anchored_numbering_of_larger_ds_and_branching_executions():
                                       dict(allow_equal=True)) == apart, \
                     reproducer(problem, D=key, anchors=chosen, encoding="cpsat")
                 seen["cpsat"] += 1
+                assert _accepts_ilp(inst, key, chosen, len(key[0]),
+                                    dict(allow_equal=True)) == apart, \
+                    reproducer(problem, D=key, anchors=chosen, encoding="ilp")
+                seen["ilp"] += 1
             lengths = [len(w) for w in chosen]
             seen["apart" if apart else "shared"] += 1
             seen["same length"] += len(set(lengths)) < len(lengths)
     assert seen["apart"] >= 10 and seen["shared"] >= 10 and seen["same length"] >= 10, seen
-    assert seen["cpsat"] >= 12, seen
+    assert seen["cpsat"] >= 12 and seen["ilp"] >= 12, seen
 
 
 def test_every_valid_d_keeps_the_clique_apart():
@@ -252,9 +291,10 @@ def test_anchored_search_agrees_with_enumeration(anchors_everywhere, scope):
     assert outcomes["anchored"] >= 10 and outcomes["found"] >= 30, outcomes
 
 
-@pytest.mark.parametrize("encoding", ("sat", "cpsat"))
+@pytest.mark.parametrize("encoding", ("sat", "cpsat", "ilp"))
 def test_corridors_are_solved_at_the_clique_size_with_anchors(encoding):
-    for length, waits, seed in ((3, 1, 0), (4, 2, 1), (6, 1, 2))[:3 if encoding == "sat" else 2]:
+    cases = ((3, 1, 0), (4, 2, 1), (6, 1, 2))
+    for length, waits, seed in cases[:{"sat": 3, "cpsat": 2, "ilp": 1}[encoding]]:
         p = corridor_problem(length, waits, seed=seed)
         r = find_divulged(p, explain=False, encoding=encoding)
         k = 2 * (length + waits - 1)
@@ -303,6 +343,26 @@ def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
     assert outcomes["anchored"] >= 120 and outcomes["grown"] >= 4, outcomes
     assert outcomes["found"] >= 60 and outcomes["none"] >= 10, outcomes
     assert outcomes["cpsat"] >= 8 and outcomes["cpsat bfs"] == 0, outcomes
+
+
+def test_ilp_with_anchors_agrees_with_sat_by_breadth_first(monkeypatch):
+    """``ilp`` numbered by the anchors against ``sat`` numbered breadth first (a
+    second encoding and a second numbering as oracle), on small corridor variants
+    within five vertices, with and without ``plausible`` and ``allow_equal``."""
+    outcomes = Counter()
+    for seed in range(24):
+        problem = corridor_variant(seed, lengths=(2, 3), waits=(1, 2))
+        flags = dict(plausible=seed % 3 == 1, allow_equal=seed % 3 == 2)
+        monkeypatch.setattr(divulged, "MIN_ANCHORS", 10 ** 9)
+        oracle = find_divulged(problem, max_states=5, explain=False, **flags)
+        monkeypatch.setattr(divulged, "MIN_ANCHORS", 3)
+        r = find_divulged(problem, max_states=5, explain=False, encoding="ilp", **flags)
+        assert (r.status, r.states) == (oracle.status, oracle.states), \
+            reproducer(problem, **flags, ilp=(r.status, r.states),
+                       sat=(oracle.status, oracle.states))
+        if any(s["step"] == "build" and s["anchors"] >= 3 for s in r.steps):
+            outcomes["anchored " + r.status] += 1
+    assert outcomes["anchored found"] >= 5 and outcomes["anchored none"] >= 1, outcomes
 
 
 def test_an_explanation_after_an_anchored_none_holds_without_the_anchors(anchors_everywhere,

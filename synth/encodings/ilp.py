@@ -271,10 +271,9 @@ class IlpEncoding:
     """
 
     name = "ilp"
-    anchors = None          # no anchored numbering (sat.md, family 3) in this encoding
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, deadline: float | None = None):
+                 allow_equal: bool = False, deadline: float | None = None, anchors=None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.inst = inst
@@ -294,9 +293,13 @@ class IlpEncoding:
         self._infeasible = False        # strictness with no escape at all
         self._status = None
         self._world = None
+        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.vertex_slots()
         self.transitions()
-        self.bfs_symmetry_breaking()
+        if self.anchors is None:
+            self.bfs_symmetry_breaking()
+        else:
+            self.anchored_executions()
         self.joint_reachability()
         self.cover()
         self.strictness()
@@ -389,6 +392,47 @@ class IlpEncoding:
                         [(-E, p[j, i]), (-E, p[j + 1, i])]
                 m.ge(terms, 1 - 2 * E)
         self.eps, self.par, self.mins = eps, p, mins
+
+    def anchored_executions(self):
+        """Anchor i of ``anchors`` ends at its own vertex, instead of the BFS numbering.
+
+        As family 3 of ``encodings/sat.md`` (*anchored numbering*), in rows:
+        ``run[i, t, d]`` is D's run on anchor i after t events, exactly one d
+        per t (D is state-determined and covers P, so the run exists and is
+        unique), ``run[i, 0, d] = [d = 0]`` and the closure ``run[i, t, d] +
+        delta[d, e, d2] − 1 ≤ run[i, t+1, d2]``; ``z[i]``: anchor i is at
+        vertex 0, Σ_i z[i] ≤ 1 (z[i] = 1 for the empty word), and with
+        g[i] = Σ_{j<i} z[j] the end is at 0 with weight z[i], at i with
+        weight g[i] and at i + 1 with weight 1 − z[i] − g[i], nowhere else.
+        With one end per run, each of these rows (and Σ z ≤ 1) follows from
+        the others; all are kept for the relaxation.
+        """
+        m, N = self.m, self.N
+        z = [m.bool(f"anchor0,{i}") for i in range(len(self.anchors))]
+        m.le([(1, x) for x in z], 1)
+        for i, word in enumerate(self.anchors):
+            run = [[m.bool(f"run{i},{t},{d}") for d in range(N)] for t in range(len(word) + 1)]
+            for d, x in enumerate(run[0]):
+                x.SetBounds(int(d == 0), int(d == 0))
+            for t, e in enumerate(word):
+                m.row([(1, x) for x in run[t + 1]], 1, 1)
+                for d in range(N):
+                    for d2 in range(N):
+                        m.le([(1, run[t][d]), (1, self.delta[d, e, d2]),
+                              (-1, run[t + 1][d2])], 1)
+            if not word:
+                z[i].SetBounds(1, 1)
+            end, before = run[-1], [(1, x) for x in z[:i]]
+            m.row([(1, end[0]), (-1, z[i])], 0, 0)
+            if i:           # g[i], or no anchor before i at 0 when slot i does not exist
+                m.row(([(1, end[i])] if i < N else []) + [(-c, x) for c, x in before], 0, 0)
+            if i + 1 < N:       # the rest: 1 − z[i] − g[i]
+                m.row([(1, end[i + 1]), (1, z[i])] + before, 1, 1)
+            else:
+                m.row([(1, z[i])] + before, 1, 1)
+            for d in range(N):
+                if d not in (0, i, i + 1):
+                    end[d].SetBounds(0, 0)
 
     # -- reachability in (graph ⊗ D) -----------------------------------------
     def reachability(self, tag: str, g: StateGraph, state_act, exact: bool) -> dict:

@@ -409,7 +409,7 @@ class _Run:
         self.hindsight = self.present is not problem
         self.hindsight_cuts: list = []  # (stipulation, u, u·v): the cuts in hindsight
         self.bound_note = ""           # why the size search is bounded, when it is
-        self.anchors = None            # the lower bound's clique, numbering D (sat, cpsat)
+        self.anchors = None            # the lower bound's clique, numbering D
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -681,7 +681,7 @@ class _Run:
         t = time.monotonic()
         clique = plan_clique(self.inst, plausible=self.plausible, deadline=self.deadline)
         lo = max(1, len(clique))
-        if self.encoding in ("sat", "cpsat") and len(clique) >= MIN_ANCHORS:
+        if len(clique) >= MIN_ANCHORS:
             self.anchors = clique
         self.steps.append({"step": "lower bound", "states": lo,
                            "seconds": round(time.monotonic() - t, 4)})
