@@ -428,3 +428,40 @@ def test_an_explanation_by_the_bound_is_sound_and_minimal_just_below_it():
             checked["at a smaller bound"] += N != k - 1
     assert checked["explained"] >= 30 and checked["shrunk"] >= 10, checked
     assert checked["at a smaller bound"] >= 5, checked
+
+
+def test_an_explanation_by_the_bound_keeps_a_set_that_no_single_stipulation_replaces():
+    """Where no single stipulation lifts the bound above N but several together do
+    (and the problem is not refuted at any size): the explanation is a set of two or
+    more whose bound exceeds N, minimal, and on some problems a proper subset."""
+    from synth.synthesis.strategy import SafeSubsets, lower_bound
+    checked = Counter()
+    for seed in range(700):
+        rng = random.Random(1000 + seed)
+        problem = corridor_variant(seed)
+        ws = sorted(map(str, problem.world.vertices))
+        extra = []
+        for _ in range(2):
+            S = "{" + ", ".join(rng.sample(ws, rng.randint(1, 3))) + "}"
+            extra.append(rng.choice([f"any({S}) -> only({S})", f"atmost(1, {S})",
+                                     f"not only({S})"]))
+        stips = problem.stipulations + tuple(Stipulation(x, parse(x)) for x in extra)
+        problem = problem.with_(stipulations=stips)
+        inst = build_instance(problem)
+
+        def bound(kept):
+            return lower_bound(inst, SafeSubsets(kept, problem.groups))
+        N = bound(stips) - 1
+        if N < 2 or max(bound([s]) for s in stips) > N:
+            continue
+        r = find_divulged(problem, max_states=N)
+        if r.within == "any":
+            continue
+        kept = [s for s in stips if s.text in {e["stipulation"] for e in r.explanation}]
+        assert r.status == "none" and len(kept) >= 2 and bound(kept) > N, \
+            reproducer(problem, N=N, kept=[s.text for s in kept])
+        for i in range(len(kept)):
+            assert bound(kept[:i] + kept[i + 1:]) <= N, reproducer(problem, N=N, drop=i)
+        checked["explained"] += 1
+        checked["proper subset"] += len(kept) < len(stips)
+    assert checked["explained"] >= 3 and checked["proper subset"] >= 2, checked
