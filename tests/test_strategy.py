@@ -31,6 +31,7 @@ from synth.model.problem import Stipulation
 from synth.synthesis.strategy import (SafeSubsets, Strategy, decide, early_refutation,
                                       strategy_divulged)
 
+from .test_general_plans import general_problem
 from .test_synthesis import FLAGS, brute_force, reproducer, tiny_problem
 
 SCOPES = ("divulged", "executed")
@@ -244,6 +245,8 @@ def test_lower_bound_is_the_corridors_optimum():
     for length, waits in ((2, 1), (3, 1), (3, 2), (5, 1)):
         p = corridor_problem(length, waits, seed=length)
         assert lower_bound(build_instance(p)) == 2 * (length + waits - 1)
+        # in scope executed too: the conflicts lie on the plan's own streams
+        assert lower_bound(build_instance(p.with_(scope="executed"))) == 2 * (length + waits - 1)
 
 
 def _adjacency(G) -> dict:
@@ -318,6 +321,70 @@ def test_large_clique_above_40_vertices_is_a_clique_found_greedily(n, density, s
         if v not in clique and all(G.has_edge(v, c) for c in clique):
             clique.add(v)
     assert found >= len(clique)
+
+
+def test_plan_clique_within_max_executions_and_budget():
+    """``max_executions`` m: the clique has at most m executions, grows with m, and is
+    the whole bound once m covers every execution state; a budget of 0 compares no
+    pair (a clique of one), a larger one never gives more than the whole bound."""
+    from synth.bench.families import corridor_problem
+    from synth.synthesis.strategy import plan_clique
+    inst = build_instance(corridor_problem(3, 2, seed=1))
+    full = len(plan_clique(inst))
+    sizes = [len(plan_clique(inst, max_executions=m)) for m in range(1, 16)]
+    assert all(1 <= k <= m for m, k in enumerate(sizes, 1)), sizes
+    assert sizes == sorted(sizes) and sizes[-1] == full == 8 and sizes[-2] == full, sizes
+    assert sizes[full - 1] < full, sizes          # 8 states do not hold the clique of 8
+    by_budget = [len(plan_clique(inst, budget=b)) for b in (0, 1, 10, 100, 10 ** 6)]
+    assert by_budget[0] == 1 and by_budget[-1] == full, by_budget
+    # a budget of one still compares the first execution with every other by type
+    assert by_budget[1] == 2, by_budget
+    assert all(1 <= k <= full for k in by_budget) and by_budget != [full] * 5, by_budget
+
+
+def test_lower_bound_grows_with_the_scope_divulged_and_with_plausible():
+    """Scope ``divulged`` checks every stream of D, ``executed`` only P's, and
+    ``plausible`` admits fewer decoys, so each finds every incompatible pair the
+    weaker setting finds (the clique graphs are nested; the clique is exact on
+    these few executions): the bound is at least as large, and larger on some
+    problems.  On branching plans the clique also stays within ``max_executions``."""
+    from synth.synthesis.strategy import lower_bound, plan_clique
+    strict = Counter()
+    for seed in range(120):
+        make = (tiny_problem, general_problem)[seed % 2]
+        problem = make(seed, "perfect", "divulged")
+        div, ex = build_instance(problem), build_instance(problem.with_(scope="executed"))
+        bounds = {(scope, plausible): lower_bound(inst, plausible=plausible)
+                  for scope, inst in (("divulged", div), ("executed", ex))
+                  for plausible in (False, True)}
+        for plausible in (False, True):
+            assert bounds["divulged", plausible] >= bounds["executed", plausible], \
+                reproducer(problem, bounds=bounds)
+            strict["divulged"] += bounds["divulged", plausible] > bounds["executed", plausible]
+        for scope in ("divulged", "executed"):
+            assert bounds[scope, True] >= bounds[scope, False], reproducer(problem, bounds=bounds)
+            strict["plausible"] += bounds[scope, True] > bounds[scope, False]
+        if make is general_problem:
+            for m in (1, 2, 3, 5):
+                assert len(plan_clique(div, max_executions=m)) <= m, reproducer(problem, m=m)
+    assert strict["divulged"] >= 8 and strict["plausible"] >= 3, strict
+
+
+def test_lower_bound_with_small_limits_never_exceeds_the_minimum():
+    """The bound stays sound when ``max_executions`` or ``budget`` cut its search."""
+    from synth.synthesis.strategy import lower_bound
+    compared = 0
+    for seed in range(30):
+        problem = tiny_problem(seed, "perfect", ("divulged", "executed")[seed % 2])
+        best = brute_force(problem)
+        if best is None or best[False, False] is None:
+            continue
+        inst = build_instance(problem)
+        for kw in ({"max_executions": 1}, {"max_executions": 2}, {"max_executions": 4},
+                   {"budget": 0}, {"budget": 1}, {"budget": 5}, {"budget": 20}):
+            assert lower_bound(inst, **kw) <= best[False, False], reproducer(problem, **kw)
+            compared += 1
+    assert compared >= 70, compared
 
 
 def test_lower_bound_past_its_deadline_is_still_sound():
