@@ -11,9 +11,13 @@ Measures, on the wheelchair problem with generated stipulations:
    after the start (the worst over ``--repeat`` runs);
 4. the time to refuse the inputs that used to crash or run for long: a 5 MB
    stipulation, 50 MB of stipulations, a 5000-digit integer, JSON nested
-   10 000 deep (each through ``load_problem``, which raises ``InputError``).
+   10 000 deep (each through ``load_problem``, which raises ``InputError``);
+5. a large world, the home of ``--homes`` bedrooms (``FAMILIES["homes"]``,
+   seed 0; 0 skips it): the check of its JSON against the limits
+   (``check_document``, best of ``--repeat``) and the whole ``load_problem``
+   (best of 2).
 
-``python benchmarks/loading.py [--repeat 3] [--out benchmarks/results/loading.md]``
+``python benchmarks/loading.py [--repeat 3] [--homes 12] [--out benchmarks/results/loading.md]``
 """
 
 from __future__ import annotations
@@ -28,8 +32,9 @@ from datetime import date
 from pathlib import Path
 
 from synth.errors import InputError, Timeout
+from synth.bench.families import FAMILIES, write_problem
 from synth.files.io import load_problem, read_json
-from synth.files.limits import MAX_FORMULA_CHARS, MAX_STIPULATION_CHARS
+from synth.files.limits import MAX_FORMULA_CHARS, MAX_STIPULATION_CHARS, check_document
 from synth.model.formula import parse
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,13 +79,14 @@ def best(fn, repeat: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--homes", type=int, default=12, help="bedrooms of the large world (0: skip)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "loading.md"))
     args = ap.parse_args()
     parse("a")                                        # build the parser once
     lines = ["# Loading under the limits and a deadline", "",
              f"{date.today()}, {_cpu()}, Python {platform.python_version()}, load average "
              f"{os.getloadavg()[0]:.1f} at the start (wall-clock times); "
-             f"`python benchmarks/loading.py --repeat {args.repeat}`.", ""]
+             f"`python benchmarks/loading.py --repeat {args.repeat} --homes {args.homes}`.", ""]
 
     lines += ["| stipulation length (characters) | parse seconds (best) | characters / s |",
               "|---:|---:|---:|"]
@@ -129,6 +135,18 @@ def main() -> None:
             except InputError:
                 outcome = ""
             lines.append(f"| {what} | {time.perf_counter() - t0:.3f} {outcome}|")
+
+        if args.homes:
+            path = write_problem(FAMILIES["homes"](args.homes, 0), folder, "large")
+            world = path.with_name("world.json")
+            doc = json.loads(world.read_text(encoding="utf-8"))
+            check = best(lambda: check_document(doc), args.repeat)
+            load = best(lambda: load_problem(path), 2)
+            vertices = len(doc.get("vertices", ()))
+            lines += ["", f"A large world: homes {args.homes}, seed 0 ({vertices} vertices, "
+                          f"{world.stat().st_size / 1e6:.1f} MB of JSON): `check_document` "
+                          f"{check:.2f} s (best of {args.repeat}), `load_problem` {load:.2f} s "
+                          f"(best of 2)."]
 
     Path(args.out).write_text("\n".join(lines) + "\n", encoding="utf-8")
     print("\n".join(lines))

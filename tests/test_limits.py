@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import time
 
+from types import MappingProxyType
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -76,6 +78,35 @@ def test_lone_surrogates_are_refused_in_values_and_member_names():
     err = refused(check_document, {"groups": {"g": ["\ud800"]}})
     assert err.key == "groups.g[0]" and "U+D800" in str(err)
     str(err).encode("utf-8")          # the message itself is printable
+
+
+@pytest.mark.parametrize("doc, key", [
+    ({"vertices": {"a": "act\udc80"}}, "vertices.a"),            # a member's value
+    ("\ud800", None),                                            # the document itself
+    ((("a", "b"), ("c", "\udfff")), "[1][1]"),                     # tuples, not lists
+    (MappingProxyType({"g": ["x", MappingProxyType({"\ud801": 1})]}), "g[1]"),  # not dicts
+], ids=["member value", "root", "tuples", "other mappings"])
+def test_lone_surrogates_are_refused_wherever_the_string_is(doc, key):
+    err = refused(check_document, doc, file="w.json")
+    assert (err.file, err.key) == ("w.json", key) and "surrogate" in str(err), str(err)
+
+
+@pytest.mark.parametrize("scalar", [None, True, 2.5, 7])
+def test_scalars_do_not_end_the_check(scalar):
+    """Whatever the check meets first, the rest of the document is still checked."""
+    err = refused(check_document, [["\ud800"], scalar, {"k": [10 ** 5000]}, scalar])
+    assert err.key in ("[0][0]", "[2].k[0]"), err.key
+    assert refused(check_document, [["\ud800"], scalar]).key == "[0][0]"
+
+
+def test_other_mappings_and_tuples_are_checked_like_objects_and_arrays():
+    err = refused(check_document, MappingProxyType({"edges": (("a", "b", 10 ** 5000),)}))
+    assert err.key == "edges[0][2]"
+    deep: object = 1
+    for _ in range(40):
+        deep = (deep,)
+    assert "nest at most" in str(refused(check_document, {"e": deep}))
+    check_document(MappingProxyType({"ok": ("a", 1, 2.5, None, True)}))
 
 
 def test_surrogate_pairs_and_other_unicode_pass():

@@ -236,24 +236,31 @@ def check_document(doc: object, *, file: str | None = None,
             _text(value, path, file)
         elif isinstance(value, _Refused):
             raise InputError(value.message, file=file, key=key_text(path), value=value)
-        elif isinstance(value, int) and not isinstance(value, bool):
+        elif value is None or isinstance(value, (bool, float)):
+            continue
+        elif isinstance(value, int):
             if not -limit < value < limit:
                 raise InputError(f"an integer has at most {MAX_INT_DIGITS} digits", file=file,
                                  key=key_text(path), value=short(value))
-        elif isinstance(value, (Mapping, list, tuple)):
+        elif isinstance(value, (list, tuple)) or isinstance(value, Mapping):
+            # (list, tuple) first: the Mapping check is an ABC's, slow on a large world
             if depth > MAX_DEPTH:
                 raise InputError(f"arrays and objects nest at most {MAX_DEPTH} levels deep",
                                  file=file, key=key_text(path), value=short(value, SHOWN))
-            if isinstance(value, Mapping):
-                for name, member in value.items():
-                    if isinstance(name, str):
-                        _text(name, path, file)
+            members = enumerate(value) if isinstance(value, (list, tuple)) else value.items()
+            for name, member in members:
+                if isinstance(name, str):
+                    _text(name, path, file)
+                if type(member) is str:     # a leaf: checked here, not queued
+                    if not member.isascii():
+                        _text(member, path + (name,), file)
+                else:
                     todo.append((member, path + (name,), depth + 1))
-            else:
-                todo.extend((member, path + (k,), depth + 1) for k, member in enumerate(value))
 
 
 def _text(s: str, path: tuple, file: str | None) -> None:
+    if s.isascii():             # no surrogate in ASCII: skip the search
+        return
     bad = _SURROGATE.search(s)
     if bad:
         raise InputError(f"a string holds a lone surrogate (U+{ord(bad.group()):04X}), which is "
