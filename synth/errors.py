@@ -17,6 +17,7 @@ __all__ = ["SynthError", "InputError", "FormulaError", "VerificationError", "Tim
 
 _UNSET = object()
 MAX_KEY = 120
+MAX_VALUE = 200         # characters of the offending value's repr that an error shows
 
 
 def located(message: str, *, file: str | None = None, key: str | None = None,
@@ -24,7 +25,8 @@ def located(message: str, *, file: str | None = None, key: str | None = None,
     """``message`` prefixed by ``file`` and ``key`` and followed by the offending ``value``.
 
     The one format of every error and warning about an input (docs/MODEL.md §6).  A
-    key longer than :data:`MAX_KEY` characters is cut short.
+    key longer than :data:`MAX_KEY` characters is cut short, and so is a value whose
+    repr is longer than :data:`MAX_VALUE` (a name of thousands of characters, say).
 
     >>> located("not an event of the world or the plan", file="p.json", key="disclosure.fly",
     ...         value="fly")
@@ -33,13 +35,21 @@ def located(message: str, *, file: str | None = None, key: str | None = None,
     "p.json: missing key 'goal'"
     >>> len(located("unknown key", key="k" * 5000))
     133
+    >>> located("unknown name", value="9" * 5000 + "guest_S")[-12:]
+    "9999999...')"
+    >>> len(located("unknown name", value="9" * 5000))
+    218
     """
     if key and len(key) > MAX_KEY:
         key = key[:MAX_KEY - 3] + "..."
     where = ": ".join(p for p in (file, key) if p)
     text = f"{where}: {message}" if where else message
     if value is not _UNSET:
-        text += f" (got {value!r})"
+        shown = repr(value)
+        if len(shown) > MAX_VALUE:
+            shown = shown[:MAX_VALUE - 5] + "...'" if isinstance(value, str) else \
+                shown[:MAX_VALUE - 3] + "..."
+        text += f" (got {shown})"
     return text
 
 

@@ -481,6 +481,18 @@ def test_wheelchair_groups_merge(tmp_path):
                    "p.json", "groups.yard", "yard")
 
 
+def test_an_unknown_name_of_thousands_of_characters_is_shown_cut_short():
+    """A stipulation may name 9999 characters' worth of name (a digit run joined to
+    letters is a name); the error names the key and shows a prefix of it."""
+    obj = read_json(WHEELCHAIR / "problem.json")
+    name = "9" * 5000 + "guest_S"
+    obj["stipulations"].append(f"not only({name})")
+    err = error(problem_from_json, obj, file="p.json", base_dir=WHEELCHAIR)
+    assert err.key == f"stipulations[{len(obj['stipulations']) - 1}]"
+    assert "unknown name" in str(err) and len(str(err)) < 300, len(str(err))
+    assert err.value == name            # the value itself stays whole for callers
+
+
 EXAMPLE_GRAPHS = sorted(p.name for p in WHEELCHAIR.glob("*.json")
                         if not p.name.startswith("problem"))
 
