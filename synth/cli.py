@@ -412,6 +412,25 @@ def _titled(title: str) -> Table:
     return Table()
 
 
+#: Rows a table shows in the human output; past them one row counts the rest
+#: (``--json`` gives every one).
+MAX_ROWS = 200
+
+
+def _add_rows(table: Table, rows) -> None:
+    """Add ``rows`` (tuples of cells) to ``table``: at most :data:`MAX_ROWS`, then one
+    row saying how many more there are (a closure of a large world has 10⁵ of them)."""
+    count = 0
+    for row in rows:
+        if count < MAX_ROWS:
+            table.add_row(*row)
+        count += 1
+    if count > MAX_ROWS:
+        more = count - MAX_ROWS
+        table.add_row(_t(f"… {more} more row{'s' if more > 1 else ''} (--json gives them all)"),
+                      *[_t("")] * (len(table.columns) - 1))
+
+
 def _progress(message: str) -> None:
     err.print(Text(_printable(str(message)), style="dim"))
 
@@ -519,9 +538,9 @@ def _check_human(result, specs: List[str]) -> None:
     table.add_column("stream (shortest)")
     table.add_column("estimate")
     table.add_column("checked")
-    for i, s in enumerate(result.observer_states):
-        table.add_row(_t(i), _t(_word(s.stream)), _t(_estimate(s.estimate)),
-                      _t("yes" if s.checked else "no"))
+    _add_rows(table, ((_t(i), _t(_word(s.stream)), _t(_estimate(s.estimate)),
+                       _t("yes" if s.checked else "no"))
+                      for i, s in enumerate(result.observer_states)))
     out.print(table)
     if result.violations:
         hindsight = any(v.earlier_stream is not None for v in result.violations)
@@ -532,11 +551,11 @@ def _check_human(result, specs: List[str]) -> None:
         vt.add_column("stream")
         vt.add_column("estimate")
         vt.add_column("e.g. execution")
-        for v in result.violations:
-            ex = _word(v.executions[0]) if v.executions else "—"
-            earlier = [_t(_word(v.earlier_stream))] if hindsight else []
-            vt.add_row(_t(v.stipulation.text), *earlier, _t(_word(v.stream)),
-                       _t(_estimate(v.estimate)), _t(ex))
+        _add_rows(vt, ((_t(v.stipulation.text),
+                        *([_t(_word(v.earlier_stream))] if hindsight else []),
+                        _t(_word(v.stream)), _t(_estimate(v.estimate)),
+                        _t(_word(v.executions[0]) if v.executions else "—"))
+                       for v in result.violations))
         out.print(vt)
     if result.outside is not None:
         _say(f"some executions leave the observer's filter (outside the model), e.g. "
@@ -584,8 +603,7 @@ def closure(
                 t = _titled("Policy π (green act vertex → action)")
                 t.add_column("vertex")
                 t.add_column("action")
-                for v, a in policy.items():
-                    t.add_row(_t(v), _t(a))
+                _add_rows(t, ((_t(v), _t(a)) for v, a in policy.items()))
                 out.print(t)
             if output:
                 if c.graph is not None:
@@ -817,10 +835,9 @@ def _result_human(result, output: Optional[str], render_to: Optional[str]) -> No
         et.add_column("from")
         et.add_column("labels")
         et.add_column("to")
-        for e in D.edges:
-            et.add_row(_t(f"{names[e.source]} ({D.types[e.source]})"),
-                       _t(", ".join(sorted(e.labels))),
-                       _t(f"{names[e.target]} ({D.types[e.target]})"))
+        _add_rows(et, ((_t(f"{names[e.source]} ({D.types[e.source]})"),
+                        _t(", ".join(sorted(e.labels))),
+                        _t(f"{names[e.target]} ({D.types[e.target]})")) for e in D.edges))
         out.print(et)
         if output:
             _say(f"wrote {output}")
@@ -966,10 +983,9 @@ def _pair_human(result, output: Optional[str]) -> None:
         et.add_column("from")
         et.add_column("labels")
         et.add_column("to")
-        for e in G.edges:
-            et.add_row(_t(f"{names[e.source]} ({G.types[e.source]})"),
-                       _t(", ".join(sorted(e.labels))),
-                       _t(f"{names[e.target]} ({G.types[e.target]})"))
+        _add_rows(et, ((_t(f"{names[e.source]} ({G.types[e.source]})"),
+                        _t(", ".join(sorted(e.labels))),
+                        _t(f"{names[e.target]} ({G.types[e.target]})")) for e in G.edges))
         out.print(et)
     if output and result.plan is not None:
         stem = Path(output)
@@ -1105,8 +1121,7 @@ def _disclosure_human(result, output: Optional[str]) -> None:
         pt = _titled("disclosure (events not listed are disclosed as themselves)")
         pt.add_column("event")
         pt.add_column("disclosed as")
-        for e, x in result.disclosure.items():
-            pt.add_row(_t(e), _t(x))
+        _add_rows(pt, ((_t(e), _t(x)) for e, x in result.disclosure.items()))
         out.print(pt)
     if output and result.disclosure is not None:
         _say(f"wrote {output}")

@@ -142,6 +142,28 @@ def test_closure_json(run):
     assert set(obj["policy"]) <= set(closure.vertices)
 
 
+def test_long_tables_show_max_rows_and_count_the_rest(run, monkeypatch):
+    """The human report of a large result shows MAX_ROWS rows of a table and one that
+    counts the others; --json still gives every row."""
+    import synth.cli as cli
+    policy = as_json(run("closure", "problem.json", "--json"))["policy"]
+    assert len(policy) > 3
+    monkeypatch.setattr(cli, "MAX_ROWS", 3)
+    r = run("closure", "problem.json")
+    assert r.exit_code == 0
+    shown = [v for v in policy if re.search(rf"\b{re.escape(v)}\b", r.stdout)]
+    assert len(shown) == 3, shown
+    assert f"… {len(policy) - 3} more row" in r.stdout and "--json gives them all" in r.stdout
+    assert len(as_json(run("closure", "problem.json", "--json"))["policy"]) == len(policy)
+    monkeypatch.setattr(cli, "MAX_ROWS", len(policy))
+    assert "more row" not in run("closure", "problem.json").stdout
+    monkeypatch.setattr(cli, "MAX_ROWS", len(policy) - 1)
+    assert "… 1 more row (" in run("closure", "problem.json").stdout
+    monkeypatch.setattr(cli, "MAX_ROWS", 1)              # and the divulged plan's edges
+    r = run("find-divulged", "problem-quiet-yard.json")
+    assert r.exit_code == 0 and "more row" in r.stdout, r.stdout
+
+
 def test_closure_output_file(run, tmp_path):
     out = tmp_path / "closure.json"
     r = run("closure", "problem-quiet-yard.json", "-o", out)
