@@ -426,10 +426,8 @@ class IlpEncoding:
             m.row([(1, end[0]), (-1, z[i])], 0, 0)
             if i:           # g[i], or no anchor before i at 0 when slot i does not exist
                 m.row(([(1, end[i])] if i < N else []) + [(-c, x) for c, x in before], 0, 0)
-            if i + 1 < N:       # the rest: 1 − z[i] − g[i]
-                m.row([(1, end[i + 1]), (1, z[i])] + before, 1, 1)
-            else:
-                m.row([(1, z[i])] + before, 1, 1)
+            # the rest, 1 − z[i] − g[i], at i + 1 (none left when slot i + 1 does not exist)
+            m.row(([(1, end[i + 1])] if i + 1 < N else []) + [(1, z[i])] + before, 1, 1)
             for d in range(N):
                 if d not in (0, i, i + 1):
                     end[d].SetBounds(0, 0)
