@@ -392,6 +392,28 @@ def test_an_explanation_after_an_anchored_none_holds_without_the_anchors(anchors
     assert explained >= 3 and paths["bound"] >= 5 and paths["search"] >= 3, (explained, paths)
 
 
+def test_ilp_explains_an_anchored_none_on_a_rebuilt_model_as_sat_does():
+    """``ilp`` too: a `none` found on its anchored model is explained on a model
+    rebuilt without anchors, and the explanation names the stipulations sat's does
+    (the first two such corridor variants within four vertices)."""
+    explained = 0
+    for seed in range(30):
+        problem = corridor_variant(seed, lengths=(2, 3), waits=(1, 1))
+        r = find_divulged(problem, max_states=4)
+        builds = [s["anchors"] for s in r.steps if s["step"] == "build"]
+        if r.status != "none" or r.within == "any" or not builds or not builds[0]:
+            continue
+        q = find_divulged(problem, max_states=4, encoding="ilp")
+        assert q.status == "none", reproducer(problem, encoding="ilp")
+        assert [s["anchors"] for s in q.steps if s["step"] == "build"] == [builds[0], 0]
+        assert sorted(e["stipulation"] for e in q.explanation) == \
+            sorted(e["stipulation"] for e in r.explanation), reproducer(problem)
+        explained += 1
+        if explained == 2:
+            break
+    assert explained == 2, explained
+
+
 def test_an_explanation_by_the_bound_is_sound_and_minimal_just_below_it():
     """With ``max_states`` N below the lower bound (one below it, and the bound of each
     smaller set of stipulations), the bound answers `none`; with the stipulations of
