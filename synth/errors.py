@@ -27,6 +27,8 @@ def located(message: str, *, file: str | None = None, key: str | None = None,
     The one format of every error and warning about an input (docs/MODEL.md §6).  A
     key longer than :data:`MAX_KEY` characters is cut short, and so is a value whose
     repr is longer than :data:`MAX_VALUE` (a name of thousands of characters, say).
+    Line breaks and other unprintable characters of the file name and the key are
+    shown escaped, as the value's are by its repr: the message stays on one line.
 
     >>> located("not an event of the world or the plan", file="p.json", key="disclosure.fly",
     ...         value="fly")
@@ -42,7 +44,7 @@ def located(message: str, *, file: str | None = None, key: str | None = None,
     """
     if key and len(key) > MAX_KEY:
         key = key[:MAX_KEY - 3] + "..."
-    where = ": ".join(p for p in (file, key) if p)
+    where = ": ".join(_escaped(p) for p in (file, key) if p)
     text = f"{where}: {message}" if where else message
     if value is not _UNSET:
         shown = repr(value)
@@ -51,6 +53,18 @@ def located(message: str, *, file: str | None = None, key: str | None = None,
                 shown[:MAX_VALUE - 3] + "..."
         text += f" (got {shown})"
     return text
+
+
+def _escaped(text: str) -> str:
+    r"""``text`` with each character that is not printable (a line break, a control
+    character) as its escape, so that a file name or key keeps the message on one line.
+
+    >>> _escaped("wo\rld"), _escaped("édition")
+    ('wo\\rld', 'édition')
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class SynthError(Exception):

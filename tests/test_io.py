@@ -493,6 +493,16 @@ def test_an_unknown_name_of_thousands_of_characters_is_shown_cut_short():
     assert err.value == name            # the value itself stays whole for callers
 
 
+@pytest.mark.parametrize("name", ["wo\rld", "a\nb", "tab\there", "bell\x07"])
+def test_a_key_with_a_line_break_or_control_character_stays_on_one_line(name):
+    obj = read_json(WHEELCHAIR / "problem.json")
+    obj[name] = obj.pop("world")
+    err = error(problem_from_json, obj, file="p.json", base_dir=WHEELCHAIR)
+    assert err.key == name                          # the key itself, for callers
+    text = str(err)
+    assert text.isprintable() and repr(name)[1:-1] in text, text
+
+
 EXAMPLE_GRAPHS = sorted(p.name for p in WHEELCHAIR.glob("*.json")
                         if not p.name.startswith("problem"))
 
