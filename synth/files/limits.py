@@ -242,12 +242,12 @@ def check_document(doc: object, *, file: str | None = None,
             if not -limit < value < limit:
                 raise InputError(f"an integer has at most {MAX_INT_DIGITS} digits", file=file,
                                  key=key_text(path), value=short(value))
-        elif isinstance(value, (list, tuple)) or isinstance(value, Mapping):
-            # (list, tuple) first: the Mapping check is an ABC's, slow on a large world
+        # (list, tuple) first: the Mapping check is an ABC's, slow on a large world
+        elif (array := isinstance(value, (list, tuple))) or isinstance(value, Mapping):
             if depth > MAX_DEPTH:
                 raise InputError(f"arrays and objects nest at most {MAX_DEPTH} levels deep",
                                  file=file, key=key_text(path), value=short(value, SHOWN))
-            members = enumerate(value) if isinstance(value, (list, tuple)) else value.items()
+            members = enumerate(value) if array else value.items()
             for name, member in members:
                 if isinstance(name, str):
                     _text(name, path, file)

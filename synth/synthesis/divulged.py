@@ -70,7 +70,7 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
-#: ``sat``, ``cpsat``: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
+#: Every encoding: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
 #: vertices instead of BFS (``encodings/sat.md``, family 3), on models of
 #: capacity k + ANCHOR_SLACK, then k + 2·ANCHOR_SLACK, k + 4·ANCHOR_SLACK, …
 MIN_ANCHORS = 3
