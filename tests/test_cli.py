@@ -620,6 +620,14 @@ def test_console_script_internal_error(wheelchair):
     assert "Traceback" not in p.stderr
 
 
+def test_console_script_collects_garbage_less_often(wheelchair):
+    code = ("import gc, sys; from synth.cli import main; sys.argv = ['synth', '--help']\n"
+            "try:\n    main()\nexcept SystemExit:\n    print(gc.get_threshold())")
+    p = subprocess.run([sys.executable, "-c", code], cwd=wheelchair, capture_output=True,
+                       text=True, timeout=120)
+    assert p.stdout.splitlines()[-1] == "(200000, 30, 30)", p.stderr
+
+
 # ---------------------------------------------------------------- outputs checked first
 
 @pytest.fixture

@@ -147,6 +147,12 @@ def test_pgraph_errors(obj, key, value, words):
     assert words in str(err)
 
 
+def test_an_event_used_both_ways_names_its_first_use():
+    err = error(pgraph_from_json, graph(edges=[["a0", "o1", "go"], ["o1", "a1", ["ok", "go"]]]))
+    assert ("an event cannot be both an action and an observation: it is one of the actions on "
+            "edges[0] and one of the observations here") in str(err)
+
+
 def test_declared_alphabets_are_kept():
     g = pgraph_from_json(graph(actions=["go", "wait", "stay"], observations=["ok", "bad"]))
     assert g.actions == {"go", "wait", "stay"} and g.observations == {"ok", "bad"}
@@ -987,6 +993,8 @@ def test_the_deadline_reaches_filter_files(pdir, monkeypatch):
     assert f"reading {pdir / 'filter.json'}" in phases
     assert any(ph.startswith("reading the edges of") and ph.endswith("filter.json")
                for ph in phases)
+    assert any(ph.startswith("reading the edges of") and ph.endswith("world.json")
+               for ph in phases)
 
 
 def test_a_new_plan_gets_its_own_terminal_vertices():
@@ -999,3 +1007,27 @@ def test_a_new_plan_gets_its_own_terminal_vertices():
     assert prob.with_(plan=None).terminal is None and prob.with_(plan=None).plan is None
     assert prob.with_(plan=P, terminal=frozenset()).terminal == frozenset()
     assert prob.with_(goal=frozenset()).terminal == {"w1"}
+
+
+# ---------------------------------------------------------------- garbage collection
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_loading_pauses_the_collector_and_restores_it(monkeypatch, enabled):
+    import gc
+    import synth.files.io as io
+    seen = []
+    real = io._pgraph
+    monkeypatch.setattr(io, "_pgraph", lambda *a: seen.append(gc.isenabled()) or real(*a))
+    was = gc.isenabled()
+    try:
+        (gc.enable if enabled else gc.disable)()
+        load_problem(WHEELCHAIR / "problem.json")
+        assert seen == [False, False] and gc.isenabled() is enabled
+        load_pgraph(WHEELCHAIR / "plan.json")
+        pgraph_from_json(GRAPH)
+        assert seen == [False] * 4 and gc.isenabled() is enabled
+        with pytest.raises(InputError):
+            pgraph_from_json(graph(initial=["nowhere"]))
+        assert gc.isenabled() is enabled
+    finally:
+        (gc.enable if was else gc.disable)()

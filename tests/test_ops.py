@@ -63,6 +63,26 @@ def test_state_determined_witness():
     assert not is_state_determined(two)
 
 
+def test_state_determined_witness_unreachable_split():
+    # the only split is at a vertex no execution reaches: still state-determined
+    g = PGraph.build({"a": ACT, "o": OBS, "z": ACT, "p": OBS, "q": OBS}, ["a"],
+                     [("a", "o", "go"), ("o", "a", "ok"), ("z", "p", "go"), ("z", "q", "go")])
+    assert state_determined_witness(g) is None
+    # and once reachable, the split is found
+    h = g.replace(edges=g.edges + (("o", "z", ("far",)),))
+    assert state_determined_witness(h) == ("go", "far", "go")
+
+
+def test_state_determined_witness_is_remembered_per_graph(monkeypatch):
+    import synth.model.ops as ops
+    calls = []
+    real = ops._witness
+    monkeypatch.setattr(ops, "_witness", lambda G: calls.append(G) or real(G))
+    g, h = nondet(), nondet()
+    assert [state_determined_witness(x) for x in (g, g, h, g, h)] == [("go",)] * 5
+    assert [x is g for x in calls] == [True, False]       # once per graph, not per call
+
+
 def test_state_determined_witness_tie_break():
     # both "b" and "a" lead to a two-way split after one step; sorted order picks "a"
     g = PGraph.build({"s": ACT, "o1": OBS, "o2": OBS, "t": ACT, "u1": OBS, "u2": OBS}, ["s"],

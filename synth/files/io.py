@@ -37,9 +37,11 @@ synth.errors.InputError: w.json: edges[0]: an edge must join an 'act' and an 'ob
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping
@@ -152,6 +154,13 @@ class _Checker:
 
     def edge(self, e: object, i: int, vertices: Mapping | set) -> tuple[str, str, list[str]]:
         """Edge ``i``: ``[from, to, label or [labels]]`` between known vertices."""
+        if type(e) is list and len(e) == 3:          # the common case, without building the key
+            u, v, raw = e
+            if type(u) is str and type(v) is str and u in vertices and v in vertices:
+                if type(raw) is str and raw:
+                    return u, v, [raw]
+                if type(raw) is list and raw and all(type(x) is str and x for x in raw):
+                    return u, v, list(raw)
         key = f"edges[{i}]"
         if not isinstance(e, (list, tuple)) or len(e) != 3:
             self.fail("an edge must be a list [from, to, label or [labels]]", key, e)
@@ -185,8 +194,23 @@ class _Checker:
         return out
 
 
+@contextmanager
+def _gc_paused():
+    """No cyclic garbage collection inside: what loading builds is trees (JSON values)
+    and immutable graphs, so collections find nothing, yet with CPython's default
+    thresholds they took about half of the time to load a large world."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 # ---------------------------------------------------------------------- reading
 
+@_gc_paused()
 def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
     """The p-graph described by the JSON value ``obj`` (MODEL §5); raises located InputErrors.
 
@@ -241,21 +265,24 @@ def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGr
         if i % _CHECK_EVERY == 0:
             on_time(deadline, f"reading the edges of {file or 'a p-graph'}")
         u, v, labels = c.edge(e, i, types)
-        key = f"edges[{i}]"
         tu = types[u]
         if tu == types[v]:
             c.fail(f"an edge must join an 'act' and an 'obs' vertex, both ends are '{tu}'",
-                   key, [u, v])
+                   f"edges[{i}]", [u, v])
         kind, other = ("actions", "observations") if tu == ACT else ("observations", "actions")
         for x in labels:
             if declared[other] is not None and x in declared[other]:
-                c.fail(f"an edge leaving an '{tu}' vertex carries a declared {other[:-1]}", key, x)
+                c.fail(f"an edge leaving an '{tu}' vertex carries a declared {other[:-1]}",
+                       f"edges[{i}]", x)
             if declared[kind] is not None and x not in declared[kind]:
-                c.fail(f"label is not in the declared {kind}", key, x)
-            seen = first_use.setdefault(x, (kind, i))
-            if seen[0] != kind:
+                c.fail(f"label is not in the declared {kind}", f"edges[{i}]", x)
+            seen = first_use.get(x)
+            if seen is None:
+                first_use[x] = (kind, i)
+            elif seen[0] != kind:
                 c.fail(f"an event cannot be both an action and an observation: it is one of the "
-                       f"{seen[0]} on edges[{seen[1]}] and one of the {kind} here", key, x)
+                       f"{seen[0]} on edges[{seen[1]}] and one of the {kind} here",
+                       f"edges[{i}]", x)
         edges.append((u, v, labels))
 
     groups = c.groups(obj["groups"], "groups", types) if "groups" in obj else {}
@@ -266,6 +293,7 @@ def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGr
         raise err.at(file=file) from None
 
 
+@_gc_paused()
 def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
     """The filter described by ``obj`` (MODEL §5); raises located InputErrors.
 
@@ -358,16 +386,19 @@ def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> obje
                          value=short(err.args[0])) from None
 
 
+@_gc_paused()
 def load_pgraph(path: str | os.PathLike, *, deadline: float | None = None) -> PGraph:
     """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 
+@_gc_paused()
 def load_filter(path: str | os.PathLike, *, deadline: float | None = None) -> Filter:
     """The filter in the JSON file ``path`` (see :func:`filter_from_json`)."""
     return _filter(read_json(path, deadline=deadline), str(path), deadline)
 
 
+@_gc_paused()
 def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> Problem:
     """The problem in the JSON file ``path``; relative paths inside resolve against its directory.
 
@@ -422,6 +453,7 @@ def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, d
     c.fail(f"must be a file name or an inline object, not {_json_type(raw)}", key, raw)
 
 
+@_gc_paused()
 def problem_from_json(obj: object, *, file: str | None = None,
                       base_dir: str | os.PathLike | None = None,
                       deadline: float | None = None) -> Problem:

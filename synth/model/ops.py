@@ -34,6 +34,7 @@ trim, minimise
 
 from __future__ import annotations
 
+import weakref
 from collections import deque
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -229,11 +230,29 @@ def state_determined_witness(G) -> Word | None:
     -----
     Breadth-first search over reached sets.  Until a witness is found every
     reached set is a singleton, so the search visits each vertex at most
-    once: O(|V| + |E|·log d) time (labels at a vertex are sorted once).
+    once: O(|V| + |E|·log d) time (labels at a vertex are sorted once).  A
+    graph with one initial vertex and at most one target per (vertex, label)
+    anywhere is state-determined without the search, and the answer is
+    remembered per graph (graphs are immutable), so checking a large world
+    again costs nothing.
     """
+    try:
+        return _WITNESSES[G]
+    except KeyError:
+        found = _WITNESSES[G] = _witness(G)
+        return found
+
+
+_WITNESSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _witness(G) -> Word | None:
     init = _ordered_initial(G)
     if len(init) >= 2:
         return ()
+    out = G._out
+    if all(len(ts) == 1 for row in out.values() for ts in row.values()):
+        return None
     root = init[0]
     parent: dict = {root: None}
     queue = deque([root])

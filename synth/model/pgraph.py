@@ -52,15 +52,15 @@ class Edge(NamedTuple):
 
 def _merge_edges(edges: Iterable) -> tuple[Edge, ...]:
     merged: dict[tuple, set] = {}
-    for e in edges:
-        if isinstance(e, Edge):
-            u, v, labels = e.source, e.target, e.labels
-        else:
-            u, v, labels = e
+    for u, v, labels in edges:             # an Edge unpacks like a triple
         if isinstance(labels, str):
             labels = (labels,)
-        merged.setdefault((u, v), set()).update(labels)
-    return tuple(Edge(u, v, frozenset(ls)) for (u, v), ls in merged.items())
+        known = merged.get((u, v))
+        if known is None:
+            merged[u, v] = set(labels)
+        else:
+            known.update(labels)
+    return tuple([Edge(u, v, frozenset(ls)) for (u, v), ls in merged.items()])
 
 
 class _Graph:
