@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import random
 from collections import Counter
+from types import MappingProxyType
 
 import pytest
 from hypothesis import given, settings
@@ -340,6 +341,37 @@ def test_plan_clique_within_max_executions_and_budget():
     # a budget of one still compares the first execution with every other by type
     assert by_budget[1] == 2, by_budget
     assert all(1 <= k <= full for k in by_budget) and by_budget != [full] * 5, by_budget
+
+
+def _events_renamed(problem, rename):
+    """``problem`` with every event e renamed ``rename(e)`` (a bijection), h carried along."""
+    def graph(G):
+        return G.replace(edges=tuple((e.source, e.target, frozenset(map(rename, e.labels)))
+                                     for e in G.edges),
+                         actions=frozenset(map(rename, G.actions)),
+                         observations=frozenset(map(rename, G.observations)))
+    events = problem.world.alphabet | problem.plan.alphabet
+    return problem.with_(world=graph(problem.world), plan=graph(problem.plan),
+                         disclosure=MappingProxyType({rename(e): problem.h(e) for e in events}))
+
+
+def test_plan_clique_does_not_depend_on_event_names():
+    """Incompatibility is a property of executions, not of the order in which their
+    continuations are tried: renaming the events (which reorders every search over
+    labels) leaves the clique's size alone on problems small enough for the exact
+    clique.  The names swap a ↔ b and x ↔ y; some bounds reach 5."""
+    from synth.synthesis.strategy import plan_clique
+    swap = {"a": "b", "b": "a", "x": "y", "y": "x"}.get
+    sizes = Counter()
+    for seed in range(900):
+        problem = tiny_problem(seed, "perfect", SCOPES[seed % 2])
+        other = _events_renamed(problem, lambda e: swap(e, e))
+        for plausible in (False, True):
+            k = len(plan_clique(build_instance(problem), plausible=plausible))
+            assert len(plan_clique(build_instance(other), plausible=plausible)) == k, \
+                reproducer(problem, plausible=plausible)
+            sizes[k] += 1
+    assert max(sizes) >= 5 and sizes[3] + sizes[4] >= 20, sizes
 
 
 def test_lower_bound_grows_with_the_scope_divulged_and_with_plausible():
