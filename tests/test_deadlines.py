@@ -49,6 +49,24 @@ def test_find_divulged_is_unknown_when_time_runs_out_anywhere(observer):
     assert r.divulged is None and not r.optimal
 
 
+def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
+    """The check of a candidate D (exponential in the worst case) gets the search's
+    deadline; a Timeout there is an ``unknown`` with what was proven, not a crash."""
+    import synth.synthesis.divulged as divulged
+    from synth.inference.verify import verify
+    deadlines = []
+
+    def late(*args, deadline=None, **kw):
+        deadlines.append(deadline)
+        if len(deadlines) == 2:
+            raise Timeout("checking a D (0 observer states so far)")
+        return verify(*args, deadline=deadline, **kw)
+    monkeypatch.setattr(divulged, "verify", late)
+    r = find_divulged(grid_problem(3, 3, seed=2), timeout=600)
+    assert None not in deadlines[:2], deadlines       # (then the best D known is verified)
+    assert r.status == "unknown" and "checking a D" in r.message and r.divulged is not None
+
+
 # ------------------------------------------------------ solve_limited: interrupt or chunks
 
 def _pigeonhole(holes: int) -> list:

@@ -8,6 +8,7 @@ computes each observer state with ``ops.reached`` on the observer's filter
 from __future__ import annotations
 
 import random
+from collections import Counter
 
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -59,6 +60,75 @@ def test_quiet_yard_closure_violates_the_yard_stipulation():
     assert {v.stipulation.text for v in res.violations} == {"any(yard) -> only(yard)"}
     for v in res.violations:
         assert v.estimate & prob.groups["yard"] and not v.estimate <= prob.groups["yard"]
+
+
+def test_a_check_past_its_deadline_stops_with_timeout(monkeypatch):
+    """The search over stream states (exponential when h merges events) honours a
+    deadline: past it, Timeout; before it, the same result as without one."""
+    import time
+    from synth.errors import Timeout
+    from synth.inference import observers
+    from synth.inference.verify import verify
+    prob = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
+    D = divulged_from_spec(prob, ["world"])
+    assert check(prob, D, deadline=time.monotonic() + 600) == check(prob, D)
+    for run in (lambda dl: check(prob, D, deadline=dl), lambda dl: verify(prob, D, deadline=dl)):
+        with pytest.raises(Timeout, match="checking a D"):
+            run(time.monotonic() - 1)
+    # the clock is read every few observer states: a deadline passed during the search
+    assert len(observer_states(prob, D)) > 8
+    monkeypatch.setattr(observers, "_CLOCK_EVERY", 4)
+    ticks = iter(range(10 ** 6))
+    monkeypatch.setattr(observers.time, "monotonic", lambda: next(ticks))
+    with pytest.raises(Timeout, match=r"\(8 observer states so far\)"):
+        check(prob, D, deadline=1.5)
+
+
+def test_a_check_may_stop_at_the_first_failing_states():
+    """``first=k`` (perfect observer): the same verdict; a D that passes is searched
+    whole; one that fails gets at least min(k, all) failing observer states, each a
+    failing state of the full check, and in scope ``divulged`` exactly the first k
+    breadth first (the streams the size search cuts).  Other observers, and
+    ``later`` stipulations, ignore ``first``."""
+    from tests.test_general_plans import general_problem
+    from tests.test_synthesis import _as_pgraph, all_small_d, tiny_problem
+
+    def failing(result):
+        return list(dict.fromkeys(v.stream for v in result.violations))
+    seen = Counter()
+    for seed in range(40):
+        scope = (DIVULGED, EXECUTED)[seed % 2]
+        problem = tiny_problem(seed, PERFECT, scope)
+        for raw in list(all_small_d(problem) or ())[:: 97][:12]:
+            types, delta = raw
+            D = _as_pgraph(types, [(d, e, d2) for (d, e), d2 in delta.items()])
+            full = check(problem, D, witnesses=False)
+            for k in (1, 2, 4):
+                part = check(problem, D, witnesses=False, first=k)
+                assert part.ok == full.ok
+                if full.ok:
+                    assert part == full
+                    seen["passes"] += 1
+                    continue
+                got, every = failing(part), failing(full)
+                assert set(got) <= set(every) and len(got) >= min(k, len(every))
+                if scope == DIVULGED:
+                    assert got[:k] == every[:k]
+                else:
+                    seen["executed"] += 1
+                if len(part.observer_states) < len(full.observer_states):
+                    assert len({v.state for v in part.violations}) == k   # stopped at the k-th
+                    seen["stopped early"] += 1
+                    seen[f"stopped early at {k}"] += 1
+        other = problem.with_(observer=WORLD)
+        D = divulged_from_spec(other, ["world"])
+        assert check(other, D, first=1) == check(other, D)
+        seen["ignored"] += 1
+    assert seen["passes"] >= 20 and seen["stopped early"] >= 10 and seen["executed"] >= 20, seen
+    assert seen["stopped early at 1"] >= 3 and seen["stopped early at 2"] >= 3, seen
+    hind = general_problem(3, PERFECT, DIVULGED, later=True)
+    D = divulged_from_spec(hind, ["world"])
+    assert check(hind, D, first=1) == check(hind, D)
 
 
 def test_json_shape():

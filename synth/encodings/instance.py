@@ -65,20 +65,25 @@ class StateGraph:
     @cached_property
     def acyclic(self) -> bool:
         """True iff the graph has no cycle (then reachability needs no ranking)."""
+        return len(self.topological) == len(self.states)
+
+    @cached_property
+    def topological(self) -> tuple:
+        """The states in a topological order (Kahn); fewer than all if there is a cycle."""
         indeg = [0] * len(self.states)
         for _, _, t in self.edges:
             indeg[t] += 1
         queue = deque(i for i, d in enumerate(indeg) if d == 0)
-        seen = 0
+        order = []
         while queue:
             s = queue.popleft()
-            seen += 1
+            order.append(s)
             for k in self.outgoing[s]:
                 t = self.edges[k][2]
                 indeg[t] -= 1
                 if indeg[t] == 0:
                     queue.append(t)
-        return seen == len(self.states)
+        return tuple(order)
 
 
 class Clock:
@@ -240,6 +245,43 @@ class Instance:
         """W itself (its reachable part) as a StateGraph, breadth first."""
         steps = self.world_steps
         return _explore(self.w0, lambda w: ((e, w2) for e, _, w2 in steps[w]))[0]
+
+    @cached_property
+    def spine(self) -> tuple:
+        """One long execution of L(P) ∩ L(W), as event indices: a longest path of J
+        from its initial state when J is acyclic, else a shortest path to a state
+        that a breadth-first search reaches last (ties: the first edge in J's order).
+        Every D that covers P runs along it, which numbers D's vertices (``sat.md``,
+        family 3, *Spine numbering*)."""
+        J = self.joint
+        step: dict = {}                         # state -> (event, next state) on the path
+        if J.acyclic:
+            longest: dict = {}
+            for j in reversed(J.topological):
+                longest[j] = 0
+                for k in J.outgoing[j]:
+                    _, e, j2 = J.edges[k]
+                    if longest[j2] + 1 > longest[j]:
+                        longest[j], step[j] = longest[j2] + 1, (e, j2)
+        else:
+            parent: dict = {J.initial: None}
+            queue, last = deque([J.initial]), J.initial
+            while queue:
+                last = queue.popleft()
+                for k in J.outgoing[last]:
+                    _, e, j2 = J.edges[k]
+                    if j2 not in parent:
+                        parent[j2] = (last, e)
+                        queue.append(j2)
+            while parent[last] is not None:
+                j, e = parent[last]
+                step[j] = (e, last)
+                last = j
+        word, j = [], J.initial
+        while j in step:
+            e, j = step[j]
+            word.append(e)
+        return tuple(word)
 
     # -- what several encodings read --------------------------------------
     @cached_property

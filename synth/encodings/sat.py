@@ -213,7 +213,7 @@ class SatEncoding:
     def __init__(self, inst: Instance, capacity: int, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False, slots=None,
                  deadline: float | None = None, record: bool = False, pair: str | None = None,
-                 strict_inside: bool = False, decoy: bool = False, anchors=None):
+                 strict_inside: bool = False, decoy: bool = False, anchors=None, spine=None):
         self.inst = inst
         self.N = capacity
         self.plausible = plausible
@@ -230,6 +230,7 @@ class SatEncoding:
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        self.spine = None if spine is None or anchors is not None else tuple(spine)
         self.vertex_slots()
         self.transitions()
         if self.anchors is None:
@@ -295,10 +296,35 @@ class SatEncoding:
                     cnf.add([t, -x])
 
     def bfs_symmetry_breaking(self):
-        """Vertices numbered in BFS order from vertex 0, events in index order [2]."""
+        """Vertices numbered in BFS order from vertex 0, events in index order [2].
+
+        With ``spine`` (an execution of L(P) ∩ L(W), event indices): the vertices
+        D's run on it visits come first, numbered in the order of their first
+        visit, and only the others (off the spine) in BFS order, discovered from
+        every vertex in number order.  ``spine(t, d)``: the run is at d after t
+        events (forced true along the true run: D covers P; at most one per t);
+        ``on(d)``: the run visits d.  Every D with all its vertices reachable has
+        exactly one such numbering.
+        """
         cnf, N, E = self.cnf, self.N, len(self.inst.events)
         if N <= 1:
             return
+        on = {j: [] for j in range(N)}      # clause prefix: [on(j)] on the spine, else []
+        if self.spine is not None:
+            run = [[cnf.var("spine", t, d) for d in range(N)] for t in range(len(self.spine) + 1)]
+            cnf.add([run[0][0]])
+            for t, e in enumerate(self.spine):
+                for d in range(N):
+                    for d2 in range(N):
+                        cnf.add([-run[t][d], -self.delta(d, e, d2), run[t + 1][d2]])
+            for t in range(len(run)):
+                for d in range(N):
+                    for d2 in range(d):
+                        cnf.add([-run[t][d], -run[t][d2]])
+                    if d >= 1:      # d's first visit comes after d - 1's
+                        cnf.add([-run[t][d]] + [run[t2][d - 1] for t2 in range(t)])
+            for j in range(N):
+                on[j] = [cnf.or_([run[t][j] for t in range(len(run))])]
         edge = {}   # (i, j): some transition i -> j
         for i in range(N):
             for j in range(1, N):
@@ -313,11 +339,11 @@ class SatEncoding:
                 for x in earlier:
                     cnf.add([-p, -x])
                 cnf.add([p, -edge[i, j]] + earlier)
-            cnf.add([-self.u(j)] + [par[j, i] for i in range(j)])
+            cnf.add([-self.u(j)] + on[j] + [par[j, i] for i in range(j)])
         for j in range(1, N - 1):
             for i in range(j):
                 for k in range(i):
-                    cnf.add([-par[j, i], -par[j + 1, k]])
+                    cnf.add(on[j] + [-par[j, i], -par[j + 1, k]])
         # minimal event from i to j
         mins = {}
         for i in range(N):
@@ -333,7 +359,8 @@ class SatEncoding:
             for i in range(j):
                 for e in range(E):
                     for f in range(e):
-                        cnf.add([-par[j, i], -par[j + 1, i], -mins[i, e, j], -mins[i, f, j + 1]])
+                        cnf.add(on[j] + [-par[j, i], -par[j + 1, i], -mins[i, e, j],
+                                         -mins[i, f, j + 1]])
 
     def anchored_executions(self):
         """Anchor i of ``anchors`` ends at its own vertex (instead of the BFS numbering).

@@ -27,13 +27,14 @@ check, observer_states, divulged_from_spec
 
 from __future__ import annotations
 
+import time
 from collections import deque
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
 
-from synth.errors import InputError
+from synth.errors import InputError, Timeout
 from synth.model.formula import predicate
 from synth.model.pgraph import Filter, PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
@@ -220,7 +221,11 @@ class _Search:
     states: tuple = ()      # every stream state (T, B, Q) with the node of its shortest stream
 
 
-def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
+_CLOCK_EVERY = 512      # observer states between two looks at the clock
+
+
+def _search(problem: Problem, D: PGraph, observer=None, scope=None,
+            deadline: float | None = None, stop=None) -> _Search:
     W, P = problem.world, problem.plan
     observer = problem.observer if observer is None else observer
     scope = problem.scope if scope is None else scope
@@ -261,6 +266,9 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
     if not T0:
         return _Search((), {}, {}, {}, None)
     while queue:
+        if deadline is not None and len(states) % _CLOCK_EVERY == 0 \
+                and time.monotonic() > deadline:
+            raise Timeout(f"checking a D ({len(states)} observer states so far)")
         m = queue.popleft()
         states.append((m, node[m]))
         T, B, Q = m
@@ -271,6 +279,8 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None) -> _Search:
         estimate[B].update(w for w, _ in T)
         if (not track_q or Q) and B not in checked_stream:
             checked_stream[B] = node[m]
+            if stop is not None and stop(estimate[B]):
+                break
         posts = _posts_by_image(W, D, T, image, memo)
         for x in sorted(posts):
             T2 = frozenset(posts[x])
@@ -346,7 +356,8 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
 
 
 def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
-          witnesses: bool = True) -> CheckResult:
+          witnesses: bool = True, deadline: float | None = None,
+          first: int | None = None) -> CheckResult:
     """Check the stipulations on every checked estimate (MODEL §3).
 
     Parameters
@@ -360,6 +371,16 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         Filter) and scope (``"divulged"`` or ``"executed"``).
     witnesses : bool
         Compute the executions behind each violation's stream (default).
+    deadline : float, optional
+        A :func:`time.monotonic` value: past it the search over stream states
+        (exponential in the worst case, when h merges events) stops with
+        :class:`~synth.errors.Timeout`.
+    first : int, optional
+        With the perfect observer and no ``later`` stipulation: stop the search
+        once ``first`` checked observer states have failed a stipulation (the
+        first ones breadth first, so with shortest streams).  ``ok`` is then False and
+        ``violations`` and ``observer_states`` hold what was found so far; a
+        D that passes is still searched whole.
 
     Returns
     -------
@@ -395,11 +416,19 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     if later and observer != PERFECT:
         raise InputError(f"later(...) needs the perfect observer, not '{obs_name}' "
                          f"(stipulation {later[0].text!r})", key="observer", value=obs_name)
-    s = _search(problem, divulged, observer, scope)
-    states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
-                   for b in s.order)
     tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations
              if not is_hindsight(stip)]
+    stop = None
+    if first is not None and observer == PERFECT and not later:
+        failed = [0]                    # checked observer states that fail, so far
+
+        def stop(estimate) -> bool:     # the perfect observer's estimate is complete here
+            estimate = frozenset(estimate)
+            failed[0] += any(not holds(estimate) for _, holds in tests)
+            return failed[0] >= first
+    s = _search(problem, divulged, observer, scope, deadline, stop)
+    states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
+                   for b in s.order)
     violations = []
     for o in states:
         if not o.checked:

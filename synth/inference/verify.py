@@ -41,10 +41,14 @@ class Verification:
 
 
 def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal: bool = False,
-           max_states: int | None = None, witnesses: bool = True) -> Verification:
+           max_states: int | None = None, witnesses: bool = True,
+           deadline: float | None = None, first: int | None = None) -> Verification:
     """Verify D against every condition of MODEL §4; see :class:`Verification`.
 
     ``witnesses=False`` skips the executions behind each violated stream.
+    Past ``deadline`` (a :func:`time.monotonic` value) the check of the
+    stipulations raises :class:`~synth.errors.Timeout`; ``first`` lets it stop at
+    the first failing observer states (see :func:`~synth.inference.observers.check`).
     ``Verification.witnesses`` maps each condition that has one to an
     execution: the one D misses (``cover``), one of D beyond P (``strict``,
     when it holds), one outside P* (``plausible``).
@@ -70,7 +74,7 @@ def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal:
         if s is not None:
             failures.append("plausible")
             found["plausible"] = s
-    result = check(problem, D, witnesses=witnesses)
+    result = check(problem, D, witnesses=witnesses, deadline=deadline, first=first)
     if not result.ok:
         failures.append("stipulations")
     if max_states is not None and len(D.vertices) > max_states:

@@ -82,6 +82,10 @@ DEFAULT_HINDSIGHT_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
+#: ``sat`` without anchors numbers D along the plan's longest execution first
+#: (``Instance.spine``; ``encodings/sat.md``, family 3, *Spine numbering*), not
+#: breadth first alone.
+SPINE = True
 
 
 @dataclass(frozen=True)
@@ -774,6 +778,8 @@ class _Run:
         if self.encoding == "sat":
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
+            if anchors is None and SPINE:
+                kw["spine"] = self.inst.spine
         if self.decoy:
             kw["decoy"] = True
         if self.exact:
@@ -817,6 +823,9 @@ class _Search:
         keys = None if stipulations is None else \
             [k for k in enc.selectors if k[0] in stipulations]
         relax = False
+        # refining by stream cuts: the check of a failing candidate may stop at the
+        # failing observer states whose streams it cuts (the first, shortest ones)
+        cegar = problem.observer == PERFECT and not run.exact
         while True:
             if run.timed_out():
                 return None, None
@@ -833,7 +842,8 @@ class _Search:
                 continue
             G = trim_to_world(problem.world, _to_pgraph(run.inst, D))
             ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
-                         witnesses=False)
+                         witnesses=False, deadline=run.deadline,
+                         first=MAX_CUTS_PER_ROUND if cegar else None)
             if ver.ok and run.decoy:
                 from synth.inference.decoy import is_decoy
                 if not is_decoy(problem.world, G, problem.goal):
@@ -859,8 +869,7 @@ class _Search:
                     if s not in self.streams:
                         self.streams.append(s)
                 return "grow", None
-            if problem.observer == PERFECT and not run.exact \
-                    and ver.failures == ("stipulations",):
+            if cegar and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
                 for s in new[:MAX_CUTS_PER_ROUND]:
                     if run.timed_out():
@@ -869,7 +878,8 @@ class _Search:
                         self.streams.append(s)
                     enc.add_stream(s)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
-                run.say(f"{where}: candidate violates {_plural(len(new), 'estimate')}; "
+                run.say(f"{where}: candidate violates {_plural(len(new), 'estimate')} "
+                        f"(the check stops at {MAX_CUTS_PER_ROUND}); "
                         f"{_plural(len(enc.streams), 'stream cut')}")
                 continue
             raise VerificationError(
