@@ -42,10 +42,17 @@ def test_the_spine_is_a_longest_execution_of_the_plan():
             assert max(map(len, _executions(inst, len(J.states)))) == len(spine), reproducer(problem)
             seen["acyclic"] += 1
         else:
-            # a shortest path to the state found last: no shorter path reaches it
+            # a shortest path to a state found last, so as far as any state is
             end = _state(J, spine)
             shorter = [w for w in _executions(inst, len(spine) - 1) if _state(J, w) == end]
             assert not shorter, reproducer(problem)
+            distance, todo = {J.initial: 0}, [J.initial]
+            for j in todo:                                  # breadth first
+                for k in J.outgoing[j]:
+                    if J.edges[k][2] not in distance:
+                        distance[J.edges[k][2]] = distance[j] + 1
+                        todo.append(J.edges[k][2])
+            assert len(spine) == max(distance.values()), reproducer(problem)
             seen["cyclic"] += 1
         seen["long"] += len(spine) >= 3
     assert seen["acyclic"] >= 20 and seen["cyclic"] >= 10 and seen["long"] >= 10, seen
