@@ -252,8 +252,8 @@ def main(argv=None) -> int:
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
     ap.add_argument("--configs", default="old,cegar,exact",
                     help="which of old, cegar, exact (the new code's default solver), "
-                         "cadical195, glucose4, minisat22, glucose4+minisat22 (new, cegar, that "
-                         "solver or race of solvers) to run "
+                         "or a python-sat solver name or race of them, e.g. cadical195, "
+                         "glucose42, glucose4+minisat22 (new code, cegar, that solver) to run "
                          "in parts 1 and 2")
     ap.add_argument("--quiet-rounds", type=int, default=3)
     ap.add_argument("--quiet-repeat", type=int, default=5)
@@ -261,9 +261,17 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     chosen = {c.strip() for c in args.configs.split(",") if c.strip()}
     known = {name.split()[-1] for name, _, _ in SCALE_CONFIGS}
-    if not chosen or chosen - known:
-        ap.error(f"--configs: choose among {', '.join(sorted(known))}")
+    sys.path.insert(0, str(ROOT))
+    from synth.synthesis.divulged import solver_names
+    solvers = set(solver_names())
+    unknown = {c for c in chosen - known
+               if not all(m in solvers for m in c.split("+"))}
+    if not chosen or unknown:
+        ap.error(f"--configs: {', '.join(sorted(unknown)) or 'none given'}; choose among "
+                 f"{', '.join(sorted(known))} or python-sat solvers {', '.join(sorted(solvers))}")
     configs = [c for c in SCALE_CONFIGS if c[0].split()[-1] in chosen]
+    configs += [(f"new cegar {c}", "new", {"observer_encoding": "cegar", "solver": c})
+                for c in sorted(chosen - known)]
     sys.path.insert(0, str(ROOT))
     from synth.bench.families import FAMILIES, write_problem
 

@@ -12,7 +12,6 @@ and no traceback; an unexpected exception (a bug) is 4 with a one-line
 before any work.
 """
 
-import gc
 import json
 import math
 import os
@@ -1641,11 +1640,8 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 def main() -> None:
     """Entry point of the ``synth`` console script."""
-    # CPython's default thresholds run a collection every 700 new objects, and
-    # building a large world's graphs and models creates millions that live on:
-    # collections took about half of the time to load a 40 MB world.  The same setting
-    # as mypy's (benchmarks/large_world.py measures it).
-    gc.set_threshold(200_000, 30, 30)
+    from synth.files.io import tune_collector
+    tune_collector()
     app(prog_name="synth")
 
 

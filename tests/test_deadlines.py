@@ -67,6 +67,54 @@ def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
     assert r.status == "unknown" and "checking a D" in r.message and r.divulged is not None
 
 
+def test_the_any_size_ds_verification_has_the_deadline(monkeypatch):
+    """When the knowledge game's D is the answer (seed 8: the lower bound meets it, no
+    SAT call), its verification runs under the deadline too: past it, ``unknown``."""
+    import synth.synthesis.divulged as divulged
+    from synth.inference.verify import verify
+    from tests.test_synthesis import tiny_problem
+
+    problem = tiny_problem(8, "perfect", "divulged")
+    r = find_divulged(problem, explain=False)
+    assert r.status == "found" and [s["step"] for s in r.steps] == ["any size", "lower bound"]
+
+    def late(*args, deadline=None, **kw):
+        if deadline is not None:
+            raise Timeout("checking a D (0 observer states so far)")
+        return verify(*args, **kw)
+    monkeypatch.setattr(divulged, "verify", late)
+    assert find_divulged(problem, explain=False).status == "found"     # no deadline
+    r = find_divulged(problem, explain=False, timeout=600)
+    # nor is the D shown with the unknown: it could not be verified either
+    assert r.status == "unknown" and "checking a D" in r.message and r.divulged is None
+    assert "could not be verified in time" in r.message and not r.verified
+
+
+def test_an_unknown_shows_the_best_d_if_it_is_verified_within_the_grace(monkeypatch):
+    """At the deadline the best D known is verified with UNKNOWN_VERIFY_GRACE seconds
+    more: shown if that succeeds (the deadline given is past the search's)."""
+    import synth.synthesis.divulged as divulged
+    from synth.inference.verify import verify
+    from tests.test_synthesis import tiny_problem
+
+    problem = tiny_problem(8, "perfect", "divulged")
+    seen = []
+
+    def late(*args, deadline=None, **kw):
+        seen.append(deadline)
+        if len(seen) == 1:
+            raise Timeout("checking a D (0 observer states so far)")
+        return verify(*args, deadline=deadline, **kw)
+    monkeypatch.setattr(divulged, "verify", late)
+    start = time.monotonic()
+    r = find_divulged(problem, explain=False, timeout=600)
+    assert r.status == "unknown" and r.divulged is not None and r.verified
+    assert r.optimal is False and r.impossible_below == 2     # the lower bound's
+    assert len(seen) == 2 and seen[0] <= start + 601
+    # the deadline has not passed here, so the grace runs from it
+    assert seen[1] == pytest.approx(seen[0] + divulged.UNKNOWN_VERIFY_GRACE)
+
+
 # ------------------------------------------------------ solve_limited: interrupt or chunks
 
 def _pigeonhole(holes: int) -> list:
@@ -102,6 +150,91 @@ def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name):
         assert solve_limited(s, [-(top + 1)], time.monotonic() + 60) is False
         assert solve_limited(s, [-(top + 1)], None) is False
         assert solve_limited(s, [], time.monotonic() - 1) is None   # already past
+
+
+class _Slow:
+    """A solver with ``interrupt()`` that honours it only ``lag`` seconds later (as
+    MapleCM can); ``answer`` is what it returns when not interrupted."""
+
+    def __init__(self, lag: float, work: float = 60.0, answer=True, error=None):
+        import threading
+        self.lag, self.work, self.answer, self.error = lag, work, answer, error
+        self.stop = threading.Event()
+        self.clauses: list = []
+        self.running = False
+        self.deleted = False
+        self.calls = 0
+
+    def clear_interrupt(self):
+        self.stop.clear()
+
+    def interrupt(self):
+        self.stop.set()
+
+    def add_clause(self, clause):
+        assert not self.running, "a clause added while the solver runs"
+        self.clauses.append(clause)
+
+    def delete(self):
+        assert not self.running, "deleted while it runs"
+        self.deleted = True
+
+    def solve_limited(self, assumptions=(), expect_interrupt=False):
+        self.calls += 1
+        self.running = True
+        try:
+            if self.error is not None:
+                raise self.error
+            if self.stop.wait(self.work):
+                time.sleep(self.lag)
+                return None
+            return self.answer
+        finally:
+            self.running = False
+
+
+def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
+    """Past the deadline and INTERRUPT_GRACE the answer is None, the solver is left to
+    its thread, and the builder never touches it again (no clause, no delete)."""
+    import threading
+
+    from synth.encodings import sat
+    from synth.encodings.sat import CnfBuilder, abandoned, solve_limited
+
+    slow = _Slow(lag=sat.INTERRUPT_GRACE + 2.0)
+    start = time.monotonic()
+    assert solve_limited(slow, [], start + 0.2) is None
+    waited = time.monotonic() - start
+    assert abandoned(slow) and slow.running
+    # not the lag's 3 s: the grace is 1 s (a guard with slack, not a speed claim)
+    assert waited < 0.2 + sat.INTERRUPT_GRACE + 1.5, waited
+    # its thread: a daemon (the process may exit while the solver still runs)
+    workers = [t for t in threading.enumerate() if t.name == "synth-sat"]
+    assert len(workers) == 1 and workers[0].daemon
+    assert solve_limited(slow, [], time.monotonic() + 60) is None      # at once, it still runs
+    assert slow.calls == 1
+    cnf = CnfBuilder("glucose4")
+    cnf.solver.delete()
+    cnf.solver = slow
+    cnf.add([1, 2])                  # counted, not passed on
+    assert cnf.clauses == 2 and slow.clauses == []
+    cnf.close()
+    assert not slow.deleted
+    deadline = time.monotonic() + 10
+    while slow.running and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not slow.running                              # its thread ended on its own
+    assert [t for t in threading.enumerate() if t.name == "synth-sat"] == []
+
+    # one that stops within the grace is not abandoned, and its interrupt is cleared
+    prompt = _Slow(lag=0.1)
+    assert solve_limited(prompt, [], time.monotonic() + 0.2) is None
+    assert not abandoned(prompt) and not prompt.stop.is_set()
+    # within the deadline: the plain answer, and a solver's error is raised here
+    assert solve_limited(_Slow(lag=0, work=0.05, answer=False), [], time.monotonic() + 60) \
+        is False
+    with pytest.raises(ValueError, match="broken"):
+        solve_limited(_Slow(lag=0, error=ValueError("broken")), [], time.monotonic() + 60)
 
 
 def test_solve_limited_within_its_deadline_is_the_plain_answer():

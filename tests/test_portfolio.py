@@ -53,3 +53,32 @@ def test_race_on_a_dask_local_cluster():
         r = find_divulged_portfolio(problem, configs=CONFIGS, timeout=120, scheduler=cluster)
     assert r.status == "found" and r.states == 2 and r.optimal
     assert verify(problem, r.divulged).ok
+
+
+def test_a_worker_collects_garbage_as_the_console_script_does(monkeypatch, capsys):
+    """The worker process's entry point sets the console script's collector thresholds
+    before it runs its configuration (which it reports on stdout, after the mark)."""
+    import gc
+    import io
+    import json
+
+    from synth.files.io import LARGE_HEAP_THRESHOLDS
+    from synth.synthesis import portfolio
+
+    before = gc.get_threshold()
+    seen = []
+    monkeypatch.setattr(portfolio, "run_config",
+                        lambda problem, config, options: seen.append(gc.get_threshold())
+                        or {"status": "none", "config": config})
+    monkeypatch.setattr("sys.stdin", io.StringIO(json.dumps(
+        {"problem": {}, "config": {"encoding": "sat"}, "options": {}})))
+    try:
+        gc.set_threshold(700, 10, 10)
+        portfolio._child_main()
+    finally:
+        gc.set_threshold(*before)
+    assert seen == [LARGE_HEAP_THRESHOLDS] and LARGE_HEAP_THRESHOLDS[0] > 700
+    out = capsys.readouterr().out
+    assert out.startswith(portfolio._MARK)
+    assert json.loads(out[len(portfolio._MARK):]) == {"status": "none",
+                                                       "config": {"encoding": "sat"}}

@@ -42,33 +42,55 @@ from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, interruptible, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
-__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "CnfBuilder", "DEFAULT_SOLVER"]
+__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "CnfBuilder",
+           "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
+#: Seconds a solver may take, after its deadline, to honour ``interrupt()``; past them it
+#: is abandoned (:func:`solve_limited`).
+INTERRUPT_GRACE = 1.0
 
 
 def solve_limited(solver: Solver, assumptions, deadline: float | None):
     """``True``/``False``, or ``None`` when ``deadline`` (time.monotonic) passes.
 
-    A solver with ``interrupt()`` (Glucose, MiniSat, …) runs in one call and a
-    timer interrupts it at the deadline.  CaDiCaL has none in python-sat, so
-    its search runs in chunks of conflicts and the clock is read between
-    chunks.
+    A solver with ``interrupt()`` (Glucose, MiniSat, …) runs in a thread of its
+    own, and is interrupted at the deadline.  Some solvers honour the interrupt
+    only seconds later (MapleCM took 9 s past a 60 s limit on a grid problem):
+    one that has not stopped :data:`INTERRUPT_GRACE` seconds after the deadline
+    is *abandoned*: the answer is ``None``, and every later call on it answers
+    ``None`` at once (:func:`abandoned`); its thread ends when the solver stops.
+    CaDiCaL has no ``interrupt()`` in python-sat, so its search runs in chunks
+    of conflicts and the clock is read between chunks.
     """
     if deadline is None:
         return solver.solve(assumptions=assumptions)
-    if time.monotonic() >= deadline:
+    if time.monotonic() >= deadline or abandoned(solver):
         return None
     if interruptible(solver):
-        timer = threading.Timer(max(0.0, deadline - time.monotonic()), solver.interrupt)
-        timer.daemon = True
-        timer.start()
-        try:
-            return solver.solve_limited(assumptions=assumptions, expect_interrupt=True)
-        finally:
-            timer.cancel()
-            timer.join()
-            solver.clear_interrupt()
+        answer: list = []
+
+        def run() -> None:
+            try:
+                answer.append((solver.solve_limited(assumptions=assumptions,
+                                                    expect_interrupt=True), None))
+            except BaseException as exc:         # re-raised in the caller's thread
+                answer.append((None, exc))
+
+        worker = threading.Thread(target=run, daemon=True, name="synth-sat")
+        worker.start()
+        worker.join(max(0.0, deadline - time.monotonic()))
+        if worker.is_alive():
+            solver.interrupt()
+            worker.join(INTERRUPT_GRACE)
+            if worker.is_alive():
+                solver._synth_abandoned = True
+                return None
+        solver.clear_interrupt()
+        result, exc = answer[0]
+        if exc is not None:
+            raise exc
+        return result
     while True:
         if time.monotonic() >= deadline:
             return None
@@ -76,6 +98,12 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
         r = solver.solve_limited(assumptions=assumptions)
         if r is not None:
             return r
+
+
+def abandoned(solver) -> bool:
+    """Whether :func:`solve_limited` gave up waiting for ``solver`` to stop: it may still
+    be running, so nothing may touch it (no clause, no model, no ``delete()``)."""
+    return getattr(solver, "_synth_abandoned", False)
 
 
 class CnfBuilder:
@@ -99,7 +127,8 @@ class CnfBuilder:
         return key in self.pool.obj2id
 
     def add(self, clause) -> None:
-        self.solver.add_clause(clause)
+        if not abandoned(self.solver):
+            self.solver.add_clause(clause)
         self.clauses += 1
         if self.formula is not None:
             self.formula.append(list(clause))
@@ -112,6 +141,11 @@ class CnfBuilder:
         if self.observer is not None:
             self.observer(self.last_assumptions, result)
         return result
+
+    def close(self) -> None:
+        """Free the solver (unless abandoned, still running: then its thread keeps it)."""
+        if not abandoned(self.solver):
+            self.solver.delete()
 
     def refutation(self) -> list:
         """Assumptions that, with the clauses, are unsat after the last unsat solve (its core)."""
@@ -984,7 +1018,7 @@ class SatEncoding:
         return self.cnf.variables, self.cnf.clauses
 
     def close(self):
-        self.cnf.solver.delete()
+        self.cnf.close()
 
 
 
@@ -1229,4 +1263,4 @@ class SatReachedSets:
         return self.cnf.variables, self.cnf.clauses
 
     def close(self):
-        self.cnf.solver.delete()
+        self.cnf.close()

@@ -194,6 +194,23 @@ class _Checker:
         return out
 
 
+#: The collector's thresholds for a process that builds large models (the console
+#: script and the portfolio's workers; :func:`tune_collector`).
+LARGE_HEAP_THRESHOLDS = (200_000, 30, 30)
+
+
+def tune_collector() -> None:
+    """Collect cyclic garbage less often, for a whole process (the console script's setting).
+
+    CPython's default thresholds run a collection every 700 new objects, and
+    building a large world's graphs and models creates millions that live on:
+    collections took about half of the time to load a 40 MB world.  The same
+    setting as mypy's (``benchmarks/large_world.py`` measures it).  A library
+    user may call it too; it changes the interpreter's global state.
+    """
+    gc.set_threshold(*LARGE_HEAP_THRESHOLDS)
+
+
 @contextmanager
 def _gc_paused():
     """No cyclic garbage collection inside: what loading builds is trees (JSON values)

@@ -81,6 +81,8 @@ DEFAULT_DECOY_STATES = 12
 DEFAULT_HINDSIGHT_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
+#: Seconds past the deadline that an ``unknown`` may spend verifying the best D known.
+UNKNOWN_VERIFY_GRACE = 5.0
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
 #: ``sat`` without anchors numbers D along the plan's longest execution first
 #: (``Instance.spine``; ``encodings/sat.md``, family 3, *Spine numbering*), not
@@ -460,11 +462,21 @@ class _Run:
                  f"{time.monotonic() - t:.2f} s)")
 
     def unknown(self, impossible_below: int, why: str = "time limit reached") -> Result:
+        """``unknown``, with the best D known if it can be verified within
+        :data:`UNKNOWN_VERIFY_GRACE` seconds (the deadline may have passed already)."""
         best = self.best
+        if best is not None:
+            try:
+                best = self.verified_best(
+                    None if self.deadline is None else
+                    max(time.monotonic(), self.deadline) + UNKNOWN_VERIFY_GRACE)
+            except Timeout:
+                why += (f" (the best D known, with {len(best.vertices)} vertices, could not "
+                        f"be verified in time: not shown)")
+                best = None
         self.say(f"{why}: no D below {_plural(impossible_below, 'vertex', 'vertices')}"
                  + (f", best D found has {len(best.vertices)}" if best is not None else ""))
-        return self.result("unknown", optimal=False,
-                           divulged=None if best is None else self.verified_best(),
+        return self.result("unknown", optimal=False, divulged=best,
                            within=None, verified=best is not None,
                            impossible_below=impossible_below, message=why)
 
@@ -663,10 +675,13 @@ class _Run:
         self.say(f"a D with {_plural(len(self.best.vertices), 'vertex', 'vertices')} exists "
                  f"(minimised {what} D)")
 
-    def verified_best(self) -> PGraph:
-        """The any-size D, verified now that it is the answer (a bug if it fails)."""
+    def verified_best(self, deadline: float | None | str = "search") -> PGraph:
+        """The any-size D, verified now that it is the answer (a bug if it fails);
+        ``Timeout`` past ``deadline`` (default: the search's; None: no limit).  The
+        answer is then ``unknown``."""
         check = verify(self.problem, self.best, plausible=self.plausible,
-                       allow_equal=self.allow_equal, witnesses=False)
+                       allow_equal=self.allow_equal, witnesses=False,
+                       deadline=self.deadline if deadline == "search" else deadline)
         if not check.ok:
             raise VerificationError(f"the {self.best_from} D fails verification: "
                                     f"{check.failures}")

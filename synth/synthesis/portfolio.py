@@ -84,7 +84,10 @@ def run_config(problem_json: Mapping, config: Mapping, options: Mapping) -> dict
 
 
 def _child_main() -> None:
-    """``python -m synth.synthesis.portfolio``: one run as JSON on stdin, its answer on stdout."""
+    """``python -m synth.synthesis.portfolio``: one run as JSON on stdin, its answer on stdout
+    (with the console script's collector thresholds, :func:`synth.files.io.tune_collector`)."""
+    from synth.files.io import tune_collector
+    tune_collector()
     job = json.loads(sys.stdin.read())
     real = sys.stdout
     sys.stdout = sys.stderr
