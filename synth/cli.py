@@ -667,7 +667,9 @@ def find_divulged(
     solver: Optional[str] = typer.Option(None, "--solver", metavar="NAME",
                                          show_default="glucose4",
                                          help="SAT solver for --encoding sat: a python-sat name "
-                                              "(kissat excepted); a wrong one lists them all.  "
+                                              "(kissat excepted; lingeling only without "
+                                              "--timeout, which nothing can stop it at); a "
+                                              "wrong one lists them all.  "
                                               "NAME+NAME races solvers in threads on one "
                                               "formula (e.g. glucose4+minisat22; each with "
                                               "interrupt(), so not CaDiCaL): the first answer "

@@ -717,6 +717,29 @@ def test_every_listed_solver_runs_the_search(run):
         assert r.exit_code == 0, (name, r.output)
 
 
+def test_a_solver_that_cannot_be_stopped_is_refused_with_a_time_limit(run):
+    """Lingeling has neither interrupt() nor budgets in python-sat: with --timeout it is
+    bad input (exit 2; find_divulged checks it first), without it the search runs.
+    Every other accepted solver can be stopped."""
+    from synth.encodings.sat import stoppable_name
+    from synth.synthesis.divulged import _check_solver, solver_names
+    text = assert_bad_input(run("find-divulged", "problem.json", "--solver", "lingeling",
+                                "--timeout", "30"), "--solver", "lingeling")
+    assert "cannot stop this solver at a time limit" in text
+    assert_bad_input(run("bench", "--family", "homes", "--solvers", "lingeling"), "--solver",
+                     "lingeling")
+    assert _check_solver("sat", "lingeling") == "lingeling"
+    assert _check_solver("sat", "glucose4+minisat22", timed=True) == "glucose4+minisat22"
+    stoppable = {n for n in solver_names() if stoppable_name(n)}
+    assert set(solver_names()) - stoppable == {"lingeling", "lgl"}
+
+
+def test_find_pair_refuses_a_solver_it_cannot_stop_too(run):
+    text = assert_bad_input(run("find-pair", "problem.json", "--solver", "lgl", "--timeout",
+                                "30"), "--solver", "lgl")
+    assert "cannot stop this solver at a time limit" in text
+
+
 @pytest.mark.parametrize("value", ["0", "-1", "inf", "nan", "soon", "-inf", "0.0"])
 def test_timeout_is_validated_the_same_way_everywhere(run, value, no_search):
     texts = []

@@ -124,14 +124,20 @@ def _pigeonhole(holes: int) -> list:
 
 
 @pytest.mark.parametrize("name", ["glucose4", "minisat22", "cadical195", "glucose4+minisat22"])
-def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name):
-    """One solver, or a race of solvers (``A+B``, synth.encodings.race)."""
+def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name, monkeypatch):
+    """One solver, or a race of solvers (``A+B``, synth.encodings.race).  Glucose can
+    take seconds to honour an interrupt on the pigeonhole formula (3 s once), past
+    INTERRUPT_GRACE: the grace is raised here, so that the solver is not abandoned
+    (deleting an abandoned solver under its running thread would crash the test)."""
     import threading
 
     from pysat.solvers import Solver
 
+    from synth.encodings import sat
     from synth.encodings.race import SolverRace, race_members
-    from synth.encodings.sat import solve_limited
+    from synth.encodings.sat import abandoned, solve_limited
+
+    monkeypatch.setattr(sat, "INTERRUPT_GRACE", 120.0)
 
     clauses = _pigeonhole(11)
     top = max(abs(x) for c in clauses for x in c)
@@ -143,8 +149,8 @@ def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name):
         t = threading.Thread(target=lambda: out.setdefault(
             "r", solve_limited(s, [], time.monotonic() + 0.3)), daemon=True)
         t.start()
-        t.join(120)                             # a guard against a hang, not a timing
-        assert not t.is_alive() and out["r"] is None
+        t.join(240)                             # a guard against a hang, not a timing
+        assert not t.is_alive() and out["r"] is None and not abandoned(s)
         # the interrupt is cleared: an easy question on the same solver is answered
         s.add_clause([top + 1])
         assert solve_limited(s, [-(top + 1)], time.monotonic() + 60) is False
@@ -206,7 +212,7 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     assert solve_limited(slow, [], start + 0.2) is None
     waited = time.monotonic() - start
     assert abandoned(slow) and slow.running
-    # not the lag's 3 s: the grace is 1 s (a guard with slack, not a speed claim)
+    # not the lag: the grace and some slack (a guard against a hang, not a speed claim)
     assert waited < 0.2 + sat.INTERRUPT_GRACE + 1.5, waited
     # its thread: a daemon (the process may exit while the solver still runs)
     workers = [t for t in threading.enumerate() if t.name == "synth-sat"]
@@ -235,6 +241,23 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
         is False
     with pytest.raises(ValueError, match="broken"):
         solve_limited(_Slow(lag=0, error=ValueError("broken")), [], time.monotonic() + 60)
+
+
+def test_solve_limited_refuses_a_solver_it_cannot_stop():
+    """Lingeling (no interrupt(), no budget): with a deadline, an InputError on --solver
+    instead of a search that could not end at it; without one, the plain answer."""
+    from pysat.solvers import Solver
+
+    from synth.encodings.sat import budgeted, solve_limited
+    from synth.errors import InputError
+    with Solver(name="lingeling", bootstrap_with=[[1, 2], [-1, 2]]) as s:
+        assert not budgeted(s)
+        with pytest.raises(InputError, match="cannot stop this solver") as e:
+            solve_limited(s, [], time.monotonic() + 60)
+        assert e.value.key == "--solver" and e.value.value == "lingeling"
+        assert solve_limited(s, [-2], None) is False
+    with Solver(name="cadical195") as s:
+        assert budgeted(s)
 
 
 def test_solve_limited_within_its_deadline_is_the_plain_answer():

@@ -216,7 +216,7 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
         raise InputError("an encoding is listed twice", key="--encodings", value=",".join(encodings))
     solvers = list(solvers) if solvers else [DEFAULT_SOLVER]
     for s in solvers:
-        _check_solver("sat", s)
+        _check_solver("sat", s, timed=True)       # every run has its time limit
     observers = list(observer_encodings) if observer_encodings else [""]
     for o in observers:
         if o not in OBSERVER_ENCODINGS and o != "":

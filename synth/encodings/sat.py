@@ -36,19 +36,22 @@ from pysat.formula import IDPool
 from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
+from synth.errors import InputError
 from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, interruptible, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
-__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "CnfBuilder",
-           "DEFAULT_SOLVER"]
+__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "budgeted",
+           "stoppable_name", "CnfBuilder", "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
 #: Seconds a solver may take, after its deadline, to honour ``interrupt()``; past them it
 #: is abandoned (:func:`solve_limited`).
-INTERRUPT_GRACE = 1.0
+INTERRUPT_GRACE = 2.0
+UNSTOPPABLE = ("python-sat cannot stop this solver at a time limit (no interrupt(), no "
+               "conflict budget); choose another solver or give no time limit")
 
 
 def solve_limited(solver: Solver, assumptions, deadline: float | None):
@@ -61,36 +64,20 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
     is *abandoned*: the answer is ``None``, and every later call on it answers
     ``None`` at once (:func:`abandoned`); its thread ends when the solver stops.
     CaDiCaL has no ``interrupt()`` in python-sat, so its search runs in chunks
-    of conflicts and the clock is read between chunks.
+    of conflicts and the clock is read between chunks.  Lingeling has neither
+    ``interrupt()`` nor budgets (and keeps the GIL while it solves): nothing can
+    stop it, so it is refused with a deadline (``InputError`` on ``--solver``).
     """
     if deadline is None:
         return solver.solve(assumptions=assumptions)
     if time.monotonic() >= deadline or abandoned(solver):
         return None
     if interruptible(solver):
-        answer: list = []
-
-        def run() -> None:
-            try:
-                answer.append((solver.solve_limited(assumptions=assumptions,
-                                                    expect_interrupt=True), None))
-            except BaseException as exc:         # re-raised in the caller's thread
-                answer.append((None, exc))
-
-        worker = threading.Thread(target=run, daemon=True, name="synth-sat")
-        worker.start()
-        worker.join(max(0.0, deadline - time.monotonic()))
-        if worker.is_alive():
-            solver.interrupt()
-            worker.join(INTERRUPT_GRACE)
-            if worker.is_alive():
-                solver._synth_abandoned = True
-                return None
-        solver.clear_interrupt()
-        result, exc = answer[0]
-        if exc is not None:
-            raise exc
-        return result
+        return _in_thread(solver, lambda: solver.solve_limited(
+            assumptions=assumptions, expect_interrupt=True), deadline, solver.interrupt)
+    if not budgeted(solver):
+        raise InputError(UNSTOPPABLE, key="--solver",
+                         value=type(getattr(solver, "solver", solver)).__name__.lower())
     while True:
         if time.monotonic() >= deadline:
             return None
@@ -98,6 +85,56 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
         r = solver.solve_limited(assumptions=assumptions)
         if r is not None:
             return r
+
+
+def _in_thread(solver, solve, deadline: float, interrupt):
+    """``solve()`` in a daemon thread until ``deadline``; then ``interrupt()`` and
+    INTERRUPT_GRACE seconds more before the solver is abandoned."""
+    answer: list = []
+
+    def run() -> None:
+        try:
+            answer.append((solve(), None))
+        except BaseException as exc:         # re-raised in the caller's thread
+            answer.append((None, exc))
+
+    worker = threading.Thread(target=run, daemon=True, name="synth-sat")
+    worker.start()
+    worker.join(max(0.0, deadline - time.monotonic()))
+    if worker.is_alive():
+        interrupt()
+        worker.join(INTERRUPT_GRACE)
+    if worker.is_alive():
+        solver._synth_abandoned = True
+        return None
+    solver.clear_interrupt()
+    result, exc = answer[0]
+    if exc is not None:
+        raise exc
+    return result
+
+
+def budgeted(solver) -> bool:
+    """Whether python-sat gives ``solver`` conflict budgets (not Lingeling); remembered."""
+    known = getattr(solver, "_synth_budgeted", None)
+    if known is None:
+        try:
+            solver.conf_budget(CONFLICT_CHUNK)   # what the chunked search sets anyway
+            known = True
+        except NotImplementedError:
+            known = False
+        solver._synth_budgeted = known
+    return known
+
+
+def stoppable_name(name: str) -> bool:
+    """Whether :func:`solve_limited` can stop the python-sat solver ``name`` at a
+    deadline (``interrupt()`` or conflict budgets: all but Lingeling)."""
+    s = Solver(name=name)
+    try:
+        return interruptible(s) or budgeted(s)
+    finally:
+        s.delete()
 
 
 def abandoned(solver) -> bool:

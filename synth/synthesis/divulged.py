@@ -192,7 +192,9 @@ def solver_names() -> tuple[str, ...]:
                         for n in names))
 
 
-def _check_solver(encoding: str, solver: str | None) -> str | None:
+def _check_solver(encoding: str, solver: str | None, timed: bool = False) -> str | None:
+    """The solver name to use (``InputError`` for a bad one); ``timed``: the search
+    has a time limit, so the solver must be one that can be stopped."""
     if encoding != "sat":
         if solver is not None:
             raise InputError(f"the {encoding} encoding has one solver; --solver is for sat",
@@ -210,6 +212,10 @@ def _check_solver(encoding: str, solver: str | None) -> str | None:
             if len(members) > 1:
                 what = f"{member!r} in the race {name!r}: {what}"
             raise InputError(what, key="--solver", value=name)
+    if timed and len(members) == 1:
+        from synth.encodings.sat import UNSTOPPABLE, stoppable_name
+        if not stoppable_name(name):
+            raise InputError(UNSTOPPABLE, key="--solver", value=name)
     if len(members) > 1:
         if len(set(members)) < len(members):
             raise InputError("a race names each solver once", key="--solver",
@@ -353,7 +359,7 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     t0 = time.monotonic()
     deadline = None if timeout is None else t0 + timeout
     cls = _encoding_class(encoding)
-    solver_name = _check_solver(encoding, solver)
+    solver_name = _check_solver(encoding, solver, timed=timeout is not None)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
     if decoy and encoding == "ilp":

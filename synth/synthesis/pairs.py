@@ -288,7 +288,7 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     if encoding not in ("sat", "cpsat"):
         raise InputError("find-pair has the sat and cpsat encodings", key="--encoding",
                          value=encoding)
-    solver_name = _check_solver(encoding, solver)
+    solver_name = _check_solver(encoding, solver, timed=timeout is not None)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
     problem = problem.with_(plan=None, terminal=None)

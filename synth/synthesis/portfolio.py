@@ -179,7 +179,7 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
     for c in configs:            # bad names fail here, not in a child
         from synth.synthesis.divulged import _check_solver, _encoding_class
         _encoding_class(c.get("encoding", "sat"))
-        _check_solver(c.get("encoding", "sat"), c.get("solver"))
+        _check_solver(c.get("encoding", "sat"), c.get("solver"), timed=timeout is not None)
     options = {**options, "timeout": timeout, "explain": options.get("explain", True)}
     options.pop("progress", None)
     problem_json = problem_to_json(problem)
