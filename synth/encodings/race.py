@@ -19,7 +19,7 @@ import threading
 
 from pysat.solvers import Solver
 
-__all__ = ["SolverRace", "RACE_SEPARATOR", "race_members", "interruptible",
+__all__ = ["SolverRace", "RACE_SEPARATOR", "race_members", "capability", "of_name", "interruptible",
            "interruptible_name"]
 
 RACE_SEPARATOR = "+"
@@ -34,27 +34,37 @@ def race_members(name: str) -> list[str]:
     return name.split(RACE_SEPARATOR)
 
 
-def interruptible(solver) -> bool:
-    """Whether python-sat implements ``interrupt()`` for this solver (not for CaDiCaL);
-    remembered on the solver."""
-    known = getattr(solver, "_synth_interruptible", None)
+def capability(solver, attr: str, call) -> bool:
+    """Whether ``call()`` works on ``solver``: python-sat raises NotImplementedError for
+    what a solver lacks.  Remembered on the solver as ``attr``."""
+    known = getattr(solver, attr, None)
     if known is None:
         try:
-            solver.clear_interrupt()
+            call()
             known = True
         except NotImplementedError:
             known = False
-        solver._synth_interruptible = known
+        setattr(solver, attr, known)
     return known
+
+
+def of_name(name: str, test) -> bool:
+    """``test(solver)`` on a new python-sat solver called ``name``, deleted after."""
+    s = Solver(name=name)
+    try:
+        return test(s)
+    finally:
+        s.delete()
+
+
+def interruptible(solver) -> bool:
+    """Whether python-sat implements ``interrupt()`` for this solver (not for CaDiCaL)."""
+    return capability(solver, "_synth_interruptible", solver.clear_interrupt)
 
 
 def interruptible_name(name: str) -> bool:
     """Whether python-sat implements ``interrupt()`` for the solver called ``name``."""
-    s = Solver(name=name)
-    try:
-        return interruptible(s)
-    finally:
-        s.delete()
+    return of_name(name, interruptible)
 
 
 class SolverRace:

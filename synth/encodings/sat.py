@@ -40,7 +40,7 @@ from synth.errors import InputError
 from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
-from synth.encodings.race import SolverRace, interruptible, race_members
+from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "budgeted",
@@ -73,8 +73,7 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
     if time.monotonic() >= deadline or abandoned(solver):
         return None
     if interruptible(solver):
-        return _in_thread(solver, lambda: solver.solve_limited(
-            assumptions=assumptions, expect_interrupt=True), deadline, solver.interrupt)
+        return _in_thread(solver, assumptions, deadline)
     if not budgeted(solver):
         raise InputError(UNSTOPPABLE, key="--solver",
                          value=type(getattr(solver, "solver", solver)).__name__.lower())
@@ -87,14 +86,15 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
             return r
 
 
-def _in_thread(solver, solve, deadline: float, interrupt):
-    """``solve()`` in a daemon thread until ``deadline``; then ``interrupt()`` and
+def _in_thread(solver, assumptions, deadline: float):
+    """``solve_limited`` in a daemon thread until ``deadline``; then ``interrupt()`` and
     INTERRUPT_GRACE seconds more before the solver is abandoned."""
     answer: list = []
 
     def run() -> None:
         try:
-            answer.append((solve(), None))
+            answer.append((solver.solve_limited(assumptions=assumptions,
+                                                expect_interrupt=True), None))
         except BaseException as exc:         # re-raised in the caller's thread
             answer.append((None, exc))
 
@@ -102,7 +102,7 @@ def _in_thread(solver, solve, deadline: float, interrupt):
     worker.start()
     worker.join(max(0.0, deadline - time.monotonic()))
     if worker.is_alive():
-        interrupt()
+        solver.interrupt()
         worker.join(INTERRUPT_GRACE)
     if worker.is_alive():
         solver._synth_abandoned = True
@@ -115,26 +115,15 @@ def _in_thread(solver, solve, deadline: float, interrupt):
 
 
 def budgeted(solver) -> bool:
-    """Whether python-sat gives ``solver`` conflict budgets (not Lingeling); remembered."""
-    known = getattr(solver, "_synth_budgeted", None)
-    if known is None:
-        try:
-            solver.conf_budget(CONFLICT_CHUNK)   # what the chunked search sets anyway
-            known = True
-        except NotImplementedError:
-            known = False
-        solver._synth_budgeted = known
-    return known
+    """Whether python-sat gives ``solver`` conflict budgets (not Lingeling); remembered.
+    The probe sets the budget that the chunked search sets anyway."""
+    return capability(solver, "_synth_budgeted", lambda: solver.conf_budget(CONFLICT_CHUNK))
 
 
 def stoppable_name(name: str) -> bool:
     """Whether :func:`solve_limited` can stop the python-sat solver ``name`` at a
     deadline (``interrupt()`` or conflict budgets: all but Lingeling)."""
-    s = Solver(name=name)
-    try:
-        return interruptible(s) or budgeted(s)
-    finally:
-        s.delete()
+    return of_name(name, lambda s: interruptible(s) or budgeted(s))
 
 
 def abandoned(solver) -> bool:

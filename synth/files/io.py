@@ -154,13 +154,6 @@ class _Checker:
 
     def edge(self, e: object, i: int, vertices: Mapping | set) -> tuple[str, str, list[str]]:
         """Edge ``i``: ``[from, to, label or [labels]]`` between known vertices."""
-        if type(e) is list and len(e) == 3:          # the common case, without building the key
-            u, v, raw = e
-            if type(u) is str and type(v) is str and u in vertices and v in vertices:
-                if type(raw) is str and raw:
-                    return u, v, [raw]
-                if type(raw) is list and raw and all(type(x) is str and x for x in raw):
-                    return u, v, list(raw)
         key = f"edges[{i}]"
         if not isinstance(e, (list, tuple)) or len(e) != 3:
             self.fail("an edge must be a list [from, to, label or [labels]]", key, e)
@@ -282,24 +275,21 @@ def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGr
         if i % _CHECK_EVERY == 0:
             on_time(deadline, f"reading the edges of {file or 'a p-graph'}")
         u, v, labels = c.edge(e, i, types)
+        key = f"edges[{i}]"
         tu = types[u]
         if tu == types[v]:
             c.fail(f"an edge must join an 'act' and an 'obs' vertex, both ends are '{tu}'",
-                   f"edges[{i}]", [u, v])
+                   key, [u, v])
         kind, other = ("actions", "observations") if tu == ACT else ("observations", "actions")
         for x in labels:
             if declared[other] is not None and x in declared[other]:
-                c.fail(f"an edge leaving an '{tu}' vertex carries a declared {other[:-1]}",
-                       f"edges[{i}]", x)
+                c.fail(f"an edge leaving an '{tu}' vertex carries a declared {other[:-1]}", key, x)
             if declared[kind] is not None and x not in declared[kind]:
-                c.fail(f"label is not in the declared {kind}", f"edges[{i}]", x)
-            seen = first_use.get(x)
-            if seen is None:
-                first_use[x] = (kind, i)
-            elif seen[0] != kind:
+                c.fail(f"label is not in the declared {kind}", key, x)
+            seen = first_use.setdefault(x, (kind, i))
+            if seen[0] != kind:
                 c.fail(f"an event cannot be both an action and an observation: it is one of the "
-                       f"{seen[0]} on edges[{seen[1]}] and one of the {kind} here",
-                       f"edges[{i}]", x)
+                       f"{seen[0]} on edges[{seen[1]}] and one of the {kind} here", key, x)
         edges.append((u, v, labels))
 
     groups = c.groups(obj["groups"], "groups", types) if "groups" in obj else {}

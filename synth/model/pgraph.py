@@ -55,12 +55,8 @@ def _merge_edges(edges: Iterable) -> tuple[Edge, ...]:
     for u, v, labels in edges:             # an Edge unpacks like a triple
         if isinstance(labels, str):
             labels = (labels,)
-        known = merged.get((u, v))
-        if known is None:
-            merged[u, v] = set(labels)
-        else:
-            known.update(labels)
-    return tuple([Edge(u, v, frozenset(ls)) for (u, v), ls in merged.items()])
+        merged.setdefault((u, v), set()).update(labels)
+    return tuple(Edge(u, v, frozenset(ls)) for (u, v), ls in merged.items())
 
 
 class _Graph:

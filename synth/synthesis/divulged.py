@@ -473,9 +473,7 @@ class _Run:
         best = self.best
         if best is not None:
             try:
-                best = self.verified_best(
-                    None if self.deadline is None else
-                    max(time.monotonic(), self.deadline) + UNKNOWN_VERIFY_GRACE)
+                best = self.verified_best(grace=UNKNOWN_VERIFY_GRACE)
             except Timeout:
                 why += (f" (the best D known, with {len(best.vertices)} vertices, could not "
                         f"be verified in time: not shown)")
@@ -681,13 +679,15 @@ class _Run:
         self.say(f"a D with {_plural(len(self.best.vertices), 'vertex', 'vertices')} exists "
                  f"(minimised {what} D)")
 
-    def verified_best(self, deadline: float | None | str = "search") -> PGraph:
+    def verified_best(self, grace: float = 0.0) -> PGraph:
         """The any-size D, verified now that it is the answer (a bug if it fails);
-        ``Timeout`` past ``deadline`` (default: the search's; None: no limit).  The
-        answer is then ``unknown``."""
+        ``Timeout`` past the search's deadline, or ``grace`` seconds past it (or past
+        now, if it has passed).  The answer is then ``unknown``."""
+        deadline = self.deadline
+        if deadline is not None and grace:
+            deadline = max(time.monotonic(), deadline) + grace
         check = verify(self.problem, self.best, plausible=self.plausible,
-                       allow_equal=self.allow_equal, witnesses=False,
-                       deadline=self.deadline if deadline == "search" else deadline)
+                       allow_equal=self.allow_equal, witnesses=False, deadline=deadline)
         if not check.ok:
             raise VerificationError(f"the {self.best_from} D fails verification: "
                                     f"{check.failures}")
