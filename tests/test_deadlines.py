@@ -168,7 +168,7 @@ class _Slow:
         self.stop = threading.Event()
         self.clauses: list = []
         self.running = False
-        self.deleted = False
+        self.deleted = 0
         self.calls = 0
 
     def clear_interrupt(self):
@@ -183,7 +183,7 @@ class _Slow:
 
     def delete(self):
         assert not self.running, "deleted while it runs"
-        self.deleted = True
+        self.deleted += 1
 
     def solve_limited(self, assumptions=(), expect_interrupt=False):
         self.calls += 1
@@ -201,7 +201,8 @@ class _Slow:
 
 def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     """Past the deadline and INTERRUPT_GRACE the answer is None, the solver is left to
-    its thread, and the builder never touches it again (no clause, no delete)."""
+    its thread: the builder adds no clause to it, its methods raise instead of touching
+    it, and delete() (the builder's, a user's, or both) frees it once, after it stops."""
     import threading
 
     from synth.encodings import sat
@@ -224,13 +225,24 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     cnf.solver = slow
     cnf.add([1, 2])                  # counted, not passed on
     assert cnf.clauses == 2 and slow.clauses == []
+    with pytest.raises(RuntimeError, match="abandoned at a time limit"):
+        slow.add_clause([3])         # a user's clause: an error, not a crash
+    with pytest.raises(RuntimeError, match="abandoned at a time limit"):
+        slow.solve_limited()
+    assert slow.clauses == [] and slow.calls == 1
     cnf.close()
-    assert not slow.deleted
+    slow.delete()                    # and a user's delete, as the with-block would
+    assert slow.deleted == 0         # not under the running search
     deadline = time.monotonic() + 10
     while slow.running and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not slow.running                              # its thread ended on its own
     assert [t for t in threading.enumerate() if t.name == "synth-sat"] == []
+    while not slow.deleted and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.1)
+    assert slow.deleted == 1                             # freed once, after it stopped
+    assert [t for t in threading.enumerate() if t.name == "synth-sat-free"] == []
 
     # one that stops within the grace is not abandoned, and its interrupt is cleared
     prompt = _Slow(lag=0.1)
@@ -241,6 +253,33 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
         is False
     with pytest.raises(ValueError, match="broken"):
         solve_limited(_Slow(lag=0, error=ValueError("broken")), [], time.monotonic() + 60)
+
+
+def test_a_real_solver_abandoned_mid_search_is_freed_after_it_stops(monkeypatch):
+    """Glucose abandoned while it searches the pigeonhole formula (its interrupt held
+    back, so that it cannot stop in time): delete() under the running search would
+    crash the process; here it returns at once, and the solver is freed when it stops."""
+    from pysat.solvers import Solver
+
+    from synth.encodings import sat
+    from synth.encodings.sat import abandoned, solve_limited
+
+    s = Solver(name="glucose4", bootstrap_with=_pigeonhole(11))
+    interrupt = s.interrupt
+    s.interrupt = lambda: None       # as a solver that takes its time to honour it
+    monkeypatch.setattr(sat, "INTERRUPT_GRACE", 0.1)
+    assert solve_limited(s, [], time.monotonic() + 0.2) is None
+    assert abandoned(s) and s.solver is not None
+    with pytest.raises(RuntimeError, match="abandoned"):
+        s.add_clause([1, 2])
+    s.delete()
+    s.delete()
+    assert s.solver is not None      # still searching: not freed under it
+    interrupt()                      # now it stops
+    deadline = time.monotonic() + 60
+    while s.solver is not None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert s.solver is None          # freed, once, by the deferred delete
 
 
 def test_solve_limited_refuses_a_solver_it_cannot_stop():

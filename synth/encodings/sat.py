@@ -43,8 +43,8 @@ from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
-__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "budgeted",
-           "stoppable_name", "CnfBuilder", "DEFAULT_SOLVER"]
+__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "ABANDONED",
+           "budgeted", "stoppable_name", "CnfBuilder", "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
 #: Seconds a solver may take, after its deadline, to honour ``interrupt()``; past them it
@@ -63,6 +63,9 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
     one that has not stopped :data:`INTERRUPT_GRACE` seconds after the deadline
     is *abandoned*: the answer is ``None``, and every later call on it answers
     ``None`` at once (:func:`abandoned`); its thread ends when the solver stops.
+    An abandoned solver's ``delete()`` frees it once it has stopped (not under
+    the running search, which would crash the process), and its methods that
+    read or change the formula raise ``RuntimeError`` (:data:`ABANDONED`).
     CaDiCaL has no ``interrupt()`` in python-sat, so its search runs in chunks
     of conflicts and the clock is read between chunks.  Lingeling has neither
     ``interrupt()`` nor budgets (and keeps the GIL while it solves): nothing can
@@ -105,13 +108,46 @@ def _in_thread(solver, assumptions, deadline: float):
         solver.interrupt()
         worker.join(INTERRUPT_GRACE)
     if worker.is_alive():
-        solver._synth_abandoned = True
+        _abandon(solver, worker)
         return None
     solver.clear_interrupt()
     result, exc = answer[0]
     if exc is not None:
         raise exc
     return result
+
+
+#: the error of an abandoned solver's methods (:func:`solve_limited`)
+ABANDONED = ("this SAT solver was abandoned at a time limit and may still be running: it "
+             "takes no clause and gives no answer; delete() frees it once it stops")
+
+#: python-sat methods that would touch an abandoned solver's formula or search
+_TOUCHING = ("add_clause", "append_formula", "add_atmost", "solve", "solve_limited",
+             "get_model", "get_core",
+             "get_proof", "get_status", "propagate", "set_phases", "conf_budget",
+             "prop_budget")
+
+
+def _abandon(solver, worker: threading.Thread) -> None:
+    """Mark ``solver`` abandoned (:func:`solve_limited`): ``delete()`` waits for
+    ``worker`` in a thread of its own (once, however often it is called), and the
+    methods of :data:`_TOUCHING` raise ``RuntimeError`` instead of reaching into a
+    running search."""
+    solver._synth_abandoned = True
+    free, once = solver.delete, threading.Lock()
+
+    def delete() -> None:
+        if once.acquire(blocking=False):
+            threading.Thread(target=lambda: (worker.join(), free()), daemon=True,
+                             name="synth-sat-free").start()
+
+    def refuse(*args, **kwargs):
+        raise RuntimeError(ABANDONED)
+
+    solver.delete = delete
+    for name in _TOUCHING:
+        if hasattr(solver, name):
+            setattr(solver, name, refuse)
 
 
 def budgeted(solver) -> bool:
@@ -128,7 +164,8 @@ def stoppable_name(name: str) -> bool:
 
 def abandoned(solver) -> bool:
     """Whether :func:`solve_limited` gave up waiting for ``solver`` to stop: it may still
-    be running, so nothing may touch it (no clause, no model, no ``delete()``)."""
+    be running, so it takes no clause and gives no model; ``delete()`` is deferred
+    until it stops."""
     return getattr(solver, "_synth_abandoned", False)
 
 
@@ -169,9 +206,8 @@ class CnfBuilder:
         return result
 
     def close(self) -> None:
-        """Free the solver (unless abandoned, still running: then its thread keeps it)."""
-        if not abandoned(self.solver):
-            self.solver.delete()
+        """Free the solver (an abandoned one once it has stopped)."""
+        self.solver.delete()
 
     def refutation(self) -> list:
         """Assumptions that, with the clauses, are unsat after the last unsat solve (its core)."""
