@@ -3,12 +3,18 @@ on the command line, an exit code of 0–3 and never a traceback (MODEL §6).
 
 The inputs are random JSON values, the wheelchair problem with random mutations (of its
 structure and of its text), and random token soups for the stipulation grammar.
+
+The examples are the same on every run (``derandomize``), so that a run of the suite
+(and CI) checks a fixed sample and passes or fails the same way each time.  To search
+for new failures, draw fresh examples: ``SYNTH_FUZZ=random python -m pytest
+tests/test_fuzz.py`` (a failure then prints the example; add it to the tests).
 """
 
 from __future__ import annotations
 
 import copy
 import json
+import os
 import tempfile
 from pathlib import Path
 
@@ -25,8 +31,13 @@ from synth.model.formula import Formula, parse
 
 from tests.conftest import WHEELCHAIR
 
+#: fresh examples on each run only when asked for (see the module docstring)
+RANDOM = os.environ.get("SYNTH_FUZZ") == "random"
+
+
 def fuzz(examples: int) -> settings:
-    return settings(max_examples=examples, deadline=None,
+    return settings(max_examples=examples, deadline=None, derandomize=not RANDOM,
+                    database=None if not RANDOM else settings.default.database,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
