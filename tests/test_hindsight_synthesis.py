@@ -28,7 +28,7 @@ from synth.bench.generators import random_problem
 from synth.cli import app
 from synth.encodings.gates import compile_formula
 from synth.errors import InputError
-from synth.files.io import problem_to_json
+from synth.files.io import problem_from_json, problem_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.inference.verify import verify
 from synth.model.formula import Later, parse
@@ -727,3 +727,33 @@ def test_cuts_in_hindsight_keep_the_problem_numbering_in_explanations():
     assert (r.status, r.within) == ("none", 2) and _cuts(messages) >= 1
     assert {x["stipulation"] for x in r.explanation} == {"later(not only(w1))"}
     assert any("earlier_stream" in x for x in r.explanation)
+
+
+def test_a_trial_of_the_explanation_cuts_a_new_pair_under_its_own_stipulation():
+    """The trial with the stipulation in hindsight alone (second in the problem) meets a
+    candidate that fails on a pair the main search never cut: its cut must sit under
+    that stipulation's selector, or the trial keeps meeting the same candidate.
+    (random_problem(271, world_vertices=6, disclosure="merge", branching=3) with
+    these stipulations, found by searching for such a trial.)"""
+    doc = {"world": {"vertices": {"w0": "obs", "w1": "act", "w2": "act", "w3": "obs",
+                                  "w4": "act", "w5": "obs"},
+                     "initial": ["w0"],
+                     "edges": [["w0", "w1", "x"], ["w0", "w2", "y"], ["w2", "w3", "a"],
+                               ["w2", "w5", "b"], ["w3", "w4", "x"], ["w3", "w2", "y"],
+                               ["w5", "w1", "x"]]},
+           "goal": ["w3"],
+           "plan": {"vertices": {"p_w0": "obs", "p_w1": "act", "p_w2": "act"},
+                    "initial": ["p_w0"],
+                    "edges": [["p_w0", "p_w1", "x"], ["p_w0", "p_w2", "y"]]},
+           "terminal": ["p_w1", "p_w2"], "disclosure": {"x": "h0", "y": "h0"},
+           "observer": "perfect", "scope": "divulged",
+           "stipulations": ["not only({w1, w3})", "later(not only(w2))"]}
+    p = problem_from_json(doc)
+    messages: list = []
+    r = find_divulged(p, max_states=3, timeout=20, progress=messages.append)
+    assert (r.status, r.within) == ("none", 3)
+    trial_cuts = [m for m in messages if m.startswith("n≤3") and "in hindsight;" in m]
+    assert trial_cuts and "2 hindsight cuts" in trial_cuts[-1]
+    assert r.explanation == (
+        {"stipulation": "later(not only(w2))", "earlier_stream": ["h0"], "stream": ["h0", "b"]},
+        {"stipulation": "later(not only(w2))", "earlier_stream": ["h0"], "stream": ["h0", "a"]})
