@@ -343,6 +343,63 @@ def test_plan_clique_within_max_executions_and_budget():
     assert all(1 <= k <= full for k in by_budget) and by_budget != [full] * 5, by_budget
 
 
+#: random_problem(seed, **kwargs) with a D of the given optimum: problems on which the
+#: budget and ``max_executions`` change the clique (found by comparing plan_clique with
+#: variants of its own counting on 3000 random problems).
+COUNTED = {
+    66: dict(world_vertices=5, branching=3, disclosure="merge", scope="executed"),
+    99: dict(world_vertices=10, branching=3, disclosure="identity", scope="divulged"),
+    1509: dict(world_vertices=8, branching=2, disclosure="merge", scope="divulged"),
+    2216: dict(world_vertices=8, branching=2, disclosure="merge", scope="divulged"),
+}
+
+
+@pytest.mark.parametrize("seed, thresholds, optimum",
+                         [(66, [1, 40, 91], 4), (99, [1, 5, 11], 4), (1509, [1, 16, 31], 5),
+                          (2216, [1, 6], 4)])
+def test_plan_clique_counts_its_budget_one_visited_state_at_a_time(seed, thresholds, optimum):
+    """The budget is the number of states the searches for forced executions visit, in
+    all: the clique grows with it, one step at each budget where one more comparison
+    completes, and is the unlimited clique from the last such budget on (these budgets
+    are where this search order completes each comparison; counting two per state, or
+    one state more or less, moves them)."""
+    from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.strategy import plan_clique
+    problem = random_problem(seed, stipulations=1, **COUNTED[seed])
+    inst = build_instance(problem)
+    sizes = [len(plan_clique(inst, budget=b)) for b in range(0, 120)]
+    assert sizes == sorted(sizes) and sizes[-1] == len(plan_clique(inst)), sizes
+    assert [b for b in range(1, 120) if sizes[b] > sizes[b - 1]] == thresholds, sizes
+    r = find_divulged(problem, certify=True)       # the optimum without the bound
+    assert (r.status, r.states) == ("found", optimum) and sizes[-1] <= optimum
+
+
+@pytest.mark.parametrize("seed, sizes", [(66, [1, 2, 3, 4, 4, 4, 4, 4]),
+                                         (1509, [1, 2, 3, 3, 4, 4, 4, 4])])
+def test_plan_clique_takes_the_first_max_executions_states(seed, sizes):
+    """``max_executions`` m: the candidates are the first m distinct execution states,
+    breadth first (one more, or repeated states, give other cliques on these branching
+    plans)."""
+    from synth.synthesis.strategy import plan_clique
+    inst = build_instance(random_problem(seed, stipulations=1, **COUNTED[seed]))
+    assert [len(plan_clique(inst, max_executions=m)) for m in range(1, 9)] == sizes
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 4, 6, 7])
+def test_lower_bound_never_exceeds_the_optimum_on_corridor_variants(seed):
+    """Against the size search without the bound (``certify=True``); on these variants
+    the bound is the optimum.  Streams that leave the plan keep their largest decoy
+    part: dropping it (so that only forced executions fill the estimate) puts variant 0's
+    bound at 4, above its 2-vertex optimum."""
+    from synth.bench.generators import corridor_variant
+    from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.strategy import lower_bound
+    problem = corridor_variant(seed)
+    r = find_divulged(problem, certify=True)
+    assert r.status == "found" and r.optimal
+    assert lower_bound(build_instance(problem)) == r.states
+
+
 def _events_renamed(problem, rename):
     """``problem`` with every event e renamed ``rename(e)`` (a bijection), h carried along."""
     def graph(G):
