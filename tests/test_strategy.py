@@ -400,6 +400,24 @@ def test_lower_bound_never_exceeds_the_optimum_on_corridor_variants(seed):
     assert lower_bound(build_instance(problem)) == r.states
 
 
+@pytest.mark.parametrize("seed, kwargs, plausible, optimum", [
+    (2849, dict(world_vertices=60, branching=3, disclosure="identity"), True, 5),
+    (9716, dict(world_vertices=20, branching=2, disclosure="merge"), False, 4),
+    (10477, dict(world_vertices=60, branching=3, disclosure="identity"), False, 5)])
+def test_lower_bound_reaches_the_optimum_on_random_problems(seed, kwargs, plausible,
+                                                            optimum):
+    """The exact clique (9 and 14 execution states here) is the optimum, which the size
+    search finds without the bound (``certify=True``).  Bron–Kerbosch's pivoting
+    needs the incompatibility graph symmetric: with each pair recorded one way only,
+    it misses these cliques by one."""
+    from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.strategy import lower_bound
+    problem = random_problem(seed, stipulations=1, **kwargs)
+    r = find_divulged(problem, plausible=plausible, certify=True)
+    assert (r.status, r.states, r.optimal) == ("found", optimum, True)
+    assert lower_bound(build_instance(problem), plausible=plausible) == optimum
+
+
 def _events_renamed(problem, rename):
     """``problem`` with every event e renamed ``rename(e)`` (a bijection), h carried along."""
     def graph(G):
