@@ -233,6 +233,10 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     cnf.close()
     slow.delete()                    # and a user's delete, as the with-block would
     assert slow.deleted == 0         # not under the running search
+    # one thread waits to free it, however often it is deleted; a daemon, or the
+    # process could not exit before the solver stops
+    frees = [t for t in threading.enumerate() if t.name == "synth-sat-free"]
+    assert len(frees) == 1 and frees[0].daemon
     deadline = time.monotonic() + 10
     while slow.running and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -272,6 +276,12 @@ def test_a_real_solver_abandoned_mid_search_is_freed_after_it_stops(monkeypatch)
     assert abandoned(s) and s.solver is not None
     with pytest.raises(RuntimeError, match="abandoned"):
         s.add_clause([1, 2])
+    touching = [name for name in sat._TOUCHING if hasattr(Solver, name)]
+    assert {"add_clause", "solve", "solve_limited", "enum_models", "get_model"} <= \
+        set(touching)
+    for name in touching:            # each would reach into the running search
+        with pytest.raises(RuntimeError, match="abandoned"):
+            getattr(s, name)()
     s.delete()
     s.delete()
     assert s.solver is not None      # still searching: not freed under it

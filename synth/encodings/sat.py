@@ -122,8 +122,8 @@ ABANDONED = ("this SAT solver was abandoned at a time limit and may still be run
              "takes no clause and gives no answer; delete() frees it once it stops")
 
 #: python-sat methods that would touch an abandoned solver's formula or search
-_TOUCHING = ("add_clause", "append_formula", "add_atmost", "solve", "solve_limited",
-             "get_model", "get_core",
+_TOUCHING = ("add_clause", "append_formula", "add_atmost", "add_xor_clause", "solve",
+             "solve_limited", "enum_models", "get_model", "get_core",
              "get_proof", "get_status", "propagate", "set_phases", "conf_budget",
              "prop_budget")
 
