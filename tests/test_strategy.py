@@ -418,6 +418,22 @@ def test_lower_bound_reaches_the_optimum_on_random_problems(seed, kwargs, plausi
     assert lower_bound(build_instance(problem), plausible=plausible) == optimum
 
 
+def test_plan_clique_with_plausible_follows_only_green_decoys():
+    """With ``plausible`` the decoy parts are cut to the plan closure, so the searches
+    for forced executions visit fewer states: on this problem (optimum 3 with
+    ``--plausible``) a budget of one visited state already gives the whole bound
+    (following every decoy, it takes a budget of 10)."""
+    from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.strategy import plan_clique
+    problem = random_problem(125330, world_vertices=6, branching=3, disclosure="merge",
+                             stipulations=1, scope="executed")
+    inst = build_instance(problem)
+    r = find_divulged(problem, plausible=True, certify=True)
+    assert (r.status, r.states, r.optimal) == ("found", 3, True)
+    assert [len(plan_clique(inst, plausible=True, budget=b)) for b in range(0, 8)] == \
+        [1] + [3] * 7
+
+
 def _events_renamed(problem, rename):
     """``problem`` with every event e renamed ``rename(e)`` (a bijection), h carried along."""
     def graph(G):
