@@ -15,6 +15,7 @@ Oracles, none sharing code with ``synth.synthesis.pair_baselines``:
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 
 import pytest
@@ -35,7 +36,7 @@ from synth.synthesis.pair_baselines import (BASELINES, enumerate_pair, policy_pa
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
 
 from .test_pairs import candidates, pair_problem
-from .test_synthesis import _trimmed, reproducer
+from .test_synthesis import _as_pgraph, _trimmed, reproducer
 
 MODES = ("cover", "plan", "decoy")
 
@@ -74,6 +75,48 @@ def test_small_plans_are_every_solving_plan_of_three_vertices(only_one):
         seen["several actions"] += any(not one_action(P) for P in cands[1])
     assert seen["problems with a plan"] >= 10 and seen["plans"] >= 30, seen
     assert seen["several actions"] >= 3, seen
+
+
+def one_action_plans(problem: Problem, k: int) -> set:
+    """The canonical forms of every plan with at most ``k`` vertices, at most one action
+    at each ``act`` vertex, that solves the problem: by enumeration of every choice."""
+    W = problem.world
+    acts = sorted(W.events & W.actions)
+    obss = sorted(W.events & W.observations)
+    found: set = set()
+    for n in range(1, k + 1):
+        for rest in itertools.product((ACT, OBS), repeat=n - 1):
+            types = (W.initial_type,) + rest
+            slots = []
+            for d, t in enumerate(types):
+                targets = [j for j in range(n) if types[j] != t]
+                if t == ACT:
+                    slots.append([None] + [((d, a), j) for a in acts for j in targets])
+                else:
+                    slots += [[None] + [((d, e), j) for j in targets] for e in obss]
+            for pick in itertools.product(*slots):
+                form = _trimmed(W, types, dict(x for x in pick if x is not None))
+                if form not in found:
+                    g = _as_pgraph(*form)
+                    if solves(W, problem.goal, g, sinks(g)).ok:
+                        found.add(form)
+    return found
+
+
+def test_small_plans_with_one_action_are_every_such_plan_of_four_vertices():
+    """Four vertices, one action per ``act`` vertex: against enumeration.  (Random
+    problem 1 has a plan that stops at a goal ``act`` vertex before its other
+    decisions are made: the search must go on past it.)"""
+    seen = Counter()
+    for seed in range(12):
+        problem = random_problem(seed, world_vertices=5, branching=2)
+        W = problem.world
+        got = [key(W, P) for P in small_plans(problem, 4, one_action=True)]
+        assert len(got) == len(set(got)), reproducer(problem, seed=seed)
+        assert set(got) == one_action_plans(problem, 4), reproducer(problem, seed=seed)
+        seen["plans"] += len(got)
+        seen["four vertices"] += sum(len(k[0]) == 4 for k in got)
+    assert seen["plans"] >= 10 and seen["four vertices"] >= 2, seen
 
 
 def test_small_plans_respects_k_and_solves():
@@ -247,10 +290,15 @@ def test_no_small_plan_is_unknown_not_none():
 
 
 def test_time_limit_is_unknown():
+    """The message names the phase the limit stopped: the enumeration of plans, before
+    the first one is generated, or the D search of the policy plan."""
     problem = home_problem(2, 2)
+    messages = {"policy_pair": "time limit reached while plans were tried",
+                "enumerate_pair": "time limit reached while plans were enumerated "
+                                  "(0 plans tried)"}
     for f in (policy_pair, enumerate_pair):
         r = f(problem, timeout=0)
-        assert r.status == "unknown" and "time limit" in r.message and r.plan is None
+        assert (r.status, r.message, r.plan) == ("unknown", messages[f.__name__], None)
 
 
 def scripted(monkeypatch, script, bounds=None):
