@@ -275,6 +275,7 @@ def test_unsolvable_problem_is_none_for_both():
     for f in (policy_pair, enumerate_pair):
         r = f(problem)
         assert (r.status, r.within, r.plan, r.optimal) == ("none", "any", None, False)
+        assert r.message == "no plan solves the problem (the plan closure is empty)"
     assert list(small_plans(problem, 3)) == [] and policy_plan(problem) is None
 
 
@@ -481,6 +482,48 @@ def test_plan_mode_bound_on_d_is_a_conclusive_no():
     assert p.status == "unknown" and "found no D" in p.message
     assert lines == ["P with 3 vertices: D none"]
     assert [(s["step"], s["result"]) for s in p.steps] == [("find-divulged", "none")]
+    assert {k: v for k, v in p.steps[0].items() if k != "seconds"} == \
+        {"step": "find-divulged", "plan_states": 3, "result": "none", "states": None,
+         "within": "any"}
+
+
+def test_a_pair_that_fails_verification_is_an_error_not_an_answer(monkeypatch):
+    """Every pair a baseline returns is verified (``verify_pair``): a D search that
+    returned a D missing P's executions is a bug, raised, with what the pair fails."""
+    import time
+
+    import synth.synthesis.pair_baselines as pb
+    from synth.errors import VerificationError
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "x": ACT}, ["s"],
+                     [("s", "o", "go"), ("o", "g", "ok"), ("o", "x", "no")])
+    problem = Problem(W, frozenset({"g", "x"}))
+    wrong = PGraph.build({"d0": ACT}, ["d0"], [])          # not even P's first action
+    monkeypatch.setattr(pb._Search, "divulged_for", lambda self, P, bound: (wrong, True))
+    for f in (policy_pair, enumerate_pair):
+        with pytest.raises(VerificationError, match=r"produced a pair that fails cover"):
+            f(problem)
+    monkeypatch.undo()
+    start = time.monotonic()
+    r = enumerate_pair(problem)                 # no D dilutes P here: unknown
+    assert r.status == "unknown" and not r.verified
+    assert 0 < r.seconds <= time.monotonic() - start       # the call's own time
+
+
+def test_plan_mode_tries_plans_with_several_actions_at_a_vertex():
+    """Mode plan divulges P itself, so P must hide its own choice: here only a plan
+    that may take a or b at the start (h merges them) leaves the observer unsure
+    whether it is at o1 or at o2; the other modes' one-action plans cannot."""
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    W = PGraph.build({"s": ACT, "o1": OBS, "o2": OBS, "g": ACT}, ["s"],
+                     [("s", "o1", "a"), ("s", "o2", "b"), ("o1", "g", "ok"),
+                      ("o2", "g", "ok")])
+    stipulations = tuple(Stipulation(t, parse(t)) for t in ("not only(o1)", "not only(o2)"))
+    problem = Problem(W, frozenset({"g"}), disclosure={"a": "m", "b": "m"},
+                      stipulations=stipulations)
+    r = enumerate_pair(problem, divulge="plan")
+    assert (r.status, r.plan_states, r.optimal) == ("found", 3, True)
+    assert sorted(sorted(e.labels) for e in r.plan.edges) == [["a", "b"], ["ok"]]
 
 
 def test_plan_mode_violations_are_conclusive_and_recorded():
