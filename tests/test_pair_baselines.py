@@ -263,9 +263,35 @@ def test_allow_equal_admits_the_one_vertex_d():
                       stipulations=(Stipulation("true", parse("true")),))
     r = enumerate_pair(problem, allow_equal=True)
     assert (r.status, r.states, r.plan_states, r.optimal) == ("found", 1, 1, True)
+    assert r.message == "the smallest pair: D has one vertex, the fewest any D can have"
     check_pair(problem, r, "cover", allow_equal=True)
     s = enumerate_pair(problem)
     assert (s.status, s.states, s.optimal) == ("found", 2, True)
+    assert s.message == ("the smallest pair: no D has fewer than 2 vertices, and every "
+                         "smaller plan was tried")
+
+
+def test_allow_equal_proves_a_two_vertex_d_optimal_past_the_one_vertex_plan():
+    """With --allow-equal a D of one vertex is possible only for the plan of one vertex
+    (it divulges only the empty execution), which is tried first: a D of two is then
+    the smallest, as find_pair proves too."""
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
+    problem = Problem(W, frozenset({"g"}), stipulations=(Stipulation("true", parse("true")),))
+    r = enumerate_pair(problem, allow_equal=True)
+    assert (r.status, r.states, r.plan_states, r.optimal) == ("found", 2, 3, True)
+    assert r.message == ("the smallest pair: no D has fewer than 2 vertices but for the "
+                         "one-vertex plan, tried first (one vertex divulges only the empty "
+                         "execution), and every smaller plan was tried")
+    check_pair(problem, r, "cover", allow_equal=True)
+    f = find_pair(problem, allow_equal=True)
+    assert (f.status, f.states, f.plan_states, f.optimal) == ("found", 2, 3, True)
+    # a plan of two vertices: its D has two as well
+    W2 = PGraph.build({"s": ACT, "g": OBS}, ["s"], [("s", "g", "go")])
+    two = Problem(W2, frozenset({"g"}), stipulations=problem.stipulations)
+    r = enumerate_pair(two, allow_equal=True)
+    assert (r.status, r.states, r.plan_states, r.optimal) == ("found", 2, 2, True)
 
 
 def test_unsolvable_problem_is_none_for_both():
@@ -282,7 +308,9 @@ def test_unsolvable_problem_is_none_for_both():
 def test_no_small_plan_is_unknown_not_none():
     problem = home_problem(2, 2)
     r = enumerate_pair(problem)                 # no plan of ≤ 3 vertices reaches the yard
-    assert r.status == "unknown" and "at most 3 vertices" in r.message
+    assert (r.status, r.message) == (
+        "unknown", "no plan with at most 3 vertices solves the problem; a larger plan may "
+                   "(this baseline is complete only among the plans with at most 3 vertices)")
     f = enumerate_pair(problem, max_plan_states=5)       # D has 2 vertices: optimal
     fp = find_pair(problem)
     assert (f.status, f.optimal) == ("found", True) and "smallest pair" in f.message
@@ -364,7 +392,10 @@ def test_an_unanswered_smaller_plan_forbids_optimal(monkeypatch):
     assert "the best pair among the plans with at most 5 vertices" in r.message
     scripted(monkeypatch, ["unanswered", "unanswered"])
     r = enumerate_pair(problem, max_plan_states=5)
-    assert r.status == "unknown" and "did not answer" in r.message
+    assert r.status == "unknown"
+    assert r.message.startswith("none of the 2 plans among the plans with at most 5 vertices "
+                                "that solve the problem has a D (some searches did not "
+                                "answer); ")
 
 
 @pytest.mark.parametrize("kw,needle", [
@@ -524,6 +555,8 @@ def test_plan_mode_tries_plans_with_several_actions_at_a_vertex():
     r = enumerate_pair(problem, divulge="plan")
     assert (r.status, r.plan_states, r.optimal) == ("found", 3, True)
     assert sorted(sorted(e.labels) for e in r.plan.edges) == [["a", "b"], ["ok"]]
+    assert r.message == ("the smallest pair: D = P is the smallest plan whose stipulations "
+                         "hold, and a smaller one would have been tried first")
 
 
 def test_plan_mode_violations_are_conclusive_and_recorded():
@@ -532,8 +565,10 @@ def test_plan_mode_violations_are_conclusive_and_recorded():
     W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "go"), ("o", "g", "ok")])
     problem = Problem(W, frozenset({"g"}), stipulations=(Stipulation("false", parse("false")),))
     r = enumerate_pair(problem, divulge="plan")
-    assert r.status == "unknown" and "none of the 1 plans" in r.message
-    assert "did not answer" not in r.message
+    assert (r.status, r.message) == (
+        "unknown", "none of the 1 plans among the plans with at most 3 vertices that solve "
+                   "the problem has a D; a larger plan may (this baseline is complete only "
+                   "among the plans with at most 3 vertices)")
     assert [(s["step"], s["result"]) for s in r.steps] == [("check D = P", "violated")]
     p = policy_pair(problem)
     for result in (r, p):                   # a step's time (rounded) is part of the call's

@@ -424,6 +424,17 @@ def policy_pair(problem: Problem, *, divulge: str = "cover", max_states: int | N
                               "another plan may admit a smaller D")
 
 
+def _smallest(states: int, allow_equal: bool) -> str:
+    """Why a pair whose D has ``states`` (1 or 2) vertices is the smallest
+    (:func:`enumerate_pair`)."""
+    if states == 1:
+        return "the smallest pair: D has one vertex, the fewest any D can have"
+    why = (" but for the one-vertex plan, tried first (one vertex divulges only the empty "
+           "execution)" if allow_equal else "")
+    return (f"the smallest pair: no D has fewer than 2 vertices{why}, and every smaller "
+            f"plan was tried")
+
+
 def enumerate_pair(problem: Problem, *, divulge: str = "cover",
                    max_plan_states: int = DEFAULT_PLAN_STATES, max_states: int | None = None,
                    encoding: str = "sat", solver: str | None = None,
@@ -450,9 +461,10 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
         is known each D search is bounded below its D.  ``optimal`` only
         when that is a proof: in mode ``plan`` (the first P, by size, whose
         stipulations hold: a pair with a smaller D = P would have been
-        tried), and in the other modes when D has the fewest vertices any D
-        can have (2, or 1 with ``allow_equal``: a one-vertex D has only the
-        empty execution) and every smaller plan's search answered.
+        tried), and in the other modes when D has at most 2 vertices and
+        every smaller plan's search answered: no D has fewer than 2 but, with
+        ``allow_equal``, that of the one-vertex plan, which is tried first (a
+        one-vertex D divulges only the empty execution).
         Otherwise a larger plan may admit a smaller D; the message says so.
         ``none`` (``within="any"``) only when no plan solves the problem;
         ``unknown`` when no plan of at most k vertices has a D, or on the
@@ -471,7 +483,9 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
                         deadline=run.deadline)
     if not closure(run.problem.world, run.problem.goal).solvable:
         return run.unsolvable()
-    least = 1 if allow_equal else 2
+    # A D has two vertices at least, but with allow_equal: one vertex divulges only the
+    # empty execution, which only the one-vertex plan has, and plans come by size.
+    least = 2
     best = None                 # (D, P) with the fewest D vertices so far
     tried, conclusive = 0, True
     scope = f"among the plans with at most {max_plan_states} vertices"
@@ -495,8 +509,7 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
                                           f"have been tried first")
             if conclusive and len(D.vertices) <= least:
                 return run.result("found", plan=P, divulged=D, optimal=True,
-                                  message=f"the smallest pair: no D has fewer than {least} "
-                                          f"vertices, and every smaller plan was tried")
+                                  message=_smallest(len(D.vertices), allow_equal))
     except Timeout as e:
         if best is None:
             return run.result("unknown", message=f"{e} ({tried} plans tried)")
