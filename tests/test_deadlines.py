@@ -49,19 +49,26 @@ def test_find_divulged_is_unknown_when_time_runs_out_anywhere(observer):
     assert r.divulged is None and not r.optimal
 
 
-def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
-    """The check of a candidate D (exponential in the worst case) gets the search's
-    deadline; a Timeout there is an ``unknown`` with what was proven, not a crash."""
+def _verify_timing_out(monkeypatch, fails) -> list:
+    """Give find-divulged a ``verify`` that records each call's deadline and raises
+    Timeout on the calls where ``fails(deadlines so far)``; returns the deadlines."""
     import synth.synthesis.divulged as divulged
     from synth.inference.verify import verify
-    deadlines = []
+    deadlines: list = []
 
     def late(*args, deadline=None, **kw):
         deadlines.append(deadline)
-        if len(deadlines) == 2:
+        if fails(deadlines):
             raise Timeout("checking a D (0 observer states so far)")
         return verify(*args, deadline=deadline, **kw)
     monkeypatch.setattr(divulged, "verify", late)
+    return deadlines
+
+
+def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
+    """The check of a candidate D (exponential in the worst case) gets the search's
+    deadline; a Timeout there is an ``unknown`` with what was proven, not a crash."""
+    deadlines = _verify_timing_out(monkeypatch, lambda d: len(d) == 2)
     r = find_divulged(grid_problem(3, 3, seed=2), timeout=600)
     assert None not in deadlines[:2], deadlines       # (then the best D known is verified)
     assert r.status == "unknown" and "checking a D" in r.message and r.divulged is not None
@@ -70,19 +77,12 @@ def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
 def test_the_any_size_ds_verification_has_the_deadline(monkeypatch):
     """When the knowledge game's D is the answer (seed 8: the lower bound meets it, no
     SAT call), its verification runs under the deadline too: past it, ``unknown``."""
-    import synth.synthesis.divulged as divulged
-    from synth.inference.verify import verify
     from tests.test_synthesis import tiny_problem
 
     problem = tiny_problem(8, "perfect", "divulged")
     r = find_divulged(problem, explain=False)
     assert r.status == "found" and [s["step"] for s in r.steps] == ["any size", "lower bound"]
-
-    def late(*args, deadline=None, **kw):
-        if deadline is not None:
-            raise Timeout("checking a D (0 observer states so far)")
-        return verify(*args, **kw)
-    monkeypatch.setattr(divulged, "verify", late)
+    _verify_timing_out(monkeypatch, lambda d: d[-1] is not None)
     assert find_divulged(problem, explain=False).status == "found"     # no deadline
     r = find_divulged(problem, explain=False, timeout=600)
     # nor is the D shown with the unknown: it could not be verified either
@@ -94,18 +94,10 @@ def test_an_unknown_shows_the_best_d_if_it_is_verified_within_the_grace(monkeypa
     """At the deadline the best D known is verified with UNKNOWN_VERIFY_GRACE seconds
     more: shown if that succeeds (the deadline given is past the search's)."""
     import synth.synthesis.divulged as divulged
-    from synth.inference.verify import verify
     from tests.test_synthesis import tiny_problem
 
     problem = tiny_problem(8, "perfect", "divulged")
-    seen = []
-
-    def late(*args, deadline=None, **kw):
-        seen.append(deadline)
-        if len(seen) == 1:
-            raise Timeout("checking a D (0 observer states so far)")
-        return verify(*args, deadline=deadline, **kw)
-    monkeypatch.setattr(divulged, "verify", late)
+    seen = _verify_timing_out(monkeypatch, lambda d: len(d) == 1)
     start = time.monotonic()
     r = find_divulged(problem, explain=False, timeout=600)
     assert r.status == "unknown" and r.divulged is not None and r.verified
