@@ -5,7 +5,7 @@ Run by hand from the repository root (never by CI):
     python benchmarks/scale.py [--old DIR] [--timeout 60] [--grace 5] [--seeds 0 1 2]
         [--grids 3-8] [--random 64,128,256,512,1024] [--homes 2-12] [--corridors 2-8]
         [--feasible 64,256,1024]
-        [--portfolio grids-4-0,...] [--quiet-rounds 3] [--quiet-repeat 5]
+        [--instances grids-5-7,...] [--portfolio grids-4-0,...] [--quiet-rounds 3] [--quiet-repeat 5]
         [--out benchmarks/results/scale.md]
 
 Three parts, all in one run on the same machine:
@@ -26,6 +26,8 @@ Three parts, all in one run on the same machine:
    instance, so old and new share the machine's load.  Once a configuration
    does not answer (time limit, error), the rest of that family is skipped
    for it (``skipped``): it has missed "every seed within the limit" there.
+   ``--instances`` adds single (family, size, seed) runs after the families,
+   never skipped.
 2. **The quiet yard** (``examples/wheelchair/problem-quiet-yard.json``):
    ``--quiet-rounds`` rounds, each a process per configuration that runs the
    whole default ``find_divulged`` call ``--quiet-repeat`` times; best and
@@ -249,6 +251,9 @@ def main(argv=None) -> int:
     ap.add_argument("--corridors", default="2-8")
     ap.add_argument("--feasible", default="64,256,1024",
                     help="sizes of the 'feasible' family (random problems that have a D)")
+    ap.add_argument("--instances", default="",
+                    help="more instances FAMILY-SIZE-SEED, comma-separated, run after the "
+                         "families and never skipped (e.g. grids-5-7,grids-6-5)")
     ap.add_argument("--portfolio", default="grids-4-0,grids-5-0,random-256-0,corridors-4-0,homes-8-0")
     ap.add_argument("--configs", default="old,cegar,exact",
                     help="which of old, cegar, exact (the new code's default solver), "
@@ -293,30 +298,35 @@ def main(argv=None) -> int:
     limit = args.timeout + args.grace
     rows: list = []
     turn = 0
-    for fam, spec in (("grids", args.grids), ("random", args.random), ("homes", args.homes),
-                      ("corridors", args.corridors), ("feasible", args.feasible)):
+    families = [(fam, [(size, seed) for size in parse_sizes(spec) for seed in args.seeds], True)
+                for fam, spec in (("grids", args.grids), ("random", args.random),
+                                  ("homes", args.homes), ("corridors", args.corridors),
+                                  ("feasible", args.feasible))]
+    for inst in [x for x in args.instances.split(",") if x]:
+        fam, size, seed = inst.rsplit("-", 2)
+        families.append((fam, [(int(size), int(seed))], False))
+    for fam, cases, skip in families:
         dead: set = set()
-        for size in parse_sizes(spec):
-            for seed in args.seeds:
-                alive = len(dead) < len(configs)
-                path = problem_file(fam, size, seed) if alive else ""
-                k = turn % len(configs)
-                order = configs[k:] + configs[:k]
-                turn += 1
-                for name, code, opts in order:
-                    base = {"part": "scale", "instance": f"{fam}-{size}-{seed}", "family": fam,
-                            "size": size, "seed": seed, "config": name, "code": code,
-                            "timeout": args.timeout}
-                    if name in dead:
-                        rows.append(dict(base, status="skipped", complete=False))
-                        continue
-                    job = {"problem": path, "options": dict(encoding="sat", timeout=args.timeout,
-                                                           explain=False, **opts)}
-                    row = row_of(base, *spawn(roots[code], job, limit), args.timeout)
-                    rows.append(row)
-                    if row["status"] not in ("found", "none"):
-                        dead.add(name)
-                    say(f"{base['instance']} {name}: {cell(row)}")
+        for size, seed in cases:
+            alive = len(dead) < len(configs)
+            path = problem_file(fam, size, seed) if alive else ""
+            k = turn % len(configs)
+            order = configs[k:] + configs[:k]
+            turn += 1
+            for name, code, opts in order:
+                base = {"part": "scale", "instance": f"{fam}-{size}-{seed}", "family": fam,
+                        "size": size, "seed": seed, "config": name, "code": code,
+                        "timeout": args.timeout}
+                if name in dead:
+                    rows.append(dict(base, status="skipped", complete=False))
+                    continue
+                job = {"problem": path, "options": dict(encoding="sat", timeout=args.timeout,
+                                                       explain=False, **opts)}
+                row = row_of(base, *spawn(roots[code], job, limit), args.timeout)
+                rows.append(row)
+                if skip and row["status"] not in ("found", "none"):
+                    dead.add(name)
+                say(f"{base['instance']} {name}: {cell(row)}")
     loads.append(load_average())
 
     quiet: dict = {name: [] for name, _, _ in configs}

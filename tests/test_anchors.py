@@ -304,6 +304,27 @@ def test_corridors_are_solved_at_the_clique_size_with_anchors(encoding):
         assert builds[0]["anchors"] == k, r.steps
 
 
+def test_capacities_double_up_to_eight_then_grow_by_one():
+    assert [divulged.next_capacity(c) for c in (1, 2, 4, 8, 9, 10, 15)] == \
+        [2, 4, 8, 9, 10, 11, 16]
+
+
+@pytest.mark.parametrize("limit", (divulged.DOUBLING_LIMIT, 10 ** 9))
+def test_an_optimum_of_ten_without_anchors_is_found_on_a_model_of_its_width(
+        monkeypatch, tmp_path, limit):
+    """Without the lower bound and anchors (``dimacs``: every size from 1 is
+    refuted) a corridor of optimum 10 is solved on models of 1, 2, 4, 8, 9 and 10
+    slots, and doubling alone (16 slots after 8) gives the same answer."""
+    monkeypatch.setattr(divulged, "DOUBLING_LIMIT", limit)
+    p = corridor_problem(4, 2, seed=1)
+    r = find_divulged(p, explain=False, dimacs=tmp_path)
+    assert (r.status, r.states, r.optimal) == ("found", 10, True)
+    assert verify(p, r.divulged).ok
+    builds = [s["capacity"] for s in r.steps if s["step"] == "build"]
+    assert builds == ([1, 2, 4, 8, 9, 10] if limit == 8 else [1, 2, 4, 8, 16]), r.steps
+    assert all(s["anchors"] == 0 for s in r.steps if s["step"] == "build"), r.steps
+
+
 def test_anchored_and_bfs_numberings_agree_on_corridor_variants(monkeypatch):
     """A second encoding as oracle: anchors from a clique of one execution on, the
     default (cliques of 3 or more, capacities k + 2, k + 4, …), the same with

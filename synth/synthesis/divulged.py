@@ -16,7 +16,7 @@ The search:
    refutation.  ``none`` there is ``none`` within ``"any"``; a D found there
    (minimised) bounds the size search.
 2. Bounded D is searched for n = 1, 2, … below that bound on one solver per
-   capacity N (N = 8, 16, …; assumptions on the vertex-slot literals), so
+   capacity N (N = 1, 2, 4, 8, 9, 10, …; assumptions on the vertex-slot literals), so
    the first n found is the minimum; if every n below the bound is
    impossible, the any-size D is the minimum.  Either way the answer is
    ``optimal``.  With the ``perfect`` observer the bounded model is exact
@@ -69,7 +69,11 @@ ENCODINGS = ("sat", "cpsat", "ilp")
 #: How the bounded search models the perfect observer (``ilp`` always refines).
 OBSERVER_ENCODINGS = ("exact", "cegar")
 DEFAULT_OBSERVER_ENCODING = "cegar"
-INITIAL_CAPACITY = 1   # vertex slots of the first solver; doubled while no D is found
+INITIAL_CAPACITY = 1   # vertex slots of the first solver; grown while no D is found
+#: Without anchors the capacity doubles up to DOUBLING_LIMIT slots, then grows by one
+#: (``encodings/sat.md``, *Searching n*): past it, each size is solved on a model
+#: of exactly its own width.
+DOUBLING_LIMIT = 8
 #: Every encoding: a lower-bound clique of k ≥ MIN_ANCHORS executions numbers D's
 #: vertices instead of BFS (``encodings/sat.md``, family 3), on models of
 #: capacity k + ANCHOR_SLACK, then k + 2·ANCHOR_SLACK, k + 4·ANCHOR_SLACK, …
@@ -786,7 +790,7 @@ class _Run:
                     slack *= 2
                     capacity = min(len(anchors) + slack, hi)
                 else:
-                    capacity = min(2 * capacity, hi)
+                    capacity = min(next_capacity(capacity), hi)
                 continue
             search.enc.close()           # more knowledge slots: rebuild at this capacity
             self.say(f"n={n}: the observer needs more states than the model has slots "
@@ -910,6 +914,12 @@ class _Search:
     def run_with(self, stipulations, deadline=None):
         r = self.run(None, stipulations)[0]
         return None if r == "grow" else r
+
+
+def next_capacity(capacity: int) -> int:
+    """The capacity after ``capacity`` without anchors: doubled up to
+    ``DOUBLING_LIMIT``, one more slot beyond it."""
+    return 2 * capacity if capacity < DOUBLING_LIMIT else capacity + 1
 
 
 def add_hindsight_cuts(enc, violations, stipulations, cuts: list, numbering=None) -> None:
