@@ -298,14 +298,16 @@ def main(argv=None) -> int:
     limit = args.timeout + args.grace
     rows: list = []
     turn = 0
-    families = [(fam, [(size, seed) for size in parse_sizes(spec) for seed in args.seeds], True)
-                for fam, spec in (("grids", args.grids), ("random", args.random),
-                                  ("homes", args.homes), ("corridors", args.corridors),
-                                  ("feasible", args.feasible))]
+    # a configuration that misses skips the rest of its group: a family's sizes and
+    # seeds, or one instance of --instances (so nothing)
+    groups = [(fam, [(size, seed) for size in parse_sizes(spec) for seed in args.seeds])
+              for fam, spec in (("grids", args.grids), ("random", args.random),
+                                ("homes", args.homes), ("corridors", args.corridors),
+                                ("feasible", args.feasible))]
     for inst in [x for x in args.instances.split(",") if x]:
         fam, size, seed = inst.rsplit("-", 2)
-        families.append((fam, [(int(size), int(seed))], False))
-    for fam, cases, skip in families:
+        groups.append((fam, [(int(size), int(seed))]))
+    for fam, cases in groups:
         dead: set = set()
         for size, seed in cases:
             alive = len(dead) < len(configs)
@@ -324,7 +326,7 @@ def main(argv=None) -> int:
                                                        explain=False, **opts)}
                 row = row_of(base, *spawn(roots[code], job, limit), args.timeout)
                 rows.append(row)
-                if skip and row["status"] not in ("found", "none"):
+                if row["status"] not in ("found", "none"):
                     dead.add(name)
                 say(f"{base['instance']} {name}: {cell(row)}")
     loads.append(load_average())
