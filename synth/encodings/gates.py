@@ -14,7 +14,7 @@ one literal (the knowledge game does so for vertices it treats alike).
 
 Classes
 -------
-Gates
+Gates, Lower
 
 Functions
 ---------
@@ -28,7 +28,7 @@ from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
 from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies, Later, Not, Or,
                                  SetTest, members)
 
-__all__ = ["Gates", "compile_formula", "require_stipulations", "memoised_layer",
+__all__ = ["Gates", "Lower", "compile_formula", "require_stipulations", "memoised_layer",
            "hindsight_estimate", "cut_in_hindsight"]
 
 Lit = Any
@@ -66,18 +66,22 @@ class Gates(Protocol):
         """Require the disjunction of ``lits`` (empty: unsatisfiable)."""
 
 
-def _children(f: Formula) -> tuple:
-    if isinstance(f, Not):
-        return (f.arg,)
-    if isinstance(f, (And, Or)):
-        return tuple(f.args)
-    if isinstance(f, (Implies, Iff)):
-        return (f.left, f.right)
-    return ()
+class Lower(Protocol):
+    """Lower bounds of an estimate, for :func:`compile_formula`'s ``lower``.
+
+    Each literal may be true only when what it says holds of the real E, and
+    can be true whenever it does.
+    """
+
+    def any(self, ws: list) -> Lit:
+        """A literal that implies "some vertex of ``ws`` is in E"."""
+
+    def each(self, ws: list) -> list:
+        """For each vertex of ``ws``, a literal that implies "it is in E"."""
 
 
 def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit],
-                    groups: Mapping[str, Iterable]) -> Lit:
+                    groups: Mapping[str, Iterable], lower: Lower | None = None) -> Lit:
     """A literal of ``g`` equivalent to ``formula`` on the estimate E.
 
     Parameters
@@ -89,6 +93,15 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
         may be in E; any other vertex is not in E.
     groups : mapping
         Group name → members (a NAME in it is a group, MODEL §3).
+    lower : Lower, optional
+        With it, ``estimate`` need only hold upper bounds (its literal is
+        true whenever the vertex is in E, and may be true when it is not),
+        and ``lower`` gives the lower bounds.  The formula is compiled by
+        polarity: a vertex's membership that the formula needs to hold
+        (it occurs under an even number of negations) is read from
+        ``lower``, one it needs not to hold from ``estimate``.  The literal
+        returned then implies the formula on the real E, and is equivalent
+        to it when the bounds are exact (so ``sel → literal`` loses no D).
 
     Returns
     -------
@@ -124,59 +137,94 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
         raise ValueError("later(...) has no encoding: give the encodings the present-tense "
                          "problem (synth.inference.hindsight.present_tense)")
     false = g.const(False)
+    bounds = lower is not None
 
-    def lit(w):
+    def up(w):
         return estimate.get(w, false)
 
-    def leaf(f: Formula) -> Lit:
+    def low_any(ws):
+        ws = [w for w in ws if w in estimate]
+        if bounds and ws:
+            return lower.any(ws)
+        return up(ws[0]) if len(ws) == 1 else g.or_([up(w) for w in ws])
+
+    def low_each(ws):
+        inside = [w for w in ws if w in estimate]
+        got = dict(zip(inside, lower.each(inside))) if bounds else estimate
+        return [got.get(w, false) for w in ws]
+
+    def at_least(S, k, pos):       # at least k of S are in E, at polarity pos
+        if pos and bounds and k == 1:
+            return low_any(S)
+        inside = [w for w in S if w in estimate]
+        return g.at_least(low_each(inside) if pos else [up(w) for w in inside], k)
+
+    def leaf(f: Formula, pos: bool) -> Lit:
         if isinstance(f, Const):
             return g.const(bool(f.value))
         if isinstance(f, Atom):
-            if f.name in groups:
-                return g.or_([lit(w) for w in _sorted(groups[f.name])])
-            return lit(f.name)
-        S = members(f.names, groups)
+            S = _sorted(groups[f.name]) if f.name in groups else [f.name]
+            return low_any(S) if pos else g.or_([up(w) for w in S])
+        S = _sorted(members(f.names, groups))
         if isinstance(f, SetTest):
             if f.kind == "any":
-                return g.or_([lit(w) for w in _sorted(S) if w in estimate])
+                return low_any(S) if pos else g.or_([up(w) for w in S if w in estimate])
             if f.kind == "all":
-                return g.and_([lit(w) for w in _sorted(S)])
-            return g.and_([g.neg(x) for w, x in estimate.items() if w not in S])   # only
+                return g.and_(low_each(S) if pos else [up(w) for w in S])
+            outside = [w for w in estimate if w not in set(S)]   # only
+            if pos:
+                return g.and_([g.neg(up(w)) for w in outside])
+            return g.neg(low_any(outside))
         if isinstance(f, Count):
-            inside = [lit(w) for w in _sorted(S) if w in estimate]
             if f.kind == "atleast":
-                return g.at_least(inside, f.k)
+                return at_least(S, f.k, pos)
+            atmost = g.neg(at_least(S, f.k + 1, not pos))
             if f.kind == "atmost":
-                return g.neg(g.at_least(inside, f.k + 1))
-            return g.and_([g.at_least(inside, f.k), g.neg(g.at_least(inside, f.k + 1))])
+                return atmost
+            return g.and_([at_least(S, f.k, pos), atmost])
         raise TypeError(f"not a formula: {f!r}")   # pragma: no cover
 
-    # post-order with an explicit stack: (node, children done?)
-    done: dict[int, Lit] = {}
-    stack = [(formula, False)]
-    while stack:
-        f, expanded = stack.pop()
-        kids = _children(f)
-        if not kids:
-            if not isinstance(f, (And, Or)):
-                done[id(f)] = leaf(f)
-                continue
-        if not expanded:
-            stack.append((f, True))
-            stack.extend((c, False) for c in reversed(kids) if id(c) not in done)
-            continue
-        vals = [done[id(c)] for c in kids]
+    def kids(f: Formula, pos: bool) -> list:
+        """(child, polarity) pairs; without bounds every polarity is True."""
         if isinstance(f, Not):
-            done[id(f)] = g.neg(vals[0])
+            return [(f.arg, not pos or not bounds)]
+        if isinstance(f, (And, Or)):
+            return [(c, pos) for c in f.args]
+        if isinstance(f, Implies):
+            return [(f.left, not pos or not bounds), (f.right, pos)]
+        if isinstance(f, Iff):
+            same = [(f.left, pos), (f.right, pos)]
+            return same + [(f.left, not pos), (f.right, not pos)] if bounds else same
+        return []
+
+    # post-order with an explicit stack: (node, polarity, children done?)
+    done: dict[tuple, Lit] = {}
+    stack = [(formula, True, False)]
+    while stack:
+        f, pos, expanded = stack.pop()
+        ks = kids(f, pos)
+        if not ks and not isinstance(f, (And, Or)):
+            done[id(f), pos] = leaf(f, pos)
+            continue
+        if not expanded:
+            stack.append((f, pos, True))
+            stack.extend((c, p, False) for c, p in reversed(ks) if (id(c), p) not in done)
+            continue
+        vals = [done[id(c), p] for c, p in ks]
+        if isinstance(f, Not):
+            done[id(f), pos] = g.neg(vals[0])
         elif isinstance(f, And):
-            done[id(f)] = g.and_(vals)
+            done[id(f), pos] = g.and_(vals)
         elif isinstance(f, Or):
-            done[id(f)] = g.or_(vals)
+            done[id(f), pos] = g.or_(vals)
         elif isinstance(f, Implies):
-            done[id(f)] = g.or_([g.neg(vals[0]), vals[1]])
-        else:
-            done[id(f)] = g.iff(vals[0], vals[1])
-    return done[id(formula)]
+            done[id(f), pos] = g.or_([g.neg(vals[0]), vals[1]])
+        elif not bounds:
+            done[id(f), pos] = g.iff(vals[0], vals[1])
+        else:       # (a ∧ b) ∨ (¬a ∧ ¬b), each side read at its own polarity
+            done[id(f), pos] = g.or_([g.and_(vals[:2]),
+                                      g.and_([g.neg(vals[2]), g.neg(vals[3])])])
+    return done[id(formula), True]
 
 
 def _sorted(ws: Iterable) -> list:
@@ -185,7 +233,8 @@ def _sorted(ws: Iterable) -> list:
 
 def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, active: Lit,
                          where: Hashable, selectors: dict,
-                         new_selector: Callable[[tuple], Lit], only=None) -> None:
+                         new_selector: Callable[[tuple], Lit], only=None,
+                         lower: Lower | None = None) -> None:
     """``sel(i, where) ∧ active → Φ_i(E)`` for every stipulation i (the indices in
     ``only``, if given).
 
@@ -193,13 +242,14 @@ def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, acti
     driver switches on), created with ``new_selector((i, where))`` the first
     time; ``active`` says that the observer state exists (a constant
     ``True`` for one that always does).  Stipulations that hold on E whatever
-    the literals get no constraint.
+    the literals get no constraint.  With ``lower`` (see :func:`compile_formula`),
+    ``estimate`` and ``active`` need only be upper bounds.
     """
     if g.value_of(active) is False:
         return
     for i in range(len(stipulations)) if only is None else only:
         stip = stipulations[i]
-        f = compile_formula(g, stip.formula, estimate, groups)
+        f = compile_formula(g, stip.formula, estimate, groups, lower)
         if g.value_of(f) is True:
             continue
         key = (i, where)

@@ -279,10 +279,26 @@ class CnfBuilder:
 
 
 def _require(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int, where,
-             selectors: dict, only=None) -> None:
-    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given)."""
+             selectors: dict, only=None, lower=None) -> None:
+    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given);
+    ``lower``: see :func:`synth.encodings.gates.compile_formula`."""
     require_stipulations(cnf, inst.problem.stipulations, inst.problem.groups, estimate, active,
-                         where, selectors, cnf.selector, only=only)
+                         where, selectors, cnf.selector, only=only, lower=lower)
+
+
+class _StreamLower:
+    """Lower bounds of a stream's estimate (:class:`synth.encodings.gates.Lower`):
+    witness runs for a disjunction, the exact layers q for single vertices."""
+
+    def __init__(self, enc: "SatEncoding", stream: tuple):
+        self.enc, self.stream = enc, stream
+
+    def any(self, ws: list) -> int:
+        return self.enc.witness(self.stream, ws)
+
+    def each(self, ws: list) -> list:
+        layer = self.enc._layer(self.stream)
+        return [self.enc.cnf.or_(list(layer.get(w, {}).values())) for w in ws]
 
 
 class SatEncoding:
@@ -323,6 +339,8 @@ class SatEncoding:
         self.streams: list = []
         self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
+        self._upper: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}    # stream prefix -> U layer
+        self._witnesses: dict = {}      # (stream, targets) -> witness literal
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
@@ -837,18 +855,98 @@ class SatEncoding:
     def add_stream(self, stream: tuple) -> None:
         """Exact constraint for one disclosed stream x (perfect observer, CEGAR).
 
-        q(i, w, d): some s with h(s) = x[:i] reaches (w, d) in W ⊗ D; layered,
-        so completion makes it exact.  Then (sel ∧ active(x)) → Φ(E_x).
+        (sel ∧ active(x)) → Φ(E_x), compiled by polarity (family 10): where Φ
+        needs a vertex out of E_x it reads the upper layers U (closure only),
+        where it needs vertices in E_x it reads lower bounds, a witness run for
+        a disjunction and the exact layers q for single vertices.
         """
         if stream in self.streams:
             return
         self.streams.append(stream)
         cnf, inst = self.cnf, self.inst
         k = len(self.streams) - 1
-        layer = self._layer(stream)
+        layer = memoised_layer(self._upper, stream, self._next_upper)
         est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
         active = cnf.or_(list(est.values()))
-        _require(cnf, inst, est, active, ("stream", k), self.selectors)
+        _require(cnf, inst, est, active, ("stream", k), self.selectors,
+                 lower=_StreamLower(self, stream))
+
+    def _next_upper(self, layer: dict, x: str) -> dict:
+        """U(i+1, ·, ·) from U(i, ·, ·): U(i,w,d) ∧ delta(d,e,d') → U(i+1,w',d') only.
+
+        Each U literal is true when some s with h(s) = x[:i+1] reaches (w', d'),
+        and may be true when none does: an upper bound, exact where it is used
+        negatively (family 10)."""
+        cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
+        nxt: dict = {}
+        for w, e, w2 in self._stream_steps(layer, x):
+            row = nxt.setdefault(w2, {})
+            for d, q in layer[w].items():
+                for d2 in range(N):
+                    q2 = row.get(d2)
+                    if q2 is None:
+                        q2 = row[d2] = cnf.new()
+                    cnf.add(([] if q == TRUE else [-q]) + [-self.delta(d, e, d2), q2])
+        return nxt
+
+    def _stream_steps(self, layer, x: str) -> list:
+        """The W steps (w, e, w') with w in ``layer`` and h(e) = x."""
+        W, prob, inst = self.inst.world, self.inst.problem, self.inst
+        return [(w, inst.event_index(ename), W.succ(w, ename)[0])
+                for w in layer for ename in W.labels_at(w) if prob.h(ename) == x]
+
+    def witness(self, stream: tuple, targets) -> int:
+        """A literal that implies a run of W ⊗ D with image ``stream`` ending at a
+        world vertex in ``targets``, and can be true whenever D has one (family 10,
+        *witness runs*).
+
+        ev(i, s): the run takes W step s = (w, e, w') as its i-th event, and one of
+        the steps from w' next; r(i, d): the run is at vertex d of D after i events
+        (r(0, 0)).  ev(i, s) ∧ r(i, d) → t(d, e), and
+        ev(i, s) ∧ r(i, d) ∧ delta(d, e, d') → r(i+1, d').  Only steps from which
+        a target can still be reached are made.
+        """
+        cnf, N, TRUE, w0 = self.cnf, self.N, self.cnf.TRUE, self.inst.w0
+        targets = frozenset(targets)
+        key = (stream, targets)
+        if key in self._witnesses:
+            return self._witnesses[key]
+        if not stream:
+            lit = TRUE if w0 in targets else -TRUE
+            self._witnesses[key] = lit
+            return lit
+        steps, layer = [], {w0: None}
+        for x in stream:
+            steps.append(self._stream_steps(layer, x))
+            layer = dict.fromkeys(w2 for _, _, w2 in steps[-1])
+        good = targets
+        for i in range(len(stream) - 1, -1, -1):
+            steps[i] = [s for s in steps[i] if s[2] in good]
+            good = {w for w, _, _ in steps[i]}
+        if w0 not in good:
+            self._witnesses[key] = -TRUE
+            return -TRUE
+        lit = cnf.new()
+        ev = [{s: cnf.new() for s in row} for row in steps]
+        r = [[TRUE] + [-TRUE] * (N - 1)] + [[cnf.new() for _ in range(N)] for _ in stream]
+        cnf.add([-lit] + [v for (w, _, _), v in ev[0].items() if w == w0])
+        for i, row in enumerate(ev):
+            nxt: dict = {}
+            if i + 1 < len(ev):
+                for (w, _, _), v in ev[i + 1].items():
+                    nxt.setdefault(w, []).append(v)
+            for (w, e, w2), v in row.items():
+                if i + 1 < len(ev):
+                    cnf.add([-v] + nxt[w2])
+                for d in range(N):
+                    if r[i][d] == -TRUE:
+                        continue
+                    pre = [-v] if r[i][d] == TRUE else [-v, -r[i][d]]
+                    cnf.add(pre + [self.t(d, e)])
+                    for d2 in range(N):
+                        cnf.add(pre + [-self.delta(d, e, d2), r[i + 1][d2]])
+        self._witnesses[key] = lit
+        return lit
 
     def _layer(self, stream: tuple) -> dict:
         """q(len(stream), ·, ·), the layers of its prefixes built once (cached)."""

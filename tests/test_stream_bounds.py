@@ -1,0 +1,181 @@
+"""Stream cuts compiled by polarity (``encodings/sat.md``, family 10).
+
+A stream cut (sel ∧ active) → Φ(E_x) reads each vertex's membership of E_x
+from an upper bound where Φ needs it out of E_x, and from a lower bound (a
+witness run, or the exact layers) where Φ needs it in.  Checked here:
+
+1. the law of :func:`compile_formula` with bounds: for every L ⊆ E ⊆ U the
+   literal implies Φ(E), and with L = E = U it is Φ(E) (random formulas of the
+   whole grammar);
+2. on enumerated D of random small problems, with D fixed by assumptions:
+   a witness literal can be true iff W ⊗ D has a run of the stream ending in
+   the targets, and each stream cut is satisfiable iff the stream is no stream
+   of W ⊗ D or the stipulation holds on the estimate computed here by brute
+   force (the layered pairs (w, d), no code of the encoding).
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from synth.bench.generators import _formula_text, random_problem
+from synth.encodings.gates import compile_formula
+from synth.encodings.instance import build_instance
+from synth.encodings.sat import SatEncoding
+from synth.model.formula import parse
+
+VERTICES = ["v0", "v1", "v2", "v3", "v4"]
+GROUPS = {"g1": frozenset({"v0", "v1"}), "g2": frozenset({"v1", "v2", "v3"})}
+
+
+class Bools:
+    """Plain Python booleans as the back end of ``compile_formula``."""
+    const = staticmethod(bool)
+    value_of = staticmethod(bool)
+    neg = staticmethod(lambda a: not a)
+    or_ = staticmethod(any)
+    and_ = staticmethod(all)
+    iff = staticmethod(lambda a, b: a == b)
+    at_least = staticmethod(lambda lits, k: sum(map(bool, lits)) >= k)
+
+
+class Below:
+    """Lower bounds of an estimate, from the set ``L``."""
+
+    def __init__(self, L):
+        self.L, self.calls = L, []
+
+    def any(self, ws):
+        self.calls.append(("any", tuple(ws)))
+        return any(w in self.L for w in ws)
+
+    def each(self, ws):
+        self.calls.append(("each", tuple(ws)))
+        return [w in self.L for w in ws]
+
+
+subsets = st.sets(st.sampled_from(VERTICES))
+
+
+@settings(max_examples=400, deadline=None)
+@given(seed=st.integers(0, 10**6), depth=st.integers(0, 3), domain=subsets, E=subsets,
+       up=subsets, down=subsets)
+def test_bounds_imply_the_formula_and_are_exact_when_tight(seed, depth, domain, E, up, down):
+    f = parse(_formula_text(random.Random(seed), VERTICES + sorted(GROUPS), depth))
+    E = E & domain
+    U = (E | up) & domain                  # E ⊆ U
+    L = E - down                           # L ⊆ E
+    truth = f.evaluate(frozenset(E), GROUPS)
+    exact = compile_formula(Bools(), f, {w: w in E for w in domain}, GROUPS)
+    assert exact == truth
+    tight = compile_formula(Bools(), f, {w: w in E for w in domain}, GROUPS, Below(E))
+    assert tight == truth
+    loose = compile_formula(Bools(), f, {w: w in U for w in domain}, GROUPS, Below(L))
+    assert not loose or truth, (str(f), E, U, L)
+
+
+def test_polarity_reads_each_bound_where_it_belongs():
+    domain = {w: True for w in VERTICES}      # every upper literal true
+    below = Below(set())                      # every lower literal false
+    # needs v0 in E: read from below, false
+    assert compile_formula(Bools(), parse("any(g1)"), domain, GROUPS, below) is False
+    assert below.calls == [("any", ("v0", "v1"))]
+    # needs vertices out of E: read from above, false; "not only" needs some in: below
+    assert compile_formula(Bools(), parse("only(g1)"), domain, GROUPS, Below(VERTICES)) is False
+    assert compile_formula(Bools(), parse("not only(g1)"), domain, GROUPS, Below(set())) is False
+    assert compile_formula(Bools(), parse("not only(g1)"), domain, GROUPS, Below({"v4"})) is True
+    # a vertex needed in, one at a time (all, at least 2): "each"
+    below = Below({"v0", "v1"})
+    assert compile_formula(Bools(), parse("all(g1)"), domain, GROUPS, below) is True
+    assert compile_formula(Bools(), parse("atleast(2, g2)"), domain, GROUPS, below) is False
+    assert ("each", ("v1", "v2", "v3")) in below.calls
+    # "atmost" needs vertices out: the upper bound, all true here
+    assert compile_formula(Bools(), parse("atmost(4, g2)"), domain, GROUPS, Below(set())) is True
+    assert compile_formula(Bools(), parse("atmost(2, g2)"), domain, GROUPS, Below(set())) is False
+    # an iff reads its sides at both polarities
+    assert compile_formula(Bools(), parse("any(g1) <-> v3"), {"v0": True, "v3": False},
+                           GROUPS, Below(set())) is False
+    assert compile_formula(Bools(), parse("any(g1) <-> v3"), {"v0": False, "v3": False},
+                           GROUPS, Below(set())) is True
+
+
+# ------------------------------------------------- stream cuts on fixed D's
+
+
+def _real_pairs(inst, D: dict, stream) -> set:
+    """The pairs (w, d) that runs of W ⊗ D with image ``stream`` reach (brute force)."""
+    W, h = inst.world, inst.problem.h
+    reach = {(inst.w0, 0)}
+    for x in stream:
+        reach = {(W.succ(w, e)[0], D["delta"][d, inst.event_index(e)])
+                 for w, d in reach for e in W.labels_at(w)
+                 if h(e) == x and (d, inst.event_index(e)) in D["delta"]}
+    return reach
+
+
+def _fixing(enc: SatEncoding, D: dict) -> list:
+    """Assumptions that fix the model's D to ``D``."""
+    N, k = enc.N, len(enc.inst.events)
+    lits = enc.size_assumptions(D["n"])
+    for d in range(D["n"]):
+        lits.append(enc.a(d) if D["act"][d] else -enc.a(d))
+        for e in range(k):
+            for d2 in range(N):
+                lits.append(enc.delta(d, e, d2) if D["delta"].get((d, e)) == d2
+                            else -enc.delta(d, e, d2))
+    return lits
+
+
+def _enumerate(enc: SatEncoding, limit: int) -> list:
+    """Up to ``limit`` distinct D's that the model (without stream cuts) accepts."""
+    out = []
+    while len(out) < limit and enc.solve(None) is True:
+        D = enc.decode()
+        out.append(D)
+        enc.cnf.add([-l for l in _fixing(enc, D)[len(enc.size_assumptions(D["n"])):]])
+    return out
+
+
+def test_stream_cuts_are_exact_on_fixed_d():
+    checked = {"witness": 0, "holds": 0, "fails": 0, "inactive": 0}
+    for seed in range(40):
+        problem = random_problem(seed, world_vertices=4 + seed % 4, observer="perfect",
+                                 stipulations=2, actions=("a", "b"),
+                                 observations=("x", "y")[:1 + seed % 2],
+                                 disclosure="merge" if seed % 2 else "identity",
+                                 scope="executed" if seed % 3 == 0 else "divulged")
+        inst = build_instance(problem)
+        N = 3
+        Ds = _enumerate(SatEncoding(inst, N), limit=6)
+        if not Ds:
+            continue
+        streams = [s for n in range(4) for s in itertools.product(inst.images, repeat=n)]
+        enc = SatEncoding(inst, N)
+        for s in streams:
+            enc.add_stream(s)
+        rng = random.Random(seed)
+        worlds = sorted(inst.world.vertices)
+        for D in Ds:
+            fix = _fixing(enc, D)
+            for k, s in enumerate(streams):
+                pairs = _real_pairs(inst, D, s)
+                targets = frozenset(rng.sample(worlds, rng.randint(1, len(worlds))))
+                lit = enc.witness(s, targets)
+                want = any(w in targets for w, _ in pairs)
+                assert enc.cnf.solve(fix + [lit], None) is want, (seed, D, s, targets)
+                checked["witness"] += 1
+                E = frozenset(w for w, _ in pairs)
+                for i, stip in enumerate(problem.stipulations):
+                    sel = enc.selectors.get((i, ("stream", k)))
+                    holds = not E or stip.formula.evaluate(E, problem.groups)
+                    if sel is None:            # the stipulation holds on every estimate
+                        assert holds, (seed, D, s, stip.text)
+                        continue
+                    assert enc.cnf.solve(fix + [sel], None) is holds, (seed, D, s, stip.text)
+                    checked["inactive" if not E else "holds" if holds else "fails"] += 1
+    assert checked["witness"] >= 500, checked
+    assert min(checked.values()) >= 20, checked
