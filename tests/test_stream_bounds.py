@@ -19,28 +19,18 @@ from __future__ import annotations
 import itertools
 import random
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from synth.bench.generators import _formula_text, random_problem
-from synth.encodings.gates import compile_formula
+from synth.encodings.gates import BOOLEANS, compile_formula
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
 from synth.model.formula import parse
 
 VERTICES = ["v0", "v1", "v2", "v3", "v4"]
 GROUPS = {"g1": frozenset({"v0", "v1"}), "g2": frozenset({"v1", "v2", "v3"})}
-
-
-class Bools:
-    """Plain Python booleans as the back end of ``compile_formula``."""
-    const = staticmethod(bool)
-    value_of = staticmethod(bool)
-    neg = staticmethod(lambda a: not a)
-    or_ = staticmethod(any)
-    and_ = staticmethod(all)
-    iff = staticmethod(lambda a, b: a == b)
-    at_least = staticmethod(lambda lits, k: sum(map(bool, lits)) >= k)
 
 
 class Below:
@@ -70,11 +60,11 @@ def test_bounds_imply_the_formula_and_are_exact_when_tight(seed, depth, domain, 
     U = (E | up) & domain                  # E ⊆ U
     L = E - down                           # L ⊆ E
     truth = f.evaluate(frozenset(E), GROUPS)
-    exact = compile_formula(Bools(), f, {w: w in E for w in domain}, GROUPS)
+    exact = compile_formula(BOOLEANS, f, {w: w in E for w in domain}, GROUPS)
     assert exact == truth
-    tight = compile_formula(Bools(), f, {w: w in E for w in domain}, GROUPS, Below(E))
+    tight = compile_formula(BOOLEANS, f, {w: w in E for w in domain}, GROUPS, Below(E))
     assert tight == truth
-    loose = compile_formula(Bools(), f, {w: w in U for w in domain}, GROUPS, Below(L))
+    loose = compile_formula(BOOLEANS, f, {w: w in U for w in domain}, GROUPS, Below(L))
     assert not loose or truth, (str(f), E, U, L)
 
 
@@ -82,24 +72,24 @@ def test_polarity_reads_each_bound_where_it_belongs():
     domain = {w: True for w in VERTICES}      # every upper literal true
     below = Below(set())                      # every lower literal false
     # needs v0 in E: read from below, false
-    assert compile_formula(Bools(), parse("any(g1)"), domain, GROUPS, below) is False
+    assert compile_formula(BOOLEANS, parse("any(g1)"), domain, GROUPS, below) is False
     assert below.calls == [("any", ("v0", "v1"))]
     # needs vertices out of E: read from above, false; "not only" needs some in: below
-    assert compile_formula(Bools(), parse("only(g1)"), domain, GROUPS, Below(VERTICES)) is False
-    assert compile_formula(Bools(), parse("not only(g1)"), domain, GROUPS, Below(set())) is False
-    assert compile_formula(Bools(), parse("not only(g1)"), domain, GROUPS, Below({"v4"})) is True
+    assert compile_formula(BOOLEANS, parse("only(g1)"), domain, GROUPS, Below(VERTICES)) is False
+    assert compile_formula(BOOLEANS, parse("not only(g1)"), domain, GROUPS, Below(set())) is False
+    assert compile_formula(BOOLEANS, parse("not only(g1)"), domain, GROUPS, Below({"v4"})) is True
     # a vertex needed in, one at a time (all, at least 2): "each"
     below = Below({"v0", "v1"})
-    assert compile_formula(Bools(), parse("all(g1)"), domain, GROUPS, below) is True
-    assert compile_formula(Bools(), parse("atleast(2, g2)"), domain, GROUPS, below) is False
+    assert compile_formula(BOOLEANS, parse("all(g1)"), domain, GROUPS, below) is True
+    assert compile_formula(BOOLEANS, parse("atleast(2, g2)"), domain, GROUPS, below) is False
     assert ("each", ("v1", "v2", "v3")) in below.calls
     # "atmost" needs vertices out: the upper bound, all true here
-    assert compile_formula(Bools(), parse("atmost(4, g2)"), domain, GROUPS, Below(set())) is True
-    assert compile_formula(Bools(), parse("atmost(2, g2)"), domain, GROUPS, Below(set())) is False
+    assert compile_formula(BOOLEANS, parse("atmost(4, g2)"), domain, GROUPS, Below(set())) is True
+    assert compile_formula(BOOLEANS, parse("atmost(2, g2)"), domain, GROUPS, Below(set())) is False
     # an iff reads its sides at both polarities
-    assert compile_formula(Bools(), parse("any(g1) <-> v3"), {"v0": True, "v3": False},
+    assert compile_formula(BOOLEANS, parse("any(g1) <-> v3"), {"v0": True, "v3": False},
                            GROUPS, Below(set())) is False
-    assert compile_formula(Bools(), parse("any(g1) <-> v3"), {"v0": False, "v3": False},
+    assert compile_formula(BOOLEANS, parse("any(g1) <-> v3"), {"v0": False, "v3": False},
                            GROUPS, Below(set())) is True
 
 
@@ -140,7 +130,14 @@ def _enumerate(enc: SatEncoding, limit: int) -> list:
     return out
 
 
-def test_stream_cuts_are_exact_on_fixed_d():
+@pytest.mark.parametrize("lower", ["cost", "witnesses", "exact"])
+def test_stream_cuts_are_exact_on_fixed_d(lower, monkeypatch):
+    """Each way of reading the lower bounds: as the cost rule picks, always by
+    witnesses (vertices needed on their own still read the exact layers), or
+    always by the exact layers."""
+    if lower != "cost":
+        monkeypatch.setattr(SatEncoding, "_cheaper_by_witnesses",
+                            lambda self, stream, est: lower == "witnesses")
     checked = {"witness": 0, "holds": 0, "fails": 0, "inactive": 0}
     for seed in range(40):
         problem = random_problem(seed, world_vertices=4 + seed % 4, observer="perfect",

@@ -16,6 +16,11 @@ Classes
 -------
 Gates, Lower
 
+Data
+----
+BOOLEANS
+    Python booleans as a back end (evaluates a formula; counts what it reads).
+
 Functions
 ---------
 compile_formula, require_stipulations, hindsight_estimate, cut_in_hindsight
@@ -28,7 +33,7 @@ from typing import Any, Callable, Hashable, Iterable, Mapping, Protocol
 from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies, Later, Not, Or,
                                  SetTest, members)
 
-__all__ = ["Gates", "Lower", "compile_formula", "require_stipulations", "memoised_layer",
+__all__ = ["Gates", "Lower", "BOOLEANS", "compile_formula", "require_stipulations", "memoised_layer",
            "hindsight_estimate", "cut_in_hindsight"]
 
 Lit = Any
@@ -64,6 +69,21 @@ class Gates(Protocol):
 
     def clause(self, lits: list) -> None:
         """Require the disjunction of ``lits`` (empty: unsatisfiable)."""
+
+
+class _Booleans:
+    """Python booleans as :class:`Gates`: formulas evaluated, no clauses made."""
+    const = staticmethod(bool)
+    value_of = staticmethod(bool)
+    neg = staticmethod(lambda a: not a)
+    or_ = staticmethod(any)
+    and_ = staticmethod(all)
+    iff = staticmethod(lambda a, b: a == b)
+    at_least = staticmethod(lambda lits, k: sum(map(bool, lits)) >= k)
+    clause = staticmethod(lambda lits: None)
+
+
+BOOLEANS = _Booleans()
 
 
 class Lower(Protocol):

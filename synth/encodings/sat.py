@@ -37,7 +37,8 @@ from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
-from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
+from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
+                                   memoised_layer, require_stipulations)
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
@@ -339,7 +340,7 @@ class SatEncoding:
         self.streams: list = []
         self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
-        self._upper: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}    # stream prefix -> U layer
+        self._complete: set = {()}      # prefixes whose q layer is exact (completion added)
         self._witnesses: dict = {}      # (stream, targets) -> witness literal
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
@@ -855,28 +856,33 @@ class SatEncoding:
     def add_stream(self, stream: tuple) -> None:
         """Exact constraint for one disclosed stream x (perfect observer, CEGAR).
 
-        (sel ∧ active(x)) → Φ(E_x), compiled by polarity (family 10): where Φ
-        needs a vertex out of E_x it reads the upper layers U (closure only),
-        where it needs vertices in E_x it reads lower bounds, a witness run for
-        a disjunction and the exact layers q for single vertices.
+        (sel ∧ active(x)) → Φ(E_x), Φ compiled by polarity (family 10): where Φ
+        needs a vertex out of E_x it reads the layers q (their closure), where
+        it needs vertices in E_x either witness runs or the layers made exact
+        (completion), whichever :meth:`_cheaper_by_witnesses` says is smaller.
         """
         if stream in self.streams:
             return
         self.streams.append(stream)
         cnf, inst = self.cnf, self.inst
         k = len(self.streams) - 1
-        layer = memoised_layer(self._upper, stream, self._next_upper)
+        layer = self._closure(stream)
         est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
         active = cnf.or_(list(est.values()))
-        _require(cnf, inst, est, active, ("stream", k), self.selectors,
-                 lower=_StreamLower(self, stream))
+        lower = _StreamLower(self, stream)
+        if not self._cheaper_by_witnesses(stream, est):
+            self._exact(stream)
+            lower = None          # the layers are exact: est is E_x itself
+        _require(cnf, inst, est, active, ("stream", k), self.selectors, lower=lower)
 
-    def _next_upper(self, layer: dict, x: str) -> dict:
-        """U(i+1, ·, ·) from U(i, ·, ·): U(i,w,d) ∧ delta(d,e,d') → U(i+1,w',d') only.
+    def _closure(self, stream: tuple) -> dict:
+        """q(|x|, ·, ·) with the closure of every layer (an upper bound), memoised by prefix."""
+        return memoised_layer(self._layers, stream, self._next_closure)
 
-        Each U literal is true when some s with h(s) = x[:i+1] reaches (w', d'),
-        and may be true when none does: an upper bound, exact where it is used
-        negatively (family 10)."""
+    def _next_closure(self, layer: dict, x: str) -> dict:
+        """q(i+1, ·, ·) from q(i, ·, ·) by the closure q(i,w,d) ∧ delta(d,e,d') →
+        q(i+1,w',d') alone: each q is true when some s with h(s) = x[:i+1] reaches
+        (w', d'), and may be true when none does."""
         cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
         nxt: dict = {}
         for w, e, w2 in self._stream_steps(layer, x):
@@ -889,6 +895,70 @@ class SatEncoding:
                     cnf.add(([] if q == TRUE else [-q]) + [-self.delta(d, e, d2), q2])
         return nxt
 
+    def _exact(self, stream: tuple) -> None:
+        """Make the layers of every prefix of ``stream`` exact: support gates
+        g → q(i,w,d) ∧ delta(d,e,d') and the completion q(i+1,w',d') → ∨ g
+        (layered, so completion is exact)."""
+        cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
+        self._closure(stream)
+        for i in range(1, len(stream) + 1):
+            prefix = stream[:i]
+            if prefix in self._complete:
+                continue
+            self._complete.add(prefix)
+            layer, nxt = self._layers[prefix[:-1]], self._layers[prefix]
+            support: dict = {}
+            for w, e, w2 in self._stream_steps(layer, prefix[-1]):
+                for d, q in layer[w].items():
+                    for d2 in range(N):
+                        dl = self.delta(d, e, d2)
+                        if q == TRUE:
+                            g = dl
+                        else:
+                            g = cnf.new()
+                            cnf.add([-g, q]); cnf.add([-g, dl])
+                        support.setdefault(nxt[w2][d2], []).append(g)
+            for q2, gates in support.items():
+                cnf.add([-q2] + gates)
+
+    def _cheaper_by_witnesses(self, stream: tuple, est: dict) -> bool:
+        """Whether the witnesses Φ asks for on ``stream`` cost fewer clauses and
+        variables than making its layers exact (family 10, *which lower bound*).
+
+        The witnesses are those of the disjunctions a compilation by polarity
+        requests (found by compiling over Python booleans); a vertex needed on
+        its own needs the exact layers anyway.
+        """
+        if not stream:
+            return True
+        wanted, each = set(), False
+
+        class Count:
+            def any(self, ws):
+                wanted.add(frozenset(ws))
+                return True
+
+            def each(self, ws):
+                nonlocal each
+                each = each or bool(ws)
+                return [True] * len(ws)
+
+        problem = self.inst.problem
+        for stip in problem.stipulations:
+            compile_formula(BOOLEANS, stip.formula, dict.fromkeys(est, True), problem.groups,
+                            Count())
+        if each:
+            return False
+        N, layers = self.N, [self._layers[stream[:i]] for i in range(len(stream) + 1)]
+        exact = witness = 0
+        for i, x in enumerate(stream):
+            steps = self._stream_steps(layers[i], x)
+            k = len({e for _, e, _ in steps})
+            witness += len(steps) + len(layers[i]) * (k + 1) + k * (N * N + N + 1) + N
+            if stream[:i + 1] not in self._complete:
+                exact += 3 * sum(len(layers[i][w]) for w, _, _ in steps) * N
+        return len(wanted) * witness < exact
+
     def _stream_steps(self, layer, x: str) -> list:
         """The W steps (w, e, w') with w in ``layer`` and h(e) = x."""
         W, prob, inst = self.inst.world, self.inst.problem, self.inst
@@ -900,21 +970,19 @@ class SatEncoding:
         world vertex in ``targets``, and can be true whenever D has one (family 10,
         *witness runs*).
 
-        ev(i, s): the run takes W step s = (w, e, w') as its i-th event, and one of
-        the steps from w' next; r(i, d): the run is at vertex d of D after i events
-        (r(0, 0)).  ev(i, s) ∧ r(i, d) → t(d, e), and
-        ev(i, s) ∧ r(i, d) ∧ delta(d, e, d') → r(i+1, d').  Only steps from which
-        a target can still be reached are made.
+        ex(i, e): the run's i-th event is e (at least one per i); p(i, w): the run
+        is at w of W after i events, r(i, d) at d of D, p(0, w0) and r(0, 0) the
+        literal itself.  p(i,w) ∧ ex(i,e) → p(i+1,w') for each W step w –e→ w'
+        from which a target can still be reached, ¬(p(i,w) ∧ ex(i,e)) where there
+        is none; r(i,d) ∧ ex(i,e) → t(d,e) and
+        r(i,d) ∧ ex(i,e) ∧ delta(d,e,d') → r(i+1,d').  W and D are
+        state-determined, so the events chosen fix one run of each.
         """
         cnf, N, TRUE, w0 = self.cnf, self.N, self.cnf.TRUE, self.inst.w0
         targets = frozenset(targets)
         key = (stream, targets)
         if key in self._witnesses:
             return self._witnesses[key]
-        if not stream:
-            lit = TRUE if w0 in targets else -TRUE
-            self._witnesses[key] = lit
-            return lit
         steps, layer = [], {w0: None}
         for x in stream:
             steps.append(self._stream_steps(layer, x))
@@ -926,32 +994,39 @@ class SatEncoding:
         if w0 not in good:
             self._witnesses[key] = -TRUE
             return -TRUE
+        if not stream:
+            self._witnesses[key] = TRUE
+            return TRUE
         lit = cnf.new()
-        ev = [{s: cnf.new() for s in row} for row in steps]
-        r = [[TRUE] + [-TRUE] * (N - 1)] + [[cnf.new() for _ in range(N)] for _ in stream]
-        cnf.add([-lit] + [v for (w, _, _), v in ev[0].items() if w == w0])
-        for i, row in enumerate(ev):
-            nxt: dict = {}
-            if i + 1 < len(ev):
-                for (w, _, _), v in ev[i + 1].items():
-                    nxt.setdefault(w, []).append(v)
-            for (w, e, w2), v in row.items():
-                if i + 1 < len(ev):
-                    cnf.add([-v] + nxt[w2])
-                for d in range(N):
-                    if r[i][d] == -TRUE:
-                        continue
-                    pre = [-v] if r[i][d] == TRUE else [-v, -r[i][d]]
-                    cnf.add(pre + [self.t(d, e)])
+        p, r = {w0: lit}, [lit] + [None] * (N - 1)
+        for row in steps:
+            ex = {e: cnf.new() for e in dict.fromkeys(e for _, e, _ in row)}
+            cnf.add([-lit] + list(ex.values()))
+            p2 = {w2: cnf.new() for w2 in dict.fromkeys(w2 for _, _, w2 in row)}
+            has: dict = {}
+            for w, e, w2 in row:
+                cnf.add([-p[w], -ex[e], p2[w2]])
+                has.setdefault(w, set()).add(e)
+            for w, pw in p.items():
+                for e, v in ex.items():
+                    if e not in has.get(w, ()):
+                        cnf.add([-pw, -v])
+            r2 = [cnf.new() for _ in range(N)]
+            for d, rd in enumerate(r):
+                if rd is None:
+                    continue
+                for e, v in ex.items():
+                    cnf.add([-rd, -v, self.t(d, e)])
                     for d2 in range(N):
-                        cnf.add(pre + [-self.delta(d, e, d2), r[i + 1][d2]])
+                        cnf.add([-rd, -v, -self.delta(d, e, d2), r2[d2]])
+            p, r = p2, r2
         self._witnesses[key] = lit
         return lit
 
     def _layer(self, stream: tuple) -> dict:
-        """q(len(stream), ·, ·), the layers of its prefixes built once (cached)."""
-        return memoised_layer(self._layers, stream,
-                              lambda layer, x: self._next_layer(layer, x) if layer else {})
+        """q(len(stream), ·, ·), exact (closure and completion), built once per prefix."""
+        self._exact(stream)
+        return self._layers[stream]
 
     def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
         """Exact constraint for stipulation ``index`` in hindsight on one pair of streams
@@ -966,39 +1041,6 @@ class SatEncoding:
     def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
         """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given)."""
         _require(self.cnf, self.inst, estimate, active, where, self.selectors, only=only)
-
-    def _next_layer(self, layer: dict, x: str) -> dict:
-        """q(i+1, ·, ·) from q(i, ·, ·): closure, support gates and completion."""
-        cnf, N, inst = self.cnf, self.N, self.inst
-        W, prob, TRUE = inst.world, inst.problem, self.cnf.TRUE
-        support: dict = {}
-        for w, lits in layer.items():
-            for ename in W.labels_at(w):
-                if prob.h(ename) != x:
-                    continue
-                e = inst.event_index(ename)
-                w2 = W.succ(w, ename)[0]
-                row = support.setdefault(w2, {})
-                for d, q in lits.items():
-                    for d2 in range(N):
-                        row.setdefault(d2, []).append((q, self.delta(d, e, d2)))
-        nxt: dict = {}
-        for w2, row in support.items():
-            nxt[w2] = {}
-            for d2, pairs in row.items():
-                q2 = nxt[w2][d2] = cnf.new()
-                gates = []
-                for q, dl in pairs:
-                    if q == TRUE:
-                        cnf.add([-dl, q2])
-                        gates.append(dl)
-                    else:
-                        cnf.add([-q, -dl, q2])
-                        g = cnf.new()
-                        cnf.add([-g, q]); cnf.add([-g, dl])
-                        gates.append(g)
-                cnf.add([-q2] + gates)
-        return nxt
 
     # -- solving ------------------------------------------------------------
     def size_assumptions(self, n: int | None) -> list[int]:
