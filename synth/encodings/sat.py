@@ -37,8 +37,7 @@ from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
-from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
-                                   memoised_layer, require_stipulations)
+from synth.encodings.gates import BOOLEANS, compile_formula, cut_in_hindsight, require_stipulations
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
@@ -341,6 +340,7 @@ class SatEncoding:
         self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
         self._layers: dict = {(): {inst.w0: {0: self.cnf.TRUE}}}   # stream prefix -> q layer
         self._complete: set = {()}      # prefixes whose q layer is exact (completion added)
+        self._steps: dict = {}          # stream prefix x[:i+1] -> W steps from layer i with image x[i]
         self._witnesses: dict = {}      # (stream, targets) -> witness literal
         self.slots = None if slots is None or inst.model is not None else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
@@ -877,15 +877,23 @@ class SatEncoding:
 
     def _closure(self, stream: tuple) -> dict:
         """q(|x|, ·, ·) with the closure of every layer (an upper bound), memoised by prefix."""
-        return memoised_layer(self._layers, stream, self._next_closure)
+        i = len(stream)
+        while stream[:i] not in self._layers:
+            i -= 1
+        for i in range(i, len(stream)):
+            prefix = stream[:i + 1]
+            self._steps[prefix] = self._stream_steps(self._layers[stream[:i]], stream[i])
+            self._layers[prefix] = self._next_closure(self._layers[stream[:i]],
+                                                      self._steps[prefix])
+        return self._layers[stream]
 
-    def _next_closure(self, layer: dict, x: str) -> dict:
-        """q(i+1, ·, ·) from q(i, ·, ·) by the closure q(i,w,d) ∧ delta(d,e,d') →
-        q(i+1,w',d') alone: each q is true when some s with h(s) = x[:i+1] reaches
-        (w', d'), and may be true when none does."""
+    def _next_closure(self, layer: dict, steps: list) -> dict:
+        """q(i+1, ·, ·) from q(i, ·, ·) and the W ``steps`` between them by the closure
+        q(i,w,d) ∧ delta(d,e,d') → q(i+1,w',d') alone: each q is true when some s with
+        h(s) = x[:i+1] reaches (w', d'), and may be true when none does."""
         cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
         nxt: dict = {}
-        for w, e, w2 in self._stream_steps(layer, x):
+        for w, e, w2 in steps:
             row = nxt.setdefault(w2, {})
             for d, q in layer[w].items():
                 for d2 in range(N):
@@ -908,7 +916,7 @@ class SatEncoding:
             self._complete.add(prefix)
             layer, nxt = self._layers[prefix[:-1]], self._layers[prefix]
             support: dict = {}
-            for w, e, w2 in self._stream_steps(layer, prefix[-1]):
+            for w, e, w2 in self._steps[prefix]:
                 for d, q in layer[w].items():
                     for d2 in range(N):
                         dl = self.delta(d, e, d2)
@@ -951,8 +959,8 @@ class SatEncoding:
             return False
         N, layers = self.N, [self._layers[stream[:i]] for i in range(len(stream) + 1)]
         exact = witness = 0
-        for i, x in enumerate(stream):
-            steps = self._stream_steps(layers[i], x)
+        for i in range(len(stream)):
+            steps = self._steps[stream[:i + 1]]
             k = len({e for _, e, _ in steps})
             witness += len(steps) + len(layers[i]) * (k + 1) + k * (N * N + N + 1) + N
             if stream[:i + 1] not in self._complete:
@@ -983,10 +991,8 @@ class SatEncoding:
         key = (stream, targets)
         if key in self._witnesses:
             return self._witnesses[key]
-        steps, layer = [], {w0: None}
-        for x in stream:
-            steps.append(self._stream_steps(layer, x))
-            layer = dict.fromkeys(w2 for _, _, w2 in steps[-1])
+        self._closure(stream)
+        steps = [self._steps[stream[:i + 1]] for i in range(len(stream))]
         good = targets
         for i in range(len(stream) - 1, -1, -1):
             steps[i] = [s for s in steps[i] if s[2] in good]
