@@ -23,11 +23,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from synth.bench.families import corridor_problem, grid_problem, home_problem
 from synth.bench.generators import _formula_text, random_problem
 from synth.encodings.gates import BOOLEANS, compile_formula
 from synth.encodings.instance import build_instance
 from synth.encodings.sat import SatEncoding
 from synth.model.formula import parse
+from synth.model.problem import Stipulation
 
 VERTICES = ["v0", "v1", "v2", "v3", "v4"]
 GROUPS = {"g1": frozenset({"v0", "v1"}), "g2": frozenset({"v1", "v2", "v3"})}
@@ -176,3 +178,70 @@ def test_stream_cuts_are_exact_on_fixed_d(lower, monkeypatch):
                     checked["inactive" if not E else "holds" if holds else "fails"] += 1
     assert checked["witness"] >= 500, checked
     assert min(checked.values()) >= 20, checked
+
+
+# ------------------------------------------------- which lower bound
+
+
+def _longest(problem, N: int, stipulations=None):
+    """(encoding, the plan's longest stream, its estimate's vertices)."""
+    if stipulations is not None:
+        problem = problem.with_(stipulations=tuple(Stipulation(t, parse(t)) for t in stipulations))
+    inst = build_instance(problem)
+    enc = SatEncoding(inst, N)
+    s = max((tuple(inst.images[x] for x in st) for st in inst.plan_observer.stream), key=len)
+    return enc, s, dict.fromkeys(enc._closure(s), 0)
+
+
+def test_cost_rule_takes_witnesses_for_one_disjunction_on_many_slots():
+    # a grid, one "not only(guarded)", N = 8: a witness is far smaller than the gates
+    enc, s, est = _longest(grid_problem(4, 4, seed=0), 8)
+    assert len(s) >= 6 and enc._cheaper_by_witnesses(s, est)
+
+
+def _extra(problem, N: int, stream, witnesses: bool, monkeypatch) -> int:
+    """Variables plus clauses that the stream cut adds beyond its closure layers,
+    with the lower bounds read from witnesses or from the exact layers."""
+    monkeypatch.setattr(SatEncoding, "_cheaper_by_witnesses", lambda *a: witnesses)
+    enc = SatEncoding(build_instance(problem), N)
+    enc._closure(stream)
+    before = sum(enc.size)
+    enc.add_stream(stream)
+    monkeypatch.undo()
+    return sum(enc.size) - before
+
+
+def test_cost_rule_picks_the_smaller_model(monkeypatch):
+    """Wherever building both ways differs by more than 2×, the rule picks the smaller."""
+    cases = [(grid_problem(4, 4, seed=0), 8), (grid_problem(3, 3, seed=1), 4),
+             (home_problem(4), 2), (home_problem(3), 6), (home_problem(6), 1),
+             (home_problem(5, 2), 1), (corridor_problem(4, 2), 1)]
+    cases += [(random_problem(seed, world_vertices=8, observer="perfect", stipulations=2,
+                              disclosure="merge"), 3) for seed in range(12)]
+    sides = {True: 0, False: 0}
+    for problem, N in cases:
+        inst = build_instance(problem)
+        for st in inst.plan_observer.stream:
+            stream = tuple(inst.images[x] for x in st)
+            if not stream:
+                continue
+            w = _extra(problem, N, stream, True, monkeypatch)
+            e = _extra(problem, N, stream, False, monkeypatch)
+            enc = SatEncoding(inst, N)
+            est = dict.fromkeys(enc._closure(stream), 0)
+            choice = enc._cheaper_by_witnesses(stream, est)
+            if w > 2 * e or e > 2 * w:
+                assert choice == (w < e), (problem.stipulations, N, stream, w, e)
+                sides[w < e] += 1
+    assert min(sides.values()) >= 3, sides
+
+
+def test_cost_rule_takes_exact_layers_when_they_are_needed_or_built():
+    enc, s, est = _longest(grid_problem(4, 4, seed=0), 8)
+    cell = sorted(est, key=str)[0]
+    enc2, s2, est2 = _longest(grid_problem(4, 4, seed=0), 8, [f"all({{{cell}}}) | only({{{cell}}})"])
+    assert not enc2._cheaper_by_witnesses(s2, est2)        # a vertex needed on its own
+    enc2, s2, est2 = _longest(grid_problem(4, 4, seed=0), 8, ["only({%s})" % cell])
+    assert enc2._cheaper_by_witnesses(s2, est2)            # nothing needed in E: no cost
+    enc._exact(s)
+    assert not enc._cheaper_by_witnesses(s, est)           # already exact: free

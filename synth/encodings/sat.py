@@ -957,15 +957,46 @@ class SatEncoding:
                             Count())
         if each:
             return False
-        N, layers = self.N, [self._layers[stream[:i]] for i in range(len(stream) + 1)]
-        exact = witness = 0
+        N, TRUE = self.N, self.cnf.TRUE
+        witness = sum(self._witness_size(stream, ws) for ws in wanted)
+        exact = sum(len(ws) + 2 for ws in wanted)     # the exact side's or-gate per disjunction
         for i in range(len(stream)):
-            steps = self._steps[stream[:i + 1]]
-            k = len({e for _, e, _ in steps})
-            witness += len(steps) + len(layers[i]) * (k + 1) + k * (N * N + N + 1) + N
-            if stream[:i + 1] not in self._complete:
-                exact += 3 * sum(len(layers[i][w]) for w, _, _ in steps) * N
-        return len(wanted) * witness < exact
+            prefix = stream[:i + 1]
+            if prefix not in self._complete:
+                layer = self._layers[stream[:i]]
+                exact += sum(1 for w, _, _ in self._steps[prefix]
+                             for q in layer[w].values() if q != TRUE) * 3 * N
+                exact += sum(map(len, self._layers[prefix].values()))     # completion
+        return witness < exact
+
+    def _witness_size(self, stream: tuple, targets) -> int:
+        """Variables plus clauses of :meth:`witness` (0 if it is a constant)."""
+        rows = self._witness_rows(stream, frozenset(targets))
+        if not rows:
+            return 0
+        N, size, p = self.N, 1, {self.inst.w0}
+        for i, row in enumerate(rows):
+            ex = {e for _, e, _ in row}
+            has: dict = {}
+            for w, e, _ in row:
+                has.setdefault(w, set()).add(e)
+            p2 = {w2 for _, _, w2 in row}
+            size += len(ex) + len(p2) + N + 1 + len(row)
+            size += sum(len(ex) - len(has.get(w, ())) for w in p)
+            size += (1 if i == 0 else N) * len(ex) * (N + 1)
+            p = p2
+        return size
+
+    def _witness_rows(self, stream: tuple, targets: frozenset):
+        """The W steps of each step of ``stream`` from which ``targets`` can still be
+        reached, or None when no run of W with image ``stream`` ends in them."""
+        self._closure(stream)
+        rows = [self._steps[stream[:i + 1]] for i in range(len(stream))]
+        good = targets
+        for i in range(len(stream) - 1, -1, -1):
+            rows[i] = [s for s in rows[i] if s[2] in good]
+            good = {w for w, _, _ in rows[i]}
+        return rows if self.inst.w0 in good else None
 
     def _stream_steps(self, layer, x: str) -> list:
         """The W steps (w, e, w') with w in ``layer`` and h(e) = x."""
@@ -991,13 +1022,8 @@ class SatEncoding:
         key = (stream, targets)
         if key in self._witnesses:
             return self._witnesses[key]
-        self._closure(stream)
-        steps = [self._steps[stream[:i + 1]] for i in range(len(stream))]
-        good = targets
-        for i in range(len(stream) - 1, -1, -1):
-            steps[i] = [s for s in steps[i] if s[2] in good]
-            good = {w for w, _, _ in steps[i]}
-        if w0 not in good:
+        steps = self._witness_rows(stream, targets)
+        if steps is None:
             self._witnesses[key] = -TRUE
             return -TRUE
         if not stream:
