@@ -185,16 +185,17 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
         if isinstance(f, Atom):
             S = _sorted(groups[f.name]) if f.name in groups else [f.name]
             return low_any(S) if pos else g.or_([up(w) for w in S])
-        S = _sorted(members(f.names, groups))
-        if isinstance(f, SetTest):
-            if f.kind == "any":
-                return low_any(S) if pos else g.or_([up(w) for w in S if w in estimate])
-            if f.kind == "all":
-                return g.and_(low_each(S) if pos else [up(w) for w in S])
-            outside = [w for w in estimate if w not in set(S)]   # only
+        named = members(f.names, groups)
+        if isinstance(f, SetTest) and f.kind == "only":
+            outside = [w for w in estimate if w not in named]
             if pos:
                 return g.and_([g.neg(up(w)) for w in outside])
             return g.neg(low_any(outside))
+        S = _sorted(named)
+        if isinstance(f, SetTest):
+            if f.kind == "any":
+                return low_any(S) if pos else g.or_([up(w) for w in S if w in estimate])
+            return g.and_(low_each(S) if pos else [up(w) for w in S])     # all
         if isinstance(f, Count):
             if f.kind == "atleast":
                 return at_least(S, f.k, pos)
