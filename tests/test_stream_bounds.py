@@ -93,6 +93,21 @@ def test_polarity_reads_each_bound_where_it_belongs():
                            GROUPS, Below(set())) is False
     assert compile_formula(BOOLEANS, parse("any(g1) <-> v3"), {"v0": False, "v3": False},
                            GROUPS, Below(set())) is True
+    # a vertex in E read from above though v3 may not be: the iff cannot be promised
+    assert compile_formula(BOOLEANS, parse("any(g1) <-> v3"), {"v0": False, "v3": True},
+                           GROUPS, Below(set())) is False
+    # under a negation, all(S) is read from above
+    assert compile_formula(BOOLEANS, parse("not all(g1)"), domain, GROUPS, Below(set())) is False
+    # exactly: its "at least" from below, its "at most" from above
+    assert compile_formula(BOOLEANS, parse("exactly(1, g1)"), {"v0": True, "v1": False},
+                           GROUPS, Below(set())) is False
+    assert compile_formula(BOOLEANS, parse("exactly(1, g1)"), {"v0": True, "v1": False},
+                           GROUPS, Below({"v0"})) is True
+    # a negated implication needs its left side in E (below) and its right side out (above)
+    assert compile_formula(BOOLEANS, parse("not (any(g1) -> v3)"),
+                           {"v0": True, "v1": True, "v3": False}, GROUPS, Below(set())) is False
+    assert compile_formula(BOOLEANS, parse("not (any(g1) -> v3)"),
+                           {"v0": True, "v1": True, "v3": False}, GROUPS, Below({"v0"})) is True
 
 
 # ------------------------------------------------- stream cuts on fixed D's
@@ -245,3 +260,89 @@ def test_cost_rule_takes_exact_layers_when_they_are_needed_or_built():
     assert enc2._cheaper_by_witnesses(s2, est2)            # nothing needed in E: no cost
     enc._exact(s)
     assert not enc._cheaper_by_witnesses(s, est)           # already exact: free
+
+
+def _two_paths(stipulation: str):
+    """W with a·o·a and b·o·b, both disclosed as x·o·x, and a plan b·o."""
+    from synth.model.pgraph import PGraph
+    from synth.model.problem import Problem
+    W = PGraph.build({"w0": "act", "w1": "obs", "w2": "act", "w3": "obs", "w4": "obs",
+                      "w5": "act", "w6": "obs"}, ["w0"],
+                     [("w0", "w1", "a"), ("w1", "w2", "o"), ("w2", "w3", "a"),
+                      ("w0", "w4", "b"), ("w4", "w5", "o"), ("w5", "w6", "b")])
+    P = PGraph.build({"p0": "act", "p4": "obs", "p5": "act"}, ["p0"],
+                     [("p0", "p4", "b"), ("p4", "p5", "o")])
+    return Problem(world=W, goal=frozenset({"w5"}), plan=P, terminal=frozenset({"p5"}),
+                   disclosure={"a": "x", "b": "x"},
+                   stipulations=(Stipulation(stipulation, parse(stipulation)),))
+
+
+def _chain(inst, last: str) -> dict:
+    """D = b·o·``last``, a chain of four vertices."""
+    ev = inst.event_index
+    return {"n": 4, "act": [True, False, True, False],
+            "delta": {(0, ev("b")): 1, (1, ev("o")): 2, (2, ev(last)): 3}}
+
+
+@pytest.mark.parametrize("lower", ["witnesses", "exact"])
+def test_vertices_needed_on_their_own(lower, monkeypatch):
+    """all(S) needs each vertex of S in E: with witnesses forced, from the exact layers."""
+    monkeypatch.setattr(SatEncoding, "_cheaper_by_witnesses",
+                        lambda self, stream, est: lower == "witnesses")
+    inst = build_instance(_two_paths("all({w6}) | atleast(2, {w3, w6, w1})"))
+    enc = SatEncoding(inst, 4, allow_equal=True)
+    enc.add_stream(("x", "o", "x"))
+    enc.add_stream(("x", "o", "x"))                      # twice is once
+    assert enc.streams == [("x", "o", "x")]
+    sel = enc.selectors[0, ("stream", 0)]
+    for last, holds in (("b", True), ("a", True)):       # E = {w6}; E = ∅ (inactive)
+        assert enc.cnf.solve(_fixing(enc, _chain(inst, last)) + [sel], None) is holds
+    enc.add_stream(("x",))                               # E = {w4}: all({w6}) fails
+    sel = enc.selectors[0, ("stream", 1)]
+    assert enc.cnf.solve(_fixing(enc, _chain(inst, "b")) + [sel], None) is False
+
+
+def test_witness_follows_one_world_path():
+    """A D whose only run is b·o·a shares no execution with W on x·o·x, so no
+    witness may exist, though each of its events is a W step with the right image
+    at its position."""
+    problem = _two_paths("not only({w6})")
+    inst = build_instance(problem)
+    enc = SatEncoding(inst, 4, allow_equal=True)
+    stream = ("x", "o", "x")
+    for last, reach in (("a", set()), ("b", {"w6"})):
+        D = _chain(inst, last)
+        fix = _fixing(enc, D)
+        assert enc.cnf.solve(fix, None) is True
+        assert {w for w, _ in _real_pairs(inst, D, stream)} == reach
+        for targets in ({"w3"}, {"w6"}, {"w3", "w6"}):
+            assert enc.cnf.solve(fix + [enc.witness(stream, targets)], None) is \
+                bool(reach & targets), (last, targets)
+
+
+def test_sizes_the_cost_rule_counts_are_the_sizes_built():
+    """``_witness_size`` and ``_exact_size`` are exactly what ``witness`` and ``_exact``
+    add (variables plus clauses), on the plan streams of several problems."""
+    cases = [(grid_problem(3, 3, seed=1), 4), (home_problem(3), 2), (corridor_problem(3, 1), 3)]
+    cases += [(random_problem(seed, world_vertices=7, observer="perfect", disclosure="merge"), 3)
+              for seed in range(6)]
+    checked = 0
+    for problem, N in cases:
+        inst = build_instance(problem)
+        enc = SatEncoding(inst, N)
+        worlds = sorted(inst.world.vertices)
+        rng = random.Random(N)
+        for st in inst.plan_observer.stream:
+            stream = tuple(inst.images[x] for x in st)
+            enc._closure(stream)
+            targets = frozenset(rng.sample(worlds, rng.randint(1, len(worlds))))
+            expected, before = enc._witness_size(stream, targets), sum(enc.size)
+            enc.witness(stream, targets)
+            assert sum(enc.size) - before == expected, (stream, targets)
+            assert enc._witness_size(stream, targets) == 0        # built: free
+            expected, before = enc._exact_size(stream), sum(enc.size)
+            enc._exact(stream)
+            assert sum(enc.size) - before == expected, stream
+            assert enc._exact_size(stream) == 0
+            checked += 1
+    assert checked >= 20, checked

@@ -957,20 +957,28 @@ class SatEncoding:
                             Count())
         if each:
             return False
-        N, TRUE = self.N, self.cnf.TRUE
         witness = sum(self._witness_size(stream, ws) for ws in wanted)
-        exact = sum(len(ws) + 2 for ws in wanted)     # the exact side's or-gate per disjunction
+        exact = self._exact_size(stream) + sum(len(ws) + 2 for ws in wanted)   # + or-gates
+        return witness < exact
+
+    def _exact_size(self, stream: tuple) -> int:
+        """Variables plus clauses that :meth:`_exact` would add for ``stream``."""
+        N, TRUE, size = self.N, self.cnf.TRUE, 0
+        self._closure(stream)
         for i in range(len(stream)):
             prefix = stream[:i + 1]
             if prefix not in self._complete:
                 layer = self._layers[stream[:i]]
-                exact += sum(1 for w, _, _ in self._steps[prefix]
-                             for q in layer[w].values() if q != TRUE) * 3 * N
-                exact += sum(map(len, self._layers[prefix].values()))     # completion
-        return witness < exact
+                size += 3 * N * sum(1 for w, _, _ in self._steps[prefix]
+                                    for q in layer[w].values() if q != TRUE)
+                size += sum(map(len, self._layers[prefix].values()))     # completion
+        return size
 
     def _witness_size(self, stream: tuple, targets) -> int:
-        """Variables plus clauses of :meth:`witness` (0 if it is a constant)."""
+        """Variables plus clauses that :meth:`witness` would add (0 if it is a constant
+        or built already)."""
+        if (stream, frozenset(targets)) in self._witnesses:
+            return 0
         rows = self._witness_rows(stream, frozenset(targets))
         if not rows:
             return 0
