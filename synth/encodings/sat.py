@@ -290,15 +290,15 @@ class _StreamLower:
     """Lower bounds of a stream's estimate (:class:`synth.encodings.gates.Lower`):
     witness runs for a disjunction, the exact layers q for single vertices."""
 
-    def __init__(self, enc: "SatEncoding", stream: tuple):
-        self.enc, self.stream = enc, stream
+    def __init__(self, enc: "SatEncoding", stream: tuple, estimate: dict):
+        self.enc, self.stream, self.estimate = enc, stream, estimate
 
     def any(self, ws: list) -> int:
         return self.enc.witness(self.stream, ws)
 
     def each(self, ws: list) -> list:
-        layer = self.enc._layer(self.stream)
-        return [self.enc.cnf.or_(list(layer.get(w, {}).values())) for w in ws]
+        self.enc._exact(self.stream)          # the estimate's literals are now exact
+        return [self.estimate[w] for w in ws]
 
 
 class SatEncoding:
@@ -869,7 +869,7 @@ class SatEncoding:
         layer = self._closure(stream)
         est = {w: cnf.or_(list(lits.values())) for w, lits in layer.items()}
         active = cnf.or_(list(est.values()))
-        lower = _StreamLower(self, stream)
+        lower = _StreamLower(self, stream, est)
         if not self._cheaper_by_witnesses(stream, est):
             self._exact(stream)
             lower = None          # the layers are exact: est is E_x itself
