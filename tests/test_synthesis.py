@@ -27,6 +27,7 @@ from collections import Counter, deque
 from functools import lru_cache
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from synth.errors import InputError
 from synth.model.formula import parse
@@ -35,6 +36,7 @@ from synth.files.io import load_problem, problem_to_json
 from synth.inference.observers import check
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem, Stipulation
+from synth.synthesis import divulged
 from synth.synthesis.divulged import find_divulged
 from synth.inference.verify import verify
 
@@ -358,6 +360,73 @@ def test_exact_and_cegar_agree(scope):
             found += answers["sat", "exact"][0] == "found"
     assert compared >= 100 and found >= 15, (compared, found)
     assert grown >= 2, grown       # some problems needed more than one slot per class
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.lists(st.sampled_from("abo"), max_size=4).map(tuple), unique=True,
+                max_size=12), st.integers(0, 6))
+def test_independent_streams_laws(streams, k):
+    """The cuts of a round (``independent_streams``): min(k, |streams|) of the
+    streams, each once; those that extend none of the others chosen come first, in
+    the check's order; one that extends an earlier choice only once every stream
+    left out extends an earlier choice too."""
+    out = divulged.independent_streams(streams, k)
+    assert len(out) == len(set(out)) == min(k, len(streams)) and set(out) <= set(streams)
+
+    def extends(s, others):
+        return any(s[:len(c)] == c for c in others)
+    lead = [s for i, s in enumerate(out) if not extends(s, out[:i])]
+    assert out[:len(lead)] == lead
+    assert lead == sorted(lead, key=streams.index)
+    for i, s in enumerate(out):
+        if extends(s, out[:i]):
+            assert all(extends(x, out[:i]) for x in streams if x not in out), (out, i)
+    if streams and k:
+        assert out[0] == streams[0]
+
+
+def test_rounds_cut_the_independent_streams(monkeypatch):
+    """Each rejected candidate of the perfect observer's refinement gets the cuts
+    ``independent_streams`` picks from the violations of a check that looks for
+    MAX_CUTS_PER_ROUND × CUT_CHOICE failing observer states (on grids where some
+    round skips an extension)."""
+    from synth.bench.families import grid_problem
+    from synth.encodings.sat import SatEncoding
+    rounds: list = []               # (violated streams, streams cut) per rejected candidate
+    open_round = [False]            # between a rejection and the next solve
+    real_verify, real_add, real_solve = divulged.verify, SatEncoding.add_stream, \
+        SatEncoding.solve
+
+    def recording_verify(*a, **kw):
+        ver = real_verify(*a, **kw)
+        assert kw["first"] == divulged.MAX_CUTS_PER_ROUND * divulged.CUT_CHOICE
+        if not ver.ok:
+            found = list(dict.fromkeys(x.stream for x in ver.check.violations))
+            rounds.append((found, []))
+            open_round[0] = True
+        return ver
+
+    def recording_add(enc, stream):
+        if open_round[0] and stream not in enc.streams:
+            rounds[-1][1].append(stream)
+        return real_add(enc, stream)
+
+    def recording_solve(enc, *a, **kw):
+        open_round[0] = False
+        return real_solve(enc, *a, **kw)
+    monkeypatch.setattr(divulged, "verify", recording_verify)
+    monkeypatch.setattr(SatEncoding, "add_stream", recording_add)
+    monkeypatch.setattr(SatEncoding, "solve", recording_solve)
+    skipped = 0
+    for size, seed in ((4, 0), (4, 1), (5, 2)):
+        rounds.clear()
+        r = find_divulged(grid_problem(size, size, seed=seed), explain=False)
+        assert r.status == "found" and r.optimal
+        assert rounds
+        for found, added in rounds:
+            assert added == divulged.independent_streams(found, divulged.MAX_CUTS_PER_ROUND)
+            skipped += added != found[:divulged.MAX_CUTS_PER_ROUND]
+    assert skipped >= 3, skipped
 
 
 # ----------------------------------------------------------------- 5: wheelchair

@@ -88,6 +88,10 @@ NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it o
 #: Seconds past the deadline that an ``unknown`` may spend verifying the best D known.
 UNKNOWN_VERIFY_GRACE = 5.0
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
+#: The check of a rejected candidate looks for up to MAX_CUTS_PER_ROUND ×
+#: CUT_CHOICE failing observer states, so that the cuts can skip streams that
+#: extend another chosen one (:func:`independent_streams`).
+CUT_CHOICE = 4
 #: ``sat`` without anchors numbers D along the plan's longest execution first
 #: (``Instance.spine``; ``encodings/sat.md``, family 3, *Spine numbering*), not
 #: breadth first alone.
@@ -868,7 +872,7 @@ class _Search:
             G = trim_to_world(problem.world, _to_pgraph(run.inst, D))
             ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
                          witnesses=False, deadline=run.deadline,
-                         first=MAX_CUTS_PER_ROUND if cegar else None)
+                         first=MAX_CUTS_PER_ROUND * CUT_CHOICE if cegar else None)
             if ver.ok and run.decoy:
                 from synth.inference.decoy import is_decoy
                 if not is_decoy(problem.world, G, problem.goal):
@@ -896,7 +900,7 @@ class _Search:
                 return "grow", None
             if cegar and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
-                for s in new[:MAX_CUTS_PER_ROUND]:
+                for s in independent_streams(new, MAX_CUTS_PER_ROUND):
                     if run.timed_out():
                         break
                     if s not in self.streams:
@@ -904,7 +908,7 @@ class _Search:
                     enc.add_stream(s)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
                 run.say(f"{where}: candidate violates {_plural(len(new), 'estimate')} "
-                        f"(the check stops at {MAX_CUTS_PER_ROUND}); "
+                        f"(the check stops at {MAX_CUTS_PER_ROUND * CUT_CHOICE}); "
                         f"{_plural(len(enc.streams), 'stream cut')}")
                 continue
             raise VerificationError(
@@ -914,6 +918,29 @@ class _Search:
     def run_with(self, stipulations, deadline=None):
         r = self.run(None, stipulations)[0]
         return None if r == "grow" else r
+
+
+def independent_streams(streams: list, k: int) -> list:
+    """Up to ``k`` of ``streams`` (shortest first, as the check lists them) to cut:
+    first those that do not extend another chosen one, then, while fewer than
+    ``k``, the rest in order.
+
+    A violated stream x·y whose prefix x is violated too mostly fails for the
+    same reason (the estimate after x·y grows out of the one after x, as after
+    an action and then its observation), so a cut of x·y beside x's is mostly
+    wasted; a stream apart from the others tells the solver something new.
+
+    >>> independent_streams([("a",), ("b",), ("a", "ok"), ("c", "d"), ("b", "x")], 3)
+    [('a',), ('b',), ('c', 'd')]
+    >>> independent_streams([("a",), ("a", "ok"), ("a", "ok", "b")], 2)
+    [('a',), ('a', 'ok')]
+    """
+    chosen = []
+    for s in streams:
+        if len(chosen) < k and not any(s[:len(c)] == c for c in chosen):
+            chosen.append(s)
+    rest = [s for s in streams if s not in chosen]
+    return chosen + rest[:k - len(chosen)]
 
 
 def next_capacity(capacity: int) -> int:
