@@ -137,6 +137,22 @@ def machine() -> str:
     return f"{model}, nproc {os.cpu_count()}, Python {platform.python_version()}"
 
 
+def revision(root: Path) -> str:
+    """The short commit of the checkout at ``root`` (and whether its synth/ has
+    uncommitted changes), or ``root`` itself when it is no git checkout (a copy
+    made by ``git archive``)."""
+    commit = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    if not commit or Path(subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--show-toplevel"], capture_output=True,
+            text=True).stdout.strip() or "/nonexistent").resolve() != root.resolve():
+        return f"{root}, not a git checkout"
+    if subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "synth"],
+                      capture_output=True, text=True).stdout.strip():
+        commit += " with uncommitted changes"
+    return commit
+
+
 def load_average() -> str:
     return " ".join(Path("/proc/loadavg").read_text().split()[:3])
 
@@ -378,13 +394,7 @@ def write_report(args, rows, quiet, quiet_runs, started, loads, names) -> None:
         w.writeheader()
         for r in rows:
             w.writerow({k: "" if r.get(k) is None else r.get(k) for k in fields})
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    old = subprocess.run(["git", "-C", str(args.old), "rev-parse", "--short", "HEAD"],
-                         capture_output=True, text=True).stdout.strip()
-    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--", "synth"],
-                      capture_output=True, text=True).stdout.strip():
-        commit += " with uncommitted changes"
+    commit, old = revision(ROOT), revision(args.old)
     title = (f"old ({old}) and new ({commit}) in one run" if "old" in names
              else f"configurations of {commit} in one run")
     L = [f"# Perfect observer at scale: {title}", "",
