@@ -366,15 +366,16 @@ def test_exact_and_cegar_agree(scope):
 @given(st.lists(st.lists(st.sampled_from("abo"), max_size=4).map(tuple), unique=True,
                 max_size=12), st.integers(0, 6))
 def test_independent_streams_laws(streams, k):
-    """The cuts of a round (``independent_streams``): min(k, |streams|) of the
-    streams, each once; those that extend none of the others chosen come first, in
-    the check's order; one that extends an earlier choice only once every stream
-    left out extends an earlier choice too."""
-    out = divulged.independent_streams(streams, k)
+    """The cuts of a round (``independent_streams``, observations {o}): min(k,
+    |streams|) of the streams, each once; those that extend none of the others
+    chosen by observations alone come first, in the check's order; one that does
+    only once every stream left out does too."""
+    obs = frozenset("o")
+    out = divulged.independent_streams(streams, k, obs)
     assert len(out) == len(set(out)) == min(k, len(streams)) and set(out) <= set(streams)
 
     def extends(s, others):
-        return any(s[:len(c)] == c for c in others)
+        return any(s[:len(c)] == c and set(s[len(c):]) <= obs for c in others)
     lead = [s for i, s in enumerate(out) if not extends(s, out[:i])]
     assert out[:len(lead)] == lead
     assert lead == sorted(lead, key=streams.index)
@@ -385,11 +386,23 @@ def test_independent_streams_laws(streams, k):
         assert out[0] == streams[0]
 
 
+def test_observation_images():
+    """The images only observations have: a grid's ``ok`` and ``bump``; an image
+    that an action shares is not one."""
+    from synth.bench.families import grid_problem
+    from synth.encodings.instance import build_instance
+    p = grid_problem(3, 3)
+    assert build_instance(p).observation_images == {"ok", "bump"}
+    shared = p.with_(disclosure={**p.disclosure, "ok": "vertical"})
+    assert build_instance(shared).observation_images == {"bump"}
+
+
 def test_rounds_cut_the_independent_streams(monkeypatch):
     """Each rejected candidate of the perfect observer's refinement gets the cuts
     ``independent_streams`` picks from the violations of a check that looks for
-    MAX_CUTS_PER_ROUND × CUT_CHOICE failing observer states (on grids where some
-    round skips an extension)."""
+    MAX_CUTS_PER_ROUND × CUT_CHOICE failing observer states (on grids, whose
+    observation images are ``ok`` and ``bump``, where some round skips an
+    extension)."""
     from synth.bench.families import grid_problem
     from synth.encodings.sat import SatEncoding
     rounds: list = []               # (violated streams, streams cut) per rejected candidate
@@ -424,7 +437,8 @@ def test_rounds_cut_the_independent_streams(monkeypatch):
         assert r.status == "found" and r.optimal
         assert rounds
         for found, added in rounds:
-            assert added == divulged.independent_streams(found, divulged.MAX_CUTS_PER_ROUND)
+            assert added == divulged.independent_streams(
+                found, divulged.MAX_CUTS_PER_ROUND, frozenset({"ok", "bump"}))
             skipped += added != found[:divulged.MAX_CUTS_PER_ROUND]
     assert skipped >= 3, skipped
 

@@ -216,6 +216,12 @@ class Instance:
         return tuple(sorted({self.problem.h(e) for e in self.events}))
 
     @cached_property
+    def observation_images(self) -> frozenset:
+        """The images h(o) of W's observations that no action of W shares."""
+        W, h = self.problem.world, self.problem.h
+        return frozenset(map(h, W.observations)) - frozenset(map(h, W.actions))
+
+    @cached_property
     def image_of(self) -> tuple:
         """Image number of each event number."""
         index = {x: i for i, x in enumerate(self.images)}

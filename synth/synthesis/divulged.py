@@ -90,7 +90,7 @@ UNKNOWN_VERIFY_GRACE = 5.0
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
 #: The check of a rejected candidate looks for up to MAX_CUTS_PER_ROUND ×
 #: CUT_CHOICE failing observer states, so that the cuts can skip streams that
-#: extend another chosen one (:func:`independent_streams`).
+#: extend another chosen one by observations alone (:func:`independent_streams`).
 CUT_CHOICE = 4
 #: ``sat`` without anchors numbers D along the plan's longest execution first
 #: (``Instance.spine``; ``encodings/sat.md``, family 3, *Spine numbering*), not
@@ -900,7 +900,8 @@ class _Search:
                 return "grow", None
             if cegar and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
-                for s in independent_streams(new, MAX_CUTS_PER_ROUND):
+                for s in independent_streams(new, MAX_CUTS_PER_ROUND,
+                                             run.inst.observation_images):
                     if run.timed_out():
                         break
                     if s not in self.streams:
@@ -920,24 +921,29 @@ class _Search:
         return None if r == "grow" else r
 
 
-def independent_streams(streams: list, k: int) -> list:
+def independent_streams(streams: list, k: int, observations) -> list:
     """Up to ``k`` of ``streams`` (shortest first, as the check lists them) to cut:
-    first those that do not extend another chosen one, then, while fewer than
-    ``k``, the rest in order.
+    first those that do not extend another chosen one by ``observations``
+    (images) alone, then, while fewer than ``k``, the rest in order.
 
-    A violated stream x·y whose prefix x is violated too mostly fails for the
-    same reason (the estimate after x·y grows out of the one after x, as after
-    an action and then its observation), so a cut of x·y beside x's is mostly
-    wasted; a stream apart from the others tells the solver something new.
+    After a stream x the robot has acted; an observation o that follows only
+    selects which of the pairs behind the estimate go on, so when x and x·o
+    are both violated they mostly fail for one reason, and a second cut for
+    x·o is mostly wasted.  An extension with an action in it reaches a new
+    choice of D and is kept.
 
-    >>> independent_streams([("a",), ("b",), ("a", "ok"), ("c", "d"), ("b", "x")], 3)
+    >>> obs = {"ok", "bump"}
+    >>> independent_streams([("a",), ("b",), ("a", "ok"), ("c", "d"), ("b", "x")], 3, obs)
     [('a',), ('b',), ('c', 'd')]
-    >>> independent_streams([("a",), ("a", "ok"), ("a", "ok", "b")], 2)
+    >>> independent_streams([("a",), ("a", "ok"), ("a", "ok", "b"), ("c",)], 3, obs)
+    [('a',), ('a', 'ok', 'b'), ('c',)]
+    >>> independent_streams([("a",), ("a", "ok"), ("a", "bump")], 2, obs)
     [('a',), ('a', 'ok')]
     """
-    chosen = []
+    chosen: list = []
     for s in streams:
-        if len(chosen) < k and not any(s[:len(c)] == c for c in chosen):
+        if len(chosen) < k and not any(s[:len(c)] == c and set(s[len(c):]) <= observations
+                                       for c in chosen):
             chosen.append(s)
     rest = [s for s in streams if s not in chosen]
     return chosen + rest[:k - len(chosen)]
