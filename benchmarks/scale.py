@@ -139,16 +139,16 @@ def machine() -> str:
 
 def revision(root: Path) -> str:
     """The short commit of the checkout at ``root`` (and whether its synth/ has
-    uncommitted changes), or ``root`` itself when it is no git checkout (a copy
-    made by ``git archive``)."""
-    commit = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    if not commit or Path(subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "--show-toplevel"], capture_output=True,
-            text=True).stdout.strip() or "/nonexistent").resolve() != root.resolve():
+    uncommitted changes), or ``root`` itself when it is no git checkout of its own
+    (a copy made by ``git archive``, perhaps inside another checkout)."""
+    def git(*args) -> str:
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True,
+                              text=True).stdout.strip()
+    top = git("rev-parse", "--show-toplevel")
+    if not top or Path(top).resolve() != root.resolve():
         return f"{root}, not a git checkout"
-    if subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "synth"],
-                      capture_output=True, text=True).stdout.strip():
+    commit = git("rev-parse", "--short", "HEAD")
+    if git("status", "--porcelain", "--", "synth"):
         commit += " with uncommitted changes"
     return commit
 

@@ -769,9 +769,9 @@ class CpSatEncoding:
         """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
         return memoised_layer(self._layers, prefix, self._next_layer)
 
-    def _next_layer(self, before: dict, x) -> dict:
-        """The stream layer one image ``x`` after ``before``."""
-        inst, m = self.inst, self.model
+    def _next_layer(self, before: dict, prefix: tuple) -> dict:
+        """The stream layer of ``prefix``, one image after ``before``."""
+        x, inst, m = prefix[-1], self.inst, self.model
         W, prob = inst.world, inst.problem
         incoming: dict = {}
         for (w, d), q in before.items():

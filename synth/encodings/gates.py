@@ -285,17 +285,18 @@ def require_stipulations(g: Gates, stipulations, groups, estimate: Mapping, acti
         g.clause(clause)
 
 
-def memoised_layer(cache: dict, stream: tuple, step: Callable[[Mapping, Any], Mapping]
+def memoised_layer(cache: dict, stream: tuple, step: Callable[[Mapping, tuple], Mapping]
                    ) -> Mapping:
     """The stream layer of ``stream``, unrolled from its longest prefix in ``cache``
-    (which holds the empty stream's) by ``step(layer, image)``, each new prefix's
-    layer cached: the counterexamples of one round share prefixes."""
+    (which holds the empty stream's) by ``step(layer, prefix)`` (the layer one image
+    before ``prefix`` → ``prefix``'s, whose last image is ``prefix[-1]``), each new
+    prefix's layer cached: the counterexamples of one round share prefixes."""
     i = len(stream)
     while stream[:i] not in cache:
         i -= 1
     layer = cache[stream[:i]]
     for i in range(i, len(stream)):
-        layer = cache[stream[:i + 1]] = step(layer, stream[i])
+        layer = cache[stream[:i + 1]] = step(layer, stream[:i + 1])
     return layer
 
 

@@ -576,8 +576,8 @@ class IlpEncoding:
         """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
         inst, W, prob = self.inst, self.inst.world, self.inst.problem
 
-        def step(layer, x):
-            incoming: dict = {}
+        def step(layer, upto):
+            x, incoming = upto[-1], {}
             for (w, d), q in layer.items():
                 for ename in sorted(W.labels_at(w)):
                     if prob.h(ename) != x:

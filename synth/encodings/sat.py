@@ -37,7 +37,8 @@ from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
-from synth.encodings.gates import BOOLEANS, compile_formula, cut_in_hindsight, require_stipulations
+from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
+                                   memoised_layer, require_stipulations)
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
@@ -877,21 +878,15 @@ class SatEncoding:
 
     def _closure(self, stream: tuple) -> dict:
         """q(|x|, ·, ·) with the closure of every layer (an upper bound), memoised by prefix."""
-        i = len(stream)
-        while stream[:i] not in self._layers:
-            i -= 1
-        for i in range(i, len(stream)):
-            prefix = stream[:i + 1]
-            self._steps[prefix] = self._stream_steps(self._layers[stream[:i]], stream[i])
-            self._layers[prefix] = self._next_closure(self._layers[stream[:i]],
-                                                      self._steps[prefix])
-        return self._layers[stream]
+        return memoised_layer(self._layers, stream, self._next_closure)
 
-    def _next_closure(self, layer: dict, steps: list) -> dict:
-        """q(i+1, ·, ·) from q(i, ·, ·) and the W ``steps`` between them by the closure
+    def _next_closure(self, layer: dict, prefix: tuple) -> dict:
+        """q(i+1, ·, ·) for ``prefix`` = x[:i+1] from ``layer`` = q(i, ·, ·) by the closure
         q(i,w,d) ∧ delta(d,e,d') → q(i+1,w',d') alone: each q is true when some s with
-        h(s) = x[:i+1] reaches (w', d'), and may be true when none does."""
+        h(s) = x[:i+1] reaches (w', d'), and may be true when none does.  The W steps
+        between the two layers are kept in ``_steps[prefix]``."""
         cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
+        steps = self._steps[prefix] = self._stream_steps(layer, prefix[-1])
         nxt: dict = {}
         for w, e, w2 in steps:
             row = nxt.setdefault(w2, {})
