@@ -145,7 +145,7 @@ def test_closure_json(run):
 def test_long_tables_show_max_rows_and_count_the_rest(run, monkeypatch):
     """The human report of a large result shows MAX_ROWS rows of a table and one that
     counts the others; --json still gives every row."""
-    import synth.cli as cli
+    import synth.cli.output as cli
     policy = as_json(run("closure", "problem.json", "--json"))["policy"]
     assert len(policy) > 3
     monkeypatch.setattr(cli, "MAX_ROWS", 3)
@@ -672,7 +672,7 @@ def test_output_paths_are_checked_before_any_work(run, tmp_path, no_search, args
 
 def test_svg_without_graphviz_is_refused_before_the_search(run, tmp_path, no_search,
                                                            monkeypatch):
-    import synth.cli as cli
+    import synth.cli.common as cli
     monkeypatch.setattr(cli.shutil, "which", lambda name: None)
     out, pic = tmp_path / "D.json", tmp_path / "D.svg"
     text = assert_bad_input(run("find-divulged", "problem.json", "-o", out, "--render", pic),
@@ -1074,7 +1074,7 @@ def test_output_folders(run, tmp_path, no_search, monkeypatch, command):
     assert ran == []
     assert run(*command, tmp_path / "new" / "deeper").exit_code == 0
     assert ran and not (tmp_path / "new").exists()      # nothing made before the work
-    import synth.cli as cli
+    import synth.cli.common as cli
     monkeypatch.setattr(cli.os, "access", lambda path, mode: False)
     ran.clear()
     text = assert_bad_input(run(*command, tmp_path / "other"))
@@ -1082,7 +1082,7 @@ def test_output_folders(run, tmp_path, no_search, monkeypatch, command):
 
 
 def test_unwritable_files_and_folders_are_refused(run, tmp_path, no_search, monkeypatch):
-    import synth.cli as cli
+    import synth.cli.common as cli
     existing = tmp_path / "D.json"
     existing.write_text("{}")
     monkeypatch.setattr(cli.os, "access", lambda path, mode: Path(path) != existing)

@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Union
 
 from synth.errors import InputError
+from synth.files.io import vertex_names
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
 __all__ = ["to_dot", "to_svg", "render", "dot_quote", "FORMATS", "HIGHLIGHT"]
@@ -55,22 +56,6 @@ def dot_quote(text: str) -> str:
     out = (str(text).replace("\\", "\\\\").replace('"', '\\"')
            .replace("\r\n", "\n").replace("\r", "\n").replace("\n", "\\n"))
     return f'"{out}"'
-
-
-def _names(G) -> dict:
-    """Vertex → the string synth.files.io writes for it (``str`` until io exists)."""
-    try:
-        from synth.files.io import vertex_names
-    except ImportError:  # pragma: no cover - io not written yet
-        vertex_names = None
-    if vertex_names is not None:
-        names = vertex_names(G)
-        if isinstance(names, dict) or hasattr(names, "__getitem__"):
-            try:
-                return {v: str(names[v]) for v in G.vertices}
-            except (KeyError, TypeError, IndexError):
-                pass
-    return {v: str(v) for v in G.vertices}
 
 
 def _order(vs: Iterable, names: dict) -> list:
@@ -112,7 +97,7 @@ def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
     >>> [l for l in to_dot(g, highlight={"a": ["red", "blue"]}).splitlines() if "fill" in l]
     ['  n0 [label="a", shape=box, style=striped, fillcolor="red:blue"];']
     """
-    names = _names(G)
+    names = vertex_names(G)
     ids = {v: f"n{i}" for i, v in enumerate(G.vertices)}
     if isinstance(highlight, Mapping):
         marked = {v: c for v, c in highlight.items() if c}
