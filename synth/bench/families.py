@@ -24,6 +24,14 @@ the plan takes and which of its cells is guarded): the same
 arguments always give the same problem, in every process (no iteration over
 hashed sets).
 
+Each generator is built from shared pieces: its world from
+:mod:`synth.bench.worlds`, then the shuffled world (``_shuffled_graph``),
+a chain plan where the plan is one route (``_chain_plan``) and the problem
+around them (``_problem``: the world's groups, the stipulations, a perfect
+observer of the divulged plan).  Their code is a few lines; their
+docstrings are long because they specify the families (the corridors' one
+proves the size of the smallest D).
+
 Functions
 ---------
 home_problem, grid_problem, corridor_problem, write_problem, generate
@@ -40,11 +48,12 @@ from __future__ import annotations
 
 import os
 import random
-from collections import deque
 from pathlib import Path
 from types import MappingProxyType
 from typing import Callable, Iterable, Sequence
 
+from synth.bench.worlds import (AXES, GridWorld, HomeWorld, cell_name, corridor_world,
+                                 home_names)
 from synth.model.formula import check_names, parse
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import DIVULGED, PERFECT, Problem, Stipulation
@@ -54,6 +63,11 @@ __all__ = ["home_problem", "grid_problem", "corridor_problem", "write_problem", 
 
 
 # ------------------------------------------------------------------ helpers
+
+#: The stipulations of the grids and the corridors: the robot is never known to be
+#: guarded, and the goal region is known to be reached exactly when it is.
+_GUARD_TEXTS = ("not only(guarded)", "any(goal_region) -> only(goal_region)")
+
 
 def _stipulations(texts: Iterable[str], world: PGraph, groups) -> tuple[Stipulation, ...]:
     out = []
@@ -86,13 +100,17 @@ def _chain_plan(steps: Sequence[tuple[str, str]]) -> tuple[PGraph, frozenset]:
     return PGraph.build(types, ["p0"], edges), frozenset({f"p{2 * len(steps)}"})
 
 
+def _problem(world: PGraph, goal: frozenset, plan: PGraph, terminal: frozenset,
+             disclosure: dict, texts: Iterable[str]) -> Problem:
+    """A family's problem: the world's groups, the stipulations ``texts`` over them, a
+    perfect observer of the divulged plan."""
+    groups = MappingProxyType(dict(world.groups))
+    return Problem(world=world, goal=goal, plan=plan, terminal=terminal,
+                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
+                   groups=groups, stipulations=_stipulations(texts, world, groups))
+
+
 # ------------------------------------------------------------------ homes
-
-def _home_names(bedrooms: int, rooms: int) -> tuple[list[str], list[str]]:
-    beds = ["M", "S"] if bedrooms == 2 else ["M"] + [f"S{i}" for i in range(1, bedrooms)]
-    kitchens = ["K"] if rooms == 1 else [f"K{i}" for i in range(1, rooms + 1)]
-    return beds, kitchens
-
 
 def home_problem(bedrooms: int = 2, rooms: int = 3, *, seed: int = 0, quiet_yard: bool = True,
                  enterable: int = 1) -> Problem:
@@ -186,103 +204,24 @@ def home_problem(bedrooms: int = 2, rooms: int = 3, *, seed: int = 0, quiet_yard
     if not 1 <= enterable <= bedrooms:
         raise ValueError(f"enterable must be between 1 and bedrooms={bedrooms} (got {enterable})")
     rng = random.Random(seed)
-    beds, kitchens = _home_names(bedrooms, rooms)
-    passages = beds[:enterable]
-    everyone = tuple(beds)
-
-    def label(cands: tuple) -> str:
-        if cands == everyone:
-            return "u"
-        return ".".join(cands)
-
-    def without(cands: tuple, room: str) -> tuple:
-        return tuple(b for b in cands if b != room)
-
-    def arrival(room: str) -> str:
-        return "fresh_air" if not quiet_yard and room in ("B", "F") else "arrive"
-
-    def name(state) -> str:
-        kind = state[0]
-        if kind == "intruded":
-            return f"at_{state[1]}_intruded"
-        return f"{kind}_{state[1]}_{label(state[2])}"
-
-    moves = {"L": passages + kitchens + ["F"], "F": ["L"], "B": passages + kitchens}
-    for r in passages + kitchens:
-        moves[r] = ["L", "B"]
-
-    def successors(state):
-        """(event, next state) pairs, in a fixed order."""
-        kind = state[0]
-        if kind == "intruded":
-            return []
-        _, room, cands = state
-        if kind == "at":
-            out = [(f"go_{r}", ("to", r, cands)) for r in moves[room]]
-            if room == "L":
-                out += [(f"check_{b}", ("sense", b, cands)) for b in beds]
-            return out
-        if kind == "sense":
-            out = []
-            if room in cands:
-                out.append(("occ", ("at", "L", (room,))))
-            if without(cands, room):
-                out.append(("empty", ("at", "L", without(cands, room))))
-            return out
-        # kind == "to": moving into `room`
-        if room in beds:
-            out = []
-            if room in cands:
-                out.append(("intrude", ("intruded", room)))
-            if without(cands, room):
-                out.append(("arrive", ("at", room, without(cands, room))))
-            return out
-        return [(arrival(room), ("at", room, cands))]
-
-    start = ("at", "L", everyone)
-    types: dict[str, str] = {}
-    edges: list[tuple[str, str, str]] = []
-    knowledge: dict[str, tuple] = {}
-    queue = deque([start])
-    seen = {start}
-    while queue:
-        s = queue.popleft()
-        n = name(s)
-        types[n] = ACT if s[0] in ("at", "intruded") else OBS
-        knowledge[n] = (s[1],) if s[0] == "intruded" else s[2]
-        for event, t in successors(s):
-            edges.append((n, name(t), event))
-            if t not in seen:
-                seen.add(t)
-                queue.append(t)
-
+    beds, kitchens = home_names(bedrooms, rooms)
+    home = HomeWorld(beds, kitchens, beds[:enterable], quiet_yard)
+    types, edges, knowledge = home.world()
     back = sorted(v for v in types if v.startswith("at_B_"))
     groups = {f"guest_{b}": sorted(v for v in types if knowledge[v] == (b,)) for b in beds}
     groups["yard"] = sorted(v for v in types if v.startswith(("at_B_", "at_F_")))
     groups["back_yard"] = back
-    world = _shuffled_graph(types, [name(start)], edges, groups, rng)
-
-    bed = rng.choice(passages)
+    world = _shuffled_graph(types, [home.name(home.start)], edges, groups, rng)
+    bed = rng.choice(home.passages)
     kitchen = rng.choice(kitchens)
-    plan = PGraph.build(
-        {"p0": ACT, "p1": OBS, "p2": ACT, "p3": ACT, "p4": OBS, "p5": ACT, "p6": OBS, "p7": ACT},
-        ["p0"],
-        [("p0", "p1", f"check_{bed}"), ("p1", "p2", "occ"), ("p1", "p3", "empty"),
-         ("p2", "p4", f"go_{kitchen}"), ("p3", "p4", f"go_{bed}"), ("p4", "p5", "arrive"),
-         ("p5", "p6", "go_B"), ("p6", "p7", arrival("B"))])
     disclosure = {a: "act" for a in sorted(world.actions)}
     disclosure["intrude"] = "arrive"
-    merged = MappingProxyType(dict(world.groups))
     texts = [f"not only(guest_{b})" for b in beds] + ["any(yard) -> only(yard)"]
-    return Problem(world=world, goal=frozenset(back), plan=plan, terminal=frozenset({"p7"}),
-                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
-                   groups=merged, stipulations=_stipulations(texts, world, merged))
+    return _problem(world, frozenset(back), home.plan(bed, kitchen), frozenset({"p7"}),
+                    disclosure, texts)
 
 
 # ------------------------------------------------------------------ grids
-
-_MOVES = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
-
 
 def grid_problem(width: int, height: int, *, guarded: int = 2, seed: int = 0,
                  walls: int = 0) -> Problem:
@@ -349,124 +288,17 @@ def grid_problem(width: int, height: int, *, guarded: int = 2, seed: int = 0,
     if guarded < 0 or walls < 0:
         raise ValueError(f"guarded and walls cannot be negative (got {guarded}, {walls})")
     rng = random.Random(seed)
-    cells = [(x, y) for y in range(height) for x in range(width)]
-    start, goal = (0, 0), (width - 1, height - 1)
-
-    def inside(c) -> bool:
-        return 0 <= c[0] < width and 0 <= c[1] < height
-
-    def step(c, d):
-        dx, dy = _MOVES[d]
-        return (c[0] + dx, c[1] + dy)
-
-    blocked: set[frozenset] = set()
-
-    def open_moves(c) -> list:
-        return [(d, step(c, d)) for d in _MOVES
-                if inside(step(c, d)) and frozenset((c, step(c, d))) not in blocked]
-
-    def connected() -> bool:
-        seen, todo = {start}, [start]
-        while todo:
-            for _, t in open_moves(todo.pop()):
-                if t not in seen:
-                    seen.add(t)
-                    todo.append(t)
-        return len(seen) == len(cells)
-
-    candidates = [(c, step(c, d)) for c in cells for d in ("E", "N") if inside(step(c, d))]
-    rng.shuffle(candidates)
-    for a, b in candidates:
-        if len(blocked) >= walls:
-            break
-        blocked.add(frozenset((a, b)))
-        if not connected():
-            blocked.discard(frozenset((a, b)))
-
-    # a shortest route, ties broken at random
-    parent: dict = {start: None}
-    queue = deque([start])
-    while queue:
-        c = queue.popleft()
-        nxt = open_moves(c)
-        rng.shuffle(nxt)
-        for d, t in nxt:
-            if t not in parent:
-                parent[t] = (c, d)
-                queue.append(t)
-    route, c = [], goal
-    while parent[c] is not None:
-        c, d = parent[c]
-        route.append(d)
-    route.reverse()
-    visited, c = [], start
-    for d in route[:-1]:
-        c = step(c, d)
-        visited.append(c)
-
-    # cells where a decoy could hide the robot: the route's stream, as the
-    # observer sees it, also fits another cell there
-    image = {"N": "vertical", "S": "vertical", "E": "horizontal", "W": "horizontal"}
-    hideable, here, c = [], {start}, start
-    for d in route[:-1]:
-        c = step(c, d)
-        here = {t for u in here for e, t in open_moves(u) if image[e] == image[d]}
-        if len(here) > 1:
-            hideable.append(c)
-    chosen: list = []
-    if guarded and visited:
-        chosen.append(rng.choice(hideable or visited))
-    on_route = set(visited)
-    off = [c for c in cells if c not in (start, goal) and c not in on_route]
-    more = [c for c in visited if c not in chosen]   # only when `off` runs out
-    rng.shuffle(off)
-    rng.shuffle(more)
-    chosen += (off + more)[:max(0, guarded - len(chosen))]
-
-    def cname(c) -> str:
-        return f"c{c[0]}_{c[1]}"
-
-    types: dict[str, str] = {}
-    edges: list[tuple[str, str, str]] = []
-    owner: dict[str, tuple] = {}
-    queue = deque([start])
-    seen = {start}
-    while queue:
-        c = queue.popleft()
-        types[cname(c)] = ACT
-        owner[cname(c)] = c
-        moves = dict(open_moves(c))
-        for d in _MOVES:
-            if d in moves:
-                t = moves[d]
-                o = "to_" + cname(t)
-                if o not in types:
-                    types[o] = OBS
-                    owner[o] = t
-                    edges.append((o, cname(t), "ok"))
-                edges.append((cname(c), o, d))
-                if t not in seen:
-                    seen.add(t)
-                    queue.append(t)
-            else:
-                o = "bump_" + cname(c)
-                if o not in types:
-                    types[o] = OBS
-                    owner[o] = c
-                    edges.append((o, cname(c), "bump"))
-                edges.append((cname(c), o, d))
-
-    chosen_set = set(chosen)
-    groups = {"guarded": sorted(v for v in types if owner[v] in chosen_set),
-              "goal_region": sorted(v for v in types if owner[v] == goal)}
-    world = _shuffled_graph(types, [cname(start)], edges, groups, rng)
+    grid = GridWorld(width, height)
+    grid.place_walls(walls, rng)
+    route = grid.route(rng)
+    chosen = set(grid.guarded_cells(route, guarded, rng))
+    types, edges, owner = grid.world()
+    groups = {"guarded": sorted(v for v in types if owner[v] in chosen),
+              "goal_region": sorted(v for v in types if owner[v] == grid.goal)}
+    world = _shuffled_graph(types, [cell_name(grid.start)], edges, groups, rng)
     plan, terminal = _chain_plan([(d, "ok") for d in route])
-    disclosure = {"E": "horizontal", "N": "vertical", "S": "vertical", "W": "horizontal"}
-    merged = MappingProxyType(dict(world.groups))
-    texts = ["not only(guarded)", "any(goal_region) -> only(goal_region)"]
-    return Problem(world=world, goal=frozenset({cname(goal)}), plan=plan, terminal=terminal,
-                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
-                   groups=merged, stipulations=_stipulations(texts, world, merged))
+    return _problem(world, frozenset({cell_name(grid.goal)}), plan, terminal, dict(AXES),
+                    _GUARD_TEXTS)
 
 
 # ------------------------------------------------------------------ corridors
@@ -581,20 +413,7 @@ def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Probl
     rng = random.Random(seed)
     ours = rng.choice(("A", "B"))
     guard = rng.randrange(1, length)
-    types: dict[str, str] = {"start": ACT}
-    edges: list[tuple[str, str, str]] = []
-    for x in ("A", "B"):
-        types[f"to_{x}0"] = OBS
-        edges += [("start", f"to_{x}0", f"enter_{x}"), (f"to_{x}0", f"{x}0", "ok")]
-        for p in range(length + 1):
-            types[f"{x}{p}"] = ACT
-        for p in range(length):
-            types[f"to_{x}{p + 1}"] = OBS
-            types[f"stay_{x}{p}"] = OBS
-            edges += [(f"{x}{p}", f"to_{x}{p + 1}", "move"),
-                      (f"to_{x}{p + 1}", f"{x}{p + 1}", "ok"),
-                      (f"{x}{p}", f"stay_{x}{p}", "wait"),
-                      (f"stay_{x}{p}", f"{x}{p}", "ok")]
+    types, edges = corridor_world(length)
     goal = frozenset({f"A{length}", f"B{length}"})
     groups = {"guarded": sorted({f"{ours}{guard}", f"to_{ours}{guard}", f"stay_{ours}{guard}"}),
               "goal_region": sorted(goal | {f"to_A{length}", f"to_B{length}"})}
@@ -602,11 +421,7 @@ def corridor_problem(length: int = 3, waits: int = 1, *, seed: int = 0) -> Probl
     schedule = ["move"] * (length - 1) + ["wait"] * waits + ["move"]
     plan, terminal = _chain_plan([(f"enter_{ours}", "ok")] + [(a, "ok") for a in schedule])
     disclosure = {"enter_A": "enter", "enter_B": "enter", "move": "step", "wait": "step"}
-    merged = MappingProxyType(dict(world.groups))
-    texts = ["not only(guarded)", "any(goal_region) -> only(goal_region)"]
-    return Problem(world=world, goal=goal, plan=plan, terminal=terminal,
-                   disclosure=MappingProxyType(disclosure), observer=PERFECT, scope=DIVULGED,
-                   groups=merged, stipulations=_stipulations(texts, world, merged))
+    return _problem(world, goal, plan, terminal, disclosure, _GUARD_TEXTS)
 
 
 # ------------------------------------------------------------------ families
