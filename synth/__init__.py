@@ -12,28 +12,33 @@ False
 >>> result.status, result.states, result.optimal, result.verified
 ('found', 2, True, True)
 
-The modules ``synth.model.closure`` (plan closure) and ``synth.model.solves`` keep their
-functions under their own names: ``synth.model.closure.closure(W, goal)``.
+``__all__`` is the whole face (docs/ARCHITECTURE.md lists the same names); the
+operations of §1, the plan closure and the rest keep their modules:
+``synth.model.closure.closure(W, goal)``, ``synth.model.ops.sde(G)``.
 """
 
-from pathlib import Path
-
-from synth.errors import FormulaError, InputError, SynthError, VerificationError
-from synth.files.io import load_filter, load_pgraph, load_problem, pgraph_to_json, save_pgraph
+from synth.errors import FormulaError, InputError, SynthError, Timeout, VerificationError
+from synth.files.io import (EXAMPLES, load_filter, load_pgraph, load_problem, pgraph_to_json,
+                            problem_to_json, save_json, save_pgraph)
 from synth.inference.observers import CheckResult, check
-from synth.model.ops import compare, inclusion_witness, product, sde, union
+from synth.inference.verify import Verification, verify
 from synth.model.pgraph import ACT, OBS, Edge, Filter, PGraph
 from synth.model.problem import Problem, Stipulation
-from synth.synthesis.divulged import Result, find_divulged
 from synth.synthesis.disclosure import DisclosureResult, find_disclosure
-from synth.inference.verify import verify
+from synth.synthesis.divulged import Result, find_divulged
+from synth.synthesis.pairs import PairResult, find_pair
 
-#: The example problems shipped with the source tree (``examples/``).
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-
-__all__ = ["ACT", "OBS", "Edge", "Filter", "PGraph", "Problem", "Stipulation",
-           "SynthError", "InputError", "FormulaError", "VerificationError",
-           "load_pgraph", "load_filter", "load_problem", "save_pgraph", "pgraph_to_json",
-           "sde", "union", "product", "compare", "inclusion_witness", "check", "CheckResult", "find_divulged", "Result", "verify", "EXAMPLES",
-           "find_disclosure", "DisclosureResult"]
+__all__ = [
+    # the jobs (MODEL §3, §4)
+    "find_divulged", "find_pair", "find_disclosure", "check", "verify",
+    # files (MODEL §5)
+    "load_problem", "load_pgraph", "load_filter", "save_pgraph", "save_json",
+    "problem_to_json", "pgraph_to_json", "EXAMPLES",
+    # the model (MODEL §1, §4)
+    "PGraph", "Filter", "Edge", "ACT", "OBS", "Problem", "Stipulation",
+    # results
+    "Result", "PairResult", "DisclosureResult", "CheckResult", "Verification",
+    # errors
+    "SynthError", "InputError", "FormulaError", "VerificationError", "Timeout",
+]
 __version__ = "0.1.0"

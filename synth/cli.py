@@ -1623,6 +1623,25 @@ def import_pddl(
     raise typer.Exit(EXIT_OK)
 
 
+@app.command()
+def examples(
+    copy: Optional[str] = typer.Option(None, "--copy", metavar="DIR", show_default="print",
+                                       help="Copy the examples into DIR (which must not "
+                                            "exist yet) instead of printing where they are."),
+    json_out: bool = JsonOpt,
+) -> None:
+    """Print the directory of the shipped examples (wheelchair/, pddl/: README.md and
+    MODEL §7), or copy them out with --copy DIR.  Exit 0; 2 when DIR exists."""
+    with _guard():
+        import synth.files.io as io
+        where = io.copy_examples(copy) if copy is not None else io.EXAMPLES
+        if json_out:
+            _emit_json({"examples": str(where)})
+        else:
+            typer.echo(str(where) if copy is None else f"copied the examples to {where}")
+    raise typer.Exit(EXIT_OK)
+
+
 def _version(value: bool) -> None:
     if value:
         from synth import __version__

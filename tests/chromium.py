@@ -8,10 +8,9 @@ log entry and uncaught exception, the value of a JavaScript expression
 evaluated in the page, and a PNG screenshot of the whole page.
 
 The browser is ``$SYNTH_CHROMIUM`` or the first of chromium,
-chromium-browser, google-chrome on the PATH.  :func:`browser_or_reason`
-says why there is none; the tests fail then, unless ``SYNTH_NO_BROWSER=1``
-says the browser is missing on purpose (``.ci/run`` installs Chromium and
-never sets it).
+chromium-browser, google-chrome on the PATH (:func:`browser`); the tests
+that need it are marked ``needs("chromium")`` and skipped without it, or
+failed under ``SYNTH_REQUIRE_TOOLS=1``, as ``.ci/run`` sets (tests/conftest.py).
 """
 
 from __future__ import annotations

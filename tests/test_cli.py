@@ -14,7 +14,6 @@ from typer.testing import CliRunner
 from synth.cli import app
 from synth.files.io import load_pgraph, pgraph_from_json
 
-HAVE_DOT = shutil.which("dot") is not None
 
 
 @pytest.fixture
@@ -332,7 +331,7 @@ def test_render_part_on_a_pgraph_is_bad_input(run, tmp_path):
     assert not (tmp_path / "p.dot").exists()
 
 
-@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+@pytest.mark.needs("dot")
 def test_render_svg(run, tmp_path):
     out = tmp_path / "plan.svg"
     r = run("render", "plan-quiet-yard.json", "-o", out, "--json")

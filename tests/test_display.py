@@ -23,9 +23,6 @@ from synth.synthesis.divulged import Result, find_divulged
 from tests.html_tree import outline, parse
 from tests.strategies import pgraphs
 
-HAVE_DOT = shutil.which("dot") is not None
-needs_dot = pytest.mark.skipif(not HAVE_DOT,
-                               reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
 ODD = '<b>&"x'
 
 
@@ -60,7 +57,7 @@ def test_pgraph_repr_html_lists_vertices_and_edges():
     assert root.find("summary").text() == "2 vertices, 2 edges"
 
 
-@needs_dot
+@pytest.mark.needs("dot")
 def test_pgraph_repr_html_and_svg_draw_it():
     g = odd_graph()
     tree = parse(g._repr_html_())
@@ -72,7 +69,7 @@ def test_pgraph_repr_html_and_svg_draw_it():
     assert {t.text() for t in parse(s).find_all("text")} == {ODD, "o<1>", "go<&>", "s'"}
 
 
-@needs_dot
+@pytest.mark.needs("dot")
 def test_filter_repr_svg():
     f = Filter.build(["i", "j<"], ["i"], [("i", "j<", "x")])
     s = f._repr_svg_()
@@ -141,7 +138,7 @@ def test_escaped_text_reads_back(text):
     assert ps[1].attrs["title"] == text
 
 
-@needs_dot
+@pytest.mark.needs("dot")
 def test_inline_svg_gives_each_picture_its_own_ids():
     a = graph_svg(odd_graph())
     b = graph_svg(chain(3))

@@ -94,7 +94,7 @@ def test_duplicate_edges_merge():
     (graph(vertices=None), None, InputError._UNSET, "missing key 'vertices'"),
     (graph(initial=None), None, InputError._UNSET, "missing key 'initial'"),
     # wrong JSON types
-    (graph(vertices=["a0", "o1"]), "vertices", ["a0", "o1"], "must be an object"),
+    (graph(vertices=["a0", "o1"]), "vertices", ["a0", "o1"], "this is a filter file, but a p-graph file"),
     (graph(initial="a0"), "initial", "a0", "must be a list"),
     (graph(initial=[0]), "initial[0]", 0, "a number"),
     (graph(edges={"a0": "o1"}), "edges", {"a0": "o1"}, "must be a list"),
@@ -183,7 +183,7 @@ def test_filter_loads_untyped():
     ({**FILTER, "groups": {}}, "groups", "groups", "allowed keys: vertices, initial, edges, alphabet"),
     ({k: v for k, v in FILTER.items() if k != "initial"}, None, InputError._UNSET,
      "missing key 'initial'"),
-    ({**FILTER, "vertices": {"q0": "act"}}, "vertices", {"q0": "act"}, "plain list of ids"),
+    ({**FILTER, "vertices": {"q0": "act"}}, "vertices", {"q0": "act"}, "this is a p-graph file, but a filter file"),
     ({**FILTER, "vertices": []}, "vertices", [], "at least one vertex"),
     ({**FILTER, "vertices": ["q0", "q1", "q0"]}, "vertices[2]", "q0", "listed twice"),
     ({**FILTER, "initial": []}, "initial", [], "at least one initial vertex"),

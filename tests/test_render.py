@@ -10,7 +10,6 @@ from synth.errors import InputError
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.files.render import dot_quote, render, to_dot
 
-HAVE_DOT = shutil.which("dot") is not None
 
 
 def small() -> PGraph:
@@ -124,7 +123,7 @@ def test_render_reports_a_failing_dot(tmp_path, monkeypatch):
         render(small(), tmp_path / "g.png")
 
 
-@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+@pytest.mark.needs("dot")
 @pytest.mark.parametrize("suffix", [".svg", ".png"])
 def test_real_render(tmp_path, suffix, wheelchair):
     from synth.files.io import load_pgraph
@@ -168,7 +167,7 @@ def test_to_svg_without_dot_is_none(monkeypatch):
     assert to_svg(small()) is None
 
 
-@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+@pytest.mark.needs("dot")
 def test_to_svg_draws_the_highlight():
     from synth.files.render import to_svg
     svg = to_svg(small(), highlight={"a": ["#123456", "#654321"], "o": "#abcdef"})

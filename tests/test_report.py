@@ -418,7 +418,7 @@ def test_every_odd_name_is_escaped(odd_problem):
     assert stips == set(ODD_PROBLEM["stipulations"])
 
 
-@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+@pytest.mark.needs("dot")
 def test_odd_names_in_the_pictures(odd_problem):
     tree = parse(report_html(odd_problem))
     svg = section(tree, "pictures").find("svg")
@@ -428,7 +428,7 @@ def test_odd_names_in_the_pictures(odd_problem):
 
 # ---------------------------------------------------------------- the highlight on W
 
-@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz's 'dot' is not installed (.ci/run installs it)")
+@pytest.mark.needs("dot")
 def test_world_picture_colours_exactly_the_violating_vertices(wheelchair_report):
     prob, rep = wheelchair_report
     colours = stipulation_colours(s.text for s in prob.stipulations)
@@ -492,6 +492,7 @@ def test_without_graphviz_the_page_says_so_and_keeps_the_tables(wheelchair, monk
     assert len(pictures.find("table", cls="vertices").rows()) == len(prob.world.vertices)
 
 
+@pytest.mark.needs("dot")
 def test_graphs_above_the_limit_are_listed_not_drawn(wheelchair):
     prob = load_problem(wheelchair / "problem.json")
     tree = parse(report_html(prob, max_vertices=10))
@@ -623,26 +624,6 @@ def test_cli_bad_input_exits_2_and_writes_nothing(run, tmp_path, args, needle):
 
 # ---------------------------------------------------------------- in a real browser
 
-def need_browser() -> None:
-    """Fail without Chromium, unless SYNTH_NO_BROWSER=1 says it is missing on purpose."""
-    if chromium.browser() is not None:
-        return
-    if os.environ.get("SYNTH_NO_BROWSER") == "1":
-        pytest.skip("SYNTH_NO_BROWSER=1: no browser on purpose")
-    pytest.fail("Chromium is not installed: install it (Debian: apt-get install chromium; "
-                ".ci/run does) or set SYNTH_NO_BROWSER=1 to leave the browser tests out")
-
-
-def test_a_missing_browser_fails_unless_declared(monkeypatch):
-    monkeypatch.setattr(chromium, "browser", lambda: None)
-    monkeypatch.delenv("SYNTH_NO_BROWSER", raising=False)
-    with pytest.raises(pytest.fail.Exception, match="apt-get install chromium"):
-        need_browser()
-    monkeypatch.setenv("SYNTH_NO_BROWSER", "1")
-    with pytest.raises(pytest.skip.Exception):
-        need_browser()
-
-
 def test_the_browser_is_found_from_the_environment(monkeypatch, tmp_path):
     monkeypatch.setenv("SYNTH_CHROMIUM", str(tmp_path / "none"))
     assert chromium.browser() is None
@@ -669,9 +650,9 @@ def _pixels(png: bytes):
     return imread(_io.BytesIO(png), format="png")
 
 
+@pytest.mark.needs("chromium")
 @pytest.mark.parametrize("which", ["wheelchair", "odd"])
 def test_the_page_in_headless_chromium(which, wheelchair_report, odd_problem, tmp_path):
-    need_browser()
     import numpy as np
     if which == "wheelchair":
         page, violations = wheelchair_report[1].html, len(wheelchair_report[1].check.violations)

@@ -56,13 +56,22 @@ from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
            "load_filter", "load_problem", "read_json", "vertex_names", "pgraph_to_json",
-           "filter_to_json", "problem_to_json", "save_pgraph", "save_json", "json_text"]
+           "filter_to_json", "problem_to_json", "save_pgraph", "save_json", "json_text",
+           "document_kind", "copy_examples", "EXAMPLES"]
 
 PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
 PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
                 "observer", "scope", "groups", "stipulations")
 OPTION_KEYS = ("label", "weight")
+#: The example problems, shipped inside the package (``synth examples`` prints this
+#: directory or copies it out; in a clone, the top-level ``examples/`` links here).
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+_PROBLEM_ONLY = frozenset(PROBLEM_KEYS) - {"groups"}
+#: What each kind of document holds (MODEL §5), for a file of the wrong kind.
+_KINDS = {"problem": "a problem file (world, goal, plan, stipulations, ...)",
+          "p-graph": "a p-graph file (vertices typed act or obs, initial, edges)",
+          "filter": "a filter file (a list of vertices, initial, edges, alphabet)"}
 _REQUIRED = ("vertices", "initial", "edges")
 
 
@@ -234,8 +243,56 @@ def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
     return _pgraph(obj, file)
 
 
+def document_kind(obj: object) -> str | None:
+    """What the JSON document ``obj`` is (MODEL §5): ``"problem"`` (it has a key only a
+    problem has), ``"filter"`` (a plain list of vertices, or an ``alphabet``),
+    ``"p-graph"`` (typed vertices), else None.
+
+    >>> document_kind({"world": "world.json", "goal": []})
+    'problem'
+    >>> document_kind({"vertices": ["i"], "initial": ["i"], "edges": []})
+    'filter'
+    """
+    if not isinstance(obj, Mapping):
+        return None
+    if set(obj) & _PROBLEM_ONLY:
+        return "problem"
+    if "alphabet" in obj or isinstance(obj.get("vertices"), list):
+        return "filter"
+    if isinstance(obj.get("vertices"), Mapping):
+        return "p-graph"
+    return None
+
+
+def _kind_key(obj: Mapping, kind: str) -> str:
+    """The key of ``obj`` that shows it is a ``kind`` document (see :func:`document_kind`)."""
+    if kind == "problem":
+        return next(k for k in PROBLEM_KEYS if k in _PROBLEM_ONLY and k in obj)
+    return "alphabet" if kind == "filter" and "alphabet" in obj else "vertices"
+
+
+def _expect(c: _Checker, obj: object, kind: str) -> None:
+    """Fail, saying what to give instead, when ``obj`` is another kind of document than
+    ``kind`` (a problem, a p-graph or a filter swapped for one another, MODEL §5)."""
+    found = document_kind(obj)
+    if found is None or found == kind:
+        return
+    if found == "problem":
+        named = [f"{obj[k]} ({k})" for k in ("world", "plan") if isinstance(obj.get(k), str)]
+        hint = (f"the p-graphs it names, beside it: {', '.join(named)}" if named else
+                "its p-graphs are inline") + "; synth render draws its plan or world"
+    elif found == "filter":
+        hint = "a filter is an observer, which a problem file names at 'observer'"
+    else:
+        hint = "a problem file names p-graphs at 'world' and 'plan'"
+    key = _kind_key(obj, found)
+    c.fail(f"this is a {found} file, but {_KINDS[kind]} is expected here; {hint}", key,
+           obj[key])
+
+
 def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGraph:
     c = _Checker(file)
+    _expect(c, obj, "p-graph")
     obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
     raw_types = obj["vertices"]
     if not isinstance(raw_types, Mapping):
@@ -314,11 +371,9 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
 
 def _filter(obj: object, file: str | None, deadline: float | None = None) -> Filter:
     c = _Checker(file)
+    _expect(c, obj, "filter")
     obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
     raw = obj["vertices"]
-    if isinstance(raw, Mapping):
-        c.fail("a filter lists its vertices as a plain list of ids "
-               "(an object of typed vertices is a p-graph)", "vertices", raw)
     vertices = c.strings(raw, "vertices", "vertex ids")
     if not vertices:
         c.fail("a filter needs at least one vertex", "vertices", [])
@@ -488,6 +543,7 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
     from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
+    _expect(c, obj, "problem")
     obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal"))
 
     world, world_file = _sub_graph(c, obj, "world", base, load_pgraph, _pgraph, deadline)
@@ -860,3 +916,18 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
     """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
     save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)
+
+
+def copy_examples(directory: str | os.PathLike) -> Path:
+    """Copy the shipped examples (``synth.EXAMPLES``: ``wheelchair/``, ``pddl/``) into
+    ``directory``, which must not exist yet; returns it."""
+    import shutil
+    target = Path(directory)
+    if target.exists() or target.is_symlink():
+        raise InputError("already exists: give a directory that does not exist yet",
+                         file=str(target))
+    if not target.parent.is_dir():
+        raise InputError("no such folder to create it in", file=str(target),
+                         value=str(target.parent))
+    shutil.copytree(EXAMPLES, target, ignore=shutil.ignore_patterns("__pycache__"))
+    return target

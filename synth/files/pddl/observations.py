@@ -50,6 +50,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 from synth.errors import InputError
+from synth.files.io import document_kind
 from synth.files.pddl.names import group_name, term_text
 from synth.files.pddl.task import Atom, Task
 
@@ -154,6 +155,11 @@ def sensors_from_json(obj: object, task: Task, *, file: str | None = None) -> Se
     if not isinstance(obj, dict):
         raise InputError("a sensor file must be a JSON object with keys "
                          f"{', '.join(SENSOR_KEYS)}", file=file, value=obj)
+    kind = document_kind(obj)
+    if kind is not None:
+        raise InputError(f"this is a {kind} file, but a sensor file is expected here "
+                         f"({{\"reveals\": [...], \"actions\": {{...}}}})", file=file,
+                         key=next(k for k in obj if k not in SENSOR_KEYS), value=kind)
     for k in obj:
         if k not in SENSOR_KEYS:
             raise InputError(f"unknown key; allowed keys: {', '.join(SENSOR_KEYS)}", file=file,

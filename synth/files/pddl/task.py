@@ -333,6 +333,10 @@ def _parse(text: str, kind: str, file: str | None, requirements: frozenset = fro
             raise InputError(f"unsupported PDDL feature: {feature}, at line "
                              f"{_line_of(text, m.start())}; synth reads {_SUPPORTED}",
                              file=file, value=m.group().strip("( \t\n"))
+    if plain.lstrip().startswith(("{", "[")):
+        raise InputError(f"this is a JSON file, but a PDDL {kind} file is expected here "
+                         f"('(define ({kind} ...'); synth's own JSON files (problems, "
+                         f"p-graphs) need no import", file=file, value=plain.lstrip()[:1])
     other = "problem" if kind == "domain" else "domain"
     m = re.match(r"\s*\(\s*define\s*\(\s*(domain|problem)\b", plain)
     if m and m.group(1) == other:

@@ -1,0 +1,36 @@
+"""The library's face (synth.__all__) is complete and small, and docs/ARCHITECTURE.md
+lists the same names."""
+
+import re
+import types
+
+import synth
+from tests.conftest import ROOT
+
+FACE = ["find_divulged", "find_pair", "find_disclosure", "check", "verify",
+        "load_problem", "load_pgraph", "load_filter", "save_pgraph", "save_json",
+        "problem_to_json", "pgraph_to_json", "EXAMPLES",
+        "PGraph", "Filter", "Edge", "ACT", "OBS", "Problem", "Stipulation",
+        "Result", "PairResult", "DisclosureResult", "CheckResult", "Verification",
+        "SynthError", "InputError", "FormulaError", "VerificationError", "Timeout"]
+
+
+def test_all_is_the_public_api_and_nothing_else():
+    assert synth.__all__ == FACE
+    public = {n for n, v in vars(synth).items()
+              if not n.startswith("_") and not isinstance(v, types.ModuleType)}
+    assert public == set(FACE), "no name beside __all__ (no pathlib.Path)"
+    assert all(getattr(synth, n) is not None for n in FACE)
+
+
+def test_architecture_lists_the_same_names():
+    text = (ROOT / "docs" / "ARCHITECTURE.md").read_text(encoding="utf-8")
+    row = next(line for line in text.splitlines() if line.startswith("| `synth/__init__.py`"))
+    listed = re.findall(r"`(\w+)`", row.split("|")[3])
+    assert listed == FACE
+
+
+def test_the_examples_are_inside_the_package():
+    assert synth.EXAMPLES.parent == ROOT / "synth"
+    assert (synth.EXAMPLES / "wheelchair" / "problem-quiet-yard.json").is_file()
+    assert (ROOT / "examples").resolve() == synth.EXAMPLES
