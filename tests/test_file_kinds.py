@@ -102,3 +102,19 @@ def test_the_problems_p_graphs_are_named(files):
 ])
 def test_document_kind(obj, kind):
     assert document_kind(obj) == kind
+
+
+@pytest.mark.parametrize("key, given, expected", [
+    ("world", "problem", "a p-graph file"), ("world", "filter", "a p-graph file"),
+    ("plan", "problem", "a p-graph file"), ("observer", "p-graph", "a filter file"),
+    ("observer", "problem", "a filter file"),
+])
+def test_a_problem_naming_a_file_of_another_kind(files, tmp_path, key, given, expected):
+    problem = json.loads(PROBLEM.read_text())
+    problem.update({"world": str(WHEELCHAIR / problem["world"]),
+                    "plan": str(WHEELCHAIR / problem["plan"]), key: files[given]})
+    path = tmp_path / "p.json"
+    path.write_text(json.dumps(problem))
+    with pytest.raises(InputError, match=f"this is a {given} file, but {expected}") as e:
+        load_problem(path)
+    assert e.value.file == files[given]
