@@ -1631,7 +1631,8 @@ def examples(
     json_out: bool = JsonOpt,
 ) -> None:
     """Print the directory of the shipped examples (wheelchair/, pddl/: README.md and
-    MODEL §7), or copy them out with --copy DIR.  Exit 0; 2 when DIR exists."""
+    MODEL §7), or copy them out with --copy DIR.  Exit 0; 2 when DIR exists or its
+    folder does not."""
     with _guard():
         import synth.files.io as io
         where = io.copy_examples(copy) if copy is not None else io.EXAMPLES

@@ -1,10 +1,14 @@
 """The library's face (synth.__all__) is complete and small, and docs/ARCHITECTURE.md
 lists the same names."""
 
+import json
 import re
 import types
 
+from typer.testing import CliRunner
+
 import synth
+from synth.cli import app
 from tests.conftest import ROOT
 
 FACE = ["find_divulged", "find_pair", "find_disclosure", "check", "verify",
@@ -34,3 +38,21 @@ def test_the_examples_are_inside_the_package():
     assert synth.EXAMPLES.parent == ROOT / "synth"
     assert (synth.EXAMPLES / "wheelchair" / "problem-quiet-yard.json").is_file()
     assert (ROOT / "examples").resolve() == synth.EXAMPLES
+
+
+def test_synth_examples_prints_or_copies_them(tmp_path):
+    runner = CliRunner()
+    r = runner.invoke(app, ["examples"])
+    assert (r.exit_code, r.stdout) == (0, f"{synth.EXAMPLES}\n")
+    assert json.loads(runner.invoke(app, ["examples", "--json"]).stdout) == {
+        "examples": str(synth.EXAMPLES)}
+    target = tmp_path / "mine"
+    r = runner.invoke(app, ["examples", "--copy", str(target)])
+    assert (r.exit_code, r.stdout) == (0, f"copied the examples to {target}\n")
+    copied = sorted(str(p.relative_to(target)) for p in target.rglob("*") if p.is_file())
+    shipped = sorted(str(p.relative_to(synth.EXAMPLES)) for p in synth.EXAMPLES.rglob("*")
+                     if p.is_file())
+    assert copied == shipped and "wheelchair/problem.json" in copied
+    for where, message in [(target, "already exists"), (tmp_path / "no" / "x", "no such folder")]:
+        r = runner.invoke(app, ["examples", "--copy", str(where)])
+        assert r.exit_code == 2 and str(where) in r.stderr and message in r.stderr

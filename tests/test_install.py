@@ -9,6 +9,7 @@ unlike site directories, do not run this environment's editable-install hook, so
 """
 
 import json
+import shutil
 import subprocess
 import sys
 import venv
@@ -27,8 +28,11 @@ def _run(*args, cwd, check=True):
 def installed(tmp_path_factory):
     """(the fresh environment's bin folder, a directory outside the checkout)."""
     base = tmp_path_factory.mktemp("install")
+    source = base / "source"            # a copy, so no build/ of an older tree leaks in
+    shutil.copytree(ROOT, source, symlinks=True, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "build", "*.egg-info", "__pycache__", ".hypothesis", ".pytest_cache"))
     _run(sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-         "-w", base / "wheel", ROOT, cwd=base)
+         "-w", base / "wheel", source, cwd=base)
     wheel, = (base / "wheel").glob("synth-*.whl")
     venv.create(base / "env", with_pip=False)
     purelib = _run(base / "env" / "bin" / "python", "-c",
