@@ -10,13 +10,16 @@
   number of lines, inside a line for any text.  Every command must exit 0,
   unless an ``<!-- exit: N ... -->`` comment right before the block gives the
   exit code of each command in turn.
-- Other blocks (```sh for set-up commands, ```json for file formats) are not run.
+- A ```json block must be valid JSON, and one that is a p-graph or a filter
+  (``synth.files.io.document_kind``) must load as one.
+- Other blocks (```sh for set-up commands, bare ``` for grammars) are not run.
 
 Each file runs in a fresh directory of its own, where ``examples`` is the
 repository's: what its commands write stays there.  The root conftest.py hands
 the files to pytest.
 """
 
+import json
 import os
 import re
 import shutil
@@ -101,7 +104,21 @@ def _console(example) -> str | None:
     return None
 
 
+def _json(example) -> str | None:
+    from synth.errors import InputError
+    from synth.files.io import document_kind, filter_from_json, pgraph_from_json
+    try:
+        obj = json.loads(example.parsed)
+        load = {"p-graph": pgraph_from_json, "filter": filter_from_json}.get(document_kind(obj))
+        if load is not None:
+            load(obj)
+    except (ValueError, InputError) as error:
+        return f"not a valid example: {error}"
+    return None
+
+
 def examples(patterns=("README.md", "docs/*.md"), path=ROOT) -> Sybil:
     """The examples of the files matching ``patterns`` under ``path``, as sybil finds them."""
-    return Sybil(parsers=[PythonCodeBlockParser(), CodeBlockParser("console", _console)],
+    return Sybil(parsers=[PythonCodeBlockParser(), CodeBlockParser("console", _console),
+                          CodeBlockParser("json", _json)],
                  patterns=list(patterns), path=str(path), setup=_setup, teardown=_teardown)

@@ -43,6 +43,18 @@ holds
 'world'
 ```
 
+```json
+{"vertices": {"a0": "act", "o1": "obs"}, "initial": ["a0"], "edges": [["a0", "o1", "go"]]}
+```
+
+```json
+{"vertices": {"a0": "act"}, "initial": ["a0"], "edges": [["a0", "a0", "go"]]}
+```
+
+```json
+{"reveals": ["at"],}
+```
+
 ```sh
 synth this-is-not-run
 ```
@@ -71,7 +83,7 @@ def outcomes(tmp_path_factory):
 
 
 def test_each_block_is_one_example_and_sh_blocks_are_not_run(outcomes):
-    assert [line for line, _ in outcomes] == [3, 9, 22, 27, 33, 34]
+    assert [line for line, _ in outcomes] == [3, 9, 22, 27, 33, 34, 38, 42, 46]
 
 
 def test_good_sessions_pass_with_times_masked_elisions_and_exit_codes(outcomes):
@@ -86,6 +98,13 @@ def test_a_wrong_output_fails_with_file_line_and_both_texts(outcomes):
 
 def test_a_wrong_exit_code_fails(outcomes):
     assert "exit code 1, expected 0" in outcomes[3][1]
+
+
+def test_a_json_example_must_parse_and_a_graph_must_load(outcomes):
+    assert outcomes[6][1] is None
+    wrong_graph = outcomes[7][1]
+    assert "page.md, line 42" in wrong_graph and "must join an 'act' and an 'obs'" in wrong_graph
+    assert "Expecting property name" in outcomes[8][1]
 
 
 def test_a_wrong_python_example_fails(outcomes):
