@@ -17,7 +17,7 @@ JSON, the time-limit preamble, shared options), :mod:`~synth.cli.output`
 (human output, the edge table of a D), and one module per group of
 commands: :mod:`~synth.cli.analysis` (check, closure, solves, sde, union,
 product, compare), :mod:`~synth.cli.find` (find-divulged, find-pair,
-find-disclosure), :mod:`~synth.cli.files` (render, report, import-pddl) and
+find-disclosure), :mod:`~synth.cli.files` (render, report, import-pddl, examples) and
 :mod:`~synth.cli.bench` (bench, generate).  The commands are added to
 ``app`` here, in the order ``synth --help`` lists them.
 
@@ -41,7 +41,7 @@ COMMANDS = ((analysis, ("check", "closure", "solves")),
             (analysis, ("sde", "union", "product", "compare")),
             (files, ("render", "report")),
             (bench, ("bench", "generate")),
-            (files, ("import-pddl",)))
+            (files, ("import-pddl", "examples")))
 
 
 

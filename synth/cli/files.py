@@ -23,7 +23,7 @@ from synth.cli.output import err, progress, say, summary
 from synth.errors import InputError
 from synth.files.render import render as draw
 
-__all__ = ["render", "report", "import_pddl"]
+__all__ = ["render", "report", "import_pddl", "examples"]
 
 
 class GraphPart(str, Enum):
@@ -205,4 +205,22 @@ def import_pddl(
                 f"{counts['groups']} groups")
             if not imported.goal:
                 err.print(Text("no reachable state satisfies the goal", style="yellow"))
+    raise typer.Exit(EXIT_OK)
+
+
+def examples(
+    copy: Optional[str] = typer.Option(None, "--copy", metavar="DIR", show_default="print",
+                                       help="Copy the examples into DIR (which must not "
+                                            "exist yet) instead of printing where they are."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Print the directory of the shipped examples (wheelchair/, pddl/: README.md and
+    MODEL §7), or copy them out with --copy DIR.  Exit 0; 2 when DIR exists or its
+    folder does not."""
+    with guard():
+        where = io.copy_examples(copy) if copy is not None else io.EXAMPLES
+        if json_out:
+            emit_json({"examples": str(where)})
+        else:
+            typer.echo(str(where) if copy is None else f"copied the examples to {where}")
     raise typer.Exit(EXIT_OK)
