@@ -41,7 +41,7 @@ from collections import defaultdict
 from pathlib import Path
 
 import synth.synthesis.divulged as divulged
-from synth.bench.generators import corridor_variant
+from synth.bench.families import corridor_variant
 from synth.synthesis.divulged import find_divulged
 
 ROOT = Path(__file__).resolve().parent.parent

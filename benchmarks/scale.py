@@ -68,8 +68,8 @@ MARK = "@@synth-bench "      # the protocol of synth.bench.runner's children
 PRELOAD = ("networkx", "synth.encodings.instance", "synth.encodings.sat", "synth.encodings.cpsat",
            "synth.encodings.ilp", "synth.synthesis.strategy", "synth.inference.verify",
            "synth.inference.hindsight", "synth.model.closure", "synth.model.ops",
-           "synth.files.io", "synth.synthesis.portfolio", "synth.verify", "synth.closure",
-           "synth.ops", "synth.io")
+           "synth.files.io", "synth.synthesis.portfolio", "synth.bench.portfolio", "synth.verify",
+           "synth.closure", "synth.ops", "synth.io")
 QUIET_YARD = ROOT / "examples" / "wheelchair" / "problem-quiet-yard.json"
 
 
@@ -101,7 +101,10 @@ def _child() -> None:
         from synth.io import load_problem
         from synth.synthesis import find_divulged
     if job.get("portfolio"):
-        from synth.synthesis.portfolio import find_divulged_portfolio as find_divulged
+        try:
+            from synth.bench.portfolio import find_divulged_portfolio as find_divulged
+        except ImportError:       # before the portfolio moved to synth/bench
+            from synth.synthesis.portfolio import find_divulged_portfolio as find_divulged
     import importlib
     for name in PRELOAD:          # imported before the clock starts, as synth bench does
         try:

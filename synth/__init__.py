@@ -27,6 +27,8 @@ from synth.model.problem import Problem, Stipulation
 from synth.synthesis.divulged import Result, find_divulged
 from synth.synthesis.disclosure import DisclosureResult, find_disclosure
 from synth.inference.verify import verify
+from synth.version import __version__
+from synth.files import display as _display  # noqa: F401  (sets the notebook methods)
 
 #: The example problems shipped with the source tree (``examples/``).
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -36,4 +38,3 @@ __all__ = ["ACT", "OBS", "Edge", "Filter", "PGraph", "Problem", "Stipulation",
            "load_pgraph", "load_filter", "load_problem", "save_pgraph", "pgraph_to_json",
            "sde", "union", "product", "compare", "inclusion_witness", "check", "CheckResult", "find_divulged", "Result", "verify", "EXAMPLES",
            "find_disclosure", "DisclosureResult"]
-__version__ = "0.1.0"

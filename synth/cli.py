@@ -499,6 +499,7 @@ def check(
     """
     with _guard():
         import synth.inference.observers as observers
+        from synth.files.io import divulged_from_spec
         prob = _load_problem(problem)
         specs = list(divulged or ["plan"])
         base = Path(problem).parent
@@ -509,7 +510,7 @@ def check(
                                      "file", key="--divulged", value=spec)
         if "plan" in specs:
             prob.require_plan("check --divulged plan (the default)")
-        D = observers.divulged_from_spec(prob, specs, base)
+        D = divulged_from_spec(prob, specs, base)
         result = observers.check(prob, D)
         if json_out:
             _emit_json(_with_warnings(prob, _check_json(result)))
@@ -762,7 +763,7 @@ def find_divulged(
             common = dict(max_states=max_states, timeout=left, plausible=plausible,
                           allow_equal=allow_equal, node_budget=node_budget, progress=_progress)
             if portfolio:
-                from synth.synthesis.portfolio import find_divulged_portfolio
+                from synth.bench.portfolio import find_divulged_portfolio
                 result = find_divulged_portfolio(prob, scheduler=scheduler, **common)
             else:
                 result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
@@ -1061,6 +1062,7 @@ def find_disclosure(
         start = time.monotonic()
         deadline = None if timeout is None else start + timeout
         import synth.synthesis.disclosure as disclosure
+        from synth.files.io import divulged_from_spec
         warnings: tuple = ()
         try:
             prob = _load_problem(problem, deadline)
@@ -1079,10 +1081,12 @@ def find_disclosure(
             left = None if deadline is None else deadline - time.monotonic()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
+            given = divulged if divulged in ("plan", "closure", "world", "find") \
+                else divulged_from_spec(prob, [divulged], base)
             result = disclosure.find_disclosure(
-                prob, divulged=divulged, engine=engine.value, timeout=left,
+                prob, divulged=given, engine=engine.value, timeout=left,
                 max_states=max_states, plausible=plausible, allow_equal=allow_equal,
-                base_dir=base, certify=certify, progress=_progress)
+                certify=certify, progress=_progress)
         except Timeout as late:
             _progress(str(late))
             result = disclosure.DisclosureResult(

@@ -18,8 +18,7 @@ from collections import Counter, deque
 import pytest
 
 import synth.synthesis.divulged as divulged
-from synth.bench.families import corridor_problem
-from synth.bench.generators import corridor_variant
+from synth.bench.families import corridor_problem, corridor_variant
 from synth.encodings.instance import build_instance
 from synth.encodings.cpsat import CpSatEncoding
 from synth.encodings.ilp import IlpEncoding

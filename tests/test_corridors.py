@@ -26,8 +26,8 @@ from typer.testing import CliRunner
 
 from synth.bench.families import FAMILIES, corridor_problem, generate
 from synth.cli import app
-from synth.files.io import load_problem, problem_to_json
-from synth.inference.observers import check, divulged_from_spec
+from synth.files.io import divulged_from_spec, load_problem, problem_to_json
+from synth.inference.observers import check
 from synth.inference.verify import verify
 from synth.model.ops import is_state_determined, reached
 from synth.model.pgraph import ACT, OBS, PGraph

@@ -16,8 +16,8 @@ from synth.bench.generators import random_problem
 from synth.cli import app
 from synth.encodings.policy import CpSatPolicies, MaxSatPolicies, Space, Term
 from synth.errors import InputError
-from synth.files.io import load_problem
-from synth.inference.observers import check, divulged_from_spec
+from synth.files.io import divulged_from_spec, load_problem
+from synth.inference.observers import check
 from synth.model.formula import parse
 from synth.model.problem import Stipulation
 from synth.synthesis.baseline import exhaustive_divulged

@@ -10,8 +10,8 @@ import sys
 import pytest
 
 from synth.bench.families import FAMILIES, generate, grid_problem, home_problem, write_problem
-from synth.files.io import load_problem, pgraph_to_json, problem_to_json
-from synth.inference.observers import check, divulged_from_spec
+from synth.files.io import divulged_from_spec, load_problem, pgraph_to_json, problem_to_json
+from synth.inference.observers import check
 from synth.model.ops import is_state_determined, reached
 from synth.model.solves import solves
 from synth.synthesis.divulged import find_divulged

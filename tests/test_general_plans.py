@@ -33,7 +33,8 @@ import pytest
 
 from synth.bench.generators import random_plan, random_problem
 from synth.errors import InputError
-from synth.inference.observers import check, divulged_from_spec
+from synth.files.io import divulged_from_spec
+from synth.inference.observers import check
 from synth.inference.verify import verify
 from synth.model.formula import parse
 from synth.model.ops import is_state_determined

@@ -348,7 +348,7 @@ def test_wheelchair_plan_and_closure_in_hindsight():
     prob = load_problem(WHEELCHAIR / "problem.json")
     prob = _with(prob, ["later(not only(guest_M))", "later(not only(guest_S))"])
     assert not check(prob, prob.plan).ok
-    from synth.inference.observers import divulged_from_spec
+    from synth.files.io import divulged_from_spec
     assert check(prob, divulged_from_spec(prob, ["closure"])).ok
 
 

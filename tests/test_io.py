@@ -862,11 +862,11 @@ def test_all_stipulations_together_are_limited(pdir):
 
 
 def test_a_recursion_error_while_parsing_is_an_input_error(pdir, monkeypatch):
-    import synth.model.formula as formula
+    import synth.files.io as io
 
     def deep(text):
         raise RecursionError("maximum recursion depth exceeded")
-    monkeypatch.setattr(formula, "parse", deep)
+    monkeypatch.setattr(io, "parse", deep)
     err, file = problem_error(pdir, stipulations=["(" * 50 + "a1" + ")" * 50])
     assert_located(err, file, "stipulations[0]")
     assert "nested too deeply" in str(err) and "(((((" in str(err)

@@ -14,8 +14,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.model.formula import parse
-from synth.files.io import load_problem
-from synth.inference.observers import check, divulged_from_spec, executions_behind, observer_states
+from synth.files.io import divulged_from_spec, load_problem
+from synth.inference.observers import check, executions_behind, observer_states
 from synth.model.ops import image, product, reached
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.errors import InputError
@@ -67,7 +67,7 @@ def test_a_check_past_its_deadline_stops_with_timeout(monkeypatch):
     deadline: past it, Timeout; before it, the same result as without one."""
     import time
     from synth.errors import Timeout
-    from synth.inference import observers
+    from synth.inference import streams
     from synth.inference.verify import verify
     prob = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
     D = divulged_from_spec(prob, ["world"])
@@ -77,9 +77,9 @@ def test_a_check_past_its_deadline_stops_with_timeout(monkeypatch):
             run(time.monotonic() - 1)
     # the clock is read every few observer states: a deadline passed during the search
     assert len(observer_states(prob, D)) > 8
-    monkeypatch.setattr(observers, "_CLOCK_EVERY", 4)
+    monkeypatch.setattr(streams, "_CLOCK_EVERY", 4)
     ticks = iter(range(10 ** 6))
-    monkeypatch.setattr(observers.time, "monotonic", lambda: next(ticks))
+    monkeypatch.setattr(streams.time, "monotonic", lambda: next(ticks))
     with pytest.raises(Timeout, match=r"\(8 observer states so far\)"):
         check(prob, D, deadline=1.5)
 

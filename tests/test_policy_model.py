@@ -17,8 +17,9 @@ from synth.bench.generators import random_problem
 from synth.encodings.policy import Space
 from synth.encodings.policy_model import PolicyModel, knowledge_graph
 from synth.errors import InputError
-from synth.files.io import load_problem
-from synth.inference.observers import _search, check, divulged_from_spec
+from synth.files.io import divulged_from_spec, load_problem
+from synth.inference.observers import check
+from synth.inference.streams import stream_search
 from synth.synthesis.disclosure import find_disclosure
 from tests.test_disclosure import (assert_answer, best_by_enumeration, policies, problems,
                                    under, with_later, with_options)
@@ -81,7 +82,7 @@ def test_every_fixed_policy_is_modelled_exactly(case, spec):
     for choice, _ in policies(problem):
         chosen = under(problem, choice)
         ok = check(chosen, D, witnesses=False).ok
-        n = max(len(_search(chosen, D).states), 1)      # stream states (T, T, Q)
+        n = max(len(stream_search(chosen, D).states), 1)      # stream states (T, T, Q)
         exact = fixed(problem, graph, choice, n, relaxed=False)
         assert (exact.status == "optimal") == ok, choice
         if ok:

@@ -1,4 +1,4 @@
-"""The portfolio (``synth.synthesis.portfolio``): the first verified answer of a race wins."""
+"""The portfolio (``synth.bench.portfolio``): the first verified answer of a race wins."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from synth.errors import InputError
 from synth.files.io import load_problem
 from synth.inference.verify import verify
 from synth.synthesis.divulged import find_divulged
-from synth.synthesis.portfolio import find_divulged_portfolio
+from synth.bench.portfolio import find_divulged_portfolio
 
 from .conftest import WHEELCHAIR
 
@@ -63,7 +63,7 @@ def test_a_worker_collects_garbage_as_the_console_script_does(monkeypatch, capsy
     import json
 
     from synth.files.io import LARGE_HEAP_THRESHOLDS
-    from synth.synthesis import portfolio
+    from synth.bench import portfolio
 
     before = gc.get_threshold()
     seen = []

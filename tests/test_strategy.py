@@ -391,7 +391,7 @@ def test_lower_bound_never_exceeds_the_optimum_on_corridor_variants(seed):
     the bound is the optimum.  Streams that leave the plan keep their largest decoy
     part: dropping it (so that only forced executions fill the estimate) puts variant 0's
     bound at 4, above its 2-vertex optimum."""
-    from synth.bench.generators import corridor_variant
+    from synth.bench.families import corridor_variant
     from synth.synthesis.divulged import find_divulged
     from synth.synthesis.strategy import lower_bound
     problem = corridor_variant(seed)

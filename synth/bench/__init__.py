@@ -5,4 +5,5 @@ Modules
 families    seeded, scalable families (homes, grids, random, ...)
 generators  random problems (the oracle tests' input)
 runner      ``run_sweep``: each run in its own process, CSV/Markdown/plots, Dask
+portfolio   ``find_divulged_portfolio``: configurations raced in processes or on Dask
 """

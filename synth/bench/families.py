@@ -26,7 +26,7 @@ hashed sets).
 
 Functions
 ---------
-home_problem, grid_problem, corridor_problem, write_problem, generate
+home_problem, grid_problem, corridor_problem, corridor_variant, write_problem, generate
 
 >>> from synth.model.solves import solves
 >>> p = home_problem(3, 2, seed=1)
@@ -45,12 +45,15 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Callable, Iterable, Sequence
 
+from synth.bench.generators import random_problem
+from synth.files.io import problem_to_json, save_json
+from synth.inference.observers import check
 from synth.model.formula import check_names, parse
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import DIVULGED, PERFECT, Problem, Stipulation
 
 __all__ = ["home_problem", "grid_problem", "corridor_problem", "write_problem", "generate",
-           "FAMILIES"]
+           "FAMILIES", "corridor_variant"]
 
 
 # ------------------------------------------------------------------ helpers
@@ -628,11 +631,8 @@ def _first_random(size: int, seed: int, *, feasible: bool) -> Problem:
     trivial: P leaves part of W out, and D = W (hence the universal two-vertex D, with
     the same L(D) ∩ L(W)) violates the stipulations; with ``feasible``, also a D exists
     at some size (the knowledge game finds one, MODEL §4.1), so the size search runs."""
-    from synth.bench.generators import random_problem
-    from synth.encodings.instance import build_instance
-    from synth.inference.observers import check
-    from synth.synthesis.strategy import decide
-
+    from synth.encodings.instance import build_instance     # pysat: deferred, so that the
+    from synth.synthesis.strategy import decide             # other families need no solver
     for k in range(1000):
         p = random_problem(1000 * seed + k, world_vertices=size, actions=("a", "b", "c"),
                            disclosure="merge", stipulations=2)
@@ -717,7 +717,6 @@ def write_problem(problem: Problem, directory: str | os.PathLike, name: str) -> 
     ...     sorted(f.name for f in path.parent.iterdir()), len(load_problem(path).world.vertices)
     (['plan.json', 'problem.json', 'world.json'], 35)
     """
-    from synth.files.io import problem_to_json, save_json
 
     folder = Path(directory) / name
     folder.mkdir(parents=True, exist_ok=True)
@@ -766,3 +765,31 @@ def generate(family: str, sizes: Iterable[int], seeds: Iterable[int],
     seeds = list(seeds)
     return [write_problem(make(size, seed), out_dir, f"{family}-{size}-{seed}")
             for size in sizes for seed in seeds]
+
+
+def corridor_variant(seed: int, *, lengths: tuple[int, int] = (2, 4),
+                     waits: tuple[int, int] = (1, 2)) -> Problem:
+    """A corridor problem with a random length and number of waits (in the closed
+    ranges given), scope and stipulations.
+
+    The first stipulation is one that larger estimates can only break (the goal
+    region's ``any(…) -> only(…)``, the same over 1–4 random world vertices, or
+    ``atmost(1, …)``), so the lower bound's clique has several executions; 70 %
+    of the problems also get ``not only(…)`` of the guarded cell or of 1–3 random
+    vertices.  Optima lie at the clique's size, above it, or nowhere.
+
+    >>> p = corridor_variant(0)
+    >>> p.observer, len(p.stipulations) in (1, 2)
+    ('perfect', True)
+    """
+    rng = random.Random(seed)
+    p = corridor_problem(rng.randint(*lengths), rng.randint(*waits), seed=seed)
+    ws = sorted(map(str, p.world.vertices))
+    S = "{" + ", ".join(rng.sample(ws, rng.randint(1, 4))) + "}"
+    T = "{" + ", ".join(rng.sample(ws, rng.randint(1, 3))) + "}"
+    texts = [rng.choice(["any(goal_region) -> only(goal_region)", f"any({S}) -> only({S})",
+                         f"atmost(1, {S})"])]
+    if rng.random() < 0.7:
+        texts.append(rng.choice(["not only(guarded)", f"not only({T})"]))
+    return p.with_(scope=rng.choice(["divulged", "executed"]),
+                   stipulations=tuple(Stipulation(x, parse(x)) for x in texts))

@@ -13,9 +13,9 @@ random_problem
 random_plan
     A plan of any shape over a world's events, drawn from the caller's
     ``random.Random`` (the one generator that takes one instead of a seed).
-corridor_variant
-    A corridor problem (``families.corridor_problem``) of random size, scope
-    and stipulations: lower-bound cliques of several executions.
+
+The random corridors (``corridor_variant``) are with the corridors, in
+:mod:`synth.bench.families`, which builds on this module.
 
 Examples
 --------
@@ -32,12 +32,11 @@ import random
 from types import MappingProxyType
 from typing import Sequence
 
-from synth.bench.families import corridor_problem
 from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
-__all__ = ["random_problem", "random_plan", "corridor_variant", "OBSERVER_KINDS",
+__all__ = ["random_problem", "random_plan", "OBSERVER_KINDS",
            "DISCLOSURE_KINDS"]
 
 #: The values of ``random_problem(observer=...)``.
@@ -334,31 +333,3 @@ def random_plan(rng: random.Random, world: PGraph, max_vertices: int = 6) -> PGr
                     edges.append((v, u, e))
     return PGraph.build(types, initial, edges, actions=world.actions,
                         observations=world.observations)
-
-
-def corridor_variant(seed: int, *, lengths: tuple[int, int] = (2, 4),
-                     waits: tuple[int, int] = (1, 2)) -> Problem:
-    """A corridor problem with a random length and number of waits (in the closed
-    ranges given), scope and stipulations.
-
-    The first stipulation is one that larger estimates can only break (the goal
-    region's ``any(…) -> only(…)``, the same over 1–4 random world vertices, or
-    ``atmost(1, …)``), so the lower bound's clique has several executions; 70 %
-    of the problems also get ``not only(…)`` of the guarded cell or of 1–3 random
-    vertices.  Optima lie at the clique's size, above it, or nowhere.
-
-    >>> p = corridor_variant(0)
-    >>> p.observer, len(p.stipulations) in (1, 2)
-    ('perfect', True)
-    """
-    rng = random.Random(seed)
-    p = corridor_problem(rng.randint(*lengths), rng.randint(*waits), seed=seed)
-    ws = sorted(map(str, p.world.vertices))
-    S = "{" + ", ".join(rng.sample(ws, rng.randint(1, 4))) + "}"
-    T = "{" + ", ".join(rng.sample(ws, rng.randint(1, 3))) + "}"
-    texts = [rng.choice(["any(goal_region) -> only(goal_region)", f"any({S}) -> only({S})",
-                         f"atmost(1, {S})"])]
-    if rng.random() < 0.7:
-        texts.append(rng.choice(["not only(guarded)", f"not only({T})"]))
-    return p.with_(scope=rng.choice(["divulged", "executed"]),
-                   stipulations=tuple(Stipulation(x, parse(x)) for x in texts))

@@ -5,7 +5,7 @@ for ``synth bench``.
 sweep, where an instance is (family, size, seed) of :data:`synth.bench.families.FAMILIES`
 and a configuration is an encoding (one of :data:`synth.synthesis.divulged.ENCODINGS`,
 ``"baseline"``: :func:`synth.synthesis.baseline.exhaustive_divulged`, or
-``"portfolio"``: :func:`synth.synthesis.portfolio.find_divulged_portfolio` with its
+``"portfolio"``: :func:`synth.bench.portfolio.find_divulged_portfolio` with its
 default configurations), a python-sat solver (``sat``) and an observer encoding
 (``sat``, ``cpsat``: ``exact`` or ``cegar``, MODEL §4.1).  It writes
 
@@ -97,7 +97,7 @@ __all__ = [
 ]
 
 #: Encodings a sweep accepts: the solver-based ones, the exhaustive baseline and the
-#: portfolio (:func:`synth.synthesis.portfolio.find_divulged_portfolio`, its default race).
+#: portfolio (:func:`synth.bench.portfolio.find_divulged_portfolio`, its default race).
 BENCH_ENCODINGS = ("sat", "cpsat", "ilp", "baseline", "portfolio")
 
 #: Encodings of a sweep that names none (``synth bench`` and its ``--quick`` preset).
@@ -299,7 +299,7 @@ def _preload(encoding: str, task: str = "divulged") -> None:
         importlib.import_module("synth.synthesis.baseline")
         return
     if encoding == "portfolio":
-        importlib.import_module("synth.synthesis.portfolio")
+        importlib.import_module("synth.bench.portfolio")
         importlib.import_module("synth.files.io")
         return
     importlib.import_module("synth.synthesis.divulged")
@@ -361,7 +361,7 @@ def _call(run: Mapping, problem, t0: float):
         from synth.synthesis.baseline import exhaustive_divulged
         return exhaustive_divulged(problem, deadline=t0 + timeout)
     if encoding == "portfolio":
-        from synth.synthesis.portfolio import find_divulged_portfolio
+        from synth.bench.portfolio import find_divulged_portfolio
         return find_divulged_portfolio(problem, timeout=timeout, explain=False)
     from synth.synthesis.divulged import find_divulged
     extra = {"observer_encoding": run["observer_encoding"]} \

@@ -4,5 +4,7 @@ Modules
 -------
 io      load and save p-graphs, filters and problems, with full validation (§5)
 render  DOT, SVG and PNG pictures of p-graphs and filters
+display HTML and SVG for notebooks and the report (sets the notebook methods)
+report  the HTML report
 pddl    PDDL import: a FOND domain and problem as a problem directory (§1–§2)
 """

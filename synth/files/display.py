@@ -5,11 +5,13 @@ Two kinds of functions.  *Fragments* (``graph_fragment``,
 ``result_fragment``) are HTML without style, built from the classes of
 :data:`CSS`; :mod:`synth.files.report` puts them into a page.  The
 *notebook* functions (``pgraph_html``, ``check_html``, ``result_html``)
-wrap a fragment with :data:`CSS` in a ``<div class="synth">``: the
+wrap a fragment with :data:`CSS` in a ``<div class="synth">``: they are the
 ``_repr_html_`` methods of :class:`~synth.model.pgraph.PGraph`,
 :class:`~synth.inference.observers.CheckResult` and
-:class:`~synth.synthesis.divulged.Result` return them, and ``_repr_svg_`` of
-p-graphs and filters returns :func:`graph_svg`.
+:class:`~synth.synthesis.divulged.Result`, and :func:`graph_svg` is
+``_repr_svg_`` of p-graphs and filters.  This module sets those methods when
+it is imported (``import synth`` imports it), so that the model and the
+results know nothing of HTML.
 
 Every name, label, stream and stipulation is HTML-escaped; pictures are
 Graphviz's SVG (:func:`synth.files.render.to_svg`), inlined by
@@ -30,9 +32,11 @@ import html
 import re
 from typing import Iterable, Mapping, Sequence
 
-from synth.files.io import vertex_names
 from synth.files.render import to_svg
+from synth.inference.observers import CheckResult
+from synth.model.json_form import vertex_names
 from synth.model.pgraph import Filter, PGraph
+from synth.synthesis.divulged import Result
 
 __all__ = ["CSS", "PALETTE", "MAX_ROWS", "MAX_PICTURE", "graph_svg", "inline_svg",
            "graph_fragment", "estimates_fragment", "violations_fragment", "check_fragment",
@@ -419,3 +423,16 @@ def check_html(result) -> str:
 def result_html(result) -> str:
     """``Result._repr_html_``: the find-divulged answer with D."""
     return _notebook(result_fragment(result, max_rows=MAX_ROWS))
+
+
+def _attach() -> None:
+    """Set the notebook methods (IPython's ``_repr_html_``, ``_repr_svg_``) of the
+    model's graphs and the results to the functions above."""
+    PGraph._repr_html_ = pgraph_html
+    PGraph._repr_svg_ = graph_svg
+    Filter._repr_svg_ = graph_svg
+    CheckResult._repr_html_ = check_html
+    Result._repr_html_ = result_html
+
+
+_attach()

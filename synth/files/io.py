@@ -13,12 +13,15 @@ takes an optional ``deadline`` (a :func:`time.monotonic` value); past it,
 Writing turns any vertex ids (pairs after a product, frozensets after SDE)
 into unique strings with :func:`vertex_names`, so that
 ``pgraph_from_json(pgraph_to_json(G))`` has the same vertices (by name),
-types, initial vertices, edges, alphabets and groups as ``G``.
+types, initial vertices, edges, alphabets and groups as ``G``.  The JSON
+form itself (``vertex_names``, ``pgraph_to_json``, ``filter_to_json``,
+``problem_to_json``) is the model's, :mod:`synth.model.json_form`, so that
+every layer can write its results; it is re-exported here.
 
 Functions
 ---------
 pgraph_from_json, filter_from_json, problem_from_json,
-load_pgraph, load_filter, load_problem, read_json,
+load_pgraph, load_filter, load_problem, read_json, divulged_from_spec,
 vertex_names, pgraph_to_json, filter_to_json, problem_to_json,
 save_pgraph, save_json, json_text
 
@@ -50,13 +53,18 @@ from synth.errors import FormulaError, InputError, located
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
-from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
+from synth.model.closure import DIVULGED_NAMES, named_divulged
+from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
+from synth.model.formula import Later, check_names, parse
+from synth.model.ops import reached, state_determined_witness, union
+from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
-           "load_filter", "load_problem", "read_json", "vertex_names", "pgraph_to_json",
-           "filter_to_json", "problem_to_json", "save_pgraph", "save_json", "json_text"]
+           "load_filter", "load_problem", "read_json", "divulged_from_spec", "vertex_names",
+           "pgraph_to_json", "filter_to_json", "problem_to_json", "save_pgraph", "save_json",
+           "json_text", "tune_collector"]
 
 PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
@@ -440,6 +448,28 @@ def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> P
     return _problem(read_json(path, deadline=deadline), str(path), Path(path).parent, deadline)
 
 
+def divulged_from_spec(problem: Problem, specs: Iterable[str],
+                       base_dir: str | Path | None = None) -> PGraph:
+    """The D named by ``--divulged`` values: ``plan``, ``closure``, ``world`` or files.
+
+    Several values give their union (seed case II).  Raises InputError for a
+    closure that is empty (no plan solves the problem) or a bad file.  The
+    names alone: :func:`synth.model.closure.named_divulged`.
+    """
+    graphs = []
+    for spec in specs:
+        if spec in DIVULGED_NAMES:
+            graphs.append(named_divulged(problem, [spec]))
+        else:
+            path = Path(spec)
+            if base_dir is not None and not path.is_absolute() and not path.exists():
+                path = Path(base_dir) / path
+            graphs.append(load_pgraph(path))
+    if not graphs:
+        raise InputError("name at least one divulged plan", key="--divulged", value=[])
+    return graphs[0] if len(graphs) == 1 else union(*graphs)
+
+
 def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, deadline):
     """The graph at ``key`` of a problem: a path relative to ``base`` or an inline object.
 
@@ -485,7 +515,6 @@ def problem_from_json(obj: object, *, file: str | None = None,
 
 
 def _problem(obj: object, file: str | None, base: Path, deadline: float | None) -> Problem:
-    from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
     obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal"))
@@ -653,7 +682,6 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
                   deadline) -> tuple[Stipulation, ...]:
     """Each stipulation parsed, held to the limits, its names checked (MODEL §3);
     ``later`` only with the perfect observer (MODEL §3.1)."""
-    from synth.model.formula import Later, check_names, parse
 
     raw = obj.get("stipulations", [])
     if not isinstance(raw, (list, tuple)):
@@ -689,125 +717,6 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
 
 
 # ---------------------------------------------------------------------- writing
-
-def _base_name(v: object) -> str:
-    if isinstance(v, str):
-        return v
-    if isinstance(v, tuple):
-        return "|".join(_base_name(x) for x in v)
-    if isinstance(v, frozenset):
-        return "{" + ",".join(sorted(_base_name(x) for x in v)) + "}"
-    return str(v)
-
-
-def vertex_names(g: PGraph | Filter) -> dict[Vertex, str]:
-    """A unique string per vertex of ``g``, in vertex order.
-
-    String ids keep their names; a tuple becomes ``"a|b"`` and a frozenset
-    ``"{a,b}"`` (members sorted by name), recursively; other ids (ints)
-    become ``str(v)``.  A name already taken gets ``#2``, ``#3``, … (the
-    first free one, in vertex order), so the result is deterministic.
-
-    >>> from synth.model.pgraph import Filter
-    >>> I = Filter.build([("a", 1), frozenset({"b", "a"}), "a|1", ("a", "1")], [("a", 1)], [])
-    >>> list(vertex_names(I).values())
-    ['a|1#2', '{a,b}', 'a|1', 'a|1#3']
-    """
-    names: dict[Vertex, str] = {v: v for v in g.vertices if isinstance(v, str)}
-    taken = set(names.values())
-    for v in g.vertices:
-        if v in names:
-            continue
-        base = name = _base_name(v)
-        k = 2
-        while name in taken:
-            name = f"{base}#{k}"
-            k += 1
-        names[v] = name
-        taken.add(name)
-    return {v: names[v] for v in g.vertices}
-
-
-def _label_json(labels: Iterable[str]) -> str | list[str]:
-    labels = sorted(labels)
-    return labels[0] if len(labels) == 1 else labels
-
-
-def _edges_json(g: PGraph | Filter, names: Mapping) -> list:
-    return [[names[e.source], names[e.target], _label_json(e.labels)] for e in g.edges]
-
-
-def pgraph_to_json(g: PGraph) -> dict:
-    """``g`` as a JSON object in the MODEL §5 format (names from :func:`vertex_names`).
-
-    Vertices keep their order, ``initial`` and group members are sorted, an
-    edge's label is a string when single and a sorted list otherwise.
-    ``actions`` / ``observations`` are written (whole, sorted) only when the
-    alphabet holds an event that no edge carries, so that reading the
-    object back gives the same alphabets.
-    """
-    names = vertex_names(g)
-    out: dict[str, Any] = {
-        "vertices": {names[v]: g.types[v] for v in g.vertices},
-        "initial": sorted(names[v] for v in g.initial),
-        "edges": _edges_json(g, names),
-    }
-    if g.groups:
-        out["groups"] = {n: sorted(names[v] for v in vs) for n, vs in g.groups.items()}
-    used = g.events
-    for key, alphabet in (("actions", g.actions), ("observations", g.observations)):
-        if alphabet - used:
-            out[key] = sorted(alphabet)
-    return out
-
-
-def filter_to_json(f: Filter) -> dict:
-    """``f`` as a JSON object (MODEL §5 filter format); ``alphabet`` only if some event is unused."""
-    names = vertex_names(f)
-    out: dict[str, Any] = {
-        "vertices": [names[v] for v in f.vertices],
-        "initial": sorted(names[v] for v in f.initial),
-        "edges": _edges_json(f, names),
-    }
-    if f.alphabet - f.events:
-        out["alphabet"] = sorted(f.alphabet)
-    return out
-
-
-def problem_to_json(problem: Problem) -> dict:
-    """``problem`` as a JSON object with the world, plan and a filter observer inline.
-
-    The world's groups stay in the inline world; ``groups`` holds the others.
-    ``plan`` and ``terminal`` are left out when there is no plan;
-    ``disclosure_options`` is written when there are some, an option as its
-    bare label when its weight is the default one (1 for the event's own
-    name, else 0).  Warnings are not written: reading the object back finds
-    them again.
-    """
-    wnames = vertex_names(problem.world)
-    out: dict[str, Any] = {
-        "world": pgraph_to_json(problem.world),
-        "goal": sorted(wnames[v] for v in problem.goal),
-    }
-    if problem.plan is not None:
-        pnames = vertex_names(problem.plan)
-        out["plan"] = pgraph_to_json(problem.plan)
-        out["terminal"] = sorted(pnames[v] for v in problem.terminal)
-    out["disclosure"] = dict(problem.disclosure)
-    if problem.disclosure_options:
-        out["disclosure_options"] = {
-            e: [x if w == int(x == e) else {"label": x, "weight": w} for x, w in options]
-            for e, options in problem.disclosure_options.items()}
-    out["observer"] = (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
-                       else problem.observer)
-    out["scope"] = problem.scope
-    extra = {n: sorted(wnames[v] for v in vs) for n, vs in problem.groups.items()
-             if n not in problem.world.groups}
-    if extra:
-        out["groups"] = extra
-    out["stipulations"] = [s.text for s in problem.stipulations]
-    return out
-
 
 def _file_mode(path: Path) -> int:
     """The mode a rewritten ``path`` should get: its own, or what ``open`` would give."""

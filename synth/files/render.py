@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Union
 
 from synth.errors import InputError
+from synth.model.json_form import vertex_names
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
 __all__ = ["to_dot", "to_svg", "render", "dot_quote", "FORMATS", "HIGHLIGHT"]
@@ -58,19 +59,8 @@ def dot_quote(text: str) -> str:
 
 
 def _names(G) -> dict:
-    """Vertex → the string synth.files.io writes for it (``str`` until io exists)."""
-    try:
-        from synth.files.io import vertex_names
-    except ImportError:  # pragma: no cover - io not written yet
-        vertex_names = None
-    if vertex_names is not None:
-        names = vertex_names(G)
-        if isinstance(names, dict) or hasattr(names, "__getitem__"):
-            try:
-                return {v: str(names[v]) for v in G.vertices}
-            except (KeyError, TypeError, IndexError):
-                pass
-    return {v: str(v) for v in G.vertices}
+    """Vertex → the string synth.files.io writes for it (``vertex_names``)."""
+    return vertex_names(G)
 
 
 def _order(vs: Iterable, names: dict) -> list:

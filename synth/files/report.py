@@ -27,18 +27,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Mapping, Sequence
+from typing import Mapping, Sequence
 
 from synth.errors import InputError
 from synth.files.display import (CSS, MAX_PICTURE, code, esc, estimates_fragment,
                                  graph_fragment, result_fragment, set_text, stipulation_colours,
                                  verdict_fragment, violations_fragment)
+from synth.files.io import divulged_from_spec
+from synth.inference.observers import CheckResult, check
 from synth.model.pgraph import Filter, PGraph
 from synth.model.problem import Problem
-
-if TYPE_CHECKING:  # pragma: no cover
-    from synth.inference.observers import CheckResult
-    from synth.synthesis.divulged import Result
+from synth.synthesis.divulged import Result, find_divulged
+from synth.version import __version__
 
 __all__ = ["Report", "build_report", "report_html", "check_output", "write_report",
            "violation_highlight", "PAGE_CSS"]
@@ -173,8 +173,6 @@ def build_report(problem: Problem, divulged: str | Sequence[str] | PGraph | None
         For a bad ``divulged`` value, an empty closure, a problem without a
         plan, or a bad find option.
     """
-    from synth.inference.observers import check, divulged_from_spec
-
     if problem.plan is None:
         raise InputError("a report needs the problem's plan", file=problem.source, key="plan")
     specs, D = _specs(divulged)
@@ -200,7 +198,6 @@ def build_report(problem: Problem, divulged: str | Sequence[str] | PGraph | None
     body = "\n".join(f'<section id="{key}">\n<h2>{esc(title)}</h2>\n{sections[key]}\n</section>'
                      for key, title in _SECTIONS)
     nav = " ".join(f'<a href="#{key}">{esc(title)}</a>' for key, title in _SECTIONS)
-    from synth import __version__
     page = f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -235,7 +232,6 @@ def _find(problem: Problem, find, options: Mapping | None):
                              value=sorted(options))
         return None
     if find is True:
-        from synth.synthesis.divulged import find_divulged
         return find_divulged(problem, **dict(options or {}))
     return find
 

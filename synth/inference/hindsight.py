@@ -27,7 +27,8 @@ never empty), so nothing new can be learnt below it.
 
 Functions
 ---------
-hindsight_nodes, hindsight_estimate, hindsight_violations, is_hindsight, present_tense
+hindsight_nodes, hindsight_estimate, hindsight_violations, is_hindsight, present_tense,
+advance (one image further, for :mod:`synth.synthesis.pairs`)
 
 Examples
 --------
@@ -59,14 +60,14 @@ from collections import deque
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from synth.inference.observers import (Violation, _images_at, _inverse, _materialise, _search,
-                                       _step_pairs, _successors)
+from synth.inference.streams import (Violation, events_by_image, images_at, materialise,
+                                     pair_successors, step_pairs, stream_search)
 from synth.model.formula import Later, predicate
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED, PERFECT, Problem, Stipulation
 
 __all__ = ["HindsightNode", "hindsight_nodes", "hindsight_estimate", "hindsight_violations",
-           "is_hindsight", "present_tense"]
+           "is_hindsight", "present_tense", "advance"]
 
 
 def is_hindsight(stipulation: Stipulation) -> bool:
@@ -125,19 +126,20 @@ class HindsightNode:
     @cached_property
     def earlier_stream(self) -> tuple:
         """u: a shortest disclosed stream to the start of this node."""
-        return _materialise(self._start)
+        return materialise(self._start)
 
     @cached_property
     def stream(self) -> tuple:
         """u·v: the earlier stream continued by a shortest v reaching this node."""
-        return self.earlier_stream + _materialise(self._path)
+        return self.earlier_stream + materialise(self._path)
 
 
-def _advance(W: PGraph, D: PGraph, group: dict, events: tuple) -> dict:
-    """One image further: current pair -> the earlier world states behind it."""
+def advance(W: PGraph, D: PGraph, group: dict, events: tuple) -> dict:
+    """One image further: ``group`` maps each current (world, D) pair to the earlier
+    world states behind it; the result maps the pairs reached by one of ``events``."""
     out: dict = {}
     for (w, d), earlier in group.items():
-        for nxt in _successors(W, D, w, d, events, set()):
+        for nxt in pair_successors(W, D, w, d, events, set()):
             acc = out.get(nxt)
             out[nxt] = earlier if acc is None else acc | earlier
     return out
@@ -151,7 +153,7 @@ def _construction(problem: Problem, D: PGraph, scope: str, max_steps: int | None
     earlier world states behind it.
     """
     W, P = problem.world, problem.plan
-    inv = _inverse(problem, W.events | D.events | P.events)
+    inv = events_by_image(problem, W.events | D.events | P.events)
     track_q = scope == EXECUTED
     seen: set = set()
     queue: deque = deque()
@@ -168,12 +170,12 @@ def _construction(problem: Problem, D: PGraph, scope: str, max_steps: int | None
         yield key, group, estimate, steps, start, path
         if len(estimate) == 1 or (max_steps is not None and steps >= max_steps):
             continue
-        for x in _images_at(problem, W, D, group):
+        for x in images_at(problem, W, D, group):
             es = inv[x]
-            group2 = _advance(W, D, group, es)
+            group2 = advance(W, D, group, es)
             if not group2:
                 continue
-            Q2 = _step_pairs(W, P, Q, es) if track_q else frozenset()
+            Q2 = step_pairs(W, P, Q, es) if track_q else frozenset()
             key2 = (frozenset(group2.items()), Q2)
             if key2 not in seen and (Q2 or not track_q):
                 seen.add(key2)
@@ -203,7 +205,7 @@ def hindsight_nodes(problem: Problem, divulged: PGraph, *, scope: str | None = N
         checked streams.
     """
     scope = problem.scope if scope is None else scope
-    search = _search(problem, divulged, PERFECT, scope)
+    search = stream_search(problem, divulged, PERFECT, scope)
     return tuple(HindsightNode(estimate, frozenset(group), steps, key[0], start, path)
                  for key, group, estimate, steps, start, path
                  in _construction(problem, divulged, scope, max_steps, search))
@@ -226,13 +228,13 @@ def hindsight_estimate(problem: Problem, divulged: PGraph, earlier: tuple,
     if later[:len(earlier)] != earlier:
         raise ValueError(f"{earlier!r} is not a prefix of {later!r}")
     W, D = problem.world, divulged
-    inv = _inverse(problem, W.events | D.events)
+    inv = events_by_image(problem, W.events | D.events)
     T = frozenset((w, d) for w in W.initial for d in D.initial)
     for x in earlier:
-        T = _step_pairs(W, D, T, inv.get(x, ()))
+        T = step_pairs(W, D, T, inv.get(x, ()))
     group = {(w, d): frozenset((w,)) for w, d in T}
     for x in later[len(earlier):]:
-        group = _advance(W, D, group, inv.get(x, ()))
+        group = advance(W, D, group, inv.get(x, ()))
     return frozenset().union(*group.values())
 
 
@@ -250,23 +252,25 @@ def _violations(problem: Problem, D: PGraph, scope: str, search) -> list[Violati
         for i, (stip, k, holds) in enumerate(tests):
             if (k is None or steps <= k) and (i, key[0]) not in reported and not holds(estimate):
                 reported.add((i, key[0]))
-                earlier = _materialise(start)
-                found.append(Violation(stip, frozenset(group), earlier + _materialise(path),
+                earlier = materialise(start)
+                found.append(Violation(stip, frozenset(group), earlier + materialise(path),
                                        estimate, (), earlier_stream=earlier))
     return found
 
 
-def hindsight_violations(problem: Problem, divulged: PGraph, *,
-                         scope: str | None = None) -> tuple[Violation, ...]:
+def hindsight_violations(problem: Problem, divulged: PGraph, *, scope: str | None = None,
+                         search=None) -> tuple[Violation, ...]:
     """Every violated ``later`` stipulation, with its pair of streams (MODEL §3.1).
 
-    One :class:`~synth.inference.observers.Violation` per (stipulation, triple
+    One :class:`~synth.inference.streams.Violation` per (stipulation, triple
     set of the construction) on which the stipulation fails:
     ``earlier_stream`` is u, ``stream`` is u·v (with |v| within the
     stipulation's bound), ``estimate`` is H(u, u·v) and ``state`` the
     observer state after u·v; ``executions`` is left empty (``check`` fills
     it).  This is what a refinement loop turns into constraints.  The
-    observer is the perfect one whatever the problem says.
+    observer is the perfect one whatever the problem says.  ``search``: the
+    perfect observer's :func:`~synth.inference.streams.stream_search` of this
+    D and scope, when the caller has it (``check`` does).
 
     >>> from synth.model.formula import parse
     >>> from synth.model.pgraph import PGraph
@@ -279,4 +283,6 @@ def hindsight_violations(problem: Problem, divulged: PGraph, *,
     [(('a',), ('a', 'x'), ['w1'])]
     """
     scope = problem.scope if scope is None else scope
-    return tuple(_violations(problem, divulged, scope, _search(problem, divulged, PERFECT, scope)))
+    if search is None:
+        search = stream_search(problem, divulged, PERFECT, scope)
+    return tuple(_violations(problem, divulged, scope, search))

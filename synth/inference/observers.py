@@ -20,27 +20,31 @@ The estimate of B is the union of the world parts of the T of every stream
 state with that B.  Streams whose image leaves L(I) (B = ∅) are outside the
 model: they impose nothing, and the shortest one is reported.
 
+The search itself is :func:`synth.inference.streams.stream_search`, shared
+with the hindsight construction; ``Violation`` lives there too.
+
 Functions
 ---------
-check, observer_states, divulged_from_spec
+check, observer_states, executions_behind
 """
 
 from __future__ import annotations
 
-import time
-from collections import deque
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Mapping
 
-from synth.errors import InputError, Timeout
+from synth.errors import InputError
+from synth.inference.hindsight import hindsight_violations, is_hindsight
+from synth.inference.streams import (Violation, events_by_image, materialise, step_pairs,
+                                     stream_search)
 from synth.model.formula import predicate
-from synth.model.pgraph import Filter, PGraph
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.json_form import vertex_names
+from synth.model.pgraph import PGraph
+from synth.model.problem import DIVULGED, PERFECT, Problem
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
-           "divulged_from_spec", "executions_behind"]
+           "executions_behind"]
 
 MAX_EXECUTIONS = 10
 
@@ -58,36 +62,7 @@ class ObserverState:
     @cached_property
     def stream(self) -> tuple:
         """A shortest disclosed stream reaching this state (built on demand)."""
-        return _materialise(self._node)
-
-
-def _materialise(node) -> tuple:
-    """The stream of a search node: nodes are ``None`` (ε) or ``(parent node, image)``."""
-    word = []
-    while node is not None:
-        node, x = node
-        word.append(x)
-    return tuple(reversed(word))
-
-
-@dataclass(frozen=True)
-class Violation:
-    """Stipulation ``stipulation`` fails on the estimate of observer state ``state``.
-
-    ``stream`` is a shortest checked disclosed stream reaching ``state``;
-    ``executions`` are executions of L(W) ∩ L(D) behind it (at most
-    ``MAX_EXECUTIONS``).  For a ``later`` stipulation (MODEL §3.1)
-    ``earlier_stream`` is the prefix u and ``stream`` the later stream u·v:
-    ``estimate`` is the hindsight estimate H(u, u·v), ``state`` the
-    observer state after u·v; ``earlier_stream`` is None otherwise.
-    """
-
-    stipulation: Stipulation
-    state: frozenset
-    stream: tuple
-    estimate: frozenset
-    executions: tuple
-    earlier_stream: tuple | None = None
+        return materialise(self._node)
 
 
 @dataclass(frozen=True)
@@ -125,178 +100,11 @@ class CheckResult:
             "outside": None if self.outside is None else list(self.outside),
         }
 
-    def _repr_html_(self) -> str:
-        from synth.files.display import check_html
-        return check_html(self)
-
     def _describe(self, v):
         if isinstance(v, tuple) and len(v) == 2:   # perfect observer: (world, D) pair
             w, d = v
             return [str(w), self._names.get(d, str(d))]
         return self._names.get(v, str(v))
-
-
-def _inverse(problem: Problem, events: Iterable[str]) -> dict[str, tuple[str, ...]]:
-    inv: dict[str, list[str]] = {}
-    for e in sorted(events):
-        inv.setdefault(problem.h(e), []).append(e)
-    return {x: tuple(es) for x, es in inv.items()}
-
-
-def _successors(G: PGraph, H, g, k, events: tuple, out: set) -> set:
-    """Add to ``out`` the pairs (g', h') reached from (g, k) by one of ``events`` in G ⊗ H."""
-    og, oh = G.out(g), H.out(k)
-    for e in events:
-        tg = og.get(e)
-        if tg:
-            th = oh.get(e)
-            if th:
-                out.update((a, b) for a in tg for b in th)
-    return out
-
-
-def _step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
-    """Pairs (g', h') reached from ``pairs`` by one of ``events`` in G ⊗ H."""
-    out: set = set()
-    for g, k in pairs:
-        _successors(G, H, g, k, events, out)
-    return frozenset(out)
-
-
-def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
-    out = set()
-    for v in states:
-        o = G.out(v)
-        for x in labels:
-            t = o.get(x)
-            if t:
-                out.update(t)
-    return frozenset(out)
-
-
-def _posts_by_image(W: PGraph, D: PGraph, T: frozenset, image: Mapping[str, str],
-                    memo: dict) -> dict:
-    """image x → the pairs of W ⊗ D reached from ``T`` by one event e with h(e) = x.
-
-    ``memo`` keeps each pair's own successors by image across calls.
-    """
-    out: dict = {}
-    for pair in T:
-        row = memo.get(pair)
-        if row is None:
-            w, d = pair
-            ow, od = W.out(w), D.out(d)
-            small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
-            by: dict = {}
-            for e in small:
-                if e in big:
-                    by.setdefault(image[e], []).extend((a, b) for a in ow[e] for b in od[e])
-            row = memo[pair] = tuple(by.items())
-        for x, targets in row:
-            s = out.get(x)
-            if s is None:
-                s = out[x] = set()
-            s.update(targets)
-    return out
-
-
-def _images_at(problem: Problem, W: PGraph, D: PGraph, T: frozenset) -> list[str]:
-    xs = set()
-    for w, d in T:
-        ow, od = W.out(w), D.out(d)
-        small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
-        xs.update(problem.h(e) for e in small if e in big)
-    return sorted(xs)
-
-
-@dataclass(frozen=True)
-class _Search:
-    """The raw stream-state search (internal): states, parents, estimates."""
-
-    order: tuple            # observer states B in the order first reached
-    estimate: Mapping       # B -> frozenset of world vertices
-    stream: Mapping         # B -> node of a shortest stream reaching B
-    checked_stream: Mapping  # B -> node of a shortest checked stream (checked states only)
-    outside: tuple | None
-    states: tuple = ()      # every stream state (T, B, Q) with the node of its shortest stream
-
-
-_CLOCK_EVERY = 512      # observer states between two looks at the clock
-
-
-def _search(problem: Problem, D: PGraph, observer=None, scope=None,
-            deadline: float | None = None, stop=None) -> _Search:
-    W, P = problem.world, problem.plan
-    observer = problem.observer if observer is None else observer
-    scope = problem.scope if scope is None else scope
-    track_q = scope == EXECUTED
-    if track_q:
-        P = problem.require_plan("scope 'executed' (it checks the streams of the plan)")
-    inv = _inverse(problem, W.events | D.events | (P.events if P is not None else frozenset()))
-    image = {e: x for x, es in inv.items() for e in es}
-    memo: dict = {}
-
-    T0 = frozenset((w, d) for w in W.initial for d in D.initial)
-    if observer == PERFECT:
-        def b_of(T, B, x):
-            return T
-        B0 = T0
-    elif observer == WORLD:
-        def b_of(T, B, x):
-            return _step_set(W, B, inv.get(x, ()))
-        B0 = frozenset(W.initial)
-    elif isinstance(observer, Filter):
-        def b_of(T, B, x):
-            return _step_set(observer, B, (x,))
-        B0 = frozenset(observer.initial)
-    else:
-        raise InputError("unknown observer", key="observer", value=observer)
-    Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
-
-    start = (T0, B0, Q0)
-    node: dict = {start: None}      # stream state -> node of its shortest stream
-    queue = deque([start])
-    estimate: dict = {}
-    stream: dict = {}
-    checked_stream: dict = {}
-    order: list = []
-    outside = None
-    states: list = []
-
-    if not T0:
-        return _Search((), {}, {}, {}, None)
-    while queue:
-        if deadline is not None and len(states) % _CLOCK_EVERY == 0 \
-                and time.monotonic() > deadline:
-            raise Timeout(f"checking a D ({len(states)} observer states so far)")
-        m = queue.popleft()
-        states.append((m, node[m]))
-        T, B, Q = m
-        if B not in estimate:
-            estimate[B] = set()
-            order.append(B)
-            stream[B] = node[m]
-        estimate[B].update(w for w, _ in T)
-        if (not track_q or Q) and B not in checked_stream:
-            checked_stream[B] = node[m]
-            if stop is not None and stop(estimate[B]):
-                break
-        posts = _posts_by_image(W, D, T, image, memo)
-        for x in sorted(posts):
-            T2 = frozenset(posts[x])
-            B2 = b_of(T2, B, x)
-            Q2 = _step_pairs(W, P, Q, inv[x]) if track_q and Q else frozenset()
-            m2 = (T2, B2, Q2)
-            if m2 in node:
-                continue
-            if not B2:
-                if outside is None:
-                    outside = _materialise((node[m], x))
-                continue
-            node[m2] = (node[m], x)
-            queue.append(m2)
-    return _Search(tuple(order), {b: frozenset(e) for b, e in estimate.items()}, stream,
-                   checked_stream, outside, tuple(states))
 
 
 def observer_states(problem: Problem, divulged: PGraph, *, observer=None,
@@ -315,7 +123,7 @@ def observer_states(problem: Problem, divulged: PGraph, *, observer=None,
     tuple of ObserverState
         In breadth-first order of their shortest streams.
     """
-    s = _search(problem, divulged, observer, scope)
+    s = stream_search(problem, divulged, observer, scope)
     return tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                  for b in s.order)
 
@@ -324,10 +132,10 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
                       limit: int = MAX_EXECUTIONS) -> tuple[tuple, ...]:
     """Executions s ∈ L(W) ∩ L(D) with h(s) = ``stream`` (at most ``limit``, sorted)."""
     W, D = problem.world, divulged
-    inv = _inverse(problem, W.events | D.events)
+    inv = events_by_image(problem, W.events | D.events)
     layers = [frozenset((w, d) for w in W.initial for d in D.initial)]
     for x in stream:
-        layers.append(_step_pairs(W, D, layers[-1], inv.get(x, ())))
+        layers.append(step_pairs(W, D, layers[-1], inv.get(x, ())))
     found: list[tuple] = []
     # Depth-first from the start, pruned to pairs that can still complete the stream.
     alive = [set() for _ in layers]
@@ -335,7 +143,7 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
     for i in range(len(stream) - 1, -1, -1):
         es = inv.get(stream[i], ())
         for pair in layers[i]:
-            if _step_pairs(W, D, frozenset([pair]), es) & alive[i + 1]:
+            if step_pairs(W, D, frozenset([pair]), es) & alive[i + 1]:
                 alive[i].add(pair)
 
     # Depth first, with an explicit stack of (position, pair, node of the execution so far).
@@ -343,7 +151,7 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
     while stack and len(found) < limit:
         i, (w, d), prefix = stack.pop()
         if i == len(stream):
-            found.append(_materialise(prefix))
+            found.append(materialise(prefix))
             continue
         nexts = []
         for e in inv.get(stream[i], ()):
@@ -407,8 +215,6 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     forward construction over sets of triples (MODEL §3.1), linear in the
     number of triple sets it explores.
     """
-    from synth.inference.hindsight import _violations, is_hindsight
-
     observer = problem.observer if observer is None else observer
     scope = problem.scope if scope is None else scope
     obs_name = observer if isinstance(observer, str) else "filter"
@@ -426,7 +232,7 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             estimate = frozenset(estimate)
             failed[0] += any(not holds(estimate) for _, holds in tests)
             return failed[0] >= first
-    s = _search(problem, divulged, observer, scope, deadline, stop)
+    s = stream_search(problem, divulged, observer, scope, deadline, stop)
     states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
     violations = []
@@ -435,53 +241,15 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             continue
         for stip, holds in tests:
             if not holds(o.estimate):
-                word = _materialise(s.checked_stream[o.state])
+                word = materialise(s.checked_stream[o.state])
                 behind = executions_behind(problem, divulged, word) if witnesses else ()
                 violations.append(Violation(stip, o.state, word, o.estimate, behind))
-    for v in _violations(problem, divulged, scope, s) if later else ():
+    for v in hindsight_violations(problem, divulged, scope=scope, search=s) if later else ():
         behind = executions_behind(problem, divulged, v.stream) if witnesses else ()
         violations.append(replace(v, executions=behind))
     outside_exec = None
     if s.outside is not None and witnesses:
         ex = executions_behind(problem, divulged, s.outside, limit=1)
         outside_exec = ex[0] if ex else None
-    try:
-        from synth.files.io import vertex_names
-        names = vertex_names(divulged)
-    except Exception:   # pragma: no cover - io not importable only while bootstrapping
-        names = {}
     return CheckResult(not violations, states, tuple(violations), s.outside, outside_exec,
-                       obs_name, scope, names)
-
-
-def divulged_from_spec(problem: Problem, specs: Iterable[str],
-                       base_dir: str | Path | None = None) -> PGraph:
-    """The D named by ``--divulged`` values: ``plan``, ``closure``, ``world`` or files.
-
-    Several values give their union (seed case II).  Raises InputError for a
-    closure that is empty (no plan solves the problem) or a bad file.
-    """
-    from synth.files.io import load_pgraph
-    from synth.model.ops import union
-
-    graphs = []
-    for spec in specs:
-        if spec == "plan":
-            graphs.append(problem.require_plan("divulging the plan"))
-        elif spec == "world":
-            graphs.append(problem.world)
-        elif spec == "closure":
-            from synth.model.closure import closure
-            c = closure(problem.world, problem.goal)
-            if not c.solvable:
-                raise InputError("the plan closure is empty: no plan solves the problem",
-                                 key="--divulged", value=spec)
-            graphs.append(c.graph)
-        else:
-            path = Path(spec)
-            if base_dir is not None and not path.is_absolute() and not path.exists():
-                path = Path(base_dir) / path
-            graphs.append(load_pgraph(path))
-    if not graphs:
-        raise InputError("name at least one divulged plan", key="--divulged", value=[])
-    return graphs[0] if len(graphs) == 1 else union(*graphs)
+                       obs_name, scope, vertex_names(divulged))

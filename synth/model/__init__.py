@@ -9,4 +9,5 @@ closure  the plan closure P* and its policy π (§2)
 solves   does a plan solve a planning problem? (§2)
 formula  the stipulation grammar and its evaluation (§3)
 problem  the synthesis problem (§4, §5)
+json_form  the JSON form of graphs and problems, as written (§5)
 """

@@ -8,7 +8,7 @@ to green.
 
 Functions
 ---------
-closure, Closure
+closure, Closure, named_divulged (the D that ``plan``, ``closure``, ``world`` name)
 
 >>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "d": OBS}, ["s"],
@@ -26,10 +26,13 @@ from types import MappingProxyType
 from typing import Iterable, Mapping
 
 from synth.errors import InputError
-from synth.model.ops import _new_pgraph, state_determined_witness
+from synth.model.ops import new_pgraph, state_determined_witness, union
 from synth.model.pgraph import ACT, PGraph, Vertex
 
-__all__ = ["closure", "Closure"]
+__all__ = ["closure", "Closure", "named_divulged", "DIVULGED_NAMES"]
+
+#: The divulged plans a problem names itself (``--divulged plan``, ...).
+DIVULGED_NAMES = ("plan", "closure", "world")
 
 _GREY, _GREEN, _RED = 0, 1, 2
 
@@ -181,5 +184,33 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
     vs = {v: types[v] for v in world.vertices if v in green}
     edges = [e for e in world.edges if e.source in green and e.target in green]
     groups = {n: [v for v in m if v in green] for n, m in world.groups.items()}
-    graph = _new_pgraph(vs, initial, edges, world.actions, world.observations, groups)
+    graph = new_pgraph(vs, initial, edges, world.actions, world.observations, groups)
     return Closure(graph, pol, green, red, True)
+
+
+def named_divulged(problem, specs: Iterable[str]) -> PGraph:
+    """The D named by ``specs``: ``plan``, ``closure``, ``world``; several give their union
+    (seed case II).
+
+    Raises InputError for an empty closure (no plan solves the problem), for
+    no name, and for any other value: a p-graph file is read by
+    :func:`synth.files.io.divulged_from_spec`.
+    """
+    graphs = []
+    for spec in specs:
+        if spec == "plan":
+            graphs.append(problem.require_plan("divulging the plan"))
+        elif spec == "world":
+            graphs.append(problem.world)
+        elif spec == "closure":
+            c = closure(problem.world, problem.goal)
+            if not c.solvable:
+                raise InputError("the plan closure is empty: no plan solves the problem",
+                                 key="--divulged", value=spec)
+            graphs.append(c.graph)
+        else:
+            raise InputError("must be 'plan', 'closure' or 'world' (read a p-graph file with "
+                             "synth.files.io.divulged_from_spec)", key="--divulged", value=spec)
+    if not graphs:
+        raise InputError("name at least one divulged plan", key="--divulged", value=[])
+    return graphs[0] if len(graphs) == 1 else union(*graphs)

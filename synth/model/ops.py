@@ -20,7 +20,7 @@ Functions
 ---------
 reached, is_execution, state_determined_witness, is_state_determined, sde,
 union, product, joint_steps, image, preimage, inclusion_witness, compare, Comparison,
-trim, minimise
+trim, minimise; for the other model modules: ordered_initial, path_word, new_pgraph
 
 >>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
@@ -45,7 +45,8 @@ from synth.model.pgraph import ACT, Edge, Filter, PGraph
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
            "sde", "union", "product", "joint_steps", "image", "preimage", "inclusion_witness",
-           "compare", "Comparison", "trim", "minimise"]
+           "compare", "Comparison", "trim", "minimise", "ordered_initial", "path_word",
+           "new_pgraph"]
 
 Word = tuple
 
@@ -53,7 +54,7 @@ Word = tuple
 # ----------------------------------------------------------------------------
 # helpers
 
-def _ordered_initial(G) -> list:
+def ordered_initial(G) -> list:
     """V0 in the graph's vertex order (deterministic, hash-seed independent)."""
     init = G.initial
     if len(init) == 1:
@@ -61,7 +62,7 @@ def _ordered_initial(G) -> list:
     return [v for v in G.vertices if v in init]
 
 
-def _word(parent: dict, state) -> Word:
+def path_word(parent: dict, state) -> Word:
     """The word labelling the BFS-tree path from a root to ``state``."""
     out = []
     while True:
@@ -107,7 +108,7 @@ def _merged(triples: Iterable) -> list:
     return [Edge(u, v, frozenset(xs)) for (u, v), xs in by.items()]
 
 
-def _new_pgraph(types: dict, initial, edges, actions, observations, groups=None) -> PGraph:
+def new_pgraph(types: dict, initial, edges, actions, observations, groups=None) -> PGraph:
     """A PGraph from already merged edges (one Edge per (u, v)); still validated.
 
     Calls the dataclass constructor directly: ``PGraph.build`` would merge
@@ -247,7 +248,7 @@ _WITNESSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _witness(G) -> Word | None:
-    init = _ordered_initial(G)
+    init = ordered_initial(G)
     if len(init) >= 2:
         return ()
     out = G._out
@@ -262,7 +263,7 @@ def _witness(G) -> Word | None:
         for x in sorted(row):
             ts = row[x]
             if len(ts) >= 2:
-                return _word(parent, v) + (x,)
+                return path_word(parent, v) + (x,)
             t = ts[0]
             if t not in parent:
                 parent[t] = (v, x)
@@ -379,7 +380,7 @@ def sde(G):
                 raise InputError("a reached set mixes act and obs vertices", key="vertices",
                                  value=sorted(map(str, S)))
             types[S] = ts.pop()
-        return _new_pgraph(types, [root], edges, G.actions, G.observations)
+        return new_pgraph(types, [root], edges, G.actions, G.observations)
     return _new_filter(order, [root], edges, G.alphabet)
 
 
@@ -430,7 +431,7 @@ def union(*graphs):
         raise InputError("union of p-graphs and filters", key="graphs",
                          value=sorted(k.__name__ for k in kinds))
     vertices = [(i, v) for i, G in enumerate(graphs) for v in G.vertices]
-    initial = [(i, v) for i, G in enumerate(graphs) for v in _ordered_initial(G)]
+    initial = [(i, v) for i, G in enumerate(graphs) for v in ordered_initial(G)]
     edges = [Edge((i, e.source), (i, e.target), e.labels)
              for i, G in enumerate(graphs) for e in G.edges]
     if isinstance(graphs[0], PGraph):
@@ -445,7 +446,7 @@ def union(*graphs):
         for i, G in enumerate(graphs):
             for name, members in G.groups.items():
                 groups.setdefault(name, set()).update((i, v) for v in members)
-        return _new_pgraph(types, initial, edges, acts, obss, groups)
+        return new_pgraph(types, initial, edges, acts, obss, groups)
     alpha = frozenset().union(*(G.alphabet for G in graphs))
     return _new_filter(vertices, initial, edges, alpha)
 
@@ -458,7 +459,7 @@ def joint_steps(G, H) -> Iterator[tuple[tuple, dict]]:
     of each step are in sorted order.  Nothing is built: :func:`product` and
     :func:`synth.inference.verify.trim_to_world` read the same traversal.
     """
-    roots = [(g, h) for g in _ordered_initial(G) for h in _ordered_initial(H)]
+    roots = [(g, h) for g in ordered_initial(G) for h in ordered_initial(H)]
     seen = set(roots)
     queue = deque(roots)
     Gout, Hout = G._out, H._out
@@ -542,7 +543,7 @@ def product(G, H):
     if gp and hp and G.initial_type != H.initial_type:
         raise InputError("the operands of a product must have initial vertices of one type",
                          key="initial", value=[G.initial_type, H.initial_type])
-    roots = [(g, h) for g in _ordered_initial(G) for h in _ordered_initial(H)]
+    roots = [(g, h) for g in ordered_initial(G) for h in ordered_initial(H)]
     order, edges = [], []
     for pair, by in joint_steps(G, H):
         order.append(pair)
@@ -557,7 +558,7 @@ def product(G, H):
         else:
             types = {p: H.types[p[1]] for p in order}
             acts, obss = H.actions, H.observations
-        return _new_pgraph(types, roots, edges, acts, obss)
+        return new_pgraph(types, roots, edges, acts, obss)
     return _new_filter(order, roots, edges, G.alphabet & H.alphabet)
 
 
@@ -684,7 +685,7 @@ def inclusion_witness(A, B) -> Word | None:
     _check_graph(A, "A")
     _check_graph(B, "B")
     b0 = frozenset(B.initial)
-    roots = [(a, b0) for a in _ordered_initial(A)]
+    roots = [(a, b0) for a in ordered_initial(A)]
     parent: dict = dict.fromkeys(roots)
     queue = deque(roots)
     memo: dict = {}
@@ -714,7 +715,7 @@ def inclusion_witness(A, B) -> Word | None:
                     T = frozenset(acc)
                 memo[key] = T
             if not T:
-                return _word(parent, state) + (x,)
+                return path_word(parent, state) + (x,)
             for a2 in row[x]:
                 t = (a2, T)
                 if t not in parent:
@@ -823,7 +824,7 @@ def trim(G):
     if isinstance(G, PGraph):
         types = {v: G.types[v] for v in vertices}
         groups = {n: [v for v in m if v in seen] for n, m in G.groups.items()}
-        return _new_pgraph(types, G.initial, edges, G.actions, G.observations, groups)
+        return new_pgraph(types, G.initial, edges, G.actions, G.observations, groups)
     return _new_filter(vertices, G.initial, edges, G.alphabet)
 
 
@@ -906,5 +907,5 @@ def minimise(G):
     initial = [rep[block[index[v]]] for v in G.initial]
     if isinstance(G, PGraph):
         types = {v: G.types[v] for v in reps}
-        return _new_pgraph(types, initial, edges, G.actions, G.observations)
+        return new_pgraph(types, initial, edges, G.actions, G.observations)
     return _new_filter(reps, initial, edges, G.alphabet)

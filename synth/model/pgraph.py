@@ -183,14 +183,6 @@ class PGraph(_Graph):
         return (f"PGraph({len(self.vertices)} vertices, {len(self.edges)} edges, "
                 f"initial={sorted(map(str, self.initial))})")
 
-    def _repr_html_(self) -> str:
-        from synth.files.display import pgraph_html
-        return pgraph_html(self)
-
-    def _repr_svg_(self) -> str | None:
-        from synth.files.display import graph_svg
-        return graph_svg(self)
-
 
 @dataclass(frozen=True, eq=False)
 class Filter(_Graph):
@@ -226,10 +218,6 @@ class Filter(_Graph):
 
     def __repr__(self) -> str:
         return f"Filter({len(self.vertices)} vertices, {len(self.edges)} edges)"
-
-    def _repr_svg_(self) -> str | None:
-        from synth.files.display import graph_svg
-        return graph_svg(self)
 
 
 def pgraph_problems(g: PGraph) -> Iterator[tuple[str, object, str]]:

@@ -32,7 +32,7 @@ from typing import Iterable
 import networkx as nx
 
 from synth.errors import InputError
-from synth.model.ops import _ordered_initial, _word
+from synth.model.ops import ordered_initial, path_word
 from synth.model.pgraph import ACT, PGraph, Vertex
 
 __all__ = ["solves", "Solves", "REASONS"]
@@ -127,7 +127,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
             raise InputError("terminal vertex is not a plan vertex", key="terminal", value=v)
     ptypes, wtypes = plan.types, world.types
     pout, wout = plan._out, world._out
-    roots = [(p, w) for p in _ordered_initial(plan) for w in _ordered_initial(world)]
+    roots = [(p, w) for p in ordered_initial(plan) for w in ordered_initial(world)]
     for r in roots:
         if ptypes[r[0]] != wtypes[r[1]]:
             return Solves(False, "type-mismatch", (), r)
@@ -143,7 +143,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
         if ptypes[p] == ACT:
             for x in sorted(prow):
                 if x not in wrow:
-                    return Solves(False, "unsafe-action", _word(parent, state), state, x)
+                    return Solves(False, "unsafe-action", path_word(parent, state), state, x)
             labels = sorted(prow)
         else:
             labels = sorted(wrow)
@@ -151,10 +151,10 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
                 for x in labels:
                     if x not in prow:
                         return Solves(False, "unhandled-observation",
-                                      _word(parent, state), state, x)
+                                      path_word(parent, state), state, x)
         if term:
             if w not in goal:
-                return Solves(False, "terminal-not-goal", _word(parent, state), state)
+                return Solves(False, "terminal-not-goal", path_word(parent, state), state)
         nxt = []
         for x in labels:
             ps = prow.get(x)
@@ -170,7 +170,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
                         order.append(t)
                         queue.append(t)
         if not nxt and not term:
-            return Solves(False, "dead-end", _word(parent, state), state)
+            return Solves(False, "dead-end", path_word(parent, state), state)
         if not term:
             succ[state] = nxt
     # cycles avoiding V_term: SCCs of the non-terminal joint states
@@ -191,5 +191,5 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     if cyclic:
         for state in order:
             if state in cyclic:
-                return Solves(False, "cycle", _word(parent, state), state)
+                return Solves(False, "cycle", path_word(parent, state), state)
     return Solves(True)

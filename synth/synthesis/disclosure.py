@@ -106,7 +106,7 @@ class DisclosureResult:
     within: int | str | None = None
 
     def to_json(self) -> dict:
-        from synth.files.io import pgraph_to_json
+        from synth.model.json_form import pgraph_to_json
         return {
             "status": self.status,
             "disclosure": None if self.disclosure is None else dict(self.disclosure),
@@ -378,7 +378,7 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                     engine: str = "maxsat", cuts: str = "monotone",
                     timeout: float | None = None, max_states: int | None = None,
                     plausible: bool = False, allow_equal: bool = False,
-                    base_dir=None, certify: bool = False,
+                    certify: bool = False,
                     progress: Callable[[str], None] | None = None
                     ) -> DisclosureResult:
     """Choose the heaviest disclosure policy among ``problem.disclosure_options`` (MODEL §4.4).
@@ -388,10 +388,11 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     problem : Problem
         Must list ``disclosure_options``.
     divulged : PGraph, str or sequence of str
-        D: a p-graph, ``plan``, ``closure``, ``world``, a p-graph file (or
-        several of them: their union, as ``check --divulged``), or ``find``:
-        D is found with h (the best h for which a D exists, then the
-        smallest D for it).
+        D: a p-graph, ``plan``, ``closure``, ``world`` (or several of these
+        names: their union, as ``check --divulged``), or ``find``: D is
+        found with h (the best h for which a D exists, then the smallest D
+        for it).  A p-graph file is read first, by
+        :func:`synth.files.io.divulged_from_spec`.
     engine : {"maxsat", "cpsat", "cpsat-model"}
         The optimiser proposing policies (:mod:`synth.encodings.policy`), or
         ``cpsat-model``: no cut loop, one CP-SAT model of the perfect observer
@@ -409,8 +410,6 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         :data:`~synth.synthesis.divulged.DEFAULT_HINDSIGHT_STATES`; the
         answer's ``within`` is the smallest bound of the ``none`` answers its
         cuts rest on (``"any"`` when all were at any size).
-    base_dir : path, optional
-        Where relative p-graph files in ``divulged`` are looked up.
     certify : bool
         ``maxsat`` with a given D only: the optimiser's last claim (no policy
         obeying the cuts is heavier than the answer; for ``none``: no policy
@@ -476,9 +475,9 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     elif isinstance(divulged, PGraph):
         D = divulged
     else:
-        from synth.inference.observers import divulged_from_spec
+        from synth.model.closure import named_divulged
         specs = [divulged] if isinstance(divulged, str) else list(divulged)
-        D = divulged_from_spec(problem, specs, base_dir)
+        D = named_divulged(problem, specs)
     mode = "find" if find else "given"
     within: int | str = "any"     # find: the D size the cuts so far are proven for
     if engine == MODEL_ENGINE:

@@ -55,7 +55,7 @@ from typing import Callable
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError, Timeout, VerificationError
-from synth.files.io import pgraph_to_json
+from synth.model.json_form import pgraph_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
@@ -140,10 +140,6 @@ class Result:
             "message": self.message,
             "certified": self.certified,
         }
-
-    def _repr_html_(self) -> str:
-        from synth.files.display import result_html
-        return result_html(self)
 
 
 def _encoding_class(encoding: str):

@@ -69,7 +69,7 @@ from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.encodings.instance import used_transitions
 from synth.encodings import DEFAULT_SOLVER
-from synth.files.io import pgraph_to_json, vertex_names
+from synth.model.json_form import pgraph_to_json, vertex_names
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
 from synth.inference.observers import check
@@ -179,7 +179,7 @@ def _observer_tracker(problem: Problem, D: PGraph):
     The tag after a stream z is (X(z), groups): X(z) the (world, D) pairs behind z, and
     for each prefix u of z whose hindsight estimate can still fail a stipulation, the
     map from each pair of X(z) to the world states at the end of u behind it
-    (:func:`synth.inference.hindsight._advance`), with |z| − |u| (kept only up to the
+    (:func:`synth.inference.hindsight.advance`), with |z| − |u| (kept only up to the
     largest bound k + 1, the least age kept when two prefixes give one map).  The tag
     is a function of z, so a plan avoids the bad tags iff every stream it produces
     passes.  ``bad``: a present-tense stipulation fails on X's estimate, or some
@@ -188,8 +188,8 @@ def _observer_tracker(problem: Problem, D: PGraph):
     never empty, so its later verdicts repeat that one.  The start's tag is not judged
     by :func:`inside_world`; the verification of the pair judges the empty stream.
     """
-    from synth.inference.hindsight import _advance
-    from synth.inference.observers import _inverse, _step_pairs
+    from synth.inference.hindsight import advance as _advance
+    from synth.inference.streams import events_by_image as _inverse, step_pairs as _step_pairs
     from synth.model.formula import predicate
     W = problem.world
     (w0,) = W.initial

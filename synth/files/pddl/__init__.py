@@ -33,6 +33,7 @@ import os
 from pathlib import Path
 
 from synth.errors import InputError
+from synth.files.io import pgraph_to_json, save_json
 from synth.files.pddl.names import term_text
 from synth.files.pddl.observations import load_sensors
 from synth.files.pddl.task import load_task
@@ -96,8 +97,6 @@ def write_imported(imported: Imported, directory: str | os.PathLike) -> Path:
     InputError
         ``directory`` exists and is not a directory, or cannot be created.
     """
-    from synth.files.io import pgraph_to_json, save_json
-
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")

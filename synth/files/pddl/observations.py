@@ -50,6 +50,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 from synth.errors import InputError
+from synth.files.io import read_json
 from synth.files.pddl.names import group_name, term_text
 from synth.files.pddl.task import Atom, Task
 
@@ -176,6 +177,4 @@ def sensors_from_json(obj: object, task: Task, *, file: str | None = None) -> Se
 
 def load_sensors(path, task: Task) -> Sensors:
     """The sensor model in the JSON file ``path`` (see :func:`sensors_from_json`)."""
-    from synth.files.io import read_json
-
     return sensors_from_json(read_json(path), task, file=str(path))

@@ -33,8 +33,11 @@ import uuid
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
+from synth.cluster import dask_client
 from synth.errors import InputError, VerificationError
-from synth.synthesis.divulged import Result
+from synth.files.io import pgraph_from_json, problem_from_json, problem_to_json, tune_collector
+from synth.inference.verify import verify
+from synth.synthesis.divulged import Result, find_divulged
 
 __all__ = ["DEFAULT_CONFIGS", "find_divulged_portfolio", "run_config"]
 
@@ -64,7 +67,6 @@ def _child_env() -> dict:
 
 
 def _result_from_json(obj: Mapping) -> Result:
-    from synth.files.io import pgraph_from_json
     D = obj.get("divulged")
     fields = {f.name for f in dataclasses.fields(Result)}
     kw = {k: v for k, v in obj.items() if k in fields}
@@ -76,17 +78,14 @@ def _result_from_json(obj: Mapping) -> Result:
 
 def run_config(problem_json: Mapping, config: Mapping, options: Mapping) -> dict:
     """Run one configuration in this process; the answer as ``Result.to_json()``."""
-    from synth.files.io import problem_from_json
-    from synth.synthesis.divulged import find_divulged
     problem = problem_from_json(problem_json)
     r = find_divulged(problem, **{**options, **config})
     return r.to_json()
 
 
 def _child_main() -> None:
-    """``python -m synth.synthesis.portfolio``: one run as JSON on stdin, its answer on stdout
+    """``python -m synth.bench.portfolio``: one run as JSON on stdin, its answer on stdout
     (with the console script's collector thresholds, :func:`synth.files.io.tune_collector`)."""
-    from synth.files.io import tune_collector
     tune_collector()
     job = json.loads(sys.stdin.read())
     real = sys.stdout
@@ -100,7 +99,7 @@ def _child_main() -> None:
 
 
 def _start_child(job: Mapping) -> subprocess.Popen:
-    p = subprocess.Popen([sys.executable, "-m", "synth.synthesis.portfolio"],
+    p = subprocess.Popen([sys.executable, "-m", "synth.bench.portfolio"],
                          stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                          stderr=subprocess.DEVNULL, text=True, env=_child_env())
     p.stdin.write(json.dumps(job))
@@ -166,7 +165,6 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
         configuration, e.g. ``sat/cadical195/cegar``); a found D has been
         verified again in this process.
     """
-    from synth.files.io import problem_to_json
     say = progress or (lambda _m: None)
     t0 = time.monotonic()
     if configs is None:
@@ -201,7 +199,6 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
     name, answer = winner
     r = _result_from_json(answer)
     if r.divulged is not None:
-        from synth.inference.verify import verify
         ver = verify(problem, r.divulged, plausible=options.get("plausible", False),
                      allow_equal=options.get("allow_equal", False), witnesses=False)
         if not ver.ok:
@@ -242,7 +239,6 @@ def _race_local(jobs: list, timeout: float | None) -> list:
 
 
 def _race_dask(jobs: list, scheduler) -> list:
-    from synth.cluster import dask_client
     got: dict = {}
     with dask_client(scheduler) as client:
         from distributed import Event

@@ -1,0 +1,233 @@
+"""The search over stream states, shared by ``check`` and hindsight (MODEL §3, §3.1).
+
+A stream state after a disclosed stream x is the triple (T, B, Q) of
+:mod:`synth.inference.observers`: the (world, D) pairs behind x, the observer
+state, the (world, P) pairs behind x.  :func:`stream_search` visits them
+breadth first; :mod:`synth.inference.observers` reads estimates off it and
+:mod:`synth.inference.hindsight` starts its construction from its states.  A
+search node is ``None`` (ε) or ``(parent node, image)``; :func:`materialise`
+turns one into its stream.
+
+Functions
+---------
+stream_search, materialise, events_by_image, pair_successors, step_pairs, images_at
+
+Classes
+-------
+StreamSearch, Violation
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+from synth.errors import InputError, Timeout
+from synth.model.pgraph import Filter, PGraph
+from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem, Stipulation
+
+__all__ = ["StreamSearch", "Violation", "stream_search", "materialise", "events_by_image",
+           "pair_successors", "step_pairs", "images_at"]
+
+
+def materialise(node) -> tuple:
+    """The stream of a search node: nodes are ``None`` (ε) or ``(parent node, image)``."""
+    word = []
+    while node is not None:
+        node, x = node
+        word.append(x)
+    return tuple(reversed(word))
+
+
+@dataclass(frozen=True)
+class Violation:
+    """Stipulation ``stipulation`` fails on the estimate of observer state ``state``.
+
+    ``stream`` is a shortest checked disclosed stream reaching ``state``;
+    ``executions`` are executions of L(W) ∩ L(D) behind it (at most
+    ``MAX_EXECUTIONS``).  For a ``later`` stipulation (MODEL §3.1)
+    ``earlier_stream`` is the prefix u and ``stream`` the later stream u·v:
+    ``estimate`` is the hindsight estimate H(u, u·v), ``state`` the
+    observer state after u·v; ``earlier_stream`` is None otherwise.
+    """
+
+    stipulation: Stipulation
+    state: frozenset
+    stream: tuple
+    estimate: frozenset
+    executions: tuple
+    earlier_stream: tuple | None = None
+
+
+def events_by_image(problem: Problem, events: Iterable[str]) -> dict[str, tuple[str, ...]]:
+    """Image x → the ``events`` e with h(e) = x, sorted."""
+    inv: dict[str, list[str]] = {}
+    for e in sorted(events):
+        inv.setdefault(problem.h(e), []).append(e)
+    return {x: tuple(es) for x, es in inv.items()}
+
+
+def pair_successors(G: PGraph, H, g, k, events: tuple, out: set) -> set:
+    """Add to ``out`` the pairs (g', h') reached from (g, k) by one of ``events`` in G ⊗ H."""
+    og, oh = G.out(g), H.out(k)
+    for e in events:
+        tg = og.get(e)
+        if tg:
+            th = oh.get(e)
+            if th:
+                out.update((a, b) for a in tg for b in th)
+    return out
+
+
+def step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
+    """Pairs (g', h') reached from ``pairs`` by one of ``events`` in G ⊗ H."""
+    out: set = set()
+    for g, k in pairs:
+        pair_successors(G, H, g, k, events, out)
+    return frozenset(out)
+
+
+def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
+    out = set()
+    for v in states:
+        o = G.out(v)
+        for x in labels:
+            t = o.get(x)
+            if t:
+                out.update(t)
+    return frozenset(out)
+
+
+def _posts_by_image(W: PGraph, D: PGraph, T: frozenset, image: Mapping[str, str],
+                    memo: dict) -> dict:
+    """image x → the pairs of W ⊗ D reached from ``T`` by one event e with h(e) = x.
+
+    ``memo`` keeps each pair's own successors by image across calls.
+    """
+    out: dict = {}
+    for pair in T:
+        row = memo.get(pair)
+        if row is None:
+            w, d = pair
+            ow, od = W.out(w), D.out(d)
+            small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
+            by: dict = {}
+            for e in small:
+                if e in big:
+                    by.setdefault(image[e], []).extend((a, b) for a in ow[e] for b in od[e])
+            row = memo[pair] = tuple(by.items())
+        for x, targets in row:
+            s = out.get(x)
+            if s is None:
+                s = out[x] = set()
+            s.update(targets)
+    return out
+
+
+def images_at(problem: Problem, W: PGraph, D: PGraph, T: frozenset) -> list[str]:
+    xs = set()
+    for w, d in T:
+        ow, od = W.out(w), D.out(d)
+        small, big = (ow, od) if len(ow) <= len(od) else (od, ow)
+        xs.update(problem.h(e) for e in small if e in big)
+    return sorted(xs)
+
+
+@dataclass(frozen=True)
+class StreamSearch:
+    """The raw stream-state search: states, parents, estimates (what ``check`` and
+    the hindsight construction read)."""
+
+    order: tuple            # observer states B in the order first reached
+    estimate: Mapping       # B -> frozenset of world vertices
+    stream: Mapping         # B -> node of a shortest stream reaching B
+    checked_stream: Mapping  # B -> node of a shortest checked stream (checked states only)
+    outside: tuple | None
+    states: tuple = ()      # every stream state (T, B, Q) with the node of its shortest stream
+
+
+_CLOCK_EVERY = 512      # observer states between two looks at the clock
+
+
+def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
+                  deadline: float | None = None, stop=None) -> StreamSearch:
+    """Breadth first over the stream states (T, B, Q) of ``problem`` and D (module docstring).
+
+    ``observer`` and ``scope`` override the problem's; past ``deadline`` (a
+    :func:`time.monotonic` value) it raises :class:`~synth.errors.Timeout`;
+    ``stop(estimate)`` true on a newly checked state ends it early.
+    """
+    W, P = problem.world, problem.plan
+    observer = problem.observer if observer is None else observer
+    scope = problem.scope if scope is None else scope
+    track_q = scope == EXECUTED
+    if track_q:
+        P = problem.require_plan("scope 'executed' (it checks the streams of the plan)")
+    inv = events_by_image(problem,
+                          W.events | D.events | (P.events if P is not None else frozenset()))
+    image = {e: x for x, es in inv.items() for e in es}
+    memo: dict = {}
+
+    T0 = frozenset((w, d) for w in W.initial for d in D.initial)
+    if observer == PERFECT:
+        def b_of(T, B, x):
+            return T
+        B0 = T0
+    elif observer == WORLD:
+        def b_of(T, B, x):
+            return _step_set(W, B, inv.get(x, ()))
+        B0 = frozenset(W.initial)
+    elif isinstance(observer, Filter):
+        def b_of(T, B, x):
+            return _step_set(observer, B, (x,))
+        B0 = frozenset(observer.initial)
+    else:
+        raise InputError("unknown observer", key="observer", value=observer)
+    Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
+
+    start = (T0, B0, Q0)
+    node: dict = {start: None}      # stream state -> node of its shortest stream
+    queue = deque([start])
+    estimate: dict = {}
+    stream: dict = {}
+    checked_stream: dict = {}
+    order: list = []
+    outside = None
+    states: list = []
+
+    if not T0:
+        return StreamSearch((), {}, {}, {}, None)
+    while queue:
+        if deadline is not None and len(states) % _CLOCK_EVERY == 0 \
+                and time.monotonic() > deadline:
+            raise Timeout(f"checking a D ({len(states)} observer states so far)")
+        m = queue.popleft()
+        states.append((m, node[m]))
+        T, B, Q = m
+        if B not in estimate:
+            estimate[B] = set()
+            order.append(B)
+            stream[B] = node[m]
+        estimate[B].update(w for w, _ in T)
+        if (not track_q or Q) and B not in checked_stream:
+            checked_stream[B] = node[m]
+            if stop is not None and stop(estimate[B]):
+                break
+        posts = _posts_by_image(W, D, T, image, memo)
+        for x in sorted(posts):
+            T2 = frozenset(posts[x])
+            B2 = b_of(T2, B, x)
+            Q2 = step_pairs(W, P, Q, inv[x]) if track_q and Q else frozenset()
+            m2 = (T2, B2, Q2)
+            if m2 in node:
+                continue
+            if not B2:
+                if outside is None:
+                    outside = materialise((node[m], x))
+                continue
+            node[m2] = (node[m], x)
+            queue.append(m2)
+    return StreamSearch(tuple(order), {b: frozenset(e) for b, e in estimate.items()}, stream,
+                        checked_stream, outside, tuple(states))
