@@ -60,9 +60,11 @@ and the rows are the same.  The workers need synth installed.
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import os
 import queue
+import resource
 import statistics
 import subprocess
 import sys
@@ -74,7 +76,13 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+from synth.bench.families import FAMILIES
+from synth.bench.portfolio import find_divulged_portfolio
+from synth.cluster import dask_client
 from synth.errors import InputError
+from synth.inference.verify import verify
+from synth.synthesis.baseline import exhaustive_divulged
+from synth.synthesis.divulged import find_divulged
 
 __all__ = [
     "BENCH_ENCODINGS",
@@ -187,7 +195,6 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     >>> [(r["encoding"], r["observer_encoding"]) for r in runs]
     [('sat', 'exact'), ('sat', 'cegar'), ('ilp', '')]
     """
-    from synth.bench.families import FAMILIES
     from synth.synthesis.divulged import DEFAULT_SOLVER, OBSERVER_ENCODINGS, _check_solver
     from synth.synthesis.pairs import MODES
 
@@ -281,16 +288,12 @@ def _fields(run: Mapping) -> tuple:
 
 
 def _build(run: Mapping):
-    from synth.bench.families import FAMILIES
     problem = FAMILIES[run["family"]](run["size"], run["seed"])
     return problem.with_(plan=None) if _pair(run) else problem
 
 
 def _preload(encoding: str, task: str = "divulged") -> None:
     """Import what a run needs before its clock starts (a missing encoding fails here)."""
-    import importlib
-
-    importlib.import_module("synth.inference.verify")
     if task == "pair":
         importlib.import_module("synth.synthesis.pairs")
         importlib.import_module("synth.synthesis.pair_baselines")
@@ -358,12 +361,9 @@ def _call(run: Mapping, problem, t0: float):
         return find_pair(problem, divulge=run["mode"], encoding=encoding, solver=solver,
                          timeout=timeout)
     if encoding == "baseline":
-        from synth.synthesis.baseline import exhaustive_divulged
         return exhaustive_divulged(problem, deadline=t0 + timeout)
     if encoding == "portfolio":
-        from synth.bench.portfolio import find_divulged_portfolio
         return find_divulged_portfolio(problem, timeout=timeout, explain=False)
-    from synth.synthesis.divulged import find_divulged
     extra = {"observer_encoding": run["observer_encoding"]} \
         if run.get("observer_encoding") else {}
     return find_divulged(problem, encoding=encoding, solver=solver, timeout=timeout,
@@ -378,14 +378,11 @@ def _reverified(run: Mapping, problem, result) -> bool:
         from synth.synthesis.pairs import verify_pair
         return bool(result.verified) and result.plan is not None and \
             not verify_pair(problem, result.plan, result.divulged, run["mode"])
-    from synth.inference.verify import verify
     return bool(result.verified) and verify(problem, result.divulged).ok
 
 
 def _solve(run: Mapping, problem) -> dict:
     """Solve one run in this process; the measured part of a row."""
-    import resource
-
     r0 = resource.getrusage(resource.RUSAGE_SELF)
     c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
@@ -599,7 +596,6 @@ def _failed(run: Mapping, e: BaseException) -> dict:
 
 
 def _execute_dask(runs: list[dict], scheduler, grace_seconds, tick) -> list[dict]:
-    from synth.cluster import dask_client
     rows: list = [None] * len(runs)
     with dask_client(scheduler) as client:
         from distributed import as_completed as dask_completed
