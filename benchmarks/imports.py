@@ -4,7 +4,8 @@ Walks every module of ``synth/`` with ``ast``, counting every import, those
 inside function bodies too, and lists:
 
 1. the cycles of the module graph;
-2. the imports that go up the layers (``LAYERS``, lowest first);
+2. the imports that go up the layers (``LAYERS``, lowest first: those of the
+   ``layers`` contract in pyproject.toml);
 3. the private names (``_name``) imported from, or read off, another module;
 4. the imports inside function or class bodies.
 
@@ -18,6 +19,8 @@ from __future__ import annotations
 
 import argparse
 import ast
+import re
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,16 +28,22 @@ import networkx as nx
 
 ROOT = Path(__file__).resolve().parent.parent
 
+def contract_layers(pyproject: Path = ROOT / "pyproject.toml") -> tuple:
+    """The layers of the ``layers`` contract of ``[tool.importlinter]``, lowest first:
+    (name, module prefixes) each."""
+    config = tomllib.loads(pyproject.read_text())["tool"]["importlinter"]
+    contract = next(c for c in config["contracts"] if c.get("id") == "layers")
+    container = contract["containers"][0]
+    out = []
+    for entry in reversed(contract["layers"]):
+        names = [n.strip() for n in re.split(r"[|:]", entry)]
+        out.append((names[0], tuple(f"{container}.{n}" for n in names)))
+    return tuple(out)
+
+
 #: The layers, lowest first; a module belongs to the first layer with a prefix
 #: of its name (``synth`` itself, the top-level face, is above them all).
-LAYERS = (
-    ("model", ("synth.model", "synth.errors", "synth.text")),
-    ("inference", ("synth.inference",)),
-    ("encodings", ("synth.encodings",)),
-    ("synthesis", ("synth.synthesis",)),
-    ("files", ("synth.files", "synth.bench", "synth.cluster")),
-    ("cli", ("synth.cli",)),
-)
+LAYERS = contract_layers()
 
 
 @dataclass(frozen=True)
