@@ -51,6 +51,19 @@ from itertools import product
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
+import lark
+from lark import Lark
+from pddl.exceptions import PDDLError, PDDLMissingRequirementError
+from pddl.logic.base import And, ExistsCondition, ForallCondition, Imply, Not, OneOf, Or
+from pddl.logic.effects import Forall, When
+from pddl.logic.functions import FunctionExpression
+from pddl.logic.predicates import EqualTo, Predicate
+from pddl.logic.terms import Variable
+from pddl.parser import GRAMMAR_FILE, PARSERS_DIRECTORY
+from pddl.parser.domain import DomainTransformer
+from pddl.parser.problem import ProblemTransformer
+from pddl.requirements import _extend_domain_requirements
+
 from synth.errors import InputError
 from synth.files.pddl.names import term_text
 
@@ -236,9 +249,6 @@ def successor(state: frozenset, outcome: tuple[frozenset, frozenset]) -> frozens
 @lru_cache(maxsize=None)
 def _lark(kind: str):
     """The ``pddl`` package's LALR parser for ``kind`` (its grammar), built once (it takes ~0.5 s)."""
-    from lark import Lark
-    from pddl.parser import GRAMMAR_FILE, PARSERS_DIRECTORY
-
     return Lark(GRAMMAR_FILE.read_text(), parser="lalr", import_paths=[PARSERS_DIRECTORY],
                 start=kind)
 
@@ -257,15 +267,9 @@ def _transformer(kind: str, requirements: frozenset = frozenset()):
       It also lacks the rules for the variables of a quantifier; they are
       the domain transformer's.
     """
-    from pddl.parser.domain import DomainTransformer
-    from pddl.parser.problem import ProblemTransformer
-    from pddl.requirements import _extend_domain_requirements
-
     if kind == "domain":
         class _Domain(DomainTransformer):
             def action_def(self, args):
-                from pddl.logic.base import And
-
                 body = args[5]
                 parts = [c for c in body.children if c is not None]
                 for keyword in (":precondition", ":effect"):
@@ -323,9 +327,6 @@ def _parse(text: str, kind: str, file: str | None, requirements: frozenset = fro
 
     ``requirements``: those of the domain, for a problem.
     """
-    import lark
-    from pddl.exceptions import PDDLError, PDDLMissingRequirementError
-
     plain = _without_comments(text)
     for pattern, feature in _UNSUPPORTED_TEXT:
         m = pattern.search(plain)
@@ -367,8 +368,6 @@ def _one_line(text: str) -> str:
 
 
 def _syntax_message(err, kind: str) -> str:
-    import lark
-
     head = f"PDDL syntax error in the {kind} at line {err.line}, column {err.column}"
     if isinstance(err, lark.exceptions.UnexpectedToken):
         got = "the end of the file" if err.token.type == "$END" else repr(str(err.token))
@@ -447,10 +446,6 @@ class _Grounder:
         return set(self.parents) | {p for p in self.parents.values() if p is not None}
 
     def _effect_predicates(self) -> Iterable[str]:
-        from pddl.logic.base import And, Not, OneOf
-        from pddl.logic.effects import Forall, When
-        from pddl.logic.predicates import Predicate
-
         stack = [a.effect for a in self.domain.actions if a.effect is not None]
         while stack:
             e = stack.pop()
@@ -464,9 +459,6 @@ class _Grounder:
                 stack.append(e.effect)
 
     def _init_literal(self, lit) -> None:
-        from pddl.logic.base import Not
-        from pddl.logic.predicates import Predicate
-
         if isinstance(lit, Not):            # closed world: a negative literal adds nothing
             lit = lit.argument
             positive = False
@@ -495,8 +487,6 @@ class _Grounder:
         return (name, *args)
 
     def _term(self, term, binding: Mapping[str, str]) -> str:
-        from pddl.logic.terms import Variable
-
         name = str(term.name).lower()
         if isinstance(term, Variable):
             if name not in binding:
@@ -530,10 +520,6 @@ class _Grounder:
 
     # -- formulas and effects
     def formula(self, f, binding: Mapping[str, str]) -> object:
-        from pddl.logic.base import And, ExistsCondition, ForallCondition, Imply, Not, Or
-        from pddl.logic.functions import FunctionExpression
-        from pddl.logic.predicates import EqualTo, Predicate
-
         if f is None:
             return True
         if isinstance(f, Predicate):
@@ -562,11 +548,6 @@ class _Grounder:
         self._fail(f"unsupported PDDL condition ({type(f).__name__})", str(f))
 
     def effect(self, e, binding: Mapping[str, str]) -> object:
-        from pddl.logic.base import And, Not, OneOf
-        from pddl.logic.effects import Forall, When
-        from pddl.logic.functions import FunctionExpression
-        from pddl.logic.predicates import Predicate
-
         if e is None:
             return _NOTHING
         if isinstance(e, Predicate):
