@@ -27,6 +27,8 @@ from synth.model.problem import Problem, Stipulation
 from synth.synthesis.disclosure import DisclosureResult, find_disclosure
 from synth.synthesis.divulged import Result, find_divulged
 from synth.synthesis.pairs import PairResult, find_pair
+from synth.version import __version__
+from synth.files import display as _display  # noqa: F401  (sets the notebook methods)
 
 __all__ = [
     # the jobs (MODEL §3, §4)
@@ -41,4 +43,3 @@ __all__ = [
     # errors
     "SynthError", "InputError", "FormulaError", "VerificationError", "Timeout",
 ]
-__version__ = "0.1.0"

@@ -18,6 +18,7 @@ from synth.cli.common import (EXIT_NO, EXIT_OK, JSON_OPTION, PROBLEM_ARGUMENT, c
                               with_warnings, writable, write_graph)
 from synth.cli.output import (add_rows, columns, estimate, out, progress, say, show, summary, t,
                               titled, word)
+import synth.files.io as io
 from synth.files.io import vertex_names
 from synth.text import plural
 
@@ -64,7 +65,7 @@ def check(
             check_divulged(spec, base, ("plan", "closure", "world"))
         if "plan" in specs:
             prob.require_plan("check --divulged plan (the default)")
-        D = observers.divulged_from_spec(prob, specs, base)
+        D = io.divulged_from_spec(prob, specs, base)
         result = observers.check(prob, D)
         if json_out:
             emit_json(with_warnings(result.to_json(), prob.warnings))

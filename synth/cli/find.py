@@ -20,7 +20,8 @@ import typer
 
 import synth.synthesis.disclosure as disclosure
 import synth.synthesis.divulged as synthesis
-import synth.synthesis.portfolio as portfolio_mod
+import synth.bench.portfolio as portfolio_mod
+import synth.files.io as io
 from synth.cli.common import (JSON_OPTION, PROBLEM_ARGUMENT, Encoding, answer_in_time,
                               check_divulged, emit_json, flag, guard, max_states_option, number,
                               picture, solver_option, timeout_option, verdict, with_warnings,
@@ -399,12 +400,18 @@ def find_disclosure(
     with guard():
         writable(output, "--output")
         base = Path(problem).parent
-        options = dict(divulged=divulged, engine=engine.value, max_states=max_states,
-                       plausible=plausible, allow_equal=allow_equal, base_dir=base,
-                       certify=certify, progress=progress)
+        options = dict(engine=engine.value, max_states=max_states, plausible=plausible,
+                       allow_equal=allow_equal, certify=certify, progress=progress)
+
+        def given(prob):
+            """The --divulged value as find_disclosure takes it: a name, or the D a file holds."""
+            return divulged if divulged in ("plan", "closure", "world", "find") \
+                else io.divulged_from_spec(prob, [divulged], base)
+
         prob, warnings, result = answer_in_time(
             problem, timeout, partial(_disclosure_ready, problem, divulged),
-            lambda prob, left: disclosure.find_disclosure(prob, timeout=left, **options),
+            lambda prob, left: disclosure.find_disclosure(prob, divulged=given(prob), timeout=left,
+                                                          **options),
             partial(_disclosure_unknown, "find" if divulged == "find" else "given",
                     engine.value))
         if result.disclosure is not None and output:

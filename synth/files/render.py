@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Union
 
 from synth.errors import InputError
-from synth.files.io import vertex_names
+from synth.model.json_form import vertex_names
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 
 __all__ = ["to_dot", "to_svg", "render", "dot_quote", "FORMATS", "HIGHLIGHT"]
