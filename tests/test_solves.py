@@ -133,7 +133,7 @@ def test_errors():
 
 def test_reasons_listed():
     assert set(REASONS) == {"unsafe-action", "unhandled-observation", "terminal-not-goal",
-                            "cycle", "dead-end", "type-mismatch"}
+                            "cycle", "dead-end", "type-mismatch", "goal-unreachable"}
 
 
 # ---------------------------------------------------------------- wheelchair

@@ -51,7 +51,8 @@ from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
 from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.problem import (DIVULGED, EXECUTED, PERFECT, SOLUTIONS, STRONG, STRONG_CYCLIC,
+                                  WORLD, Problem, Stipulation)
 from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
@@ -61,7 +62,7 @@ __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pg
 PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
 PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
-                "observer", "scope", "groups", "stipulations")
+                "observer", "scope", "groups", "stipulations", "solution")
 OPTION_KEYS = ("label", "weight")
 _REQUIRED = ("vertices", "initial", "edges")
 
@@ -520,6 +521,10 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
     scope = obj.get("scope", DIVULGED)
     if scope not in (DIVULGED, EXECUTED):
         c.fail(f"scope must be '{DIVULGED}' or '{EXECUTED}'", "scope", scope)
+    solution = obj.get("solution", STRONG)
+    if solution not in SOLUTIONS:
+        c.fail(f"solution must be '{STRONG}' or '{STRONG_CYCLIC}' (MODEL §2.1)", "solution",
+               solution)
 
     groups = {name: frozenset(vs) for name, vs in world.groups.items()}
     if "groups" in obj:
@@ -533,7 +538,8 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
     return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
                    disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
                    groups=MappingProxyType(groups), stipulations=stipulations, source=file,
-                   disclosure_options=MappingProxyType(options), warnings=tuple(warnings))
+                   disclosure_options=MappingProxyType(options), warnings=tuple(warnings),
+                   solution=solution)
 
 
 def _check_plan(c: _Checker, world: PGraph, world_file, plan: PGraph, plan_file) -> None:
@@ -806,6 +812,8 @@ def problem_to_json(problem: Problem) -> dict:
     if extra:
         out["groups"] = extra
     out["stipulations"] = [s.text for s in problem.stipulations]
+    if problem.solution != STRONG:
+        out["solution"] = problem.solution
     return out
 
 

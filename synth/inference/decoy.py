@@ -7,7 +7,9 @@ reachable part of W ⊗ D, where an ``obs`` vertex with an observation that W
 emits but D lacks counts as red; D is a decoy iff every reachable vertex is
 green.  The same world, :func:`inside_world`, has a green start iff some plan
 that solves (W, V_goal) lies inside D (its executions in W are executions of
-D): the closure's policy then gives one.
+D): the closure's policy then gives one.  Both tests take the solution
+concept (MODEL §2.1): with ``"strong-cyclic"`` the closure run is the
+strong-cyclic one, and so are the plans.
 
 Like :mod:`synth.inference.verify`, this shares no code with the encodings:
 only products and :func:`synth.model.closure.closure`.
@@ -24,6 +26,7 @@ from typing import Callable, Iterable
 
 from synth.model.closure import closure
 from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import STRONG
 
 __all__ = ["BOTTOM", "inside_world", "is_decoy", "plan_inside"]
 
@@ -109,8 +112,11 @@ def inside_world(W: PGraph, D: PGraph, goal: Iterable, *, label: Callable | None
     return PGraph.build(types, [start], edges), goals
 
 
-def is_decoy(W: PGraph, D: PGraph, goal: Iterable) -> bool:
+def is_decoy(W: PGraph, D: PGraph, goal: Iterable, solution: str = STRONG) -> bool:
     """Whether D is a decoy cover (MODEL §4.2): every reachable vertex of W ⊗ D is green.
+
+    Green for the concept ``solution`` (MODEL §2.1): a decoy cover of
+    strong-cyclic plans when it is ``"strong-cyclic"``.
 
     >>> from synth.model.pgraph import ACT, OBS, PGraph
     >>> W = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "x": OBS, "dead": ACT}, ["s"],
@@ -121,14 +127,17 @@ def is_decoy(W: PGraph, D: PGraph, goal: Iterable) -> bool:
     (True, False)
     """
     G, goals = inside_world(W, D, goal)
-    c = closure(G, goals)
+    c = closure(G, goals, solution)
     reachable = {v for v in G.vertices if v[0] is not BOTTOM}
     # observations D lacks lead to ⊥, which is red: exactly the test of MODEL §4.2
     return reachable <= set(c.green)
 
 
-def plan_inside(W: PGraph, D: PGraph, goal: Iterable, **kw) -> PGraph | None:
+def plan_inside(W: PGraph, D: PGraph, goal: Iterable, solution: str = STRONG,
+                **kw) -> PGraph | None:
     """A plan that solves (W, V_goal) inside D (and avoids ``bad`` tags), or None.
+
+    It solves for the concept ``solution`` (MODEL §2, §2.1).
 
     The closure's policy on :func:`inside_world`, from the start: at each
     green non-goal ``act`` vertex its action, at each green non-goal ``obs``
@@ -136,7 +145,7 @@ def plan_inside(W: PGraph, D: PGraph, goal: Iterable, **kw) -> PGraph | None:
     the derived world.  Keyword arguments go to :func:`inside_world`.
     """
     G, goals = inside_world(W, D, goal, **kw)
-    c = closure(G, goals)
+    c = closure(G, goals, solution)
     if not c.solvable:
         return None
     green = set(c.green)

@@ -1,10 +1,13 @@
-"""Plan closure P* of a planning problem (MODEL §2, the seed's Algorithm 1).
+"""Plan closure P* of a planning problem (MODEL §2, the seed's Algorithm 1; §2.1).
 
 Given a state-determined world W and goal vertices V_goal, colour every
 vertex green (it lies on some plan that solves (W, V_goal)), red (it lies on
 none) or leave it grey, compute P* = the sub-graph of W on the green vertices
 and a policy π choosing, at each green ``act`` vertex, an action that leads
-to green.
+to green.  With ``solution="strong-cyclic"`` the closure is that of
+strong-cyclic plans (MODEL §2.1): the greatest set of vertices from which
+the goal stays reachable (the nested fixpoint of Cimatti, Pistore, Roveri
+and Traverso 2003), and π is a strong-cyclic policy.
 
 Functions
 ---------
@@ -28,6 +31,7 @@ from typing import Iterable, Mapping
 from synth.errors import InputError
 from synth.model.ops import _new_pgraph, state_determined_witness
 from synth.model.pgraph import ACT, PGraph, Vertex
+from synth.model.problem import STRONG, STRONG_CYCLIC, check_solution
 
 __all__ = ["closure", "Closure"]
 
@@ -52,8 +56,8 @@ class Closure:
     solvable: bool = True
 
 
-def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
-    """The plan closure P* and the policy π of (W, V_goal) (MODEL §2, seed Alg. 1).
+def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Closure:
+    """The plan closure P* and the policy π of (W, V_goal) (MODEL §2, seed Alg. 1; §2.1).
 
     Parameters
     ----------
@@ -61,6 +65,10 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
         W, state-determined.
     goal : iterable of vertices
         V_goal ⊆ V(W).
+    solution : str
+        ``"strong"`` (default) or ``"strong-cyclic"``: the latter is
+        :func:`_cyclic` (MODEL §2.1): ``green`` is the greatest set S of
+        MODEL §2.1, ``red`` the other vertices, π a strong-cyclic policy.
 
     Returns
     -------
@@ -116,11 +124,15 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
     if w is not None:
         raise InputError("the world is not state-determined: this execution reaches "
                          "two or more vertices", key="world", value=list(w))
+    check_solution(solution)
     goal = frozenset(goal)
     types = world.types
     for v in goal:
         if v not in types:
             raise InputError("goal vertex is not a world vertex", key="goal", value=v)
+    if solution == STRONG_CYCLIC:
+        green, policy = _cyclic(world, goal)
+        return _result(world, green, frozenset(world.vertices) - green, policy)
     out = world._out
     colour: dict = {}
     count: dict = {}
@@ -174,12 +186,97 @@ def closure(world: PGraph, goal: Iterable[Vertex]) -> Closure:
                         queue.append(u)
     green = frozenset(v for v, c in colour.items() if c == _GREEN)
     red = frozenset(v for v, c in colour.items() if c == _RED)
+    return _result(world, green, red, policy)
+
+
+def _result(world: PGraph, green: frozenset, red: frozenset, policy: dict) -> Closure:
+    """The :class:`Closure` of W on ``green``: edges with both ends green (MODEL §2, §2.1)."""
     initial = [v for v in world.initial if v in green]
     pol = MappingProxyType(policy)
     if not initial:
         return Closure(None, pol, green, red, False)
+    types = world.types
     vs = {v: types[v] for v in world.vertices if v in green}
     edges = [e for e in world.edges if e.source in green and e.target in green]
     groups = {n: [v for v in m if v in green] for n, m in world.groups.items()}
     graph = _new_pgraph(vs, initial, edges, world.actions, world.observations, groups)
     return Closure(graph, pol, green, red, True)
+
+
+def _cyclic(world: PGraph, goal: frozenset) -> tuple[frozenset, dict]:
+    """The strong-cyclic set S and policy π of (W, V_goal) (MODEL §2.1).
+
+    S is the greatest set such that every non-goal ``obs`` vertex of S has
+    observations, all into S; every non-goal ``act`` vertex of S has a
+    *good* action (into S); and from every vertex of S a goal is reachable
+    inside S (W is state-determined, so an action has one target and every
+    edge between vertices of S is good).  π gives each non-goal ``act``
+    vertex of S the smallest action into S that shortens the distance to
+    the goal inside S, so following π reaches the goal with positive
+    probability from every vertex of S.
+
+    Nested fixpoint (Cimatti et al. 2003): the outer loop shrinks S; each
+    round first removes, by counters, the vertices that break the local
+    conditions (a removed vertex removes its ``obs`` predecessors and
+    decrements the good-action counters of its ``act`` predecessors), then
+    runs one backward breadth-first search from the goals inside S and
+    removes what it does not reach.  Each round is O(|V| + |E|); at most
+    |V| rounds remove something.
+
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
+    >>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+    ...                  [("s", "o", "try"), ("o", "g", "ok"), ("o", "s", "slip")])
+    >>> sorted(_cyclic(w, frozenset({"g"}))[0]), _cyclic(w, frozenset({"g"}))[1]
+    (['g', 'o', 's'], {'s': 'try'})
+    """
+    types, out = world.types, world._out
+    pred: dict = {v: [] for v in world.vertices}
+    good: dict = {}
+    for v in world.vertices:
+        n = 0
+        for ts in out[v].values():
+            for t in ts:
+                pred[t].append(v)
+                n += 1
+        good[v] = n
+    alive = set(world.vertices)
+    doomed = deque()
+
+    def remove(v) -> None:
+        alive.discard(v)
+        doomed.append(v)
+
+    for v in world.vertices:
+        if v not in goal and good[v] == 0:
+            remove(v)
+    while True:
+        while doomed:
+            t = doomed.popleft()
+            for u in pred[t]:
+                if u not in alive or u in goal:
+                    continue
+                if types[u] == ACT:
+                    good[u] -= 1
+                    if good[u] == 0:
+                        remove(u)
+                else:
+                    remove(u)
+        dist = {v: 0 for v in world.vertices if v in goal}
+        queue = deque(dist)
+        while queue:
+            t = queue.popleft()
+            for u in pred[t]:
+                if u in alive and u not in dist:
+                    dist[u] = dist[t] + 1
+                    queue.append(u)
+        lost = [v for v in world.vertices if v in alive and v not in dist]
+        if not lost:
+            break
+        for v in lost:
+            remove(v)
+    policy = {}
+    for v in world.vertices:
+        if v in alive and v not in goal and types[v] == ACT:
+            policy[v] = min(x for x, ts in out[v].items()
+                            if any(dist.get(t) == dist[v] - 1 for t in ts))
+    return frozenset(alive), policy

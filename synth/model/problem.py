@@ -19,12 +19,27 @@ from synth.model.pgraph import Filter, PGraph, Vertex
 if TYPE_CHECKING:  # pragma: no cover
     from synth.model.formula import Formula
 
-__all__ = ["Problem", "Stipulation", "PERFECT", "WORLD", "DIVULGED", "EXECUTED", "Observer"]
+__all__ = ["Problem", "Stipulation", "PERFECT", "WORLD", "DIVULGED", "EXECUTED", "Observer",
+           "STRONG", "STRONG_CYCLIC", "SOLUTIONS", "check_solution"]
 
 PERFECT = "perfect"
 WORLD = "world"
 DIVULGED = "divulged"
 EXECUTED = "executed"
+
+#: The solution concepts of MODEL §2: strong plans (the seed's, the default)
+#: and strong-cyclic plans (MODEL §2.1).
+STRONG = "strong"
+STRONG_CYCLIC = "strong-cyclic"
+SOLUTIONS = (STRONG, STRONG_CYCLIC)
+
+
+def check_solution(solution: str) -> str:
+    """``solution`` if it names a concept of :data:`SOLUTIONS`, else ValueError."""
+    if solution not in SOLUTIONS:
+        raise ValueError(f"unknown solution concept {solution!r}; expected one of "
+                         f"{', '.join(SOLUTIONS)}")
+    return solution
 
 Observer = Union[str, Filter]   # "perfect", "world" or an explicit filter
 
@@ -53,7 +68,9 @@ class Problem:
     out-edges.  ``disclosure`` is h: events it does not list map to
     themselves (use :meth:`h`).  ``disclosure_options`` maps an event to the
     (label, weight) pairs it may be disclosed as (MODEL §4.4).  ``groups``
-    merges the world's groups and the problem's.  ``source`` is the file it
+    merges the world's groups and the problem's.  ``solution`` is the
+    solution concept every "solves" follows (MODEL §2, §2.1): ``"strong"``
+    or ``"strong-cyclic"``.  ``source`` is the file it
     came from, if any (used in messages); ``warnings`` are the located
     messages about inputs that were accepted but look wrong (MODEL §5).
 
@@ -81,8 +98,10 @@ class Problem:
     source: str | None = None
     disclosure_options: Mapping[str, tuple[tuple[str, int], ...]] = field(default_factory=_empty)
     warnings: tuple[str, ...] = ()
+    solution: str = STRONG
 
     def __post_init__(self) -> None:
+        check_solution(self.solution)
         if self.plan is None:
             if self.terminal is not None:
                 raise ValueError("terminal vertices need a plan")

@@ -1,4 +1,4 @@
-"""Does a plan (P, V_term) solve a planning problem (W, V_goal)?  (MODEL §2)
+"""Does a plan (P, V_term) solve a planning problem (W, V_goal)?  (MODEL §2, §2.1)
 
 The joint states are the pairs (p, w) reachable in P ⊗ W.  P solves
 (W, V_goal) iff it is *safe* (at an ``act`` p every action P may take is
@@ -6,6 +6,11 @@ available at w; at a non-terminal ``obs`` p every observation W can emit at w
 is handled by P), every joint state with p ∈ V_term has w ∈ V_goal, and every
 maximal joint execution is finite and ends at V_term (no dead end outside
 V_term, no reachable cycle of joint states that avoids V_term).
+
+With ``solution="strong-cyclic"`` (MODEL §2.1) the last condition is
+replaced: no dead end outside V_term, and from every reachable joint state
+some joint execution reaches a joint state with p ∈ V_term (cycles are
+allowed; under fairness the plan reaches the goal with certainty).
 
 A joint state with p ∈ V_term *may stop there*: the plan is allowed to end,
 so observations P does not handle at a terminal vertex simply end the
@@ -34,11 +39,12 @@ import networkx as nx
 from synth.errors import InputError
 from synth.model.ops import _ordered_initial, _word
 from synth.model.pgraph import ACT, PGraph, Vertex
+from synth.model.problem import STRONG, STRONG_CYCLIC, check_solution
 
 __all__ = ["solves", "Solves", "REASONS"]
 
 REASONS = ("unsafe-action", "unhandled-observation", "terminal-not-goal", "cycle", "dead-end",
-           "type-mismatch")
+           "type-mismatch", "goal-unreachable")
 
 
 @dataclass(frozen=True)
@@ -60,8 +66,8 @@ class Solves:
 
 
 def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
-           terminal: Iterable[Vertex]) -> Solves:
-    """Whether the plan (P, V_term) solves the problem (W, V_goal) (MODEL §2).
+           terminal: Iterable[Vertex], solution: str = STRONG) -> Solves:
+    """Whether the plan (P, V_term) solves the problem (W, V_goal) (MODEL §2, §2.1).
 
     Parameters
     ----------
@@ -73,6 +79,8 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
         P (may be nondeterministic).
     terminal : iterable of vertices
         V_term ⊆ V(P).
+    solution : str
+        ``"strong"`` (default, MODEL §2) or ``"strong-cyclic"`` (MODEL §2.1).
 
     Returns
     -------
@@ -87,12 +95,16 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
           emit an observation P has no edge for;
         - ``"terminal-not-goal"``: p ∈ V_term but w ∉ V_goal;
         - ``"dead-end"``: p ∉ V_term and (p, w) has no successor;
-        - ``"cycle"``: (p, w) lies on a cycle of non-terminal joint states.
+        - ``"cycle"``: (p, w) lies on a cycle of non-terminal joint states
+          (strong plans only);
+        - ``"goal-unreachable"``: no joint execution from (p, w) reaches a
+          joint state with p ∈ V_term (strong-cyclic plans only).
 
         The first four are looked for in breadth-first order, in the order
         listed at each state, so the witness is a shortest joint execution
         to a violating state; a cycle is reported only when nothing else is
-        wrong, with a shortest witness to a state on such a cycle.
+        wrong, with a shortest witness to a state on such a cycle; so is a
+        state from which V_term is unreachable.
 
     Raises
     ------
@@ -117,6 +129,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     sub-graph on the non-terminal joint states.  Time and space
     O(size of the reachable part of P ⊗ W).
     """
+    check_solution(solution)
     goal = frozenset(goal)
     terminal = frozenset(terminal)
     for v in goal:
@@ -173,6 +186,8 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
             return Solves(False, "dead-end", _word(parent, state), state)
         if not term:
             succ[state] = nxt
+    if solution == STRONG_CYCLIC:
+        return _reach_terminal(order, succ, parent)
     # cycles avoiding V_term: SCCs of the non-terminal joint states
     g = nx.DiGraph()
     g.add_nodes_from(succ)
@@ -192,4 +207,29 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
         for state in order:
             if state in cyclic:
                 return Solves(False, "cycle", _word(parent, state), state)
+    return Solves(True)
+
+
+def _reach_terminal(order: list, succ: dict, parent: dict) -> Solves:
+    """Strong-cyclic termination (MODEL §2.1): backward search from the terminal joint states.
+
+    ``succ`` holds the successors of the non-terminal reachable joint
+    states (the others are terminal).  The first state of ``order`` (the
+    breadth-first order) that reaches no terminal one is the witness.
+    """
+    pred: dict = {}
+    for s, ts in succ.items():
+        for t in ts:
+            pred.setdefault(t, []).append(s)
+    good = {s for s in order if s not in succ}
+    queue = deque(good)
+    while queue:
+        t = queue.popleft()
+        for s in pred.get(t, ()):
+            if s not in good:
+                good.add(s)
+                queue.append(s)
+    for state in order:
+        if state not in good:
+            return Solves(False, "goal-unreachable", _word(parent, state), state)
     return Solves(True)

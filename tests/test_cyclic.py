@@ -1,0 +1,267 @@
+"""Strong-cyclic plans (MODEL §2.1) against brute force on tiny random FOND worlds.
+
+The worlds are state-determined p-graphs with up to 5 vertices, two actions
+and two observations, and random goals (``tests.strategies.pgraphs``).  The
+oracles below are written from the definitions, sharing no code with
+:mod:`synth.model.closure`, :mod:`synth.model.solves` or
+:mod:`synth.inference.decoy`:
+
+- ``_oracle_solves``: the joint states by a depth-first search, then the
+  four conditions of MODEL §2.1, reachability of V_term by a naive fixpoint;
+- ``_oracle_set``: the greatest set S of MODEL §2.1 by naive iteration of
+  its conditions;
+- ``_policies``: every memoryless plan (a sub-graph of W: a set of labels at
+  each world state, terminal at its goals), enough for the union of the
+  lemma because P* itself is one (MODEL §2.1);
+- the decoy definition of MODEL §4.2 over the memoryless plans inside D.
+"""
+
+from __future__ import annotations
+
+from itertools import combinations, product as cartesian
+
+from hypothesis import given, settings, strategies as st
+
+from synth.inference.decoy import is_decoy, plan_inside
+from synth.model.closure import closure
+from synth.model.ops import product
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import STRONG, STRONG_CYCLIC, Problem
+from synth.model.solves import solves
+from tests.strategies import language, pgraphs
+
+SETTINGS = settings(max_examples=80, deadline=None)
+BOUND = 6
+
+
+@st.composite
+def fond(draw, max_vertices: int = 5):
+    """(W, V_goal): a tiny state-determined world and random goals."""
+    W = draw(pgraphs(max_vertices=max_vertices, state_determined=True, min_vertices=2,
+                     initial_type=ACT))
+    goal = frozenset(draw(st.lists(st.sampled_from(W.vertices), max_size=2)))
+    return W, goal
+
+
+@st.composite
+def fond_plans(draw):
+    """(W, V_goal, P, V_term): a tiny world and a random plan with memory."""
+    W, goal = draw(fond())
+    P = draw(pgraphs(max_vertices=4, initial_type=ACT))
+    return W, goal, P, frozenset(draw(st.lists(st.sampled_from(P.vertices), max_size=2)))
+
+
+def _oracle_solves(W, goal, P, term) -> bool:
+    start = [(p, w) for p in P.initial for w in W.initial]
+    seen, stack, edges = set(), list(start), {}
+    while stack:
+        s = stack.pop()
+        if s in seen:
+            continue
+        seen.add(s)
+        p, w = s
+        if P.types[p] != W.types[w]:
+            return False
+        edges[s] = [(p2, w2) for x in P.out(p) for p2 in P.succ(p, x) for w2 in W.succ(w, x)]
+        stack.extend(edges[s])
+    for p, w in seen:
+        if P.types[p] == ACT and any(not W.succ(w, x) for x in P.out(p)):
+            return False
+        if P.types[p] == OBS and p not in term and any(not P.succ(p, x) for x in W.out(w)):
+            return False
+        if p in term and w not in goal:
+            return False
+        if p not in term and not edges[(p, w)]:
+            return False
+    good = {s for s in seen if s[0] in term}
+    changed = True
+    while changed:
+        changed = False
+        for s in seen:
+            if s not in good and s[0] not in term and any(t in good for t in edges[s]):
+                good.add(s)
+                changed = True
+    return good == seen
+
+
+def _oracle_set(W, goal) -> frozenset:
+    S = set(W.vertices)
+    while True:
+        def local(v):
+            if v in goal:
+                return True
+            ts = [t for x in W.out(v) for t in W.succ(v, x)]
+            if W.types[v] == OBS:
+                return bool(ts) and all(t in S for t in ts)
+            return any(t in S for t in ts)
+        reach = set(goal) & S
+        changed = True
+        while changed:
+            changed = False
+            for v in S:
+                if v not in reach and any(t in reach for x in W.out(v) for t in W.succ(v, x)):
+                    reach.add(v)
+                    changed = True
+        T = {v for v in S if local(v) and v in reach}
+        if T == S:
+            return frozenset(S)
+        S = T
+
+
+def _subplan(W, goal, choice) -> tuple[PGraph, frozenset]:
+    """The memoryless plan taking ``choice[v]`` (a set of labels) at each world state."""
+    edges = [(v, t, x) for v in W.vertices for x in choice[v] for t in W.succ(v, x)]
+    P = PGraph.build(dict(W.types), list(W.initial), edges, actions=W.actions,
+                     observations=W.observations)
+    return P, frozenset(goal)
+
+
+def _policies(W, goal, within=None):
+    """Every memoryless plan inside ``within`` (a sub-graph of W; W by default)."""
+    G = W if within is None else within
+    per = []
+    for v in W.vertices:
+        labels = sorted(G.out(v)) if v in G.types else []
+        per.append([frozenset(c) for k in range(len(labels) + 1)
+                    for c in combinations(labels, k)])
+    for pick in cartesian(*per):
+        yield _subplan(W, goal, dict(zip(W.vertices, pick)))
+
+
+def _joint(W, P):
+    return language(product(P, W), BOUND)
+
+
+@SETTINGS
+@given(fond_plans())
+def test_cyclic_solves_agrees_with_oracle(case):
+    W, goal, P, term = case
+    got = solves(W, goal, P, term, STRONG_CYCLIC)
+    assert got.ok == _oracle_solves(W, goal, P, term)
+    if solves(W, goal, P, term).ok:                      # strong implies strong-cyclic
+        assert got.ok
+    if not got.ok and got.reason not in ("type-mismatch",):
+        # the witness reaches the offending joint state
+        from synth.model.ops import reached
+        assert got.state[0] in reached(P, got.witness) and got.state[1] in reached(W, got.witness)
+
+
+@SETTINGS
+@given(fond())
+def test_cyclic_closure_is_the_greatest_set(wg):
+    W, goal = wg
+    c = closure(W, goal, STRONG_CYCLIC)
+    assert c.green == _oracle_set(W, goal)
+    assert c.red == frozenset(W.vertices) - c.green
+    assert c.solvable == (next(iter(W.initial)) in c.green)
+    assert closure(W, goal).green <= c.green             # strong implies strong-cyclic
+    if c.solvable:
+        assert solves(W, goal, c.graph, goal & c.green, STRONG_CYCLIC).ok   # P* is a plan
+        for v, x in c.policy.items():
+            assert v in c.green and v not in goal and W.succ(v, x)[0] in c.green
+
+
+@settings(max_examples=40, deadline=None)
+@given(fond(max_vertices=4))
+def test_cyclic_closure_language_is_the_union_over_plans(wg):
+    W, goal = wg
+    c = closure(W, goal, STRONG_CYCLIC)
+    union = set()
+    for P, term in _policies(W, goal):
+        ok = _oracle_solves(W, goal, P, term)
+        assert solves(W, goal, P, term, STRONG_CYCLIC).ok == ok
+        if ok:
+            union |= _joint(W, P)
+    want = language(c.graph, BOUND) if c.solvable else frozenset()
+    assert frozenset(union) == want
+
+
+@SETTINGS
+@given(fond_plans())
+def test_plans_with_memory_stay_inside_the_cyclic_closure(case):
+    W, goal, P, term = case
+    if _oracle_solves(W, goal, P, term):
+        c = closure(W, goal, STRONG_CYCLIC)
+        assert c.solvable and _joint(W, P) <= language(c.graph, BOUND)
+
+
+@settings(max_examples=40, deadline=None)
+@given(fond(max_vertices=4), st.data())
+def test_cyclic_decoy_agrees_with_its_definition(wg, data):
+    W, goal = wg
+    choice = {v: frozenset(data.draw(st.lists(st.sampled_from(sorted(W.out(v)) or ["-"]),
+                                              unique=True))) & set(W.out(v))
+              for v in W.vertices}
+    D, _ = _subplan(W, goal, choice)
+    if not D.out(next(iter(D.initial))):
+        return
+    inside = set()
+    for Q, term in _policies(W, goal, within=D):
+        if _oracle_solves(W, goal, Q, term):
+            inside |= _joint(W, Q)
+    assert is_decoy(W, D, goal, STRONG_CYCLIC) == (frozenset(inside) == _joint(W, D))
+    P = plan_inside(W, D, goal, STRONG_CYCLIC)
+    assert (P is None) == (not inside)
+    if P is not None:
+        sinks = frozenset(v for v in P.vertices if v[0] in goal)
+        assert solves(W, goal, P, sinks, STRONG_CYCLIC).ok
+        assert _joint(W, P) <= _joint(W, D)
+
+
+def test_strong_cyclic_differs_from_strong():
+    # the tireworld in miniature: "try" may slip back to the start
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+                     [("s", "o", "try"), ("o", "g", "ok"), ("o", "s", "slip")])
+    assert not closure(W, {"g"}).solvable
+    c = closure(W, {"g"}, STRONG_CYCLIC)
+    assert c.solvable and dict(c.policy) == {"s": "try"}
+    assert not solves(W, {"g"}, W, {"g"}).ok
+    assert solves(W, {"g"}, W, {"g"}, STRONG_CYCLIC).ok
+    assert is_decoy(W, W, {"g"}, STRONG_CYCLIC) and not is_decoy(W, W, {"g"})
+
+
+def test_goal_unreachable_witness():
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "t": ACT, "u": OBS}, ["s"],
+                     [("s", "o", "try"), ("o", "g", "ok"), ("o", "t", "slip"),
+                      ("t", "u", "spin"), ("u", "t", "again")])
+    s = solves(W, {"g"}, W, {"g"}, STRONG_CYCLIC)
+    assert (s.ok, s.reason, s.witness, s.state) == (False, "goal-unreachable", ("try", "slip"),
+                                                    ("t", "t"))
+    assert closure(W, {"g"}, STRONG_CYCLIC).green == {"g"}
+
+
+def test_problem_refuses_an_unknown_concept():
+    W = PGraph.build({"w0": ACT}, ["w0"], [])
+    assert Problem(W, frozenset({"w0"})).solution == STRONG
+    try:
+        Problem(W, frozenset(), solution="weak")
+    except ValueError as e:
+        assert "weak" in str(e)
+    else:
+        raise AssertionError("accepted")
+
+
+# ---------------------------------------------------------------- the problem key
+
+def test_solution_key_is_read_written_and_checked(tmp_path):
+    import json
+
+    import pytest
+
+    from synth.errors import InputError
+    from synth.files.io import load_problem, problem_to_json
+
+    world = {"vertices": {"s": "act", "o": "obs", "g": "act"}, "initial": ["s"],
+             "edges": [["s", "o", "try"], ["o", "g", "ok"], ["o", "s", "slip"]]}
+    base = {"world": world, "goal": ["g"]}
+    (tmp_path / "p.json").write_text(json.dumps(base))
+    p = load_problem(tmp_path / "p.json")
+    assert p.solution == STRONG and "solution" not in problem_to_json(p)
+    (tmp_path / "c.json").write_text(json.dumps({**base, "solution": "strong-cyclic"}))
+    c = load_problem(tmp_path / "c.json")
+    assert c.solution == STRONG_CYCLIC and problem_to_json(c)["solution"] == STRONG_CYCLIC
+    (tmp_path / "bad.json").write_text(json.dumps({**base, "solution": "weak"}))
+    with pytest.raises(InputError) as info:
+        load_problem(tmp_path / "bad.json")
+    assert info.value.file == str(tmp_path / "bad.json") and info.value.key == "solution"
+    assert "weak" in str(info.value)
