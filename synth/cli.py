@@ -447,11 +447,27 @@ def _summary(G) -> str:
     return f"{plural(len(G.vertices), 'vertex')}, {plural(len(G.edges), 'edge')}"
 
 
-def _load_problem(path: str, deadline: Optional[float] = None):
+def _load_problem(path: str, deadline: Optional[float] = None, solution: Optional[str] = None):
+    """The problem at ``path``; ``solution`` (``--solution``) overrides its concept (MODEL §2.1)."""
     import synth.files.io as io
     problem = io.load_problem(_need_file(path, "problem file"), deadline=deadline)
     _warn(problem)
-    return problem
+    return problem if solution is None else problem.with_(solution=solution)
+
+
+def _solution(text: str) -> str:
+    """A ``--solution``: ``strong`` or ``strong-cyclic`` (MODEL §2.1); a usage error otherwise."""
+    from synth.model.problem import SOLUTIONS
+    if text not in SOLUTIONS:
+        raise typer.BadParameter(f"must be one of {', '.join(SOLUTIONS)}, got "
+                                 f"{short(str(text), SHOWN)!r}")
+    return text
+
+
+SolutionOpt = typer.Option(None, "--solution", metavar="strong|strong-cyclic", parser=_solution,
+                           show_default="the problem's 'solution' key, else strong",
+                           help="The solution concept every 'solves' follows: strong plans, or "
+                                "strong-cyclic plans (docs/MODEL.md §2.1).")
 
 
 def _with_warnings(problem, obj: dict) -> dict:
@@ -489,6 +505,7 @@ def check(
         help="The divulged plan D: 'plan' (D = P), 'closure' (D = P*), 'world' (D = W) or a "
              "p-graph file (relative to the current directory, else to the problem file's).  "
              "Repeat it to divulge the union."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Check the stipulations against what the observer infers from D (docs/MODEL.md §3).
@@ -499,7 +516,7 @@ def check(
     """
     with _guard():
         import synth.inference.observers as observers
-        prob = _load_problem(problem)
+        prob = _load_problem(problem, solution=solution)
         specs = list(divulged or ["plan"])
         base = Path(problem).parent
         for spec in specs:
@@ -572,6 +589,7 @@ def closure(
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="FILE",
                                          show_default="none: P* is not written",
                                          help="Write P* to FILE as a p-graph."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Compute the plan closure P* of the world and goal, with a policy π (docs/MODEL.md §2).
@@ -582,9 +600,9 @@ def closure(
     """
     with _guard():
         _writable(output, "--output")
-        prob = _load_problem(problem)
+        prob = _load_problem(problem, solution=solution)
         import synth.model.closure as closure_mod
-        c = closure_mod.closure(prob.world, prob.goal)
+        c = closure_mod.closure(prob.world, prob.goal, prob.solution)
         if output and c.graph is not None:
             _write_graph(c.graph, output)
         names = _names(prob.world)
@@ -616,6 +634,7 @@ def closure(
 @app.command()
 def solves(
     problem: str = PROBLEM_ARG,
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (docs/MODEL.md §2).
@@ -623,10 +642,10 @@ def solves(
     Exit 0 if it does, 1 if it does not.
     """
     with _guard():
-        prob = _load_problem(problem)
+        prob = _load_problem(problem, solution=solution)
         plan = prob.require_plan("solves")
         import synth.model.solves as solves_mod
-        s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal)
+        s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal, prob.solution)
         state = getattr(s, "state", None)
         if json_out:
             _emit_json(_with_warnings(prob, {
@@ -723,6 +742,7 @@ def find_divulged(
     render_to: Optional[str] = typer.Option(None, "--render", metavar="OUT.svg|png|dot",
                                             show_default="none: no picture",
                                             help="Also draw D to this picture."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Find a plan D to divulge whose every observer inference obeys the stipulations
@@ -750,7 +770,7 @@ def find_divulged(
         import synth.synthesis.divulged as synthesis
         warnings: tuple = ()
         try:
-            prob = _load_problem(problem, deadline)
+            prob = _load_problem(problem, deadline, solution)
             warnings = prob.warnings
             prob.require_plan("find-divulged")
             if scheduler is not None and not portfolio:
@@ -892,6 +912,7 @@ def find_pair(
         help="sat only: re-solve every unsat step the answer rests on (each size of D and "
              "of P below its minimum, the any-size decision) with a proof-logging solver "
              "and check the DRAT proof (JSON: certified, and a certificate per step)."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Find a plan P that solves the problem and a plan D to divulge for it (MODEL §4.3).
@@ -915,7 +936,7 @@ def find_pair(
         import synth.synthesis.pairs as pairs
         warnings: tuple = ()
         try:
-            prob = _load_problem(problem, deadline)
+            prob = _load_problem(problem, deadline, solution)
             warnings = prob.warnings
             left = None if deadline is None else deadline - time.monotonic()
             if left is not None and left <= 0:
@@ -1041,6 +1062,7 @@ def find_disclosure(
         help="maxsat with a given D: refute 'a heavier policy obeys the cuts' once more "
              "with a proof-logging solver and check the DRAT proof (JSON: certified, "
              "certificate)."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Choose the disclosure policy of the largest weight among the problem's
@@ -1063,7 +1085,7 @@ def find_disclosure(
         import synth.synthesis.disclosure as disclosure
         warnings: tuple = ()
         try:
-            prob = _load_problem(problem, deadline)
+            prob = _load_problem(problem, deadline, solution)
             warnings = prob.warnings
             base = Path(problem).parent
             if divulged not in ("plan", "closure", "world", "find"):
@@ -1299,6 +1321,7 @@ def report(
                                    help="With --find: require L(D) ∩ L(W) ⊆ L(P*)."),
     allow_equal: bool = typer.Option(False, "--allow-equal",
                                      help="With --find: allow L(D) ∩ L(W) = L(P) ∩ L(W)."),
+    solution: Optional[str] = SolutionOpt,
     json_out: bool = JsonOpt,
 ) -> None:
     """Write an HTML report: pictures of W, P and D (violating estimates coloured on W),
@@ -1319,7 +1342,7 @@ def report(
         if options and not find:
             raise InputError("is a find-divulged option; add --find",
                              key="--" + sorted(options)[0].replace("_", "-"))
-        prob = _load_problem(problem)
+        prob = _load_problem(problem, solution=solution)
         rep = report_mod.build_report(
             prob, divulged or ["plan"], find=find,
             find_options={**options, "progress": _progress} if find else None,

@@ -265,3 +265,47 @@ def test_solution_key_is_read_written_and_checked(tmp_path):
         load_problem(tmp_path / "bad.json")
     assert info.value.file == str(tmp_path / "bad.json") and info.value.key == "solution"
     assert "weak" in str(info.value)
+
+
+# ---------------------------------------------------------------- the command line
+
+TRY_WORLD = {"vertices": {"s": "act", "o": "obs", "g": "act"}, "initial": ["s"],
+             "edges": [["s", "o", "try"], ["o", "g", "ok"], ["o", "s", "slip"]]}
+
+
+def _cli(tmp_path, *args, **extra):
+    import json
+
+    from typer.testing import CliRunner
+
+    from synth.cli import app
+
+    (tmp_path / "p.json").write_text(json.dumps({"world": TRY_WORLD, "goal": ["g"],
+                                                 "plan": TRY_WORLD, **extra}))
+    r = CliRunner().invoke(app, [args[0], str(tmp_path / "p.json"), *args[1:]],
+                           catch_exceptions=False)
+    return r.exit_code, r.stdout
+
+
+def test_cli_solution_option_and_key(tmp_path):
+    import json
+    assert _cli(tmp_path, "solves")[0] == 1
+    assert _cli(tmp_path, "solves", "--solution", "strong-cyclic")[0] == 0
+    assert _cli(tmp_path, "solves", solution="strong-cyclic")[0] == 0
+    assert _cli(tmp_path, "solves", "--solution", "strong", solution="strong-cyclic")[0] == 1
+    code, text = _cli(tmp_path, "closure", "--json", "--solution", "strong-cyclic")
+    assert code == 0 and json.loads(text)["solvable"] and json.loads(text)["policy"] == {"s": "try"}
+    assert not json.loads(_cli(tmp_path, "closure", "--json")[1])["solvable"]
+    assert _cli(tmp_path, "check", "-d", "closure", "--solution", "strong-cyclic")[0] == 0
+    assert _cli(tmp_path, "check", "-d", "closure")[0] == 2          # P* is empty
+    assert _cli(tmp_path, "solves", "--solution", "weak")[0] == 2
+    code, _ = _cli(tmp_path, "find-divulged", "--plausible", "--allow-equal", "--json",
+                   "--solution", "strong-cyclic")
+    assert code == 0
+    assert _cli(tmp_path, "find-divulged", "--plausible", "--allow-equal", "--json")[0] == 1
+
+
+def test_cli_refuses_strong_cyclic_pairs_and_decoys(tmp_path, capsys):
+    assert _cli(tmp_path, "find-pair", "--solution", "strong-cyclic")[0] == 2
+    assert _cli(tmp_path, "find-pair", solution="strong-cyclic")[0] == 2
+    assert _cli(tmp_path, "find-divulged", "--decoy", "--solution", "strong-cyclic")[0] == 2

@@ -560,7 +560,7 @@ def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
             checked = frozenset(model.states[m][1] for m in model_plan) - {frozenset()}
 
     clock.check()
-    c = closure(W, problem.goal)
+    c = closure(W, problem.goal, problem.solution)
     clock.check()
     return Instance(problem, events, tuple(e in W.actions for e in events),
                     W.types[w0] == ACT, w0, joint, tuple(escapes), model,

@@ -263,6 +263,8 @@ def _problem(problem: Problem, result) -> str:
             ("plan P", f"{len(P.vertices)} vertices, {len(P.edges)} edges"),
             ("terminal", set_text(problem.terminal)),
             ("observer", obs_text), ("scope", str(problem.scope))]
+    if problem.solution != "strong":      # the solution concept, when not the default (§2.1)
+        rows.append(("solution", problem.solution))
     table = ('<table class="problem"><tbody>'
              + "".join(f"<tr><th>{esc(k)}</th><td>{esc(v)}</td></tr>" for k, v in rows)
              + "</tbody></table>")

@@ -472,7 +472,7 @@ def divulged_from_spec(problem: Problem, specs: Iterable[str],
             graphs.append(problem.world)
         elif spec == "closure":
             from synth.model.closure import closure
-            c = closure(problem.world, problem.goal)
+            c = closure(problem.world, problem.goal, problem.solution)
             if not c.solvable:
                 raise InputError("the plan closure is empty: no plan solves the problem",
                                  key="--divulged", value=spec)

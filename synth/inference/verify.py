@@ -30,7 +30,8 @@ class Verification:
     """``ok`` iff every condition of MODEL §4 holds; ``failures`` names the others.
 
     Conditions: ``cover`` (L(P) ∩ L(W) ⊆ L(D)), ``strict``
-    (L(D) ∩ L(W) ⊋ L(P) ∩ L(W)), ``plausible`` (L(D) ∩ L(W) ⊆ L(P*)),
+    (L(D) ∩ L(W) ⊋ L(P) ∩ L(W)), ``plausible`` (L(D) ∩ L(W) ⊆ L(P*), P* of the problem's solution concept,
+    MODEL §2.1),
     ``stipulations`` (``check``), ``size`` (at most ``max_states`` vertices).
     """
 
@@ -69,7 +70,7 @@ def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal:
         else:
             found["strict"] = s
     if plausible:
-        c = closure(W, problem.goal)
+        c = closure(W, problem.goal, problem.solution)
         s = inclusion_witness(joint_d, c.graph) if c.solvable else ()
         if s is not None:
             failures.append("plausible")

@@ -129,6 +129,17 @@ class Problem:
                              key="plan")
         return self.plan
 
+    def require_strong(self, what: str) -> None:
+        """An :class:`InputError` naming the problem file unless the concept is strong.
+
+        For the searches whose encodings know strong plans only (``what``
+        names the command); MODEL §2.1, §4.3.
+        """
+        if self.solution != STRONG:
+            raise InputError(f"{what} searches strong plans only: the solution concept "
+                             f"'{self.solution}' (MODEL §2.1) is not yet supported there",
+                             file=self.source, key="solution", value=self.solution)
+
     def with_(self, **changes) -> "Problem":
         """A copy with some fields replaced; a new ``plan`` without ``terminal``
         gets the default terminal vertices (its sinks), or none without a plan."""

@@ -122,7 +122,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
     t_init = W.types[w0]
     green = None
     if plausible:
-        c = closure(W, problem.goal)
+        c = closure(W, problem.goal, problem.solution)
         green = c.graph if c.solvable and c.graph is not None else None
         if green is None:
             return result("none", optimal=False, divulged=None, within="any", verified=False,

@@ -370,6 +370,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver, timed=timeout is not None)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
+    if decoy:
+        problem.require_strong("find-divulged --decoy")
     if decoy and encoding == "ilp":
         raise InputError("decoy covers need the sat or cpsat encoding", key="--decoy",
                          value=encoding)
@@ -875,7 +877,7 @@ class _Search:
                          first=MAX_CUTS_PER_ROUND * CUT_CHOICE if cegar else None)
             if ver.ok and run.decoy:
                 from synth.inference.decoy import is_decoy
-                if not is_decoy(problem.world, G, problem.goal):
+                if not is_decoy(problem.world, G, problem.goal, problem.solution):
                     raise VerificationError(f"encoding {enc.name} produced a D that is no "
                                             f"decoy cover: {pgraph_to_json(G)}")
             late = hindsight_violations(later, G) if ver.ok and run.hindsight else ()

@@ -403,6 +403,7 @@ def policy_pair(problem: Problem, *, divulge: str = "cover", max_states: int | N
     VerificationError
         If a pair fails :func:`~synth.synthesis.pairs.verify_pair`: a bug.
     """
+    problem.require_strong("find-pair")
     run = _Search(problem, divulge, encoding, solver, timeout, allow_equal, progress,
                   "baseline-policy")
     P = policy_plan(run.problem)
@@ -477,6 +478,7 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
     VerificationError
         If a pair fails :func:`~synth.synthesis.pairs.verify_pair`: a bug.
     """
+    problem.require_strong("find-pair")
     run = _Search(problem, divulge, encoding, solver, timeout, allow_equal, progress,
                   "baseline-enumerate")
     plans = small_plans(run.problem, max_plan_states, one_action=divulge != "plan",

@@ -291,6 +291,7 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     solver_name = _check_solver(encoding, solver, timed=timeout is not None)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
+    problem.require_strong("find-pair")
     problem = problem.with_(plan=None, terminal=None)
     later = next((st for st in problem.stipulations if is_hindsight(st)), None)
     if certify and encoding != "sat":
