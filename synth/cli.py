@@ -1608,6 +1608,19 @@ def import_pddl(
                                    parser=lambda s: _number(s, "--max-states", int, 1),
                                    help="Refuse problems with more than N reachable states "
                                         "(exit 2); it also bounds the outcomes of one action."),
+    timeout: Optional[float] = typer.Option(None, "--timeout", metavar="S", parser=_seconds,
+                                            show_default="no time limit",
+                                            help="Give up after S seconds (exit 3, unknown); "
+                                                 "nothing is written then."),
+    private: Optional[List[str]] = typer.Option(
+        None, "--private", metavar="GLOB", show_default="none",
+        help="Add the stipulation not only(G) for each fluent atom G the glob matches "
+             "(predicate names like at, group names like at_*): the observer must never be "
+             "sure of it.  Atoms true in the initial state are left out (the observer knows "
+             "the start).  Repeat it for more patterns."),
+    disclose_schema: bool = typer.Option(
+        False, "--disclose-schema",
+        help="Disclose each ground action as its schema: move(hall,kitchen) as move."),
     json_out: bool = JsonOpt,
 ) -> None:
     """Import a PDDL domain and problem (FOND: oneof effects) as a synth problem (MODEL §1–§2).
@@ -1629,10 +1642,30 @@ def import_pddl(
     two outcomes look alike but differ, or more than N states.
     """
     with _guard():
+        import synth.files.pddl as pddl
         from synth.files.pddl import import_pddl as import_pddl_, write_imported
-        imported = import_pddl_(domain, problem, observations=observations,
-                                max_states=max_states)
-        path = write_imported(imported, output)
+        started = time.monotonic()
+        deadline = None if timeout is None else started + timeout
+        try:
+            imported = import_pddl_(domain, problem, observations=observations,
+                                    max_states=max_states, deadline=deadline,
+                                    progress=_import_progress)
+            if time.monotonic() - started > 1:
+                _progress(f"writing {len(imported.world.vertices)} vertices and "
+                          f"{len(imported.world.edges)} edges to {output}")
+            stips, skipped = pddl.private_stipulations(imported, private or ())
+            if skipped:
+                _progress(f"--private: left out {', '.join(skipped)}: true in the initial "
+                          f"state, which the observer knows")
+            path = write_imported(imported, output, deadline=deadline, stipulations=stips,
+                                  disclosure=(pddl.schema_disclosure(imported)
+                                              if disclose_schema else None))
+        except Timeout as late:
+            if json_out:
+                _emit_json({"status": "unknown", "output": None, "message": str(late)})
+            else:
+                _say(f"unknown: {late}; nothing written", "bold yellow")
+            raise typer.Exit(EXIT_UNKNOWN) from None
         summary = imported.summary()
         if json_out:
             _emit_json({"output": str(path), **summary})
@@ -1644,6 +1677,12 @@ def import_pddl(
             if not imported.goal:
                 err.print(Text("no reachable state satisfies the goal", style="yellow"))
     raise typer.Exit(EXIT_OK)
+
+
+def _import_progress(done: int, found: int, seconds: float) -> None:
+    """import-pddl's live progress (about once a second, only once it has run a second)."""
+    _progress(f"exploring: {done} states expanded, {found} found, {seconds:.0f} s "
+              f"({done / max(seconds, 1e-9):.0f} states/s)")
 
 
 def _version(value: bool) -> None:

@@ -734,9 +734,11 @@ def vertex_names(g: PGraph | Filter) -> dict[Vertex, str]:
     return {v: names[v] for v in g.vertices}
 
 
-def _label_json(labels: Iterable[str]) -> str | list[str]:
-    labels = sorted(labels)
-    return labels[0] if len(labels) == 1 else labels
+def _label_json(labels: frozenset[str]) -> str | list[str]:
+    if len(labels) == 1:               # the common case, without a sort
+        (label,) = labels
+        return label
+    return sorted(labels)
 
 
 def _edges_json(g: PGraph | Filter, names: Mapping) -> list:
@@ -759,7 +761,8 @@ def pgraph_to_json(g: PGraph) -> dict:
         "edges": _edges_json(g, names),
     }
     if g.groups:
-        out["groups"] = {n: sorted(names[v] for v in vs) for n, vs in g.groups.items()}
+        name = names.__getitem__
+        out["groups"] = {n: sorted(map(name, vs)) for n, vs in g.groups.items()}
     used = g.events
     for key, alphabet in (("actions", g.actions), ("observations", g.observations)):
         if alphabet - used:

@@ -29,21 +29,29 @@ world         the reachable states as a p-graph with goal and groups
 
 from __future__ import annotations
 
+import json
 import os
+import tempfile
 from pathlib import Path
+from typing import Callable
+
+from json.encoder import encode_basestring_ascii as _escape
 
 from synth.errors import InputError
+from synth.files.limits import on_time
 from synth.files.pddl.names import term_text
 from synth.files.pddl.observations import load_sensors
 from synth.files.pddl.task import load_task
 from synth.files.pddl.world import MAX_STATES, Imported, explore
 
-__all__ = ["import_pddl", "write_imported", "Imported", "MAX_STATES"]
+__all__ = ["import_pddl", "write_imported", "Imported", "MAX_STATES", "private_stipulations",
+           "schema_disclosure"]
 
 
 def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
                 observations: str | os.PathLike | None = None,
-                max_states: int = MAX_STATES) -> Imported:
+                max_states: int = MAX_STATES, deadline: float | None = None,
+                progress: Callable[[int, int, float], None] | None = None) -> Imported:
     """The planning problem (W, V_goal) of a PDDL domain and problem file.
 
     Parameters
@@ -55,6 +63,11 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
         each observation is the outcome itself.
     max_states : int
         Refuse problems with more reachable states than this.
+    deadline : float, optional
+        A :func:`time.monotonic` value; past it, :class:`~synth.errors.Timeout`.
+    progress : callable, optional
+        ``progress(done, found, seconds)`` about once a second while exploring
+        (see :func:`synth.files.pddl.world.explore`).
 
     Returns
     -------
@@ -70,11 +83,49 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
         not state-determined.
     """
     task = load_task(domain, problem)
+    on_time(deadline, "importing the PDDL problem (grounding)")
     sensors = load_sensors(observations, task) if observations is not None else None
-    return explore(task, sensors, max_states=max_states)
+    return explore(task, sensors, max_states=max_states, deadline=deadline, progress=progress)
 
 
-def write_imported(imported: Imported, directory: str | os.PathLike) -> Path:
+def private_stipulations(imported: Imported, patterns) -> tuple[list[str], list[str]]:
+    """``not only(G)`` for the fluent atoms a pattern matches: the observer is never sure of them.
+
+    Each pattern is a shell-style glob over predicate names (``at``) and
+    group names (``at_r_*``), as in a sensor file.  Atoms true in the
+    initial state are left out: the observer knows the start (MODEL §3:
+    the estimate of the empty stream is the initial state), so no D could
+    keep it unsure of them there.  Returns (stipulations, the group names
+    left out); an InputError names a pattern that matches no atom.
+    """
+    from synth.files.pddl.names import group_name as gname
+    from synth.files.pddl.observations import _matches
+    from synth.model.formula import _name_text
+
+    atoms = sorted({a for state in imported.states.values() for a in state}, key=gname)
+    initial = imported.task.initial
+    found, skipped = [], []
+    for pattern in patterns:
+        hits = [a for a in atoms if _matches(pattern, a)]
+        if not hits:
+            raise InputError("the pattern matches no fluent atom of a reachable state",
+                             key="--private", value=pattern)
+        for a in hits:
+            target = skipped if a in initial else found
+            if gname(a) not in target:
+                target.append(gname(a))
+    return [f"not only({_name_text(g)})" for g in found], skipped
+
+
+def schema_disclosure(imported: Imported) -> dict[str, str]:
+    """h disclosing each ground action as its schema: ``move(hall,kitchen)`` → ``move`` (MODEL §1)."""
+    used = imported.world.actions
+    return {a.event: a.term[0] for a in imported.task.actions if a.event in used}
+
+
+def write_imported(imported: Imported, directory: str | os.PathLike, *,
+                   deadline: float | None = None, stipulations=(),
+                   disclosure: dict | None = None) -> Path:
     """Write ``imported`` to ``directory`` (created if missing) as a MODEL §5 problem.
 
     Parameters
@@ -86,31 +137,95 @@ def write_imported(imported: Imported, directory: str | os.PathLike) -> Path:
     -------
     Path
         ``directory/problem.json``: ``{"world": "world.json", "goal": […],
-        "stipulations": []}``, no plan.  ``world.json`` holds W with its
+        "stipulations": [...]}`` (``stipulations``, and a ``disclosure`` when
+        given, e.g. from :func:`private_stipulations` and
+        :func:`schema_disclosure`), no plan.  ``world.json`` holds W with its
         groups, ``states.json`` the domain and problem names and, for each
         ``act`` vertex, its true fluent atoms in functional notation.
-        Existing files are replaced atomically.
+        The texts are made first, then written to temporary files beside
+        their targets and renamed over them, so a timeout or an error
+        leaves no file half-written (and none written before the texts are
+        complete).  Large lists are written one element a line.
 
     Raises
     ------
     InputError
         ``directory`` exists and is not a directory, or cannot be created.
+    Timeout
+        ``deadline`` (a :func:`time.monotonic` value) passed before the
+        files were written; then nothing is written.
     """
-    from synth.files.io import pgraph_to_json, save_json
+    from synth.files.io import pgraph_to_json
 
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")
+    texts = {"world.json": _lines(pgraph_to_json(imported.world))}
+    on_time(deadline, "importing the PDDL problem (writing world.json)")
+    text = {a: term_text(a) for atoms in imported.states.values() for a in atoms}.__getitem__
+    texts["states.json"] = _lines(
+        {"domain": imported.task.domain, "problem": imported.task.problem,
+         "states": {v: sorted(map(text, atoms)) for v, atoms in imported.states.items()}})
+    problem: dict = {"world": "world.json", "goal": sorted(imported.goal)}
+    if disclosure:
+        problem["disclosure"] = dict(sorted(disclosure.items()))
+    problem["stipulations"] = list(stipulations)
+    texts["problem.json"] = _lines(problem)
+    on_time(deadline, "importing the PDDL problem (writing the files)")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise InputError(f"cannot create the directory: {err.strerror or err}",
                          file=str(folder), key="-o") from None
-    save_json(pgraph_to_json(imported.world), folder / "world.json")
-    save_json({"domain": imported.task.domain, "problem": imported.task.problem,
-               "states": {v: sorted(term_text(a) for a in atoms)
-                          for v, atoms in imported.states.items()}},
-              folder / "states.json")
-    path = folder / "problem.json"
-    save_json({"world": "world.json", "goal": sorted(imported.goal), "stipulations": []}, path)
-    return path
+    _write_all(folder, texts)
+    return folder / "problem.json"
+
+
+def _dump(x: object) -> str:
+    """``x`` as JSON text on one line: strings by the C escaper, lists element by element."""
+    if isinstance(x, str):
+        return _escape(x)
+    if isinstance(x, list):
+        return "[" + ", ".join(map(_dump, x)) + "]"
+    return json.dumps(x)
+
+
+def _lines(obj: dict) -> str:
+    """``obj`` as JSON text: one key a line, and each element of a list or object value
+    on a line of its own (ASCII, non-ASCII escaped; fast on large worlds)."""
+    dump = _dump
+    parts = []
+    for k, v in obj.items():
+        if isinstance(v, dict) and v:
+            inner = ",\n  ".join(f"{dump(x)}: {dump(y)}" for x, y in v.items())
+            parts.append(f" {dump(k)}: {{\n  {inner}\n }}")
+        elif isinstance(v, list) and v:
+            inner = ",\n  ".join(map(dump, v))
+            parts.append(f" {dump(k)}: [\n  {inner}\n ]")
+        else:
+            parts.append(f" {dump(k)}: {dump(v)}")
+    return "{\n" + ",\n".join(parts) + "\n}\n"
+
+
+def _write_all(folder: Path, texts: dict) -> None:
+    """Write every ``name: text`` of ``texts`` into ``folder``: all to temporary files
+    first, then each renamed over its target (on an error, the temporaries are removed)."""
+    from synth.files.io import _file_mode
+
+    done: list[tuple[str, Path]] = []
+    try:
+        for name, text in texts.items():
+            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
+            done.append((tmp, folder / name))
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.chmod(tmp, _file_mode(folder / name))
+    except BaseException:
+        for tmp, _ in done:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        raise
+    for tmp, target in done:
+        os.replace(tmp, target)

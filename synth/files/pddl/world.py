@@ -23,7 +23,12 @@ Vertex names never equal a group name: if a group is called like
 ``s<digits>`` (or ``s<digits>.…``), the letter is doubled until none is.
 The exploration stops with an InputError as soon as more than
 ``max_states`` states are reached, and when one ground action has more
-than ``max_states`` outcomes in one state.
+than ``max_states`` outcomes in one state; with a deadline, with
+:class:`~synth.errors.Timeout` once it passes (checked every few hundred
+states).  It visits only reachable states and, at each, only the ground
+actions whose precondition can hold there: actions are indexed by one
+positive precondition atom, so a state looks only at the actions keyed by
+its own atoms (and at those without a positive atom).
 
 Functions
 ---------
@@ -47,15 +52,22 @@ Imported
 from __future__ import annotations
 
 import re
+import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from types import MappingProxyType
-from typing import Mapping
+from typing import Callable, Mapping
 
 from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
+from synth.files.limits import on_time
 from synth.files.pddl.observations import Sensors, outcome_label
 from synth.files.pddl.task import Task, TooManyOutcomes, as_literals, holds, outcomes, successor
-from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.ops import _new_pgraph
+from synth.model.pgraph import ACT, OBS, Edge
+
+#: States explored between two looks at the clock (deadline and progress).
+CHECK_EVERY = 256
 
 __all__ = ["explore", "Imported", "MAX_STATES"]
 
@@ -92,7 +104,15 @@ def _describe(state: frozenset, limit: int = 6) -> str:
     return "{" + shown + "}"
 
 
-def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX_STATES) -> Imported:
+@lru_cache(maxsize=1 << 14)
+def _change_label(added: frozenset, deleted: frozenset) -> str:
+    """:func:`outcome_label` of a change, cached: few distinct changes recur in many states."""
+    return outcome_label(deleted, added)
+
+
+def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX_STATES,
+            deadline: float | None = None,
+            progress: Callable[[int, int, float], None] | None = None) -> Imported:
     """The world, goal, groups and states of ``task`` (see the module docstring).
 
     Parameters
@@ -103,6 +123,11 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         The observation model; by default labels observe the outcome.
     max_states : int
         The most reachable states allowed.
+    deadline : float, optional
+        A :func:`time.monotonic` value: past it, :class:`~synth.errors.Timeout`.
+    progress : callable, optional
+        ``progress(done, found, seconds)``, about once a second: states
+        expanded, states found, seconds since the start.
 
     Returns
     -------
@@ -110,6 +135,8 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
 
     Raises
     ------
+    Timeout
+        The deadline passed.
     InputError
         More than ``max_states`` reachable states (named with the limit),
         more than ``max_states`` outcomes of one action in one state, or
@@ -121,8 +148,17 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
     moves: list[list[tuple]] = []           # per state: (action, {label: state index})
     applicable = _applicability(task)
     fixed: dict = {}                        # action → outcomes, when they do not depend on s
+    start = time.monotonic()
+    shown = start
     i = 0
     while i < len(order):
+        if i % CHECK_EVERY == 0 and (deadline is not None or progress is not None):
+            on_time(deadline, f"importing the PDDL problem (exploring: {i} states expanded, "
+                              f"{len(order)} found)")
+            now = time.monotonic()
+            if progress is not None and now - shown >= 1.0:
+                progress(i, len(order), now - start)
+                shown = now
         s = order[i]
         row = []
         for a in applicable(s):
@@ -140,7 +176,8 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
             targets: dict[str, frozenset] = {}
             for o in outs:
                 t = successor(s, o)
-                label = outcome_label(s, t) if sensors is None else sensors.label(a.term, t)
+                label = (_change_label(t - s, s - t) if sensors is None
+                         else sensors.label(a.term, t))
                 other = targets.setdefault(label, t)
                 if other != t:
                     differ = ", ".join(sorted(term_text(x) for x in other ^ t)[:6])
@@ -164,6 +201,7 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
             row.append((a, succ))
         moves.append(row)
         i += 1
+    on_time(deadline, "importing the PDDL problem (building the world)")
     return _build(task, order, moves)
 
 
@@ -216,19 +254,30 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]]) -> Impo
     act = [f"{prefix}{i}" for i in range(len(order))]
     types: dict[str, str] = {}
     edges = []
+    actions, observations = set(), set()
     members: dict[str, list[str]] = {names[a]: [] for a in atoms}
+    suffix = {}
     for i, (s, row) in enumerate(zip(order, moves)):
         types[act[i]] = ACT
         here = [act[i]]
         for a, succ in row:
-            o = f"{act[i]}.{group_name(a.term)}"
+            tail = suffix.get(a.term)
+            if tail is None:
+                tail = suffix[a.term] = "." + group_name(a.term)
+            o = act[i] + tail
             types[o] = OBS
             here.append(o)
-            edges.append((act[i], o, a.event))
-            edges.extend((o, act[j], label) for label, j in succ.items())
+            actions.add(a.event)
+            edges.append(Edge(act[i], o, frozenset((a.event,))))
+            by_target: dict[int, list[str]] = {}
+            for label, j in succ.items():
+                by_target.setdefault(j, []).append(label)
+                observations.add(label)
+            edges.extend(Edge(o, act[j], frozenset(ls)) for j, ls in by_target.items())
         for a in s:
             members[names[a]].extend(here)
-    world = PGraph.build(types, [act[0]], edges, groups=members)
+    # one Edge per (source, target) already: no merging needed (the graph is still validated)
+    world = _new_pgraph(types, [act[0]], edges, actions, observations, members)
     goal = frozenset(act[i] for i, s in enumerate(order) if holds(task.goal, s))
     states = MappingProxyType({act[i]: s for i, s in enumerate(order)})
     return Imported(world, goal, states, task)
