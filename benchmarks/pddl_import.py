@@ -2,7 +2,8 @@
 
 Run by hand from the repository root (never by CI):
 
-    python benchmarks/pddl_import.py [--doors 5 6 7 8 9] [--limit-doors 10] [--repeat 3]
+    python benchmarks/pddl_import.py [--domain doors|tiretrail] [--doors 5 6 7 8 9]
+                                     [--limit-doors 10] [--repeat 3]
                                      [--out benchmarks/results/pddl_import.md]
 
 The domain: a hub room and k rooms, each behind its own door that may turn
@@ -20,7 +21,14 @@ open door).  For each k it times, best of ``--repeat`` (``time.perf_counter``):
 
 and, once, how long the default limit (100 000 states) takes to refuse the
 problem with ``--limit-doors`` doors.  It prints a Markdown report and
-writes it to ``--out``.
+writes it to ``--out``.  The columns *cpu s* and *states/s* are the
+processor time of load, explore and write together (the machine is shared:
+wall-clock times vary with its load, processor time much less).
+
+``--domain tiretrail`` (also of this script, not from any collection): a
+line of k places, each with a spare tyre; driving may give a flat tyre
+(``oneof``), a flat is changed with the spare of the place, or pumped,
+which may fail (a strong-cyclic retry).  Reachable states: k·2^(k+1).
 """
 
 from __future__ import annotations
@@ -59,6 +67,30 @@ DOMAIN = """(define (domain doors)
 """
 
 
+TIRETRAIL = """(define (domain tiretrail)
+  (:requirements :typing :non-deterministic :negative-preconditions)
+  (:types place)
+  (:predicates (at ?p - place) (road ?a - place ?b - place) (spare ?p - place) (flat))
+  (:action drive :parameters (?a - place ?b - place)
+    :precondition (and (at ?a) (road ?a ?b) (not (flat)))
+    :effect (and (not (at ?a)) (at ?b) (oneof (and) (flat))))
+  (:action change :parameters (?p - place)
+    :precondition (and (at ?p) (spare ?p) (flat))
+    :effect (and (not (flat)) (not (spare ?p))))
+  (:action pump :parameters (?p - place)
+    :precondition (and (at ?p) (flat))
+    :effect (oneof (and) (not (flat)))))
+"""
+
+
+def tiretrail(k: int) -> str:
+    ps = " ".join(f"p{i}" for i in range(k))
+    roads = " ".join(f"(road p{i} p{i + 1}) (road p{i + 1} p{i})" for i in range(k - 1))
+    spares = " ".join(f"(spare p{i})" for i in range(k))
+    return (f"(define (problem trail-{k}) (:domain tiretrail) (:objects {ps} - place)"
+            f" (:init (at p0) {roads} {spares}) (:goal (at p{k - 1})))")
+
+
 def problem(k: int) -> str:
     rooms = " ".join(f"r{i}" for i in range(k))
     doors = " ".join(f"d{i}" for i in range(k))
@@ -67,8 +99,8 @@ def problem(k: int) -> str:
             f" (:init (at hub) {init}) (:goal (at r0)))")
 
 
-def expected_states(k: int) -> int:
-    return 3 ** k + k * 3 ** (k - 1)
+def expected_states(k: int, domain: str = "doors") -> int:
+    return 3 ** k + k * 3 ** (k - 1) if domain == "doors" else k * 2 ** (k + 1)
 
 
 def best(f, repeat: int):
@@ -98,7 +130,9 @@ def machine() -> list[str]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--doors", type=int, nargs="+", default=[5, 6, 7, 8, 9])
+    ap.add_argument("--domain", choices=("doors", "tiretrail"), default="doors")
+    ap.add_argument("--doors", type=int, nargs="+", default=[5, 6, 7, 8, 9],
+                    help="the sizes k (doors, or places of tiretrail)")
     ap.add_argument("--limit-doors", type=int, default=10)
     ap.add_argument("--naive-up-to", type=int, default=7)
     ap.add_argument("--repeat", type=int, default=3)
@@ -111,14 +145,17 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         dfile = tmp / "domain.pddl"
-        dfile.write_text(DOMAIN)
+        make = problem if args.domain == "doors" else tiretrail
+        dfile.write_text(DOMAIN if args.domain == "doors" else TIRETRAIL)
         for k in args.doors:
             pfile = tmp / f"problem-{k}.pddl"
-            pfile.write_text(problem(k))
+            pfile.write_text(make(k))
+            cpu = time.process_time()
             t_load, task = best(lambda: load_task(dfile, pfile), args.repeat)
             t_explore, imp = best(lambda: explore(task), args.repeat)
-            assert len(imp.states) == expected_states(k), (k, len(imp.states))
+            assert len(imp.states) == expected_states(k, args.domain), (k, len(imp.states))
             t_write, _ = best(lambda: write_imported(imp, tmp / f"out-{k}"), args.repeat)
+            cpu = (time.process_time() - cpu) / args.repeat
             t_naive = None
             if k <= args.naive_up_to:
                 t = time.perf_counter()
@@ -126,10 +163,10 @@ def main(argv=None) -> int:
                 t_naive = time.perf_counter() - t
                 assert len(states) == len(imp.states)
             rows.append((k, len(imp.states), len(imp.world.vertices), len(imp.world.edges),
-                         len(task.actions), t_load, t_explore, t_write, t_naive))
+                         len(task.actions), t_load, t_explore, t_write, t_naive, cpu))
             print(f"k={k}: {rows[-1]}", file=sys.stderr)
         pfile = tmp / "problem-limit.pddl"
-        pfile.write_text(problem(args.limit_doors))
+        pfile.write_text(make(args.limit_doors))
         t = time.perf_counter()
         try:
             explore(load_task(dfile, pfile))
@@ -140,17 +177,21 @@ def main(argv=None) -> int:
 
     fmt = lambda x: "n/a" if x is None else (f"{x:.3f}" if x < 100 else f"{x:.0f}")
     lines = ["# PDDL import benchmark", "", "`python benchmarks/pddl_import.py`", ""] + machine()
-    lines += ["", f"Domain `doors` (see the script): a hub and k rooms behind doors that may be "
-              f"locked (oneof).  Best of {args.repeat}; *naive* is the tests' brute-force "
-              "expansion (once), the comparison.", "",
+    what = ("a hub and k rooms behind doors that may be locked (oneof)"
+            if args.domain == "doors" else "k places in a line, flat tyres (oneof), spares")
+    lines += ["", f"Domain `{args.domain}` (see the script): {what}.  Best of {args.repeat}; "
+              "*naive* is the tests' brute-force expansion (once), the comparison; *cpu s* the "
+              "processor time of one load + explore + write (mean), *states/s* states over it.",
+              "",
               "| k | states | vertices | edges | ground actions | load_task s | explore s | "
-              "write s | naive s | explore states/s | naive / explore |",
-              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for k, n, v, e, a, tl, te, tw, tn in rows:
+              "write s | naive s | explore states/s | naive / explore | cpu s | states/s |",
+              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for k, n, v, e, a, tl, te, tw, tn, cpu in rows:
         ratio = "n/a" if tn is None else f"{tn / te:.1f}"
         lines.append(f"| {k} | {n} | {v} | {e} | {a} | {fmt(tl)} | {fmt(te)} | {fmt(tw)} | "
-                     f"{fmt(tn)} | {n / te:.0f} | {ratio} |")
-    lines += ["", f"Limit: k = {args.limit_doors} ({expected_states(args.limit_doors)} reachable "
+                     f"{fmt(tn)} | {n / te:.0f} | {ratio} | {fmt(cpu)} | {n / cpu:.0f} |")
+    lines += ["", f"Limit: k = {args.limit_doors} "
+              f"({expected_states(args.limit_doors, args.domain)} reachable "
               f"states) with the default --max-states {MAX_STATES}: refused after "
               f"{t_limit:.2f} s (load and explore) with: {refused}", ""]
     text = "\n".join(lines)

@@ -97,3 +97,51 @@ def test_private_pattern_matching_nothing_is_refused(tmp_path):
                                  "--private", "nothing_*"], catch_exceptions=False)
     assert r.exit_code == 2 and "--private" in r.output and "nothing_*" in r.output
     assert not (tmp_path / "out").exists()
+
+
+def _example(tmp_path, name, problem="problem.pddl", observations=None, **kw):
+    import json as _json
+
+    from synth.files.io import load_problem
+    from synth.files.pddl import private_stipulations, schema_disclosure
+
+    home = synth.EXAMPLES / "pddl" / name
+    imp = import_pddl(home / "domain.pddl", home / problem,
+                      observations=None if observations is None else home / observations)
+    stips, _ = private_stipulations(imp, ["at"])
+    path = write_imported(imp, tmp_path / name, stipulations=stips,
+                          disclosure=schema_disclosure(imp))
+    obj = _json.loads(path.read_text())
+    obj["plan"] = str(home / "plan.json")
+    path.write_text(_json.dumps(obj))
+    return load_problem(path)
+
+
+def test_courier_example_needs_strong_cyclic_plans(tmp_path):
+    from synth.inference.observers import check, divulged_from_spec
+    from synth.model.closure import closure
+    from synth.model.solves import solves
+
+    p = _example(tmp_path, "courier", observations="observations.json")
+    assert not closure(p.world, p.goal).solvable
+    assert closure(p.world, p.goal, "strong-cyclic").solvable
+    assert solves(p.world, p.goal, p.plan, p.terminal).reason == "cycle"
+    assert solves(p.world, p.goal, p.plan, p.terminal, "strong-cyclic").ok
+    cyc = p.with_(solution="strong-cyclic")
+    assert not check(cyc, p.plan).ok                      # the plan shows the road
+    assert check(cyc, divulged_from_spec(cyc, ["closure"])).ok
+    two = _example(tmp_path, "courier", "problem-two-spares.pddl", "observations.json")
+    assert closure(two.world, two.goal).solvable
+
+
+def test_lift_example_policies_differ(tmp_path):
+    from synth.model.closure import closure
+    from synth.model.solves import solves
+
+    p = _example(tmp_path, "lift")
+    assert not solves(p.world, p.goal, p.plan, p.terminal).ok
+    assert solves(p.world, p.goal, p.plan, p.terminal, "strong-cyclic").ok
+    strong, cyc = closure(p.world, p.goal), closure(p.world, p.goal, "strong-cyclic")
+    assert strong.green == cyc.green
+    assert dict(strong.policy) == {"s0": "stairs(lobby,office)", "s2": "stairs(office,lab)"}
+    assert dict(cyc.policy) == {"s0": "lift(lobby,lab)", "s2": "lift(office,lab)"}
