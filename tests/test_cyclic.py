@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from itertools import combinations, product as cartesian
 
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.inference.decoy import is_decoy, plan_inside
@@ -305,7 +306,52 @@ def test_cli_solution_option_and_key(tmp_path):
     assert _cli(tmp_path, "find-divulged", "--plausible", "--allow-equal", "--json")[0] == 1
 
 
-def test_cli_refuses_strong_cyclic_pairs_and_decoys(tmp_path, capsys):
+def test_cli_refuses_strong_cyclic_pairs(tmp_path):
     assert _cli(tmp_path, "find-pair", "--solution", "strong-cyclic")[0] == 2
     assert _cli(tmp_path, "find-pair", solution="strong-cyclic")[0] == 2
-    assert _cli(tmp_path, "find-divulged", "--decoy", "--solution", "strong-cyclic")[0] == 2
+    for enc in ("sat", "cpsat"):                  # decoys follow the concept (MODEL §4.2)
+        assert _cli(tmp_path, "find-divulged", "--decoy", "--allow-equal", "--encoding", enc,
+                    "--solution", "strong-cyclic")[0] == 0
+        assert _cli(tmp_path, "find-divulged", "--decoy", "--allow-equal", "--encoding",
+                    enc)[0] == 1
+
+
+# ---------------------------------------------------------------- find-divulged --decoy
+
+@settings(max_examples=15, deadline=None)
+@given(fond(max_vertices=4), st.data(), st.sampled_from(["sat", "cpsat"]))
+def test_strong_cyclic_decoys_exist_exactly_when_the_closure_says_more(wg, data, encoding):
+    # Without stipulations a strict decoy cover of a solving P exists iff P* says more
+    # than P inside W: every decoy lies in P*, and P* is itself a decoy (MODEL §2.1, §4.2).
+    from synth.model.ops import inclusion_witness
+    from synth.synthesis.divulged import find_divulged
+
+    W, goal = wg
+    plans = [(P, term) for P, term in _policies(W, goal) if _oracle_solves(W, goal, P, term)]
+    if not plans:
+        return
+    P, term = data.draw(st.sampled_from(plans))
+    c = closure(W, goal, STRONG_CYCLIC)
+    more = inclusion_witness(product(c.graph, W), P) is not None
+    prob = Problem(W, goal, P, term, solution=STRONG_CYCLIC)
+    r = find_divulged(prob, decoy=True, encoding=encoding, max_states=len(W.vertices))
+    assert r.status == ("found" if more else "none")
+    if r.status == "found":
+        assert is_decoy(W, r.divulged, goal, STRONG_CYCLIC)
+
+
+@pytest.mark.parametrize("encoding", ["sat", "cpsat"])
+def test_strong_cyclic_decoy_where_no_strong_one_exists(encoding):
+    from synth.synthesis.divulged import find_divulged
+
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+                     [("s", "o", "try"), ("s", "o", "push"), ("o", "g", "ok"),
+                      ("o", "s", "slip")])
+    P = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+                     [("s", "o", "try"), ("o", "g", "ok"), ("o", "s", "slip")])
+    prob = Problem(W, frozenset({"g"}), P, frozenset({"g"}), solution=STRONG_CYCLIC)
+    r = find_divulged(prob, decoy=True, encoding=encoding, max_states=3)
+    assert r.status == "found" and is_decoy(W, r.divulged, {"g"}, STRONG_CYCLIC)
+    strong = find_divulged(prob.with_(solution=STRONG), decoy=True, encoding=encoding,
+                           max_states=3)
+    assert strong.status == "none"

@@ -39,7 +39,7 @@ import time
 from ortools.sat.python import cp_model
 
 from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
-from synth.model.problem import EXECUTED
+from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
@@ -452,7 +452,36 @@ class CpSatEncoding:
         whose successor is green with a smaller rank; a green non-goal obs pair
         needs every observation of W in D, each successor green with a smaller
         rank.  Ranks make it exact: no cycle of green pairs supports itself.
+        For strong-cyclic plans (MODEL §2.1) the rank is a distance to the
+        goal instead: every chosen successor is green, and one of them has a
+        smaller rank (:meth:`_green_cyclic`).
         """
+        if self.inst.problem.solution == STRONG_CYCLIC:
+            return self._green_cyclic()
+        m, N = self.model, self.N
+        act = self._pair_graph()[2]
+        for s, d, G, out in self._green_pairs():
+            if act[s]:
+                choices = []
+                for _, e, t in out:
+                    p = self.pol[s, d, e] = m.new_bool_var("")
+                    choices.append(p)
+                    m.add_implication(p, self.has(d, e))
+                    for d2 in range(N):
+                        both = [p, self.b[d, e, d2]]
+                        m.add_implication(self.g.and_(both), self.green[t, d2])
+                        m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
+                m.add_bool_or(choices).only_enforce_if(G)
+            else:
+                for _, e, t in out:
+                    m.add_implication(G, self.has(d, e))
+                    for d2 in range(N):
+                        both = [G, self.b[d, e, d2]]
+                        m.add_implication(self.g.and_(both), self.green[t, d2])
+                        m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
+
+    def _green_vars(self):
+        """green[s, d] (implying x[s, d]) and its rank, for every pair; the pair graph."""
         m, N = self.model, self.N
         g, goal, act = self._pair_graph()
         top = len(g.states) * N
@@ -462,6 +491,16 @@ class CpSatEncoding:
                 self.green[s, d] = G = m.new_bool_var("")
                 m.add_implication(G, self.x[s, d])
                 self.grank[s, d] = m.new_int_var(0, top, "")
+        return g, goal, act
+
+    def _green_pairs(self):
+        """The non-goal pairs to constrain, as (s, d, green[s, d], out-edges of s).
+
+        Creates the green variables (:meth:`_green_vars`); a non-goal pair
+        without out-edges is not green, and is not yielded.
+        """
+        m, N = self.model, self.N
+        g, goal, _ = self._green_vars()
         for s in range(len(g.states)):
             out = [g.edges[k] for k in g.outgoing[s]]
             for d in range(N):
@@ -472,24 +511,36 @@ class CpSatEncoding:
                 if not out:
                     m.add(G == 0)
                     continue
+                yield s, d, G, out
+
+    def _green_cyclic(self):
+        """green[s, d]: the strong-cyclic closure of W ⊗ D (MODEL §2.1), ranked by distance.
+
+        As :meth:`green_policy`, but a chosen successor need not have a
+        smaller rank: it is enough that one does (``near``), so a green pair
+        reaches a goal pair along chosen edges, and cycles are allowed.
+        """
+        m, N = self.model, self.N
+        act = self._pair_graph()[2]
+        for s, d, G, out in self._green_pairs():
+            near = []
+            for _, e, t in out:
                 if act[s]:
-                    choices = []
-                    for _, e, t in out:
-                        p = self.pol[s, d, e] = m.new_bool_var("")
-                        choices.append(p)
-                        m.add_implication(p, self.has(d, e))
-                        for d2 in range(N):
-                            both = [p, self.b[d, e, d2]]
-                            m.add_implication(self.g.and_(both), self.green[t, d2])
-                            m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
-                    m.add_bool_or(choices).only_enforce_if(G)
+                    p = self.pol[s, d, e] = m.new_bool_var("")
+                    m.add_implication(p, self.has(d, e))
                 else:
-                    for _, e, t in out:
-                        m.add_implication(G, self.has(d, e))
-                        for d2 in range(N):
-                            both = [G, self.b[d, e, d2]]
-                            m.add_implication(self.g.and_(both), self.green[t, d2])
-                            m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
+                    p = G
+                    m.add_implication(G, self.has(d, e))
+                for d2 in range(N):
+                    both = [p, self.b[d, e, d2]]
+                    m.add_implication(self.g.and_(both), self.green[t, d2])
+                    step = m.new_bool_var("")
+                    m.add_implication(step, p)
+                    m.add_implication(step, self.b[d, e, d2])
+                    m.add_implication(step, self.green[t, d2])
+                    m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(step)
+                    near.append(step)
+            m.add_bool_or(near).only_enforce_if(G)
 
     def decoy_cover(self):
         """Every pair W ⊗ D reaches is green: D is a decoy cover (MODEL §4.2)."""

@@ -40,7 +40,7 @@ from synth.errors import InputError
 from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
                                    memoised_layer, require_stipulations)
 from synth.inference.decoy import BOTTOM
-from synth.model.problem import EXECUTED
+from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
@@ -1170,14 +1170,16 @@ class SatEncoding:
         if total:
             return total
         cuts = getattr(self, "_pair_cuts", None)
+        if cuts == "policy" and self.inst.problem.solution == STRONG_CYCLIC:
+            return self._cut_unreaching(D)
         if cuts == "policy":
             return self._cut_policy_cycle(D)
         if cuts == "cycles":
             return self._cut_reached_cycle(D)
         return 0
 
-    def _cut_policy_cycle(self, D: dict) -> int:
-        """Family 13: a cycle of the policy among green pairs (a plan that never ends)."""
+    def _green_steps(self, D: dict):
+        """(green pairs, succ): a green non-goal pair's chosen steps (event, pair) into green."""
         g, goal, act = self._pair_graph()
         val, delta = self._val, D["delta"]
         green = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
@@ -1195,7 +1197,12 @@ class SatEncoding:
                 if d2 is not None and (t, d2) in green:
                     out.append((e, (t, d2)))
             return out
+        return green, succ
 
+    def _cut_policy_cycle(self, D: dict) -> int:
+        """Family 13: a cycle of the policy among green pairs (a plan that never ends)."""
+        g, goal, act = self._pair_graph()
+        green, succ = self._green_steps(D)
         cycle = _find_cycle(green, succ)
         if cycle is None:
             return 0
@@ -1206,6 +1213,47 @@ class SatEncoding:
                 clause.append(-self._pol(s, d, e))
         self.cnf.add(clause)
         return 1
+
+    def _cut_unreaching(self, D: dict) -> int:
+        """Family 13 for strong-cyclic plans (MODEL §2.1): green pairs that reach no goal.
+
+        Green then means the strong-cyclic closure of W ⊗ D: cycles are
+        allowed, but from every green pair a goal pair must be reachable
+        along chosen edges among green pairs.  C, the green pairs that
+        reach none, gets a loop formula: a pair of C is green only if some
+        green pair of C has a chosen edge to a green pair outside C (the
+        least fixpoint of reachability, cut lazily as for reached pairs).
+        """
+        g, goal, act = self._pair_graph()
+        green, succ = self._green_steps(D)
+        pred: dict = {}
+        for node in green:
+            for _, t in succ(node):
+                pred.setdefault(t, []).append(node)
+        good = {(s, d) for s, d in green if goal[s]}
+        queue = list(good)
+        while queue:
+            for u in pred.get(queue.pop(), ()):
+                if u not in good:
+                    good.add(u)
+                    queue.append(u)
+        C = green - good
+        if not C:
+            return 0
+        cnf = self.cnf
+        support = []
+        for s, d in sorted(C):
+            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
+                for d2 in range(self.N):
+                    if (t, d2) in C:
+                        continue
+                    via = [self._green(s, d), self.delta(d, e, d2), self._green(t, d2)]
+                    if act[s]:
+                        via.append(self._pol(s, d, e))
+                    support.append(cnf.and_(via))
+        for s, d in sorted(C):
+            cnf.add([-self._green(s, d)] + support)
+        return len(C)
 
     def _cut_reached_cycle(self, D: dict) -> int:
         """Family 14: a cycle of W ⊗ D that D reaches (a plan that never ends)."""

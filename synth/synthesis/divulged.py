@@ -342,7 +342,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         ``sat`` only: write every SAT call of the encoding to this directory
         as a DIMACS file with a comment header (created if missing).
     decoy : bool
-        ``sat`` and ``cpsat``: D must also be a decoy cover of P (MODEL §4.2).  The
+        ``sat`` and ``cpsat``: D must also be a decoy cover of P, for the problem's
+        solution concept (MODEL §4.2, §2.1).  The
         any-size decisions do not know decoys, so only their ``none`` is
         used: without ``max_states`` the size search is bounded by
         :data:`DEFAULT_DECOY_STATES` (stated in ``within``).  Stipulations in
@@ -370,8 +371,6 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     solver_name = _check_solver(encoding, solver, timed=timeout is not None)
     if max_states is not None and max_states < 1:
         raise InputError("must be at least 1", key="--max-states", value=max_states)
-    if decoy:
-        problem.require_strong("find-divulged --decoy")
     if decoy and encoding == "ilp":
         raise InputError("decoy covers need the sat or cpsat encoding", key="--decoy",
                          value=encoding)
