@@ -1636,10 +1636,14 @@ def import_pddl(
     vertices where it is true and the obs vertices after them, so
     stipulations can name it: only(at_r_kitchen).  states.json lists each
     state's true atoms.  The problem has no plan: add stipulations,
-    disclosure and observer to problem.json, then run synth closure or synth
-    check --divulged closure|world.  Exit 0; 2 on bad PDDL (file, place and value named), an
+    disclosure and observer to problem.json (--private and --disclose-schema
+    write some), then run synth closure or synth check --divulged
+    closure|world (--solution strong-cyclic for FOND models built for
+    strong-cyclic plans).  Progress goes to stderr about once a second once
+    the import has run a second.  Exit 0; 2 on bad PDDL (file, place and value named), an
     unsupported feature (named), a bad sensor file, a sensor file under which
-    two outcomes look alike but differ, or more than N states.
+    two outcomes look alike but differ, or more than N states; 3 when
+    --timeout passes (nothing is written).
     """
     with _guard():
         import synth.files.pddl as pddl
