@@ -13,7 +13,8 @@ import typer
 import synth.inference.observers as observers
 import synth.model.closure as closure_mod
 import synth.model.ops as ops
-from synth.cli.common import (EXIT_NO, EXIT_OK, JSON_OPTION, PROBLEM_ARGUMENT, check_divulged,
+from synth.cli.common import (EXIT_NO, EXIT_OK, JSON_OPTION, PROBLEM_ARGUMENT, SOLUTION_OPTION,
+                              check_divulged,
                               emit_json, graph_json, guard, load_pgraph, load_problem, plain,
                               with_warnings, writable, write_graph)
 from synth.cli.output import (add_rows, columns, estimate, out, progress, say, show, summary, t,
@@ -49,6 +50,7 @@ _RELATION_TEXT = {
 def check(
     problem: str = PROBLEM_ARGUMENT,
     divulged: Optional[List[str]] = _CHECK_DIVULGED,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Check the stipulations against what the observer infers from D (docs/MODEL.md §3).
@@ -58,7 +60,7 @@ def check(
     stipulation holds, 1 if one is violated.
     """
     with guard():
-        prob = load_problem(problem)
+        prob = load_problem(problem, solution=solution)
         specs = list(divulged or ["plan"])
         base = Path(problem).parent
         for spec in specs:
@@ -106,6 +108,7 @@ def _check_human(result, specs: List[str]) -> None:
 def closure(
     problem: str = PROBLEM_ARGUMENT,
     output: Optional[str] = _CLOSURE_OUTPUT,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Compute the plan closure P* of the world and goal, with a policy π (docs/MODEL.md §2).
@@ -116,8 +119,8 @@ def closure(
     """
     with guard():
         writable(output, "--output")
-        prob = load_problem(problem)
-        c = closure_mod.closure(prob.world, prob.goal)
+        prob = load_problem(problem, solution=solution)
+        c = closure_mod.closure(prob.world, prob.goal, prob.solution)
         if output and c.graph is not None:
             write_graph(c.graph, output)
         names = vertex_names(prob.world)
@@ -150,6 +153,7 @@ def _closure_human(c, policy: dict, output: Optional[str]) -> None:
 
 def solves(
     problem: str = PROBLEM_ARGUMENT,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Does the plan P solve (W, V_goal)?  Gives a witness execution if not (docs/MODEL.md §2).
@@ -157,10 +161,10 @@ def solves(
     Exit 0 if it does, 1 if it does not.
     """
     with guard():
-        prob = load_problem(problem)
+        prob = load_problem(problem, solution=solution)
         plan = prob.require_plan("solves")
         import synth.model.solves as solves_mod        # networkx: see the module docstring
-        s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal)
+        s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal, prob.solution)
         if json_out:
             emit_json(with_warnings({
                 "ok": s.ok, "reason": s.reason,

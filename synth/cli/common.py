@@ -32,6 +32,7 @@ from synth.errors import InputError, SynthError, Timeout, VerificationError
 from synth.files.limits import MAX_INT_DIGITS, SHOWN, short
 from synth.files.render import FORMATS
 from synth.model.pgraph import Filter, PGraph
+from synth.model.problem import SOLUTIONS
 from synth.cli.output import printable, progress, show
 
 EXIT_OK, EXIT_NO, EXIT_USAGE, EXIT_UNKNOWN, EXIT_INTERNAL = 0, 1, 2, 3, 4
@@ -182,12 +183,21 @@ def need_file(path: str, what: str = "file") -> str:
     return path
 
 
-def load_problem(path: str, deadline: Optional[float] = None):
-    """The problem file at ``path``, its warnings printed on stderr (MODEL §5)."""
+def load_problem(path: str, deadline: Optional[float] = None, solution: Optional[str] = None):
+    """The problem file at ``path``, its warnings printed on stderr (MODEL §5);
+    ``solution`` (``--solution``) overrides its solution concept (MODEL §2.1)."""
     problem = io.load_problem(need_file(path, "problem file"), deadline=deadline)
     for warning in problem.warnings:
         line("warning", warning)
-    return problem
+    return problem if solution is None else problem.with_(solution=solution)
+
+
+def solution_concept(text: str) -> str:
+    """A ``--solution``: ``strong`` or ``strong-cyclic`` (MODEL §2.1); a usage error otherwise."""
+    if text not in SOLUTIONS:
+        raise typer.BadParameter(f"must be one of {', '.join(SOLUTIONS)}, got "
+                                 f"{short(str(text), SHOWN)!r}")
+    return text
 
 
 def load_pgraph(path: str):
@@ -253,7 +263,8 @@ def graph_json(G) -> dict:
 
 def answer_in_time(problem: str, timeout: Optional[float], prepare: Callable[[Any], None],
                    answer: Callable[[Any, Optional[float]], R],
-                   unknown: Callable[[str, float], R]) -> tuple[Any, tuple, R]:
+                   unknown: Callable[[str, float], R],
+                   solution: Optional[str] = None) -> tuple[Any, tuple, R]:
     """Load the problem file ``problem`` and answer it, all within ``timeout`` seconds.
 
     ``prepare(problem)`` checks the problem against the command's options
@@ -262,12 +273,13 @@ def answer_in_time(problem: str, timeout: Optional[float], prepare: Callable[[An
     answering, or no time left after loading, is printed on stderr and
     answered by ``unknown(message, seconds since the start)``.  Returns the
     problem (None when loading ran out of time), its warnings and the answer.
+    ``solution``: as for :func:`load_problem`.
     """
     start = time.monotonic()
     deadline = None if timeout is None else start + timeout
     loaded, warnings = None, ()
     try:
-        loaded = load_problem(problem, deadline)
+        loaded = load_problem(problem, deadline, solution)
         warnings = loaded.warnings
         prepare(loaded)
         left = None if deadline is None else deadline - time.monotonic()
@@ -287,6 +299,11 @@ def flag(name: str, help: str):
     return typer.Option(False, name, help=help)
 
 
+SOLUTION_OPTION = typer.Option(
+    None, "--solution", metavar="strong|strong-cyclic", parser=solution_concept,
+    show_default="the problem's 'solution' key, else strong",
+    help="The solution concept every 'solves' follows: strong plans, or strong-cyclic plans "
+         "(docs/MODEL.md §2.1).")
 JSON_OPTION = flag("--json", "Print exactly one JSON object on stdout instead of the human "
                              "report.")
 PROBLEM_ARGUMENT = typer.Argument(..., metavar="PROBLEM",

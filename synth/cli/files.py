@@ -8,6 +8,7 @@ modules: about 10–15 ms) are imported by ``report`` and ``import-pddl`` when
 they run, not by every ``synth`` command.
 """
 
+import time
 from enum import Enum
 from pathlib import Path
 from typing import List, Optional
@@ -16,11 +17,12 @@ import typer
 from rich.text import Text
 
 import synth.files.io as io
-from synth.cli.common import (EXIT_OK, JSON_OPTION, Encoding, emit_json, flag, guard,
+from synth.cli.common import (EXIT_OK, EXIT_UNKNOWN, JSON_OPTION, SOLUTION_OPTION, Encoding,
+                              emit_json, flag, guard,
                               load_problem, max_states_option, need_file, picture,
                               solver_option, timeout_option)
 from synth.cli.output import err, progress, say, summary
-from synth.errors import InputError
+from synth.errors import InputError, Timeout
 from synth.files.render import render as draw
 
 __all__ = ["render", "report", "import_pddl", "examples"]
@@ -111,6 +113,7 @@ def report(
     solver: Optional[str] = _R_SOLVER,
     plausible: bool = _R_PLAUSIBLE,
     allow_equal: bool = _R_ALLOW_EQUAL,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Write an HTML report: pictures of W, P and D (violating estimates coloured on W),
@@ -131,7 +134,7 @@ def report(
         if options and not find:
             raise InputError("is a find-divulged option; add --find",
                              key="--" + sorted(options)[0].replace("_", "-"))
-        prob = load_problem(problem)
+        prob = load_problem(problem, solution=solution)
         rep = report_mod.build_report(
             prob, divulged or ["plan"], find=find,
             find_options={**options, "progress": progress} if find else None,
@@ -161,6 +164,15 @@ _I_OBSERVATIONS = typer.Option(
 _I_MAX_STATES = max_states_option(default=100_000,
                                   help="Refuse problems with more than N reachable states "
                                        "(exit 2); it also bounds the outcomes of one action.")
+_I_TIMEOUT = timeout_option("Give up after S seconds (exit 3, unknown); nothing is written then.")
+_I_PRIVATE = typer.Option(
+    None, "--private", metavar="GLOB", show_default="none",
+    help="Add the stipulation not only(G) for each fluent atom G the glob matches "
+         "(predicate names like at, group names like at_*): the observer must never be "
+         "sure of it.  Atoms true in the initial state are left out (the observer knows "
+         "the start).  Repeat it for more patterns.")
+_I_DISCLOSE_SCHEMA = flag("--disclose-schema",
+                          "Disclose each ground action as its schema: move(hall,kitchen) as move.")
 
 
 def import_pddl(
@@ -170,6 +182,9 @@ def import_pddl(
     output: str = _I_OUTPUT,
     observations: Optional[str] = _I_OBSERVATIONS,
     max_states: int = _I_MAX_STATES,
+    timeout: Optional[float] = _I_TIMEOUT,
+    private: Optional[List[str]] = _I_PRIVATE,
+    disclose_schema: bool = _I_DISCLOSE_SCHEMA,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Import a PDDL domain and problem (FOND: oneof effects) as a synth problem (MODEL §1–§2).
@@ -185,16 +200,39 @@ def import_pddl(
     vertices where it is true and the obs vertices after them, so
     stipulations can name it: only(at_r_kitchen).  states.json lists each
     state's true atoms.  The problem has no plan: add stipulations,
-    disclosure and observer to problem.json, then run synth closure or synth
-    check --divulged closure|world.  Exit 0; 2 on bad PDDL (file, place and value named), an
+    disclosure and observer to problem.json (--private and --disclose-schema
+    write some), then run synth closure or synth check --divulged
+    closure|world (--solution strong-cyclic for FOND models built for
+    strong-cyclic plans).  Progress goes to stderr about once a second once
+    the import has run a second.  Exit 0; 2 on bad PDDL (file, place and value named), an
     unsupported feature (named), a bad sensor file, a sensor file under which
-    two outcomes look alike but differ, or more than N states.
+    two outcomes look alike but differ, or more than N states; 3 when
+    --timeout passes (nothing is written).
     """
     with guard():
-        from synth.files.pddl import import_pddl as import_pddl_, write_imported  # deferred
-        imported = import_pddl_(domain, problem, observations=observations,
-                                max_states=max_states)
-        path = write_imported(imported, output)
+        import synth.files.pddl as pddl                  # deferred: see the module docstring
+        started = time.monotonic()
+        deadline = None if timeout is None else started + timeout
+        try:
+            imported = pddl.import_pddl(domain, problem, observations=observations,
+                                        max_states=max_states, deadline=deadline,
+                                        progress=_import_progress)
+            if time.monotonic() - started > 1:
+                progress(f"writing {len(imported.world.vertices)} vertices and "
+                         f"{len(imported.world.edges)} edges to {output}")
+            stips, skipped = pddl.private_stipulations(imported, private or ())
+            if skipped:
+                progress(f"--private: left out {', '.join(skipped)}: true in the initial "
+                         f"state, which the observer knows")
+            path = pddl.write_imported(imported, output, deadline=deadline, stipulations=stips,
+                                       disclosure=(pddl.schema_disclosure(imported)
+                                                   if disclose_schema else None))
+        except Timeout as late:
+            if json_out:
+                emit_json({"status": "unknown", "output": None, "message": str(late)})
+            else:
+                say(f"unknown: {late}; nothing written", "bold yellow")
+            raise typer.Exit(EXIT_UNKNOWN) from None
         counts = imported.summary()
         if json_out:
             emit_json({"output": str(path), **counts})
@@ -206,6 +244,12 @@ def import_pddl(
             if not imported.goal:
                 err.print(Text("no reachable state satisfies the goal", style="yellow"))
     raise typer.Exit(EXIT_OK)
+
+
+def _import_progress(done: int, found: int, seconds: float) -> None:
+    """import-pddl's live progress (about once a second, only once it has run a second)."""
+    progress(f"exploring: {done} states expanded, {found} found, {seconds:.0f} s "
+             f"({done / max(seconds, 1e-9):.0f} states/s)")
 
 
 def examples(

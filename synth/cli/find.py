@@ -22,7 +22,8 @@ import synth.synthesis.disclosure as disclosure
 import synth.synthesis.divulged as synthesis
 import synth.bench.portfolio as portfolio_mod
 import synth.files.io as io
-from synth.cli.common import (JSON_OPTION, PROBLEM_ARGUMENT, Encoding, answer_in_time,
+from synth.cli.common import (JSON_OPTION, PROBLEM_ARGUMENT, SOLUTION_OPTION, Encoding,
+                              answer_in_time,
                               check_divulged, emit_json, flag, guard, max_states_option, number,
                               picture, solver_option, timeout_option, verdict, with_warnings,
                               writable, writable_folder, write_graph, write_problem)
@@ -157,6 +158,7 @@ def find_divulged(
     portfolio: bool = _D_PORTFOLIO,
     scheduler: Optional[str] = _D_SCHEDULER,
     render_to: Optional[str] = _D_RENDER,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Find a plan D to divulge whose every observer inference obeys the stipulations
@@ -187,7 +189,7 @@ def find_divulged(
             problem, timeout, partial(_divulged_ready, portfolio=portfolio, scheduler=scheduler),
             partial(_divulged_answer, common=common, single=None if portfolio else single,
                     scheduler=scheduler),
-            partial(_divulged_unknown, encoding.value))
+            partial(_divulged_unknown, encoding.value), solution)
         D = result.divulged
         if D is not None and output:
             write_graph(D, output)
@@ -275,6 +277,7 @@ def find_pair(
     timeout: Optional[float] = _P_TIMEOUT,
     allow_equal: bool = _P_ALLOW_EQUAL,
     certify: bool = _P_CERTIFY,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Find a plan P that solves the problem and a plan D to divulge for it (MODEL §4.3).
@@ -298,7 +301,7 @@ def find_pair(
         prob, warnings, result = answer_in_time(
             problem, timeout, lambda prob: None,
             lambda prob, left: _pairs().find_pair(prob, timeout=left, **options),
-            partial(_pair_unknown, divulge.value, encoding.value))
+            partial(_pair_unknown, divulge.value, encoding.value), solution)
         if result.plan is not None and output:
             write_problem(prob.with_(plan=result.plan, terminal=_pairs().sinks(result.plan)),
                           output)
@@ -382,6 +385,7 @@ def find_disclosure(
     plausible: bool = _S_PLAUSIBLE,
     allow_equal: bool = _S_ALLOW_EQUAL,
     certify: bool = _S_CERTIFY,
+    solution: Optional[str] = SOLUTION_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Choose the disclosure policy of the largest weight among the problem's
@@ -413,7 +417,7 @@ def find_disclosure(
             lambda prob, left: disclosure.find_disclosure(prob, divulged=given(prob), timeout=left,
                                                           **options),
             partial(_disclosure_unknown, "find" if divulged == "find" else "given",
-                    engine.value))
+                    engine.value), solution)
         if result.disclosure is not None and output:
             write_problem(prob.with_(disclosure=result.disclosure), output)
         _answer(result, warnings, json_out, lambda: _disclosure_human(result, output))

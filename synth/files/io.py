@@ -58,7 +58,8 @@ from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_jso
 from synth.model.formula import Later, check_names, parse
 from synth.model.ops import reached, state_determined_witness, union
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.problem import (DIVULGED, EXECUTED, PERFECT, SOLUTIONS, STRONG, STRONG_CYCLIC,
+                                  WORLD, Problem, Stipulation)
 from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
@@ -69,7 +70,7 @@ __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pg
 PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
 PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
-                "observer", "scope", "groups", "stipulations")
+                "observer", "scope", "groups", "stipulations", "solution")
 OPTION_KEYS = ("label", "weight")
 #: The example problems, shipped inside the package (``synth examples`` prints this
 #: directory or copies it out; in a clone, the top-level ``examples/`` links here).
@@ -604,6 +605,10 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
     scope = obj.get("scope", DIVULGED)
     if scope not in (DIVULGED, EXECUTED):
         c.fail(f"scope must be '{DIVULGED}' or '{EXECUTED}'", "scope", scope)
+    solution = obj.get("solution", STRONG)
+    if solution not in SOLUTIONS:
+        c.fail(f"solution must be '{STRONG}' or '{STRONG_CYCLIC}' (MODEL §2.1)", "solution",
+               solution)
 
     groups = {name: frozenset(vs) for name, vs in world.groups.items()}
     if "groups" in obj:
@@ -617,7 +622,8 @@ def _problem(obj: object, file: str | None, base: Path, deadline: float | None) 
     return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
                    disclosure=MappingProxyType(disclosure), observer=observer, scope=scope,
                    groups=MappingProxyType(groups), stipulations=stipulations, source=file,
-                   disclosure_options=MappingProxyType(options), warnings=tuple(warnings))
+                   disclosure_options=MappingProxyType(options), warnings=tuple(warnings),
+                   solution=solution)
 
 
 def _check_plan(c: _Checker, world: PGraph, world_file, plan: PGraph, plan_file) -> None:
@@ -773,7 +779,7 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
 
 # ---------------------------------------------------------------------- writing
 
-def _file_mode(path: Path) -> int:
+def file_mode(path: Path) -> int:
     """The mode a rewritten ``path`` should get: its own, or what ``open`` would give."""
     try:
         return path.stat().st_mode & 0o777
@@ -811,7 +817,7 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
-        os.chmod(tmp, _file_mode(path))
+        os.chmod(tmp, file_mode(path))
         os.replace(tmp, path)
     except BaseException:
         try:

@@ -53,7 +53,7 @@ from typing import Callable, Iterable, Iterator, Mapping, TypeVar
 
 from synth.errors import FormulaError, InputError
 
-__all__ = ["Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
+__all__ = ["name_text", "Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
            "SetTest", "Count", "Later", "parse", "fold", "members", "check_names", "predicate",
            "KEYWORDS"]
 
@@ -73,7 +73,7 @@ _IFF, _IMP, _OR, _AND, _NOT, _ATOM = range(6)
 T = TypeVar("T")
 
 
-def _name_text(name: str) -> str:
+def name_text(name: str) -> str:
     """``name`` as it is written in a formula: bare when it can be, else quoted."""
     if _BARE_NAME.fullmatch(name) and name not in KEYWORDS:
         return name
@@ -111,8 +111,8 @@ class _Names(tuple):
 
 def _set_text(names: tuple[str, ...]) -> str:
     if len(names) == 1:
-        return _name_text(names[0])
-    return "{" + ", ".join(_name_text(n) for n in names) + "}"
+        return name_text(names[0])
+    return "{" + ", ".join(name_text(n) for n in names) + "}"
 
 
 def members(names: Iterable[str], groups: Mapping[str, Iterable]) -> frozenset:
@@ -525,7 +525,7 @@ def _text_leaf(f: Formula) -> tuple[int, str]:
     if isinstance(f, Const):
         return _ATOM, "true" if f.value else "false"
     if isinstance(f, Atom):
-        return _ATOM, _name_text(f.name)
+        return _ATOM, name_text(f.name)
     if isinstance(f, SetTest):
         return _ATOM, f"{f.kind}({_set_text(f.names)})"
     return _ATOM, f"{f.kind}({f.k}, {_set_text(f.names)})"

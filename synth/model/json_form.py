@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Any, Iterable, Mapping
 
 from synth.model.pgraph import Filter, PGraph, Vertex
-from synth.model.problem import Problem
+from synth.model.problem import STRONG, Problem
 
 __all__ = ["vertex_names", "pgraph_to_json", "filter_to_json", "problem_to_json"]
 
@@ -137,4 +137,6 @@ def problem_to_json(problem: Problem) -> dict:
     if extra:
         out["groups"] = extra
     out["stipulations"] = [s.text for s in problem.stipulations]
+    if problem.solution != STRONG:
+        out["solution"] = problem.solution
     return out

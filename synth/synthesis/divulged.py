@@ -338,7 +338,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         ``sat`` only: write every SAT call of the encoding to this directory
         as a DIMACS file with a comment header (created if missing).
     decoy : bool
-        ``sat`` and ``cpsat``: D must also be a decoy cover of P (MODEL §4.2).  The
+        ``sat`` and ``cpsat``: D must also be a decoy cover of P, for the problem's
+        solution concept (MODEL §4.2, §2.1).  The
         any-size decisions do not know decoys, so only their ``none`` is
         used: without ``max_states`` the size search is bounded by
         :data:`DEFAULT_DECOY_STATES` (stated in ``within``).  Stipulations in
@@ -871,7 +872,7 @@ class _Search:
                          first=MAX_CUTS_PER_ROUND * CUT_CHOICE if cegar else None)
             if ver.ok and run.decoy:
                 from synth.inference.decoy import is_decoy
-                if not is_decoy(problem.world, G, problem.goal):
+                if not is_decoy(problem.world, G, problem.goal, problem.solution):
                     raise VerificationError(f"encoding {enc.name} produced a D that is no "
                                             f"decoy cover: {pgraph_to_json(G)}")
             late = hindsight_violations(later, G) if ver.ok and run.hindsight else ()

@@ -54,7 +54,7 @@ from synth.files.io import document_kind, read_json
 from synth.files.pddl.names import group_name, term_text
 from synth.files.pddl.task import Atom, Task
 
-__all__ = ["outcome_label", "Sensors", "sensors_from_json", "load_sensors"]
+__all__ = ["outcome_label", "Sensors", "sensors_from_json", "load_sensors", "matches"]
 
 SENSOR_KEYS = ("reveals", "actions")
 
@@ -70,7 +70,8 @@ def outcome_label(state: frozenset, succ: frozenset) -> str:
     return "[" + ",".join([f"+{a}" for a in added] + [f"-{a}" for a in deleted]) + "]"
 
 
-def _matches(pattern: str, atom: Atom) -> bool:
+def matches(pattern: str, atom: Atom) -> bool:
+    """Does the glob ``pattern`` match ``atom``'s predicate name or its group name?"""
     return fnmatchcase(atom[0], pattern) or fnmatchcase(group_name(atom), pattern)
 
 
@@ -97,7 +98,7 @@ class Sensors:
 
     def _reveals(self, schema: str, atom: Atom) -> bool:
         patterns = self.reveals + self.actions.get(schema, ())
-        return any(_matches(p, atom) for p in patterns)
+        return any(matches(p, atom) for p in patterns)
 
     def reveals_atom(self, schema: str, atom: Atom) -> bool:
         """Whether the observation after an action of ``schema`` reveals ``atom``."""
@@ -120,7 +121,7 @@ def _patterns(raw: object, key: str, task: Task, file: str | None) -> tuple[str,
             raise InputError("an atom pattern must be a non-empty string", file=file, key=k,
                              value=p)
         p = p.lower()
-        if not any(_matches(p, a) for a in task.atoms):
+        if not any(matches(p, a) for a in task.atoms):
             preds = ", ".join(sorted({a[0] for a in task.atoms})) or "none"
             raise InputError(f"pattern matches no fluent atom that can hold (fluent "
                              f"predicates: {preds}; static predicates never change, so "
