@@ -31,6 +31,7 @@ import time
 from datetime import date
 from pathlib import Path
 
+from synth.deadline import Deadline
 from synth.errors import InputError, Timeout
 from synth.bench.families import FAMILIES, write_problem
 from synth.files.io import load_problem, read_json
@@ -110,7 +111,7 @@ def main() -> None:
             for _ in range(args.repeat):
                 start = time.monotonic()
                 try:
-                    load_problem(path, deadline=start + budget)
+                    load_problem(path, deadline=Deadline(start + budget))
                     late = float("nan")
                 except Timeout:
                     late = max(late, time.monotonic() - (start + budget))

@@ -37,6 +37,8 @@ except ImportError:                     # pragma: no cover - older typer runs on
     from click import exceptions as _click_errors
 
 from synth.errors import InputError, SynthError, Timeout, VerificationError
+from synth.deadline import NO_DEADLINE, Deadline
+import synth.encodings.registry as _registry
 from synth.files.limits import MAX_INT_DIGITS, SHOWN, short
 from synth.model.pgraph import Filter, PGraph
 from synth.text import plural
@@ -184,10 +186,8 @@ JsonOpt = typer.Option(False, "--json", help="Print exactly one JSON object on s
                                            "of the human report.")
 
 
-class Encoding(str, Enum):
-    sat = "sat"
-    cpsat = "cpsat"
-    ilp = "ilp"
+#: The choices of --encoding: the back ends of the registry (synth.encodings.registry).
+Encoding = Enum("Encoding", {n: n for n in _registry.NAMES}, type=str)
 
 
 class ObserverEncoding(str, Enum):
@@ -447,7 +447,7 @@ def _summary(G) -> str:
     return f"{plural(len(G.vertices), 'vertex')}, {plural(len(G.edges), 'edge')}"
 
 
-def _load_problem(path: str, deadline: Optional[float] = None):
+def _load_problem(path: str, deadline: Deadline = NO_DEADLINE):
     import synth.files.io as io
     problem = io.load_problem(_need_file(path, "problem file"), deadline=deadline)
     _warn(problem)
@@ -746,7 +746,7 @@ def find_divulged(
         if dimacs_dir is not None:
             _writable_folder(dimacs_dir, "--dimacs")
         start = time.monotonic()
-        deadline = None if timeout is None else start + timeout
+        deadline = Deadline(None if timeout is None else start + timeout)
         import synth.synthesis.divulged as synthesis
         warnings: tuple = ()
         try:
@@ -756,7 +756,7 @@ def find_divulged(
             if scheduler is not None and not portfolio:
                 raise InputError("--scheduler races a portfolio: add --portfolio",
                                  key="--scheduler", value=scheduler)
-            left = None if deadline is None else deadline - time.monotonic()
+            left = deadline.remaining()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
             common = dict(max_states=max_states, timeout=left, plausible=plausible,
@@ -853,9 +853,9 @@ class PairMode(str, Enum):
     decoy = "decoy"
 
 
-class PairEncoding(str, Enum):
-    sat = "sat"
-    cpsat = "cpsat"
+#: find-pair's --encoding: the back ends that can search pairs.
+PairEncoding = Enum("PairEncoding",
+                    {n: n for n in _registry.supporting(_registry.Capability.PAIRS)}, type=str)
 
 
 @app.command("find-pair")
@@ -911,13 +911,13 @@ def find_pair(
             stem = Path(output)
             _writable(str(stem.with_name(stem.stem + "-divulged.json")), "--output")
         start = time.monotonic()
-        deadline = None if timeout is None else start + timeout
+        deadline = Deadline(None if timeout is None else start + timeout)
         import synth.synthesis.pairs as pairs
         warnings: tuple = ()
         try:
             prob = _load_problem(problem, deadline)
             warnings = prob.warnings
-            left = None if deadline is None else deadline - time.monotonic()
+            left = deadline.remaining()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
             result = pairs.find_pair(prob, divulge=divulge.value, max_states=max_states,
@@ -1059,7 +1059,7 @@ def find_disclosure(
     with _guard():
         _writable(output, "--output")
         start = time.monotonic()
-        deadline = None if timeout is None else start + timeout
+        deadline = Deadline(None if timeout is None else start + timeout)
         import synth.synthesis.disclosure as disclosure
         warnings: tuple = ()
         try:
@@ -1076,7 +1076,7 @@ def find_disclosure(
                 raise InputError("the problem lists no disclosure_options, and find-disclosure "
                                  "needs them (event → labels it may be disclosed as)",
                                  file=problem, key="disclosure_options")
-            left = None if deadline is None else deadline - time.monotonic()
+            left = deadline.remaining()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
             result = disclosure.find_disclosure(

@@ -1,3 +1,5 @@
+
+from synth.deadline import Deadline
 """The solver-free baseline ``exhaustive_divulged`` (MODEL §4) against ``find_divulged``."""
 
 import time
@@ -61,7 +63,7 @@ def test_three_states_agree_on_a_random_problem():
 
 
 def test_deadline_gives_unknown():
-    r = exhaustive_divulged(grid_problem(3, 3), max_states=3, deadline=time.monotonic() - 1)
+    r = exhaustive_divulged(grid_problem(3, 3), max_states=3, deadline=Deadline(time.monotonic() - 1))
     assert r.status == "unknown" and r.states is None and not r.optimal
     assert r.message == "time limit reached"
 

@@ -699,7 +699,7 @@ def test_unwritable_folder_is_refused_first(run, tmp_path, no_search):
 # ---------------------------------------------------------------- --solver, --timeout
 
 def test_the_solver_error_lists_exactly_the_accepted_solvers(run):
-    from synth.synthesis.divulged import _check_solver, solver_names
+    from synth.encodings.registry import check_solver as _check_solver, solver_names
     for bad in ("nosuchsat", "kissat", "ks"):
         text = assert_bad_input(run("find-divulged", "problem.json", "--solver", bad), bad)
         listed = text.split("choose one of ", 1)[1].split(" (got")[0].split(", ")
@@ -722,7 +722,7 @@ def test_a_solver_that_cannot_be_stopped_is_refused_with_a_time_limit(run):
     bad input (exit 2; find_divulged checks it first), without it the search runs.
     Every other accepted solver can be stopped."""
     from synth.encodings.sat import stoppable_name
-    from synth.synthesis.divulged import _check_solver, solver_names
+    from synth.encodings.registry import check_solver as _check_solver, solver_names
     text = assert_bad_input(run("find-divulged", "problem.json", "--solver", "lingeling",
                                 "--timeout", "30"), "--solver", "lingeling")
     assert "cannot stop this solver at a time limit" in text

@@ -148,7 +148,7 @@ def test_world_moves_waits_and_disclosure():
     assert {p.h(e) for e in ("enter_A", "enter_B")} == {"enter"} and p.h("ok") == "ok"
     assert p.groups["goal_region"] == {"A3", "to_A3", "B3", "to_B3"}
     assert [s.text for s in p.stipulations] == [GUARD, GOAL]
-    assert (p.observer, p.scope) == ("perfect", "divulged")
+    assert (p.observer.name, p.scope) == ("perfect", "divulged")
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import itertools
 import time
 from collections import deque
@@ -10,7 +12,7 @@ from types import SimpleNamespace
 import pytest
 from ortools.sat.python import cp_model
 
-from synth.encodings.cpsat import CpSatEncoding, _Lits
+from synth.encodings.cpsat import CpSatEncoding, Lits
 from synth.encodings.gates import compile_formula
 from synth.encodings.instance import build_instance
 from synth.model.formula import parse
@@ -179,8 +181,8 @@ def test_exact_reachability_rejects_an_unreachable_cycle():
 
 def test_deadline_in_the_past_is_unknown():
     enc = CpSatEncoding(build_instance(fork_problem()), 3)
-    assert enc.solve(2, deadline=time.monotonic() - 1) is None
-    assert enc.solve(2, deadline=time.monotonic() + 30) is True
+    assert enc.solve(2, deadline=Deadline(time.monotonic() - 1)) is None
+    assert enc.solve(2, deadline=Deadline(time.monotonic() + 30)) is True
 
 
 def test_repeatable():
@@ -241,7 +243,7 @@ def test_bfs_canonical_form_counts_each_d_once(n, is_action):
     enc = CpSatEncoding.__new__(CpSatEncoding)
     enc.inst, enc.N, enc.E = inst, n, E
     enc.model = cp_model.CpModel()
-    enc.g = _Lits(enc.model)
+    enc.g = Lits(enc.model)
     enc.clock = enc.g.clock
     enc.vertex_slots()
     enc.successors()
@@ -304,7 +306,7 @@ def test_formula_semantics(text):
         for w, v in zip(universe, bits):
             x = est[w] = model.new_bool_var(w)
             model.add(x == v)
-        lit = compile_formula(_Lits(model), f, est, groups)
+        lit = compile_formula(Lits(model), f, est, groups)
         solver = cp_model.CpSolver()
         assert solver.solve(model) == cp_model.OPTIMAL
         got = lit if isinstance(lit, bool) else bool(solver.boolean_value(lit))

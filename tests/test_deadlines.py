@@ -8,6 +8,8 @@ deadlines here are already in the past.
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import time
 
 import pytest
@@ -25,20 +27,20 @@ from synth.synthesis.divulged import find_divulged
 def test_bounded_builders_stop_at_the_deadline(cls):
     inst = build_instance(grid_problem(4, 4))
     with pytest.raises(Timeout, match="building the"):
-        cls(inst, 8, deadline=time.monotonic() - 1)
-    cls(inst, 2, deadline=time.monotonic() + 600)          # a later deadline builds
+        cls(inst, 8, deadline=Deadline(time.monotonic() - 1))
+    cls(inst, 2, deadline=Deadline(time.monotonic() + 600))          # a later deadline builds
 
 
 @pytest.mark.parametrize("cls", [SatReachedSets, CpSatReachedSets, IlpReachedSets])
 def test_reached_set_builders_stop_at_the_deadline(cls):
     inst = build_instance(home_problem(4, 4).with_(observer="world"))
     with pytest.raises(Timeout, match="building the"):
-        cls(inst, deadline=time.monotonic() - 1)
+        cls(inst, deadline=Deadline(time.monotonic() - 1))
 
 
 def test_instance_stops_at_the_deadline():
     with pytest.raises(Timeout, match="building the instance"):
-        build_instance(home_problem(5, 5).with_(observer="world"), time.monotonic() - 1)
+        build_instance(home_problem(5, 5).with_(observer="world"), Deadline(time.monotonic() - 1))
 
 
 @pytest.mark.parametrize("observer", ["perfect", "world"])
@@ -56,7 +58,7 @@ def _verify_timing_out(monkeypatch, fails) -> list:
     from synth.inference.verify import verify
     deadlines: list = []
 
-    def late(*args, deadline=None, **kw):
+    def late(*args, deadline=Deadline(None), **kw):
         deadlines.append(deadline)
         if fails(deadlines):
             raise Timeout("checking a D (0 observer states so far)")
@@ -70,7 +72,7 @@ def test_a_candidate_checked_past_the_deadline_gives_unknown(monkeypatch):
     deadline; a Timeout there is an ``unknown`` with what was proven, not a crash."""
     deadlines = _verify_timing_out(monkeypatch, lambda d: len(d) == 2)
     r = find_divulged(grid_problem(3, 3, seed=2), timeout=600)
-    assert None not in deadlines[:2], deadlines       # (then the best D known is verified)
+    assert all(d.limited for d in deadlines[:2]), deadlines   # (then the best D known is verified)
     assert r.status == "unknown" and "checking a D" in r.message and r.divulged is not None
 
 
@@ -82,7 +84,7 @@ def test_the_any_size_ds_verification_has_the_deadline(monkeypatch):
     problem = tiny_problem(8, "perfect", "divulged")
     r = find_divulged(problem, explain=False)
     assert r.status == "found" and [s["step"] for s in r.steps] == ["any size", "lower bound"]
-    _verify_timing_out(monkeypatch, lambda d: d[-1] is not None)
+    _verify_timing_out(monkeypatch, lambda d: d[-1].limited)
     assert find_divulged(problem, explain=False).status == "found"     # no deadline
     r = find_divulged(problem, explain=False, timeout=600)
     # nor is the D shown with the unknown: it could not be verified either
@@ -102,9 +104,9 @@ def test_an_unknown_shows_the_best_d_if_it_is_verified_within_the_grace(monkeypa
     r = find_divulged(problem, explain=False, timeout=600)
     assert r.status == "unknown" and r.divulged is not None and r.verified
     assert r.optimal is False and r.impossible_below == 2     # the lower bound's
-    assert len(seen) == 2 and seen[0] <= start + 601
+    assert len(seen) == 2 and seen[0].end <= start + 601
     # the deadline has not passed here, so the grace runs from it
-    assert seen[1] == pytest.approx(seen[0] + divulged.UNKNOWN_VERIFY_GRACE)
+    assert seen[1].end == pytest.approx(seen[0].end + divulged.UNKNOWN_VERIFY_GRACE)
 
 
 # ------------------------------------------------------ solve_limited: interrupt or chunks
@@ -139,15 +141,15 @@ def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name, monkey
             s.add_clause(c)
         out = {}
         t = threading.Thread(target=lambda: out.setdefault(
-            "r", solve_limited(s, [], time.monotonic() + 0.3)), daemon=True)
+            "r", solve_limited(s, [], Deadline(time.monotonic() + 0.3))), daemon=True)
         t.start()
         t.join(240)                             # a guard against a hang, not a timing
         assert not t.is_alive() and out["r"] is None and not abandoned(s)
         # the interrupt is cleared: an easy question on the same solver is answered
         s.add_clause([top + 1])
-        assert solve_limited(s, [-(top + 1)], time.monotonic() + 60) is False
+        assert solve_limited(s, [-(top + 1)], Deadline(time.monotonic() + 60)) is False
         assert solve_limited(s, [-(top + 1)], None) is False
-        assert solve_limited(s, [], time.monotonic() - 1) is None   # already past
+        assert solve_limited(s, [], Deadline(time.monotonic() - 1)) is None   # already past
 
 
 class _Slow:
@@ -202,7 +204,7 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
 
     slow = _Slow(lag=sat.INTERRUPT_GRACE + 2.0)
     start = time.monotonic()
-    assert solve_limited(slow, [], start + 0.2) is None
+    assert solve_limited(slow, [], Deadline(start + 0.2)) is None
     waited = time.monotonic() - start
     assert abandoned(slow) and slow.running
     # not the lag: the grace and some slack (a guard against a hang, not a speed claim)
@@ -210,7 +212,7 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     # its thread: a daemon (the process may exit while the solver still runs)
     workers = [t for t in threading.enumerate() if t.name == "synth-sat"]
     assert len(workers) == 1 and workers[0].daemon
-    assert solve_limited(slow, [], time.monotonic() + 60) is None      # at once, it still runs
+    assert solve_limited(slow, [], Deadline(time.monotonic() + 60)) is None      # at once, it still runs
     assert slow.calls == 1
     cnf = CnfBuilder("glucose4")
     cnf.solver.delete()
@@ -242,13 +244,13 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
 
     # one that stops within the grace is not abandoned, and its interrupt is cleared
     prompt = _Slow(lag=0.1)
-    assert solve_limited(prompt, [], time.monotonic() + 0.2) is None
+    assert solve_limited(prompt, [], Deadline(time.monotonic() + 0.2)) is None
     assert not abandoned(prompt) and not prompt.stop.is_set()
     # within the deadline: the plain answer, and a solver's error is raised here
-    assert solve_limited(_Slow(lag=0, work=0.05, answer=False), [], time.monotonic() + 60) \
+    assert solve_limited(_Slow(lag=0, work=0.05, answer=False), [], Deadline(time.monotonic() + 60)) \
         is False
     with pytest.raises(ValueError, match="broken"):
-        solve_limited(_Slow(lag=0, error=ValueError("broken")), [], time.monotonic() + 60)
+        solve_limited(_Slow(lag=0, error=ValueError("broken")), [], Deadline(time.monotonic() + 60))
 
 
 def test_a_real_solver_abandoned_mid_search_is_freed_after_it_stops(monkeypatch):
@@ -264,7 +266,7 @@ def test_a_real_solver_abandoned_mid_search_is_freed_after_it_stops(monkeypatch)
     interrupt = s.interrupt
     s.interrupt = lambda: None       # as a solver that takes its time to honour it
     monkeypatch.setattr(sat, "INTERRUPT_GRACE", 0.1)
-    assert solve_limited(s, [], time.monotonic() + 0.2) is None
+    assert solve_limited(s, [], Deadline(time.monotonic() + 0.2)) is None
     assert abandoned(s) and s.solver is not None
     with pytest.raises(RuntimeError, match="abandoned"):
         s.add_clause([1, 2])
@@ -294,7 +296,7 @@ def test_solve_limited_refuses_a_solver_it_cannot_stop():
     with Solver(name="lingeling", bootstrap_with=[[1, 2], [-1, 2]]) as s:
         assert not budgeted(s)
         with pytest.raises(InputError, match="cannot stop this solver") as e:
-            solve_limited(s, [], time.monotonic() + 60)
+            solve_limited(s, [], Deadline(time.monotonic() + 60))
         assert e.value.key == "--solver" and e.value.value == "lingeling"
         assert solve_limited(s, [-2], None) is False
     with Solver(name="cadical195") as s:
@@ -307,6 +309,6 @@ def test_solve_limited_within_its_deadline_is_the_plain_answer():
     from synth.encodings.sat import solve_limited
     for name in ("glucose4", "cadical195"):
         with Solver(name=name, bootstrap_with=[[1, 2], [-1, 2], [1, -2]]) as s:
-            assert solve_limited(s, [], time.monotonic() + 60) is True
-            assert solve_limited(s, [-2], time.monotonic() + 60) is False
+            assert solve_limited(s, [], Deadline(time.monotonic() + 60)) is True
+            assert solve_limited(s, [-2], Deadline(time.monotonic() + 60)) is False
             assert solve_limited(s, [], None) is True

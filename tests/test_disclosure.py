@@ -1,3 +1,5 @@
+
+from synth.deadline import Deadline
 """``find_disclosure`` (MODEL §4.4) against enumeration of every policy; the CLI command."""
 
 import itertools
@@ -12,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
+from synth.model.observer import FilterObserver
 from synth.bench.generators import random_problem
 from synth.cli import app
 from synth.encodings.policy import CpSatPolicies, MaxSatPolicies, Space, Term
@@ -126,8 +129,8 @@ def assert_cuts_sound(problem, D):
                                      r.violations, D, kind)]
         cuts += [_cut(kind, space, problem, events, choice)
                  for kind in ("assignment", "kernel", "finer", "coarser")
-                 if kind == "assignment" or kind == "kernel" and isinstance(problem.observer, str)
-                 or problem.observer == "perfect"
+                 if kind == "assignment" or kind == "kernel" and not isinstance(problem.observer, FilterObserver)
+                 or problem.observer.perfect
                  and (kind == "coarser" or problem.scope == "divulged")
                  and all(polarity(v.stipulation.formula)[kind == "coarser"]
                          for v in r.violations)]
@@ -354,7 +357,7 @@ def test_engines_agree_with_enumeration_on_random_cuts(seed):
         opt = cls(space)
         for cut in cuts:
             opt.add_cut(cut)
-        for p in (opt.best(), opt.best(deadline=time.monotonic() + 60)):
+        for p in (opt.best(), opt.best(deadline=Deadline(time.monotonic() + 60))):
             if not allowed:
                 assert p.status == "none" and p.choice is None
             else:
@@ -393,13 +396,13 @@ def test_cpsat_stopped_before_a_solution_bounds_by_the_best_weight():
             return getattr(real, name)
         CpSolver = Stopped
     opt._cp = Fake()
-    p = opt.best(deadline=time.monotonic() + 60)
+    p = opt.best(deadline=Deadline(time.monotonic() + 60))
     assert p.status == "unknown" and p.bound == space.best_weight == 150
     # past its deadline it answers unknown, with the same bound, without solving
     opt._cp = real
-    p = opt.best(deadline=time.monotonic() - 1)
+    p = opt.best(deadline=Deadline(time.monotonic() - 1))
     assert p.status == "unknown" and p.bound == space.best_weight
-    assert opt.best(deadline=time.monotonic() + 60).weight == 150
+    assert opt.best(deadline=Deadline(time.monotonic() + 60)).weight == 150
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))

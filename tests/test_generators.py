@@ -7,6 +7,7 @@ import json
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from synth.model.observer import FilterObserver
 from synth.model.formula import check_names
 from synth.bench.generators import DISCLOSURE_KINDS, OBSERVER_KINDS, random_problem
 from synth.files.io import problem_from_json, problem_to_json
@@ -81,8 +82,8 @@ def test_problem_is_well_formed(seed, kw):
     elif kw["observer"] == "world":
         assert p.observer == WORLD
     else:
-        assert isinstance(p.observer, Filter)
-        assert {p.h(e) for e in W.alphabet} <= p.observer.alphabet
+        assert isinstance(p.observer, FilterObserver)
+        assert {p.h(e) for e in W.alphabet} <= p.observer.filter.alphabet
     assert p.scope == kw["scope"]
     assert len(p.stipulations) == kw["stipulations"]
     for s in p.stipulations:

@@ -567,14 +567,14 @@ def test_find_pair_cli_in_scope_executed(tmp_path):
 def test_block_excludes_exactly_the_same_D_in_every_encoding(encoding):
     """Solve, block by the used transitions, repeat: every encoding lists the same D's."""
     from synth.encodings.instance import build_instance, used_transitions
-    from synth.synthesis.divulged import _encoding_class
+    from synth.encodings.registry import backend
 
     from .test_synthesis import _trimmed
 
     inst = build_instance(present_tense(revealing()))
 
     def listed(name):
-        enc = _encoding_class(name)(inst, 3)
+        enc = backend(name).bounded(inst, 3)
         keys = []
         for n in (1, 2, 3):
             while enc.solve(n) is True:
@@ -698,11 +698,11 @@ def _three_options() -> Problem:
 @pytest.mark.parametrize("encoding", ["sat", "cpsat", "ilp"])
 def test_a_cut_in_hindsight_constrains_its_own_stipulation_once(encoding):
     from synth.encodings.instance import build_instance
-    from synth.synthesis.divulged import _encoding_class
+    from synth.encodings.registry import backend
 
     p = _three_options()
     inst = build_instance(present_tense(p))
-    enc = _encoding_class(encoding)(inst, 4)
+    enc = backend(encoding).bounded(inst, 4)
     before = enc.size
     enc.add_hindsight(0, ("a",), ("a", "x"))
     once = enc.size

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import itertools
 import time
 from collections import deque
@@ -18,7 +20,8 @@ from synth.model.formula import parse
 from synth.bench.generators import random_problem
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.problem import PERFECT, WORLD, Problem, Stipulation
-from synth.synthesis.divulged import ENCODINGS, _to_pgraph, find_divulged
+from synth.encodings.instance import to_pgraph as _to_pgraph
+from synth.synthesis.divulged import ENCODINGS, find_divulged
 from synth.inference.verify import trim_to_world, verify
 
 # ---------------------------------------------------------------------------
@@ -181,9 +184,9 @@ def test_exact_reachability_rejects_an_unreachable_cycle():
 
 def test_deadline_in_the_past_is_unknown():
     enc = IlpEncoding(build_instance(fork_problem()), 3)
-    assert enc.solve(2, deadline=time.monotonic() - 1) is None
-    assert enc.solve(2, deadline=time.monotonic() + 30) is True
-    assert enc.solve(1, deadline=time.monotonic() + 30) is False
+    assert enc.solve(2, deadline=Deadline(time.monotonic() - 1)) is None
+    assert enc.solve(2, deadline=Deadline(time.monotonic() + 30)) is True
+    assert enc.solve(1, deadline=Deadline(time.monotonic() + 30)) is False
 
 
 def test_repeatable():

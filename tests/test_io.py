@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import copy
 import json
 import os
@@ -13,6 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from synth.model.observer import FilterObserver
 from synth.errors import FormulaError, InputError
 from synth.files.io import (filter_from_json, filter_to_json, load_filter, load_pgraph, load_problem,
                       pgraph_from_json, pgraph_to_json, problem_from_json, problem_to_json,
@@ -299,7 +302,7 @@ def test_problem_defaults(pdir):
 
 def test_problem_all_keys(pdir, tmp_path):
     path = write_problem(pdir, terminal=["p2"], disclosure={"go": "move", "bad": "ok"},
-                         observer=WORLD, scope=EXECUTED, groups={"right": ["a2"]})
+                         observer=WORLD.name, scope=EXECUTED, groups={"right": ["a2"]})
     p = load_problem(path)
     assert p.terminal == {"p2"} and p.observer == WORLD and p.scope == EXECUTED
     assert p.h("go") == "move" and p.h("bad") == "ok" and p.h("ok") == "ok"
@@ -319,7 +322,7 @@ def test_relative_paths_resolve_against_the_problem_file(tmp_path, monkeypatch):
     monkeypatch.chdir(elsewhere)
     p = load_problem(tmp_path / "problems" / "p.json")
     assert set(p.world.vertices) == set(WORLD_GRAPH["vertices"])
-    assert isinstance(p.observer, Filter) and p.observer.vertices == ("q0", "q1")
+    assert isinstance(p.observer, FilterObserver) and p.observer.filter.vertices == ("q0", "q1")
     # problem_from_json: base_dir given, else the file's directory
     obj = read_json(tmp_path / "problems" / "p.json")
     assert len(problem_from_json(obj, base_dir=tmp_path / "problems").world) == 4
@@ -331,7 +334,7 @@ def test_inline_world_plan_observer():
     p = problem_from_json(obj, file="p.json")
     assert p.world.groups == {"left": frozenset({"a1"})}
     assert p.plan.initial == {"p0"}
-    assert isinstance(p.observer, Filter) and p.observer.alphabet == {"act", "arrive"}
+    assert isinstance(p.observer, FilterObserver) and p.observer.filter.alphabet == {"act", "arrive"}
     assert p.source == "p.json"
 
 
@@ -373,7 +376,7 @@ def test_nested_file_errors_name_the_nested_file(pdir):
 def test_observer_filter_file(pdir):
     save_json(FILTER, pdir / "filter.json")
     p = load_problem(write_problem(pdir, observer="filter.json"))
-    assert isinstance(p.observer, Filter) and p.observer.initial == {"q0"}
+    assert isinstance(p.observer, FilterObserver) and p.observer.filter.initial == {"q0"}
 
 
 @pytest.mark.parametrize("changes, key, value, words", [
@@ -603,7 +606,7 @@ def test_problem_to_json_round_trip(pdir):
     assert canon(q.world) == canon(p.world) and canon(q.plan) == canon(p.plan)
     assert (q.goal, q.terminal, dict(q.disclosure), q.scope, dict(q.groups)) == \
         (p.goal, p.terminal, dict(p.disclosure), p.scope, dict(p.groups))
-    assert q.observer.vertices == p.observer.vertices
+    assert q.observer.filter.vertices == p.observer.filter.vertices
     assert [s.text for s in q.stipulations] == [s.text for s in p.stipulations]
 
 
@@ -886,9 +889,9 @@ def test_duplicate_key_message_is_short(tmp_path):
 def test_a_deadline_in_the_past_stops_loading(pdir):
     from synth.errors import Timeout
     with pytest.raises(Timeout) as info:
-        load_problem(pdir / "problem.json", deadline=time.monotonic() - 1)
+        load_problem(pdir / "problem.json", deadline=Deadline(time.monotonic() - 1))
     assert "reading" in str(info.value)
-    p = load_problem(pdir / "problem.json", deadline=time.monotonic() + 600)
+    p = load_problem(pdir / "problem.json", deadline=Deadline(time.monotonic() + 600))
     assert [s.text for s in p.stipulations] == ["not only(left)"]
 
 
@@ -905,7 +908,7 @@ def test_every_phase_of_loading_looks_at_the_clock(pdir, monkeypatch):
     for k in range(200):
         ticks = iter(range(10 ** 6))
         try:
-            load_problem(path, deadline=k - 0.5)
+            load_problem(path, deadline=Deadline(k - 0.5))
         except Timeout as late:
             phases.append(late.phase)
         else:
@@ -916,7 +919,7 @@ def test_every_phase_of_loading_looks_at_the_clock(pdir, monkeypatch):
         assert any(needed in ph for ph in phases), needed
     # past the last look, loading succeeds and is the same as without a deadline
     ticks = iter(range(10 ** 6))
-    assert len(load_problem(path, deadline=len(phases) + 0.5).stipulations) == 3
+    assert len(load_problem(path, deadline=Deadline(len(phases) + 0.5)).stipulations) == 3
 
 
 def test_json_text_escapes_only_when_it_must():
@@ -973,7 +976,7 @@ def test_problem_from_json_resolves_paths_and_honours_the_deadline(pdir, monkeyp
     monkeypatch.chdir(pdir)
     assert problem_from_json(PROBLEM).plan is not None                  # the current folder
     with pytest.raises(Timeout):
-        problem_from_json(PROBLEM, base_dir=pdir, deadline=time.monotonic() - 1)
+        problem_from_json(PROBLEM, base_dir=pdir, deadline=Deadline(time.monotonic() - 1))
 
 
 def test_the_deadline_reaches_filter_files(pdir, monkeypatch):
@@ -986,7 +989,7 @@ def test_the_deadline_reaches_filter_files(pdir, monkeypatch):
         ticks = iter(range(10 ** 6))
         monkeypatch.setattr(limits.time, "monotonic", lambda: next(ticks))
         try:
-            load_problem(path, deadline=k - 0.5)
+            load_problem(path, deadline=Deadline(k - 0.5))
             break
         except Timeout as late:
             phases.append(late.phase)

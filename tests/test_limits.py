@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import json
 import time
 
@@ -142,8 +144,8 @@ def test_read_document_propagates_invalid_json():
 
 def test_the_deadline_stops_a_long_walk():
     with pytest.raises(Timeout):
-        check_document(list(range(100_000)), deadline=time.monotonic() - 1)
-    check_document(list(range(100_000)), deadline=time.monotonic() + 600)
+        check_document(list(range(100_000)), deadline=Deadline(time.monotonic() - 1))
+    check_document(list(range(100_000)), deadline=Deadline(time.monotonic() + 600))
 
 
 # ------------------------------------------------------------------ keys and short values
@@ -237,9 +239,9 @@ def test_flat_chains_and_parentheses_do_not_nest():
 
 def test_on_time():
     on_time(None, "x")
-    on_time(time.monotonic() + 60, "x")
+    on_time(Deadline(time.monotonic() + 60), "x")
     with pytest.raises(Timeout) as info:
-        on_time(time.monotonic() - 0.001, "loading the problem (stipulations[2])")
+        on_time(Deadline(time.monotonic() - 0.001), "loading the problem (stipulations[2])")
     assert info.value.phase == "loading the problem (stipulations[2])"
     assert "stipulations[2]" in str(info.value)
 
@@ -290,18 +292,18 @@ def test_short_of_other_objects_and_integers_at_the_threshold():
 def test_the_deadline_is_seen_while_reading_text():
     with pytest.raises(Timeout) as info:
         read_document(json.dumps(list(range(20_000))), file="big.json",
-                      deadline=time.monotonic() - 1)
+                      deadline=Deadline(time.monotonic() - 1))
     assert info.value.phase == "reading big.json"
     with pytest.raises(Timeout) as info:
-        check_document(list(range(20_000)), deadline=time.monotonic() - 1)
+        check_document(list(range(20_000)), deadline=Deadline(time.monotonic() - 1))
     assert info.value.phase == "reading the input"
 
 
 def test_on_time_is_strict(monkeypatch):
     monkeypatch.setattr(limits.time, "monotonic", lambda: 5.0)
-    on_time(5.0, "x")
+    on_time(Deadline(5.0), "x")
     with pytest.raises(Timeout):
-        on_time(4.999, "x")
+        on_time(Deadline(4.999), "x")
 
 
 class _Node:

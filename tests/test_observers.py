@@ -7,6 +7,8 @@ computes each observer state with ``ops.reached`` on the observer's filter
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import random
 from collections import Counter
 
@@ -71,17 +73,17 @@ def test_a_check_past_its_deadline_stops_with_timeout(monkeypatch):
     from synth.inference.verify import verify
     prob = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
     D = divulged_from_spec(prob, ["world"])
-    assert check(prob, D, deadline=time.monotonic() + 600) == check(prob, D)
+    assert check(prob, D, deadline=Deadline(time.monotonic() + 600)) == check(prob, D)
     for run in (lambda dl: check(prob, D, deadline=dl), lambda dl: verify(prob, D, deadline=dl)):
         with pytest.raises(Timeout, match="checking a D"):
-            run(time.monotonic() - 1)
+            run(Deadline(time.monotonic() - 1))
     # the clock is read every few observer states: a deadline passed during the search
     assert len(observer_states(prob, D)) > 8
     monkeypatch.setattr(observers, "_CLOCK_EVERY", 4)
     ticks = iter(range(10 ** 6))
     monkeypatch.setattr(observers.time, "monotonic", lambda: next(ticks))
     with pytest.raises(Timeout, match=r"\(8 observer states so far\)"):
-        check(prob, D, deadline=1.5)
+        check(prob, D, deadline=Deadline(1.5))
 
 
 def test_a_check_may_stop_at_the_first_failing_states():

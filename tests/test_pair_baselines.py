@@ -587,9 +587,9 @@ def test_enumerate_pair_reports_progress_per_plan():
     (dict(divulge="all"), "--divulge", "--divulge: unknown mode; choose one of cover, plan, "
                                        "decoy (got 'all')"),
     (dict(encoding="ilp", divulge="decoy"), "--encoding",
-     "--encoding: the D search has the sat and cpsat encodings (got 'ilp')"),
-    (dict(encoding="smt"), "--encoding", "--encoding: the D search has the sat and cpsat "
-                                         "encodings, and ilp outside mode decoy (got 'smt')"),
+     "--encoding: decoy covers need the sat or cpsat encoding (got 'ilp')"),
+    (dict(encoding="smt"), "--encoding", "--encoding: unknown encoding; choose one of sat, "
+                                         "cpsat, ilp (got 'smt')"),
     (dict(encoding="cpsat", solver="glucose4"), "--solver",
      "--solver: the cpsat encoding has one solver"),
 ])

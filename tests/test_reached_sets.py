@@ -12,6 +12,8 @@ own, that is a real cross-check.
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import json
 import time
 from collections import Counter
@@ -137,8 +139,8 @@ def test_strictness_needs_an_escape_and_plausible_stays_green(cls):
 def test_deadline_in_the_past_is_unknown(cls):
     inst = build_instance(problem_for(1))
     rs = cls(inst)
-    assert rs.solve(deadline=time.monotonic() - 1) is None
-    assert rs.solve(deadline=time.monotonic() + 30) in (True, False)
+    assert rs.solve(deadline=Deadline(time.monotonic() - 1)) is None
+    assert rs.solve(deadline=Deadline(time.monotonic() + 30)) in (True, False)
 
 
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)

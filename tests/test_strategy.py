@@ -13,6 +13,8 @@
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import itertools
 import random
 from collections import Counter
@@ -514,5 +516,5 @@ def test_lower_bound_past_its_deadline_is_still_sound():
     from synth.bench.families import corridor_problem
     from synth.synthesis.strategy import lower_bound
     inst = build_instance(corridor_problem(3, 2, seed=1))
-    assert lower_bound(inst, deadline=0.0) == 1
+    assert lower_bound(inst, deadline=Deadline(0.0)) == 1
     assert lower_bound(inst, max_executions=3) <= lower_bound(inst)

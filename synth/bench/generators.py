@@ -35,6 +35,7 @@ from typing import Sequence
 from synth.bench.families import corridor_problem
 from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.observer import FilterObserver, PerfectObserver, WorldObserver
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["random_problem", "random_plan", "corridor_variant", "OBSERVER_KINDS",
@@ -185,9 +186,11 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
     Examples
     --------
     >>> p = random_problem(7, observer="filter", disclosure="merge", stipulations=2)
-    >>> len(p.stipulations), isinstance(p.observer, Filter)
+    >>> len(p.stipulations), isinstance(p.observer, FilterObserver)
     (2, True)
     """
+    if isinstance(observer, (PerfectObserver, WorldObserver)):
+        observer = observer.name          # PERFECT and WORLD name their kinds too
     if observer not in OBSERVER_KINDS:
         raise ValueError(f"observer must be one of {OBSERVER_KINDS}, not {observer!r}")
     if scope not in (DIVULGED, EXECUTED):
@@ -348,7 +351,7 @@ def corridor_variant(seed: int, *, lengths: tuple[int, int] = (2, 4),
     vertices.  Optima lie at the clique's size, above it, or nowhere.
 
     >>> p = corridor_variant(0)
-    >>> p.observer, len(p.stipulations) in (1, 2)
+    >>> p.observer.name, len(p.stipulations) in (1, 2)
     ('perfect', True)
     """
     rng = random.Random(seed)

@@ -74,6 +74,8 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+from synth.deadline import Deadline
+from synth.encodings.registry import NAMES, Capability, backend, check_solver, supporting
 from synth.errors import InputError
 
 __all__ = [
@@ -98,13 +100,13 @@ __all__ = [
 
 #: Encodings a sweep accepts: the solver-based ones, the exhaustive baseline and the
 #: portfolio (:func:`synth.synthesis.portfolio.find_divulged_portfolio`, its default race).
-BENCH_ENCODINGS = ("sat", "cpsat", "ilp", "baseline", "portfolio")
+BENCH_ENCODINGS = NAMES + ("baseline", "portfolio")
 
 #: Encodings of a sweep that names none (``synth bench`` and its ``--quick`` preset).
-DEFAULT_ENCODINGS = ("sat", "cpsat", "ilp", "baseline")
+DEFAULT_ENCODINGS = NAMES + ("baseline",)
 
 #: Encodings whose perfect-observer size search has an observer encoding (exact or cegar).
-_OBSERVER_ENCODED = ("sat", "cpsat")
+_OBSERVER_ENCODED = supporting(Capability.EXACT_OBSERVER)
 
 #: Columns of the build/solve split of a run (:func:`step_split`).
 SPLIT_FIELDS = ("build_seconds", "decide_seconds", "search_seconds")
@@ -121,7 +123,7 @@ FIELDS = _COMMON[:6] + ("observer_encoding",) + _COMMON[6:14] + SPLIT_FIELDS + _
 TASKS = ("divulged", "pair")
 
 #: Encodings of the ``pair`` task: find_pair's and the two solver-free baselines.
-PAIR_ENCODINGS = ("sat", "cpsat", "baseline-policy", "baseline-enumerate")
+PAIR_ENCODINGS = supporting(Capability.PAIRS) + ("baseline-policy", "baseline-enumerate")
 
 #: Columns of ``results.csv`` for the ``pair`` task, in order.
 PAIR_FIELDS = _COMMON[:4] + ("task", "mode") + _COMMON[4:9] + ("plan_states",) + _COMMON[9:]
@@ -188,7 +190,7 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     [('sat', 'exact'), ('sat', 'cegar'), ('ilp', '')]
     """
     from synth.bench.families import FAMILIES
-    from synth.synthesis.divulged import DEFAULT_SOLVER, OBSERVER_ENCODINGS, _check_solver
+    from synth.synthesis.divulged import DEFAULT_SOLVER, OBSERVER_ENCODINGS
     from synth.synthesis.pairs import MODES
 
     if task not in TASKS:
@@ -216,7 +218,8 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
         raise InputError("an encoding is listed twice", key="--encodings", value=",".join(encodings))
     solvers = list(solvers) if solvers else [DEFAULT_SOLVER]
     for s in solvers:
-        _check_solver("sat", s, timed=True)       # every run has its time limit
+        for e in supporting(Capability.SOLVERS):    # every run has its time limit
+            check_solver(e, s, timed=True)
     observers = list(observer_encodings) if observer_encodings else [""]
     for o in observers:
         if o not in OBSERVER_ENCODINGS and o != "":
@@ -246,18 +249,19 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     several, several_observers = len(solvers) > 1, len(observers) > 1
     extra = {"task": task, "mode": mode} if task == "pair" else {}
     observed = () if task == "pair" else _OBSERVER_ENCODED
+    solved = supporting(Capability.SOLVERS)
     runs = []
     for f in families:
         for size in per_family[f]:
             for seed in seeds:
                 for e in encodings:
-                    for s in (solvers if e == "sat" else [""]):
+                    for s in (solvers if e in solved else [""]):
                         for o in (observers if e in observed else [""]):
                             for r in range(repeat):
                                 run = {"instance": f"{f}-{size}-{seed}", "family": f,
                                        "size": size, "seed": seed, "encoding": e,
                                        "solver": s, "repetition": r, "timeout": float(timeout),
-                                       "solver_label": several and e == "sat", **extra}
+                                       "solver_label": several and e in solved, **extra}
                                 if task != "pair":
                                     run.update(observer_encoding=o, observer_label=(
                                         several_observers and e in observed))
@@ -294,7 +298,7 @@ def _preload(encoding: str, task: str = "divulged") -> None:
     if task == "pair":
         importlib.import_module("synth.synthesis.pairs")
         importlib.import_module("synth.synthesis.pair_baselines")
-        encoding = "sat" if encoding.startswith("baseline-") else encoding
+        encoding = NAMES[0] if encoding.startswith("baseline-") else encoding
     elif encoding == "baseline":
         importlib.import_module("synth.synthesis.baseline")
         return
@@ -306,9 +310,8 @@ def _preload(encoding: str, task: str = "divulged") -> None:
     importlib.import_module("synth.synthesis.strategy")     # the perfect observer's any-size step
     importlib.import_module("networkx")                     # its lower bound imports it when called
     importlib.import_module("synth.encodings.instance")
-    importlib.import_module(f"synth.encodings.{encoding}")
-    if encoding != "sat":
-        importlib.import_module("synth.encodings.sat")   # the reached-set step uses it
+    importlib.import_module(backend(encoding).module)
+    importlib.import_module(backend(NAMES[0]).module)   # the reached-set step uses it
 
 
 def step_split(steps: Iterable[Mapping]) -> dict:
@@ -355,19 +358,21 @@ def _call(run: Mapping, problem, t0: float):
                   "baseline-enumerate": enumerate_pair}.get(encoding)
         if search is not None:
             return search(problem, divulge=run["mode"], timeout=timeout)
-        return find_pair(problem, divulge=run["mode"], encoding=encoding, solver=solver,
-                         timeout=timeout)
+        from synth.synthesis.options import PairOptions
+        return find_pair(problem, options=PairOptions(divulge=run["mode"], encoding=encoding,
+                                                      solver=solver, timeout=timeout))
     if encoding == "baseline":
         from synth.synthesis.baseline import exhaustive_divulged
-        return exhaustive_divulged(problem, deadline=t0 + timeout)
+        return exhaustive_divulged(problem, deadline=Deadline(t0 + timeout))
     if encoding == "portfolio":
         from synth.synthesis.portfolio import find_divulged_portfolio
         return find_divulged_portfolio(problem, timeout=timeout, explain=False)
     from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.options import DivulgedOptions
     extra = {"observer_encoding": run["observer_encoding"]} \
         if run.get("observer_encoding") else {}
-    return find_divulged(problem, encoding=encoding, solver=solver, timeout=timeout,
-                         explain=False, **extra)
+    return find_divulged(problem, options=DivulgedOptions(
+        encoding=encoding, solver=solver, timeout=timeout, explain=False, **extra))
 
 
 def _reverified(run: Mapping, problem, result) -> bool:

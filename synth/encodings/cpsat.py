@@ -34,21 +34,21 @@ References
 
 from __future__ import annotations
 
-import time
 
 from ortools.sat.python import cp_model
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.model.problem import EXECUTED
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
 
-__all__ = ["CpSatEncoding", "CpSatReachedSets"]
+__all__ = ["CpSatEncoding", "CpSatReachedSets", "Lits", "solve_cp"]
 
 #: A fixed seed: runs repeat exactly.
 SEED = 0
 
 
-class _Lits:
+class Lits:
     """Boolean gates over CP-SAT literals; Python ``True``/``False`` are constants."""
 
     def __init__(self, model: cp_model.CpModel, clock: Clock | None = None):
@@ -150,7 +150,7 @@ class _Lits:
 
 
 
-def _solve_cp(model, assumptions: list, deadline: float | None):
+def solve_cp(model, assumptions: list, deadline: Deadline | None):
     """Solve ``model`` under ``assumptions`` with one worker and seed ``SEED``.
 
     Returns (True | False | None, the solver, its status); None: time limit.
@@ -158,8 +158,9 @@ def _solve_cp(model, assumptions: list, deadline: float | None):
     solver = cp_model.CpSolver()
     solver.parameters.random_seed = SEED
     solver.parameters.num_workers = 1
-    if deadline is not None:
-        solver.parameters.max_time_in_seconds = max(deadline - time.monotonic(), 0.001)
+    left = Deadline.of(deadline).remaining()
+    if left is not None:
+        solver.parameters.max_time_in_seconds = max(left, 0.001)
     model.clear_assumptions()
     model.add_assumptions(assumptions)
     status = solver.solve(model)
@@ -188,13 +189,13 @@ class CpSatEncoding:
     name = "cpsat"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, slots=None, deadline: float | None = None,
+                 allow_equal: bool = False, slots=None, deadline: Deadline = NO_DEADLINE,
                  pair: str | None = None, strict_inside: bool = False, decoy: bool = False,
                  anchors=None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.pair, self.strict_inside, self.decoy = pair, strict_inside, decoy
-        self.slots = None if slots is None or inst.model is not None else dict(slots)
+        self.slots = None if slots is None or not inst.perfect else dict(slots)
         self.overflow = None
         self.inst = inst
         self.N = capacity
@@ -203,7 +204,7 @@ class CpSatEncoding:
         self.allow_equal = allow_equal
         self.model = cp_model.CpModel()
         self.clock = Clock(deadline, "building the cpsat model")
-        self.g = _Lits(self.model, self.clock)
+        self.g = Lits(self.model, self.clock)
         self.selectors: dict = {}
         self.streams: list = []
         self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
@@ -433,7 +434,7 @@ class CpSatEncoding:
         """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
         inst, W = self.inst, self.inst.world
         self.x = None
-        if inst.model is not None:
+        if not inst.perfect:
             self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
                                        exact=True)
         elif self.plausible or self.pair is not None or self.decoy:
@@ -586,7 +587,7 @@ class CpSatEncoding:
         from synth.model.pgraph import PGraph
         g, goal, act = self._pair_graph()
         inst, sol, delta = self.inst, self._solver, D["delta"]
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        world_of = (lambda st: st[0]) if not inst.perfect else (lambda st: st)
         start = (g.initial, 0)
         types, edges, stack, seen = {}, [], [start], {start}
         while stack:
@@ -611,7 +612,7 @@ class CpSatEncoding:
         if not self.plausible:
             return
         inst = self.inst
-        g = inst.model if inst.model is not None else self._world
+        g = inst.model if not inst.perfect else self._world
         for s in inst.off_green(g):
             for d in range(self.N):
                 self.model.add(self.x[s, d] == 0)
@@ -627,7 +628,7 @@ class CpSatEncoding:
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
         inst, g = self.inst, self.g
-        if inst.model is None:
+        if inst.perfect:
             return
         if self.pair is None:
             groups = inst.estimate_groups
@@ -822,14 +823,14 @@ class CpSatEncoding:
             dom[1] = v
         return m
 
-    def _run(self, n: int | None, assumptions: list, deadline: float | None) -> bool | None:
-        if deadline is not None and deadline <= time.monotonic():
+    def _run(self, n: int | None, assumptions: list, deadline: Deadline | None) -> bool | None:
+        if Deadline.of(deadline).expired():
             self._solver, self._status = None, None
             return None
-        r, self._solver, self._status = _solve_cp(self._fixed_size(n), assumptions, deadline)
+        r, self._solver, self._status = solve_cp(self._fixed_size(n), assumptions, deadline)
         return r
 
-    def solve(self, n: int | None = None, keys=None, deadline: float | None = None,
+    def solve(self, n: int | None = None, keys=None, deadline: Deadline = NO_DEADLINE,
               relax: bool = False) -> bool | None:
         """Is there a D with exactly n vertices (at most N if ``n`` is None)?
 
@@ -900,12 +901,12 @@ class CpSatReachedSets:
     stipulation_constraints = CpSatEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
-                 deadline: float | None = None):
-        assert inst.model is not None
+                 deadline: Deadline = NO_DEADLINE):
+        assert not inst.perfect
         self.inst = inst
         self.model = m = cp_model.CpModel()
         self.clock = Clock(deadline, "building the cpsat model")
-        self.g = _Lits(m, self.clock)
+        self.g = Lits(m, self.clock)
         self.selectors: dict = {}
         self._solver = None
         self._status = None
@@ -947,15 +948,15 @@ class CpSatReachedSets:
             est = {w: r[s] for s, w in ms}
             self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
 
-    def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
+    def solve(self, n=None, keys=None, deadline: Deadline = NO_DEADLINE) -> bool | None:
         """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
         sels = list(self.selectors.values()) if keys is None else \
             [self.selectors[k] for k in keys]
         self.R = None
-        if deadline is not None and deadline <= time.monotonic():
+        if Deadline.of(deadline).expired():
             self._solver, self._status = None, None
             return None
-        r, solver, self._status = _solve_cp(self.model, sels, deadline)
+        r, solver, self._status = solve_cp(self.model, sels, deadline)
         self._solver = solver
         if r:
             self.R = {s for s, x in enumerate(self.r) if solver.boolean_value(x)}

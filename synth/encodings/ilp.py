@@ -38,10 +38,10 @@ References
 
 from __future__ import annotations
 
-import time
 
 from ortools.linear_solver import pywraplp
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
 
@@ -234,15 +234,15 @@ class _Mip:
 
 
 
-def _solve_mip(solver, selectors: dict, on: set, deadline: float | None):
+def _solve_mip(solver, selectors: dict, on: set, deadline: Deadline | None):
     """Fix the selectors (``on`` to 1, the rest to 0), solve within the deadline.
 
     Returns (True | False | None, the solver's status); None: time limit.
     """
     for key, sel in selectors.items():
         sel.SetBounds(*((1, 1) if key in on else (0, 0)))
-    if deadline is not None:
-        left = deadline - time.monotonic()
+    left = Deadline.of(deadline).remaining()
+    if left is not None:
         if left <= 0:
             return None, None
         solver.SetTimeLimit(max(1, int(left * 1000)))
@@ -273,7 +273,7 @@ class IlpEncoding:
     name = "ilp"
 
     def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, deadline: float | None = None, anchors=None):
+                 allow_equal: bool = False, deadline: Deadline = NO_DEADLINE, anchors=None):
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
         self.inst = inst
@@ -514,7 +514,7 @@ class IlpEncoding:
         """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
         inst, W = self.inst, self.inst.world
         self.x = None
-        if inst.model is not None:
+        if not inst.perfect:
             self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
                                        exact=True)
         elif self.plausible:
@@ -527,7 +527,7 @@ class IlpEncoding:
         if not self.plausible:
             return
         inst = self.inst
-        g = inst.model if inst.model is not None else self._world
+        g = inst.model if not inst.perfect else self._world
         for s in inst.off_green(g):
             for d in range(self.N):
                 # a row, not a bound: a bound would override the start's bound 1
@@ -546,7 +546,7 @@ class IlpEncoding:
     def observer_stipulations(self):
         """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
         inst = self.inst
-        if inst.model is None:
+        if inst.perfect:
             return
         for B, ms in inst.estimate_groups:
             est = {w: self.m.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
@@ -596,7 +596,7 @@ class IlpEncoding:
                          stream)
 
     # -- solving ---------------------------------------------------------------
-    def _run(self, n: int | None, on: set, deadline: float | None) -> bool | None:
+    def _run(self, n: int | None, on: set, deadline: Deadline) -> bool | None:
         if n is not None and not 1 <= n <= self.N:
             raise ValueError(f"n must be in 1..{self.N}, not {n}")
         self._status = None
@@ -611,7 +611,8 @@ class IlpEncoding:
         r, self._status = _solve_mip(self.solver, self.selectors, on, deadline)
         return r
 
-    def solve(self, n: int | None = None, keys=None, deadline: float | None = None) -> bool | None:
+    def solve(self, n: int | None = None, keys=None,
+              deadline: Deadline = NO_DEADLINE) -> bool | None:
         """Is there a D with exactly n vertices (at most N if ``n`` is None)?
 
         ``keys``: the stipulation selectors switched on, the others off (None: all).
@@ -684,8 +685,8 @@ class IlpReachedSets:
     stipulation_constraints = IlpEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
-                 deadline: float | None = None):
-        assert inst.model is not None
+                 deadline: Deadline = NO_DEADLINE):
+        assert not inst.perfect
         self.inst = inst
         self.backend = backend()
         self.solver = pywraplp.Solver.CreateSolver(self.backend)
@@ -735,7 +736,7 @@ class IlpReachedSets:
             est = {w: r[s] for s, w in ms}
             self.stipulation_constraints(est, m.or_(list(est.values())), B)
 
-    def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
+    def solve(self, n=None, keys=None, deadline: Deadline = NO_DEADLINE) -> bool | None:
         """Is there such an R, with the selectors ``keys`` fixed to 1 (the others 0; None: all)?
 
         ``n`` is ignored (any size).

@@ -26,18 +26,19 @@ graph here is deterministic.
 
 from __future__ import annotations
 
-import time
 from collections import deque
 from dataclasses import dataclass
 from functools import cached_property
 
-from synth.errors import Timeout
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.model.closure import closure
-from synth.model.pgraph import ACT, Filter, PGraph
-from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem
+from synth.model.observer import Observer
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import EXECUTED, Problem
 
 __all__ = ["Clock", "StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
-           "reached_pairs", "reached_within", "realise_reached_set", "used_transitions"]
+           "reached_pairs", "reached_within", "realise_reached_set", "used_transitions",
+           "to_pgraph"]
 
 
 @dataclass(frozen=True)
@@ -92,9 +93,9 @@ class Clock:
     Model building calls :meth:`tick` in its loops, so that a time limit is
     honoured while a large model is built, not only while it is solved.
 
-    >>> Clock(None, "building").tick()         # no deadline: never raises
+    >>> Clock(NO_DEADLINE, "building").tick()         # no deadline: never raises
     >>> import time
-    >>> Clock(time.monotonic() - 1, "building", every=1).tick()
+    >>> Clock(Deadline(time.monotonic() - 1), "building", every=1).tick()
     Traceback (most recent call last):
     ...
     synth.errors.Timeout: time limit reached while building
@@ -102,20 +103,19 @@ class Clock:
 
     __slots__ = ("deadline", "phase", "every", "n")
 
-    def __init__(self, deadline: float | None, phase: str, every: int = 4096):
-        self.deadline, self.phase, self.every, self.n = deadline, phase, every, 0
+    def __init__(self, deadline: Deadline | None, phase: str, every: int = 4096):
+        self.deadline, self.phase, self.every, self.n = Deadline.of(deadline), phase, every, 0
 
     def tick(self) -> None:
-        if self.deadline is None:
+        if not self.deadline.limited:
             return
         self.n += 1
-        if self.n % self.every == 0 and time.monotonic() > self.deadline:
-            raise Timeout(self.phase)
+        if self.n % self.every == 0:
+            self.deadline.check(self.phase)
 
     def check(self) -> None:
         """Raise now if the deadline has passed."""
-        if self.deadline is not None and time.monotonic() > self.deadline:
-            raise Timeout(self.phase)
+        self.deadline.check(self.phase)
 
 
 def _explore(start, successors, clock: Clock | None = None) -> tuple[StateGraph, list]:
@@ -196,11 +196,17 @@ class Instance:
     model_plan: frozenset     # M states reached by L(P) ∩ L(W)
     checked: frozenset | None  # observer states B checked (scope executed); None: all
     green: frozenset
-    observer: object
+    observer: Observer
 
     @property
     def world(self) -> PGraph:
         return self.problem.world
+
+    @property
+    def perfect(self) -> bool:
+        """Whether the observer is the perfect one (no ``model``: the knowledge game and
+        the exact or refined bounded models instead, MODEL §4.1)."""
+        return self.observer.perfect
 
     def event_index(self, e: str) -> int:
         return self._event_index[e]
@@ -297,7 +303,7 @@ class Instance:
         The estimate of B is { w : (w, B) is reached }; scope ``executed``
         keeps only the B that L(P) ∩ L(W) reaches (MODEL §3).
         """
-        if self.model is None:
+        if self.perfect:
             return ()
         by_b: dict = {}
         for m, (w, B) in enumerate(self.model.states):
@@ -414,11 +420,20 @@ def reached_pairs(g: StateGraph, delta) -> set:
 def pair_graph(inst: "Instance"):
     """Where find-pair's plans inside D are reached (MODEL §4.3): M for an explicit or
     ``world`` observer, else W; with, per state, whether it is a goal and an ``act`` state."""
-    g = inst.model if inst.model is not None else inst.world_graph
-    world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+    g = inst.world_graph if inst.perfect else inst.model
+    world_of = (lambda st: st) if inst.perfect else (lambda st: st[0])
     goal = inst.problem.goal
     return g, [world_of(st) in goal for st in g.states], \
         [inst.world.types[world_of(st)] == "act" for st in g.states]
+
+
+def to_pgraph(inst: "Instance", D: dict) -> PGraph:
+    """The p-graph of a decoded D (``BoundedModel.decode``: ``{"n", "act", "delta"}``),
+    its vertices named ``d0``, ``d1``, … (``d0`` initial) and its events ``inst``'s."""
+    names = [f"d{i}" for i in range(D["n"])]
+    types = {names[i]: (ACT if D["act"][i] else OBS) for i in range(D["n"])}
+    edges = [(names[d], names[d2], inst.events[e]) for (d, e), d2 in sorted(D["delta"].items())]
+    return PGraph.build(types, [names[0]], edges)
 
 
 def used_transitions(g: StateGraph, delta) -> list:
@@ -475,10 +490,10 @@ def _world_succ(W: PGraph, w, e):
     return ts[0] if ts else None
 
 
-def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
+def build_instance(problem: Problem, deadline: Deadline = NO_DEADLINE) -> Instance:
     """Compute J, M, the escapes and the closure's green set for ``problem``.
 
-    Past ``deadline`` (a ``time.monotonic()`` value) it raises
+    Past ``deadline`` (a :class:`~synth.deadline.Deadline`) it raises
     :class:`synth.errors.Timeout`.
     """
     clock = Clock(deadline, "building the instance (the joint graph and the observer's model)")
@@ -509,22 +524,15 @@ def build_instance(problem: Problem, deadline: float | None = None) -> Instance:
     model_escapes: set = set()
     model_plan: set = set()
     checked = None
-    if observer != PERFECT:
+    if not observer.perfect:
         inv: dict = {}
         for e in events:
             inv.setdefault(problem.h(e), []).append(e)
         memo: dict = {}
 
-        if observer == WORLD:
-            def b_step(B, x):
-                return frozenset(t for v in B for e2 in inv[x] for t in W.succ(v, e2))
-            b0 = frozenset(W.initial)
-        else:
-            assert isinstance(observer, Filter)
-
-            def b_step(B, x):
-                return frozenset(t for v in B for t in observer.succ(v, x))
-            b0 = frozenset(observer.initial)
+        def b_step(B, x):
+            return observer.step(W, B, x, inv)
+        b0 = observer.initial(W)
 
         def b_next(B, e):
             key = (B, problem.h(e))

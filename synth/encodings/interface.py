@@ -18,6 +18,7 @@ so that the driver can shrink an unsatisfiable set (explanations of
 
 from __future__ import annotations
 
+from synth.deadline import NO_DEADLINE, Deadline
 from typing import Any, Iterable, Mapping, Protocol, runtime_checkable
 
 __all__ = ["SolverModel", "BoundedModel"]
@@ -31,7 +32,7 @@ class SolverModel(Protocol):
     selectors: Mapping[tuple, Any]
 
     def solve(self, n: int | None = None, keys: Iterable[tuple] | None = None,
-              deadline: float | None = None) -> bool | None:
+              deadline: Deadline = NO_DEADLINE) -> bool | None:
         """True (a model), False (none: a proof) or None (``deadline`` passed).
 
         ``n``: exactly n vertices (bounded models; ``None``: at most N).

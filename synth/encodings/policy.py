@@ -25,8 +25,8 @@ Which cuts are sound is the driver's business
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
+from synth.deadline import NO_DEADLINE, Deadline
 from typing import Mapping
 
 __all__ = ["Space", "Term", "Cut", "Proposal", "MaxSatPolicies", "CpSatPolicies", "ENGINES",
@@ -178,7 +178,7 @@ class MaxSatPolicies:
         else:
             self._wcnf.append(clause)
 
-    def best(self, deadline: float | None = None) -> Proposal:
+    def best(self, deadline: Deadline = NO_DEADLINE) -> Proposal:
         """The heaviest policy obeying the cuts (RC2 has no time limit: the instance is small)."""
         if self._dead:
             return Proposal("none")
@@ -285,17 +285,18 @@ class CpSatPolicies:
             return
         self._model.AddBoolOr([self._literal(t) for t in cut])
 
-    def best(self, deadline: float | None = None) -> Proposal:
+    def best(self, deadline: Deadline = NO_DEADLINE) -> Proposal:
         """The heaviest policy obeying the cuts; ``unknown`` with a bound past ``deadline``."""
         if self._dead:
             return Proposal("none")
-        if deadline is not None and time.monotonic() >= deadline:
+        deadline = Deadline.of(deadline)
+        if deadline.expired():
             return Proposal("unknown", bound=self.space.best_weight)
         cp = self._cp
         solver = cp.CpSolver()
         solver.parameters.num_workers = 1
-        if deadline is not None:
-            solver.parameters.max_time_in_seconds = max(deadline - time.monotonic(), 0.001)
+        if deadline.limited:
+            solver.parameters.max_time_in_seconds = max(deadline.remaining(), 0.001)
         status = solver.Solve(self._model)
         if status == cp.OPTIMAL:
             choice = {e: label for (e, label), x in self._x.items() if solver.Value(x)}

@@ -43,7 +43,8 @@ from typing import Mapping
 
 from ortools.sat.python import cp_model
 
-from synth.encodings.cpsat import _Lits, _solve_cp
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.encodings.cpsat import Lits, solve_cp
 from synth.encodings.gates import require_stipulations
 from synth.encodings.instance import Clock
 from synth.encodings.policy import Space
@@ -137,7 +138,7 @@ class PolicyModel:
     def __init__(self, problem: Problem, graph: KnowledgeGraph, space: Space, K: int,
                  relaxed: bool, clock: Clock | None = None, above: int | None = None):
         self.model = m = cp_model.CpModel()
-        self.g = g = _Lits(m, clock)
+        self.g = g = Lits(m, clock)
         self.space, self.K, self.relaxed = space, K, relaxed
         listed = dict(space.options)
         events = sorted(graph.events)
@@ -241,9 +242,9 @@ class PolicyModel:
         require_stipulations(g, problem.stipulations, problem.groups, est, active, where, {},
                              lambda key: True)
 
-    def solve(self, deadline: float | None = None) -> ModelAnswer:
+    def solve(self, deadline: Deadline = NO_DEADLINE) -> ModelAnswer:
         """Maximise the weight (one worker, fixed seed) until ``deadline``."""
-        ok, solver, status = _solve_cp(self.model, [], deadline)
+        ok, solver, status = solve_cp(self.model, [], deadline)
         if ok is False:
             return ModelAnswer("infeasible")
         if ok is None:                      # no solution: CP-SAT's bound may be a default 0

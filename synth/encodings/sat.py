@@ -29,12 +29,12 @@ References
 from __future__ import annotations
 
 import threading
-import time
 
 from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
 from pysat.solvers import Solver
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
 from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
@@ -55,8 +55,8 @@ UNSTOPPABLE = ("python-sat cannot stop this solver at a time limit (no interrupt
                "conflict budget); choose another solver or give no time limit")
 
 
-def solve_limited(solver: Solver, assumptions, deadline: float | None):
-    """``True``/``False``, or ``None`` when ``deadline`` (time.monotonic) passes.
+def solve_limited(solver: Solver, assumptions, deadline: Deadline | None):
+    """``True``/``False``, or ``None`` when ``deadline`` passes (``None``: no limit).
 
     A solver with ``interrupt()`` (Glucose, MiniSat, …) runs in a thread of its
     own, and is interrupted at the deadline.  Some solvers honour the interrupt
@@ -72,9 +72,10 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
     ``interrupt()`` nor budgets (and keeps the GIL while it solves): nothing can
     stop it, so it is refused with a deadline (``InputError`` on ``--solver``).
     """
-    if deadline is None:
+    deadline = Deadline.of(deadline)
+    if not deadline.limited:
         return solver.solve(assumptions=assumptions)
-    if time.monotonic() >= deadline or abandoned(solver):
+    if deadline.expired() or abandoned(solver):
         return None
     if interruptible(solver):
         return _in_thread(solver, assumptions, deadline)
@@ -82,7 +83,7 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
         raise InputError(UNSTOPPABLE, key="--solver",
                          value=type(getattr(solver, "solver", solver)).__name__.lower())
     while True:
-        if time.monotonic() >= deadline:
+        if deadline.expired():
             return None
         solver.conf_budget(CONFLICT_CHUNK)
         r = solver.solve_limited(assumptions=assumptions)
@@ -90,7 +91,7 @@ def solve_limited(solver: Solver, assumptions, deadline: float | None):
             return r
 
 
-def _in_thread(solver, assumptions, deadline: float):
+def _in_thread(solver, assumptions, deadline: Deadline):
     """``solve_limited`` in a daemon thread until ``deadline``; then ``interrupt()`` and
     INTERRUPT_GRACE seconds more before the solver is abandoned."""
     answer: list = []
@@ -104,7 +105,7 @@ def _in_thread(solver, assumptions, deadline: float):
 
     worker = threading.Thread(target=run, daemon=True, name="synth-sat")
     worker.start()
-    worker.join(max(0.0, deadline - time.monotonic()))
+    worker.join(deadline.remaining())
     if worker.is_alive():
         solver.interrupt()
         worker.join(INTERRUPT_GRACE)
@@ -198,7 +199,7 @@ class CnfBuilder:
             self.formula.append(list(clause))
         self.clock.tick()
 
-    def solve(self, assumptions: list, deadline: float | None):
+    def solve(self, assumptions: list, deadline: Deadline):
         """``solve_limited`` on this builder's solver, remembering the assumptions."""
         self.last_assumptions = list(assumptions)
         result = solve_limited(self.solver, assumptions, deadline)
@@ -311,7 +312,7 @@ class SatEncoding:
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
     solver : str
-        Any python-sat solver name (default CaDiCaL 1.9.5).
+        Any python-sat solver name (default Glucose 4.1, :data:`DEFAULT_SOLVER`).
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
     slots : mapping, optional
@@ -325,7 +326,7 @@ class SatEncoding:
 
     def __init__(self, inst: Instance, capacity: int, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False, slots=None,
-                 deadline: float | None = None, record: bool = False, pair: str | None = None,
+                 deadline: Deadline = NO_DEADLINE, record: bool = False, pair: str | None = None,
                  strict_inside: bool = False, decoy: bool = False, anchors=None, spine=None):
         self.inst = inst
         self.N = capacity
@@ -343,10 +344,19 @@ class SatEncoding:
         self._complete: set = {()}      # prefixes whose q layer is exact (completion added)
         self._steps: dict = {}          # stream prefix x[:i+1] -> W steps from layer i with image x[i]
         self._witnesses: dict = {}      # (stream, targets) -> witness literal
-        self.slots = None if slots is None or inst.model is not None else dict(slots)
+        self.slots = None if slots is None or not inst.perfect else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.spine = None if spine is None or anchors is not None else tuple(spine)
+        # set by the families that need them (observer_reachability, green_policy, …)
+        self._world_graph = None        # W as a StateGraph (perfect observer)
+        self._green = self._pol = None  # decoys: the green pairs and the policy literals
+        self._pair_cuts = None          # find-pair: which cuts block a D ("policy", "cycles")
+        self._S = None                  # find-pair, modes cover/decoy: the plan-inside literals
+        self._terminal = None           # find-pair, mode plan: the terminal literals
+        self._slot_overflow: dict = {}  # knowledge slots: the overflow literal per class
+        self._use = self._T = None      # knowledge slots: use and transition literals
+        self._val = None                # the last model, decoded
         self.vertex_slots()
         self.transitions()
         if self.anchors is None:
@@ -584,7 +594,7 @@ class SatEncoding:
     def observer_reachability(self):
         inst = self.inst
         W = inst.world
-        if inst.model is not None:
+        if not inst.perfect:
             self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act", exact=True)
         elif self.plausible or self.pair is not None or self.decoy:
             self._world_graph = inst.world_graph
@@ -735,7 +745,7 @@ class SatEncoding:
         if not self.plausible:
             return
         inst = self.inst
-        g = inst.model if inst.model is not None else self._world_graph
+        g = inst.model if not inst.perfect else self._world_graph
         for s in inst.off_green(g):
             for d in range(self.N):
                 self.cnf.add([-self.r("x", s, d)])
@@ -743,7 +753,7 @@ class SatEncoding:
     def observer_stipulations(self):
         """Explicit or world observer: Φ on the estimate of every observer state B."""
         inst = self.inst
-        if inst.model is None:
+        if inst.perfect:
             return
         cnf, N = self.cnf, self.N
         executed = inst.problem.scope == EXECUTED
@@ -1086,7 +1096,7 @@ class SatEncoding:
             lits.append(-self.u(n))
         return lits
 
-    def solve(self, n: int | None = None, keys=None, deadline: float | None = None,
+    def solve(self, n: int | None = None, keys=None, deadline: Deadline = NO_DEADLINE,
               relax: bool = False) -> bool | None:
         """Is there a D with exactly n vertices (at most N if ``n`` is None)?
 
@@ -1138,7 +1148,7 @@ class SatEncoding:
         from synth.model.pgraph import PGraph
         g, goal, act = self._pair_graph()
         inst, val, delta = self.inst, self._val, D["delta"]
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
+        world_of = (lambda st: st[0]) if not inst.perfect else (lambda st: st)
         start = (g.initial, 0)
         types, edges, stack = {}, [], [start]
         seen = {start}
@@ -1169,7 +1179,7 @@ class SatEncoding:
         total = self._loop_cuts(D)
         if total:
             return total
-        cuts = getattr(self, "_pair_cuts", None)
+        cuts = self._pair_cuts
         if cuts == "policy":
             return self._cut_policy_cycle(D)
         if cuts == "cycles":
@@ -1209,7 +1219,7 @@ class SatEncoding:
 
     def _cut_reached_cycle(self, D: dict) -> int:
         """Family 14: a cycle of W ⊗ D that D reaches (a plan that never ends)."""
-        g = self._world_graph if self.inst.model is None else self.inst.model
+        g = self._world_graph if self.inst.perfect else self.inst.model
         delta = D["delta"]
         reached = reached_pairs(g, delta)
 
@@ -1312,9 +1322,9 @@ class SatReachedSets:
 
     def __init__(self, inst: Instance, *, solver: str = DEFAULT_SOLVER,
                  plausible: bool = False, allow_equal: bool = False,
-                 deadline: float | None = None, record: bool = False,
+                 deadline: Deadline = NO_DEADLINE, record: bool = False,
                  pair: str | None = None):
-        assert inst.model is not None
+        assert not inst.perfect
         self.inst = inst
         self.pair = pair
         self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
@@ -1425,7 +1435,7 @@ class SatReachedSets:
     def r(self, m):
         return self.cnf.var("r", m)
 
-    def solve(self, n=None, keys=None, deadline=None) -> bool | None:
+    def solve(self, n=None, keys=None, deadline: Deadline = NO_DEADLINE) -> bool | None:
         """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
         sels = self.selectors if keys is None else {k: self.selectors[k] for k in keys}
         while True:

@@ -7,7 +7,7 @@ observation, a malformed stipulation, a value beyond the limits of
 the file, the key (``edges[3]``, ``vertices.a0``, ``groups.yard``,
 ``stipulations[1]``) and the offending value; nothing is half-loaded.
 Indices in keys are 0-based positions in the JSON lists.  Loading a problem
-takes an optional ``deadline`` (a :func:`time.monotonic` value); past it,
+takes an optional ``deadline`` (a :class:`~synth.deadline.Deadline`); past it,
 :class:`~synth.errors.Timeout`.
 
 Writing turns any vertex ids (pairs after a product, frozensets after SDE)
@@ -46,12 +46,14 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import FormulaError, InputError, located
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
 from synth.model.pgraph import ACT, OBS, Filter, PGraph, Vertex
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.observer import PERFECT, WORLD, FilterObserver, as_observer
+from synth.model.problem import DIVULGED, EXECUTED, Problem, Stipulation
 from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
@@ -234,7 +236,7 @@ def pgraph_from_json(obj: object, *, file: str | None = None) -> PGraph:
     return _pgraph(obj, file)
 
 
-def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGraph:
+def _pgraph(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> PGraph:
     c = _Checker(file)
     obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
     raw_types = obj["vertices"]
@@ -312,7 +314,7 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
     return _filter(obj, file)
 
 
-def _filter(obj: object, file: str | None, deadline: float | None = None) -> Filter:
+def _filter(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> Filter:
     c = _Checker(file)
     obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
     raw = obj["vertices"]
@@ -360,7 +362,7 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
     return out
 
 
-def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> object:
+def read_json(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> object:
     """The JSON value in the file ``path``; InputError naming the file if missing or invalid.
 
     Invalid JSON is reported with its line and column; a key given twice in
@@ -394,27 +396,27 @@ def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> obje
 
 
 @_gc_paused()
-def load_pgraph(path: str | os.PathLike, *, deadline: float | None = None) -> PGraph:
+def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> PGraph:
     """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 
 @_gc_paused()
-def load_filter(path: str | os.PathLike, *, deadline: float | None = None) -> Filter:
+def load_filter(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> Filter:
     """The filter in the JSON file ``path`` (see :func:`filter_from_json`)."""
     return _filter(read_json(path, deadline=deadline), str(path), deadline)
 
 
 @_gc_paused()
-def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> Problem:
+def load_problem(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> Problem:
     """The problem in the JSON file ``path``; relative paths inside resolve against its directory.
 
     Parameters
     ----------
     path : str or os.PathLike
         The problem file (MODEL §5).
-    deadline : float, optional
-        A :func:`time.monotonic` value; loading past it raises
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`; loading past it raises
         :class:`~synth.errors.Timeout` (checked between phases, between
         stipulations and every few thousand edges).
 
@@ -434,7 +436,7 @@ def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> P
     Examples
     --------
     >>> p = load_problem("examples/wheelchair/problem.json")
-    >>> len(p.stipulations), p.observer, p.warnings
+    >>> len(p.stipulations), p.observer.name, p.warnings
     (3, 'perfect', ())
     """
     return _problem(read_json(path, deadline=deadline), str(path), Path(path).parent, deadline)
@@ -463,7 +465,7 @@ def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, d
 @_gc_paused()
 def problem_from_json(obj: object, *, file: str | None = None,
                       base_dir: str | os.PathLike | None = None,
-                      deadline: float | None = None) -> Problem:
+                      deadline: Deadline = NO_DEADLINE) -> Problem:
     """The problem described by ``obj`` (MODEL §4, §5); raises located InputErrors.
 
     ``world``, ``plan`` (and a filter ``observer``) are file names relative to
@@ -476,7 +478,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
     world vertices and the merged groups.  A ``disclosure`` or
     ``disclosure_options`` key that is no event of W or P is a warning
     (``Problem.warnings``), not an error.  Past ``deadline`` (a
-    :func:`time.monotonic` value), :class:`~synth.errors.Timeout`.
+    :class:`~synth.deadline.Deadline`), :class:`~synth.errors.Timeout`.
     """
     check_document(obj, file=file, deadline=deadline)
     if base_dir is None:
@@ -484,7 +486,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
     return _problem(obj, file, Path(base_dir), deadline)
 
 
-def _problem(obj: object, file: str | None, base: Path, deadline: float | None) -> Problem:
+def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> Problem:
     from synth.model.ops import reached, state_determined_witness
 
     c = _Checker(file)
@@ -632,20 +634,20 @@ def _weight(c: _Checker, w: object, key: str) -> int:
 
 
 def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
-    raw = obj.get("observer", PERFECT)
-    if raw in (PERFECT, WORLD):
-        return raw
+    raw = obj.get("observer", PERFECT.name)
+    if raw in (PERFECT.name, WORLD.name):
+        return as_observer(raw)
     if isinstance(raw, str):
         if not (base / raw).is_file():
-            c.fail(f"must be '{PERFECT}', '{WORLD}', an inline filter or a filter file "
-                   f"(no such file: {base / raw})", "observer", raw)
-        return load_filter(base / raw, deadline=deadline)
+            c.fail(f"must be '{PERFECT.name}', '{WORLD.name}', an inline filter or a filter "
+                   f"file (no such file: {base / raw})", "observer", raw)
+        return FilterObserver(load_filter(base / raw, deadline=deadline))
     if isinstance(raw, Mapping):
         try:
-            return _filter(raw, c.file, deadline)
+            return FilterObserver(_filter(raw, c.file, deadline))
         except InputError as err:
             raise err.at(file=c.file, key_prefix="observer") from None
-    c.fail(f"must be '{PERFECT}', '{WORLD}', a filter file name or an inline filter, "
+    c.fail(f"must be '{PERFECT.name}', '{WORLD.name}', a filter file name or an inline filter, "
            f"not {_json_type(raw)}", "observer", raw)
 
 
@@ -681,9 +683,9 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
             c.fail("the formula is nested too deeply to be read", key, short(text, SHOWN))
         except (FormulaError, InputError) as err:
             raise err.at(file=c.file, key_prefix=key) from None
-        if isinstance(formula, Later) and observer != PERFECT:
-            which = f"'{observer}'" if isinstance(observer, str) else "an explicit filter"
-            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not {which}", key, text)
+        if isinstance(formula, Later) and not observer.perfect:
+            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not "
+                   f"{observer.described}", key, text)
         out.append(Stipulation(text, formula))
     return tuple(out)
 
@@ -798,8 +800,8 @@ def problem_to_json(problem: Problem) -> dict:
         out["disclosure_options"] = {
             e: [x if w == int(x == e) else {"label": x, "weight": w} for x, w in options]
             for e, options in problem.disclosure_options.items()}
-    out["observer"] = (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
-                       else problem.observer)
+    obs = problem.observer
+    out["observer"] = filter_to_json(obs.filter) if isinstance(obs, FilterObserver) else obs.name
     out["scope"] = problem.scope
     extra = {n: sorted(wnames[v] for v in vs) for n, vs in problem.groups.items()
              if n not in problem.world.groups}

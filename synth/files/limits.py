@@ -34,7 +34,8 @@ import time
 from dataclasses import fields, is_dataclass
 from typing import Any, Callable, Mapping
 
-from synth.errors import InputError, Timeout
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.errors import InputError
 
 __all__ = ["MAX_DEPTH", "MAX_INT_DIGITS", "MAX_FORMULA_CHARS", "MAX_STIPULATION_CHARS",
            "MAX_FORMULA_DEPTH", "SHOWN", "read_document", "check_document", "check_formula_text",
@@ -181,7 +182,7 @@ def _parse_constant(text: str) -> _Refused:
 
 def read_document(text: str, *, file: str | None = None,
                   object_pairs_hook: Callable | None = None,
-                  deadline: float | None = None) -> object:
+                  deadline: Deadline = NO_DEADLINE) -> object:
     """The JSON value in ``text``, checked by :func:`check_document`.
 
     Raises
@@ -207,13 +208,13 @@ def read_document(text: str, *, file: str | None = None,
 
 
 def check_document(doc: object, *, file: str | None = None,
-                   deadline: float | None = None) -> None:
+                   deadline: Deadline = NO_DEADLINE) -> None:
     """Refuse a JSON value that breaks a limit of MODEL §5, naming the key.
 
     Looks at every value once, without recursion: nesting deeper than
     :data:`MAX_DEPTH`, integers longer than :data:`MAX_INT_DIGITS` digits,
     ``NaN``/``Infinity``, strings (values or member names) with a lone
-    surrogate.  Past ``deadline`` (a :func:`time.monotonic` value) it raises
+    surrogate.  Past ``deadline`` (a :class:`~synth.deadline.Deadline`) it raises
     :class:`~synth.errors.Timeout`.
 
     >>> deep = []
@@ -230,8 +231,8 @@ def check_document(doc: object, *, file: str | None = None,
     while todo:
         value, path, depth = todo.pop()
         seen += 1
-        if deadline is not None and seen % _CHECK_EVERY == 0:
-            on_time(deadline, f"reading {file or 'the input'}")
+        if deadline.limited and seen % _CHECK_EVERY == 0:
+            deadline.check(f"reading {file or 'the input'}")
         if isinstance(value, str):
             _text(value, path, file)
         elif isinstance(value, _Refused):
@@ -327,16 +328,14 @@ def check_formula_depth(formula: Any, text: str | None = None) -> None:
         todo.extend((k, depth + 1) for k in kids)
 
 
-def on_time(deadline: float | None, phase: str) -> None:
-    """Raise :class:`~synth.errors.Timeout` for ``phase`` once ``deadline`` has passed.
+def on_time(deadline: Deadline | None, phase: str) -> None:
+    """Raise :class:`~synth.errors.Timeout` for ``phase`` once ``deadline`` has passed
+    (:meth:`synth.deadline.Deadline.check`; ``None``: no limit).
 
-    ``deadline`` is a :func:`time.monotonic` value, or None for no limit.
-
-    >>> on_time(None, "loading")
-    >>> on_time(time.monotonic() - 1, "loading the problem")
+    >>> on_time(NO_DEADLINE, "loading")
+    >>> on_time(Deadline(time.monotonic() - 1), "loading the problem")
     Traceback (most recent call last):
     ...
     synth.errors.Timeout: time limit reached while loading the problem
     """
-    if deadline is not None and time.monotonic() > deadline:
-        raise Timeout(phase)
+    Deadline.of(deadline).check(phase)

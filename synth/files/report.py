@@ -33,7 +33,8 @@ from synth.errors import InputError
 from synth.files.display import (CSS, MAX_PICTURE, code, esc, estimates_fragment,
                                  graph_fragment, result_fragment, set_text, stipulation_colours,
                                  verdict_fragment, violations_fragment)
-from synth.model.pgraph import Filter, PGraph
+from synth.model.observer import FilterObserver
+from synth.model.pgraph import PGraph
 from synth.model.problem import Problem
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -255,8 +256,8 @@ def _summary(result, answer, label: str) -> str:
 def _problem(problem: Problem, result) -> str:
     W, P = problem.world, problem.plan
     observer = problem.observer
-    obs_text = (f"filter ({len(observer.vertices)} states)" if isinstance(observer, Filter)
-                else str(observer))
+    obs_text = (f"filter ({len(observer.filter.vertices)} states)"
+                if isinstance(observer, FilterObserver) else observer.name)
     rows = [("world W", f"{len(W.vertices)} vertices, {len(W.edges)} edges; start "
                         f"{set_text(W.initial)}"),
             ("goal", set_text(problem.goal)),
@@ -305,8 +306,8 @@ def _pictures(problem: Problem, D: PGraph, result, colours: Mapping[str, str], l
         parts.append(f'<p class="note">D is {which}, drawn above.</p>')
     else:
         parts.append(graph_fragment(D, **kw))
-    if isinstance(problem.observer, Filter):
-        parts += ["<h3>Observer filter I</h3>", graph_fragment(problem.observer, **kw)]
+    if isinstance(problem.observer, FilterObserver):
+        parts += ["<h3>Observer filter I</h3>", graph_fragment(problem.observer.filter, **kw)]
     return "\n".join(parts)
 
 

@@ -34,10 +34,12 @@ from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError, Timeout
 from synth.model.formula import predicate
-from synth.model.pgraph import Filter, PGraph
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.pgraph import PGraph
+from synth.model.observer import PERFECT, Observer, as_observer
+from synth.model.problem import DIVULGED, EXECUTED, Problem, Stipulation
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
            "divulged_from_spec", "executions_behind"]
@@ -99,7 +101,7 @@ class CheckResult:
     violations: tuple[Violation, ...]
     outside: tuple | None = None
     outside_execution: tuple | None = None
-    observer: str = PERFECT
+    observer: str = PERFECT.name
     scope: str = DIVULGED
     _names: Mapping = field(default_factory=dict, repr=False, compare=False)
 
@@ -163,17 +165,6 @@ def _step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
     return frozenset(out)
 
 
-def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
-    out = set()
-    for v in states:
-        o = G.out(v)
-        for x in labels:
-            t = o.get(x)
-            if t:
-                out.update(t)
-    return frozenset(out)
-
-
 def _posts_by_image(W: PGraph, D: PGraph, T: frozenset, image: Mapping[str, str],
                     memo: dict) -> dict:
     """image x → the pairs of W ⊗ D reached from ``T`` by one event e with h(e) = x.
@@ -224,10 +215,19 @@ class _Search:
 _CLOCK_EVERY = 512      # observer states between two looks at the clock
 
 
+def _observer(observer) -> Observer:
+    """An override of the problem's observer as an observer type; ``InputError`` if it
+    names none."""
+    try:
+        return as_observer(observer)
+    except ValueError:
+        raise InputError("unknown observer", key="observer", value=observer) from None
+
+
 def _search(problem: Problem, D: PGraph, observer=None, scope=None,
-            deadline: float | None = None, stop=None) -> _Search:
+            deadline: Deadline = NO_DEADLINE, stop=None) -> _Search:
     W, P = problem.world, problem.plan
-    observer = problem.observer if observer is None else observer
+    observer = problem.observer if observer is None else _observer(observer)
     scope = problem.scope if scope is None else scope
     track_q = scope == EXECUTED
     if track_q:
@@ -237,20 +237,14 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None,
     memo: dict = {}
 
     T0 = frozenset((w, d) for w in W.initial for d in D.initial)
-    if observer == PERFECT:
+    if observer.perfect:
         def b_of(T, B, x):
             return T
         B0 = T0
-    elif observer == WORLD:
-        def b_of(T, B, x):
-            return _step_set(W, B, inv.get(x, ()))
-        B0 = frozenset(W.initial)
-    elif isinstance(observer, Filter):
-        def b_of(T, B, x):
-            return _step_set(observer, B, (x,))
-        B0 = frozenset(observer.initial)
     else:
-        raise InputError("unknown observer", key="observer", value=observer)
+        def b_of(T, B, x):
+            return observer.step(W, B, x, inv)
+        B0 = observer.initial(W)
     Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
 
     start = (T0, B0, Q0)
@@ -266,8 +260,7 @@ def _search(problem: Problem, D: PGraph, observer=None, scope=None,
     if not T0:
         return _Search((), {}, {}, {}, None)
     while queue:
-        if deadline is not None and len(states) % _CLOCK_EVERY == 0 \
-                and time.monotonic() > deadline:
+        if deadline.limited and len(states) % _CLOCK_EVERY == 0 and deadline.expired():
             raise Timeout(f"checking a D ({len(states)} observer states so far)")
         m = queue.popleft()
         states.append((m, node[m]))
@@ -356,7 +349,7 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
 
 
 def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
-          witnesses: bool = True, deadline: float | None = None,
+          witnesses: bool = True, deadline: Deadline = NO_DEADLINE,
           first: int | None = None) -> CheckResult:
     """Check the stipulations on every checked estimate (MODEL §3).
 
@@ -371,8 +364,8 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         Filter) and scope (``"divulged"`` or ``"executed"``).
     witnesses : bool
         Compute the executions behind each violation's stream (default).
-    deadline : float, optional
-        A :func:`time.monotonic` value: past it the search over stream states
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`: past it the search over stream states
         (exponential in the worst case, when h merges events) stops with
         :class:`~synth.errors.Timeout`.
     first : int, optional
@@ -409,17 +402,17 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     """
     from synth.inference.hindsight import _violations, is_hindsight
 
-    observer = problem.observer if observer is None else observer
+    observer = problem.observer if observer is None else _observer(observer)
     scope = problem.scope if scope is None else scope
-    obs_name = observer if isinstance(observer, str) else "filter"
+    obs_name = observer.name
     later = [stip for stip in problem.stipulations if is_hindsight(stip)]
-    if later and observer != PERFECT:
+    if later and not observer.perfect:
         raise InputError(f"later(...) needs the perfect observer, not '{obs_name}' "
                          f"(stipulation {later[0].text!r})", key="observer", value=obs_name)
     tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations
              if not is_hindsight(stip)]
     stop = None
-    if first is not None and observer == PERFECT and not later:
+    if first is not None and observer.perfect and not later:
         failed = [0]                    # checked observer states that fail, so far
 
         def stop(estimate) -> bool:     # the perfect observer's estimate is complete here

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.model.closure import closure
 from synth.inference.observers import CheckResult, check
 from synth.model.ops import inclusion_witness, joint_steps, product
@@ -42,11 +43,11 @@ class Verification:
 
 def verify(problem: Problem, D: PGraph, *, plausible: bool = False, allow_equal: bool = False,
            max_states: int | None = None, witnesses: bool = True,
-           deadline: float | None = None, first: int | None = None) -> Verification:
+           deadline: Deadline = NO_DEADLINE, first: int | None = None) -> Verification:
     """Verify D against every condition of MODEL §4; see :class:`Verification`.
 
     ``witnesses=False`` skips the executions behind each violated stream.
-    Past ``deadline`` (a :func:`time.monotonic` value) the check of the
+    Past ``deadline`` (a :class:`~synth.deadline.Deadline`) the check of the
     stipulations raises :class:`~synth.errors.Timeout`; ``first`` lets it stop at
     the first failing observer states (see :func:`~synth.inference.observers.check`).
     ``Verification.witnesses`` maps each condition that has one to an

@@ -80,10 +80,6 @@ def _check_graph(G, name: str = "G") -> None:
                          value=type(G).__name__)
 
 
-def _alphabet(G) -> frozenset:
-    return G.alphabet
-
-
 def _step(G, S: Iterable, x: str) -> frozenset:
     """V_{s·x} from S = V_s."""
     out = set()

@@ -11,22 +11,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Mapping, Union
+from typing import TYPE_CHECKING, Mapping
 
 from synth.errors import InputError
-from synth.model.pgraph import Filter, PGraph, Vertex
+from synth.model.observer import PERFECT, WORLD, Observer, as_observer
+from synth.model.pgraph import PGraph
 
 if TYPE_CHECKING:  # pragma: no cover
     from synth.model.formula import Formula
 
 __all__ = ["Problem", "Stipulation", "PERFECT", "WORLD", "DIVULGED", "EXECUTED", "Observer"]
 
-PERFECT = "perfect"
-WORLD = "world"
 DIVULGED = "divulged"
 EXECUTED = "executed"
-
-Observer = Union[str, Filter]   # "perfect", "world" or an explicit filter
 
 
 @dataclass(frozen=True)
@@ -53,7 +50,9 @@ class Problem:
     out-edges.  ``disclosure`` is h: events it does not list map to
     themselves (use :meth:`h`).  ``disclosure_options`` maps an event to the
     (label, weight) pairs it may be disclosed as (MODEL §4.4).  ``groups``
-    merges the world's groups and the problem's.  ``source`` is the file it
+    merges the world's groups and the problem's.  ``observer`` is an
+    :mod:`synth.model.observer` type; ``"perfect"``, ``"world"`` or a ``Filter`` given
+    here become one.  ``source`` is the file it
     came from, if any (used in messages); ``warnings`` are the located
     messages about inputs that were accepted but look wrong (MODEL §5).
 
@@ -83,6 +82,7 @@ class Problem:
     warnings: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "observer", as_observer(self.observer))
         if self.plan is None:
             if self.terminal is not None:
                 raise ValueError("terminal vertices need a plan")
@@ -118,6 +118,3 @@ class Problem:
             fields["terminal"] = None
         fields.update(changes)
         return Problem(**fields)
-
-    def group_members(self, name: str) -> frozenset[Vertex]:
-        return self.groups[name]

@@ -62,6 +62,8 @@ from __future__ import annotations
 import time
 from collections import deque
 
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
 from synth.text import plural
 from synth.model.closure import closure
 from synth.model.pgraph import ACT, OBS, PGraph
@@ -75,7 +77,7 @@ _NONE = -1        # the decision "no edge" for a (vertex, event) slot
 
 
 def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: bool = False,
-                        allow_equal: bool = False, deadline: float | None = None) -> Result:
+                        allow_equal: bool = False, deadline: Deadline = NO_DEADLINE) -> Result:
     """The smallest D of MODEL §4 with at most ``max_states`` vertices, by enumeration.
 
     Parameters
@@ -85,7 +87,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
         Largest n tried (≥ 1).
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2, as for :func:`~synth.synthesis.divulged.find_divulged`.
-    deadline : float, optional
+    deadline : Deadline, optional
         A :func:`time.monotonic` instant; past it the answer is ``unknown``.
 
     Returns
@@ -116,7 +118,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
                       **kw)
 
     if len(W.initial) != 1:
-        return result("none", optimal=False, divulged=None, within=max_states, verified=False,
+        return result(Status.NONE, optimal=False, divulged=None, within=max_states, verified=False,
                       message="the world has no initial vertex")
     (w0,) = W.initial      # W is state-determined: one initial vertex
     t_init = W.types[w0]
@@ -125,7 +127,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
         c = closure(W, problem.goal)
         green = c.graph if c.solvable and c.graph is not None else None
         if green is None:
-            return result("none", optimal=False, divulged=None, within="any", verified=False,
+            return result(Status.NONE, optimal=False, divulged=None, within="any", verified=False,
                           message="no plan solves the problem: P* is empty")
     # events W enables at each world state, sorted; and its (unique) successor
     enabled = {w: sorted(e for e in W.out(w) if W.succ(w, e)) for w in W.vertices}
@@ -193,8 +195,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
         def search(delta: dict, types: list, n: int = n):
             nonlocal tried
             counter["nodes"] += 1
-            if deadline is not None and counter["nodes"] % 16 == 0 \
-                    and time.monotonic() >= deadline:
+            if deadline.limited and counter["nodes"] % 16 == 0 and deadline.expired():
                 raise _Timeout
             r = explore(delta, types)
             if r[0] == "bad":
@@ -202,7 +203,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
             if r[0] == "done":
                 if len(types) != n or not (r[1] or allow_equal):
                     return None
-                if deadline is not None and time.monotonic() >= deadline:
+                if deadline.expired():
                     raise _Timeout
                 tried += 1
                 D = trim_to_world(W, to_pgraph(delta, types))
@@ -237,14 +238,14 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
             steps.append({"step": f"n={n}", "variables": None, "clauses": None,
                           "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
                           "result": "unknown"})
-            return result("unknown", optimal=False, divulged=None, within=None, verified=False,
+            return result(Status.UNKNOWN, optimal=False, divulged=None, within=None, verified=False,
                           impossible_below=n, message="time limit reached")
         steps.append({"step": f"n={n}", "variables": None, "clauses": None,
                       "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
                       "result": "unsat" if D is None else "sat"})
         if D is not None:
-            return result("found", optimal=True, divulged=D, within=None, verified=True,
+            return result(Status.FOUND, optimal=True, divulged=D, within=None, verified=True,
                           impossible_below=n)
-    return result("none", optimal=False, divulged=None, within=max_states, verified=False,
+    return result(Status.NONE, optimal=False, divulged=None, within=max_states, verified=False,
                   impossible_below=max_states + 1,
                   message=f"no D with at most {plural(max_states, 'vertex')}")

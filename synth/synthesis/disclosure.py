@@ -49,22 +49,21 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Callable, Mapping, Sequence
 
-from synth.encodings.policy import ENGINES as OPTIMISERS, Proposal, Space, Term, optimiser
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
+from synth.encodings.policy import Proposal, Space, Term, optimiser
+from synth.synthesis.options import CUTS, ENGINES, MODEL_ENGINE, DisclosureOptions, options_from
 from synth.errors import InputError, Timeout, VerificationError
 from synth.model.formula import Atom, Const, Count, Formula, Later, Not, SetTest, fold
-from synth.model.pgraph import Filter, PGraph
-from synth.model.problem import DIVULGED, PERFECT, WORLD, Problem
+from synth.model.observer import FilterObserver, WorldObserver
+from synth.model.pgraph import PGraph
+from synth.model.problem import DIVULGED, Problem
 from synth.text import plural
 
 __all__ = ["DisclosureResult", "find_disclosure", "polarity", "relevant_events", "policy_map",
            "CUTS", "ENGINES"]
 
-#: The engines: the optimisers of the cut loop, then the exact model (the first is the default).
-MODEL_ENGINE = "cpsat-model"
-ENGINES = OPTIMISERS + (MODEL_ENGINE,)
 
-#: Cut strengths, strongest first: ``monotone`` uses ``finer``/``coarser`` where they are sound.
-CUTS = ("monotone", "kernel", "assignment")
 
 _EMPTY: Mapping = MappingProxyType({})
 
@@ -85,7 +84,7 @@ class DisclosureResult:
     vertices, and ``none`` that no policy has one.
     """
 
-    status: str
+    status: Status
     disclosure: Mapping[str, str] | None
     weight: int | None
     optimal: bool
@@ -104,6 +103,9 @@ class DisclosureResult:
     certified: bool | None = None
     certificate: Mapping | None = None
     within: int | str | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status(self.status))
 
     def to_json(self) -> dict:
         from synth.files.io import pgraph_to_json
@@ -185,7 +187,7 @@ def relevant_events(problem: Problem, divulged: PGraph | None) -> frozenset[str]
     if divulged is None:
         return trim(W).events
     out = set(product(W, divulged).events)
-    if problem.observer == WORLD:
+    if isinstance(problem.observer, WorldObserver):
         out |= trim(W).events
     if problem.scope != DIVULGED and problem.plan is not None:
         out |= product(W, problem.plan).events
@@ -251,9 +253,9 @@ def _cut(kind: str, space: Space, problem: Problem, events, choice) -> tuple[Ter
 
 def _kinds(problem: Problem, formulas: Sequence[Formula], cuts: str) -> tuple[str, ...]:
     """The cut kinds sound when every one of ``formulas`` is the cause of failure."""
-    if cuts == "assignment" or isinstance(problem.observer, Filter):
+    if cuts == "assignment" or isinstance(problem.observer, FilterObserver):
         return ("assignment",)
-    if cuts == "kernel" or problem.observer != PERFECT:
+    if cuts == "kernel" or not problem.observer.perfect:
         return ("kernel",)
     inc = all(polarity(f)[0] for f in formulas) and problem.scope == DIVULGED
     dec = all(polarity(f)[1] for f in formulas)
@@ -379,8 +381,8 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                     timeout: float | None = None, max_states: int | None = None,
                     plausible: bool = False, allow_equal: bool = False,
                     base_dir=None, certify: bool = False,
-                    progress: Callable[[str], None] | None = None
-                    ) -> DisclosureResult:
+                    progress: Callable[[str], None] | None = None,
+                    options: DisclosureOptions | None = None) -> DisclosureResult:
     """Choose the heaviest disclosure policy among ``problem.disclosure_options`` (MODEL §4.4).
 
     Parameters
@@ -419,6 +421,9 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
         (:mod:`synth.encodings.certify`).  The cuts themselves rest on ``check``.
     progress : callable, optional
         Called with one line of text per policy tried.
+    options : DisclosureOptions, optional
+        All of the above as one checked value (:mod:`synth.synthesis.options`);
+        then give no other keyword.
 
     Returns
     -------
@@ -451,21 +456,18 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     ('found', {'left': 'move', 'right': 'move'}, 0, True)
     """
     start = time.monotonic()
-    deadline = None if timeout is None else start + timeout
     if not problem.disclosure_options:
         raise InputError("the problem lists no disclosure_options, and find-disclosure needs "
                          "them (event → labels it may be disclosed as)", file=problem.source,
                          key="disclosure_options")
-    if engine not in ENGINES:
-        raise InputError(f"unknown engine; choose one of {', '.join(ENGINES)}", key="--engine",
-                         value=engine)
-    if cuts not in CUTS:
-        raise InputError(f"unknown cut kind; choose one of {', '.join(CUTS)}", key="--cuts",
-                         value=cuts)
-    if certify and (engine != "maxsat" or divulged == "find"):
-        raise InputError("certified answers need the maxsat engine and a given D (with "
-                         "find, the cuts rest on find-divulged's answers)", key="--certify",
-                         value=engine if engine != "maxsat" else "find")
+    o = options_from(DisclosureOptions, options, dict(
+        divulged=divulged, engine=engine, cuts=cuts, timeout=timeout, max_states=max_states,
+        plausible=plausible, allow_equal=allow_equal, base_dir=base_dir, certify=certify,
+        progress=progress))
+    divulged, engine, cuts, max_states, certify = o.divulged, o.engine, o.cuts, o.max_states, \
+        o.certify
+    plausible, allow_equal, base_dir, progress = o.plausible, o.allow_equal, o.base_dir, o.progress
+    deadline = Deadline(None if o.timeout is None else start + o.timeout)
     if engine == MODEL_ENGINE:
         _model_applies(problem, divulged)
     say = progress or (lambda _message: None)
@@ -497,20 +499,20 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
 
     try:
         while True:
-            if deadline is not None and time.monotonic() >= deadline:
-                return answer("unknown", message="time limit reached")
+            if deadline.expired():
+                return answer(Status.UNKNOWN, message="time limit reached")
             proposal: Proposal = opt.best(deadline)
-            if proposal.status == "none":
+            if proposal.status == Status.NONE:
                 bounded = find and within != "any"
-                return answer("none", optimal=True, bound=None,
+                return answer(Status.NONE, optimal=True, bound=None,
                               within=within if find else None,
                               message="no policy among the options keeps the stipulations"
                               + (f" with a D of at most {plural(within, 'vertex')}"
                                  if bounded else ""),
                               **_certificate(certify, opt, -1))
-            if proposal.status == "unknown":
+            if proposal.status == Status.UNKNOWN:
                 bound = min(bound, proposal.bound)
-                return answer("unknown", bound=bound, message="time limit reached")
+                return answer(Status.UNKNOWN, bound=bound, message="time limit reached")
             bound = min(bound, proposal.weight)
             choice = dict(proposal.choice)
             candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
@@ -520,13 +522,13 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
             rounds += 1
             if find:
                 verdict = _try_find(candidate, deadline, max_states, plausible, allow_equal)
-                if verdict.status == "unknown":
-                    return answer("unknown", divulged=None, message=verdict.message or
+                if verdict.status == Status.UNKNOWN:
+                    return answer(Status.UNKNOWN, divulged=None, message=verdict.message or
                                   "the search for D under a proposed policy gave no answer")
-                if verdict.status == "found":
+                if verdict.status == Status.FOUND:
                     return _accept(answer, candidate, choice, proposal.weight, verdict, within)
                 if verdict.within is None:
-                    return answer("unknown", divulged=None, message="find-divulged's 'none' "
+                    return answer(Status.UNKNOWN, divulged=None, message="find-divulged's 'none' "
                                   "under a proposed policy states no bound")
                 within = _tighter(within, verdict.within)
                 new_cuts = _find_cuts(problem, space, events, choice, cuts)
@@ -534,7 +536,7 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                 from synth.inference.observers import check
                 result = check(candidate, D, witnesses=False)
                 if result.ok:
-                    return answer("found", disclosure=policy_map(problem, choice),
+                    return answer(Status.FOUND, disclosure=policy_map(problem, choice),
                                   weight=proposal.weight, optimal=True, verified=True,
                                   choice=MappingProxyType(choice),
                                   **_certificate(certify, opt, proposal.weight))
@@ -544,7 +546,7 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
                 opt.add_cut(cut)
                 ncuts += 1
     except Timeout as late:
-        return answer("unknown", message=str(late))
+        return answer(Status.UNKNOWN, message=str(late))
     finally:
         opt.close()
 
@@ -561,7 +563,8 @@ def _certificate(certify: bool, opt, weight: int) -> dict:
 
 def _try_find(candidate: Problem, deadline, max_states, plausible, allow_equal):
     from synth.synthesis.divulged import find_divulged
-    left = None if deadline is None else max(deadline - time.monotonic(), 0.001)
+    left = deadline.remaining()
+    left = None if left is None else max(left, 0.001)
     return find_divulged(candidate, max_states=max_states, timeout=left, plausible=plausible,
                          allow_equal=allow_equal, explain=False)
 
@@ -585,7 +588,7 @@ def _accept(answer, candidate: Problem, choice, weight: int, verdict,
     message = "" if within == "any" else (
         f"optimal among the policies for which a D with at most "
         f"{plural(within, 'vertex')} exists")
-    return answer("found", disclosure=dict(candidate.disclosure), weight=weight, optimal=True,
+    return answer(Status.FOUND, disclosure=dict(candidate.disclosure), weight=weight, optimal=True,
                   verified=True, divulged=D, states=verdict.states,
                   states_optimal=verdict.optimal, choice=MappingProxyType(choice),
                   within=within, message=message)
@@ -598,8 +601,8 @@ def _model_applies(problem: Problem, divulged) -> None:
         raise InputError(f"the {MODEL_ENGINE} engine needs a given D (plan, closure, world or "
                          "a file); use maxsat or cpsat with --divulged find", key="--engine",
                          value=MODEL_ENGINE)
-    if problem.observer != PERFECT:
-        name = problem.observer if isinstance(problem.observer, str) else "filter"
+    if not problem.observer.perfect:
+        name = problem.observer.name
         raise InputError(f"the {MODEL_ENGINE} engine models the perfect observer only; use "
                          "maxsat or cpsat", key="observer", value=name)
     later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
@@ -657,10 +660,10 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
                 rounds += 1
                 if solved.status == "infeasible" and relaxed:
                     if best is None:
-                        return answer("none", "no policy among the options keeps the "
+                        return answer(Status.NONE, "no policy among the options keeps the "
                                       "stipulations", optimal=True, bound=None)
                     bound = best[0]
-                    return answer("found", f"proven with {K} knowledge slots", optimal=True)
+                    return answer(Status.FOUND, f"proven with {K} knowledge slots", optimal=True)
                 if relaxed and solved.bound is not None:
                     bound = min(bound, solved.bound)
                 if solved.choice is not None:
@@ -674,12 +677,12 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
                     if ok and (best is None or solved.weight > best[0]):
                         best = (solved.weight, dict(solved.choice))
                 if best is not None and best[0] >= bound:
-                    return answer("found", f"proven with {K} knowledge slots", optimal=True)
+                    return answer(Status.FOUND, f"proven with {K} knowledge slots", optimal=True)
                 if solved.status in ("unknown", "feasible"):
-                    return answer("unknown", "time limit reached")
+                    return answer(Status.UNKNOWN, "time limit reached")
             if K >= cap:                        # pragma: no cover - the bounds met before
                 raise VerificationError(f"find-disclosure: {MODEL_ENGINE} bounds apart at "
                                         "2^|G| slots")
             K = min(max(grow, K + 1), 2 * K, cap)
     except Timeout as late:
-        return answer("unknown", str(late))
+        return answer(Status.UNKNOWN, str(late))

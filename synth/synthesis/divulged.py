@@ -46,29 +46,32 @@ size search is then bounded by ``max_states`` or
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable
 
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
 from synth.encodings import DEFAULT_SOLVER
-from synth.errors import InputError, Timeout, VerificationError
+from synth.encodings.instance import to_pgraph
+from synth.encodings.registry import NAMES, Capability, solver_names
+from synth.synthesis.search import Outcome, size_search
+from synth.synthesis.options import (DEFAULT_OBSERVER_ENCODING, OBSERVER_ENCODINGS,
+                                     DivulgedOptions, options_from)
+from synth.errors import Timeout, VerificationError
 from synth.files.io import pgraph_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.inference.verify import trim_to_world, verify
 from synth.model.ops import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
-from synth.model.problem import PERFECT, Problem
+from synth.model.problem import Problem
 
-__all__ = ["Result", "find_divulged", "ENCODINGS", "DEFAULT_SOLVER", "OBSERVER_ENCODINGS",
+__all__ = ["Result", "find_divulged", "divulged_search", "DivulgedOptions", "ENCODINGS",
+           "DEFAULT_SOLVER", "OBSERVER_ENCODINGS",
            "DEFAULT_OBSERVER_ENCODING", "DEFAULT_HINDSIGHT_STATES", "solver_names"]
 
-ENCODINGS = ("sat", "cpsat", "ilp")
-#: How the bounded search models the perfect observer (``ilp`` always refines).
-OBSERVER_ENCODINGS = ("exact", "cegar")
-DEFAULT_OBSERVER_ENCODING = "cegar"
+ENCODINGS = NAMES
 INITIAL_CAPACITY = 1   # vertex slots of the first solver; grown while no D is found
 #: Without anchors the capacity doubles up to DOUBLING_LIMIT slots, then grows by one
 #: (``encodings/sat.md``, *Searching n*): past it, each size is solved on a model
@@ -110,7 +113,7 @@ class Result:
     set of (stipulation, where) that cannot hold together.
     """
 
-    status: str
+    status: Status
     states: int | None
     optimal: bool
     divulged: PGraph | None
@@ -123,6 +126,9 @@ class Result:
     steps: tuple = ()
     message: str = ""
     certified: bool | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status(self.status))
 
     def to_json(self) -> dict:
         return {
@@ -144,103 +150,6 @@ class Result:
     def _repr_html_(self) -> str:
         from synth.files.display import result_html
         return result_html(self)
-
-
-def _encoding_class(encoding: str):
-    if encoding == "sat":
-        from synth.encodings.sat import SatEncoding
-        return SatEncoding
-    if encoding == "cpsat":
-        from synth.encodings.cpsat import CpSatEncoding
-        return CpSatEncoding
-    if encoding == "ilp":
-        from synth.encodings.ilp import IlpEncoding
-        return IlpEncoding
-    raise InputError(f"unknown encoding; choose one of {', '.join(ENCODINGS)}",
-                     key="--encoding", value=encoding)
-
-
-def _reached_sets_class(encoding: str):
-    if encoding == "sat":
-        from synth.encodings.sat import SatReachedSets
-        return SatReachedSets
-    if encoding == "cpsat":
-        from synth.encodings.cpsat import CpSatReachedSets
-        return CpSatReachedSets
-    from synth.encodings.ilp import IlpReachedSets
-    return IlpReachedSets
-
-
-def _solver_groups() -> dict[str, tuple[str, ...]]:
-    """python-sat's solvers: group name → the names that select it."""
-    from pysat.solvers import SolverNames
-    return {g: names for g, names in vars(SolverNames).items() if isinstance(names, tuple)}
-
-
-def _refusal(group: str) -> str | None:
-    """Why the search cannot use a python-sat solver group, or None if it can."""
-    if group.startswith("kissat"):
-        return "kissat ignores assumptions, which the incremental search needs"
-    if group == "cryptosat" and importlib.util.find_spec("pycryptosat") is None:
-        return "CryptoMiniSat needs the package pycryptosat, which is not installed"
-    return None
-
-
-def solver_names() -> tuple[str, ...]:
-    """The python-sat solver names the ``sat`` encoding accepts, sorted.
-
-    Every name python-sat knows but kissat's (it ignores assumptions, which
-    the incremental search needs) and CryptoMiniSat's when pycryptosat is
-    not installed.
-
-    >>> "cadical195" in solver_names(), "kissat" in solver_names(), "ks" in solver_names()
-    (True, False, False)
-    """
-    return tuple(sorted(n for g, names in _solver_groups().items() if _refusal(g) is None
-                        for n in names))
-
-
-def _check_solver(encoding: str, solver: str | None, timed: bool = False) -> str | None:
-    """The solver name to use (``InputError`` for a bad one); ``timed``: the search
-    has a time limit, so the solver must be one that can be stopped."""
-    if encoding != "sat":
-        if solver is not None:
-            raise InputError(f"the {encoding} encoding has one solver; --solver is for sat",
-                             key="--solver", value=solver)
-        return None
-    from synth.encodings.race import RACE_SEPARATOR, interruptible_name, race_members
-    name = solver or DEFAULT_SOLVER
-    accepted = solver_names()
-    members = race_members(name)
-    for member in members:
-        if member not in accepted:
-            why = next((_refusal(g) for g, names in _solver_groups().items()
-                        if member in names), "unknown python-sat solver")
-            what = f"{why}; choose one of {', '.join(accepted)}"
-            if len(members) > 1:
-                what = f"{member!r} in the race {name!r}: {what}"
-            raise InputError(what, key="--solver", value=name)
-    if timed and len(members) == 1:
-        from synth.encodings.sat import UNSTOPPABLE, stoppable_name
-        if not stoppable_name(name):
-            raise InputError(UNSTOPPABLE, key="--solver", value=name)
-    if len(members) > 1:
-        if len(set(members)) < len(members):
-            raise InputError("a race names each solver once", key="--solver",
-                             value=name)
-        slow = [m for m in members if not interruptible_name(m)]
-        if slow:
-            raise InputError(f"a race ({RACE_SEPARATOR}) stops its losers with interrupt(), "
-                             f"which python-sat does not have for {', '.join(slow)}",
-                             key="--solver", value=name)
-    return name
-
-
-def _to_pgraph(inst, D: dict) -> PGraph:
-    names = [f"d{i}" for i in range(D["n"])]
-    types = {names[i]: (ACT if D["act"][i] else OBS) for i in range(D["n"])}
-    edges = [(names[d], names[d2], inst.events[e]) for (d, e), d2 in sorted(D["delta"].items())]
-    return PGraph.build(types, [names[0]], edges)
 
 
 def _plural(k: int, word: str, words: str | None = None) -> str:
@@ -306,7 +215,8 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
                   explain: bool = True, observer_encoding: str = DEFAULT_OBSERVER_ENCODING,
                   node_budget: int | None = None, certify: bool = False,
                   dimacs: str | os.PathLike | None = None, decoy: bool = False,
-                  progress: Callable[[str], None] | None = None) -> Result:
+                  progress: Callable[[str], None] | None = None,
+                  options: DivulgedOptions | None = None) -> Result:
     """Find a divulged plan D for ``problem`` (MODEL §4).
 
     Parameters
@@ -350,6 +260,9 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         them leaves a search bounded by :data:`DEFAULT_HINDSIGHT_STATES`.
     progress : callable, optional
         Called with one line of text per step.
+    options : DivulgedOptions, optional
+        All of the above as one checked value (:mod:`synth.synthesis.options`);
+        then give no other keyword.
 
     Returns
     -------
@@ -364,46 +277,33 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
     VerificationError
         If a decoded D fails verification: a bug in an encoding.
     """
-    t0 = time.monotonic()
-    deadline = None if timeout is None else t0 + timeout
-    cls = _encoding_class(encoding)
-    solver_name = _check_solver(encoding, solver, timed=timeout is not None)
-    if max_states is not None and max_states < 1:
-        raise InputError("must be at least 1", key="--max-states", value=max_states)
-    if decoy and encoding == "ilp":
-        raise InputError("decoy covers need the sat or cpsat encoding", key="--decoy",
-                         value=encoding)
-    if (certify or dimacs is not None) and encoding != "sat":
-        raise InputError("certified answers and DIMACS files need the sat encoding",
-                         key="--certify" if certify else "--dimacs", value=encoding)
-    if dimacs is not None:
-        dimacs = Path(dimacs)
-        if dimacs.exists() and not dimacs.is_dir():
-            raise InputError("exists and is not a directory", key="--dimacs", value=str(dimacs))
-        dimacs.mkdir(parents=True, exist_ok=True)
-    if observer_encoding not in OBSERVER_ENCODINGS:
-        raise InputError(f"unknown observer encoding; choose one of "
-                         f"{', '.join(OBSERVER_ENCODINGS)}", key="--observer-encoding",
-                         value=observer_encoding)
-    from synth.encodings.instance import build_instance
-    from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
+    options = options_from(DivulgedOptions, options, dict(
+        max_states=max_states, encoding=encoding, solver=solver, timeout=timeout,
+        plausible=plausible, allow_equal=allow_equal, explain=explain,
+        observer_encoding=observer_encoding, node_budget=node_budget, certify=certify,
+        dimacs=dimacs, decoy=decoy, progress=progress))
+    return divulged_search(problem, options)
 
-    say = progress or (lambda _msg: None)
+
+def divulged_search(problem: Problem, options: DivulgedOptions) -> Result:
+    """:func:`find_divulged` with its options checked already (MODEL §4)."""
+    t0 = time.monotonic()
+    deadline = Deadline(None if options.timeout is None else t0 + options.timeout)
+    if options.dimacs is not None:
+        options.dimacs.mkdir(parents=True, exist_ok=True)
+    from synth.encodings.instance import build_instance
+
+    say = options.progress or (lambda _msg: None)
     try:
         inst = build_instance(present_tense(problem), deadline)
     except Timeout as e:
         say(str(e))
-        return Result(status="unknown", states=None, optimal=False, divulged=None, within=None,
-                      encoding=encoding, seconds=time.monotonic() - t0, verified=False,
-                      message=str(e))
-    run = _Run(problem, inst, cls, encoding, solver_name, plausible,
-               allow_equal, explain, deadline, t0, say,
-               observer_encoding if problem.observer == PERFECT and encoding != "ilp"
-               else "cegar",
-               DEFAULT_NODE_BUDGET if node_budget is None else node_budget)
-    run.certify, run.dimacs, run.decoy = certify, dimacs, decoy
+        return Result(status=Status.UNKNOWN, states=None, optimal=False, divulged=None,
+                      within=None, encoding=options.encoding, seconds=time.monotonic() - t0,
+                      verified=False, message=str(e))
+    run = _Run(problem, inst, options, deadline, t0)
     try:
-        return run.go(max_states)
+        return run.go(options.max_states)
     except Timeout as e:
         return run.unknown(run.proven_below, str(e))
 
@@ -411,17 +311,24 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
 class _Run:
     """One call of :func:`find_divulged`: its settings, its steps and its best D."""
 
-    def __init__(self, problem, inst, cls, encoding, solver_name, plausible, allow_equal,
-                 explain, deadline, t0, say, observer_encoding, node_budget):
-        self.problem, self.inst, self.cls, self.encoding = problem, inst, cls, encoding
-        self.solver_name, self.plausible, self.allow_equal = solver_name, plausible, allow_equal
-        self.explain, self.deadline, self.t0, self.say = explain, deadline, t0, say
-        self.exact = observer_encoding == "exact"
-        self.node_budget = node_budget
+    def __init__(self, problem: Problem, inst, options: DivulgedOptions, deadline: Deadline,
+                 t0: float):
+        from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
+        o = options
+        self.problem, self.inst, self.options = problem, inst, o
+        self.backend = o.backend
+        self.cls, self.encoding, self.solver_name = self.backend.bounded, o.encoding, o.solver_name
+        self.plausible, self.allow_equal, self.explain = o.plausible, o.allow_equal, o.explain
+        self.deadline, self.t0 = deadline, t0
+        self.say = o.progress or (lambda _msg: None)
+        # the exact knowledge slots: perfect observer, and an encoding that has them
+        self.exact = (o.observer_encoding == "exact" and problem.observer.perfect
+                      and self.backend.can(Capability.EXACT_OBSERVER))
+        self.node_budget = DEFAULT_NODE_BUDGET if o.node_budget is None else o.node_budget
+        self.certify, self.dimacs, self.decoy = o.certify, o.dimacs, o.decoy
         self.steps: list = []
         self.best: PGraph | None = None
         self.proven_below = 1          # no D with fewer vertices exists
-        self.certify, self.dimacs, self.decoy = False, None, False
         self.uncertified = False       # the answer rests on a step that is no SAT call
         self.calls = 0                 # SAT calls written as DIMACS
         self.label = ""                # what the current SAT call decides
@@ -430,6 +337,7 @@ class _Run:
         self.hindsight_cuts: list = []  # (stipulation, u, u·v): the cuts in hindsight
         self.bound_note = ""           # why the size search is bounded, when it is
         self.anchors = None            # the lower bound's clique, numbering D
+        self.best_from = ""            # where the best D came from (reached-set, game)
 
     # -- answers -------------------------------------------------------------
     def result(self, status, **kw) -> Result:
@@ -437,8 +345,8 @@ class _Run:
         kw.setdefault("states", None if D is None else len(D.vertices))
         certified = None
         if self.certify:
-            certified = status != "unknown" and not self.uncertified
-        if self.hindsight and status == "found" and not kw.get("message"):
+            certified = status != Status.UNKNOWN and not self.uncertified
+        if self.hindsight and status == Status.FOUND and not kw.get("message"):
             kw["message"] = ("verified in hindsight" + (
                 f"; {_plural(len(self.hindsight_cuts), 'pair')} of streams cut for failing "
                 f"in hindsight" if self.hindsight_cuts else ""))
@@ -488,7 +396,7 @@ class _Run:
                 best = None
         self.say(f"{why}: no D below {_plural(impossible_below, 'vertex', 'vertices')}"
                  + (f", best D found has {len(best.vertices)}" if best is not None else ""))
-        return self.result("unknown", optimal=False, divulged=best,
+        return self.result(Status.UNKNOWN, optimal=False, divulged=best,
                            within=None, verified=best is not None,
                            impossible_below=impossible_below, message=why)
 
@@ -497,11 +405,11 @@ class _Run:
         so ``--certify`` cannot certify it)."""
         if game:
             self.uncertified = True
-        return self.result("none", optimal=False, divulged=None, within="any", verified=False,
+        return self.result(Status.NONE, optimal=False, divulged=None, within="any", verified=False,
                            explanation=tuple(explanation), message=message)
 
     def timed_out(self) -> bool:
-        return self.deadline is not None and time.monotonic() >= self.deadline
+        return self.deadline.expired()
 
     # -- the search ----------------------------------------------------------
     def go(self, max_states: int | None) -> Result:
@@ -510,7 +418,7 @@ class _Run:
             return self.none_any("P already takes every execution W allows from where it goes: "
                                  "no D dilutes it (use --allow-equal to admit "
                                  "L(D) ∩ L(W) = L(P) ∩ L(W))")
-        if inst.model is not None:
+        if not inst.perfect:
             early = self.reached_sets()
         else:
             early = self.knowledge_game()
@@ -529,31 +437,31 @@ class _Run:
         if hi is None:      # the any-size decision ran out of budget: search without a bound
             hi = max(len(inst.world.vertices) * len(inst.joint.states), INITIAL_CAPACITY)
         if hi < 1:      # the any-size D has one vertex: nothing smaller to look for
-            return self.result("found", optimal=True, divulged=self.verified_best(),
+            return self.result(Status.FOUND, optimal=True, divulged=self.verified_best(),
                                within=None, verified=True, impossible_below=upper)
         lo = self.lower_bound()
         if lo > hi:
             if upper is not None and upper <= (max_states if max_states is not None else upper):
-                return self.result("found", optimal=True, divulged=self.verified_best(),
+                return self.result(Status.FOUND, optimal=True, divulged=self.verified_best(),
                                    within=None, verified=True, impossible_below=upper)
             keys = self.explain_bound(hi) if self.explain else []
-            return self.result("none", optimal=False, divulged=None, within=max_states,
+            return self.result(Status.NONE, optimal=False, divulged=None, within=max_states,
                                verified=False, impossible_below=lo,
                                explanation=tuple(_describe(inst, k) for k in keys),
                                message=f"every D needs at least "
                                        f"{_plural(lo, 'vertex', 'vertices')}"
                                        + ("" if keys or not self.explain else NO_STIPULATION))
         status, D, n, enc_info = self.bounded(hi, lo)
-        if status == "found":
-            return self.result("found", optimal=True, divulged=D, within=None, verified=True,
+        if status is Status.FOUND:
+            return self.result(Status.FOUND, optimal=True, divulged=D, within=None, verified=True,
                                impossible_below=n)
-        if status == "unknown":
+        if status is Status.UNKNOWN:
             return self.unknown(n)
         # every n ≤ hi is impossible
         if upper is not None and upper <= (max_states if max_states is not None else upper):
             self.say(f"no D below {_plural(upper, 'vertex', 'vertices')}: the any-size D is "
                      f"the minimum")
-            return self.result("found", optimal=True, divulged=self.verified_best(),
+            return self.result(Status.FOUND, optimal=True, divulged=self.verified_best(),
                                within=None, verified=True, impossible_below=upper)
         if max_states is None:
             return self.unknown(hi + 1, "no D within the search's own bound and the "
@@ -568,7 +476,7 @@ class _Run:
         keys = _explain(search.run_with, enc, len(self.problem.stipulations),
                         self.deadline) if self.explain else []
         enc.close()
-        return self.result("none", optimal=False, divulged=None, within=max_states,
+        return self.result(Status.NONE, optimal=False, divulged=None, within=max_states,
                            verified=False, impossible_below=max_states + 1,
                            explanation=tuple(_describe(inst, k, enc.streams) for k in keys),
                            message=f"no D with at most {_plural(max_states, 'vertex', 'vertices')}"
@@ -577,9 +485,10 @@ class _Run:
 
     def reached_sets(self):
         """Explicit or world observer: the reached-set model decides any size (MODEL §4)."""
-        RS = _reached_sets_class(self.encoding)
+        be = self.backend
+        RS = be.reached_sets
         kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
-        if self.encoding == "sat":
+        if be.can(Capability.SOLVERS):
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
         t = time.monotonic()
@@ -641,7 +550,7 @@ class _Run:
                            "result": {"found": "sat", "none": "unsat"}.get(d.status, "unknown")})
         self.say(f"any size: {_plural(d.explored, 'knowledge node')} explored, {d.status} in "
                  f"{time.monotonic() - t:.2f} s")
-        if d.status == "none":
+        if d.status == Status.NONE:
             keys = []
             if self.explain:
                 def none_with(idx, dl):
@@ -660,7 +569,7 @@ class _Run:
                                 "stream": [inst.images[x] for x in d.stream]}
                                for i in d.stipulations]
             return self.none_any(message, explanation, game=True)
-        if d.status == "unknown":
+        if d.status == Status.UNKNOWN:
             if self.timed_out():
                 return self.unknown(1)
             self.say(f"the any-size decision stopped ({d.reason}); searching by size alone")
@@ -691,9 +600,7 @@ class _Run:
         """The any-size D, verified now that it is the answer (a bug if it fails);
         ``Timeout`` past the search's deadline, or ``grace`` seconds past it (or past
         now, if it has passed).  The answer is then ``unknown``."""
-        deadline = self.deadline
-        if deadline is not None and grace:
-            deadline = max(time.monotonic(), deadline) + grace
+        deadline = self.deadline.extended(grace) if grace else self.deadline
         check = verify(self.problem, self.best, plausible=self.plausible,
                        allow_equal=self.allow_equal, witnesses=False, deadline=deadline)
         if not check.ok:
@@ -708,7 +615,7 @@ class _Run:
         Not with ``--certify`` or ``--dimacs``: every size below the minimum is
         then refuted by a SAT call, certified or written for re-checking.
         """
-        if self.inst.model is not None or self.certify or self.dimacs is not None or self.decoy:
+        if not self.inst.perfect or self.certify or self.dimacs is not None or self.decoy:
             return 1
         from synth.synthesis.strategy import plan_clique
         t = time.monotonic()
@@ -743,70 +650,70 @@ class _Run:
         return [(i, None) for i in keep]
 
     def bounded(self, hi: int, lo: int = 1):
-        """n = lo … hi: ("found", D, n, _) | ("none", None, hi, (enc, search)) | ("unknown", None, n, _)."""
+        """n = lo … hi by :func:`~synth.synthesis.search.size_search`: (FOUND, D, n, _) |
+        (NONE, None, hi, (enc, search)) | (UNKNOWN, None, n, _)."""
         capacity = min(hi, max(INITIAL_CAPACITY, lo))
         streams: list = []
-        if self.inst.model is None and not self.exact:
+        if self.inst.perfect and not self.exact:
             # the plan's own streams: whatever D is, the observer sees them, so
             # their exact constraints are needed anyway (perfect observer, CEGAR)
             po, images = self.inst.plan_observer, self.inst.images
             streams += [tuple(images[x] for x in st) for st in po.stream if st]
         slots: dict = {}
-        n = lo
         anchors, slack = self.anchors, max(1, ANCHOR_SLACK)
         if anchors is not None:
             capacity = min(hi, len(anchors) + slack)
-        while True:
-            search = self.model(capacity, streams, slots, anchors)
-            while n <= capacity and n <= hi:
-                t = time.monotonic()
-                self.label = f"n={n}: is there a D with exactly {_plural(n, 'vertex', 'vertices')}?"
-                r, G = search.run(n)
-                v, c = search.enc.size
-                step = {"step": f"n={n}", "variables": v, "clauses": c,
-                        "seconds": round(time.monotonic() - t, 4),
-                        "result": _word(r) if r != "grow" else "more slots",
-                        "cuts": len(search.enc.streams),
-                        "slots": sum(slots.values()) if self.exact else None}
-                self.steps.append(step)
-                if r == "grow":
-                    break
-                self.say(f"n={n}: {v} variables, {c} clauses, {_word(r)} in "
-                         f"{time.monotonic() - t:.2f} s" + (" — verified" if r else ""))
-                if r is False:
-                    self.certificate(search.enc, step)
-                if r is None:
-                    search.enc.close()
-                    return "unknown", None, n, None
-                if r:
-                    if len(G.vertices) != n:
-                        raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
-                                                f"after trimming, expected {n}")
-                    search.enc.close()
-                    return "found", G, n, None
-                n += 1
-                self.proven_below = n
-            else:
-                if capacity >= hi:
-                    return "none", None, hi, (search.enc, search)
-                search.enc.close()
-                if anchors is not None:
-                    slack *= 2
-                    capacity = min(len(anchors) + slack, hi)
-                else:
-                    capacity = min(next_capacity(capacity), hi)
-                continue
-            search.enc.close()           # more knowledge slots: rebuild at this capacity
-            self.say(f"n={n}: the observer needs more states than the model has slots "
-                     f"({sum(slots.values())} now)")
+
+        def build(capacity: int) -> "_Search":
+            return self.model(capacity, streams, slots, anchors)
+
+        def attempt(search: "_Search", n: int):
+            t = time.monotonic()
+            self.label = f"n={n}: is there a D with exactly {_plural(n, 'vertex', 'vertices')}?"
+            r, G = search.run(n)
+            v, c = search.enc.size
+            step = {"step": f"n={n}", "variables": v, "clauses": c,
+                    "seconds": round(time.monotonic() - t, 4), "result": r.word,
+                    "cuts": len(search.enc.streams),
+                    "slots": sum(slots.values()) if self.exact else None}
+            self.steps.append(step)
+            if r is Outcome.GROW:         # more knowledge slots: rebuild at this capacity
+                self.say(f"n={n}: the observer needs more states than the model has slots "
+                         f"({sum(slots.values())} now)")
+                return r, None
+            self.say(f"n={n}: {v} variables, {c} clauses, {r.word} in "
+                     f"{time.monotonic() - t:.2f} s" + (" — verified" if r is Outcome.FOUND
+                                                         else ""))
+            if r is Outcome.NONE:
+                self.certificate(search.enc, step)
+                self.proven_below = n + 1
+            if r is Outcome.FOUND and len(G.vertices) != n:
+                raise VerificationError(f"decoded D has {len(G.vertices)} vertices "
+                                        f"after trimming, expected {n}")
+            return r, G
+
+        def grow(capacity: int) -> int:
+            nonlocal slack
+            if anchors is not None:
+                slack *= 2
+                return len(anchors) + slack
+            return next_capacity(capacity)
+
+        answer = size_search(lo, hi, capacity, build, attempt, grow, keep=True)
+        status = {Outcome.FOUND: Status.FOUND, Outcome.NONE: Status.NONE,
+                  Outcome.UNKNOWN: Status.UNKNOWN}[answer.outcome]
+        search = answer.model
+        return status, answer.found, answer.n, None if search is None else (search.enc, search)
 
     def model(self, capacity: int, streams: list, slots: dict, anchors=None) -> "_Search":
         kw = dict(plausible=self.plausible, allow_equal=self.allow_equal, deadline=self.deadline)
         if anchors is not None:
             kw["anchors"] = anchors
-        if self.encoding == "sat":
+        be = self.backend
+        if be.can(Capability.SOLVERS):
             kw["solver"] = self.solver_name
             kw["record"] = self.certify or self.dimacs is not None
+        if be.can(Capability.SPINE):
             if anchors is None and SPINE:
                 kw["spine"] = self.inst.spine
         if self.decoy:
@@ -837,11 +744,15 @@ class _Search:
     def __init__(self, run: _Run, enc, streams: list, slots: dict):
         self.r, self.enc, self.streams, self.slots = run, enc, streams, slots
 
-    def run(self, n, stipulations=None):
-        """(True, D) | (False, None) | (None, None) | ("grow", None) for exactly n vertices.
+    def close(self) -> None:
+        self.enc.close()
+
+    def run(self, n, stipulations=None) -> tuple:
+        """(FOUND, D) | (NONE, None) | (UNKNOWN, None) | (GROW, None) for exactly n
+        vertices (:class:`~synth.synthesis.search.Outcome`).
 
         ``n`` None: at most N.  ``stipulations`` (indices) switches only those
-        on.  "grow": the exact model needs more knowledge slots (``slots``
+        on.  GROW: the exact model needs more knowledge slots (``slots``
         has been raised; rebuild the model).
         """
         run, enc, problem = self.r, self.enc, self.r.present
@@ -854,10 +765,10 @@ class _Search:
         relax = False
         # refining by stream cuts: the check of a failing candidate may stop at the
         # failing observer states whose streams it cuts (the first, shortest ones)
-        cegar = problem.observer == PERFECT and not run.exact
+        cegar = problem.observer.perfect and not run.exact
         while True:
             if run.timed_out():
-                return None, None
+                return Outcome.UNKNOWN, None
             if keys is not None:
                 keys = [k for k in enc.selectors if k[0] in stipulations]
             r = enc.solve(n, keys, run.deadline, **({"relax": True} if relax else {}))
@@ -865,11 +776,11 @@ class _Search:
                 relax = True             # exact is unsat, but maybe only for want of slots
                 continue
             if r is not True:
-                return r, None
+                return Outcome.of(r), None
             D = enc.decode()
             if enc.cut_unfounded(D):
                 continue
-            G = trim_to_world(problem.world, _to_pgraph(run.inst, D))
+            G = trim_to_world(problem.world, to_pgraph(run.inst, D))
             ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
                          witnesses=False, deadline=run.deadline,
                          first=MAX_CUTS_PER_ROUND * CUT_CHOICE if cegar else None)
@@ -887,7 +798,7 @@ class _Search:
                         f"hindsight; {_plural(len(run.hindsight_cuts), 'hindsight cut')}")
                 continue
             if ver.ok:
-                return True, G
+                return Outcome.FOUND, G
             if relax and ver.failures == ("stipulations",):
                 # The relaxation's D has an observer state without a slot, and it
                 # fails there.  More slots where it overflowed, and the exact cut of
@@ -897,7 +808,7 @@ class _Search:
                 for s in dict.fromkeys(x.stream for x in ver.check.violations):
                     if s not in self.streams:
                         self.streams.append(s)
-                return "grow", None
+                return Outcome.GROW, None
             if cegar and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
                 for s in independent_streams(new, MAX_CUTS_PER_ROUND,
@@ -917,8 +828,7 @@ class _Search:
                 f"{pgraph_to_json(G)}")
 
     def run_with(self, stipulations, deadline=None):
-        r = self.run(None, stipulations)[0]
-        return None if r == "grow" else r
+        return self.run(None, stipulations)[0].answer()
 
 
 def independent_streams(streams: list, k: int, observations) -> list:

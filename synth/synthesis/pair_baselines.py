@@ -34,6 +34,8 @@ import time
 from collections import deque
 from typing import Callable, Iterator
 
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
 from synth.errors import InputError, Timeout, VerificationError
 from synth.inference.observers import check
 from synth.model.closure import closure
@@ -103,7 +105,7 @@ def policy_plan(problem: Problem) -> PGraph | None:
 
 
 def small_plans(problem: Problem, max_plan_states: int = DEFAULT_PLAN_STATES, *,
-                one_action: bool = False, deadline: float | None = None) -> Iterator[PGraph]:
+                one_action: bool = False, deadline: Deadline = NO_DEADLINE) -> Iterator[PGraph]:
     """The state-determined plans with at most ``max_plan_states`` vertices that solve
     (W, V_goal), inside P*, fewest vertices first (MODEL §2).
 
@@ -115,8 +117,8 @@ def small_plans(problem: Problem, max_plan_states: int = DEFAULT_PLAN_STATES, *,
         k ≥ 1: the largest plan generated.
     one_action : bool
         Only plans that take at most one action at each ``act`` vertex.
-    deadline : float, optional
-        A :func:`time.monotonic` instant; past it :class:`~synth.errors.Timeout`
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`; past it :class:`~synth.errors.Timeout`
         is raised while the plans are generated.
 
     Returns
@@ -174,7 +176,7 @@ class _PlanGrower:
     (p, None) for the one decision of an ``act`` vertex with ``one_action``; a value is
     a target, ``_NONE``, or (action, target) for the latter."""
 
-    def __init__(self, problem: Problem, one_action: bool, deadline):
+    def __init__(self, problem: Problem, one_action: bool, deadline: Deadline):
         self.W, self.goal = problem.world, problem.goal
         self.green = closure(self.W, self.goal).green
         self.one_action, self.deadline = one_action, deadline
@@ -254,8 +256,7 @@ class _PlanGrower:
         return out + (targets if self.target(w, e) in green else [])
 
     def grow(self, delta: dict, types: list, n: int) -> Iterator[PGraph]:
-        if self.deadline is not None and time.monotonic() >= self.deadline:
-            raise Timeout("plans were enumerated")
+        self.deadline.check("plans were enumerated")
         r = self.explore(delta)
         if r[0] == "bad":
             return
@@ -296,17 +297,16 @@ class _Search:
     """One baseline call: its settings, clock and steps; the D of one plan at a time."""
 
     def __init__(self, problem, mode, encoding, solver, timeout, allow_equal, say, name):
-        from synth.synthesis.divulged import ENCODINGS, _check_solver
+        from synth.encodings.registry import Capability, backend, check_solver, require
         if mode not in MODES:
             raise InputError(f"unknown mode; choose one of {', '.join(MODES)}",
                              key="--divulge", value=mode)
-        if encoding not in ENCODINGS or (mode == "decoy" and encoding == "ilp"):
-            raise InputError("the D search has the sat and cpsat encodings"
-                             + ("" if mode == "decoy" else ", and ilp outside mode decoy"),
-                             key="--encoding", value=encoding)
-        solver = _check_solver(encoding, solver)
+        backend(encoding)
+        if mode == "decoy":
+            require(encoding, Capability.DECOYS, key="--encoding")
+        solver = check_solver(encoding, solver)
         self.t0 = time.monotonic()
-        self.deadline = None if timeout is None else self.t0 + timeout
+        self.deadline = Deadline(None if timeout is None else self.t0 + timeout)
         self.problem = problem.with_(plan=None)
         self.mode, self.encoding, self.solver = mode, encoding, solver
         self.allow_equal, self.say, self.name = allow_equal, say or (lambda _m: None), name
@@ -314,10 +314,8 @@ class _Search:
 
     def left(self) -> float | None:
         """Seconds until the deadline (raises Timeout once it has passed)."""
-        if self.deadline is None:
-            return None
-        rest = self.deadline - time.monotonic()
-        if rest <= 0:
+        rest = self.deadline.remaining()
+        if rest is not None and rest <= 0:
             raise Timeout("plans were tried")
         return rest
 
@@ -344,11 +342,11 @@ class _Search:
                            "result": r.status, "states": r.states, "within": r.within,
                            "seconds": round(time.monotonic() - t, 4)})
         self.say(f"P with {len(P.vertices)} vertices: D {r.status}"
-                 + (f" with {r.states} vertices" if r.status == "found" else ""))
+                 + (f" with {r.states} vertices" if r.status == Status.FOUND else ""))
         D = r.divulged        # with ``unknown``: the best D found before the time limit
         if D is not None and max_states is not None and len(D.vertices) > max_states:
             D = None
-        return D, r.status in ("found", "none")
+        return D, r.status in (Status.FOUND, Status.NONE)
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
                message="") -> PairResult:
@@ -365,7 +363,7 @@ class _Search:
                           tuple(self.steps), message)
 
     def unsolvable(self) -> PairResult:
-        return self.result("none", within="any",
+        return self.result(Status.NONE, within="any",
                            message="no plan solves the problem (the plan closure is empty)")
 
 
@@ -412,14 +410,15 @@ def policy_pair(problem: Problem, *, divulge: str = "cover", max_states: int | N
     try:
         D, conclusive = run.divulged_for(P, max_states)
     except Timeout as e:
-        return run.result("unknown", message=str(e))
+        return run.result(Status.UNKNOWN, message=str(e))
     if D is None:
         why = ("the stipulations fail on D = P" if divulge == "plan" else
                "find-divulged found no D for it" if conclusive else
                "find-divulged did not answer for it (time limit)")
-        return run.result("unknown", message=f"P = the policy plan π: {why}; another plan may "
-                                             f"have a D (this baseline is incomplete)")
-    return run.result("found", plan=P, divulged=D,
+        return run.result(Status.UNKNOWN, message=f"P = the policy plan π: {why}; another "
+                                                  f"plan may have a D (this baseline is "
+                                                  f"incomplete)")
+    return run.result(Status.FOUND, plan=P, divulged=D,
                       message="P = the policy plan π, D the smallest for it; not optimal: "
                               "another plan may admit a smaller D")
 
@@ -503,17 +502,17 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
                 continue
             best = (D, P)
             if divulge == "plan":
-                return run.result("found", plan=P, divulged=D, optimal=True,
+                return run.result(Status.FOUND, plan=P, divulged=D, optimal=True,
                                   message=f"the smallest pair: D = P is the smallest plan "
                                           f"whose stipulations hold, and a smaller one would "
                                           f"have been tried first")
             if conclusive and len(D.vertices) <= least:
-                return run.result("found", plan=P, divulged=D, optimal=True,
+                return run.result(Status.FOUND, plan=P, divulged=D, optimal=True,
                                   message=_smallest(len(D.vertices), allow_equal))
     except Timeout as e:
         if best is None:
-            return run.result("unknown", message=f"{e} ({tried} plans tried)")
-        return run.result("found", plan=best[1], divulged=best[0],
+            return run.result(Status.UNKNOWN, message=f"{e} ({tried} plans tried)")
+        return run.result(Status.FOUND, plan=best[1], divulged=best[0],
                           message=f"{e}: the best pair of the {tried} plans tried; "
                                   f"not optimal")
     if best is None:
@@ -521,8 +520,8 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
                 if tried == 0 else f"none of the {tried} plans {scope} that solve the "
                                    f"problem has a D" + ("" if conclusive else
                                                          " (some searches did not answer)"))
-        return run.result("unknown", message=f"{what}; a larger plan may (this baseline is "
+        return run.result(Status.UNKNOWN, message=f"{what}; a larger plan may (this baseline is "
                                              f"complete only {scope})")
-    return run.result("found", plan=best[1], divulged=best[0],
+    return run.result(Status.FOUND, plan=best[1], divulged=best[0],
                       message=f"the best pair {scope} ({tried} tried); not optimal: a larger "
                               f"plan may admit a smaller D")

@@ -65,10 +65,15 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable
 
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
 from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
-from synth.encodings.instance import used_transitions
 from synth.encodings import DEFAULT_SOLVER
+from synth.encodings.instance import to_pgraph, used_transitions
+from synth.encodings.registry import Capability
+from synth.synthesis.options import MODES, PairOptions, options_from
+from synth.synthesis.search import Outcome, size_search
 from synth.files.io import pgraph_to_json, vertex_names
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
@@ -80,9 +85,9 @@ from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
 from synth.model.solves import solves
 
-__all__ = ["PairResult", "find_pair", "MODES", "DEFAULT_MAX_STATES", "sinks"]
+__all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES",
+           "DEFAULT_MAX_STATES", "sinks"]
 
-MODES = ("cover", "plan", "decoy")
 #: The bound on D's size when nothing decides existence at any size (perfect observer).
 DEFAULT_MAX_STATES = 12
 _INITIAL_CAPACITY = 1
@@ -105,7 +110,7 @@ class PairResult:
     or ``"any"``.
     """
 
-    status: str
+    status: Status
     mode: str
     plan: PGraph | None
     divulged: PGraph | None
@@ -119,6 +124,9 @@ class PairResult:
     steps: tuple = ()
     message: str = ""
     certified: bool | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status(self.status))
 
     def to_json(self) -> dict:
         return {
@@ -243,7 +251,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
               encoding: str = "sat", solver: str | None = None, timeout: float | None = None,
               allow_equal: bool = False, observer_encoding: str = "cegar",
               certify: bool = False,
-              progress: Callable[[str], None] | None = None) -> PairResult:
+              progress: Callable[[str], None] | None = None,
+              options: PairOptions | None = None) -> PairResult:
     """Find a plan P and a plan D to divulge for it (MODEL §4.3).
 
     Parameters
@@ -265,6 +274,9 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
         proof logging and its DRAT proof checked (:mod:`synth.encodings.certify`);
         ``PairResult.certified`` is False when the answer rests on a step that
         is no SAT call (an unsolvable closure).
+    options : PairOptions, optional
+        All of the above as one checked value (:mod:`synth.synthesis.options`);
+        then give no other keyword.
 
     Returns
     -------
@@ -278,50 +290,46 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
         with ``cpsat``, or with a stipulation in hindsight in scope ``executed``
         (modes ``cover`` and ``decoy``).
     """
-    from synth.synthesis.divulged import _check_solver
+    options = options_from(PairOptions, options, dict(
+        divulge=divulge, max_states=max_states, encoding=encoding, solver=solver,
+        timeout=timeout, allow_equal=allow_equal, observer_encoding=observer_encoding,
+        certify=certify, progress=progress))
+    return pair_search(problem, options)
+
+
+def pair_search(problem: Problem, options: PairOptions) -> PairResult:
+    """:func:`find_pair` with its options checked already (MODEL §4.3)."""
     t0 = time.monotonic()
-    deadline = None if timeout is None else t0 + timeout
-    say = progress or (lambda _m: None)
-    if divulge not in MODES:
-        raise InputError(f"unknown mode; choose one of {', '.join(MODES)}", key="--divulge",
-                         value=divulge)
-    if encoding not in ("sat", "cpsat"):
-        raise InputError("find-pair has the sat and cpsat encodings", key="--encoding",
-                         value=encoding)
-    solver_name = _check_solver(encoding, solver, timed=timeout is not None)
-    if max_states is not None and max_states < 1:
-        raise InputError("must be at least 1", key="--max-states", value=max_states)
+    deadline = Deadline(None if options.timeout is None else t0 + options.timeout)
     problem = problem.with_(plan=None, terminal=None)
     later = next((st for st in problem.stipulations if is_hindsight(st)), None)
-    if certify and encoding != "sat":
-        raise InputError("certified answers need the sat encoding", key="--certify",
-                         value=encoding)
-    if certify and later is not None and problem.scope == EXECUTED and divulge != "plan":
+    if options.certify and later is not None and problem.scope == EXECUTED \
+            and options.divulge != "plan":
         raise InputError(f"no certified answers with stipulations in hindsight in scope "
                          f"executed (a candidate D is excluded when the check finds no plan "
                          f"inside it, not by a proof): "
                          f"{later.text!r}", key="--certify", value=True)
-    run = _PairRun(problem, divulge, encoding, solver_name, allow_equal, observer_encoding,
-                   deadline, t0, say)
-    run.certify = certify
+    run = _PairRun(problem, options, deadline, t0)
     try:
-        return run.go(max_states)
+        return run.go(options.max_states)
     except Timeout as e:
-        return run.result("unknown", message=str(e))
+        return run.result(Status.UNKNOWN, message=str(e))
 
 
 class _PairRun:
-    def __init__(self, problem, mode, encoding, solver_name, allow_equal, observer_encoding,
-                 deadline, t0, say):
-        self.problem, self.mode, self.encoding = problem, mode, encoding
-        self.solver_name, self.allow_equal = solver_name, allow_equal
-        self.exact = observer_encoding == "exact" and problem.observer == PERFECT
-        self.deadline, self.t0, self.say = deadline, t0, say
+    def __init__(self, problem: Problem, options: PairOptions, deadline: Deadline, t0: float):
+        o = options
+        self.problem, self.options, self.mode, self.encoding = problem, o, o.divulge, o.encoding
+        self.backend = o.backend
+        self.solver_name, self.allow_equal = o.solver_name, o.allow_equal
+        self.exact = o.observer_encoding == "exact" and problem.observer.perfect
+        self.deadline, self.t0 = deadline, t0
+        self.say = o.progress or (lambda _m: None)
         self.steps: list = []
         self.present = present_tense(problem)   # what the encodings get (MODEL §3.1)
         self.cuts = 0                           # candidates excluded in hindsight
         self.hindsight_cuts: list = []          # (stipulation, u, u·v) cut exactly
-        self.certify = False
+        self.certify = o.certify
         self.uncertified = False                # the answer rests on a step no SAT call
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
@@ -331,7 +339,7 @@ class _PairRun:
                           None if plan is None else len(plan.vertices), optimal, within,
                           self.encoding, time.monotonic() - self.t0,
                           plan is not None, tuple(self.steps), message,
-                          certified=(status != "unknown" and not self.uncertified)
+                          certified=(status != Status.UNKNOWN and not self.uncertified)
                           if self.certify else None)
 
     def certificate(self, enc, step: dict) -> None:
@@ -345,15 +353,15 @@ class _PairRun:
                  f"{plural(cert.proof_lines, 'line')})")
 
     def timed_out(self) -> bool:
-        return self.deadline is not None and time.monotonic() >= self.deadline
+        return self.deadline.expired()
 
     def model(self, inst, capacity: int, mode: str, strict_inside: bool = False,
               streams=()):
-        from synth.synthesis.divulged import _encoding_class
-        cls = _encoding_class(self.encoding)
+        be = self.backend
+        cls = be.bounded
         kw = dict(allow_equal=self.allow_equal, deadline=self.deadline, pair=mode,
                   strict_inside=strict_inside)
-        if self.encoding == "sat":
+        if be.can(Capability.SOLVERS):
             kw["solver"] = self.solver_name
             kw["record"] = self.certify
         t = time.monotonic()
@@ -371,17 +379,17 @@ class _PairRun:
         problem = self.problem
         if not closure(problem.world, problem.goal).solvable:
             self.uncertified = True     # Algorithm 1, no SAT call
-            return self.result("none", within="any",
+            return self.result(Status.NONE, within="any",
                                message="no plan solves the problem (the plan closure is empty)")
         inst = build_instance(self.present, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
         best = None             # (D, a plan inside it) of any size, bounding the search
-        if inst.model is not None and self.mode in ("cover", "decoy"):
+        if not inst.perfect and self.mode in ("cover", "decoy"):
             early = self.any_size(inst)
             if early is None:
-                return self.result("unknown", message="time limit reached")
+                return self.result(Status.UNKNOWN, message="time limit reached")
             if early is False:
-                return self.result("none", within="any",
+                return self.result(Status.NONE, within="any",
                                    message="no pair of any size: no reached set holds a plan "
                                            "and satisfies the stipulations")
             best = early
@@ -393,16 +401,16 @@ class _PairRun:
             D, P0 = best
         if D is None:
             if n is None:
-                return self.result("unknown", message="time limit reached")
+                return self.result(Status.UNKNOWN, message="time limit reached")
             bound = hi if best is None else max_states
-            return self.result("none", within=bound,
+            return self.result(Status.NONE, within=bound,
                                message=f"no pair with a D of at most {plural(bound, 'vertex')}")
         if self.mode == "plan":
             P = D
         else:
             P = self.plan_for(D, P0)
             if P is None:
-                return self.result("unknown", divulged=D, message="time limit reached "
+                return self.result(Status.UNKNOWN, divulged=D, message="time limit reached "
                                    "while the smallest plan for D was searched")
         P, D = _renamed(P, "p"), _renamed(D, "d")
         failures = verify_pair(problem, P, D, self.mode, self.allow_equal)
@@ -414,7 +422,7 @@ class _PairRun:
             f"keeps the stipulations in hindsight)" if self.cuts else "") + (
             f"; {plural(len(self.hindsight_cuts), 'pair')} of streams cut for failing in "
             f"hindsight" if self.hindsight_cuts else "")
-        return self.result("found", plan=P, divulged=D, optimal=True, message=message)
+        return self.result(Status.FOUND, plan=P, divulged=D, optimal=True, message=message)
 
     def any_size(self, inst):
         """Explicit or world observer, modes cover and decoy: a reached set R of
@@ -445,42 +453,39 @@ class _PairRun:
         """Step 1: (D, a plan inside it, n) for the smallest n ≤ hi; (None, None, hi) for
         none; (None, None, None) on the time limit."""
         problem, mode = self.problem, self.mode
-        perfect = problem.observer == PERFECT
+        perfect = problem.observer.perfect
         executed = problem.scope == EXECUTED
-        capacity = min(_INITIAL_CAPACITY, hi)
         streams: list = []
-        n = 1
-        while n <= hi:
+
+        def build(capacity: int):
             enc = self.model(inst, capacity, mode, streams=streams)
             for cut in self.hindsight_cuts:
                 enc.add_hindsight(*cut)
-            try:
-                while n <= capacity:
-                    t = time.monotonic()
-                    found = self.solve_at(enc, inst, n, streams,
-                                          perfect and executed and mode != "plan")
-                    self.steps.append({"step": f"n={n}", "seconds":
-                                       round(time.monotonic() - t, 4),
-                                       "result": "sat" if found else
-                                       "unknown" if found is None else "unsat",
-                                       "cuts": len(enc.streams)})
-                    if found is False:
-                        self.certificate(enc, self.steps[-1])
-                    self.say(f"D with n={n}: {'found' if found else 'unknown' if found is None else 'none'}"
-                             f" in {time.monotonic() - t:.2f} s")
-                    if found is None:
-                        return None, None, None
-                    if found:
-                        return found[0], found[1], n
-                    n += 1
-            finally:
-                enc.close()
-            capacity = min(2 * capacity, hi)
+            return enc
+
+        def attempt(enc, n: int):
+            t = time.monotonic()
+            found = self.solve_at(enc, inst, n, streams, perfect and executed and mode != "plan")
+            outcome = Outcome.of(None if found is None else bool(found))
+            self.steps.append({"step": f"n={n}", "seconds": round(time.monotonic() - t, 4),
+                               "result": outcome.word, "cuts": len(enc.streams)})
+            if outcome is Outcome.NONE:
+                self.certificate(enc, self.steps[-1])
+            self.say(f"D with n={n}: {'found' if found else 'unknown' if found is None else 'none'}"
+                     f" in {time.monotonic() - t:.2f} s")
+            return outcome, found
+
+        answer = size_search(1, hi, min(_INITIAL_CAPACITY, hi), build, attempt,
+                             lambda capacity: 2 * capacity)
+        if answer.outcome is Outcome.FOUND:
+            return answer.found[0], answer.found[1], answer.n
+        if answer.outcome is Outcome.UNKNOWN:
+            return None, None, None
         return None, None, hi
 
     def solve_at(self, enc, inst, n, streams, blocking):
         """(D, P) with exactly n D vertices, False, or None (time limit)."""
-        from synth.synthesis.divulged import _to_pgraph, add_hindsight_cuts
+        from synth.synthesis.divulged import add_hindsight_cuts
         problem, mode = self.present, self.mode
         W = problem.world
         while True:
@@ -492,7 +497,7 @@ class _PairRun:
             raw = enc.decode()
             if enc.cut_unfounded(raw):
                 continue
-            D = trim_to_world(W, _to_pgraph(inst, raw))
+            D = trim_to_world(W, to_pgraph(inst, raw))
             P = D if mode == "plan" else enc.policy_plan(raw)
             sub = _with_plan(problem, P)
             if blocking:
@@ -526,7 +531,7 @@ class _PairRun:
                     raise VerificationError(f"find-pair: the model's pair fails "
                                             f"{', '.join(failures)}")
                 return D, P
-            if ver.failures == ("stipulations",) and problem.observer == PERFECT:
+            if ver.failures == ("stipulations",) and problem.observer.perfect:
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
                 for s in new[:64]:
                     if s not in streams:
@@ -572,7 +577,7 @@ class _PairRun:
         problem = self.present
         if problem.scope != EXECUTED:
             found = self.smallest_inside(D, None, 1, hi)
-        elif problem.observer != PERFECT:
+        elif not problem.observer.perfect:
             found = self.smallest_inside(D, _filter_tracker(problem, D), 1, hi)
         else:
             found = self.smallest_inside(D, _observer_tracker(problem, D), 1, hi)
@@ -591,7 +596,6 @@ class _PairRun:
         world (:func:`inside_world` with ``tracker``, a (label, bad) pair, or None);
         False when there is none; None on the time limit."""
         from synth.encodings.instance import build_instance
-        from synth.synthesis.divulged import _to_pgraph
         if lo > hi:
             return False
         problem = self.present
@@ -600,42 +604,42 @@ class _PairRun:
         derived = Problem(world=G, goal=goals, plan=None, terminal=None,
                           observer=PERFECT, scope=DIVULGED)
         dinst = build_instance(derived, self.deadline)
-        capacity = min(max(_INITIAL_CAPACITY, lo), hi)
-        n = lo
-        while n <= hi:
-            enc = self.model(dinst, capacity, "plan", strict_inside=not self.allow_equal)
-            try:
-                while n <= capacity:
-                    if self.timed_out():
-                        return None
-                    while True:
-                        r = enc.solve(n, None, self.deadline)
-                        if r is None:
-                            return None
-                        if not r:
-                            break
-                        raw = enc.decode()
-                        if not enc.cut_unfounded(raw):
-                            break
-                    self.steps.append({"step": f"plan n={n}", "result": "sat" if r else "unsat"})
-                    if not r:
-                        self.certificate(enc, self.steps[-1])
-                    self.say(f"P with {plural(n, 'vertex')} inside D: {'found' if r else 'none'}")
-                    if r:
-                        # a plan of the derived world is a plan of W: its events are W's
-                        return trim_to_world(problem.world, _to_pgraph(dinst, raw)), n
-                    n += 1
-            finally:
-                enc.close()
-            capacity = min(2 * capacity, hi)
-        return False
+
+        def attempt(enc, n: int):
+            if self.timed_out():
+                return Outcome.UNKNOWN, None
+            while True:
+                r = enc.solve(n, None, self.deadline)
+                if r is None:
+                    return Outcome.UNKNOWN, None
+                if not r:
+                    break
+                raw = enc.decode()
+                if not enc.cut_unfounded(raw):
+                    break
+            self.steps.append({"step": f"plan n={n}", "result": "sat" if r else "unsat"})
+            if not r:
+                self.certificate(enc, self.steps[-1])
+            self.say(f"P with {plural(n, 'vertex')} inside D: {'found' if r else 'none'}")
+            if not r:
+                return Outcome.NONE, None
+            # a plan of the derived world is a plan of W: its events are W's
+            return Outcome.FOUND, trim_to_world(problem.world, to_pgraph(dinst, raw))
+
+        answer = size_search(
+            lo, hi, min(max(_INITIAL_CAPACITY, lo), hi),
+            lambda capacity: self.model(dinst, capacity, "plan",
+                                        strict_inside=not self.allow_equal),
+            attempt, lambda capacity: 2 * capacity)
+        if answer.outcome is Outcome.FOUND:
+            return answer.found, answer.n
+        return None if answer.outcome is Outcome.UNKNOWN else False
 
 
 def _filter_tracker(problem: Problem, D: PGraph):
     """(label, bad) for an explicit or ``world`` observer: its state B, and whether the
     stipulations fail on D's estimate of B (MODEL §3)."""
     from synth.inference.observers import observer_states
-    from synth.model.problem import WORLD
     W, obs = problem.world, problem.observer
     groups, tests = problem.groups, [s.formula for s in problem.stipulations]
     inv: dict = {}
@@ -646,10 +650,7 @@ def _filter_tracker(problem: Problem, D: PGraph):
 
     def label(B, e):
         if B is None:
-            return frozenset(W.initial if obs == WORLD else obs.initial)
-        x = problem.h(e)
-        if obs == WORLD:
-            return frozenset(t for v in B for e2 in inv[x] for t in W.succ(v, e2))
-        return frozenset(t for v in B for t in obs.succ(v, x))
+            return obs.initial(W)
+        return obs.step(W, B, problem.h(e), inv)
 
     return label, failing.__contains__

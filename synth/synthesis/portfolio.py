@@ -33,6 +33,7 @@ import uuid
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
+from synth.status import Status
 from synth.errors import InputError, VerificationError
 from synth.synthesis.divulged import Result
 
@@ -78,8 +79,9 @@ def run_config(problem_json: Mapping, config: Mapping, options: Mapping) -> dict
     """Run one configuration in this process; the answer as ``Result.to_json()``."""
     from synth.files.io import problem_from_json
     from synth.synthesis.divulged import find_divulged
+    from synth.synthesis.options import DivulgedOptions
     problem = problem_from_json(problem_json)
-    r = find_divulged(problem, **{**options, **config})
+    r = find_divulged(problem, options=DivulgedOptions(**{**options, **config}))
     return r.to_json()
 
 
@@ -177,9 +179,8 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
         raise InputError("a portfolio needs at least one configuration", key="--portfolio",
                          value=[])
     for c in configs:            # bad names fail here, not in a child
-        from synth.synthesis.divulged import _check_solver, _encoding_class
-        _encoding_class(c.get("encoding", "sat"))
-        _check_solver(c.get("encoding", "sat"), c.get("solver"), timed=timeout is not None)
+        from synth.encodings.registry import NAMES, check_solver
+        check_solver(c.get("encoding", NAMES[0]), c.get("solver"), timed=timeout is not None)
     options = {**options, "timeout": timeout, "explain": options.get("explain", True)}
     options.pop("progress", None)
     problem_json = problem_to_json(problem)
@@ -193,7 +194,7 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
         say(f"portfolio: {name}: {answer.get('status') if answer else 'cancelled'}")
     winner = next(((n, a) for n, a in answers if _complete(a)), None)
     if winner is None:
-        unknowns = [(n, a) for n, a in answers if a and a.get("status") == "unknown"]
+        unknowns = [(n, a) for n, a in answers if a and a.get("status") == Status.UNKNOWN]
         if not unknowns:
             errors = "; ".join(f"{n}: {a.get('message')}" for n, a in answers if a)
             raise VerificationError(f"no configuration of the portfolio answered ({errors})")

@@ -60,6 +60,8 @@ from typing import Iterator
 
 from pysat.solvers import Solver
 
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.status import Status
 from synth.encodings.gates import require_stipulations
 from synth.encodings.instance import Instance
 from synth.model.formula import (And, Atom, Count, Iff, Implies, Later, Not, Or, SetTest, members,
@@ -330,7 +332,7 @@ class Decision:
     ``unknown`` (budget or deadline; ``explored`` nodes were explored).
     """
 
-    status: str
+    status: Status
     strategy: Strategy | None = None
     reason: str = ""
     stream: tuple | None = None
@@ -338,6 +340,9 @@ class Decision:
     explored: int = 0
     lost: int = 0
     seconds: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status(self.status))
 
 
 class _Game:
@@ -361,7 +366,7 @@ class _Game:
 
 
 def early_refutation(inst: Instance, oracle: SafeSubsets, *, plausible: bool = False,
-                     deadline: float | None = None, budget: int = DEFAULT_NODE_BUDGET):
+                     deadline: Deadline = NO_DEADLINE, budget: int = DEFAULT_NODE_BUDGET):
     """A stream of P whose estimate fails for every D, or ``None`` (MODEL §4.1).
 
     Follows each stream of L(P) ∩ L(W) with the largest decoy part any D can
@@ -387,7 +392,7 @@ def early_refutation(inst: Instance, oracle: SafeSubsets, *, plausible: bool = F
     stream = {start: ()}
     queue = [start]
     for node in queue:
-        if len(stream) > budget or (deadline is not None and time.monotonic() > deadline):
+        if len(stream) > budget or deadline.expired():
             return None
         q, F = node
         E0 = po.world[q]
@@ -417,7 +422,7 @@ def _names(inst: Instance, stream: tuple) -> tuple:
 
 
 def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
-           allow_equal: bool = False, deadline: float | None = None,
+           allow_equal: bool = False, deadline: Deadline = NO_DEADLINE,
            budget: int = DEFAULT_NODE_BUDGET) -> Decision:
     """Decide whether a D exists at any size (perfect observer), MODEL §4.1.
 
@@ -430,8 +435,8 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         Built from the problem's stipulations when not given.
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
-    deadline : float, optional
-        ``time.monotonic()`` value past which the answer is ``unknown``.
+    deadline : Deadline, optional
+        Past it the answer is ``unknown``.
     budget : int
         Explored nodes past which the answer is ``unknown``.
 
@@ -450,12 +455,12 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         return Decision(status, seconds=time.monotonic() - t0, **kw)
 
     if plausible and not all(ws <= inst.green for ws in po.world):
-        return answer("none", reason="the plan itself leaves the plan closure")
+        return answer(Status.NONE, reason="the plan itself leaves the plan closure")
     if not allow_equal and not inst.escapes:
-        return answer("none", reason="P takes every execution W allows from where it goes")
+        return answer(Status.NONE, reason="P takes every execution W allows from where it goes")
     E_root = po.world[0]
     if not oracle.holds(E_root):
-        return answer("none", reason="the initial estimate fails whatever D divulges",
+        return answer(Status.NONE, reason="the initial estimate fails whatever D divulges",
                       stream=(), stipulations=tuple(oracle.failing(E_root)))
 
     # Node table: key (q, F) -> index; per node: per image, a candidate iterator
@@ -515,10 +520,10 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
     root = (0, frozenset())
     node(root)
     while True:
-        if deadline is not None and time.monotonic() > deadline:
-            return answer("unknown", reason="time limit", explored=len(keys), lost=len(lost))
+        if deadline.expired():
+            return answer(Status.UNKNOWN, reason="time limit", explored=len(keys), lost=len(lost))
         if len(keys) > budget:
-            return answer("unknown", reason=f"more than {budget} knowledge nodes explored",
+            return answer(Status.UNKNOWN, reason=f"more than {budget} knowledge nodes explored",
                           explored=len(keys), lost=len(lost))
         reached = {0: None}
         order = [0]
@@ -542,7 +547,7 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         lost.add(key)
         lost_at.setdefault(key[0], []).append(key[1])
         if bad == 0:
-            return answer("none", reason="every strategy reaches an estimate that fails",
+            return answer(Status.NONE, reason="every strategy reaches an estimate that fails",
                           explored=len(keys), lost=len(lost))
 
     # the strategy: the reached nodes with their current choices
@@ -557,7 +562,7 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
     if not strict and not allow_equal:
         decoy = _pure_decoy(game, nodes)
         if decoy is None:
-            return answer("none", reason="no strategy can leave the plan while keeping every "
+            return answer(Status.NONE, reason="no strategy can leave the plan while keeping every "
                           "estimate within the stipulations",
                           explored=len(keys), lost=len(lost))
         k, x, C = decoy
@@ -565,7 +570,7 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         nexts.append({})
         nexts[k][x] = len(nodes) - 1
         streams.append(streams[k] + (x,))
-    return answer("found", strategy=Strategy(tuple(nodes), tuple(nexts), tuple(streams)),
+    return answer(Status.FOUND, strategy=Strategy(tuple(nodes), tuple(nexts), tuple(streams)),
                   explored=len(keys), lost=len(lost))
 
 
@@ -630,16 +635,6 @@ def strategy_divulged(inst: Instance, strategy: Strategy) -> PGraph:
 
 # --------------------------------------------------------------------- lower bounds
 
-def _decoy_bound_along(game: _Game, stream: tuple):
-    """(plan part q or None, largest decoy part) after ``stream``, for any D (MODEL §4.1)."""
-    po = game.po
-    q, F = 0, frozenset()
-    for x in stream:
-        F = game.targets(q, F, x) if q is not None else _post(game, F, x)
-        q = po.delta.get((q, x)) if q is not None else None
-    return q, F
-
-
 def _post(game: _Game, F, x) -> frozenset:
     out = set()
     for w in F:
@@ -651,7 +646,7 @@ def _post(game: _Game, F, x) -> frozenset:
 
 def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
                 max_executions: int = 80, budget: int = 200_000,
-                deadline: float | None = None) -> int:
+                deadline: Deadline = NO_DEADLINE) -> int:
     """A number of vertices every D needs (perfect observer): the size of
     :func:`plan_clique`, at least 1."""
     return max(1, len(plan_clique(inst, oracle, plausible=plausible,
@@ -661,7 +656,7 @@ def lower_bound(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
 
 def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
                 max_executions: int = 80, budget: int = 200_000,
-                deadline: float | None = None) -> tuple[tuple[int, ...], ...]:
+                deadline: Deadline = NO_DEADLINE) -> tuple[tuple[int, ...], ...]:
     """Executions of L(P) ∩ L(W) that every D maps to distinct vertices (perfect observer).
 
     If D maps two executions s₁, s₂ of L(P) ∩ L(W) to one vertex (D is
@@ -771,7 +766,7 @@ def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
 
     adjacent: dict[int, set[int]] = {i: set() for i in range(len(execs))}
     for i in range(len(execs)):
-        if work[0] >= budget or (deadline is not None and time.monotonic() > deadline):
+        if work[0] >= budget or deadline.expired():
             break
         for k in range(i + 1, len(execs)):
             if incompatible(execs[i], execs[k]):
