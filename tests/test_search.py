@@ -95,3 +95,13 @@ def test_an_attempt_that_raises_closes_its_model():
     with pytest.raises(RuntimeError):
         size_search(1, 3, 1, build, attempt, lambda c: c + 1, keep=True)
     assert not models[0].open
+
+
+def test_by_default_every_model_is_closed():
+    models = []
+
+    def build(N):
+        models.append(Model(N, []))
+        return models[-1]
+    a = size_search(1, 2, 2, build, lambda m, n: (Outcome.NONE, None), lambda c: c)
+    assert a == SizeAnswer(Outcome.NONE, 2, None, None) and not models[0].open

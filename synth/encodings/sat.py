@@ -29,6 +29,8 @@ References
 from __future__ import annotations
 
 import threading
+from dataclasses import dataclass, field
+from typing import Mapping
 
 from pysat.card import CardEnc, EncType
 from pysat.formula import IDPool
@@ -44,7 +46,7 @@ from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
 from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
 
-__all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "ABANDONED",
+__all__ = ["SatEncoding", "SatConfig", "SatReachedSets", "solve_limited", "abandoned", "ABANDONED",
            "budgeted", "stoppable_name", "CnfBuilder", "DEFAULT_SOLVER"]
 
 CONFLICT_CHUNK = 500
@@ -303,6 +305,24 @@ class _StreamLower:
         return [self.estimate[w] for w in ws]
 
 
+@dataclass(frozen=True)
+class SatConfig:
+    """What a :class:`SatEncoding` is built with besides its instance and capacity
+    (see its docstring for each); ``SatEncoding(inst, N, solver=..., ...)`` builds one."""
+
+    solver: str = DEFAULT_SOLVER
+    plausible: bool = False
+    allow_equal: bool = False
+    slots: Mapping | None = field(default=None, compare=False)
+    deadline: Deadline = NO_DEADLINE
+    record: bool = False
+    pair: str | None = None
+    strict_inside: bool = False
+    decoy: bool = False
+    anchors: tuple | None = None
+    spine: tuple | None = None
+
+
 class SatEncoding:
     """Bounded D with at most ``capacity`` vertices (see ``encodings/sat.md``).
 
@@ -311,6 +331,8 @@ class SatEncoding:
     inst : Instance
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    config : SatConfig, optional
+        The options below as one value; or give them as keywords.
     solver : str
         Any python-sat solver name (default Glucose 4.1, :data:`DEFAULT_SOLVER`).
     plausible, allow_equal : bool
@@ -324,18 +346,22 @@ class SatEncoding:
 
     name = "sat"
 
-    def __init__(self, inst: Instance, capacity: int, *, solver: str = DEFAULT_SOLVER,
-                 plausible: bool = False, allow_equal: bool = False, slots=None,
-                 deadline: Deadline = NO_DEADLINE, record: bool = False, pair: str | None = None,
-                 strict_inside: bool = False, decoy: bool = False, anchors=None, spine=None):
+    def __init__(self, inst: Instance, capacity: int, config: "SatConfig | None" = None,
+                 **options):
+        if config is not None and options:
+            raise TypeError(f"give config= or keyword options, not both "
+                            f"({', '.join(sorted(options))})")
+        c = SatConfig(**options) if config is None else config
+        slots, anchors, spine, pair = c.slots, c.anchors, c.spine, c.pair
+        self.config = c
         self.inst = inst
         self.N = capacity
-        self.plausible = plausible
-        self.allow_equal = allow_equal
+        self.plausible = c.plausible
+        self.allow_equal = c.allow_equal
         self.pair = pair                # find-pair: "cover", "decoy" or "plan" (no P given)
-        self.strict_inside = strict_inside
-        self.decoy = decoy              # find-divulged --decoy: D a decoy cover of P
-        self.cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
+        self.strict_inside = c.strict_inside
+        self.decoy = c.decoy            # find-divulged --decoy: D a decoy cover of P
+        self.cnf = CnfBuilder(c.solver, Clock(c.deadline, "building the sat model"), c.record)
         self.selectors: dict = {}       # (stipulation index, where) -> literal
         self.exact: list = []           # (tag, StateGraph) with exact reachability
         self.streams: list = []
@@ -373,7 +399,7 @@ class SatEncoding:
             self.plan_inside()
         elif pair == "plan":
             self.solves_itself()
-        elif decoy:
+        elif c.decoy:
             self.green_policy()
             self.decoy_cover()
         self.observer_stipulations()
