@@ -765,10 +765,11 @@ def find_divulged(
                 from synth.synthesis.portfolio import find_divulged_portfolio
                 result = find_divulged_portfolio(prob, scheduler=scheduler, **common)
             else:
-                result = synthesis.find_divulged(prob, encoding=encoding.value, solver=solver,
-                                                 observer_encoding=observer_encoding.value,
-                                                 certify=certify, dimacs=dimacs_dir, decoy=decoy,
-                                                 **common)
+                from synth.synthesis.options import DivulgedOptions
+                result = synthesis.find_divulged(prob, options=DivulgedOptions(
+                    encoding=encoding.value, solver=solver,
+                    observer_encoding=observer_encoding.value, certify=certify,
+                    dimacs=dimacs_dir, decoy=decoy, **common))
         except Timeout as late:
             _progress(str(late))
             result = synthesis.Result(status="unknown", states=None, optimal=False,
@@ -920,10 +921,10 @@ def find_pair(
             left = deadline.remaining()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
-            result = pairs.find_pair(prob, divulge=divulge.value, max_states=max_states,
-                                     encoding=encoding.value, solver=solver, timeout=left,
-                                     allow_equal=allow_equal, certify=certify,
-                                     progress=_progress)
+            result = pairs.find_pair(prob, options=pairs.PairOptions(
+                divulge=divulge.value, max_states=max_states, encoding=encoding.value,
+                solver=solver, timeout=left, allow_equal=allow_equal, certify=certify,
+                progress=_progress))
         except Timeout as late:
             _progress(str(late))
             result = pairs.PairResult(status="unknown", mode=divulge.value, plan=None,
@@ -1079,10 +1080,10 @@ def find_disclosure(
             left = deadline.remaining()
             if left is not None and left <= 0:
                 raise Timeout("loading the problem")
-            result = disclosure.find_disclosure(
-                prob, divulged=divulged, engine=engine.value, timeout=left,
+            result = disclosure.find_disclosure(prob, options=disclosure.DisclosureOptions(
+                divulged=divulged, engine=engine.value, timeout=left,
                 max_states=max_states, plausible=plausible, allow_equal=allow_equal,
-                base_dir=base, certify=certify, progress=_progress)
+                base_dir=base, certify=certify, progress=_progress))
         except Timeout as late:
             _progress(str(late))
             result = disclosure.DisclosureResult(
