@@ -1355,6 +1355,10 @@ class SatReachedSets:
         self.pair = pair
         self.cnf = cnf = CnfBuilder(solver, Clock(deadline, "building the sat model"), record)
         self.selectors: dict = {}
+        self.R = None                   # the last model's reached set
+        self._val = None                # the last model, decoded
+        # find-pair (pair_families): green pairs, policy, plan-inside, goal and act literals
+        self._green = self._pol = self._S = self._goal = self._act = None
         g = inst.model
         self.g = g
         r = self.r

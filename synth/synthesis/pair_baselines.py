@@ -43,7 +43,7 @@ from synth.model.ops import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
 from synth.model.solves import solves
-from synth.synthesis.pairs import MODES, PairResult, _renamed, sinks, verify_pair
+from synth.synthesis.pairs import MODES, PairResult, renamed, sinks, verify_pair
 
 __all__ = ["BASELINES", "DEFAULT_PLAN_STATES", "policy_plan", "small_plans", "policy_pair",
            "enumerate_pair"]
@@ -351,7 +351,7 @@ class _Search:
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
                message="") -> PairResult:
         if plan is not None:
-            plan, divulged = _renamed(plan, "p"), _renamed(divulged, "d")
+            plan, divulged = renamed(plan, "p"), renamed(divulged, "d")
             failures = verify_pair(self.problem, plan, divulged, self.mode, self.allow_equal)
             if failures:
                 raise VerificationError(f"{self.name} produced a pair that fails "

@@ -85,7 +85,7 @@ from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
 from synth.model.solves import solves
 
-__all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES",
+__all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES", "renamed",
            "DEFAULT_MAX_STATES", "sinks"]
 
 #: The bound on D's size when nothing decides existence at any size (perfect observer).
@@ -143,7 +143,7 @@ class PairResult:
         }
 
 
-def _renamed(G: PGraph, prefix: str) -> PGraph:
+def renamed(G: PGraph, prefix: str) -> PGraph:
     """G with vertices p0, p1, … (breadth-first from the start, edges sorted)."""
     order, seen = [], set()
     queue = sorted(G.initial, key=str)
@@ -412,7 +412,7 @@ class _PairRun:
             if P is None:
                 return self.result(Status.UNKNOWN, divulged=D, message="time limit reached "
                                    "while the smallest plan for D was searched")
-        P, D = _renamed(P, "p"), _renamed(D, "d")
+        P, D = renamed(P, "p"), renamed(D, "d")
         failures = verify_pair(problem, P, D, self.mode, self.allow_equal)
         if failures:
             raise VerificationError(f"find-pair produced a pair that fails "
