@@ -184,6 +184,7 @@ class CnfBuilder:
         self.clock = clock or Clock(None, "")
         self.formula: list | None = [] if record else None   # the clauses, when recorded
         self.observer = None            # called with (assumptions, result) after each solve
+        self.last_assumptions: list = []  # of the last solve (refutation reads them)
         self.TRUE = self.var("true")
         self.add([self.TRUE])
 
