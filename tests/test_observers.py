@@ -7,6 +7,8 @@ computes each observer state with ``ops.reached`` on the observer's filter
 
 from __future__ import annotations
 
+from synth.deadline import Deadline
+
 import random
 from collections import Counter
 
@@ -67,21 +69,22 @@ def test_a_check_past_its_deadline_stops_with_timeout(monkeypatch):
     deadline: past it, Timeout; before it, the same result as without one."""
     import time
     from synth.errors import Timeout
+    import synth.deadline as deadline_mod
     from synth.inference import streams
     from synth.inference.verify import verify
     prob = load_problem(WHEELCHAIR / "problem-quiet-yard.json")
     D = divulged_from_spec(prob, ["world"])
-    assert check(prob, D, deadline=time.monotonic() + 600) == check(prob, D)
+    assert check(prob, D, deadline=Deadline(time.monotonic() + 600)) == check(prob, D)
     for run in (lambda dl: check(prob, D, deadline=dl), lambda dl: verify(prob, D, deadline=dl)):
         with pytest.raises(Timeout, match="checking a D"):
-            run(time.monotonic() - 1)
+            run(Deadline(time.monotonic() - 1))
     # the clock is read every few observer states: a deadline passed during the search
     assert len(observer_states(prob, D)) > 8
     monkeypatch.setattr(streams, "_CLOCK_EVERY", 4)
     ticks = iter(range(10 ** 6))
-    monkeypatch.setattr(streams.time, "monotonic", lambda: next(ticks))
+    monkeypatch.setattr(deadline_mod.time, "monotonic", lambda: next(ticks))  # Deadline's clock
     with pytest.raises(Timeout, match=r"\(8 observer states so far\)"):
-        check(prob, D, deadline=1.5)
+        check(prob, D, deadline=Deadline(1.5))
 
 
 def test_a_check_may_stop_at_the_first_failing_states():

@@ -594,7 +594,7 @@ def corridor_variant(seed: int, *, lengths: tuple[int, int] = (2, 4),
     vertices.  Optima lie at the clique's size, above it, or nowhere.
 
     >>> p = corridor_variant(0)
-    >>> p.observer, len(p.stipulations) in (1, 2)
+    >>> p.observer.name, len(p.stipulations) in (1, 2)
     ('perfect', True)
     """
     rng = random.Random(seed)

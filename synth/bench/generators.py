@@ -34,6 +34,7 @@ from typing import Sequence
 
 from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
+from synth.model.observer import PerfectObserver, WorldObserver
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["random_problem", "random_plan", "OBSERVER_KINDS",
@@ -184,9 +185,11 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
     Examples
     --------
     >>> p = random_problem(7, observer="filter", disclosure="merge", stipulations=2)
-    >>> len(p.stipulations), isinstance(p.observer, Filter)
+    >>> len(p.stipulations), isinstance(p.observer, FilterObserver)
     (2, True)
     """
+    if isinstance(observer, (PerfectObserver, WorldObserver)):
+        observer = observer.name          # PERFECT and WORLD name their kinds too
     if observer not in OBSERVER_KINDS:
         raise ValueError(f"observer must be one of {OBSERVER_KINDS}, not {observer!r}")
     if scope not in (DIVULGED, EXECUTED):

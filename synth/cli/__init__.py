@@ -21,9 +21,8 @@ find-disclosure), :mod:`~synth.cli.files` (render, report, import-pddl, examples
 :mod:`~synth.cli.bench` (bench, generate).  The commands are added to
 ``app`` here, in the order ``synth --help`` lists them.
 
-Imports are at the top of each module except :mod:`synth.model.solves` and
-:mod:`synth.synthesis.pairs`, which import networkx (about 0.1 s of a
-0.2 s ``synth --help``): ``solves`` and ``find-pair`` import them when they run.
+Imports are at the top of each module; networkx (about 70 ms) is imported by
+:func:`synth.model.solves.solves` when it runs, so ``synth --help`` does not load it.
 """
 
 from synth.cli import analysis, bench, files, find

@@ -1,8 +1,5 @@
 """Commands that analyse a problem or p-graphs: ``check``, ``closure``, ``solves``
 (MODEL §2, §3) and ``sde``, ``union``, ``product``, ``compare`` (MODEL §1).
-
-Deferred import: :mod:`synth.model.solves` imports networkx (about 0.1 s),
-so ``solves`` imports it when it runs and ``synth --help`` does not.
 """
 
 from pathlib import Path
@@ -12,6 +9,7 @@ import typer
 
 import synth.inference.observers as observers
 import synth.model.closure as closure_mod
+import synth.model.solves as solves_mod
 import synth.model.ops as ops
 from synth.cli.common import (EXIT_NO, EXIT_OK, JSON_OPTION, PROBLEM_ARGUMENT, SOLUTION_OPTION,
                               check_divulged,
@@ -163,7 +161,6 @@ def solves(
     with guard():
         prob = load_problem(problem, solution=solution)
         plan = prob.require_plan("solves")
-        import synth.model.solves as solves_mod        # networkx: see the module docstring
         s = solves_mod.solves(prob.world, prob.goal, plan, prob.terminal, prob.solution)
         if json_out:
             emit_json(with_warnings({

@@ -28,6 +28,8 @@ from typing import Any, Callable, Iterator, Optional, TypeVar
 import typer
 
 import synth.files.io as io
+import synth.encodings.registry as registry
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError, SynthError, Timeout, VerificationError
 from synth.files.limits import MAX_INT_DIGITS, SHOWN, short
 from synth.files.render import FORMATS
@@ -183,7 +185,7 @@ def need_file(path: str, what: str = "file") -> str:
     return path
 
 
-def load_problem(path: str, deadline: Optional[float] = None, solution: Optional[str] = None):
+def load_problem(path: str, deadline: Deadline = NO_DEADLINE, solution: Optional[str] = None):
     """The problem file at ``path``, its warnings printed on stderr (MODEL §5);
     ``solution`` (``--solution``) overrides its solution concept (MODEL §2.1)."""
     problem = io.load_problem(need_file(path, "problem file"), deadline=deadline)
@@ -276,13 +278,13 @@ def answer_in_time(problem: str, timeout: Optional[float], prepare: Callable[[An
     ``solution``: as for :func:`load_problem`.
     """
     start = time.monotonic()
-    deadline = None if timeout is None else start + timeout
+    deadline = Deadline(None if timeout is None else start + timeout)
     loaded, warnings = None, ()
     try:
         loaded = load_problem(problem, deadline, solution)
         warnings = loaded.warnings
         prepare(loaded)
-        left = None if deadline is None else deadline - time.monotonic()
+        left = deadline.remaining()
         if left is not None and left <= 0:
             raise Timeout("loading the problem")
         result = answer(loaded, left)
@@ -310,12 +312,8 @@ PROBLEM_ARGUMENT = typer.Argument(..., metavar="PROBLEM",
                                   help="Problem file (JSON, docs/MODEL.md §5).")
 
 
-class Encoding(str, Enum):
-    """The encodings of find-divulged's search."""
-
-    sat = "sat"
-    cpsat = "cpsat"
-    ilp = "ilp"
+#: The choices of --encoding: the back ends of the registry (:mod:`synth.encodings.registry`).
+Encoding = Enum("Encoding", {n: n for n in registry.NAMES}, type=str)
 
 
 def max_states_option(help: str, show_default: Any = True, default: Optional[int] = None):

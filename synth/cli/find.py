@@ -6,9 +6,6 @@ Each checks its outputs first, then loads the problem and answers it within
 is the answer ``unknown``, exit 3), writes what it found and reports it: a
 status line, the answer's facts and the edge tables of D (and P), or with
 ``--json`` the answer's JSON and the loading warnings.
-
-Deferred import: :mod:`synth.synthesis.pairs` imports networkx (about
-0.1 s), so ``find-pair`` imports it when it runs and ``synth --help`` does not.
 """
 
 from enum import Enum
@@ -20,7 +17,9 @@ import typer
 
 import synth.synthesis.disclosure as disclosure
 import synth.synthesis.divulged as synthesis
+import synth.synthesis.pairs as pairs
 import synth.bench.portfolio as portfolio_mod
+import synth.encodings.registry as registry
 import synth.files.io as io
 from synth.cli.common import (JSON_OPTION, PROBLEM_ARGUMENT, SOLUTION_OPTION, Encoding,
                               answer_in_time,
@@ -31,6 +30,7 @@ from synth.cli.output import (add_rows, columns, edge_table, facts, out, progres
                               say_status, t, titled, word)
 from synth.errors import InputError
 from synth.files.render import render
+from synth.synthesis.options import DisclosureOptions, DivulgedOptions, PairOptions
 from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
 
 __all__ = ["find_divulged", "find_pair", "find_disclosure"]
@@ -47,9 +47,9 @@ class PairMode(str, Enum):
     decoy = "decoy"
 
 
-class PairEncoding(str, Enum):
-    sat = "sat"
-    cpsat = "cpsat"
+#: find-pair's --encoding: the back ends that can search pairs.
+PairEncoding = Enum("PairEncoding",
+                    {n: n for n in registry.supporting(registry.Capability.PAIRS)}, type=str)
 
 
 class PolicyEngine(str, Enum):
@@ -211,7 +211,8 @@ def _divulged_answer(prob, left: Optional[float], common: dict, single: Optional
     if single is None:
         return portfolio_mod.find_divulged_portfolio(prob, scheduler=scheduler, timeout=left,
                                                      **common)
-    return synthesis.find_divulged(prob, timeout=left, **single, **common)
+    return synthesis.find_divulged(prob, options=DivulgedOptions(timeout=left, **single,
+                                                                 **common))
 
 
 def _divulged_unknown(encoding: str, message: str, seconds: float):
@@ -300,20 +301,14 @@ def find_pair(
                        progress=progress)
         prob, warnings, result = answer_in_time(
             problem, timeout, lambda prob: None,
-            lambda prob, left: _pairs().find_pair(prob, timeout=left, **options),
+            lambda prob, left: pairs.find_pair(prob, options=PairOptions(
+                timeout=left, **options)),
             partial(_pair_unknown, divulge.value, encoding.value), solution)
         if result.plan is not None and output:
-            write_problem(prob.with_(plan=result.plan, terminal=_pairs().sinks(result.plan)),
+            write_problem(prob.with_(plan=result.plan, terminal=pairs.sinks(result.plan)),
                           output)
             write_graph(result.divulged, str(_divulged_path(output)))
         _answer(result, warnings, json_out, lambda: _pair_human(result, output))
-
-
-def _pairs():
-    """:mod:`synth.synthesis.pairs`, imported when first used (networkx: see the module
-    docstring)."""
-    import synth.synthesis.pairs as pairs
-    return pairs
 
 
 def _divulged_path(output: str) -> Path:
@@ -323,7 +318,7 @@ def _divulged_path(output: str) -> Path:
 
 
 def _pair_unknown(mode: str, encoding: str, message: str, seconds: float):
-    return _pairs().PairResult(status="unknown", mode=mode, plan=None, divulged=None,
+    return pairs.PairResult(status="unknown", mode=mode, plan=None, divulged=None,
                                plan_states=None, states=None, optimal=False, within=None,
                                encoding=encoding, seconds=seconds, verified=False,
                                message=message)
@@ -414,8 +409,8 @@ def find_disclosure(
 
         prob, warnings, result = answer_in_time(
             problem, timeout, partial(_disclosure_ready, problem, divulged),
-            lambda prob, left: disclosure.find_disclosure(prob, divulged=given(prob), timeout=left,
-                                                          **options),
+            lambda prob, left: disclosure.find_disclosure(prob, options=DisclosureOptions(
+                divulged=given(prob), timeout=left, **options)),
             partial(_disclosure_unknown, "find" if divulged == "find" else "given",
                     engine.value), solution)
         if result.disclosure is not None and output:

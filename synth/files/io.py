@@ -7,7 +7,7 @@ observation, a malformed stipulation, a value beyond the limits of
 the file, the key (``edges[3]``, ``vertices.a0``, ``groups.yard``,
 ``stipulations[1]``) and the offending value; nothing is half-loaded.
 Indices in keys are 0-based positions in the JSON lists.  Loading a problem
-takes an optional ``deadline`` (a :func:`time.monotonic` value); past it,
+takes an optional ``deadline`` (a :class:`~synth.deadline.Deadline`); past it,
 :class:`~synth.errors.Timeout`.
 
 Writing turns any vertex ids (pairs after a product, frozensets after SDE)
@@ -49,6 +49,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Iterable, Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import FormulaError, InputError, located
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
@@ -57,9 +58,10 @@ from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
 from synth.model.formula import Later, check_names, parse
 from synth.model.ops import reached, state_determined_witness, union
+from synth.model.observer import PERFECT, WORLD, FilterObserver, as_observer
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
-from synth.model.problem import (DIVULGED, EXECUTED, PERFECT, SOLUTIONS, STRONG, STRONG_CYCLIC,
-                                  WORLD, Problem, Stipulation)
+from synth.model.problem import (DIVULGED, EXECUTED, SOLUTIONS, STRONG, STRONG_CYCLIC, Problem,
+                                  Stipulation)
 from synth.text import plural
 
 __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pgraph",
@@ -298,7 +300,7 @@ def _expect(c: _Checker, obj: object, kind: str) -> None:
            obj[key])
 
 
-def _pgraph(obj: object, file: str | None, deadline: float | None = None) -> PGraph:
+def _pgraph(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> PGraph:
     c = _Checker(file)
     _expect(c, obj, "p-graph")
     obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
@@ -377,7 +379,7 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
     return _filter(obj, file)
 
 
-def _filter(obj: object, file: str | None, deadline: float | None = None) -> Filter:
+def _filter(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> Filter:
     c = _Checker(file)
     _expect(c, obj, "filter")
     obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
@@ -423,7 +425,7 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
     return out
 
 
-def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> object:
+def read_json(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> object:
     """The JSON value in the file ``path``; InputError naming the file if missing or invalid.
 
     Invalid JSON is reported with its line and column; a key given twice in
@@ -457,27 +459,27 @@ def read_json(path: str | os.PathLike, *, deadline: float | None = None) -> obje
 
 
 @_gc_paused()
-def load_pgraph(path: str | os.PathLike, *, deadline: float | None = None) -> PGraph:
+def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> PGraph:
     """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 
 @_gc_paused()
-def load_filter(path: str | os.PathLike, *, deadline: float | None = None) -> Filter:
+def load_filter(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> Filter:
     """The filter in the JSON file ``path`` (see :func:`filter_from_json`)."""
     return _filter(read_json(path, deadline=deadline), str(path), deadline)
 
 
 @_gc_paused()
-def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> Problem:
+def load_problem(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> Problem:
     """The problem in the JSON file ``path``; relative paths inside resolve against its directory.
 
     Parameters
     ----------
     path : str or os.PathLike
         The problem file (MODEL §5).
-    deadline : float, optional
-        A :func:`time.monotonic` value; loading past it raises
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`; loading past it raises
         :class:`~synth.errors.Timeout` (checked between phases, between
         stipulations and every few thousand edges).
 
@@ -497,7 +499,7 @@ def load_problem(path: str | os.PathLike, *, deadline: float | None = None) -> P
     Examples
     --------
     >>> p = load_problem("examples/wheelchair/problem.json")
-    >>> len(p.stipulations), p.observer, p.warnings
+    >>> len(p.stipulations), p.observer.name, p.warnings
     (3, 'perfect', ())
     """
     return _problem(read_json(path, deadline=deadline), str(path), Path(path).parent, deadline)
@@ -548,7 +550,7 @@ def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, d
 @_gc_paused()
 def problem_from_json(obj: object, *, file: str | None = None,
                       base_dir: str | os.PathLike | None = None,
-                      deadline: float | None = None) -> Problem:
+                      deadline: Deadline = NO_DEADLINE) -> Problem:
     """The problem described by ``obj`` (MODEL §4, §5); raises located InputErrors.
 
     ``world``, ``plan`` (and a filter ``observer``) are file names relative to
@@ -561,7 +563,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
     world vertices and the merged groups.  A ``disclosure`` or
     ``disclosure_options`` key that is no event of W or P is a warning
     (``Problem.warnings``), not an error.  Past ``deadline`` (a
-    :func:`time.monotonic` value), :class:`~synth.errors.Timeout`.
+    :class:`~synth.deadline.Deadline`), :class:`~synth.errors.Timeout`.
     """
     check_document(obj, file=file, deadline=deadline)
     if base_dir is None:
@@ -569,7 +571,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
     return _problem(obj, file, Path(base_dir), deadline)
 
 
-def _problem(obj: object, file: str | None, base: Path, deadline: float | None) -> Problem:
+def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> Problem:
 
     c = _Checker(file)
     _expect(c, obj, "problem")
@@ -722,20 +724,20 @@ def _weight(c: _Checker, w: object, key: str) -> int:
 
 
 def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
-    raw = obj.get("observer", PERFECT)
-    if raw in (PERFECT, WORLD):
-        return raw
+    raw = obj.get("observer", PERFECT.name)
+    if raw in (PERFECT.name, WORLD.name):
+        return as_observer(raw)
     if isinstance(raw, str):
         if not (base / raw).is_file():
-            c.fail(f"must be '{PERFECT}', '{WORLD}', an inline filter or a filter file "
-                   f"(no such file: {base / raw})", "observer", raw)
-        return load_filter(base / raw, deadline=deadline)
+            c.fail(f"must be '{PERFECT.name}', '{WORLD.name}', an inline filter or a filter "
+                   f"file (no such file: {base / raw})", "observer", raw)
+        return FilterObserver(load_filter(base / raw, deadline=deadline))
     if isinstance(raw, Mapping):
         try:
-            return _filter(raw, c.file, deadline)
+            return FilterObserver(_filter(raw, c.file, deadline))
         except InputError as err:
             raise err.at(file=c.file, key_prefix="observer") from None
-    c.fail(f"must be '{PERFECT}', '{WORLD}', a filter file name or an inline filter, "
+    c.fail(f"must be '{PERFECT.name}', '{WORLD.name}', a filter file name or an inline filter, "
            f"not {_json_type(raw)}", "observer", raw)
 
 
@@ -770,9 +772,9 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
             c.fail("the formula is nested too deeply to be read", key, short(text, SHOWN))
         except (FormulaError, InputError) as err:
             raise err.at(file=c.file, key_prefix=key) from None
-        if isinstance(formula, Later) and observer != PERFECT:
-            which = f"'{observer}'" if isinstance(observer, str) else "an explicit filter"
-            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not {which}", key, text)
+        if isinstance(formula, Later) and not observer.perfect:
+            c.fail(f"later(...) needs the perfect observer (MODEL §3.1), not "
+                   f"{observer.described}", key, text)
         out.append(Stipulation(text, formula))
     return tuple(out)
 

@@ -34,14 +34,16 @@ from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 from synth.inference.hindsight import hindsight_violations, is_hindsight
-from synth.inference.streams import (Violation, events_by_image, materialise, step_pairs,
-                                     stream_search)
+from synth.inference.streams import (Violation, events_by_image, materialise, resolve_observer,
+                                     step_pairs, stream_search)
 from synth.model.formula import predicate
 from synth.model.json_form import vertex_names
+from synth.model.observer import PERFECT
 from synth.model.pgraph import PGraph
-from synth.model.problem import DIVULGED, PERFECT, Problem
+from synth.model.problem import DIVULGED, Problem
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
            "executions_behind"]
@@ -74,7 +76,7 @@ class CheckResult:
     violations: tuple[Violation, ...]
     outside: tuple | None = None
     outside_execution: tuple | None = None
-    observer: str = PERFECT
+    observer: str = PERFECT.name
     scope: str = DIVULGED
     _names: Mapping = field(default_factory=dict, repr=False, compare=False)
 
@@ -164,7 +166,7 @@ def executions_behind(problem: Problem, divulged: PGraph, stream: tuple,
 
 
 def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
-          witnesses: bool = True, deadline: float | None = None,
+          witnesses: bool = True, deadline: Deadline = NO_DEADLINE,
           first: int | None = None) -> CheckResult:
     """Check the stipulations on every checked estimate (MODEL §3).
 
@@ -179,8 +181,8 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         Filter) and scope (``"divulged"`` or ``"executed"``).
     witnesses : bool
         Compute the executions behind each violation's stream (default).
-    deadline : float, optional
-        A :func:`time.monotonic` value: past it the search over stream states
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`: past it the search over stream states
         (exponential in the worst case, when h merges events) stops with
         :class:`~synth.errors.Timeout`.
     first : int, optional
@@ -215,17 +217,17 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
     forward construction over sets of triples (MODEL §3.1), linear in the
     number of triple sets it explores.
     """
-    observer = problem.observer if observer is None else observer
+    observer = problem.observer if observer is None else resolve_observer(observer)
     scope = problem.scope if scope is None else scope
-    obs_name = observer if isinstance(observer, str) else "filter"
+    obs_name = observer.name
     later = [stip for stip in problem.stipulations if is_hindsight(stip)]
-    if later and observer != PERFECT:
+    if later and not observer.perfect:
         raise InputError(f"later(...) needs the perfect observer, not '{obs_name}' "
                          f"(stipulation {later[0].text!r})", key="observer", value=obs_name)
     tests = [(stip, predicate(stip.formula, problem.groups)) for stip in problem.stipulations
              if not is_hindsight(stip)]
     stop = None
-    if first is not None and observer == PERFECT and not later:
+    if first is not None and observer.perfect and not later:
         failed = [0]                    # checked observer states that fail, so far
 
         def stop(estimate) -> bool:     # the perfect observer's estimate is complete here

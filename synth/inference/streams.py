@@ -19,17 +19,18 @@ StreamSearch, Violation
 
 from __future__ import annotations
 
-import time
 from collections import deque
 from dataclasses import dataclass
 from typing import Iterable, Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError, Timeout
-from synth.model.pgraph import Filter, PGraph
-from synth.model.problem import EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.observer import Observer, as_observer
+from synth.model.pgraph import PGraph
+from synth.model.problem import EXECUTED, Problem, Stipulation
 
 __all__ = ["StreamSearch", "Violation", "stream_search", "materialise", "events_by_image",
-           "pair_successors", "step_pairs", "images_at"]
+           "pair_successors", "step_pairs", "images_at", "resolve_observer"]
 
 
 def materialise(node) -> tuple:
@@ -89,17 +90,6 @@ def step_pairs(G: PGraph, H, pairs: frozenset, events: tuple) -> frozenset:
     return frozenset(out)
 
 
-def _step_set(G, states: frozenset, labels: tuple) -> frozenset:
-    out = set()
-    for v in states:
-        o = G.out(v)
-        for x in labels:
-            t = o.get(x)
-            if t:
-                out.update(t)
-    return frozenset(out)
-
-
 def _posts_by_image(W: PGraph, D: PGraph, T: frozenset, image: Mapping[str, str],
                     memo: dict) -> dict:
     """image x → the pairs of W ⊗ D reached from ``T`` by one event e with h(e) = x.
@@ -151,16 +141,25 @@ class StreamSearch:
 _CLOCK_EVERY = 512      # observer states between two looks at the clock
 
 
+def resolve_observer(observer) -> Observer:
+    """An override of the problem's observer (``"perfect"``, ``"world"``, a ``Filter`` or an
+    observer type) as an observer type; ``InputError`` if it names none."""
+    try:
+        return as_observer(observer)
+    except ValueError:
+        raise InputError("unknown observer", key="observer", value=observer) from None
+
+
 def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
-                  deadline: float | None = None, stop=None) -> StreamSearch:
+                  deadline: Deadline = NO_DEADLINE, stop=None) -> StreamSearch:
     """Breadth first over the stream states (T, B, Q) of ``problem`` and D (module docstring).
 
-    ``observer`` and ``scope`` override the problem's; past ``deadline`` (a
-    :func:`time.monotonic` value) it raises :class:`~synth.errors.Timeout`;
-    ``stop(estimate)`` true on a newly checked state ends it early.
+    ``observer`` and ``scope`` override the problem's; past ``deadline`` it raises
+    :class:`~synth.errors.Timeout`; ``stop(estimate)`` true on a newly checked state
+    ends it early.
     """
     W, P = problem.world, problem.plan
-    observer = problem.observer if observer is None else observer
+    observer = problem.observer if observer is None else resolve_observer(observer)
     scope = problem.scope if scope is None else scope
     track_q = scope == EXECUTED
     if track_q:
@@ -171,20 +170,14 @@ def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
     memo: dict = {}
 
     T0 = frozenset((w, d) for w in W.initial for d in D.initial)
-    if observer == PERFECT:
+    if observer.perfect:
         def b_of(T, B, x):
             return T
         B0 = T0
-    elif observer == WORLD:
-        def b_of(T, B, x):
-            return _step_set(W, B, inv.get(x, ()))
-        B0 = frozenset(W.initial)
-    elif isinstance(observer, Filter):
-        def b_of(T, B, x):
-            return _step_set(observer, B, (x,))
-        B0 = frozenset(observer.initial)
     else:
-        raise InputError("unknown observer", key="observer", value=observer)
+        def b_of(T, B, x):
+            return observer.step(W, B, x, inv)
+        B0 = observer.initial(W)
     Q0 = frozenset((w, p) for w in W.initial for p in P.initial) if track_q else frozenset()
 
     start = (T0, B0, Q0)
@@ -200,8 +193,7 @@ def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
     if not T0:
         return StreamSearch((), {}, {}, {}, None)
     while queue:
-        if deadline is not None and len(states) % _CLOCK_EVERY == 0 \
-                and time.monotonic() > deadline:
+        if deadline.limited and len(states) % _CLOCK_EVERY == 0 and deadline.expired():
             raise Timeout(f"checking a D ({len(states)} observer states so far)")
         m = queue.popleft()
         states.append((m, node[m]))

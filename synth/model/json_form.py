@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
+from synth.model.observer import FilterObserver
 from synth.model.pgraph import Filter, PGraph, Vertex
 from synth.model.problem import STRONG, Problem
 
@@ -129,8 +130,8 @@ def problem_to_json(problem: Problem) -> dict:
         out["disclosure_options"] = {
             e: [x if w == int(x == e) else {"label": x, "weight": w} for x, w in options]
             for e, options in problem.disclosure_options.items()}
-    out["observer"] = (filter_to_json(problem.observer) if isinstance(problem.observer, Filter)
-                       else problem.observer)
+    obs = problem.observer
+    out["observer"] = filter_to_json(obs.filter) if isinstance(obs, FilterObserver) else obs.name
     out["scope"] = problem.scope
     extra = {n: sorted(wnames[v] for v in vs) for n, vs in problem.groups.items()
              if n not in problem.world.groups}

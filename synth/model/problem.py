@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Mapping, Union
+from typing import TYPE_CHECKING, Mapping
 
 from synth.errors import InputError
-from synth.model.pgraph import Filter, PGraph, Vertex
+from synth.model.observer import PERFECT, WORLD, Observer, as_observer
+from synth.model.pgraph import PGraph
 
 if TYPE_CHECKING:  # pragma: no cover
     from synth.model.formula import Formula
@@ -22,8 +23,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["Problem", "Stipulation", "PERFECT", "WORLD", "DIVULGED", "EXECUTED", "Observer",
            "STRONG", "STRONG_CYCLIC", "SOLUTIONS", "check_solution"]
 
-PERFECT = "perfect"
-WORLD = "world"
 DIVULGED = "divulged"
 EXECUTED = "executed"
 
@@ -40,8 +39,6 @@ def check_solution(solution: str) -> str:
         raise ValueError(f"unknown solution concept {solution!r}; expected one of "
                          f"{', '.join(SOLUTIONS)}")
     return solution
-
-Observer = Union[str, Filter]   # "perfect", "world" or an explicit filter
 
 
 @dataclass(frozen=True)
@@ -68,9 +65,10 @@ class Problem:
     out-edges.  ``disclosure`` is h: events it does not list map to
     themselves (use :meth:`h`).  ``disclosure_options`` maps an event to the
     (label, weight) pairs it may be disclosed as (MODEL §4.4).  ``groups``
-    merges the world's groups and the problem's.  ``solution`` is the
-    solution concept every "solves" follows (MODEL §2, §2.1): ``"strong"``
-    or ``"strong-cyclic"``.  ``source`` is the file it
+    merges the world's groups and the problem's.  ``observer`` is an
+    :mod:`synth.model.observer` type; ``"perfect"``, ``"world"`` or a ``Filter`` given
+    here become one.  ``solution`` is the solution concept every "solves" follows
+    (MODEL §2, §2.1): ``"strong"`` or ``"strong-cyclic"``.  ``source`` is the file it
     came from, if any (used in messages); ``warnings`` are the located
     messages about inputs that were accepted but look wrong (MODEL §5).
 
@@ -102,6 +100,7 @@ class Problem:
 
     def __post_init__(self) -> None:
         check_solution(self.solution)
+        object.__setattr__(self, "observer", as_observer(self.observer))
         if self.plan is None:
             if self.terminal is not None:
                 raise ValueError("terminal vertices need a plan")
@@ -148,6 +147,3 @@ class Problem:
             fields["terminal"] = None
         fields.update(changes)
         return Problem(**fields)
-
-    def group_members(self, name: str) -> frozenset[Vertex]:
-        return self.groups[name]

@@ -34,8 +34,6 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Iterable
 
-import networkx as nx
-
 from synth.errors import InputError
 from synth.model.ops import ordered_initial, path_word
 from synth.model.pgraph import ACT, PGraph, Vertex
@@ -189,6 +187,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     if solution == STRONG_CYCLIC:
         return _reach_terminal(order, succ, parent)
     # cycles avoiding V_term: SCCs of the non-terminal joint states
+    import networkx as nx       # deferred: ~70 ms that `import synth` (and `synth --help`) skip
     g = nx.DiGraph()
     g.add_nodes_from(succ)
     for s, ts in succ.items():

@@ -38,7 +38,7 @@ from typing import Callable
 from json.encoder import encode_basestring_ascii as _escape
 
 from synth.errors import InputError
-from synth.files.io import file_mode, pgraph_to_json, save_json
+from synth.files.io import file_mode, pgraph_to_json
 from synth.files.limits import on_time
 from synth.files.pddl.names import group_name as gname, term_text
 from synth.files.pddl.observations import load_sensors, matches

@@ -64,7 +64,7 @@ from synth.files.limits import on_time
 from synth.files.pddl.observations import Sensors, outcome_label
 from synth.files.pddl.task import Task, TooManyOutcomes, as_literals, holds, outcomes, successor
 from synth.model.ops import new_pgraph
-from synth.model.pgraph import ACT, OBS, Edge
+from synth.model.pgraph import ACT, OBS, Edge, PGraph
 
 #: States explored between two looks at the clock (deadline and progress).
 CHECK_EVERY = 256
