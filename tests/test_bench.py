@@ -524,6 +524,89 @@ def test_a_run_child_ends_when_its_parent_is_killed(tmp_path):
         raise AssertionError("the child outlived its killed parent by 30 s")
 
 
+_PORTFOLIO_PARENT = (
+    "from synth.bench.families import FAMILIES\n"
+    "from synth.synthesis.portfolio import find_divulged_portfolio\n"
+    "find_divulged_portfolio(FAMILIES['grids'](9, 0), timeout=600, configs=["
+    "{'encoding': 'sat', 'solver': 'glucose4'}, {'encoding': 'cpsat'}])\n")
+
+
+def _marked(mark: str) -> list:
+    """The live (not zombie) processes whose environment carries ``mark``: a parent's
+    descendants, even after they were re-parented to init."""
+    import psutil
+    out = []
+    for p in psutil.process_iter():
+        try:
+            if p.environ().get("SYNTH_TEST_MARK") == mark and p.status() != psutil.STATUS_ZOMBIE:
+                out.append(p)
+        except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
+            pass
+    return out
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGKILL"])
+@pytest.mark.parametrize("parent, children", [
+    # synth bench: its run child, which runs a portfolio with (at least two) children
+    (["-c", "from synth.cli import main; main()", "bench", "--family", "grids", "--sizes", "9", "--encodings",
+      "portfolio", "--timeout", "600"], {"synth.bench.runner": 1, "synth.synthesis.portfolio": 2}),
+    # find_divulged_portfolio in a Python process: two configurations, two children
+    (["-c", _PORTFOLIO_PARENT], {"synth.synthesis.portfolio": 2}),
+], ids=["bench-portfolio", "portfolio"])
+def test_a_killed_parent_leaves_no_descendant(parent, children, signame, tmp_path):
+    """Start the parent on grids-9-0 (tens of seconds to solve), wait until its children
+    run (each has used some CPU: past the interpreter's start), kill the parent and look:
+    within 30 s (a guard against a hang; the watch polls every 0.5 s) no process that
+    inherited its environment is left.  Before the portfolio's children watched their
+    parent, both kinds of kill left the portfolio's children running."""
+    import os
+    import signal
+    import subprocess
+    import time
+    import uuid
+
+    import psutil
+    mark = uuid.uuid4().hex
+    env = {**os.environ, "SYNTH_TEST_MARK": mark}
+    proc = subprocess.Popen([sys.executable, *parent], cwd=tmp_path, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def running() -> dict:
+        got: dict = {}
+        for p in _marked(mark):
+            try:
+                if p.pid != proc.pid and sum(p.cpu_times()[:2]) >= 0.1:
+                    name = p.cmdline()[-1]
+                    got[name] = got.get(name, 0) + 1
+            except psutil.Error:
+                pass
+        return got
+
+    try:
+        for _ in range(1200):                # a guard against a hang, not a timing
+            now = running()
+            if all(now.get(k, 0) >= n for k, n in children.items()):
+                break
+            assert proc.poll() is None, "the parent ended before its children ran"
+            time.sleep(0.05)
+        else:
+            raise AssertionError(f"the children never ran: {running()}")
+        os.kill(proc.pid, getattr(signal, signame))
+        proc.wait()
+        for _ in range(600):
+            left = _marked(mark)
+            if not left:
+                break
+            time.sleep(0.05)
+        assert [p.cmdline() for p in left] == []
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for p in _marked(mark):
+            p.kill()
+
+
 def _expected_runs(families, sizes, seeds, encodings, solvers, observers, repeat, timeout,
                    pair=None):
     """plan_runs' documented expansion, written out independently: every instance, then

@@ -418,7 +418,8 @@ def exit_with_parent(poll: float = 0.5) -> None:
     """End this process as soon as its parent has gone (a watch thread reads ``os.getppid``).
 
     A run's child must not outlive a ``synth bench`` (or ``benchmarks/scale.py``)
-    that was killed: its parent changes (to init or a subreaper) when the
+    that was killed, nor a portfolio's child its portfolio
+    (:mod:`synth.synthesis.portfolio` calls this too): its parent changes (to init or a subreaper) when the
     parent dies, whatever signal killed it.  The parent's pid comes from the
     environment variable :data:`PARENT_VARIABLE` when :class:`_Child` set it,
     so that a parent killed before this call is noticed too.

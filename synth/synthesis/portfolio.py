@@ -86,7 +86,9 @@ def run_config(problem_json: Mapping, config: Mapping, options: Mapping) -> dict
 def _child_main() -> None:
     """``python -m synth.synthesis.portfolio``: one run as JSON on stdin, its answer on stdout
     (with the console script's collector thresholds, :func:`synth.files.io.tune_collector`)."""
+    from synth.bench.runner import exit_with_parent
     from synth.files.io import tune_collector
+    exit_with_parent()              # a killed portfolio (any signal) leaves no child behind
     tune_collector()
     job = json.loads(sys.stdin.read())
     real = sys.stdout
@@ -100,9 +102,11 @@ def _child_main() -> None:
 
 
 def _start_child(job: Mapping) -> subprocess.Popen:
+    from synth.bench.runner import PARENT_VARIABLE
+    env = {**_child_env(), PARENT_VARIABLE: str(os.getpid())}   # watched: this process
     p = subprocess.Popen([sys.executable, "-m", "synth.synthesis.portfolio"],
                          stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                         stderr=subprocess.DEVNULL, text=True, env=_child_env())
+                         stderr=subprocess.DEVNULL, text=True, env=env)
     p.stdin.write(json.dumps(job))
     p.stdin.close()
     return p
