@@ -660,9 +660,23 @@ def test_plan_runs_is_the_product_of_its_axes():
     assert bench.plan_runs(["homes"], [2], ["sat"])[0]["solver"] == DEFAULT_SOLVER
 
 
+def test_plan_runs_needs_sizes_for_a_family_without_defaults(monkeypatch):
+    """Every shipped family has default sizes; one without them and not in ``sizes``
+    is refused by name (not a TypeError)."""
+    from synth.bench.families import FAMILIES
+    from synth.errors import InputError
+    monkeypatch.setitem(FAMILIES, "plain", FAMILIES["grids"])
+    with pytest.raises(InputError) as e:
+        bench.plan_runs(["grids", "plain"], {"grids": [2]}, ["baseline"])
+    assert (e.value.key, e.value.message) == ("--sizes", "no sizes for family plain")
+    assert [r["instance"] for r in bench.plan_runs(["plain"], {"plain": [3]}, ["baseline"])] \
+        == ["plain-3-0"]
+
+
 @pytest.mark.parametrize("kw, key, value, says", [
     (dict(task="all"), "--task", "all", "unknown task; choose from divulged, pair"),
-    (dict(task="pair", mode="every"), "--divulge", "every", "unknown mode; choose from"),
+    (dict(task="pair", mode="every"), "--divulge", "every",
+     "unknown mode; choose from cover, plan, decoy"),
     (dict(families=[]), "--family", None, "give at least one family"),
     (dict(families=["homes", "towns"]), "--family", "towns", "unknown family; choose from "
      "corridors, feasible, grids, homes, random"),
@@ -670,12 +684,17 @@ def test_plan_runs_is_the_product_of_its_axes():
     (dict(encodings=["sat", "smt"]), "--encodings", "smt",
      "unknown encoding; choose from sat, cpsat, ilp, baseline, portfolio"),
     (dict(task="pair", encodings=["ilp"]), "--encodings", "ilp",
-     "unknown encoding for the pair task; choose from sat, cpsat, baseline-policy"),
+     "unknown encoding for the pair task; choose from sat, cpsat, baseline-policy, "
+     "baseline-enumerate"),
     (dict(encodings=["sat", "ilp", "sat"]), "--encodings", "sat,ilp,sat",
      "an encoding is listed twice"),
-    (dict(solvers=["glucose4", "nosuch"]), "--solver", "nosuch", "unknown python-sat solver"),
+    (dict(solvers=["glucose4", "nosuch"]), "--solver", "nosuch", "unknown python-sat solver; "
+     "choose one of ..."),
+    (dict(solvers=["lingeling"]), "--solver", "lingeling", "python-sat cannot stop this solver "
+     "at a time limit (no interrupt(), no conflict budget); choose another solver or give no "
+     "time limit"),
     (dict(observer_encodings=["exact", "lazy"]), "--observer-encodings", "lazy",
-     "unknown observer encoding; choose from"),
+     "unknown observer encoding; choose from exact, cegar"),
     (dict(observer_encodings=["cegar", "cegar"]), "--observer-encodings", "cegar,cegar",
      "an observer encoding is listed twice"),
     (dict(sizes={"homes": []}), "--sizes", None, "no sizes for family homes"),
@@ -695,7 +714,10 @@ def test_plan_runs_bad_input_names_key_value_and_why(kw, key, value, says):
     args = dict(families=["homes"], sizes=[2], encodings=["sat"]) | kw
     with pytest.raises(InputError) as e:
         bench.plan_runs(**args)
-    assert e.value.key == key and says in str(e.value), str(e.value)
+    if says.endswith("..."):                 # the list of python-sat's solvers: theirs
+        from synth.synthesis.divulged import solver_names
+        says = says[:-3] + ", ".join(solver_names())
+    assert (e.value.key, e.value.message) == (key, says)
     if value == "nan":
         assert e.value.value != e.value.value
     elif value is not None:
