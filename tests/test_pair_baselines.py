@@ -530,9 +530,10 @@ def test_a_pair_that_fails_verification_is_an_error_not_an_answer(monkeypatch):
     problem = Problem(W, frozenset({"g", "x"}))
     wrong = PGraph.build({"d0": ACT}, ["d0"], [])          # not even P's first action
     monkeypatch.setattr(pb._Search, "divulged_for", lambda self, P, bound: (wrong, True))
-    for f in (policy_pair, enumerate_pair):
-        with pytest.raises(VerificationError, match=r"produced a pair that fails cover"):
+    for f, name in ((policy_pair, "baseline-policy"), (enumerate_pair, "baseline-enumerate")):
+        with pytest.raises(VerificationError) as e:
             f(problem)
+        assert str(e.value) == f"{name} produced a pair that fails cover, strict"
     monkeypatch.undo()
     start = time.monotonic()
     r = enumerate_pair(problem)                 # no D dilutes P here: unknown
@@ -638,3 +639,21 @@ def test_the_d_search_gets_the_callers_settings(monkeypatch):
         assert all(c["solver"] == "minisat22" and c["encoding"] == "sat"
                    and c["explain"] is False and c["decoy"] is (mode == "decoy")
                    and c["max_states"] <= 4 and 0 < c["timeout"] <= 600 for c in calls), calls
+
+
+def test_a_time_limit_not_yet_reached_is_no_timeout(monkeypatch):
+    """``timeout`` is a deadline: with the clock stopped half a second before it, mode
+    plan (no D search, only the check of D = P) answers; a clock that reaches it at the
+    first look is unknown."""
+    import types
+
+    import synth.synthesis.pair_baselines as pb
+    problem = home_problem(2, 2)
+    now = [100.0]
+    monkeypatch.setattr(pb, "time", types.SimpleNamespace(monotonic=lambda: now[0]))
+    r = policy_pair(problem, divulge="plan", timeout=0.5)
+    assert (r.status, r.states, r.plan_states) == ("found", 5, 5)      # D = P = π
+    monkeypatch.setattr(pb, "time", types.SimpleNamespace(
+        monotonic=lambda: now.append(now[-1] + 0.5) or now[-1]))
+    r = policy_pair(problem, divulge="plan", timeout=0.5)
+    assert (r.status, r.message) == ("unknown", "time limit reached while plans were tried")
