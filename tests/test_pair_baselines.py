@@ -657,3 +657,25 @@ def test_a_time_limit_not_yet_reached_is_no_timeout(monkeypatch):
         monotonic=lambda: now.append(now[-1] + 0.5) or now[-1]))
     r = policy_pair(problem, divulge="plan", timeout=0.5)
     assert (r.status, r.message) == ("unknown", "time limit reached while plans were tried")
+
+
+@pytest.mark.parametrize("divulge, step", [
+    ("plan", {"step": "check D = P", "plan_states": 5, "result": "holds"}),
+    ("cover", {"step": "find-divulged", "plan_states": 5, "result": "found", "states": 2,
+               "within": None}),
+])
+def test_each_step_records_its_seconds_to_four_places(monkeypatch, divulge, step):
+    """A clock that moves 0.123456 s at every look: the one step of the policy plan took
+    one tick, recorded as 0.1235."""
+    import types
+
+    import synth.synthesis.pair_baselines as pb
+    now = [0.0]
+
+    def tick() -> float:
+        now[0] += 0.123456
+        return now[0]
+    monkeypatch.setattr(pb, "time", types.SimpleNamespace(monotonic=tick))
+    r = policy_pair(home_problem(2, 2), divulge=divulge)
+    assert r.status == "found"
+    assert r.steps == ({**step, "seconds": 0.1235},)

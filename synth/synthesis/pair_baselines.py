@@ -351,7 +351,7 @@ class _Search:
         return D, r.status in ("found", "none")
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
-               message="") -> PairResult:
+               message: str) -> PairResult:
         if plan is not None:
             plan, divulged = _renamed(plan, "p"), _renamed(divulged, "d")
             failures = verify_pair(self.problem, plan, divulged, self.mode, self.allow_equal)
