@@ -548,8 +548,8 @@ def _marked(mark: str) -> list:
 @pytest.mark.parametrize("signame", ["SIGTERM", "SIGKILL"])
 @pytest.mark.parametrize("parent, children", [
     # synth bench: its run child, which runs a portfolio with (at least two) children
-    (["-c", "from synth.cli import main; main()", "bench", "--family", "grids", "--sizes", "9", "--encodings",
-      "portfolio", "--timeout", "600"], {"synth.bench.runner": 1, "synth.synthesis.portfolio": 2}),
+    (["-c", "from synth.cli import main; main()", "bench", "--family", "grids", "--sizes",
+      "9", "--encodings", "portfolio", "--timeout", "600"], {"synth.bench.runner": 1, "synth.synthesis.portfolio": 2}),
     # find_divulged_portfolio in a Python process: two configurations, two children
     (["-c", _PORTFOLIO_PARENT], {"synth.synthesis.portfolio": 2}),
 ], ids=["bench-portfolio", "portfolio"])

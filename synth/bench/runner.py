@@ -419,10 +419,11 @@ def exit_with_parent(poll: float = 0.5) -> None:
 
     A run's child must not outlive a ``synth bench`` (or ``benchmarks/scale.py``)
     that was killed, nor a portfolio's child its portfolio
-    (:mod:`synth.synthesis.portfolio` calls this too): its parent changes (to init or a subreaper) when the
-    parent dies, whatever signal killed it.  The parent's pid comes from the
-    environment variable :data:`PARENT_VARIABLE` when :class:`_Child` set it,
-    so that a parent killed before this call is noticed too.
+    (:mod:`synth.synthesis.portfolio` calls this too): its parent changes (to
+    init or a subreaper) when the parent dies, whatever signal killed it.  The
+    parent's pid comes from the environment variable :data:`PARENT_VARIABLE`
+    when :class:`_Child` (or the portfolio) set it, so that a parent killed
+    before this call is noticed too.
     """
     parent = int(os.environ.get(PARENT_VARIABLE) or os.getppid())
 
