@@ -490,7 +490,7 @@ def test_a_run_child_ends_when_its_parent_is_killed(tmp_path):
     import sys
     import time
 
-    child = ("from synth.bench.runner import exit_with_parent; exit_with_parent(0.05); "
+    child = ("from synth.bench.children import exit_with_parent; exit_with_parent(0.05); "
              "import time; time.sleep(600)")
     parent = subprocess.Popen(
         [sys.executable, "-c",
@@ -522,6 +522,89 @@ def test_a_run_child_ends_when_its_parent_is_killed(tmp_path):
     else:
         os.kill(pid, signal.SIGKILL)
         raise AssertionError("the child outlived its killed parent by 30 s")
+
+
+_PORTFOLIO_PARENT = (
+    "from synth.bench.families import FAMILIES\n"
+    "from synth.bench.portfolio import find_divulged_portfolio\n"
+    "find_divulged_portfolio(FAMILIES['grids'](9, 0), timeout=600, configs=["
+    "{'encoding': 'sat', 'solver': 'glucose4'}, {'encoding': 'cpsat'}])\n")
+
+
+def _marked(mark: str) -> list:
+    """The live (not zombie) processes whose environment carries ``mark``: a parent's
+    descendants, even after they were re-parented to init."""
+    import psutil
+    out = []
+    for p in psutil.process_iter():
+        try:
+            if p.environ().get("SYNTH_TEST_MARK") == mark and p.status() != psutil.STATUS_ZOMBIE:
+                out.append(p)
+        except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
+            pass
+    return out
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGKILL"])
+@pytest.mark.parametrize("parent, children", [
+    # synth bench: its run child, which runs a portfolio with (at least two) children
+    (["-c", "from synth.cli import main; main()", "bench", "--family", "grids", "--sizes",
+      "9", "--encodings", "portfolio", "--timeout", "600"], {"synth.bench.runner": 1, "synth.bench.portfolio": 2}),
+    # find_divulged_portfolio in a Python process: two configurations, two children
+    (["-c", _PORTFOLIO_PARENT], {"synth.bench.portfolio": 2}),
+], ids=["bench-portfolio", "portfolio"])
+def test_a_killed_parent_leaves_no_descendant(parent, children, signame, tmp_path):
+    """Start the parent on grids-9-0 (tens of seconds to solve), wait until its children
+    run (each has used some CPU: past the interpreter's start), kill the parent and look:
+    within 30 s (a guard against a hang; the watch polls every 0.5 s) no process that
+    inherited its environment is left.  Before the portfolio's children watched their
+    parent, both kinds of kill left the portfolio's children running."""
+    import os
+    import signal
+    import subprocess
+    import time
+    import uuid
+
+    import psutil
+    mark = uuid.uuid4().hex
+    env = {**os.environ, "SYNTH_TEST_MARK": mark}
+    proc = subprocess.Popen([sys.executable, *parent], cwd=tmp_path, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def running() -> dict:
+        got: dict = {}
+        for p in _marked(mark):
+            try:
+                if p.pid != proc.pid and sum(p.cpu_times()[:2]) >= 0.1:
+                    name = p.cmdline()[-1]
+                    got[name] = got.get(name, 0) + 1
+            except psutil.Error:
+                pass
+        return got
+
+    try:
+        for _ in range(1200):                # a guard against a hang, not a timing
+            now = running()
+            if all(now.get(k, 0) >= n for k, n in children.items()):
+                break
+            assert proc.poll() is None, "the parent ended before its children ran"
+            time.sleep(0.05)
+        else:
+            raise AssertionError(f"the children never ran: {running()}")
+        os.kill(proc.pid, getattr(signal, signame))
+        proc.wait()
+        for _ in range(600):
+            left = _marked(mark)
+            if not left:
+                break
+            time.sleep(0.05)
+        assert [p.cmdline() for p in left] == []
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for p in _marked(mark):
+            p.kill()
 
 
 def _expected_runs(families, sizes, seeds, encodings, solvers, observers, repeat, timeout,
@@ -577,9 +660,23 @@ def test_plan_runs_is_the_product_of_its_axes():
     assert bench.plan_runs(["homes"], [2], ["sat"])[0]["solver"] == DEFAULT_SOLVER
 
 
+def test_plan_runs_needs_sizes_for_a_family_without_defaults(monkeypatch):
+    """Every shipped family has default sizes; one without them and not in ``sizes``
+    is refused by name (not a TypeError)."""
+    from synth.bench.families import FAMILIES
+    from synth.errors import InputError
+    monkeypatch.setitem(FAMILIES, "plain", FAMILIES["grids"])
+    with pytest.raises(InputError) as e:
+        bench.plan_runs(["grids", "plain"], {"grids": [2]}, ["baseline"])
+    assert (e.value.key, e.value.message) == ("--sizes", "no sizes for family plain")
+    assert [r["instance"] for r in bench.plan_runs(["plain"], {"plain": [3]}, ["baseline"])] \
+        == ["plain-3-0"]
+
+
 @pytest.mark.parametrize("kw, key, value, says", [
     (dict(task="all"), "--task", "all", "unknown task; choose from divulged, pair"),
-    (dict(task="pair", mode="every"), "--divulge", "every", "unknown mode; choose from"),
+    (dict(task="pair", mode="every"), "--divulge", "every",
+     "unknown mode; choose from cover, plan, decoy"),
     (dict(families=[]), "--family", None, "give at least one family"),
     (dict(families=["homes", "towns"]), "--family", "towns", "unknown family; choose from "
      "corridors, feasible, grids, homes, random"),
@@ -587,12 +684,17 @@ def test_plan_runs_is_the_product_of_its_axes():
     (dict(encodings=["sat", "smt"]), "--encodings", "smt",
      "unknown encoding; choose from sat, cpsat, ilp, baseline, portfolio"),
     (dict(task="pair", encodings=["ilp"]), "--encodings", "ilp",
-     "unknown encoding for the pair task; choose from sat, cpsat, baseline-policy"),
+     "unknown encoding for the pair task; choose from sat, cpsat, baseline-policy, "
+     "baseline-enumerate"),
     (dict(encodings=["sat", "ilp", "sat"]), "--encodings", "sat,ilp,sat",
      "an encoding is listed twice"),
-    (dict(solvers=["glucose4", "nosuch"]), "--solver", "nosuch", "unknown python-sat solver"),
+    (dict(solvers=["glucose4", "nosuch"]), "--solver", "nosuch", "unknown python-sat solver; "
+     "choose one of ..."),
+    (dict(solvers=["lingeling"]), "--solver", "lingeling", "python-sat cannot stop this solver "
+     "at a time limit (no interrupt(), no conflict budget); choose another solver or give no "
+     "time limit"),
     (dict(observer_encodings=["exact", "lazy"]), "--observer-encodings", "lazy",
-     "unknown observer encoding; choose from"),
+     "unknown observer encoding; choose from exact, cegar"),
     (dict(observer_encodings=["cegar", "cegar"]), "--observer-encodings", "cegar,cegar",
      "an observer encoding is listed twice"),
     (dict(sizes={"homes": []}), "--sizes", None, "no sizes for family homes"),
@@ -612,7 +714,10 @@ def test_plan_runs_bad_input_names_key_value_and_why(kw, key, value, says):
     args = dict(families=["homes"], sizes=[2], encodings=["sat"]) | kw
     with pytest.raises(InputError) as e:
         bench.plan_runs(**args)
-    assert e.value.key == key and says in str(e.value), str(e.value)
+    if says.endswith("..."):                 # the list of python-sat's solvers: theirs
+        from synth.synthesis.divulged import solver_names
+        says = says[:-3] + ", ".join(solver_names())
+    assert (e.value.key, e.value.message) == (key, says)
     if value == "nan":
         assert e.value.value != e.value.value
     elif value is not None:

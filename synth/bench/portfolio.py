@@ -33,6 +33,7 @@ import uuid
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
+from synth.bench.children import PARENT_VARIABLE, exit_with_parent
 from synth.cluster import dask_client
 from synth.status import Status
 from synth.errors import InputError, VerificationError
@@ -88,6 +89,7 @@ def run_config(problem_json: Mapping, config: Mapping, options: Mapping) -> dict
 def _child_main() -> None:
     """``python -m synth.bench.portfolio``: one run as JSON on stdin, its answer on stdout
     (with the console script's collector thresholds, :func:`synth.files.io.tune_collector`)."""
+    exit_with_parent()              # a killed portfolio (any signal) leaves no child behind
     tune_collector()
     job = json.loads(sys.stdin.read())
     real = sys.stdout
@@ -101,9 +103,10 @@ def _child_main() -> None:
 
 
 def _start_child(job: Mapping) -> subprocess.Popen:
+    env = {**_child_env(), PARENT_VARIABLE: str(os.getpid())}   # watched: this process
     p = subprocess.Popen([sys.executable, "-m", "synth.bench.portfolio"],
                          stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                         stderr=subprocess.DEVNULL, text=True, env=_child_env())
+                         stderr=subprocess.DEVNULL, text=True, env=env)
     p.stdin.write(json.dumps(job))
     p.stdin.close()
     return p

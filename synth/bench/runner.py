@@ -76,6 +76,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
+from synth.bench.children import PARENT_VARIABLE, exit_with_parent
 from synth.bench.families import FAMILIES
 from synth.bench.portfolio import find_divulged_portfolio
 from synth.cluster import dask_client
@@ -410,28 +411,6 @@ def _solve(run: Mapping, problem) -> dict:
     else:
         row.update(step_split(result.steps))
     return row
-
-
-#: The environment variable through which :class:`_Child` tells a child its parent's pid.
-PARENT_VARIABLE = "SYNTH_BENCH_PARENT"
-
-
-def exit_with_parent(poll: float = 0.5) -> None:
-    """End this process as soon as its parent has gone (a watch thread reads ``os.getppid``).
-
-    A run's child must not outlive a ``synth bench`` (or ``benchmarks/scale.py``)
-    that was killed: its parent changes (to init or a subreaper) when the
-    parent dies, whatever signal killed it.  The parent's pid comes from the
-    environment variable :data:`PARENT_VARIABLE` when :class:`_Child` set it,
-    so that a parent killed before this call is noticed too.
-    """
-    parent = int(os.environ.get(PARENT_VARIABLE) or os.getppid())
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(poll)
-        os._exit(3)
-    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
 
 
 def _child_main() -> None:

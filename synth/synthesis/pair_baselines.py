@@ -349,7 +349,7 @@ class _Search:
         return D, r.status in (Status.FOUND, Status.NONE)
 
     def result(self, status, *, plan=None, divulged=None, optimal=False, within=None,
-               message="") -> PairResult:
+               message: str) -> PairResult:
         if plan is not None:
             plan, divulged = renamed(plan, "p"), renamed(divulged, "d")
             failures = verify_pair(self.problem, plan, divulged, self.mode, self.allow_equal)
