@@ -39,7 +39,7 @@ holds
 
 ```python
 >>> import synth
->>> synth.load_problem("examples/wheelchair/problem.json").observer
+>>> synth.load_problem("examples/wheelchair/problem.json").observer.name
 'world'
 ```
 
