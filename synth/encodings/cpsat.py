@@ -38,9 +38,10 @@ import time
 
 from ortools.sat.python import cp_model
 
-from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
+from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.gates import decided
 from synth.model.problem import EXECUTED
-from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, realise_reached_set, reached_within
+from synth.encodings.instance import Clock, Instance, StateGraph
 
 __all__ = ["CpSatEncoding", "CpSatReachedSets"]
 
@@ -64,13 +65,9 @@ class _Lits:
         return (not x) if isinstance(x, bool) else ~x
 
     def or_(self, lits):
-        lits = [x for x in lits if x is not False]
-        if any(x is True for x in lits):
-            return True
-        if not lits:
-            return False
-        if len(lits) == 1:
-            return lits[0]
+        lits, known = decided(lits, False)
+        if known is not None:
+            return known
         g = self.new()
         self.m.add_bool_or(lits).only_enforce_if(g)
         for x in lits:
@@ -78,13 +75,9 @@ class _Lits:
         return g
 
     def and_(self, lits):
-        lits = [x for x in lits if x is not True]
-        if any(x is False for x in lits):
-            return False
-        if not lits:
-            return True
-        if len(lits) == 1:
-            return lits[0]
+        lits, known = decided(lits, True)
+        if known is not None:
+            return known
         g = self.new()
         self.m.add_bool_and(lits).only_enforce_if(g)
         self.m.add_bool_or([self.neg(x) for x in lits]).only_enforce_if(~g)
@@ -98,6 +91,26 @@ class _Lits:
         g = self.new()
         self.m.add(a == b).only_enforce_if(g)
         self.m.add(a != b).only_enforce_if(~g)
+        return g
+
+    def or_of_ands(self, pairs):
+        """A literal ⇔ ∨ (q ∧ b) over ``pairs`` (q a literal or True, b a literal): the
+        clauses q ∧ b → g, and g → ∨ p with p → q ∧ b."""
+        m = self.m
+        if len(pairs) == 1 and pairs[0][0] is True:
+            return pairs[0][1]
+        g = m.new_bool_var("")
+        support = []
+        for q, b in pairs:
+            if q is True:
+                m.add_implication(b, g)
+                support.append(b)
+                continue
+            m.add_bool_or([~q, ~b, g])
+            p = m.new_bool_var("")
+            m.add_bool_and([q, b]).only_enforce_if(p)
+            support.append(p)
+        m.add_bool_or(support).only_enforce_if(g)
         return g
 
     @staticmethod
@@ -173,7 +186,33 @@ def _solve_cp(model, assumptions: list, deadline: float | None):
     raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {model.validate()}")
 
 
-class CpSatEncoding:
+class _CpSatModel(Model):
+    """What both cpsat models share: the gates, selectors, cores, size."""
+
+    @property
+    def gates(self) -> _Lits:
+        return self.g
+
+    def new_selector(self, key: tuple):
+        return self.model.new_bool_var(f"sel{key[0]}")
+
+    def core_selectors(self) -> list:
+        """Keys whose selectors are in the infeasibility core of the last unsat solve."""
+        if self._solver is None or self._status != cp_model.INFEASIBLE:
+            return []
+        core = set(self._solver.sufficient_assumptions_for_infeasibility())
+        return [key for key, s in self.selectors.items() if s.index in core]
+
+    @property
+    def size(self) -> tuple[int, int]:
+        p = self.model.proto
+        return len(p.variables), len(p.constraints)
+
+    def close(self) -> None:
+        self._solver = None
+
+
+class CpSatEncoding(_CpSatModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/cpsat.md``).
 
     Parameters
@@ -213,31 +252,19 @@ class CpSatEncoding:
         self._status = None
         self._world = None
         self._layers: dict = {(): {(inst.w0, 0): True}}   # stream prefix -> {(w, d): literal}
+        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.clock.check()
+        self.build()
+
+    def d_families(self):
+        """Families 1–4, D itself: vertex slots, successors, typing, its numbering."""
         self.vertex_slots()
         self.successors()
         self.typing()
-        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         if self.anchors is None:
             self.bfs_canonical_form()
         else:
             self.anchored_executions()
-        if pair is None:
-            self.joint_reachability()
-            self.cover()
-            self.strictness()
-        self.observer_reachability()
-        self.plausibility()
-        if pair in ("cover", "decoy"):
-            self.plan_inside()
-        elif pair == "plan":
-            self.solves_itself()
-        elif decoy:
-            self.green_policy()
-            self.decoy_cover()
-        self.observer_stipulations()
-        if self.slots is not None:
-            self.knowledge_slots()
 
     # -- D: vertex slots, successors, types --------------------------------
     def vertex_slots(self):
@@ -273,6 +300,44 @@ class CpSatEncoding:
     def has(self, d, e):
         """The literal "d has an e-edge" (succ[d, e] ≠ -1)."""
         return ~self.b[d, e, -1]
+
+    # -- the literal operations of synth.encodings.bounded ---------------------
+    edge = has
+    joint_always_exact = True
+
+    def slot(self, d):
+        return self.u[d]
+
+    def act_lit(self, d):
+        return self.act[d]
+
+    def step(self, d, e, d2):
+        return self.b[d, e, d2]
+
+    def reached(self, tag, s, d):
+        return self._reach[tag][s, d]
+
+    def policy(self, s, d, e):
+        return self.pol[s, d, e]
+
+    def green_of(self, s, d):
+        return self.green[s, d]
+
+    def plan_reaches(self, s, d):
+        return self.S[s, d]
+
+    def implies(self, a, b) -> None:
+        self.model.add_implication(a, b)
+
+    def forbid(self, a) -> None:
+        self.model.add(a == 0)
+
+    def value(self, lit) -> bool:
+        return bool(self._solver.boolean_value(lit))
+
+    @staticmethod
+    def estimate_order(per_w: dict):
+        return sorted(per_w.items(), key=lambda kv: str(kv[0]))
 
     def typing(self):
         """act[d]: an action edge goes act → obs, an observation edge obs → act."""
@@ -406,45 +471,7 @@ class CpSatEncoding:
                 m.add_bool_or(support).only_enforce_if(r[t, d2])
         return r
 
-    def joint_reachability(self):
-        """y: exact reachability in J ⊗ D (J: the joint graph SDE(P) ⊗ W)."""
-        W = self.inst.world
-        self.y = self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
-                                   exact=True)
-
-    def cover(self):
-        """L(P) ∩ L(W) ⊆ L(D): reached (j, d) and a joint edge (j, e, ·) → succ[d, e] ≠ -1."""
-        g = self.inst.joint
-        for s, e, _ in g.edges:
-            for d in range(self.N):
-                self.model.add_implication(self.y[s, d], self.has(d, e))
-
-    def strictness(self):
-        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): some escape (j, e) with reached (j, d) and an e-edge."""
-        if self.allow_equal:
-            return
-        lits = []
-        for s, e in self.inst.escapes:
-            for d in range(self.N):
-                lits.append(self.g.and_([self.y[s, d], self.has(d, e)]))
-        self.model.add_bool_or(lits)        # empty: infeasible
-
-    def observer_reachability(self):
-        """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
-        inst, W = self.inst, self.inst.world
-        self.x = None
-        if inst.model is not None:
-            self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
-                                       exact=True)
-        elif self.plausible or self.pair is not None or self.decoy:
-            self._world = inst.world_graph
-            self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
-                                       exact=self.pair is not None)
-
     # -- find-pair and decoys: plans inside D, D a plan (sections 13, 14) ------
-    def _pair_graph(self):
-        return pair_graph(self.inst)
-
     def green_policy(self):
         """green[s, d] with an integer rank: the plan closure of W ⊗ D (section 13).
 
@@ -490,11 +517,6 @@ class CpSatEncoding:
                             both = [G, self.b[d, e, d2]]
                             m.add_implication(self.g.and_(both), self.green[t, d2])
                             m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
-
-    def decoy_cover(self):
-        """Every pair W ⊗ D reaches is green: D is a decoy cover (MODEL §4.2)."""
-        for key, x in self.x.items():
-            self.model.add_implication(x, self.green[key])
 
     def plan_inside(self):
         """A solving plan inside D from the start (section 13): S, its reached pairs.
@@ -577,75 +599,7 @@ class CpSatEncoding:
         if self.strict_inside:
             m.add_bool_or(leave_out)
 
-    def block(self, D: dict, used) -> None:
-        """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
-        self.model.add_bool_or([self.b[d, e, D["delta"].get((d, e), -1)].Not() for d, e in used])
-
-    def policy_plan(self, D: dict):
-        """The plan of section 13 in the last solution (vertex ids (pair-graph state, d))."""
-        from synth.model.pgraph import PGraph
-        g, goal, act = self._pair_graph()
-        inst, sol, delta = self.inst, self._solver, D["delta"]
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
-        start = (g.initial, 0)
-        types, edges, stack, seen = {}, [], [start], {start}
-        while stack:
-            s, d = stack.pop()
-            types[(s, d)] = inst.world.types[world_of(g.states[s])]
-            if goal[s]:
-                continue
-            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
-                if act[s] and not sol.boolean_value(self.pol[s, d, e]):
-                    continue
-                d2 = delta.get((d, e))
-                if d2 is None:
-                    continue
-                edges.append(((s, d), (t, d2), inst.events[e]))
-                if (t, d2) not in seen:
-                    seen.add((t, d2))
-                    stack.append((t, d2))
-        return PGraph.build(types, [start], edges)
-
-    def plausibility(self):
-        """L(D) ∩ L(W) ⊆ L(P*): no reached pair on a world vertex outside the closure."""
-        if not self.plausible:
-            return
-        inst = self.inst
-        g = inst.model if inst.model is not None else self._world
-        for s in inst.off_green(g):
-            for d in range(self.N):
-                self.model.add(self.x[s, d] == 0)
-
     # -- stipulations --------------------------------------------------------
-    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
-        """sel_(i, where) ∧ active → Φ_i(E) for every stipulation i (in ``only``, if given)."""
-        problem = self.inst.problem
-        require_stipulations(self.g, problem.stipulations, problem.groups, estimate, active,
-                             where, self.selectors,
-                             lambda key: self.model.new_bool_var(f"sel{key[0]}"), only=only)
-
-    def observer_stipulations(self):
-        """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
-        inst, g = self.inst, self.g
-        if inst.model is None:
-            return
-        if self.pair is None:
-            groups = inst.estimate_groups
-        else:                       # find-pair: the plan is searched, every B may be checked
-            by_b: dict = {}
-            for m, (w, B) in enumerate(inst.model.states):
-                if B:
-                    by_b.setdefault(B, []).append((m, w))
-            groups = by_b.items()
-        executed = self.pair in ("cover", "decoy") and inst.problem.scope == EXECUTED
-        for B, ms in groups:
-            est = {w: g.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
-            active = g.or_(list(est.values()))
-            if executed:            # checked iff the plan reaches some (w, B)
-                active = g.and_([active, g.or_([self.S[s, d] for s, _ in ms
-                                                for d in range(self.N)])])
-            self.stipulation_constraints(est, active, B)
-
     def knowledge_slots(self):
         """Symbolic observer states per stream class, with integer successors (section 11).
 
@@ -738,71 +692,6 @@ class CpSatEncoding:
         return [(c, i, x, sc.delta[c, x]) for (c, i, x), v in self._nxt.items()
                 if s.value(v) == -2]
 
-    def add_stream(self, stream: tuple) -> None:
-        """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
-
-        q(i, w, d) ⇔ some s with h(s) = x[:i] reaches (w, d); E_x(w) = ∨_d q(|x|, w, d);
-        active = ∨_w E_x(w); sel_i ∧ active → Φ_i(E_x).  Layers are shared between
-        streams with a common prefix (the unrolling of a prefix does not depend on
-        what follows it).
-        """
-        stream = tuple(stream)
-        if stream in self.streams:
-            return
-        self.streams.append(stream)
-        k = len(self.streams) - 1
-        layer = self.stream_layer(stream)
-        g = self.g
-        per_w: dict = {}
-        for (w, d), q in layer.items():
-            per_w.setdefault(w, []).append(q)
-        est = {w: g.or_(qs) for w, qs in sorted(per_w.items(), key=lambda kv: str(kv[0]))}
-        self.stipulation_constraints(est, g.or_(list(est.values())), ("stream", k))
-
-    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
-        """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,
-        u·v = ``stream``: (sel ∧ H ≠ ∅) → φ(H(u, u·v)) (``sat.md``, family 10)."""
-        cut_in_hindsight(self, self.g, lambda d, e, d2: self.b[d, e, d2], index, earlier,
-                         stream)
-
-    def stream_layer(self, prefix: tuple) -> dict:
-        """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
-        return memoised_layer(self._layers, prefix, self._next_layer)
-
-    def _next_layer(self, before: dict, prefix: tuple) -> dict:
-        """The stream layer of ``prefix``, one image after ``before``."""
-        x, inst, m = prefix[-1], self.inst, self.model
-        W, prob = inst.world, inst.problem
-        incoming: dict = {}
-        for (w, d), q in before.items():
-            for ename in sorted(W.labels_at(w)):
-                if prob.h(ename) != x:
-                    continue
-                e = inst.event_index(ename)
-                w2 = W.succ(w, ename)[0]
-                for d2 in range(self.N):
-                    incoming.setdefault((w2, d2), []).append((q, self.b[d, e, d2]))
-        layer = {}
-        for key, pairs in incoming.items():
-            # q2 ⇔ ∨ (q ∧ b): the clauses q ∧ b → q2, and q2 → ∨ p with p → q ∧ b
-            if len(pairs) == 1 and pairs[0][0] is True:
-                layer[key] = pairs[0][1]
-                continue
-            q2 = m.new_bool_var("")
-            support = []
-            for q, b in pairs:
-                if q is True:
-                    m.add_implication(b, q2)
-                    support.append(b)
-                    continue
-                m.add_bool_or([~q, ~b, q2])
-                p = m.new_bool_var("")
-                m.add_bool_and([q, b]).only_enforce_if(p)
-                support.append(p)
-            m.add_bool_or(support).only_enforce_if(q2)
-            layer[key] = q2
-        return layer
-
     # -- solving ---------------------------------------------------------------
     def _fixed_size(self, n: int | None) -> cp_model.CpModel:
         """The stored model, with u[d] fixed to d < n in a copy (None: the model itself).
@@ -840,47 +729,8 @@ class CpSatEncoding:
         extra = [] if self.overflow is None or relax else [self.overflow.Not()]
         return self._run(n, extra + list(sels), deadline)
 
-    def core_selectors(self) -> list:
-        """Keys whose selectors are in the infeasibility core of the last unsat solve."""
-        if self._solver is None or self._status != cp_model.INFEASIBLE:
-            return []
-        core = set(self._solver.sufficient_assumptions_for_infeasibility())
-        return [key for key, s in self.selectors.items() if s.index in core]
 
-    def decode(self) -> dict:
-        """The last solution's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
-        s = self._solver
-        n = s.value(self.nv)
-        act = [bool(s.boolean_value(self.act[d])) for d in range(n)]
-        delta = {}
-        for d in range(n):
-            for e in range(self.E):
-                d2 = s.value(self.succ[d, e])
-                if d2 >= 0:
-                    delta[d, e] = d2
-        self._claimed = {tag: {sd for sd, x in r.items() if s.boolean_value(x)}
-                         for tag, r in self._reach.items()}
-        return {"n": n, "act": act, "delta": delta}
-
-    def cut_unfounded(self, D: dict) -> int:
-        """0: reachability is exact by construction (checked here against D)."""
-        for tag, g in self.exact:
-            real = reached_pairs(g, D["delta"])
-            if self._claimed[tag] != real:   # pragma: no cover - would be a bug
-                raise RuntimeError(f"cpsat: reachability {tag} is not exact: "
-                                   f"{sorted(self._claimed[tag] ^ real)[:5]}")
-        return 0
-
-    @property
-    def size(self) -> tuple[int, int]:
-        p = self.model.proto
-        return len(p.variables), len(p.constraints)
-
-    def close(self) -> None:
-        self._solver = None
-
-
-class CpSatReachedSets:
+class CpSatReachedSets(_CpSatModel, ReachedSets):
     """Existence at any size (explicit or ``world`` observer) as a CP-SAT model.
 
     r[m] for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R holds
@@ -895,9 +745,6 @@ class CpSatReachedSets:
     """
 
     name = "cpsat"
-
-    # the stipulation helper of the bounded encoding (it uses inst, g, model, selectors)
-    stipulation_constraints = CpSatEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
                  deadline: float | None = None):
@@ -943,9 +790,10 @@ class CpSatReachedSets:
         if plausible:
             for s in inst.off_green(g):
                 m.add(r[s] == 0)
-        for B, ms in inst.estimate_groups:
-            est = {w: r[s] for s, w in ms}
-            self.stipulation_constraints(est, self.g.or_(list(est.values())), B)
+        self.observer_stipulations()
+
+    def member(self, m):
+        return self.r[m]
 
     def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
         """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
@@ -961,29 +809,3 @@ class CpSatReachedSets:
             self.R = {s for s, x in enumerate(self.r) if solver.boolean_value(x)}
             self._check_founded()
         return r
-
-    def _check_founded(self) -> None:
-        """Every state of R is reached from the start through R (exact by the ranks)."""
-        g, R = self.graph, self.R
-        seen = reached_within(g, R)
-        if seen != R:   # pragma: no cover - would be a bug
-            raise RuntimeError(f"cpsat reached sets: unfounded states {sorted(R - seen)[:5]}")
-
-    def core_selectors(self) -> list:
-        """Keys whose selectors are in the infeasibility core of the last unsat solve."""
-        if self._solver is None or self._status != cp_model.INFEASIBLE:
-            return []
-        core = set(self._solver.sufficient_assumptions_for_infeasibility())
-        return [key for key, s in self.selectors.items() if s.index in core]
-
-    def realise(self):
-        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
-        return realise_reached_set(self.inst, self.R)
-
-    @property
-    def size(self) -> tuple[int, int]:
-        p = self.model.proto
-        return len(p.variables), len(p.constraints)
-
-    def close(self) -> None:
-        self._solver = None

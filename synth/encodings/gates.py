@@ -23,7 +23,7 @@ BOOLEANS
 
 Functions
 ---------
-compile_formula, require_stipulations, hindsight_estimate, cut_in_hindsight
+compile_formula, require_stipulations, hindsight_estimate, cut_in_hindsight, decided
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies,
                                  SetTest, members)
 
 __all__ = ["Gates", "Lower", "BOOLEANS", "compile_formula", "require_stipulations", "memoised_layer",
-           "hindsight_estimate", "cut_in_hindsight"]
+           "hindsight_estimate", "cut_in_hindsight", "decided"]
 
 Lit = Any
 
@@ -69,6 +69,21 @@ class Gates(Protocol):
 
     def clause(self, lits: list) -> None:
         """Require the disjunction of ``lits`` (empty: unsatisfiable)."""
+
+
+def decided(lits: Iterable[Lit], unit: bool) -> tuple[list, Lit]:
+    """The inputs of an ``or_`` (``unit`` False) or ``and_`` (``unit`` True) over literals
+    whose constants are Python booleans, without the constant ``unit``; and the gate's
+    literal when it needs no new one (``not unit`` if an input is, ``unit`` if none is
+    left, the input if one is), else ``None``."""
+    lits = [x for x in lits if x is not unit]
+    if any(x is (not unit) for x in lits):
+        return lits, not unit
+    if not lits:
+        return lits, unit
+    if len(lits) == 1:
+        return lits, lits[0]
+    return lits, None
 
 
 class _Booleans:

@@ -42,8 +42,9 @@ import time
 
 from ortools.linear_solver import pywraplp
 
-from synth.encodings.gates import cut_in_hindsight, memoised_layer, require_stipulations
-from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, realise_reached_set, reached_within
+from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.gates import decided
+from synth.encodings.instance import Clock, Instance, StateGraph
 
 __all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
 
@@ -159,13 +160,9 @@ class _Mip:
             self.ge([(1, x) for x in lits], 1)
 
     def or_(self, lits):
-        lits = [x for x in lits if x is not False]
-        if any(x is True for x in lits):
-            return True
-        if not lits:
-            return False
-        if len(lits) == 1:
-            return lits[0]
+        lits, known = decided(lits, False)
+        if known is not None:
+            return known
         g = self.bool()
         for x in lits:                                   # x → g
             self.le([(1, x), (-1, g)], 0)
@@ -258,7 +255,30 @@ def _solve_mip(solver, selectors: dict, on: set, deadline: float | None):
     return None, status
 
 
-class IlpEncoding:
+class _IlpModel(Model):
+    """What both ilp models share: the gates, selectors, cores, size."""
+
+    @property
+    def gates(self) -> _Mip:
+        return self.m
+
+    def new_selector(self, key: tuple):
+        return self.m.bool(f"sel{key[0]}")
+
+    def core_selectors(self) -> list:
+        """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
+        return list(self.selectors)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.solver.NumVariables(), self.solver.NumConstraints()
+
+    def close(self) -> None:
+        self.solver = None
+        self.m = None
+
+
+class IlpEncoding(_IlpModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/ilp.md``).
 
     Parameters
@@ -294,18 +314,16 @@ class IlpEncoding:
         self._status = None
         self._world = None
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        self.build()
+
+    def d_families(self):
+        """Families 1–3, D itself: vertex slots, transitions, its numbering."""
         self.vertex_slots()
         self.transitions()
         if self.anchors is None:
             self.bfs_symmetry_breaking()
         else:
             self.anchored_executions()
-        self.joint_reachability()
-        self.cover()
-        self.strictness()
-        self.observer_reachability()
-        self.plausibility()
-        self.observer_stipulations()
 
     # -- D: vertex slots, transitions ------------------------------------------
     def vertex_slots(self):
@@ -347,6 +365,54 @@ class IlpEncoding:
     def has(self, d, e):
         """The linear terms of "d has an e-edge" (Σ_d2 delta[d, e, d2] ∈ {0, 1})."""
         return [(1, self.delta[d, e, d2]) for d2 in range(self.N)]
+
+    # -- the literal operations of synth.encodings.bounded ---------------------
+    def slot(self, d):
+        return self.u[d]
+
+    def act_lit(self, d):
+        return self.a[d]
+
+    def step(self, d, e, d2):
+        return self.delta[d, e, d2]
+
+    def edge(self, d, e):
+        """No literal: "d has an e-edge" is the sum :meth:`has`; the families that read
+        it (:meth:`implies_edge`, :meth:`escape`, :meth:`block`) are rows here."""
+        raise NotImplementedError("ilp: d has an e-edge is a sum, not a literal")
+
+    def reached(self, tag, s, d):
+        return self._reach[tag][s, d]
+
+    def implies(self, a, b) -> None:
+        self.m.implies(a, b)
+
+    def forbid(self, a) -> None:
+        # a row, not a bound: a bound would override the start's bound 1
+        # (an empty closure makes the problem infeasible, as it must)
+        self.m.le([(1, a)], 0)
+
+    def value(self, lit) -> bool:
+        return lit.solution_value() > 0.5
+
+    def implies_edge(self, a, d, e) -> None:
+        """a ≤ Σ_d2 delta[d, e, d2]."""
+        self.m.le([(1, a)] + [(-c, x) for c, x in self.has(d, e)], 0)
+
+    def escape(self, s, e, d):
+        """w[s, e, d] ≤ y[s, d] and w ≤ Σ_d2 delta[d, e, d2] (strictness: Σ w ≥ 1)."""
+        m = self.m
+        w = m.bool(f"w{s},{e},{d}")
+        m.implies(w, self.y[s, d])
+        m.le([(1, w)] + [(-c, x) for c, x in self.has(d, e)], 0)
+        return w
+
+    def some(self, lits) -> None:
+        """Σ lits ≥ 1; none at all: infeasible without a solve."""
+        if not lits:
+            self._infeasible = True
+            return
+        self.m.ge([(1, w) for w in lits], 1)
 
     def bfs_symmetry_breaking(self):
         """Vertices numbered in BFS order from 0, events in index order [1].
@@ -481,120 +547,7 @@ class IlpEncoding:
                 m.le([(1, r[t, d2])] + [(-c, z) for c, z in support], 0)
         return r
 
-    def joint_reachability(self):
-        """y: reachability in J ⊗ D (J = SDE(P) ⊗ W); exact unless ``allow_equal``."""
-        W = self.inst.world
-        self.y = self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
-                                   exact=not self.allow_equal)
-
-    def cover(self):
-        """L(P) ∩ L(W) ⊆ L(D): y[j, d] ≤ Σ_d2 delta[d, e, d2] for each J edge (j, e, ·)."""
-        for s, e, _ in self.inst.joint.edges:
-            for d in range(self.N):
-                self.m.le([(1, self.y[s, d])] + [(-c, x) for c, x in self.has(d, e)], 0)
-
-    def strictness(self):
-        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): Σ w[j, e, d] ≥ 1 over escapes (j, e) and slots d."""
-        if self.allow_equal:
-            return
-        m = self.m
-        ws = []
-        for s, e in self.inst.escapes:
-            for d in range(self.N):
-                w = m.bool(f"w{s},{e},{d}")
-                m.implies(w, self.y[s, d])
-                m.le([(1, w)] + [(-c, x) for c, x in self.has(d, e)], 0)
-                ws.append((1, w))
-        if not ws:
-            self._infeasible = True
-            return
-        m.ge(ws, 1)
-
-    def observer_reachability(self):
-        """x: exact in M ⊗ D (explicit/world observer); closure in W ⊗ D (perfect, plausible)."""
-        inst, W = self.inst, self.inst.world
-        self.x = None
-        if inst.model is not None:
-            self.x = self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act",
-                                       exact=True)
-        elif self.plausible:
-            self._world = inst.world_graph
-            self.x = self.reachability("x", self._world, lambda w: W.types[w] == "act",
-                                       exact=False)
-
-    def plausibility(self):
-        """L(D) ∩ L(W) ⊆ L(P*): x[s, d] = 0 where the world vertex of s is not green."""
-        if not self.plausible:
-            return
-        inst = self.inst
-        g = inst.model if inst.model is not None else self._world
-        for s in inst.off_green(g):
-            for d in range(self.N):
-                # a row, not a bound: a bound would override the start's bound 1
-                # (an empty closure makes the problem infeasible, as it must)
-                self.m.le([(1, self.x[s, d])], 0)
-
     # -- stipulations ----------------------------------------------------------
-    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
-        """sel[i, where] + active − 1 ≤ Φ_i(E) for every stipulation i (in ``only``,
-        if given)."""
-        problem = self.inst.problem
-        require_stipulations(self.m, problem.stipulations, problem.groups, estimate, active,
-                             where, self.selectors, lambda key: self.m.bool(f"sel{key[0]}"),
-                             only=only)
-
-    def observer_stipulations(self):
-        """Explicit or world observer: Φ on E_B = { w : (w, B) reached with some d }."""
-        inst = self.inst
-        if inst.model is None:
-            return
-        for B, ms in inst.estimate_groups:
-            est = {w: self.m.or_([self.x[s, d] for d in range(self.N)]) for s, w in ms}
-            self.stipulation_constraints(est, self.m.or_(list(est.values())), B)
-
-    def add_stream(self, stream: tuple) -> None:
-        """Stream cut (perfect observer): layered unrolling of W ⊗ D over the stream x.
-
-        q(i, w, d) ⇔ some s with h(s) = x[:i] reaches (w, d), with AND/OR gates
-        (exact both ways); E_x(w) = ∨_d q(|x|, w, d); active = ∨_w E_x(w);
-        sel_i ∧ active → Φ_i(E_x).
-        """
-        stream = tuple(stream)
-        if stream in self.streams:
-            return
-        self.streams.append(stream)
-        k = len(self.streams) - 1
-        m = self.m
-        layer = self.stream_layer(stream)
-        per_w: dict = {}
-        for (w, d), q in layer.items():
-            per_w.setdefault(w, []).append(q)
-        est = {w: m.or_(qs) for w, qs in per_w.items()}
-        self.stipulation_constraints(est, m.or_(list(est.values())), ("stream", k))
-
-    def stream_layer(self, prefix: tuple) -> dict:
-        """{(w, d): q} for the pairs some s with h(s) = ``prefix`` may reach (memoised)."""
-        inst, W, prob = self.inst, self.inst.world, self.inst.problem
-
-        def step(layer, upto):
-            x, incoming = upto[-1], {}
-            for (w, d), q in layer.items():
-                for ename in sorted(W.labels_at(w)):
-                    if prob.h(ename) != x:
-                        continue
-                    e = inst.event_index(ename)
-                    w2 = W.succ(w, ename)[0]
-                    for d2 in range(self.N):
-                        incoming.setdefault((w2, d2), []).append((q, self.delta[d, e, d2]))
-            return {key: self.m.or_of_ands(pairs) for key, pairs in incoming.items()}
-        return memoised_layer(self._layers, prefix, step)
-
-    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
-        """Stipulation ``index`` in hindsight on the pair of streams u = ``earlier``,
-        u·v = ``stream``: (sel ∧ H ≠ ∅) → φ(H(u, u·v)) (``sat.md``, family 10)."""
-        cut_in_hindsight(self, self.m, lambda d, e, d2: self.delta[d, e, d2], index, earlier,
-                         stream)
-
     # -- solving ---------------------------------------------------------------
     def _run(self, n: int | None, on: set, deadline: float | None) -> bool | None:
         if n is not None and not 1 <= n <= self.N:
@@ -618,25 +571,6 @@ class IlpEncoding:
         """
         return self._run(n, set(self.selectors if keys is None else keys), deadline)
 
-    def core_selectors(self) -> list:
-        """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
-        return list(self.selectors)
-
-    def decode(self) -> dict:
-        """The last solution's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
-        def val(x) -> bool:
-            return x.solution_value() > 0.5
-
-        n = sum(1 for d in range(self.N) if val(self.u[d]))
-        act = [val(self.a[d]) for d in range(n)]
-        delta = {}
-        for (d, e, d2), x in self.delta.items():
-            if d < n and d2 < n and val(x):
-                delta[d, e] = d2
-        self._claimed = {tag: {sd for sd, x in r.items() if val(x)}
-                         for tag, r in self._reach.items()}
-        return {"n": n, "act": act, "delta": delta}
-
     def block(self, D: dict, used) -> None:
         """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
         terms = []
@@ -645,25 +579,8 @@ class IlpEncoding:
             terms += self.has(d, e) if d2 is None else [(1, neg(self.delta[d, e, d2]))]
         self.m.ge(terms, 1)
 
-    def cut_unfounded(self, D: dict) -> int:
-        """0: reachability is exact by construction (checked here against D)."""
-        for tag, g in self.exact:
-            real = reached_pairs(g, D["delta"])
-            if self._claimed[tag] != real:   # pragma: no cover - would be a bug
-                raise RuntimeError(f"ilp: reachability {tag} is not exact: "
-                                   f"{sorted(self._claimed[tag] ^ real)[:5]}")
-        return 0
 
-    @property
-    def size(self) -> tuple[int, int]:
-        return self.solver.NumVariables(), self.solver.NumConstraints()
-
-    def close(self) -> None:
-        self.solver = None
-        self.m = None
-
-
-class IlpReachedSets:
+class IlpReachedSets(_IlpModel, ReachedSets):
     """Existence at any size (explicit or ``world`` observer) as a feasibility MIP.
 
     Binaries r[m] for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.
@@ -679,9 +596,6 @@ class IlpReachedSets:
     """
 
     name = "ilp"
-
-    # the stipulation helper of the bounded encoding (it uses inst, m, selectors)
-    stipulation_constraints = IlpEncoding.stipulation_constraints
 
     def __init__(self, inst: Instance, *, plausible: bool = False, allow_equal: bool = False,
                  deadline: float | None = None):
@@ -731,9 +645,10 @@ class IlpReachedSets:
                     self._infeasible = True
                 else:
                     r[s].SetBounds(0, 0)
-        for B, ms in inst.estimate_groups:
-            est = {w: r[s] for s, w in ms}
-            self.stipulation_constraints(est, m.or_(list(est.values())), B)
+        self.observer_stipulations()
+
+    def member(self, m):
+        return self.r[m]
 
     def solve(self, n=None, keys=None, deadline: float | None = None) -> bool | None:
         """Is there such an R, with the selectors ``keys`` fixed to 1 (the others 0; None: all)?
@@ -750,26 +665,3 @@ class IlpReachedSets:
             self.R = {s for s, x in enumerate(self.r) if x.solution_value() > 0.5}
             self._check_founded()
         return r
-
-    def _check_founded(self) -> None:
-        """Every state of R is reached from the start through R (exact by the ranks)."""
-        g, R = self.graph, self.R
-        seen = reached_within(g, R)
-        if seen != R:   # pragma: no cover - would be a bug
-            raise RuntimeError(f"ilp reached sets: unfounded states {sorted(R - seen)[:5]}")
-
-    def core_selectors(self) -> list:
-        """A MIP solver gives no core: every selector key (the driver minimises by deletion)."""
-        return list(self.selectors)
-
-    def realise(self):
-        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
-        return realise_reached_set(self.inst, self.R)
-
-    @property
-    def size(self) -> tuple[int, int]:
-        return self.solver.NumVariables(), self.solver.NumConstraints()
-
-    def close(self) -> None:
-        self.solver = None
-        self.m = None

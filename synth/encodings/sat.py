@@ -37,12 +37,12 @@ from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
-from synth.encodings.gates import (BOOLEANS, compile_formula, cut_in_hindsight,
-                                   memoised_layer, require_stipulations)
+from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.gates import BOOLEANS, compile_formula, memoised_layer
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
 from synth.encodings.race import SolverRace, capability, interruptible, of_name, race_members
-from synth.encodings.instance import Clock, Instance, StateGraph, pair_graph, reached_pairs, reached_within, realise_reached_set
+from synth.encodings.instance import Clock, Instance, StateGraph, reached_pairs, reached_within
 
 __all__ = ["SatEncoding", "SatReachedSets", "solve_limited", "abandoned", "ABANDONED",
            "budgeted", "stoppable_name", "CnfBuilder", "DEFAULT_SOLVER"]
@@ -279,14 +279,6 @@ class CnfBuilder:
         return self.var("sel", *key)
 
 
-def _require(cnf: CnfBuilder, inst: Instance, estimate: dict, active: int, where,
-             selectors: dict, only=None, lower=None) -> None:
-    """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given);
-    ``lower``: see :func:`synth.encodings.gates.compile_formula`."""
-    require_stipulations(cnf, inst.problem.stipulations, inst.problem.groups, estimate, active,
-                         where, selectors, cnf.selector, only=only, lower=lower)
-
-
 class _StreamLower:
     """Lower bounds of a stream's estimate (:class:`synth.encodings.gates.Lower`):
     witness runs for a disjunction, the exact layers q for single vertices."""
@@ -302,7 +294,29 @@ class _StreamLower:
         return [self.estimate[w] for w in ws]
 
 
-class SatEncoding:
+class _SatModel(Model):
+    """What both sat models share: the gates, selectors, cores, size."""
+
+    @property
+    def gates(self) -> CnfBuilder:
+        return self.cnf
+
+    def new_selector(self, key: tuple) -> int:
+        return self.cnf.selector(key)
+
+    def core_selectors(self) -> list:
+        core = set(self.cnf.solver.get_core() or ())
+        return [key for key, s in self.selectors.items() if s in core]
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.cnf.variables, self.cnf.clauses
+
+    def close(self) -> None:
+        self.cnf.close()
+
+
+class SatEncoding(_SatModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/sat.md``).
 
     Parameters
@@ -347,28 +361,16 @@ class SatEncoding:
         self.overflow = None            # the literal "some observer state has no slot"
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.spine = None if spine is None or anchors is not None else tuple(spine)
+        self.build()
+
+    def d_families(self):
+        """Families 1–3, D itself: vertex slots, transitions, its numbering."""
         self.vertex_slots()
         self.transitions()
         if self.anchors is None:
             self.bfs_symmetry_breaking()
         else:
             self.anchored_executions()
-        if pair is None:
-            self.joint_reachability()
-            self.cover()
-            self.strictness()
-        self.observer_reachability()
-        self.plausibility()
-        if pair in ("cover", "decoy"):
-            self.plan_inside()
-        elif pair == "plan":
-            self.solves_itself()
-        elif decoy:
-            self.green_policy()
-            self.decoy_cover()
-        self.observer_stipulations()
-        if self.slots is not None:
-            self.knowledge_slots()
 
     # -- D: vertices, types, transitions -----------------------------------
     def u(self, d):      # vertex slot d is used
@@ -382,6 +384,30 @@ class SatEncoding:
 
     def t(self, d, e):   # d has an e-edge
         return self.cnf.var("t", d, e)
+
+    # -- the literal operations of synth.encodings.bounded ---------------------
+    slot, act_lit, step, edge = u, a, delta, t
+
+    def policy(self, s, d, e):
+        return self._pol(s, d, e)
+
+    def green_of(self, s, d):
+        return self._green(s, d)
+
+    def plan_reaches(self, s, d):
+        return self._S(s, d)
+
+    def implies(self, a, b) -> None:
+        self.cnf.add([-a, b])
+
+    def forbid(self, a) -> None:
+        self.cnf.add([-a])
+
+    def read_model(self) -> None:
+        self._val = set(l for l in self.cnf.solver.get_model() if l > 0)
+
+    def value(self, lit) -> bool:
+        return lit in self._val
 
     def vertex_slots(self):
         cnf, N = self.cnf, self.N
@@ -524,6 +550,8 @@ class SatEncoding:
     def r(self, tag, s, d):
         return self.cnf.var(tag, s, d)
 
+    reached = r
+
     def _par(self, tag, k, d, d2):
         return self.cnf.var(tag + "/par", k, d, d2)
 
@@ -559,42 +587,7 @@ class SatEncoding:
                         support.append(p)
                 cnf.add([-self.r(tag, t, d2)] + support)
 
-    def joint_reachability(self):
-        W = self.inst.world
-        self.reachability("y", self.inst.joint, lambda st: W.types[st[1]] == "act",
-                          exact=not self.allow_equal)
-
-    def cover(self):
-        """L(P) ∩ L(W) ⊆ L(D): every joint step has a D transition."""
-        g = self.inst.joint
-        for s, e, _ in g.edges:
-            for d in range(self.N):
-                self.cnf.add([-self.r("y", s, d), self.t(d, e)])
-
-    def strictness(self):
-        """L(D) ∩ L(W) ⊋ L(P) ∩ L(W): some escape is taken."""
-        if self.allow_equal:
-            return
-        lits = []
-        for s, e in self.inst.escapes:
-            for d in range(self.N):
-                lits.append(self.cnf.and_([self.r("y", s, d), self.t(d, e)]))
-        self.cnf.add(lits if lits else [-self.cnf.TRUE])
-
-    def observer_reachability(self):
-        inst = self.inst
-        W = inst.world
-        if inst.model is not None:
-            self.reachability("x", inst.model, lambda st: W.types[st[0]] == "act", exact=True)
-        elif self.plausible or self.pair is not None or self.decoy:
-            self._world_graph = inst.world_graph
-            self.reachability("x", self._world_graph, lambda w: W.types[w] == "act",
-                              exact=self.pair is not None)
-
     # -- find-pair: a plan inside D, or D a plan itself (MODEL §4.3) ----------
-    def _pair_graph(self):
-        return pair_graph(self.inst)
-
     def green_policy(self):
         """green(s, d): a plan inside D from the pair (s, d) reaches the goal (family 13).
 
@@ -633,13 +626,6 @@ class SatEncoding:
                         cnf.add([-G, self.t(d, e)])
                         for d2 in range(N):
                             cnf.add([-G, -self.delta(d, e, d2), green(t, d2)])
-
-    def decoy_cover(self):
-        """D is a decoy cover (MODEL §4.2): every pair W ⊗ D reaches is green."""
-        g, _, _ = self._pair_graph()
-        for s in range(len(g.states)):
-            for d in range(self.N):
-                self.cnf.add([-self.r("x", s, d), self._green(s, d)])
 
     def plan_inside(self):
         """A solving plan inside D, positional in (state, d) (family 13, ``pair.md``).
@@ -730,48 +716,6 @@ class SatEncoding:
             cnf.add(leave_out or [-cnf.TRUE])
         self._pair_cuts = "cycles"
 
-    def plausibility(self):
-        """L(D) ∩ L(W) ⊆ L(P*): only green world vertices are reached."""
-        if not self.plausible:
-            return
-        inst = self.inst
-        g = inst.model if inst.model is not None else self._world_graph
-        for s in inst.off_green(g):
-            for d in range(self.N):
-                self.cnf.add([-self.r("x", s, d)])
-
-    def observer_stipulations(self):
-        """Explicit or world observer: Φ on the estimate of every observer state B."""
-        inst = self.inst
-        if inst.model is None:
-            return
-        cnf, N = self.cnf, self.N
-        executed = inst.problem.scope == EXECUTED
-        if self.pair in ("cover", "decoy") and executed:
-            # the plan is searched too: B is checked iff the plan reaches some (w, B)
-            groups: dict = {}
-            for m, (w, B) in enumerate(inst.model.states):
-                if B:
-                    groups.setdefault(B, []).append((m, w))
-            for B, ms in groups.items():
-                est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
-                seen = cnf.or_([self._S(m, d) for m, _ in ms for d in range(N)])
-                _require(cnf, inst, est, cnf.and_([cnf.or_(list(est.values())), seen]), B,
-                         self.selectors)
-            return
-        if self.pair == "plan":
-            groups = {}
-            for m, (w, B) in enumerate(inst.model.states):
-                if B:
-                    groups.setdefault(B, []).append((m, w))
-            estimate_groups = groups.items()
-        else:
-            estimate_groups = inst.estimate_groups
-        for B, ms in estimate_groups:
-            est = {w: cnf.or_([self.r("x", m, d) for d in range(N)]) for m, w in ms}
-            active = cnf.or_(list(est.values()))
-            _require(cnf, inst, est, active, B, self.selectors)
-
     # -- perfect observer, exact: knowledge slots ----------------------------
     def knowledge_slots(self):
         """Symbolic observer states, ``slots[c]`` per stream class c (family 11).
@@ -846,7 +790,7 @@ class SatEncoding:
                 cnf.add([-nonempty] + choice)
             if checked_all or q is not None:
                 est = {w: cnf.or_([T[c, i, w, d] for d in range(N)]) for w in B}
-                _require(cnf, inst, est, use[c, i], ("slot", c, i), self.selectors)
+                self.stipulation_constraints(est, use[c, i], ("slot", c, i))
 
     def overflowing(self) -> list:
         """The (class, slot, image, next class) whose post overflowed in the last model."""
@@ -874,7 +818,7 @@ class SatEncoding:
         if not self._cheaper_by_witnesses(stream, est):
             self._exact(stream)
             lower = None          # the layers are exact: est is E_x itself
-        _require(cnf, inst, est, active, ("stream", k), self.selectors, lower=lower)
+        self.stipulation_constraints(est, active, ("stream", k), lower=lower)
 
     def _closure(self, stream: tuple) -> dict:
         """q(|x|, ·, ·) with the closure of every layer (an upper bound), memoised by prefix."""
@@ -1063,19 +1007,9 @@ class SatEncoding:
         self._exact(stream)
         return self._layers[stream]
 
-    def add_hindsight(self, index: int, earlier: tuple, stream: tuple) -> None:
-        """Exact constraint for stipulation ``index`` in hindsight on one pair of streams
-        u = ``earlier``, u·v = ``stream`` (family 10, *in hindsight*):
-        (sel ∧ H ≠ ∅) → φ(H), H = H(u, u·v) and φ the stipulation's present tense."""
-        cut_in_hindsight(self, self.cnf, self.delta, index, earlier, stream)
-
     def stream_layer(self, prefix: tuple) -> dict:
         """{(w, d): q} of the stream layer after ``prefix`` (the shape other back ends use)."""
         return {(w, d): q for w, lits in self._layer(prefix).items() for d, q in lits.items()}
-
-    def stipulation_constraints(self, estimate: dict, active, where, only=None) -> None:
-        """(sel_i ∧ active) → Φ_i(E) for every stipulation i (in ``only``, if given)."""
-        _require(self.cnf, self.inst, estimate, active, where, self.selectors, only=only)
 
     # -- solving ------------------------------------------------------------
     def size_assumptions(self, n: int | None) -> list[int]:
@@ -1101,63 +1035,6 @@ class SatEncoding:
     def overflow_in_core(self) -> bool:
         """Whether the last unsat answer needed the assumption "no overflow"."""
         return self.overflow is not None and -self.overflow in set(self.cnf.solver.get_core() or ())
-
-    def core_selectors(self) -> list:
-        core = set(self.cnf.solver.get_core() or ())
-        return [key for key, s in self.selectors.items() if s in core]
-
-    def decode(self) -> dict:
-        """The model's D: {'n', 'act': [..], 'delta': {(d, e): d2}}."""
-        model = self.cnf.solver.get_model()
-        val = set(l for l in model if l > 0)
-        n = sum(1 for d in range(self.N) if self.u(d) in val)
-        act = [self.a(d) in val for d in range(n)]
-        delta = {}
-        for d in range(n):
-            for e in range(len(self.inst.events)):
-                for d2 in range(n):
-                    if self.delta(d, e, d2) in val:
-                        delta[d, e] = d2
-        self._val = val
-        return {"n": n, "act": act, "delta": delta}
-
-    def block(self, D: dict, used) -> None:
-        """Exclude the decoded D: some transition among ``used`` (d, e) must differ."""
-        clause = []
-        for d, e in used:
-            d2 = D["delta"].get((d, e))
-            clause.append(self.t(d, e) if d2 is None else -self.delta(d, e, d2))
-        self.cnf.add(clause)
-
-    def policy_plan(self, D: dict):
-        """The plan of family 13 in the last model: from the start, the policy's action at
-        each non-goal act pair, every observation at a non-goal obs pair, stopping at goals.
-
-        Vertex ids are (state of the pair graph, D vertex); a PGraph over W's events.
-        """
-        from synth.model.pgraph import PGraph
-        g, goal, act = self._pair_graph()
-        inst, val, delta = self.inst, self._val, D["delta"]
-        world_of = (lambda st: st[0]) if inst.model is not None else (lambda st: st)
-        start = (g.initial, 0)
-        types, edges, stack = {}, [], [start]
-        seen = {start}
-        while stack:
-            s, d = stack.pop()
-            types[(s, d)] = inst.world.types[world_of(g.states[s])]
-            if goal[s]:
-                continue
-            for _, e, t in (g.edges[k] for k in g.outgoing[s]):
-                if act[s] and self._pol(s, d, e) not in val:
-                    continue
-                d2 = delta.get((d, e))
-                if d2 is None:
-                    continue
-                edges.append(((s, d), (t, d2), inst.events[e]))
-                if (t, d2) not in seen:
-                    seen.add((t, d2))
-                    stack.append((t, d2))
-        return PGraph.build(types, [start], edges)
 
     def cut_unfounded(self, D: dict) -> int:
         """Add loop formulas for reached pairs the model claims but D does not reach.
@@ -1209,7 +1086,7 @@ class SatEncoding:
 
     def _cut_reached_cycle(self, D: dict) -> int:
         """Family 14: a cycle of W ⊗ D that D reaches (a plan that never ends)."""
-        g = self._world_graph if self.inst.model is None else self.inst.model
+        g = self._world if self.inst.model is None else self.inst.model
         delta = D["delta"]
         reached = reached_pairs(g, delta)
 
@@ -1232,10 +1109,7 @@ class SatEncoding:
     def _loop_cuts(self, D: dict) -> int:
         total = 0
         for tag, g in self.exact:
-            claimed = {(s, d) for s in range(len(g.states)) for d in range(D["n"])
-                       if self.r(tag, s, d) in self._val}
-            real = reached_pairs(g, D["delta"])
-            unfounded = claimed - real
+            unfounded = self._claimed[tag] - reached_pairs(g, D["delta"])
             if not unfounded:
                 continue
             total += len(unfounded)
@@ -1249,13 +1123,6 @@ class SatEncoding:
             for (t, d2) in unfounded:
                 self.cnf.add([-self.r(tag, t, d2)] + external)
         return total
-
-    @property
-    def size(self) -> tuple[int, int]:
-        return self.cnf.variables, self.cnf.clauses
-
-    def close(self):
-        self.cnf.close()
 
 
 
@@ -1298,7 +1165,7 @@ def _find_cycle(nodes, succ, roots=None):
     return None
 
 
-class SatReachedSets:
+class SatReachedSets(_SatModel, ReachedSets):
     """Existence at any size (explicit or ``world`` observer), MODEL §4's facts.
 
     r(m) for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R contains
@@ -1342,9 +1209,7 @@ class SatReachedSets:
             return
         if not allow_equal:
             cnf.add([r(m) for m in inst.model_escapes] or [-cnf.TRUE])
-        for B, ms in inst.estimate_groups:
-            est = {w: r(m) for m, w in ms}
-            _require(cnf, inst, est, cnf.or_(list(est.values())), B, self.selectors)
+        self.observer_stipulations()
 
     def pair_families(self, allow_equal: bool) -> None:
         """find-pair at any size (``pair.md``): a plan inside R (modes cover and decoy).
@@ -1420,10 +1285,12 @@ class SatReachedSets:
         for B, ms in groups.items():
             est = {w: r(m) for m, w in ms}
             active = cnf.and_([cnf.or_(list(est.values())), cnf.or_([seen_by(m) for m, _ in ms])])
-            _require(cnf, inst, est, active, B, self.selectors)
+            self.stipulation_constraints(est, active, B)
 
     def r(self, m):
         return self.cnf.var("r", m)
+
+    member = r
 
     def solve(self, n=None, keys=None, deadline=None) -> bool | None:
         """Is there such an R, with the selectors ``keys`` on (None: all)?  ``n`` is ignored."""
@@ -1467,14 +1334,6 @@ class SatReachedSets:
                       for l in [-self._green(m)] + ([-self._pol(m, e)] if self._act[m] else [])])
         return True
 
-    def core_selectors(self) -> list:
-        core = set(self.cnf.solver.get_core() or ())
-        return [key for key, s in self.selectors.items() if s in core]
-
-    def realise(self):
-        """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""
-        return realise_reached_set(self.inst, self.R)
-
     def policy_plan(self):
         """find-pair: the policy plan from the start inside R (vertex ids are M states)."""
         from synth.model.pgraph import PGraph
@@ -1494,10 +1353,3 @@ class SatReachedSets:
                     seen.add(t)
                     stack.append(t)
         return PGraph.build(types, [g.states[start]], edges)
-
-    @property
-    def size(self):
-        return self.cnf.variables, self.cnf.clauses
-
-    def close(self):
-        self.cnf.close()
