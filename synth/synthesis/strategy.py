@@ -58,9 +58,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Iterator
 
-from pysat.solvers import Solver
-
 from synth.encodings.gates import require_stipulations
+from synth.encodings.sat import CnfBuilder
 from synth.encodings.instance import Instance
 from synth.model.formula import (And, Atom, Count, Iff, Implies, Later, Not, Or, SetTest, members,
                                  predicate)
@@ -110,66 +109,6 @@ def _base_sets(stipulations, groups) -> tuple[list, set]:
             elif isinstance(f, Count):
                 add(members(f.names, groups), True)
     return sets, exact
-
-
-class _Cnf:
-    """A tiny Tseitin builder on a python-sat solver (the :class:`Gates` of the oracle)."""
-
-    def __init__(self):
-        self.solver = Solver(name=_ORACLE_SOLVER)
-        self.top = 1
-        self.solver.add_clause([1])          # variable 1 is the constant true
-
-    def new(self) -> int:
-        self.top += 1
-        return self.top
-
-    def const(self, value: bool) -> int:
-        return 1 if value else -1
-
-    def value_of(self, lit: int):
-        return True if lit == 1 else False if lit == -1 else None
-
-    def neg(self, lit: int) -> int:
-        return -lit
-
-    def clause(self, lits) -> None:
-        self.solver.add_clause(list(lits))
-
-    def or_(self, lits) -> int:
-        lits = list(dict.fromkeys(l for l in lits if l != -1))
-        if 1 in lits:
-            return 1
-        if not lits:
-            return -1
-        if len(lits) == 1:
-            return lits[0]
-        g = self.new()
-        self.clause([-g] + lits)
-        for l in lits:
-            self.clause([g, -l])
-        return g
-
-    def and_(self, lits) -> int:
-        return -self.or_([-l for l in lits])
-
-    def iff(self, a: int, b: int) -> int:
-        g = self.new()
-        self.clause([-g, -a, b])
-        self.clause([-g, a, -b])
-        self.clause([g, a, b])
-        self.clause([g, -a, -b])
-        return g
-
-    def at_least(self, lits, k: int) -> int:
-        if k <= 0:
-            return 1
-        if k > len(lits):
-            return -1
-        c = [1] + [-1] * k
-        for x in lits:
-            c = [1] + [self.or_([c[j], self.and_([c[j - 1], x])]) for j in range(1, k + 1)]
-        return c[k]
 
 
 class SafeSubsets:
@@ -270,16 +209,16 @@ class SafeSubsets:
             if all(self._tests[i](E) for i in picked):
                 yield ()
             return
-        cnf = _Cnf()
+        cnf = CnfBuilder(_ORACLE_SOLVER)
         try:
             z = [cnf.new() for _ in units]
-            estimate = {w: 1 for w in E0}
+            estimate = {w: cnf.TRUE for w in E0}
             for lit, unit in zip(z, units):
                 for w in unit:
                     estimate[w] = lit
             selectors: dict = {}
-            require_stipulations(cnf, stips, self.groups, estimate, 1, None, selectors,
-                                 lambda key: 1)
+            require_stipulations(cnf, stips, self.groups, estimate, cnf.TRUE, None, selectors,
+                                 lambda key: cnf.TRUE)
             solver = cnf.solver
             while solver.solve():
                 chosen = _true(solver, z)
@@ -294,7 +233,7 @@ class SafeSubsets:
                     return
                 solver.add_clause(rest)          # the next one is no subset of this one
         finally:
-            cnf.solver.delete()
+            cnf.close()
 
 
 def _true(solver, z) -> set:
