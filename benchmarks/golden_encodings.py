@@ -55,7 +55,7 @@ def cases(quick: bool = False):
     out = []
     problems = {p.stem: load_problem(p) for p in sorted(EXAMPLES.glob("problem*.json"))}
     encodings = ("sat", "cpsat", "ilp")
-    for stem in (("problem",) if quick else sorted(problems)):
+    for stem in (("problem", "problem-pair") if quick else sorted(problems)):
         P = problems[stem]
         if "pair" in stem:
             for mode in ("cover", "plan", "decoy"):
@@ -70,7 +70,7 @@ def cases(quick: bool = False):
             if enc != "ilp":
                 opts.append({"observer_encoding": "exact", "max_states": 5})
             if quick:
-                opts = opts[:3]
+                opts = opts[:4]
             for o in opts:
                 if o.get("decoy") and enc == "ilp":
                     continue
@@ -101,7 +101,7 @@ def _random_cases(n: int, obs: str, seed: int, quick: bool) -> list:
         for o in opts:
             name = f"random-{obs}-{seed}-v{n}/{enc}/" + ",".join(f"{k}={v}" for k, v in o.items())
             out.append((name, lambda enc=enc, o=o: _divulged(P, encoding=enc, **o)))
-    if not quick and obs != "perfect":
+    if obs != "perfect":
         for mode in ("cover", "decoy"):
             for enc in ("sat", "cpsat"):
                 out.append((f"random-{obs}-{seed}-v{n}/pair-{mode}/{enc}",

@@ -164,7 +164,7 @@ class BoundedEncoding(Model):
                                    exact=self.joint_always_exact or not self.allow_equal)
 
     def cover(self):
-        """L(P) ∩ L(W) ⊆ L(D): a reached joint pair (j, d) and a J edge (j, e, ·) → d has e."""
+        """L(P) ∩ L(W) ⊆ L(D): a reached joint pair (j, d), a J edge (j, e, ·) → d has e."""
         for s, e, _ in self.inst.joint.edges:
             for d in range(self.N):
                 self.implies_edge(self.reached("y", s, d), d, e)
@@ -352,8 +352,8 @@ class BoundedEncoding(Model):
         for tag, g in self.exact:
             real = reached_pairs(g, D["delta"])
             if self._claimed[tag] != real:   # pragma: no cover - would be a bug
-                raise RuntimeError(f"{self.name}: reachability {tag} is not exact: "
-                                   f"{sorted(self._claimed[tag] ^ real)[:5]}")
+                bad = sorted(self._claimed[tag] ^ real)[:5]  # pragma: no mutate
+                raise RuntimeError(f"{self.name}: inexact {tag}: {bad}")  # pragma: no mutate
         return 0
 
     def block(self, D: dict, used) -> None:
@@ -386,8 +386,8 @@ class ReachedSets(Model):
         R = self.R
         seen = reached_within(self.inst.model, R)
         if seen != R:   # pragma: no cover - would be a bug
-            raise RuntimeError(f"{self.name} reached sets: unfounded states "
-                               f"{sorted(R - seen)[:5]}")
+            bad = sorted(R - seen)[:5]  # pragma: no mutate
+            raise RuntimeError(f"{self.name} reached sets: unfounded {bad}")  # pragma: no mutate
 
     def realise(self):
         """The p-graph D_R: the sub-graph of M on R (vertex ids are M states)."""

@@ -189,9 +189,7 @@ def _solve_cp(model, assumptions: list, deadline: float | None):
 class _CpSatModel(Model):
     """What both cpsat models share: the gates, selectors, cores, size."""
 
-    @property
-    def gates(self) -> _Lits:
-        return self.g
+    gates = property(lambda self: self.g, doc="The _Lits of this model.")
 
     def new_selector(self, key: tuple):
         return self.model.new_bool_var(f"sel{key[0]}")

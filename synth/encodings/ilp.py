@@ -258,9 +258,7 @@ def _solve_mip(solver, selectors: dict, on: set, deadline: float | None):
 class _IlpModel(Model):
     """What both ilp models share: the gates, selectors, cores, size."""
 
-    @property
-    def gates(self) -> _Mip:
-        return self.m
+    gates = property(lambda self: self.m, doc="The _Mip of this model.")
 
     def new_selector(self, key: tuple):
         return self.m.bool(f"sel{key[0]}")

@@ -297,9 +297,7 @@ class _StreamLower:
 class _SatModel(Model):
     """What both sat models share: the gates, selectors, cores, size."""
 
-    @property
-    def gates(self) -> CnfBuilder:
-        return self.cnf
+    gates = property(lambda self: self.cnf, doc="The CnfBuilder of this model.")
 
     def new_selector(self, key: tuple) -> int:
         return self.cnf.selector(key)
