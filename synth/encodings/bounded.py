@@ -24,6 +24,10 @@ model (``value``).  A back end whose "d has an e-edge" is no literal
 Classes
 -------
 Model, BoundedEncoding, ReachedSets
+
+Functions
+---------
+every_observer_state
 """
 
 from __future__ import annotations
@@ -34,7 +38,17 @@ from synth.encodings.gates import Gates, cut_in_hindsight, memoised_layer, requi
 from synth.encodings.instance import pair_graph, reached_pairs, reached_within, realise_reached_set
 from synth.model.problem import EXECUTED
 
-__all__ = ["Model", "BoundedEncoding", "ReachedSets"]
+__all__ = ["Model", "BoundedEncoding", "ReachedSets", "every_observer_state"]
+
+
+def every_observer_state(inst) -> list:
+    """[(B, [(m, w), ...]), ...]: the M states of every observer state B ≠ ∅, checked or
+    not (find-pair searches the plan, so any B may be checked); in M's order."""
+    by_b: dict = {}
+    for m, (w, B) in enumerate(inst.model.states):
+        if B:
+            by_b.setdefault(B, []).append((m, w))
+    return list(by_b.items())
 
 
 class Model(ABC):
@@ -221,14 +235,7 @@ class BoundedEncoding(Model):
         inst, g, N = self.inst, self.gates, self.N
         if inst.model is None:
             return
-        if self.pair is None:
-            groups = inst.estimate_groups
-        else:
-            by_b: dict = {}
-            for m, (w, B) in enumerate(inst.model.states):
-                if B:
-                    by_b.setdefault(B, []).append((m, w))
-            groups = by_b.items()
+        groups = inst.estimate_groups if self.pair is None else every_observer_state(inst)
         executed = self.pair in ("cover", "decoy") and inst.problem.scope == EXECUTED
         for B, ms in groups:
             est = {w: g.or_([self.reached("x", s, d) for d in range(N)]) for s, w in ms}

@@ -37,7 +37,7 @@ from pysat.solvers import Solver
 
 from synth.encodings import DEFAULT_SOLVER
 from synth.errors import InputError
-from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets, every_observer_state
 from synth.encodings.gates import BOOLEANS, compile_formula, memoised_layer
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
@@ -1276,11 +1276,7 @@ class SatReachedSets(_SatModel, ReachedSets):
                         beyond.append(cnf.and_([S(m), r(t), -pol(m, e)]))
             cnf.add(beyond or [-cnf.TRUE])
         seen_by = S if inst.problem.scope == EXECUTED else r
-        groups: dict = {}
-        for m, (w, B) in enumerate(g.states):
-            if B:
-                groups.setdefault(B, []).append((m, w))
-        for B, ms in groups.items():
+        for B, ms in every_observer_state(inst):
             est = {w: r(m) for m, w in ms}
             active = cnf.and_([cnf.or_(list(est.values())), cnf.or_([seen_by(m) for m, _ in ms])])
             self.stipulation_constraints(est, active, B)

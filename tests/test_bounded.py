@@ -1,0 +1,56 @@
+"""The families written once for every encoding (``synth.encodings.bounded``)."""
+
+from __future__ import annotations
+
+import pytest
+
+from synth.encodings.bounded import BoundedEncoding, ReachedSets
+from synth.encodings.cpsat import CpSatEncoding, CpSatReachedSets
+from synth.encodings.ilp import IlpEncoding, IlpReachedSets
+from synth.encodings.instance import build_instance
+from synth.encodings.sat import SatEncoding, SatReachedSets
+from synth.model.pgraph import PGraph
+from synth.model.problem import Problem
+
+BOUNDED = [SatEncoding, CpSatEncoding, IlpEncoding]
+
+
+def _everything_planned():
+    """W: s –a→ g, and P = W: L(P) ∩ L(W) = L(W), so no D is strictly larger."""
+    W = PGraph.build({"s": "act", "g": "obs"}, ["s"], [("s", "g", "a")])
+    return Problem(W, frozenset({"g"}), plan=W, terminal=frozenset({"g"}))
+
+
+@pytest.mark.parametrize("cls", BOUNDED)
+def test_the_three_encodings_share_the_base(cls):
+    assert issubclass(cls, BoundedEncoding)
+    for rs in (SatReachedSets, CpSatReachedSets, IlpReachedSets):
+        assert issubclass(rs, ReachedSets)
+
+
+@pytest.mark.parametrize("cls", BOUNDED)
+def test_strictness_without_an_escape_is_unsatisfiable(cls):
+    inst = build_instance(_everything_planned())
+    assert not inst.escapes
+    for n in (2, 3):
+        enc = cls(inst, n)
+        assert enc.solve() is False
+        enc.close()
+        enc = cls(inst, n, allow_equal=True)
+        assert enc.solve() is True
+        D = enc.decode()
+        assert D["delta"] == {(0, 0): 1} and D["act"] == [True, False]
+        assert enc.cut_unfounded(D) == 0
+        enc.close()
+
+
+@pytest.mark.parametrize("cls", BOUNDED)
+def test_observer_reachability_only_where_a_family_reads_it(cls):
+    """The perfect observer needs x only for plausibility (and find-pair, decoys); sat
+    names its literals, cpsat and ilp keep them in ``x``."""
+    inst = build_instance(_everything_planned())
+    assert cls(inst, 2, allow_equal=True).x is None
+    enc = cls(inst, 2, allow_equal=True, plausible=True)
+    assert enc.solve() is True
+    if cls is not SatEncoding:
+        assert (0, 0) in enc.x
