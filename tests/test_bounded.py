@@ -54,3 +54,25 @@ def test_observer_reachability_only_where_a_family_reads_it(cls):
     assert enc.solve() is True
     if cls is not SatEncoding:
         assert (0, 0) in enc.x
+
+
+@pytest.mark.parametrize("cls", BOUNDED)
+def test_stipulation_constraints_select_only_the_stipulations_asked_for(cls):
+    """``only`` (the cuts in hindsight: one stipulation) makes selectors for those alone."""
+    from synth.model.formula import parse
+    from synth.model.problem import Stipulation
+    p = _everything_planned()
+    p = p.with_(stipulations=tuple(Stipulation(t, parse(t)) for t in ("not g", "s or g")))
+    inst = build_instance(p)
+    enc = cls(inst, 2, allow_equal=True)
+    g = enc.gates
+    # E: the world vertices J ⊗ D reaches (D covers P, so g is reached)
+    est = {st[1]: g.or_([enc.reached("y", s, d) for d in range(2)])
+           for s, st in enumerate(inst.joint.states)}
+    before = set(enc.selectors)
+    enc.stipulation_constraints(est, g.const(True), "here", only=(1,))
+    assert set(enc.selectors) - before == {(1, "here")}
+    enc.stipulation_constraints(est, g.const(True), "there")
+    assert set(enc.selectors) - before == {(1, "here"), (0, "there"), (1, "there")}
+    assert enc.solve(keys=[(1, "here")]) is True
+    assert enc.solve(keys=[(0, "there")]) is False     # g ∈ E breaks "not g"

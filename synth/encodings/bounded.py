@@ -118,9 +118,16 @@ class BoundedEncoding(Model):
         if self.slots is not None:
             self.knowledge_slots()
 
-    @abstractmethod
     def d_families(self) -> None:
-        """The back end's families of D itself: slots, transitions, typing, numbering."""
+        """The back end's families of D itself: vertex slots, transitions (typed), and
+        its numbering, by BFS or by anchors (``sat`` and ``ilp``: families 1–3 under
+        these names; ``cpsat`` splits transitions into successors and typing)."""
+        self.vertex_slots()
+        self.transitions()
+        if self.anchors is None:
+            self.bfs_symmetry_breaking()
+        else:
+            self.anchored_executions()
 
     # -- the literal operations of a back end ----------------------------------
     @abstractmethod

@@ -314,15 +314,6 @@ class IlpEncoding(_IlpModel, BoundedEncoding):
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))
         self.build()
 
-    def d_families(self):
-        """Families 1–3, D itself: vertex slots, transitions, its numbering."""
-        self.vertex_slots()
-        self.transitions()
-        if self.anchors is None:
-            self.bfs_symmetry_breaking()
-        else:
-            self.anchored_executions()
-
     # -- D: vertex slots, transitions ------------------------------------------
     def vertex_slots(self):
         """u[d] (slot used), a[d] (act vertex): u[0] = 1, u[d+1] ≤ u[d], a[d] ≤ u[d]."""

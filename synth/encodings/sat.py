@@ -361,15 +361,6 @@ class SatEncoding(_SatModel, BoundedEncoding):
         self.spine = None if spine is None or anchors is not None else tuple(spine)
         self.build()
 
-    def d_families(self):
-        """Families 1–3, D itself: vertex slots, transitions, its numbering."""
-        self.vertex_slots()
-        self.transitions()
-        if self.anchors is None:
-            self.bfs_symmetry_breaking()
-        else:
-            self.anchored_executions()
-
     # -- D: vertices, types, transitions -----------------------------------
     def u(self, d):      # vertex slot d is used
         return self.cnf.var("u", d)
