@@ -76,3 +76,21 @@ def test_stipulation_constraints_select_only_the_stipulations_asked_for(cls):
     assert set(enc.selectors) - before == {(1, "here"), (0, "there"), (1, "there")}
     assert enc.solve(keys=[(1, "here")]) is True
     assert enc.solve(keys=[(0, "there")]) is False     # g ∈ E breaks "not g"
+
+
+@pytest.mark.parametrize("cls", [SatEncoding, CpSatEncoding])
+def test_find_pair_checks_every_observer_state(cls):
+    """find-pair searches the plan: the stipulations hold on every observer state B ≠ ∅
+    (in scope executed under "the plan reaches B"), not only on those a given P reaches."""
+    from synth.bench.generators import random_problem
+    from synth.encodings.bounded import every_observer_state
+    wheres = {}
+    for scope in ("divulged", "executed"):
+        p = random_problem(2, world_vertices=6, observer="world", scope=scope, stipulations=2)
+        inst = build_instance(p.with_(plan=None, terminal=None))
+        assert not inst.estimate_groups or scope == "divulged"
+        enc = cls(inst, 3, pair="cover")
+        wheres[scope] = {where for _, where in enc.selectors}
+        assert wheres[scope] <= {B for B, _ in every_observer_state(inst)}
+        enc.close()
+    assert wheres["executed"] and wheres["executed"] == wheres["divulged"]
