@@ -18,8 +18,11 @@ the gates (``gates``), a fresh selector (``new_selector``), the literals of
 the model (``slot``, ``act_lit``, ``step``, ``edge``, ``reached``, and for
 find-pair ``policy``, ``green_of``, ``plan_reaches``), two kinds of
 constraint (``implies``, ``forbid``) and the value of a literal in the last
-model (``value``).  A back end whose "d has an e-edge" is no literal
-(``ilp``: a sum) overrides the few families that use ``edge``.
+model (``value``); the stream layers also need the gate ``or_of_ands`` (cpsat's
+``_Lits``, ilp's ``_Mip``; sat keeps its own layers and witnesses).  A back end
+whose "d has an e-edge" is no literal (``ilp``: a sum) overrides the few
+families that use ``edge``.  A reached-set model gives ``member(m)``, the
+literal m ∈ R.
 
 Classes
 -------
