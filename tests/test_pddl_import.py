@@ -10,6 +10,8 @@ import json
 import time
 
 import pytest
+
+from synth.deadline import Deadline
 from typer.testing import CliRunner
 
 import synth
@@ -25,7 +27,8 @@ HOME = synth.EXAMPLES / "pddl" / "home"
 
 def test_a_passed_deadline_stops_the_import():
     with pytest.raises(Timeout) as info:
-        import_pddl(HOME / "domain.pddl", HOME / "problem.pddl", deadline=time.monotonic() - 1)
+        import_pddl(HOME / "domain.pddl", HOME / "problem.pddl",
+                    deadline=Deadline(time.monotonic() - 1))
     assert "importing the PDDL problem" in str(info.value)
 
 
@@ -33,13 +36,13 @@ def test_a_passed_deadline_writes_nothing(tmp_path):
     imp = import_pddl(HOME / "domain.pddl", HOME / "problem.pddl")
     (tmp_path / "problem.json").write_text("mine")
     with pytest.raises(Timeout):
-        write_imported(imp, tmp_path / "new", deadline=time.monotonic() - 1)
+        write_imported(imp, tmp_path / "new", deadline=Deadline(time.monotonic() - 1))
     with pytest.raises(Timeout):
-        write_imported(imp, tmp_path, deadline=time.monotonic() - 1)
+        write_imported(imp, tmp_path, deadline=Deadline(time.monotonic() - 1))
     assert not (tmp_path / "new").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["problem.json"]
     assert (tmp_path / "problem.json").read_text() == "mine"
-    write_imported(imp, tmp_path, deadline=time.monotonic() + 60)
+    write_imported(imp, tmp_path, deadline=Deadline(time.monotonic() + 60))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["problem.json", "states.json",
                                                           "world.json"]
     assert json.loads((tmp_path / "problem.json").read_text())["world"] == "world.json"

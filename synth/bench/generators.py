@@ -34,7 +34,7 @@ from typing import Sequence
 
 from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
-from synth.model.observer import PerfectObserver, WorldObserver
+from synth.model.observer import FilterObserver, PerfectObserver, WorldObserver  # noqa: F401 (doctest)
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
 
 __all__ = ["random_problem", "random_plan", "OBSERVER_KINDS",

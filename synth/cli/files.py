@@ -22,6 +22,7 @@ from synth.cli.common import (EXIT_OK, EXIT_UNKNOWN, JSON_OPTION, SOLUTION_OPTIO
                               load_problem, max_states_option, need_file, picture,
                               solver_option, timeout_option)
 from synth.cli.output import err, progress, say, summary
+from synth.deadline import Deadline
 from synth.errors import InputError, Timeout
 from synth.files.render import render as draw
 
@@ -212,7 +213,7 @@ def import_pddl(
     with guard():
         import synth.files.pddl as pddl                  # deferred: see the module docstring
         started = time.monotonic()
-        deadline = None if timeout is None else started + timeout
+        deadline = Deadline(None if timeout is None else started + timeout)
         try:
             imported = pddl.import_pddl(domain, problem, observations=observations,
                                         max_states=max_states, deadline=deadline,

@@ -37,6 +37,7 @@ from typing import Callable
 
 from json.encoder import encode_basestring_ascii as _escape
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 from synth.files.io import file_mode, pgraph_to_json
 from synth.files.limits import on_time
@@ -52,7 +53,7 @@ __all__ = ["import_pddl", "write_imported", "Imported", "MAX_STATES", "private_s
 
 def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
                 observations: str | os.PathLike | None = None,
-                max_states: int = MAX_STATES, deadline: float | None = None,
+                max_states: int = MAX_STATES, deadline: Deadline = NO_DEADLINE,
                 progress: Callable[[int, int, float], None] | None = None) -> Imported:
     """The planning problem (W, V_goal) of a PDDL domain and problem file.
 
@@ -65,8 +66,8 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
         each observation is the outcome itself.
     max_states : int
         Refuse problems with more reachable states than this.
-    deadline : float, optional
-        A :func:`time.monotonic` value; past it, :class:`~synth.errors.Timeout`.
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`; past it, :class:`~synth.errors.Timeout`.
     progress : callable, optional
         ``progress(done, found, seconds)`` about once a second while exploring
         (see :func:`synth.files.pddl.world.explore`).
@@ -123,7 +124,7 @@ def schema_disclosure(imported: Imported) -> dict[str, str]:
 
 
 def write_imported(imported: Imported, directory: str | os.PathLike, *,
-                   deadline: float | None = None, stipulations=(),
+                   deadline: Deadline = NO_DEADLINE, stipulations=(),
                    disclosure: dict | None = None) -> Path:
     """Write ``imported`` to ``directory`` (created if missing) as a MODEL §5 problem.
 
@@ -151,7 +152,7 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     InputError
         ``directory`` exists and is not a directory, or cannot be created.
     Timeout
-        ``deadline`` (a :func:`time.monotonic` value) passed before the
+        ``deadline`` (a :class:`~synth.deadline.Deadline`) passed before the
         files were written; then nothing is written.
     """
     folder = Path(directory)

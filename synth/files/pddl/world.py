@@ -58,6 +58,7 @@ from functools import lru_cache
 from types import MappingProxyType
 from typing import Callable, Mapping
 
+from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
 from synth.files.limits import on_time
@@ -111,7 +112,7 @@ def _change_label(added: frozenset, deleted: frozenset) -> str:
 
 
 def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX_STATES,
-            deadline: float | None = None,
+            deadline: Deadline = NO_DEADLINE,
             progress: Callable[[int, int, float], None] | None = None) -> Imported:
     """The world, goal, groups and states of ``task`` (see the module docstring).
 
@@ -123,8 +124,8 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         The observation model; by default labels observe the outcome.
     max_states : int
         The most reachable states allowed.
-    deadline : float, optional
-        A :func:`time.monotonic` value: past it, :class:`~synth.errors.Timeout`.
+    deadline : Deadline, optional
+        A :class:`~synth.deadline.Deadline`: past it, :class:`~synth.errors.Timeout`.
     progress : callable, optional
         ``progress(done, found, seconds)``, about once a second: states
         expanded, states found, seconds since the start.
@@ -152,7 +153,7 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
     shown = start
     i = 0
     while i < len(order):
-        if i % CHECK_EVERY == 0 and (deadline is not None or progress is not None):
+        if i % CHECK_EVERY == 0 and (deadline.limited or progress is not None):
             on_time(deadline, f"importing the PDDL problem (exploring: {i} states expanded, "
                               f"{len(order)} found)")
             now = time.monotonic()
