@@ -720,7 +720,7 @@ def test_a_solver_that_cannot_be_stopped_is_refused_with_a_time_limit(run):
     """Lingeling has neither interrupt() nor budgets in python-sat: with --timeout it is
     bad input (exit 2; find_divulged checks it first), without it the search runs.
     Every other accepted solver can be stopped."""
-    from synth.encodings.sat import stoppable_name
+    from synth.encodings.cnf import stoppable_name
     from synth.encodings.registry import check_solver as _check_solver, solver_names
     text = assert_bad_input(run("find-divulged", "problem.json", "--solver", "lingeling",
                                 "--timeout", "30"), "--solver", "lingeling")

@@ -127,11 +127,11 @@ def test_solve_limited_stops_at_the_deadline_and_the_solver_goes_on(name, monkey
 
     from pysat.solvers import Solver
 
-    from synth.encodings import sat
+    from synth.encodings import cnf
     from synth.encodings.race import SolverRace, race_members
-    from synth.encodings.sat import abandoned, solve_limited
+    from synth.encodings.cnf import abandoned, solve_limited
 
-    monkeypatch.setattr(sat, "INTERRUPT_GRACE", 120.0)
+    monkeypatch.setattr(cnf, "INTERRUPT_GRACE", 120.0)
 
     clauses = _pigeonhole(11)
     top = max(abs(x) for c in clauses for x in c)
@@ -199,16 +199,16 @@ def test_a_solver_slow_to_honour_its_interrupt_is_abandoned():
     it, and delete() (the builder's, a user's, or both) frees it once, after it stops."""
     import threading
 
-    from synth.encodings import sat
-    from synth.encodings.sat import CnfBuilder, abandoned, solve_limited
+    from synth.encodings import cnf
+    from synth.encodings.cnf import CnfBuilder, abandoned, solve_limited
 
-    slow = _Slow(lag=sat.INTERRUPT_GRACE + 2.0)
+    slow = _Slow(lag=cnf.INTERRUPT_GRACE + 2.0)
     start = time.monotonic()
     assert solve_limited(slow, [], Deadline(start + 0.2)) is None
     waited = time.monotonic() - start
     assert abandoned(slow) and slow.running
     # not the lag: the grace and some slack (a guard against a hang, not a speed claim)
-    assert waited < 0.2 + sat.INTERRUPT_GRACE + 1.5, waited
+    assert waited < 0.2 + cnf.INTERRUPT_GRACE + 1.5, waited
     # its thread: a daemon (the process may exit while the solver still runs)
     workers = [t for t in threading.enumerate() if t.name == "synth-sat"]
     assert len(workers) == 1 and workers[0].daemon
@@ -259,18 +259,18 @@ def test_a_real_solver_abandoned_mid_search_is_freed_after_it_stops(monkeypatch)
     crash the process; here it returns at once, and the solver is freed when it stops."""
     from pysat.solvers import Solver
 
-    from synth.encodings import sat
-    from synth.encodings.sat import abandoned, solve_limited
+    from synth.encodings import cnf
+    from synth.encodings.cnf import abandoned, solve_limited
 
     s = Solver(name="glucose4", bootstrap_with=_pigeonhole(11))
     interrupt = s.interrupt
     s.interrupt = lambda: None       # as a solver that takes its time to honour it
-    monkeypatch.setattr(sat, "INTERRUPT_GRACE", 0.1)
+    monkeypatch.setattr(cnf, "INTERRUPT_GRACE", 0.1)
     assert solve_limited(s, [], Deadline(time.monotonic() + 0.2)) is None
     assert abandoned(s) and s.solver is not None
     with pytest.raises(RuntimeError, match="abandoned"):
         s.add_clause([1, 2])
-    touching = [name for name in sat._TOUCHING if hasattr(Solver, name)]
+    touching = [name for name in cnf._TOUCHING if hasattr(Solver, name)]
     assert {"add_clause", "solve", "solve_limited", "enum_models", "get_model"} <= \
         set(touching)
     for name in touching:            # each would reach into the running search
@@ -291,7 +291,7 @@ def test_solve_limited_refuses_a_solver_it_cannot_stop():
     instead of a search that could not end at it; without one, the plain answer."""
     from pysat.solvers import Solver
 
-    from synth.encodings.sat import budgeted, solve_limited
+    from synth.encodings.cnf import budgeted, solve_limited
     from synth.errors import InputError
     with Solver(name="lingeling", bootstrap_with=[[1, 2], [-1, 2]]) as s:
         assert not budgeted(s)
@@ -306,7 +306,7 @@ def test_solve_limited_refuses_a_solver_it_cannot_stop():
 def test_solve_limited_within_its_deadline_is_the_plain_answer():
     from pysat.solvers import Solver
 
-    from synth.encodings.sat import solve_limited
+    from synth.encodings.cnf import solve_limited
     for name in ("glucose4", "cadical195"):
         with Solver(name=name, bootstrap_with=[[1, 2], [-1, 2], [1, -2]]) as s:
             assert solve_limited(s, [], Deadline(time.monotonic() + 60)) is True

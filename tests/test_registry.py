@@ -191,7 +191,7 @@ def _says(call) -> InputError:
 
 def test_check_solver_messages_in_full():
     from synth.encodings.registry import solver_names
-    from synth.encodings.sat import UNSTOPPABLE
+    from synth.encodings.cnf import UNSTOPPABLE
     listed = ", ".join(solver_names())
     e = _says(lambda: check_solver("sat", "nosuch"))
     assert str(e) == f"--solver: unknown python-sat solver; choose one of {listed} (got 'nosuch')"

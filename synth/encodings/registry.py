@@ -179,7 +179,7 @@ def check_solver(encoding: str, solver: str | None, timed: bool = False) -> str 
                 what = f"{member!r} in the race {name!r}: {what}"
             raise InputError(what, key="--solver", value=name)
     if timed and len(members) == 1:
-        from synth.encodings.sat import UNSTOPPABLE, stoppable_name
+        from synth.encodings.cnf import UNSTOPPABLE, stoppable_name
         if not stoppable_name(name):
             raise InputError(UNSTOPPABLE, key="--solver", value=name)
     if len(members) > 1:

@@ -61,7 +61,7 @@ from typing import Iterator
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.status import Status
 from synth.encodings.gates import require_stipulations
-from synth.encodings.sat import CnfBuilder
+from synth.encodings.cnf import CnfBuilder
 from synth.encodings.instance import Instance
 from synth.model.formula import (And, Atom, Count, Iff, Implies, Later, Not, Or, SetTest, members,
                                  predicate)
