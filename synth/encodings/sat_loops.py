@@ -1,7 +1,6 @@
 """The ``sat`` encoding's lazy cuts after each model: the loop formulas that make
 reachability exact (ASSAT, Lin & Zhao 2004; ``encodings/sat.md``, *Exactness of
-reachability*) and the
-cycle cuts of the find-pair families 13 and 14.
+reachability*) and the cycle cuts of the find-pair families 13 and 14.
 
 :class:`LoopCuts` is a mixin of :class:`synth.encodings.sat.SatEncoding`: its
 :meth:`LoopCuts.cut_unfounded` reads the encoding's ``cnf``, ``N``, ``inst``,
