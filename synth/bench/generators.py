@@ -184,14 +184,12 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
 
     Examples
     --------
+    >>> from synth.model.observer import FilterObserver
     >>> p = random_problem(7, observer="filter", disclosure="merge", stipulations=2)
     >>> len(p.stipulations), isinstance(p.observer, FilterObserver)
     (2, True)
     """
-    if isinstance(observer, (PerfectObserver, WorldObserver)):
-        observer = observer.name          # PERFECT and WORLD name their kinds too
-    if observer not in OBSERVER_KINDS:
-        raise ValueError(f"observer must be one of {OBSERVER_KINDS}, not {observer!r}")
+    observer = _checked_observer(observer)
     if scope not in (DIVULGED, EXECUTED):
         raise ValueError(f"scope must be {DIVULGED!r} or {EXECUTED!r}, not {scope!r}")
     if disclosure not in DISCLOSURE_KINDS:
@@ -203,24 +201,48 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
             or (set(actions) | set(observations)) & KEYWORDS:
         raise ValueError("actions and observations must be non-empty, disjoint and no keywords")
     rng = random.Random(seed)
-
-    # -- the world W ---------------------------------------------------------
-    types, wedges = _random_world(rng, world_vertices, actions, observations, max(1, branching))
-    wname = [f"w{i}" for i in range(len(types))]
-    world = PGraph.build({wname[i]: t for i, t in enumerate(types)}, [wname[0]],
-                         [(wname[v], wname[j], x) for (v, x), j in sorted(wedges.items())],
-                         actions=actions, observations=observations)
-
-    # -- the goal --------------------------------------------------------------
+    # The draws, in this order: W, the goal, P, h, the observer, the groups, the formulas.
+    world = _world_graph(rng, world_vertices, actions, observations, max(1, branching))
     leaves = [w for w in world.vertices if not world.out(w)]
     goal = {w for w in leaves if rng.random() < 0.7}
     goal.add(rng.choice(world.vertices))
+    plan = _sub_plan(rng, world)
+    terminal = frozenset(p for p in plan.vertices if not plan.out(p))
+    h = _merged_images(rng, world, actions + observations) if disclosure == "merge" else {}
+    obs = _random_observer(rng, observer, world, h, actions + observations)
+    groups = _random_groups(rng, world)
+    stips = [_stipulation(rng, world, groups) for _ in range(stipulations)]
+    return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
+                   disclosure=MappingProxyType(h), observer=obs, scope=scope,
+                   groups=MappingProxyType(groups), stipulations=tuple(stips))
 
-    # -- the plan P: a sub-graph of W reachable from the start -----------------
+
+def _checked_observer(observer) -> str:
+    """The kind ``random_problem(observer=...)`` names (PERFECT and WORLD name theirs)."""
+    if isinstance(observer, (PerfectObserver, WorldObserver)):
+        observer = observer.name
+    if observer not in OBSERVER_KINDS:
+        raise ValueError(f"observer must be one of {OBSERVER_KINDS}, not {observer!r}")
+    return observer
+
+
+def _world_graph(rng: random.Random, n: int, actions: tuple, observations: tuple,
+                 branching: int) -> PGraph:
+    """The world W of :func:`random_problem`: vertices ``w0 …``, ``w0`` initial."""
+    types, wedges = _random_world(rng, n, actions, observations, branching)
+    wname = [f"w{i}" for i in range(len(types))]
+    return PGraph.build({wname[i]: t for i, t in enumerate(types)}, [wname[0]],
+                        [(wname[v], wname[j], x) for (v, x), j in sorted(wedges.items())],
+                        actions=actions, observations=observations)
+
+
+def _sub_plan(rng: random.Random, world: PGraph) -> PGraph:
+    """The plan P of :func:`random_problem`: a sub-graph of W reachable from ``w0``,
+    on vertices ``p_w…``."""
     pname = {w: f"p_{w}" for w in world.vertices}
     ptypes: dict = {}
     pedges = []
-    stack = [wname[0]]
+    stack = ["w0"]
     while stack:
         w = stack.pop()
         if pname[w] in ptypes:
@@ -239,76 +261,78 @@ def random_problem(seed: int, *, world_vertices: int = 6, actions: Sequence[str]
             pedges.append((pname[w], pname[w2], x))
             stack.append(w2)
     ptypes = {pname[w]: world.types[w] for w in world.vertices if pname[w] in ptypes}
-    plan = PGraph.build(ptypes, [pname[wname[0]]], pedges)
-    terminal = frozenset(p for p in plan.vertices if not plan.out(p))
+    return PGraph.build(ptypes, [pname["w0"]], pedges)
 
-    # -- the label map h ---------------------------------------------------------
+
+def _merged_images(rng: random.Random, world: PGraph, alphabet: tuple) -> dict:
+    """The label map h of ``disclosure="merge"``: two or three events share ``h0``,
+    sometimes two others ``h1``."""
     h: dict = {}
-    if disclosure == "merge":
-        events = sorted(world.events) or sorted(actions + observations)
-        pool = list(events)
-        rng.shuffle(pool)
-        k = min(len(pool), rng.randint(2, 3))
-        for e in pool[:k]:
-            h[e] = "h0"
-        rest = pool[k:]
-        if len(rest) >= 2 and rng.random() < 0.3:
-            for e in rest[:2]:
-                h[e] = "h1"
+    events = sorted(world.events) or sorted(alphabet)
+    pool = list(events)
+    rng.shuffle(pool)
+    k = min(len(pool), rng.randint(2, 3))
+    for e in pool[:k]:
+        h[e] = "h0"
+    rest = pool[k:]
+    if len(rest) >= 2 and rng.random() < 0.3:
+        for e in rest[:2]:
+            h[e] = "h1"
+    return h
 
-    def image(e):
-        return h.get(e, e)
 
-    # -- the observer ------------------------------------------------------------
-    obs: object
+def _random_observer(rng: random.Random, observer: str, world: PGraph, h: dict,
+                     events: tuple):
+    """PERFECT, WORLD, or (``filter``) a random Filter over the images of ``events``."""
     if observer == "perfect":
-        obs = PERFECT
-    elif observer == "world":
-        obs = WORLD
-    else:
-        alphabet = sorted({image(e) for e in actions + observations})
-        if rng.random() < 0.5:
-            k = rng.randint(1, 3)
-            qs = [f"q{i}" for i in range(k)]
-            fedges = []
-            for q in qs:
-                for x in alphabet:
-                    r = rng.random()
-                    if r < 0.1:
-                        continue
-                    targets = rng.sample(qs, 2 if r > 0.92 and k > 1 else 1)
-                    fedges.extend((q, t, x) for t in targets)
-            obs = Filter.build(qs, [qs[0]], fedges, alphabet=alphabet)
-        else:   # h⟨W⟩ coarsened: merge W's vertices into at most 3 blocks
-            k = rng.randint(1, 3)
-            block = {w: (0 if w == wname[0] else rng.randrange(k)) for w in world.vertices}
-            fedges = [(f"q{block[e.source]}", f"q{block[e.target]}", image(x))
-                      for e in world.edges for x in sorted(e.labels)]
-            used = sorted({f"q{b}" for b in block.values()})
-            obs = Filter.build(used, ["q0"], fedges, alphabet=alphabet)
+        return PERFECT
+    if observer == "world":
+        return WORLD
+    alphabet = sorted({h.get(e, e) for e in events})
+    if rng.random() < 0.5:
+        k = rng.randint(1, 3)
+        qs = [f"q{i}" for i in range(k)]
+        fedges = []
+        for q in qs:
+            for x in alphabet:
+                r = rng.random()
+                if r < 0.1:
+                    continue
+                targets = rng.sample(qs, 2 if r > 0.92 and k > 1 else 1)
+                fedges.extend((q, t, x) for t in targets)
+        return Filter.build(qs, [qs[0]], fedges, alphabet=alphabet)
+    # h⟨W⟩ coarsened: merge W's vertices into at most 3 blocks
+    k = rng.randint(1, 3)
+    block = {w: (0 if w == "w0" else rng.randrange(k)) for w in world.vertices}
+    fedges = [(f"q{block[e.source]}", f"q{block[e.target]}", h.get(x, x))
+              for e in world.edges for x in sorted(e.labels)]
+    used = sorted({f"q{b}" for b in block.values()})
+    return Filter.build(used, ["q0"], fedges, alphabet=alphabet)
 
-    # -- groups and stipulations --------------------------------------------------
+
+def _random_groups(rng: random.Random, world: PGraph) -> dict:
+    """Groups ``g0`` (and sometimes ``g1``) of one to three random world vertices."""
     groups: dict = {}
     for g in range(1 if rng.random() < 0.6 else 2):
         k = rng.randint(1, max(1, min(3, len(world.vertices))))
         groups[f"g{g}"] = frozenset(rng.sample(list(world.vertices), k))
+    return groups
+
+
+def _stipulation(rng: random.Random, world: PGraph, groups: dict) -> Stipulation:
+    """A random formula, drawn again (up to 30 times) until it holds on {w0} and fails
+    on some non-empty set of world vertices (:func:`random_problem`, Notes)."""
     names = list(world.vertices) + sorted(groups)
-    stips = []
     start = frozenset(world.initial)
     vs = list(world.vertices)
     probes = [frozenset(w for i, w in enumerate(vs) if mask >> i & 1)
               for mask in range(1, 1 << min(len(vs), 7))]
-    for _ in range(stipulations):
-        for _attempt in range(30):   # prefer formulas that can matter (see Notes)
-            text = _formula_text(rng, names, rng.randint(0, 2))
-            f = parse(text)
-            if f.evaluate(start, groups) and not all(f.evaluate(E, groups) for E in probes):
-                break
-        stips.append(Stipulation(text, f))
-
-    return Problem(world=world, goal=frozenset(goal), plan=plan, terminal=terminal,
-                   disclosure=MappingProxyType(h), observer=obs, scope=scope,
-                   groups=MappingProxyType(groups), stipulations=tuple(stips))
+    for _attempt in range(30):
+        text = _formula_text(rng, names, rng.randint(0, 2))
+        f = parse(text)
+        if f.evaluate(start, groups) and not all(f.evaluate(E, groups) for E in probes):
+            break
+    return Stipulation(text, f)
 
 
 def random_plan(rng: random.Random, world: PGraph, max_vertices: int = 6) -> PGraph:
