@@ -108,7 +108,7 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
     if max_states < 1:
         raise ValueError(f"max_states must be at least 1 (got {max_states})")
     t0 = time.monotonic()
-    W, P = problem.world, problem.plan
+    W = problem.world
     steps: list = []
 
     def result(status, **kw) -> Result:
@@ -120,8 +120,6 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
     if len(W.initial) != 1:
         return result(Status.NONE, optimal=False, divulged=None, within=max_states, verified=False,
                       message="the world has no initial vertex")
-    (w0,) = W.initial      # W is state-determined: one initial vertex
-    t_init = W.types[w0]
     green = None
     if plausible:
         c = closure(W, problem.goal, problem.solution)
@@ -129,19 +127,61 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
         if green is None:
             return result(Status.NONE, optimal=False, divulged=None, within="any", verified=False,
                           message="no plan solves the problem: P* is empty")
-    # events W enables at each world state, sorted; and its (unique) successor
-    enabled = {w: sorted(e for e in W.out(w) if W.succ(w, e)) for w in W.vertices}
-    p_init = tuple(sorted(P.initial, key=str)) or (None,)
+    search = _Enumeration(problem, green, plausible, allow_equal, deadline)
+    for n in range(1, max_states + 1):
+        t_n = time.monotonic()
+        search.tried = 0
+        try:
+            D = search.search({}, [search.t_init], n)
+        except _Timeout:
+            steps.append({"step": f"n={n}", "variables": None, "clauses": None,
+                          "candidates": search.tried, "seconds": round(time.monotonic() - t_n, 4),
+                          "result": "unknown"})
+            return result(Status.UNKNOWN, optimal=False, divulged=None, within=None, verified=False,
+                          impossible_below=n, message="time limit reached")
+        steps.append({"step": f"n={n}", "variables": None, "clauses": None,
+                      "candidates": search.tried, "seconds": round(time.monotonic() - t_n, 4),
+                      "result": "unsat" if D is None else "sat"})
+        if D is not None:
+            return result(Status.FOUND, optimal=True, divulged=D, within=None, verified=True,
+                          impossible_below=n)
+    return result(Status.NONE, optimal=False, divulged=None, within=max_states, verified=False,
+                  impossible_below=max_states + 1,
+                  message=f"no D with at most {plural(max_states, 'vertex')}")
 
-    def p_next(p, e):
+
+class _Timeout(Exception):
+    """The deadline passed during the enumeration."""
+
+
+class _Enumeration:
+    """The search of :func:`exhaustive_divulged` over the partial D's of one problem
+    (the module docstring, *How the candidates are enumerated*).
+
+    ``green`` is P* with ``plausible``, else None; ``nodes`` counts the search
+    nodes (the clock is read every 16), ``tried`` the candidates verified.
+    """
+
+    def __init__(self, problem: Problem, green, plausible: bool, allow_equal: bool,
+                 deadline: Deadline):
+        W, P = problem.world, problem.plan
+        self.problem, self.W, self.P, self.green = problem, W, P, green
+        self.plausible, self.allow_equal, self.deadline = plausible, allow_equal, deadline
+        (self.w0,) = W.initial      # W is state-determined: one initial vertex
+        self.t_init = W.types[self.w0]
+        # events W enables at each world state, sorted; and its (unique) successor
+        self.enabled = {w: sorted(e for e in W.out(w) if W.succ(w, e)) for w in W.vertices}
+        self.p_init = tuple(sorted(P.initial, key=str)) or (None,)
+        self.nodes = 0
+        self.tried = 0
+
+    def p_next(self, p, e):
         if p is None:
             return (None,)
-        ts = P.succ(p, e)
+        ts = self.P.succ(p, e)
         return tuple(ts) if ts else (None,)
 
-    counter = {"nodes": 0}
-
-    def explore(delta: dict, types: list):
+    def explore(self, delta: dict, types: list):
         """BFS of (P+1) ⊗ W ⊗ D under the partial D ``delta``.
 
         Returns ``("open", d, e, forced, banned)`` for the first undecided slot
@@ -149,7 +189,8 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
         goes on) or plausibility (an edge where W leaves P*), else
         ``("done", escapes)``.
         """
-        start = [(p, w0, 0) for p in p_init]
+        W, P, green, enabled, p_next = self.W, self.P, self.green, self.enabled, self.p_next
+        start = [(p, self.w0, 0) for p in self.p_init]
         seen = set(start)
         queue = deque(start)
         escapes = False
@@ -179,73 +220,51 @@ def exhaustive_divulged(problem: Problem, *, max_states: int = 3, plausible: boo
                         queue.append(s)
         return ("done", escapes)
 
-    def to_pgraph(delta: dict, types: list) -> PGraph:
-        names = [f"d{i}" for i in range(len(types))]
-        edges = [(names[d], names[d2], e) for (d, e), d2 in sorted(delta.items())
-                 if d2 != _NONE]
-        return PGraph.build({names[i]: types[i] for i in range(len(types))}, [names[0]], edges)
-
-    class _Timeout(Exception):
-        pass
-
-    for n in range(1, max_states + 1):
-        t_n = time.monotonic()
-        tried = 0
-
-        def search(delta: dict, types: list, n: int = n):
-            nonlocal tried
-            counter["nodes"] += 1
-            if deadline.limited and counter["nodes"] % 16 == 0 and deadline.expired():
-                raise _Timeout
-            r = explore(delta, types)
-            if r[0] == "bad":
-                return None
-            if r[0] == "done":
-                if len(types) != n or not (r[1] or allow_equal):
-                    return None
-                if deadline.expired():
-                    raise _Timeout
-                tried += 1
-                D = trim_to_world(W, to_pgraph(delta, types))
-                if verify(problem, D, plausible=plausible, allow_equal=allow_equal).ok:
-                    return D
-                return None
-            _, d, e, forced, banned = r
-            if forced and banned:
-                return None
-            want = OBS if types[d] == ACT else ACT
-            choices = [] if forced else [_NONE]
-            if not banned:
-                choices += [j for j in range(len(types)) if types[j] == want]
-                if len(types) < n:
-                    choices.append(len(types))
-            for d2 in choices:
-                delta[(d, e)] = d2
-                grown = d2 == len(types)
-                if grown:
-                    types.append(want)
-                found = search(delta, types, n)
-                if grown:
-                    types.pop()
-                del delta[(d, e)]
-                if found is not None:
-                    return found
+    def search(self, delta: dict, types: list, n: int):
+        """The first verified D with exactly ``n`` vertices that extends the partial
+        D (``delta``, ``types``), or None; raises :class:`_Timeout` at the deadline."""
+        deadline = self.deadline
+        self.nodes += 1
+        if deadline.limited and self.nodes % 16 == 0 and deadline.expired():
+            raise _Timeout
+        r = self.explore(delta, types)
+        if r[0] == "bad":
             return None
+        if r[0] == "done":
+            if len(types) != n or not (r[1] or self.allow_equal):
+                return None
+            if deadline.expired():
+                raise _Timeout
+            self.tried += 1
+            D = trim_to_world(self.W, _to_pgraph(delta, types))
+            if verify(self.problem, D, plausible=self.plausible, allow_equal=self.allow_equal).ok:
+                return D
+            return None
+        _, d, e, forced, banned = r
+        if forced and banned:
+            return None
+        want = OBS if types[d] == ACT else ACT
+        choices = [] if forced else [_NONE]
+        if not banned:
+            choices += [j for j in range(len(types)) if types[j] == want]
+            if len(types) < n:
+                choices.append(len(types))
+        for d2 in choices:
+            delta[(d, e)] = d2
+            grown = d2 == len(types)
+            if grown:
+                types.append(want)
+            found = self.search(delta, types, n)
+            if grown:
+                types.pop()
+            del delta[(d, e)]
+            if found is not None:
+                return found
+        return None
 
-        try:
-            D = search({}, [t_init])
-        except _Timeout:
-            steps.append({"step": f"n={n}", "variables": None, "clauses": None,
-                          "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
-                          "result": "unknown"})
-            return result(Status.UNKNOWN, optimal=False, divulged=None, within=None, verified=False,
-                          impossible_below=n, message="time limit reached")
-        steps.append({"step": f"n={n}", "variables": None, "clauses": None,
-                      "candidates": tried, "seconds": round(time.monotonic() - t_n, 4),
-                      "result": "unsat" if D is None else "sat"})
-        if D is not None:
-            return result(Status.FOUND, optimal=True, divulged=D, within=None, verified=True,
-                          impossible_below=n)
-    return result(Status.NONE, optimal=False, divulged=None, within=max_states, verified=False,
-                  impossible_below=max_states + 1,
-                  message=f"no D with at most {plural(max_states, 'vertex')}")
+
+def _to_pgraph(delta: dict, types: list) -> PGraph:
+    names = [f"d{i}" for i in range(len(types))]
+    edges = [(names[d], names[d2], e) for (d, e), d2 in sorted(delta.items())
+             if d2 != _NONE]
+    return PGraph.build({names[i]: types[i] for i in range(len(types))}, [names[0]], edges)
