@@ -402,115 +402,143 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         return answer(Status.NONE, reason="the initial estimate fails whatever D divulges",
                       stream=(), stipulations=tuple(oracle.failing(E_root)))
 
-    # Node table: key (q, F) -> index; per node: per image, a candidate iterator
-    # and the candidates produced so far; the current choice is the first
-    # candidate not lost.
-    index: dict = {}
-    keys: list = []
-    cands: list = []          # node -> {x: [child keys]}
-    gens: list = []           # node -> {x: iterator or None when exhausted}
-    choice: list = []         # node -> {x: position in cands}
-    lost_at: dict = {}        # q -> list of F known to lose (safe sets)
-    lost: set = set()
-
-    def node(key) -> int:
-        i = index.get(key)
-        if i is None:
-            i = index[key] = len(keys)
-            keys.append(key)
-            q, F = key
-            cands.append({})
-            gens.append({})
-            choice.append({})
-            for x in po.images(q):
-                q2 = po.delta[q, x]
-                T = game.targets(q, F, x)
-                gens[i][x] = _children(q2, oracle.maximal(po.world[q2], T))
-                cands[i][x] = []
-                choice[i][x] = 0
-        return i
-
-    def is_lost(key) -> bool:
-        if key in lost:
-            return True
-        q, F = key
-        return any(F <= G for G in lost_at.get(q, ()))
-
-    def current(i: int, x: int):
-        """The first candidate of node i for image x that is not lost (None: none left)."""
-        lst = cands[i][x]
-        k = choice[i][x]
-        while True:
-            while k < len(lst):
-                if not is_lost(lst[k]):
-                    choice[i][x] = k
-                    return lst[k]
-                k += 1
-            gen = gens[i][x]
-            if gen is None:
-                choice[i][x] = k
-                return None
-            nxt = next(gen, None)
-            if nxt is None:
-                gens[i][x] = None
-            else:
-                lst.append(nxt)
-
-    root = (0, frozenset())
-    node(root)
+    table = _Nodes(game)
+    table.node((0, frozenset()))
     while True:
         if deadline.expired():
-            return answer(Status.UNKNOWN, reason="time limit", explored=len(keys), lost=len(lost))
-        if len(keys) > budget:
+            return answer(Status.UNKNOWN, reason="time limit", explored=len(table.keys),
+                          lost=len(table.lost))
+        if len(table.keys) > budget:
             return answer(Status.UNKNOWN, reason=f"more than {budget} knowledge nodes explored",
-                          explored=len(keys), lost=len(lost))
-        reached = {0: None}
-        order = [0]
-        bad = None
-        for i in order:
-            q, _ = keys[i]
-            for x in po.images(q):
-                child = current(i, x)
-                if child is None:
-                    bad = i
-                    break
-                j = node(child)
-                if j not in reached:
-                    reached[j] = (i, x)
-                    order.append(j)
-            if bad is not None:
-                break
+                          explored=len(table.keys), lost=len(table.lost))
+        order, reached, bad = table.reach()
         if bad is None:
             break
-        key = keys[bad]
-        lost.add(key)
-        lost_at.setdefault(key[0], []).append(key[1])
+        table.lose(table.keys[bad])
         if bad == 0:
             return answer(Status.NONE, reason="every strategy reaches an estimate that fails",
-                          explored=len(keys), lost=len(lost))
+                          explored=len(table.keys), lost=len(table.lost))
 
-    # the strategy: the reached nodes with their current choices
-    remap = {i: k for k, i in enumerate(order)}
-    nodes = [keys[i] for i in order]
-    nexts = [{x: remap[node(current(i, x))] for x in po.images(keys[i][0])} for i in order]
-    streams = [()] * len(order)
-    for i in order[1:]:
-        p, x = reached[i]
-        streams[remap[i]] = streams[remap[p]] + (x,)
+    nodes, nexts, streams = table.strategy(order, reached)
     strict = any(F for _, F in nodes)
     if not strict and not allow_equal:
         decoy = _pure_decoy(game, nodes)
         if decoy is None:
             return answer(Status.NONE, reason="no strategy can leave the plan while keeping every "
                           "estimate within the stipulations",
-                          explored=len(keys), lost=len(lost))
+                          explored=len(table.keys), lost=len(table.lost))
         k, x, C = decoy
         nodes.append((None, C))
         nexts.append({})
         nexts[k][x] = len(nodes) - 1
         streams.append(streams[k] + (x,))
     return answer(Status.FOUND, strategy=Strategy(tuple(nodes), tuple(nexts), tuple(streams)),
-                  explored=len(keys), lost=len(lost))
+                  explored=len(table.keys), lost=len(table.lost))
+
+
+class _Nodes:
+    """The knowledge nodes :func:`decide` has explored.
+
+    Node table: key (q, F) -> index; per node: per image, a candidate iterator
+    and the candidates produced so far; the current choice is the first
+    candidate not lost.
+    """
+
+    def __init__(self, game: _Game):
+        self.game = game
+        self.index: dict = {}
+        self.keys: list = []
+        self.cands: list = []          # node -> {x: [child keys]}
+        self.gens: list = []           # node -> {x: iterator or None when exhausted}
+        self.choice: list = []         # node -> {x: position in cands}
+        self.lost_at: dict = {}        # q -> list of F known to lose (safe sets)
+        self.lost: set = set()
+
+    def node(self, key) -> int:
+        """The index of node ``key``, added (with its candidate iterators) if new."""
+        i = self.index.get(key)
+        if i is None:
+            game, keys = self.game, self.keys
+            po, oracle = game.po, game.oracle
+            i = self.index[key] = len(keys)
+            keys.append(key)
+            q, F = key
+            self.cands.append({})
+            self.gens.append({})
+            self.choice.append({})
+            for x in po.images(q):
+                q2 = po.delta[q, x]
+                T = game.targets(q, F, x)
+                self.gens[i][x] = _children(q2, oracle.maximal(po.world[q2], T))
+                self.cands[i][x] = []
+                self.choice[i][x] = 0
+        return i
+
+    def is_lost(self, key) -> bool:
+        if key in self.lost:
+            return True
+        q, F = key
+        return any(F <= G for G in self.lost_at.get(q, ()))
+
+    def lose(self, key) -> None:
+        """Mark node ``key`` lost (its safe set too, for every F' ⊆ F at q)."""
+        self.lost.add(key)
+        self.lost_at.setdefault(key[0], []).append(key[1])
+
+    def current(self, i: int, x: int):
+        """The first candidate of node i for image x that is not lost (None: none left)."""
+        lst = self.cands[i][x]
+        choice, gens = self.choice[i], self.gens[i]
+        k = choice[x]
+        while True:
+            while k < len(lst):
+                if not self.is_lost(lst[k]):
+                    choice[x] = k
+                    return lst[k]
+                k += 1
+            gen = gens[x]
+            if gen is None:
+                choice[x] = k
+                return None
+            nxt = next(gen, None)
+            if nxt is None:
+                gens[x] = None
+            else:
+                lst.append(nxt)
+
+    def reach(self) -> tuple:
+        """``(order, reached, bad)``: the nodes the current choices reach from the root,
+        breadth first, ``reached[j]`` the (node, image) it was first reached by, and
+        ``bad`` the first node with an image whose candidates are all lost (None:
+        the choices are a winning strategy)."""
+        po = self.game.po
+        reached: dict = {0: None}
+        order = [0]
+        for i in order:
+            q, _ = self.keys[i]
+            for x in po.images(q):
+                child = self.current(i, x)
+                if child is None:
+                    return order, reached, i
+                j = self.node(child)
+                if j not in reached:
+                    reached[j] = (i, x)
+                    order.append(j)
+        return order, reached, None
+
+    def strategy(self, order: list, reached: dict) -> tuple[list, list, list]:
+        """The nodes, next nodes and streams of the strategy: the reached nodes with
+        their current choices, renumbered in ``order``."""
+        keys, po = self.keys, self.game.po
+        remap = {i: k for k, i in enumerate(order)}
+        nodes = [keys[i] for i in order]
+        nexts = [{x: remap[self.node(self.current(i, x))] for x in po.images(keys[i][0])}
+                 for i in order]
+        streams = [()] * len(order)
+        for i in order[1:]:
+            p, x = reached[i]
+            streams[remap[i]] = streams[remap[p]] + (x,)
+        return nodes, nexts, streams
 
 
 def _children(q2: int, subsets) -> Iterator[tuple]:
