@@ -1,0 +1,569 @@
+"""The FOND benchmark collection as a benchmark (issue 28 items 3 and 4).
+
+Run by hand from the repository root (never by CI), on a local checkout of
+the public collection https://github.com/AI-Planning/fond-domains (its files
+are read where they are, never copied into this repository):
+
+    python benchmarks/fond.py PATH [--k 2] [--timeout 60] [--max-states 100000]
+                              [--pair-timeout S] [--domains NAME ...] [--jobs 1]
+                              [--budget S] [--import-only]
+                              [--out benchmarks/results/fond.md]
+
+PATH is the checkout (or its ``benchmarks/`` folder).  Every sub-folder
+holding PDDL files is a domain.
+
+**Discovery** (:func:`discover`).  Each ``*.pddl`` file is read far enough
+to see whether it defines a ``(domain`` or a ``(problem``; a file that
+defines neither is ignored, so are other extensions (``.fip``, generators).
+A problem's domain file is, in this order: a per-problem domain named after
+it (``p_10_1.pddl`` → ``d_10_1-fixed.pddl``, ``d_10_1.pddl``; ``p01.pddl`` →
+``domain_p01.pddl``; ``pb3.pddl`` → ``dm3.pddl``), then ``domain-fixed.pddl``,
+``domain.pddl``, then the only domain file of the folder whose ``(domain
+NAME)`` is the problem's ``(:domain NAME)``.  ``-fixed`` files are the
+collection's own repairs (declared requirements, fixed PDDL bugs), so they
+come first.  A problem without a domain file is reported, not run.  Only the
+folder's own files count, unless it has none: then its sub-folders' (so
+``forest/original-problems``, the unrepaired IPC files, is left out).
+
+**Order** (:func:`smallest`): problems by file size in bytes, then by name
+with numbers compared as numbers (``p2`` before ``p10``); the ``--k``
+smallest of each domain are run.  File size is a proxy for the number of
+objects and initial facts; it does not predict the number of reachable
+states, which is what the import measures.
+
+**Steps**, each in its own process (``synth`` of this checkout's
+environment) with a time limit, so a slow problem cannot hang the run:
+
+1. ``synth import-pddl DOMAIN PROBLEM --json --timeout T --max-states N``:
+   states, vertices, edges, wall seconds (of the whole process, so parsing
+   and writing included) and states per second; or the error, classified as
+   ``over-limit`` (more than N states or outcomes), ``unsupported`` (a PDDL
+   feature synth refuses by name), ``timeout`` (exit 3), ``error`` (any
+   other exit 2: the first line of the message is kept).
+2. ``synth closure --json`` under ``--solution strong`` and
+   ``--solution strong-cyclic``: solvable, and the size of P* (vertices,
+   edges).
+3. ``synth find-pair --json --timeout T`` (strong plans: find-pair refuses
+   strong-cyclic problems) on the problem with a generated stipulation:
+   ``not only(G)`` for each ground atom G of one predicate, the atoms true
+   in the initial state left out (as ``import-pddl --private`` does, since
+   the observer knows the start).  The predicate (:func:`private_predicate`)
+   is, generically, the one with the most ground atoms that change value
+   among the reachable states (true in some, false in others; ties by
+   name): in most domains that is the robot's or vehicle's position
+   (``vehicle-at``, ``at``) or the arrangement (``on``), the thing an
+   onlooker would want hidden.  Recorded: status, |D|, |P|, seconds.
+4. An independent fixpoint (:func:`oracle`) over the written ``world.json``
+   and the goal: the strong least fixpoint (an act vertex is good if some
+   action leads to an obs vertex all of whose, at least one, successors are
+   good) and the strong-cyclic greatest fixpoint (the largest S such that
+   from every state of S some action whose outcomes all stay in S leads,
+   through such actions, to the goal); compared with synth's two answers.
+   Skipped above ``--oracle-states`` states.
+
+``--import-only`` runs step 1 only (for item 3's measurement: does every
+problem with at most 100 000 states import within 10 s).  ``--budget S``
+stops starting new steps after S seconds (the rest is reported as not
+run).  The report (Markdown, ``--out``) gives the machine, the date, the
+commit of the collection checkout and the exact command, one row per
+problem, the counts and the disagreements with the oracle; a CSV with the
+same rows is written beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime
+import json
+import os
+import platform
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+_DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\s+([^\s()]+)", re.I)
+_OF_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.I)
+
+
+# --------------------------------------------------------------------- discovery
+
+def _head(path: Path, limit: int = 1 << 16) -> str:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            text = f.read(limit)
+    except OSError:
+        return ""
+    return "\n".join(line.split(";", 1)[0] for line in text.splitlines())
+
+
+def kind_of(path: Path) -> tuple[str | None, str | None, str | None]:
+    """(``"domain"``/``"problem"``/None, its name, for a problem the domain it names)."""
+    text = _head(path)
+    m = _DEFINE.search(text)
+    if not m:
+        return None, None, None
+    kind, name = m.group(1).lower(), m.group(2).lower()
+    of = None
+    if kind == "problem":
+        d = _OF_DOMAIN.search(text)
+        of = d.group(1).lower() if d else None
+    return kind, name, of
+
+
+def _natural(name: str) -> list:
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name)]
+
+
+def _own_domain_names(stem: str) -> list[str]:
+    """File stems a per-problem domain of the problem ``stem`` may have."""
+    out = []
+    m = re.fullmatch(r"p(_.+)", stem)
+    if m:
+        out += [f"d{m.group(1)}-fixed", f"d{m.group(1)}"]
+    out += [f"domain_{stem}-fixed", f"domain_{stem}", f"domain-{stem}", f"{stem}-domain"]
+    m = re.fullmatch(r"pb_?(\d+)", stem)
+    if m:
+        out += [f"dm{m.group(1)}"]
+    return out
+
+
+@dataclass
+class Problem:
+    domain_name: str          # the folder
+    problem: Path
+    domain: Path | None
+    size: int                 # bytes of the problem file
+    note: str = ""
+
+    @property
+    def name(self) -> str:
+        return self.problem.stem
+
+
+def discover(root: Path) -> dict[str, list[Problem]]:
+    """Every domain folder under ``root`` and its problems, each with its domain file."""
+    root = Path(root)
+    if (root / "benchmarks").is_dir():
+        root = root / "benchmarks"
+    found: dict[str, list[Problem]] = {}
+    for folder in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        files = sorted(folder.glob("*.pddl")) or sorted(folder.rglob("*.pddl"))
+        kinds = {f: kind_of(f) for f in files}
+        domains = {f: k for f, k in kinds.items() if k[0] == "domain"}
+        problems = [f for f, k in kinds.items() if k[0] == "problem"]
+        if not problems:
+            continue
+        out = []
+        for p in problems:
+            d, note = _domain_for(p, domains, kinds[p][2])
+            out.append(Problem(folder.name, p, d, p.stat().st_size, note))
+        found[folder.name] = out
+    return found
+
+
+def _domain_for(problem: Path, domains: dict, wanted: str | None) -> tuple[Path | None, str]:
+    here = {f: k for f, k in domains.items() if f.parent == problem.parent}
+    by_stem = {f.stem: f for f in here}
+    for stem in _own_domain_names(problem.stem):
+        if stem in by_stem:
+            return by_stem[stem], ""
+    for stem in ("domain-fixed", "domain"):
+        f = by_stem.get(stem)
+        if f is not None and (wanted is None or here[f][1] == wanted):
+            return f, ""
+    same = [f for f, k in here.items() if k[1] == wanted]
+    if len(same) == 1:
+        return same[0], ""
+    if not same:
+        return None, f"no domain file for (:domain {wanted})"
+    return None, f"{len(same)} domain files define {wanted}: " + ", ".join(f.name for f in same)
+
+
+def smallest(problems: list[Problem], k: int) -> list[Problem]:
+    """The ``k`` smallest problems (file size, then natural name order)."""
+    return sorted(problems, key=lambda p: (p.size, _natural(str(p.problem))))[:k]
+
+
+# --------------------------------------------------------------------- steps
+
+def synth_command() -> list[str]:
+    exe = Path(sys.executable).parent / "synth"
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "synth"]
+
+
+def run(cmd: list[str], limit: float) -> tuple[int | None, str, str, float]:
+    """(exit code or None on the time limit, stdout, stderr, wall seconds)."""
+    t = time.perf_counter()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=limit)
+        return p.returncode, p.stdout, p.stderr, time.perf_counter() - t
+    except subprocess.TimeoutExpired as e:
+        out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+        err = e.stderr.decode() if isinstance(e.stderr, bytes) else (e.stderr or "")
+        return None, out, err, time.perf_counter() - t
+
+
+def _message(err: str) -> str:
+    """The error line of a synth command's stderr (not its progress lines)."""
+    lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
+    for ln in lines:
+        if ln.startswith("synth: error:") or ln.startswith("Error"):
+            return ln.removeprefix("synth: error:").strip()[:240]
+    lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing)\b", ln)]
+    return lines[-1][:240] if lines else ""
+
+
+def classify(code: int | None, err: str) -> str:
+    if code is None or code == 3:
+        return "timeout"
+    low = err.lower()
+    if "more than" in low and ("states" in low or "outcomes" in low or "bindings" in low):
+        return "over-limit"
+    if any(w in low for w in ("not supported", "unsupported", "refused", "synth reads", "does not support")):
+        return "unsupported"
+    return "error"
+
+
+def parse_atom(text: str) -> tuple[str, ...]:
+    if "(" not in text:
+        return (text,)
+    head, rest = text.split("(", 1)
+    args = rest.rstrip(")")
+    return (head, *([a for a in args.split(",")] if args else []))
+
+
+def private_predicate(states: dict[str, list[str]], initial: str) -> tuple[str | None, list[str]]:
+    """The predicate with the most ground atoms that change value, and its atoms not true initially.
+
+    An atom changes if it is true in some reachable state and false in
+    another; ties go to the predicate name first in alphabetical order.
+    """
+    seen: dict[str, int] = {}
+    n = len(states)
+    for atoms in states.values():
+        for a in atoms:
+            seen[a] = seen.get(a, 0) + 1
+    changing: dict[str, list[str]] = {}
+    for a, c in seen.items():
+        if c < n:
+            changing.setdefault(parse_atom(a)[0], []).append(a)
+    if not changing:
+        return None, []
+    pred = min(changing, key=lambda p: (-len(changing[p]), p))
+    start = set(states.get(initial, ()))
+    return pred, sorted(a for a in changing[pred] if a not in start)
+
+
+def stipulations_for(atoms: list[str]) -> list[str]:
+    from synth.files.pddl.names import group_name
+    from synth.model.formula import name_text
+    return [f"not only({name_text(group_name(parse_atom(a)))})" for a in atoms]
+
+
+def oracle(world: dict, goal: list[str]) -> tuple[bool, bool]:
+    """(strong solvable, strong-cyclic solvable) by plain fixpoints over world.json."""
+    kind = world["vertices"]
+    succ: dict[str, list[str]] = {v: [] for v in kind}
+    for a, b, _ in world["edges"]:
+        succ[a].append(b)
+    goal = set(goal)
+    acts = [v for v, k in kind.items() if k == "act"]
+
+    def attractor(inside: set[str]) -> set[str]:
+        # least fixpoint: act vertices with an action all of whose outcomes are good
+        good = set(goal & inside)
+        changed = True
+        while changed:
+            changed = False
+            for v in acts:
+                if v in good or v not in inside:
+                    continue
+                for o in succ[v]:
+                    if succ[o] and all(s in good for s in succ[o]):
+                        good.add(v)
+                        changed = True
+                        break
+        return good
+
+    def cyclic() -> set[str]:
+        s = set(acts)
+        while True:
+            safe = {v: [o for o in succ[v] if succ[o] and all(x in s for x in succ[o])] for v in s}
+            # reach the goal backwards through safe actions (any outcome may be the one taken)
+            reach = set(goal & s)
+            changed = True
+            while changed:
+                changed = False
+                for v in s:
+                    if v in reach:
+                        continue
+                    if any(any(x in reach for x in succ[o]) for o in safe[v]):
+                        reach.add(v)
+                        changed = True
+            if reach == s:
+                return s
+            s = reach
+
+    init = world["initial"]
+    strong = attractor(set(acts))
+    cyc = cyclic()
+    return any(i in strong for i in init), any(i in cyc for i in init)
+
+
+@dataclass
+class Row:
+    domain: str
+    problem: str
+    bytes: int
+    domain_file: str = ""
+    import_status: str = "not run"
+    states: int | None = None
+    vertices: int | None = None
+    edges: int | None = None
+    import_s: float | None = None
+    states_per_s: float | None = None
+    message: str = ""
+    strong: str = ""
+    strong_closure: str = ""
+    cyclic: str = ""
+    cyclic_closure: str = ""
+    closure_s: float | None = None
+    predicate: str = ""
+    stipulations: int | None = None
+    pair_status: str = ""
+    pair_d: int | None = None
+    pair_p: int | None = None
+    pair_s: float | None = None
+    oracle_strong: str = ""
+    oracle_cyclic: str = ""
+    extra: dict = field(default_factory=dict)
+
+
+COLUMNS = [f for f in Row.__dataclass_fields__ if f != "extra"]
+
+
+def _closure(problem: Path, solution: str, limit: float) -> tuple[str, str, float]:
+    code, out, err, secs = run(synth_command() + ["closure", str(problem), "--json",
+                                                  "--solution", solution], limit)
+    if code is None:
+        return "timeout", "", secs
+    if code != 0:
+        return "error", _message(err), secs
+    d = json.loads(out)
+    c = d.get("closure")
+    size = f"{len(c['vertices'])}/{len(c['edges'])}" if c else "0"
+    return ("yes" if d["solvable"] else "no"), size, secs
+
+
+def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
+    row = Row(p.domain_name, p.name, p.size, p.domain.name if p.domain else "")
+    if p.domain is None:
+        row.import_status, row.message = "no domain", p.note
+        return row
+    if time.monotonic() > stop_at:
+        return row
+    out = work / f"{p.domain_name}__{p.name}"
+    cmd = synth_command() + ["import-pddl", str(p.domain), str(p.problem), "-o", str(out), "--json",
+                             "--timeout", str(args.timeout), "--max-states", str(args.max_states)]
+    code, so, err, secs = run(cmd, args.timeout + 30)
+    row.import_s = round(secs, 2)
+    if code != 0:
+        row.import_status = classify(code, err)
+        row.message = _message(err) if code is not None else f"killed after {secs:.0f} s"
+        return row
+    info = json.loads(so)
+    row.import_status = "ok"
+    row.states, row.vertices, row.edges = info["states"], info["vertices"], info["edges"]
+    row.states_per_s = round(row.states / secs, 1) if secs > 0 else None
+    if args.import_only:
+        return row
+    problem = out / "problem.json"
+    for solution, attr in (("strong", "strong"), ("strong-cyclic", "cyclic")):
+        if time.monotonic() > stop_at:
+            return row
+        status, size, s = _closure(problem, solution, args.timeout)
+        setattr(row, attr, status)
+        setattr(row, attr + "_closure", size)
+        row.closure_s = round((row.closure_s or 0) + s, 2)
+    if row.states <= args.oracle_states:
+        world = json.loads((out / "world.json").read_text())
+        goal = json.loads(problem.read_text())["goal"]
+        s, c = oracle(world, goal)
+        row.oracle_strong, row.oracle_cyclic = ("yes" if s else "no"), ("yes" if c else "no")
+    if time.monotonic() > stop_at:
+        return row
+    states = json.loads((out / "states.json").read_text())["states"]
+    world_initial = "s0" if "s0" in states else min(states, key=_natural)
+    pred, atoms = private_predicate(states, world_initial)
+    row.predicate = pred or "-"
+    if not atoms:
+        row.pair_status = "no stipulation"
+        return row
+    stips = stipulations_for(atoms)
+    row.stipulations = len(stips)
+    spec = json.loads(problem.read_text())
+    spec["stipulations"] = stips
+    private = out / "problem-private.json"
+    private.write_text(json.dumps(spec))
+    code, so, err, secs = run(synth_command() + ["find-pair", str(private), "--json",
+                                                 "--timeout", str(args.pair_timeout)],
+                              args.pair_timeout + 30)
+    row.pair_s = round(secs, 2)
+    if code is None:
+        row.pair_status = "killed"
+    elif so.strip().startswith("{"):
+        d = json.loads(so)
+        row.pair_status = d["status"]
+        row.pair_d, row.pair_p = d.get("states"), d.get("plan_states")
+    else:
+        row.pair_status = f"exit {code}"
+        row.message = _message(err)
+    return row
+
+
+# --------------------------------------------------------------------- report
+
+def machine() -> str:
+    model = "n/a"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = " ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
+    return f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPUs ({model}), load {load}, Python {platform.python_version()}"
+
+
+def git_commit(path: Path) -> str:
+    try:
+        return subprocess.run(["git", "-C", str(path), "log", "-1", "--format=%H (%cs)"],
+                              capture_output=True, text=True, timeout=10).stdout.strip() or "n/a"
+    except (OSError, subprocess.SubprocessError):
+        return "n/a"
+
+
+def _cell(v) -> str:
+    return "" if v is None else str(v)
+
+
+def report(rows: list[Row], args, command: str, started: str, wall: float, missing: list[Problem]) -> str:
+    lines = ["# The FOND collection (`benchmarks/fond.py`)", "",
+             f"- date: {started} UTC, {wall:.0f} s in all",
+             f"- machine: {machine()}",
+             f"- synth: commit {git_commit(ROOT)}",
+             f"- collection: {Path(args.path).resolve()} at commit {git_commit(Path(args.path))}",
+             f"- command: `{command}`", ""]
+    ok = [r for r in rows if r.import_status == "ok"]
+    lines += [f"{len(rows)} problems run, {len(ok)} imported; "
+              + ", ".join(f"{s}: {sum(r.import_status == s for r in rows)}"
+                          for s in sorted({r.import_status for r in rows} - {"ok"})), ""]
+    if not args.import_only:
+        for attr, label in (("strong", "strong"), ("cyclic", "strong-cyclic")):
+            vals = [getattr(r, attr) for r in ok]
+            lines.append(f"- {label} plan: yes {vals.count('yes')}, no {vals.count('no')}, "
+                         f"other {len(vals) - vals.count('yes') - vals.count('no')}")
+        checked = [r for r in ok if r.oracle_strong]
+        agree = [r for r in checked if r.oracle_strong == r.strong and r.oracle_cyclic == r.cyclic]
+        lines.append(f"- oracle (independent fixpoint): {len(checked)} checked, {len(agree)} agree")
+        for r in checked:
+            if r not in agree:
+                lines.append(f"  - DISAGREES: {r.domain}/{r.problem}: synth {r.strong}/{r.cyclic}, "
+                             f"oracle {r.oracle_strong}/{r.oracle_cyclic}")
+        pairs = [r.pair_status for r in ok if r.pair_status]
+        lines.append("- find-pair: " + ", ".join(f"{s} {pairs.count(s)}" for s in sorted(set(pairs))))
+        lines.append("")
+    small = [r for r in ok if r.states <= 100_000]
+    slow = [r for r in small if r.import_s > 10]
+    lines.append(f"Import within 10 s: {len(small) - len(slow)} of the {len(small)} imported problems "
+                 f"(≤ 100 000 states); slower: "
+                 + (", ".join(f"{r.domain}/{r.problem} ({r.states} states, {r.import_s} s)" for r in slow)
+                    or "none"))
+    lines.append("")
+    head = ["domain", "problem", "bytes", "import", "states", "vertices", "import s", "states/s"]
+    if not args.import_only:
+        head += ["strong", "P* strong", "strong-cyclic", "P* cyclic", "oracle", "predicate",
+                 "stips", "find-pair", "|D|/|P|", "pair s"]
+    head += ["note"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [r.domain, r.problem, r.bytes, r.import_status, r.states, r.vertices, r.import_s,
+                 r.states_per_s]
+        if not args.import_only:
+            orc = f"{r.oracle_strong}/{r.oracle_cyclic}" if r.oracle_strong else ""
+            dp = f"{r.pair_d}/{r.pair_p}" if r.pair_d is not None else ""
+            cells += [r.strong, r.strong_closure, r.cyclic, r.cyclic_closure, orc, r.predicate,
+                      r.stipulations, r.pair_status, dp, r.pair_s]
+        cells += [r.message.replace("|", "\\|")]
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    if missing:
+        lines += ["", "Problems without a domain file (not run): "
+                  + ", ".join(f"{p.domain_name}/{p.name} ({p.note})" for p in missing)]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("path", type=Path)
+    ap.add_argument("--k", type=int, default=2)
+    ap.add_argument("--timeout", type=float, default=60, help="per step (import, each closure)")
+    ap.add_argument("--pair-timeout", type=float, default=None, help="find-pair's (default --timeout)")
+    ap.add_argument("--max-states", type=int, default=100_000)
+    ap.add_argument("--oracle-states", type=int, default=20_000)
+    ap.add_argument("--domains", nargs="*", default=None)
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--budget", type=float, default=None, help="start no step after S seconds")
+    ap.add_argument("--import-only", action="store_true")
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "fond.md")
+    args = ap.parse_args(argv)
+    if args.pair_timeout is None:
+        args.pair_timeout = args.timeout
+    command = "python benchmarks/fond.py " + " ".join(shlex.quote(a) for a in (argv or sys.argv[1:]))
+    started = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
+    t0 = time.monotonic()
+    stop_at = t0 + args.budget if args.budget else float("inf")
+    found = discover(args.path)
+    if args.domains:
+        unknown = set(args.domains) - set(found)
+        if unknown:
+            ap.error("no such domain: " + ", ".join(sorted(unknown)))
+        found = {d: found[d] for d in args.domains}
+    chosen = [p for d in found for p in smallest(found[d], args.k)]
+    missing = [p for d in found for p in found[d] if p.domain is None]
+    lock = threading.Lock()
+    with tempfile.TemporaryDirectory(prefix="fond-") as tmp:
+        def one(p):
+            r = measure(p, args, Path(tmp), stop_at)
+            with lock:
+                print(f"[{time.monotonic() - t0:6.0f} s] {r.domain}/{r.problem}: {r.import_status} "
+                      f"{r.states} states {r.import_s} s; strong {r.strong} cyclic {r.cyclic} "
+                      f"oracle {r.oracle_strong}/{r.oracle_cyclic}; pair {r.pair_status} {r.message}",
+                      file=sys.stderr, flush=True)
+            return r
+        with ThreadPoolExecutor(max(1, args.jobs)) as pool:
+            rows = list(pool.map(one, chosen))
+    text = report(rows, args, command, started, time.monotonic() - t0, missing)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    with open(args.out.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        for r in rows:
+            w.writerow([_cell(getattr(r, c)) for c in COLUMNS])
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

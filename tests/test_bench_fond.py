@@ -1,0 +1,78 @@
+"""benchmarks/fond.py: discovery and ordering on a tiny fake collection, and its oracle."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _fond():
+    spec = importlib.util.spec_from_file_location("bench_fond", ROOT / "benchmarks" / "fond.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["bench_fond"] = mod          # dataclasses look the module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _domain(name):
+    return f"; a comment (define (problem fake))\n(define (domain {name}) (:predicates (p)))\n"
+
+
+def _problem(name, domain, pad=0):
+    return f"(define (problem {name}) (:domain {domain}) (:init) (:goal (p)))" + " " * pad + "\n"
+
+
+def test_discover_both_layouts_and_order(tmp_path):
+    fond = _fond()
+    shared = tmp_path / "benchmarks" / "shared"
+    shared.mkdir(parents=True)
+    (shared / "domain.pddl").write_text(_domain("s"))
+    (shared / "domain-fixed.pddl").write_text(_domain("s"))
+    (shared / "domain-other.pddl").write_text(_domain("other"))
+    (shared / "domain.pddl.fip").write_text("not pddl")
+    (shared / "p10.pddl").write_text(_problem("p10", "s"))
+    (shared / "p2.pddl").write_text(_problem("p2", "s"))
+    (shared / "p1.pddl").write_text(_problem("p1", "s", pad=50))
+    per = tmp_path / "benchmarks" / "per"
+    per.mkdir()
+    for i in (1, 2):
+        (per / f"d_{i}_1.pddl").write_text(_domain(f"f{i}"))
+        (per / f"p_{i}_1.pddl").write_text(_problem(f"p{i}", f"f{i}", pad=i))
+    (per / "d_1_1-fixed.pddl").write_text(_domain("f1"))
+    mapf = tmp_path / "benchmarks" / "mapf"
+    mapf.mkdir()
+    (mapf / "domain_p01.pddl").write_text(_domain("m"))
+    (mapf / "p01.pddl").write_text(_problem("p01", "m"))
+    (mapf / "p02.pddl").write_text(_problem("p02", "nowhere"))
+    (tmp_path / "benchmarks" / "empty").mkdir()
+
+    found = fond.discover(tmp_path)
+    assert sorted(found) == ["mapf", "per", "shared"]
+    by = {d: {p.name: p for p in ps} for d, ps in found.items()}
+    assert set(by["shared"]) == {"p1", "p2", "p10"}
+    assert all(p.domain.name == "domain-fixed.pddl" for p in by["shared"].values())
+    assert by["per"]["p_1_1"].domain.name == "d_1_1-fixed.pddl"
+    assert by["per"]["p_2_1"].domain.name == "d_2_1.pddl"
+    assert by["mapf"]["p01"].domain.name == "domain_p01.pddl"
+    assert by["mapf"]["p02"].domain is None and "nowhere" in by["mapf"]["p02"].note
+    # by size, then p2 before p10
+    assert [p.name for p in fond.smallest(found["shared"], 2)] == ["p2", "p10"]
+    assert [p.name for p in fond.smallest(found["per"], 1)] == ["p_1_1"]
+
+
+def test_private_predicate_and_oracle():
+    fond = _fond()
+    states = {"s0": ["at(a)", "k"], "s1": ["at(b)", "k"], "s2": ["at(c)", "on(x,y)", "k"]}
+    assert fond.private_predicate(states, "s0") == ("at", ["at(b)", "at(c)"])
+    # s0 -try-> o0 -> {s1, s0}; s1 goal.  strong: no (s0 may stay), strong-cyclic: yes
+    world = {"vertices": {"s0": "act", "o0": "obs", "s1": "act", "s2": "act", "o2": "obs"},
+             "initial": ["s0"],
+             "edges": [["s0", "o0", "try"], ["o0", "s1", "[a]"], ["o0", "s0", "[b]"],
+                       ["s0", "o2", "go"], ["o2", "s2", "[c]"]]}
+    assert fond.oracle(world, ["s1"]) == (False, True)
+    assert fond.oracle(world, ["s2"]) == (True, True)
+    world["edges"][2] = ["o0", "s2", "[b]"]      # s2 a dead end now, unless it is the goal
+    assert fond.oracle(world, ["s1"]) == (False, False)
