@@ -6,7 +6,7 @@ are read where they are, never copied into this repository):
 
     python benchmarks/fond.py PATH [--k 2] [--timeout 60] [--max-states 100000]
                               [--pair-timeout S] [--domains NAME ...] [--jobs 1]
-                              [--budget S] [--import-only]
+                              [--budget S] [--import-only] [--skip-pair]
                               [--out benchmarks/results/fond.md]
 
 PATH is the checkout (or its ``benchmarks/`` folder).  Every sub-folder
@@ -36,7 +36,8 @@ environment) with a time limit, so a slow problem cannot hang the run:
 
 1. ``synth import-pddl DOMAIN PROBLEM --json --timeout T --max-states N``:
    states, vertices, edges, wall seconds (of the whole process, so parsing
-   and writing included) and states per second; or the error, classified as
+   and writing included) its processor time (``cpu s``: the machine is shared, so wall time
+   varies with the load) and states per second; or the error, classified as
    ``over-limit`` (more than N states or outcomes), ``unsupported`` (a PDDL
    feature synth refuses by name), ``timeout`` (exit 3), ``error`` (any
    other exit 2: the first line of the message is kept).
@@ -80,6 +81,7 @@ import os
 import platform
 import re
 import shlex
+import signal
 import subprocess
 import sys
 import tempfile
@@ -201,16 +203,38 @@ def synth_command() -> list[str]:
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "synth"]
 
 
-def run(cmd: list[str], limit: float) -> tuple[int | None, str, str, float]:
-    """(exit code or None on the time limit, stdout, stderr, wall seconds)."""
+_CPU = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
+        "u = resource.getrusage(resource.RUSAGE_CHILDREN); "
+        "sys.stderr.write(f'\\ncpu-seconds {u.ru_utime + u.ru_stime:.3f}\\n'); sys.exit(r.returncode)")
+
+
+def run(cmd: list[str], limit: float, cpu: bool = False) -> tuple[int | None, str, str, float]:
+    """(exit code or None on the time limit, stdout, stderr, wall seconds).
+
+    The command runs in its own session, killed as a whole at the limit.
+    With ``cpu``, it runs under a small Python wrapper that appends
+    ``cpu-seconds X`` (the command's processor time) to stderr.
+    """
+    if cpu:
+        cmd = [sys.executable, "-c", _CPU, *cmd]
     t = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=limit)
-        return p.returncode, p.stdout, p.stderr, time.perf_counter() - t
-    except subprocess.TimeoutExpired as e:
-        out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-        err = e.stderr.decode() if isinstance(e.stderr, bytes) else (e.stderr or "")
-        return None, out, err, time.perf_counter() - t
+        out, err = p.communicate(timeout=limit)
+        return p.returncode, out, err, time.perf_counter() - t
+    except subprocess.TimeoutExpired:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        out, err = p.communicate()
+        return None, out or "", err or "", time.perf_counter() - t
+
+
+def cpu_seconds(err: str) -> float | None:
+    m = re.search(r"^cpu-seconds ([0-9.]+)$", err, re.M)
+    return float(m.group(1)) if m else None
 
 
 def _message(err: str) -> str:
@@ -218,7 +242,8 @@ def _message(err: str) -> str:
     lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
     for ln in lines:
         if ln.startswith("synth: error:") or ln.startswith("Error"):
-            return ln.removeprefix("synth: error:").strip()[:240]
+            ln = ln.removeprefix("synth: error:").strip()
+            return re.sub(r"^\S*/([^/\s]+\.pddl): ", r"\1: ", ln)[:240]
     lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing)\b", ln)]
     return lines[-1][:240] if lines else ""
 
@@ -331,6 +356,7 @@ class Row:
     vertices: int | None = None
     edges: int | None = None
     import_s: float | None = None
+    import_cpu: float | None = None
     states_per_s: float | None = None
     message: str = ""
     strong: str = ""
@@ -375,11 +401,13 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
     out = work / f"{p.domain_name}__{p.name}"
     cmd = synth_command() + ["import-pddl", str(p.domain), str(p.problem), "-o", str(out), "--json",
                              "--timeout", str(args.timeout), "--max-states", str(args.max_states)]
-    code, so, err, secs = run(cmd, args.timeout + 30)
+    code, so, err, secs = run(cmd, args.timeout + 30, cpu=True)
     row.import_s = round(secs, 2)
+    row.import_cpu = cpu_seconds(err)
     if code != 0:
         row.import_status = classify(code, err)
-        row.message = _message(err) if code is not None else f"killed after {secs:.0f} s"
+        row.message = (_message(err) if code is not None
+                       else f"killed after {secs:.0f} s (past its own --timeout)")
         return row
     info = json.loads(so)
     row.import_status = "ok"
@@ -400,7 +428,7 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
         goal = json.loads(problem.read_text())["goal"]
         s, c = oracle(world, goal)
         row.oracle_strong, row.oracle_cyclic = ("yes" if s else "no"), ("yes" if c else "no")
-    if time.monotonic() > stop_at:
+    if time.monotonic() > stop_at or args.skip_pair:
         return row
     states = json.loads((out / "states.json").read_text())["states"]
     world_initial = "s0" if "s0" in states else min(states, key=_natural)
@@ -485,13 +513,14 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
         lines.append("- find-pair: " + ", ".join(f"{s} {pairs.count(s)}" for s in sorted(set(pairs))))
         lines.append("")
     small = [r for r in ok if r.states <= 100_000]
-    slow = [r for r in small if r.import_s > 10]
+    slow = [r for r in small if r.import_s > 10 or (r.import_cpu or 0) > 10]
     lines.append(f"Import within 10 s: {len(small) - len(slow)} of the {len(small)} imported problems "
                  f"(≤ 100 000 states); slower: "
-                 + (", ".join(f"{r.domain}/{r.problem} ({r.states} states, {r.import_s} s)" for r in slow)
+                 + (", ".join(f"{r.domain}/{r.problem} ({r.states} states, {r.import_s} s, cpu {r.import_cpu} s)" for r in slow)
                     or "none"))
     lines.append("")
-    head = ["domain", "problem", "bytes", "import", "states", "vertices", "import s", "states/s"]
+    head = ["domain", "problem", "bytes", "import", "states", "vertices", "import s", "cpu s",
+            "states/s"]
     if not args.import_only:
         head += ["strong", "P* strong", "strong-cyclic", "P* cyclic", "oracle", "predicate",
                  "stips", "find-pair", "|D|/|P|", "pair s"]
@@ -499,7 +528,7 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         cells = [r.domain, r.problem, r.bytes, r.import_status, r.states, r.vertices, r.import_s,
-                 r.states_per_s]
+                 r.import_cpu, r.states_per_s]
         if not args.import_only:
             orc = f"{r.oracle_strong}/{r.oracle_cyclic}" if r.oracle_strong else ""
             dp = f"{r.pair_d}/{r.pair_p}" if r.pair_d is not None else ""
@@ -525,6 +554,7 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--budget", type=float, default=None, help="start no step after S seconds")
     ap.add_argument("--import-only", action="store_true")
+    ap.add_argument("--skip-pair", action="store_true", help="no find-pair step")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "fond.md")
     args = ap.parse_args(argv)
     if args.pair_timeout is None:

@@ -216,16 +216,24 @@ def _applicability(task: Task):
 
     Preconditions that are conjunctions of literals are tested as set
     inclusions, and only when one of their positive atoms (the key) is in
-    the state; the others are evaluated by :func:`holds`.
+    the state; the others are evaluated by :func:`holds`.  The key is the
+    positive atom that the fewest actions' preconditions mention (ties: the
+    least atom), so an atom most states hold (``(handempty)``) is rarely a
+    key and a state wakes few actions that then fail their test.
     """
+    literal = [(n, a, as_literals(a.precondition)) for n, a in enumerate(task.actions)]
+    uses: dict = {}
+    for _, _, lits in literal:
+        for atom in (lits[0] if lits else ()):
+            uses[atom] = uses.get(atom, 0) + 1
     by_key: dict = {}
     free = []
-    for n, a in enumerate(task.actions):
-        lits = as_literals(a.precondition)
+    for n, a, lits in literal:
         if lits is None:
             free.append((n, a, None))
         elif lits[0]:
-            by_key.setdefault(min(lits[0]), []).append((n, a, lits))
+            key = min(lits[0], key=lambda x: (uses[x], x))
+            by_key.setdefault(key, []).append((n, a, lits))
         else:
             free.append((n, a, lits))
 
