@@ -502,7 +502,12 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
             vals = [getattr(r, attr) for r in ok]
             lines.append(f"- {label} plan: yes {vals.count('yes')}, no {vals.count('no')}, "
                          f"other {len(vals) - vals.count('yes') - vals.count('no')}")
-        checked = [r for r in ok if r.oracle_strong]
+        checked = [r for r in ok if r.oracle_strong and r.strong in ("yes", "no")
+                   and r.cyclic in ("yes", "no")]
+        for r in ok:
+            if r.oracle_strong and r not in checked:
+                lines.append(f"  - not compared (synth {r.strong}/{r.cyclic}): {r.domain}/{r.problem}, "
+                             f"oracle {r.oracle_strong}/{r.oracle_cyclic}")
         agree = [r for r in checked if r.oracle_strong == r.strong and r.oracle_cyclic == r.cyclic]
         lines.append(f"- oracle (independent fixpoint): {len(checked)} checked, {len(agree)} agree")
         for r in checked:
