@@ -101,13 +101,14 @@ class Clock:
     synth.errors.Timeout: time limit reached while building
     """
 
-    __slots__ = ("deadline", "phase", "every", "n")
+    __slots__ = ("deadline", "phase", "every", "n", "limited")
 
     def __init__(self, deadline: Deadline | None, phase: str, every: int = 4096):
         self.deadline, self.phase, self.every, self.n = Deadline.of(deadline), phase, every, 0
+        self.limited = self.deadline.limited    # read once: tick runs once per clause built
 
     def tick(self) -> None:
-        if not self.deadline.limited:
+        if not self.limited:
             return
         self.n += 1
         if self.n % self.every == 0:
