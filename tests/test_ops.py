@@ -7,9 +7,11 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.errors import InputError
-from synth.model.ops import (Comparison, compare, image, inclusion_witness, is_execution,
-                       is_state_determined, minimise, preimage, product, reached, sde,
-                       state_determined_witness, trim, union)
+from synth.model.inclusion import Comparison
+from synth.model.minimise import minimise
+from synth.model.ops import (compare, image, inclusion_witness, is_execution, is_state_determined,
+                             preimage, product, reached, sde, state_determined_witness, trim,
+                             union)
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from tests.strategies import all_words, filters, language, pgraphs
 

@@ -27,7 +27,8 @@ from synth.bench.generators import random_problem
 from synth.errors import InputError
 from synth.inference.decoy import is_decoy
 from synth.model.closure import closure
-from synth.model.ops import compare, minimise, product
+from synth.model.minimise import minimise
+from synth.model.ops import compare, product
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
 from synth.model.solves import solves

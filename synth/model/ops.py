@@ -1,8 +1,11 @@
 """Operations on p-graphs and filters (MODEL §1).
 
 Reached sets and executions, state-determinacy and the subset construction
-SDE, disjoint union, product, image and preimage under a label map, language
-inclusion with shortest witnesses, comparison, trimming and minimisation.
+SDE, disjoint union, product, image and preimage under a label map, and
+trimming.  Language inclusion with shortest witnesses and comparison live in
+:mod:`synth.model.inclusion` (and are importable from here too), minimisation
+in :mod:`synth.model.minimise`, the shared primitives in
+:mod:`synth.model.primitives`.
 
 Every function works on :class:`~synth.model.pgraph.PGraph` and on
 :class:`~synth.model.pgraph.Filter` unless its docstring says otherwise; none
@@ -19,8 +22,9 @@ from run to run, independently of ``PYTHONHASHSEED``.
 Functions
 ---------
 reached, is_execution, state_determined_witness, is_state_determined, sde,
-union, product, joint_steps, image, preimage, inclusion_witness, compare, Comparison,
-trim, minimise; for the other model modules: ordered_initial, path_word, new_pgraph
+union, product, joint_steps, image, preimage, trim; from synth.model.inclusion:
+inclusion_witness, compare; for the other model modules: ordered_initial, path_word,
+new_pgraph (from synth.model.primitives)
 
 >>> from synth.model.pgraph import ACT, OBS, PGraph
 >>> g = PGraph.build({"a": ACT, "o1": OBS, "o2": OBS}, ["a"],
@@ -36,49 +40,17 @@ from __future__ import annotations
 
 import weakref
 from collections import deque
-from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Iterable, Iterator, Mapping
 
 from synth.errors import InputError
-from synth.model.pgraph import ACT, Edge, Filter, PGraph
+from synth.model.inclusion import compare, inclusion_witness
+from synth.model.pgraph import Edge, Filter, PGraph
+from synth.model.primitives import (Word, check_graph, new_filter, new_pgraph, ordered_initial,
+                                    path_word)
 
 __all__ = ["reached", "is_execution", "state_determined_witness", "is_state_determined",
            "sde", "union", "product", "joint_steps", "image", "preimage", "inclusion_witness",
-           "compare", "Comparison", "trim", "minimise", "ordered_initial", "path_word",
-           "new_pgraph"]
-
-Word = tuple
-
-
-# ----------------------------------------------------------------------------
-# helpers
-
-def ordered_initial(G) -> list:
-    """V0 in the graph's vertex order (deterministic, hash-seed independent)."""
-    init = G.initial
-    if len(init) == 1:
-        return list(init)
-    return [v for v in G.vertices if v in init]
-
-
-def path_word(parent: dict, state) -> Word:
-    """The word labelling the BFS-tree path from a root to ``state``."""
-    out = []
-    while True:
-        p = parent[state]
-        if p is None:
-            break
-        state, x = p
-        out.append(x)
-    out.reverse()
-    return tuple(out)
-
-
-def _check_graph(G, name: str = "G") -> None:
-    if not isinstance(G, (PGraph, Filter)):
-        raise InputError(f"{name} must be a PGraph or a Filter", key=name,
-                         value=type(G).__name__)
+           "compare", "trim", "ordered_initial", "path_word", "new_pgraph"]
 
 
 def _step(G, S: Iterable, x: str) -> frozenset:
@@ -89,40 +61,6 @@ def _step(G, S: Iterable, x: str) -> frozenset:
         if ts:
             out.update(ts)
     return frozenset(out)
-
-
-def _merged(triples: Iterable) -> list:
-    """Edges from (u, v, x) triples, one Edge per (u, v) with the united labels."""
-    by: dict = {}
-    for u, v, x in triples:
-        key = (u, v)
-        ls = by.get(key)
-        if ls is None:
-            by[key] = [x]
-        else:
-            ls.append(x)
-    return [Edge(u, v, frozenset(xs)) for (u, v), xs in by.items()]
-
-
-def new_pgraph(types: dict, initial, edges, actions, observations, groups=None) -> PGraph:
-    """A PGraph from already merged edges (one Edge per (u, v)); still validated.
-
-    Calls the dataclass constructor directly: ``PGraph.build`` would merge
-    the edges again, which dominates the cost on large graphs.
-    """
-    groups = MappingProxyType({g: frozenset(vs) for g, vs in (groups or {}).items()})
-    return PGraph(MappingProxyType(types), frozenset(initial), tuple(edges),
-                  frozenset(actions), frozenset(observations), groups)
-
-
-def _new_filter(vertices, initial, edges, alphabet) -> Filter:
-    """A Filter from already merged edges; the alphabet is extended by the labels."""
-    edges = tuple(edges)
-    alpha = set(alphabet)
-    for e in edges:
-        if not e.labels <= alpha:
-            alpha.update(e.labels)
-    return Filter(tuple(vertices), frozenset(initial), edges, frozenset(alpha))
 
 
 # ----------------------------------------------------------------------------
@@ -332,7 +270,7 @@ def sde(G):
     once.  Time O(Σ_S Σ_{v∈S} deg(v)) over the constructed sets S — at most
     exponential in |V|, linear when G is already state-determined.
     """
-    _check_graph(G)
+    check_graph(G)
     is_pg = isinstance(G, PGraph)
     root = frozenset(G.initial)
     seen = {root: None}
@@ -377,7 +315,7 @@ def sde(G):
                                  value=sorted(map(str, S)))
             types[S] = ts.pop()
         return new_pgraph(types, [root], edges, G.actions, G.observations)
-    return _new_filter(order, [root], edges, G.alphabet)
+    return new_filter(order, [root], edges, G.alphabet)
 
 
 # ----------------------------------------------------------------------------
@@ -421,7 +359,7 @@ def union(*graphs):
     if not graphs:
         raise InputError("union needs at least one graph", key="graphs", value=0)
     for i, G in enumerate(graphs):
-        _check_graph(G, f"graphs[{i}]")
+        check_graph(G, f"graphs[{i}]")
     kinds = {type(G) for G in graphs}
     if len(kinds) > 1:
         raise InputError("union of p-graphs and filters", key="graphs",
@@ -444,7 +382,7 @@ def union(*graphs):
                 groups.setdefault(name, set()).update((i, v) for v in members)
         return new_pgraph(types, initial, edges, acts, obss, groups)
     alpha = frozenset().union(*(G.alphabet for G in graphs))
-    return _new_filter(vertices, initial, edges, alpha)
+    return new_filter(vertices, initial, edges, alpha)
 
 
 def joint_steps(G, H) -> Iterator[tuple[tuple, dict]]:
@@ -533,8 +471,8 @@ def product(G, H):
     For p-graphs with equal initial types every reachable pair has equal
     types, since both sides alternate in step.
     """
-    _check_graph(G, "G")
-    _check_graph(H, "H")
+    check_graph(G, "G")
+    check_graph(H, "H")
     gp, hp = isinstance(G, PGraph), isinstance(H, PGraph)
     if gp and hp and G.initial_type != H.initial_type:
         raise InputError("the operands of a product must have initial vertices of one type",
@@ -555,7 +493,7 @@ def product(G, H):
             types = {p: H.types[p[1]] for p in order}
             acts, obss = H.actions, H.observations
         return new_pgraph(types, roots, edges, acts, obss)
-    return _new_filter(order, roots, edges, G.alphabet & H.alphabet)
+    return new_filter(order, roots, edges, G.alphabet & H.alphabet)
 
 
 # ----------------------------------------------------------------------------
@@ -589,11 +527,11 @@ def image(G, h: Mapping[str, str]) -> Filter:
     -----
     O(|V| + Σ|L|) over the edges.
     """
-    _check_graph(G)
+    check_graph(G)
     get = h.get
     edges = [Edge(e.source, e.target, frozenset(get(x, x) for x in e.labels)) for e in G.edges]
     alpha = frozenset(get(x, x) for x in G.alphabet)
-    return _new_filter(G.vertices, G.initial, edges, alpha)
+    return new_filter(G.vertices, G.initial, edges, alpha)
 
 
 def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
@@ -627,7 +565,7 @@ def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
     -----
     Builds the inverse map once: O(|events| + |V| + Σ|L|·|h⁻¹|).
     """
-    _check_graph(I, "I")
+    check_graph(I, "I")
     events = frozenset(events)
     inv: dict = {}
     for e in events:
@@ -641,141 +579,11 @@ def preimage(I: Filter, h: Mapping[str, str], events: Iterable[str]) -> Filter:
                 pre.update(s)
         if pre:
             edges.append(Edge(e.source, e.target, frozenset(pre)))
-    return _new_filter(I.vertices, I.initial, edges, events)
+    return new_filter(I.vertices, I.initial, edges, events)
 
 
 # ----------------------------------------------------------------------------
-# inclusion, comparison
-
-def inclusion_witness(A, B) -> Word | None:
-    """A shortest word of L(A) \\ L(B), or None when L(A) ⊆ L(B) (MODEL §1).
-
-    Parameters
-    ----------
-    A, B : PGraph or Filter
-        Either may be nondeterministic.
-
-    Returns
-    -------
-    tuple of str or None
-        A shortest s ∈ L(A) with V^B_s = ∅, ties broken by sorted label
-        order; None if there is none.
-
-    Examples
-    --------
-    >>> from synth.model.pgraph import ACT, OBS, PGraph
-    >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
-    >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
-    >>> inclusion_witness(a, b)
-    ('go', 'ok')
-    >>> inclusion_witness(b, a) is None
-    True
-
-    Notes
-    -----
-    Breadth-first search on the fly over pairs (a, V^B_s) with a ∈ V^A_s,
-    never building SDE(B) in full; B's subset steps are memoised per
-    (set, label).  Time O(|V_A| · k · d) where k is the number of reached
-    sets of B that are visited (k ≤ |V_B| when B is state-determined).
-    """
-    _check_graph(A, "A")
-    _check_graph(B, "B")
-    b0 = frozenset(B.initial)
-    roots = [(a, b0) for a in ordered_initial(A)]
-    parent: dict = dict.fromkeys(roots)
-    queue = deque(roots)
-    memo: dict = {}
-    Aout = A._out
-    Bout = B._out
-    sorted_labels: dict = {}
-    while queue:
-        state = queue.popleft()
-        a, S = state
-        row = Aout[a]
-        labs = sorted_labels.get(a)
-        if labs is None:
-            labs = sorted_labels[a] = sorted(row)
-        for x in labs:
-            key = (S, x)
-            T = memo.get(key)
-            if T is None:
-                if len(S) == 1:
-                    for v in S:
-                        T = frozenset(Bout[v].get(x, ()))
-                else:
-                    acc = set()
-                    for v in S:
-                        ts = Bout[v].get(x)
-                        if ts:
-                            acc.update(ts)
-                    T = frozenset(acc)
-                memo[key] = T
-            if not T:
-                return path_word(parent, state) + (x,)
-            for a2 in row[x]:
-                t = (a2, T)
-                if t not in parent:
-                    parent[t] = (state, x)
-                    queue.append(t)
-    return None
-
-
-@dataclass(frozen=True)
-class Comparison:
-    """The result of :func:`compare` (MODEL §6 ``synth compare``).
-
-    ``relation`` is ``"equal"`` (L(A) = L(B)), ``"subset"`` (L(A) ⊂ L(B)),
-    ``"superset"`` (L(A) ⊃ L(B)) or ``"incomparable"``; ``a_not_b`` and
-    ``b_not_a`` are shortest witnesses of L(A) \\ L(B) and L(B) \\ L(A), or None.
-    """
-
-    relation: str
-    a_not_b: Word | None
-    b_not_a: Word | None
-
-
-def compare(A, B) -> Comparison:
-    """Compare the languages of A and B (MODEL §1, §6).
-
-    Parameters
-    ----------
-    A, B : PGraph or Filter
-
-    Returns
-    -------
-    Comparison
-        ``relation`` ∈ {"equal", "subset", "superset", "incomparable"} and
-        the two shortest witnesses (or None).
-
-    Examples
-    --------
-    >>> from synth.model.pgraph import ACT, OBS, PGraph
-    >>> a = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
-    >>> b = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"])])
-    >>> compare(a, b)
-    Comparison(relation='subset', a_not_b=None, b_not_a=('run',))
-    >>> compare(a, a).relation
-    'equal'
-
-    Notes
-    -----
-    Two calls of :func:`inclusion_witness`.
-    """
-    ab = inclusion_witness(A, B)
-    ba = inclusion_witness(B, A)
-    if ab is None and ba is None:
-        rel = "equal"
-    elif ab is None:
-        rel = "subset"
-    elif ba is None:
-        rel = "superset"
-    else:
-        rel = "incomparable"
-    return Comparison(rel, ab, ba)
-
-
-# ----------------------------------------------------------------------------
-# trim, minimise
+# trim
 
 def trim(G):
     """The sub-graph of G reachable from V0 (MODEL §1).
@@ -802,7 +610,7 @@ def trim(G):
     -----
     Breadth-first search, O(|V| + |E|).
     """
-    _check_graph(G)
+    check_graph(G)
     seen = set(G.initial)
     queue = deque(seen)
     out = G._out
@@ -821,87 +629,4 @@ def trim(G):
         types = {v: G.types[v] for v in vertices}
         groups = {n: [v for v in m if v in seen] for n, m in G.groups.items()}
         return new_pgraph(types, G.initial, edges, G.actions, G.observations, groups)
-    return _new_filter(vertices, G.initial, edges, G.alphabet)
-
-
-def minimise(G):
-    """The smallest state-determined graph with the language of G (MODEL §1).
-
-    Parameters
-    ----------
-    G : PGraph or Filter
-        Normally state-determined; if not, SDE(G) is minimised.
-
-    Returns
-    -------
-    PGraph or Filter
-        Same class.  Vertices are representatives (the first member, in the
-        vertex order of trim(G) or SDE(G)) of the classes of equivalent
-        states; alphabets kept; groups dropped.  For a p-graph, states of
-        different types are never merged (a p-graph must stay well-typed),
-        and the result is the smallest state-determined p-graph with
-        language L(G).
-
-    Examples
-    --------
-    >>> from synth.model.pgraph import ACT, OBS, PGraph
-    >>> g = PGraph.build({"a": ACT, "o1": OBS, "b": ACT, "o2": OBS}, ["a"],
-    ...                  [("a", "o1", "go"), ("o1", "b", "ok"), ("b", "o2", "go"),
-    ...                   ("o2", "a", "ok")])
-    >>> m = minimise(g)
-    >>> m.vertices, compare(m, g).relation
-    (('a', 'o1'), 'equal')
-
-    Notes
-    -----
-    Trim (or SDE), then Moore partition refinement for a partial DFA whose
-    states are all accepting (the language is prefix-closed; the missing
-    transitions go to an implicit rejecting sink).  The initial partition is
-    by type (p-graphs) or trivial (filters); a round splits every block by
-    the signature (block, ((x, block(succ(v, x))) for x in sorted labels)).
-    Each round costs O(|V| + |E|); at most |V| rounds, typically few.
-    """
-    _check_graph(G)
-    G = trim(G) if is_state_determined(G) else sde(G)
-    verts = G.vertices
-    index = {v: i for i, v in enumerate(verts)}
-    n = len(verts)
-    out = G._out
-    rows = []
-    for v in verts:
-        r = out[v]
-        rows.append([(x, index[r[x][0]]) for x in sorted(r)])
-    if isinstance(G, PGraph):
-        block = [0 if G.types[v] == ACT else 1 for v in verts]
-    else:
-        block = [0] * n
-    nblocks = len(set(block))
-    while True:
-        sigs: dict = {}
-        new = [0] * n
-        for i in range(n):
-            sig = (block[i], tuple((x, block[j]) for x, j in rows[i]))
-            b = sigs.get(sig)
-            if b is None:
-                b = sigs[sig] = len(sigs)
-            new[i] = b
-        block = new
-        if len(sigs) == nblocks:
-            break
-        nblocks = len(sigs)
-    rep: dict = {}
-    for i in range(n):
-        rep.setdefault(block[i], verts[i])
-    reps = list(rep.values())
-    edges = []
-    for i in range(n):
-        if verts[i] == rep[block[i]]:  # one representative per block
-            u = verts[i]
-            for x, j in rows[i]:
-                edges.append((u, rep[block[j]], x))
-    edges = _merged(edges)
-    initial = [rep[block[index[v]]] for v in G.initial]
-    if isinstance(G, PGraph):
-        types = {v: G.types[v] for v in reps}
-        return new_pgraph(types, initial, edges, G.actions, G.observations)
-    return _new_filter(reps, initial, edges, G.alphabet)
+    return new_filter(vertices, G.initial, edges, G.alphabet)

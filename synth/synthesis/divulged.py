@@ -63,7 +63,7 @@ from synth.errors import Timeout, VerificationError
 from synth.model.json_form import pgraph_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.inference.verify import trim_to_world, verify
-from synth.model.ops import minimise
+from synth.model.minimise import minimise
 from synth.model.pgraph import PGraph
 from synth.model.problem import Problem
 

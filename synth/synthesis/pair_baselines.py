@@ -39,7 +39,7 @@ from synth.status import Status
 from synth.errors import InputError, Timeout, VerificationError
 from synth.inference.observers import check
 from synth.model.closure import closure
-from synth.model.ops import minimise
+from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
 from synth.model.solves import solves

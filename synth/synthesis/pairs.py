@@ -79,7 +79,7 @@ from synth.inference.hindsight import hindsight_violations, is_hindsight, presen
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
 from synth.inference.verify import trim_to_world, verify
 from synth.model.closure import closure
-from synth.model.ops import minimise
+from synth.model.minimise import minimise
 from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
 from synth.model.solves import solves
