@@ -18,7 +18,7 @@ Three parts, all in one run on the same machine:
    this code with ``--observer-encoding cegar`` and ``exact`` (its default
    solver), and this code with ``cegar`` and a named solver (``cadical195``,
    ``glucose4``, ``minisat22``, or the race ``glucose4+minisat22``).  Each run has its own
-   process (the child of :class:`synth.bench.runner._Child`, with
+   process (the child of :class:`synth.bench.one_run.ChildProcess`, with
    ``PYTHONPATH`` set to the code's checkout; the child reports which
    ``synth`` it imported, and the run stops if it is not the expected one),
    killed ``--grace`` seconds after its limit.  The configurations of an
@@ -162,9 +162,9 @@ def load_average() -> str:
 
 def spawn(root: Path, job: dict, limit: float) -> tuple[dict | None, list | None, str]:
     """Run ``job`` in a child under ``root``'s synth: (ready message, runs, failure)."""
-    from synth.bench.runner import STARTUP_LIMIT, _Child
+    from synth.bench.one_run import STARTUP_LIMIT, ChildProcess
 
-    child = _Child(job, command=(str(Path(__file__).resolve()), "--child"), root=root)
+    child = ChildProcess(job, command=(str(Path(__file__).resolve()), "--child"), root=root)
     try:
         ready = child.recv(STARTUP_LIMIT)
         if not isinstance(ready, dict) or "ready" not in ready:

@@ -12,6 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
+import synth.bench.one_run as one_run
 import synth.bench.runner as bench
 from synth.cli import app
 from synth.files.io import load_problem
@@ -36,7 +37,7 @@ def test_sweep_writes_csv_md_png(local_sweep):
     assert {(r["instance"], r["encoding"]) for r in rows} == {
         (f"homes-{s}-0", e) for s in (2, 3) for e in ("sat", "baseline")}
     for r in rows:
-        assert set(r) == set(bench.FIELDS)
+        assert set(r) == set(one_run.FIELDS)
         assert r["status"] == "found", r
         assert r["states"] == 2 and r["optimal"] is True and r["verified"] is True
         assert r["wall_seconds"] >= 0 and r["cpu_seconds"] >= 0 and r["max_rss_kib"] > 0
@@ -48,7 +49,7 @@ def test_sweep_writes_csv_md_png(local_sweep):
 
     with open(out / "results.csv", newline="") as f:
         reader = csv.DictReader(f)
-        assert tuple(reader.fieldnames) == bench.FIELDS
+        assert tuple(reader.fieldnames) == one_run.FIELDS
         table = list(reader)
     assert len(table) == 4 and {r["status"] for r in table} == {"found"}
 
@@ -70,7 +71,7 @@ def test_overrun_is_unknown(tmp_path):
     assert "> 0.05 s" in (tmp_path / "results.md").read_text()
 
 
-class _Sleeper(bench._Child):
+class _Sleeper(one_run.ChildProcess):
     """A child that reports ready and then never answers."""
 
     def __init__(self, run):
@@ -79,7 +80,7 @@ class _Sleeper(bench._Child):
         import tempfile
         import threading
         self.err = tempfile.TemporaryFile()
-        code = (f"import time; print({bench._MARK!r} + '{{\"ready\": true}}', flush=True); "
+        code = (f"import time; print({one_run._MARK!r} + '{{\"ready\": true}}', flush=True); "
                 "time.sleep(60)")
         self.proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                                      stderr=self.err, text=True)
@@ -88,9 +89,9 @@ class _Sleeper(bench._Child):
 
 
 def test_a_run_past_its_limit_is_killed(monkeypatch):
-    monkeypatch.setattr(bench, "_Child", _Sleeper)
+    monkeypatch.setattr(one_run, "ChildProcess", _Sleeper)
     run = bench.plan_runs(["homes"], [2], ["sat"], timeout=0.1)[0]
-    row = bench.run_one(run, grace_seconds=0.1)
+    row = one_run.run_one(run, grace_seconds=0.1)
     assert row["status"] == "unknown" and row["killed"] is True
     assert "killed" in row["message"]
 
@@ -117,7 +118,7 @@ def test_dask_cluster_gives_the_same_results(local_sweep, tmp_path):
     assert [key(r) for r in rows] == [key(r) for r in local]
     assert [(r["status"], r["states"]) for r in rows] == [(r["status"], r["states"])
                                                           for r in local]
-    assert all(set(r) == set(bench.FIELDS) for r in rows)
+    assert all(set(r) == set(one_run.FIELDS) for r in rows)
     assert (tmp_path / "results.csv").exists() and (tmp_path / "time-homes.png").exists()
 
 
@@ -308,15 +309,15 @@ def test_pair_reverification_catches_a_bad_pair():
     from synth.bench.families import FAMILIES
     from synth.synthesis.pairs import find_pair
     run = dict(bench.plan_runs(["homes"], [2], ["sat"], task="pair")[0])
-    problem = bench._build(run)
+    problem = one_run._build(run)
     assert problem.plan is None and problem.terminal is None
     assert FAMILIES["homes"](2, 0).plan is not None
     r = find_pair(problem)
-    assert bench._reverified(run, problem, r)
+    assert one_run._reverified(run, problem, r)
     same = replace(r, divulged=r.plan)          # D = P: not strict
-    assert not bench._reverified(run, problem, same)
-    assert bench._reverified(dict(run, mode="plan"), problem, same)
-    assert not bench._reverified(run, problem, replace(r, verified=False))
+    assert not one_run._reverified(run, problem, same)
+    assert one_run._reverified(dict(run, mode="plan"), problem, same)
+    assert not one_run._reverified(run, problem, replace(r, verified=False))
 
 
 @pytest.mark.parametrize("kw,key", [
@@ -336,7 +337,7 @@ def test_pair_plan_runs_bad_input(kw, key):
 def test_divulged_runs_carry_no_pair_keys():
     run = bench.plan_runs(["homes"], [2], ["sat"])[0]
     assert "task" not in run and "mode" not in run
-    assert bench._build(run).plan is not None
+    assert one_run._build(run).plan is not None
 
 
 @pytest.mark.parametrize("args,needle", [
@@ -418,8 +419,8 @@ _STEP = st.fixed_dictionaries(
 def test_step_split_adds_up_over_concatenation(a, b):
     """The split of a run is the sum over its steps; steps of no kind count nowhere."""
     sa, sb, sab = bench.step_split(a), bench.step_split(b), bench.step_split(a + b)
-    assert set(sab) == set(bench.SPLIT_FIELDS)
-    for k in bench.SPLIT_FIELDS:
+    assert set(sab) == set(one_run.SPLIT_FIELDS)
+    for k in one_run.SPLIT_FIELDS:
         assert sab[k] == pytest.approx(sa[k] + sb[k], abs=2e-4)
     counted = sum(s["seconds"] for s in a if s["step"] not in ("explain", "certify")) \
         + sum(s.get("build_seconds", 0) for s in a)
@@ -437,7 +438,7 @@ def test_step_split_adds_up_over_concatenation(a, b):
 ])
 def test_step_split_puts_each_kind_in_its_column(step, column):
     split = bench.step_split([step])
-    assert split == {k: 1.5 if k == column else 0.0 for k in bench.SPLIT_FIELDS}
+    assert split == {k: 1.5 if k == column else 0.0 for k in one_run.SPLIT_FIELDS}
 
 
 def test_sweep_with_observer_encodings_and_the_portfolio(tmp_path):
@@ -447,10 +448,10 @@ def test_sweep_with_observer_encodings_and_the_portfolio(tmp_path):
     assert [(r["encoding"], r["observer_encoding"]) for r in rows] == [
         ("sat", "exact"), ("sat", "cegar"), ("portfolio", "")]
     for r in rows:
-        assert set(r) == set(bench.FIELDS)
+        assert set(r) == set(one_run.FIELDS)
         assert (r["status"], r["states"], r["optimal"], r["verified"]) == ("found", 4, True, True)
-        assert all(r[k] >= 0 for k in bench.SPLIT_FIELDS)
-        assert sum(r[k] for k in bench.SPLIT_FIELDS) <= r["wall_seconds"]
+        assert all(r[k] >= 0 for k in one_run.SPLIT_FIELDS)
+        assert sum(r[k] for k in one_run.SPLIT_FIELDS) <= r["wall_seconds"]
     exact, cegar, _ = rows
     assert exact["build_seconds"] > 0 and exact["search_seconds"] > 0
     # the observer encoding reaches find_divulged: the two last models differ

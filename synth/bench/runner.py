@@ -9,7 +9,7 @@ and a configuration is an encoding (one of :data:`synth.synthesis.divulged.ENCOD
 default configurations), a python-sat solver (``sat``) and an observer encoding
 (``sat``, ``cpsat``: ``exact`` or ``cegar``, MODEL §4.1).  It writes
 
-- ``out_dir/results.csv``: one row per run, the columns of :data:`FIELDS`;
+- ``out_dir/results.csv``: one row per run, the columns of :data:`~synth.bench.one_run.FIELDS`;
 - ``out_dir/results.md``: a Markdown table, one row per instance and one
   column per configuration, each cell the median wall time and the size n of D
   (``> T s`` when the time limit T was reached);
@@ -31,8 +31,8 @@ find_pair answers and the time ratios of the baselines to find_pair.
 
 Isolation and limits
 --------------------
-Every run has its own process: a fresh interpreter, ``python -m synth.bench.runner``,
-fed the run as JSON on stdin (like ``multiprocessing``'s ``spawn`` context,
+Every run has its own process (:mod:`synth.bench.one_run`): a fresh interpreter,
+``python -m synth.bench.runner``, fed the run as JSON on stdin (like ``multiprocessing``'s ``spawn`` context,
 but without re-importing the caller's ``__main__``, and allowed inside a
 daemonic process such as a Dask worker, where ``multiprocessing`` may not
 start children).  The child builds
@@ -40,7 +40,7 @@ the problem from (family, size, seed), reports that it is ready, and only
 then does the clock start: ``timeout`` is passed to ``find_divulged`` (as a
 deadline to the baseline; ``find_divulged`` runs with ``explain=False``, so a
 ``none`` is timed as the decision alone, without its explanation), and the parent kills the child if no answer
-arrives within ``timeout`` + :func:`grace` seconds (status ``unknown``,
+arrives within ``timeout`` + :func:`~synth.bench.one_run.grace` seconds (status ``unknown``,
 ``killed`` true).  The child measures its own wall time, CPU time
 (``getrusage``: user + system, all threads and the processes it waited for,
 such as a portfolio's, solve only), how that time splits between building
@@ -60,47 +60,30 @@ and the rows are the same.  The workers need synth installed.
 from __future__ import annotations
 
 import csv
-import importlib
-import json
 import os
-import queue
-import resource
 import statistics
-import subprocess
 import sys
-import tempfile
-import threading
-import time
 from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from synth.bench.children import PARENT_VARIABLE, exit_with_parent
 from synth.bench.families import FAMILIES
-from synth.bench.portfolio import find_divulged_portfolio
+from synth.bench.one_run import (FIELDS, PAIR_FIELDS, child_main, error_status, is_pair,
+                                 row_fields, run_one, step_split)
 from synth.cluster import dask_client
-from synth.deadline import Deadline
-from synth.encodings.registry import NAMES, Capability, backend, check_solver, supporting
+from synth.encodings.registry import NAMES, Capability, check_solver, supporting
 from synth.errors import InputError
-from synth.inference.verify import verify
-from synth.synthesis.baseline import exhaustive_divulged
-from synth.synthesis.divulged import find_divulged
-from synth.synthesis.options import DivulgedOptions
 
 __all__ = [
     "BENCH_ENCODINGS",
     "DEFAULT_ENCODINGS",
     "DEFAULT_SIZES",
-    "SPLIT_FIELDS",
-    "FIELDS",
     "PAIR_ENCODINGS",
     "PAIR_FIELDS",
     "TASKS",
     "QUICK",
-    "grace",
     "plan_runs",
-    "run_one",
     "run_sweep",
     "step_split",
     "write_csv",
@@ -118,25 +101,11 @@ DEFAULT_ENCODINGS = NAMES + ("baseline",)
 #: Encodings whose perfect-observer size search has an observer encoding (exact or cegar).
 _OBSERVER_ENCODED = supporting(Capability.EXACT_OBSERVER)
 
-#: Columns of the build/solve split of a run (:func:`step_split`).
-SPLIT_FIELDS = ("build_seconds", "decide_seconds", "search_seconds")
-
-_COMMON = ("instance", "family", "size", "seed", "encoding", "solver", "repetition", "status",
-           "states", "optimal", "within", "verified", "wall_seconds", "cpu_seconds",
-           "max_rss_kib", "variables", "constraints", "world_vertices", "timeout", "killed",
-           "message")
-
-#: Columns of ``results.csv``, in order.
-FIELDS = _COMMON[:6] + ("observer_encoding",) + _COMMON[6:14] + SPLIT_FIELDS + _COMMON[14:]
-
 #: What a sweep times: find_divulged for the family's plan, or find_pair without it.
 TASKS = ("divulged", "pair")
 
 #: Encodings of the ``pair`` task: find_pair's and the two solver-free baselines.
 PAIR_ENCODINGS = supporting(Capability.PAIRS) + ("baseline-policy", "baseline-enumerate")
-
-#: Columns of ``results.csv`` for the ``pair`` task, in order.
-PAIR_FIELDS = _COMMON[:4] + ("task", "mode") + _COMMON[4:9] + ("plan_states",) + _COMMON[9:]
 
 #: Sizes per family when none are given.
 DEFAULT_SIZES = {"homes": (2, 3, 4), "grids": (2, 3, 4), "random": (4, 6, 8),
@@ -150,15 +119,6 @@ QUICK = {
     "timeout": 10.0,
     "jobs": 2,
 }
-
-STARTUP_LIMIT = 300.0    # seconds a child may take to import synth and build its problem
-_MARK = "@@synth-bench "  # prefix of the subprocess child's protocol lines on stdout
-
-
-def grace(timeout: float) -> float:
-    """Seconds a run may overrun ``timeout`` before it is killed: max(2, timeout / 4)."""
-    return max(2.0, 0.25 * float(timeout))
-
 
 # --------------------------------------------------------------------------- planning
 
@@ -278,267 +238,6 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     return runs
 
 
-# --------------------------------------------------------------------------- the child
-
-def _error_text(e: BaseException) -> str:
-    text = f"{type(e).__name__}: {e}".replace("\n", " ")
-    return "error: " + (text if len(text) <= 300 else text[:297] + "...")
-
-
-def _pair(run: Mapping) -> bool:
-    return run.get("task") == "pair"
-
-
-def _fields(run: Mapping) -> tuple:
-    return PAIR_FIELDS if _pair(run) else FIELDS
-
-
-def _build(run: Mapping):
-    problem = FAMILIES[run["family"]](run["size"], run["seed"])
-    return problem.with_(plan=None) if _pair(run) else problem
-
-
-def _preload(encoding: str, task: str = "divulged") -> None:
-    """Import what a run needs before its clock starts (a missing encoding fails here)."""
-    if task == "pair":
-        importlib.import_module("synth.synthesis.pairs")
-        importlib.import_module("synth.synthesis.pair_baselines")
-        encoding = NAMES[0] if encoding.startswith("baseline-") else encoding
-    elif encoding == "baseline":
-        importlib.import_module("synth.synthesis.baseline")
-        return
-    if encoding == "portfolio":
-        importlib.import_module("synth.bench.portfolio")
-        importlib.import_module("synth.files.io")
-        return
-    importlib.import_module("synth.synthesis.divulged")
-    importlib.import_module("synth.synthesis.strategy")     # the perfect observer's any-size step
-    importlib.import_module("networkx")                     # its lower bound imports it when called
-    importlib.import_module("synth.encodings.instance")
-    importlib.import_module(backend(encoding).module)
-    importlib.import_module(backend(NAMES[0]).module)   # the reached-set step uses it
-
-
-def step_split(steps: Iterable[Mapping]) -> dict:
-    """Seconds of a ``find_divulged`` run by kind of step (``Result.steps``, MODEL §4).
-
-    ``build_seconds``: building solver models (``build`` steps, and the
-    ``build_seconds`` of a reached-set step); ``decide_seconds``: the
-    any-size decision (``any size``, ``early refutation``, ``lower bound``);
-    ``search_seconds``: the size search (the ``n=…`` steps: solving, decoding,
-    verifying candidates, stream cuts).  What the steps do not cover
-    (building the instance, verifying the any-size D) is the wall time less
-    the three.  Steps of other kinds are not counted.
-
-    Examples
-    --------
-    >>> step_split([{"step": "any size", "seconds": 0.5}, {"step": "build", "seconds": 1.0},
-    ...             {"step": "n=1", "seconds": 2.0}, {"step": "n=2", "seconds": 0.25}])
-    {'build_seconds': 1.0, 'decide_seconds': 0.5, 'search_seconds': 2.25}
-    """
-    split = dict.fromkeys(SPLIT_FIELDS, 0.0)
-    for s in steps:
-        name, seconds = s["step"], float(s.get("seconds") or 0.0)
-        split["build_seconds"] += float(s.get("build_seconds") or 0.0)
-        if name == "build":
-            split["build_seconds"] += seconds
-        elif name in ("any size", "early refutation", "lower bound"):
-            split["decide_seconds"] += seconds
-        elif name.startswith("n="):
-            split["search_seconds"] += seconds
-    return {k: round(v, 4) for k, v in split.items()}
-
-
-def _cpu(usage) -> float:
-    return usage.ru_utime + usage.ru_stime
-
-
-def _call(run: Mapping, problem, t0: float):
-    """The answer of one run's search, started at ``t0``."""
-    encoding, timeout, solver = run["encoding"], run["timeout"], run["solver"] or None
-    if _pair(run):
-        from synth.synthesis.pair_baselines import enumerate_pair, policy_pair
-        from synth.synthesis.pairs import find_pair
-        search = {"baseline-policy": policy_pair,
-                  "baseline-enumerate": enumerate_pair}.get(encoding)
-        if search is not None:
-            return search(problem, divulge=run["mode"], timeout=timeout)
-        from synth.synthesis.options import PairOptions
-        return find_pair(problem, options=PairOptions(divulge=run["mode"], encoding=encoding,
-                                                      solver=solver, timeout=timeout))
-    if encoding == "baseline":
-        return exhaustive_divulged(problem, deadline=Deadline(t0 + timeout))
-    if encoding == "portfolio":
-        return find_divulged_portfolio(problem, timeout=timeout, explain=False)
-    extra = {"observer_encoding": run["observer_encoding"]} \
-        if run.get("observer_encoding") else {}
-    return find_divulged(problem, options=DivulgedOptions(
-        encoding=encoding, solver=solver, timeout=timeout, explain=False, **extra))
-
-
-def _reverified(run: Mapping, problem, result) -> bool:
-    """The answer checked again by the MODEL §3 algorithms (outside the measured time)."""
-    if result.divulged is None:
-        return bool(result.verified)
-    if _pair(run):
-        from synth.synthesis.pairs import verify_pair
-        return bool(result.verified) and result.plan is not None and \
-            not verify_pair(problem, result.plan, result.divulged, run["mode"])
-    return bool(result.verified) and verify(problem, result.divulged).ok
-
-
-def _solve(run: Mapping, problem) -> dict:
-    """Solve one run in this process; the measured part of a row."""
-    r0 = resource.getrusage(resource.RUSAGE_SELF)
-    c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.monotonic()
-    try:
-        result = _call(run, problem, t0)
-    except Exception as e:          # an encoding that cannot be imported, a bug: one bad run
-        return {"status": _error_text(e), "wall_seconds": round(time.monotonic() - t0, 4)}
-    wall = time.monotonic() - t0
-    r1 = resource.getrusage(resource.RUSAGE_SELF)
-    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = _cpu(r1) - _cpu(r0) + _cpu(c1) - _cpu(c0)
-    last = result.steps[-1] if result.steps else {}
-    row = {"status": result.status, "states": result.states, "optimal": result.optimal,
-           "within": result.within, "verified": _reverified(run, problem, result),
-           "wall_seconds": round(wall, 4), "cpu_seconds": round(cpu, 4),
-           "max_rss_kib": r1.ru_maxrss, "variables": last.get("variables"),
-           "constraints": last.get("clauses"), "message": result.message}
-    if _pair(run):
-        row["plan_states"] = result.plan_states
-    else:
-        row.update(step_split(result.steps))
-    return row
-
-
-def _child_main() -> None:
-    """``python -m synth.bench.runner``: the same protocol, a run as JSON on stdin, lines on stdout."""
-    exit_with_parent()
-    run = json.loads(sys.stdin.read())
-    real_stdout = sys.stdout
-    sys.stdout = sys.stderr         # nothing but protocol lines on the real stdout
-
-    def send(obj):
-        real_stdout.write(_MARK + json.dumps(obj) + "\n")
-        real_stdout.flush()
-    try:
-        _preload(run["encoding"], run.get("task", "divulged"))
-        problem = _build(run)
-    except Exception as e:
-        send({"status": _error_text(e)})
-        return
-    send({"ready": True, "world_vertices": len(problem.world.vertices)})
-    send(_solve(run, problem))
-
-
-# --------------------------------------------------------------------------- the parent
-
-_EOF = object()
-
-
-class _Child:
-    """``python -m synth.bench.runner`` fed one run on stdin; its protocol lines arrive on a queue.
-
-    ``command`` replaces the child's arguments after the interpreter and
-    ``root`` the directory put first on its ``PYTHONPATH`` (this synth's
-    by default): ``benchmarks/scale.py`` runs another checkout's synth so.
-    """
-
-    def __init__(self, run: dict, command: Sequence[str] = ("-m", "synth.bench.runner"),
-                 root: str | os.PathLike | None = None):
-        self.err = tempfile.TemporaryFile()
-        env = dict(os.environ)
-        root = str(root or Path(__file__).resolve().parents[2])   # synth importable, installed or not
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
-        env[PARENT_VARIABLE] = str(os.getpid())
-        self.proc = subprocess.Popen([sys.executable, *command], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE, stderr=self.err, text=True, env=env)
-        self.q: queue.Queue = queue.Queue()
-        self.proc.stdin.write(json.dumps(run))
-        self.proc.stdin.close()
-        threading.Thread(target=self._read, daemon=True).start()
-
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            if line.startswith(_MARK):
-                try:
-                    self.q.put(json.loads(line[len(_MARK):]))
-                except ValueError:
-                    pass
-        self.q.put(_EOF)
-
-    def recv(self, timeout: float):
-        try:
-            return self.q.get(timeout=timeout)
-        except queue.Empty:
-            return None
-
-    def exit_code(self):
-        try:
-            code = self.proc.wait(5)
-        except subprocess.TimeoutExpired:
-            return "still running"
-        self.err.seek(0)
-        tail = self.err.read().decode("utf-8", "replace").strip().splitlines()[-1:]
-        return f"{code}" + (f"; {tail[0][:200]}" if tail else "")
-
-    def kill(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.kill()
-        self.proc.wait()
-
-    def close(self) -> None:
-        self.kill()
-        self.err.close()
-
-
-def run_one(run: dict, grace_seconds: float | None = None) -> dict:
-    """One run in its own process, killed past ``timeout`` + grace; a full row of :data:`FIELDS`."""
-    row = {k: run.get(k) for k in _fields(run)}
-    row.update(states=None, optimal=None, within=None, verified=False, wall_seconds=None,
-               cpu_seconds=None, max_rss_kib=None, variables=None, constraints=None,
-               world_vertices=None, killed=False, message="")
-    if _pair(run):
-        row["plan_states"] = None
-    else:
-        row.update(dict.fromkeys(SPLIT_FIELDS))
-    limit = run["timeout"] + (grace(run["timeout"]) if grace_seconds is None else grace_seconds)
-    try:
-        child = _Child(run)
-    except Exception as e:
-        row["status"] = _error_text(e)
-        return row
-    try:
-        msg = child.recv(STARTUP_LIMIT)
-        if msg is None or msg is _EOF:
-            row["status"] = ("error: the run did not start within "
-                             f"{STARTUP_LIMIT:g} s" if msg is None else
-                             f"error: the process died while starting (exit code "
-                             f"{child.exit_code()})")
-            return row
-        if "ready" not in msg:
-            row.update(msg)
-            return row
-        row["world_vertices"] = msg.get("world_vertices")
-        t0 = time.monotonic()
-        msg = child.recv(limit)
-        if msg is None:
-            child.kill()
-            row.update(status="unknown", killed=True, wall_seconds=round(time.monotonic() - t0, 4),
-                       message=f"killed: no answer within {limit:g} s "
-                               f"(time limit {run['timeout']:g} s + grace)")
-        elif msg is _EOF:
-            row.update(status=f"error: the process died (exit code {child.exit_code()})",
-                       wall_seconds=round(time.monotonic() - t0, 4))
-        else:
-            row.update(msg)
-        return row
-    finally:
-        child.close()
-
-
 def _progress_bar(enabled: bool, total: int):
     from rich.console import Console
     from rich.progress import (
@@ -574,8 +273,8 @@ def _execute_local(runs: list[dict], jobs: int, grace_seconds, tick) -> list[dic
 
 
 def _failed(run: Mapping, e: BaseException) -> dict:
-    row = {k: run.get(k) for k in _fields(run)}
-    row.update(status=_error_text(e), verified=False, killed=False, message="")
+    row = {k: run.get(k) for k in row_fields(run)}
+    row.update(status=error_status(e), verified=False, killed=False, message="")
     return row
 
 
@@ -617,7 +316,7 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
         python-sat solvers for ``sat``: one run per solver (default: the
         default solver).  The other encodings ignore it.
     timeout : float
-        Seconds per run; a run is killed at ``timeout`` + :func:`grace`.
+        Seconds per run; a run is killed at ``timeout`` + :func:`~synth.bench.one_run.grace`.
     repeat : int
         Repetitions of every run.
     jobs : int
@@ -631,7 +330,7 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
     progress : bool
         A rich progress bar on stderr.
     grace_seconds : float, optional
-        Overrides :func:`grace` (tests).
+        Overrides :func:`~synth.bench.one_run.grace` (tests).
     task : {"divulged", "pair"}
         What is timed (:data:`TASKS`): ``find_divulged`` for the family's
         plan, or ``find_pair`` and its baselines without it.
@@ -644,7 +343,7 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
     Returns
     -------
     list of dict
-        One row per run (the keys of :data:`FIELDS`, or :data:`PAIR_FIELDS`
+        One row per run (the keys of :data:`~synth.bench.one_run.FIELDS`, or :data:`PAIR_FIELDS`
         for the ``pair`` task), in sweep order.
     """
     families = [family] if isinstance(family, str) else list(family)
@@ -681,11 +380,11 @@ def run_sweep(family: str | Sequence[str], sizes, encodings: Sequence[str],
 # --------------------------------------------------------------------------- reports
 
 def write_csv(rows: Iterable[Mapping], path: str | os.PathLike) -> Path:
-    """``results.csv``: the columns of :data:`FIELDS` (:data:`PAIR_FIELDS` for rows of the
+    """``results.csv``: the columns of :data:`~synth.bench.one_run.FIELDS` (:data:`PAIR_FIELDS` for rows of the
     ``pair`` task), one row per run."""
     path = Path(path)
     rows = list(rows)
-    fields = PAIR_FIELDS if any(_pair(r) for r in rows) else FIELDS
+    fields = PAIR_FIELDS if any(is_pair(r) for r in rows) else FIELDS
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
@@ -698,7 +397,7 @@ def _censored(row: Mapping) -> bool:
     """The run reached its time limit.  find_pair's ``unknown`` always means that (a
     solver's own limit may stop it a little early), but a ``pair`` baseline may also
     give up before the limit (incomplete), which is no censoring."""
-    if not _pair(row) or not str(row["encoding"]).startswith("baseline-"):
+    if not is_pair(row) or not str(row["encoding"]).startswith("baseline-"):
         return row["status"] == "unknown"
     return row["status"] == "unknown" and (
         bool(row.get("killed")) or row.get("wall_seconds") in (None, "")
@@ -719,7 +418,7 @@ def _cell(rows: list[Mapping]) -> str:
         return f"> {rows[0]['timeout']:g} s"
     t = statistics.median(float(r["wall_seconds"]) for r in rows)
     r = rows[0]
-    if _pair(r):
+    if is_pair(r):
         return f"{t:.2f} s, {_pair_answer(r)}"
     what = f"n = {r['states']}" if r["status"] == "found" else "none"
     if r["status"] == "none" and r.get("within") not in (None, "", "any"):
@@ -819,8 +518,8 @@ def write_markdown(rows: Sequence[Mapping], path: str | os.PathLike) -> Path:
         lines.append(f"| {name} | {r0['family']} | {r0['size']} | {r0['seed']} | {wv} | "
                      + " | ".join(cells) + " |")
     limit = ", ".join(f"{t:g}" for t in timeouts)
-    if any(_pair(r) for r in rows):
-        modes = ", ".join(sorted({str(r.get("mode")) for r in rows if _pair(r)}))
+    if any(is_pair(r) for r in rows):
+        modes = ", ".join(sorted({str(r.get("mode")) for r in rows if is_pair(r)}))
         lines += ["", f"find-pair, mode {modes}: wall-clock seconds "
                       f"({'median of ' + str(reps) + ' runs' if reps > 1 else 'one run'} each, "
                       f"own process), the number of vertices of D and of P (\"opt.\": proven "
@@ -895,7 +594,7 @@ def write_plots(rows: Sequence[Mapping], out_dir: str | os.PathLike) -> list[Pat
         ax.set_yscale("log")
         ax.set_xlabel("size")
         ax.set_ylabel("wall time (s)")
-        ax.set_title(f"{'find-pair' if any(_pair(r) for r in fr) else 'find-divulged'} "
+        ax.set_title(f"{'find-pair' if any(is_pair(r) for r in fr) else 'find-divulged'} "
                      f"on {fam}")
         ax.set_xticks(sorted({int(r["size"]) for r in fr}))
         ax.grid(True, which="both", alpha=0.3)
@@ -908,5 +607,5 @@ def write_plots(rows: Sequence[Mapping], out_dir: str | os.PathLike) -> list[Pat
     return paths
 
 
-if __name__ == "__main__":
-    _child_main()
+if __name__ == "__main__":     # a run's child (synth.bench.one_run.ChildProcess)
+    child_main()
