@@ -54,6 +54,7 @@ def test_find_divulged_is_unknown_when_time_runs_out_anywhere(observer):
 def _verify_timing_out(monkeypatch, fails) -> list:
     """Give find-divulged a ``verify`` that records each call's deadline and raises
     Timeout on the calls where ``fails(deadlines so far)``; returns the deadlines."""
+    import synth.synthesis.candidates as candidates
     import synth.synthesis.divulged as divulged
     from synth.inference.verify import verify
     deadlines: list = []
@@ -63,7 +64,8 @@ def _verify_timing_out(monkeypatch, fails) -> list:
         if fails(deadlines):
             raise Timeout("checking a D (0 observer states so far)")
         return verify(*args, deadline=deadline, **kw)
-    monkeypatch.setattr(divulged, "verify", late)
+    monkeypatch.setattr(divulged, "verify", late)        # the any-size D's check
+    monkeypatch.setattr(candidates, "verify", late)      # a candidate's
     return deadlines
 
 

@@ -36,7 +36,7 @@ from synth.files.io import load_problem, problem_to_json
 from synth.inference.observers import check
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem, Stipulation
-from synth.synthesis import divulged
+from synth.synthesis import candidates
 from synth.synthesis.divulged import find_divulged
 from synth.inference.verify import verify
 
@@ -371,7 +371,7 @@ def test_independent_streams_laws(streams, k):
     chosen by observations alone come first, in the check's order; one that does
     only once every stream left out does too."""
     obs = frozenset("o")
-    out = divulged.independent_streams(streams, k, obs)
+    out = candidates.independent_streams(streams, k, obs)
     assert len(out) == len(set(out)) == min(k, len(streams)) and set(out) <= set(streams)
 
     def extends(s, others):
@@ -407,12 +407,12 @@ def test_rounds_cut_the_independent_streams(monkeypatch):
     from synth.encodings.sat import SatEncoding
     rounds: list = []               # (violated streams, streams cut) per rejected candidate
     open_round = [False]            # between a rejection and the next solve
-    real_verify, real_add, real_solve = divulged.verify, SatEncoding.add_stream, \
+    real_verify, real_add, real_solve = candidates.verify, SatEncoding.add_stream, \
         SatEncoding.solve
 
     def recording_verify(*a, **kw):
         ver = real_verify(*a, **kw)
-        assert kw["first"] == divulged.MAX_CUTS_PER_ROUND * divulged.CUT_CHOICE
+        assert kw["first"] == candidates.MAX_CUTS_PER_ROUND * candidates.CUT_CHOICE
         if not ver.ok:
             found = list(dict.fromkeys(x.stream for x in ver.check.violations))
             rounds.append((found, []))
@@ -427,7 +427,7 @@ def test_rounds_cut_the_independent_streams(monkeypatch):
     def recording_solve(enc, *a, **kw):
         open_round[0] = False
         return real_solve(enc, *a, **kw)
-    monkeypatch.setattr(divulged, "verify", recording_verify)
+    monkeypatch.setattr(candidates, "verify", recording_verify)
     monkeypatch.setattr(SatEncoding, "add_stream", recording_add)
     monkeypatch.setattr(SatEncoding, "solve", recording_solve)
     skipped = 0
@@ -437,9 +437,9 @@ def test_rounds_cut_the_independent_streams(monkeypatch):
         assert r.status == "found" and r.optimal
         assert rounds
         for found, added in rounds:
-            assert added == divulged.independent_streams(
-                found, divulged.MAX_CUTS_PER_ROUND, frozenset({"ok", "bump"}))
-            skipped += added != found[:divulged.MAX_CUTS_PER_ROUND]
+            assert added == candidates.independent_streams(
+                found, candidates.MAX_CUTS_PER_ROUND, frozenset({"ok", "bump"}))
+            skipped += added != found[:candidates.MAX_CUTS_PER_ROUND]
     assert skipped >= 3, skipped
 
 

@@ -485,7 +485,7 @@ class _PairRun:
 
     def solve_at(self, enc, inst, n, streams, blocking):
         """(D, P) with exactly n D vertices, False, or None (time limit)."""
-        from synth.synthesis.divulged import add_hindsight_cuts
+        from synth.synthesis.candidates import add_hindsight_cuts
         problem, mode = self.present, self.mode
         W = problem.world
         while True:
