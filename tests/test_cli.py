@@ -1044,11 +1044,11 @@ def test_render_reads_filters_and_reports_their_errors(run, tmp_path):
 
 
 def test_write_failures_name_the_users_path(run, tmp_path, monkeypatch):
-    import synth.files.io as io
+    import synth.files.writing as writing
 
     def full(*args, **kwargs):
         raise OSError(28, "No space left on device")
-    monkeypatch.setattr(io, "save_json", full)
+    monkeypatch.setattr(writing, "save_json", full)      # what save_pgraph calls
     out = tmp_path / "s.json"
     text = assert_bad_input(run("sde", "plan.json", "-o", out))
     assert text == f"synth: error: {out}: cannot write the file: No space left on device\n"

@@ -18,6 +18,10 @@ form itself (``vertex_names``, ``pgraph_to_json``, ``filter_to_json``,
 ``problem_to_json``) is the model's, :mod:`synth.model.json_form`, so that
 every layer can write its results; it is re-exported here.
 
+The located checks of a document are :class:`synth.files.checker.Checker`'s;
+the writers (``save_pgraph``, ``save_json``, ``json_text``, ``copy_examples``,
+``EXAMPLES``) live in :mod:`synth.files.writing` and are re-exported here too.
+
 Functions
 ---------
 pgraph_from_json, filter_from_json, problem_from_json,
@@ -43,7 +47,6 @@ from __future__ import annotations
 import gc
 import json
 import os
-import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from types import MappingProxyType
@@ -51,9 +54,11 @@ from typing import Any, Iterable, Mapping
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import FormulaError, InputError, located
+from synth.files.checker import Checker, json_type
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
+from synth.files.writing import EXAMPLES, copy_examples, json_text, save_json, save_pgraph
 from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
 from synth.model.formula import Later, check_names, parse
@@ -74,9 +79,6 @@ FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
 PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
                 "observer", "scope", "groups", "stipulations", "solution")
 OPTION_KEYS = ("label", "weight")
-#: The example problems, shipped inside the package (``synth examples`` prints this
-#: directory or copies it out; in a clone, the top-level ``examples/`` links here).
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 _PROBLEM_ONLY = frozenset(PROBLEM_KEYS) - {"groups"}
 #: What each kind of document holds (MODEL §5), for a file of the wrong kind.
 _KINDS = {"problem": "a problem file (world, goal, plan, stipulations, ...)",
@@ -87,123 +89,8 @@ _REQUIRED = ("vertices", "initial", "edges")
 
 # --------------------------------------------------------------------- helpers
 
-def _json_type(value: object) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "a boolean"
-    if isinstance(value, (int, float)):
-        return "a number"
-    if isinstance(value, str):
-        return "a string"
-    if isinstance(value, (list, tuple)):
-        return "a list"
-    if isinstance(value, Mapping):
-        return "an object"
-    return type(value).__name__
-
-
 _sub = member_key
 _CHECK_EVERY = 4096      # edges between two looks at the clock
-
-
-class _Checker:
-    """Raises located :class:`InputError`\\ s for one JSON document (file)."""
-
-    def __init__(self, file: str | None):
-        self.file = file
-
-    def fail(self, message: str, key: str | None = None, value: object = InputError._UNSET):
-        if value is not InputError._UNSET:
-            value = short(value)
-        raise InputError(message, file=self.file, key=key, value=value)
-
-    def obj(self, obj: object, what: str, allowed: tuple[str, ...],
-            required: tuple[str, ...]) -> Mapping:
-        """``obj`` checked to be a JSON object with only ``allowed`` and all ``required`` keys."""
-        if not isinstance(obj, Mapping):
-            self.fail(f"{what} must be a JSON object, not {_json_type(obj)}", None, obj)
-        for k in obj:
-            if k not in allowed:
-                self.fail(f"unknown key; allowed keys: {', '.join(allowed)}", k, k)
-        for k in required:
-            if k not in obj:
-                self.fail(f"missing key '{k}' (required: {', '.join(required)})")
-        return obj
-
-    def strings(self, value: object, key: str, what: str) -> list[str]:
-        """A JSON list of non-empty strings (``what`` names them in messages)."""
-        if not isinstance(value, (list, tuple)):
-            self.fail(f"must be a list of {what}, not {_json_type(value)}", key, value)
-        for i, x in enumerate(value):
-            if not isinstance(x, str):
-                self.fail(f"must be a list of {what}; this item is {_json_type(x)}",
-                          f"{key}[{i}]", x)
-            if not x:
-                self.fail(f"{what} cannot be empty strings", f"{key}[{i}]", x)
-        return list(value)
-
-    def members(self, value: object, key: str, vertices: Mapping | set, owner: str) -> list[str]:
-        """A JSON list of ids of vertices of ``owner`` (``vertices``)."""
-        if not isinstance(value, (list, tuple)):
-            self.fail(f"must be a list of vertex ids, not {_json_type(value)}", key, value)
-        for i, x in enumerate(value):
-            if not isinstance(x, str):
-                self.fail(f"must be a list of vertex ids (strings); this item is {_json_type(x)}",
-                          f"{key}[{i}]", x)
-            if x not in vertices:
-                self.fail(f"not a vertex of the {owner}", f"{key}[{i}]", x)
-        return list(value)
-
-    def labels(self, raw: object, key: str) -> list[str]:
-        """An edge label: a non-empty string or a non-empty list of them."""
-        if isinstance(raw, str):
-            raw = [raw]
-        elif not isinstance(raw, (list, tuple)):
-            self.fail(f"an edge label must be a string or a list of strings, not {_json_type(raw)}",
-                      key, raw)
-        if not raw:
-            self.fail("an edge needs at least one label (the label list is empty)", key, [])
-        for x in raw:
-            if not isinstance(x, str):
-                self.fail(f"a label must be a string, not {_json_type(x)}", key, x)
-            if not x:
-                self.fail("a label cannot be the empty string", key, x)
-        return list(raw)
-
-    def edge(self, e: object, i: int, vertices: Mapping | set) -> tuple[str, str, list[str]]:
-        """Edge ``i``: ``[from, to, label or [labels]]`` between known vertices."""
-        key = f"edges[{i}]"
-        if not isinstance(e, (list, tuple)) or len(e) != 3:
-            self.fail("an edge must be a list [from, to, label or [labels]]", key, e)
-        u, v, raw = e
-        for end in (u, v):
-            if not isinstance(end, str):
-                self.fail(f"an edge end must be a vertex id (a string), not {_json_type(end)}",
-                          key, end)
-            if end not in vertices:
-                self.fail("edge names an unknown vertex", key, end)
-        return u, v, self.labels(raw, key)
-
-    def groups(self, raw: object, key: str, vertices: Mapping | set) -> dict[str, list[str]]:
-        """``groups``: an object of name → list of known vertex ids."""
-        if not isinstance(raw, Mapping):
-            self.fail(f"groups must be an object (name → list of vertex ids), not {_json_type(raw)}",
-                      key, raw)
-        out = {}
-        for name, members in raw.items():
-            gkey = _sub(key, name)
-            if not isinstance(members, (list, tuple)):
-                self.fail(f"a group must be a list of vertex ids, not {_json_type(members)}",
-                          gkey, members)
-            for x in members:
-                if not isinstance(x, str):
-                    self.fail(f"a group member must be a vertex id (a string), not {_json_type(x)}",
-                              gkey, x)
-                if x not in vertices:
-                    self.fail("group names an unknown vertex", gkey, x)
-            out[name] = list(members)
-        return out
 
 
 #: The collector's thresholds for a process that builds large models (the console
@@ -281,7 +168,7 @@ def _kind_key(obj: Mapping, kind: str) -> str:
     return "alphabet" if kind == "filter" and "alphabet" in obj else "vertices"
 
 
-def _expect(c: _Checker, obj: object, kind: str) -> None:
+def _expect(c: Checker, obj: object, kind: str) -> None:
     """Fail, saying what to give instead, when ``obj`` is another kind of document than
     ``kind`` (a problem, a p-graph or a filter swapped for one another, MODEL §5)."""
     found = document_kind(obj)
@@ -301,12 +188,12 @@ def _expect(c: _Checker, obj: object, kind: str) -> None:
 
 
 def _pgraph(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> PGraph:
-    c = _Checker(file)
+    c = Checker(file)
     _expect(c, obj, "p-graph")
     obj = c.obj(obj, "a p-graph", PGRAPH_KEYS, _REQUIRED)
     raw_types = obj["vertices"]
     if not isinstance(raw_types, Mapping):
-        c.fail(f"vertices must be an object (id → 'act' or 'obs'), not {_json_type(raw_types)}",
+        c.fail(f"vertices must be an object (id → 'act' or 'obs'), not {json_type(raw_types)}",
                "vertices", raw_types)
     if not raw_types:
         c.fail("a p-graph needs at least one vertex", "vertices", {})
@@ -335,7 +222,7 @@ def _pgraph(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> 
 
     raw_edges = obj["edges"]
     if not isinstance(raw_edges, (list, tuple)):
-        c.fail(f"edges must be a list, not {_json_type(raw_edges)}", "edges", raw_edges)
+        c.fail(f"edges must be a list, not {json_type(raw_edges)}", "edges", raw_edges)
     first_use: dict[str, tuple[str, int]] = {}   # event → (kind, first edge index)
     edges = []
     for i, e in enumerate(raw_edges):
@@ -380,7 +267,7 @@ def filter_from_json(obj: object, *, file: str | None = None) -> Filter:
 
 
 def _filter(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> Filter:
-    c = _Checker(file)
+    c = Checker(file)
     _expect(c, obj, "filter")
     obj = c.obj(obj, "a filter", FILTER_KEYS, _REQUIRED)
     raw = obj["vertices"]
@@ -399,7 +286,7 @@ def _filter(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> 
         c.fail("a filter needs at least one initial vertex", "initial", [])
     raw_edges = obj["edges"]
     if not isinstance(raw_edges, (list, tuple)):
-        c.fail(f"edges must be a list, not {_json_type(raw_edges)}", "edges", raw_edges)
+        c.fail(f"edges must be a list, not {json_type(raw_edges)}", "edges", raw_edges)
     edges = []
     for i, e in enumerate(raw_edges):
         if i % _CHECK_EVERY == 0:
@@ -527,7 +414,7 @@ def divulged_from_spec(problem: Problem, specs: Iterable[str],
     return graphs[0] if len(graphs) == 1 else union(*graphs)
 
 
-def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, deadline):
+def _sub_graph(c: Checker, obj: Mapping, key: str, base: Path, loader, build, deadline):
     """The graph at ``key`` of a problem: a path relative to ``base`` or an inline object.
 
     Returns ``(graph, file_it_came_from)``.
@@ -544,7 +431,7 @@ def _sub_graph(c: _Checker, obj: Mapping, key: str, base: Path, loader, build, d
             return build(raw, c.file, deadline), c.file
         except InputError as err:
             raise err.at(file=c.file, key_prefix=key) from None
-    c.fail(f"must be a file name or an inline object, not {_json_type(raw)}", key, raw)
+    c.fail(f"must be a file name or an inline object, not {json_type(raw)}", key, raw)
 
 
 @_gc_paused()
@@ -573,7 +460,7 @@ def problem_from_json(obj: object, *, file: str | None = None,
 
 def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> Problem:
 
-    c = _Checker(file)
+    c = Checker(file)
     _expect(c, obj, "problem")
     obj = c.obj(obj, "a problem", PROBLEM_KEYS, ("world", "goal"))
 
@@ -628,7 +515,7 @@ def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> P
                    solution=solution)
 
 
-def _check_plan(c: _Checker, world: PGraph, world_file, plan: PGraph, plan_file) -> None:
+def _check_plan(c: Checker, world: PGraph, world_file, plan: PGraph, plan_file) -> None:
     if plan.initial_type != world.initial_type:
         c.fail(f"the plan starts at '{plan.initial_type}' vertices but the world starts at "
                f"'{world.initial_type}' vertices", "plan", sorted(plan.initial, key=str))
@@ -641,7 +528,7 @@ def _check_plan(c: _Checker, world: PGraph, world_file, plan: PGraph, plan_file)
                    sorted(both)[0])
 
 
-def _foreign_event(c: _Checker, key: str, event: str, events: frozenset, warnings: list) -> None:
+def _foreign_event(c: Checker, key: str, event: str, events: frozenset, warnings: list) -> None:
     """A label-map key that is no event of W or P: kept, with a warning (MODEL §5)."""
     if event not in events:
         warnings.append(located("not an event of the world or the plan; kept, since a "
@@ -649,19 +536,19 @@ def _foreign_event(c: _Checker, key: str, event: str, events: frozenset, warning
                                 file=c.file, key=key, value=short(event)))
 
 
-def _label(c: _Checker, x: object, key: str, what: str) -> str:
+def _label(c: Checker, x: object, key: str, what: str) -> str:
     if not isinstance(x, str):
-        c.fail(f"{what} must be a string, not {_json_type(x)}", key, x)
+        c.fail(f"{what} must be a string, not {json_type(x)}", key, x)
     if not x:
         c.fail(f"{what} cannot be the empty string", key, x)
     return x
 
 
-def _disclosure(c: _Checker, obj: Mapping, events: frozenset, warnings: list) -> dict[str, str]:
+def _disclosure(c: Checker, obj: Mapping, events: frozenset, warnings: list) -> dict[str, str]:
     """``disclosure``: event → image (h of MODEL §1)."""
     raw = obj.get("disclosure", {})
     if not isinstance(raw, Mapping):
-        c.fail(f"disclosure must be an object (event → image), not {_json_type(raw)}",
+        c.fail(f"disclosure must be an object (event → image), not {json_type(raw)}",
                "disclosure", raw)
     out = {}
     for e, x in raw.items():
@@ -672,7 +559,7 @@ def _disclosure(c: _Checker, obj: Mapping, events: frozenset, warnings: list) ->
     return out
 
 
-def _disclosure_options(c: _Checker, obj: Mapping, events: frozenset,
+def _disclosure_options(c: Checker, obj: Mapping, events: frozenset,
                         warnings: list) -> dict[str, tuple[tuple[str, int], ...]]:
     """``disclosure_options``: event → non-empty list of labels or {label, weight} (MODEL §4.4).
 
@@ -681,13 +568,13 @@ def _disclosure_options(c: _Checker, obj: Mapping, events: frozenset,
     raw = obj.get("disclosure_options", {})
     if not isinstance(raw, Mapping):
         c.fail(f"disclosure_options must be an object (event → list of labels), not "
-               f"{_json_type(raw)}", "disclosure_options", raw)
+               f"{json_type(raw)}", "disclosure_options", raw)
     out = {}
     for e, items in raw.items():
         key = _sub("disclosure_options", e)
         _label(c, e, key, "an event")
         if not isinstance(items, (list, tuple)):
-            c.fail(f"the options of an event must be a list of labels, not {_json_type(items)}",
+            c.fail(f"the options of an event must be a list of labels, not {json_type(items)}",
                    key, items)
         if not items:
             c.fail("an event needs at least one option (the list is empty)", key, [])
@@ -707,7 +594,7 @@ def _disclosure_options(c: _Checker, obj: Mapping, events: frozenset,
                 label, weight = _label(c, item, ikey, "a label"), int(item == e)
             else:
                 c.fail(f"an option must be a label (a string) or an object {{\"label\": ..., "
-                       f"\"weight\": ...}}, not {_json_type(item)}", ikey, item)
+                       f"\"weight\": ...}}, not {json_type(item)}", ikey, item)
             if label in options:
                 c.fail("a label is listed twice for one event", ikey, label)
             options[label] = weight
@@ -716,14 +603,14 @@ def _disclosure_options(c: _Checker, obj: Mapping, events: frozenset,
     return out
 
 
-def _weight(c: _Checker, w: object, key: str) -> int:
+def _weight(c: Checker, w: object, key: str) -> int:
     if isinstance(w, bool) or not isinstance(w, int):
         finite = not isinstance(w, float) or w - w == 0
         c.fail(f"a weight must be {'an' if finite else 'a finite'} integer", key, w)
     return w
 
 
-def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
+def _observer(c: Checker, obj: Mapping, base: Path, deadline):
     raw = obj.get("observer", PERFECT.name)
     if raw in (PERFECT.name, WORLD.name):
         return as_observer(raw)
@@ -738,23 +625,23 @@ def _observer(c: _Checker, obj: Mapping, base: Path, deadline):
         except InputError as err:
             raise err.at(file=c.file, key_prefix="observer") from None
     c.fail(f"must be '{PERFECT.name}', '{WORLD.name}', a filter file name or an inline filter, "
-           f"not {_json_type(raw)}", "observer", raw)
+           f"not {json_type(raw)}", "observer", raw)
 
 
-def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, observer,
+def _stipulations(c: Checker, obj: Mapping, world: PGraph, groups: Mapping, observer,
                   deadline) -> tuple[Stipulation, ...]:
     """Each stipulation parsed, held to the limits, its names checked (MODEL §3);
     ``later`` only with the perfect observer (MODEL §3.1)."""
 
     raw = obj.get("stipulations", [])
     if not isinstance(raw, (list, tuple)):
-        c.fail(f"stipulations must be a list of formulas (strings), not {_json_type(raw)}",
+        c.fail(f"stipulations must be a list of formulas (strings), not {json_type(raw)}",
                "stipulations", raw)
     total = 0
     for i, text in enumerate(raw):
         key = f"stipulations[{i}]"
         if not isinstance(text, str):
-            c.fail(f"a stipulation must be a string, not {_json_type(text)}", key, text)
+            c.fail(f"a stipulation must be a string, not {json_type(text)}", key, text)
         total += len(text)
         if total > MAX_STIPULATION_CHARS:
             c.fail(f"the stipulations of a problem have at most {MAX_STIPULATION_CHARS} "
@@ -777,73 +664,3 @@ def _stipulations(c: _Checker, obj: Mapping, world: PGraph, groups: Mapping, obs
                    f"{observer.described}", key, text)
         out.append(Stipulation(text, formula))
     return tuple(out)
-
-
-# ---------------------------------------------------------------------- writing
-
-def file_mode(path: Path) -> int:
-    """The mode a rewritten ``path`` should get: its own, or what ``open`` would give."""
-    try:
-        return path.stat().st_mode & 0o777
-    except OSError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
-
-
-def json_text(obj: object, indent: int | None = 1) -> str:
-    """``obj`` as JSON text, non-ASCII characters as they are, lone surrogates escaped.
-
-    A string that is not Unicode text (a lone surrogate, from a name built in
-    code) cannot be written as UTF-8: then every non-ASCII character is
-    written as a ``\\u`` escape, which JSON reads back as the same string.
-
-    >>> json_text(["é", "\\ud800"], indent=None)
-    '["\\\\u00e9", "\\\\ud800"]'
-    >>> json_text(["é"], indent=None)
-    '["é"]'
-    """
-    text = json.dumps(obj, indent=indent, ensure_ascii=False)
-    try:
-        text.encode("utf-8")
-    except UnicodeEncodeError:
-        text = json.dumps(obj, indent=indent, ensure_ascii=True)
-    return text
-
-
-def save_json(obj: object, path: str | os.PathLike) -> None:
-    """Write ``obj`` as JSON (indent 1, final newline) to ``path`` atomically (temp file + rename)."""
-    path = Path(path)
-    text = json_text(obj) + "\n"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, file_mode(path))
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
-def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
-    """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
-    save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)
-
-
-def copy_examples(directory: str | os.PathLike) -> Path:
-    """Copy the shipped examples (``synth.EXAMPLES``: ``wheelchair/``, ``pddl/``) into
-    ``directory``, which must not exist yet; returns it."""
-    import shutil
-    target = Path(directory)
-    if target.exists() or target.is_symlink():
-        raise InputError("already exists: give a directory that does not exist yet",
-                         file=str(target))
-    if not target.parent.is_dir():
-        raise InputError("no such folder to create it in", file=str(target),
-                         value=str(target.parent))
-    shutil.copytree(EXAMPLES, target, ignore=shutil.ignore_patterns("__pycache__"))
-    return target

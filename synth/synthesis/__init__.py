@@ -3,6 +3,8 @@
 Modules
 -------
 divulged  ``find_divulged``: a plan D to divulge for a given plan P (§4)
+result    its answer, ``Result``
+candidates  one bounded model's search for a D that passes (cuts, verification)
 baseline  the solver-free exhaustive search over small D
 """
 

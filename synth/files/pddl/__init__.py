@@ -39,12 +39,13 @@ from json.encoder import encode_basestring_ascii as _escape
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
-from synth.files.io import file_mode, pgraph_to_json
+from synth.files.io import pgraph_to_json
 from synth.files.limits import on_time
 from synth.files.pddl.names import group_name as gname, term_text
 from synth.files.pddl.observations import load_sensors, matches
 from synth.files.pddl.task import load_task
 from synth.files.pddl.world import MAX_STATES, Imported, explore
+from synth.files.writing import file_mode
 from synth.model.formula import name_text
 
 __all__ = ["import_pddl", "write_imported", "Imported", "MAX_STATES", "private_stipulations",
