@@ -79,7 +79,7 @@ from synth.inference.hindsight import hindsight_violations, is_hindsight, presen
 from synth.inference.decoy import inside_world, is_decoy, plan_inside
 from synth.inference.verify import trim_to_world, verify
 from synth.model.closure import closure
-from synth.model.ops import minimise
+from synth.model.minimise import minimise
 from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
 from synth.model.solves import solves
@@ -485,7 +485,7 @@ class _PairRun:
 
     def solve_at(self, enc, inst, n, streams, blocking):
         """(D, P) with exactly n D vertices, False, or None (time limit)."""
-        from synth.synthesis.divulged import add_hindsight_cuts
+        from synth.synthesis.candidates import add_hindsight_cuts
         problem, mode = self.present, self.mode
         W = problem.world
         while True:
