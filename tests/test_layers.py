@@ -1,6 +1,6 @@
 """The layers of synth (docs/ARCHITECTURE.md, "Layers"): the import-linter contract of
 pyproject.toml, and the module graph of benchmarks/imports.py (every import, those inside
-functions too): no cycle, no import up the layers, no new private name across modules."""
+functions too): no cycle, no import up the layers, no private name across modules."""
 
 import importlib.util
 import subprocess
@@ -8,23 +8,6 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-
-#: Private names still taken from another module, by their owners' leave (the
-#: synthesis and encodings modules, and the CLI, are being rewritten); no new ones.
-KNOWN_PRIVATE = {
-    ("synth.bench.portfolio", "synth.synthesis.divulged", "_check_solver"),
-    ("synth.bench.portfolio", "synth.synthesis.divulged", "_encoding_class"),
-    ("synth.bench.runner", "synth.synthesis.divulged", "_check_solver"),
-    ("synth.cli", "synth.files.render", "_names"),
-    ("synth.encodings.policy_model", "synth.encodings.cpsat", "_Lits"),
-    ("synth.encodings.policy_model", "synth.encodings.cpsat", "_solve_cp"),
-    ("synth.synthesis.pair_baselines", "synth.synthesis.pairs", "_renamed"),
-    ("synth.synthesis.pair_baselines", "synth.synthesis.divulged", "_check_solver"),
-    ("synth.synthesis.pairs", "synth.synthesis.divulged", "_check_solver"),
-    ("synth.synthesis.pairs", "synth.synthesis.divulged", "_encoding_class"),
-    ("synth.synthesis.pairs", "synth.synthesis.divulged", "_to_pgraph"),
-}
-
 
 def _graph():
     spec = importlib.util.spec_from_file_location("synth_import_graph",
@@ -54,12 +37,12 @@ def test_the_module_graph_has_no_cycle_and_goes_down_the_layers():
     assert [(i.importer, i.line, i.imported) for i in g.upward(found)] == []
 
 
-def test_no_new_private_name_is_taken_from_another_module():
+def test_no_private_name_is_taken_from_another_module():
     g = _graph()
     known = g.modules()
     taken = {(user, module, name)
              for user, _, module, name in g.private_names(known, g.imports(known))}
-    assert taken - KNOWN_PRIVATE == set()
+    assert taken == set()
 
 
 def test_the_graph_script_sees_a_cycle_and_an_upward_import(tmp_path):
