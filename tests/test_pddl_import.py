@@ -7,6 +7,7 @@ renamed into place); progress reaches the callback about once a second.
 from __future__ import annotations
 
 import json
+import re
 import time
 
 import pytest
@@ -46,6 +47,42 @@ def test_a_passed_deadline_writes_nothing(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["problem.json", "states.json",
                                                           "world.json"]
     assert json.loads((tmp_path / "problem.json").read_text())["world"] == "world.json"
+
+
+@pytest.mark.parametrize("phase", ["building the world", "writing world.json",
+                                   "writing states.json"])
+def test_a_deadline_passed_during_a_long_phase_stops_it(tmp_path, monkeypatch, phase):
+    """The long loops of an import (building the world, writing its lines) look at the
+    clock as they go, not only between phases: with a look every element, each phase
+    looks more often than once, and a deadline that passes at its second look stops the
+    import there, with nothing written."""
+    import synth.files.pddl as pddl
+    monkeypatch.setattr(world_mod, "CHECK_EVERY", 1)
+    monkeypatch.setattr(pddl, "WRITE_CHECK_EVERY", 1)
+    looks: dict = {}
+    real = Deadline.check
+
+    def check(self, where: str) -> None:
+        key = where.removeprefix("importing the PDDL problem (").removesuffix(")")
+        looks[key] = looks.get(key, 0) + 1
+        if key == phase and looks[key] == 2:
+            raise Timeout(where)
+        real(self, where)
+    monkeypatch.setattr(Deadline, "check", check)
+    with pytest.raises(Timeout, match=re.escape(phase)):
+        imp = import_pddl(HOME / "domain.pddl", HOME / "problem.pddl",
+                          deadline=Deadline(time.monotonic() + 600))
+        write_imported(imp, tmp_path / "out", deadline=Deadline(time.monotonic() + 600))
+    assert looks[phase] == 2
+    assert not (tmp_path / "out").exists()
+    looks.clear()
+    phase = None                        # no deadline passes now: count every look
+    imp = import_pddl(HOME / "domain.pddl", HOME / "problem.pddl",
+                      deadline=Deadline(time.monotonic() + 600))
+    write_imported(imp, tmp_path / "out", deadline=Deadline(time.monotonic() + 600))
+    assert looks["building the world"] == len(imp.states) + 2   # before, each state, after
+    assert looks["writing world.json"] > len(imp.world.vertices)
+    assert looks["writing states.json"] >= 2 * len(imp.states)  # the atoms, then the lines
 
 
 def test_cli_timeout_is_unknown_and_writes_nothing(tmp_path):

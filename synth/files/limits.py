@@ -32,14 +32,16 @@ import math
 import re
 import time
 from dataclasses import fields, is_dataclass
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterable, Iterator, Mapping, TypeVar
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 
+T = TypeVar("T")
+
 __all__ = ["MAX_DEPTH", "MAX_INT_DIGITS", "MAX_FORMULA_CHARS", "MAX_STIPULATION_CHARS",
            "MAX_FORMULA_DEPTH", "SHOWN", "read_document", "check_document", "check_formula_text",
-           "check_formula_depth", "on_time", "short", "member_key", "key_text"]
+           "check_formula_depth", "on_time", "checked", "short", "member_key", "key_text"]
 
 MAX_DEPTH = 32
 MAX_INT_DIGITS = 12
@@ -339,3 +341,25 @@ def on_time(deadline: Deadline | None, phase: str) -> None:
     synth.errors.Timeout: time limit reached while loading the problem
     """
     Deadline.of(deadline).check(phase)
+
+
+def checked(items: Iterable[T], deadline: Deadline | None, phase: str,
+            every: int = 4096) -> Iterator[T]:
+    """``items``, with :func:`on_time` after every ``every`` of them, so that one long loop
+    over a large input honours ``deadline`` while it runs (``Timeout`` for ``phase``).
+
+    >>> list(checked(range(3), NO_DEADLINE, "writing"))
+    [0, 1, 2]
+    >>> list(checked(range(3), Deadline(time.monotonic() - 1), "writing", every=2))
+    Traceback (most recent call last):
+    ...
+    synth.errors.Timeout: time limit reached while writing
+    """
+    deadline = Deadline.of(deadline)
+    if not deadline.limited:
+        yield from items
+        return
+    for n, x in enumerate(items, 1):
+        if n % every == 0:
+            deadline.check(phase)
+        yield x

@@ -40,7 +40,7 @@ from json.encoder import encode_basestring_ascii as _escape
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 from synth.files.io import pgraph_to_json
-from synth.files.limits import on_time
+from synth.files.limits import checked, on_time
 from synth.files.pddl.names import group_name as gname, term_text
 from synth.files.pddl.observations import load_sensors, matches
 from synth.files.pddl.task import load_task
@@ -118,6 +118,10 @@ def private_stipulations(imported: Imported, patterns) -> tuple[list[str], list[
     return [f"not only({name_text(g)})" for g in found], skipped
 
 
+#: Elements written between two looks at the clock (``--timeout`` while writing).
+WRITE_CHECK_EVERY = 4096
+
+
 def schema_disclosure(imported: Imported) -> dict[str, str]:
     """h disclosing each ground action as its schema: ``move(hall,kitchen)`` → ``move`` (MODEL §1)."""
     used = imported.world.actions
@@ -159,12 +163,17 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")
-    texts = {"world.json": _lines(pgraph_to_json(imported.world))}
+    world = pgraph_to_json(imported.world)
     on_time(deadline, "importing the PDDL problem (writing world.json)")
+    texts = {"world.json": _lines(world, deadline, "importing the PDDL problem (writing "
+                                                    "world.json)")}
     text = {a: term_text(a) for atoms in imported.states.values() for a in atoms}.__getitem__
     texts["states.json"] = _lines(
         {"domain": imported.task.domain, "problem": imported.task.problem,
-         "states": {v: sorted(map(text, atoms)) for v, atoms in imported.states.items()}})
+         "states": {v: sorted(map(text, atoms)) for v, atoms in
+                    checked(imported.states.items(), deadline, "importing the PDDL problem "
+                            "(writing states.json)", WRITE_CHECK_EVERY)}},
+        deadline, "importing the PDDL problem (writing states.json)")
     problem: dict = {"world": "world.json", "goal": sorted(imported.goal)}
     if disclosure:
         problem["disclosure"] = dict(sorted(disclosure.items()))
@@ -189,17 +198,20 @@ def _dump(x: object) -> str:
     return json.dumps(x)
 
 
-def _lines(obj: dict) -> str:
+def _lines(obj: dict, deadline: Deadline = NO_DEADLINE, phase: str = "writing") -> str:
     """``obj`` as JSON text: one key a line, and each element of a list or object value
-    on a line of its own (ASCII, non-ASCII escaped; fast on large worlds)."""
+    on a line of its own (ASCII, non-ASCII escaped; fast on large worlds).  Past
+    ``deadline``, :class:`~synth.errors.Timeout` for ``phase`` (checked every
+    :data:`WRITE_CHECK_EVERY` elements)."""
     dump = _dump
     parts = []
     for k, v in obj.items():
         if isinstance(v, dict) and v:
-            inner = ",\n  ".join(f"{dump(x)}: {dump(y)}" for x, y in v.items())
+            inner = ",\n  ".join(f"{dump(x)}: {dump(y)}" for x, y in
+                                 checked(v.items(), deadline, phase, WRITE_CHECK_EVERY))
             parts.append(f" {dump(k)}: {{\n  {inner}\n }}")
         elif isinstance(v, list) and v:
-            inner = ",\n  ".join(map(dump, v))
+            inner = ",\n  ".join(map(dump, checked(v, deadline, phase, WRITE_CHECK_EVERY)))
             parts.append(f" {dump(k)}: [\n  {inner}\n ]")
         else:
             parts.append(f" {dump(k)}: {dump(v)}")

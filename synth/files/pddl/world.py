@@ -61,7 +61,7 @@ from typing import Callable, Mapping
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
-from synth.files.limits import on_time
+from synth.files.limits import checked, on_time
 from synth.files.pddl.observations import Sensors, outcome_label
 from synth.files.pddl.task import Task, TooManyOutcomes, as_literals, holds, outcomes, successor
 from synth.model.ops import new_pgraph
@@ -203,7 +203,7 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         moves.append(row)
         i += 1
     on_time(deadline, "importing the PDDL problem (building the world)")
-    return _build(task, order, moves)
+    return _build(task, order, moves, deadline)
 
 
 def _reads_state(effect) -> bool:
@@ -256,7 +256,8 @@ def _vertex_prefix(groups) -> str:
     return prefix
 
 
-def _build(task: Task, order: list[frozenset], moves: list[list[tuple]]) -> Imported:
+def _build(task: Task, order: list[frozenset], moves: list[list[tuple]],
+           deadline: Deadline = NO_DEADLINE) -> Imported:
     atoms = sorted({a for s in order for a in s})
     names = {a: group_name(a) for a in atoms}
     prefix = _vertex_prefix(names.values())
@@ -266,7 +267,8 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]]) -> Impo
     actions, observations = set(), set()
     members: dict[str, list[str]] = {names[a]: [] for a in atoms}
     suffix = {}
-    for i, (s, row) in enumerate(zip(order, moves)):
+    for i, (s, row) in enumerate(checked(zip(order, moves), deadline, "importing the PDDL "
+                                         "problem (building the world)", CHECK_EVERY)):
         types[act[i]] = ACT
         here = [act[i]]
         for a, succ in row:
@@ -287,6 +289,7 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]]) -> Impo
             members[names[a]].extend(here)
     # one Edge per (source, target) already: no merging needed (the graph is still validated)
     world = new_pgraph(types, [act[0]], edges, actions, observations, members)
+    on_time(deadline, "importing the PDDL problem (building the world)")
     goal = frozenset(act[i] for i, s in enumerate(order) if holds(task.goal, s))
     states = MappingProxyType({act[i]: s for i, s in enumerate(order)})
     return Imported(world, goal, states, task)
