@@ -42,6 +42,7 @@ from pathlib import Path
 
 import synth.synthesis.divulged as divulged
 from synth.bench.families import corridor_variant
+from synth.bench.machine import processor
 from synth.synthesis.divulged import find_divulged
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,16 +52,6 @@ CONFIGS = (("bfs", 10 ** 9, 0), ("slack 1", 3, 1), ("slack 2", 3, 2), ("slack 4"
 def _range(text: str) -> tuple[int, int]:
     a, _, b = text.partition("-")
     return int(a), int(b or a)
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def main() -> None:
@@ -111,7 +102,7 @@ def main() -> None:
         return "minimum at k" if answers[0][1] == row["k"] else "minimum above k"
 
     lines = [f"# Numbering D: anchors against breadth first (`benchmarks/anchors.py`)", "",
-             f"Machine: {_cpu()}, nproc {os.cpu_count()}, Python {platform.python_version()}; "
+             f"Machine: {processor()}, nproc {os.cpu_count()}, Python {platform.python_version()}; "
              f"started {started}. Command: `python benchmarks/anchors.py --seeds {args.seeds} "
              f"--timeout {args.timeout:g} --lengths {args.lengths} --waits {args.waits} "
              f"--encoding {args.encoding} --configs '{args.configs}'`. "

@@ -92,6 +92,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from synth.bench.machine import processor                  # noqa: E402
 
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\s+([^\s()]+)", re.I)
 _OF_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.I)
@@ -462,14 +465,7 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
 # --------------------------------------------------------------------- report
 
 def machine() -> str:
-    model = "n/a"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    model = processor()
     load = " ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
     return f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPUs ({model}), load {load}, Python {platform.python_version()}"
 

@@ -79,13 +79,6 @@ def problem(seed: int):
     return base.with_(plan=plan, stipulations=(Stipulation(text, parse(text)),) + extra)
 
 
-def machine() -> str:
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor() or platform.machine()
-
-
 class Worker:
     """One child process per checkout, solving one job per line of its stdin."""
 
@@ -120,6 +113,7 @@ def main() -> None:
     args = ap.parse_args()
     lo, hi = map(int, args.seeds.split("-"))
     sys.path.insert(0, str(ROOT))
+    from synth.bench.machine import processor
     from synth.files.io import problem_to_json
     codes = {"old": args.old.resolve(), "new": ROOT}
     rows, totals = [], {c: {"answered": 0, "unknown": 0, "wall": 0.0, "max": 0.0} for c in codes}
@@ -156,7 +150,7 @@ def main() -> None:
         "find-pair --divulge cover --max-states 4"
     lines = [f"# Stipulations in hindsight, {task}: old ({old_commit}) and new ({new_commit}"
              f"{', with uncommitted changes' if dirty else ''}) in one run", "",
-             f"{started}, {machine()}, nproc {os.cpu_count()}, "
+             f"{started}, {processor()}, nproc {os.cpu_count()}, "
              f"Python {platform.python_version()}; seeds {lo}–{hi}, with and without "
              f"allow_equal, {args.timeout:g} s per call (`benchmarks/hindsight.py`).", "",
              "| code | answered | unknown | summed wall | largest |", "|---|--:|--:|--:|--:|"]

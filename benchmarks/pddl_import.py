@@ -45,6 +45,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from synth.bench.machine import processor                 # noqa: E402
 from synth.errors import InputError                       # noqa: E402
 from synth.files.pddl import write_imported                # noqa: E402
 from synth.files.pddl.task import load_task                # noqa: E402
@@ -113,14 +114,7 @@ def best(f, repeat: int):
 
 
 def machine() -> list[str]:
-    model = "n/a"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    model = processor()
     return [f"- date: {datetime.datetime.now().astimezone().isoformat(timespec='seconds')}",
             f"- processor: {model}; cpu_count: {os.cpu_count()}",
             f"- python {platform.python_version()}, {platform.platform()}",

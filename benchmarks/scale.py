@@ -132,11 +132,8 @@ def _child() -> None:
 # --------------------------------------------------------------------------- the parent
 
 def machine() -> str:
-    model = platform.processor() or platform.machine()
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            model = line.split(":", 1)[1].strip()
-            break
+    from synth.bench.machine import processor   # this checkout's, once main() put it on sys.path
+    model = processor()
     return f"{model}, nproc {os.cpu_count()}, Python {platform.python_version()}"
 
 
