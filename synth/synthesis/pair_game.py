@@ -1,0 +1,476 @@
+"""The pair game: does a pair (P, D) exist at any size?  (perfect observer, MODEL §4.3)
+
+The proof is ``encodings/pair-game.md``; this module implements it.  W is
+state-determined.  With P and D chosen, every execution s of L(W) ∩ L(D) is
+either in L(P) or not, and after a disclosed stream u the perfect observer
+(who knows D) holds the estimate E(u) = { w(s) : h(s) = u }.  A *position*
+is (Q, E, O):
+
+- E, the estimate after the stream; Q ⊆ E the world vertices of the
+  executions of P with that stream;
+- O ⊆ E \\ (V_goal ∪ Q), mode ``decoy`` only: the executions outside P that
+  still owe a goal (a breakpoint set; O = ∅ means "just discharged").
+
+A *move* at a position chooses P's next events at each w ∈ Q (one action at a
+non-goal ``act`` vertex, every observation at a non-goal ``obs`` vertex,
+nothing at a goal: the least plan, which is no loss, pair-game.md lemma 3;
+in mode ``plan`` any events a solving plan may take) and, per image x, the
+next estimate E_x, with Q_x ⊆ E_x ⊆ T_x(E) (Q_x: where P's events with image
+x lead; T_x(E): where any event with image x leads from E).  Mode ``cover``
+takes the maximal safe E_x only (lemma 4); mode ``decoy`` also names, at each
+non-goal ``act`` vertex outside Q, one action whose target E_x must keep
+(the witness the owing executions follow).  A position is checked (the
+stipulations hold on E) in scope ``divulged`` always, in scope ``executed``
+when Q ≠ ∅.
+
+The player wins a play when every position is checked-safe, Q = ∅ from some
+point on or the play ends (P is finite), and, in mode ``decoy``, O = ∅
+infinitely often (every execution outside P reaches a goal inside D): a
+Büchi game with accepting positions Q = ∅ ∧ O = ∅, solved by the nested
+fixpoint νZ. μY. Pre((F ∩ Z) ∪ Y); its winning strategies are positional.
+Strictness (L(D) ∩ L(W) ⊋ L(P) ∩ L(W)) is a least fixpoint over the winning
+moves (a reached move lets an execution of P leave P).  From a winning
+strategy, P and D are its graphs on the triples (position and a flag, world
+vertex, in P or not): state-determined, and the observer's estimates on D
+are the positions' E.  Every pair built is checked by the caller.
+
+Functions
+---------
+decide_pair
+
+Classes
+-------
+PairDecision
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from itertools import chain, combinations, product
+
+from synth.deadline import NO_DEADLINE, Deadline
+from synth.model.closure import closure
+from synth.model.pgraph import ACT, PGraph
+from synth.model.problem import EXECUTED, Problem
+from synth.status import Status
+from synth.synthesis.strategy import SafeSubsets
+
+__all__ = ["PairDecision", "decide_pair", "DEFAULT_POSITION_BUDGET"]
+
+#: Explored positions (or move options) after which :func:`decide_pair` answers ``unknown``.
+DEFAULT_POSITION_BUDGET = 50_000
+_P, _BOT = True, False          # the tag of an execution: in L(P), or not
+
+
+@dataclass(frozen=True)
+class PairDecision:
+    """The answer of :func:`decide_pair`.
+
+    ``status``: ``found`` (``plan`` and ``divulged`` are the strategy's pair),
+    ``none`` (no pair of any size; ``reason`` says why, ``stipulations`` the
+    indices of those that fail on the initial estimate when that is why) or
+    ``unknown`` (budget or deadline).  ``positions``: how many were explored.
+    """
+
+    status: Status
+    plan: PGraph | None = None
+    divulged: PGraph | None = None
+    reason: str = ""
+    stipulations: tuple = ()
+    positions: int = 0
+    seconds: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", Status(self.status))
+
+
+class _Budget(Exception):
+    """The position budget or the deadline ran out."""
+
+
+def _subsets(items):
+    items = list(items)
+    return chain.from_iterable(combinations(items, k) for k in range(len(items) + 1))
+
+
+class _Arena:
+    """The positions explored from the start, their moves and the moves' options.
+
+    ``moves[i]`` lists the moves of position i, each (B, slots): B maps each
+    w ∈ Q to P's events there, and each slot is (x, options) with options
+    (child index or -1 for none, strict, E_x).  A move is played by taking one
+    option per slot.
+    """
+
+    def __init__(self, problem: Problem, mode: str, allow_equal: bool, deadline: Deadline,
+                 budget: int):
+        W = problem.world
+        self.W, self.goal, self.mode = W, problem.goal, mode
+        self.green = closure(W, problem.goal).green
+        self.oracle = SafeSubsets(problem.stipulations, problem.groups)
+        self.divulged = problem.scope != EXECUTED
+        self.strict_needed = not allow_equal and mode != "plan"
+        self.deadline, self.budget = deadline, budget
+        self.steps: dict = {}
+        for w in W.vertices:
+            by: dict = {}
+            for e, targets in W.out(w).items():
+                for t in targets:
+                    by.setdefault(problem.h(e), []).append((e, t))
+            self.steps[w] = {x: tuple(sorted(v, key=str)) for x, v in by.items()}
+        self.keys: list = []
+        self.index: dict = {}
+        self.moves: list = []
+        self.work = 0
+
+    # -- exploration -----------------------------------------------------------
+    def explore(self, root) -> None:
+        self.position(root)
+        i = 0
+        while i < len(self.keys):
+            if self.deadline.expired():
+                raise _Budget("time limit")
+            self.moves.append(list(self.moves_of(self.keys[i])))
+            i += 1
+
+    def position(self, key) -> int:
+        j = self.index.get(key)
+        if j is None:
+            j = self.index[key] = len(self.keys)
+            self.keys.append(key)
+            self.charge(1)
+        return j
+
+    def charge(self, n: int) -> None:
+        self.work += n
+        if self.work > self.budget:
+            raise _Budget(f"more than {self.budget} positions and options explored")
+
+    def images(self, E) -> list:
+        return sorted({x for w in E for x in self.steps[w]})
+
+    def post(self, ws, x, keep=None) -> frozenset:
+        """Where events with image x lead from ``ws`` (only events ``keep[w]`` if given)."""
+        out = set()
+        for w in ws:
+            for e, t in self.steps[w].get(x, ()):
+                if keep is None or e in keep[w]:
+                    out.add(t)
+        return frozenset(out)
+
+    def plan_options(self, w) -> list:
+        """The events a solving P may take at w in one step (MODEL §2): in mode ``plan``
+        every choice, else the least ones (one action, every observation, or stop)."""
+        W, goal, green = self.W, self.goal, self.green
+        events = sorted(W.out(w))
+        safe = [e for e in events if all(t in green for t in W.succ(w, e))]
+        stop = [frozenset()] if w in goal else []
+        if W.types[w] == ACT:
+            if self.mode == "plan":
+                return [frozenset(s) for s in _subsets(safe) if s or w in goal]
+            return stop + [frozenset({e}) for e in safe if w not in goal]
+        every = [frozenset(events)] if events and len(safe) == len(events) else []
+        if self.mode == "plan" or w not in goal:
+            return stop + every
+        return stop
+
+    def moves_of(self, key):
+        Q, E, O = key
+        if self.mode == "cover" and not Q:
+            yield {}, ()                # outside P, a cover may stop everything
+            return
+        qs = sorted(Q, key=str)
+        witnesses = []
+        if self.mode == "decoy":
+            witnesses = sorted((w for w in E - Q if w not in self.goal
+                                and self.W.types[w] == ACT), key=str)
+        owing = (O or (E - Q - self.goal)) if self.mode == "decoy" else frozenset()
+        wopts = [[e for e in sorted(self.W.out(w))
+                  if all(t in self.green for t in self.W.succ(w, e))] for w in witnesses]
+        for combo in product(*(self.plan_options(w) for w in qs), *wopts):
+            B = dict(zip(qs, combo[:len(qs)]))
+            wit = dict(zip(witnesses, combo[len(qs):]))
+            slots = []
+            for x in self.images(E):
+                options = self.options(Q, E, B, wit, owing, x)
+                if options is None:
+                    break
+                if options:
+                    slots.append((x, options))
+            else:
+                self.charge(1)
+                yield B, tuple(slots)
+
+    def options(self, Q, E, B, wit, owing, x):
+        """The options of image x (a list, empty when x needs no slot), None if none works."""
+        Qx = self.post(Q, x, B)
+        if self.mode == "plan":
+            if not Qx:
+                return []
+            return [(self.position((Qx, Qx, frozenset())), False, Qx)] \
+                if self.oracle.holds(Qx) else None
+        T = self.post(E, x)
+        if self.mode == "decoy":
+            return self.decoy_options(Q, E, B, wit, owing, x, Qx, T & self.green)
+        out = []
+        if not Qx:
+            out.append((-1, False, frozenset()))
+            if self.strict_needed and T:
+                cands = self.oracle.maximal(frozenset(), T) if self.divulged else [T]
+                out += [(self.position((frozenset(), C, frozenset())), True, C)
+                        for C in cands if C]
+            return out
+        for C in self.oracle.maximal(Qx, T):
+            Ex = Qx | C
+            out.append((self.position((Qx, Ex, frozenset())), self.strict(Q, B, x, Qx, Ex),
+                        Ex))
+        self.charge(len(out))
+        return out or None
+
+    def decoy_options(self, Q, E, B, wit, owing, x, Qx, T):
+        W, goal = self.W, self.goal
+        forced = set(Qx)
+        tokens = set()
+        for w in E - goal:
+            if W.types[w] == ACT:
+                if w in wit and W.out(w).get(wit[w]) is not None:
+                    (t,) = W.succ(w, wit[w])
+                    if any(e == wit[w] for e, _ in self.steps[w].get(x, ())):
+                        forced.add(t)
+                        if w in owing:
+                            tokens.add(t)
+            elif w not in Q:
+                targets = {t for _, t in self.steps[w].get(x, ())}
+                forced |= targets
+                if w in owing:
+                    tokens |= targets
+        if not forced <= T:
+            return None
+        tokens = frozenset(tokens - goal - Qx)
+        free = sorted(T - forced, key=str)
+        if len(free) > 14:
+            raise _Budget("too many decoy subsets")
+        out = []
+        for extra in _subsets(free):
+            Ex = frozenset(forced).union(extra)
+            if not Ex:
+                out.append((-1, False, Ex))
+                continue
+            if (self.divulged or Qx) and not self.oracle.holds(Ex):
+                continue
+            out.append((self.position((Qx, Ex, tokens)), self.strict(Q, B, x, Qx, Ex), Ex))
+        self.charge(len(out))
+        return out or None
+
+    def strict(self, Q, B, x, Qx, Ex) -> bool:
+        """Whether the option makes an execution outside P: one of P's leaves P here, or
+        the next estimate holds a vertex that P does not reach."""
+        if Ex != Qx:
+            return True
+        return any(e not in B[w] and t in Ex for w in Q for e, t in self.steps[w].get(x, ()))
+
+    # -- the fixpoints -----------------------------------------------------------
+    def accepting(self, i: int) -> bool:
+        Q, _, O = self.keys[i]
+        return not Q and not O
+
+    def attractor(self, base: set):
+        """μY. Pre(base ∪ Y), with a witness move per member: (move, option per slot),
+        whose children are in base or entered Y earlier."""
+        n = len(self.keys)
+        missing = {}                    # (i, m) -> slots not yet met
+        met = {}                        # (i, m, s) -> option index
+        users: dict = {}                # child -> [(i, m, s, o)]
+        witness: dict = {}
+        entered: list = []
+        good = set(base)
+        queue = list(base)
+
+        def enter(i, m):
+            if i not in witness:
+                witness[i] = (m, tuple(met[i, m, s] for s in range(len(self.moves[i][m][1]))))
+                entered.append(i)
+                if i not in good:
+                    good.add(i)
+                    queue.append(i)
+
+        for i in range(n):
+            for m, (_, slots) in enumerate(self.moves[i]):
+                left = 0
+                for s, (_, options) in enumerate(slots):
+                    for o, (child, _, _) in enumerate(options):
+                        if child == -1 or child in good:
+                            met.setdefault((i, m, s), o)
+                        else:
+                            users.setdefault(child, []).append((i, m, s, o))
+                    if (i, m, s) not in met:
+                        left += 1
+                missing[i, m] = left
+        for i in range(n):
+            for m in range(len(self.moves[i])):
+                if missing[i, m] == 0:
+                    enter(i, m)
+                    break
+        while queue:
+            j = queue.pop()
+            for i, m, s, o in users.get(j, ()):
+                if (i, m, s) in met:
+                    continue
+                met[i, m, s] = o
+                missing[i, m] -= 1
+                if missing[i, m] == 0:
+                    enter(i, m)
+        return set(witness), witness
+
+    def winning(self):
+        """The Büchi fixpoint νZ. μY. Pre((F ∩ Z) ∪ Y) and its positional witnesses."""
+        Z = set(range(len(self.keys)))
+        while True:
+            Y, witness = self.attractor({i for i in Z if self.accepting(i)})
+            if Y == Z:
+                return Z, witness
+            Z = Y
+
+    def strict_moves(self, win: set) -> dict:
+        """The least fixpoint of "a winning move here, or below, lets P's execution leave
+        P": position -> (move, option per slot, designated slot or None)."""
+        found: dict = {}
+        for i in win:
+            Q, E, _ = self.keys[i]
+            if E != Q:
+                found[i] = None
+        changed = True
+        while changed:
+            changed = False
+            for i in win:
+                if i in found:
+                    continue
+                for m, (_, slots) in enumerate(self.moves[i]):
+                    ok = [[o for o, (c, _, _) in enumerate(options) if c == -1 or c in win]
+                          for _, options in slots]
+                    if not all(ok):
+                        continue
+                    pick = None
+                    for s, (_, options) in enumerate(slots):
+                        for o in ok[s]:
+                            child, strict, _ = options[o]
+                            if strict or (child != -1 and child in found):
+                                pick = (s, o, not strict)
+                                break
+                        if pick:
+                            break
+                    if pick:
+                        s, o, down = pick
+                        chosen = tuple(o if k == s else ok[k][0] for k in range(len(slots)))
+                        found[i] = (m, chosen, s if down else None)
+                        changed = True
+                        break
+        return found
+
+    # -- the pair of a strategy --------------------------------------------------
+    def pair(self, witness: dict, strict: dict | None):
+        """(P, D): the graphs of the strategy on the triples (position and flag, world
+        vertex, tag); the flag marks the one path that leads to a strict move."""
+        W = self.W
+        (w0,) = W.initial
+        start = (0, strict is not None, w0, _P)
+        names = {start: "v0"}
+        types = {"v0": W.types[w0]}
+        p_edges, d_edges = [], []
+        queue = [start]
+        for key in queue:
+            i, flag, w, tag = key
+            designated = None
+            if flag and strict.get(i) is not None:
+                m, chosen, designated = strict[i]
+            else:
+                m, chosen = witness[i]
+            B, slots = self.moves[i][m]
+            mine = B.get(w, frozenset()) if tag == _P else frozenset()
+            for s, ((x, options), o) in enumerate(zip(slots, chosen)):
+                child, _, Ex = options[o]
+                if child == -1:
+                    continue
+                f2 = bool(flag) and designated == s
+                for e, t in self.steps[w].get(x, ()):
+                    if e in mine:
+                        tag2 = _P
+                    elif t in Ex and self.mode != "plan":
+                        tag2 = _BOT
+                    else:
+                        continue
+                    nxt = (child, f2, t, tag2)
+                    if nxt not in names:
+                        names[nxt] = f"v{len(names)}"
+                        types[names[nxt]] = W.types[t]
+                        queue.append(nxt)
+                    d_edges.append((names[key], names[nxt], e))
+                    if tag2 == _P:
+                        p_edges.append((names[key], names[nxt], e))
+        D = PGraph.build(types, ["v0"], d_edges)
+        in_p = {names[k] for k in names if k[3] == _P}
+        P = PGraph.build({v: types[v] for v in in_p}, ["v0"], p_edges)
+        return P, D
+
+
+def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
+                deadline: Deadline = NO_DEADLINE,
+                budget: int = DEFAULT_POSITION_BUDGET) -> PairDecision:
+    """Decide whether a pair (P, D) of any size exists (perfect observer, MODEL §4.3).
+
+    Parameters
+    ----------
+    problem : Problem
+        The world, goal, h, scope and stipulations (present tense: no
+        ``later``); its plan is ignored.  A strong problem (MODEL §2).
+    mode : {"cover", "plan", "decoy"}
+    allow_equal : bool
+        In modes ``cover`` and ``decoy``, admit L(D) ∩ L(W) = L(P) ∩ L(W).
+    deadline : Deadline, optional
+    budget : int
+        Explored positions and move options past which the answer is ``unknown``.
+
+    Returns
+    -------
+    PairDecision
+        ``found`` with the strategy's (P, D), ``none`` (no pair of any size,
+        ``encodings/pair-game.md``, theorem) or ``unknown``.
+    """
+    t0 = time.monotonic()
+
+    def answer(status, **kw):
+        return PairDecision(status, seconds=time.monotonic() - t0, **kw)
+
+    W = problem.world
+    (w0,) = W.initial
+    if not closure(W, problem.goal).solvable:
+        return answer(Status.NONE, reason="no plan solves the problem (the plan closure is "
+                                          "empty)")
+    arena = _Arena(problem, mode, allow_equal, deadline, budget)
+    start = frozenset({w0})
+    bad = arena.oracle.failing(start)
+    if bad:
+        return answer(Status.NONE, stipulations=tuple(bad),
+                      reason="the estimate before any event fails whatever P and D are")
+    try:
+        arena.explore((start, start, frozenset()))
+        win, witness = arena.winning()
+    except _Budget as e:
+        return answer(Status.UNKNOWN, reason=str(e), positions=len(arena.keys))
+    n = len(arena.keys)
+    if 0 not in win:
+        return answer(Status.NONE, positions=n,
+                      reason="every plan and D reach an estimate that fails, or a plan "
+                             "that does not end" + (", or an execution outside the plan "
+                                                    "that cannot reach the goal"
+                                                    if mode == "decoy" else ""))
+    strict = None
+    if arena.strict_needed:
+        strict = arena.strict_moves(win)
+        if 0 not in strict:
+            return answer(Status.NONE, positions=n,
+                          reason="no pair lets D divulge more than P while every estimate "
+                                 "keeps the stipulations")
+    P, D = arena.pair(witness, strict)
+    return answer(Status.FOUND, plan=P, divulged=D, positions=n)
