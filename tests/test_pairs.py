@@ -198,8 +198,12 @@ def test_certified_pairs(observer):
             assert plain.certified is None and r.to_json()["certified"] == r.certified
             unsat = [s for s in r.steps if s.get("result") == "unsat"]
             assert all(s["certificate"]["checked"] for s in unsat), (seed, mode)
-            closure_none = r.status == "none" and "closure is empty" in r.message
-            assert r.certified is (not closure_none), (seed, mode, r.message)
+            # a none of the plan closure (Algorithm 1) or of the pair game is no SAT call
+            game_none = r.status == "none" and (
+                "closure is empty" in r.message
+                or any(s.get("step") == "any size" and s.get("result") == "none"
+                       for s in r.steps))
+            assert r.certified is (not game_none), (seed, mode, r.message)
             seen[bool(unsat)] += 1
     assert seen[True] > 0
     with pytest.raises(InputError, match="sat encoding"):

@@ -474,3 +474,38 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
                                  "keeps the stipulations")
     P, D = arena.pair(witness, strict)
     return answer(Status.FOUND, plan=P, divulged=D, positions=n)
+
+
+@dataclass(frozen=True)
+class PairBound:
+    """What the game tells ``find_pair`` (MODEL §4.3): ``status`` ``none`` (no pair of any
+    size, ``message`` says why), ``found`` (``pair`` = (D minimised, P), a valid pair whose
+    D bounds the size search) or ``unknown`` (nothing decided; ``message`` says why)."""
+
+    status: Status
+    pair: tuple | None
+    message: str
+    step: dict
+
+
+def pair_bound(problem: Problem, present: Problem, mode: str, allow_equal: bool,
+               deadline: Deadline, valid) -> PairBound:
+    """Run :func:`decide_pair` on the present-tense problem (MODEL §3.1: ``later(k, φ)``
+    as φ, a relaxation), and judge its pair with ``valid(P, D)`` (True when the pair
+    passes, hindsight included).  A ``none`` of the relaxation is a ``none`` of the
+    problem; a pair that fails in hindsight bounds nothing."""
+    from synth.model.minimise import minimise
+    d = decide_pair(present, mode, allow_equal=allow_equal, deadline=deadline)
+    step = {"step": "any size", "positions": d.positions, "seconds": round(d.seconds, 4),
+            "result": str(d.status)}         # no SAT call: "found", "none" or "unknown"
+    if d.status == Status.NONE:
+        why = d.reason
+        if d.stipulations:
+            why += ": " + ", ".join(present.stipulations[i].text for i in d.stipulations)
+        return PairBound(Status.NONE, None, f"no pair of any size: {why}", step)
+    if d.status == Status.UNKNOWN:
+        return PairBound(Status.UNKNOWN, None, d.reason, step)
+    if not valid(d.plan, d.divulged):
+        return PairBound(Status.UNKNOWN, None, "the game's pair fails a stipulation in "
+                         "hindsight, and the game cannot decide later(...) at any size", step)
+    return PairBound(Status.FOUND, (minimise(d.divulged), d.plan), "", step)

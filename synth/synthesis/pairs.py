@@ -71,8 +71,9 @@ from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.instance import to_pgraph, used_transitions
-from synth.encodings.registry import Capability
+from synth.encodings.registry import Capability, require
 from synth.synthesis.options import MODES, PairOptions, options_from
+from synth.synthesis.pair_game import pair_bound
 from synth.synthesis.search import Outcome, size_search
 from synth.model.json_form import pgraph_to_json, vertex_names
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
@@ -393,6 +394,19 @@ class _PairRun:
                                    message="no pair of any size: no reached set holds a plan "
                                            "and satisfies the stipulations")
             best = early
+        elif inst.perfect:
+            game = pair_bound(problem, self.present, self.mode, self.allow_equal,
+                              self.deadline, self.passes)
+            self.steps.append(game.step)
+            self.say(f"any size: {game.step['positions']} positions explored, "
+                     f"{game.status} in {game.step['seconds']:.2f} s")
+            if game.status == Status.NONE:
+                self.uncertified = True     # the game, no SAT call
+                return self.result(Status.NONE, within="any", message=game.message)
+            if game.status == Status.UNKNOWN and self.timed_out():
+                return self.result(Status.UNKNOWN, message="time limit reached")
+            best = game.pair
+        if best is not None:
             upper = len(best[0].vertices)
             hi = upper - 1 if max_states is None else min(max_states, upper - 1)
         D, P0, n = self.divulged_first(inst, hi) if hi >= 1 else (None, None, 0)
@@ -424,13 +438,23 @@ class _PairRun:
             f"hindsight" if self.hindsight_cuts else "")
         return self.result(Status.FOUND, plan=P, divulged=D, optimal=True, message=message)
 
+    def passes(self, P: PGraph, D: PGraph) -> bool:
+        """Whether the game's (P, D) passes in hindsight too; it must pass
+        :func:`verify_pair` (else a bug: :class:`VerificationError`)."""
+        failures = verify_pair(self.problem, P, D, self.mode, self.allow_equal)
+        if failures:
+            raise VerificationError(f"find-pair: the pair game's pair fails "
+                                    f"{', '.join(failures)}")
+        return self.present is self.problem or \
+            not hindsight_violations(_with_plan(self.problem, P), D)
+
     def any_size(self, inst):
         """Explicit or world observer, modes cover and decoy: a reached set R of
         W ⊗ h⁻¹⟨SDE(I)⟩ holding a plan (``pair.md``).  (D_R minimised, its policy
         plan), False (no pair of any size) or None (time limit)."""
-        from synth.encodings.sat import SatReachedSets
         t = time.monotonic()
-        rs = SatReachedSets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
+        # the reached-set model of pairs (pair_families) is the sat back end's
+        rs = require("sat", Capability.PAIRS).reached_sets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
                             pair=self.mode, solver=self.solver_name or DEFAULT_SOLVER,
                             record=self.certify)
         try:

@@ -1,0 +1,123 @@
+"""The pair game (``synth.synthesis.pair_game``, encodings/pair-game.md) against enumeration.
+
+The oracle is that of ``test_pairs``: every typed, state-determined P and D
+with at most three vertices over W's events, each pair judged by
+``verify_pair`` (``solves``, ``verify``, ``is_decoy``: no code in common with
+the game).  The theorem of pair-game.md says the game wins iff a pair of any
+size exists, so on every problem:
+
+- a pair the oracle finds means the game answers ``found``;
+- a game ``none`` means the oracle finds nothing;
+- the game's own pair passes ``verify_pair`` (it is built from the strategy,
+  and its estimates are the positions').
+
+And ``find_pair`` with the perfect observer answers ``none`` only with
+``within: "any"``; a ``found`` below the game's bound is optimal.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+
+from synth.bench.generators import random_problem
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem, Stipulation
+from synth.model.formula import parse
+from synth.status import Status
+from synth.synthesis.pair_game import decide_pair
+from synth.synthesis.pairs import find_pair, verify_pair
+
+from .test_pairs import candidates, pair_problem
+
+MODES = ("cover", "plan", "decoy")
+
+
+def _oracle_has_pair(problem, ds, plans, mode, allow_equal) -> bool:
+    return any(not verify_pair(problem, P, D, mode, allow_equal)
+               for D in ds for P in plans if mode != "plan" or P is D)
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+@pytest.mark.parametrize("mode", MODES)
+def test_the_game_agrees_with_enumeration(mode, scope):
+    seen: Counter = Counter()
+    for seed in range(40):
+        problem, cands = candidates(seed, "perfect", scope)
+        if cands is None:
+            continue
+        ds, plans = cands
+        for allow_equal in ((False,) if mode == "plan" else (False, True)):
+            d = decide_pair(problem, mode, allow_equal=allow_equal)
+            assert d.status in (Status.FOUND, Status.NONE), (seed, d.reason)
+            small = _oracle_has_pair(problem, ds, plans, mode, allow_equal)
+            if small:
+                assert d.status == Status.FOUND, (seed, allow_equal, d.reason)
+            if d.status == Status.FOUND:
+                assert not verify_pair(problem, d.plan, d.divulged, mode, allow_equal), seed
+            seen[d.status, small] += 1
+    # both verdicts occur, so the comparison bites either way
+    assert seen[Status.FOUND, True] > 0 and seen[Status.NONE, False] > 0, seen
+
+
+def _tiny(seed: int, scope: str):
+    """Worlds of 4–8 vertices, two actions, two observations (the issue's family)."""
+    return random_problem(seed, world_vertices=4 + seed % 5, actions=("a", "b"),
+                          observations=("x", "y"), branching=2, observer="perfect",
+                          scope=scope, stipulations=1 + seed % 2,
+                          disclosure="merge" if seed % 3 == 0 else "identity")
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_every_strategy_pair_is_valid(scope):
+    seen: Counter = Counter()
+    for seed in range(60):
+        problem = _tiny(seed, scope)
+        for mode in MODES:
+            d = decide_pair(problem, mode)
+            seen[d.status] += 1
+            if d.status == Status.FOUND:
+                assert not verify_pair(problem, d.plan, d.divulged, mode), (seed, mode)
+    assert seen[Status.FOUND] > 0 and seen[Status.NONE] > 0, seen
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_find_pair_is_decided_at_any_size(scope):
+    """The perfect observer's none is at any size, and a pair below the game's bound is
+    optimal (every smaller D refuted, the game's D bounding the search)."""
+    seen: Counter = Counter()
+    for seed in range(0, 60, 3):
+        problem = _tiny(seed, scope)
+        for mode in MODES:
+            r = find_pair(problem, divulge=mode)
+            game = decide_pair(problem, mode)
+            assert r.status == game.status, (seed, mode)
+            if r.status == Status.NONE:
+                assert r.within == "any", (seed, mode)
+            else:
+                assert r.optimal and r.states <= len(game.divulged.vertices), (seed, mode)
+            seen[r.status] += 1
+    assert seen[Status.FOUND] > 0 and seen[Status.NONE] > 0, seen
+
+
+def _islands(stipulation: str) -> Problem:
+    """A person starts at ``l1``, may walk to ``l2`` or stay; the goal is to have walked."""
+    W = PGraph.build({"l1": ACT, "o": OBS, "l2": ACT}, ["l1"],
+                     [("l1", "o", ["walk", "wait"]), ("o", "l2", "seen")])
+    return Problem(world=W, goal=frozenset({"l2"}), plan=None, terminal=None,
+                   disclosure={"walk": "act", "wait": "act"},
+                   stipulations=(Stipulation(stipulation, parse(stipulation)),))
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_refutation_names_the_stipulation(mode):
+    """The estimate before any event is {start} for every P and D: if a stipulation
+    fails there, the answer is none at any size and names it."""
+    r = find_pair(_islands("not only(l1)"), divulge=mode)
+    assert r.status == Status.NONE and r.within == "any"
+    assert "before any event" in r.message and "not only(l1)" in r.message
+    d = decide_pair(_islands("not only(l1)"), mode)
+    assert d.status == Status.NONE and d.stipulations == (0,)
+    # the same world with a stipulation the start satisfies has a pair
+    assert find_pair(_islands("not all({l1, l2})"), divulge=mode).status == Status.FOUND
