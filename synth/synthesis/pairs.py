@@ -34,13 +34,18 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
    :func:`synth.inference.verify.verify` for P, and in mode ``decoy`` by
    :func:`synth.inference.decoy.is_decoy`.
 
-Without an any-size decision (step 1 is bounded), ``none`` holds within a
-bound on D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in
-``within``; with an explicit or ``world`` observer, existence at any size is
-decided first by a reached-set model (``within: "any"``).
+Existence at any size is decided first (``within: "any"``): with an explicit
+or ``world`` observer by a reached-set model (modes ``cover`` and ``decoy``),
+with the perfect observer by the pair game of
+:mod:`synth.synthesis.pair_game` (every mode and scope,
+``encodings/pair-game.md``); the pair found bounds step 1.  Where nothing
+decides (mode ``plan`` with an explicit or ``world`` observer, the game's
+budget, or its pair failing in hindsight), ``none`` holds within a bound on
+D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in ``within``.
 
-Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only, so
-the search is bounded anyway): the model gets the present-tense problem
+Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
+game plays the present tense, so its ``none`` stands, and its pair bounds
+the search only if it passes in hindsight): the model gets the present-tense problem
 (:func:`synth.inference.hindsight.present_tense`) and every candidate D is
 checked in hindsight; one that fails is cut by the exact constraint of each
 pair of streams where it fails (``encodings/sat.md``, family 10, *in
@@ -88,7 +93,7 @@ from synth.model.solves import solves
 __all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES", "renamed",
            "DEFAULT_MAX_STATES", "sinks"]
 
-#: The bound on D's size when nothing decides existence at any size (perfect observer).
+#: The bound on D's size when nothing decides existence at any size.
 DEFAULT_MAX_STATES = 12
 _INITIAL_CAPACITY = 1
 
@@ -261,9 +266,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
         Its ``plan``, if any, is ignored: P is searched.
     divulge : {"cover", "plan", "decoy"}
     max_states : int, optional
-        At most this many D vertices (default: decided at any size for an
-        explicit or ``world`` observer, :data:`DEFAULT_MAX_STATES` for the
-        perfect observer).
+        At most this many D vertices (default: decided at any size, else
+        :data:`DEFAULT_MAX_STATES`).
     encoding : {"sat", "cpsat"}
     solver, timeout, allow_equal, observer_encoding, progress
         As for :func:`synth.synthesis.divulged.find_divulged` (``allow_equal``
