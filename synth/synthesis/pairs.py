@@ -444,13 +444,14 @@ class _PairRun:
 
     def passes(self, P: PGraph, D: PGraph) -> bool:
         """Whether the game's (P, D) passes in hindsight too; it must pass
-        :func:`verify_pair` (else a bug: :class:`VerificationError`)."""
-        failures = verify_pair(self.problem, P, D, self.mode, self.allow_equal)
+        :func:`verify_pair` in the present tense (else a bug: :class:`VerificationError`)."""
+        failures = verify_pair(self.present, P, D, self.mode, self.allow_equal)
         if failures:
             raise VerificationError(f"find-pair: the pair game's pair fails "
                                     f"{', '.join(failures)}")
-        return self.present is self.problem or \
-            not hindsight_violations(_with_plan(self.problem, P), D)
+        return self.present is self.problem or not (
+            verify_pair(self.problem, P, D, self.mode, self.allow_equal)
+            or hindsight_violations(_with_plan(self.problem, P), D))
 
     def any_size(self, inst):
         """Explicit or world observer, modes cover and decoy: a reached set R of
