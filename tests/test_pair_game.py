@@ -121,3 +121,23 @@ def test_a_refutation_names_the_stipulation(mode):
     assert d.status == Status.NONE and d.stipulations == (0,)
     # the same world with a stipulation the start satisfies has a pair
     assert find_pair(_islands("not all({l1, l2})"), divulge=mode).status == Status.FOUND
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_game_agrees_with_the_plan_enumeration(scope):
+    """A second oracle, with D of any size: every plan with at most four vertices, each
+    with find-divulged's own any-size decision for its D (``enumerate_pair``; mode
+    ``plan``: D = P checked).  A pair it finds means the game finds one."""
+    from synth.synthesis.pair_baselines import enumerate_pair
+    seen: Counter = Counter()
+    for seed in range(0, 60, 5):
+        problem = _tiny(seed, scope)
+        for mode in MODES:
+            d = decide_pair(problem, mode)
+            e = enumerate_pair(problem, divulge=mode, max_plan_states=4)
+            if e.status == Status.FOUND:
+                assert d.status == Status.FOUND, (seed, mode, d.reason)
+            if e.status == Status.NONE:        # no plan at all
+                assert d.status == Status.NONE, (seed, mode)
+            seen[d.status, e.status] += 1
+    assert seen[Status.FOUND, Status.FOUND] > 0 and seen[Status.NONE, Status.UNKNOWN] > 0, seen
