@@ -51,6 +51,7 @@ from itertools import chain, combinations, product
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.model.closure import closure
+from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, PGraph
 from synth.model.problem import EXECUTED, Problem
 from synth.status import Status
@@ -234,9 +235,8 @@ class _Arena:
         tokens = set()
         for w in E - goal:
             if W.types[w] == ACT:
-                if w in wit and W.out(w).get(wit[w]) is not None:
-                    (t,) = W.succ(w, wit[w])
-                    if any(e == wit[w] for e, _ in self.steps[w].get(x, ())):
+                for e, t in self.steps[w].get(x, ()):
+                    if w in wit and e == wit[w]:        # the witness keeps its target
                         forced.add(t)
                         if w in owing:
                             tokens.add(t)
@@ -436,6 +436,15 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
     PairDecision
         ``found`` with the strategy's (P, D), ``none`` (no pair of any size,
         ``encodings/pair-game.md``, theorem) or ``unknown``.
+
+    Examples
+    --------
+    >>> from synth.model.pgraph import ACT, OBS, PGraph
+    >>> W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+    ...                  [("s", "o", ["go", "wait"]), ("o", "g", "ok")])
+    >>> d = decide_pair(Problem(W, frozenset({"g"})), "cover")
+    >>> d.status, len(d.plan.vertices), sorted(d.divulged.events)
+    ('found', 3, ['go', 'ok', 'wait'])
     """
     t0 = time.monotonic()
 
@@ -494,7 +503,6 @@ def pair_bound(problem: Problem, present: Problem, mode: str, allow_equal: bool,
     as φ, a relaxation), and judge its pair with ``valid(P, D)`` (True when the pair
     passes, hindsight included).  A ``none`` of the relaxation is a ``none`` of the
     problem; a pair that fails in hindsight bounds nothing."""
-    from synth.model.minimise import minimise
     d = decide_pair(present, mode, allow_equal=allow_equal, deadline=deadline)
     step = {"step": "any size", "positions": d.positions, "seconds": round(d.seconds, 4),
             "result": str(d.status)}         # no SAT call: "found", "none" or "unknown"
