@@ -389,6 +389,7 @@ class _PairRun:
         inst = build_instance(self.present, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
         best = None             # (D, a plan inside it) of any size, bounding the search
+        why = ""                # why existence at any size is undecided
         if not inst.perfect and self.mode in ("cover", "decoy"):
             early = self.any_size(inst)
             if early is None:
@@ -410,6 +411,9 @@ class _PairRun:
             if game.status == Status.UNKNOWN and self.timed_out():
                 return self.result(Status.UNKNOWN, message="time limit reached")
             best = game.pair
+            if best is None:
+                self.say(f"any size: undecided ({game.message}); searching by size alone")
+                why = f" (the pair game did not decide: {game.message})"
         if best is not None:
             upper = len(best[0].vertices)
             hi = upper - 1 if max_states is None else min(max_states, upper - 1)
@@ -422,7 +426,8 @@ class _PairRun:
                 return self.result(Status.UNKNOWN, message="time limit reached")
             bound = hi if best is None else max_states
             return self.result(Status.NONE, within=bound,
-                               message=f"no pair with a D of at most {plural(bound, 'vertex')}")
+                               message=f"no pair with a D of at most {plural(bound, 'vertex')}"
+                                       f"{why}")
         if self.mode == "plan":
             P = D
         else:
