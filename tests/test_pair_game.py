@@ -141,3 +141,18 @@ def test_the_game_agrees_with_the_plan_enumeration(scope):
                 assert d.status == Status.NONE, (seed, mode)
             seen[d.status, e.status] += 1
     assert seen[Status.FOUND, Status.FOUND] > 0 and seen[Status.NONE, Status.UNKNOWN] > 0, seen
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_time_limit_keeps_the_games_pair(mode, monkeypatch):
+    """When the size search runs out of time below the game's pair, the answer is
+    unknown, not optimal, and carries that pair, which is valid."""
+    import synth.synthesis.pairs as pairs
+    from synth.synthesis.search import Outcome, SizeAnswer
+    problem = _islands("not all({l1, l2})")
+    # the size search of D answers unknown at once, as on a time limit
+    monkeypatch.setattr(pairs, "size_search", lambda lo, *a, **k: SizeAnswer(Outcome.UNKNOWN, lo))
+    r = find_pair(problem, divulge=mode)
+    assert r.status == Status.UNKNOWN and not r.optimal and r.plan is not None
+    assert not verify_pair(problem, r.plan, r.divulged, mode)
+    assert "not proven minimal" in r.message

@@ -34,14 +34,11 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
    :func:`synth.inference.verify.verify` for P, and in mode ``decoy`` by
    :func:`synth.inference.decoy.is_decoy`.
 
-Existence at any size is decided first (``within: "any"``): with an explicit
-or ``world`` observer by a reached-set model (modes ``cover`` and ``decoy``),
-with the perfect observer by the pair game of
-:mod:`synth.synthesis.pair_game` (every mode and scope,
-``encodings/pair-game.md``); the pair found bounds step 1.  Where nothing
-decides (mode ``plan`` with an explicit or ``world`` observer, the game's
-budget, or its pair failing in hindsight), ``none`` holds within a bound on
-D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in ``within``.
+Existence at any size is decided first (``within: "any"``), by a reached-set
+model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or the pair
+game (:mod:`synth.synthesis.pair_game`, perfect observer); its pair bounds step 1.
+Where nothing decides, ``none`` holds within ``max_states`` or
+:data:`DEFAULT_MAX_STATES`, stated in ``within``.
 
 Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
 game plays the present tense, so its ``none`` stands, and its pair bounds
@@ -388,8 +385,7 @@ class _PairRun:
                                message="no plan solves the problem (the plan closure is empty)")
         inst = build_instance(self.present, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
-        best = None             # (D, a plan inside it) of any size, bounding the search
-        why = ""                # why existence at any size is undecided
+        best, why = None, ""    # (D, a plan inside it) of any size; why none is known
         if not inst.perfect and self.mode in ("cover", "decoy"):
             early = self.any_size(inst)
             if early is None:
@@ -418,6 +414,8 @@ class _PairRun:
             upper = len(best[0].vertices)
             hi = upper - 1 if max_states is None else min(max_states, upper - 1)
         D, P0, n = self.divulged_first(inst, hi) if hi >= 1 else (None, None, 0)
+        if D is None and n is None and best is not None:
+            return self.unknown_with(*best)
         if D is None and best is not None and n is not None and \
                 (max_states is None or len(best[0].vertices) <= max_states):
             D, P0 = best
@@ -446,6 +444,17 @@ class _PairRun:
             f"; {plural(len(self.hindsight_cuts), 'pair')} of streams cut for failing in "
             f"hindsight" if self.hindsight_cuts else "")
         return self.result(Status.FOUND, plan=P, divulged=D, optimal=True, message=message)
+
+    def unknown_with(self, D: PGraph, P: PGraph) -> PairResult:
+        """Time limit, the game's pair known: ``unknown`` with it (verified, not minimal)."""
+        P, D = renamed(D if self.mode == "plan" else P, "p"), renamed(D, "d")
+        if verify_pair(self.problem, P, D, self.mode, self.allow_equal):
+            raise VerificationError("find-pair: the pair game's pair fails once minimised")
+        below = 1 + max((int(s["step"][2:]) for s in self.steps if s["step"].startswith("n=")
+                         and s.get("result") == "unsat"), default=0)
+        return self.result(Status.UNKNOWN, plan=P, divulged=D, message=(
+            f"time limit reached: a pair of any size (D with {len(D.vertices)}) is known, "
+            f"not proven minimal; every D has at least {plural(below, 'vertex')}"))
 
     def passes(self, P: PGraph, D: PGraph) -> bool:
         """Whether the game's (P, D) passes in hindsight too; it must pass
