@@ -75,7 +75,6 @@ from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.instance import to_pgraph, used_transitions
 from synth.encodings.registry import Capability, require
 from synth.synthesis.options import MODES, PairOptions, options_from
-from synth.synthesis.pair_game import pair_bound
 from synth.synthesis.search import Outcome, size_search
 from synth.model.json_form import pgraph_to_json, vertex_names
 from synth.inference.hindsight import hindsight_violations, is_hindsight, present_tense
@@ -396,6 +395,7 @@ class _PairRun:
                                            "and satisfies the stipulations")
             best = early
         elif inst.perfect:
+            from synth.synthesis.pair_game import pair_bound    # deferred: it loads pysat
             game = pair_bound(problem, self.present, self.mode, self.allow_equal,
                               self.deadline, self.passes)
             self.steps.append(game.step)
