@@ -60,7 +60,7 @@ from synth.synthesis.strategy import SafeSubsets
 __all__ = ["PairDecision", "decide_pair", "DEFAULT_POSITION_BUDGET"]
 
 #: Explored positions (or move options) after which :func:`decide_pair` answers ``unknown``.
-DEFAULT_POSITION_BUDGET = 50_000
+DEFAULT_POSITION_BUDGET = 200_000
 _P, _BOT = True, False          # the tag of an execution: in L(P), or not
 
 
@@ -144,9 +144,12 @@ class _Arena:
         return j
 
     def charge(self, n: int) -> None:
+        """Count explored positions, moves and options against the budget and the deadline."""
         self.work += n
         if self.work > self.budget:
             raise _Budget(f"more than {self.budget} positions and options explored")
+        if self.work % 256 < n and self.deadline.expired():
+            raise _Budget("time limit")
 
     def images(self, E) -> list:
         return sorted({x for w in E for x in self.steps[w]})
@@ -190,6 +193,7 @@ class _Arena:
         wopts = [[e for e in sorted(self.W.out(w))
                   if all(t in self.green for t in self.W.succ(w, e))] for w in witnesses]
         for combo in product(*(self.plan_options(w) for w in qs), *wopts):
+            self.charge(1)
             B = dict(zip(qs, combo[:len(qs)]))
             wit = dict(zip(witnesses, combo[len(qs):]))
             slots = []
@@ -200,7 +204,6 @@ class _Arena:
                 if options:
                     slots.append((x, options))
             else:
-                self.charge(1)
                 yield B, tuple(slots)
 
     def options(self, Q, E, B, wit, owing, x):
@@ -253,6 +256,7 @@ class _Arena:
             raise _Budget("too many decoy subsets")
         out = []
         for extra in _subsets(free):
+            self.charge(1)
             Ex = frozenset(forced).union(extra)
             if not Ex:
                 out.append((-1, False, Ex))
@@ -260,7 +264,6 @@ class _Arena:
             if (self.divulged or Qx) and not self.oracle.holds(Ex):
                 continue
             out.append((self.position((Qx, Ex, tokens)), self.strict(Q, B, x, Qx, Ex), Ex))
-        self.charge(len(out))
         return out or None
 
     def strict(self, Q, B, x, Qx, Ex) -> bool:
