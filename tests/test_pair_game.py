@@ -156,3 +156,21 @@ def test_a_time_limit_keeps_the_games_pair(mode, monkeypatch):
     assert r.status == Status.UNKNOWN and not r.optimal and r.plan is not None
     assert not verify_pair(problem, r.plan, r.divulged, mode)
     assert "not proven minimal" in r.message
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_verdicts_respect_the_modes_order(scope):
+    """Laws of MODEL §4.3: a decoy pair is a cover pair, a strict pair is a pair under
+    --allow-equal, and a plan published as it is (D = P) is a cover pair under
+    --allow-equal; so found in the stronger question means found in the weaker."""
+    seen: Counter = Counter()
+    for seed in range(80):
+        problem = _tiny(seed, scope)
+        found = {(m, ae): decide_pair(problem, m, allow_equal=ae).status == Status.FOUND
+                 for m in MODES for ae in (False, True)}
+        assert found["decoy", False] <= found["cover", False], seed
+        assert found["decoy", True] <= found["cover", True], seed
+        assert found["cover", False] <= found["cover", True], seed
+        assert found["plan", False] <= found["cover", True], seed
+        seen[found["cover", True], found["decoy", False]] += 1
+    assert seen[True, True] > 0 and seen[False, False] > 0, seen
