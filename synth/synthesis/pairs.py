@@ -446,10 +446,10 @@ class _PairRun:
         return self.result(Status.FOUND, plan=P, divulged=D, optimal=True, message=message)
 
     def unknown_with(self, D: PGraph, P: PGraph) -> PairResult:
-        """Time limit, the game's pair known: ``unknown`` with it (verified, not minimal)."""
+        """Time limit, a pair of any size known: ``unknown`` with it (verified, not minimal)."""
         P, D = renamed(D if self.mode == "plan" else P, "p"), renamed(D, "d")
         if verify_pair(self.problem, P, D, self.mode, self.allow_equal):
-            raise VerificationError("find-pair: the pair game's pair fails once minimised")
+            raise VerificationError("find-pair: the pair of any size fails once minimised")
         below = 1 + max((int(s["step"][2:]) for s in self.steps if s["step"].startswith("n=")
                          and s.get("result") == "unsat"), default=0)
         return self.result(Status.UNKNOWN, plan=P, divulged=D, message=(
@@ -472,10 +472,9 @@ class _PairRun:
         W ⊗ h⁻¹⟨SDE(I)⟩ holding a plan (``pair.md``).  (D_R minimised, its policy
         plan), False (no pair of any size) or None (time limit)."""
         t = time.monotonic()
-        # the reached-set model of pairs (pair_families) is the sat back end's
-        rs = require("sat", Capability.PAIRS).reached_sets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
-                            pair=self.mode, solver=self.solver_name or DEFAULT_SOLVER,
-                            record=self.certify)
+        model = require("sat", Capability.PAIRS).reached_sets   # sat's has the pair families
+        rs = model(inst, allow_equal=self.allow_equal, deadline=self.deadline, pair=self.mode,
+                   solver=self.solver_name or DEFAULT_SOLVER, record=self.certify)
         try:
             r = rs.solve(None, None, self.deadline)
             self.steps.append({"step": "any size", "variables": rs.size[0],
