@@ -4,23 +4,28 @@ Run by hand (never by CI):
 
     python benchmarks/pair_tiny.py [--seeds 150] [--vertices 4 8] [--actions 2]
                                    [--observations 2] [--timeout 20]
+                                   [--out benchmarks/results/pair-tiny.md]
 
 For each seed and both scopes, a random problem (``random_problem``: the
 given numbers of actions and observations, world_vertices cycling through
 ``--vertices``, one or two stipulations, every third seed with merged
 disclosures) is given to ``find_pair`` in every mode, whole (the pair game,
 model building and the size search).  Prints the answers by (status,
-within or optimal), and the largest and median wall-clock times.  An answer
-is complete when it is ``found`` and optimal, or ``none`` within "any".
+within or optimal), and the largest and median wall-clock times, on stdout
+and, with ``--out``, in a Markdown report with the machine and the date.  An
+answer is complete when it is ``found`` and optimal, or ``none`` within "any".
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import time
 from collections import Counter
+from pathlib import Path
 
 from synth.bench.generators import random_problem
+from synth.bench.machine import processor
 from synth.synthesis.pairs import find_pair
 
 MODES = ("cover", "plan", "decoy")
@@ -33,6 +38,7 @@ def main() -> None:
     ap.add_argument("--actions", type=int, default=2)
     ap.add_argument("--observations", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args()
     lo, hi = a.vertices
     actions = tuple("abcdefgh"[:a.actions])
@@ -53,9 +59,15 @@ def main() -> None:
                 answers[r.status, r.within if r.status == "none" else r.optimal] += 1
     times.sort()
     complete = answers["found", True] + answers["none", "any"]
-    print(f"runs {len(times)}, complete {complete}: {dict(answers)}")
-    print(f"max {times[-1][0]:.3f} s ({times[-1][1:]}), median {times[len(times) // 2][0]:.3f} s, "
-          f"over 1 s: {sum(t > 1 for t, *_ in times)}")
+    lines = [f"runs {len(times)}, complete {complete}: {dict(answers)}",
+             f"max {times[-1][0]:.3f} s ({times[-1][1:]}), median "
+             f"{times[len(times) // 2][0]:.3f} s, over 1 s: {sum(t > 1 for t, *_ in times)}"]
+    print("\n".join(lines))
+    if a.out:
+        head = (f"# find-pair on random tiny problems\n\n{processor()}, "
+                f"{datetime.date.today()}; seeds {a.seeds}, vertices {lo}-{hi}, "
+                f"{a.actions} actions, {a.observations} observations\n\n")
+        a.out.write_text(head + "\n".join(f"- {line}" for line in lines) + "\n")
 
 
 if __name__ == "__main__":
