@@ -64,8 +64,8 @@ def main() -> None:
              f"{times[len(times) // 2][0]:.3f} s, over 1 s: {sum(t > 1 for t, *_ in times)}"]
     print("\n".join(lines))
     if a.out:
-        head = (f"# find-pair on random tiny problems\n\n{processor()} (other jobs may run beside), "
-                f"{datetime.date.today()}; seeds {a.seeds}, vertices {lo}-{hi}, "
+        head = (f"# find-pair on random tiny problems\n\n{processor()} "
+                f"(other jobs may run beside), {datetime.date.today()}; seeds {a.seeds}, vertices {lo}-{hi}, "
                 f"{a.actions} actions, {a.observations} observations\n\n")
         a.out.write_text(head + "\n".join(f"- {line}" for line in lines) + "\n")
 
