@@ -65,8 +65,8 @@ def main() -> None:
     print("\n".join(lines))
     if a.out:
         head = (f"# find-pair on random tiny problems\n\n{processor()} "
-                f"(other jobs may run beside), {datetime.date.today()}; seeds {a.seeds}, vertices {lo}-{hi}, "
-                f"{a.actions} actions, {a.observations} observations\n\n")
+                f"(other jobs may run beside), {datetime.date.today()}; seeds {a.seeds}, "
+                f"vertices {lo}-{hi}, {a.actions} actions, {a.observations} observations\n\n")
         a.out.write_text(head + "\n".join(f"- {line}" for line in lines) + "\n")
 
 
