@@ -230,22 +230,26 @@ def test_later_with_find_never_weighs_more_than_its_present_tense(seed, text):
 
 def revealing_options():
     """tests/test_hindsight_synthesis.revealing() with options for b and x: keeping b
-    merged with a and disclosing x as y is the only way; under the heavier policy
-    (x as itself) find-divulged's none is bounded (the game's D fails in hindsight)."""
+    merged with a and disclosing x as y is the only way; under the heavier policies
+    find-divulged's none holds at any size (the knowledge game in hindsight)."""
     from .test_hindsight_synthesis import revealing
     return revealing().with_(disclosure={}, disclosure_options=MappingProxyType(
         {"b": (("a", 0), ("b", 1)), "x": (("x", 1), ("y", 0))}))
 
 
-def test_later_with_find_states_the_default_bound():
-    from synth.synthesis.divulged import DEFAULT_HINDSIGHT_STATES
+def test_later_with_find_is_decided_at_any_size():
+    """Formerly bounded by find-divulged's 12: later(not only(w1)) is increasing, so every
+    none the cuts rest on holds at any size; a bound comes only from --max-states, when
+    the policy's smallest D is larger."""
     r = find_disclosure(revealing_options(), divulged="find")
     assert (r.status, r.weight, r.disclosure) == ("found", 0, {"b": "a", "x": "y"})
-    assert r.within == DEFAULT_HINDSIGHT_STATES and r.optimal
-    assert f"at most {DEFAULT_HINDSIGHT_STATES} vertices" in r.message
-    assert r.to_json()["within"] == DEFAULT_HINDSIGHT_STATES
+    assert r.within == "any" and r.optimal and r.message == ""
+    assert r.to_json()["within"] == "any"
     r = find_disclosure(revealing_options(), divulged="find", max_states=3)
-    assert (r.status, r.weight, r.within) == ("found", 0, 3)
+    assert (r.status, r.weight, r.within) == ("found", 0, "any")
+    r = find_disclosure(revealing_options(), divulged="find", max_states=1)
+    assert (r.status, r.within, r.optimal) == ("none", 1, True)
+    assert "with a D of at most 1 vertex" in r.message
     assert find_disclosure(revealing_options(), divulged="plan").within is None
 
 
@@ -258,10 +262,11 @@ def test_later_with_find_on_the_command_line(tmp_path):
                             "--max-states", "3"])
     out = json.loads(r.stdout)
     assert r.exit_code == 0, r.stderr
-    assert (out["status"], out["weight"], out["within"], out["optimal"]) == ("found", 0, 3, True)
+    assert (out["status"], out["weight"], out["within"], out["optimal"]) == \
+        ("found", 0, "any", True)
     r = runner.invoke(app, ["find-disclosure", str(path), "--divulged", "find",
-                            "--max-states", "3"])
-    assert r.exit_code == 0 and "within" in r.stdout and "at most 3 vertices" in r.stdout
+                            "--max-states", "1"])
+    assert r.exit_code == 1 and "within" in r.stdout and "at most 1 vertex" in r.stdout
 
 
 # ---------------------------------------------------------------- D found with h

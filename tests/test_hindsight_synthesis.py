@@ -107,12 +107,15 @@ def test_the_encodings_and_the_game_refuse_later():
 
 # -- find_divulged ---------------------------------------------------------------
 
-def test_bounded_answers_agree_with_enumeration():
+@pytest.mark.parametrize("budget", [None, 0])
+def test_bounded_answers_agree_with_enumeration(budget):
+    """With the knowledge game (budget None), and without it (budget 0: the size search
+    alone, whose candidates that fail in hindsight are cut)."""
     seen = {"found": 0, "none": 0, "cuts": 0, "none after cuts": 0, "explained in hindsight": 0}
     for case in CASES:
         p = later_problem(*case)
         messages: list = []
-        r = find_divulged(p, max_states=3, progress=messages.append)
+        r = find_divulged(p, max_states=3, progress=messages.append, node_budget=budget)
         b = exhaustive_divulged(p, max_states=3)
         assert (r.status, r.states) == (b.status, b.states), reproducer(p, case=case)
         if r.status == "found":
@@ -130,11 +133,16 @@ def test_bounded_answers_agree_with_enumeration():
             seen["explained in hindsight"] += any("earlier_stream" in x for x in r.explanation)
         seen[r.status] += 1
         seen["cuts"] += _cuts(messages) > 0
-    assert seen["found"] >= 15 and seen["none"] >= 20 and seen["cuts"] >= 2, seen
-    assert seen["none after cuts"] >= 1 and seen["explained in hindsight"] >= 1, seen
+    assert seen["found"] >= 15 and seen["none"] >= 20, seen
+    if budget == 0:
+        assert seen["cuts"] >= 2, seen
+        assert seen["none after cuts"] >= 1 and seen["explained in hindsight"] >= 1, seen
 
 
 def test_any_size_answers_agree_with_enumeration():
+    """later(k, not only(w)) is increasing, so the game in hindsight is exact: every
+    none holds at any size, and a D of at most three vertices is the answer's size."""
+    seen = {"found": 0, "none": 0}
     for case in CASES:
         p = later_problem(*case)
         r = find_divulged(p)
@@ -145,20 +153,82 @@ def test_any_size_answers_agree_with_enumeration():
         elif r.status == "found":
             assert r.states > 3
         else:
-            assert r.status == "none" and r.within in ("any", DEFAULT_HINDSIGHT_STATES)
+            assert r.status == "none" and r.within == "any", reproducer(p, case=case)
         if r.status == "found":
             _check_found(p, r)
+        seen[r.status] += 1
+    assert seen["found"] >= 15 and seen["none"] >= 20, seen
 
 
-def test_a_game_D_failing_in_hindsight_leaves_a_bounded_search():
+def test_the_game_decides_later_at_any_size():
+    """revealing(): the game's D in the present tense takes b and fails later(not only(w1))
+    once x is seen; the game in hindsight sees that every strategy fails (formerly a
+    none within 12)."""
     p = revealing()
-    present = find_divulged(present_tense(p))
-    assert present.status == "found"
+    assert find_divulged(present_tense(p)).status == "found"
     r = find_divulged(p)
-    assert (r.status, r.within) == ("none", DEFAULT_HINDSIGHT_STATES)
-    assert "fails in hindsight" in r.message and "at most 12 vertices" in r.message
+    assert (r.status, r.within) == ("none", "any") and "fails in hindsight" not in r.message
+    assert [s["step"] for s in r.steps] == ["any size"]
     assert exhaustive_divulged(p, max_states=3).status == "none"
-    assert find_divulged(p, max_states=2).within == 2
+    assert find_divulged(p, max_states=2).within == "any"
+
+
+def distinguishing() -> Problem:
+    """A D exists, and none whose executions with equal streams and equal (world, plan)
+    pairs continue alike (encodings/knowledge.md, *Why convex*): h merges the first
+    actions (to c and d, which P takes, and to the decoys a and b), then the
+    observations, then the actions to w1, w2 (from w, which a and b both lead to), wc1
+    and wd1.  later(not exactly(3, {a, b, c, d})) is not convex; the other
+    stipulations force both decoys at the first step and a decoy on both of P's streams
+    through wc1."""
+    types = {"w0": "act", **{v: "obs" for v in "cabd"}, "wc": "act", "w": "act", "wd": "act",
+             "wc1": "obs", "w1": "obs", "w2": "obs", "wd1": "obs",
+             "cY": "act", "cZ": "act", "w1Y": "act", "w2Z": "act", "wdR": "act"}
+    edges = [("w0", "c", "al"), ("w0", "a", "be"), ("w0", "b", "ga"), ("w0", "d", "de"),
+             ("c", "wc", "oc"), ("a", "w", "oa"), ("b", "w", "ob"), ("d", "wd", "od"),
+             ("wc", "wc1", "xc"), ("w", "w1", "f"), ("w", "w2", "g"), ("wd", "wd1", "xd"),
+             ("wc1", "cY", "Y"), ("wc1", "cZ", "Z"), ("w1", "w1Y", "Y"), ("w2", "w2Z", "Z"),
+             ("wd1", "wdR", "R")]
+    P = PGraph.build({"p0": "act", "p1": "obs", "p2": "act", "p3": "obs", "p4": "act",
+                      "p5": "act", "q1": "obs", "q2": "act", "q3": "obs", "q4": "act"}, ["p0"],
+                     [("p0", "p1", "al"), ("p1", "p2", "oc"), ("p2", "p3", "xc"),
+                      ("p3", "p4", "Y"), ("p3", "p5", "Z"), ("p0", "q1", "de"),
+                      ("q1", "q2", "od"), ("q2", "q3", "xd"), ("q3", "q4", "R")])
+    h = {**{e: "A" for e in ("al", "be", "ga", "de")}, **{e: "B" for e in ("oc", "oa", "ob", "od")},
+         **{e: "X" for e in ("xc", "f", "g", "xd")}}
+    return Problem(PGraph.build(types, ["w0"], edges), frozenset({"cY", "cZ", "w1Y", "w2Z", "wdR"}),
+                   P, frozenset({"p4", "p5", "q4"}), disclosure=h,
+                   stipulations=(stip("later(not exactly(3, {a, b, c, d}))"),
+                                 stip("not only({cY, cZ})"),
+                                 stip("any({a, b, c, d}) -> all({a, b, c, d})")))
+
+
+def test_a_stipulation_that_is_not_convex_needs_more_than_positional_strategies():
+    """The one case left bounded (theorem H of encodings/knowledge.md asks convex
+    conjuncts): the game is then a relaxation, its D fails in hindsight, and the size
+    search finds a D that sends the executions through a and through b, which reach
+    the same pair (w, ⊥) on one stream, to different vertices; giving both the union of
+    their continuations (what a positional strategy does) breaks the stipulation."""
+    from synth.encodings.instance import build_instance
+    from synth.model.ops import reached
+    from synth.synthesis.delayed import DelayedKnowledge
+    p = distinguishing()
+    inst = build_instance(present_tense(p))
+    assert DelayedKnowledge(inst, p.stipulations, p.groups).inexact == \
+        ("later(not exactly(3, {a, b, c, d}))",)
+    messages: list = []
+    r = find_divulged(p, progress=messages.append)
+    assert any("not convex" in m for m in messages), messages
+    assert (r.status, r.states, r.optimal) == ("found", 3, True)
+    _check_found(p, r)
+    D = r.divulged
+    via_a, via_b = reached(D, ("be", "oa")), reached(D, ("ga", "ob"))
+    assert via_a and via_b and via_a != via_b
+    merged = PGraph.build(dict(D.types), list(D.initial), [
+        (e.source, e.target, sorted(e.labels)) for e in D.edges] + [
+        (v, t, [lab]) for v in via_a | via_b for u in via_a | via_b
+        for lab, targets in D.out(u).items() for t in targets])
+    assert not verify(p, merged).ok
 
 
 @pytest.mark.parametrize("encoding", ["cpsat", "ilp"])
@@ -206,8 +276,9 @@ def test_later_zero_is_the_present_tense(seed):
 
 
 def test_certify_with_later_checks_a_proof_for_every_size_below():
-    """The cuts in hindsight are clauses of the model: every unsat step is certified."""
-    r = find_divulged(revealing(), certify=True, max_states=3)
+    """The cuts in hindsight are clauses of the model: every unsat step is certified (the
+    size search alone, node budget 0: the game's none is no SAT call)."""
+    r = find_divulged(revealing(), certify=True, max_states=3, node_budget=0)
     assert (r.status, r.within, r.certified) == ("none", 3, True)
     refuted = [s for s in r.steps if s.get("result") == "unsat"]
     assert [s["step"] for s in refuted] == ["n=1", "n=2", "n=3"]
@@ -220,9 +291,9 @@ def test_cli(tmp_path):
     runner = CliRunner()
     r = runner.invoke(app, ["find-divulged", str(path), "--json"])
     out = json.loads(r.stdout)
-    assert r.exit_code == 1 and (out["status"], out["within"]) == ("none", 12)
+    assert r.exit_code == 1 and (out["status"], out["within"]) == ("none", "any")
     r = runner.invoke(app, ["find-divulged", str(path), "--certify", "--max-states", "2",
-                            "--json"])
+                            "--node-budget", "1", "--json"])
     out = json.loads(r.stdout)
     assert r.exit_code == 1 and (out["status"], out["within"], out["certified"]) == \
         ("none", 2, True)
@@ -719,11 +790,12 @@ def test_a_cut_in_hindsight_constrains_its_own_stipulation_once(encoding):
 
 def test_cuts_in_hindsight_keep_the_problem_numbering_in_explanations():
     """The stipulation in hindsight second: the trials of the explanation switch
-    stipulations off by their index in the problem, and so must its cuts."""
+    stipulations off by their index in the problem, and so must its cuts (the size
+    search alone, node budget 0, as in every test of the cuts here)."""
     base = revealing()
     p = base.with_(stipulations=(stip("not all({w1, w2, w3})"),) + base.stipulations)
     messages: list = []
-    r = find_divulged(p, max_states=2, progress=messages.append)
+    r = find_divulged(p, max_states=2, progress=messages.append, node_budget=0)
     assert (r.status, r.within) == ("none", 2) and _cuts(messages) >= 1
     assert {x["stipulation"] for x in r.explanation} == {"later(not only(w1))"}
     assert any("earlier_stream" in x for x in r.explanation)
@@ -750,7 +822,7 @@ def test_a_trial_of_the_explanation_cuts_a_new_pair_under_its_own_stipulation():
            "stipulations": ["not only({w1, w3})", "later(not only(w2))"]}
     p = problem_from_json(doc)
     messages: list = []
-    r = find_divulged(p, max_states=3, timeout=20, progress=messages.append)
+    r = find_divulged(p, max_states=3, timeout=20, progress=messages.append, node_budget=0)
     assert (r.status, r.within) == ("none", 3)
     trial_cuts = [m for m in messages if m.startswith("n≤3") and "in hindsight;" in m]
     assert trial_cuts and "2 hindsight cuts" in trial_cuts[-1]

@@ -52,9 +52,10 @@ from typing import Callable, Mapping, Sequence
 from synth.deadline import Deadline
 from synth.status import Status
 from synth.encodings.policy import Proposal, Space, Term, optimiser
+from synth.synthesis.delayed import polarity
 from synth.synthesis.options import CUTS, ENGINES, MODEL_ENGINE, DisclosureOptions, options_from
 from synth.errors import InputError, Timeout, VerificationError
-from synth.model.formula import Atom, Const, Count, Formula, Later, Not, SetTest, fold
+from synth.model.formula import Formula, Later
 from synth.model.observer import FilterObserver, WorldObserver
 from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, Problem
@@ -130,49 +131,6 @@ class DisclosureResult:
             "certified": self.certified,
             "certificate": None if self.certificate is None else dict(self.certificate),
         }
-
-
-def polarity(formula: Formula) -> tuple[bool, bool]:
-    """(increasing, decreasing): a sound syntactic test of monotonicity in the estimate.
-
-    Increasing: true on E implies true on every E' ⊇ E; decreasing: true on
-    E implies true on every E' ⊆ E.  ``later(φ)`` has the polarity of φ.
-    A False answer means "not shown", not "not monotone".
-
-    Examples
-    --------
-    >>> from synth.model.formula import parse
-    >>> [polarity(parse(t)) for t in ("not only(a)", "any(y) -> only(y)", "atmost(1, {a, b})",
-    ...                               "later(2, a & all({b}))", "true", "exactly(1, a)", "a <-> b")]
-    [(True, False), (False, True), (False, True), (True, False), (True, True), (False, False), (False, False)]
-    """
-    def leaf(f):
-        if isinstance(f, SetTest):
-            return (f.kind != "only", f.kind == "only")
-        if isinstance(f, Count):
-            return (f.kind == "atleast", f.kind == "atmost")
-        if isinstance(f, Const):
-            return (True, True)
-        assert isinstance(f, Atom), f
-        return (True, False)
-
-    def node(f, values):
-        kind = type(f).__name__
-        if isinstance(f, Not):
-            inc, dec = values[0]
-            return (dec, inc)
-        if kind in ("And", "Or"):
-            return (all(v[0] for v in values), all(v[1] for v in values))
-        if kind == "Implies":
-            (li, ld), (ri, rd) = values
-            return (ld and ri, li and rd)
-        if isinstance(f, Later):
-            return values[0]
-        (li, ld), (ri, rd) = values     # Iff: monotone only when both sides are constant
-        const = li and ld and ri and rd
-        return (const, const)
-
-    return fold(formula, leaf, node)
 
 
 def relevant_events(problem: Problem, divulged: PGraph | None) -> frozenset[str]:

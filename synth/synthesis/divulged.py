@@ -27,20 +27,18 @@ The search:
    :func:`synth.inference.verify.verify` before it is returned; a D failing
    verification is a :class:`VerificationError` (a bug), never an answer.
 
-Stipulations in hindsight (``later``, MODEL §3.1) are known to neither the
-encodings nor the game: both get the present-tense problem
-(:func:`synth.inference.hindsight.present_tense`, each ``later(k, φ)``
-relaxed to φ).  Every candidate that passes is checked in hindsight
-(:func:`synth.inference.hindsight.hindsight_violations`); one that fails is
-excluded by a cut and the solve at the same n repeats: the exact constraint
-of each violated pair of streams (u, u·v) (family 10 *in hindsight* of
-``encodings/sat.md``, in every encoding: every D whose hindsight estimate
-fails there is excluded, under the stipulation's selector; see
-:func:`synth.synthesis.candidates.add_hindsight_cuts`).  So ``none`` of the game or of
-the early refutation is still ``none`` of any size, every ``found`` D is
-verified in hindsight, and ``optimal`` still means every smaller n was
-refuted.  But a D of the game that fails in hindsight proves nothing: the
-size search is then bounded by ``max_states`` or
+Stipulations in hindsight (``later``, MODEL §3.1): the encodings get the
+present-tense problem (:func:`synth.inference.hindsight.present_tense`) and
+each candidate that fails in hindsight is cut out by the exact constraint of
+each violated pair of streams (family 10 *in hindsight* of
+``encodings/sat.md``; :func:`synth.synthesis.candidates.add_hindsight_cuts`),
+so ``optimal`` still means every smaller n was refuted.  The knowledge game
+carries the observer's delayed knowledge in its nodes
+(:mod:`synth.synthesis.delayed`): exact when every conjunct of every
+``later`` formula is convex (``encodings/knowledge.md``, theorem H), so its
+``none`` holds at any size and its D bounds the size search; otherwise a
+relaxation, whose ``none`` still holds, but whose D, if it fails in
+hindsight, leaves a size search bounded by ``max_states`` or
 :data:`DEFAULT_HINDSIGHT_STATES` (stated in ``within``).
 """
 
@@ -83,7 +81,8 @@ MIN_ANCHORS = 3
 ANCHOR_SLACK = 2
 #: The bound on D's size for ``decoy=True`` without ``max_states``.
 DEFAULT_DECOY_STATES = 12
-#: The bound on D's size with stipulations in hindsight when the game's D fails them.
+#: The bound on D's size when a stipulation in hindsight that is not convex fails on the
+#: game's D (``encodings/knowledge.md``, theorem H).
 DEFAULT_HINDSIGHT_STATES = 12
 NO_STIPULATION = (": cover and strictness (and plausibility, if asked) rule it out "
                   "whatever the stipulations")
@@ -199,9 +198,9 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
         solution concept (MODEL §4.2, §2.1).  The
         any-size decisions do not know decoys, so only their ``none`` is
         used: without ``max_states`` the size search is bounded by
-        :data:`DEFAULT_DECOY_STATES` (stated in ``within``).  Stipulations in
-        hindsight likewise (see the module docstring): a game's D that fails
-        them leaves a search bounded by :data:`DEFAULT_HINDSIGHT_STATES`.
+        :data:`DEFAULT_DECOY_STATES` (stated in ``within``).  Likewise a
+        stipulation in hindsight that is not convex and fails on the game's D
+        (see the module docstring): :data:`DEFAULT_HINDSIGHT_STATES`.
     progress : callable, optional
         Called with one line of text per step.
     options : DivulgedOptions, optional
@@ -471,10 +470,15 @@ class _Run:
 
     def knowledge_game(self):
         """Perfect observer: early refutation, then the knowledge game (MODEL §4.1)."""
+        from synth.synthesis.delayed import DelayedKnowledge
         from synth.synthesis.strategy import (SafeSubsets, decide, early_refutation,
                                               strategy_divulged)
         inst, problem = self.inst, self.present
         oracle = SafeSubsets(problem.stipulations, problem.groups)
+
+        def delayed_for(stips):
+            return DelayedKnowledge(inst, stips, problem.groups) if self.hindsight else None
+        delayed = delayed_for(self.problem.stipulations)
         t = time.monotonic()
         refuted = early_refutation(inst, oracle, plausible=self.plausible,
                                    deadline=self.deadline, budget=self.node_budget)
@@ -488,7 +492,7 @@ class _Run:
                                    "stream": list(stream)} for i in bad], game=True)
         t = time.monotonic()
         d = decide(inst, oracle, plausible=self.plausible, allow_equal=self.allow_equal,
-                   deadline=self.deadline, budget=self.node_budget)
+                   deadline=self.deadline, budget=self.node_budget, delayed=delayed)
         self.steps.append({"step": "any size", "nodes": d.explored, "lost": d.lost,
                            "seconds": round(time.monotonic() - t, 4),
                            "result": {"found": "sat", "none": "unsat"}.get(d.status, "unknown")})
@@ -501,7 +505,8 @@ class _Run:
                     sub = SafeSubsets([problem.stipulations[i] for i in idx], problem.groups)
                     r = decide(inst, sub, plausible=self.plausible,
                                allow_equal=self.allow_equal, deadline=dl,
-                               budget=self.node_budget).status
+                               budget=self.node_budget, delayed=delayed_for(
+                                   [self.problem.stipulations[i] for i in idx])).status
                     return {"found": True, "none": False}.get(r)
                 keys = _explain(none_with, None, len(problem.stipulations), self.deadline)
             message = f"no D of any size: {d.reason}"
@@ -520,11 +525,14 @@ class _Run:
             return None
         D = trim_to_world(problem.world, strategy_divulged(inst, d.strategy))
         if self.hindsight and hindsight_violations(self.problem, D):
-            self.bound_note = ("a D exists for the stipulations in the present tense, but the "
-                               "knowledge game's fails in hindsight, and the game cannot "
-                               "decide later(...) at any size")
-            self.say(f"any size: the game's D fails a stipulation in hindsight; the search is "
-                     f"bounded")
+            if delayed.exact:
+                raise VerificationError("the knowledge game's D fails a stipulation in "
+                                        "hindsight although the game is exact for them")
+            self.bound_note = (f"the knowledge game's D fails in hindsight, and "
+                               f"{', '.join(delayed.inexact)} is not convex: the game is "
+                               f"exact only for convex ones (encodings/knowledge.md, theorem H)")
+            self.say("any size: the game's D fails a stipulation in hindsight that is not "
+                     "convex; the search is bounded")
             return None
         self.adopt(D, "strategy")
         return None

@@ -60,188 +60,17 @@ from typing import Iterator
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.status import Status
-from synth.encodings.gates import require_stipulations
-from synth.encodings.cnf import CnfBuilder
 from synth.encodings.instance import Instance
-from synth.model.formula import (And, Atom, Count, Iff, Implies, Later, Not, Or, SetTest, members,
-                                 predicate)
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED
+from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
+from synth.synthesis.safe_subsets import SafeSubsets
 
 __all__ = ["SafeSubsets", "Strategy", "Decision", "decide", "early_refutation",
            "strategy_divulged", "lower_bound", "plan_clique", "DEFAULT_NODE_BUDGET"]
 
 #: Explored knowledge nodes after which :func:`decide` answers ``unknown``.
 DEFAULT_NODE_BUDGET = 200_000
-_ORACLE_SOLVER = "minisat22"
-
-
-# --------------------------------------------------------------------- safe subsets
-
-def _base_sets(stipulations, groups) -> tuple[list, set]:
-    """The sets the formulas test (as frozensets), and the indices of those that
-    ``all`` or a count looks at element by element."""
-    sets, exact = [], set()
-    seen: dict = {}
-
-    def add(s, exact_=False):
-        s = frozenset(s)
-        if s not in seen:
-            seen[s] = len(sets)
-            sets.append(s)
-        if exact_:
-            exact.add(seen[s])
-
-    for stip in stipulations:
-        stack = [stip.formula]
-        while stack:
-            f = stack.pop()
-            if isinstance(f, Not):
-                stack.append(f.arg)
-            elif isinstance(f, (And, Or)):
-                stack.extend(f.args)
-            elif isinstance(f, (Implies, Iff)):
-                stack.extend((f.left, f.right))
-            elif isinstance(f, Atom):
-                add(groups[f.name] if f.name in groups else {f.name})
-            elif isinstance(f, SetTest):
-                add(members(f.names, groups), f.kind == "all")
-                for n in f.names:
-                    add(groups[n] if n in groups else {n})
-            elif isinstance(f, Count):
-                add(members(f.names, groups), True)
-    return sets, exact
-
-
-class SafeSubsets:
-    """Which subsets of candidate world vertices keep an estimate within the stipulations.
-
-    ``holds(E)``: every stipulation holds on E.  ``maximal(E0, T)`` yields
-    the maximal C ⊆ T (by inclusion) with every stipulation holding on
-    E0 ∪ C, lazily, each once.  Vertices that no stipulation tells apart
-    (same membership in every set a formula tests, and in no set that
-    ``all`` or a count looks at element by element) are taken or left together, so the enumeration works on
-    classes of vertices rather than vertices; a vertex of E0 is always taken
-    (it does not change the estimate).
-
-    >>> from synth.model.formula import parse
-    >>> from synth.model.problem import Stipulation
-    >>> stips = [Stipulation(t, parse(t)) for t in ("not only(g)", "any(y) -> only(y)")]
-    >>> oracle = SafeSubsets(stips, {"g": {"a"}, "y": {"b", "c"}})
-    >>> sorted(sorted(c) for c in oracle.maximal(frozenset(), frozenset({"b", "c", "d"})))
-    [['b', 'c'], ['d']]
-    >>> sorted(sorted(c) for c in oracle.maximal(frozenset({"a"}), frozenset({"b", "c", "d"})))
-    [['d']]
-    >>> oracle.holds(frozenset({"a", "d"})), oracle.holds(frozenset({"a"}))
-    (True, False)
-    """
-
-    def __init__(self, stipulations, groups):
-        self.stipulations = tuple(stipulations)
-        if any(isinstance(s.formula, Later) for s in self.stipulations):
-            raise ValueError("the knowledge game knows no later(...): give it the present-tense "
-                             "problem (synth.inference.hindsight.present_tense)")
-        self.groups = groups
-        self._tests = [predicate(s.formula, groups) for s in self.stipulations]
-        self._sets, exact = _base_sets(self.stipulations, groups)
-        self._exact_sets = [self._sets[i] for i in sorted(exact)]
-        self._cell: dict = {}
-        self._cache: dict = {}
-
-    def holds(self, estimate: frozenset) -> bool:
-        return all(t(estimate) for t in self._tests)
-
-    def failing(self, estimate: frozenset) -> list[int]:
-        """The indices of the stipulations that fail on ``estimate``."""
-        return [i for i, t in enumerate(self._tests) if not t(estimate)]
-
-    def cell(self, w):
-        """(signature, exact?) of w: its membership in every tested set, and whether
-        it is in a set that ``all`` or a count looks at (then it is its own class)."""
-        c = self._cell.get(w)
-        if c is None:
-            c = self._cell[w] = (tuple(w in s for s in self._sets),
-                                 any(w in s for s in self._exact_sets))
-        return c
-
-    def maximal(self, E0: frozenset, T: frozenset, only=None) -> Iterator[frozenset]:
-        """The maximal C ⊆ T with the stipulations (all, or those in ``only``) on E0 ∪ C."""
-        T = frozenset(T)
-        free = T - E0
-        classes: dict = {}
-        singles = []
-        for w in free:
-            sig, counted = self.cell(w)
-            if counted:
-                singles.append(w)
-            else:
-                classes.setdefault(sig, []).append(w)
-        present = {self.cell(w)[0] for w in E0 if not self.cell(w)[1]}
-        # a class already present in E0 changes nothing: take it whole
-        always = set(T & E0)
-        units = []
-        for sig in sorted(classes):
-            if sig in present:
-                always.update(classes[sig])
-            else:
-                units.append(tuple(sorted(classes[sig], key=str)))
-        units += [(w,) for w in sorted(singles, key=str)]
-        key = None
-        if not singles:
-            key = (frozenset(self.cell(w)[0] for w in E0 if not self.cell(w)[1]),
-                   frozenset(w for w in E0 if self.cell(w)[1]),
-                   tuple(self.cell(u[0])[0] for u in units), only)
-            hit = self._cache.get(key)
-            if hit is not None:
-                for pick in hit:
-                    yield frozenset(always).union(*(units[i] for i in pick))
-                return
-        found = []
-        for pick in self._enumerate(E0, units, only):
-            found.append(pick)
-            yield frozenset(always).union(*(units[i] for i in pick))
-        if key is not None:
-            self._cache[key] = tuple(found)
-
-    def _enumerate(self, E0, units, only) -> Iterator[tuple]:
-        picked = range(len(self.stipulations)) if only is None else only
-        stips = [self.stipulations[i] for i in picked]
-        if not units:
-            E = frozenset(E0)
-            if all(self._tests[i](E) for i in picked):
-                yield ()
-            return
-        cnf = CnfBuilder(_ORACLE_SOLVER)
-        try:
-            z = [cnf.new() for _ in units]
-            estimate = {w: cnf.TRUE for w in E0}
-            for lit, unit in zip(z, units):
-                for w in unit:
-                    estimate[w] = lit
-            selectors: dict = {}
-            require_stipulations(cnf, stips, self.groups, estimate, cnf.TRUE, None, selectors,
-                                 lambda key: cnf.TRUE)
-            solver = cnf.solver
-            while solver.solve():
-                chosen = _true(solver, z)
-                for i in range(len(z)):          # grow to a maximal model
-                    if i in chosen:
-                        continue
-                    if solver.solve(assumptions=[z[j] for j in chosen] + [z[i]]):
-                        chosen = _true(solver, z)
-                yield tuple(sorted(chosen))
-                rest = [z[i] for i in range(len(z)) if i not in chosen]
-                if not rest:
-                    return
-                solver.add_clause(rest)          # the next one is no subset of this one
-        finally:
-            cnf.close()
-
-
-def _true(solver, z) -> set:
-    """The positions of the variables ``z`` that the solver's model makes true."""
-    pos = {l for l in solver.get_model() if l > 0}
-    return {i for i, v in enumerate(z) if v in pos}
 
 
 # --------------------------------------------------------------------- the game
@@ -285,10 +114,12 @@ class Decision:
 
 
 class _Game:
-    def __init__(self, inst: Instance, oracle: SafeSubsets, plausible: bool):
+    def __init__(self, inst: Instance, oracle: SafeSubsets, plausible: bool,
+                 delayed: DelayedKnowledge | None = None):
         self.inst = inst
         self.po = inst.plan_observer
         self.oracle = oracle
+        self.delayed = delayed if delayed is not None and delayed.active else None
         self.posts = inst.world_posts
         self.green = inst.green if plausible else None
         self.divulged_scope = inst.problem.scope != EXECUTED
@@ -302,6 +133,19 @@ class _Game:
         if self.green is not None:
             out &= self.green
         return frozenset(out)
+
+    def pairs(self, q, F) -> list:
+        """The pairs of node (q, F) as :class:`DelayedKnowledge` numbers them."""
+        plan = self.po.states[q] if q is not None else ()
+        return [(0, j) for j in plan] + [(1, w) for w in F]
+
+    def memory(self, key, x: int, C: frozenset):
+        """The memory after image x from node ``key`` into decoy part C (None: a hindsight
+        estimate fails; the empty memory without stipulations in hindsight)."""
+        if self.delayed is None:
+            return NO_MEMORY
+        q, F, M = key
+        return self.delayed.step(M, self.pairs(q, F), x, C)
 
 
 def early_refutation(inst: Instance, oracle: SafeSubsets, *, plausible: bool = False,
@@ -362,7 +206,8 @@ def _names(inst: Instance, stream: tuple) -> tuple:
 
 def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool = False,
            allow_equal: bool = False, deadline: Deadline = NO_DEADLINE,
-           budget: int = DEFAULT_NODE_BUDGET) -> Decision:
+           budget: int = DEFAULT_NODE_BUDGET,
+           delayed: DelayedKnowledge | None = None) -> Decision:
     """Decide whether a D exists at any size (perfect observer), MODEL §4.1.
 
     Parameters
@@ -378,6 +223,12 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
         Past it the answer is ``unknown``.
     budget : int
         Explored nodes past which the answer is ``unknown``.
+    delayed : DelayedKnowledge, optional
+        The ``later`` stipulations (of the problem before ``present_tense``):
+        the nodes then carry the observer's delayed knowledge, and ``none`` and
+        ``found`` are exact when ``delayed.exact`` (``encodings/knowledge.md``,
+        *Stipulations in hindsight*); otherwise the game is a relaxation, whose
+        ``none`` holds and whose D must be checked.
 
     Returns
     -------
@@ -387,7 +238,7 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
     problem = inst.problem
     if oracle is None:
         oracle = SafeSubsets(problem.stipulations, problem.groups)
-    game = _Game(inst, oracle, plausible)
+    game = _Game(inst, oracle, plausible, delayed)
     po = game.po
 
     def answer(status, **kw):
@@ -403,7 +254,7 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
                       stream=(), stipulations=tuple(oracle.failing(E_root)))
 
     table = _Nodes(game)
-    table.node((0, frozenset()))
+    table.node((0, frozenset(), NO_MEMORY))
     while True:
         if deadline.expired():
             return answer(Status.UNKNOWN, reason="time limit", explored=len(table.keys),
@@ -419,10 +270,11 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
             return answer(Status.NONE, reason="every strategy reaches an estimate that fails",
                           explored=len(table.keys), lost=len(table.lost))
 
-    nodes, nexts, streams = table.strategy(order, reached)
+    keys, nexts, streams = table.strategy(order, reached)
+    nodes = [(q, F) for q, F, _ in keys]
     strict = any(F for _, F in nodes)
     if not strict and not allow_equal:
-        decoy = _pure_decoy(game, nodes)
+        decoy = _pure_decoy(game, keys)
         if decoy is None:
             return answer(Status.NONE, reason="no strategy can leave the plan while keeping every "
                           "estimate within the stipulations",
@@ -439,9 +291,9 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
 class _Nodes:
     """The knowledge nodes :func:`decide` has explored.
 
-    Node table: key (q, F) -> index; per node: per image, a candidate iterator
-    and the candidates produced so far; the current choice is the first
-    candidate not lost.
+    Node table: key (q, F, memory) -> index; per node: per image, a candidate
+    iterator and the candidates produced so far; the current choice is the
+    first candidate not lost.
     """
 
     def __init__(self, game: _Game):
@@ -451,7 +303,7 @@ class _Nodes:
         self.cands: list = []          # node -> {x: [child keys]}
         self.gens: list = []           # node -> {x: iterator or None when exhausted}
         self.choice: list = []         # node -> {x: position in cands}
-        self.lost_at: dict = {}        # q -> list of F known to lose (safe sets)
+        self.lost_at: dict = {}        # q -> list of (F, memory) known to lose (safe)
         self.lost: set = set()
 
     def node(self, key) -> int:
@@ -462,14 +314,14 @@ class _Nodes:
             po, oracle = game.po, game.oracle
             i = self.index[key] = len(keys)
             keys.append(key)
-            q, F = key
+            q, F, _ = key
             self.cands.append({})
             self.gens.append({})
             self.choice.append({})
             for x in po.images(q):
                 q2 = po.delta[q, x]
                 T = game.targets(q, F, x)
-                self.gens[i][x] = _children(q2, oracle.maximal(po.world[q2], T))
+                self.gens[i][x] = _children(game, key, x, q2, oracle.maximal(po.world[q2], T))
                 self.cands[i][x] = []
                 self.choice[i][x] = 0
         return i
@@ -477,13 +329,14 @@ class _Nodes:
     def is_lost(self, key) -> bool:
         if key in self.lost:
             return True
-        q, F = key
-        return any(F <= G for G in self.lost_at.get(q, ()))
+        q, F, M = key
+        return any(F <= G and DelayedKnowledge.covers(L, M) for G, L in self.lost_at.get(q, ()))
 
     def lose(self, key) -> None:
-        """Mark node ``key`` lost (its safe set too, for every F' ⊆ F at q)."""
+        """Mark node ``key`` lost (its safe set too: every F' ⊆ F at q whose memory the
+        lost one covers, facts 3 and H3)."""
         self.lost.add(key)
-        self.lost_at.setdefault(key[0], []).append(key[1])
+        self.lost_at.setdefault(key[0], []).append(key[1:])
 
     def current(self, i: int, x: int):
         """The first candidate of node i for image x that is not lost (None: none left)."""
@@ -515,7 +368,7 @@ class _Nodes:
         reached: dict = {0: None}
         order = [0]
         for i in order:
-            q, _ = self.keys[i]
+            q = self.keys[i][0]
             for x in po.images(q):
                 child = self.current(i, x)
                 if child is None:
@@ -541,15 +394,20 @@ class _Nodes:
         return nodes, nexts, streams
 
 
-def _children(q2: int, subsets) -> Iterator[tuple]:
+def _children(game: _Game, key, x: int, q2: int, subsets) -> Iterator[tuple]:
+    """The candidate nodes after image x from node ``key``: the maximal safe decoy parts
+    whose hindsight estimates hold too (fact H2)."""
     for C in subsets:
-        yield q2, C
+        M = game.memory(key, x, C)
+        if M is not None:
+            yield q2, C, M
 
 
-def _pure_decoy(game: _Game, nodes):
+def _pure_decoy(game: _Game, keys):
     """(node, image, C): a non-empty safe pure decoy node some reached node can offer."""
     po = game.po
-    for k, (q, F) in enumerate(nodes):
+    for k, key in enumerate(keys):
+        q, F, _ = key
         for x in sorted(set(po.escapes[q]) | {y for w in F for y in game.posts[w]}):
             if (q, x) in po.delta:
                 continue
@@ -559,7 +417,7 @@ def _pure_decoy(game: _Game, nodes):
             if not game.divulged_scope:
                 return k, x, T
             for C in game.oracle.maximal(frozenset(), T):
-                if C:
+                if C and game.memory(key, x, C) is not None:
                     return k, x, C
     return None
 
