@@ -173,6 +173,69 @@ def test_the_game_decides_later_at_any_size():
     assert find_divulged(p, max_states=2).within == "any"
 
 
+#: later formulas of the random problems: increasing, decreasing, convex and neither
+#: (``w -> v``, ``not exactly(1, …)``: the game is then a relaxation)
+GAME_FORMS = ("not only({w})", "not only({{{w}, {v}}})", "any({w}) -> only({w})", "not {w}",
+              "{w} -> {v}", "not exactly(1, {{{w}, {v}}})", "not only({w}) & not {v}",
+              "not only({w}) & (any({v}) -> only({v}))")
+
+
+def game_problem(seed: int, scope: str) -> Problem:
+    """A random problem with escapes (4–7 world vertices, merged events) and one
+    stipulation later(φ) or later(k, φ), k ∈ {1, 2}, over vertices other than the start."""
+    from synth.encodings.instance import build_instance
+    rng = random.Random(seed)
+    while True:
+        p = random_problem(rng.randrange(10**6), world_vertices=rng.choice([5, 6, 7]),
+                           disclosure="merge", stipulations=0, branching=rng.choice([2, 3]),
+                           scope=scope)
+        if build_instance(p).escapes:
+            break
+    ws = sorted(map(str, set(p.world.vertices) - set(p.world.initial)))
+    w, v = rng.choice(ws), rng.choice(ws)
+    text = f"later({rng.choice(['', '1, ', '2, '])}{rng.choice(GAME_FORMS).format(w=w, v=v)})"
+    return p.with_(stipulations=(stip(text),))
+
+
+@pytest.mark.parametrize("scope", ["divulged", EXECUTED])
+def test_the_game_in_hindsight_agrees_with_enumeration(scope):
+    """The knowledge game with delayed knowledge (``decide``, ``delayed=``) against every D
+    of at most three vertices (``exhaustive_divulged``, judged by ``verify`` in
+    hindsight): a D found by enumeration means the game wins; an exact game that wins
+    gives a D that verifies, and find_divulged's answer is the enumeration's size or
+    larger than three; a game that loses means enumeration finds nothing."""
+    from synth.encodings.instance import build_instance
+    from synth.synthesis.delayed import DelayedKnowledge
+    from synth.synthesis.strategy import decide, strategy_divulged
+    seen = {"found": 0, "none": 0, "later bites": 0, "relaxed": 0}
+    for seed in range(150):
+        p = game_problem(seed, scope)
+        inst = build_instance(present_tense(p))
+        delayed = DelayedKnowledge(inst, p.stipulations, p.groups)
+        d = decide(inst, delayed=delayed)
+        b = exhaustive_divulged(p, max_states=3)
+        kw = dict(seed=seed, scope=scope)
+        if b.status == "found":
+            assert d.status == "found", reproducer(p, **kw)
+        if d.status == "found" and delayed.exact:
+            D = strategy_divulged(inst, d.strategy)
+            assert verify(p, D).ok, reproducer(p, **kw)
+        r = find_divulged(p)
+        if b.status == "found":
+            assert (r.status, r.states) == ("found", b.states), reproducer(p, **kw)
+        elif r.status == "found":
+            assert r.states > 3, reproducer(p, **kw)
+        if r.status == "found":
+            _check_found(p, r)
+        else:
+            assert r.within == "any" and d.status == "none", reproducer(p, **kw)
+        seen[d.status] += 1
+        seen["relaxed"] += not delayed.exact
+        seen["later bites"] += d.status == "none" and decide(inst).status == "found"
+    assert seen["found"] >= 40 and seen["none"] >= 40 and seen["later bites"] >= 3, seen
+    assert seen["relaxed"] >= 10, seen
+
+
 def distinguishing() -> Problem:
     """A D exists, and none whose executions with equal streams and equal (world, plan)
     pairs continue alike (encodings/knowledge.md, *Why convex*): h merges the first
