@@ -88,8 +88,8 @@ _D_OUTPUT = typer.Option(None, "-o", "--output", metavar="FILE",
 _D_MAX_STATES = max_states_option(
     show_default="none: any size (with --decoy: 12)",
     help="Allow at most N vertices in D (N ≥ 1).  Without it the search is also "
-         "bounded, by 12, when a later(...) stipulation fails on the D of the any-size "
-         "decision; 'within' states the bound.")
+         "bounded, by 12, when a later(...) stipulation that is not convex fails on the D "
+         "of the any-size decision; 'within' states the bound.")
 _D_ENCODING = typer.Option(Encoding.sat, "--encoding", case_sensitive=False,
                            metavar="sat|cpsat|ilp",
                            help="Encoding of the search: sat (python-sat), cpsat "
@@ -172,7 +172,9 @@ def find_divulged(
     checker.  Stipulations in hindsight, later(...) (docs/MODEL.md §3.1): the
     search sees them as their present-tense argument and, for a candidate
     that fails in hindsight, adds the exact constraint of each pair of streams
-    where it fails; when the any-size D fails them, the search is bounded by
+    where it fails; the any-size decision follows what the observer learns
+    later, so its 'none' holds at any size, and only when a later(...)
+    formula that is not convex fails on its D is the search bounded by
     --max-states or 12 (within).
     Exit 0 found, 1 none (proven), 3 unknown (time limit or budget).
     """
@@ -357,7 +359,7 @@ _S_ENGINE = typer.Option(
          "perfect observer under a symbolic policy (a given D, no later(...)). All are "
          "exact.")
 _S_MAX_STATES = max_states_option(
-    show_default="any size; 12 with later(...) when the any-size D fails them",
+    show_default="any size; 12 with a later(...) that is not convex when the any-size D fails it",
     help="With --divulged find: allow at most N vertices in D (N ≥ 1); 'optimal' and "
          "'none' then hold among the policies with such a D (the bound is stated in "
          "'within').")
@@ -392,7 +394,8 @@ def find_disclosure(
     models of the observer); the policy is checked on D.  With
     --divulged find it is optimal among the policies for which a D with at
     most 'within' vertices exists ('any': every policy): --max-states, or
-    find-divulged's bound of 12 under later(...) stipulations.  Exit 0
+    find-divulged's bound of 12 under later(...) stipulations that are not
+    convex.  Exit 0
     found, 1 none (no policy works, within the bound stated), 3 unknown (time
     limit; 'bound' is an upper bound on the best weight).
     """

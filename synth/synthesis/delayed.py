@@ -23,7 +23,7 @@ increasing, which is what keeps the game's maximal candidates enough
 
 Functions
 ---------
-polarity, conjuncts, is_convex
+is_convex (polarity and conjuncts are :mod:`synth.synthesis.monotone`'s)
 
 Classes
 -------
@@ -34,76 +34,16 @@ from __future__ import annotations
 
 from synth.encodings.cnf import CnfBuilder
 from synth.encodings.gates import compile_formula
-from synth.model.formula import (And, Atom, Const, Count, Formula, Later, Not, SetTest, fold,
-                                 predicate)
+from synth.model.formula import Formula, Later, predicate
 from synth.model.problem import Stipulation
+from synth.synthesis.monotone import conjuncts, polarity
 from synth.synthesis.safe_subsets import SafeSubsets
 
-__all__ = ["DelayedKnowledge", "polarity", "conjuncts", "is_convex", "NO_MEMORY"]
+__all__ = ["DelayedKnowledge", "is_convex", "NO_MEMORY"]
 
 #: The memory of a node without stipulations in hindsight (and of the root).
 NO_MEMORY: frozenset = frozenset()
 _CONVEXITY_SOLVER = "minisat22"
-
-
-def polarity(formula: Formula) -> tuple[bool, bool]:
-    """(increasing, decreasing): a sound syntactic test of monotonicity in the estimate.
-
-    Increasing: true on E implies true on every E' ⊇ E; decreasing: true on
-    E implies true on every E' ⊆ E.  ``later(φ)`` has the polarity of φ.
-    A False answer means "not shown", not "not monotone".
-
-    Examples
-    --------
-    >>> from synth.model.formula import parse
-    >>> [polarity(parse(t)) for t in ("not only(a)", "any(y) -> only(y)", "atmost(1, {a, b})",
-    ...                               "later(2, a & all({b}))", "true", "exactly(1, a)", "a <-> b")]
-    [(True, False), (False, True), (False, True), (True, False), (True, True), (False, False), (False, False)]
-    """
-    def leaf(f):
-        if isinstance(f, SetTest):
-            return (f.kind != "only", f.kind == "only")
-        if isinstance(f, Count):
-            return (f.kind == "atleast", f.kind == "atmost")
-        if isinstance(f, Const):
-            return (True, True)
-        assert isinstance(f, Atom), f
-        return (True, False)
-
-    def node(f, values):
-        kind = type(f).__name__
-        if isinstance(f, Not):
-            inc, dec = values[0]
-            return (dec, inc)
-        if kind in ("And", "Or"):
-            return (all(v[0] for v in values), all(v[1] for v in values))
-        if kind == "Implies":
-            (li, ld), (ri, rd) = values
-            return (ld and ri, li and rd)
-        if isinstance(f, Later):
-            return values[0]
-        (li, ld), (ri, rd) = values     # Iff: monotone only when both sides are constant
-        const = li and ld and ri and rd
-        return (const, const)
-
-    return fold(formula, leaf, node)
-
-
-def conjuncts(formula: Formula) -> list[Formula]:
-    """The conjuncts of ``formula``, nested ``&`` flattened (itself when it is no ``&``).
-
-    >>> from synth.model.formula import parse
-    >>> [str(type(c).__name__) for c in conjuncts(parse("a & (b & not c) & (d | e)"))]
-    ['Atom', 'Atom', 'Not', 'Or']
-    """
-    out, todo = [], [formula]
-    while todo:
-        f = todo.pop()
-        if isinstance(f, And):
-            todo.extend(reversed(f.args))
-        else:
-            out.append(f)
-    return out
 
 
 def is_convex(formula: Formula, vertices, groups) -> bool:

@@ -52,7 +52,7 @@ from typing import Callable, Mapping, Sequence
 from synth.deadline import Deadline
 from synth.status import Status
 from synth.encodings.policy import Proposal, Space, Term, optimiser
-from synth.synthesis.delayed import polarity
+from synth.synthesis.monotone import polarity
 from synth.synthesis.options import CUTS, ENGINES, MODEL_ENGINE, DisclosureOptions, options_from
 from synth.errors import InputError, Timeout, VerificationError
 from synth.model.formula import Formula, Later
