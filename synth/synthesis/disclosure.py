@@ -420,91 +420,115 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     o = options_from(DisclosureOptions, options, dict(
         divulged=divulged, engine=engine, cuts=cuts, timeout=timeout, max_states=max_states,
         plausible=plausible, allow_equal=allow_equal, certify=certify, progress=progress))
-    divulged, engine, cuts, max_states, certify = o.divulged, o.engine, o.cuts, o.max_states, \
-        o.certify
-    plausible, allow_equal, progress = o.plausible, o.allow_equal, o.progress
     deadline = Deadline(None if o.timeout is None else start + o.timeout)
-    if engine == MODEL_ENGINE:
-        _model_applies(problem, divulged)
-    say = progress or (lambda _message: None)
+    if o.engine == MODEL_ENGINE:
+        _model_applies(problem, o.divulged)
+    say = o.progress or (lambda _message: None)
     space = Space.of(problem.disclosure_options)
-    find = divulged == "find"
-    if find:
-        D = None
-    elif isinstance(divulged, PGraph):
-        D = divulged
-    else:
-        from synth.model.closure import named_divulged
-        specs = [divulged] if isinstance(divulged, str) else list(divulged)
-        D = named_divulged(problem, specs)
-    mode = "find" if find else "given"
-    within: int | str = "any"     # find: the D size the cuts so far are proven for
-    if engine == MODEL_ENGINE:
+    D = _given_divulged(problem, o.divulged)
+    if o.engine == MODEL_ENGINE:
         return _find_by_model(problem, D, space, start, deadline, say)
-    events = relevant_events(problem, D)
-    opt = optimiser(engine, space)
-    rounds = ncuts = 0
-    bound = bound_said = space.best_weight
-
-    def answer(status, **kw) -> DisclosureResult:
-        return DisclosureResult(status=status, mode=mode, engine=engine,
-                                seconds=time.monotonic() - start, rounds=rounds, cuts=ncuts,
-                                **{"disclosure": None, "weight": None, "optimal": False,
-                                   "bound": bound, "divulged": D, "verified": False,
-                                   "certified": False if certify else None, **kw})
-
+    loop = _CutLoop(problem, o, D, space, start, say)
     try:
+        return loop.run(deadline)
+    except Timeout as late:
+        return loop.answer(Status.UNKNOWN, message=str(late))
+    finally:
+        loop.opt.close()
+
+
+def _given_divulged(problem: Problem, divulged) -> PGraph | None:
+    """The D of ``divulged``: None for ``"find"``, a p-graph as it is, names resolved
+    (``plan``, ``closure``, ``world``, their union)."""
+    if divulged == "find":
+        return None
+    if isinstance(divulged, PGraph):
+        return divulged
+    from synth.model.closure import named_divulged
+    return named_divulged(problem, [divulged] if isinstance(divulged, str) else list(divulged))
+
+
+class _CutLoop:
+    """The lazy-cut loop of :func:`find_disclosure` (``encodings/disclosure.md``): the
+    optimiser proposes the heaviest h obeying the cuts, the check (or, with ``find``,
+    :func:`find_divulged`) tries it, a failing h adds its cuts.  ``within`` (``find``):
+    the D size the cuts so far are proven for."""
+
+    def __init__(self, problem: Problem, o: DisclosureOptions, D, space: Space,
+                 start: float, say):
+        self.problem, self.o, self.D, self.space, self.start, self.say = \
+            problem, o, D, space, start, say
+        self.find = o.divulged == "find"
+        self.events = relevant_events(problem, D)
+        self.opt = optimiser(o.engine, space)
+        self.rounds = self.ncuts = 0
+        self.bound = self.bound_said = space.best_weight
+        self.within: int | str = "any"
+
+    def answer(self, status, **kw) -> DisclosureResult:
+        return DisclosureResult(status=status, mode="find" if self.find else "given",
+                                engine=self.o.engine, seconds=time.monotonic() - self.start,
+                                rounds=self.rounds, cuts=self.ncuts,
+                                **{"disclosure": None, "weight": None, "optimal": False,
+                                   "bound": self.bound, "divulged": self.D, "verified": False,
+                                   "certified": False if self.o.certify else None, **kw})
+
+    def run(self, deadline: Deadline) -> DisclosureResult:
+        problem, o = self.problem, self.o
         while True:
             if deadline.expired():
-                return answer(Status.UNKNOWN, message="time limit reached")
-            proposal: Proposal = opt.best(deadline)
+                return self.answer(Status.UNKNOWN, message="time limit reached")
+            proposal: Proposal = self.opt.best(deadline)
             if proposal.status == Status.NONE:
-                bounded = find and within != "any"
-                return answer(Status.NONE, optimal=True, bound=None,
-                              within=within if find else None,
-                              message="no policy among the options keeps the stipulations"
-                              + (f" with a D of at most {plural(within, 'vertex')}"
-                                 if bounded else ""),
-                              **_certificate(certify, opt, -1))
+                bounded = self.find and self.within != "any"
+                return self.answer(Status.NONE, optimal=True, bound=None,
+                                   within=self.within if self.find else None,
+                                   message="no policy among the options keeps the stipulations"
+                                   + (f" with a D of at most {plural(self.within, 'vertex')}"
+                                      if bounded else ""),
+                                   **_certificate(o.certify, self.opt, -1))
             if proposal.status == Status.UNKNOWN:
-                bound = min(bound, proposal.bound)
-                return answer(Status.UNKNOWN, bound=bound, message="time limit reached")
-            bound = min(bound, proposal.weight)
+                self.bound = min(self.bound, proposal.bound)
+                return self.answer(Status.UNKNOWN, message="time limit reached")
+            self.bound = min(self.bound, proposal.weight)
             choice = dict(proposal.choice)
             candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
-            if rounds == 0 or proposal.weight < bound_said:
-                say(f"trying policies of weight {proposal.weight}")
-                bound_said = proposal.weight
-            rounds += 1
-            if find:
-                verdict = _try_find(candidate, deadline, max_states, plausible, allow_equal)
-                if verdict.status == Status.UNKNOWN:
-                    return answer(Status.UNKNOWN, divulged=None, message=verdict.message or
-                                  "the search for D under a proposed policy gave no answer")
-                if verdict.status == Status.FOUND:
-                    return _accept(answer, candidate, choice, proposal.weight, verdict, within)
-                if verdict.within is None:
-                    return answer(Status.UNKNOWN, divulged=None, message="find-divulged's 'none' "
-                                  "under a proposed policy states no bound")
-                within = _tighter(within, verdict.within)
-                new_cuts = _find_cuts(problem, space, events, choice, cuts)
-            else:
-                from synth.inference.observers import check
-                result = check(candidate, D, witnesses=False)
-                if result.ok:
-                    return answer(Status.FOUND, disclosure=policy_map(problem, choice),
-                                  weight=proposal.weight, optimal=True, verified=True,
-                                  choice=MappingProxyType(choice),
-                                  **_certificate(certify, opt, proposal.weight))
-                new_cuts = _check_cuts(problem, candidate, space, events, choice,
-                                       result.violations, D, cuts)
-            for cut in new_cuts:
-                opt.add_cut(cut)
-                ncuts += 1
-    except Timeout as late:
-        return answer(Status.UNKNOWN, message=str(late))
-    finally:
-        opt.close()
+            if self.rounds == 0 or proposal.weight < self.bound_said:
+                self.say(f"trying policies of weight {proposal.weight}")
+                self.bound_said = proposal.weight
+            self.rounds += 1
+            tried = self.try_policy(candidate, choice, proposal.weight, deadline)
+            if isinstance(tried, DisclosureResult):
+                return tried
+            for cut in tried:
+                self.opt.add_cut(cut)
+                self.ncuts += 1
+
+    def try_policy(self, candidate: Problem, choice, weight: int, deadline):
+        """The answer if the policy of ``candidate`` passes (or the search for its D gives
+        none), else the cuts it yields."""
+        o = self.o
+        if not self.find:
+            from synth.inference.observers import check
+            result = check(candidate, self.D, witnesses=False)
+            if result.ok:
+                return self.answer(Status.FOUND, disclosure=policy_map(self.problem, choice),
+                                   weight=weight, optimal=True, verified=True,
+                                   choice=MappingProxyType(choice),
+                                   **_certificate(o.certify, self.opt, weight))
+            return _check_cuts(self.problem, candidate, self.space, self.events, choice,
+                               result.violations, self.D, o.cuts)
+        verdict = _try_find(candidate, deadline, o.max_states, o.plausible, o.allow_equal)
+        if verdict.status == Status.UNKNOWN:
+            return self.answer(Status.UNKNOWN, divulged=None, message=verdict.message or
+                               "the search for D under a proposed policy gave no answer")
+        if verdict.status == Status.FOUND:
+            return _accept(self.answer, candidate, choice, weight, verdict, self.within)
+        if verdict.within is None:
+            return self.answer(Status.UNKNOWN, divulged=None, message="find-divulged's 'none' "
+                               "under a proposed policy states no bound")
+        self.within = _tighter(self.within, verdict.within)
+        return _find_cuts(self.problem, self.space, self.events, choice, o.cuts)
 
 
 def _certificate(certify: bool, opt, weight: int) -> dict:

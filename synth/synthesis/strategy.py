@@ -508,96 +508,113 @@ def plan_clique(inst: Instance, oracle: SafeSubsets | None = None, *, plausible:
     problem = inst.problem
     if oracle is None:
         oracle = SafeSubsets(problem.stipulations, problem.groups)
-    game = _Game(inst, oracle, plausible)
-    J, W = inst.joint, inst.world
-    if not J.states:
+    if not inst.joint.states:
         return ()
-    steps, img, po = inst.world_steps, inst.image_of, game.po
-    divulged = problem.scope != EXECUTED
-
-    def after(q, F, x):
-        F2 = game.targets(q, F, x) if q is not None else _post(game, F, x)
-        return (po.delta.get((q, x)) if q is not None else None), F2
-
-    # distinct execution states of L(P) ∩ L(W), breadth first: (J state, q, F)
-    start = (J.initial, 0, frozenset())
-    execs, seen, words = [start], {start}, [()]
-    for i, (j, q, F) in enumerate(execs):
-        if len(execs) >= max_executions:
+    pairs = _Incompatibility(_Game(inst, oracle, plausible), budget)
+    execs, words = pairs.execution_states(max_executions)
+    adjacent: dict[int, set[int]] = {i: set() for i in range(len(execs))}
+    for i in range(len(execs)):
+        if pairs.work >= budget or deadline.expired():
             break
-        for k in J.outgoing[j]:
-            _, e, j2 = J.edges[k]
-            nxt = (j2,) + after(q, F, img[e])
-            if nxt not in seen and len(execs) < max_executions:
-                seen.add(nxt)
-                execs.append(nxt)
-                words.append(words[i] + (e,))
+        for k in range(i + 1, len(execs)):
+            if pairs.incompatible(execs[i], execs[k]):
+                adjacent[i].add(k)
+                adjacent[k].add(i)
+    return tuple(words[i] for i in sorted(_large_clique(adjacent)))
 
-    fails: dict = {}
 
-    def safe_impossible(q, F, w) -> bool:
+class _Incompatibility:
+    """The steps of :func:`plan_clique`: execution states, and whether two are incompatible.
+
+    An execution state is (J state, plan part q or None, largest decoy part F);
+    ``work`` counts the states the forced searches visited (at most ``budget``).
+    """
+
+    def __init__(self, game: _Game, budget: int):
+        self.game, self.budget, self.work = game, budget, 0
+        inst = game.inst
+        self.J, self.po, self.img = inst.joint, game.po, inst.image_of
+        self.divulged = inst.problem.scope != EXECUTED
+        self.fails: dict = {}
+        self.forced: dict = {}
+
+    def after(self, q, F, x) -> tuple:
+        """(q, F) after image x: the plan part (None once it is empty) and F_max."""
+        game = self.game
+        if q is None:
+            return None, _post(game, F, x)
+        return self.po.delta.get((q, x)), game.targets(q, F, x)
+
+    def execution_states(self, limit: int) -> tuple[list, list]:
+        """Up to ``limit`` distinct execution states of L(P) ∩ L(W), breadth first, with
+        a word (event indices) reaching each."""
+        J = self.J
+        start = (J.initial, 0, frozenset())
+        execs, seen, words = [start], {start}, [()]
+        for i, (j, q, F) in enumerate(execs):
+            if len(execs) >= limit:
+                break
+            for k in J.outgoing[j]:
+                _, e, j2 = J.edges[k]
+                nxt = (j2,) + self.after(q, F, self.img[e])
+                if nxt not in seen and len(execs) < limit:
+                    seen.add(nxt)
+                    execs.append(nxt)
+                    words.append(words[i] + (e,))
+        return execs, words
+
+    def safe_impossible(self, q, F, w) -> bool:
+        """Whether no estimate between plan part ∪ {w} and that ∪ F is safe."""
         key = (q, F, w)
-        if key not in fails:
-            if q is None and not divulged:
-                fails[key] = False
-            elif plausible and w not in inst.green:
-                fails[key] = True
+        if key not in self.fails:
+            game = self.game
+            if q is None and not self.divulged:
+                self.fails[key] = False
+            elif game.green is not None and w not in game.green:
+                self.fails[key] = True
             else:
-                plan = po.world[q] if q is not None else frozenset()
-                fails[key] = next(oracle.maximal(plan | {w}, F), None) is None
-        return fails[key]
+                plan = self.po.world[q] if q is not None else frozenset()
+                self.fails[key] = next(game.oracle.maximal(plan | {w}, F), None) is None
+        return self.fails[key]
 
-    def world_step(w, e):
-        for e2, _, w2 in steps[w]:
+    def world_step(self, w, e):
+        for e2, _, w2 in self.game.inst.world_steps[w]:
             if e2 == e:
                 return w2
         return None
 
-    work = [0]
-    forced: dict = {}
-
-    def forced_fails(w, j, q, F) -> bool:
+    def forced_fails(self, w, j, q, F) -> bool:
         """Whether s₁·t fails for some continuation t (≥ 1 event) of J state j, with s₁
         at world vertex w and bounds (q, F)."""
         key = (w, j, q, F)
-        if key not in forced:
-            found = False
+        if key not in self.forced:
+            J, found = self.J, False
             todo, visited = [key], {key}
-            while todo and not found and work[0] < budget:
+            while todo and not found and self.work < self.budget:
                 w1, j1, q1, F1 = todo.pop()
-                work[0] += 1
+                self.work += 1
                 for k in J.outgoing[j1]:
                     _, e, j2 = J.edges[k]
-                    w2 = world_step(w1, e)
+                    w2 = self.world_step(w1, e)
                     if w2 is None:
                         continue
-                    q2, F2 = after(q1, F1, img[e])
-                    if safe_impossible(q2, F2, w2):
+                    q2, F2 = self.after(q1, F1, self.img[e])
+                    if self.safe_impossible(q2, F2, w2):
                         found = True
                         break
                     nxt = (w2, j2, q2, F2)
                     if nxt not in visited:
                         visited.add(nxt)
                         todo.append(nxt)
-            forced[key] = found
-        return forced[key]
+            self.forced[key] = found
+        return self.forced[key]
 
-    def incompatible(a, b) -> bool:
+    def incompatible(self, a, b) -> bool:
         (j1, q1, F1), (j2, q2, F2) = a, b
-        w1, w2 = J.states[j1][1], J.states[j2][1]
-        if W.types[w1] != W.types[w2]:
+        w1, w2 = self.J.states[j1][1], self.J.states[j2][1]
+        if self.game.inst.world.types[w1] != self.game.inst.world.types[w2]:
             return True
-        return forced_fails(w1, j2, q1, F1) or forced_fails(w2, j1, q2, F2)
-
-    adjacent: dict[int, set[int]] = {i: set() for i in range(len(execs))}
-    for i in range(len(execs)):
-        if work[0] >= budget or deadline.expired():
-            break
-        for k in range(i + 1, len(execs)):
-            if incompatible(execs[i], execs[k]):
-                adjacent[i].add(k)
-                adjacent[k].add(i)
-    return tuple(words[i] for i in sorted(_large_clique(adjacent)))
+        return self.forced_fails(w1, j2, q1, F1) or self.forced_fails(w2, j1, q2, F2)
 
 
 def _large_clique(adjacent: dict[int, set[int]], exact_up_to: int = 40) -> frozenset:
