@@ -39,17 +39,24 @@ observer's nodes are exactly the strategy's (:func:`strategy_divulged`); a
 the plan observer, F over sets of world vertices), so the search ends; a
 budget of explored nodes or a deadline gives ``unknown``.
 
+With stipulations in hindsight (``later``) a node is (q, F, M), M the
+observer's delayed knowledge (:mod:`synth.synthesis.delayed`): candidates are
+the maximal safe decoy parts whose memory passes the hindsight tests, and a
+lost node makes lost the nodes below it whose memory it covers
+(``encodings/knowledge.md``, theorem H).  The oracle of safe subsets is
+:mod:`synth.synthesis.safe_subsets` (``SafeSubsets`` is importable from here).
+
 Also here: :func:`early_refutation`, the cheap test that runs first: along
 each stream of P, the decoy part of any D is contained in that of D = W
 (F_max); if no subset of F_max makes the estimate safe, no D exists.
 
 Functions
 ---------
-decide, early_refutation, strategy_divulged
+decide, early_refutation, strategy_divulged, lower_bound, plan_clique
 
 Classes
 -------
-SafeSubsets, Strategy, Decision
+Strategy, Decision
 """
 
 from __future__ import annotations
@@ -224,11 +231,9 @@ def decide(inst: Instance, oracle: SafeSubsets | None = None, *, plausible: bool
     budget : int
         Explored nodes past which the answer is ``unknown``.
     delayed : DelayedKnowledge, optional
-        The ``later`` stipulations (of the problem before ``present_tense``):
-        the nodes then carry the observer's delayed knowledge, and ``none`` and
-        ``found`` are exact when ``delayed.exact`` (``encodings/knowledge.md``,
-        *Stipulations in hindsight*); otherwise the game is a relaxation, whose
-        ``none`` holds and whose D must be checked.
+        For ``later`` stipulations: nodes carry the observer's delayed knowledge;
+        exact when ``delayed.exact`` (``encodings/knowledge.md``, theorem H),
+        else a relaxation (its ``none`` holds, its D must be checked).
 
     Returns
     -------
