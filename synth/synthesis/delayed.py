@@ -109,8 +109,8 @@ class DelayedKnowledge:
         tests, inexact = [], []
         vertices = inst.world.vertices
         for stip in stipulations:
-            if not isinstance(stip.formula, Later):
-                continue
+            if not isinstance(stip.formula, Later) or stip.formula.k == 0:
+                continue            # later(0, φ) is φ: the present tense checks it
             for c in conjuncts(stip.formula.arg):
                 inc, dec = polarity(c)
                 if dec:
