@@ -892,3 +892,30 @@ def test_a_trial_of_the_explanation_cuts_a_new_pair_under_its_own_stipulation():
     assert r.explanation == (
         {"stipulation": "later(not only(w2))", "earlier_stream": ["h0"], "stream": ["h0", "b"]},
         {"stipulation": "later(not only(w2))", "earlier_stream": ["h0"], "stream": ["h0", "a"]})
+
+
+def test_convexity_is_the_brute_force_one():
+    """``is_convex`` (one SAT call) against every E₁ ⊆ E₂ ⊆ E₃ (E₁ ≠ ∅) of the world
+    vertices, on the random formulas of random_problem; and up(χ) ("some non-empty
+    subset satisfies χ") is implied by χ and increasing."""
+    from itertools import combinations
+    from synth.model.formula import predicate
+    from synth.synthesis.delayed import Upward, is_convex
+    seen = {True: 0, False: 0}
+    for seed in range(60):
+        p = random_problem(seed, world_vertices=4 + seed % 3, stipulations=2)
+        V = sorted(map(str, p.world.vertices))
+        subsets = [frozenset(c) for n in range(len(V) + 1) for c in combinations(V, n)]
+        for s in p.stipulations:
+            holds = predicate(s.formula, p.groups)
+            truth = {E: holds(E) for E in subsets}
+            convex = not any(truth[E1] and not truth[E2] and truth[E3]
+                             for E3 in subsets for E2 in subsets if E2 <= E3
+                             for E1 in subsets if E1 and E1 <= E2)
+            assert is_convex(s.formula, V, p.groups) is convex, (seed, s.text)
+            seen[convex] += 1
+            up = Upward(s.formula, p.groups)
+            ups = {E: up(E) for E in subsets if E}
+            assert all(ups[E] for E in ups if truth[E]), (seed, s.text)
+            assert all(ups[F] for E in ups for F in ups if ups[E] and E <= F), (seed, s.text)
+    assert seen[True] >= 20 and seen[False] >= 10, seen

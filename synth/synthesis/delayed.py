@@ -27,7 +27,7 @@ is_convex (polarity and conjuncts are :mod:`synth.synthesis.monotone`'s)
 
 Classes
 -------
-DelayedKnowledge
+DelayedKnowledge, Upward
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from synth.model.problem import Stipulation
 from synth.synthesis.monotone import conjuncts, polarity
 from synth.synthesis.safe_subsets import SafeSubsets
 
-__all__ = ["DelayedKnowledge", "is_convex", "NO_MEMORY"]
+__all__ = ["DelayedKnowledge", "Upward", "is_convex", "NO_MEMORY"]
 
 #: The memory of a node without stipulations in hindsight (and of the root).
 NO_MEMORY: frozenset = frozenset()
@@ -74,7 +74,7 @@ def is_convex(formula: Formula, vertices, groups) -> bool:
         cnf.close()
 
 
-class _Upward:
+class Upward:
     """up(χ)(E): some non-empty C ⊆ E satisfies χ (the increasing test χ implies)."""
 
     def __init__(self, formula: Formula, groups):
@@ -118,7 +118,7 @@ class DelayedKnowledge:
                 if inc:
                     tests.append((stip.formula.k, predicate(c, groups)))
                     continue
-                tests.append((stip.formula.k, _Upward(c, groups)))
+                tests.append((stip.formula.k, Upward(c, groups)))
                 if not is_convex(c, vertices, groups) and stip.text not in inexact:
                     inexact.append(stip.text)
         self.tests = tuple(tests)
