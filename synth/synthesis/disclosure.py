@@ -17,7 +17,7 @@ relaxed optimum as the upper bound.
 
 With ``find`` the cuts rest on :func:`find_divulged`'s ``none``, which is
 proven for D of at most N vertices (``max_states``; with ``later(...)``
-stipulations possibly its own bound) or at any size.  Every cut below is
+stipulations that are not convex possibly its own bound) or at any size.  Every cut below is
 argued for one D at a time (a D that fails under h fails under every h'
 the cut removes), so a ``none`` within N removes only policies with no D of
 at most N vertices: the answer is optimal among the policies for which such
@@ -365,8 +365,9 @@ def find_disclosure(problem: Problem, *, divulged: "PGraph | str | Sequence[str]
     max_states, plausible, allow_equal
         With ``find``: passed to :func:`find_divulged` (``max_states`` bounds
         D, and then ``none`` and ``optimal`` hold within that bound).  With a
-        ``later(...)`` stipulation and no ``max_states``, a ``none`` of
-        :func:`find_divulged` may be bounded by its
+        ``later(...)`` stipulation that is not convex (``encodings/knowledge.md``,
+        theorem H) and no ``max_states``, a ``none`` of :func:`find_divulged` may
+        be bounded by its
         :data:`~synth.synthesis.divulged.DEFAULT_HINDSIGHT_STATES`; the
         answer's ``within`` is the smallest bound of the ``none`` answers its
         cuts rest on (``"any"`` when all were at any size).
