@@ -55,7 +55,7 @@ from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, PGraph
 from synth.model.problem import EXECUTED, Problem
 from synth.status import Status
-from synth.synthesis.strategy import SafeSubsets
+from synth.synthesis.safe_subsets import SafeSubsets
 
 __all__ = ["PairDecision", "decide_pair", "DEFAULT_POSITION_BUDGET"]
 
