@@ -34,13 +34,15 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
    :func:`synth.inference.verify.verify` for P, and in mode ``decoy`` by
    :func:`synth.inference.decoy.is_decoy`.
 
-Without an any-size decision (step 1 is bounded), ``none`` holds within a
-bound on D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in
-``within``; with an explicit or ``world`` observer, existence at any size is
-decided first by a reached-set model (``within: "any"``).
+Existence at any size is decided first (``within: "any"``), by a reached-set
+model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or the pair
+game (:mod:`synth.synthesis.pair_game`, perfect observer); its pair bounds step 1.
+Where nothing decides, ``none`` holds within ``max_states`` or
+:data:`DEFAULT_MAX_STATES`, stated in ``within``.
 
-Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only, so
-the search is bounded anyway): the model gets the present-tense problem
+Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
+game plays the present tense, so its ``none`` stands, and its pair bounds
+the search only if it passes in hindsight): the model gets the present-tense problem
 (:func:`synth.inference.hindsight.present_tense`) and every candidate D is
 checked in hindsight; one that fails is cut by the exact constraint of each
 pair of streams where it fails (``encodings/sat.md``, family 10, *in
@@ -71,7 +73,7 @@ from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.instance import to_pgraph, used_transitions
-from synth.encodings.registry import Capability
+from synth.encodings.registry import Capability, require
 from synth.synthesis.options import MODES, PairOptions, options_from
 from synth.synthesis.search import Outcome, size_search
 from synth.model.json_form import pgraph_to_json, vertex_names
@@ -87,7 +89,7 @@ from synth.model.solves import solves
 __all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES", "renamed",
            "DEFAULT_MAX_STATES", "sinks"]
 
-#: The bound on D's size when nothing decides existence at any size (perfect observer).
+#: The bound on D's size when nothing decides existence at any size.
 DEFAULT_MAX_STATES = 12
 _INITIAL_CAPACITY = 1
 
@@ -260,9 +262,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
         Its ``plan``, if any, is ignored: P is searched.
     divulge : {"cover", "plan", "decoy"}
     max_states : int, optional
-        At most this many D vertices (default: decided at any size for an
-        explicit or ``world`` observer, :data:`DEFAULT_MAX_STATES` for the
-        perfect observer).
+        At most this many D vertices (default: decided at any size, else
+        :data:`DEFAULT_MAX_STATES`).
     encoding : {"sat", "cpsat"}
     solver, timeout, allow_equal, observer_encoding, progress
         As for :func:`synth.synthesis.divulged.find_divulged` (``allow_equal``
@@ -383,7 +384,7 @@ class _PairRun:
                                message="no plan solves the problem (the plan closure is empty)")
         inst = build_instance(self.present, self.deadline)
         hi = max_states if max_states is not None else DEFAULT_MAX_STATES
-        best = None             # (D, a plan inside it) of any size, bounding the search
+        best, why = None, ""    # (D, a plan inside it) of any size; why none is known
         if not inst.perfect and self.mode in ("cover", "decoy"):
             early = self.any_size(inst)
             if early is None:
@@ -393,9 +394,28 @@ class _PairRun:
                                    message="no pair of any size: no reached set holds a plan "
                                            "and satisfies the stipulations")
             best = early
+        elif inst.perfect:
+            from synth.synthesis.pair_game import pair_bound    # deferred: it loads pysat
+            game = pair_bound(problem, self.present, self.mode, self.allow_equal,
+                              self.deadline, self.passes)
+            self.steps.append(game.step)
+            self.say(f"any size: {game.step['positions']} positions explored, "
+                     f"{game.status} in {game.step['seconds']:.2f} s")
+            if game.status == Status.NONE:
+                self.uncertified = True     # the game, no SAT call
+                return self.result(Status.NONE, within="any", message=game.message)
+            if game.status == Status.UNKNOWN and self.timed_out():
+                return self.result(Status.UNKNOWN, message="time limit reached")
+            best = game.pair
+            if best is None:
+                self.say(f"any size: undecided ({game.message}); searching by size alone")
+                why = f" (the pair game did not decide: {game.message})"
+        if best is not None:
             upper = len(best[0].vertices)
             hi = upper - 1 if max_states is None else min(max_states, upper - 1)
         D, P0, n = self.divulged_first(inst, hi) if hi >= 1 else (None, None, 0)
+        if D is None and n is None and best is not None:
+            return self.unknown_with(*best)
         if D is None and best is not None and n is not None and \
                 (max_states is None or len(best[0].vertices) <= max_states):
             D, P0 = best
@@ -404,7 +424,8 @@ class _PairRun:
                 return self.result(Status.UNKNOWN, message="time limit reached")
             bound = hi if best is None else max_states
             return self.result(Status.NONE, within=bound,
-                               message=f"no pair with a D of at most {plural(bound, 'vertex')}")
+                               message=f"no pair with a D of at most {plural(bound, 'vertex')}"
+                                       f"{why}")
         if self.mode == "plan":
             P = D
         else:
@@ -424,15 +445,36 @@ class _PairRun:
             f"hindsight" if self.hindsight_cuts else "")
         return self.result(Status.FOUND, plan=P, divulged=D, optimal=True, message=message)
 
+    def unknown_with(self, D: PGraph, P: PGraph) -> PairResult:
+        """Time limit, a pair of any size known: ``unknown`` with it (verified, not minimal)."""
+        P, D = renamed(D if self.mode == "plan" else P, "p"), renamed(D, "d")
+        if verify_pair(self.problem, P, D, self.mode, self.allow_equal):
+            raise VerificationError("find-pair: the pair of any size fails once minimised")
+        below = 1 + max((int(s["step"][2:]) for s in self.steps if s["step"].startswith("n=")
+                         and s.get("result") == "unsat"), default=0)
+        return self.result(Status.UNKNOWN, plan=P, divulged=D, message=(
+            f"time limit reached: a pair of any size (D with {len(D.vertices)}) is known, "
+            f"not proven minimal; every D has at least {plural(below, 'vertex')}"))
+
+    def passes(self, P: PGraph, D: PGraph) -> bool:
+        """Whether the game's (P, D) passes in hindsight too; it must pass
+        :func:`verify_pair` in the present tense (else a bug: :class:`VerificationError`)."""
+        failures = verify_pair(self.present, P, D, self.mode, self.allow_equal)
+        if failures:
+            raise VerificationError(f"find-pair: the pair game's pair fails "
+                                    f"{', '.join(failures)}")
+        return self.present is self.problem or not (
+            verify_pair(self.problem, P, D, self.mode, self.allow_equal)
+            or hindsight_violations(_with_plan(self.problem, P), D))
+
     def any_size(self, inst):
         """Explicit or world observer, modes cover and decoy: a reached set R of
         W ⊗ h⁻¹⟨SDE(I)⟩ holding a plan (``pair.md``).  (D_R minimised, its policy
         plan), False (no pair of any size) or None (time limit)."""
-        from synth.encodings.sat import SatReachedSets
         t = time.monotonic()
-        rs = SatReachedSets(inst, allow_equal=self.allow_equal, deadline=self.deadline,
-                            pair=self.mode, solver=self.solver_name or DEFAULT_SOLVER,
-                            record=self.certify)
+        model = require("sat", Capability.PAIRS).reached_sets   # sat's has the pair families
+        rs = model(inst, allow_equal=self.allow_equal, deadline=self.deadline, pair=self.mode,
+                   solver=self.solver_name or DEFAULT_SOLVER, record=self.certify)
         try:
             r = rs.solve(None, None, self.deadline)
             self.steps.append({"step": "any size", "variables": rs.size[0],
