@@ -24,11 +24,37 @@ from synth.inference.observers import CheckResult, check
 from synth.inference.verify import Verification, verify
 from synth.model.pgraph import ACT, OBS, Edge, Filter, PGraph
 from synth.model.problem import Problem, Stipulation
-from synth.synthesis.disclosure import DisclosureResult, find_disclosure
-from synth.synthesis.divulged import Result, find_divulged
-from synth.synthesis.pairs import PairResult, find_pair
+from synth.synthesis.result import Result
 from synth.version import __version__
 from synth.files import display as _display  # noqa: F401  (sets the notebook methods)
+
+#: The searches, each imported when first asked for (``synth.find_pair``, ``from synth
+#: import find_pair``): they and their engine (the options, the registry, the instance,
+#: the policy optimisers) cost ~10 ms more than the rest of ``import synth`` (``python
+#: benchmarks/startup.py``: "import synth" against "first search").
+_SEARCHES = {"find_divulged": "divulged", "find_pair": "pairs", "PairResult": "pairs",
+             "find_disclosure": "disclosure", "DisclosureResult": "disclosure"}
+
+
+def __getattr__(name: str):
+    module = _SEARCHES.get(name)
+    if module == "divulged":
+        from synth.synthesis.divulged import find_divulged
+        globals().update(find_divulged=find_divulged)
+    elif module == "pairs":
+        from synth.synthesis.pairs import PairResult, find_pair
+        globals().update(find_pair=find_pair, PairResult=PairResult)
+    elif module == "disclosure":
+        from synth.synthesis.disclosure import DisclosureResult, find_disclosure
+        globals().update(find_disclosure=find_disclosure, DisclosureResult=DisclosureResult)
+    else:
+        raise AttributeError(f"module 'synth' has no attribute {name!r}")
+    return globals()[name]
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_SEARCHES))
+
 
 __all__ = [
     # the jobs (MODEL §3, §4)

@@ -527,6 +527,8 @@ def test_find_divulged_help_shows_its_defaults(run):
     from synth.encodings import DEFAULT_SOLVER
     assert "[default: sat]" in text and f"[default: {DEFAULT_SOLVER}]" in text
     assert "[default: no time limit]" in text and "[default: none: any size (with --decoy: 12)]" in text
+    from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
+    assert f"may end 'unknown'. [default: {DEFAULT_NODE_BUDGET}]" in text
 
 
 # ---------------------------------------------------------------- one error style

@@ -3,7 +3,11 @@ lists the same names."""
 
 import json
 import re
+import subprocess
+import sys
 import types
+
+import pytest
 
 from typer.testing import CliRunner
 
@@ -21,10 +25,23 @@ FACE = ["find_divulged", "find_pair", "find_disclosure", "check", "verify",
 
 def test_all_is_the_public_api_and_nothing_else():
     assert synth.__all__ == FACE
-    public = {n for n, v in vars(synth).items()
-              if not n.startswith("_") and not isinstance(v, types.ModuleType)}
+    public = {n for n in dir(synth)
+              if not n.startswith("_") and not isinstance(getattr(synth, n), types.ModuleType)}
     assert public == set(FACE), "no name beside __all__ (no pathlib.Path)"
     assert all(getattr(synth, n) is not None for n in FACE)
+    assert public == {n for n, v in vars(synth).items()
+                      if not n.startswith("_") and not isinstance(v, types.ModuleType)}
+
+
+def test_the_searches_are_imported_when_first_asked_for():
+    code = ("import sys, synth; before = 'synth.synthesis.pairs' in sys.modules; "
+            "from synth import find_pair; "
+            "print(before, find_pair.__module__, 'synth.synthesis.disclosure' in sys.modules)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, check=True)
+    assert run.stdout.split() == ["False", "synth.synthesis.pairs", "False"]
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        synth.nope
 
 
 def test_architecture_lists_the_same_names():

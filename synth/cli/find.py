@@ -31,7 +31,6 @@ from synth.cli.output import (add_rows, columns, edge_table, facts, out, progres
 from synth.errors import InputError
 from synth.files.render import render
 from synth.synthesis.options import DisclosureOptions, DivulgedOptions, PairOptions
-from synth.synthesis.strategy import DEFAULT_NODE_BUDGET
 
 __all__ = ["find_divulged", "find_pair", "find_disclosure"]
 
@@ -111,9 +110,13 @@ _D_OBSERVER_ENCODING = typer.Option(
          "solver (symbolic observer states per class of streams; sat and cpsat); "
          "'cegar' refines the model with the streams of each rejected candidate "
          "(always for ilp).")
+#: ``synth.synthesis.strategy.DEFAULT_NODE_BUDGET`` as ``--help`` shows it, written out:
+#: importing the knowledge game (and python-sat with it) costs ~8 ms of every command's
+#: start-up (benchmarks/startup.py); tests/test_cli.py checks that the two agree.
+NODE_BUDGET_SHOWN = "200000"
 _D_NODE_BUDGET = typer.Option(
     None, "--node-budget", metavar="N", parser=lambda s: number(s, "--node-budget", int, 1),
-    show_default=str(DEFAULT_NODE_BUDGET),
+    show_default=NODE_BUDGET_SHOWN,
     help="Perfect observer: knowledge nodes the any-size decision may explore; past "
          "it the size search goes on alone and may end 'unknown'.")
 _D_DECOY = flag("--decoy", "D must also be a decoy cover of P: a union of plans that solve "

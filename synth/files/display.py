@@ -8,7 +8,7 @@ Two kinds of functions.  *Fragments* (``graph_fragment``,
 wrap a fragment with :data:`CSS` in a ``<div class="synth">``: they are the
 ``_repr_html_`` methods of :class:`~synth.model.pgraph.PGraph`,
 :class:`~synth.inference.observers.CheckResult` and
-:class:`~synth.synthesis.divulged.Result`, and :func:`graph_svg` is
+:class:`~synth.synthesis.result.Result`, and :func:`graph_svg` is
 ``_repr_svg_`` of p-graphs and filters.  This module sets those methods when
 it is imported (``import synth`` imports it), so that the model and the
 results know nothing of HTML.
@@ -27,8 +27,6 @@ True
 
 from __future__ import annotations
 
-import hashlib
-import html
 import re
 from typing import Iterable, Mapping, Sequence
 
@@ -36,7 +34,7 @@ from synth.files.render import to_svg
 from synth.inference.observers import CheckResult
 from synth.model.json_form import vertex_names
 from synth.model.pgraph import Filter, PGraph
-from synth.synthesis.divulged import Result
+from synth.synthesis.result import Result
 
 __all__ = ["CSS", "PALETTE", "MAX_ROWS", "MAX_PICTURE", "graph_svg", "inline_svg",
            "graph_fragment", "estimates_fragment", "violations_fragment", "check_fragment",
@@ -79,6 +77,7 @@ def esc(x) -> str:
     >>> esc('<b>&"x')
     '&lt;b&gt;&amp;&quot;x'
     """
+    import html     # here, not at the top: ~1.1 ms of `import synth` (benchmarks/startup.py)
     return html.escape(str(x), quote=True)
 
 
@@ -162,6 +161,7 @@ def inline_svg(svg: str, prefix: str | None = None) -> str:
     '<svg><g id="w-node1"/></svg>'
     """
     if prefix is None:
+        import hashlib  # here, not at the top: ~2.7 ms of `import synth` (benchmarks/startup.py)
         prefix = "g" + hashlib.sha1(svg.encode("utf-8")).hexdigest()[:10]
     body = svg[max(svg.find("<svg"), 0):]
     body = re.sub(r"<!--.*?-->\s*", "", body, flags=re.S)

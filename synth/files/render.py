@@ -30,7 +30,6 @@ digraph "p-graph" {
 from __future__ import annotations
 
 import shutil
-import subprocess
 from pathlib import Path
 from typing import Iterable, Mapping, Union
 
@@ -128,6 +127,7 @@ def to_dot(G: Union[PGraph, Filter], *, title: str | None = None,
 
 def _run_dot(text: str, fmt: str, where: str) -> bytes:
     """Graphviz's ``dot -T<fmt>`` output for the DOT ``text``; errors name ``where``."""
+    import subprocess   # here, not at the top: ~2.5 ms of `import synth` (benchmarks/startup.py)
     dot = shutil.which("dot")
     if dot is None:
         raise InputError(_NO_DOT, key="output", value=where)
