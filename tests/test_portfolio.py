@@ -9,7 +9,7 @@ from synth.errors import InputError
 from synth.files.io import load_problem
 from synth.inference.verify import verify
 from synth.synthesis.divulged import find_divulged
-from synth.bench.portfolio import find_divulged_portfolio
+from synth.bench.portfolio import DEFAULT_CONFIGS, PortfolioConfig, find_divulged_portfolio
 
 from .conftest import WHEELCHAIR
 
@@ -33,6 +33,19 @@ def test_a_none_wins_too():
     problem = load_problem(WHEELCHAIR / "problem.json").with_(disclosure={})
     r = find_divulged_portfolio(problem, configs=CONFIGS, timeout=120, plausible=True)
     assert r.status == "none" and r.within == "any"
+
+
+def test_the_default_configurations_are_option_values():
+    assert all(isinstance(c, PortfolioConfig) for c in DEFAULT_CONFIGS)
+    assert [c.name for c in DEFAULT_CONFIGS] == [
+        "sat/glucose4/cegar", "sat/minisat22/cegar", "sat/cadical195/cegar", "cpsat/cegar",
+        "sat/glucose4/exact"]
+    assert DEFAULT_CONFIGS[3].options() == {"encoding": "cpsat", "observer_encoding": "cegar"}
+    for c in DEFAULT_CONFIGS:
+        assert PortfolioConfig.of(c.options()) == c and PortfolioConfig.of(c) is c
+    assert PortfolioConfig.of(CONFIGS[1]).name == "cpsat/exact"
+    with pytest.raises(TypeError):
+        PortfolioConfig.of({"encoding": "sat", "colour": "red"})
 
 
 def test_bad_configurations_fail_before_the_race():

@@ -22,6 +22,7 @@ EXPECTED = {
 CLASSES = {"sat": ("SatEncoding", "SatReachedSets"),
            "cpsat": ("CpSatEncoding", "CpSatReachedSets"),
            "ilp": ("IlpEncoding", "IlpReachedSets")}
+CONFIGS = {"sat": "SatConfig", "cpsat": "CpSatConfig", "ilp": "IlpConfig"}
 
 
 def test_the_records_in_order():
@@ -50,6 +51,35 @@ def test_each_record_names_its_classes(name):
     rs = reached(build_instance(home_problem(2, 2).with_(observer="world")))
     assert isinstance(rs, SolverModel) and not isinstance(rs, BoundedModel)
     rs.close()
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_record_builds_its_options_as_one_frozen_value(name):
+    """The bounded model takes its options as keywords or as the value the record builds:
+    the same model either way; both at once, or an option it does not have, is refused."""
+    b = backend(name)
+    assert b.config.__name__ == b.config_name == CONFIGS[name]
+    assert b.config.__module__ == b.module
+    config = b.configure(plausible=True, allow_equal=True)
+    assert isinstance(config, b.config) and (config.plausible, config.allow_equal) == (True, True)
+    assert b.configure() == b.config() and b.configure() != config
+    with pytest.raises(AttributeError):
+        config.plausible = False
+    from synth.encodings.instance import build_instance
+    inst = build_instance(home_problem(2, 2))
+    by_value = b.bounded(inst, 3, config=config)
+    by_keywords = b.bounded(inst, 3, plausible=True, allow_equal=True)
+    plain = b.bounded(inst, 3)
+    assert by_value.config is config and by_keywords.config == config
+    assert by_value.size == by_keywords.size != plain.size
+    for n in (1, 2, 3):
+        assert by_value.solve(n) == by_keywords.solve(n)
+    for enc in (by_value, by_keywords, plain):
+        enc.close()
+    with pytest.raises(TypeError, match="not both"):
+        b.bounded(inst, 3, config=config, plausible=True)
+    with pytest.raises(TypeError):
+        b.configure(frobnicate=True)
 
 
 def test_records_are_frozen():

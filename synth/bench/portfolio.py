@@ -10,6 +10,10 @@ portfolio's cancellation event is set.  Every configuration computes the
 same thing (the smallest D, or a proof that there is none), so which one
 wins only changes the time.
 
+Classes
+-------
+PortfolioConfig
+
 Functions
 ---------
 find_divulged_portfolio, run_config
@@ -30,11 +34,13 @@ import sys
 import threading
 import time
 import uuid
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from synth.bench.children import PARENT_VARIABLE, exit_with_parent
 from synth.cluster import dask_client
+from synth.encodings.registry import NAMES, check_solver
 from synth.status import Status
 from synth.errors import InputError, VerificationError
 from synth.files.io import pgraph_from_json, problem_from_json, problem_to_json, tune_collector
@@ -42,24 +48,50 @@ from synth.inference.verify import verify
 from synth.synthesis.divulged import Result, find_divulged
 from synth.synthesis.options import DivulgedOptions
 
-__all__ = ["DEFAULT_CONFIGS", "find_divulged_portfolio", "run_config"]
+__all__ = ["PortfolioConfig", "DEFAULT_CONFIGS", "find_divulged_portfolio", "run_config"]
+
+
+@dataclass(frozen=True)
+class PortfolioConfig:
+    """One configuration of a portfolio: the ``find_divulged`` options it sets (MODEL §4);
+    None leaves an option at ``find_divulged``'s default.  Its ``name`` (the set ones
+    joined by ``/``, e.g. ``sat/cadical195/cegar``) is the winner's ``encoding``.
+
+    >>> PortfolioConfig("cpsat", observer_encoding="exact").name
+    'cpsat/exact'
+    >>> PortfolioConfig.of({"encoding": "sat", "solver": "minisat22"}).options()
+    {'encoding': 'sat', 'solver': 'minisat22'}
+    """
+
+    encoding: str | None = None
+    solver: str | None = None
+    observer_encoding: str | None = None
+
+    @classmethod
+    def of(cls, config: "PortfolioConfig | Mapping") -> "PortfolioConfig":
+        """``config`` itself, or the configuration a mapping of the same keys names."""
+        return config if isinstance(config, cls) else cls(**config)
+
+    def options(self) -> dict:
+        """The options set, as ``find_divulged`` keywords (what a child receives as JSON)."""
+        return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
+
+    @property
+    def name(self) -> str:
+        return "/".join(str(v) for v in self.options().values() if v)
+
 
 #: The configurations raced by default, in order of preference (the first
 #: ``os.cpu_count()`` of them, at least two, race locally).
-DEFAULT_CONFIGS: tuple[Mapping[str, str], ...] = (
-    {"encoding": "sat", "solver": "glucose4", "observer_encoding": "cegar"},
-    {"encoding": "sat", "solver": "minisat22", "observer_encoding": "cegar"},
-    {"encoding": "sat", "solver": "cadical195", "observer_encoding": "cegar"},
-    {"encoding": "cpsat", "observer_encoding": "cegar"},
-    {"encoding": "sat", "solver": "glucose4", "observer_encoding": "exact"},
+DEFAULT_CONFIGS: tuple[PortfolioConfig, ...] = (
+    PortfolioConfig("sat", "glucose4", "cegar"),
+    PortfolioConfig("sat", "minisat22", "cegar"),
+    PortfolioConfig("sat", "cadical195", "cegar"),
+    PortfolioConfig("cpsat", observer_encoding="cegar"),
+    PortfolioConfig("sat", "glucose4", "exact"),
 )
 _MARK = "@@synth-portfolio "
 _GRACE = 5.0          # seconds after the time limit before a silent child is killed
-
-
-def _name(config: Mapping) -> str:
-    return "/".join(str(config[k]) for k in ("encoding", "solver", "observer_encoding")
-                    if config.get(k))
 
 
 def _child_env() -> dict:
@@ -141,7 +173,7 @@ def _complete(answer: Mapping | None) -> bool:
     return bool(answer) and answer.get("status") in ("found", "none")
 
 
-def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None,
+def find_divulged_portfolio(problem, *, configs: Sequence[PortfolioConfig | Mapping] | None = None,
                             timeout: float | None = None, scheduler: Any = None,
                             progress: Callable[[str], None] | None = None,
                             **options) -> Result:
@@ -150,9 +182,10 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
     Parameters
     ----------
     problem : Problem
-    configs : sequence of mappings, optional
-        Each a set of ``find_divulged`` keywords (``encoding``, ``solver``,
-        ``observer_encoding``); default: the first max(2, cpu count) of
+    configs : sequence of :class:`PortfolioConfig` or mappings, optional
+        Each the ``find_divulged`` keywords it sets (``encoding``, ``solver``,
+        ``observer_encoding``; a mapping of those keys is turned into a
+        :class:`PortfolioConfig`); default: the first max(2, cpu count) of
         :data:`DEFAULT_CONFIGS` locally, all of them on a cluster.
     timeout : float, optional
         Seconds for every configuration; no complete answer by then: the
@@ -175,18 +208,18 @@ def find_divulged_portfolio(problem, *, configs: Sequence[Mapping] | None = None
     if configs is None:
         k = len(DEFAULT_CONFIGS) if scheduler is not None else max(2, os.cpu_count() or 1)
         configs = DEFAULT_CONFIGS[:k]
-    configs = [dict(c) for c in configs]
+    configs = [PortfolioConfig.of(c) for c in configs]
     if not configs:
         raise InputError("a portfolio needs at least one configuration", key="--portfolio",
                          value=[])
     for c in configs:            # bad names fail here, not in a child
-        from synth.encodings.registry import NAMES, check_solver
-        check_solver(c.get("encoding", NAMES[0]), c.get("solver"), timed=timeout is not None)
+        check_solver(c.encoding or NAMES[0], c.solver, timed=timeout is not None)
     options = {**options, "timeout": timeout, "explain": options.get("explain", True)}
     options.pop("progress", None)
     problem_json = problem_to_json(problem)
-    jobs = [{"problem": problem_json, "config": c, "options": options} for c in configs]
-    say(f"portfolio: {', '.join(_name(c) for c in configs)}")
+    jobs = [{"problem": problem_json, "config": c.options(), "options": options}
+            for c in configs]
+    say(f"portfolio: {', '.join(c.name for c in configs)}")
     if scheduler is None:
         answers = _race_local(jobs, timeout)
     else:
@@ -239,7 +272,7 @@ def _race_local(jobs: list, timeout: float | None) -> list:
             if p.poll() is None:
                 p.kill()
             p.wait()
-    return [(_name(job["config"]), got.get(i)) for i, job in enumerate(jobs)]
+    return [(PortfolioConfig.of(job["config"]).name, got.get(i)) for i, job in enumerate(jobs)]
 
 
 def _race_dask(jobs: list, scheduler) -> list:
@@ -262,7 +295,7 @@ def _race_dask(jobs: list, scheduler) -> list:
         done.set()
         for f in futures:
             f.cancel()
-    return [(_name(job["config"]), got.get(i)) for i, job in enumerate(jobs)]
+    return [(PortfolioConfig.of(job["config"]).name, got.get(i)) for i, job in enumerate(jobs)]
 
 
 if __name__ == "__main__":  # pragma: no cover - the child process

@@ -30,18 +30,45 @@ Model, BoundedEncoding, ReachedSets
 
 Functions
 ---------
-every_observer_state
+every_observer_state, configured (and the options every bounded model has, ``BoundedConfig``)
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+from synth.deadline import NO_DEADLINE, Deadline
 
 from synth.encodings.gates import Gates, cut_in_hindsight, memoised_layer, require_stipulations
 from synth.encodings.instance import pair_graph, reached_pairs, reached_within, realise_reached_set
 from synth.model.problem import EXECUTED
 
-__all__ = ["Model", "BoundedEncoding", "ReachedSets", "every_observer_state"]
+__all__ = ["Model", "BoundedEncoding", "ReachedSets", "every_observer_state", "configured",
+           "BoundedConfig"]
+
+
+@dataclass(frozen=True)
+class BoundedConfig:
+    """The options every bounded model has (MODEL §4 conditions 4 and 2, the time limit
+    of building it, the anchors of the lower bound's clique); a back end's config adds
+    its own."""
+
+    plausible: bool = False
+    allow_equal: bool = False
+    deadline: Deadline = NO_DEADLINE
+    anchors: tuple | None = None
+
+
+def configured(config_class: type, config, options: dict):
+    """The options a bounded model is built with, as one frozen value: ``config`` if
+    given (then no keyword ``options``: ``TypeError``), else ``config_class(**options)``
+    (an unknown keyword is a ``TypeError`` too).  How ``SatEncoding``,
+    ``CpSatEncoding`` and ``IlpEncoding`` take ``config=`` or keywords."""
+    if config is not None and options:
+        raise TypeError(f"give config= or keyword options, not both "
+                        f"({', '.join(sorted(options))})")
+    return config_class(**options) if config is None else config
 
 
 def every_observer_state(inst) -> list:

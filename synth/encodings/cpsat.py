@@ -34,16 +34,19 @@ References
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from typing import Mapping
 
 from ortools.sat.python import cp_model
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.bounded import (BoundedConfig, BoundedEncoding, Model, ReachedSets,
+                                     configured)
 from synth.encodings.gates import decided
 from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.instance import Clock, Instance, StateGraph
 
-__all__ = ["CpSatEncoding", "CpSatReachedSets", "Lits", "solve_cp"]
+__all__ = ["CpSatEncoding", "CpSatConfig", "CpSatReachedSets", "Lits", "solve_cp"]
 
 #: A fixed seed: runs repeat exactly.
 SEED = 0
@@ -211,6 +214,18 @@ class _CpSatModel(Model):
         self._solver = None
 
 
+@dataclass(frozen=True)
+class CpSatConfig(BoundedConfig):
+    """What a :class:`CpSatEncoding` is built with besides its instance and capacity
+    (see its docstring for each); ``CpSatEncoding(inst, N, plausible=..., ...)`` builds
+    one, and so does ``backend("cpsat").configure(...)``."""
+
+    slots: Mapping | None = field(default=None, compare=False)
+    pair: str | None = None
+    strict_inside: bool = False
+    decoy: bool = False
+
+
 class CpSatEncoding(_CpSatModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/cpsat.md``).
 
@@ -219,28 +234,33 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
     inst : Instance
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    config : CpSatConfig, optional
+        The options below as one value; or give them as keywords.
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
+    slots : mapping, optional
+        Perfect observer only: the exact knowledge-slot model, ``slots[c]`` symbolic
+        observer states for stream class c.
     """
 
     name = "cpsat"
 
-    def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, slots=None, deadline: Deadline = NO_DEADLINE,
-                 pair: str | None = None, strict_inside: bool = False, decoy: bool = False,
-                 anchors=None):
+    def __init__(self, inst: Instance, capacity: int, config: CpSatConfig | None = None,
+                 **options):
+        c = configured(CpSatConfig, config, options)
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
-        self.pair, self.strict_inside, self.decoy = pair, strict_inside, decoy
-        self.slots = None if slots is None or not inst.perfect else dict(slots)
+        self.config = c
+        self.pair, self.strict_inside, self.decoy = c.pair, c.strict_inside, c.decoy
+        self.slots = None if c.slots is None or not inst.perfect else dict(c.slots)
         self.overflow = None
         self.inst = inst
         self.N = capacity
         self.E = len(inst.events)
-        self.plausible = plausible
-        self.allow_equal = allow_equal
+        self.plausible = c.plausible
+        self.allow_equal = c.allow_equal
         self.model = cp_model.CpModel()
-        self.clock = Clock(deadline, "building the cpsat model")
+        self.clock = Clock(c.deadline, "building the cpsat model")
         self.g = Lits(self.model, self.clock)
         self.selectors: dict = {}
         self.streams: list = []
@@ -251,7 +271,7 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
         self._status = None
         self._world = None
         self._layers: dict = {(): {(inst.w0, 0): True}}   # stream prefix -> {(w, d): literal}
-        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        self.anchors = None if c.anchors is None else tuple(map(tuple, c.anchors))
         self.clock.check()
         self.build()
 

@@ -38,15 +38,17 @@ References
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 
 from ortools.linear_solver import pywraplp
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.bounded import (BoundedConfig, BoundedEncoding, Model, ReachedSets,
+                                     configured)
 from synth.encodings.gates import decided
 from synth.encodings.instance import Clock, Instance, StateGraph
 
-__all__ = ["IlpEncoding", "IlpReachedSets", "BACKENDS", "backend"]
+__all__ = ["IlpEncoding", "IlpConfig", "IlpReachedSets", "BACKENDS", "backend"]
 
 #: MIP backends of pywraplp, in order of preference.
 BACKENDS = ("SCIP", "HIGHS", "CBC")
@@ -276,6 +278,14 @@ class _IlpModel(Model):
         self.m = None
 
 
+@dataclass(frozen=True)
+class IlpConfig(BoundedConfig):
+    """What an :class:`IlpEncoding` is built with besides its instance and capacity
+    (see its docstring for each; nothing beyond :class:`BoundedConfig`);
+    ``IlpEncoding(inst, N, plausible=..., ...)`` builds one, and so does
+    ``backend("ilp").configure(...)``."""
+
+
 class IlpEncoding(_IlpModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/ilp.md``).
 
@@ -284,24 +294,28 @@ class IlpEncoding(_IlpModel, BoundedEncoding):
     inst : Instance
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    config : IlpConfig, optional
+        The options below as one value; or give them as keywords.
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
     """
 
     name = "ilp"
 
-    def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, deadline: Deadline = NO_DEADLINE, anchors=None):
+    def __init__(self, inst: Instance, capacity: int, config: IlpConfig | None = None,
+                 **options):
+        c = configured(IlpConfig, config, options)
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
+        self.config = c
         self.inst = inst
         self.N = capacity
         self.E = len(inst.events)
-        self.plausible = plausible
-        self.allow_equal = allow_equal
+        self.plausible = c.plausible
+        self.allow_equal = c.allow_equal
         self.backend = backend()
         self.solver = pywraplp.Solver.CreateSolver(self.backend)
-        self.m = _Mip(self.solver, Clock(deadline, "building the ilp model"))
+        self.m = _Mip(self.solver, Clock(c.deadline, "building the ilp model"))
         self.selectors: dict = {}       # (stipulation index, where) -> binary
         self.streams: list = []
         self.hindsight_cuts: list = []  # (stipulation index, u, u·v) of add_hindsight
@@ -311,7 +325,7 @@ class IlpEncoding(_IlpModel, BoundedEncoding):
         self._infeasible = False        # strictness with no escape at all
         self._status = None
         self._world = None
-        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        self.anchors = None if c.anchors is None else tuple(map(tuple, c.anchors))
         self.build()
 
     # -- D: vertex slots, transitions ------------------------------------------

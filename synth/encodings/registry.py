@@ -59,12 +59,14 @@ class Capability(Enum):
 @dataclass(frozen=True)
 class Backend:
     """One encoding: its ``name``, the ``module`` that implements it, the class names of
-    its bounded and reached-set models, and the :class:`Capability` set it has."""
+    its bounded and reached-set models and of the bounded model's options (a frozen
+    value), and the :class:`Capability` set it has."""
 
     name: str
     module: str
     bounded_name: str
     reached_sets_name: str
+    config_name: str
     capabilities: frozenset
 
     def can(self, capability: Capability) -> bool:
@@ -80,16 +82,27 @@ class Backend:
         """The reached-set model's class (``SolverModel``), imported now."""
         return getattr(importlib.import_module(self.module), self.reached_sets_name)
 
+    @property
+    def config(self) -> type:
+        """The class of the bounded model's options, imported now."""
+        return getattr(importlib.import_module(self.module), self.config_name)
+
+    def configure(self, **options):
+        """The bounded model's options as one frozen value (``SatConfig``, ``CpSatConfig``,
+        ``IlpConfig``), for ``self.bounded(inst, N, config=...)``; an unknown option is a
+        ``TypeError``."""
+        return self.config(**options)
+
 
 _C = Capability
 #: Every back end, in the order the CLI lists them (the first is the default).
 BACKENDS: tuple[Backend, ...] = (
-    Backend("sat", "synth.encodings.sat", "SatEncoding", "SatReachedSets",
+    Backend("sat", "synth.encodings.sat", "SatEncoding", "SatReachedSets", "SatConfig",
             frozenset({_C.SOLVERS, _C.DECOYS, _C.PAIRS, _C.CERTIFY, _C.DIMACS,
                        _C.EXACT_OBSERVER, _C.SPINE, _C.HINDSIGHT})),
-    Backend("cpsat", "synth.encodings.cpsat", "CpSatEncoding", "CpSatReachedSets",
+    Backend("cpsat", "synth.encodings.cpsat", "CpSatEncoding", "CpSatReachedSets", "CpSatConfig",
             frozenset({_C.DECOYS, _C.PAIRS, _C.EXACT_OBSERVER, _C.HINDSIGHT, _C.DISCLOSURE})),
-    Backend("ilp", "synth.encodings.ilp", "IlpEncoding", "IlpReachedSets",
+    Backend("ilp", "synth.encodings.ilp", "IlpEncoding", "IlpReachedSets", "IlpConfig",
             frozenset({_C.HINDSIGHT})),
 )
 #: The names of :data:`BACKENDS`.

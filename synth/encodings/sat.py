@@ -40,7 +40,8 @@ from pysat.card import CardEnc, EncType
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings import DEFAULT_SOLVER
-from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets, every_observer_state
+from synth.encodings.bounded import (BoundedEncoding, Model, ReachedSets, configured,
+                                     every_observer_state)
 from synth.encodings.cnf import CnfBuilder
 from synth.inference.decoy import BOTTOM
 from synth.model.problem import EXECUTED
@@ -75,7 +76,8 @@ class _SatModel(Model):
 @dataclass(frozen=True)
 class SatConfig:
     """What a :class:`SatEncoding` is built with besides its instance and capacity
-    (see its docstring for each); ``SatEncoding(inst, N, solver=..., ...)`` builds one."""
+    (see its docstring for each); ``SatEncoding(inst, N, solver=..., ...)`` builds one,
+    and so does ``backend("sat").configure(...)``."""
 
     solver: str = DEFAULT_SOLVER
     plausible: bool = False
@@ -115,10 +117,7 @@ class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, _SatModel, BoundedEncodi
 
     def __init__(self, inst: Instance, capacity: int, config: "SatConfig | None" = None,
                  **options):
-        if config is not None and options:
-            raise TypeError(f"give config= or keyword options, not both "
-                            f"({', '.join(sorted(options))})")
-        c = SatConfig(**options) if config is None else config
+        c = configured(SatConfig, config, options)
         slots, anchors, spine, pair = c.slots, c.anchors, c.spine, c.pair
         self.config = c
         self.inst = inst
