@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import pytest
 
-from synth.inference.decoy import BOTTOM, inside_world, is_decoy, plan_inside
+from synth.inference.decoy import BOTTOM, inside_world, is_bottom, is_decoy, plan_inside
 from synth.model.ops import sde, union
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.solves import solves
@@ -194,3 +194,9 @@ def test_bottom_survives_pickling():
     import pickle
     assert pickle.loads(pickle.dumps(BOTTOM)) is BOTTOM
     assert pickle.loads(pickle.dumps((BOTTOM, OBS))) == (BOTTOM, OBS)
+
+
+def test_is_bottom_names_the_two_sinks_of_the_derived_world_only():
+    assert is_bottom((BOTTOM, "act")) and is_bottom((BOTTOM, "obs"))
+    assert not is_bottom((BOTTOM, "act", "bad"))
+    assert not is_bottom(("BOTTOM", "act")) and not is_bottom(BOTTOM) and not is_bottom("w")

@@ -14,7 +14,7 @@ one literal (the knowledge game does so for vertices it treats alike).
 
 Classes
 -------
-Gates, Lower
+Gates, Lower, PythonConstants (the constants of a back end whose constants are Python booleans)
 
 Data
 ----
@@ -34,7 +34,7 @@ from synth.model.formula import (And, Atom, Const, Count, Formula, Iff, Implies,
                                  SetTest, members)
 
 __all__ = ["Gates", "Lower", "BOOLEANS", "compile_formula", "require_stipulations", "memoised_layer",
-           "hindsight_estimate", "cut_in_hindsight", "decided"]
+           "hindsight_estimate", "cut_in_hindsight", "decided", "PythonConstants"]
 
 Lit = Any
 
@@ -84,6 +84,19 @@ def decided(lits: Iterable[Lit], unit: bool) -> tuple[list, Lit]:
     if len(lits) == 1:
         return lits, lits[0]
     return lits, None
+
+
+class PythonConstants:
+    """``const`` and ``value_of`` of a back end whose constants are Python booleans, as
+    :func:`decided` folds them (cpsat's ``Lits``, ilp's ``_Mip``)."""
+
+    @staticmethod
+    def const(value: bool):
+        return bool(value)
+
+    @staticmethod
+    def value_of(x):
+        return x if isinstance(x, bool) else None
 
 
 class _Booleans:

@@ -45,7 +45,7 @@ from ortools.linear_solver import pywraplp
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings.bounded import (BoundedConfig, BoundedEncoding, Model, ReachedSets,
                                      configured)
-from synth.encodings.gates import decided
+from synth.encodings.gates import PythonConstants, decided
 from synth.encodings.instance import Clock, Instance, StateGraph
 
 __all__ = ["IlpEncoding", "IlpConfig", "IlpReachedSets", "BACKENDS", "backend"]
@@ -86,7 +86,7 @@ def neg(x):
     return _Neg(x)
 
 
-class _Mip:
+class _Mip(PythonConstants):
     """Binaries, linear rows and the gates of the formula linearisation.
 
     A *literal* is ``True``/``False``, a binary variable, or ``_Neg(v)``.  A
@@ -143,14 +143,6 @@ class _Mip:
         self.le([(1, a), (-1, b)], 0)
 
     # -- gates (the Gates interface of synth.encodings.gates) ----------------
-    @staticmethod
-    def const(value: bool):
-        return bool(value)
-
-    @staticmethod
-    def value_of(x):
-        return x if isinstance(x, bool) else None
-
     @staticmethod
     def neg(x):
         return neg(x)

@@ -30,7 +30,7 @@ symbolic (``encodings/disclosure.md``, "An exact model under a symbolic h"):
   used slot (for ``executed``: of every slot holding a W ⊗ P state) and, in
   the relaxation, of every post, overflowed or not (it is an observer state),
   compiled by :func:`synth.encodings.gates.compile_formula` over the
-  gates of :mod:`synth.encodings.cpsat`.
+  gates of :mod:`synth.encodings.cpsat_lits`.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ from typing import Mapping
 from ortools.sat.python import cp_model
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.encodings.cpsat import Lits, solve_cp
+from synth.encodings.cpsat_lits import Lits, solve_cp
 from synth.encodings.gates import require_stipulations
 from synth.encodings.instance import Clock
 from synth.encodings.policy import Space

@@ -28,7 +28,7 @@ from synth.model.closure import closure
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import STRONG
 
-__all__ = ["BOTTOM", "inside_world", "is_decoy", "plan_inside"]
+__all__ = ["BOTTOM", "is_bottom", "inside_world", "is_decoy", "plan_inside"]
 
 
 class _Bottom:
@@ -45,6 +45,12 @@ class _Bottom:
 
 #: The sink vertex of :func:`inside_world` (one per type: ``(BOTTOM, "act")``, ...).
 BOTTOM = _Bottom()
+
+
+def is_bottom(state) -> bool:
+    """Whether a world vertex is a sink ``⊥`` of :func:`inside_world`, ``(BOTTOM, type)``
+    (find-pair's derived world, MODEL §4.3; not the ``"bad"`` sinks)."""
+    return isinstance(state, tuple) and len(state) == 2 and state[0] is BOTTOM
 
 
 def inside_world(W: PGraph, D: PGraph, goal: Iterable, *, label: Callable | None = None,

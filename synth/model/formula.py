@@ -19,7 +19,8 @@ which :mod:`synth.inference.hindsight` computes; ``later`` is not nested and
 not combined with other formulas.
 
 Parsing (:mod:`synth.model.grammar`) is one left-to-right pass over the tokens
-with an explicit stack, and every traversal of a formula (:func:`fold`, and through it ``str``,
+with an explicit stack; the names and sets of names are :mod:`synth.model.names`'s;
+and every traversal of a formula (:func:`fold`, :mod:`synth.model.fold`, and through it ``str``,
 ``repr``, ``==``, :meth:`Formula.names`, :meth:`Formula.evaluate`,
 :func:`predicate`) is iterative: there is no limit on nesting depth or length.
 
@@ -47,12 +48,13 @@ Later(arg=Not(arg=SetTest(kind='only', names=('guest_M',))), k=3)
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Mapping, TypeVar
+from typing import Callable, Iterable, Mapping
 
 from synth.errors import FormulaError, InputError
+from synth.model.fold import flatten, fold
 from synth.model.grammar import KEYWORDS, Nodes, parse_tokens
+from synth.model.names import Names, check_name, members, name_text, set_text
 
 __all__ = ["name_text", "Formula", "Const", "Atom", "Not", "And", "Or", "Implies", "Iff",
            "SetTest", "Count", "Later", "parse", "fold", "members", "check_names", "predicate",
@@ -61,29 +63,11 @@ __all__ = ["name_text", "Formula", "Const", "Atom", "Not", "And", "Or", "Implies
 SET_KINDS = ("any", "all", "only")
 COUNT_KINDS = ("atleast", "atmost", "exactly")
 
-_BARE_NAME = re.compile(r"[A-Za-z0-9_.]+")
 _EMPTY_GROUPS: Mapping[str, frozenset] = {}
 
 # Binding strength of each node kind, used to decide where ``__str__`` needs
 # parentheses (higher binds tighter).
 _IFF, _IMP, _OR, _AND, _NOT, _ATOM = range(6)
-
-T = TypeVar("T")
-
-
-def name_text(name: str) -> str:
-    """``name`` as it is written in a formula: bare when it can be, else quoted."""
-    if _BARE_NAME.fullmatch(name) and name not in KEYWORDS:
-        return name
-    return f'"{name}"'
-
-
-def _check_name(name: object) -> None:
-    if not isinstance(name, str):
-        raise TypeError(f"a name must be a string, not {type(name).__name__}")
-    if '"' in name:
-        raise ValueError(f"a name cannot contain '\"': {name!r}")
-
 
 def _check_args(owner: str, args: Iterable) -> None:
     for a in args:
@@ -92,42 +76,6 @@ def _check_args(owner: str, args: Iterable) -> None:
         if isinstance(a, Later):
             raise ValueError(f"later(...) wraps a whole stipulation: it cannot be an argument "
                              f"of {owner}")
-
-
-class _Names(tuple):
-    """The ``names`` field of :class:`SetTest` and :class:`Count`.
-
-    A plain tuple of strings that can also be called, so that ``f.names()``
-    returns the frozenset of names like on every other :class:`Formula`.
-    """
-
-    __slots__ = ()
-
-    def __call__(self) -> frozenset[str]:
-        return frozenset(self)
-
-
-def _set_text(names: tuple[str, ...]) -> str:
-    if len(names) == 1:
-        return name_text(names[0])
-    return "{" + ", ".join(name_text(n) for n in names) + "}"
-
-
-def members(names: Iterable[str], groups: Mapping[str, Iterable]) -> frozenset:
-    """The vertices a set of names stands for.
-
-    A group name contributes its members, any other name the vertex itself.
-
-    >>> sorted(members(["yard", "L"], {"yard": {"B", "F"}}))
-    ['B', 'F', 'L']
-    """
-    out: set = set()
-    for n in names:
-        if n in groups:
-            out.update(groups[n])
-        else:
-            out.add(n)
-    return frozenset(out)
 
 
 # ---------------------------------------------------------------------------
@@ -205,10 +153,10 @@ class Formula:
         return True
 
     def __str__(self) -> str:
-        return _flatten(fold(self, _text_leaf, _text_node)[1])
+        return flatten(fold(self, _text_leaf, _text_node)[1])
 
     def __repr__(self) -> str:
-        return _flatten(fold(self, _repr_leaf, _repr_node))
+        return flatten(fold(self, _repr_leaf, _repr_node))
 
     def __reduce__(self):
         program: list = []
@@ -253,7 +201,7 @@ class Atom(Formula):
     name: str
 
     def __post_init__(self) -> None:
-        _check_name(self.name)
+        check_name(self.name)
         self._seal(self.name)
 
     def _key(self) -> tuple:
@@ -273,11 +221,11 @@ class SetTest(Formula):
     def __post_init__(self) -> None:
         if self.kind not in SET_KINDS:
             raise ValueError(f"kind must be one of {SET_KINDS}, not {self.kind!r}")
-        object.__setattr__(self, "names", _Names(self.names))
+        object.__setattr__(self, "names", Names(self.names))
         if not self.names:
             raise ValueError("a set needs at least one name")
         for n in self.names:
-            _check_name(n)
+            check_name(n)
         self._seal(self.kind, self.names)
 
     def _key(self) -> tuple:
@@ -299,11 +247,11 @@ class Count(Formula):
         if self.kind not in COUNT_KINDS:
             raise ValueError(f"kind must be one of {COUNT_KINDS}, not {self.kind!r}")
         _check_bound(self.k)
-        object.__setattr__(self, "names", _Names(self.names))
+        object.__setattr__(self, "names", Names(self.names))
         if not self.names:
             raise ValueError("a set needs at least one name")
         for n in self.names:
-            _check_name(n)
+            check_name(n)
         self._seal(self.kind, self.k, self.names)
 
     def _key(self) -> tuple:
@@ -442,91 +390,14 @@ class Later(_Connective):
         return cls(kids[0], *key)
 
 
-# ---------------------------------------------------------------------------
-# Traversal.
-
-def fold(formula: Formula, leaf: Callable[[Formula], T],
-         node: Callable[[Formula, tuple], T]) -> T:
-    """Fold ``formula`` bottom-up, without recursion.
-
-    Parameters
-    ----------
-    formula : Formula
-        The tree to fold.
-    leaf : callable
-        ``leaf(f)`` gives the value of a leaf: :class:`Const`, :class:`Atom`,
-        :class:`SetTest` or :class:`Count`.
-    node : callable
-        ``node(f, values)`` gives the value of any other node (:class:`Not`,
-        :class:`And`, :class:`Or`, :class:`Implies`, :class:`Iff`,
-        :class:`Later`, including an ``And``/``Or`` without arguments);
-        ``values`` is the tuple of the values of ``f.children()``, in order.
-
-    Returns
-    -------
-    The value of ``formula``.
-
-    Notes
-    -----
-    The calls come in post-order: every child (left to right) before its
-    parent, so ``leaf`` and ``node`` may also record things as they go.  A
-    sub-formula object that occurs several times in the tree is folded once
-    and its value reused.  Time and extra memory are linear in the number of
-    distinct nodes, whatever the depth.
-
-    Examples
-    --------
-    >>> f = parse("a & not (b | c) -> d")
-    >>> fold(f, lambda g: 1, lambda g, vs: 1 + sum(vs))       # number of nodes
-    8
-    >>> fold(f, lambda g: 0, lambda g, vs: 1 + max(vs, default=0))   # depth
-    4
-    >>> fold(f, str, lambda g, vs: f"{type(g).__name__}({', '.join(vs)})")
-    'Implies(And(a, Not(Or(b, c))), d)'
-    """
-    memo: dict[int, object] = {}
-    stack = [formula]
-    while stack:
-        f = stack[-1]
-        key = id(f)
-        if key in memo:
-            stack.pop()
-            continue
-        if f._leaf:
-            stack.pop()
-            memo[key] = leaf(f)
-            continue
-        kids = f.children()
-        pending = [c for c in kids if id(c) not in memo]
-        if pending:
-            stack.extend(reversed(pending))
-            continue
-        stack.pop()
-        memo[key] = node(f, tuple(memo[id(c)] for c in kids))
-    return memo[id(formula)]   # type: ignore[return-value]
-
-
-def _flatten(rope) -> str:
-    """The text of a rope: a string or a tuple of ropes (built in linear time)."""
-    out: list[str] = []
-    stack = [rope]
-    while stack:
-        r = stack.pop()
-        if isinstance(r, str):
-            out.append(r)
-        else:
-            stack.extend(reversed(r))
-    return "".join(out)
-
-
 def _text_leaf(f: Formula) -> tuple[int, str]:
     if isinstance(f, Const):
         return _ATOM, "true" if f.value else "false"
     if isinstance(f, Atom):
         return _ATOM, name_text(f.name)
     if isinstance(f, SetTest):
-        return _ATOM, f"{f.kind}({_set_text(f.names)})"
-    return _ATOM, f"{f.kind}({f.k}, {_set_text(f.names)})"
+        return _ATOM, f"{f.kind}({set_text(f.names)})"
+    return _ATOM, f"{f.kind}({f.k}, {set_text(f.names)})"
 
 
 def _wrapped(value: tuple, limit: int):

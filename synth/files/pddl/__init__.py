@@ -13,6 +13,7 @@ Modules
 -------
 names         injective NAMEs for atoms and actions, functional notation for events
 task          parse, check and ground a domain and problem
+semantics     what a ground formula or effect means in a state
 observations  observation labels: the outcome, or what a sensor file reveals
 world         the reachable states as a p-graph with goal and groups
 

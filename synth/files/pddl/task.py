@@ -22,6 +22,10 @@ are ``("add", atom)``, ``("del", atom)``, ``("and", (e, …))``,
 ``("oneof", (e, …))`` and ``("when", formula, e)``.  An atom is a tuple of
 lowercased names ``(predicate, arg, …)``.
 
+What a ground formula or effect means in a state (:func:`holds`,
+:func:`outcomes`, :func:`successor`, :func:`as_literals`) is
+:mod:`synth.files.pddl.semantics`'s; they are importable from here too.
+
 Functions
 ---------
 load_task, parse_task, holds, as_literals, outcomes, successor
@@ -66,6 +70,7 @@ from pddl.requirements import _extend_domain_requirements
 
 from synth.errors import InputError
 from synth.files.pddl.names import term_text
+from synth.files.pddl.semantics import TooManyOutcomes, as_literals, holds, outcomes, successor
 
 __all__ = ["Task", "GroundAction", "Atom", "load_task", "parse_task", "holds", "as_literals",
            "outcomes",
@@ -131,117 +136,6 @@ class Task:
     schemas: frozenset[str]
     domain_file: str | None = None
     problem_file: str | None = None
-
-
-class TooManyOutcomes(Exception):
-    """Raised by :func:`outcomes` when an effect has more outcomes than its limit."""
-
-
-# ---------------------------------------------------------------- semantics
-
-def holds(formula: object, state: frozenset) -> bool:
-    """Whether the ground formula holds in ``state`` (a set of fluent atoms).
-
-    >>> holds(("or", (("atom", ("p",)), ("not", ("atom", ("q",))))), frozenset({("q",)}))
-    False
-    """
-    if formula is True or formula is False:
-        return formula
-    kind = formula[0]
-    if kind == "atom":
-        return formula[1] in state
-    if kind == "not":
-        return not holds(formula[1], state)
-    if kind == "and":
-        return all(holds(f, state) for f in formula[1])
-    return any(holds(f, state) for f in formula[1])
-
-
-def as_literals(formula: object) -> tuple[frozenset, frozenset] | None:
-    """``(positive, negative)`` atoms if the ground formula is a conjunction of literals, else None.
-
-    Then ``formula`` holds in s iff ``positive <= s`` and ``not (negative & s)``.
-
-    >>> as_literals(("and", (("atom", ("p",)), ("not", ("atom", ("q",))))))
-    (frozenset({('p',)}), frozenset({('q',)}))
-    >>> as_literals(True), as_literals(("or", (("atom", ("p",)), ("atom", ("q",)))))
-    ((frozenset(), frozenset()), None)
-    """
-    if formula is True:
-        return frozenset(), frozenset()
-    parts = formula[1] if formula is not False and formula[0] == "and" else (formula,)
-    pos, neg = set(), set()
-    for f in parts:
-        if f is not False and f[0] == "atom":
-            pos.add(f[1])
-        elif f is not False and f[0] == "not" and f[1][0] == "atom":
-            neg.add(f[1][1])
-        else:
-            return None
-    return frozenset(pos), frozenset(neg)
-
-
-def outcomes(effect: object, state: frozenset, limit: int | None = None) -> list[tuple[frozenset, frozenset]]:
-    """The outcomes of a ground effect in ``state``: distinct (adds, deletes) pairs, in order.
-
-    ``and`` combines one outcome of each part (all combinations), ``oneof``
-    offers the outcomes of each of its parts, ``when`` applies its effect
-    if its condition holds in ``state`` (else it does nothing).
-
-    Parameters
-    ----------
-    effect : ground effect
-    state : frozenset of atoms
-        Where the effect is applied (conditions are read there).
-    limit : int, optional
-        Raise :class:`TooManyOutcomes` as soon as more than ``limit``
-        distinct pairs arise at any step.
-
-    Returns
-    -------
-    list of (frozenset, frozenset)
-
-    Examples
-    --------
-    >>> e = ("and", (("oneof", (("add", ("p",)), ("add", ("q",)))), ("del", ("r",))))
-    >>> [(sorted(a), sorted(d)) for a, d in outcomes(e, frozenset())]
-    [([('p',)], [('r',)]), ([('q',)], [('r',)])]
-    """
-    kind = effect[0]
-    if kind == "add":
-        return [(frozenset([effect[1]]), frozenset())]
-    if kind == "del":
-        return [(frozenset(), frozenset([effect[1]]))]
-    if kind == "when":
-        return outcomes(effect[2], state, limit) if holds(effect[1], state) else \
-            [(frozenset(), frozenset())]
-    if kind == "oneof":
-        found: dict = {}
-        for part in effect[1]:
-            found.update(dict.fromkeys(outcomes(part, state, limit)))
-            _check_limit(found, limit)
-        return list(found)
-    combined: dict = {(frozenset(), frozenset()): None}
-    for part in effect[1]:
-        options = outcomes(part, state, limit)
-        combined = {(a | a2, d | d2): None for a, d in combined for a2, d2 in options}
-        _check_limit(combined, limit)
-    return list(combined)
-
-
-def _check_limit(found: Mapping, limit: int | None) -> None:
-    if limit is not None and len(found) > limit:
-        raise TooManyOutcomes(limit)
-
-
-def successor(state: frozenset, outcome: tuple[frozenset, frozenset]) -> frozenset:
-    """The state after an outcome: deletes first, then adds (an atom both added and deleted stays).
-
-    >>> sorted(successor(frozenset({("p",), ("q",)}), (frozenset({("p",)}), frozenset({("p",), ("q",)}))))
-    [('p',)]
-    """
-    adds, deletes = outcome
-    return (state - deletes) | adds
 
 
 # ------------------------------------------------------------------ parsing

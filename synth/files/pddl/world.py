@@ -63,7 +63,8 @@ from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
 from synth.files.limits import checked, on_time
 from synth.files.pddl.observations import Sensors, outcome_label
-from synth.files.pddl.task import Task, TooManyOutcomes, as_literals, holds, outcomes, successor
+from synth.files.pddl.semantics import TooManyOutcomes, as_literals, holds, outcomes, successor
+from synth.files.pddl.task import Task
 from synth.model.ops import new_pgraph
 from synth.model.pgraph import ACT, OBS, Edge, PGraph
 
