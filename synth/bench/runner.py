@@ -198,16 +198,7 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
     if len(set(observers)) != len(observers):
         raise InputError("an observer encoding is listed twice", key="--observer-encodings",
                          value=",".join(observers))
-    if isinstance(sizes, Mapping):
-        per_family = {f: list(sizes.get(f, DEFAULT_SIZES.get(f, ()))) for f in families}
-    else:
-        per_family = {f: list(sizes) for f in families}
-    for f, ss in per_family.items():
-        if not ss:
-            raise InputError(f"no sizes for family {f}", key="--sizes")
-        for s in ss:
-            if not isinstance(s, int) or s < 1:
-                raise InputError("sizes must be integers ≥ 1", key="--sizes", value=s)
+    per_family = _sizes_per_family(families, sizes)
     seeds = list(seeds)
     if not seeds or any(not isinstance(s, int) or s < 0 for s in seeds):
         raise InputError("seeds must be integers ≥ 0", key="--seeds", value=seeds)
@@ -236,6 +227,22 @@ def plan_runs(families: Sequence[str], sizes, encodings: Sequence[str],
                                         several_observers and e in observed))
                                 runs.append(run)
     return runs
+
+
+def _sizes_per_family(families: list, sizes) -> dict:
+    """family → its sizes (``sizes`` a sequence for every family, or a mapping family →
+    sizes, a family not in it taking :data:`DEFAULT_SIZES`), each an int ≥ 1."""
+    if isinstance(sizes, Mapping):
+        per_family = {f: list(sizes.get(f, DEFAULT_SIZES.get(f, ()))) for f in families}
+    else:
+        per_family = {f: list(sizes) for f in families}
+    for f, ss in per_family.items():
+        if not ss:
+            raise InputError(f"no sizes for family {f}", key="--sizes")
+        for s in ss:
+            if not isinstance(s, int) or s < 1:
+                raise InputError("sizes must be integers ≥ 1", key="--sizes", value=s)
+    return per_family
 
 
 def _progress_bar(enabled: bool, total: int):

@@ -184,57 +184,88 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
     if isinstance(formula, Later):
         raise ValueError("later(...) has no encoding: give the encodings the present-tense "
                          "problem (synth.inference.hindsight.present_tense)")
-    false = g.const(False)
-    bounds = lower is not None
+    E = _Reading(g, estimate, groups, lower)
+    # post-order with an explicit stack: (node, polarity, children done?)
+    done: dict[tuple, Lit] = {}
+    stack = [(formula, True, False)]
+    while stack:
+        f, pos, expanded = stack.pop()
+        ks = E.kids(f, pos)
+        if not ks and not isinstance(f, (And, Or)):
+            done[id(f), pos] = E.leaf(f, pos)
+            continue
+        if not expanded:
+            stack.append((f, pos, True))
+            stack.extend((c, p, False) for c, p in reversed(ks) if (id(c), p) not in done)
+            continue
+        done[id(f), pos] = _connective(g, f, [done[id(c), p] for c, p in ks], E.bounds)
+    return done[id(formula), True]
 
-    def up(w):
-        return estimate.get(w, false)
 
-    def low_any(ws):
-        ws = [w for w in ws if w in estimate]
-        if bounds and ws:
-            return lower.any(ws)
-        return up(ws[0]) if len(ws) == 1 else g.or_([up(w) for w in ws])
+class _Reading:
+    """How :func:`compile_formula` reads the estimate: "w ∈ E" from ``estimate`` (its
+    upper bounds, with ``lower``), "some / each w ∈ E" from ``lower`` at positive
+    polarity when given; the literal of each leaf, and the polarity of each child."""
 
-    def low_each(ws):
-        inside = [w for w in ws if w in estimate]
-        got = dict(zip(inside, lower.each(inside))) if bounds else estimate
-        return [got.get(w, false) for w in ws]
+    def __init__(self, g: Gates, estimate: Mapping[Hashable, Lit],
+                 groups: Mapping[str, Iterable], lower: Lower | None):
+        self.g, self.estimate, self.groups, self.lower = g, estimate, groups, lower
+        self.false = g.const(False)
+        self.bounds = lower is not None
 
-    def at_least(S, k, pos):       # at least k of S are in E, at polarity pos
-        if pos and bounds and k == 1:
-            return low_any(S)
-        inside = [w for w in S if w in estimate]
-        return g.at_least(low_each(inside) if pos else [up(w) for w in inside], k)
+    def up(self, w) -> Lit:
+        return self.estimate.get(w, self.false)
 
-    def leaf(f: Formula, pos: bool) -> Lit:
+    def low_any(self, ws) -> Lit:
+        ws = [w for w in ws if w in self.estimate]
+        if self.bounds and ws:
+            return self.lower.any(ws)
+        return self.up(ws[0]) if len(ws) == 1 else self.g.or_([self.up(w) for w in ws])
+
+    def low_each(self, ws) -> list:
+        inside = [w for w in ws if w in self.estimate]
+        got = dict(zip(inside, self.lower.each(inside))) if self.bounds else self.estimate
+        return [got.get(w, self.false) for w in ws]
+
+    def at_least(self, S, k, pos) -> Lit:
+        """At least k of S are in E, at polarity ``pos``."""
+        if pos and self.bounds and k == 1:
+            return self.low_any(S)
+        inside = [w for w in S if w in self.estimate]
+        return self.g.at_least(self.low_each(inside) if pos else [self.up(w) for w in inside],
+                               k)
+
+    def leaf(self, f: Formula, pos: bool) -> Lit:
+        """The literal of a leaf (a constant, a name, a set test or a count) at ``pos``."""
+        g, up, low_any, low_each = self.g, self.up, self.low_any, self.low_each
         if isinstance(f, Const):
             return g.const(bool(f.value))
         if isinstance(f, Atom):
-            S = _sorted(groups[f.name]) if f.name in groups else [f.name]
+            S = _sorted(self.groups[f.name]) if f.name in self.groups else [f.name]
             return low_any(S) if pos else g.or_([up(w) for w in S])
-        named = members(f.names, groups)
+        named = members(f.names, self.groups)
         if isinstance(f, SetTest) and f.kind == "only":
-            outside = [w for w in estimate if w not in named]
+            outside = [w for w in self.estimate if w not in named]
             if pos:
                 return g.and_([g.neg(up(w)) for w in outside])
             return g.neg(low_any(outside))
         S = _sorted(named)
         if isinstance(f, SetTest):
             if f.kind == "any":
-                return low_any(S) if pos else g.or_([up(w) for w in S if w in estimate])
+                return low_any(S) if pos else g.or_([up(w) for w in S if w in self.estimate])
             return g.and_(low_each(S) if pos else [up(w) for w in S])     # all
         if isinstance(f, Count):
             if f.kind == "atleast":
-                return at_least(S, f.k, pos)
-            atmost = g.neg(at_least(S, f.k + 1, not pos))
+                return self.at_least(S, f.k, pos)
+            atmost = g.neg(self.at_least(S, f.k + 1, not pos))
             if f.kind == "atmost":
                 return atmost
-            return g.and_([at_least(S, f.k, pos), atmost])
+            return g.and_([self.at_least(S, f.k, pos), atmost])
         raise TypeError(f"not a formula: {f!r}")   # pragma: no cover
 
-    def kids(f: Formula, pos: bool) -> list:
+    def kids(self, f: Formula, pos: bool) -> list:
         """(child, polarity) pairs; without bounds every polarity is True."""
+        bounds = self.bounds
         if isinstance(f, Not):
             return [(f.arg, not pos or not bounds)]
         if isinstance(f, (And, Or)):
@@ -246,34 +277,21 @@ def compile_formula(g: Gates, formula: Formula, estimate: Mapping[Hashable, Lit]
             return same + [(f.left, not pos), (f.right, not pos)] if bounds else same
         return []
 
-    # post-order with an explicit stack: (node, polarity, children done?)
-    done: dict[tuple, Lit] = {}
-    stack = [(formula, True, False)]
-    while stack:
-        f, pos, expanded = stack.pop()
-        ks = kids(f, pos)
-        if not ks and not isinstance(f, (And, Or)):
-            done[id(f), pos] = leaf(f, pos)
-            continue
-        if not expanded:
-            stack.append((f, pos, True))
-            stack.extend((c, p, False) for c, p in reversed(ks) if (id(c), p) not in done)
-            continue
-        vals = [done[id(c), p] for c, p in ks]
-        if isinstance(f, Not):
-            done[id(f), pos] = g.neg(vals[0])
-        elif isinstance(f, And):
-            done[id(f), pos] = g.and_(vals)
-        elif isinstance(f, Or):
-            done[id(f), pos] = g.or_(vals)
-        elif isinstance(f, Implies):
-            done[id(f), pos] = g.or_([g.neg(vals[0]), vals[1]])
-        elif not bounds:
-            done[id(f), pos] = g.iff(vals[0], vals[1])
-        else:       # (a ∧ b) ∨ (¬a ∧ ¬b), each side read at its own polarity
-            done[id(f), pos] = g.or_([g.and_(vals[:2]),
-                                      g.and_([g.neg(vals[2]), g.neg(vals[3])])])
-    return done[id(formula), True]
+
+def _connective(g: Gates, f: Formula, vals: list, bounds: bool) -> Lit:
+    """The literal of a connective from its children's, in :meth:`_Reading.kids`' order."""
+    if isinstance(f, Not):
+        return g.neg(vals[0])
+    if isinstance(f, And):
+        return g.and_(vals)
+    if isinstance(f, Or):
+        return g.or_(vals)
+    if isinstance(f, Implies):
+        return g.or_([g.neg(vals[0]), vals[1]])
+    if not bounds:
+        return g.iff(vals[0], vals[1])
+    # (a ∧ b) ∨ (¬a ∧ ¬b), each side read at its own polarity
+    return g.or_([g.and_(vals[:2]), g.and_([g.neg(vals[2]), g.neg(vals[3])])])
 
 
 def _sorted(ws: Iterable) -> list:

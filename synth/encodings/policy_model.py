@@ -138,8 +138,22 @@ class PolicyModel:
     def __init__(self, problem: Problem, graph: KnowledgeGraph, space: Space, K: int,
                  relaxed: bool, clock: Clock | None = None, above: int | None = None):
         self.model = m = cp_model.CpModel()
-        self.g = g = Lits(m, clock)
+        self.g = Lits(m, clock)
         self.space, self.K, self.relaxed = space, K, relaxed
+        self._policy(problem, graph, above)
+        into = self._into(graph)
+        labels = sorted({x for x, _ in into})
+        use, T, act = self._slots(graph)
+        entered = self._transitions(problem, graph, into, labels, use, T, act)
+        self._bfs_order(graph, entered, len(labels), use, T)
+        for i in range(K):
+            self._stipulate(problem, T[i], use[i], ("slot", i))
+        self._use = use
+
+    def _policy(self, problem: Problem, graph: KnowledgeGraph, above: int | None) -> None:
+        """h[e, x]: event e shows label x, one label per listed event; the weight of h is
+        the objective (with ``above``: heavier than it).  Sets ``h``, ``free``, ``offset``."""
+        m, space = self.model, self.space
         listed = dict(space.options)
         events = sorted(graph.events)
         self.h: dict = {}
@@ -159,15 +173,21 @@ class PolicyModel:
         if above is not None:               # only solutions heavier than ``above``
             m.add(objective + self.offset >= above + 1)
 
+    def _into(self, graph: KnowledgeGraph) -> dict:
+        """(x, t) → [(s, h-literal)]: the G edges s → t whose event may show label x."""
         by_event: dict = {}
         for (e, x), lit in self.h.items():
             by_event.setdefault(e, []).append((x, lit))
-        into: dict = {}                     # (x, t) -> [(s, h-literal)]
+        into: dict = {}
         for s, e, t in graph.edges:
             for x, lit in by_event[e]:
                 into.setdefault((x, t), []).append((s, lit))
-        labels = sorted({x for x, _ in into})
-        L, states = len(labels), graph.states
+        return into
+
+    def _slots(self, graph: KnowledgeGraph) -> tuple[list, list, list]:
+        """The K slots: use[i] (used slots come first; slot 0, the initial observer state,
+        always), T[i][s] (G-state s is in slot i) and act[i] (the slot's type)."""
+        m, g, K, states = self.model, self.g, self.K, graph.states
         use = [True] + [m.new_bool_var(f"use{i}") for i in range(1, K)]
         for i in range(2, K):
             m.add_implication(use[i], use[i - 1])
@@ -180,6 +200,15 @@ class PolicyModel:
                 T[i][s] = t = g.new()
                 m.add_implication(t, use[i])
                 g.clause([g.neg(t), act[i] if graph.kind[s] == "act" else g.neg(act[i])])
+        return use, T, act
+
+    def _transitions(self, problem: Problem, graph: KnowledgeGraph, into: dict, labels: list,
+                     use: list, T: list, act: list) -> list:
+        """For each slot i and label x, the post of T[i] goes to one slot j (``goto``), whose
+        content it is; relaxed, or to overflow (stipulated on the post itself).  Returns
+        ``entered[j]``: the (transition index i·L + x, goto literal) into slot j, i < j."""
+        m, g, K, relaxed, states = self.model, self.g, self.K, self.relaxed, graph.states
+        L = len(labels)
         entered: list = [[] for _ in range(K)]
         self._over = []
         for i in range(K):
@@ -208,9 +237,15 @@ class PolicyModel:
                     for t, p in post.items():
                         g.clause([~eq, g.neg(p), T[j][t]])
                         g.clause([~eq, p, g.neg(T[j][t])])
-        # BFS order: key[j] is the first transition (i, x), i < j, into slot j; increasing
+        return entered
+
+    def _bfs_order(self, graph: KnowledgeGraph, entered: list, L: int, use: list,
+                   T: list) -> None:
+        """BFS order: key[j] is the first transition (i, x), i < j, into slot j, increasing
+        in j; used slots are distinct."""
+        m, g = self.model, self.g
         key = {}
-        for j in range(1, K):
+        for j in range(1, self.K):
             key[j] = m.new_int_var(0, max(j * L - 1, 0), f"key{j}")
             firsts = []
             for idx, eq in entered[j]:
@@ -223,10 +258,7 @@ class PolicyModel:
             if j > 1:
                 m.add(key[j - 1] < key[j]).only_enforce_if(use[j])
             for i in range(j):              # used slots are distinct
-                g.clause([g.neg(use[j])] + [g.neg(g.iff(T[i][s], T[j][s])) for s in states])
-        for i in range(K):
-            self._stipulate(problem, T[i], use[i], ("slot", i))
-        self._use = use
+                g.clause([g.neg(use[j])] + [g.neg(g.iff(T[i][s], T[j][s])) for s in graph.states])
 
     def _stipulate(self, problem: Problem, content: dict, active, where) -> None:
         """The stipulations on the estimate of ``content`` (G-state → literal) when

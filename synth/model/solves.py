@@ -63,6 +63,20 @@ class Solves:
     event: str | None = None
 
 
+def _ends(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
+          terminal: Iterable[Vertex]) -> tuple[frozenset, frozenset]:
+    """V_goal and V_term as sets, each vertex checked to be one of its graph's."""
+    goal = frozenset(goal)
+    terminal = frozenset(terminal)
+    for v in goal:
+        if v not in world.types:
+            raise InputError("goal vertex is not a world vertex", key="goal", value=v)
+    for v in terminal:
+        if v not in plan.types:
+            raise InputError("terminal vertex is not a plan vertex", key="terminal", value=v)
+    return goal, terminal
+
+
 def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
            terminal: Iterable[Vertex], solution: str = STRONG) -> Solves:
     """Whether the plan (P, V_term) solves the problem (W, V_goal) (MODEL §2, §2.1).
@@ -128,14 +142,7 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     O(size of the reachable part of P ⊗ W).
     """
     check_solution(solution)
-    goal = frozenset(goal)
-    terminal = frozenset(terminal)
-    for v in goal:
-        if v not in world.types:
-            raise InputError("goal vertex is not a world vertex", key="goal", value=v)
-    for v in terminal:
-        if v not in plan.types:
-            raise InputError("terminal vertex is not a plan vertex", key="terminal", value=v)
+    goal, terminal = _ends(world, goal, plan, terminal)
     ptypes, wtypes = plan.types, world.types
     pout, wout = plan._out, world._out
     roots = [(p, w) for p in ordered_initial(plan) for w in ordered_initial(world)]
