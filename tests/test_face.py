@@ -42,6 +42,11 @@ def test_the_searches_are_imported_when_first_asked_for():
     assert run.stdout.split() == ["False", "synth.synthesis.pairs", "False"]
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         synth.nope
+    code = ("import sys, synth.synthesis.result; before = 'synth.synthesis.divulged' in sys.modules; "
+            "from synth.synthesis import find_divulged; print(before, find_divulged.__module__)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=ROOT, check=True)
+    assert run.stdout.split() == ["False", "synth.synthesis.divulged"]
 
 
 def test_architecture_lists_the_same_names():
