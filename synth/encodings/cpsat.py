@@ -21,6 +21,12 @@ two can check each other:
 a reached set R of M = W ⊗ h⁻¹⟨SDE(I)⟩ with integer ranks, independent of
 ``sat.SatReachedSets`` (which uses lazy loop formulas).
 
+The gates and one solve are in :mod:`synth.encodings.cpsat_lits` (:class:`Lits`,
+:func:`solve_cp`), the find-pair and decoy families (sections 13, 14) in
+:mod:`synth.encodings.cpsat_plans` (:class:`PlanFamilies`, a mixin of
+:class:`CpSatEncoding`), the knowledge slots (section 11) in
+:mod:`synth.encodings.cpsat_slots` (:class:`KnowledgeSlots`, likewise).
+
 CP-SAT is stateless: the model is kept, and each ``solve`` runs a fresh
 :class:`CpSolver` on it with the size and selector literals as assumptions,
 one worker and seed 0 (repeatable runs, minimised cores).
@@ -34,157 +40,20 @@ References
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from typing import Mapping
 
 from ortools.sat.python import cp_model
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
-from synth.encodings.gates import decided
-from synth.model.problem import EXECUTED, STRONG_CYCLIC
+from synth.encodings.bounded import (BoundedConfig, BoundedEncoding, Model, ReachedSets,
+                                     configured)
+from synth.encodings.cpsat_lits import Lits, solve_cp
+from synth.encodings.cpsat_plans import PlanFamilies
+from synth.encodings.cpsat_slots import KnowledgeSlots
 from synth.encodings.instance import Clock, Instance, StateGraph
 
-__all__ = ["CpSatEncoding", "CpSatReachedSets", "Lits", "solve_cp"]
-
-#: A fixed seed: runs repeat exactly.
-SEED = 0
-
-
-class Lits:
-    """Boolean gates over CP-SAT literals; Python ``True``/``False`` are constants."""
-
-    def __init__(self, model: cp_model.CpModel, clock: Clock | None = None):
-        self.m = model
-        self.clock = clock or Clock(None, "")
-
-    def new(self):
-        self.clock.tick()
-        return self.m.new_bool_var("")
-
-    @staticmethod
-    def neg(x):
-        return (not x) if isinstance(x, bool) else ~x
-
-    def or_(self, lits):
-        lits, known = decided(lits, False)
-        if known is not None:
-            return known
-        g = self.new()
-        self.m.add_bool_or(lits).only_enforce_if(g)
-        for x in lits:
-            self.m.add_implication(x, g)
-        return g
-
-    def and_(self, lits):
-        lits, known = decided(lits, True)
-        if known is not None:
-            return known
-        g = self.new()
-        self.m.add_bool_and(lits).only_enforce_if(g)
-        self.m.add_bool_or([self.neg(x) for x in lits]).only_enforce_if(~g)
-        return g
-
-    def iff(self, a, b):
-        if isinstance(a, bool):
-            return b if a else self.neg(b)
-        if isinstance(b, bool):
-            return a if b else self.neg(a)
-        g = self.new()
-        self.m.add(a == b).only_enforce_if(g)
-        self.m.add(a != b).only_enforce_if(~g)
-        return g
-
-    def or_of_ands(self, pairs):
-        """A literal ⇔ ∨ (q ∧ b) over ``pairs`` (q a literal or True, b a literal): the
-        clauses q ∧ b → g, and g → ∨ p with p → q ∧ b."""
-        m = self.m
-        if len(pairs) == 1 and pairs[0][0] is True:
-            return pairs[0][1]
-        g = m.new_bool_var("")
-        support = []
-        for q, b in pairs:
-            if q is True:
-                m.add_implication(b, g)
-                support.append(b)
-                continue
-            m.add_bool_or([~q, ~b, g])
-            p = m.new_bool_var("")
-            m.add_bool_and([q, b]).only_enforce_if(p)
-            support.append(p)
-        m.add_bool_or(support).only_enforce_if(g)
-        return g
-
-    @staticmethod
-    def const(value: bool):
-        return bool(value)
-
-    @staticmethod
-    def value_of(x):
-        return x if isinstance(x, bool) else None
-
-    def clause(self, lits) -> None:
-        lits = [x for x in lits if x is not False]
-        if not any(x is True for x in lits):
-            self.m.add_bool_or(lits)        # empty: infeasible
-
-    def at_least(self, lits, k: int):
-        return self.count(lits, k, "ge")
-
-    def count(self, lits, k: int, kind: str):
-        """A literal true iff |{true lits}| ≥ k (``ge``), ≤ k (``le``) or = k (``eq``)."""
-        fixed = sum(1 for x in lits if x is True)
-        var = [x for x in lits if not isinstance(x, bool)]
-        k -= fixed
-        lo, hi = 0, len(var)
-        if kind == "ge":
-            if k <= lo:
-                return True
-            if k > hi:
-                return False
-        elif kind == "le":
-            if k >= hi:
-                return True
-            if k < lo:
-                return False
-        else:
-            if k < lo or k > hi:
-                return False
-        g = self.new()
-        s = sum(var)
-        if kind == "ge":
-            self.m.add(s >= k).only_enforce_if(g)
-            self.m.add(s <= k - 1).only_enforce_if(~g)
-        elif kind == "le":
-            self.m.add(s <= k).only_enforce_if(g)
-            self.m.add(s >= k + 1).only_enforce_if(~g)
-        else:
-            self.m.add(s == k).only_enforce_if(g)
-            self.m.add(s != k).only_enforce_if(~g)
-        return g
-
-
-
-def solve_cp(model, assumptions: list, deadline: Deadline | None):
-    """Solve ``model`` under ``assumptions`` with one worker and seed ``SEED``.
-
-    Returns (True | False | None, the solver, its status); None: time limit.
-    """
-    solver = cp_model.CpSolver()
-    solver.parameters.random_seed = SEED
-    solver.parameters.num_workers = 1
-    left = Deadline.of(deadline).remaining()
-    if left is not None:
-        solver.parameters.max_time_in_seconds = max(left, 0.001)
-    model.clear_assumptions()
-    model.add_assumptions(assumptions)
-    status = solver.solve(model)
-    model.clear_assumptions()
-    if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return True, solver, status
-    if status == cp_model.INFEASIBLE:
-        return False, solver, status
-    if status == cp_model.UNKNOWN:
-        return None, solver, status
-    raise RuntimeError(f"CP-SAT: {solver.status_name(status)}: {model.validate()}")
+__all__ = ["CpSatEncoding", "CpSatConfig", "CpSatReachedSets", "Lits", "solve_cp"]
 
 
 class _CpSatModel(Model):
@@ -211,7 +80,19 @@ class _CpSatModel(Model):
         self._solver = None
 
 
-class CpSatEncoding(_CpSatModel, BoundedEncoding):
+@dataclass(frozen=True)
+class CpSatConfig(BoundedConfig):
+    """What a :class:`CpSatEncoding` is built with besides its instance and capacity
+    (see its docstring for each); ``CpSatEncoding(inst, N, plausible=..., ...)`` builds
+    one, and so does ``backend("cpsat").configure(...)``."""
+
+    slots: Mapping | None = field(default=None, compare=False)
+    pair: str | None = None
+    strict_inside: bool = False
+    decoy: bool = False
+
+
+class CpSatEncoding(KnowledgeSlots, PlanFamilies, _CpSatModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/cpsat.md``).
 
     Parameters
@@ -219,28 +100,33 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
     inst : Instance
     capacity : int
         N, the number of vertex slots; ``solve(n)`` for n ≤ N.
+    config : CpSatConfig, optional
+        The options below as one value; or give them as keywords.
     plausible, allow_equal : bool
         MODEL §4 conditions 4 and 2.
+    slots : mapping, optional
+        Perfect observer only: the exact knowledge-slot model, ``slots[c]`` symbolic
+        observer states for stream class c.
     """
 
     name = "cpsat"
 
-    def __init__(self, inst: Instance, capacity: int, *, plausible: bool = False,
-                 allow_equal: bool = False, slots=None, deadline: Deadline = NO_DEADLINE,
-                 pair: str | None = None, strict_inside: bool = False, decoy: bool = False,
-                 anchors=None):
+    def __init__(self, inst: Instance, capacity: int, config: CpSatConfig | None = None,
+                 **options):
+        c = configured(CpSatConfig, config, options)
         if capacity < 1:
             raise ValueError("capacity must be at least 1")
-        self.pair, self.strict_inside, self.decoy = pair, strict_inside, decoy
-        self.slots = None if slots is None or not inst.perfect else dict(slots)
+        self.config = c
+        self.pair, self.strict_inside, self.decoy = c.pair, c.strict_inside, c.decoy
+        self.slots = None if c.slots is None or not inst.perfect else dict(c.slots)
         self.overflow = None
         self.inst = inst
         self.N = capacity
         self.E = len(inst.events)
-        self.plausible = plausible
-        self.allow_equal = allow_equal
+        self.plausible = c.plausible
+        self.allow_equal = c.allow_equal
         self.model = cp_model.CpModel()
-        self.clock = Clock(deadline, "building the cpsat model")
+        self.clock = Clock(c.deadline, "building the cpsat model")
         self.g = Lits(self.model, self.clock)
         self.selectors: dict = {}
         self.streams: list = []
@@ -251,7 +137,7 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
         self._status = None
         self._world = None
         self._layers: dict = {(): {(inst.w0, 0): True}}   # stream prefix -> {(w, d): literal}
-        self.anchors = None if anchors is None else tuple(map(tuple, anchors))
+        self.anchors = None if c.anchors is None else tuple(map(tuple, c.anchors))
         self.clock.check()
         self.build()
 
@@ -469,278 +355,6 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
                         support.append(p)
                 m.add_bool_or(support).only_enforce_if(r[t, d2])
         return r
-
-    # -- find-pair and decoys: plans inside D, D a plan (sections 13, 14) ------
-    def green_policy(self):
-        """green[s, d] with an integer rank: the plan closure of W ⊗ D (section 13).
-
-        A green non-goal act pair picks an action ``pol[s, d, e]`` that D has,
-        whose successor is green with a smaller rank; a green non-goal obs pair
-        needs every observation of W in D, each successor green with a smaller
-        rank.  Ranks make it exact: no cycle of green pairs supports itself.
-        For strong-cyclic plans (MODEL §2.1) the rank is a distance to the
-        goal instead: every chosen successor is green, and one of them has a
-        smaller rank (:meth:`_green_cyclic`).
-        """
-        if self.inst.problem.solution == STRONG_CYCLIC:
-            return self._green_cyclic()
-        m, N = self.model, self.N
-        act = self._pair_graph()[2]
-        for s, d, G, out in self._green_pairs():
-            if act[s]:
-                choices = []
-                for _, e, t in out:
-                    p = self.pol[s, d, e] = m.new_bool_var("")
-                    choices.append(p)
-                    m.add_implication(p, self.has(d, e))
-                    for d2 in range(N):
-                        both = [p, self.b[d, e, d2]]
-                        m.add_implication(self.g.and_(both), self.green[t, d2])
-                        m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
-                m.add_bool_or(choices).only_enforce_if(G)
-            else:
-                for _, e, t in out:
-                    m.add_implication(G, self.has(d, e))
-                    for d2 in range(N):
-                        both = [G, self.b[d, e, d2]]
-                        m.add_implication(self.g.and_(both), self.green[t, d2])
-                        m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(both)
-
-    def _green_vars(self):
-        """green[s, d] (implying x[s, d]) and its rank, for every pair; the pair graph."""
-        m, N = self.model, self.N
-        g, goal, act = self._pair_graph()
-        top = len(g.states) * N
-        self.green, self.pol, self.grank = {}, {}, {}
-        for s in range(len(g.states)):
-            for d in range(N):
-                self.green[s, d] = G = m.new_bool_var("")
-                m.add_implication(G, self.x[s, d])
-                self.grank[s, d] = m.new_int_var(0, top, "")
-        return g, goal, act
-
-    def _green_pairs(self):
-        """The non-goal pairs to constrain, as (s, d, green[s, d], out-edges of s).
-
-        Creates the green variables (:meth:`_green_vars`); a non-goal pair
-        without out-edges is not green, and is not yielded.
-        """
-        m, N = self.model, self.N
-        g, goal, _ = self._green_vars()
-        for s in range(len(g.states)):
-            out = [g.edges[k] for k in g.outgoing[s]]
-            for d in range(N):
-                self.clock.tick()
-                G = self.green[s, d]
-                if goal[s]:
-                    continue
-                if not out:
-                    m.add(G == 0)
-                    continue
-                yield s, d, G, out
-
-    def _green_cyclic(self):
-        """green[s, d]: the strong-cyclic closure of W ⊗ D (MODEL §2.1), ranked by distance.
-
-        As :meth:`green_policy`, but a chosen successor need not have a
-        smaller rank: it is enough that one does (``near``), so a green pair
-        reaches a goal pair along chosen edges, and cycles are allowed.
-        """
-        m, N = self.model, self.N
-        act = self._pair_graph()[2]
-        for s, d, G, out in self._green_pairs():
-            near = []
-            for _, e, t in out:
-                if act[s]:
-                    p = self.pol[s, d, e] = m.new_bool_var("")
-                    m.add_implication(p, self.has(d, e))
-                else:
-                    p = G
-                    m.add_implication(G, self.has(d, e))
-                for d2 in range(N):
-                    both = [p, self.b[d, e, d2]]
-                    m.add_implication(self.g.and_(both), self.green[t, d2])
-                    step = m.new_bool_var("")
-                    m.add_implication(step, p)
-                    m.add_implication(step, self.b[d, e, d2])
-                    m.add_implication(step, self.green[t, d2])
-                    m.add(self.grank[t, d2] < self.grank[s, d]).only_enforce_if(step)
-                    near.append(step)
-            m.add_bool_or(near).only_enforce_if(G)
-
-    def plan_inside(self):
-        """A solving plan inside D from the start (section 13): S, its reached pairs.
-
-        S[root] and S closed under the policy (non-goal act pairs) and every
-        observation (non-goal obs pairs), S → green; exact by supports from a
-        pair of smaller rank (the green ranks decrease along the plan).
-        Strictness: at a pair S reaches, D has an event the plan does not
-        take (an unchosen action, or any event after a goal).
-        """
-        m, N = self.model, self.N
-        g, goal, act = self._pair_graph()
-        self.green_policy()
-        self.S = S = {(s, d): m.new_bool_var("") for s in range(len(g.states)) for d in range(N)}
-        for key, v in S.items():
-            m.add_implication(v, self.green[key])
-        m.add(S[g.initial, 0] == 1)
-        if self.pair == "decoy":
-            self.decoy_cover()
-        support: dict = {}
-        for s, e, t in g.edges:
-            if goal[s]:
-                continue
-            for d in range(N):
-                for d2 in range(N):
-                    via = [S[s, d], self.b[d, e, d2]] + ([self.pol[s, d, e]] if act[s] else [])
-                    sup = self.g.and_(via)
-                    m.add_implication(sup, S[t, d2])
-                    support.setdefault((t, d2), []).append(sup)
-        for key, v in S.items():
-            if key != (g.initial, 0):
-                m.add_bool_or(support.get(key, [])).only_enforce_if(v)
-        if not self.allow_equal:
-            beyond = []
-            for s in range(len(g.states)):
-                for _, e, _t in (g.edges[k] for k in g.outgoing[s]):
-                    for d in range(N):
-                        if goal[s]:
-                            beyond.append(self.g.and_([S[s, d], self.has(d, e)]))
-                        elif act[s]:
-                            beyond.append(self.g.and_([S[s, d], self.has(d, e),
-                                                       ~self.pol[s, d, e]]))
-            m.add_bool_or(beyond)
-
-    def solves_itself(self):
-        """D is itself a plan that solves the problem (section 14): at every reached pair,
-        only actions W allows, every observation at a non-terminal obs pair, terminal only
-        at the goal; the reached part is acyclic by integer ranks.  ``strict_inside``: some
-        reached pair leaves out an event that does not lead to ``⊥``."""
-        from synth.inference.decoy import BOTTOM
-        m, N, inst = self.model, self.N, self.inst
-        g, goal, act = self._pair_graph()
-        terminal = [self.g.and_([self.b[d, e, -1] for e in range(self.E)]) for d in range(N)]
-        top = len(g.states) * N
-        rank = {(s, d): m.new_int_var(0, top, "") for s in range(len(g.states)) for d in range(N)}
-        leave_out = []
-        for s in range(len(g.states)):
-            events = {e: t for _, e, t in (g.edges[k] for k in g.outgoing[s])}
-            for d in range(N):
-                self.clock.tick()
-                x = self.x[s, d]
-                if act[s]:
-                    for e in range(self.E):
-                        if inst.is_action[e] and e not in events:
-                            m.add_implication(x, self.b[d, e, -1])
-                else:
-                    for e in events:
-                        m.add_bool_or([terminal[d], self.has(d, e)]).only_enforce_if(x)
-                    if not events:
-                        m.add_implication(x, terminal[d])
-                if not goal[s]:
-                    m.add_implication(x, self.g.neg(terminal[d]))
-                for e, t in events.items():
-                    for d2 in range(N):
-                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, self.b[d, e, d2]])
-                    st = g.states[t]
-                    bottom = isinstance(st, tuple) and len(st) == 2 and st[0] is BOTTOM
-                    if self.strict_inside and not bottom:
-                        leave_out.append(self.g.and_([x, self.b[d, e, -1]]))
-        if self.strict_inside:
-            m.add_bool_or(leave_out)
-
-    # -- stipulations --------------------------------------------------------
-    def knowledge_slots(self):
-        """Symbolic observer states per stream class, with integer successors (section 11).
-
-        Slot s = (c, i) (``slots[c]`` of them for class c) holds T[s, w, d]
-        for w ∈ B_c: the pairs of W ⊗ D in its observer state; the root slot
-        holds {(w0, 0)}.  For a used slot and each image x leading to class
-        c', ``nxt[s, x]`` ∈ {-2, -1, 0, …} is the slot of the next observer
-        state (-1: the stream stops, i.e. the post is empty; -2: overflow, no
-        slot holds it); ``nxt[s, x] = j`` enforces T[(c', j), ·] = post(s, x)
-        with post(w', d') = max over the steps w –e→ w', h(e) = x, of
-        T[s, w, d] ∧ b[d, e, d'].  The stipulations hold on every used slot
-        of a checked class.  ``overflow`` is true iff some ``nxt`` is -2: the
-        exact model assumes it false, the relaxation does not.
-        """
-        m, N, inst, g = self.model, self.N, self.inst, self.g
-        sc = inst.stream_classes
-        checked_all = inst.problem.scope != EXECUTED
-        self.overflow = m.new_bool_var("overflow")
-        self._nxt = {}
-        K = {c: self.slots.get(c, 1) for c in range(len(sc.states))}
-        use, T = {}, {}
-        for c, (B, _) in enumerate(sc.states):
-            for i in range(K[c]):
-                use[c, i] = u = m.new_bool_var(f"use{c},{i}")
-                if i > 0:
-                    m.add_implication(u, use[c, i - 1])
-                for w in B:
-                    for d in range(N):
-                        T[c, i, w, d] = t = m.new_bool_var("")
-                        m.add_implication(t, u)
-                        m.add_implication(t, self.u[d])
-        m.add(use[0, 0] == 1)
-        for (c, i, w, d), t in T.items():
-            if c == 0 and i == 0:
-                m.add(t == int(w == inst.w0 and d == 0))
-        overflows = []
-        for c, (B, q) in enumerate(sc.states):
-            succ = sorted((x, c2) for (c0, x), c2 in sc.delta.items() if c0 == c)
-            for i in range(K[c]):
-                for x, c2 in succ:
-                    step = inst.stream_step([(w, d) for w in B for d in range(N)], x)
-                    post = {}
-                    for w2, srcs in step.items():
-                        for d2 in range(N):
-                            post[w2, d2] = g.or_([g.and_([T[c, i, w, d], self.b[d, e, d2]])
-                                                  for w, d, e in srcs])
-                    nonempty = g.or_(list(post.values()))
-                    if nonempty is False:
-                        continue
-                    nxt = self._nxt[c, i, x] = m.new_int_var(-2, K[c2] - 1, f"nxt{c},{i},{x}")
-                    m.add(nxt == -1).only_enforce_if(g.neg(nonempty))
-                    if nonempty is not True:
-                        m.add(nxt != -1).only_enforce_if(nonempty)
-                    else:
-                        m.add(nxt != -1)
-                    over = m.new_bool_var("")
-                    m.add(nxt == -2).only_enforce_if(over)
-                    m.add(nxt != -2).only_enforce_if(~over)
-                    overflows.append(over)
-                    B2 = sc.states[c2][0]
-                    for j in range(K[c2]):
-                        eq = m.new_bool_var("")
-                        m.add(nxt == j).only_enforce_if(eq)
-                        m.add(nxt != j).only_enforce_if(~eq)
-                        m.add_implication(eq, use[c2, j])
-                        for w2 in B2:
-                            for d2 in range(N):
-                                p = post.get((w2, d2), False)
-                                t = T[c2, j, w2, d2]
-                                if isinstance(p, bool):
-                                    m.add(t == int(p)).only_enforce_if(eq)
-                                else:
-                                    m.add(t == p).only_enforce_if(eq)
-                if checked_all or q is not None:
-                    est = {w: g.or_([T[c, i, w, d] for d in range(N)]) for w in B}
-                    self.stipulation_constraints(est, use[c, i], ("slot", c, i))
-        m.add_max_equality(self.overflow, overflows) if overflows else m.add(self.overflow == 0)
-        self._T, self._use = T, use
-
-    def overflow_in_core(self) -> bool:
-        """Whether the last infeasible answer needed the assumption "no overflow"."""
-        if self.overflow is None or self._solver is None or self._status != cp_model.INFEASIBLE:
-            return False
-        core = set(self._solver.sufficient_assumptions_for_infeasibility())
-        return self.overflow.Not().index in core
-
-    def overflowing(self) -> list:
-        """The (class, slot, image, next class) whose post overflowed in the last solution."""
-        sc, s = self.inst.stream_classes, self._solver
-        return [(c, i, x, sc.delta[c, x]) for (c, i, x), v in self._nxt.items()
-                if s.value(v) == -2]
 
     # -- solving ---------------------------------------------------------------
     def _fixed_size(self, n: int | None) -> cp_model.CpModel:
