@@ -576,7 +576,10 @@ def test_a_killed_parent_leaves_no_descendant(parent, children, signame, tmp_pat
         got: dict = {}
         for p in _marked(mark):
             try:
-                if p.pid != proc.pid and sum(p.cpu_times()[:2]) >= 0.1:
+                # a leaf has run once it used CPU past the interpreter's start; a
+                # child that only waits for its own children (the bench runner, idle
+                # under 0.1 s of CPU when synth/ is byte-compiled) once it has them
+                if p.pid != proc.pid and (sum(p.cpu_times()[:2]) >= 0.1 or p.children()):
                     name = p.cmdline()[-1]
                     got[name] = got.get(name, 0) + 1
             except psutil.Error:
