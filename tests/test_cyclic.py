@@ -306,9 +306,17 @@ def test_cli_solution_option_and_key(tmp_path):
     assert _cli(tmp_path, "find-divulged", "--plausible", "--allow-equal", "--json")[0] == 1
 
 
-def test_cli_refuses_strong_cyclic_pairs(tmp_path):
-    assert _cli(tmp_path, "find-pair", "--solution", "strong-cyclic")[0] == 2
-    assert _cli(tmp_path, "find-pair", solution="strong-cyclic")[0] == 2
+def test_cli_pairs_follow_the_concept(tmp_path):
+    import json
+    code, text = _cli(tmp_path, "find-pair", "--divulge", "plan", "--json",
+                      "--solution", "strong-cyclic")
+    out = json.loads(text)
+    assert code == 0 and out["status"] == "found" and out["verified"]
+    assert {e[2] for e in out["plan"]["edges"]} == {"try", "ok", "slip"}  # it retries
+    assert _cli(tmp_path, "find-pair", "--divulge", "plan", solution="strong-cyclic")[0] == 0
+    assert _cli(tmp_path, "find-pair", "--divulge", "plan")[0] == 1       # no strong plan
+    # one action only: no D strictly dilutes the plan
+    assert _cli(tmp_path, "find-pair", "--solution", "strong-cyclic")[0] == 1
     for enc in ("sat", "cpsat"):                  # decoys follow the concept (MODEL §4.2)
         assert _cli(tmp_path, "find-divulged", "--decoy", "--allow-equal", "--encoding", enc,
                     "--solution", "strong-cyclic")[0] == 0
@@ -355,3 +363,126 @@ def test_strong_cyclic_decoy_where_no_strong_one_exists(encoding):
     strong = find_divulged(prob.with_(solution=STRONG), decoy=True, encoding=encoding,
                            max_states=3)
     assert strong.status == "none"
+
+
+# ---------------------------------------------------------------- find-pair (MODEL §4.3)
+
+def cyclic_pair_problem(seed: int, observer: str, scope: str) -> Problem:
+    """A tiny FOND-like problem from a random problem of ``tests.test_pairs``: the goal
+    is the act vertex farthest from the start (the start if there is none), and each
+    other obs vertex may also answer with a slip back to an act vertex before it (an
+    observation it does not use yet: "x", "y", else "slip"), so that plans retry; every
+    third problem has no stipulation."""
+    import random
+
+    from tests.test_pairs import pair_problem
+    base = pair_problem(seed, observer, scope)
+    W, rng = base.world, random.Random(seed)
+    (w0,) = W.initial
+    depth, queue = {w0: 0}, [w0]
+    for v in queue:
+        for x in sorted(W.out(v)):
+            for t in W.succ(v, x):
+                if t not in depth:
+                    depth[t] = depth[v] + 1
+                    queue.append(t)
+    acts = [v for v in queue if W.types[v] == ACT]
+    goal = frozenset({max(acts, key=lambda v: depth[v])} if acts else {w0})
+    before = {e.target: e.source for e in W.edges if W.types[e.source] == ACT}
+    edges = [(e.source, e.target, sorted(e.labels)) for e in W.edges]
+    for v in sorted(before):
+        if v in goal or rng.random() < 0.15:
+            continue
+        label = next(y for y in ("x", "y", "slip") if not W.succ(v, y))
+        edges.append((v, before[v] if rng.random() < 0.7 else rng.choice(acts), label))
+    W2 = PGraph.build(dict(W.types), list(W.initial), edges, groups=dict(W.groups))
+    return base.with_(world=W2, goal=goal, plan=None, terminal=None, solution=STRONG_CYCLIC,
+                      stipulations=base.stipulations if seed % 3 else ())
+
+
+def _pair_candidates(problem):
+    """Every D with ≤ 3 vertices (trimmed to the part W uses) and those D that solve."""
+    from tests.test_synthesis import _as_pgraph, _trimmed, all_small_d
+    raw = all_small_d(problem)
+    if raw is None:
+        return None
+    W, graphs = problem.world, {}
+    for types, delta in raw:
+        key = _trimmed(W, types, delta)
+        graphs.setdefault(key, _as_pgraph(*key))
+    ds = list(graphs.values())
+    from synth.synthesis.pairs import sinks
+    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g), STRONG_CYCLIC).ok]
+
+
+@pytest.mark.parametrize("encoding", ["sat", "cpsat"])
+@pytest.mark.parametrize("observer,scope", [("perfect", "divulged"), ("world", "divulged"),
+                                            ("perfect", "executed"), ("world", "executed")])
+def test_cyclic_pairs_agree_with_enumeration(observer, scope, encoding):
+    """find-pair on strong-cyclic problems, every mode, against every (P, D) of at most
+    three vertices each judged by verify_pair (strong-cyclic solves, verify, the
+    strong-cyclic decoy test): the same smallest D; no smaller P for its D; every pair
+    found valid; and strong-cyclic answers where no strong plan exists."""
+    from collections import Counter
+
+    from synth.synthesis.pairs import find_pair, verify_pair
+    from tests.test_pairs import MODES, oracle
+    from tests.test_synthesis import reproducer
+    seen: Counter = Counter()
+    for seed in range(60):
+        problem = cyclic_pair_problem(seed, observer, scope)
+        cands = _pair_candidates(problem)
+        if cands is None:
+            continue
+        ds, plans = cands
+        strong = closure(problem.world, problem.goal).solvable
+        for mode in MODES:
+            kw = dict(seed=seed, mode=mode, encoding=encoding)
+            r = find_pair(problem, divulge=mode, max_states=3, encoding=encoding)
+            best = oracle(problem, ds, plans, mode)
+            if r.status == "found":
+                assert not verify_pair(problem, r.plan, r.divulged, mode), reproducer(problem, **kw)
+                assert r.optimal
+                if r.plan_states <= 3:
+                    assert r.states in best, reproducer(problem, **kw, got=r.states)
+                if mode != "plan":
+                    for P in plans:
+                        if len(P.vertices) < r.plan_states:
+                            assert verify_pair(problem, P, r.divulged, mode), \
+                                reproducer(problem, **kw, smaller=len(P.vertices))
+                seen["found"] += 1
+                seen["cyclic only"] += not strong
+            else:
+                assert r.status == "none", reproducer(problem, **kw)
+                seen["none"] += 1
+            if best:
+                assert r.status == "found" and r.states == min(best), \
+                    reproducer(problem, **kw, oracle=best, got=r.states)
+    assert seen["found"] >= 30 and seen["none"] >= 30 and seen["cyclic only"] >= 5, seen
+
+
+def test_cyclic_pairs_against_the_baselines():
+    """The solver-free baselines follow the concept too (a plan, then its smallest D):
+    every pair they find is verified, and find-pair's D is never larger."""
+    from synth.synthesis.pair_baselines import enumerate_pair, policy_pair
+    from synth.synthesis.pairs import find_pair
+    compared = 0
+    for seed in range(0, 60, 2):
+        problem = cyclic_pair_problem(seed, "perfect", "divulged")
+        for mode in ("cover", "decoy"):
+            r = find_pair(problem, divulge=mode, max_states=3)
+            for base in (policy_pair(problem, divulge=mode, max_states=3),
+                         enumerate_pair(problem, divulge=mode, max_states=3)):
+                assert base.status != "none" or r.status == "none", (seed, mode)
+                if base.status == "found":
+                    assert base.verified and r.status == "found" and r.states <= base.states
+                    compared += 1
+    assert compared >= 10, compared
+
+
+def test_registry_names_the_encodings_of_cyclic_pairs():
+    from synth.encodings.registry import Capability, require, supporting
+    from synth.errors import InputError
+    assert supporting(Capability.CYCLIC_PAIRS) == ("sat", "cpsat")
+    with pytest.raises(InputError, match="sat or cpsat"):
+        require("ilp", Capability.CYCLIC_PAIRS)

@@ -14,9 +14,9 @@ from synth.errors import InputError
 C = Capability
 #: What each back end can do, written out once more by hand.
 EXPECTED = {
-    "sat": {C.SOLVERS, C.DECOYS, C.PAIRS, C.CERTIFY, C.DIMACS, C.EXACT_OBSERVER, C.SPINE,
-            C.HINDSIGHT},
-    "cpsat": {C.DECOYS, C.PAIRS, C.EXACT_OBSERVER, C.HINDSIGHT, C.DISCLOSURE},
+    "sat": {C.SOLVERS, C.DECOYS, C.PAIRS, C.CYCLIC_PAIRS, C.CERTIFY, C.DIMACS,
+            C.EXACT_OBSERVER, C.SPINE, C.HINDSIGHT},
+    "cpsat": {C.DECOYS, C.PAIRS, C.CYCLIC_PAIRS, C.EXACT_OBSERVER, C.HINDSIGHT, C.DISCLOSURE},
     "ilp": {C.HINDSIGHT},
 }
 CLASSES = {"sat": ("SatEncoding", "SatReachedSets"),
@@ -92,6 +92,8 @@ REFUSALS = {
                         "(got 'ilp')",
     ("ilp", C.DECOYS): "--decoy: decoy covers need the sat or cpsat encoding (got 'ilp')",
     ("ilp", C.PAIRS): "--encoding: find-pair needs the sat or cpsat encoding (got 'ilp')",
+    ("ilp", C.CYCLIC_PAIRS): "--encoding: strong-cyclic find-pair needs the sat or cpsat "
+                             "encoding (got 'ilp')",
     ("cpsat", C.CERTIFY): "--certify: certified answers need the sat encoding (got 'cpsat')",
     ("ilp", C.CERTIFY): "--certify: certified answers need the sat encoding (got 'ilp')",
     ("cpsat", C.DIMACS): "--dimacs: DIMACS files need the sat encoding (got 'cpsat')",

@@ -39,6 +39,7 @@ from ortools.sat.python import cp_model
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets
+from synth.encodings.cyclic import rank_distance_to_terminal, rank_plan_support
 from synth.encodings.gates import decided
 from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.instance import Clock, Instance, StateGraph
@@ -573,7 +574,9 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
 
         S[root] and S closed under the policy (non-goal act pairs) and every
         observation (non-goal obs pairs), S → green; exact by supports from a
-        pair of smaller rank (the green ranks decrease along the plan).
+        pair of smaller rank (the green ranks decrease along the plan; for
+        strong-cyclic problems, whose plans may cycle, a rank of S's own,
+        :func:`synth.encodings.cyclic.rank_plan_support`).
         Strictness: at a pair S reaches, D has an event the plan does not
         take (an unchosen action, or any event after a goal).
         """
@@ -587,6 +590,8 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
         if self.pair == "decoy":
             self.decoy_cover()
         support: dict = {}
+        cyclic = self.inst.problem.solution == STRONG_CYCLIC   # the plan may cycle
+        srank = {key: m.new_int_var(0, len(S), "") for key in S} if cyclic else None
         for s, e, t in g.edges:
             if goal[s]:
                 continue
@@ -595,6 +600,8 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
                     via = [S[s, d], self.b[d, e, d2]] + ([self.pol[s, d, e]] if act[s] else [])
                     sup = self.g.and_(via)
                     m.add_implication(sup, S[t, d2])
+                    if cyclic:
+                        sup = rank_plan_support(m, srank, via, (s, d), (t, d2))
                     support.setdefault((t, d2), []).append(sup)
         for key, v in S.items():
             if key != (g.initial, 0):
@@ -614,7 +621,9 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
     def solves_itself(self):
         """D is itself a plan that solves the problem (section 14): at every reached pair,
         only actions W allows, every observation at a non-terminal obs pair, terminal only
-        at the goal; the reached part is acyclic by integer ranks.  ``strict_inside``: some
+        at the goal; the reached part is acyclic by integer ranks (strong-cyclic problems:
+        the ranks are distances to a goal-terminal pair instead,
+        :func:`synth.encodings.cyclic.rank_distance_to_terminal`).  ``strict_inside``: some
         reached pair leaves out an event that does not lead to ``⊥``."""
         from synth.inference.decoy import BOTTOM
         m, N, inst = self.model, self.N, self.inst
@@ -622,6 +631,7 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
         terminal = [self.g.and_([self.b[d, e, -1] for e in range(self.E)]) for d in range(N)]
         top = len(g.states) * N
         rank = {(s, d): m.new_int_var(0, top, "") for s in range(len(g.states)) for d in range(N)}
+        cyclic = inst.problem.solution == STRONG_CYCLIC
         leave_out = []
         for s in range(len(g.states)):
             events = {e: t for _, e, t in (g.edges[k] for k in g.outgoing[s])}
@@ -639,9 +649,15 @@ class CpSatEncoding(_CpSatModel, BoundedEncoding):
                         m.add_implication(x, terminal[d])
                 if not goal[s]:
                     m.add_implication(x, self.g.neg(terminal[d]))
+                steps = [((t, d2), self.b[d, e, d2]) for e, t in events.items()
+                         for d2 in range(N)]
+                if cyclic:          # a distance to a goal-terminal pair, not acyclicity
+                    rank_distance_to_terminal(m, self.g, rank, (s, d), x, steps,
+                                              terminal[d] if goal[s] else False)
+                else:
+                    for (t, d2), b in steps:
+                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, b])
                 for e, t in events.items():
-                    for d2 in range(N):
-                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, self.b[d, e, d2]])
                     st = g.states[t]
                     bottom = isinstance(st, tuple) and len(st) == 2 and st[0] is BOTTOM
                     if self.strict_inside and not bottom:

@@ -40,6 +40,7 @@ class Capability(Enum):
     SOLVERS = ("--solver", "a choice of solver")
     DECOYS = ("--decoy", "decoy covers")
     PAIRS = ("--encoding", "find-pair")
+    CYCLIC_PAIRS = ("--encoding", "strong-cyclic find-pair")
     CERTIFY = ("--certify", "certified answers")
     DIMACS = ("--dimacs", "DIMACS files")
     EXACT_OBSERVER = ("--observer-encoding", "the exact observer model")
@@ -85,10 +86,11 @@ _C = Capability
 #: Every back end, in the order the CLI lists them (the first is the default).
 BACKENDS: tuple[Backend, ...] = (
     Backend("sat", "synth.encodings.sat", "SatEncoding", "SatReachedSets",
-            frozenset({_C.SOLVERS, _C.DECOYS, _C.PAIRS, _C.CERTIFY, _C.DIMACS,
+            frozenset({_C.SOLVERS, _C.DECOYS, _C.PAIRS, _C.CYCLIC_PAIRS, _C.CERTIFY, _C.DIMACS,
                        _C.EXACT_OBSERVER, _C.SPINE, _C.HINDSIGHT})),
     Backend("cpsat", "synth.encodings.cpsat", "CpSatEncoding", "CpSatReachedSets",
-            frozenset({_C.DECOYS, _C.PAIRS, _C.EXACT_OBSERVER, _C.HINDSIGHT, _C.DISCLOSURE})),
+            frozenset({_C.DECOYS, _C.PAIRS, _C.CYCLIC_PAIRS, _C.EXACT_OBSERVER, _C.HINDSIGHT,
+                       _C.DISCLOSURE})),
     Backend("ilp", "synth.encodings.ilp", "IlpEncoding", "IlpReachedSets",
             frozenset({_C.HINDSIGHT})),
 )

@@ -42,8 +42,9 @@ from synth.deadline import NO_DEADLINE, Deadline
 from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.bounded import BoundedEncoding, Model, ReachedSets, every_observer_state
 from synth.encodings.cnf import CnfBuilder
+from synth.encodings.cyclic import CyclicCuts, CyclicReachedCuts
 from synth.inference.decoy import BOTTOM
-from synth.model.problem import EXECUTED
+from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_within
 from synth.encodings.sat_loops import LoopCuts, find_cycle
 from synth.encodings.sat_slots import KnowledgeSlots
@@ -90,7 +91,7 @@ class SatConfig:
     spine: tuple | None = None
 
 
-class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, _SatModel, BoundedEncoding):
+class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, CyclicCuts, _SatModel, BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/sat.md``).
 
     Parameters
@@ -374,7 +375,9 @@ class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, _SatModel, BoundedEncodi
         pol(s, d, e): the action it takes at a non-goal act pair (D must have
         it); a green non-goal obs pair needs every observation of W in D, each
         leading to a green pair.  A policy cycle among green pairs is cut
-        lazily (:meth:`cut_unfounded`), so green is the plan closure of W ⊗ D.
+        lazily (:meth:`cut_unfounded`), so green is the plan closure of W ⊗ D (for
+        strong-cyclic problems, green pairs that reach no goal pair are cut instead,
+        :mod:`synth.encodings.cyclic`).
         """
         cnf, N = self.cnf, self.N
         g, goal, act = self._pair_graph()
@@ -462,7 +465,8 @@ class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, _SatModel, BoundedEncodi
         a non-terminal d at an obs s handles every observation of W there;
         d is terminal (no out-edge) only at the goal, and nowhere but at the
         goal may an execution stop.  Cycles of the reached part are cut
-        lazily (:meth:`cut_unfounded`).  With ``strict_inside`` some reached
+        lazily (:meth:`cut_unfounded`; strong-cyclic problems: reached pairs that
+        reach no goal-terminal pair, :mod:`synth.encodings.cyclic`).  With ``strict_inside`` some reached
         pair also leaves out an event of the (derived) world that does not
         lead to a vertex named ``⊥``: P strictly inside the D it was derived
         from.
@@ -527,7 +531,7 @@ def _is_bottom(state) -> bool:
     return isinstance(state, tuple) and len(state) == 2 and state[0] is BOTTOM
 
 
-class SatReachedSets(_SatModel, ReachedSets):
+class SatReachedSets(CyclicReachedCuts, _SatModel, ReachedSets):
     """Existence at any size (explicit or ``world`` observer), MODEL §4's facts.
 
     r(m) for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R contains
@@ -586,7 +590,8 @@ class SatReachedSets(_SatModel, ReachedSets):
         from the start (exact: completion); decoy: every state of R green.
         Strictness and the stipulations (on R, or in scope ``executed`` on the
         states S reaches) as in the bounded model.  Policy cycles are cut
-        lazily.
+        lazily (strong-cyclic problems: green states that reach no goal, and
+        unfounded S states, :mod:`synth.encodings.cyclic`).
         """
         cnf, inst, g = self.cnf, self.inst, self.g
         r = self.r
@@ -672,6 +677,8 @@ class SatReachedSets(_SatModel, ReachedSets):
         unfounded = R - reached_within(g, R)
         if not unfounded:
             self.R = R
+            if self.pair is not None and self.inst.problem.solution == STRONG_CYCLIC:
+                return self.cut_cyclic_pair()
             return self.pair is not None and self._cut_pair_cycle(R)
         external = [self.cnf.var("par", k) for t in unfounded for k in g.incoming[t]
                     if g.edges[k][0] not in unfounded]

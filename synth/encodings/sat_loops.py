@@ -21,6 +21,7 @@ find_cycle
 
 from __future__ import annotations
 
+from synth.encodings.cyclic import backward_closure
 from synth.encodings.instance import reached_pairs
 from synth.model.problem import STRONG_CYCLIC
 
@@ -41,10 +42,14 @@ class LoopCuts:
         if total:
             return total
         cuts = self._pair_cuts
-        if cuts == "policy" and self.inst.problem.solution == STRONG_CYCLIC:
-            return self._cut_unreaching(D)
+        cyclic = self.inst.problem.solution == STRONG_CYCLIC
+        if cuts == "policy" and cyclic:     # strong-cyclic: synth.encodings.cyclic
+            return self._cut_unreaching(D) or (self._S is not None
+                                               and self.cut_unfounded_plan(D))
         if cuts == "policy":
             return self._cut_policy_cycle(D)
+        if cuts == "cycles" and cyclic:
+            return self.cut_reached_unreaching(D)
         if cuts == "cycles":
             return self._cut_reached_cycle(D)
         return 0
@@ -97,17 +102,8 @@ class LoopCuts:
         """
         g, goal, act = self._pair_graph()
         green, succ = self._green_steps(D)
-        pred: dict = {}
-        for node in green:
-            for _, t in succ(node):
-                pred.setdefault(t, []).append(node)
-        good = {(s, d) for s, d in green if goal[s]}
-        queue = list(good)
-        while queue:
-            for u in pred.get(queue.pop(), ()):
-                if u not in good:
-                    good.add(u)
-                    queue.append(u)
+        good = backward_closure(green, {(s, d) for s, d in green if goal[s]},
+                                lambda node: [t for _, t in succ(node)])
         C = green - good
         if not C:
             return 0

@@ -56,7 +56,7 @@ _NONE = -1          # the decision "no edge" for a (plan vertex, event) slot
 
 
 def policy_plan(problem: Problem) -> PGraph | None:
-    """The plan that follows the plan closure's policy π from the start (MODEL §2).
+    """The plan that follows the plan closure's policy π from the start (MODEL §2, §2.1).
 
     Parameters
     ----------
@@ -84,7 +84,7 @@ def policy_plan(problem: Problem) -> PGraph | None:
     (('s', 'o', 'g'), [('o', 'g', ['ok']), ('s', 'o', ['go'])])
     """
     W, goal = problem.world, problem.goal
-    c = closure(W, goal)
+    c = closure(W, goal, problem.solution)
     if not c.solvable:
         return None
     (start,) = W.initial
@@ -107,7 +107,7 @@ def policy_plan(problem: Problem) -> PGraph | None:
 def small_plans(problem: Problem, max_plan_states: int = DEFAULT_PLAN_STATES, *,
                 one_action: bool = False, deadline: Deadline = NO_DEADLINE) -> Iterator[PGraph]:
     """The state-determined plans with at most ``max_plan_states`` vertices that solve
-    (W, V_goal), inside P*, fewest vertices first (MODEL §2).
+    (W, V_goal), inside P*, fewest vertices first (MODEL §2; §2.1: the problem's concept).
 
     Parameters
     ----------
@@ -177,8 +177,8 @@ class _PlanGrower:
     a target, ``_NONE``, or (action, target) for the latter."""
 
     def __init__(self, problem: Problem, one_action: bool, deadline: Deadline):
-        self.W, self.goal = problem.world, problem.goal
-        self.green = closure(self.W, self.goal).green
+        self.W, self.goal, self.solution = problem.world, problem.goal, problem.solution
+        self.green = closure(self.W, self.goal, self.solution).green
         self.one_action, self.deadline = one_action, deadline
         self.enabled = {w: sorted(e for e in self.W.labels_at(w) if self.W.succ(w, e))
                         for w in self.W.vertices}
@@ -263,7 +263,7 @@ class _PlanGrower:
         if r[0] == "done":
             if len(types) == n:
                 P = self.as_plan(delta, types)
-                if solves(self.W, self.goal, P, sinks(P)).ok:
+                if solves(self.W, self.goal, P, sinks(P), self.solution).ok:
                     yield P
             return
         _, p, e, w = r
@@ -401,7 +401,6 @@ def policy_pair(problem: Problem, *, divulge: str = "cover", max_states: int | N
     VerificationError
         If a pair fails :func:`~synth.synthesis.pairs.verify_pair`: a bug.
     """
-    problem.require_strong("find-pair")
     run = _Search(problem, divulge, encoding, solver, timeout, allow_equal, progress,
                   "baseline-policy")
     P = policy_plan(run.problem)
@@ -477,12 +476,11 @@ def enumerate_pair(problem: Problem, *, divulge: str = "cover",
     VerificationError
         If a pair fails :func:`~synth.synthesis.pairs.verify_pair`: a bug.
     """
-    problem.require_strong("find-pair")
     run = _Search(problem, divulge, encoding, solver, timeout, allow_equal, progress,
                   "baseline-enumerate")
     plans = small_plans(run.problem, max_plan_states, one_action=divulge != "plan",
                         deadline=run.deadline)
-    if not closure(run.problem.world, run.problem.goal).solvable:
+    if not closure(run.problem.world, run.problem.goal, run.problem.solution).solvable:
         return run.unsolvable()
     # A D has two vertices at least, but with allow_equal: one vertex divulges only the
     # empty execution, which only the one-vertex plan has, and plans come by size.

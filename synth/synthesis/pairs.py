@@ -34,6 +34,11 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
    :func:`synth.inference.verify.verify` for P, and in mode ``decoy`` by
    :func:`synth.inference.decoy.is_decoy`.
 
+Strong-cyclic problems (MODEL §2.1): "solves" is strong-cyclic throughout (the
+closure, the plans inside D, the decoy test, the verification), and the
+encodings' families 13 and 14 ask reachability of the goal instead of
+acyclicity (:mod:`synth.encodings.cyclic`).
+
 Without an any-size decision (step 1 is bounded), ``none`` holds within a
 bound on D's size: ``max_states``, or :data:`DEFAULT_MAX_STATES`, stated in
 ``within``; with an explicit or ``world`` observer, existence at any size is
@@ -71,7 +76,7 @@ from synth.text import plural
 from synth.errors import InputError, Timeout, VerificationError
 from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.instance import to_pgraph, used_transitions
-from synth.encodings.registry import Capability
+from synth.encodings.registry import Capability, require
 from synth.synthesis.options import MODES, PairOptions, options_from
 from synth.synthesis.search import Outcome, size_search
 from synth.model.json_form import pgraph_to_json, vertex_names
@@ -81,7 +86,7 @@ from synth.inference.verify import trim_to_world, verify
 from synth.model.closure import closure
 from synth.model.minimise import minimise
 from synth.model.pgraph import PGraph
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, Problem
+from synth.model.problem import DIVULGED, EXECUTED, PERFECT, STRONG_CYCLIC, Problem
 from synth.model.solves import solves
 
 __all__ = ["PairResult", "find_pair", "pair_search", "PairOptions", "MODES", "renamed",
@@ -166,15 +171,16 @@ def _with_plan(problem: Problem, P: PGraph) -> Problem:
 
 def verify_pair(problem: Problem, P: PGraph, D: PGraph, mode: str,
                 allow_equal: bool = False) -> tuple[str, ...]:
-    """The conditions of MODEL §4.3 that (P, D) fails (empty: a valid pair)."""
+    """The conditions of MODEL §4.3 that (P, D) fails (empty: a valid pair); "solves" and
+    "decoy" for the problem's solution concept (MODEL §2.1)."""
     failures = []
-    s = solves(problem.world, problem.goal, P, sinks(P))
+    s = solves(problem.world, problem.goal, P, sinks(P), problem.solution)
     if not s.ok:
         failures.append("solves")
     v = verify(_with_plan(problem, P), D, allow_equal=allow_equal or mode == "plan",
                witnesses=False)
     failures += list(v.failures)
-    if mode == "decoy" and not is_decoy(problem.world, D, problem.goal):
+    if mode == "decoy" and not is_decoy(problem.world, D, problem.goal, problem.solution):
         failures.append("decoy")
     return tuple(failures)
 
@@ -285,8 +291,8 @@ def find_pair(problem: Problem, *, divulge: str = "cover", max_states: int | Non
     Raises
     ------
     InputError
-        For an unknown mode or encoding, ``max_states`` < 1, or ``certify``
-        with ``cpsat``, or with a stipulation in hindsight in scope ``executed``
+        For an unknown mode or encoding, ``max_states`` < 1, a strong-cyclic
+        problem with an encoding that lacks it, or ``certify`` with ``cpsat``, or with a stipulation in hindsight in scope ``executed``
         (modes ``cover`` and ``decoy``).
     """
     options = options_from(PairOptions, options, dict(
@@ -300,7 +306,8 @@ def pair_search(problem: Problem, options: PairOptions) -> PairResult:
     """:func:`find_pair` with its options checked already (MODEL §4.3)."""
     t0 = time.monotonic()
     deadline = Deadline(None if options.timeout is None else t0 + options.timeout)
-    problem.require_strong("find-pair")
+    if problem.solution == STRONG_CYCLIC:       # the P encodings of synth.encodings.cyclic
+        require(options.encoding, Capability.CYCLIC_PAIRS)
     problem = problem.with_(plan=None, terminal=None)
     later = next((st for st in problem.stipulations if is_hindsight(st)), None)
     if options.certify and later is not None and problem.scope == EXECUTED \
@@ -377,7 +384,7 @@ class _PairRun:
     def go(self, max_states):
         from synth.encodings.instance import build_instance
         problem = self.problem
-        if not closure(problem.world, problem.goal).solvable:
+        if not closure(problem.world, problem.goal, problem.solution).solvable:
             self.uncertified = True     # Algorithm 1, no SAT call
             return self.result(Status.NONE, within="any",
                                message="no plan solves the problem (the plan closure is empty)")
@@ -551,7 +558,7 @@ class _PairRun:
             else (self.problem,)
         for problem in problems:
             label, bad = _observer_tracker(problem, D)
-            P = plan_inside(W, D, goal, label=label, bad=bad)
+            P = plan_inside(W, D, goal, problem.solution, label=label, bad=bad)
             if P is None:
                 return None         # the relaxation has none: nor has the problem
             if not verify_pair(self.problem, P, D, self.mode, self.allow_equal):
@@ -602,7 +609,7 @@ class _PairRun:
         kw = {} if tracker is None else dict(zip(("label", "bad"), tracker))
         G, goals = inside_world(problem.world, D, problem.goal, **kw)
         derived = Problem(world=G, goal=goals, plan=None, terminal=None,
-                          observer=PERFECT, scope=DIVULGED)
+                          observer=PERFECT, scope=DIVULGED, solution=problem.solution)
         dinst = build_instance(derived, self.deadline)
 
         def attempt(enc, n: int):
