@@ -81,7 +81,8 @@ def test_a_deadline_passed_during_a_long_phase_stops_it(tmp_path, monkeypatch, p
                       deadline=Deadline(time.monotonic() + 600))
     write_imported(imp, tmp_path / "out", deadline=Deadline(time.monotonic() + 600))
     assert looks["building the world"] == len(imp.states) + 2   # before, each state, after
-    assert looks["writing world.json"] > len(imp.world.vertices)
+    # converted (vertices, edges) and then written (those, the blocks, the groups)
+    assert looks["writing world.json"] >= 2 * (len(imp.bare.vertices) + len(imp.bare.edges))
     assert looks["writing states.json"] >= 2 * len(imp.states)  # the atoms, then the lines
 
 
@@ -186,3 +187,99 @@ def test_lift_example_policies_differ(tmp_path):
     assert strong.green == cyc.green
     assert dict(strong.policy) == {"s0": "stairs(lobby,office)", "s2": "stairs(office,lab)"}
     assert dict(cyc.policy) == {"s0": "lift(lobby,lab)", "s2": "lift(office,lab)"}
+
+
+# ---------------------------------------------------------------- groups by blocks (MODEL §5)
+
+def test_world_json_gives_the_groups_by_blocks(tmp_path):
+    """world.json lists each state's vertices once (``blocks``) and each atom's group as
+    the states where it holds (``block_groups``), not every vertex of every group; it
+    reads back to the same groups, and so does the old form (``groups`` listing every
+    vertex), which stays readable."""
+    from synth.files.io import load_problem, read_json
+    imp = import_pddl(HOME / "domain.pddl", HOME / "problem.pddl")
+    path = write_imported(imp, tmp_path / "new")
+    obj = read_json(path.parent / "world.json")
+    assert "groups" not in obj and len(obj["blocks"]) == len(imp.states)
+    assert obj["blocks"][0][0] == "s0" and all(len(set(b)) == len(b) for b in obj["blocks"])
+    assert sum(map(len, obj["block_groups"].values())) < \
+        sum(map(len, imp.world.groups.values()))
+    new = load_problem(path)
+    expected = {g: frozenset(vs) for g, vs in imp.world.groups.items()}
+    assert dict(new.world.groups) == expected and dict(new.groups) == expected
+    old = dict(obj)
+    old["groups"] = {g: sorted(v for i in ids for v in obj["blocks"][i])
+                     for g, ids in old.pop("block_groups").items()}
+    del old["blocks"]
+    (tmp_path / "new" / "world.json").write_text(json.dumps(old))
+    assert dict(load_problem(path).world.groups) == expected
+    assert load_problem(path).world.edges == new.world.edges
+
+
+@pytest.mark.parametrize("change, key, words", [
+    ({"blocks": {"a": 1}}, "blocks", "must be a list of lists"),
+    ({"blocks": [["s0"], "s1"]}, "blocks[1]", "a block must be a list"),
+    ({"blocks": [["s0", "nowhere"]]}, "blocks[0]", "known vertex id"),
+    ({"block_groups": {"g": [0, 5]}}, "block_groups.g[1]", "names no block: there are 2"),
+    ({"block_groups": {"g": [True]}}, "block_groups.g[0]", "names no block"),
+    ({"block_groups": {"g": 0}}, "block_groups.g", "list of block indices"),
+    ({"block_groups": [0]}, "block_groups", "must be an object"),
+    ({"groups": {"g": ["s0"]}}, "block_groups.g", "both in groups and in block_groups"),
+])
+def test_bad_blocks_exit_2_naming_the_key(tmp_path, change, key, words):
+    world = {"vertices": {"s0": "act", "s0.go": "obs", "s1": "act"}, "initial": ["s0"],
+             "edges": [["s0", "s0.go", "go"], ["s0.go", "s1", "ok"]],
+             "blocks": [["s0", "s0.go"], ["s1"]], "block_groups": {"g": [0]}}
+    world.update(change)
+    (tmp_path / "world.json").write_text(json.dumps(world))
+    (tmp_path / "p.json").write_text(json.dumps({"world": "world.json", "goal": ["s1"]}))
+    r = CliRunner().invoke(app, ["closure", str(tmp_path / "p.json")], catch_exceptions=False)
+    assert r.exit_code == 2, r.output
+    assert "world.json" in r.stderr and key in r.stderr and words in r.stderr, r.stderr
+    assert "Traceback" not in r.output
+
+
+# ---------------------------------------------------------------- names that are keywords
+
+KW_DOMAIN = """(define (domain kw) (:requirements :typing :non-deterministic)
+  (:types place problem)
+  (:constants grid - problem)
+  (:predicates (at ?p - place) (solving ?x - problem))
+  (:action go :parameters (?a ?b - place ?x - problem)
+   :precondition (and (at ?a) (solving ?x))
+   :effect (oneof (and (at ?b) (not (at ?a))) (and))))"""
+KW_PROBLEM = """(define (problem kw1) (:domain kw)
+  (:objects here there - place)
+  (:init (at here) (solving grid)) (:goal (at there)))"""
+
+
+def test_a_type_named_like_a_parser_keyword_is_renamed(tmp_path):
+    """forest's type ``problem`` (IPC-2008): the parser refuses it, so it is renamed in
+    both files (not where it heads a list: ``(problem kw1)``), and the world is the one
+    of the same files renamed by hand."""
+    from synth.files.pddl.task import parse_task
+    (tmp_path / "d.pddl").write_text(KW_DOMAIN)
+    (tmp_path / "p.pddl").write_text(KW_PROBLEM)
+    imp = import_pddl(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    assert dict(imp.renamed) == {"problem": "problem-kw"}
+    by_hand = explore(parse_task(KW_DOMAIN.replace(" problem", " task"),
+                                 KW_PROBLEM.replace("- problem", "- task")))
+    assert imp.world.edges == by_hand.world.edges and imp.goal == by_hand.goal
+    assert dict(imp.world.groups) == dict(by_hand.world.groups)
+    r = CliRunner().invoke(app, ["import-pddl", str(tmp_path / "d.pddl"),
+                                 str(tmp_path / "p.pddl"), "-o", str(tmp_path / "out")],
+                           catch_exceptions=False)
+    assert r.exit_code == 0 and "renamed 'problem' to 'problem-kw'" in r.stderr, r.output
+
+
+def test_a_keyword_that_heads_a_list_is_still_refused(tmp_path):
+    """A predicate named ``problem`` is written ``(problem …)``, where renaming would
+    change the syntax: the parser's error stands (exit 2, file named)."""
+    (tmp_path / "d.pddl").write_text(KW_DOMAIN.replace("(solving ?x - problem)",
+                                                       "(problem ?x - place)"))
+    (tmp_path / "p.pddl").write_text(KW_PROBLEM)
+    r = CliRunner().invoke(app, ["import-pddl", str(tmp_path / "d.pddl"),
+                                 str(tmp_path / "p.pddl"), "-o", str(tmp_path / "out")],
+                           catch_exceptions=False)
+    assert r.exit_code == 2 and "keyword" in r.stderr and "d.pddl" in r.stderr, r.output
+    assert "Traceback" not in r.output

@@ -218,9 +218,12 @@ def import_pddl(
             imported = pddl.import_pddl(domain, problem, observations=observations,
                                         max_states=max_states, deadline=deadline,
                                         progress=_import_progress)
+            for old, new in imported.renamed.items():
+                progress(f"renamed {old!r} to {new!r} in the PDDL files: the PDDL parser "
+                         f"refuses it as a keyword")
             if time.monotonic() - started > 1:
-                progress(f"writing {len(imported.world.vertices)} vertices and "
-                         f"{len(imported.world.edges)} edges to {output}")
+                progress(f"writing {len(imported.bare.vertices)} vertices and "
+                         f"{len(imported.bare.edges)} edges to {output}")
             stips, skipped = pddl.private_stipulations(imported, private or ())
             if skipped:
                 progress(f"--private: left out {', '.join(skipped)}: true in the initial "

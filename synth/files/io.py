@@ -58,6 +58,7 @@ from synth.files.checker import Checker, json_type
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
+from synth.files.blocks import BLOCK_KEYS, block_groups
 from synth.files.writing import EXAMPLES, copy_examples, json_text, save_json, save_pgraph
 from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
@@ -74,7 +75,7 @@ __all__ = ["pgraph_from_json", "filter_from_json", "problem_from_json", "load_pg
            "pgraph_to_json", "filter_to_json", "problem_to_json", "save_pgraph", "save_json",
            "json_text", "tune_collector", "document_kind", "copy_examples", "EXAMPLES"]
 
-PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
+PGRAPH_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations") + BLOCK_KEYS
 FILTER_KEYS = ("vertices", "initial", "edges", "alphabet")
 PROBLEM_KEYS = ("world", "goal", "plan", "terminal", "disclosure", "disclosure_options",
                 "observer", "scope", "groups", "stipulations", "solution")
@@ -247,6 +248,8 @@ def _pgraph(obj: object, file: str | None, deadline: Deadline = NO_DEADLINE) -> 
         edges.append((u, v, labels))
 
     groups = c.groups(obj["groups"], "groups", types) if "groups" in obj else {}
+    if "block_groups" in obj or "blocks" in obj:            # groups by blocks (MODEL §5)
+        groups.update(block_groups(c, obj, types, groups))
     try:
         return PGraph.build(types, initial, edges, actions=declared["actions"] or (),
                             observations=declared["observations"] or (), groups=groups)

@@ -65,24 +65,26 @@ def _label_json(labels: Iterable[str]) -> str | list[str]:
     return labels[0] if len(labels) == 1 else labels
 
 
-def _edges_json(g: PGraph | Filter, names: Mapping) -> list:
-    return [[names[e.source], names[e.target], _label_json(e.labels)] for e in g.edges]
+def _edges_json(g: PGraph | Filter, names: Mapping, each=iter) -> list:
+    return [[names[e.source], names[e.target], _label_json(e.labels)] for e in each(g.edges)]
 
 
-def pgraph_to_json(g: PGraph) -> dict:
+def pgraph_to_json(g: PGraph, each=iter) -> dict:
     """``g`` as a JSON object in the MODEL §5 format (names from :func:`vertex_names`).
 
     Vertices keep their order, ``initial`` and group members are sorted, an
     edge's label is a string when single and a sorted list otherwise.
     ``actions`` / ``observations`` are written (whole, sorted) only when the
     alphabet holds an event that no edge carries, so that reading the
-    object back gives the same alphabets.
+    object back gives the same alphabets.  ``each`` wraps the loops over the
+    vertices and the edges (e.g. to look at a deadline while a large graph is
+    converted).
     """
     names = vertex_names(g)
     out: dict[str, Any] = {
-        "vertices": {names[v]: g.types[v] for v in g.vertices},
+        "vertices": {names[v]: g.types[v] for v in each(g.vertices)},
         "initial": sorted(names[v] for v in g.initial),
-        "edges": _edges_json(g, names),
+        "edges": _edges_json(g, names, each),
     }
     if g.groups:
         out["groups"] = {n: sorted(names[v] for v in vs) for n, vs in g.groups.items()}

@@ -13,6 +13,7 @@ Modules
 -------
 names         injective NAMEs for atoms and actions, functional notation for events
 task          parse, check and ground a domain and problem
+keywords      names the parser refuses as keywords, renamed before parsing
 observations  observation labels: the outcome, or what a sensor file reveals
 world         the reachable states as a p-graph with goal and groups
 
@@ -32,7 +33,9 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from dataclasses import replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import Callable
 
 from json.encoder import encode_basestring_ascii as _escape
@@ -43,7 +46,7 @@ from synth.files.io import pgraph_to_json
 from synth.files.limits import checked, on_time
 from synth.files.pddl.names import group_name as gname, term_text
 from synth.files.pddl.observations import load_sensors, matches
-from synth.files.pddl.task import load_task
+from synth.files.pddl.keywords import load_renaming
 from synth.files.pddl.world import MAX_STATES, Imported, explore
 from synth.files.writing import file_mode
 from synth.model.formula import name_text
@@ -76,7 +79,9 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
     Returns
     -------
     Imported
-        ``world``, ``goal``, ``states`` (act vertex → true fluent atoms).
+        ``world``, ``goal``, ``states`` (act vertex → true fluent atoms);
+        ``renamed``: the names the PDDL parser refuses as keywords and what
+        they were renamed to (:mod:`synth.files.pddl.keywords`).
 
     Raises
     ------
@@ -86,10 +91,12 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
         ``max_states`` states, or a sensor model that leaves the world
         not state-determined.
     """
-    task = load_task(domain, problem)
+    task, renamed = load_renaming(domain, problem)
     on_time(deadline, "importing the PDDL problem (grounding)")
     sensors = load_sensors(observations, task) if observations is not None else None
-    return explore(task, sensors, max_states=max_states, deadline=deadline, progress=progress)
+    imported = explore(task, sensors, max_states=max_states, deadline=deadline,
+                       progress=progress)
+    return replace(imported, renamed=MappingProxyType(renamed)) if renamed else imported
 
 
 def private_stipulations(imported: Imported, patterns) -> tuple[list[str], list[str]]:
@@ -124,7 +131,7 @@ WRITE_CHECK_EVERY = 4096
 
 def schema_disclosure(imported: Imported) -> dict[str, str]:
     """h disclosing each ground action as its schema: ``move(hall,kitchen)`` → ``move`` (MODEL §1)."""
-    used = imported.world.actions
+    used = imported.bare.actions
     return {a.event: a.term[0] for a in imported.task.actions if a.event in used}
 
 
@@ -145,7 +152,9 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
         "stipulations": [...]}`` (``stipulations``, and a ``disclosure`` when
         given, e.g. from :func:`private_stipulations` and
         :func:`schema_disclosure`), no plan.  ``world.json`` holds W with its
-        groups, ``states.json`` the domain and problem names and, for each
+        groups by blocks (``blocks``: each state's act vertex and the obs
+        vertices after it; ``block_groups``: each atom's group as the states
+        where it holds, MODEL §5), ``states.json`` the domain and problem names and, for each
         ``act`` vertex, its true fluent atoms in functional notation.
         The texts are made first, then written to temporary files beside
         their targets and renamed over them, so a timeout or an error
@@ -163,10 +172,13 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")
-    world = pgraph_to_json(imported.world)
-    on_time(deadline, "importing the PDDL problem (writing world.json)")
-    texts = {"world.json": _lines(world, deadline, "importing the PDDL problem (writing "
-                                                    "world.json)")}
+    phase = "importing the PDDL problem (writing world.json)"
+    world = pgraph_to_json(imported.bare, lambda xs: checked(xs, deadline, phase,
+                                                             WRITE_CHECK_EVERY))
+    world["blocks"] = list(imported.blocks)           # the groups by blocks (MODEL §5)
+    world["block_groups"] = dict(imported.block_groups)
+    on_time(deadline, phase)
+    texts = {"world.json": _lines(world, deadline, phase)}
     text = {a: term_text(a) for atoms in imported.states.values() for a in atoms}.__getitem__
     texts["states.json"] = _lines(
         {"domain": imported.task.domain, "problem": imported.task.problem,
@@ -190,7 +202,8 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
 
 
 def _dump(x: object) -> str:
-    """``x`` as JSON text on one line: strings by the C escaper, lists element by element."""
+    """``x`` as JSON text on one line: strings by the C escaper, lists element by element
+    (a tuple, of strings or numbers, by the C encoder at once)."""
     if isinstance(x, str):
         return _escape(x)
     if isinstance(x, list):

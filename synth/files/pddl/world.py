@@ -54,7 +54,7 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from types import MappingProxyType
 from typing import Callable, Mapping
 
@@ -80,23 +80,42 @@ MAX_STATES = 100_000
 class Imported:
     """A PDDL task as a synth planning problem (W, V_goal) (MODEL §2).
 
-    ``world`` is W (state-determined, ``act`` vertices first in each
-    state's block), ``goal`` V_goal, ``states`` maps each ``act`` vertex
-    to the fluent atoms true in its state, ``task`` is the grounded task.
+    ``bare`` is W without its groups (state-determined, ``act`` vertices
+    first in each state's block), ``goal`` V_goal, ``states`` maps each
+    ``act`` vertex to the fluent atoms true in its state, ``task`` is the
+    grounded task.  The groups come by blocks (MODEL §5): ``blocks[i]`` is
+    state i's act vertex and the obs vertices after it, ``block_groups``
+    maps each group to the states (block indices, increasing) where its
+    atom holds.  ``renamed``: names of the PDDL files renamed before parsing
+    (:mod:`synth.files.pddl.keywords`).  ``world`` is W with the groups, built on first use: a
+    group per atom lists every vertex of its states, which on large worlds
+    costs more than the rest of the import (``write_imported`` writes the
+    blocks instead).
     """
 
-    world: PGraph
+    bare: PGraph
     goal: frozenset
     states: Mapping[str, frozenset] = field(repr=False)
     task: Task = field(repr=False)
+    blocks: tuple = field(default=(), repr=False)
+    block_groups: Mapping[str, tuple] = field(default_factory=dict, repr=False)
+    renamed: Mapping[str, str] = field(default_factory=dict, repr=False)
+
+    @cached_property
+    def world(self) -> PGraph:
+        """W with its groups (each the union of its blocks)."""
+        w, blocks = self.bare, self.blocks
+        groups = {name: [v for i in ids for v in blocks[i]]
+                  for name, ids in self.block_groups.items()}
+        return new_pgraph(dict(w.types), w.initial, w.edges, w.actions, w.observations, groups)
 
     def summary(self) -> dict:
         """Counts for a report: states, vertices, edges, goal states, groups, events."""
-        w = self.world
+        w = self.bare
         return {"domain": self.task.domain, "problem": self.task.problem,
                 "states": len(self.states), "vertices": len(w.vertices), "edges": len(w.edges),
-                "goal": len(self.goal), "groups": len(w.groups), "actions": len(w.actions),
-                "observations": len(w.observations)}
+                "goal": len(self.goal), "groups": len(self.block_groups),
+                "actions": len(w.actions), "observations": len(w.observations)}
 
 
 def _describe(state: frozenset, limit: int = 6) -> str:
@@ -265,7 +284,8 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]],
     types: dict[str, str] = {}
     edges = []
     actions, observations = set(), set()
-    members: dict[str, list[str]] = {names[a]: [] for a in atoms}
+    members: dict[str, list[int]] = {names[a]: [] for a in atoms}     # group → states
+    blocks = []
     suffix = {}
     for i, (s, row) in enumerate(checked(zip(order, moves), deadline, "importing the PDDL "
                                          "problem (building the world)", CHECK_EVERY)):
@@ -285,11 +305,13 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]],
                 by_target.setdefault(j, []).append(label)
                 observations.add(label)
             edges.extend(Edge(o, act[j], frozenset(ls)) for j, ls in by_target.items())
+        blocks.append(tuple(here))
         for a in s:
-            members[names[a]].extend(here)
+            members[names[a]].append(i)
     # one Edge per (source, target) already: no merging needed (the graph is still validated)
-    world = new_pgraph(types, [act[0]], edges, actions, observations, members)
+    world = new_pgraph(types, [act[0]], edges, actions, observations)
     on_time(deadline, "importing the PDDL problem (building the world)")
     goal = frozenset(act[i] for i, s in enumerate(order) if holds(task.goal, s))
     states = MappingProxyType({act[i]: s for i, s in enumerate(order)})
-    return Imported(world, goal, states, task)
+    return Imported(world, goal, states, task, tuple(blocks),
+                    MappingProxyType({g: tuple(ids) for g, ids in members.items()}))
