@@ -182,7 +182,7 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     text = {a: term_text(a) for atoms in imported.states.values() for a in atoms}.__getitem__
     texts["states.json"] = _lines(
         {"domain": imported.task.domain, "problem": imported.task.problem,
-         "states": {v: sorted(map(text, atoms)) for v, atoms in
+         "states": {v: tuple(sorted(map(text, atoms))) for v, atoms in
                     checked(imported.states.items(), deadline, "importing the PDDL problem "
                             "(writing states.json)", WRITE_CHECK_EVERY)}},
         deadline, "importing the PDDL problem (writing states.json)")

@@ -261,7 +261,7 @@ def _applicability(task: Task):
         found = [x for x in free]
         for atom in s:
             found.extend(by_key.get(atom, ()))
-        found.sort(key=lambda x: x[0])
+        found.sort()                    # by task order: the numbers n are distinct
         return [a for _, a, lits in found
                 if (holds(a.precondition, s) if lits is None
                     else lits[0] <= s and not lits[1] & s)]
