@@ -5,7 +5,7 @@ the public collection https://github.com/AI-Planning/fond-domains (its files
 are read where they are, never copied into this repository):
 
     python benchmarks/fond.py PATH [--k 2] [--timeout 60] [--max-states 100000]
-                              [--pair-timeout S] [--domains NAME ...] [--jobs 1]
+                              [--pair-timeout S] [--domains NAME ...] [--jobs 1] [--skip N]
                               [--budget S] [--import-only] [--skip-pair]
                               [--out benchmarks/results/fond.md]
 
@@ -22,8 +22,12 @@ it (``p_10_1.pddl`` → ``d_10_1-fixed.pddl``, ``d_10_1.pddl``; ``p01.pddl`` →
 NAME)`` is the problem's ``(:domain NAME)``.  ``-fixed`` files are the
 collection's own repairs (declared requirements, fixed PDDL bugs), so they
 come first.  A problem without a domain file is reported, not run.  Only the
-folder's own files count, unless it has none: then its sub-folders' (so
-``forest/original-problems``, the unrepaired IPC files, is left out).
+folder's own files count, unless it has none: then its sub-folders'; a
+sub-folder of a folder with files of its own is a domain of its own, named
+by its path (``forest/original-problems``, the unrepaired IPC files, whose
+type ``problem`` ``import-pddl`` renames: the ``pddl`` package refuses it
+as a keyword).  ``--skip N`` leaves out the N smallest problems of each
+domain (to measure the next ones).
 
 **Order** (:func:`smallest`): problems by file size in bytes, then by name
 with numbers compared as numbers (``p2`` before ``p10``); the ``--k``
@@ -44,8 +48,10 @@ environment) with a time limit, so a slow problem cannot hang the run:
 2. ``synth closure --json`` under ``--solution strong`` and
    ``--solution strong-cyclic``: solvable, and the size of P* (vertices,
    edges).
-3. ``synth find-pair --json --timeout T`` (strong plans: find-pair refuses
-   strong-cyclic problems) on the problem with a generated stipulation:
+3. ``synth find-pair --json --timeout T --solution C`` on the problem with a
+   generated stipulation, C ``strong`` when a strong plan exists and
+   ``strong-cyclic`` when only a strong-cyclic one does (marked ``(sc)`` in the
+   table):
    ``not only(G)`` for each ground atom G of one predicate, the atoms true
    in the initial state left out (as ``import-pddl --private`` does, since
    the observer knows the start).  The predicate (:func:`private_predicate`)
@@ -161,7 +167,12 @@ def discover(root: Path) -> dict[str, list[Problem]]:
     if (root / "benchmarks").is_dir():
         root = root / "benchmarks"
     found: dict[str, list[Problem]] = {}
-    for folder in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+    folders = sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith("."))
+    for folder in list(folders):        # a folder with its own files: its sub-folders apart
+        if any(folder.glob("*.pddl")):
+            folders += sorted(p for p in folder.iterdir() if p.is_dir() and any(p.glob("*.pddl")))
+    for folder in folders:
+        name = folder.relative_to(root).as_posix()
         files = sorted(folder.glob("*.pddl")) or sorted(folder.rglob("*.pddl"))
         kinds = {f: kind_of(f) for f in files}
         domains = {f: k for f, k in kinds.items() if k[0] == "domain"}
@@ -171,8 +182,8 @@ def discover(root: Path) -> dict[str, list[Problem]]:
         out = []
         for p in problems:
             d, note = _domain_for(p, domains, kinds[p][2])
-            out.append(Problem(folder.name, p, d, p.stat().st_size, note))
-        found[folder.name] = out
+            out.append(Problem(name, p, d, p.stat().st_size, note))
+        found[name] = out
     return found
 
 
@@ -194,9 +205,10 @@ def _domain_for(problem: Path, domains: dict, wanted: str | None) -> tuple[Path 
     return None, f"{len(same)} domain files define {wanted}: " + ", ".join(f.name for f in same)
 
 
-def smallest(problems: list[Problem], k: int) -> list[Problem]:
-    """The ``k`` smallest problems (file size, then natural name order)."""
-    return sorted(problems, key=lambda p: (p.size, _natural(str(p.problem))))[:k]
+def smallest(problems: list[Problem], k: int, skip: int = 0) -> list[Problem]:
+    """The ``k`` smallest problems (file size, then natural name order) after the ``skip``
+    smallest."""
+    return sorted(problems, key=lambda p: (p.size, _natural(str(p.problem))))[skip:skip + k]
 
 
 # --------------------------------------------------------------------- steps
@@ -370,6 +382,7 @@ class Row:
     predicate: str = ""
     stipulations: int | None = None
     pair_status: str = ""
+    pair_solution: str = ""
     pair_d: int | None = None
     pair_p: int | None = None
     pair_s: float | None = None
@@ -446,8 +459,12 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
     spec["stipulations"] = stips
     private = out / "problem-private.json"
     private.write_text(json.dumps(spec))
+    # the concept the problem has plans for: strong if any, else strong-cyclic (FOND's)
+    row.pair_solution = "strong-cyclic" if row.strong != "yes" and row.cyclic == "yes" \
+        else "strong"
     code, so, err, secs = run(synth_command() + ["find-pair", str(private), "--json",
-                                                 "--timeout", str(args.pair_timeout)],
+                                                 "--timeout", str(args.pair_timeout),
+                                                 "--solution", row.pair_solution],
                               args.pair_timeout + 30)
     row.pair_s = round(secs, 2)
     if code is None:
@@ -510,7 +527,8 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
             if r not in agree:
                 lines.append(f"  - DISAGREES: {r.domain}/{r.problem}: synth {r.strong}/{r.cyclic}, "
                              f"oracle {r.oracle_strong}/{r.oracle_cyclic}")
-        pairs = [r.pair_status for r in ok if r.pair_status]
+        pairs = [r.pair_status + (" (strong-cyclic)" if r.pair_solution == "strong-cyclic"
+                                  else "") for r in ok if r.pair_status]
         lines.append("- find-pair: " + ", ".join(f"{s} {pairs.count(s)}" for s in sorted(set(pairs))))
         lines.append("")
     small = [r for r in ok if r.states <= 100_000]
@@ -533,8 +551,10 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
         if not args.import_only:
             orc = f"{r.oracle_strong}/{r.oracle_cyclic}" if r.oracle_strong else ""
             dp = f"{r.pair_d}/{r.pair_p}" if r.pair_d is not None else ""
+            pair = r.pair_status + (" (sc)" if r.pair_solution == "strong-cyclic"
+                                    and r.pair_status else "")
             cells += [r.strong, r.strong_closure, r.cyclic, r.cyclic_closure, orc, r.predicate,
-                      r.stipulations, r.pair_status, dp, r.pair_s]
+                      r.stipulations, pair, dp, r.pair_s]
         cells += [r.message.replace("|", "\\|")]
         lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     if missing:
@@ -547,6 +567,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("path", type=Path)
     ap.add_argument("--k", type=int, default=2)
+    ap.add_argument("--skip", type=int, default=0, help="leave out the N smallest of each domain")
     ap.add_argument("--timeout", type=float, default=60, help="per step (import, each closure)")
     ap.add_argument("--pair-timeout", type=float, default=None, help="find-pair's (default --timeout)")
     ap.add_argument("--max-states", type=int, default=100_000)
@@ -570,7 +591,7 @@ def main(argv=None) -> int:
         if unknown:
             ap.error("no such domain: " + ", ".join(sorted(unknown)))
         found = {d: found[d] for d in args.domains}
-    chosen = [p for d in found for p in smallest(found[d], args.k)]
+    chosen = [p for d in found for p in smallest(found[d], args.k, args.skip)]
     missing = [p for d in found for p in found[d] if p.domain is None]
     lock = threading.Lock()
     with tempfile.TemporaryDirectory(prefix="fond-") as tmp:

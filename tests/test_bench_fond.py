@@ -61,6 +61,30 @@ def test_discover_both_layouts_and_order(tmp_path):
     # by size, then p2 before p10
     assert [p.name for p in fond.smallest(found["shared"], 2)] == ["p2", "p10"]
     assert [p.name for p in fond.smallest(found["per"], 1)] == ["p_1_1"]
+    assert [p.name for p in fond.smallest(found["shared"], 2, skip=1)] == ["p10", "p1"]
+
+
+def test_a_sub_folder_beside_own_files_is_a_domain_of_its_own(tmp_path):
+    """forest/original-problems: the folder's own files are one domain, the sub-folder's
+    another, named by its path; a folder with no files of its own takes its sub-folders'."""
+    fond = _fond()
+    forest = tmp_path / "benchmarks" / "forest"
+    (forest / "original-problems").mkdir(parents=True)
+    (forest / "domain.pddl").write_text(_domain("f"))
+    (forest / "p1.pddl").write_text(_problem("p1", "f"))
+    (forest / "original-problems" / "domain-fixed.pddl").write_text(_domain("f"))
+    (forest / "original-problems" / "p1.pddl").write_text(_problem("p1", "f"))
+    nested = tmp_path / "benchmarks" / "nested" / "inner"
+    nested.mkdir(parents=True)
+    (nested / "domain.pddl").write_text(_domain("n"))
+    (nested / "p1.pddl").write_text(_problem("p1", "n"))
+    found = fond.discover(tmp_path)
+    assert sorted(found) == ["forest", "forest/original-problems", "nested"]
+    (mine,) = found["forest"]
+    (theirs,) = found["forest/original-problems"]
+    assert mine.domain == forest / "domain.pddl"
+    assert theirs.domain == forest / "original-problems" / "domain-fixed.pddl"
+    assert found["nested"][0].domain == nested / "domain.pddl"
 
 
 def test_private_predicate_and_oracle():
