@@ -289,7 +289,9 @@ def find_pair(
     Stipulations in hindsight, later(...), are honoured by cuts: the exact
     constraint of each pair of streams where a candidate D fails them (scope
     executed, --divulge cover|decoy: every D inside which no plan's streams
-    pass them is excluded, and --certify is refused).
+    pass them is excluded, and --certify is refused).  With --solution
+    strong-cyclic (or the problem's key) P solves strong-cyclically: it may
+    retry, and must reach the goal from every state it reaches (MODEL §2.1).
     Exit 0 found, 1 none (proven within the bound stated), 3 unknown.
     """
     with guard():
