@@ -156,7 +156,7 @@ def main(argv=None) -> int:
                 states, _, _ = Naive(dfile, pfile).expand(limit=10 ** 7)
                 t_naive = time.perf_counter() - t
                 assert len(states) == len(imp.states)
-            rows.append((k, len(imp.states), len(imp.world.vertices), len(imp.world.edges),
+            rows.append((k, len(imp.states), len(imp.bare.vertices), len(imp.bare.edges),
                          len(task.actions), t_load, t_explore, t_write, t_naive, cpu))
             print(f"k={k}: {rows[-1]}", file=sys.stderr)
         pfile = tmp / "problem-limit.pddl"
