@@ -15,6 +15,7 @@ PlanFamilies
 from __future__ import annotations
 
 from synth.inference.decoy import is_bottom
+from synth.encodings.cyclic import rank_distance_to_terminal, rank_plan_support
 from synth.model.problem import STRONG_CYCLIC
 
 __all__ = ["PlanFamilies"]
@@ -126,7 +127,9 @@ class PlanFamilies:
 
         S[root] and S closed under the policy (non-goal act pairs) and every
         observation (non-goal obs pairs), S → green; exact by supports from a
-        pair of smaller rank (the green ranks decrease along the plan).
+        pair of smaller rank (the green ranks decrease along the plan; for
+        strong-cyclic problems, whose plans may cycle, a rank of S's own,
+        :func:`synth.encodings.cyclic.rank_plan_support`).
         Strictness: at a pair S reaches, D has an event the plan does not
         take (an unchosen action, or any event after a goal).
         """
@@ -140,6 +143,8 @@ class PlanFamilies:
         if self.pair == "decoy":
             self.decoy_cover()
         support: dict = {}
+        cyclic = self.inst.problem.solution == STRONG_CYCLIC   # the plan may cycle
+        srank = {key: m.new_int_var(0, len(S), "") for key in S} if cyclic else None
         for s, e, t in g.edges:
             if goal[s]:
                 continue
@@ -148,6 +153,8 @@ class PlanFamilies:
                     via = [S[s, d], self.b[d, e, d2]] + ([self.pol[s, d, e]] if act[s] else [])
                     sup = self.g.and_(via)
                     m.add_implication(sup, S[t, d2])
+                    if cyclic:
+                        sup = rank_plan_support(m, srank, via, (s, d), (t, d2))
                     support.setdefault((t, d2), []).append(sup)
         for key, v in S.items():
             if key != (g.initial, 0):
@@ -167,13 +174,16 @@ class PlanFamilies:
     def solves_itself(self):
         """D is itself a plan that solves the problem (section 14): at every reached pair,
         only actions W allows, every observation at a non-terminal obs pair, terminal only
-        at the goal; the reached part is acyclic by integer ranks.  ``strict_inside``: some
+        at the goal; the reached part is acyclic by integer ranks (strong-cyclic problems:
+        the ranks are distances to a goal-terminal pair instead,
+        :func:`synth.encodings.cyclic.rank_distance_to_terminal`).  ``strict_inside``: some
         reached pair leaves out an event that does not lead to ``⊥``."""
         m, N, inst = self.model, self.N, self.inst
         g, goal, act = self._pair_graph()
         terminal = [self.g.and_([self.b[d, e, -1] for e in range(self.E)]) for d in range(N)]
         top = len(g.states) * N
         rank = {(s, d): m.new_int_var(0, top, "") for s in range(len(g.states)) for d in range(N)}
+        cyclic = inst.problem.solution == STRONG_CYCLIC
         leave_out = []
         for s in range(len(g.states)):
             events = {e: t for _, e, t in (g.edges[k] for k in g.outgoing[s])}
@@ -191,9 +201,15 @@ class PlanFamilies:
                         m.add_implication(x, terminal[d])
                 if not goal[s]:
                     m.add_implication(x, self.g.neg(terminal[d]))
+                steps = [((t, d2), self.b[d, e, d2]) for e, t in events.items()
+                         for d2 in range(N)]
+                if cyclic:          # a distance to a goal-terminal pair, not acyclicity
+                    rank_distance_to_terminal(m, self.g, rank, (s, d), x, steps,
+                                              terminal[d] if goal[s] else False)
+                else:
+                    for (t, d2), b in steps:
+                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, b])
                 for e, t in events.items():
-                    for d2 in range(N):
-                        m.add(rank[t, d2] < rank[s, d]).only_enforce_if([x, self.b[d, e, d2]])
                     st = g.states[t]
                     bottom = is_bottom(st)
                     if self.strict_inside and not bottom:

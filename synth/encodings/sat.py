@@ -44,7 +44,8 @@ from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.bounded import (BoundedEncoding, Model, ReachedSets, configured,
                                      every_observer_state)
 from synth.encodings.cnf import CnfBuilder
-from synth.model.problem import EXECUTED
+from synth.encodings.cyclic import CyclicCuts, CyclicReachedCuts
+from synth.model.problem import EXECUTED, STRONG_CYCLIC
 from synth.encodings.instance import Clock, Instance, StateGraph, reached_within
 from synth.encodings.sat_loops import LoopCuts, find_cycle
 from synth.encodings.sat_plans import PlanFamilies
@@ -93,7 +94,7 @@ class SatConfig:
     spine: tuple | None = None
 
 
-class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, PlanFamilies, _SatModel,
+class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, CyclicCuts, PlanFamilies, _SatModel,
                   BoundedEncoding):
     """Bounded D with at most ``capacity`` vertices (see ``encodings/sat.md``).
 
@@ -394,7 +395,7 @@ class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, PlanFamilies, _SatModel,
         return self.overflow is not None and -self.overflow in set(self.cnf.solver.get_core() or ())
 
 
-class SatReachedSets(_SatModel, ReachedSets):
+class SatReachedSets(CyclicReachedCuts, _SatModel, ReachedSets):
     """Existence at any size (explicit or ``world`` observer), MODEL §4's facts.
 
     r(m) for each state m = (w, B) of M = W ⊗ h⁻¹⟨SDE(I)⟩: m ∈ R.  R contains
@@ -453,7 +454,8 @@ class SatReachedSets(_SatModel, ReachedSets):
         from the start (exact: completion); decoy: every state of R green.
         Strictness and the stipulations (on R, or in scope ``executed`` on the
         states S reaches) as in the bounded model.  Policy cycles are cut
-        lazily.
+        lazily (strong-cyclic problems: green states that reach no goal, and
+        unfounded S states, :mod:`synth.encodings.cyclic`).
         """
         cnf, inst, g = self.cnf, self.inst, self.g
         r = self.r
@@ -539,6 +541,8 @@ class SatReachedSets(_SatModel, ReachedSets):
         unfounded = R - reached_within(g, R)
         if not unfounded:
             self.R = R
+            if self.pair is not None and self.inst.problem.solution == STRONG_CYCLIC:
+                return self.cut_cyclic_pair()
             return self.pair is not None and self._cut_pair_cycle(R)
         external = [self.cnf.var("par", k) for t in unfounded for k in g.incoming[t]
                     if g.edges[k][0] not in unfounded]

@@ -30,7 +30,9 @@ class PlanFamilies:
         pol(s, d, e): the action it takes at a non-goal act pair (D must have
         it); a green non-goal obs pair needs every observation of W in D, each
         leading to a green pair.  A policy cycle among green pairs is cut
-        lazily (:meth:`cut_unfounded`), so green is the plan closure of W ⊗ D.
+        lazily (:meth:`cut_unfounded`), so green is the plan closure of W ⊗ D (for
+        strong-cyclic problems, green pairs that reach no goal pair are cut instead,
+        :mod:`synth.encodings.cyclic`).
         """
         cnf, N = self.cnf, self.N
         g, goal, act = self._pair_graph()
@@ -118,7 +120,9 @@ class PlanFamilies:
         a non-terminal d at an obs s handles every observation of W there;
         d is terminal (no out-edge) only at the goal, and nowhere but at the
         goal may an execution stop.  Cycles of the reached part are cut
-        lazily (:meth:`cut_unfounded`).  With ``strict_inside`` some reached
+        lazily (:meth:`cut_unfounded`; strong-cyclic problems: reached pairs that
+        reach no goal-terminal pair, :mod:`synth.encodings.cyclic`).  With
+        ``strict_inside`` some reached
         pair also leaves out an event of the (derived) world that does not
         lead to a vertex named ``⊥``: P strictly inside the D it was derived
         from.
