@@ -55,10 +55,12 @@ from typing import Any, Iterable, Mapping
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import FormulaError, InputError, located
 from synth.files.checker import Checker, json_type
+from synth.files.fast_read import pgraph_arrays
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
 from synth.files.writing import EXAMPLES, copy_examples, json_text, save_json, save_pgraph
+from synth.model.arrays import ArrayPGraph
 from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
 from synth.model.formula import Later, check_names, parse
@@ -347,7 +349,15 @@ def read_json(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> o
 
 @_gc_paused()
 def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> PGraph:
-    """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
+    """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`).
+
+    A large file that :func:`synth.files.fast_read.pgraph_arrays` reads is an
+    :class:`~synth.model.arrays.ArrayPGraph` (the same graph, built from arrays).
+    """
+    on_time(deadline, f"reading {path}")
+    arrays = pgraph_arrays(path)
+    if arrays is not None:
+        return ArrayPGraph(arrays)
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 

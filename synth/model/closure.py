@@ -25,10 +25,15 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from itertools import compress
 from types import MappingProxyType
 from typing import Iterable, Mapping
 
+import numpy as np
+
 from synth.errors import InputError
+from synth.model.arrays import ArrayPGraph
+from synth.model.fast_ops import GREEN, RED, closure_colours
 from synth.model.ops import new_pgraph, state_determined_witness, union
 from synth.model.pgraph import ACT, PGraph, Vertex
 from synth.model.problem import STRONG, STRONG_CYCLIC, check_solution
@@ -129,6 +134,8 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
                          "two or more vertices", key="world", value=list(w))
     check_solution(solution)
     goal = frozenset(goal)
+    if isinstance(world, ArrayPGraph) and solution == STRONG:
+        return _array_closure(world, goal)
     types = world.types
     for v in goal:
         if v not in types:
@@ -190,6 +197,31 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
     green = frozenset(v for v, c in colour.items() if c == _GREEN)
     red = frozenset(v for v, c in colour.items() if c == _RED)
     return _result(world, green, red, policy)
+
+
+def _array_closure(world: ArrayPGraph, goal: frozenset) -> Closure:
+    """:func:`closure` (strong) on the arrays of W: the colours and π of
+    :func:`synth.model.fast_ops.closure_colours`, P* an :class:`ArrayPGraph`."""
+    A = world.arrays
+    where = A.positions
+    mask = np.zeros(A.n, bool)
+    for v in goal:
+        i = where.get(v)
+        if i is None:
+            raise InputError("goal vertex is not a world vertex", key="goal", value=v)
+        mask[i] = True
+    colour, chosen = closure_colours(A, mask)
+    names, labels = A.names, A.labels
+    green_mask = colour == GREEN
+    green = frozenset(compress(names, green_mask.tolist()))
+    red = frozenset(compress(names, (colour == RED).tolist()))
+    picked = np.flatnonzero(chosen >= 0)
+    policy = MappingProxyType(dict(zip([names[i] for i in picked.tolist()],
+                                       [labels[x] for x in chosen[picked].tolist()])))
+    initial = A.initial[green_mask[A.initial]]
+    if not len(initial):
+        return Closure(None, policy, green, red, False)
+    return Closure(ArrayPGraph(A.subgraph(green_mask, initial)), policy, green, red, True)
 
 
 def _result(world: PGraph, green: frozenset, red: frozenset, policy: dict) -> Closure:

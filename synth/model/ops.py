@@ -43,6 +43,8 @@ from collections import deque
 from typing import Iterable, Iterator, Mapping
 
 from synth.errors import InputError
+from synth.model.arrays import ArrayPGraph
+from synth.model.fast_ops import plainly_state_determined
 from synth.model.inclusion import compare, inclusion_witness
 from synth.model.pgraph import Edge, Filter, PGraph
 from synth.model.primitives import (Word, check_graph, new_filter, new_pgraph, ordered_initial,
@@ -182,6 +184,8 @@ _WITNESSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _witness(G) -> Word | None:
+    if isinstance(G, ArrayPGraph) and plainly_state_determined(G.arrays):
+        return None
     init = ordered_initial(G)
     if len(init) >= 2:
         return ()

@@ -1,0 +1,408 @@
+"""Reading a large p-graph file straight into arrays (MODEL §5), or declining to.
+
+:func:`pgraph_arrays` reads the bytes of a p-graph file with numpy and
+returns its :class:`~synth.model.arrays.GraphArrays` without making a
+Python object per vertex, edge or label: the strings are located by their
+quotes, the structure between them is matched by regular expressions over
+a skeleton (each string one ``"``), and vertex names are interned by
+packing each name's bytes into 64-bit words and sorting.
+
+It only ever says yes to a file that the reference reader
+(:func:`synth.files.io.load_pgraph`) accepts, with the same graph.  It
+returns None, and the caller reads the file the reference way (which then
+names the file, key and value of any fault), whenever the file is small,
+is not plain ASCII, holds a backslash escape, a number or a literal, a key
+given twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
+reference would refuse: the limits of :mod:`synth.files.limits` hold
+because nothing outside them gets this far.
+
+Functions
+---------
+pgraph_arrays
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+from numpy.lib.stride_tricks import as_strided
+
+from synth.files.limits import check_document
+from synth.model.arrays import INDEX, GraphArrays
+from synth.model.pgraph import ACT, OBS
+
+__all__ = ["pgraph_arrays", "MIN_BYTES", "MAX_NAME_BYTES"]
+
+#: Files smaller than this are left to the reference reader.
+MIN_BYTES = 1 << 20
+#: Longer strings send the file to the reference reader.
+MAX_NAME_BYTES = 128
+
+_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
+_Q = ord('"')
+_SKELETON = np.zeros(256, bool)
+_SKELETON[[ord(c) for c in '"{}[]:,']] = True
+_SPACE = np.zeros(256, bool)
+_SPACE[[ord(c) for c in " \t\n\r"]] = True
+_OPEN = np.zeros(256, np.int8)
+_OPEN[[ord("{"), ord("[")]] = 1
+_OPEN[[ord("}"), ord("]")]] = -1
+_VERTICES = re.compile(rb'\{(?:":"(?:,":")*)?\}')
+_EDGE = rb'\[",",(?:"|\[(?:"(?:,")*)\])\]'
+_EDGES = re.compile(rb'\[(?:' + _EDGE + rb'(?:,' + _EDGE + rb')*)?\]')
+
+
+class _Decline(Exception):
+    """The file is not for this reader (the reference one decides)."""
+
+
+def pgraph_arrays(path: str | os.PathLike, min_bytes: int = MIN_BYTES) -> GraphArrays | None:
+    """The p-graph in the file ``path`` as arrays, or None to leave it to the reference reader.
+
+    When it returns arrays, ``load_pgraph(path)`` would return a PGraph with
+    the same vertices (in file order), types, initial vertices, edges
+    (merged as :meth:`PGraph.build` merges them), alphabets and groups.
+    """
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+        if len(data) < min_bytes:
+            return None
+        return _read(data)
+    except (_Decline, OSError, ValueError, KeyError, TypeError, IndexError):
+        return None
+
+
+_CHUNK = 1 << 23         # bytes scanned at a time: temporaries stay small and are reused
+
+
+class _Strings:
+    """Strings of the buffer ``buf``: where each starts (after its quote) and its length."""
+
+    def __init__(self, buf: np.ndarray, starts: np.ndarray, lens: np.ndarray):
+        self.buf, self.starts, self.lens = buf, starts, lens
+
+    def take(self, which: np.ndarray) -> "_Strings":
+        return _Strings(self.buf, self.starts[which], self.lens[which])
+
+    def words(self, width: int) -> np.ndarray:
+        """Each string's bytes, zero-padded to ``8 * width``, as ``width`` uint64 words
+        (big-endian, so they compare as the strings do)."""
+        if len(self.lens) and int(self.lens.max()) > 8 * width:
+            raise _Decline("a string too long")
+        buf, n = self.buf, len(self.buf)
+        rows = as_strided(buf, shape=(n - 7, 8), strides=(1, 1))
+        out = np.empty((len(self.starts), width), np.uint64)
+        for j in range(width):
+            pos = self.starts + 8 * j
+            at = np.minimum(pos, n - 8)
+            w = rows[at].view(">u8")[:, 0].astype(np.uint64)
+            w <<= ((pos - at) * 8).astype(np.uint64)
+            keep = np.clip(self.lens - 8 * j, 0, 8)
+            mask = np.where(keep > 0, np.uint64(0xFFFFFFFFFFFFFFFF)
+                            << ((8 - np.maximum(keep, 1)) * 8).astype(np.uint64), np.uint64(0))
+            out[:, j] = w & mask
+        return out
+
+    def text(self) -> list[str]:
+        """The strings themselves (ASCII)."""
+        if not len(self.starts):
+            return []
+        step = self.lens + 1
+        sep = np.repeat(self.starts, step) + (
+            np.arange(int(step.sum())) - np.repeat(np.cumsum(step) - step, step))
+        chars = self.buf[sep]
+        chars[np.cumsum(step) - 1] = ord("\n")
+        return chars.tobytes().decode("ascii").split("\n")[:-1]
+
+
+class _Quoted(_Strings):
+    """The strings of a file, by their quotes (int32 positions); ``take`` makes the
+    starts and lengths of the ones asked for only."""
+
+    def __init__(self, buf: np.ndarray, opens: np.ndarray, closes: np.ndarray):
+        self.buf, self.opens, self.closes = buf, opens, closes
+
+    def take(self, which: np.ndarray) -> _Strings:
+        o = self.opens[which].astype(INDEX)
+        return _Strings(self.buf, o + 1, self.closes[which] - o - 1)
+
+
+def _fold(words: np.ndarray) -> np.ndarray:
+    """One 64-bit key per row of words (the word itself when there is one)."""
+    h = words[:, 0].copy()
+    for j in range(1, words.shape[1]):
+        h = h * np.uint64(0x9E3779B97F4A7C15) + words[:, j]
+    return h
+
+
+class _Interned:
+    """Distinct strings with an exact lookup (64-bit keys, checked word by word)."""
+
+    def __init__(self, strings: _Strings, width: int, unique: bool):
+        self.width = width
+        self.words = strings.words(width)
+        key = _fold(self.words)
+        self.order = np.argsort(key, kind="stable")
+        self.sorted = key[self.order]
+        if unique and len(key) > 1 and not (self.sorted[1:] != self.sorted[:-1]).all():
+            raise _Decline("a name twice, or two names with one key")
+
+    def find(self, strings: _Strings) -> np.ndarray:
+        """The index of each string; _Decline if one is not among them."""
+        if len(strings.lens) and int(strings.lens.max()) > 8 * self.width:
+            raise _Decline("an unknown name")
+        words = strings.words(self.width)
+        key = _fold(words)
+        at = np.searchsorted(self.sorted, key)
+        if len(key) and (at >= len(self.sorted)).any():
+            raise _Decline("an unknown name")
+        idx = self.order[at]
+        if not (self.words[idx] == words).all():
+            raise _Decline("an unknown name")
+        return idx
+
+
+def _width(*lens: np.ndarray) -> int:
+    longest = max((int(x.max()) for x in lens if len(x)), default=1)
+    if longest > MAX_NAME_BYTES:
+        raise _Decline("a long name")
+    return max(1, -(-longest // 8))
+
+
+def _scan(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
+    """(opening quotes, closing quotes, skeleton): the skeleton is the bytes outside
+    strings but whitespace, each string as its opening ``"``.  Chunk by chunk."""
+    opens, closes, skel = [], [], []
+    inside_at_start = False
+    for a in range(0, len(buf), _CHUNK):
+        c = buf[a:a + _CHUNK]
+        q = np.flatnonzero(c == _Q)
+        op, cl = (q[1::2], q[0::2]) if inside_at_start else (q[0::2], q[1::2])
+        marks = np.zeros(len(c) + 1, np.int8)
+        marks[0] = inside_at_start
+        marks[op] += 1
+        marks[cl + 1] -= 1
+        inside = np.cumsum(marks[:-1], dtype=np.int8).view(bool)   # quotes and strings
+        if (inside & (c < 0x20)).any():
+            raise _Decline("a control character in a string")
+        keep = ~inside
+        keep &= ~_SPACE[c]
+        keep[op] = True
+        sk = c[keep]
+        if not _SKELETON[sk].all():
+            raise _Decline("a number or a literal")
+        skel.append(sk.tobytes())
+        opens.append((op + a).astype(np.int32))
+        closes.append((cl + a).astype(np.int32))
+        inside_at_start ^= bool(len(q) % 2)
+    if inside_at_start:
+        raise _Decline("an unterminated string")
+    opens, closes = np.concatenate(opens), np.concatenate(closes)
+    if (opens[1:] == closes[:-1] + 1).any():
+        raise _Decline("two strings without a separator")
+    return opens, closes, b"".join(skel)
+
+
+_BRACKET = re.compile(rb"[\[\]{}]")
+
+
+def _end(text: bytes, a: int, key: str) -> int:
+    """Where the value of top-level ``key`` that starts at ``a`` ends (skeleton positions)."""
+    if key in ("vertices", "edges"):
+        m = (_VERTICES if key == "vertices" else _EDGES).match(text, a)
+        if m is None:
+            raise _Decline(key)
+        return m.end()
+    if text[a:a + 1] not in (b"[", b"{"):
+        raise _Decline(key)
+    depth = 0
+    for m in _BRACKET.finditer(text, a):
+        depth += 1 if m.group() in (b"[", b"{") else -1
+        if depth == 0:
+            return m.end()
+    raise _Decline(key)
+
+
+def _read(data: bytes) -> GraphArrays:
+    if b"\\" in data:
+        raise _Decline("escapes")
+    buf = np.frombuffer(data, np.uint8)
+    if buf.max() >= 128:
+        raise _Decline("not ASCII")
+    opens, closes, text = _scan(buf)
+    strings = _Quoted(buf, opens, closes)
+    if text[:1] != b"{" or text[-1:] != b"}":
+        raise _Decline("not one object")
+    spans: dict = {}
+    pos = 1
+    while True:
+        if text[pos:pos + 2] != b'":':
+            raise _Decline("not one object")
+        k = text.count(b'"', 0, pos)
+        (key,) = strings.take(np.array([k])).text()
+        if key in spans or key not in _KEYS:
+            raise _Decline("keys")
+        end = _end(text, pos + 2, key)
+        spans[key] = (pos + 2, end, text.count(b'"', 0, pos + 2), k)
+        if text[end:end + 1] == b"," and end + 1 < len(text) - 1:
+            pos = end + 1
+        elif end == len(text) - 1:
+            break
+        else:
+            raise _Decline("not one object")
+    if not {"vertices", "initial", "edges"} <= set(spans):
+        raise _Decline("keys")
+    return _graph(data, np.frombuffer(text, np.uint8), text, strings, opens, spans)
+
+
+def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key: str):
+    """A small section (initial, groups, alphabets) read by ``json`` with the limits held:
+    the bytes after its key's colon up to the next key (or the closing brace)."""
+    k = spans[key][3]
+    after = int(strings.closes[k]) + 1
+    nxt = [int(opens[s[3]]) for s in spans.values() if s[3] > k]
+    stop = min(nxt) if nxt else data.rindex(b"}")
+    raw = data[after:stop].decode("ascii").strip()
+    if not raw.startswith(":"):
+        raise _Decline(key)
+    raw = raw[1:].strip()
+    if nxt:
+        if not raw.endswith(","):
+            raise _Decline(key)
+        raw = raw[:-1]
+
+    def no_twice(pairs):
+        out = dict(pairs)
+        if len(out) != len(pairs):
+            raise _Decline("a key twice")
+        return out
+
+    value = json.loads(raw, object_pairs_hook=no_twice)
+    check_document(value)
+    return value
+
+
+def _strings_of(values: list) -> _Strings:
+    """Python strings as a _Strings (for lookups); each must be a non-empty string."""
+    if not all(type(v) is str and v for v in values):
+        raise _Decline("not a list of names")
+    joined = np.frombuffer(("\n".join(values) + "\n" + "\0" * 8).encode("ascii"), np.uint8)
+    lens = np.fromiter(map(len, values), INDEX, len(values))
+    starts = np.cumsum(lens + 1) - lens - 1
+    return _Strings(joined, starts, lens)
+
+
+def _edge_tokens(skel: np.ndarray, text: bytes, a: int, z: int, k0: int):
+    """(source, target, label) string numbers and the edge of each label, of the edges
+    section ``a:z`` of the skeleton whose first string is number ``k0``."""
+    m = text.count(b"[", a, z) - 1
+    plain = b"[" + b",".join([b'[",","]'] * m) + b"]" if m > 0 else b"[]"
+    if text[a:z] == plain:                          # one label per edge: triples
+        first = k0 + 3 * np.arange(m, dtype=INDEX)
+        return first, first + 1, first + 2, np.arange(m, dtype=INDEX)
+    sk = skel[a:z]
+    depth = np.cumsum(_OPEN[sk], dtype=np.int8)     # a string's depth: 2 in an edge, 3 in a list
+    tpos = np.flatnonzero(sk == _Q)
+    is_src = (sk[tpos - 1] == ord("[")) & (depth[tpos] == 2)
+    is_dst = np.r_[False, is_src[:-1]]              # the string after a source
+    is_lab = ~(is_src | is_dst)
+    et = k0 + np.arange(len(tpos), dtype=INDEX)
+    edge = np.cumsum(is_src, dtype=INDEX) - 1
+    return et[is_src], et[is_dst], et[is_lab], edge[is_lab]
+
+
+def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
+    a, z, k0, _ = spans["vertices"]
+    nv = (z - a - 1) // 4
+    if nv < 1:
+        raise _Decline("no vertex")
+    vt = k0 + 2 * np.arange(nv, dtype=INDEX)
+    keys, values = strings.take(vt), strings.take(vt + 1)
+    if not keys.lens.min() > 0:
+        raise _Decline("an empty name")
+    if (values.lens != 3).any():
+        raise _Decline("a vertex type")
+    kinds = values.words(1)[:, 0]
+    act_word, obs_word = (np.frombuffer(t.encode().ljust(8, b"\0"), ">u8").astype(np.uint64)[0]
+                          for t in (ACT, OBS))
+    act = kinds == act_word
+    if not (act | (kinds == obs_word)).all():
+        raise _Decline("a vertex type")
+
+    a, z, k0, _ = spans["edges"]
+    ends_u, ends_v, lab_tok, lab_edge = _edge_tokens(skel, text, a, z, k0)
+    lab_strings = strings.take(lab_tok)
+    if len(lab_strings.lens) and not lab_strings.lens.min() > 0:
+        raise _Decline("an empty label")
+    us, vs = strings.take(ends_u), strings.take(ends_v)
+    vertices = _Interned(keys, _width(keys.lens, us.lens, vs.lens), unique=True)
+    src, dst = vertices.find(us), vertices.find(vs)
+    if (act[src] == act[dst]).any():
+        raise _Decline("an edge joins two vertices of one type")
+    names = keys.text()
+
+    lw = lab_strings.words(_width(lab_strings.lens))
+    lkey = _fold(lw)
+    _, lfirst, linv = np.unique(lkey, return_index=True, return_inverse=True)
+    linv = linv.ravel()
+    if not (lw[lfirst][linv] == lw).all():
+        raise _Decline("two labels with one key")
+    found = lab_strings.take(lfirst).text()
+    labels = sorted(found)
+    at = {x: k for k, x in enumerate(labels)}
+    relabel = np.array([at[x] for x in found], INDEX)
+    lab = relabel[linv] if len(linv) else np.zeros(0, INDEX)
+    lsrc, ldst = src[lab_edge], dst[lab_edge]
+    kind = act[lsrc]
+    as_action = set(np.unique(lab[kind]).tolist())
+    as_observation = set(np.unique(lab[~kind]).tolist())
+    if as_action & as_observation:
+        raise _Decline("an event both an action and an observation")
+    acts = {labels[k] for k in as_action}
+    obss = {labels[k] for k in as_observation}
+
+    declared = {}
+    for k in ("actions", "observations"):
+        if k in spans:
+            value = _small(data, strings, opens, spans, k)
+            if not isinstance(value, list):
+                raise _Decline(k)
+            _strings_of(value)
+            declared[k] = set(value)
+    da, do = declared.get("actions", set()), declared.get("observations", set())
+    if ("actions" in declared and not acts <= da) or \
+            ("observations" in declared and not obss <= do) or acts & do or obss & da or da & do:
+        raise _Decline("the declared alphabets")
+    lookup = _Lookup(vertices)
+    initial = _small(data, strings, opens, spans, "initial")
+    if not isinstance(initial, list) or not initial:
+        raise _Decline("initial")
+    init = np.unique(lookup(initial))
+    if len(np.unique(act[init])) != 1:
+        raise _Decline("initial vertices of two types")
+    groups = {}
+    if "groups" in spans:
+        raw = _small(data, strings, opens, spans, "groups")
+        if not isinstance(raw, dict):
+            raise _Decline("groups")
+        for g, members in raw.items():
+            if not isinstance(members, list):
+                raise _Decline("a group")
+            groups[g] = np.unique(lookup(members)) if members else np.zeros(0, INDEX)
+    return GraphArrays(names, act, init.astype(INDEX), labels, lsrc.astype(INDEX), lab,
+                       ldst.astype(INDEX), frozenset(acts | da), frozenset(obss | do), groups)
+
+
+class _Lookup:
+    """Vertex indices of a list of Python strings (each must name a vertex)."""
+
+    def __init__(self, vertices: _Interned):
+        self.vertices = vertices
+
+    def __call__(self, values: list) -> np.ndarray:
+        return self.vertices.find(_strings_of(values))

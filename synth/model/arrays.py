@@ -1,0 +1,244 @@
+"""P-graphs as arrays: interned vertices and labels, transitions in numpy arrays (MODEL §1).
+
+:class:`GraphArrays` holds a p-graph as numbers: vertex ``i`` is
+``names[i]`` (its type in the boolean array ``act``), label ``k`` is
+``labels[k]`` (labels sorted, so label order is index order), and each
+transition (u, x, v) of an edge is one entry of the parallel arrays
+``src``, ``lab``, ``dst`` in the order the edges were given (a transition
+may repeat; the graph is the set).  :attr:`GraphArrays.out` is the CSR
+adjacency by source, transitions sorted by (source, label, target), and
+:attr:`GraphArrays.into` the reverse one, by target.
+
+:class:`ArrayPGraph` is a :class:`~synth.model.pgraph.PGraph` backed by a
+GraphArrays: the public fields (``types``, ``initial``, ``edges``, ...) are
+built from the arrays on first use, with exactly the values
+:meth:`PGraph.build` gives for the same data, so every algorithm that reads
+a PGraph reads it unchanged, and the array algorithms of
+:mod:`synth.model.fast_ops` read the arrays without building any of it.
+:func:`arrays_of` gives the arrays of any p-graph.
+
+>>> from synth.model.pgraph import ACT, OBS, PGraph
+>>> g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", ["go", "run"]), ("o", "a", "ok")])
+>>> A = arrays_of(g)
+>>> A.labels, A.act.tolist(), A.out.dst.tolist()
+(['go', 'ok', 'run'], [True, False], [1, 1, 0])
+>>> h = ArrayPGraph(A)
+>>> h.edges == g.edges, dict(h.types) == dict(g.types), sorted(h.actions)
+(True, True, ['go', 'run'])
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass, field
+from functools import cached_property
+from types import MappingProxyType
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from synth.model.pgraph import ACT, OBS, Edge, PGraph
+
+__all__ = ["GraphArrays", "Adjacency", "ArrayPGraph", "arrays_of", "edge_count", "INDEX"]
+
+#: The integer type of vertex and label indices.
+INDEX = np.int64
+
+
+@dataclass(frozen=True, eq=False)
+class Adjacency:
+    """CSR adjacency: the transitions of vertex ``v`` are ``ptr[v]:ptr[v+1]``, with the
+    other end ``end`` and the label ``lab`` (sorted by (label, end) within a vertex)."""
+
+    ptr: np.ndarray
+    end: np.ndarray
+    lab: np.ndarray
+
+    @property
+    def dst(self) -> np.ndarray:
+        """The other end (the target, for the adjacency by source)."""
+        return self.end
+
+    def owner(self) -> np.ndarray:
+        """The vertex each entry belongs to (the source, for the adjacency by source)."""
+        return np.repeat(np.arange(len(self.ptr) - 1, dtype=INDEX), np.diff(self.ptr))
+
+
+@dataclass(frozen=True, eq=False)
+class GraphArrays:
+    """A p-graph as arrays (module docstring); built by :func:`arrays_of` or a reader.
+
+    ``initial`` holds vertex indices in increasing order; ``actions`` and
+    ``observations`` are the alphabets (label strings); ``groups`` maps a
+    name to the sorted indices of its members.
+    """
+
+    names: Sequence
+    act: np.ndarray
+    initial: np.ndarray
+    labels: list
+    src: np.ndarray
+    lab: np.ndarray
+    dst: np.ndarray
+    actions: frozenset
+    observations: frozenset
+    groups: Mapping = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return len(self.names)
+
+    @cached_property
+    def out(self) -> Adjacency:
+        """The set of transitions, CSR by source, sorted by (source, label, target)."""
+        n, L = self.n, max(1, len(self.labels))
+        if n * n * L < 2 ** 62:
+            key = (self.src * L + self.lab) * n + self.dst
+            key = np.unique(key)
+            src, rest = np.divmod(key, L * n)
+            lab, dst = np.divmod(rest, n)
+        else:                                   # pragma: no cover - astronomically large
+            order = np.lexsort((self.dst, self.lab, self.src))
+            trip = np.stack([self.src[order], self.lab[order], self.dst[order]])
+            keep = np.ones(trip.shape[1], bool)
+            keep[1:] = (np.diff(trip, axis=1) != 0).any(axis=0)
+            src, lab, dst = trip[:, keep]
+        ptr = np.zeros(n + 1, INDEX)
+        np.cumsum(np.bincount(src, minlength=n), out=ptr[1:])
+        return Adjacency(ptr, dst.astype(INDEX), lab.astype(INDEX))
+
+    @cached_property
+    def into(self) -> Adjacency:
+        """The same transitions, CSR by target, sources in increasing order within a target."""
+        o = self.out
+        src = o.owner()
+        order = np.argsort(o.end, kind="stable")   # stable: sources stay increasing
+        ptr = np.zeros(self.n + 1, INDEX)
+        np.cumsum(np.bincount(o.end, minlength=self.n), out=ptr[1:])
+        return Adjacency(ptr, src[order], o.lab[order])
+
+    @cached_property
+    def positions(self) -> dict:
+        """Vertex name → index."""
+        return dict(zip(self.names, range(self.n)))
+
+    def subgraph(self, keep: np.ndarray, initial: np.ndarray) -> "GraphArrays":
+        """The sub-graph on the vertices where the boolean ``keep`` holds: the transitions with
+        both ends kept, in their order; ``initial`` (indices) as its initial vertices; the
+        alphabets kept, the groups restricted."""
+        new = np.cumsum(keep) - 1
+        t = keep[self.src] & keep[self.dst]
+        names = [v for v, k in zip(self.names, keep.tolist()) if k]
+        groups = {g: new[m[keep[m]]] for g, m in self.groups.items()}
+        return GraphArrays(names, self.act[keep], new[initial], self.labels, new[self.src[t]],
+                           self.lab[t], new[self.dst[t]], self.actions, self.observations, groups)
+
+
+def _type_names(act: np.ndarray) -> list:
+    return [ACT if a else OBS for a in act.tolist()]
+
+
+class ArrayPGraph(PGraph):
+    """A :class:`PGraph` whose fields are built from a :class:`GraphArrays` on first use.
+
+    ``arrays`` is the GraphArrays.  Valid by construction (the reader that
+    made the arrays checked what ``PGraph.build`` checks), so it is not
+    validated again.  Vertex ids are ``arrays.names``.
+    """
+
+    def __init__(self, arrays: GraphArrays):     # noqa: D107 - no dataclass __init__
+        object.__setattr__(self, "arrays", arrays)
+
+    @cached_property
+    def types(self) -> Mapping:              # type: ignore[override]
+        A = self.arrays
+        return MappingProxyType(dict(zip(A.names, _type_names(A.act))))
+
+    @cached_property
+    def vertices(self) -> tuple:
+        return tuple(self.arrays.names)
+
+    @cached_property
+    def initial(self) -> frozenset:          # type: ignore[override]
+        names = self.arrays.names
+        return frozenset(names[i] for i in self.arrays.initial.tolist())
+
+    @cached_property
+    def edges(self) -> tuple:                # type: ignore[override]
+        """One Edge per (source, target), in order of first mention, labels united (as
+        :meth:`PGraph.build` merges them)."""
+        A = self.arrays
+        names, labels = A.names, A.labels
+        if not len(A.src):
+            return ()
+        pair = A.src * A.n + A.dst
+        _, first, inverse = np.unique(pair, return_index=True, return_inverse=True)
+        rank = np.argsort(np.argsort(first, kind="stable"), kind="stable")[inverse.ravel()]
+        order = np.lexsort((A.lab, rank))
+        r, s, d, x = rank[order], A.src[order], A.dst[order], A.lab[order]
+        starts = np.flatnonzero(np.r_[True, r[1:] != r[:-1]]).tolist() + [len(r)]
+        s, d, x = s.tolist(), d.tolist(), x.tolist()
+        out = []
+        for a, b in zip(starts, starts[1:]):
+            out.append(Edge(names[s[a]], names[d[a]], frozenset(labels[k] for k in x[a:b])))
+        return tuple(out)
+
+    @cached_property
+    def actions(self) -> frozenset:          # type: ignore[override]
+        return self.arrays.actions
+
+    @cached_property
+    def observations(self) -> frozenset:     # type: ignore[override]
+        return self.arrays.observations
+
+    @cached_property
+    def groups(self) -> Mapping:             # type: ignore[override]
+        names = self.arrays.names
+        return MappingProxyType({g: frozenset(names[i] for i in m.tolist())
+                                 for g, m in self.arrays.groups.items()})
+
+    def __repr__(self) -> str:
+        return (f"PGraph({self.arrays.n} vertices, {edge_count(self)} edges, "
+                f"initial={sorted(map(str, self.initial))})")
+
+
+_ARRAYS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def arrays_of(G: PGraph) -> GraphArrays:
+    """The :class:`GraphArrays` of the p-graph ``G`` (its own for an :class:`ArrayPGraph`,
+    else built once and remembered: graphs are immutable)."""
+    if isinstance(G, ArrayPGraph):
+        return G.arrays
+    found = _ARRAYS.get(G)
+    if found is None:
+        found = _ARRAYS[G] = _from_pgraph(G)
+    return found
+
+
+def _from_pgraph(G: PGraph) -> GraphArrays:
+    names = list(G.vertices)
+    index = dict(zip(names, range(len(names))))
+    labels = sorted(G.alphabet | G.events)
+    li = {x: k for k, x in enumerate(labels)}
+    src, lab, dst = [], [], []
+    for e in G.edges:
+        u, v = index[e.source], index[e.target]
+        for x in e.labels:
+            src.append(u)
+            lab.append(li[x])
+            dst.append(v)
+    act = np.array([G.types[v] == ACT for v in names], bool)
+    initial = np.array(sorted(index[v] for v in G.initial), INDEX)
+    groups = {g: np.array(sorted(index[v] for v in m), INDEX) for g, m in G.groups.items()}
+    return GraphArrays(names, act, initial, labels, np.array(src, INDEX), np.array(lab, INDEX),
+                       np.array(dst, INDEX), G.actions, G.observations, groups)
+
+
+def edge_count(G) -> int:
+    """``len(G.edges)`` (edges with distinct (source, target)), without building the edges
+    of an :class:`ArrayPGraph`."""
+    if isinstance(G, ArrayPGraph) and "edges" not in G.__dict__:
+        A = G.arrays
+        return len(np.unique(A.src * A.n + A.dst))
+    return len(G.edges)

@@ -1,0 +1,170 @@
+"""The section 1–2 algorithms on :class:`~synth.model.arrays.GraphArrays` (MODEL §1, §2).
+
+The same answers as the reference algorithms of :mod:`synth.model.ops`
+and :mod:`synth.model.closure`, which read the dict-of-dicts adjacency of a
+:class:`~synth.model.pgraph.PGraph`, computed on the arrays with numpy: one
+step handles a whole frontier of vertices at once.
+
+Functions
+---------
+plainly_state_determined, closure_colours
+
+>>> from synth.model.arrays import arrays_of
+>>> from synth.model.pgraph import ACT, OBS, PGraph
+>>> w = PGraph.build({"s": ACT, "o": OBS, "g": ACT, "d": OBS}, ["s"],
+...                  [("s", "o", "go"), ("s", "d", "jump"), ("o", "g", "ok")])
+>>> A = arrays_of(w)
+>>> colour, policy = closure_colours(A, np.array([False, False, True, False]))
+>>> colour.tolist(), [A.labels[x] if x >= 0 else None for x in policy.tolist()]
+([1, 1, 1, 2], ['go', None, None, None])
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from synth.model.arrays import INDEX, GraphArrays
+
+__all__ = ["plainly_state_determined", "closure_colours", "GREY", "GREEN", "RED"]
+
+GREY, GREEN, RED = 0, 1, 2
+
+#: Frontiers smaller than this are stepped vertex by vertex in Python (a numpy call
+#: costs microseconds whatever its size: a long chain of tiny frontiers would pay it
+#: once per vertex).
+_SMALL = 48
+
+
+def plainly_state_determined(A: GraphArrays) -> bool:
+    """One initial vertex and at most one target per (vertex, label): then G is
+    state-determined (MODEL §1) without a search (the converse needs
+    :func:`synth.model.ops.state_determined_witness`)."""
+    if len(A.initial) != 1:
+        return False
+    o = A.out
+    src = o.owner()
+    same = (src[1:] == src[:-1]) & (o.lab[1:] == o.lab[:-1])
+    return not bool(same.any())
+
+
+def _ranges(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
+    """The entry indices ``ptr[v]:ptr[v+1]`` of each v of ``vs``, concatenated in order."""
+    starts = ptr[vs]
+    lens = ptr[vs + 1] - starts
+    total = int(lens.sum())
+    if total == 0:
+        return np.zeros(0, INDEX)
+    offs = np.repeat(starts - np.cumsum(lens) + lens, lens)
+    return offs + np.arange(total, dtype=INDEX)
+
+
+def closure_colours(A: GraphArrays, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The colours of MODEL §2 and the policy π, as :func:`synth.model.closure.closure` gives
+    them for a state-determined world.
+
+    Returns ``(colour, policy)``: ``colour[v]`` is GREY, GREEN or RED;
+    ``policy[v]`` the label index π chose for a green non-goal ``act`` vertex
+    (else -1).  ``goal`` is a boolean array over the vertices.
+
+    The reference runs a FIFO queue; here the queue is taken a generation
+    at a time (the vertices coloured while the previous generation was
+    processed, in the order they were coloured), with the same result: within
+    a generation the events (t, u) for u a predecessor of t come in queue
+    order of t, then increasing u; an uncoloured u takes the colour of its
+    first decisive event (an ``act`` u with a green t, an ``obs`` u with a red
+    t) or of the event that brings its counter to zero, whichever comes first.
+    Queue positions follow, and π[u] is the smallest label of u leading to a
+    vertex green before u (what the reference's ``min`` sees at that moment).
+    Time O(|V| + |E|) plus a constant number of numpy calls per generation;
+    generations smaller than ``_SMALL`` run the reference's loop on lists.
+    """
+    n = A.n
+    o, r = A.out, A.into
+    act = A.act
+    count = np.diff(o.ptr)
+    colour = np.zeros(n, np.int8)
+    qpos = np.full(n, -1, INDEX)
+    frontier = np.flatnonzero(goal | (count == 0)).astype(INDEX)
+    colour[frontier] = np.where(goal[frontier], GREEN, RED)
+    qpos[frontier] = np.arange(len(frontier))
+    placed = len(frontier)
+    remaining = count.astype(INDEX)
+    lists = None
+    while len(frontier):
+        if len(frontier) < _SMALL:
+            if lists is None:
+                lists = (r.ptr.tolist(), r.end.tolist(), act.tolist())
+            frontier, placed = _python_generation(frontier, lists, colour, remaining, qpos,
+                                                  placed)
+        else:
+            frontier, placed = _numpy_generation(frontier, r, act, colour, remaining, qpos,
+                                                 placed)
+    src = o.owner()
+    t = o.end
+    cand = act[src] & (colour[src] == GREEN) & ~goal[src] & (colour[t] == GREEN) \
+        & (qpos[t] < qpos[src])
+    policy = np.full(n, -1, INDEX)
+    us, first = np.unique(src[cand], return_index=True)   # sorted by (source, label)
+    policy[us] = o.lab[cand][first]
+    return colour, policy
+
+
+def _numpy_generation(frontier, r, act, colour, remaining, qpos, placed):
+    """One generation with numpy: the work is O(the frontier's in-transitions)."""
+    idx = _ranges(r.ptr, frontier)
+    u = r.end[idx]
+    c = np.repeat(colour[frontier], r.ptr[frontier + 1] - r.ptr[frontier])
+    live = colour[u] == GREY
+    pos = np.flatnonzero(live)                         # event positions, in queue order
+    u, c = u[live], c[live]
+    touched, inv = np.unique(u, return_inverse=True)
+    inv = inv.ravel()
+    m = len(touched)
+    big = np.iinfo(INDEX).max
+    decisive = np.where(act[u], c == GREEN, c == RED)
+    first = np.full(m, big, INDEX)
+    vs, at = np.unique(inv[decisive], return_index=True)   # positions increase
+    first[vs] = pos[decisive][at]
+    ci, cp = inv[~decisive], pos[~decisive]
+    order = np.argsort(ci, kind="stable")              # by vertex, queue order within
+    ci, cp = ci[order], cp[order]
+    done = np.full(m, big, INDEX)
+    if len(ci):
+        starts = np.flatnonzero(np.r_[True, ci[1:] != ci[:-1]])
+        sizes = np.diff(np.r_[starts, len(ci)])
+        vs = ci[starts]
+        need = remaining[touched[vs]]
+        hit = need <= sizes
+        done[vs[hit]] = cp[starts[hit] + need[hit] - 1]
+        remaining[touched[vs]] -= sizes                # matters only for the uncoloured
+    when = np.minimum(first, done)
+    got = when < big
+    new, when, by_first = touched[got], when[got], (first <= done)[got]
+    colour[new] = np.where(by_first == act[new], GREEN, RED)
+    new = new[np.argsort(when, kind="stable")]
+    qpos[new] = placed + np.arange(len(new))
+    return new, placed + len(new)
+
+
+def _python_generation(frontier, lists, colour, remaining, qpos, placed):
+    """One generation as the reference's queue loop does it, on lists.  An ``act`` u
+    turns green with its first green t and red with its last red one, an ``obs`` u
+    red with its first red t and green with its last green one: u always takes the
+    colour of the t that decides it."""
+    ptr, src, act = lists
+    new = []
+    for t in frontier.tolist():
+        ct = colour[t]
+        for k in range(ptr[t], ptr[t + 1]):
+            u = src[k]
+            if colour[u]:
+                continue
+            if (ct == GREEN) != act[u]:        # a counter event: wait for the last one
+                remaining[u] -= 1
+                if remaining[u]:
+                    continue
+            colour[u] = ct                     # u takes the colour of t, either way
+            new.append(u)
+    new = np.array(new, INDEX)
+    qpos[new] = placed + np.arange(len(new))
+    return new, placed + len(new)

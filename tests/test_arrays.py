@@ -1,0 +1,88 @@
+"""The array representation and the array algorithms agree with the reference (MODEL §1–2).
+
+``ArrayPGraph(arrays_of(G))`` is G again, field by field; the closure of an
+ArrayPGraph (:func:`synth.model.fast_ops.closure_colours`, numpy frontiers
+and the small-frontier loop) equals the reference closure of the same world:
+colours, policy π and P*.
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import synth.model.fast_ops as fast_ops
+from synth.model.arrays import ArrayPGraph, arrays_of, edge_count
+from synth.model.closure import closure
+from synth.model.ops import is_state_determined, state_determined_witness
+from synth.model.pgraph import ACT, OBS, PGraph
+
+from tests.strategies import pgraphs
+
+SETTINGS = settings(max_examples=150, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+def same_graph(a: PGraph, b: PGraph) -> None:
+    assert a.vertices == b.vertices
+    assert dict(a.types) == dict(b.types)
+    assert a.initial == b.initial
+    assert a.edges == b.edges
+    assert a.actions == b.actions and a.observations == b.observations
+    assert dict(a.groups) == dict(b.groups)
+
+
+@st.composite
+def grouped(draw):
+    g = draw(pgraphs(max_vertices=8, actions=("a", "b", "c"), observations=("x", "y")))
+    groups = {f"g{i}": draw(st.sets(st.sampled_from(g.vertices), max_size=3)) for i in range(2)}
+    return g.replace(groups=groups)
+
+
+@SETTINGS
+@given(grouped())
+def test_array_pgraph_is_the_graph(g):
+    h = ArrayPGraph(arrays_of(g))
+    assert edge_count(h) == len(g.edges)
+    same_graph(h, g)
+    assert state_determined_witness(h) == state_determined_witness(g)
+
+
+@st.composite
+def worlds(draw):
+    w = draw(pgraphs(min_vertices=2, max_vertices=24, actions=("a", "b", "c"),
+                     observations=("x", "y", "z"), state_determined=True))
+    goal = frozenset(draw(st.sets(st.sampled_from(w.vertices), max_size=4)))
+    return w, goal
+
+
+@pytest.mark.parametrize("small", [0, 3, 10 ** 9])
+@SETTINGS
+@given(worlds())
+def test_closure_on_arrays_is_the_closure(small, world):
+    w, goal = world
+    assert is_state_determined(w)
+    kept = fast_ops._SMALL
+    fast_ops._SMALL = small          # 0: numpy for every frontier; 10**9: the list loop
+    try:
+        fast = closure(ArrayPGraph(arrays_of(w)), goal)
+    finally:
+        fast_ops._SMALL = kept
+    ref = closure(w, goal)
+    assert fast.green == ref.green and fast.red == ref.red
+    assert dict(fast.policy) == dict(ref.policy)
+    assert fast.solvable == ref.solvable
+    if ref.graph is None:
+        assert fast.graph is None
+    else:
+        same_graph(fast.graph, ref.graph)
+
+
+def test_closure_on_arrays_names_a_bad_goal():
+    w = PGraph.build({"s": ACT, "o": OBS}, ["s"], [("s", "o", "go")])
+    with pytest.raises(Exception) as fast:
+        closure(ArrayPGraph(arrays_of(w)), ["nope"])
+    with pytest.raises(Exception) as ref:
+        closure(w, ["nope"])
+    assert str(fast.value) == str(ref.value)

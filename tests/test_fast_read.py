@@ -1,0 +1,125 @@
+"""The array reader of p-graph files agrees with the reference reader (MODEL §5).
+
+On every valid file it reads (any layout, single labels and label lists,
+groups, declared alphabets) it gives the reference's graph; on a damaged
+file it either declines (None: the reference then names the fault) or, if
+the damage left a valid file, gives the reference's graph: it never accepts
+a file the reference refuses.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from synth.errors import InputError
+from synth.files.fast_read import pgraph_arrays
+from synth.files.io import pgraph_from_json, read_json
+from synth.model.arrays import ArrayPGraph
+from synth.model.json_form import pgraph_to_json
+
+from tests.strategies import pgraphs
+from tests.test_arrays import same_graph
+
+SETTINGS = settings(max_examples=120, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow,
+                                           HealthCheck.function_scoped_fixture])
+
+
+def reference(path):
+    """The reference reader, without the array path."""
+    return pgraph_from_json(read_json(path), file=str(path))
+
+
+@st.composite
+def documents(draw):
+    g = draw(pgraphs(max_vertices=7, actions=("a", "go", "b c"), observations=("x", "y")))
+    doc = pgraph_to_json(g)
+    if draw(st.booleans()):
+        doc["groups"] = {"yard": sorted(draw(st.sets(st.sampled_from(g.vertices), max_size=3))),
+                         "empty": []}
+    if draw(st.booleans()):
+        doc["actions"] = sorted(g.actions | {"spare"})
+    if draw(st.booleans()):
+        doc["observations"] = sorted(g.observations)
+    if draw(st.booleans()):       # some labels as one-element lists, some repeated
+        doc["edges"] = [[u, v, [ls] if isinstance(ls, str) else ls + ls[:1]]
+                        for u, v, ls in doc["edges"]]
+    keys = draw(st.permutations(sorted(doc)))
+    indent = draw(st.sampled_from([None, 1, 2]))
+    return json.dumps({k: doc[k] for k in keys}, indent=indent)
+
+
+@SETTINGS
+@given(documents())
+def test_valid_files_read_as_the_reference_reads_them(tmp_path, text):
+    path = tmp_path / "g.json"
+    path.write_text(text)
+    arrays = pgraph_arrays(path, min_bytes=0)
+    assert arrays is not None
+    same_graph(ArrayPGraph(arrays), reference(path))
+
+
+DAMAGE = ["", " ", "\"", ",", "[", "]", "{", "}", ":", "1", "\\n", "\\\"", "é", "null", "\t",
+          "\"a0\"", "\"act\"", "\"obs\"", "\"edges\":[]", "\x01"]
+
+
+@SETTINGS
+@given(documents(), st.data())
+def test_damaged_files_are_declined_or_read_alike(tmp_path, text, data):
+    for _ in range(data.draw(st.integers(1, 3))):
+        i = data.draw(st.integers(0, len(text)))
+        j = data.draw(st.integers(i, min(len(text), i + 6)))
+        text = text[:i] + data.draw(st.sampled_from(DAMAGE)) + text[j:]
+    path = tmp_path / "g.json"
+    path.write_text(text, encoding="utf-8")
+    arrays = pgraph_arrays(path, min_bytes=0)
+    if arrays is None:
+        return
+    try:
+        ref = reference(path)
+    except InputError as err:
+        pytest.fail(f"the array reader accepted what the reference refuses: {err}")
+    same_graph(ArrayPGraph(arrays), ref)
+
+
+@pytest.mark.parametrize("text", [
+    '{"vertices": {"a": "act", "a": "obs"}, "initial": ["a"], "edges": []}',
+    '{"vertices": {"a": "act"}, "initial": ["a"], "edges": [], "edges": []}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", []]]}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "a", "x"]]}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a", "o"], "edges": []}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["z"], "edges": []}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x"], '
+    '["o", "a", "x"]]}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x"]], '
+    '"actions": ["y"]}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [], '
+    '"groups": {"g": ["a"], "g": ["o"]}}',
+    '{"vertices": {"a": "act"}, "initial": ["a"], "edges": [], "groups": {"g": ["q"]}}',
+    '{"vertices": {"a": "act"}, "initial": ["a"], "edges": [], "extra": 1}',
+    '{"vertices": {"a": "act"}, "initial": ["a"], "edges": [], "actions": [1]}',
+    '{"vertices": {"a": "ACT"}, "initial": ["a"], "edges": []}',
+    '{"vertices": {}, "initial": [], "edges": []}',
+    '{"vertices": {"a": "act"}, "initial": ["a"]}',
+    '{"vertices": {"a": "act"}, "initial": ["a"], "edges": []}{"x": 1}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x", "y"]]}',
+    '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x"]], '
+    '"actions": ["x"], "observations": ["x"]}',
+])
+def test_faults_are_left_to_the_reference(tmp_path, text):
+    path = tmp_path / "g.json"
+    path.write_text(text)
+    with pytest.raises(InputError):
+        reference(path)
+    assert pgraph_arrays(path, min_bytes=0) is None
+
+
+def test_small_files_are_left_to_the_reference(tmp_path):
+    path = tmp_path / "g.json"
+    path.write_text('{"vertices": {"a": "act"}, "initial": ["a"], "edges": []}')
+    assert pgraph_arrays(path) is None
+    assert pgraph_arrays(path, min_bytes=0) is not None
