@@ -121,9 +121,7 @@ def closure(
         c = closure_mod.closure(prob.world, prob.goal, prob.solution)
         if output and c.graph is not None:
             write_graph(c.graph, output)
-        names = vertex_names(prob.world)
-        policy = {names.get(v, show(v)): a for v, a in
-                  sorted(c.policy.items(), key=lambda kv: names.get(kv[0], show(kv[0])))}
+        policy = _named_policy(prob.world, c.policy)
         if json_out:
             emit_json(with_warnings({
                 "closure": None if c.graph is None else graph_json(c.graph),
@@ -133,6 +131,15 @@ def closure(
     raise typer.Exit(EXIT_OK)
 
 
+def _named_policy(world, policy) -> dict:
+    """π with the world's vertex names as keys, sorted by name."""
+    if all(type(v) is str for v in world.vertices):    # file names: each its own name
+        return dict(sorted(policy.items()))
+    names = vertex_names(world)
+    return {names.get(v, show(v)): a for v, a in
+            sorted(policy.items(), key=lambda kv: names.get(kv[0], show(kv[0])))}
+
+
 def _closure_human(c, policy: dict, output: Optional[str]) -> None:
     if c.solvable and c.graph is not None:
         say(f"solvable: P* has {summary(c.graph)}", "bold green")
@@ -140,7 +147,7 @@ def _closure_human(c, policy: dict, output: Optional[str]) -> None:
         say("not solvable: the start is not green, P* is empty", "bold red")
     if policy:
         table = columns(titled("Policy π (green act vertex → action)"), "vertex", "action")
-        add_rows(table, ((t(v), t(a)) for v, a in policy.items()))
+        add_rows(table, ((t(v), t(a)) for v, a in policy.items()), total=len(policy))
         out.print(table)
     if output:
         if c.graph is not None:

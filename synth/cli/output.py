@@ -15,6 +15,7 @@ from rich.table import Table
 from rich.text import Text
 
 from synth.files.io import vertex_names
+from synth.model.arrays import edge_count
 from synth.text import plural
 
 out = Console(highlight=False, soft_wrap=False)
@@ -59,7 +60,7 @@ def estimate(e: Iterable) -> str:
 
 def summary(G) -> str:
     """``G``'s size: ``3 vertices, 4 edges``."""
-    return f"{plural(len(G.vertices), 'vertex')}, {plural(len(G.edges), 'edge')}"
+    return f"{plural(len(G.vertices), 'vertex')}, {plural(edge_count(G), 'edge')}"
 
 
 def t(s: Any) -> Text:
@@ -89,14 +90,19 @@ def titled(title: str) -> Table:
     return Table()
 
 
-def add_rows(table: Table, rows) -> None:
+def add_rows(table: Table, rows, total: Optional[int] = None) -> None:
     """Add ``rows`` (tuples of cells) to ``table``: at most :data:`MAX_ROWS`, then one
-    row saying how many more there are (a closure of a large world has 10⁵ of them)."""
+    row saying how many more there are (a closure of a large world has 10⁵ of them).
+    With ``total`` (how many rows there are), only the first :data:`MAX_ROWS` of
+    ``rows`` are taken, so the cells of the others are never made."""
     count = 0
     for row in rows:
+        if count == MAX_ROWS and total is not None:
+            break
         if count < MAX_ROWS:
             table.add_row(*row)
         count += 1
+    count = count if total is None else total
     if count > MAX_ROWS:
         more = count - MAX_ROWS
         table.add_row(t(f"… {more} more row{'s' if more > 1 else ''} (--json gives them all)"),

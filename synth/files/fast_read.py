@@ -359,8 +359,9 @@ def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
     lab = relabel[linv] if len(linv) else np.zeros(0, INDEX)
     lsrc, ldst = src[lab_edge], dst[lab_edge]
     kind = act[lsrc]
-    as_action = set(np.unique(lab[kind]).tolist())
-    as_observation = set(np.unique(lab[~kind]).tolist())
+    as_action = set(np.flatnonzero(np.bincount(lab[kind], minlength=len(labels))).tolist())
+    as_observation = set(np.flatnonzero(np.bincount(lab[~kind],
+                                                    minlength=len(labels))).tolist())
     if as_action & as_observation:
         raise _Decline("an event both an action and an observation")
     acts = {labels[k] for k in as_action}

@@ -39,10 +39,22 @@ import numpy as np
 
 from synth.model.pgraph import ACT, OBS, Edge, PGraph
 
-__all__ = ["GraphArrays", "Adjacency", "ArrayPGraph", "arrays_of", "edge_count", "INDEX"]
+__all__ = ["GraphArrays", "Adjacency", "ArrayPGraph", "arrays_of", "edge_count", "distinct",
+           "INDEX"]
 
 #: The integer type of vertex and label indices.
 INDEX = np.int64
+
+
+def distinct(a: np.ndarray) -> np.ndarray:
+    """The distinct values of ``a``, sorted (``np.unique`` by sorting a copy)."""
+    a = np.sort(a)
+    if len(a) < 2:
+        return a
+    keep = np.empty(len(a), bool)
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,7 +106,7 @@ class GraphArrays:
         n, L = self.n, max(1, len(self.labels))
         if n * n * L < 2 ** 62:
             key = (self.src * L + self.lab) * n + self.dst
-            key = np.unique(key)
+            key = distinct(key)
             src, rest = np.divmod(key, L * n)
             lab, dst = np.divmod(rest, n)
         else:                                   # pragma: no cover - astronomically large
@@ -240,5 +252,5 @@ def edge_count(G) -> int:
     of an :class:`ArrayPGraph`."""
     if isinstance(G, ArrayPGraph) and "edges" not in G.__dict__:
         A = G.arrays
-        return len(np.unique(A.src * A.n + A.dst))
+        return len(distinct(A.src * A.n + A.dst))
     return len(G.edges)
