@@ -86,3 +86,20 @@ def test_closure_on_arrays_names_a_bad_goal():
     with pytest.raises(Exception) as ref:
         closure(w, ["nope"])
     assert str(fast.value) == str(ref.value)
+
+
+@SETTINGS
+@given(pgraphs(max_vertices=9, actions=("a", "b", "c"), observations=("x", "y")))
+def test_sde_on_arrays_is_the_sde(g):
+    from synth.model.ops import sde
+    same_graph(sde(ArrayPGraph(arrays_of(g))), sde(g))
+
+
+@SETTINGS
+@given(pgraphs(max_vertices=9, actions=("a", "b"), observations=("x", "y"), state_determined=True,
+               initial_type=ACT),
+       pgraphs(max_vertices=9, actions=("a", "c"), observations=("x", "z"), state_determined=True,
+               initial_type=ACT))
+def test_product_on_arrays_is_the_product(g, h):
+    from synth.model.ops import product
+    same_graph(product(ArrayPGraph(arrays_of(g)), ArrayPGraph(arrays_of(h))), product(g, h))

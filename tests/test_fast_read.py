@@ -123,3 +123,18 @@ def test_small_files_are_left_to_the_reference(tmp_path):
     path.write_text('{"vertices": {"a": "act"}, "initial": ["a"], "edges": []}')
     assert pgraph_arrays(path) is None
     assert pgraph_arrays(path, min_bytes=0) is not None
+
+
+@SETTINGS
+@given(documents())
+def test_array_graphs_are_written_as_the_reference_writes_them(tmp_path, text):
+    from synth.files.fast_write import pgraph_text
+    from synth.files.writing import json_text
+    from synth.model.ops import product, sde
+    path = tmp_path / "g.json"
+    path.write_text(text)
+    g = ArrayPGraph(pgraph_arrays(path, min_bytes=0))
+    d = sde(g)
+    for h in (g, d, product(d, d)):
+        assert isinstance(h, ArrayPGraph)
+        assert pgraph_text(h) == json_text(pgraph_to_json(h))

@@ -12,6 +12,8 @@ import tempfile
 from pathlib import Path
 
 from synth.errors import InputError
+from synth.files.fast_write import pgraph_text
+from synth.model.arrays import ArrayPGraph
 from synth.model.json_form import filter_to_json, pgraph_to_json
 from synth.model.pgraph import Filter, PGraph
 
@@ -54,8 +56,11 @@ def json_text(obj: object, indent: int | None = 1) -> str:
 
 def save_json(obj: object, path: str | os.PathLike) -> None:
     """Write ``obj`` as JSON (indent 1, final newline) to ``path`` atomically (temp file + rename)."""
-    path = Path(path)
-    text = json_text(obj) + "\n"
+    _save_text(json_text(obj) + "\n", Path(path))
+
+
+def _save_text(text: str, path: Path) -> None:
+    """Write ``text`` to ``path`` atomically (temp file + rename)."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
@@ -72,6 +77,10 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
 
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
     """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
+    text = pgraph_text(g) if isinstance(g, ArrayPGraph) else None
+    if text is not None:
+        _save_text(text + "\n", Path(path))
+        return
     save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)
 
 

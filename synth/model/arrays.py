@@ -134,6 +134,22 @@ class GraphArrays:
         """Vertex name → index."""
         return dict(zip(self.names, range(self.n)))
 
+    def edge_groups(self) -> list[tuple[int, int, list]]:
+        """(source, target, label indices increasing) per edge: one per (source, target),
+        in order of first mention (the edges :meth:`PGraph.build` makes)."""
+        if not len(self.src):
+            return []
+        pair = self.src * self.n + self.dst
+        _, first, inverse = np.unique(pair, return_index=True, return_inverse=True)
+        rank = np.argsort(np.argsort(first, kind="stable"), kind="stable")[inverse.ravel()]
+        order = np.lexsort((self.lab, rank))
+        r, s, d, x = rank[order], self.src[order], self.dst[order], self.lab[order]
+        keep = np.r_[True, (r[1:] != r[:-1]) | (x[1:] != x[:-1])]   # a label once per edge
+        r, s, d, x = r[keep], s[keep], d[keep], x[keep]
+        starts = np.flatnonzero(np.r_[True, r[1:] != r[:-1]]).tolist() + [len(r)]
+        s, d, x = s.tolist(), d.tolist(), x.tolist()
+        return [(s[a], d[a], x[a:b]) for a, b in zip(starts, starts[1:])]
+
     def subgraph(self, keep: np.ndarray, initial: np.ndarray) -> "GraphArrays":
         """The sub-graph on the vertices where the boolean ``keep`` holds: the transitions with
         both ends kept, in their order; ``initial`` (indices) as its initial vertices; the
@@ -179,21 +195,14 @@ class ArrayPGraph(PGraph):
     def edges(self) -> tuple:                # type: ignore[override]
         """One Edge per (source, target), in order of first mention, labels united (as
         :meth:`PGraph.build` merges them)."""
-        A = self.arrays
-        names, labels = A.names, A.labels
-        if not len(A.src):
-            return ()
-        pair = A.src * A.n + A.dst
-        _, first, inverse = np.unique(pair, return_index=True, return_inverse=True)
-        rank = np.argsort(np.argsort(first, kind="stable"), kind="stable")[inverse.ravel()]
-        order = np.lexsort((A.lab, rank))
-        r, s, d, x = rank[order], A.src[order], A.dst[order], A.lab[order]
-        starts = np.flatnonzero(np.r_[True, r[1:] != r[:-1]]).tolist() + [len(r)]
-        s, d, x = s.tolist(), d.tolist(), x.tolist()
-        out = []
-        for a, b in zip(starts, starts[1:]):
-            out.append(Edge(names[s[a]], names[d[a]], frozenset(labels[k] for k in x[a:b])))
-        return tuple(out)
+        names, labels = self.arrays.names, self.arrays.labels
+        return tuple(Edge(names[u], names[v], frozenset(labels[k] for k in xs))
+                     for u, v, xs in self.arrays.edge_groups())
+
+    @cached_property
+    def events(self) -> frozenset:
+        labels = self.arrays.labels
+        return frozenset(labels[k] for k in distinct(self.arrays.lab).tolist())
 
     @cached_property
     def actions(self) -> frozenset:          # type: ignore[override]

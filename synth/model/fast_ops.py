@@ -25,7 +25,8 @@ import numpy as np
 
 from synth.model.arrays import INDEX, GraphArrays
 
-__all__ = ["plainly_state_determined", "closure_colours", "GREY", "GREEN", "RED"]
+__all__ = ["plainly_state_determined", "closure_colours", "sde_sets", "product_pairs", "GREY",
+           "GREEN", "RED"]
 
 GREY, GREEN, RED = 0, 1, 2
 
@@ -168,3 +169,107 @@ def _python_generation(frontier, lists, colour, remaining, qpos, placed):
     new = np.array(new, INDEX)
     qpos[new] = placed + np.arange(len(new))
     return new, placed + len(new)
+
+
+def sde_sets(A: GraphArrays) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
+    """The subset construction of MODEL §1 on arrays, as :func:`synth.model.ops.sde` builds it.
+
+    Returns ``(sets, src, lab, dst)``: ``sets[i]`` is the i-th reached set
+    (a tuple of vertex indices, increasing), in the reference's breadth-first
+    order; each transition S → T on label x is ``(src, lab, dst)`` = set
+    indices and label index, in the order the reference finds them (sets in
+    order, labels increasing within a set).  A generation of sets is expanded
+    with numpy; the new sets are interned in a dict, one lookup per
+    (set, label) of the generation.
+    """
+    o, n, L = A.out, A.n, max(1, len(A.labels))
+    first = tuple(A.initial.tolist())
+    sets = [first]
+    seen = {first[0] if len(first) == 1 else first: 0}
+    frontier = [0]
+    out_s, out_x, out_t = [], [], []
+    while frontier:
+        members = [sets[s] for s in frontier]
+        sizes = np.fromiter(map(len, members), INDEX, len(members))
+        flat = np.fromiter((v for m in members for v in m), INDEX, int(sizes.sum()))
+        rank = np.repeat(np.arange(len(members), dtype=INDEX), sizes)
+        idx = _ranges(o.ptr, flat)
+        r = np.repeat(rank, o.ptr[flat + 1] - o.ptr[flat])
+        key = np.unique((r * L + o.lab[idx]) * n + o.end[idx])
+        if not len(key):
+            break
+        rx, t = np.divmod(key, n)
+        r, x = np.divmod(rx, L)
+        cut = np.flatnonzero(np.r_[True, rx[1:] != rx[:-1]]).tolist() + [len(rx)]
+        t, r, x = t.tolist(), r.tolist(), x.tolist()
+        new = []
+        for a, b in zip(cut, cut[1:]):
+            k = t[a] if b - a == 1 else tuple(t[a:b])
+            i = seen.get(k)
+            if i is None:
+                i = seen[k] = len(sets)
+                sets.append((k,) if b - a == 1 else k)
+                new.append(i)
+            out_s.append(frontier[r[a]])
+            out_x.append(x[a])
+            out_t.append(i)
+        frontier = new
+    return sets, np.array(out_s, INDEX), np.array(out_x, INDEX), np.array(out_t, INDEX)
+
+
+def product_pairs(G: GraphArrays, H: GraphArrays) -> tuple[list, np.ndarray, np.ndarray,
+                                                            np.ndarray, list]:
+    """The reachable part of G ⊗ H (MODEL §1) for G, H plainly state-determined, as
+    :func:`synth.model.ops.product` builds it.
+
+    Returns ``(pairs, src, lab, dst, labels)``: ``pairs[i]`` = (g, h) vertex
+    indices in the reference's breadth-first order, transitions between pair
+    indices on ``labels[lab]`` (the labels both have, sorted).  Requires at
+    most one target per (vertex, label) in each (see
+    :func:`plainly_state_determined`), so each pair has one successor per
+    shared label.
+    """
+    go, ho = G.out, H.out
+    shared = sorted(set(G.labels) & set(H.labels))
+    g_of = {x: k for k, x in enumerate(G.labels)}
+    h_of = {x: k for k, x in enumerate(H.labels)}
+    to_h = np.full(max(1, len(G.labels)), -1, INDEX)
+    to_s = np.full(max(1, len(G.labels)), -1, INDEX)
+    for k, x in enumerate(shared):
+        to_h[g_of[x]], to_s[g_of[x]] = h_of[x], k
+    LH = max(1, len(H.labels))
+    h_keys = ho.owner() * LH + ho.lab              # increasing: sorted by (source, label)
+    roots = [(g, h) for g in G.initial.tolist() for h in H.initial.tolist()]
+    seen = {g * H.n + h: i for i, (g, h) in enumerate(roots)}
+    pairs = list(roots)
+    frontier = np.array(roots, INDEX).reshape(-1, 2)
+    out_s, out_x, out_t = [], [], []
+    base = 0
+    while len(frontier):
+        fg, fh = frontier[:, 0], frontier[:, 1]
+        idx = _ranges(go.ptr, fg)
+        r = np.repeat(np.arange(len(fg), dtype=INDEX), go.ptr[fg + 1] - go.ptr[fg])
+        x, g2 = go.lab[idx], go.end[idx]
+        hx = to_h[x]
+        want = fh[r] * LH + hx
+        at = np.minimum(np.searchsorted(h_keys, want), max(0, len(h_keys) - 1))
+        ok = (hx >= 0) & (len(h_keys) > 0)
+        if len(h_keys):
+            ok &= h_keys[at] == want
+        r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], ho.end[at[ok]]
+        order = np.lexsort((x, r))                # labels increasing at each pair
+        r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
+        new = []
+        for ri, xi, k, a, b in zip(r.tolist(), x.tolist(), (g2 * H.n + h2).tolist(),
+                                   g2.tolist(), h2.tolist()):
+            i = seen.get(k)
+            if i is None:
+                i = seen[k] = len(pairs)
+                pairs.append((a, b))
+                new.append((a, b))
+            out_s.append(base + ri)
+            out_x.append(xi)
+            out_t.append(i)
+        base += len(fg)
+        frontier = np.array(new, INDEX).reshape(-1, 2)
+    return pairs, np.array(out_s, INDEX), np.array(out_x, INDEX), np.array(out_t, INDEX), shared

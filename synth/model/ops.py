@@ -43,8 +43,10 @@ from collections import deque
 from typing import Iterable, Iterator, Mapping
 
 from synth.errors import InputError
-from synth.model.arrays import ArrayPGraph
-from synth.model.fast_ops import plainly_state_determined
+import numpy as np
+
+from synth.model.arrays import ArrayPGraph, GraphArrays
+from synth.model.fast_ops import plainly_state_determined, product_pairs, sde_sets
 from synth.model.inclusion import compare, inclusion_witness
 from synth.model.pgraph import Edge, Filter, PGraph
 from synth.model.primitives import (Word, check_graph, new_filter, new_pgraph, ordered_initial,
@@ -275,6 +277,8 @@ def sde(G):
     exponential in |V|, linear when G is already state-determined.
     """
     check_graph(G)
+    if isinstance(G, ArrayPGraph):
+        return _array_sde(G)
     is_pg = isinstance(G, PGraph)
     root = frozenset(G.initial)
     seen = {root: None}
@@ -320,6 +324,30 @@ def sde(G):
             types[S] = ts.pop()
         return new_pgraph(types, [root], edges, G.actions, G.observations)
     return new_filter(order, [root], edges, G.alphabet)
+
+
+def _array_sde(G: ArrayPGraph) -> ArrayPGraph:
+    """:func:`sde` on arrays (:func:`synth.model.fast_ops.sde_sets`): the same graph."""
+    A = G.arrays
+    sets, src, lab, dst = sde_sets(A)
+    names = A.names
+    vertices = [frozenset(names[i] for i in S) for S in sets]
+    act = A.act[np.array([S[0] for S in sets], dtype=np.int64)]
+    return ArrayPGraph(GraphArrays(vertices, act, np.zeros(1, np.int64), A.labels, src, lab, dst,
+                                   G.actions, G.observations))
+
+
+def _array_product(G: ArrayPGraph, H: ArrayPGraph) -> ArrayPGraph:
+    """:func:`product` on arrays (:func:`synth.model.fast_ops.product_pairs`): the same
+    graph, for two plainly state-determined p-graphs."""
+    A, B = G.arrays, H.arrays
+    pairs, src, lab, dst, labels = product_pairs(A, B)
+    an, bn = A.names, B.names
+    vertices = [(an[g], bn[h]) for g, h in pairs]
+    act = A.act[np.array([g for g, _ in pairs], dtype=np.int64)]
+    roots = np.arange(len(A.initial) * len(B.initial), dtype=np.int64)
+    return ArrayPGraph(GraphArrays(vertices, act, roots, labels, src, lab, dst,
+                                   G.actions & H.actions, G.observations & H.observations))
 
 
 # ----------------------------------------------------------------------------
@@ -481,6 +509,9 @@ def product(G, H):
     if gp and hp and G.initial_type != H.initial_type:
         raise InputError("the operands of a product must have initial vertices of one type",
                          key="initial", value=[G.initial_type, H.initial_type])
+    if isinstance(G, ArrayPGraph) and isinstance(H, ArrayPGraph) \
+            and plainly_state_determined(G.arrays) and plainly_state_determined(H.arrays):
+        return _array_product(G, H)
     roots = [(g, h) for g in ordered_initial(G) for h in ordered_initial(H)]
     order, edges = [], []
     for pair, by in joint_steps(G, H):
