@@ -77,7 +77,7 @@ def pgraph_arrays(path: str | os.PathLike, min_bytes: int = MIN_BYTES) -> GraphA
         return None
 
 
-_CHUNK = 1 << 23         # bytes scanned at a time: temporaries stay small and are reused
+_CHUNK = 1 << 21         # bytes scanned at a time: temporaries stay small and are reused
 
 
 class _Strings:
@@ -128,7 +128,7 @@ class _Quoted(_Strings):
         self.buf, self.opens, self.closes = buf, opens, closes
 
     def take(self, which: np.ndarray) -> _Strings:
-        o = self.opens[which].astype(INDEX)
+        o = self.opens[which]
         return _Strings(self.buf, o + 1, self.closes[which] - o - 1)
 
 
@@ -303,16 +303,19 @@ def _edge_tokens(skel: np.ndarray, text: bytes, a: int, z: int, k0: int):
     m = text.count(b"[", a, z) - 1
     plain = b"[" + b",".join([b'[",","]'] * m) + b"]" if m > 0 else b"[]"
     if text[a:z] == plain:                          # one label per edge: triples
-        first = k0 + 3 * np.arange(m, dtype=INDEX)
-        return first, first + 1, first + 2, np.arange(m, dtype=INDEX)
+        first = np.arange(k0, k0 + 3 * m, 3, dtype=np.int32)
+        return first, first + 1, first + 2, np.arange(m, dtype=np.int32)
     sk = skel[a:z]
     depth = np.cumsum(_OPEN[sk], dtype=np.int8)     # a string's depth: 2 in an edge, 3 in a list
-    tpos = np.flatnonzero(sk == _Q)
-    is_src = (sk[tpos - 1] == ord("[")) & (depth[tpos] == 2)
+    tpos = np.flatnonzero(sk == _Q).astype(np.int32)
+    is_src = depth[tpos] == 2
+    tpos -= 1
+    is_src &= sk[tpos] == ord("[")
+    del tpos, depth
     is_dst = np.r_[False, is_src[:-1]]              # the string after a source
     is_lab = ~(is_src | is_dst)
-    et = k0 + np.arange(len(tpos), dtype=INDEX)
-    edge = np.cumsum(is_src, dtype=INDEX) - 1
+    et = np.arange(k0, k0 + len(is_src), dtype=np.int32)
+    edge = np.cumsum(is_src, dtype=np.int32) - 1
     return et[is_src], et[is_dst], et[is_lab], edge[is_lab]
 
 

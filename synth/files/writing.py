@@ -9,10 +9,12 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from itertools import chain
 from pathlib import Path
+from typing import Iterable
 
 from synth.errors import InputError
-from synth.files.fast_write import pgraph_text
+from synth.files.fast_write import pgraph_pieces
 from synth.model.arrays import ArrayPGraph
 from synth.model.json_form import filter_to_json, pgraph_to_json
 from synth.model.pgraph import Filter, PGraph
@@ -59,12 +61,15 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
     _save_text(json_text(obj) + "\n", Path(path))
 
 
-def _save_text(text: str, path: Path) -> None:
-    """Write ``text`` to ``path`` atomically (temp file + rename)."""
+def _save_text(text: str | Iterable[str], path: Path) -> None:
+    """Write ``text`` (or its pieces, in turn) to ``path`` atomically (temp file + rename)."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+            if isinstance(text, str):
+                fh.write(text)
+            else:
+                fh.writelines(text)
         os.chmod(tmp, file_mode(path))
         os.replace(tmp, path)
     except BaseException:
@@ -77,9 +82,9 @@ def _save_text(text: str, path: Path) -> None:
 
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
     """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
-    text = pgraph_text(g) if isinstance(g, ArrayPGraph) else None
-    if text is not None:
-        _save_text(text + "\n", Path(path))
+    pieces = pgraph_pieces(g) if isinstance(g, ArrayPGraph) else None
+    if pieces is not None:
+        _save_text(chain(pieces, ["\n"]), Path(path))
         return
     save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)
 

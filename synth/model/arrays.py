@@ -39,7 +39,7 @@ import numpy as np
 
 from synth.model.pgraph import ACT, OBS, Edge, PGraph
 
-__all__ = ["GraphArrays", "Adjacency", "ArrayPGraph", "arrays_of", "edge_count", "distinct",
+__all__ = ["GraphArrays", "Adjacency", "EdgeGroups", "ArrayPGraph", "arrays_of", "edge_count", "distinct",
            "INDEX"]
 
 #: The integer type of vertex and label indices.
@@ -134,11 +134,12 @@ class GraphArrays:
         """Vertex name → index."""
         return dict(zip(self.names, range(self.n)))
 
-    def edge_groups(self) -> list[tuple[int, int, list]]:
-        """(source, target, label indices increasing) per edge: one per (source, target),
-        in order of first mention (the edges :meth:`PGraph.build` makes)."""
+    def edge_groups(self) -> "EdgeGroups":
+        """The edges :meth:`PGraph.build` makes: one per (source, target), in order of first
+        mention, its label indices increasing."""
         if not len(self.src):
-            return []
+            z = np.zeros(0, INDEX)
+            return EdgeGroups(z, z, np.zeros(1, INDEX), z)
         pair = self.src * self.n + self.dst
         _, first, inverse = np.unique(pair, return_index=True, return_inverse=True)
         rank = np.argsort(np.argsort(first, kind="stable"), kind="stable")[inverse.ravel()]
@@ -146,9 +147,8 @@ class GraphArrays:
         r, s, d, x = rank[order], self.src[order], self.dst[order], self.lab[order]
         keep = np.r_[True, (r[1:] != r[:-1]) | (x[1:] != x[:-1])]   # a label once per edge
         r, s, d, x = r[keep], s[keep], d[keep], x[keep]
-        starts = np.flatnonzero(np.r_[True, r[1:] != r[:-1]]).tolist() + [len(r)]
-        s, d, x = s.tolist(), d.tolist(), x.tolist()
-        return [(s[a], d[a], x[a:b]) for a, b in zip(starts, starts[1:])]
+        starts = np.flatnonzero(np.r_[True, r[1:] != r[:-1]])
+        return EdgeGroups(s[starts], d[starts], np.r_[starts, len(r)], x)
 
     def subgraph(self, keep: np.ndarray, initial: np.ndarray) -> "GraphArrays":
         """The sub-graph on the vertices where the boolean ``keep`` holds: the transitions with
@@ -160,6 +160,31 @@ class GraphArrays:
         groups = {g: new[m[keep[m]]] for g, m in self.groups.items()}
         return GraphArrays(names, self.act[keep], new[initial], self.labels, new[self.src[t]],
                            self.lab[t], new[self.dst[t]], self.actions, self.observations, groups)
+
+
+@dataclass(frozen=True, eq=False)
+class EdgeGroups:
+    """Edges as arrays: edge ``i`` goes from ``source[i]`` to ``target[i]`` and carries the
+    labels ``labels[ptr[i]:ptr[i+1]]``."""
+
+    source: np.ndarray
+    target: np.ndarray
+    ptr: np.ndarray
+    labels: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.source)
+
+    def __getitem__(self, part: slice) -> list[tuple[int, int, list]]:
+        """Edges ``part`` (a slice) as (source, target, label indices)."""
+        k = range(len(self.source))[part]
+        if not len(k):
+            return []
+        ptr = self.ptr[k.start:k.stop + 1].tolist()
+        xs = self.labels[ptr[0]:ptr[-1]].tolist()
+        base = ptr[0]
+        return [(u, v, xs[a - base:b - base]) for u, v, a, b in
+                zip(self.source[part].tolist(), self.target[part].tolist(), ptr, ptr[1:])]
 
 
 def _type_names(act: np.ndarray) -> list:
@@ -196,8 +221,9 @@ class ArrayPGraph(PGraph):
         """One Edge per (source, target), in order of first mention, labels united (as
         :meth:`PGraph.build` merges them)."""
         names, labels = self.arrays.names, self.arrays.labels
+        groups = self.arrays.edge_groups()
         return tuple(Edge(names[u], names[v], frozenset(labels[k] for k in xs))
-                     for u, v, xs in self.arrays.edge_groups())
+                     for u, v, xs in groups[:])
 
     @cached_property
     def events(self) -> frozenset:
