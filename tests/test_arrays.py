@@ -103,3 +103,13 @@ def test_sde_on_arrays_is_the_sde(g):
 def test_product_on_arrays_is_the_product(g, h):
     from synth.model.ops import product
     same_graph(product(ArrayPGraph(arrays_of(g)), ArrayPGraph(arrays_of(h))), product(g, h))
+
+
+@SETTINGS
+@given(pgraphs(max_vertices=8, actions=("a", "b", "c"), observations=("x", "y")))
+def test_array_adjacency_is_the_adjacency(g):
+    h = ArrayPGraph(arrays_of(g))
+    assert h._out == g._out          # dict equality: the same targets, in the same order
+    for v in g.vertices:
+        assert {x: list(ts) for x, ts in h.out(v).items()} == \
+            {x: list(ts) for x, ts in g.out(v).items()}

@@ -80,7 +80,8 @@ def _check_human(result, specs: List[str]) -> None:
     columns(table, "stream (shortest)", "estimate", "checked")
     add_rows(table, ((t(i), t(word(s.stream)), t(estimate(s.estimate)),
                       t("yes" if s.checked else "no"))
-                     for i, s in enumerate(result.observer_states)))
+                     for i, s in enumerate(result.observer_states)),
+             total=len(result.observer_states))
     out.print(table)
     if result.violations:
         hindsight = any(v.earlier_stream is not None for v in result.violations)
@@ -92,7 +93,7 @@ def _check_human(result, specs: List[str]) -> None:
                        *([t(word(v.earlier_stream))] if hindsight else []),
                        t(word(v.stream)), t(estimate(v.estimate)),
                        t(word(v.executions[0]) if v.executions else "—"))
-                      for v in result.violations))
+                      for v in result.violations), total=len(result.violations))
         out.print(vt)
     if result.outside is not None:
         say(f"some executions leave the observer's filter (outside the model), e.g. "

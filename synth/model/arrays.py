@@ -226,6 +226,25 @@ class ArrayPGraph(PGraph):
                      for u, v, xs in groups[:])
 
     @cached_property
+    def _out(self) -> dict:
+        """The reference adjacency (label → targets, per vertex), from the arrays: targets
+        in edge order, as :class:`PGraph` has them, without building the edges."""
+        A = self.arrays
+        names, labels = A.names, A.labels
+        out: dict = {v: {} for v in names}
+        groups = A.edge_groups()
+        for k in range(0, len(groups), 1 << 16):
+            for u, v, xs in groups[k:k + (1 << 16)]:
+                row, t = out[names[u]], names[v]
+                for x in xs:
+                    ts = row.get(labels[x])
+                    if ts is None:
+                        row[labels[x]] = [t]
+                    else:
+                        ts.append(t)
+        return {v: {x: tuple(ts) for x, ts in row.items()} for v, row in out.items()}
+
+    @cached_property
     def events(self) -> frozenset:
         labels = self.arrays.labels
         return frozenset(labels[k] for k in distinct(self.arrays.lab).tolist())
