@@ -44,10 +44,6 @@ MAX_NAME_BYTES = 128
 
 _KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
 _Q = ord('"')
-_SKELETON = np.zeros(256, bool)
-_SKELETON[[ord(c) for c in '"{}[]:,']] = True
-_SPACE = np.zeros(256, bool)
-_SPACE[[ord(c) for c in " \t\n\r"]] = True
 _OPEN = np.zeros(256, np.int8)
 _OPEN[[ord("{"), ord("[")]] = 1
 _OPEN[[ord("}"), ord("]")]] = -1
@@ -141,16 +137,34 @@ def _fold(words: np.ndarray) -> np.ndarray:
 
 
 class _Interned:
-    """Distinct strings with an exact lookup (64-bit keys, checked word by word)."""
+    """Distinct strings with an exact lookup: an open-addressing hash table of 64-bit keys
+    (linear probing, filled and probed a round at a time with numpy), each hit checked
+    word by word."""
 
     def __init__(self, strings: _Strings, width: int, unique: bool):
         self.width = width
         self.words = strings.words(width)
-        key = _fold(self.words)
-        self.order = np.argsort(key, kind="stable")
-        self.sorted = key[self.order]
-        if unique and len(key) > 1 and not (self.sorted[1:] != self.sorted[:-1]).all():
-            raise _Decline("a name twice, or two names with one key")
+        self.key = key = _fold(self.words)
+        bits = max(4, (2 * len(key)).bit_length())
+        self.mask = (1 << bits) - 1
+        self.shift = np.uint64(64 - bits)
+        self.table = table = np.full(1 << bits, -1, INDEX)
+        todo = np.arange(len(key), dtype=INDEX)
+        slot = self._home(key)
+        while len(todo):
+            held = table[slot]
+            free = held < 0
+            if unique and (self.key[held[~free]] == key[todo[~free]]).any():
+                raise _Decline("a name twice, or two names with one key")
+            won = np.zeros(len(todo), bool)
+            _, first = np.unique(slot[free], return_index=True)
+            won[np.flatnonzero(free)[first]] = True
+            table[slot[won]] = todo[won]
+            slot = np.where(free, slot, (slot + 1) & self.mask)[~won]
+            todo = todo[~won]
+
+    def _home(self, key: np.ndarray) -> np.ndarray:
+        return ((key * np.uint64(0x9E3779B97F4A7C15)) >> self.shift).astype(INDEX)
 
     def find(self, strings: _Strings) -> np.ndarray:
         """The index of each string; _Decline if one is not among them."""
@@ -158,13 +172,19 @@ class _Interned:
             raise _Decline("an unknown name")
         words = strings.words(self.width)
         key = _fold(words)
-        at = np.searchsorted(self.sorted, key)
-        if len(key) and (at >= len(self.sorted)).any():
+        out = np.empty(len(key), INDEX)
+        todo = np.arange(len(key), dtype=INDEX)
+        slot = self._home(key)
+        while len(todo):
+            held = self.table[slot]
+            if (held < 0).any():
+                raise _Decline("an unknown name")
+            hit = self.key[held] == key[todo]
+            out[todo[hit]] = held[hit]
+            todo, slot = todo[~hit], (slot[~hit] + 1) & self.mask
+        if not (self.words[out] == words).all():
             raise _Decline("an unknown name")
-        idx = self.order[at]
-        if not (self.words[idx] == words).all():
-            raise _Decline("an unknown name")
-        return idx
+        return out
 
 
 def _width(*lens: np.ndarray) -> int:
@@ -174,11 +194,12 @@ def _width(*lens: np.ndarray) -> int:
     return max(1, -(-longest // 8))
 
 
-def _scan(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
+def _scan(data: bytes, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
     """(opening quotes, closing quotes, skeleton): the skeleton is the bytes outside
     strings but whitespace, each string as its opening ``"``.  Chunk by chunk."""
     opens, closes, skel = [], [], []
     inside_at_start = False
+    spaces = 0
     for a in range(0, len(buf), _CHUNK):
         c = buf[a:a + _CHUNK]
         q = np.flatnonzero(c == _Q)
@@ -188,32 +209,54 @@ def _scan(buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
         marks[op] += 1
         marks[cl + 1] -= 1
         inside = np.cumsum(marks[:-1], dtype=np.int8).view(bool)   # quotes and strings
+        keep = c > 0x20                 # not whitespace (nor another control character)
+        spaces += len(c) - np.count_nonzero(keep)
         if (inside & (c < 0x20)).any():
             raise _Decline("a control character in a string")
-        keep = ~inside
-        keep &= ~_SPACE[c]
+        keep &= ~inside
         keep[op] = True
-        sk = c[keep]
-        if not _SKELETON[sk].all():
-            raise _Decline("a number or a literal")
-        skel.append(sk.tobytes())
+        skel.append(c[keep].tobytes())
         opens.append((op + a).astype(np.int32))
         closes.append((cl + a).astype(np.int32))
         inside_at_start ^= bool(len(q) % 2)
     if inside_at_start:
         raise _Decline("an unterminated string")
+    if spaces != sum(data.count(w) for w in (b" ", b"\t", b"\n", b"\r")):
+        raise _Decline("a control character outside strings")
     opens, closes = np.concatenate(opens), np.concatenate(closes)
     if (opens[1:] == closes[:-1] + 1).any():
         raise _Decline("two strings without a separator")
-    return opens, closes, b"".join(skel)
+    text = b"".join(skel)
+    if text.translate(None, b'"{}[]:,'):
+        raise _Decline("a number or a literal")
+    return opens, closes, text
 
 
 _BRACKET = re.compile(rb"[\[\]{}]")
 
 
+_ITEM = {"vertices": (b"{", b'":"', b"}"), "edges": (b"[", b'[",","]', b"]")}
+
+
+def _plain_end(text: bytes, a: int, key: str) -> int | None:
+    """The end of a vertices object or an edges list at ``a`` when it is laid out the
+    common way (no label lists): compared with that layout byte for byte."""
+    opening, item, closing = _ITEM[key]
+    stop = text.find(closing * 2, a) + 1 if key == "edges" else text.find(closing, a)
+    if stop <= 0 or text[a:a + 1] != opening:
+        return None
+    m = (stop - a) // (len(item) + 1)
+    if m < 1 or text[a:stop + 1] != opening + b",".join([item] * m) + closing:
+        return None
+    return stop + 1
+
+
 def _end(text: bytes, a: int, key: str) -> int:
     """Where the value of top-level ``key`` that starts at ``a`` ends (skeleton positions)."""
     if key in ("vertices", "edges"):
+        plain = _plain_end(text, a, key)
+        if plain is not None:
+            return plain
         m = (_VERTICES if key == "vertices" else _EDGES).match(text, a)
         if m is None:
             raise _Decline(key)
@@ -234,7 +277,7 @@ def _read(data: bytes) -> GraphArrays:
     buf = np.frombuffer(data, np.uint8)
     if buf.max() >= 128:
         raise _Decline("not ASCII")
-    opens, closes, text = _scan(buf)
+    opens, closes, text = _scan(data, buf)
     strings = _Quoted(buf, opens, closes)
     if text[:1] != b"{" or text[-1:] != b"}":
         raise _Decline("not one object")
