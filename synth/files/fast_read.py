@@ -73,7 +73,8 @@ def pgraph_arrays(path: str | os.PathLike, min_bytes: int = MIN_BYTES) -> GraphA
         return None
 
 
-_CHUNK = 1 << 21         # bytes scanned at a time: temporaries stay small and are reused
+_CHUNK = 1 << 21
+_FEW_LABELS = 64         # distinct labels found by comparison rather than by sorting
 
 
 class _Strings:
@@ -362,6 +363,34 @@ def _edge_tokens(skel: np.ndarray, text: bytes, a: int, z: int, k0: int):
     return et[is_src], et[is_dst], et[is_lab], edge[is_lab]
 
 
+def _labels(strings: _Strings) -> tuple[list[str], np.ndarray]:
+    """(the distinct labels, sorted; the index of each string among them).  A few
+    distinct labels are found by comparing every key with each in turn; many, by sorting."""
+    words = strings.words(_width(strings.lens))
+    key = _fold(words)
+    first: list[int] = []
+    inverse = np.full(len(key), -1, INDEX)
+    unknown = np.ones(len(key), bool)
+    for k in range(_FEW_LABELS):
+        i = int(np.argmax(unknown)) if len(key) else 0
+        if not len(key) or not unknown[i]:
+            break
+        same = key == key[i]
+        inverse[same] = k
+        unknown &= ~same
+        first.append(i)
+    else:
+        _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+        first, inverse = first.tolist(), inverse.ravel()
+    if len(key) and not (words[np.array(first)][inverse] == words).all():
+        raise _Decline("two labels with one key")
+    found = strings.take(np.array(first, INDEX)).text()
+    labels = sorted(found)
+    at = {x: k for k, x in enumerate(labels)}
+    relabel = np.array([at[x] for x in found], INDEX)
+    return labels, relabel[inverse] if len(inverse) else np.zeros(0, INDEX)
+
+
 def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
     a, z, k0, _ = spans["vertices"]
     nv = (z - a - 1) // 4
@@ -386,24 +415,19 @@ def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
     if len(lab_strings.lens) and not lab_strings.lens.min() > 0:
         raise _Decline("an empty label")
     us, vs = strings.take(ends_u), strings.take(ends_v)
+    del ends_u, ends_v, lab_tok
     vertices = _Interned(keys, _width(keys.lens, us.lens, vs.lens), unique=True)
-    src, dst = vertices.find(us), vertices.find(vs)
+    src = vertices.find(us)
+    del us
+    dst = vertices.find(vs)
+    del vs
     if (act[src] == act[dst]).any():
         raise _Decline("an edge joins two vertices of one type")
     names = keys.text()
-
-    lw = lab_strings.words(_width(lab_strings.lens))
-    lkey = _fold(lw)
-    _, lfirst, linv = np.unique(lkey, return_index=True, return_inverse=True)
-    linv = linv.ravel()
-    if not (lw[lfirst][linv] == lw).all():
-        raise _Decline("two labels with one key")
-    found = lab_strings.take(lfirst).text()
-    labels = sorted(found)
-    at = {x: k for k, x in enumerate(labels)}
-    relabel = np.array([at[x] for x in found], INDEX)
-    lab = relabel[linv] if len(linv) else np.zeros(0, INDEX)
+    labels, lab = _labels(lab_strings)
+    del lab_strings
     lsrc, ldst = src[lab_edge], dst[lab_edge]
+    del src, dst, lab_edge
     kind = act[lsrc]
     as_action = set(np.flatnonzero(np.bincount(lab[kind], minlength=len(labels))).tolist())
     as_observation = set(np.flatnonzero(np.bincount(lab[~kind],
