@@ -23,8 +23,12 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Iterable, Mapping
 
+import numpy as np
+
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError, Timeout
+from synth.model.arrays import ArrayPGraph
+from synth.model.fast_ops import plainly_state_determined, product_pairs
 from synth.model.observer import Observer, as_observer
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED, Problem, Stipulation
@@ -150,6 +154,44 @@ def resolve_observer(observer) -> Observer:
         raise InputError("unknown observer", key="observer", value=observer) from None
 
 
+def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
+    """:func:`stream_search` for the perfect observer and scope ``divulged`` when every
+    stream state is one (world, D) pair: W and D array-backed with at most one target
+    per (vertex, event), and no two events of one image at a reachable pair.  Then
+    the stream states are the pairs of W ⊗ D, reached breadth first with the
+    images in order (:func:`synth.model.fast_ops.product_pairs`); None otherwise.
+    """
+    W = problem.world
+    if not (isinstance(W, ArrayPGraph) and isinstance(D, ArrayPGraph)):
+        return None
+    A, B = W.arrays, D.arrays
+    if not (plainly_state_determined(A) and plainly_state_determined(B)):
+        return None
+    shared = sorted(set(A.labels) & set(B.labels))
+    images = [problem.h(e) for e in shared]
+    order = {x: k for k, x in enumerate(sorted(set(images)))}
+    rank = np.array([order[x] for x in images], np.int64)
+    pairs, src, lab, dst, _ = product_pairs(A, B, rank)
+    key = src * max(1, len(order)) + rank[lab]
+    if len(key) and (np.diff(np.sort(key)) == 0).any():
+        return None                           # two events of one image at a pair
+    wn, dn = A.names, B.names
+    first = np.full(len(pairs), -1, np.int64)
+    reached, at = np.unique(dst, return_index=True)     # the transition that found each pair
+    first[reached] = at
+    first[0] = -1                                       # the start is found by none
+    nodes: list = [None] * len(pairs)
+    src_l, lab_l = src.tolist(), lab.tolist()
+    for t, k in enumerate(first.tolist()):
+        if k >= 0:
+            nodes[t] = (nodes[src_l[k]], images[lab_l[k]])
+    states = [frozenset([(wn[g], dn[h])]) for g, h in pairs]
+    estimate = {b: frozenset([wn[g]]) for b, (g, _) in zip(states, pairs)}
+    stream = dict(zip(states, nodes))
+    return StreamSearch(tuple(states), estimate, stream, stream, None,
+                        tuple(((b, b, frozenset()), node) for b, node in zip(states, nodes)))
+
+
 def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
                   deadline: Deadline = NO_DEADLINE, stop=None) -> StreamSearch:
     """Breadth first over the stream states (T, B, Q) of ``problem`` and D (module docstring).
@@ -161,6 +203,10 @@ def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
     W, P = problem.world, problem.plan
     observer = problem.observer if observer is None else resolve_observer(observer)
     scope = problem.scope if scope is None else scope
+    if observer.perfect and scope != EXECUTED and stop is None:
+        found = _singleton_search(problem, D)
+        if found is not None:
+            return found
     track_q = scope == EXECUTED
     if track_q:
         P = problem.require_plan("scope 'executed' (it checks the streams of the plan)")

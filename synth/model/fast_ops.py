@@ -217,8 +217,9 @@ def sde_sets(A: GraphArrays) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
     return sets, np.array(out_s, INDEX), np.array(out_x, INDEX), np.array(out_t, INDEX)
 
 
-def product_pairs(G: GraphArrays, H: GraphArrays) -> tuple[list, np.ndarray, np.ndarray,
-                                                            np.ndarray, list]:
+def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.ndarray,
+                                                                       np.ndarray, np.ndarray,
+                                                                       list]:
     """The reachable part of G ⊗ H (MODEL §1) for G, H plainly state-determined, as
     :func:`synth.model.ops.product` builds it.
 
@@ -227,7 +228,9 @@ def product_pairs(G: GraphArrays, H: GraphArrays) -> tuple[list, np.ndarray, np.
     indices on ``labels[lab]`` (the labels both have, sorted).  Requires at
     most one target per (vertex, label) in each (see
     :func:`plainly_state_determined`), so each pair has one successor per
-    shared label.
+    shared label.  ``rank`` (an array over the shared labels) orders the
+    labels at a pair instead of their names (the stream search orders them by
+    image).
     """
     go, ho = G.out, H.out
     shared = sorted(set(G.labels) & set(H.labels))
@@ -257,7 +260,7 @@ def product_pairs(G: GraphArrays, H: GraphArrays) -> tuple[list, np.ndarray, np.
         if len(h_keys):
             ok &= h_keys[at] == want
         r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], ho.end[at[ok]]
-        order = np.lexsort((x, r))                # labels increasing at each pair
+        order = np.lexsort((x if rank is None else rank[x], r))   # labels in order at a pair
         r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
         new = []
         for ri, xi, k, a, b in zip(r.tolist(), x.tolist(), (g2 * H.n + h2).tolist(),

@@ -1,0 +1,63 @@
+"""The stream search on arrays agrees with the reference search (MODEL §3).
+
+For the perfect observer and scope ``divulged``, W and D array-backed and
+state-determined: the same observer states in the same order, estimates,
+shortest streams and stream states as the reference search over the same
+graphs as plain p-graphs; and ``check`` gives the same verdict and
+violations.
+"""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from synth.inference.observers import check
+from synth.inference.streams import materialise, stream_search
+from synth.model.arrays import ArrayPGraph, arrays_of
+from synth.model.formula import parse
+from synth.model.pgraph import ACT
+from synth.model.problem import Problem, Stipulation
+
+from tests.strategies import pgraphs
+
+SETTINGS = settings(max_examples=150, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def problems(draw):
+    W = draw(pgraphs(min_vertices=2, max_vertices=10, actions=("a", "b", "c"),
+                     observations=("x", "y"), state_determined=True, initial_type=ACT))
+    keep = [e for e in W.edges if draw(st.booleans())]
+    D = W.replace(edges=keep, groups={})
+    h = draw(st.sampled_from([{}, {"a": "ab", "b": "ab"}, {"x": "xy", "y": "xy"},
+                              {"c": "a"}]))
+    watched = sorted(draw(st.sets(st.sampled_from(W.vertices), min_size=1, max_size=3)))
+    text = draw(st.sampled_from(["not only(watched)", "atmost(1, watched)",
+                                 "any(watched) -> all(watched)"]))
+    problem = Problem(world=W, goal=frozenset(), plan=D, terminal=frozenset(), disclosure=h,
+                      observer="perfect", groups={"watched": frozenset(watched)},
+                      stipulations=(Stipulation(text, parse(text)),))
+    return problem, D
+
+
+@SETTINGS
+@given(problems())
+def test_stream_search_on_arrays_is_the_search(case):
+    problem, D = case
+    fast_problem = problem.with_(world=ArrayPGraph(arrays_of(problem.world)))
+    fast_D = ArrayPGraph(arrays_of(D))
+    fast = stream_search(fast_problem, fast_D)
+    ref = stream_search(problem, D)
+    assert fast.order == ref.order
+    assert fast.estimate == ref.estimate
+    assert {b: materialise(n) for b, n in fast.stream.items()} == \
+        {b: materialise(n) for b, n in ref.stream.items()}
+    assert {b: materialise(n) for b, n in fast.checked_stream.items()} == \
+        {b: materialise(n) for b, n in ref.checked_stream.items()}
+    assert fast.outside == ref.outside
+    assert [(m, materialise(n)) for m, n in fast.states] == \
+        [(m, materialise(n)) for m, n in ref.states]
+    a, b = check(fast_problem, fast_D), check(problem, D)
+    assert a.ok == b.ok and a.to_json() == b.to_json()
