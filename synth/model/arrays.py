@@ -130,6 +130,13 @@ class GraphArrays:
         return Adjacency(ptr, src[order], o.lab[order])
 
     @cached_property
+    def single_targets(self) -> bool:
+        """At most one target per (vertex, label)."""
+        o = self.out
+        src = o.owner()
+        return not bool(((src[1:] == src[:-1]) & (o.lab[1:] == o.lab[:-1])).any())
+
+    @cached_property
     def positions(self) -> dict:
         """Vertex name → index."""
         return dict(zip(self.names, range(self.n)))
@@ -187,6 +194,31 @@ class EdgeGroups:
                 zip(self.source[part].tolist(), self.target[part].tolist(), ptr, ptr[1:])]
 
 
+class _Rows(Mapping):
+    """Vertex → {label: (target,)}, each row made from the CSR on first use (for graphs
+    with at most one target per (vertex, label))."""
+
+    def __init__(self, A: GraphArrays):
+        self.A, self.made = A, {}
+
+    def __getitem__(self, v) -> dict:
+        row = self.made.get(v)
+        if row is None:
+            A = self.A
+            i = A.positions[v]
+            a, b = A.out.ptr[i], A.out.ptr[i + 1]
+            names, labels = A.names, A.labels
+            row = self.made[v] = {labels[x]: (names[t],) for x, t in
+                                  zip(A.out.lab[a:b].tolist(), A.out.end[a:b].tolist())}
+        return row
+
+    def __iter__(self):
+        return iter(self.A.names)
+
+    def __len__(self) -> int:
+        return self.A.n
+
+
 def _type_names(act: np.ndarray) -> list:
     return [ACT if a else OBS for a in act.tolist()]
 
@@ -226,9 +258,15 @@ class ArrayPGraph(PGraph):
                      for u, v, xs in groups[:])
 
     @cached_property
-    def _out(self) -> dict:
+    def _out(self) -> Mapping:
         """The reference adjacency (label → targets, per vertex), from the arrays: targets
-        in edge order, as :class:`PGraph` has them, without building the edges."""
+        in edge order, as :class:`PGraph` has them, without building the edges.  With
+        at most one target per (vertex, label) (so no order to keep), each row is made
+        when it is first asked for."""
+        A = self.arrays
+        return _Rows(A) if A.single_targets else self._all_rows()
+
+    def _all_rows(self) -> dict:
         A = self.arrays
         names, labels = A.names, A.labels
         out: dict = {v: {} for v in names}

@@ -40,12 +40,7 @@ def plainly_state_determined(A: GraphArrays) -> bool:
     """One initial vertex and at most one target per (vertex, label): then G is
     state-determined (MODEL §1) without a search (the converse needs
     :func:`synth.model.ops.state_determined_witness`)."""
-    if len(A.initial) != 1:
-        return False
-    o = A.out
-    src = o.owner()
-    same = (src[1:] == src[:-1]) & (o.lab[1:] == o.lab[:-1])
-    return not bool(same.any())
+    return len(A.initial) == 1 and A.single_targets
 
 
 def _ranges(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
