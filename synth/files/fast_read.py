@@ -56,7 +56,7 @@ class _Decline(Exception):
     """The file is not for this reader (the reference one decides)."""
 
 
-def pgraph_arrays(path: str | os.PathLike, min_bytes: int = MIN_BYTES) -> GraphArrays | None:
+def pgraph_arrays(path: str | os.PathLike, min_bytes: int | None = None) -> GraphArrays | None:
     """The p-graph in the file ``path`` as arrays, or None to leave it to the reference reader.
 
     When it returns arrays, ``load_pgraph(path)`` would return a PGraph with
@@ -66,7 +66,7 @@ def pgraph_arrays(path: str | os.PathLike, min_bytes: int = MIN_BYTES) -> GraphA
     try:
         with open(path, "rb") as f:
             data = f.read()
-        if len(data) < min_bytes:
+        if len(data) < (MIN_BYTES if min_bytes is None else min_bytes):
             return None
         return _read(data)
     except (_Decline, OSError, ValueError, KeyError, TypeError, IndexError):
