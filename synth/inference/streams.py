@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from itertools import repeat
 from typing import Iterable, Mapping
 
 import numpy as np
@@ -185,11 +186,12 @@ def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
     for t, k in enumerate(first.tolist()):
         if k >= 0:
             nodes[t] = (nodes[src_l[k]], images[lab_l[k]])
-    states = [frozenset([(wn[g], dn[h])]) for g, h in pairs]
-    estimate = {b: frozenset([wn[g]]) for b, (g, _) in zip(states, pairs)}
+    ws = [wn[g] for g, _ in pairs]
+    states = list(map(frozenset, zip(zip(ws, [dn[h] for _, h in pairs]))))   # {(w, d)}
+    estimate = dict(zip(states, map(frozenset, zip(ws))))                     # {w}
     stream = dict(zip(states, nodes))
     return StreamSearch(tuple(states), estimate, stream, stream, None,
-                        tuple(((b, b, frozenset()), node) for b, node in zip(states, nodes)))
+                        tuple(zip(zip(states, states, repeat(frozenset())), nodes)))
 
 
 def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,

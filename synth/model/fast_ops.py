@@ -239,8 +239,8 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     h_keys = ho.owner() * LH + ho.lab              # increasing: sorted by (source, label)
     roots = [(g, h) for g in G.initial.tolist() for h in H.initial.tolist()]
     seen = {g * H.n + h: i for i, (g, h) in enumerate(roots)}
-    pairs = list(roots)
     frontier = np.array(roots, INDEX).reshape(-1, 2)
+    pairs_g, pairs_h = [frontier[:, 0]], [frontier[:, 1]]
     out_s, out_x, out_t = [], [], []
     base = 0
     while len(frontier):
@@ -257,17 +257,24 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
         r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], ho.end[at[ok]]
         order = np.lexsort((x if rank is None else rank[x], r))   # labels in order at a pair
         r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
-        new = []
-        for ri, xi, k, a, b in zip(r.tolist(), x.tolist(), (g2 * H.n + h2).tolist(),
-                                   g2.tolist(), h2.tolist()):
-            i = seen.get(k)
-            if i is None:
-                i = seen[k] = len(pairs)
-                pairs.append((a, b))
-                new.append((a, b))
-            out_s.append(base + ri)
-            out_x.append(xi)
-            out_t.append(i)
+        known = len(seen)
+        put = seen.setdefault                      # a new pair gets the next index
+        ids = np.fromiter((put(k, len(seen)) for k in (g2 * H.n + h2).tolist()), INDEX,
+                          len(g2))
+        _, at = np.unique(ids[ids >= known], return_index=True)
+        at = np.flatnonzero(ids >= known)[at]      # where each new pair was found first
+        pairs_g.append(g2[at])
+        pairs_h.append(h2[at])
+        out_s.append(base + r)
+        out_x.append(x)
+        out_t.append(ids)
         base += len(fg)
-        frontier = np.array(new, INDEX).reshape(-1, 2)
-    return pairs, np.array(out_s, INDEX), np.array(out_x, INDEX), np.array(out_t, INDEX), shared
+        frontier = np.stack([g2[at], h2[at]], axis=1)
+    gs, hs = np.concatenate(pairs_g).tolist(), np.concatenate(pairs_h).tolist()
+    pairs = list(zip(gs, hs))
+    return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared
+
+
+def _joined(parts: list) -> np.ndarray:
+    return np.concatenate(parts) if parts else np.zeros(0, INDEX)
+

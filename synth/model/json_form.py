@@ -46,6 +46,8 @@ def vertex_names(g: PGraph | Filter) -> dict[Vertex, str]:
     ['a|1#2', '{a,b}', 'a|1', 'a|1#3']
     """
     names: dict[Vertex, str] = {v: v for v in g.vertices if isinstance(v, str)}
+    if len(names) == len(g.vertices):       # every id a string: already in vertex order
+        return names
     taken = set(names.values())
     for v in g.vertices:
         if v in names:
