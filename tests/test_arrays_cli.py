@@ -17,7 +17,7 @@ import random
 import pytest
 from typer.testing import CliRunner
 
-import synth.files.fast_read as fast_read
+import synth.files.io as io
 from synth.cli import app
 
 N = 400
@@ -74,7 +74,7 @@ COMMANDS = [
 
 def run_all(folder, monkeypatch, min_bytes: int) -> list:
     monkeypatch.chdir(folder)
-    monkeypatch.setattr(fast_read, "MIN_BYTES", min_bytes)
+    monkeypatch.setattr(io, "ARRAY_READ_BYTES", min_bytes)
     runner = CliRunner()
     found = []
     for k, args in enumerate(COMMANDS):
@@ -101,9 +101,9 @@ def test_the_array_reader_is_used(tmp_path, monkeypatch):
     world_files(tmp_path)
     from synth.files.io import load_pgraph
     from synth.model.arrays import ArrayPGraph
-    monkeypatch.setattr(fast_read, "MIN_BYTES", 0)
+    monkeypatch.setattr(io, "ARRAY_READ_BYTES", 0)
     assert isinstance(load_pgraph(tmp_path / "world.json"), ArrayPGraph)
-    monkeypatch.setattr(fast_read, "MIN_BYTES", 1 << 60)
+    monkeypatch.setattr(io, "ARRAY_READ_BYTES", 1 << 60)
     assert not isinstance(load_pgraph(tmp_path / "world.json"), ArrayPGraph)
 
 
@@ -111,3 +111,13 @@ def test_the_array_reader_is_used(tmp_path, monkeypatch):
 def test_other_worlds_too(tmp_path, monkeypatch, seed):
     world_files(tmp_path, seed)
     assert run_all(tmp_path, monkeypatch, 0) == run_all(tmp_path, monkeypatch, 1 << 60)
+
+
+def test_start_up_does_not_load_numpy():
+    """numpy is loaded for array-backed graphs only: the command line starts without it."""
+    import subprocess
+    import sys
+    code = "import sys, synth, synth.cli; print('numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "False"

@@ -118,11 +118,15 @@ def test_faults_are_left_to_the_reference(tmp_path, text):
     assert pgraph_arrays(path, min_bytes=0) is None
 
 
-def test_small_files_are_left_to_the_reference(tmp_path):
+def test_small_files_are_left_to_the_reference(tmp_path, monkeypatch):
+    import synth.files.io as io
+    from synth.files.io import load_pgraph
     path = tmp_path / "g.json"
     path.write_text('{"vertices": {"a": "act"}, "initial": ["a"], "edges": []}')
-    assert pgraph_arrays(path) is None
-    assert pgraph_arrays(path, min_bytes=0) is not None
+    assert pgraph_arrays(path, min_bytes=1 << 20) is None
+    assert not isinstance(load_pgraph(path), ArrayPGraph)
+    monkeypatch.setattr(io, "ARRAY_READ_BYTES", 0)
+    assert isinstance(load_pgraph(path), ArrayPGraph)
 
 
 @SETTINGS

@@ -15,7 +15,6 @@ from rich.table import Table
 from rich.text import Text
 
 from synth.files.io import vertex_names
-from synth.model.arrays import edge_count
 from synth.text import plural
 
 out = Console(highlight=False, soft_wrap=False)
@@ -60,7 +59,13 @@ def estimate(e: Iterable) -> str:
 
 def summary(G) -> str:
     """``G``'s size: ``3 vertices, 4 edges``."""
-    return f"{plural(len(G.vertices), 'vertex')}, {plural(edge_count(G), 'edge')}"
+    if getattr(G, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.model.arrays import edge_count
+        edges = edge_count(G)
+    else:
+        edges = len(G.edges)
+    return f"{plural(len(G.vertices), 'vertex')}, {plural(edges, 'edge')}"
 
 
 def t(s: Any) -> Text:

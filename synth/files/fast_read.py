@@ -10,8 +10,8 @@ packing each name's bytes into 64-bit words and sorting.
 It only ever says yes to a file that the reference reader
 (:func:`synth.files.io.load_pgraph`) accepts, with the same graph.  It
 returns None, and the caller reads the file the reference way (which then
-names the file, key and value of any fault), whenever the file is small,
-is not plain ASCII, holds a backslash escape, a number or a literal, a key
+names the file, key and value of any fault), whenever the file is smaller
+than ``min_bytes``, is not plain ASCII, holds a backslash escape, a number or a literal, a key
 given twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
 reference would refuse: the limits of :mod:`synth.files.limits` hold
 because nothing outside them gets this far.
@@ -35,10 +35,8 @@ from synth.files.limits import check_document
 from synth.model.arrays import INDEX, GraphArrays
 from synth.model.pgraph import ACT, OBS
 
-__all__ = ["pgraph_arrays", "MIN_BYTES", "MAX_NAME_BYTES"]
+__all__ = ["pgraph_arrays", "MAX_NAME_BYTES"]
 
-#: Files smaller than this are left to the reference reader.
-MIN_BYTES = 1 << 20
 #: Longer strings send the file to the reference reader.
 MAX_NAME_BYTES = 128
 
@@ -56,7 +54,7 @@ class _Decline(Exception):
     """The file is not for this reader (the reference one decides)."""
 
 
-def pgraph_arrays(path: str | os.PathLike, min_bytes: int | None = None) -> GraphArrays | None:
+def pgraph_arrays(path: str | os.PathLike, min_bytes: int = 0) -> GraphArrays | None:
     """The p-graph in the file ``path`` as arrays, or None to leave it to the reference reader.
 
     When it returns arrays, ``load_pgraph(path)`` would return a PGraph with
@@ -66,7 +64,7 @@ def pgraph_arrays(path: str | os.PathLike, min_bytes: int | None = None) -> Grap
     try:
         with open(path, "rb") as f:
             data = f.read()
-        if len(data) < (MIN_BYTES if min_bytes is None else min_bytes):
+        if len(data) < min_bytes:
             return None
         return _read(data)
     except (_Decline, OSError, ValueError, KeyError, TypeError, IndexError):

@@ -55,12 +55,10 @@ from typing import Any, Iterable, Mapping
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import FormulaError, InputError, located
 from synth.files.checker import Checker, json_type
-from synth.files.fast_read import pgraph_arrays
 from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
 from synth.files.writing import EXAMPLES, copy_examples, json_text, save_json, save_pgraph
-from synth.model.arrays import ArrayPGraph
 from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
 from synth.model.formula import Later, check_names, parse
@@ -87,6 +85,9 @@ _KINDS = {"problem": "a problem file (world, goal, plan, stipulations, ...)",
           "p-graph": "a p-graph file (vertices typed act or obs, initial, edges)",
           "filter": "a filter file (a list of vertices, initial, edges, alphabet)"}
 _REQUIRED = ("vertices", "initial", "edges")
+#: P-graph files of at least this many bytes are read into arrays when they can be
+#: (:mod:`synth.files.fast_read`); smaller ones the reference way.
+ARRAY_READ_BYTES = 1 << 20
 
 
 # --------------------------------------------------------------------- helpers
@@ -355,9 +356,17 @@ def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) ->
     :class:`~synth.model.arrays.ArrayPGraph` (the same graph, built from arrays).
     """
     on_time(deadline, f"reading {path}")
-    arrays = pgraph_arrays(path)
-    if arrays is not None:
-        return ArrayPGraph(arrays)
+    try:
+        large = os.stat(path).st_size >= ARRAY_READ_BYTES
+    except OSError:
+        large = False                   # the reference reader names the fault
+    if large:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.files.fast_read import pgraph_arrays
+        from synth.model.arrays import ArrayPGraph
+        arrays = pgraph_arrays(path)
+        if arrays is not None:
+            return ArrayPGraph(arrays)
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 

@@ -14,8 +14,6 @@ from pathlib import Path
 from typing import Iterable
 
 from synth.errors import InputError
-from synth.files.fast_write import pgraph_pieces
-from synth.model.arrays import ArrayPGraph
 from synth.model.json_form import filter_to_json, pgraph_to_json
 from synth.model.pgraph import Filter, PGraph
 
@@ -82,7 +80,11 @@ def _save_text(text: str | Iterable[str], path: Path) -> None:
 
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
     """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
-    pieces = pgraph_pieces(g) if isinstance(g, ArrayPGraph) else None
+    pieces = None
+    if getattr(g, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.files.fast_write import pgraph_pieces
+        pieces = pgraph_pieces(g)
     if pieces is not None:
         _save_text(chain(pieces, ["\n"]), Path(path))
         return

@@ -24,12 +24,8 @@ from dataclasses import dataclass
 from itertools import repeat
 from typing import Iterable, Mapping
 
-import numpy as np
-
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError, Timeout
-from synth.model.arrays import ArrayPGraph
-from synth.model.fast_ops import plainly_state_determined, product_pairs
 from synth.model.observer import Observer, as_observer
 from synth.model.pgraph import PGraph
 from synth.model.problem import EXECUTED, Problem, Stipulation
@@ -163,8 +159,11 @@ def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
     images in order (:func:`synth.model.fast_ops.product_pairs`); None otherwise.
     """
     W = problem.world
-    if not (isinstance(W, ArrayPGraph) and isinstance(D, ArrayPGraph)):
+    if getattr(W, "arrays", None) is None or getattr(D, "arrays", None) is None:
         return None
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.fast_ops import plainly_state_determined, product_pairs
     A, B = W.arrays, D.arrays
     if not (plainly_state_determined(A) and plainly_state_determined(B)):
         return None

@@ -29,11 +29,7 @@ from itertools import compress
 from types import MappingProxyType
 from typing import Iterable, Mapping
 
-import numpy as np
-
 from synth.errors import InputError
-from synth.model.arrays import ArrayPGraph
-from synth.model.fast_ops import GREEN, RED, closure_colours
 from synth.model.ops import new_pgraph, state_determined_witness, union
 from synth.model.pgraph import ACT, PGraph, Vertex
 from synth.model.problem import STRONG, STRONG_CYCLIC, check_solution
@@ -134,7 +130,7 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
                          "two or more vertices", key="world", value=list(w))
     check_solution(solution)
     goal = frozenset(goal)
-    if isinstance(world, ArrayPGraph) and solution == STRONG:
+    if getattr(world, "arrays", None) is not None and solution == STRONG:
         return _array_closure(world, goal)
     types = world.types
     for v in goal:
@@ -199,9 +195,14 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
     return _result(world, green, red, policy)
 
 
-def _array_closure(world: ArrayPGraph, goal: frozenset) -> Closure:
+def _array_closure(world, goal: frozenset) -> Closure:
     """:func:`closure` (strong) on the arrays of W: the colours and π of
-    :func:`synth.model.fast_ops.closure_colours`, P* an :class:`ArrayPGraph`."""
+    :func:`synth.model.fast_ops.closure_colours`, P* an
+    :class:`~synth.model.arrays.ArrayPGraph`."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import ArrayPGraph
+    from synth.model.fast_ops import GREEN, RED, closure_colours
     A = world.arrays
     where = A.positions
     mask = np.zeros(A.n, bool)

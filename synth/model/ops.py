@@ -43,10 +43,6 @@ from collections import deque
 from typing import Iterable, Iterator, Mapping
 
 from synth.errors import InputError
-import numpy as np
-
-from synth.model.arrays import ArrayPGraph, GraphArrays
-from synth.model.fast_ops import plainly_state_determined, product_pairs, sde_sets
 from synth.model.inclusion import compare, inclusion_witness
 from synth.model.pgraph import Edge, Filter, PGraph
 from synth.model.primitives import (Word, check_graph, new_filter, new_pgraph, ordered_initial,
@@ -186,8 +182,11 @@ _WITNESSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _witness(G) -> Word | None:
-    if isinstance(G, ArrayPGraph) and plainly_state_determined(G.arrays):
-        return None
+    if getattr(G, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.model.fast_ops import plainly_state_determined
+        if plainly_state_determined(G.arrays):
+            return None
     init = ordered_initial(G)
     if len(init) >= 2:
         return ()
@@ -277,7 +276,7 @@ def sde(G):
     exponential in |V|, linear when G is already state-determined.
     """
     check_graph(G)
-    if isinstance(G, ArrayPGraph):
+    if getattr(G, "arrays", None) is not None:
         return _array_sde(G)
     is_pg = isinstance(G, PGraph)
     root = frozenset(G.initial)
@@ -326,8 +325,12 @@ def sde(G):
     return new_filter(order, [root], edges, G.alphabet)
 
 
-def _array_sde(G: ArrayPGraph) -> ArrayPGraph:
+def _array_sde(G):
     """:func:`sde` on arrays (:func:`synth.model.fast_ops.sde_sets`): the same graph."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import ArrayPGraph, GraphArrays
+    from synth.model.fast_ops import sde_sets
     A = G.arrays
     sets, src, lab, dst = sde_sets(A)
     names = A.names
@@ -337,9 +340,15 @@ def _array_sde(G: ArrayPGraph) -> ArrayPGraph:
                                    G.actions, G.observations))
 
 
-def _array_product(G: ArrayPGraph, H: ArrayPGraph) -> ArrayPGraph:
+def _array_product(G, H):
     """:func:`product` on arrays (:func:`synth.model.fast_ops.product_pairs`): the same
-    graph, for two plainly state-determined p-graphs."""
+    graph for two plainly state-determined p-graphs, else None."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import ArrayPGraph, GraphArrays
+    from synth.model.fast_ops import plainly_state_determined, product_pairs
+    if not (plainly_state_determined(G.arrays) and plainly_state_determined(H.arrays)):
+        return None
     A, B = G.arrays, H.arrays
     pairs, src, lab, dst, labels = product_pairs(A, B)
     an, bn = A.names, B.names
@@ -509,9 +518,10 @@ def product(G, H):
     if gp and hp and G.initial_type != H.initial_type:
         raise InputError("the operands of a product must have initial vertices of one type",
                          key="initial", value=[G.initial_type, H.initial_type])
-    if isinstance(G, ArrayPGraph) and isinstance(H, ArrayPGraph) \
-            and plainly_state_determined(G.arrays) and plainly_state_determined(H.arrays):
-        return _array_product(G, H)
+    if getattr(G, "arrays", None) is not None and getattr(H, "arrays", None) is not None:
+        found = _array_product(G, H)
+        if found is not None:
+            return found
     roots = [(g, h) for g in ordered_initial(G) for h in ordered_initial(H)]
     order, edges = [], []
     for pair, by in joint_steps(G, H):
