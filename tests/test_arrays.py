@@ -113,3 +113,24 @@ def test_array_adjacency_is_the_adjacency(g):
     for v in g.vertices:
         assert {x: list(ts) for x, ts in h.out(v).items()} == \
             {x: list(ts) for x, ts in g.out(v).items()}
+
+
+@SETTINGS
+@given(pgraphs(max_vertices=8, actions=("a", "b", "c"), observations=("x", "y"),
+               state_determined=True))
+def test_array_rows_keep_the_label_order(g):
+    """Rows list their labels in the reference's order, which the encodings' numbering
+    follows: edges in order of first mention (within one edge the reference's order is
+    a frozenset's, which the hash seed decides)."""
+    def blocks(row):
+        out = []
+        for x, ts in row.items():
+            if out and out[-1][0] == ts:
+                out[-1][1].add(x)
+            else:
+                out.append((ts, {x}))
+        return out
+
+    h = ArrayPGraph(arrays_of(g))
+    for v in g.vertices:
+        assert blocks(h.out(v)) == blocks(g.out(v))

@@ -195,21 +195,31 @@ class EdgeGroups:
 
 
 class _Rows(Mapping):
-    """Vertex → {label: (target,)}, each row made from the CSR on first use (for graphs
-    with at most one target per (vertex, label))."""
+    """Vertex → {label: (target,)}, each row made on first use (for graphs with at most one
+    target per (vertex, label)), its labels in the order :class:`PGraph` has them: edges
+    in order of first mention, labels increasing within an edge."""
 
     def __init__(self, A: GraphArrays):
         self.A, self.made = A, {}
+        groups = A.edge_groups()
+        order = np.argsort(groups.source, kind="stable")     # a vertex's edges, in order
+        self.edges = order
+        self.groups = groups
+        self.ptr = np.zeros(A.n + 1, INDEX)
+        np.cumsum(np.bincount(groups.source, minlength=A.n), out=self.ptr[1:])
 
     def __getitem__(self, v) -> dict:
         row = self.made.get(v)
         if row is None:
-            A = self.A
+            A, g = self.A, self.groups
             i = A.positions[v]
-            a, b = A.out.ptr[i], A.out.ptr[i + 1]
             names, labels = A.names, A.labels
-            row = self.made[v] = {labels[x]: (names[t],) for x, t in
-                                  zip(A.out.lab[a:b].tolist(), A.out.end[a:b].tolist())}
+            row = {}
+            for e in self.edges[self.ptr[i]:self.ptr[i + 1]].tolist():
+                t = (names[int(g.target[e])],)
+                for x in g.labels[g.ptr[e]:g.ptr[e + 1]].tolist():
+                    row[labels[x]] = t
+            self.made[v] = row
         return row
 
     def __iter__(self):
