@@ -80,7 +80,8 @@ def _check_human(result, specs: List[str]) -> None:
     columns(table, "stream (shortest)", "estimate", "checked")
     add_rows(table, ((t(i), t(word(s.stream)), t(estimate(s.estimate)),
                       t("yes" if s.checked else "no"))
-                     for i, s in enumerate(result.observer_states)))
+                     for i, s in enumerate(result.observer_states)),
+             total=len(result.observer_states))
     out.print(table)
     if result.violations:
         hindsight = any(v.earlier_stream is not None for v in result.violations)
@@ -92,7 +93,7 @@ def _check_human(result, specs: List[str]) -> None:
                        *([t(word(v.earlier_stream))] if hindsight else []),
                        t(word(v.stream)), t(estimate(v.estimate)),
                        t(word(v.executions[0]) if v.executions else "—"))
-                      for v in result.violations))
+                      for v in result.violations), total=len(result.violations))
         out.print(vt)
     if result.outside is not None:
         say(f"some executions leave the observer's filter (outside the model), e.g. "
@@ -121,9 +122,7 @@ def closure(
         c = closure_mod.closure(prob.world, prob.goal, prob.solution)
         if output and c.graph is not None:
             write_graph(c.graph, output)
-        names = vertex_names(prob.world)
-        policy = {names.get(v, show(v)): a for v, a in
-                  sorted(c.policy.items(), key=lambda kv: names.get(kv[0], show(kv[0])))}
+        policy = _named_policy(prob.world, c.policy)
         if json_out:
             emit_json(with_warnings({
                 "closure": None if c.graph is None else graph_json(c.graph),
@@ -133,6 +132,15 @@ def closure(
     raise typer.Exit(EXIT_OK)
 
 
+def _named_policy(world, policy) -> dict:
+    """π with the world's vertex names as keys, sorted by name."""
+    if all(type(v) is str for v in world.vertices):    # file names: each its own name
+        return dict(sorted(policy.items()))
+    names = vertex_names(world)
+    return {names.get(v, show(v)): a for v, a in
+            sorted(policy.items(), key=lambda kv: names.get(kv[0], show(kv[0])))}
+
+
 def _closure_human(c, policy: dict, output: Optional[str]) -> None:
     if c.solvable and c.graph is not None:
         say(f"solvable: P* has {summary(c.graph)}", "bold green")
@@ -140,7 +148,7 @@ def _closure_human(c, policy: dict, output: Optional[str]) -> None:
         say("not solvable: the start is not green, P* is empty", "bold red")
     if policy:
         table = columns(titled("Policy π (green act vertex → action)"), "vertex", "action")
-        add_rows(table, ((t(v), t(a)) for v, a in policy.items()))
+        add_rows(table, ((t(v), t(a)) for v, a in policy.items()), total=len(policy))
         out.print(table)
     if output:
         if c.graph is not None:

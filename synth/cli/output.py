@@ -59,7 +59,13 @@ def estimate(e: Iterable) -> str:
 
 def summary(G) -> str:
     """``G``'s size: ``3 vertices, 4 edges``."""
-    return f"{plural(len(G.vertices), 'vertex')}, {plural(len(G.edges), 'edge')}"
+    if getattr(G, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.model.arrays import edge_count
+        edges = edge_count(G)
+    else:
+        edges = len(G.edges)
+    return f"{plural(len(G.vertices), 'vertex')}, {plural(edges, 'edge')}"
 
 
 def t(s: Any) -> Text:
@@ -89,14 +95,19 @@ def titled(title: str) -> Table:
     return Table()
 
 
-def add_rows(table: Table, rows) -> None:
+def add_rows(table: Table, rows, total: Optional[int] = None) -> None:
     """Add ``rows`` (tuples of cells) to ``table``: at most :data:`MAX_ROWS`, then one
-    row saying how many more there are (a closure of a large world has 10⁵ of them)."""
+    row saying how many more there are (a closure of a large world has 10⁵ of them).
+    With ``total`` (how many rows there are), only the first :data:`MAX_ROWS` of
+    ``rows`` are taken, so the cells of the others are never made."""
     count = 0
     for row in rows:
+        if count == MAX_ROWS and total is not None:
+            break
         if count < MAX_ROWS:
             table.add_row(*row)
         count += 1
+    count = count if total is None else total
     if count > MAX_ROWS:
         more = count - MAX_ROWS
         table.add_row(t(f"… {more} more row{'s' if more > 1 else ''} (--json gives them all)"),

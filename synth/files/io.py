@@ -86,6 +86,9 @@ _KINDS = {"problem": "a problem file (world, goal, plan, stipulations, ...)",
           "p-graph": "a p-graph file (vertices typed act or obs, initial, edges)",
           "filter": "a filter file (a list of vertices, initial, edges, alphabet)"}
 _REQUIRED = ("vertices", "initial", "edges")
+#: P-graph files of at least this many bytes are read into arrays when they can be
+#: (:mod:`synth.files.fast_read`); smaller ones the reference way.
+ARRAY_READ_BYTES = 1 << 20
 
 
 # --------------------------------------------------------------------- helpers
@@ -350,7 +353,23 @@ def read_json(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> o
 
 @_gc_paused()
 def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> PGraph:
-    """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`)."""
+    """The p-graph in the JSON file ``path`` (see :func:`pgraph_from_json`).
+
+    A large file that :func:`synth.files.fast_read.pgraph_arrays` reads is an
+    :class:`~synth.model.arrays.ArrayPGraph` (the same graph, built from arrays).
+    """
+    on_time(deadline, f"reading {path}")
+    try:
+        large = os.stat(path).st_size >= ARRAY_READ_BYTES
+    except OSError:
+        large = False                   # the reference reader names the fault
+    if large:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.files.fast_read import pgraph_arrays
+        from synth.model.arrays import ArrayPGraph
+        arrays = pgraph_arrays(path)
+        if arrays is not None:
+            return ArrayPGraph(arrays)
     return _pgraph(read_json(path, deadline=deadline), str(path), deadline)
 
 

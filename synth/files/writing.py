@@ -9,7 +9,9 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from itertools import chain
 from pathlib import Path
+from typing import Iterable
 
 from synth.errors import InputError
 from synth.model.json_form import filter_to_json, pgraph_to_json
@@ -54,12 +56,18 @@ def json_text(obj: object, indent: int | None = 1) -> str:
 
 def save_json(obj: object, path: str | os.PathLike) -> None:
     """Write ``obj`` as JSON (indent 1, final newline) to ``path`` atomically (temp file + rename)."""
-    path = Path(path)
-    text = json_text(obj) + "\n"
+    _save_text(json_text(obj) + "\n", Path(path))
+
+
+def _save_text(text: str | Iterable[str], path: Path) -> None:
+    """Write ``text`` (or its pieces, in turn) to ``path`` atomically (temp file + rename)."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+            if isinstance(text, str):
+                fh.write(text)
+            else:
+                fh.writelines(text)
         os.chmod(tmp, file_mode(path))
         os.replace(tmp, path)
     except BaseException:
@@ -72,6 +80,14 @@ def save_json(obj: object, path: str | os.PathLike) -> None:
 
 def save_pgraph(g: PGraph | Filter, path: str | os.PathLike) -> None:
     """Write the p-graph (or filter) ``g`` to ``path`` in the MODEL §5 format, atomically."""
+    pieces = None
+    if getattr(g, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.files.fast_write import pgraph_pieces
+        pieces = pgraph_pieces(g)
+    if pieces is not None:
+        _save_text(chain(pieces, ["\n"]), Path(path))
+        return
     save_json(filter_to_json(g) if isinstance(g, Filter) else pgraph_to_json(g), path)
 
 

@@ -182,6 +182,11 @@ _WITNESSES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _witness(G) -> Word | None:
+    if getattr(G, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.model.fast_ops import plainly_state_determined
+        if plainly_state_determined(G.arrays):
+            return None
     init = ordered_initial(G)
     if len(init) >= 2:
         return ()
@@ -271,6 +276,8 @@ def sde(G):
     exponential in |V|, linear when G is already state-determined.
     """
     check_graph(G)
+    if getattr(G, "arrays", None) is not None:
+        return _array_sde(G)
     is_pg = isinstance(G, PGraph)
     root = frozenset(G.initial)
     seen = {root: None}
@@ -316,6 +323,40 @@ def sde(G):
             types[S] = ts.pop()
         return new_pgraph(types, [root], edges, G.actions, G.observations)
     return new_filter(order, [root], edges, G.alphabet)
+
+
+def _array_sde(G):
+    """:func:`sde` on arrays (:func:`synth.model.fast_ops.sde_sets`): the same graph."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import ArrayPGraph, GraphArrays
+    from synth.model.fast_ops import sde_sets
+    A = G.arrays
+    sets, src, lab, dst = sde_sets(A)
+    names = A.names
+    vertices = [frozenset(names[i] for i in S) for S in sets]
+    act = A.act[np.array([S[0] for S in sets], dtype=np.int64)]
+    return ArrayPGraph(GraphArrays(vertices, act, np.zeros(1, np.int64), A.labels, src, lab, dst,
+                                   G.actions, G.observations))
+
+
+def _array_product(G, H):
+    """:func:`product` on arrays (:func:`synth.model.fast_ops.product_pairs`): the same
+    graph for two plainly state-determined p-graphs, else None."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import ArrayPGraph, GraphArrays
+    from synth.model.fast_ops import plainly_state_determined, product_pairs
+    if not (plainly_state_determined(G.arrays) and plainly_state_determined(H.arrays)):
+        return None
+    A, B = G.arrays, H.arrays
+    pairs, src, lab, dst, labels = product_pairs(A, B)
+    an, bn = A.names, B.names
+    vertices = [(an[g], bn[h]) for g, h in pairs]
+    act = A.act[np.array([g for g, _ in pairs], dtype=np.int64)]
+    roots = np.arange(len(A.initial) * len(B.initial), dtype=np.int64)
+    return ArrayPGraph(GraphArrays(vertices, act, roots, labels, src, lab, dst,
+                                   G.actions & H.actions, G.observations & H.observations))
 
 
 # ----------------------------------------------------------------------------
@@ -477,6 +518,10 @@ def product(G, H):
     if gp and hp and G.initial_type != H.initial_type:
         raise InputError("the operands of a product must have initial vertices of one type",
                          key="initial", value=[G.initial_type, H.initial_type])
+    if getattr(G, "arrays", None) is not None and getattr(H, "arrays", None) is not None:
+        found = _array_product(G, H)
+        if found is not None:
+            return found
     roots = [(g, h) for g in ordered_initial(G) for h in ordered_initial(H)]
     order, edges = [], []
     for pair, by in joint_steps(G, H):
