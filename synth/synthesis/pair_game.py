@@ -53,8 +53,11 @@ from synth.deadline import NO_DEADLINE, Deadline
 from synth.model.closure import closure
 from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, PGraph
+from synth.errors import VerificationError
+from synth.inference.hindsight import is_hindsight, present_tense
 from synth.model.problem import EXECUTED, Problem
 from synth.status import Status
+from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
 from synth.synthesis.safe_subsets import SafeSubsets
 
 __all__ = ["PairDecision", "decide_pair", "DEFAULT_POSITION_BUDGET"]
@@ -81,9 +84,41 @@ class PairDecision:
     stipulations: tuple = ()
     positions: int = 0
     seconds: float = 0.0
+    inexact: tuple = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "status", Status(self.status))
+
+
+@dataclass(frozen=True)
+class _WorldSteps:
+    """What :class:`DelayedKnowledge` reads of an instance when every pair is a world
+    vertex (kind 1): W, its vertices' steps, and no escapes."""
+
+    world: PGraph
+    world_steps: dict
+    escapes: tuple = ()
+
+
+class PairMemory(DelayedKnowledge):
+    """The observer's delayed knowledge in the pair game (pair-game.md, *in hindsight*).
+
+    A pair is ``(1, w)``: in the pair game an execution's continuation depends on its
+    stream and world vertex only (lemma 2), so the memory groups the executions behind
+    a stream by their world vertex.  A move from ``(1, w)`` carries the token (w, e) of
+    its event: :meth:`DelayedKnowledge.step` takes a move when its token is in the set
+    it is given, here the events D takes (every event into the next estimate, or P's
+    events in mode ``plan``).
+    """
+
+    def __init__(self, world: PGraph, steps: dict, stipulations, groups):
+        super().__init__(_WorldSteps(world, steps), stipulations, groups)
+        self.steps = steps
+
+    def moves(self, pair, x) -> tuple:
+        """((pair', token), ...): where one event with image x leads from ``pair``."""
+        _, w = pair
+        return tuple(((1, t), (w, e)) for e, t in self.steps[w].get(x, ()))
 
 
 class _Budget(Exception):
@@ -109,7 +144,7 @@ class _Arena:
         W = problem.world
         self.W, self.goal, self.mode = W, problem.goal, mode
         self.green = closure(W, problem.goal).green
-        self.oracle = SafeSubsets(problem.stipulations, problem.groups)
+        self.oracle = SafeSubsets(present_tense(problem).stipulations, problem.groups)
         self.divulged = problem.scope != EXECUTED
         self.strict_needed = not allow_equal and mode != "plan"
         self.deadline, self.budget = deadline, budget
@@ -120,6 +155,13 @@ class _Arena:
                 for t in targets:
                     by.setdefault(problem.h(e), []).append((e, t))
             self.steps[w] = {x: tuple(sorted(v, key=str)) for x, v in by.items()}
+        self.memory = None              # the delayed knowledge, with a stipulation in hindsight
+        if any(is_hindsight(st) for st in problem.stipulations):
+            memory = PairMemory(W, self.steps, problem.stipulations, problem.groups)
+            self.memory = memory if memory.active else None
+            self.inexact = memory.inexact
+        else:
+            self.inexact = ()
         self.keys: list = []
         self.index: dict = {}
         self.moves: list = []
@@ -179,8 +221,19 @@ class _Arena:
             return stop + every
         return stop
 
+    def remember(self, E, M, x, Qx, Ex, B=None):
+        """The memory after image x when the next estimate is Ex (D takes every event into
+        Ex, or in mode ``plan`` P's events B), or None when a hindsight estimate then fails
+        (pair-game.md, *in hindsight*).  Unchecked from there on (scope ``executed``,
+        Qx = ∅): no memory."""
+        if self.memory is None or not (self.divulged or Qx):
+            return NO_MEMORY
+        taken = frozenset((w, e) for w in E for e, t in self.steps[w].get(x, ())
+                          if (e in B[w] if B is not None else t in Ex))
+        return self.memory.step(M, [(1, w) for w in E], x, taken)
+
     def moves_of(self, key):
-        Q, E, O = key
+        Q, E, O, M = key
         if self.mode == "cover" and not Q:
             yield {}, ()                # outside P, a cover may stop everything
             return
@@ -198,7 +251,7 @@ class _Arena:
             wit = dict(zip(witnesses, combo[len(qs):]))
             slots = []
             for x in self.images(E):
-                options = self.options(Q, E, B, wit, owing, x)
+                options = self.options(Q, E, M, B, wit, owing, x)
                 if options is None:
                     break
                 if options:
@@ -206,33 +259,40 @@ class _Arena:
             else:
                 yield B, tuple(slots)
 
-    def options(self, Q, E, B, wit, owing, x):
-        """The options of image x (a list, empty when x needs no slot), None if none works."""
+    def options(self, Q, E, M, B, wit, owing, x):
+        """The options of image x (a list, empty when x needs no slot), None if none works.
+        An option whose memory fails in hindsight is left out: the tests are increasing,
+        so no smaller estimate would pass them either (pair-game.md, *in hindsight*)."""
         Qx = self.post(Q, x, B)
         if self.mode == "plan":
             if not Qx:
                 return []
-            return [(self.position((Qx, Qx, frozenset())), False, Qx)] \
-                if self.oracle.holds(Qx) else None
+            M2 = self.remember(E, M, x, Qx, Qx, B) if self.oracle.holds(Qx) else None
+            return None if M2 is None else [(self.position((Qx, Qx, frozenset(), M2)), False,
+                                             Qx)]
         T = self.post(E, x)
         if self.mode == "decoy":
-            return self.decoy_options(Q, E, B, wit, owing, x, Qx, T & self.green)
+            return self.decoy_options(Q, E, M, B, wit, owing, x, Qx, T & self.green)
         out = []
         if not Qx:
             out.append((-1, False, frozenset()))
             if self.strict_needed and T:
                 cands = self.oracle.maximal(frozenset(), T) if self.divulged else [T]
-                out += [(self.position((frozenset(), C, frozenset())), True, C)
-                        for C in cands if C]
+                for C in cands:
+                    M2 = self.remember(E, M, x, Qx, C) if C else None
+                    if M2 is not None:
+                        out.append((self.position((frozenset(), C, frozenset(), M2)), True, C))
             return out
         for C in self.oracle.maximal(Qx, T):
             Ex = Qx | C
-            out.append((self.position((Qx, Ex, frozenset())), self.strict(Q, B, x, Qx, Ex),
-                        Ex))
+            M2 = self.remember(E, M, x, Qx, Ex)
+            if M2 is not None:
+                out.append((self.position((Qx, Ex, frozenset(), M2)),
+                            self.strict(Q, B, x, Qx, Ex), Ex))
         self.charge(len(out))
         return out or None
 
-    def decoy_options(self, Q, E, B, wit, owing, x, Qx, T):
+    def decoy_options(self, Q, E, M, B, wit, owing, x, Qx, T):
         W, goal = self.W, self.goal
         forced = set(Qx)
         tokens = set()
@@ -263,7 +323,11 @@ class _Arena:
                 continue
             if (self.divulged or Qx) and not self.oracle.holds(Ex):
                 continue
-            out.append((self.position((Qx, Ex, tokens)), self.strict(Q, B, x, Qx, Ex), Ex))
+            M2 = self.remember(E, M, x, Qx, Ex)
+            if M2 is None:
+                continue
+            out.append((self.position((Qx, Ex, tokens, M2)), self.strict(Q, B, x, Qx, Ex),
+                        Ex))
         return out or None
 
     def strict(self, Q, B, x, Qx, Ex) -> bool:
@@ -275,7 +339,7 @@ class _Arena:
 
     # -- the fixpoints -----------------------------------------------------------
     def accepting(self, i: int) -> bool:
-        Q, _, O = self.keys[i]
+        Q, _, O, _ = self.keys[i]
         return not Q and not O
 
     def attractor(self, base: set):
@@ -340,7 +404,7 @@ class _Arena:
         P": position -> (move, option per slot, designated slot or None)."""
         found: dict = {}
         for i in win:
-            Q, E, _ = self.keys[i]
+            Q, E = self.keys[i][:2]
             if E != Q:
                 found[i] = None
         changed = True
@@ -425,8 +489,11 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
     Parameters
     ----------
     problem : Problem
-        The world, goal, h, scope and stipulations (present tense: no
-        ``later``); its plan is ignored.  A strong problem (MODEL §2).
+        The world, goal, h, scope and stipulations (``later(φ)`` and
+        ``later(k, φ)`` included: the positions then carry the observer's
+        delayed knowledge, exact when every conjunct is convex, else a
+        relaxation; ``inexact`` names those that are not); its plan is
+        ignored.  A strong problem (MODEL §2).
     mode : {"cover", "plan", "decoy"}
     allow_equal : bool
         In modes ``cover`` and ``decoy``, admit L(D) ∩ L(W) = L(P) ∩ L(W).
@@ -438,7 +505,7 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
     -------
     PairDecision
         ``found`` with the strategy's (P, D), ``none`` (no pair of any size,
-        ``encodings/pair-game.md``, theorem) or ``unknown``.
+        ``encodings/pair-game.md``, theorem and theorem PH) or ``unknown``.
 
     Examples
     --------
@@ -450,9 +517,10 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
     ('found', 3, ['go', 'ok', 'wait'])
     """
     t0 = time.monotonic()
+    inexact = ()
 
     def answer(status, **kw):
-        return PairDecision(status, seconds=time.monotonic() - t0, **kw)
+        return PairDecision(status, seconds=time.monotonic() - t0, inexact=inexact, **kw)
 
     W = problem.world
     (w0,) = W.initial
@@ -460,23 +528,25 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
         return answer(Status.NONE, reason="no plan solves the problem (the plan closure is "
                                           "empty)")
     arena = _Arena(problem, mode, allow_equal, deadline, budget)
+    inexact = arena.inexact
     start = frozenset({w0})
     bad = arena.oracle.failing(start)
     if bad:
         return answer(Status.NONE, stipulations=tuple(bad),
                       reason="the estimate before any event fails whatever P and D are")
     try:
-        arena.explore((start, start, frozenset()))
+        arena.explore((start, start, frozenset(), NO_MEMORY))
         win, witness = arena.winning()
     except _Budget as e:
         return answer(Status.UNKNOWN, reason=str(e), positions=len(arena.keys))
     n = len(arena.keys)
     if 0 not in win:
         return answer(Status.NONE, positions=n,
-                      reason="every plan and D reach an estimate that fails, or a plan "
-                             "that does not end" + (", or an execution outside the plan "
-                                                    "that cannot reach the goal"
-                                                    if mode == "decoy" else ""))
+                      reason="every plan and D reach an estimate that fails" + (
+                          " (now or in hindsight)" if arena.memory else "")
+                      + ", or a plan that does not end" + (
+                          ", or an execution outside the plan that cannot reach the goal"
+                          if mode == "decoy" else ""))
     strict = None
     if arena.strict_needed:
         strict = arena.strict_moves(win)
@@ -500,23 +570,30 @@ class PairBound:
     step: dict
 
 
-def pair_bound(problem: Problem, present: Problem, mode: str, allow_equal: bool,
-               deadline: Deadline, valid) -> PairBound:
-    """Run :func:`decide_pair` on the present-tense problem (MODEL §3.1: ``later(k, φ)``
-    as φ, a relaxation), and judge its pair with ``valid(P, D)`` (True when the pair
-    passes, hindsight included).  A ``none`` of the relaxation is a ``none`` of the
-    problem; a pair that fails in hindsight bounds nothing."""
-    d = decide_pair(present, mode, allow_equal=allow_equal, deadline=deadline)
+def pair_bound(problem: Problem, mode: str, allow_equal: bool, deadline: Deadline,
+               valid) -> PairBound:
+    """Run :func:`decide_pair` (stipulations in hindsight included, pair-game.md,
+    theorem PH) and judge its pair with ``valid(P, D)`` (True when the pair passes,
+    hindsight included).  A ``none`` is a ``none`` at any size (with a ``later`` conjunct
+    that is not convex the game is a relaxation, whose ``none`` still stands).  A pair
+    that fails is a bug when the game is exact (:class:`VerificationError`), and
+    otherwise bounds nothing."""
+    d = decide_pair(problem, mode, allow_equal=allow_equal, deadline=deadline)
     step = {"step": "any size", "positions": d.positions, "seconds": round(d.seconds, 4),
             "result": str(d.status)}         # no SAT call: "found", "none" or "unknown"
     if d.status == Status.NONE:
         why = d.reason
         if d.stipulations:
-            why += ": " + ", ".join(present.stipulations[i].text for i in d.stipulations)
+            why += ": " + ", ".join(problem.stipulations[i].text for i in d.stipulations)
         return PairBound(Status.NONE, None, f"no pair of any size: {why}", step)
     if d.status == Status.UNKNOWN:
         return PairBound(Status.UNKNOWN, None, d.reason, step)
     if not valid(d.plan, d.divulged):
-        return PairBound(Status.UNKNOWN, None, "the game's pair fails a stipulation in "
-                         "hindsight, and the game cannot decide later(...) at any size", step)
+        if not d.inexact:
+            raise VerificationError("find-pair: the pair game's pair fails a stipulation in "
+                                    "hindsight although the game is exact for them")
+        return PairBound(Status.UNKNOWN, None, (
+            f"the game's pair fails in hindsight, and {', '.join(d.inexact)} is not convex: "
+            f"the pair game is exact only for convex ones (encodings/pair-game.md, "
+            f"theorem PH)"), step)
     return PairBound(Status.FOUND, (minimise(d.divulged), d.plan), "", step)

@@ -41,10 +41,11 @@ Where nothing decides, ``none`` holds within ``max_states`` or
 :data:`DEFAULT_MAX_STATES`, stated in ``within``.
 
 Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
-game plays the present tense, so its ``none`` stands, and its pair bounds
-the search only if it passes in hindsight): the model gets the present-tense problem
-(:func:`synth.inference.hindsight.present_tense`) and every candidate D is
-checked in hindsight; one that fails is cut by the exact constraint of each
+game carries the observer's delayed knowledge, so its ``none`` holds at any
+size and its pair bounds the search; exact when every conjunct is convex, else
+a pair that fails bounds nothing: pair-game.md, theorem PH): the model gets the
+present-tense problem (:func:`synth.inference.hindsight.present_tense`) and
+every candidate D is checked in hindsight; one that fails is cut by the exact constraint of each
 pair of streams where it fails (``encodings/sat.md``, family 10, *in
 hindsight*: in scope ``divulged``, and in mode ``plan`` where D = P, the
 checked streams are D's, so the constraint holds for every D) and the solve
@@ -396,8 +397,8 @@ class _PairRun:
             best = early
         elif inst.perfect:
             from synth.synthesis.pair_game import pair_bound    # deferred: it loads pysat
-            game = pair_bound(problem, self.present, self.mode, self.allow_equal,
-                              self.deadline, self.passes)
+            game = pair_bound(problem, self.mode, self.allow_equal, self.deadline,
+                              self.passes)
             self.steps.append(game.step)
             self.say(f"any size: {game.step['positions']} positions explored, "
                      f"{game.status} in {game.step['seconds']:.2f} s")
