@@ -1,0 +1,221 @@
+"""The pair game in hindsight (``later``; pair-game.md, theorem PH) against enumeration.
+
+The oracle enumerates every typed, state-determined P and D with at most three
+vertices over W's events (as ``test_pair_game``) and judges each pair by
+``verify_pair`` and ``hindsight_violations`` (no code in common with the game or
+its memory).  Theorem PH says the game with the observer's delayed knowledge
+wins iff a pair of any size exists when every conjunct of every ``later``
+formula is convex, and is a relaxation otherwise, so on every problem:
+
+- a pair the oracle finds means the game answers ``found``;
+- a game ``none`` means the oracle finds nothing (convex or not);
+- the game's pair passes in hindsight too when the game is exact.
+
+The problems that bite are those where the present-tense game's pair fails in
+hindsight (:func:`active`): there the memory must steer the game to another
+pair, or refute.  ``later`` formulas are those of ``test_hindsight_synthesis``
+(increasing, decreasing, convex, and neither).
+"""
+
+from __future__ import annotations
+
+import random
+from collections import Counter
+from functools import lru_cache
+
+import pytest
+
+from synth.bench.generators import random_problem
+from synth.errors import VerificationError
+from synth.inference.hindsight import hindsight_violations, present_tense
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import Problem
+from synth.model.solves import solves
+from synth.status import Status
+from synth.synthesis.pair_game import decide_pair, pair_bound
+from synth.synthesis.pairs import find_pair, sinks, verify_pair
+from synth.deadline import NO_DEADLINE
+
+from .test_hindsight_synthesis import GAME_FORMS, stip
+from .test_pairs import candidates
+from .test_synthesis import _as_pgraph, _trimmed, all_small_d
+
+MODES = ("cover", "plan", "decoy")
+
+
+def valid(problem: Problem, P: PGraph, D: PGraph, mode: str, allow_equal: bool) -> bool:
+    """The pair passes MODEL §4.3, every stipulation in hindsight included (§3.1)."""
+    return not verify_pair(problem, P, D, mode, allow_equal) and not hindsight_violations(
+        problem.with_(plan=P, terminal=sinks(P)), D)
+
+
+def later_text(rng: random.Random, ws) -> str:
+    w, v = rng.choice(ws), rng.choice(ws)
+    return f"later({rng.choice(['', '1, ', '2, '])}{rng.choice(GAME_FORMS).format(w=w, v=v)})"
+
+
+def small_pairs(problem: Problem):
+    """(every D, every plan) with at most three vertices, trimmed to W."""
+    raw = all_small_d(problem)
+    if raw is None:
+        return None
+    W, graphs = problem.world, {}
+    for types, delta in raw:
+        key = _trimmed(W, types, delta)
+        graphs.setdefault(key, _as_pgraph(*key))
+    ds = list(graphs.values())
+    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g)).ok]
+
+
+def oracle(problem, cands, mode, allow_equal) -> dict:
+    """{|D|: smallest |P|} over the valid pairs of at most three vertices each."""
+    ds, plans = cands
+    best: dict = {}
+    for D in ds:
+        for P in plans:
+            if (mode != "plan" or P is D) and valid(problem, P, D, mode, allow_equal):
+                best[len(D.vertices)] = min(best.get(len(D.vertices), 99), len(P.vertices))
+    return best
+
+
+@lru_cache(maxsize=None)
+def active(seed: int, scope: str):
+    """A random problem (4–6 world vertices, two actions and two observations, merged
+    events) with one ``later`` stipulation on which the present-tense game's pair fails
+    in hindsight for some mode: (problem, those modes, its small pairs), or None."""
+    rng = random.Random(seed)
+    base = random_problem(rng.randrange(10**6), world_vertices=rng.choice([4, 5, 6]),
+                          actions=("a", "b"), observations=("x", "y"), disclosure="merge",
+                          stipulations=0, branching=rng.choice([2, 3]), scope=scope,
+                          observer="perfect")
+    ws = sorted(map(str, set(base.world.vertices) - set(base.world.initial)))
+    for _ in range(12):
+        p = base.with_(stipulations=(stip(later_text(rng, ws)),))
+        modes = []
+        for mode in MODES:
+            d = decide_pair(present_tense(p), mode)
+            if d.status == Status.FOUND and not valid(p, d.plan, d.divulged, mode, False):
+                modes.append(mode)
+        if modes:
+            cands = small_pairs(p)
+            return None if cands is None else (p, tuple(modes), cands)
+    return None
+
+
+def active_cases(scope: str, seeds):
+    """(seed, problem, modes, small pairs) of the seeds whose problem bites."""
+    for seed in seeds:
+        case = active(seed, scope)
+        if case is not None:
+            yield (seed, *case)
+
+
+def judge(problem, cands, mode, allow_equal, seen: Counter, kw) -> None:
+    d = decide_pair(problem, mode, allow_equal=allow_equal)
+    assert d.status in (Status.FOUND, Status.NONE), (kw, d.reason)
+    small = oracle(problem, cands, mode, allow_equal)
+    if small:
+        assert d.status == Status.FOUND, kw
+    if d.status == Status.FOUND and not d.inexact:
+        assert valid(problem, d.plan, d.divulged, mode, allow_equal), kw
+    seen[mode, str(d.status), bool(small)] += 1
+    seen["relaxed"] += bool(d.inexact)
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_game_in_hindsight_agrees_with_enumeration(scope):
+    """Problems where hindsight bites, every mode it bites in, strict and not."""
+    seen: Counter = Counter()
+    for seed, p, modes, cands in active_cases(scope, range(400)):
+        for mode in modes:
+            for allow_equal in ((False,) if mode == "plan" else (False, True)):
+                judge(p, cands, mode, allow_equal, seen, dict(seed=seed, mode=mode,
+                                                              text=p.stipulations[0].text))
+    for mode in MODES:       # in every mode both verdicts occur, so the comparison bites
+        assert seen[mode, "found", True] > 0 and seen[mode, "none", False] > 0, seen
+    assert seen["relaxed"] > 0, seen
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_game_in_hindsight_agrees_on_the_tiny_worlds(scope):
+    """``test_pairs``'s worlds of 3–5 vertices, each with random ``later`` stipulations,
+    every mode: hindsight rarely bites there, so this checks that it costs nothing."""
+    seen: Counter = Counter()
+    for seed in range(120):
+        base, cands = candidates(seed % 40, "perfect", scope)
+        ws = sorted(map(str, set(base.world.vertices) - set(base.world.initial)))
+        if cands is None or not ws:
+            continue
+        p = base.with_(stipulations=(stip(later_text(random.Random(seed), ws)),))
+        for mode in MODES:
+            judge(p, cands, mode, False, seen, dict(seed=seed, mode=mode,
+                                                     text=p.stipulations[0].text))
+    assert sum(v for k, v in seen.items() if k[1:] == ("found", True)) > 0, seen
+    assert sum(v for k, v in seen.items() if k[1:] == ("none", False)) > 0, seen
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_find_pair_with_later_is_decided_at_any_size(scope):
+    """find-pair with ``later``: ``none`` only at any size, and a found pair is the
+    smallest D of the enumeration when that has one (every found pair is verified in
+    hindsight by find_pair itself)."""
+    seen: Counter = Counter()
+    for seed, p, modes, cands in active_cases(scope, range(0, 400, 2)):
+        for mode in modes:
+            r = find_pair(p, divulge=mode)
+            small = oracle(p, cands, mode, False)
+            kw = dict(seed=seed, mode=mode, text=p.stipulations[0].text)
+            if r.status == Status.NONE:
+                assert r.within == "any" and not small, kw
+            else:
+                assert r.status == Status.FOUND and r.optimal, kw
+                assert valid(p, r.plan, r.divulged, mode, False), kw
+                if small:
+                    assert r.states == min(small), kw
+            seen[str(r.status)] += 1
+    assert seen["found"] > 0 and seen["none"] > 0, seen
+
+
+def _walk(text: str, z_ends: bool = False) -> Problem:
+    """l1 walks (``a``) to an observation with two outcomes, both goals, or (``b``) to z,
+    where only the observation ``c`` follows, to a goal (nothing if ``z_ends``); a and b
+    look alike (``act``)."""
+    W = PGraph.build({"l1": ACT, "o": OBS, "g1": ACT, "g2": ACT, "z": OBS}, ["l1"],
+                     [("l1", "o", "a"), ("l1", "z", "b"), ("o", "g1", "x"), ("o", "g2", "y")]
+                     + ([] if z_ends else [("z", "g1", "c")]))
+    return Problem(world=W, goal=frozenset({"g1", "g2"}), plan=None, terminal=None,
+                   disclosure={"a": "act", "b": "act"}, stipulations=(stip(text),))
+
+
+def test_a_pair_failing_in_hindsight_is_a_bug_only_when_the_game_is_exact():
+    """pair_bound: a failing pair of the exact game raises; of the relaxation (a conjunct
+    that is not convex) it bounds nothing and the message names the theorem."""
+    exact = _walk("later(not only(z))")
+    assert decide_pair(exact, "plan").status == Status.FOUND
+    with pytest.raises(VerificationError):
+        pair_bound(exact, "plan", False, NO_DEADLINE, lambda P, D: False)
+    relaxed = _walk("later(z -> g1)")
+    d = decide_pair(relaxed, "plan")
+    assert d.status == Status.FOUND and d.inexact == ("later(z -> g1)",)
+    b = pair_bound(relaxed, "plan", False, NO_DEADLINE, lambda P, D: False)
+    assert b.status == Status.UNKNOWN and b.pair is None
+    assert "theorem PH" in b.message and "later(z -> g1)" in b.message
+    assert pair_bound(relaxed, "plan", False, NO_DEADLINE, lambda P, D: True).status \
+        == Status.FOUND
+
+
+def test_hindsight_refutes_what_the_present_tense_allows():
+    """With z a dead end every plan reaches o and then observes x or y; after ``act`` a
+    cover may also hold z, but after x the observer knows it was at o:
+    later(not only(o)) has no pair at any size, while its present tense has a cover.
+    Where z goes on (``c``), a plan through z with o as the stopped decoy passes."""
+    p = _walk("later(not only(o))", z_ends=True)
+    assert decide_pair(present_tense(p), "cover").status == Status.FOUND
+    for mode in MODES:
+        assert decide_pair(p, mode).status == Status.NONE, mode
+        r = find_pair(p, divulge=mode)
+        assert (r.status, r.within) == (Status.NONE, "any"), mode
+    q = _walk("later(not only(o))")
+    d = decide_pair(q, "cover")
+    assert d.status == Status.FOUND and valid(q, d.plan, d.divulged, "cover", False)
+    assert "b" in d.plan.events and "a" not in d.plan.events
