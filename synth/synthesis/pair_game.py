@@ -34,13 +34,21 @@ strategy, P and D are its graphs on the triples (position and a flag, world
 vertex, in P or not): state-determined, and the observer's estimates on D
 are the positions' E.  Every pair built is checked by the caller.
 
+With stipulations in hindsight (``later``, MODEL §3.1) a position also holds
+M, the observer's delayed knowledge (:class:`PairMemory`): for each earlier
+moment, the world vertices then behind each vertex of E now.  Moves advance
+it along the events D takes, and options whose earlier estimates fail the
+increasing tests of :mod:`synth.synthesis.delayed` are not offered: exact
+when every conjunct is convex, a relaxation otherwise (pair-game.md,
+theorem PH).
+
 Functions
 ---------
-decide_pair
+decide_pair, pair_bound
 
 Classes
 -------
-PairDecision
+PairDecision, PairMemory, PairBound
 """
 
 from __future__ import annotations
@@ -60,7 +68,8 @@ from synth.status import Status
 from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
 from synth.synthesis.safe_subsets import SafeSubsets
 
-__all__ = ["PairDecision", "decide_pair", "DEFAULT_POSITION_BUDGET"]
+__all__ = ["PairDecision", "PairMemory", "PairBound", "decide_pair", "pair_bound",
+           "DEFAULT_POSITION_BUDGET"]
 
 #: Explored positions (or move options) after which :func:`decide_pair` answers ``unknown``.
 DEFAULT_POSITION_BUDGET = 200_000
