@@ -19,14 +19,19 @@ pair, or refute.  ``later`` formulas are those of ``test_hindsight_synthesis``
 
 from __future__ import annotations
 
+import json
 import random
 from collections import Counter
 from functools import lru_cache
 
 import pytest
+from typer.testing import CliRunner
 
 from synth.bench.generators import random_problem
+from synth.cli import app
+from synth.deadline import NO_DEADLINE
 from synth.errors import VerificationError
+from synth.files.io import problem_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
@@ -34,7 +39,6 @@ from synth.model.solves import solves
 from synth.status import Status
 from synth.synthesis.pair_game import decide_pair, pair_bound
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
-from synth.deadline import NO_DEADLINE
 
 from .test_hindsight_synthesis import GAME_FORMS, stip
 from .test_pairs import candidates
@@ -219,3 +223,21 @@ def test_hindsight_refutes_what_the_present_tense_allows():
     d = decide_pair(q, "cover")
     assert d.status == Status.FOUND and valid(q, d.plan, d.divulged, "cover", False)
     assert "b" in d.plan.events and "a" not in d.plan.events
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_cli_says_none_at_any_size_with_later(tmp_path, scope):
+    """``synth find-pair --json`` with a later stipulation: ``none`` with ``within: "any"``
+    (exit 1) where hindsight refutes, ``found`` and verified (exit 0) where it does not."""
+    runner = CliRunner()
+    for text, z_ends, status in (("later(not only(o))", True, "none"),
+                                 ("later(not only(o))", False, "found")):
+        path = tmp_path / "problem.json"
+        path.write_text(json.dumps(problem_to_json(_walk(text, z_ends).with_(scope=scope))))
+        r = runner.invoke(app, ["find-pair", str(path), "--divulge", "cover", "--json"])
+        out = json.loads(r.stdout)
+        assert out["status"] == status and r.exit_code == (status == "none"), r.stderr
+        if status == "none":
+            assert out["within"] == "any"
+        else:
+            assert out["verified"] and out["optimal"]

@@ -58,11 +58,11 @@ from dataclasses import dataclass
 from itertools import chain, combinations, product
 
 from synth.deadline import NO_DEADLINE, Deadline
+from synth.errors import VerificationError
+from synth.inference.hindsight import is_hindsight, present_tense
 from synth.model.closure import closure
 from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, PGraph
-from synth.errors import VerificationError
-from synth.inference.hindsight import is_hindsight, present_tense
 from synth.model.problem import EXECUTED, Problem
 from synth.status import Status
 from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
