@@ -241,3 +241,40 @@ def test_the_cli_says_none_at_any_size_with_later(tmp_path, scope):
             assert out["within"] == "any"
         else:
             assert out["verified"] and out["optimal"]
+
+
+#: conjuncts that are not convex (the game is then a relaxation)
+NOT_CONVEX = ("{w} -> {v}", "not exactly(1, {{{w}, {v}}})", "not exactly(2, {{{w}, {v}, {u}}})",
+              "({w} -> {v}) & not only({u})")
+
+
+def relaxed_problem(seed: int) -> Problem:
+    """A random problem of 5–8 world vertices, merged events, and one ``later`` whose
+    formula has a conjunct that is not convex."""
+    rng = random.Random(seed)
+    base = random_problem(rng.randrange(10**6), world_vertices=rng.choice([5, 6, 7, 8]),
+                          actions=("a", "b"), observations=("x", "y"), disclosure="merge",
+                          stipulations=0, branching=rng.choice([2, 3]),
+                          scope=rng.choice(["divulged", "executed"]), observer="perfect")
+    ws = sorted(map(str, set(base.world.vertices) - set(base.world.initial)))
+    w, v, u = (rng.choice(ws) for _ in range(3))
+    text = f"later({rng.choice(['', '1, ', '2, '])}" \
+           f"{rng.choice(NOT_CONVEX).format(w=w, v=v, u=u)})"
+    return base.with_(stipulations=(stip(text),))
+
+
+@pytest.mark.parametrize("seed, status", [(7708, Status.FOUND), (33106, Status.NONE)])
+def test_where_the_relaxation_fails_the_search_is_bounded(seed, status):
+    """Two problems (found by a random search) where the game's pair fails a stipulation
+    that is not convex: find-pair then searches by size alone, finding the smallest pair
+    (7708) or none within 12, with a message naming the theorem (33106)."""
+    p = relaxed_problem(seed)
+    d = decide_pair(p, "cover")
+    assert d.status == Status.FOUND and d.inexact == (p.stipulations[0].text,)
+    assert not valid(p, d.plan, d.divulged, "cover", False)
+    r = find_pair(p, divulge="cover")
+    assert r.status == status
+    if status == Status.FOUND:
+        assert r.optimal and valid(p, r.plan, r.divulged, "cover", False)
+    else:
+        assert r.within == 12 and "theorem PH" in r.message and "not convex" in r.message
