@@ -1,0 +1,218 @@
+"""Every bounded model's own families, checked by the set of D's it admits.
+
+For a tiny problem and each size n, a bounded model (``SatEncoding``,
+``CpSatEncoding``, ``IlpEncoding``) is asked for every D with exactly n
+vertices: solve, decode, (sat) cut unfounded reachability, verify with
+:func:`synth.inference.verify.verify` (which shares no code with the
+encodings), block exactly that D, again until unsatisfiable.  The D's found
+must be exactly the oracle's: every typed, state-determined D on n vertices
+numbered in BFS order (each vertex reached from 0; the sat.md, cpsat.md and
+ilp.md numbering) that ``verify`` accepts, each found once.  A family that
+admits too much gives a D ``verify`` rejects or a second numbering of one D;
+a family that forbids too much loses a D of the oracle's.
+
+The perfect observer's model is a relaxation refined by stream cuts (CEGAR,
+as the driver does): a D that fails only its stipulations gets the cuts of its
+violated streams and is asked again, a bounded number of times; with knowledge
+slots (sat, cpsat) the model is exact and no cut is added.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from functools import lru_cache
+
+import pytest
+
+from synth.bench.generators import random_problem
+from synth.encodings.cpsat import CpSatEncoding
+from synth.encodings.ilp import IlpEncoding
+from synth.encodings.instance import build_instance, to_pgraph
+from synth.encodings.sat import SatEncoding
+from synth.inference.verify import trim_to_world, verify
+from synth.synthesis.strategy import plan_clique
+
+CLASSES = (SatEncoding, CpSatEncoding, IlpEncoding)
+FLAGS = [(False, False), (True, False), (False, True), (True, True)]  # (plausible, allow_equal)
+N = 3
+ROUNDS = 400          # solves per (problem, n), at most: the cuts must converge
+
+
+def small_problem(seed: int, observer: str):
+    """A random problem of 4–6 world vertices, 2 actions, 2 observations, 1 stipulation."""
+    return random_problem(seed, world_vertices=4 + seed % 3, actions=("a", "b"),
+                          observations=("x", "y"), branching=2, observer=observer,
+                          scope=("divulged", "executed")[(seed // 2) % 2], stipulations=1,
+                          disclosure="merge" if seed % 4 == 0 else "identity")
+
+
+def bfs_order(n: int, E: int, delta: dict) -> list:
+    """D's vertices in the order a breadth-first search from 0 meets them (events by index)."""
+    order, queue = [0], deque([0])
+    while queue:
+        d = queue.popleft()
+        for e in range(E):
+            d2 = delta.get((d, e))
+            if d2 is not None and d2 not in order:
+                order.append(d2)
+                queue.append(d2)
+    return order
+
+
+def numbered_ds(inst, n: int):
+    """Every typed, state-determined D on n vertices in BFS numbering, as (act, delta).
+
+    An action edge leaves an act vertex for an obs vertex, an observation edge
+    an obs vertex for an act vertex; vertex 0 has the world's initial type."""
+    E = len(inst.events)
+    for rest in itertools.product((True, False), repeat=n - 1):
+        act = (inst.initial_act, *rest)
+        edges = [(d, e) for d in range(n) for e in range(E) if inst.is_action[e] == act[d]]
+        choices = [[None] + [t for t in range(n) if act[t] != act[d]] for d, _ in edges]
+        for targets in itertools.product(*choices):
+            delta = {k: t for k, t in zip(edges, targets) if t is not None}
+            if bfs_order(n, E, delta) == list(range(n)):
+                yield act, delta
+
+
+def key(act, delta) -> tuple:
+    return tuple(act), frozenset(delta.items())
+
+
+def judge(problem, inst, act, delta, plausible, allow_equal):
+    D = {"n": len(act), "act": list(act), "delta": delta}
+    G = trim_to_world(problem.world, to_pgraph(inst, D))
+    return verify(problem, G, plausible=plausible, allow_equal=allow_equal)
+
+
+@lru_cache(maxsize=None)
+def oracle(seed: int, observer: str, n: int, plausible: bool, allow_equal: bool) -> frozenset:
+    """The D's on n vertices (BFS numbering) that verify accepts."""
+    problem = small_problem(seed, observer)
+    inst = build_instance(problem)
+    return frozenset(key(act, delta) for act, delta in numbered_ds(inst, n)
+                     if judge(problem, inst, act, delta, plausible, allow_equal).ok)
+
+
+def every_d(enc, problem, n: int, plausible: bool, allow_equal: bool, first=False) -> list:
+    """The D's of ``enc`` with exactly n vertices, each verified, then blocked
+    (``first``: only the first)."""
+    inst = enc.inst
+    E = len(inst.events)
+    found = []
+    for _ in range(ROUNDS):
+        r = enc.solve(n)
+        if r is not True:
+            assert r is False
+            return found
+        D = enc.decode()
+        assert D["n"] == n
+        if enc.cut_unfounded(D):
+            continue
+        ver = judge(problem, inst, D["act"], D["delta"], plausible, allow_equal)
+        if not ver.ok:
+            # only the relaxation of the perfect observer may propose such a D
+            assert inst.perfect and enc.slots is None and ver.failures == ("stipulations",), \
+                (enc.name, ver.failures, D)
+            for s in dict.fromkeys(x.stream for x in ver.check.violations):
+                enc.add_stream(s)
+            continue
+        found.append(key(D["act"], D["delta"]))
+        if first:
+            return found
+        enc.block(D, [(d, e) for d in range(n) for e in range(E)])
+    raise AssertionError(f"{enc.name}: no fixpoint after {ROUNDS} solves")
+
+
+def renumbered(act, delta) -> tuple:
+    """The key of D in BFS numbering; None if some vertex is not reached from 0."""
+    delta = dict(delta)
+    E = 1 + max((e for _, e in delta), default=0)
+    order = bfs_order(len(act), E, delta)
+    if len(order) < len(act):
+        return None
+    new = {d: i for i, d in enumerate(order)}
+    return key([act[d] for d in order], {(new[d], e): new[d2] for (d, e), d2 in delta.items()})
+
+
+def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **options):
+    """The D's of ``cls`` per n against the oracle's.  ``numbering``: ``bfs`` (the
+    model's numbering is the oracle's), ``spine`` (one numbering per D, another
+    one), ``anchors`` (some numbering per D, unreached vertices allowed: a D with
+    n vertices exists iff the oracle has one with at most n)."""
+    problem = small_problem(seed, observer)
+    inst = build_instance(problem)
+    counts = []
+    for n in range(1, N + 1):
+        enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, **options)
+        found = every_d(enc, problem, n, plausible, allow_equal, first=numbering == "anchors")
+        enc.close()
+        want = oracle(seed, observer, n, plausible, allow_equal)
+        where = (cls.name, seed, observer, n, plausible, allow_equal, numbering)
+        if numbering == "anchors":
+            some = any(oracle(seed, observer, k, plausible, allow_equal) for k in range(1, n + 1))
+            assert bool(found) == some, where
+            continue
+        if numbering != "bfs":
+            found = [renumbered(*k) for k in found]
+        assert len(found) == len(set(found)), (where, "a D found twice")
+        assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
+        counts.append(len(want))
+    return counts
+
+
+#: seeds whose oracles differ between the flags and sizes (some empty, some not)
+SEEDS = {"world": (31, 35, 38, 41, 51), "filter": (2, 20, 25, 30, 41),
+         "perfect": (2, 4, 20, 21, 30, 38)}
+
+
+@pytest.mark.parametrize("observer", ["world", "filter", "perfect"])
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.name)
+def test_every_d_of_each_size_exactly_once(cls, observer):
+    total = 0
+    for seed in SEEDS[observer]:
+        for plausible, allow_equal in FLAGS:
+            total += sum(check_exact(cls, seed, observer, plausible, allow_equal))
+    assert total >= 10, total          # the oracle was not empty everywhere
+
+
+@pytest.mark.parametrize("cls", (SatEncoding, CpSatEncoding), ids=lambda c: c.name)
+def test_knowledge_slots_admit_exactly_the_d_that_pass(cls):
+    """The exact perfect-observer model (family 11): no stream cut, the oracle's D's."""
+    total = 0
+    for seed in SEEDS["perfect"][:4]:
+        inst = build_instance(small_problem(seed, "perfect"))
+        slots = {c: 2 for c in range(len(inst.stream_classes.states))}
+        for plausible, allow_equal in FLAGS:
+            total += sum(check_exact(cls, seed, "perfect", plausible, allow_equal, slots=slots))
+    assert total >= 10, total
+
+
+def test_spine_numbering_is_one_per_d():
+    """sat's spine numbering (family 3): each D once, every D of the oracle."""
+    total = spined = 0
+    for observer in ("perfect", "filter"):
+        for seed in SEEDS[observer]:
+            inst = build_instance(small_problem(seed, observer))
+            if not inst.spine:
+                continue
+            spined += 1
+            for plausible, allow_equal in FLAGS:
+                total += sum(check_exact(SatEncoding, seed, observer, plausible, allow_equal,
+                                         numbering="spine", spine=inst.spine))
+    assert total >= 10 and spined >= 4, (total, spined)
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.name)
+def test_anchored_numbering_loses_no_d(cls):
+    """Anchors (family 3, anchored numbering) from plan_clique: the sizes still found."""
+    anchored = 0
+    for seed in SEEDS["perfect"]:
+        inst = build_instance(small_problem(seed, "perfect"))
+        anchors = plan_clique(inst)
+        anchored += len(anchors) > 1
+        for plausible, allow_equal in FLAGS:
+            check_exact(cls, seed, "perfect", plausible, allow_equal, numbering="anchors",
+                        anchors=anchors)
+    assert anchored >= 2, anchored
