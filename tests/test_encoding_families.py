@@ -30,7 +30,13 @@ from synth.encodings.cpsat import CpSatEncoding
 from synth.encodings.ilp import IlpEncoding
 from synth.encodings.instance import build_instance, to_pgraph
 from synth.encodings.sat import SatEncoding
+from synth.inference.decoy import is_decoy, plan_inside
 from synth.inference.verify import trim_to_world, verify
+from synth.model.formula import parse
+from synth.model.pgraph import ACT, OBS, PGraph
+from synth.model.problem import PERFECT, STRONG, STRONG_CYCLIC, WORLD, Problem, Stipulation
+from synth.model.solves import solves
+from synth.synthesis.pairs import sinks
 from synth.synthesis.strategy import plan_clique
 
 CLASSES = (SatEncoding, CpSatEncoding, IlpEncoding)
@@ -86,6 +92,10 @@ def judge(problem, inst, act, delta, plausible, allow_equal):
     return verify(problem, G, plausible=plausible, allow_equal=allow_equal)
 
 
+def verdict(ver) -> tuple:
+    return ver.ok, ver.failures, ver
+
+
 @lru_cache(maxsize=None)
 def oracle(seed: int, observer: str, n: int, plausible: bool, allow_equal: bool) -> frozenset:
     """The D's on n vertices (BFS numbering) that verify accepts."""
@@ -95,11 +105,10 @@ def oracle(seed: int, observer: str, n: int, plausible: bool, allow_equal: bool)
                      if judge(problem, inst, act, delta, plausible, allow_equal).ok)
 
 
-def every_d(enc, problem, n: int, plausible: bool, allow_equal: bool, first=False) -> list:
-    """The D's of ``enc`` with exactly n vertices, each verified, then blocked
-    (``first``: only the first)."""
-    inst = enc.inst
-    E = len(inst.events)
+def every_d(enc, n: int, judged, first=False) -> list:
+    """The D's of ``enc`` with exactly n vertices, each judged, then blocked (``first``:
+    only the first).  ``judged(act, delta)`` is (ok, failures, verification)."""
+    E = len(enc.inst.events)
     found = []
     for _ in range(ROUNDS):
         r = enc.solve(n)
@@ -110,11 +119,11 @@ def every_d(enc, problem, n: int, plausible: bool, allow_equal: bool, first=Fals
         assert D["n"] == n
         if enc.cut_unfounded(D):
             continue
-        ver = judge(problem, inst, D["act"], D["delta"], plausible, allow_equal)
-        if not ver.ok:
+        ok, failures, ver = judged(D["act"], D["delta"])
+        if not ok:
             # only the relaxation of the perfect observer may propose such a D
-            assert inst.perfect and enc.slots is None and ver.failures == ("stipulations",), \
-                (enc.name, ver.failures, D)
+            assert enc.inst.perfect and enc.slots is None and failures == ("stipulations",), \
+                (enc.name, failures, D)
             for s in dict.fromkeys(x.stream for x in ver.check.violations):
                 enc.add_stream(s)
             continue
@@ -146,7 +155,9 @@ def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **
     counts = []
     for n in range(1, N + 1):
         enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, **options)
-        found = every_d(enc, problem, n, plausible, allow_equal, first=numbering == "anchors")
+        found = every_d(enc, n, lambda a, d: verdict(judge(problem, inst, a, d, plausible,
+                                                          allow_equal)),
+                        first=numbering == "anchors")
         enc.close()
         want = oracle(seed, observer, n, plausible, allow_equal)
         where = (cls.name, seed, observer, n, plausible, allow_equal, numbering)
@@ -216,3 +227,144 @@ def test_anchored_numbering_loses_no_d(cls):
             check_exact(cls, seed, "perfect", plausible, allow_equal, numbering="anchors",
                         anchors=anchors)
     assert anchored >= 2, anchored
+
+
+@pytest.mark.parametrize("cls", (SatEncoding, CpSatEncoding), ids=lambda c: c.name)
+def test_overflow_in_core_says_whether_the_slots_made_it_unsatisfiable(cls):
+    """After an unsat exact answer with one slot per class: the assumption "no
+    overflow" is in the core iff the relaxation, without it, is satisfiable (when
+    it is, every core has it); without knowledge slots it never is."""
+    seen = {True: 0, False: 0}
+    for seed in SEEDS["perfect"]:
+        inst = build_instance(small_problem(seed, "perfect"))
+        slots = {c: 1 for c in range(len(inst.stream_classes.states))}
+        for plausible, allow_equal in FLAGS:
+            plain = cls(inst, N, plausible=plausible, allow_equal=allow_equal)
+            enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, slots=slots)
+            for n in range(1, N + 1):
+                assert plain.solve(n) is not None
+                assert plain.overflow_in_core() is False
+                if enc.solve(n) is not False:
+                    continue
+                in_core = enc.overflow_in_core()
+                relaxed = enc.solve(n, relax=True)
+                assert relaxed is not None
+                if relaxed:
+                    assert in_core is True, (cls.name, seed, n)
+                seen[relaxed] += 1
+            plain.close()
+            enc.close()
+    assert seen[True] >= 2 and seen[False] >= 2, seen
+
+
+# ------------------------------------------------------------------ find-pair
+
+
+def pair_judge(problem, inst, act, delta, mode):
+    """(ok, failures, verification) of D for find-pair in ``mode`` (MODEL §4.3, scope
+    divulged, P may equal D): a plan inside D solves the problem (``plan``: D itself
+    does), D is a decoy cover (``decoy``), and D passes the stipulations; or, mode
+    ``divulged-decoy``, D passes MODEL §4 for the problem's P and is a decoy cover
+    (§4.2).  By synth.inference and synth.model alone."""
+    W, goal, solution = problem.world, problem.goal, problem.solution
+    D = to_pgraph(inst, {"n": len(act), "act": list(act), "delta": delta})
+    if mode != "plan":        # D = P is judged whole: its own actions must be W's
+        D = trim_to_world(W, D)
+    if mode == "divulged-decoy":       # find-divulged --decoy: D a decoy cover of P
+        if not is_decoy(W, D, goal, solution):
+            return False, ("decoy",), None
+        ver = verify(problem, D, allow_equal=True)
+        return ver.ok, ver.failures, ver
+    P = D if mode == "plan" else plan_inside(W, D, goal, solution)
+    if P is None or not solves(W, goal, P, sinks(P), solution).ok:
+        return False, ("solves",), None
+    if mode == "decoy" and not is_decoy(W, D, goal, solution):
+        return False, ("decoy",), None
+    ver = verify(problem.with_(plan=P, terminal=sinks(P)), D, allow_equal=True)
+    return ver.ok, ver.failures, ver
+
+
+def pair_problem(seed: int, observer: str, solution: str):
+    return small_problem(seed, observer).with_(solution=solution)
+
+
+@lru_cache(maxsize=None)
+def pair_oracle(seed, observer, solution, mode, n) -> frozenset:
+    problem = pair_problem(seed, observer, solution)
+    inst = build_instance(problem)
+    return frozenset(key(act, delta) for act, delta in numbered_ds(inst, n)
+                     if pair_judge(problem, inst, act, delta, mode)[0])
+
+
+def pair_model(cls, inst, mode: str):
+    if mode == "divulged-decoy":
+        return cls(inst, N, allow_equal=True, decoy=True)
+    return cls(inst, N, allow_equal=True, pair=mode)
+
+
+PAIR_SEEDS = {"world": (0, 1, 4, 5, 9), "filter": (0, 1, 4, 8, 12),
+              "perfect": (1, 4, 5, 9, 13)}
+
+
+@pytest.mark.parametrize("mode", ["cover", "decoy", "plan", "divulged-decoy"])
+@pytest.mark.parametrize("cls", (SatEncoding, CpSatEncoding), ids=lambda c: c.name)
+def test_find_pair_models_admit_exactly_the_d_with_a_plan_inside(cls, mode):
+    """Families 13 and 14 (green, the policy, the plan inside D, D a plan itself) with
+    their lazy cycle cuts, and find-divulged's decoy covers: per n, the D's of the
+    model are the oracle's."""
+    solution = STRONG
+    total = 0
+    for observer, seeds in PAIR_SEEDS.items():
+        for seed in seeds:
+            problem = pair_problem(seed, observer, solution)
+            inst = build_instance(problem)
+            for n in range(1, N + 1):
+                enc = pair_model(cls, inst, mode)
+                found = every_d(enc, n, lambda a, d: pair_judge(problem, inst, a, d, mode))
+                enc.close()
+                want = pair_oracle(seed, observer, solution, mode, n)
+                where = (cls.name, mode, solution, observer, seed, n)
+                assert len(found) == len(set(found)), (where, "a D found twice")
+                assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
+                total += len(want)
+    assert total >= 10, total
+
+
+def loop_world(observer, text: str, solution: str) -> Problem:
+    """w0 –a→ o1 –x→ w0, o1 –y→ g (goal); w0 –b→ o2 –x→ w0, o2 –y→ w1 (a dead end).
+
+    Only a strong-cyclic plan solves it (take a until y comes): the strong and
+    the strong-cyclic models must differ (``_green_cyclic``, ``_cut_unreaching``)."""
+    W = PGraph.build({"w0": ACT, "o1": OBS, "o2": OBS, "g": ACT, "w1": ACT}, ["w0"],
+                     [("w0", "o1", "a"), ("w0", "o2", "b"), ("o1", "w0", "x"), ("o1", "g", "y"),
+                      ("o2", "w0", "x"), ("o2", "w1", "y")])
+    P = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"],
+                     [("p0", "p1", "a"), ("p1", "p0", "x"), ("p1", "p2", "y")])
+    return Problem(W, frozenset({"g"}), P, frozenset({"p2"}), observer=observer,
+                   stipulations=(Stipulation(text, parse(text)),), solution=solution)
+
+
+@pytest.mark.parametrize("mode", ["cover", "decoy", "divulged-decoy"])
+@pytest.mark.parametrize("cls", (SatEncoding, CpSatEncoding), ids=lambda c: c.name)
+def test_green_families_of_strong_cyclic_plans(cls, mode):
+    """The strong-cyclic closure inside D (cpsat's ``_green_cyclic``, sat's
+    ``_cut_unreaching``).  find-pair refuses strong-cyclic problems, so that mode
+    ``plan`` (D itself a plan, acyclic) is not asked; find-divulged --decoy is the
+    user of these families, the pair modes use the same ones."""
+    counts = {}
+    for observer in (PERFECT, WORLD):
+        for text in ("not w1", "true"):
+            for solution in (STRONG, STRONG_CYCLIC):
+                problem = loop_world(observer, text, solution)
+                inst = build_instance(problem)
+                for n in range(1, N + 1):
+                    want = {key(a, d) for a, d in numbered_ds(inst, n)
+                            if pair_judge(problem, inst, a, d, mode)[0]}
+                    enc = pair_model(cls, inst, mode)
+                    found = every_d(enc, n, lambda a, d: pair_judge(problem, inst, a, d, mode))
+                    enc.close()
+                    where = (cls.name, mode, observer, text, solution, n)
+                    assert len(found) == len(set(found)), (where, "a D found twice")
+                    assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
+                    counts[solution] = counts.get(solution, 0) + len(want)
+    assert counts[STRONG] == 0 and counts[STRONG_CYCLIC] >= 2, counts
