@@ -105,9 +105,9 @@ def oracle(seed: int, observer: str, n: int, plausible: bool, allow_equal: bool)
                      if judge(problem, inst, act, delta, plausible, allow_equal).ok)
 
 
-def every_d(enc, n: int, judged, first=False) -> list:
-    """The D's of ``enc`` with exactly n vertices, each judged, then blocked (``first``:
-    only the first).  ``judged(act, delta)`` is (ok, failures, verification)."""
+def every_d(enc, n: int, judged, limit=None) -> list:
+    """The D's of ``enc`` with exactly n vertices, each judged, then blocked (at most
+    ``limit`` of them).  ``judged(act, delta)`` is (ok, failures, verification)."""
     E = len(enc.inst.events)
     found = []
     for _ in range(ROUNDS):
@@ -128,7 +128,7 @@ def every_d(enc, n: int, judged, first=False) -> list:
                 enc.add_stream(s)
             continue
         found.append(key(D["act"], D["delta"]))
-        if first:
+        if len(found) == limit:
             return found
         enc.block(D, [(d, e) for d in range(n) for e in range(E)])
     raise AssertionError(f"{enc.name}: no fixpoint after {ROUNDS} solves")
@@ -145,6 +145,25 @@ def renumbered(act, delta) -> tuple:
     return key([act[d] for d in order], {(new[d], e): new[d2] for (d, e), d2 in delta.items()})
 
 
+def anchor_ends(delta: dict, anchors) -> list:
+    """The vertex D's run on each anchor (a word of event indices) ends at."""
+    ends = []
+    for word in anchors:
+        d = 0
+        for e in word:
+            d = delta[d, e]
+        ends.append(d)
+    return ends
+
+
+def anchored_places(delta: dict, anchors) -> list:
+    """Where family 3's anchored numbering puts each anchor's end: the anchor that ends
+    at 0 (if one does) at 0, those after it at their index, those before it at index + 1."""
+    ends = anchor_ends(delta, anchors)
+    z = ends.index(0) if 0 in ends else len(anchors)
+    return [0 if i == z else i if i > z else i + 1 for i in range(len(anchors))]
+
+
 def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **options):
     """The D's of ``cls`` per n against the oracle's.  ``numbering``: ``bfs`` (the
     model's numbering is the oracle's), ``spine`` (one numbering per D, another
@@ -157,13 +176,16 @@ def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **
         enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, **options)
         found = every_d(enc, n, lambda a, d: verdict(judge(problem, inst, a, d, plausible,
                                                           allow_equal)),
-                        first=numbering == "anchors")
+                        limit=20 if numbering == "anchors" else None)
         enc.close()
         want = oracle(seed, observer, n, plausible, allow_equal)
         where = (cls.name, seed, observer, n, plausible, allow_equal, numbering)
         if numbering == "anchors":
             some = any(oracle(seed, observer, k, plausible, allow_equal) for k in range(1, n + 1))
             assert bool(found) == some, where
+            for act, delta in found:
+                assert anchor_ends(dict(delta), options["anchors"]) == \
+                    anchored_places(dict(delta), options["anchors"]), (where, delta)
             continue
         if numbering != "bfs":
             found = [renumbered(*k) for k in found]
