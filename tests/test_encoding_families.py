@@ -28,15 +28,15 @@ import pytest
 from synth.bench.generators import random_problem
 from synth.encodings.cpsat import CpSatEncoding
 from synth.encodings.ilp import IlpEncoding
-from synth.encodings.instance import build_instance, to_pgraph
-from synth.encodings.sat import SatEncoding
+from synth.encodings.instance import build_instance, realise_reached_set, to_pgraph
+from synth.encodings.sat import SatEncoding, SatReachedSets
 from synth.inference.decoy import is_decoy, plan_inside
 from synth.inference.verify import trim_to_world, verify
 from synth.model.formula import parse
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import PERFECT, STRONG, STRONG_CYCLIC, WORLD, Problem, Stipulation
 from synth.model.solves import solves
-from synth.synthesis.pairs import sinks
+from synth.synthesis.pairs import sinks, verify_pair
 from synth.synthesis.strategy import plan_clique
 
 CLASSES = (SatEncoding, CpSatEncoding, IlpEncoding)
@@ -288,10 +288,15 @@ def pair_judge(problem, inst, act, delta, mode):
     does), D is a decoy cover (``decoy``), and D passes the stipulations; or, mode
     ``divulged-decoy``, D passes MODEL §4 for the problem's P and is a decoy cover
     (§4.2).  By synth.inference and synth.model alone."""
-    W, goal, solution = problem.world, problem.goal, problem.solution
     D = to_pgraph(inst, {"n": len(act), "act": list(act), "delta": delta})
     if mode != "plan":        # D = P is judged whole: its own actions must be W's
-        D = trim_to_world(W, D)
+        D = trim_to_world(problem.world, D)
+    return judge_pair_graph(problem, D, mode)
+
+
+def judge_pair_graph(problem, D, mode, allow_equal=True):
+    """:func:`pair_judge` of the p-graph D."""
+    W, goal, solution = problem.world, problem.goal, problem.solution
     if mode == "divulged-decoy":       # find-divulged --decoy: D a decoy cover of P
         if not is_decoy(W, D, goal, solution):
             return False, ("decoy",), None
@@ -302,17 +307,19 @@ def pair_judge(problem, inst, act, delta, mode):
         return False, ("solves",), None
     if mode == "decoy" and not is_decoy(W, D, goal, solution):
         return False, ("decoy",), None
-    ver = verify(problem.with_(plan=P, terminal=sinks(P)), D, allow_equal=True)
+    ver = verify(problem.with_(plan=P, terminal=sinks(P)), D, allow_equal=allow_equal)
     return ver.ok, ver.failures, ver
 
 
-def pair_problem(seed: int, observer: str, solution: str):
-    return small_problem(seed, observer).with_(solution=solution)
+def pair_problem(seed: int, observer: str, solution: str, mode: str = "cover"):
+    """find-pair searches P: its problem has none (find-divulged --decoy keeps it)."""
+    problem = small_problem(seed, observer).with_(solution=solution)
+    return problem if mode == "divulged-decoy" else problem.with_(plan=None, terminal=None)
 
 
 @lru_cache(maxsize=None)
 def pair_oracle(seed, observer, solution, mode, n) -> frozenset:
-    problem = pair_problem(seed, observer, solution)
+    problem = pair_problem(seed, observer, solution, mode)
     inst = build_instance(problem)
     return frozenset(key(act, delta) for act, delta in numbered_ds(inst, n)
                      if pair_judge(problem, inst, act, delta, mode)[0])
@@ -338,7 +345,7 @@ def test_find_pair_models_admit_exactly_the_d_with_a_plan_inside(cls, mode):
     total = 0
     for observer, seeds in PAIR_SEEDS.items():
         for seed in seeds:
-            problem = pair_problem(seed, observer, solution)
+            problem = pair_problem(seed, observer, solution, mode)
             inst = build_instance(problem)
             for n in range(1, N + 1):
                 enc = pair_model(cls, inst, mode)
@@ -353,13 +360,17 @@ def test_find_pair_models_admit_exactly_the_d_with_a_plan_inside(cls, mode):
 
 
 def loop_world(observer, text: str, solution: str) -> Problem:
-    """w0 –a→ o1 –x→ w0, o1 –y→ g (goal); w0 –b→ o2 –x→ w0, o2 –y→ w1 (a dead end).
+    """w0 –a→ o1 –x→ w0, o1 –y→ g (goal); w0 –b→ o2 –x→ w0, o2 –y→ w1 (a dead end);
+    w0 –c→ o3 –x→ w3 –c→ o3 (a trap: a cycle that reaches no goal).
 
     Only a strong-cyclic plan solves it (take a until y comes): the strong and
-    the strong-cyclic models must differ (``_green_cyclic``, ``_cut_unreaching``)."""
-    W = PGraph.build({"w0": ACT, "o1": OBS, "o2": OBS, "g": ACT, "w1": ACT}, ["w0"],
+    the strong-cyclic models must differ (``_green_cyclic``, ``_cut_unreaching``),
+    and the trap's cycle is green only for a model that forgets the goal."""
+    W = PGraph.build({"w0": ACT, "o1": OBS, "o2": OBS, "g": ACT, "w1": ACT, "o3": OBS,
+                      "w3": ACT}, ["w0"],
                      [("w0", "o1", "a"), ("w0", "o2", "b"), ("o1", "w0", "x"), ("o1", "g", "y"),
-                      ("o2", "w0", "x"), ("o2", "w1", "y")])
+                      ("o2", "w0", "x"), ("o2", "w1", "y"), ("w0", "o3", "c"),
+                      ("o3", "w3", "x"), ("w3", "o3", "c")])
     P = PGraph.build({"p0": ACT, "p1": OBS, "p2": ACT}, ["p0"],
                      [("p0", "p1", "a"), ("p1", "p0", "x"), ("p1", "p2", "y")])
     return Problem(W, frozenset({"g"}), P, frozenset({"p2"}), observer=observer,
@@ -378,6 +389,8 @@ def test_green_families_of_strong_cyclic_plans(cls, mode):
         for text in ("not w1", "true"):
             for solution in (STRONG, STRONG_CYCLIC):
                 problem = loop_world(observer, text, solution)
+                if mode != "divulged-decoy":
+                    problem = problem.with_(plan=None, terminal=None)
                 inst = build_instance(problem)
                 for n in range(1, N + 1):
                     want = {key(a, d) for a, d in numbered_ds(inst, n)
@@ -390,3 +403,49 @@ def test_green_families_of_strong_cyclic_plans(cls, mode):
                     assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
                     counts[solution] = counts.get(solution, 0) + len(want)
     assert counts[STRONG] == 0 and counts[STRONG_CYCLIC] >= 2, counts
+
+
+def founded_sets(g):
+    """Every set R of the states of g that holds the start and is reached through R."""
+    others = [m for m in range(len(g.states)) if m != g.initial]
+    for bits in itertools.product((False, True), repeat=len(others)):
+        R = {g.initial} | {m for m, b in zip(others, bits) if b}
+        seen, stack = {g.initial}, [g.initial]
+        while stack:
+            for k in g.outgoing[stack.pop()]:
+                t = g.edges[k][2]
+                if t in R and t not in seen:
+                    seen.add(t)
+                    stack.append(t)
+        if seen == R:
+            yield R
+
+
+@pytest.mark.parametrize("mode", ["cover", "decoy"])
+def test_find_pair_at_any_size_agrees_with_every_reached_set(mode):
+    """SatReachedSets in find-pair mode (``pair_families``, its policy-cycle cuts and
+    ``policy_plan``): it answers yes iff some founded R of M realises a D_R with a plan
+    inside (every R tried); the pair it gives passes, its plan solves inside D_R."""
+    answers = {True: 0, False: 0}
+    for observer in ("world", "filter"):
+        for seed in range(30):
+            problem = pair_problem(seed, observer, STRONG)
+            inst = build_instance(problem)
+            if problem.scope != "divulged" or len(inst.model.states) > 11:
+                continue       # scope executed: the plan decides which B are checked
+            for allow_equal in (True, False):
+                exists = any(judge_pair_graph(problem, realise_reached_set(inst, R), mode,
+                                              allow_equal)[0]
+                             for R in founded_sets(inst.model))
+                enc = SatReachedSets(inst, allow_equal=allow_equal, pair=mode)
+                r = enc.solve()
+                where = (mode, observer, seed, allow_equal)
+                if r:
+                    D, P = enc.realise(), enc.policy_plan()
+                    assert solves(problem.world, problem.goal, P, sinks(P)).ok, where
+                    assert verify_pair(problem, P, D, mode, allow_equal) == (), where
+                if allow_equal or r is False:    # strict: the oracle's one plan may fail
+                    assert r is exists, where
+                answers[r] += 1
+                enc.close()
+    assert answers[True] >= 10 and answers[False] >= 10, answers

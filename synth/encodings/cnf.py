@@ -173,9 +173,6 @@ class CnfBuilder:
     def var(self, *key) -> int:
         return self.pool.id(key)
 
-    def has(self, *key) -> bool:
-        return key in self.pool.obj2id
-
     def add(self, clause) -> None:
         if not abandoned(self.solver):
             self.solver.add_clause(clause)
