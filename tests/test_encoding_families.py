@@ -449,3 +449,25 @@ def test_find_pair_at_any_size_agrees_with_every_reached_set(mode):
                 answers[r] += 1
                 enc.close()
     assert answers[True] >= 10 and answers[False] >= 10, answers
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.name)
+def test_implies_and_forbid_constrain_the_model(cls):
+    """The literal operations of each back end: slot 1 → slot 2 rules out exactly n = 2
+    (the slots are a prefix), forbidding slot 2 rules out n = 3.  (ilp's ``implies`` is
+    read by no family of its own, so it is checked here.)"""
+    checked = 0
+    for seed in SEEDS["filter"]:
+        inst = build_instance(small_problem(seed, "filter"))
+        for plausible, allow_equal in FLAGS:
+            free = cls(inst, N, plausible=plausible, allow_equal=allow_equal)
+            want = [free.solve(n) for n in range(1, N + 1)]
+            free.close()
+            enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal)
+            enc.implies(enc.slot(1), enc.slot(2))
+            assert [enc.solve(n) for n in range(1, N + 1)] == [want[0], False, want[2]]
+            enc.forbid(enc.slot(2))
+            assert [enc.solve(n) for n in range(1, N + 1)] == [want[0], False, False]
+            enc.close()
+            checked += want[1] + want[2]
+    assert checked >= 4, checked

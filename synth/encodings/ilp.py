@@ -368,7 +368,7 @@ class IlpEncoding(_IlpModel, BoundedEncoding):
     def edge(self, d, e):
         """No literal: "d has an e-edge" is the sum :meth:`has`; the families that read
         it (:meth:`implies_edge`, :meth:`escape`, :meth:`block`) are rows here."""
-        raise NotImplementedError("ilp: d has an e-edge is a sum, not a literal")
+        raise NotImplementedError("ilp: d has an e-edge is a sum, not a literal")  # pragma: no mutate
 
     def reached(self, tag, s, d):
         return self._reach[tag][s, d]
