@@ -30,7 +30,7 @@ from synth.encodings.cpsat import CpSatEncoding
 from synth.encodings.ilp import IlpEncoding
 from synth.encodings.instance import build_instance, realise_reached_set, to_pgraph
 from synth.encodings.sat import SatEncoding, SatReachedSets
-from synth.inference.decoy import is_decoy, plan_inside
+from synth.inference.decoy import BOTTOM, inside_world, is_decoy, plan_inside
 from synth.inference.verify import trim_to_world, verify
 from synth.model.formula import parse
 from synth.model.pgraph import ACT, OBS, PGraph
@@ -164,7 +164,8 @@ def anchored_places(delta: dict, anchors) -> list:
     return [0 if i == z else i if i > z else i + 1 for i in range(len(anchors))]
 
 
-def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **options):
+def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", capacity=N,
+                **options):
     """The D's of ``cls`` per n against the oracle's.  ``numbering``: ``bfs`` (the
     model's numbering is the oracle's), ``spine`` (one numbering per D, another
     one), ``anchors`` (some numbering per D, unreached vertices allowed: a D with
@@ -172,8 +173,8 @@ def check_exact(cls, seed, observer, plausible, allow_equal, numbering="bfs", **
     problem = small_problem(seed, observer)
     inst = build_instance(problem)
     counts = []
-    for n in range(1, N + 1):
-        enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, **options)
+    for n in range(1, capacity + 1):
+        enc = cls(inst, capacity, plausible=plausible, allow_equal=allow_equal, **options)
         found = every_d(enc, n, lambda a, d: verdict(judge(problem, inst, a, d, plausible,
                                                           allow_equal)),
                         limit=20 if numbering == "anchors" else None)
@@ -246,8 +247,10 @@ def test_anchored_numbering_loses_no_d(cls):
         anchors = plan_clique(inst)
         anchored += len(anchors) > 1
         for plausible, allow_equal in FLAGS:
-            check_exact(cls, seed, "perfect", plausible, allow_equal, numbering="anchors",
-                        anchors=anchors)
+            # N slots, and as many as anchors (the last anchor has no slot i + 1 then)
+            for capacity in {N, max(len(anchors), 1)}:
+                check_exact(cls, seed, "perfect", plausible, allow_equal, numbering="anchors",
+                            capacity=capacity, anchors=anchors)
     assert anchored >= 2, anchored
 
 
@@ -263,7 +266,10 @@ def test_overflow_in_core_says_whether_the_slots_made_it_unsatisfiable(cls):
         for plausible, allow_equal in FLAGS:
             plain = cls(inst, N, plausible=plausible, allow_equal=allow_equal)
             enc = cls(inst, N, plausible=plausible, allow_equal=allow_equal, slots=slots)
-            for n in range(1, N + 1):
+            unlisted = cls(inst, N, plausible=plausible, allow_equal=allow_equal, slots={})
+            for n in range(1, N + 1):   # a class not listed gets one slot
+                assert [unlisted.solve(n), unlisted.solve(n, relax=True)] == \
+                    [enc.solve(n), enc.solve(n, relax=True)], (cls.name, seed, n)
                 assert plain.solve(n) is not None
                 assert plain.overflow_in_core() is False
                 if enc.solve(n) is not False:
@@ -276,6 +282,7 @@ def test_overflow_in_core_says_whether_the_slots_made_it_unsatisfiable(cls):
                 seen[relaxed] += 1
             plain.close()
             enc.close()
+            unlisted.close()
     assert seen[True] >= 2 and seen[False] >= 2, seen
 
 
@@ -471,3 +478,57 @@ def test_implies_and_forbid_constrain_the_model(cls):
             enc.close()
             checked += want[1] + want[2]
     assert checked >= 4, checked
+
+
+def leaves_out(G, P) -> bool:
+    """Whether some pair of G ⊗ P that P reaches lacks an event of G that does not lead
+    to a ``⊥`` of the derived world (so that P is strictly inside the D of G)."""
+    start = (next(iter(G.initial)), next(iter(P.initial)))
+    seen, stack = {start}, [start]
+    while stack:
+        v, p = stack.pop()
+        for e in G.labels_at(v):
+            t = G.succ(v, e)[0]
+            nxt = P.succ(p, e) if e in P.labels_at(p) else []
+            if not nxt:
+                if not (isinstance(t, tuple) and len(t) == 2 and t[0] is BOTTOM):
+                    return True
+                continue
+            if (t, nxt[0]) not in seen:
+                seen.add((t, nxt[0]))
+                stack.append((t, nxt[0]))
+    return False
+
+
+@pytest.mark.parametrize("cls", (SatEncoding, CpSatEncoding), ids=lambda c: c.name)
+def test_strictly_inside_plans_of_a_derived_world(cls):
+    """find-pair's step 2 (mode plan, ``strict_inside``, the derived world of a D):
+    exactly the plans P of the derived world that solve it and leave out an event
+    of D somewhere P goes."""
+    total = strict_only = 0
+    for observer in ("world", "filter"):
+        for seed in PAIR_SEEDS[observer]:
+            problem = pair_problem(seed, observer, STRONG)
+            inst = build_instance(problem)
+            for act, delta in sorted(pair_oracle(seed, observer, STRONG, "cover", 2), key=str):
+                D = trim_to_world(problem.world, to_pgraph(
+                    inst, {"n": len(act), "act": list(act), "delta": dict(delta)}))
+                G, goals = inside_world(problem.world, D, problem.goal)
+                derived = Problem(world=G, goal=goals, plan=None, terminal=None)
+                dinst = build_instance(derived)
+                for n in range(1, N + 1):
+                    want = set()
+                    for a, d in numbered_ds(dinst, n):
+                        P = to_pgraph(dinst, {"n": n, "act": list(a), "delta": d})
+                        if solves(G, goals, P, sinks(P)).ok:
+                            strict_only += not leaves_out(G, P)
+                            if leaves_out(G, P):
+                                want.add(key(a, d))
+                    enc = cls(dinst, N, pair="plan", strict_inside=True)
+                    found = every_d(enc, n, lambda a, d: (True, (), None))
+                    enc.close()
+                    where = (cls.name, observer, seed, n, sorted(delta))
+                    assert len(found) == len(set(found)), where
+                    assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
+                    total += len(want)
+    assert total >= 5 and strict_only >= 2, (total, strict_only)
