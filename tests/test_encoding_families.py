@@ -24,10 +24,12 @@ from collections import deque
 from functools import lru_cache
 
 import pytest
+from ortools.linear_solver import pywraplp
+from ortools.sat.python import cp_model
 
 from synth.bench.generators import random_problem
-from synth.encodings.cpsat import CpSatEncoding
-from synth.encodings.ilp import IlpEncoding
+from synth.encodings.cpsat import CpSatEncoding, Lits
+from synth.encodings.ilp import IlpEncoding, backend
 from synth.encodings.instance import build_instance, realise_reached_set, to_pgraph
 from synth.encodings.sat import SatEncoding, SatReachedSets
 from synth.inference.decoy import BOTTOM, inside_world, is_decoy, plan_inside
@@ -532,3 +534,71 @@ def test_strictly_inside_plans_of_a_derived_world(cls):
                     assert set(found) == want, (where, sorted(set(found) ^ want, key=str)[:3])
                     total += len(want)
     assert total >= 5 and strict_only >= 2, (total, strict_only)
+
+
+# ------------------------------------------------------- the gates, exhaustively
+
+
+class MipBack:
+    """A fresh MIP with ilp's gates (the type of ``IlpEncoding.gates``)."""
+
+    def __init__(self):
+        enc = IlpEncoding(build_instance(small_problem(2, "world")), 1)
+        self.s = pywraplp.Solver.CreateSolver(backend())
+        self.g = type(enc.gates)(self.s)
+        enc.close()
+
+    def var(self, v: int):
+        x = self.g.bool()
+        x.SetBounds(v, v)
+        return x
+
+    def holds(self, lit, v: int) -> bool:
+        self.g.row([(1, lit)], v, v)
+        return self.s.Solve() == pywraplp.Solver.OPTIMAL
+
+
+class CpBack:
+    """A fresh CP-SAT model with cpsat's gates (:class:`synth.encodings.cpsat.Lits`)."""
+
+    def __init__(self):
+        self.m = cp_model.CpModel()
+        self.g = Lits(self.m)
+
+    def var(self, v: int):
+        x = self.m.new_bool_var("")
+        self.m.add(x == v)
+        return x
+
+    def holds(self, lit, v: int) -> bool:
+        if isinstance(lit, bool):
+            return lit == bool(v)
+        self.m.add(lit == v)
+        return cp_model.CpSolver().solve(self.m) in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+
+
+GATES = [
+    ("or", lambda g, x: g.or_(x), lambda b: any(b)),
+    ("and", lambda g, x: g.and_(x), lambda b: all(b)),
+    ("or of negations", lambda g, x: g.or_([g.neg(y) for y in x]), lambda b: not all(b)),
+    ("iff", lambda g, x: g.iff(x[0], x[2]), lambda b: b[0] == b[2]),
+    ("iff with a constant", lambda g, x: g.iff(x[0], True), lambda b: b[0]),
+    ("clause-free or of ands", lambda g, x: g.or_of_ands([(True, x[0])]), lambda b: b[0]),
+    ("or of ands", lambda g, x: g.or_of_ands([(x[0], x[1]), (True, x[2])]),
+     lambda b: (b[0] and b[1]) or b[2]),
+    ("or of ands 2", lambda g, x: g.or_of_ands([(x[0], x[1]), (x[1], x[2]), (x[2], x[0])]),
+     lambda b: sum(b) >= 2),
+] + [(f"at least {k}", lambda g, x, k=k: g.at_least(x, k), lambda b, k=k: sum(b) >= k)
+     for k in range(5)]
+
+
+@pytest.mark.parametrize("back", [MipBack, CpBack], ids=["ilp", "cpsat"])
+@pytest.mark.parametrize("name,gate,want", GATES, ids=[n for n, _, _ in GATES])
+def test_gates_are_exact_on_every_input(back, name, gate, want):
+    """Every gate's output is forced to its truth value: with the inputs fixed, the
+    model is feasible with the output at that value and infeasible at the other."""
+    for bits in itertools.product((0, 1), repeat=3):
+        for v in (0, 1):
+            b = back()
+            lit = gate(b.g, [b.var(x) for x in bits])
+            assert b.holds(lit, v) is (v == want(bits)), (name, bits, v)
