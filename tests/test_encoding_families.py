@@ -28,6 +28,9 @@ from ortools.linear_solver import pywraplp
 from ortools.sat.python import cp_model
 
 from synth.bench.generators import random_problem
+from synth.deadline import NO_DEADLINE
+from synth.encodings import DEFAULT_SOLVER
+from synth.encodings.cnf import CnfBuilder
 from synth.encodings.cpsat import CpSatEncoding, Lits
 from synth.encodings.ilp import IlpEncoding, backend
 from synth.encodings.instance import build_instance, realise_reached_set, to_pgraph
@@ -577,6 +580,23 @@ class CpBack:
         return cp_model.CpSolver().solve(self.m) in (cp_model.OPTIMAL, cp_model.FEASIBLE)
 
 
+class CnfBack:
+    """A fresh CNF with sat's gates (:class:`synth.encodings.cnf.CnfBuilder`)."""
+
+    def __init__(self):
+        self.g = CnfBuilder(DEFAULT_SOLVER)
+
+    def var(self, v: int):
+        x = self.g.new()
+        self.g.add([x if v else -x])
+        return x
+
+    def holds(self, lit, v: int) -> bool:
+        r = self.g.solve([lit if v else -lit], NO_DEADLINE)
+        self.g.close()
+        return r
+
+
 GATES = [
     ("or", lambda g, x: g.or_(x), lambda b: any(b)),
     ("and", lambda g, x: g.and_(x), lambda b: all(b)),
@@ -592,8 +612,13 @@ GATES = [
      for k in range(5)]
 
 
-@pytest.mark.parametrize("back", [MipBack, CpBack], ids=["ilp", "cpsat"])
-@pytest.mark.parametrize("name,gate,want", GATES, ids=[n for n, _, _ in GATES])
+#: (back end, gate): sat's builder has no ``or_of_ands`` (its stream layers are its own)
+GATE_CASES = [(back, *gate) for back in (MipBack, CpBack, CnfBack) for gate in GATES
+              if back is not CnfBack or "or of ands" not in gate[0]]
+
+
+@pytest.mark.parametrize("back,name,gate,want", GATE_CASES,
+                         ids=[f"{b.__name__}-{n}" for b, n, _, _ in GATE_CASES])
 def test_gates_are_exact_on_every_input(back, name, gate, want):
     """Every gate's output is forced to its truth value: with the inputs fixed, the
     model is feasible with the output at that value and infeasible at the other."""
