@@ -15,6 +15,13 @@ The perfect observer's model is a relaxation refined by stream cuts (CEGAR,
 as the driver does): a D that fails only its stipulations gets the cuts of its
 violated streams and is asked again, a bounded number of times; with knowledge
 slots (sat, cpsat) the model is exact and no cut is added.
+
+The same holds for the find-pair families (MODEL §4.3; sat and cpsat): the D's
+of a model in mode cover, decoy or plan, of find-divulged's decoy covers, of
+the strong-cyclic closure, of step 2's strictly-inside plans in a derived world,
+and of the any-size reached sets, each against an oracle built from
+synth.inference and synth.model (plan_inside, solves, is_decoy, verify).  Last,
+the gates of each back end are checked on every input.
 """
 
 from __future__ import annotations
