@@ -184,6 +184,18 @@ class CnfBuilder:
             self.formula.append(list(clause))
         self.clock.tick()
 
+    def add_all(self, clauses: list) -> None:
+        """:meth:`add` each clause of ``clauses``, in order (one call for many: the
+        stream cuts' layers write hundreds of thousands)."""
+        if not abandoned(self.solver):
+            add = self.solver.add_clause
+            for clause in clauses:
+                add(clause)
+        self.clauses += len(clauses)
+        if self.formula is not None:
+            self.formula.extend(list(clause) for clause in clauses)
+        self.clock.ticks(len(clauses))
+
     def solve(self, assumptions: list, deadline: Deadline):
         """``solve_limited`` on this builder's solver, remembering the assumptions."""
         self.last_assumptions = list(assumptions)

@@ -114,6 +114,23 @@ class Clock:
         if self.n % self.every == 0:
             self.deadline.check(self.phase)
 
+    def ticks(self, k: int) -> None:
+        """``k`` ticks at once (a check if they pass a multiple of ``every``).
+
+        >>> import time
+        >>> c = Clock(Deadline(time.monotonic() - 1), "building", every=10)
+        >>> c.ticks(9)
+        >>> c.ticks(1)
+        Traceback (most recent call last):
+        ...
+        synth.errors.Timeout: time limit reached while building
+        """
+        if not self.limited:
+            return
+        before, self.n = self.n, self.n + k
+        if before // self.every != self.n // self.every:
+            self.deadline.check(self.phase)
+
     def check(self) -> None:
         """Raise now if the deadline has passed."""
         self.deadline.check(self.phase)

@@ -59,16 +59,31 @@ class StreamCuts:
         between the two layers are kept in ``_steps[prefix]``."""
         cnf, N, TRUE = self.cnf, self.N, self.cnf.TRUE
         steps = self._steps[prefix] = self._stream_steps(layer, prefix[-1])
+        not_delta = self._not_delta({e for _, e, _ in steps})
         nxt: dict = {}
+        clauses: list = []
         for w, e, w2 in steps:
-            row = nxt.setdefault(w2, {})
-            for d, q in layer[w].items():
-                for d2 in range(N):
-                    q2 = row.get(d2)
-                    if q2 is None:
-                        q2 = row[d2] = cnf.new()
-                    cnf.add(([] if q == TRUE else [-q]) + [-self.delta(d, e, d2), q2])
+            here, row = layer[w], nxt.setdefault(w2, {})
+            if not here:
+                continue
+            if not row:                 # q(i+1, w2, ·), numbered d2 = 0, 1, …, N-1
+                row.update((d2, cnf.new()) for d2 in range(N))
+            targets = list(row.values())
+            out = not_delta[e]
+            for d, q in here.items():
+                nd = out[d]
+                if q == TRUE:
+                    clauses.extend([nd[d2], targets[d2]] for d2 in range(N))
+                else:
+                    clauses.extend([-q, nd[d2], targets[d2]] for d2 in range(N))
+        cnf.add_all(clauses)
         return nxt
+
+    def _not_delta(self, events) -> dict:
+        """{e: [[-delta(d, e, d2) for d2] for d]} for each event of ``events``."""
+        N = self.N
+        return {e: [[-self.delta(d, e, d2) for d2 in range(N)] for d in range(N)]
+                for e in events}
 
     def _exact(self, stream: tuple) -> None:
         """Make the layers of every prefix of ``stream`` exact: support gates
@@ -82,19 +97,23 @@ class StreamCuts:
                 continue
             self._complete.add(prefix)
             layer, nxt = self._layers[prefix[:-1]], self._layers[prefix]
+            steps = self._steps[prefix]
+            not_delta = self._not_delta({e for _, e, _ in steps})
             support: dict = {}
-            for w, e, w2 in self._steps[prefix]:
+            clauses: list = []
+            for w, e, w2 in steps:
+                out, row = not_delta[e], nxt[w2]
                 for d, q in layer[w].items():
+                    nd = out[d]
                     for d2 in range(N):
-                        dl = self.delta(d, e, d2)
                         if q == TRUE:
-                            g = dl
+                            g = -nd[d2]
                         else:
                             g = cnf.new()
-                            cnf.add([-g, q]); cnf.add([-g, dl])
-                        support.setdefault(nxt[w2][d2], []).append(g)
-            for q2, gates in support.items():
-                cnf.add([-q2] + gates)
+                            clauses.append([-g, q]); clauses.append([-g, -nd[d2]])
+                        support.setdefault(row[d2], []).append(g)
+            clauses.extend([-q2] + gates for q2, gates in support.items())
+            cnf.add_all(clauses)
 
     def _cheaper_by_witnesses(self, stream: tuple, est: dict) -> bool:
         """Whether the witnesses Φ asks for on ``stream`` cost fewer clauses and
@@ -206,27 +225,30 @@ class StreamCuts:
             return TRUE
         lit = cnf.new()
         p, r = {w0: lit}, [lit] + [None] * (N - 1)
+        clauses: list = []
         for row in steps:
             ex = {e: cnf.new() for e in dict.fromkeys(e for _, e, _ in row)}
-            cnf.add([-lit] + list(ex.values()))
+            clauses.append([-lit] + list(ex.values()))
             p2 = {w2: cnf.new() for w2 in dict.fromkeys(w2 for _, _, w2 in row)}
             has: dict = {}
             for w, e, w2 in row:
-                cnf.add([-p[w], -ex[e], p2[w2]])
+                clauses.append([-p[w], -ex[e], p2[w2]])
                 has.setdefault(w, set()).add(e)
             for w, pw in p.items():
                 for e, v in ex.items():
                     if e not in has.get(w, ()):
-                        cnf.add([-pw, -v])
+                        clauses.append([-pw, -v])
             r2 = [cnf.new() for _ in range(N)]
+            not_delta = self._not_delta(ex)
             for d, rd in enumerate(r):
                 if rd is None:
                     continue
                 for e, v in ex.items():
-                    cnf.add([-rd, -v, self.t(d, e)])
-                    for d2 in range(N):
-                        cnf.add([-rd, -v, -self.delta(d, e, d2), r2[d2]])
+                    clauses.append([-rd, -v, self.t(d, e)])
+                    nd = not_delta[e][d]
+                    clauses.extend([-rd, -v, nd[d2], r2[d2]] for d2 in range(N))
             p, r = p2, r2
+        cnf.add_all(clauses)
         self._witnesses[key] = lit
         return lit
 

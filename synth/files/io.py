@@ -94,7 +94,9 @@ _CHECK_EVERY = 4096      # edges between two looks at the clock
 
 
 #: The collector's thresholds for a process that builds large models (the console
-#: script and the portfolio's workers; :func:`tune_collector`).
+#: script and the portfolio's workers; :func:`tune_collector`); a search by
+#: ``find_divulged`` sets them for its own duration
+#: (:func:`synth.synthesis.collector.rare_collections`).
 LARGE_HEAP_THRESHOLDS = (200_000, 30, 30)
 
 

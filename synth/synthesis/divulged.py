@@ -53,6 +53,7 @@ from synth.status import Status
 from synth.encodings import DEFAULT_SOLVER
 from synth.encodings.registry import NAMES, Capability, solver_names
 from synth.synthesis.candidates import CandidateSearch
+from synth.synthesis.collector import rare_collections
 from synth.synthesis.result import Result
 from synth.synthesis.search import Outcome, size_search
 from synth.synthesis.options import (DEFAULT_OBSERVER_ENCODING, OBSERVER_ENCODINGS,
@@ -229,7 +230,13 @@ def find_divulged(problem: Problem, *, max_states: int | None = None, encoding: 
 
 
 def divulged_search(problem: Problem, options: DivulgedOptions) -> Result:
-    """:func:`find_divulged` with its options checked already (MODEL §4)."""
+    """:func:`find_divulged` with its options checked already (MODEL §4), the
+    collector's collections made rare meanwhile (:func:`rare_collections`)."""
+    with rare_collections():
+        return _search(problem, options)
+
+
+def _search(problem: Problem, options: DivulgedOptions) -> Result:
     t0 = time.monotonic()
     deadline = Deadline(None if options.timeout is None else t0 + options.timeout)
     if options.dimacs is not None:
