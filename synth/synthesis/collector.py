@@ -5,7 +5,7 @@ A size search builds models of millions of clauses and checks candidates by
 graphs of thousands of observer states; nearly everything it allocates lives
 on or is freed by reference counting, yet under CPython's default thresholds
 (a collection every 700 new container objects, a full one whenever the heap
-has grown by a quarter) the collector took about half of the CPU time of
+has grown by a quarter) the collector took over a third of the CPU time of
 ``find_divulged`` on a 10 × 10 grid (``benchmarks/RESULTS.md``, *grids up to
 10 × 10*).  The console script sets the same thresholds for its whole process
 (:func:`synth.files.io.tune_collector`); :func:`rare_collections` gives them
