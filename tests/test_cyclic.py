@@ -415,6 +415,16 @@ def _pair_candidates(problem):
     return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g), STRONG_CYCLIC).ok]
 
 
+def _enumerated(seeds: int, observer: str, scope: str):
+    """(seed, problem, every small D, those that solve, whether a strong plan exists) for
+    the problems of :func:`cyclic_pair_problem` small enough to enumerate."""
+    for seed in range(seeds):
+        problem = cyclic_pair_problem(seed, observer, scope)
+        cands = _pair_candidates(problem)
+        if cands is not None:
+            yield (seed, problem, *cands, closure(problem.world, problem.goal).solvable)
+
+
 @pytest.mark.parametrize("encoding", ["sat", "cpsat"])
 @pytest.mark.parametrize("observer,scope", [("perfect", "divulged"), ("world", "divulged"),
                                             ("perfect", "executed"), ("world", "executed")])
@@ -429,13 +439,7 @@ def test_cyclic_pairs_agree_with_enumeration(observer, scope, encoding):
     from tests.test_pairs import MODES, oracle
     from tests.test_synthesis import reproducer
     seen: Counter = Counter()
-    for seed in range(60):
-        problem = cyclic_pair_problem(seed, observer, scope)
-        cands = _pair_candidates(problem)
-        if cands is None:
-            continue
-        ds, plans = cands
-        strong = closure(problem.world, problem.goal).solvable
+    for seed, problem, ds, plans, strong in _enumerated(60, observer, scope):
         for mode in MODES:
             kw = dict(seed=seed, mode=mode, encoding=encoding)
             r = find_pair(problem, divulge=mode, max_states=3, encoding=encoding)
@@ -486,3 +490,93 @@ def test_registry_names_the_encodings_of_cyclic_pairs():
     assert supporting(Capability.CYCLIC_PAIRS) == ("sat", "cpsat")
     with pytest.raises(InputError, match="sat or cpsat"):
         require("ilp", Capability.CYCLIC_PAIRS)
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_the_pair_game_agrees_with_enumeration(scope):
+    """The pair game on strong-cyclic problems (encodings/pair-game.md, *Strong-cyclic
+    plans*), perfect observer, every mode, with and without strictness: a pair of at
+    most three vertices each means ``found`` (modes ``cover`` and ``decoy``, where its
+    ``none`` is a proof), and every strategy pair passes verify_pair (every mode)."""
+    from collections import Counter
+
+    from synth.synthesis.pair_game import decide_pair
+    from synth.synthesis.pairs import verify_pair
+    from tests.test_pairs import MODES
+    seen: Counter = Counter()
+    for seed, problem, ds, plans, strong in _enumerated(80, "perfect", scope):
+        for mode in MODES:
+            for allow_equal in ((False,) if mode == "plan" else (False, True)):
+                d = decide_pair(problem, mode, allow_equal=allow_equal)
+                assert d.status in ("found", "none"), (seed, mode, d.reason)
+                small = any(not verify_pair(problem, P, D, mode, allow_equal)
+                            for D in ds for P in plans if mode != "plan" or P is D)
+                if small and mode != "plan":
+                    assert d.status == "found", (seed, mode, allow_equal, d.reason)
+                if d.status == "found":
+                    assert not verify_pair(problem, d.plan, d.divulged, mode, allow_equal), \
+                        (seed, mode, allow_equal)
+                    seen["cyclic only"] += not strong
+                seen[d.status, small] += 1
+    assert seen["found", True] >= 20 and seen["none", False] >= 20, seen
+    assert seen["cyclic only"] >= 5, seen
+
+
+def _plan_mode_gap() -> tuple[Problem, PGraph]:
+    """A strong-cyclic problem whose only plans publishable as they are (mode ``plan``)
+    keep, at one stream and world vertex g, a copy that stops and one that goes on (to
+    keep n in the estimate): the game's P, one vertex per position and world vertex,
+    cannot; and the plan P that can."""
+    from synth.inference.hindsight import Stipulation
+    from synth.model.formula import parse
+    types = {"s": ACT, "g": ACT, "n": ACT, **{f"o{i}": OBS for i in range(1, 7)}}
+    W = PGraph.build(types, ["s"], [
+        ("s", "o1", "a"), ("o1", "g", "o"), ("s", "o2", "b"), ("o2", "n", "o"),
+        ("g", "o3", "a"), ("o3", "g", "o"), ("g", "o4", "c"), ("o4", "g", "o"),
+        ("g", "o5", "b"), ("o5", "n", "o"), ("n", "o6", "a"), ("o6", "g", "o")])
+    stips = tuple(Stipulation(t, parse(t)) for t in ("not only(g)", "not only(n)"))
+    problem = Problem(W, frozenset({"g"}), stipulations=stips,
+                      disclosure={"a": "x", "b": "x", "c": "x"}, solution=STRONG_CYCLIC)
+    ptypes = {"S": ACT, "G": ACT, "T": ACT, "N": ACT, **{f"p{i}": OBS for i in range(1, 7)}}
+    P = PGraph.build(ptypes, ["S"], [
+        ("S", "p1", "a"), ("p1", "G", "o"), ("S", "p2", "b"), ("p2", "N", "o"),
+        ("G", "p3", "a"), ("p3", "T", "o"), ("G", "p4", "c"), ("p4", "G", "o"),
+        ("G", "p5", "b"), ("p5", "N", "o"), ("N", "p6", "a"), ("p6", "G", "o")])
+    return problem, P
+
+
+def test_the_pair_games_none_in_mode_plan_is_not_trusted():
+    """Mode ``plan`` on strong-cyclic problems: the game loses where a pair exists, so
+    find-pair searches by size instead, finds a valid pair, and says why the game did
+    not decide; modes ``cover`` and ``decoy`` are decided by the game."""
+    from synth.synthesis.pair_game import decide_pair
+    from synth.synthesis.pairs import find_pair, verify_pair
+    problem, P = _plan_mode_gap()
+    assert not verify_pair(problem, P, P, "plan")
+    assert decide_pair(problem, "plan").status == "none"
+    r = find_pair(problem, divulge="plan")
+    assert r.status == "found" and r.optimal
+    assert not verify_pair(problem, r.plan, r.divulged, "plan")
+    for mode in ("cover", "decoy"):
+        d = decide_pair(problem, mode)
+        assert d.status == "found" and not verify_pair(problem, d.plan, d.divulged, mode)
+
+
+def test_find_pair_on_strong_cyclic_problems_is_decided_at_any_size():
+    """Without a bound, modes ``cover`` and ``decoy``: a ``none`` is at any size and a
+    pair is optimal, below the game's D."""
+    from synth.synthesis.pair_game import decide_pair
+    from synth.synthesis.pairs import find_pair
+    seen = {"found": 0, "none": 0}
+    for seed in range(0, 60, 3):
+        problem = cyclic_pair_problem(seed, "perfect", "divulged")
+        for mode in ("cover", "decoy"):
+            r = find_pair(problem, divulge=mode)
+            game = decide_pair(problem, mode)
+            assert r.status == game.status, (seed, mode)
+            if r.status == "none":
+                assert r.within == "any", (seed, mode)
+            else:
+                assert r.optimal and r.states <= len(game.divulged.vertices), (seed, mode)
+            seen[str(r.status)] += 1
+    assert seen["found"] >= 5 and seen["none"] >= 5, seen

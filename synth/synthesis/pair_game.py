@@ -63,7 +63,7 @@ from synth.inference.hindsight import is_hindsight, present_tense
 from synth.model.closure import closure
 from synth.model.minimise import minimise
 from synth.model.pgraph import ACT, PGraph
-from synth.model.problem import EXECUTED, Problem
+from synth.model.problem import EXECUTED, STRONG_CYCLIC, Problem
 from synth.status import Status
 from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
 from synth.synthesis.safe_subsets import SafeSubsets
@@ -152,7 +152,8 @@ class _Arena:
                  budget: int):
         W = problem.world
         self.W, self.goal, self.mode = W, problem.goal, mode
-        self.green = closure(W, problem.goal).green
+        self.green = closure(W, problem.goal, problem.solution).green
+        self.cyclic = problem.solution == STRONG_CYCLIC     # tokens (tag, w): pair-game.md
         self.oracle = SafeSubsets(present_tense(problem).stipulations, problem.groups)
         self.divulged = problem.scope != EXECUTED
         self.strict_needed = not allow_equal and mode != "plan"
@@ -164,6 +165,7 @@ class _Arena:
                 for t in targets:
                     by.setdefault(problem.h(e), []).append((e, t))
             self.steps[w] = {x: tuple(sorted(v, key=str)) for x, v in by.items()}
+        self.h_of = {e: problem.h(e) for w in W.vertices for e in W.out(w)}
         self.memory = None              # the delayed knowledge, with a stipulation in hindsight
         if any(is_hindsight(st) for st in problem.stipulations):
             memory = PairMemory(W, self.steps, problem.stipulations, problem.groups)
@@ -251,37 +253,72 @@ class _Arena:
         if self.mode == "decoy":
             witnesses = sorted((w for w in E - Q if w not in self.goal
                                 and self.W.types[w] == ACT), key=str)
-        owing = (O or (E - Q - self.goal)) if self.mode == "decoy" else frozenset()
+        if self.cyclic:
+            owing = O or frozenset({(_P, w) for w in Q} | (
+                {(_BOT, w) for w in E - Q - self.goal} if self.mode == "decoy" else set()))
+        else:
+            owing = (O or (E - Q - self.goal)) if self.mode == "decoy" else frozenset()
         wopts = [[e for e in sorted(self.W.out(w))
                   if all(t in self.green for t in self.W.succ(w, e))] for w in witnesses]
         for combo in product(*(self.plan_options(w) for w in qs), *wopts):
             self.charge(1)
             B = dict(zip(qs, combo[:len(qs)]))
             wit = dict(zip(witnesses, combo[len(qs):]))
-            slots = []
-            for x in self.images(E):
-                options = self.options(Q, E, M, B, wit, owing, x)
-                if options is None:
-                    break
-                if options:
-                    slots.append((x, options))
-            else:
-                yield B, tuple(slots)
+            for tokens in (self.token_moves(Q, B, wit, owing) if self.cyclic else [None]):
+                slots = []
+                for x in self.images(E):
+                    options = self.options(Q, E, M, B, wit, owing, x, tokens)
+                    if options is None:
+                        break
+                    if options:
+                        slots.append((x, options))
+                else:
+                    yield B, tuple(slots)
 
-    def options(self, Q, E, M, B, wit, owing, x):
+    def token_moves(self, Q, B, wit, owing):
+        """Strong-cyclic problems: the ways the tokens ``owing`` may move, each a map
+        image -> the tokens after it (pair-game.md, *Strong-cyclic plans*).  A token
+        (P, w) is discharged where P stops (B(w) = ∅, a goal) and otherwise follows one
+        event of B(w); a token (⊥, w) follows the witness at ``act``, one observation at
+        ``obs``, and is discharged at a goal or where P reaches."""
+        choices = []
+        for tag, w in sorted(owing, key=str):
+            if tag == _P:
+                events = sorted(B[w])
+            elif self.W.types[w] == ACT:
+                events = [wit[w]]
+            else:
+                events = sorted(self.W.out(w))
+            if events:
+                choices.append([(tag, w, e) for e in events])
+        seen = set()
+        for combo in product(*choices):
+            by: dict = {}
+            for tag, w, e in combo:
+                (t,) = self.W.succ(w, e)
+                by.setdefault(self.h_of[e], set()).add((tag, t))
+            moved = tuple(sorted((x, frozenset(ts)) for x, ts in by.items()))
+            if moved not in seen:
+                seen.add(moved)
+                yield dict(moved)
+
+    def options(self, Q, E, M, B, wit, owing, x, tokens=None):
         """The options of image x (a list, empty when x needs no slot), None if none works.
         An option whose memory fails in hindsight is left out: the tests are increasing,
         so no smaller estimate would pass them either (pair-game.md, *in hindsight*)."""
         Qx = self.post(Q, x, B)
+        O = frozenset()
+        if tokens is not None:          # strong-cyclic: (⊥, t) is discharged at goals and in P
+            O = frozenset((tag, t) for tag, t in tokens.get(x, ())
+                          if tag == _P or not (t in self.goal or t in Qx))
         if self.mode == "plan":
             if not Qx:
                 return []
             M2 = self.remember(E, M, x, Qx, Qx, B) if self.oracle.holds(Qx) else None
-            return None if M2 is None else [(self.position((Qx, Qx, frozenset(), M2)), False,
-                                             Qx)]
+            return None if M2 is None else [(self.position((Qx, Qx, O, M2)), False, Qx)]
         T = self.post(E, x)
         if self.mode == "decoy":
-            return self.decoy_options(Q, E, M, B, wit, owing, x, Qx, T & self.green)
+            return self.decoy_options(Q, E, M, B, wit, owing, x, Qx, T & self.green, O)
         out = []
         if not Qx:
             out.append((-1, False, frozenset()))
@@ -296,12 +333,12 @@ class _Arena:
             Ex = Qx | C
             M2 = self.remember(E, M, x, Qx, Ex)
             if M2 is not None:
-                out.append((self.position((Qx, Ex, frozenset(), M2)),
+                out.append((self.position((Qx, Ex, O, M2)),
                             self.strict(Q, B, x, Qx, Ex), Ex))
         self.charge(len(out))
         return out or None
 
-    def decoy_options(self, Q, E, M, B, wit, owing, x, Qx, T):
+    def decoy_options(self, Q, E, M, B, wit, owing, x, Qx, T, cyclic_tokens=frozenset()):
         W, goal = self.W, self.goal
         forced = set(Qx)
         tokens = set()
@@ -319,7 +356,7 @@ class _Arena:
                     tokens |= targets
         if not forced <= T:
             return None
-        tokens = frozenset(tokens - goal - Qx)
+        tokens = cyclic_tokens if self.cyclic else frozenset(tokens - goal - Qx)
         free = sorted(T - forced, key=str)
         if len(free) > 14:
             raise _Budget("too many decoy subsets")
@@ -349,7 +386,7 @@ class _Arena:
     # -- the fixpoints -----------------------------------------------------------
     def accepting(self, i: int) -> bool:
         Q, _, O, _ = self.keys[i]
-        return not Q and not O
+        return not O if self.cyclic else not Q and not O
 
     def attractor(self, base: set):
         """μY. Pre(base ∪ Y), with a witness move per member: (move, option per slot),
@@ -502,7 +539,8 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
         ``later(k, φ)`` included: the positions then carry the observer's
         delayed knowledge, exact when every conjunct is convex, else a
         relaxation; ``inexact`` names those that are not); its plan is
-        ignored.  A strong problem (MODEL §2).
+        ignored.  Strong (MODEL §2) or strong-cyclic (§2.1: the positions then carry
+        breakpoint tokens, pair-game.md, *Strong-cyclic plans*).
     mode : {"cover", "plan", "decoy"}
     allow_equal : bool
         In modes ``cover`` and ``decoy``, admit L(D) ∩ L(W) = L(P) ∩ L(W).
@@ -533,7 +571,7 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
 
     W = problem.world
     (w0,) = W.initial
-    if not closure(W, problem.goal).solvable:
+    if not closure(W, problem.goal, problem.solution).solvable:
         return answer(Status.NONE, reason="no plan solves the problem (the plan closure is "
                                           "empty)")
     arena = _Arena(problem, mode, allow_equal, deadline, budget)

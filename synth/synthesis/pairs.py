@@ -35,9 +35,10 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
    :func:`synth.inference.decoy.is_decoy`.
 
 Existence at any size is decided first (``within: "any"``), by a reached-set
-model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or, for strong
-problems, the pair game (:mod:`synth.synthesis.pair_game`, perfect observer); its
-pair bounds step 1.  Where nothing decides, ``none`` holds within ``max_states``
+model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or the pair
+game (:mod:`synth.synthesis.pair_game`, perfect observer; for strong-cyclic
+problems in mode ``plan`` only its pairs count, its ``none`` is not a proof,
+pair-game.md, *Strong-cyclic plans*); its pair bounds step 1.  Where nothing decides, ``none`` holds within ``max_states``
 or :data:`DEFAULT_MAX_STATES`, stated in ``within``.
 
 Strong-cyclic problems (MODEL §2.1): "solves" is strong-cyclic throughout (the
@@ -403,8 +404,6 @@ class _PairRun:
                                    message="no pair of any size: no reached set holds a plan "
                                            "and satisfies the stipulations")
             best = early
-        elif inst.perfect and problem.solution == STRONG_CYCLIC:
-            why = " (the pair game decides strong plans only)"
         elif inst.perfect:
             from synth.synthesis.pair_game import pair_bound    # deferred: it loads pysat
             game = pair_bound(problem, self.mode, self.allow_equal, self.deadline,
@@ -412,15 +411,19 @@ class _PairRun:
             self.steps.append(game.step)
             self.say(f"any size: {game.step['positions']} positions explored, "
                      f"{game.status} in {game.step['seconds']:.2f} s")
-            if game.status == Status.NONE:
+            exact = problem.solution != STRONG_CYCLIC or self.mode != "plan"
+            if game.status == Status.NONE and exact:
                 self.uncertified = True     # the game, no SAT call
                 return self.result(Status.NONE, within="any", message=game.message)
             if game.status == Status.UNKNOWN and self.timed_out():
                 return self.result(Status.UNKNOWN, message="time limit reached")
             best = game.pair
             if best is None:
-                self.say(f"any size: undecided ({game.message}); searching by size alone")
-                why = f" (the pair game did not decide: {game.message})"
+                undecided = game.message if game.status != Status.NONE else (
+                    "its none is a proof for strong-cyclic problems in modes cover and decoy "
+                    "only, encodings/pair-game.md, Strong-cyclic plans")
+                self.say(f"any size: undecided ({undecided}); searching by size alone")
+                why = f" (the pair game did not decide: {undecided})"
         if best is not None:
             upper = len(best[0].vertices)
             hi = upper - 1 if max_states is None else min(max_states, upper - 1)
