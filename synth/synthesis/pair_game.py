@@ -34,6 +34,13 @@ strategy, P and D are its graphs on the triples (position and a flag, world
 vertex, in P or not): state-determined, and the observer's estimates on D
 are the positions' E.  Every pair built is checked by the caller.
 
+Strong-cyclic problems (MODEL §2.1; pair-game.md, theorem SC): O holds tagged
+tokens (P, w) for w ∈ Q and, in mode ``decoy``, (⊥, w) for w outside Q; each
+follows ONE event (one of P's at w, the witness, one observation), P's is
+discharged where P stops, ⊥'s at a goal or in P, and the Büchi set is O = ∅.
+Exact in modes ``cover`` and ``decoy``; in mode ``plan`` only its pairs are
+(its ``none`` is no proof there).
+
 With stipulations in hindsight (``later``, MODEL §3.1) a position also holds
 M, the observer's delayed knowledge (:class:`PairMemory`): for each earlier
 moment, the world vertices then behind each vertex of E now.  Moves advance
