@@ -38,14 +38,16 @@ Existence at any size is decided first (``within: "any"``), by a reached-set
 model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or the pair
 game (:mod:`synth.synthesis.pair_game`, perfect observer; for strong-cyclic
 problems in mode ``plan`` only its pairs count, its ``none`` is not a proof,
-pair-game.md, *Strong-cyclic plans*); its pair bounds step 1.  Where nothing decides, ``none`` holds within ``max_states``
-or :data:`DEFAULT_MAX_STATES`, stated in ``within``.
+pair-game.md, *Strong-cyclic plans*); its pair bounds step 1.  Where nothing
+decides, ``none`` holds within ``max_states`` or :data:`DEFAULT_MAX_STATES`,
+stated in ``within``.
 
 Strong-cyclic problems (MODEL §2.1): "solves" is strong-cyclic throughout (the
 closure, the plans inside D, the decoy test, the verification), and the
 encodings' families 13 and 14 ask reachability of the goal instead of
-acyclicity (:mod:`synth.encodings.cyclic`); the pair game is for strong plans
-only, so with the perfect observer their ``none`` is bounded.
+acyclicity (:mod:`synth.encodings.cyclic`); the pair game decides them in
+modes ``cover`` and ``decoy`` (theorem SC); in mode ``plan`` its ``none`` is
+bounded.
 
 Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
 game carries the observer's delayed knowledge, so its ``none`` holds at any
