@@ -17,6 +17,7 @@ And ``find_pair`` with the perfect observer answers ``none`` only with
 
 from __future__ import annotations
 
+import time
 from collections import Counter
 
 import pytest
@@ -26,7 +27,8 @@ from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem, Stipulation
 from synth.model.formula import parse
 from synth.status import Status
-from synth.synthesis.pair_game import decide_pair
+from synth.deadline import NO_DEADLINE
+from synth.synthesis.pair_game import decide_pair, pair_bound
 from synth.synthesis.pairs import find_pair, verify_pair
 
 from .test_pairs import candidates, pair_problem
@@ -119,6 +121,7 @@ def test_a_refutation_names_the_stipulation(mode):
     assert "before any event" in r.message and "not only(l1)" in r.message
     d = decide_pair(_islands("not only(l1)"), mode)
     assert d.status == Status.NONE and d.stipulations == (0,)
+    assert d.reason == "the estimate before any event fails whatever P and D are"
     # the same world with a stipulation the start satisfies has a pair
     assert find_pair(_islands("not all({l1, l2})"), divulge=mode).status == Status.FOUND
 
@@ -174,3 +177,71 @@ def test_the_verdicts_respect_the_modes_order(scope):
         assert found["plan", False] <= found["cover", True], seed
         seen[found["cover", True], found["decoy", False]] += 1
     assert seen[True, True] > 0 and seen[False, False] > 0, seen
+
+
+# ------------------------------------------------------- answers' reasons, budget, clock
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_lost_game_says_why_in_the_modes_words(mode):
+    """Both events lead to the observation of ``l2``, where every estimate is {l2}:
+    ``not only(l2)`` fails for every P and D (not at the start), so the game is lost;
+    the reason names what fails, and in mode ``decoy`` also the owing executions."""
+    d = decide_pair(_islands("not only(l2)"), mode)
+    assert d.status == Status.NONE and d.stipulations == () and d.positions > 0
+    base = "every plan and D reach an estimate that fails, or a plan that does not end"
+    assert d.reason == base + (", or an execution outside the plan that cannot reach "
+                               "the goal" if mode == "decoy" else "")
+
+
+def _one_way() -> Problem:
+    """s -a-> o -ok-> g: the only plan is the whole world, so D cannot divulge more."""
+    W = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"], [("s", "o", "a"), ("o", "g", "ok")])
+    return Problem(W, frozenset({"g"}))
+
+
+def test_no_strict_pair_is_none_with_the_positions_explored():
+    """The game is won (a pair with L(D) = L(P) exists) but no D divulges more: none,
+    after exploring the three positions {s}, {o}, {g}."""
+    d = decide_pair(_one_way(), "cover")
+    assert d.status == Status.NONE and d.positions == 3
+    assert d.reason.startswith("no pair lets D divulge more than P")
+    assert decide_pair(_one_way(), "cover", allow_equal=True).status == Status.FOUND
+
+
+def test_the_budget_counts_every_position_and_option():
+    """Past ``budget`` explored positions and options the answer is unknown, saying so,
+    although the game would be won (three positions, more moves and options)."""
+    problem = _islands("not all({l1, l2})")
+    assert decide_pair(problem, "cover").status == Status.FOUND
+    d = decide_pair(problem, "cover", budget=2)
+    assert d.status == Status.UNKNOWN
+    assert d.reason == "more than 2 positions and options explored"
+
+
+def _fan(k: int) -> Problem:
+    """s has k actions, all disclosed as ``x``, each to its own observation and goal."""
+    V = {"s": ACT, **{f"o{i}": OBS for i in range(k)}, **{f"g{i}": ACT for i in range(k)}}
+    W = PGraph.build(V, ["s"], [("s", f"o{i}", f"a{i}") for i in range(k)]
+                     + [(f"o{i}", f"g{i}", "ok") for i in range(k)])
+    return Problem(W, frozenset(f"g{i}" for i in range(k)),
+                   disclosure={f"a{i}": "x" for i in range(k)})
+
+
+def test_a_decoy_move_refuses_more_than_fourteen_free_vertices():
+    """Mode ``decoy`` enumerates the subsets of the free vertices of a next estimate:
+    with 16 actions of one image, P takes one and 15 targets are free, past the limit
+    of 14, so the answer is unknown and says why."""
+    d = decide_pair(_fan(16), "decoy")
+    assert d.status == Status.UNKNOWN and d.reason == "too many decoy subsets"
+    assert decide_pair(_fan(3), "decoy").status == Status.FOUND
+
+
+def test_the_seconds_reported_are_those_of_the_call():
+    """``seconds`` is the time the call took: within the wall time around it."""
+    problem = _islands("not all({l1, l2})")
+    t0 = time.monotonic()
+    d = decide_pair(problem, "cover")
+    b = pair_bound(problem, "cover", False, NO_DEADLINE, lambda P, D: True)
+    t1 = time.monotonic()
+    assert 0 <= d.seconds <= t1 - t0
+    assert b.status == Status.FOUND and 0 <= b.step["seconds"] <= round(t1 - t0, 4) + 1e-4

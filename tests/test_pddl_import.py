@@ -216,17 +216,20 @@ def test_world_json_gives_the_groups_by_blocks(tmp_path):
     assert load_problem(path).world.edges == new.world.edges
 
 
-@pytest.mark.parametrize("change, key, words", [
-    ({"blocks": {"a": 1}}, "blocks", "must be a list of lists"),
-    ({"blocks": [["s0"], "s1"]}, "blocks[1]", "a block must be a list"),
-    ({"blocks": [["s0", "nowhere"]]}, "blocks[0]", "known vertex id"),
-    ({"block_groups": {"g": [0, 5]}}, "block_groups.g[1]", "names no block: there are 2"),
-    ({"block_groups": {"g": [True]}}, "block_groups.g[0]", "names no block"),
-    ({"block_groups": {"g": 0}}, "block_groups.g", "list of block indices"),
-    ({"block_groups": [0]}, "block_groups", "must be an object"),
-    ({"groups": {"g": ["s0"]}}, "block_groups.g", "both in groups and in block_groups"),
+@pytest.mark.parametrize("change, key, words, got", [
+    ({"blocks": {"a": 1}}, "blocks", "must be a list of lists", "{'a': 1}"),
+    ({"blocks": [["s0"], "s1"]}, "blocks[1]", "a block must be a list", "'s1'"),
+    ({"blocks": [["s0", "nowhere"]]}, "blocks[0]", "known vertex id", "'nowhere'"),
+    ({"block_groups": {"g": [0, 5]}}, "block_groups.g[1]", "names no block: there are 2",
+     "5"),
+    ({"block_groups": {"g": [True]}}, "block_groups.g[0]", "names no block", "True"),
+    ({"block_groups": {"g": 0}}, "block_groups.g", "list of block indices", "0"),
+    ({"block_groups": [0]}, "block_groups", "must be an object", "[0]"),
+    ({"groups": {"g": ["s0"]}}, "block_groups.g", "both in groups and in block_groups",
+     "'g'"),
 ])
-def test_bad_blocks_exit_2_naming_the_key(tmp_path, change, key, words):
+def test_bad_blocks_exit_2_naming_the_key(tmp_path, change, key, words, got):
+    """Exit 2, the message naming the file, the key and the offending value."""
     world = {"vertices": {"s0": "act", "s0.go": "obs", "s1": "act"}, "initial": ["s0"],
              "edges": [["s0", "s0.go", "go"], ["s0.go", "s1", "ok"]],
              "blocks": [["s0", "s0.go"], ["s1"]], "block_groups": {"g": [0]}}
@@ -236,6 +239,7 @@ def test_bad_blocks_exit_2_naming_the_key(tmp_path, change, key, words):
     r = CliRunner().invoke(app, ["closure", str(tmp_path / "p.json")], catch_exceptions=False)
     assert r.exit_code == 2, r.output
     assert "world.json" in r.stderr and key in r.stderr and words in r.stderr, r.stderr
+    assert f"(got {got})" in r.stderr, r.stderr
     assert "Traceback" not in r.output
 
 
