@@ -144,6 +144,19 @@ def test_array_graphs_are_written_as_the_reference_writes_them(tmp_path, text):
         assert pgraph_text(h) == json_text(pgraph_to_json(h))
 
 
+def _read_alternating(tmp_path, names, edges, every):
+    """Write a graph of ``names`` (act, obs, act, ...), ``edges`` and the group of every
+    ``every``-th name; read it fast (it must not decline) and compare with the reference."""
+    doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
+           "initial": [names[0]], "edges": edges, "groups": {"g": names[::every]}}
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(doc, indent=1))
+    arrays = pgraph_arrays(path, min_bytes=0)
+    assert arrays is not None
+    same_graph(ArrayPGraph(arrays), reference(path))
+    return arrays
+
+
 @pytest.mark.parametrize("labels, width", [(70, 3), (2, 30), (5, 9)])
 def test_many_labels_and_long_names(tmp_path, labels, width):
     """More distinct labels than are found by comparison (72 > 64 with ``labels`` 70);
@@ -152,14 +165,8 @@ def test_many_labels_and_long_names(tmp_path, labels, width):
     edges = [[names[i], names[i + 1], [f"e{(3 * i + k) % labels}" for k in range(1, 4)]]
              for i in range(0, 39, 2)]
     edges += [[names[i + 1], names[(i + 2) % 40], f"o{i % labels}"] for i in range(0, 39, 2)]
-    doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
-           "initial": [names[0]], "edges": edges, "groups": {"g": names[::7]}}
-    path = tmp_path / "g.json"
-    path.write_text(json.dumps(doc, indent=1))
-    arrays = pgraph_arrays(path, min_bytes=0)
-    assert arrays is not None
+    arrays = _read_alternating(tmp_path, names, edges, 7)
     assert (len(arrays.labels) > 64) == (labels > 64)
-    same_graph(ArrayPGraph(arrays), reference(path))
 
 
 def test_names_of_mixed_widths(tmp_path):
@@ -167,10 +174,4 @@ def test_names_of_mixed_widths(tmp_path):
     whatever bytes follow it in the file, so it is found wherever it occurs."""
     names = [f"{'w' * (17 * (i % 2))}{i}" for i in range(30)]
     edges = [[names[i], names[i + 1], "go" if i % 2 == 0 else "see"] for i in range(29)]
-    doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
-           "initial": [names[0]], "edges": edges, "groups": {"g": names[::3]}}
-    path = tmp_path / "g.json"
-    path.write_text(json.dumps(doc, indent=1))
-    arrays = pgraph_arrays(path, min_bytes=0)
-    assert arrays is not None
-    same_graph(ArrayPGraph(arrays), reference(path))
+    _read_alternating(tmp_path, names, edges, 3)
