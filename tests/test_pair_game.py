@@ -245,3 +245,20 @@ def test_the_seconds_reported_are_those_of_the_call():
     t1 = time.monotonic()
     assert 0 <= d.seconds <= t1 - t0
     assert b.status == Status.FOUND and 0 <= b.step["seconds"] <= round(t1 - t0, 4) + 1e-4
+
+
+def test_a_losing_move_does_not_hide_a_later_strict_one():
+    """At the start, action ``a`` (tried first) leads to ``z``, where the estimate {z}
+    fails ``not only(z)`` for every D: a losing move.  Action ``b``, disclosed alike,
+    wins, and D may divulge ``a`` too (the estimate {o1, o2}, D stopping at ``o1``): a
+    strict pair exists, found past the losing move and valid by ``verify_pair``."""
+    W = PGraph.build({"s": ACT, "o1": OBS, "o2": OBS, "z": ACT, "g": ACT}, ["s"],
+                     [("s", "o1", "a"), ("s", "o2", "b"), ("o1", "z", "seen"),
+                      ("o2", "g", "ok")])
+    problem = Problem(world=W, goal=frozenset({"z", "g"}), plan=None, terminal=None,
+                      disclosure={"a": "x", "b": "x"},
+                      stipulations=(Stipulation("not only(z)", parse("not only(z)")),))
+    d = decide_pair(problem, "cover")
+    assert d.status == Status.FOUND, d.reason
+    assert not verify_pair(problem, d.plan, d.divulged, "cover", False)
+    assert "a" in d.divulged.events and "a" not in d.plan.events
