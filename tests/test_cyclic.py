@@ -486,3 +486,66 @@ def test_registry_names_the_encodings_of_cyclic_pairs():
     assert supporting(Capability.CYCLIC_PAIRS) == ("sat", "cpsat")
     with pytest.raises(InputError, match="sat or cpsat"):
         require("ilp", Capability.CYCLIC_PAIRS)
+
+
+# ---------------------------------------------------- the S loop formulas, on one graph
+#
+# State 0 (the start, act) has a -> 1 (a goal) and b -> 2; 2 (obs) has o -> 3; 3 (act)
+# has c -> 2; the goal 1 has d -> 2.  The policy takes a at 0, so the plan reaches
+# {0, 1}.  A model that also claims S at 2 and 3 (each supporting the other) claims an
+# unfounded set U = {2, 3}: its only support from outside U that is not a goal is the
+# edge b (number 1), so each of 2 and 3 gets the clause "not S, or b supports".
+
+class _Graph:
+    states = [0, 1, 2, 3]
+    initial = 0
+    edges = [(0, "a", 1), (0, "b", 2), (2, "o", 3), (3, "c", 2), (1, "d", 2)]
+    outgoing = {0: [0, 1], 1: [4], 2: [2], 3: [3]}
+    incoming = {0: [], 1: [0], 2: [1, 3, 4], 3: [2]}
+
+
+class _Recorded:
+    """Variables by key and the clauses added (the part of CnfBuilder the cuts use)."""
+
+    def __init__(self):
+        self.keys, self.added = {}, []
+
+    def var(self, *key) -> int:
+        return self.keys.setdefault(key, len(self.keys) + 1)
+
+    def and_(self, lits) -> int:
+        return self.var("and", *lits)
+
+    def add(self, clause) -> None:
+        self.added.append(list(clause))
+
+
+def test_reached_sets_cut_the_s_states_the_policy_does_not_reach():
+    from synth.encodings.cyclic import CyclicReachedCuts
+    rs = CyclicReachedCuts()
+    rs.g, rs.cnf = _Graph(), _Recorded()
+    rs._green = lambda m: rs.cnf.var("green", m)
+    rs._pol = lambda m, e: rs.cnf.var("pol", m, e)
+    rs._S = lambda m: rs.cnf.var("S", m)
+    rs._goal = {0: False, 1: True, 2: False, 3: False}
+    rs._act = {0: True, 1: True, 2: False, 3: True}
+    rs._val = {rs._green(0), rs._green(1), rs._pol(0, "a")} | {rs._S(m) for m in range(4)}
+    assert rs.cut_cyclic_pair()
+    b = rs.cnf.var("S/par", 1)
+    assert rs.cnf.added == [[-rs._S(2), b], [-rs._S(3), b]]
+
+
+def test_pairs_cut_the_s_pairs_the_plan_does_not_reach():
+    from synth.encodings.cyclic import CyclicCuts
+    cuts = CyclicCuts()
+    g, goal = _Graph(), {0: False, 1: True, 2: False, 3: False}
+    act = {0: True, 1: True, 2: False, 3: True}
+    cuts.N, cuts.cnf = 1, _Recorded()
+    cuts._pair_graph = lambda: (g, goal, act)
+    cuts._S = lambda s, d: cuts.cnf.var("S", s, d)
+    cuts._pol = lambda s, d, e: cuts.cnf.var("pol", s, d, e)
+    cuts._val = {cuts._pol(0, 0, "a")} | {cuts._S(s, 0) for s in range(4)}
+    D = {"n": 1, "delta": {(0, e): 0 for e in "abocd"}}
+    assert cuts.cut_unfounded_plan(D) == 2
+    b = cuts.cnf.var("S/par", 1, 0, 0)
+    assert cuts.cnf.added == [[-cuts._S(2, 0), b], [-cuts._S(3, 0), b]]
