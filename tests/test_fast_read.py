@@ -175,3 +175,29 @@ def test_names_of_mixed_widths(tmp_path):
     names = [f"{'w' * (17 * (i % 2))}{i}" for i in range(30)]
     edges = [[names[i], names[i + 1], "go" if i % 2 == 0 else "see"] for i in range(29)]
     _read_alternating(tmp_path, names, edges, 3)
+
+
+def test_a_file_of_several_chunks_with_tabs(tmp_path):
+    """A file of more than 2 MiB is scanned in chunks: strings that a chunk boundary cuts
+    and tabs between tokens are read as the reference reads them."""
+    names = [f"{'n' * 100}{i:06d}" for i in range(12_000)]
+    edges = [[names[i], names[i + 1], "go" if i % 2 == 0 else "see"]
+             for i in range(len(names) - 1)]
+    doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
+           "initial": [names[0]], "edges": edges}
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(doc, indent="\t"))
+    assert path.stat().st_size > 2 << 20
+    arrays = pgraph_arrays(path, min_bytes=0)
+    assert arrays is not None
+    same_graph(ArrayPGraph(arrays), reference(path))
+
+
+def test_escaped_names_are_left_to_the_reference(tmp_path):
+    """``\\u0062`` is the name ``b`` to JSON: a file with escapes is declined (the reference
+    reads it), never read with the escape as part of a name."""
+    path = tmp_path / "g.json"
+    path.write_text('{"vertices": {"a": "act", "\\u0062": "obs"}, "initial": ["a"], '
+                    '"edges": [["a", "\\u0062", "go"]]}')
+    assert set(reference(path).vertices) == {"a", "b"}
+    assert pgraph_arrays(path, min_bytes=0) is None
