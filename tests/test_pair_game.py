@@ -262,3 +262,16 @@ def test_a_losing_move_does_not_hide_a_later_strict_one():
     assert d.status == Status.FOUND, d.reason
     assert not verify_pair(problem, d.plan, d.divulged, "cover", False)
     assert "a" in d.divulged.events and "a" not in d.plan.events
+
+
+def test_a_strict_move_found_late_in_a_pass_is_still_found():
+    """A world (found by comparing the game with a variant of ``strict_moves`` that stops
+    a pass at the first position already found) on which that variant loses the strict
+    move of the start.  The answer is found, and the pair passes ``verify_pair``: a
+    valid pair exists, so ``none`` would be wrong."""
+    problem = random_problem(56, world_vertices=6, actions=("a", "b", "c"),
+                             observations=("x", "y"), branching=2, observer="perfect",
+                             scope="divulged", stipulations=1, disclosure="identity")
+    d = decide_pair(problem, "decoy")
+    assert d.status == Status.FOUND, d.reason
+    assert not verify_pair(problem, d.plan, d.divulged, "decoy", False)
