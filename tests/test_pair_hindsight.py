@@ -37,7 +37,8 @@ from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
 from synth.model.solves import solves
 from synth.status import Status
-from synth.synthesis.pair_game import decide_pair, pair_bound
+from synth.synthesis.delayed import NO_MEMORY
+from synth.synthesis.pair_game import PairMemory, decide_pair, pair_bound
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
 
 from .test_hindsight_synthesis import GAME_FORMS, stip
@@ -278,3 +279,20 @@ def test_where_the_relaxation_fails_the_search_is_bounded(seed, status):
         assert r.optimal and valid(p, r.plan, r.divulged, "cover", False)
     else:
         assert r.within == 12 and "theorem PH" in r.message and "not convex" in r.message
+
+
+def test_the_memory_joins_the_origins_of_merging_executions():
+    """s -go-> a and s -run-> b (image x), then a -see-> c and b -look-> c (image y).
+    After x the estimate {s} behind {a, b} is one vertex: nothing is kept.  After y the
+    observer knows c came from a or b: one group, c with origins {a, b}, age 1, and
+    neither ``later(not only(a))`` nor ``later(not only(b))`` fails on it."""
+    W = PGraph.build({"s": ACT, "a": OBS, "b": OBS, "c": ACT}, ["s"],
+                     [("s", "a", "go"), ("s", "b", "run"), ("a", "c", "see"),
+                      ("b", "c", "look")])
+    steps = {"s": {"x": (("go", "a"), ("run", "b"))}, "a": {"y": (("see", "c"),)},
+             "b": {"y": (("look", "c"),)}, "c": {}}
+    m = PairMemory(W, steps, (stip("later(not only(a))"), stip("later(not only(b))")), {})
+    M1 = m.step(NO_MEMORY, [(1, "s")], "x", frozenset({("s", "go"), ("s", "run")}))
+    assert M1 == frozenset()
+    M2 = m.step(M1, [(1, "a"), (1, "b")], "y", frozenset({("a", "see"), ("b", "look")}))
+    assert M2 == frozenset({(frozenset({((1, "c"), frozenset({"a", "b"}))}), 1)})
