@@ -134,3 +134,12 @@ def test_array_rows_keep_the_label_order(g):
     h = ArrayPGraph(arrays_of(g))
     for v in g.vertices:
         assert blocks(h.out(v)) == blocks(g.out(v))
+
+
+def test_repr_counts_vertices_and_distinct_edges():
+    """s -go, wait-> o -ok-> g: three vertices, two edges (go and wait share s → o)."""
+    g = PGraph.build({"s": ACT, "o": OBS, "g": ACT}, ["s"],
+                     [("s", "o", ["go", "wait"]), ("o", "g", "ok")])
+    h = ArrayPGraph(arrays_of(g))
+    assert repr(h) == "PGraph(3 vertices, 2 edges, initial=['s'])"
+    assert edge_count(h) == edge_count(g) == 2
