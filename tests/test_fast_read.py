@@ -144,17 +144,60 @@ def test_array_graphs_are_written_as_the_reference_writes_them(tmp_path, text):
         assert pgraph_text(h) == json_text(pgraph_to_json(h))
 
 
-@pytest.mark.parametrize("labels, width", [(70, 3), (2, 30), (5, 9)])
-def test_many_labels_and_long_names(tmp_path, labels, width):
-    """More distinct labels than are found by comparison; names of several words."""
-    names = [f"{'v' * width}{i}" for i in range(40)]
-    edges = [[names[i], names[i + 1], [f"e{(i * k) % labels}" for k in range(1, 4)]]
-             for i in range(0, 39, 2)]
-    edges += [[names[i + 1], names[(i + 2) % 40], f"o{i % labels}"] for i in range(0, 39, 2)]
+def _read_alternating(tmp_path, names, edges, every):
+    """Write a graph of ``names`` (act, obs, act, ...), ``edges`` and the group of every
+    ``every``-th name; read it fast (it must not decline) and compare with the reference."""
     doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
-           "initial": [names[0]], "edges": edges, "groups": {"g": names[::7]}}
+           "initial": [names[0]], "edges": edges, "groups": {"g": names[::every]}}
     path = tmp_path / "g.json"
     path.write_text(json.dumps(doc, indent=1))
     arrays = pgraph_arrays(path, min_bytes=0)
     assert arrays is not None
     same_graph(ArrayPGraph(arrays), reference(path))
+    return arrays
+
+
+@pytest.mark.parametrize("labels, width", [(70, 3), (2, 30), (5, 9)])
+def test_many_labels_and_long_names(tmp_path, labels, width):
+    """More distinct labels than are found by comparison (72 > 64 with ``labels`` 70);
+    names of several words."""
+    names = [f"{'v' * width}{i}" for i in range(40)]
+    edges = [[names[i], names[i + 1], [f"e{(3 * i + k) % labels}" for k in range(1, 4)]]
+             for i in range(0, 39, 2)]
+    edges += [[names[i + 1], names[(i + 2) % 40], f"o{i % labels}"] for i in range(0, 39, 2)]
+    arrays = _read_alternating(tmp_path, names, edges, 7)
+    assert (len(arrays.labels) > 64) == (labels > 64)
+
+
+def test_names_of_mixed_widths(tmp_path):
+    """Names of one word beside names of three: a short name's missing words are zero,
+    whatever bytes follow it in the file, so it is found wherever it occurs."""
+    names = [f"{'w' * (17 * (i % 2))}{i}" for i in range(30)]
+    edges = [[names[i], names[i + 1], "go" if i % 2 == 0 else "see"] for i in range(29)]
+    _read_alternating(tmp_path, names, edges, 3)
+
+
+def test_a_file_of_several_chunks_with_tabs(tmp_path):
+    """A file of more than 2 MiB is scanned in chunks: strings that a chunk boundary cuts
+    and tabs between tokens are read as the reference reads them."""
+    names = [f"{'n' * 100}{i:06d}" for i in range(12_000)]
+    edges = [[names[i], names[i + 1], "go" if i % 2 == 0 else "see"]
+             for i in range(len(names) - 1)]
+    doc = {"vertices": {v: ("act" if i % 2 == 0 else "obs") for i, v in enumerate(names)},
+           "initial": [names[0]], "edges": edges}
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(doc, indent="\t"))
+    assert path.stat().st_size > 2 << 20
+    arrays = pgraph_arrays(path, min_bytes=0)
+    assert arrays is not None
+    same_graph(ArrayPGraph(arrays), reference(path))
+
+
+def test_escaped_names_are_left_to_the_reference(tmp_path):
+    """``\\u0062`` is the name ``b`` to JSON: a file with escapes is declined (the reference
+    reads it), never read with the escape as part of a name."""
+    path = tmp_path / "g.json"
+    path.write_text('{"vertices": {"a": "act", "\\u0062": "obs"}, "initial": ["a"], '
+                    '"edges": [["a", "\\u0062", "go"]]}')
+    assert set(reference(path).vertices) == {"a", "b"}
+    assert pgraph_arrays(path, min_bytes=0) is None
