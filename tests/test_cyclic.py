@@ -400,27 +400,13 @@ def cyclic_pair_problem(seed: int, observer: str, scope: str) -> Problem:
                       stipulations=base.stipulations if seed % 3 else ())
 
 
-def _pair_candidates(problem):
-    """Every D with ≤ 3 vertices (trimmed to the part W uses) and those D that solve."""
-    from tests.test_synthesis import _as_pgraph, _trimmed, all_small_d
-    raw = all_small_d(problem)
-    if raw is None:
-        return None
-    W, graphs = problem.world, {}
-    for types, delta in raw:
-        key = _trimmed(W, types, delta)
-        graphs.setdefault(key, _as_pgraph(*key))
-    ds = list(graphs.values())
-    from synth.synthesis.pairs import sinks
-    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g), STRONG_CYCLIC).ok]
-
-
 def _enumerated(seeds: int, observer: str, scope: str):
     """(seed, problem, every small D, those that solve, whether a strong plan exists) for
     the problems of :func:`cyclic_pair_problem` small enough to enumerate."""
+    from tests.test_pairs import small_pairs
     for seed in range(seeds):
         problem = cyclic_pair_problem(seed, observer, scope)
-        cands = _pair_candidates(problem)
+        cands = small_pairs(problem)
         if cands is not None:
             yield (seed, problem, *cands, closure(problem.world, problem.goal).solvable)
 

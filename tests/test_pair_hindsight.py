@@ -35,15 +35,13 @@ from synth.files.io import problem_to_json
 from synth.inference.hindsight import hindsight_violations, present_tense
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem
-from synth.model.solves import solves
 from synth.status import Status
 from synth.synthesis.delayed import NO_MEMORY
 from synth.synthesis.pair_game import PairMemory, decide_pair, pair_bound
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
 
 from .test_hindsight_synthesis import GAME_FORMS, stip
-from .test_pairs import candidates
-from .test_synthesis import _as_pgraph, _trimmed, all_small_d
+from .test_pairs import candidates, small_pairs
 
 MODES = ("cover", "plan", "decoy")
 
@@ -57,19 +55,6 @@ def valid(problem: Problem, P: PGraph, D: PGraph, mode: str, allow_equal: bool) 
 def later_text(rng: random.Random, ws) -> str:
     w, v = rng.choice(ws), rng.choice(ws)
     return f"later({rng.choice(['', '1, ', '2, '])}{rng.choice(GAME_FORMS).format(w=w, v=v)})"
-
-
-def small_pairs(problem: Problem):
-    """(every D, every plan) with at most three vertices, trimmed to W."""
-    raw = all_small_d(problem)
-    if raw is None:
-        return None
-    W, graphs = problem.world, {}
-    for types, delta in raw:
-        key = _trimmed(W, types, delta)
-        graphs.setdefault(key, _as_pgraph(*key))
-    ds = list(graphs.values())
-    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g)).ok]
 
 
 def oracle(problem, cands, mode, allow_equal) -> dict:

@@ -40,20 +40,25 @@ def pair_problem(seed: int, observer: str, scope: str):
                           disclosure="merge" if seed % 4 == 3 else "identity")
 
 
-@lru_cache(maxsize=None)
-def candidates(seed: int, observer: str, scope: str):
-    problem = pair_problem(seed, observer, scope)
+def small_pairs(problem):
+    """(every D, the D that solve the problem as plans), all with at most three vertices,
+    trimmed to the part W uses; "solve" follows the problem's concept (MODEL §2.1).
+    None when there are too many candidates."""
     raw = all_small_d(problem)
     if raw is None:
-        return problem, None
-    W = problem.world
-    graphs = {}
+        return None
+    W, graphs = problem.world, {}
     for types, delta in raw:
         key = _trimmed(W, types, delta)
         graphs.setdefault(key, _as_pgraph(*key))
     ds = list(graphs.values())
-    plans = [g for g in ds if solves(W, problem.goal, g, sinks(g)).ok]
-    return problem, (ds, plans)
+    return ds, [g for g in ds if solves(W, problem.goal, g, sinks(g), problem.solution).ok]
+
+
+@lru_cache(maxsize=None)
+def candidates(seed: int, observer: str, scope: str):
+    problem = pair_problem(seed, observer, scope)
+    return problem, small_pairs(problem)
 
 
 def oracle(problem, ds, plans, mode):
