@@ -21,8 +21,8 @@ from synth.files.io import divulged_from_spec, load_problem
 from synth.inference.observers import check
 from synth.inference.streams import stream_search
 from synth.synthesis.disclosure import find_disclosure
-from tests.test_disclosure import (assert_answer, best_by_enumeration, policies, problems,
-                                   under, with_later, with_options)
+from tests.test_disclosure import (LATER, assert_answer, best_by_enumeration, policies,
+                                   problems, under, with_later, with_options)
 from tests.test_disclosure import run  # noqa: F401  (the CLI fixture, in the wheelchair's folder)
 
 ENGINE = "cpsat-model"
@@ -115,10 +115,64 @@ def test_what_the_model_does_not_cover_is_refused():
         with pytest.raises(InputError, match="perfect observer") as err:
             find_disclosure(other, engine=ENGINE)
         assert err.value.key == "observer"
-    with pytest.raises(InputError, match="later"):
-        find_disclosure(with_later(problem, "later(true)"), engine=ENGINE)
     with pytest.raises(InputError, match="cpsat-model"):
         find_disclosure(problem, engine="cpsat-models")
+
+
+def test_later_stipulations_match_enumeration():
+    """``later(...)`` (MODEL §3.1), modelled as φ with no-goods on the policies that fail
+    only in hindsight: the optimum is enumeration's with ``check`` in hindsight, on D =
+    plan and world, both scopes; made to fail if it tested nothing: some instance where
+    the hindsight reading lowers the best weight below the present-tense one (so a
+    no-good was needed) and some where it leaves no policy at all."""
+    from synth.inference.hindsight import present_tense
+    lowered = emptied = 0
+    for seed, spec in itertools.product(range(40), ("plan", "world")):
+        base = random_problem(seed, world_vertices=5, stipulations=1,
+                              scope=("divulged", "executed")[seed % 2])
+        if "g0" not in base.groups:
+            continue
+        problem = with_later(with_options(base, seed, events=3), LATER[seed % len(LATER)])
+        D = divulged_from_spec(problem, [spec])
+        best = best_by_enumeration(problem, lambda p: check(p, D, witnesses=False).ok)
+        flat = best_by_enumeration(present_tense(problem),
+                                   lambda p: check(p, D, witnesses=False).ok)
+        r = find_disclosure(problem, divulged=D, engine=ENGINE)
+        assert_answer(problem, D, r, best)
+        lowered += best != flat
+        emptied += best is None and flat is not None
+    assert lowered and emptied
+
+
+def test_no_good_excludes_exactly_one_policy():
+    """A no-good removes the policy it names (up to the events off G) and no other; one
+    that fixes no listed event of G leaves no policy."""
+    def fix(model, choice):
+        for e, x in choice.items():
+            if (e, x) in model.h and model.h[e, x] is not True:
+                model.model.add(model.h[e, x] == 1)
+        return model.solve().status
+
+    tried = 0
+    for seed in (3, 6, 12, 31):
+        problem = with_options(random_problem(seed, world_vertices=5), seed, events=2)
+        D = problem.plan
+        graph = knowledge_graph(problem, D)
+        space = Space.of(problem.disclosure_options)
+        kept = [choice for choice, _ in policies(problem)
+                if check(under(problem, choice), D, witnesses=False).ok]
+        K = max(len(stream_search(under(problem, c), D).states) for c in kept)
+        for choice in kept:
+            assert fix(PolicyModel(problem, graph, space, K, False, excluded=(choice,)),
+                       choice) == "infeasible"
+        for choice, other in itertools.permutations(kept, 2):
+            same = all(other[e] == x for e, x in choice.items() if e in graph.events)
+            model = PolicyModel(problem, graph, space, K, False, excluded=(choice,))
+            assert fix(model, other) == ("infeasible" if same else "optimal")
+            tried += not same
+        assert PolicyModel(problem, graph, space, 1, True, excluded=({},)).solve().status \
+            == "infeasible"
+    assert tried
 
 
 def test_time_limit_gives_unknown_with_a_bound(wheelchair):

@@ -361,7 +361,7 @@ _S_ENGINE = typer.Option(
     metavar="maxsat|cpsat|cpsat-model",
     help="The optimiser proposing policies to the cut loop: maxsat (python-sat's RC2) or "
          "cpsat (OR-Tools CP-SAT); or cpsat-model: no cut loop, one CP-SAT model of the "
-         "perfect observer under a symbolic policy (a given D, no later(...)). All are "
+         "perfect observer under a symbolic policy (a given D; later(...) by no-goods). All are "
          "exact.")
 _S_MAX_STATES = max_states_option(
     show_default="any size; 12 with a later(...) that is not convex when the any-size D fails it",

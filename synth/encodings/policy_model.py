@@ -132,15 +132,20 @@ class PolicyModel:
     ``relaxed``: overflow allowed (when every slot is used) and stipulations unenforced
     past it.  Exact (``relaxed`` False): every h of a solution passes ``check``, and every
     passing h with at most K observer states is a solution.  Relaxed: every passing h is a
-    solution, so its optimum bounds the best weight from above.
+    solution, so its optimum bounds the best weight from above.  ``excluded``: policies
+    (event → label) that no solution may equal on the listed events of G (no-goods).
+    ``problem`` has no ``later(...)``: give its present tense (MODEL §3.1).
     """
 
     def __init__(self, problem: Problem, graph: KnowledgeGraph, space: Space, K: int,
-                 relaxed: bool, clock: Clock | None = None, above: int | None = None):
+                 relaxed: bool, clock: Clock | None = None, above: int | None = None,
+                 excluded: tuple = ()):
         self.model = m = cp_model.CpModel()
         self.g = Lits(m, clock)
         self.space, self.K, self.relaxed = space, K, relaxed
         self._policy(problem, graph, above)
+        for choice in excluded:
+            self._exclude(choice)
         into = self._into(graph)
         labels = sorted({x for x, _ in into})
         use, T, act = self._slots(graph)
@@ -172,6 +177,13 @@ class PolicyModel:
         m.maximize(objective)
         if above is not None:               # only solutions heavier than ``above``
             m.add(objective + self.offset >= above + 1)
+
+    def _exclude(self, choice: Mapping[str, str]) -> None:
+        """A no-good: h differs from ``choice`` on some listed event of G (when ``choice``
+        fixes no such event, no h remains)."""
+        differ = [~v for (e, x), v in self.h.items()
+                  if not isinstance(v, bool) and choice.get(e) == x]
+        self.model.add_bool_or(differ)
 
     def _into(self, graph: KnowledgeGraph) -> dict:
         """(x, t) → [(s, h-literal)]: the G edges s → t whose event may show label x."""

@@ -576,8 +576,7 @@ def _accept(answer, candidate: Problem, choice, weight: int, verdict,
 
 
 def _model_applies(problem: Problem, divulged) -> None:
-    """Refuse what ``cpsat-model`` does not model: D found, other observers, ``later``."""
-    from synth.inference.hindsight import is_hindsight
+    """Refuse what ``cpsat-model`` does not model: D found, other observers."""
     if divulged == "find":
         raise InputError(f"the {MODEL_ENGINE} engine needs a given D (plan, closure, world or "
                          "a file); use maxsat or cpsat with --divulged find", key="--engine",
@@ -586,11 +585,6 @@ def _model_applies(problem: Problem, divulged) -> None:
         name = problem.observer.name
         raise InputError(f"the {MODEL_ENGINE} engine models the perfect observer only; use "
                          "maxsat or cpsat", key="observer", value=name)
-    later = [stip.text for stip in problem.stipulations if is_hindsight(stip)]
-    if later:
-        raise InputError(f"the {MODEL_ENGINE} engine has no model of later(...) "
-                         "stipulations; use maxsat or cpsat", key="stipulations",
-                         value=later[0])
 
 
 def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, deadline,
@@ -605,18 +599,27 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
     than K observer states: K grows to their number, at least by one, at most to 2K.  The
     bounds meet at the latest when K reaches the number of observer states of the relaxed
     optimum's policy; K never passes 2^|G|, which bounds that number.
+
+    The models state ``later(k, φ)`` (MODEL §3.1) as φ (:func:`present_tense`, a
+    relaxation).  A policy that passes φ but fails in hindsight is excluded from every
+    later model by a no-good, and the relaxation is solved again with the same K.  Only
+    failing policies are excluded, so each relaxed optimum still bounds the best weight;
+    each round answers, grows K or excludes one of the finitely many policies.
     """
     from synth.encodings.instance import Clock
     from synth.encodings.policy_model import PolicyModel, knowledge_graph
+    from synth.inference.hindsight import present_tense
     from synth.inference.observers import check
 
     graph = knowledge_graph(problem, D)
+    flat = present_tense(problem)               # the problem the models state
     cap = 2 ** len(graph.states)
     best = None                                 # (weight, choice) of a verified policy
     bound, K, rounds, grow = space.best_weight, 1, 0, 2
+    excluded: list = []                         # policies that fail only in hindsight
 
-    def verdict(choice):
-        candidate = problem.with_(disclosure=MappingProxyType(policy_map(problem, choice)))
+    def verdict(choice, of=problem):
+        candidate = of.with_(disclosure=MappingProxyType(policy_map(of, choice)))
         return check(candidate, D, witnesses=False)
 
     def answer(status, message, **kw) -> DisclosureResult:
@@ -629,6 +632,24 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
                                    "bound": bound, "divulged": D, "verified": False,
                                    "message": message, **found, **kw})
 
+    def judge(choice, relaxed) -> str:
+        """``pass``; ``hindsight`` (it passes φ, fails only in hindsight); or ``wider``
+        (it fails the models' own stipulations: more than K observer states)."""
+        nonlocal grow
+        checked = verdict(choice)
+        if checked.ok:
+            return "pass"
+        if flat is not problem:
+            checked = verdict(choice, flat)
+            if checked.ok:
+                excluded.append(dict(choice))
+                return "hindsight"
+        if not relaxed:
+            raise VerificationError(f"find-disclosure: the {MODEL_ENGINE} policy fails the "
+                                    "check")
+        grow = len(checked.observer_states)
+        return "wider"
+
     clock = Clock(deadline, "model building")
     try:
         while True:
@@ -636,8 +657,8 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
                 say(f"{'relaxed' if relaxed else 'exact'} model, {K} knowledge slots "
                     f"(weight {'?' if best is None else best[0]} .. {bound})")
                 above = None if best is None else best[0]
-                solved = PolicyModel(problem, graph, space, K, relaxed, clock,
-                                     above).solve(deadline)
+                solved = PolicyModel(flat, graph, space, K, relaxed, clock, above,
+                                     tuple(excluded)).solve(deadline)
                 rounds += 1
                 if solved.status == "infeasible" and relaxed:
                     if best is None:
@@ -647,23 +668,19 @@ def _find_by_model(problem: Problem, D: PGraph, space: Space, start: float, dead
                     return answer(Status.FOUND, f"proven with {K} knowledge slots", optimal=True)
                 if relaxed and solved.bound is not None:
                     bound = min(bound, solved.bound)
-                if solved.choice is not None:
-                    checked = verdict(solved.choice)
-                    ok = checked.ok
-                    if relaxed and not ok:      # it has more than K observer states
-                        grow = len(checked.observer_states)
-                    if not ok and not relaxed:
-                        raise VerificationError(f"find-disclosure: the {MODEL_ENGINE} "
-                                                "policy fails the check")
-                    if ok and (best is None or solved.weight > best[0]):
-                        best = (solved.weight, dict(solved.choice))
+                verdict_of = None if solved.choice is None else judge(solved.choice, relaxed)
+                if verdict_of == "pass" and (best is None or solved.weight > best[0]):
+                    best = (solved.weight, dict(solved.choice))
                 if best is not None and best[0] >= bound:
                     return answer(Status.FOUND, f"proven with {K} knowledge slots", optimal=True)
                 if solved.status in ("unknown", "feasible"):
                     return answer(Status.UNKNOWN, "time limit reached")
-            if K >= cap:                        # pragma: no cover - the bounds met before
-                raise VerificationError(f"find-disclosure: {MODEL_ENGINE} bounds apart at "
-                                        "2^|G| slots")
-            K = min(max(grow, K + 1), 2 * K, cap)
+                if relaxed and verdict_of == "hindsight":
+                    break                       # solve the relaxation again, without it
+            else:
+                if K >= cap:                    # pragma: no cover - the bounds met before
+                    raise VerificationError(f"find-disclosure: {MODEL_ENGINE} bounds apart "
+                                            "at 2^|G| slots")
+                K = min(max(grow, K + 1), 2 * K, cap)
     except Timeout as late:
         return answer(Status.UNKNOWN, str(late))
