@@ -571,7 +571,7 @@ def broken_sde(monkeypatch):
     monkeypatch.setattr(ops, "sde", boom)
 
 
-@pytest.mark.parametrize("error", [RuntimeError("boom"), RecursionError("deep"), MemoryError(),
+@pytest.mark.parametrize("error", [RuntimeError("boom"), RecursionError("deep"),
                                    KeyError("k")])
 def test_an_unexpected_exception_exits_4_with_one_line(run, monkeypatch, error):
     import synth.model.ops as ops
@@ -936,7 +936,7 @@ def test_long_option_values_are_shown_cut_short(run):
 
 @pytest.mark.parametrize("error, line", [
     (RuntimeError("boom\nsecond line"), "RuntimeError: boom"),
-    (MemoryError(), "MemoryError"),
+    (NotImplementedError(), "NotImplementedError"),
     (KeyError(""), "KeyError: ''"),
     (ValueError("  spaced  "), "ValueError: spaced"),
 ])

@@ -22,6 +22,7 @@ except ImportError:                     # pragma: no cover - older typer runs on
 
 from synth import __version__
 from synth.cli.common import EXIT_INTERNAL, EXIT_OK, EXIT_USAGE, line
+from synth.errors import InputError
 from synth.cli.output import printable
 
 DEBUG_VARIABLE = "SYNTH_DEBUG"
@@ -85,6 +86,19 @@ def _internal_error(error: BaseException, debug: bool) -> int:
     return EXIT_INTERNAL
 
 
+def _out_of_memory() -> int:
+    """Memory ran out: the input is too large (MODEL §5), exit 2 with the limit named."""
+    from synth.files.memory import memory_left, mib
+    try:
+        room = memory_left()
+    except InputError:                    # a SYNTH_MEMORY_LIMIT that is no size
+        room = None
+    limit = "" if room is None else f" ({mib(max(room.bytes, 0))} left under {room.source})"
+    line("error", f"out of memory: the input is too large for the memory this process may "
+                  f"use{limit}; see the memory limit in docs/MODEL.md §5")
+    return EXIT_USAGE
+
+
 def _usage_error(error) -> int:
     """A click usage error as one ``synth: error:`` line (exit 2), like every input error."""
     message = error.format_message().strip().rstrip(".")
@@ -109,6 +123,8 @@ class _Group(_Help, TyperGroup):
             return super().invoke(ctx)
         except _PASS_ON:
             raise
+        except MemoryError:               # the input is too large: refused, not a bug
+            raise typer.Exit(_out_of_memory()) from None
         except Exception as error:        # a bug: never a verdict, never 0–3
             raise typer.Exit(_internal_error(error, _debug(ctx))) from None
 

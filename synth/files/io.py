@@ -59,6 +59,7 @@ from synth.files.limits import (MAX_STIPULATION_CHARS, SHOWN, check_document,
                                 check_formula_depth, check_formula_text, member_key, on_time,
                                 read_document, short)
 from synth.files.blocks import BLOCK_KEYS, block_groups
+from synth.files.memory import require_room
 from synth.files.writing import EXAMPLES, copy_examples, json_text, save_json, save_pgraph
 from synth.model.closure import DIVULGED_NAMES, named_divulged
 from synth.model.json_form import filter_to_json, pgraph_to_json, problem_to_json, vertex_names
@@ -92,6 +93,18 @@ ARRAY_READ_BYTES = 1 << 20
 
 
 # --------------------------------------------------------------------- helpers
+
+def _room_for(path) -> int:
+    """The size of the file ``path`` (0 when it cannot be read: the reader names the fault),
+    refused when reading it cannot fit in memory (:mod:`synth.files.memory`)."""
+    try:
+        size = os.stat(path).st_size
+    except OSError:
+        return 0
+    if size >= ARRAY_READ_BYTES:
+        require_room(path, size)
+    return size
+
 
 _sub = member_key
 _CHECK_EVERY = 4096      # edges between two looks at the clock
@@ -331,6 +344,7 @@ def read_json(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) -> o
     """
     name = str(path)
     on_time(deadline, f"reading {name}")
+    _room_for(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -361,10 +375,7 @@ def load_pgraph(path: str | os.PathLike, *, deadline: Deadline = NO_DEADLINE) ->
     :class:`~synth.model.arrays.ArrayPGraph` (the same graph, built from arrays).
     """
     on_time(deadline, f"reading {path}")
-    try:
-        large = os.stat(path).st_size >= ARRAY_READ_BYTES
-    except OSError:
-        large = False                   # the reference reader names the fault
+    large = _room_for(path) >= ARRAY_READ_BYTES
     if large:
         # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
         from synth.files.fast_read import pgraph_arrays
