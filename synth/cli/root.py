@@ -88,12 +88,12 @@ def _internal_error(error: BaseException, debug: bool) -> int:
 
 def _out_of_memory() -> int:
     """Memory ran out: the input is too large (MODEL §5), exit 2 with the limit named."""
-    from synth.files.memory import memory_left, mib
+    from synth.files.memory import memory_left
     try:
         room = memory_left()
     except InputError:                    # a SYNTH_MEMORY_LIMIT that is no size
         room = None
-    limit = "" if room is None else f" ({mib(max(room.bytes, 0))} left under {room.source})"
+    limit = "" if room is None else f" (the limit: {room.source})"
     line("error", f"out of memory: the input is too large for the memory this process may "
                   f"use{limit}; see the memory limit in docs/MODEL.md §5")
     return EXIT_USAGE
