@@ -215,6 +215,7 @@ class Instance:
     checked: frozenset | None  # observer states B checked (scope executed); None: all
     green: frozenset
     observer: Observer
+    arrays: object = None    # W's steps on its arrays (instance_arrays.WorldIndex), or None
 
     @property
     def world(self) -> PGraph:
@@ -254,6 +255,8 @@ class Instance:
     @cached_property
     def world_steps(self) -> dict:
         """w → ((event, image, w'), ...): W's transitions, events in index order."""
+        if self.arrays is not None:
+            return self.arrays.steps
         W, img = self.world, self.image_of
         idx = self._event_index
         return {w: tuple(sorted((idx[e], img[idx[e]], W.succ(w, e)[0]) for e in W.labels_at(w)))
@@ -262,6 +265,8 @@ class Instance:
     @cached_property
     def world_posts(self) -> dict:
         """w → {image: (w', ...)}: the world vertices one event with that image leads to."""
+        if self.arrays is not None:
+            return self.arrays.posts
         out = {}
         for w, steps in self.world_steps.items():
             row: dict = {}
@@ -273,6 +278,10 @@ class Instance:
     @cached_property
     def world_graph(self) -> StateGraph:
         """W itself (its reachable part) as a StateGraph, breadth first."""
+        if self.arrays is not None:
+            from synth.encodings.instance_arrays import explore_world   # numpy: see build_instance
+            states, edges = explore_world(self.arrays, Clock(NO_DEADLINE, ""))
+            return StateGraph(states, 0, edges)
         steps = self.world_steps
         return _explore(self.w0, lambda w: ((e, w2) for e, _, w2 in steps[w]))[0]
 
@@ -508,11 +517,68 @@ def _world_succ(W: PGraph, w, e):
     return ts[0] if ts else None
 
 
+def plan_in_model(P: PGraph, events: tuple, moves, clock: Clock) -> tuple[set, set]:
+    """SDE(P) ⊗ M: the M states that L(P) ∩ L(W) reaches, and those where it is left first.
+
+    ``moves(m)`` lists the (event, target) pairs of M's state m.
+    """
+    model_plan: set = set()
+    model_escapes: set = set()
+    start = (frozenset(P.initial), 0)
+    seen = {start}
+    queue = deque(seen)
+    after: dict = {}
+    while queue:
+        clock.tick()
+        ps, m = queue.popleft()
+        model_plan.add(m)
+        for e, m2 in moves(m):
+            ps2 = after.get((ps, e))
+            if ps2 is None:
+                ps2 = after[ps, e] = frozenset(q for p in ps for q in P.succ(p, events[e]))
+            if not ps2:
+                model_escapes.add(m2)
+                continue
+            if (ps2, m2) not in seen:
+                seen.add((ps2, m2))
+                queue.append((ps2, m2))
+    return model_plan, model_escapes
+
+
+def _reference_model(problem: Problem, events: tuple, w0, clock: Clock) -> StateGraph:
+    """M = W ⊗ h⁻¹⟨SDE(I)⟩'s reachable part, on W's dicts (equal beliefs made one object,
+    so that comparing states compares no sets)."""
+    W, observer = problem.world, problem.observer
+    eidx = {e: i for i, e in enumerate(events)}
+    inv: dict = {}
+    for e in events:
+        inv.setdefault(problem.h(e), []).append(e)
+    memo: dict = {}
+    canonical: dict = {}
+
+    def b_next(B, e):
+        key = (B, problem.h(e))
+        out = memo.get(key)
+        if out is None:
+            out = observer.step(W, B, key[1], inv)
+            out = memo[key] = canonical.setdefault(out, out)
+        return out
+
+    def model_succ(state):
+        w, B = state
+        for e in sorted(W.labels_at(w)):
+            yield eidx[e], (_world_succ(W, w, e), b_next(B, e) if B else frozenset())
+
+    return _explore((w0, observer.initial(W)), model_succ, clock)[0]
+
+
 def build_instance(problem: Problem, deadline: Deadline = NO_DEADLINE) -> Instance:
     """Compute J, M, the escapes and the closure's green set for ``problem``.
 
     Past ``deadline`` (a :class:`~synth.deadline.Deadline`) it raises
-    :class:`synth.errors.Timeout`.
+    :class:`synth.errors.Timeout`.  An array-backed W (a large world read from
+    a file) is explored on its arrays (:mod:`synth.encodings.instance_arrays`),
+    with the same results.
     """
     clock = Clock(deadline, "building the instance (the joint graph and the observer's model)")
     W = problem.world
@@ -520,22 +586,35 @@ def build_instance(problem: Problem, deadline: Deadline = NO_DEADLINE) -> Instan
     # no execution is the plan's, and nothing is an escape.
     P = problem.plan
     events = tuple(sorted(W.events))
-    eidx = {e: i for i, e in enumerate(events)}
     (w0,) = tuple(W.initial)
+    X = None
+    if getattr(W, "arrays", None) is not None:
+        # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+        from synth.encodings.instance_arrays import explore_model, model_moves, world_index
+        images = tuple(sorted({problem.h(e) for e in events}))
+        image_number = {x: i for i, x in enumerate(images)}
+        X = world_index(W, events, images, tuple(image_number[problem.h(e)] for e in events))
+    if X is not None:
+        steps = X.steps
+
+        def world_moves(w):
+            return ((e, w2) for e, _, w2 in steps[w])
+    else:
+        eidx = {e: i for i, e in enumerate(events)}
+
+        def world_moves(w):
+            return ((eidx[e], _world_succ(W, w, e)) for e in sorted(W.labels_at(w)))
 
     def joint_succ(state):
         ps, w = state
-        for e in sorted(W.labels_at(w)):
-            w2 = _world_succ(W, w, e)
-            ps2 = frozenset(q for p in ps for q in P.succ(p, e))
-            yield eidx[e], ((ps2, w2) if ps2 else None)
+        for e, w2 in world_moves(w):
+            ps2 = frozenset(q for p in ps for q in P.succ(p, events[e]))
+            yield e, ((ps2, w2) if ps2 else None)
 
     if P is None:
         joint, escapes = StateGraph((), 0, ()), []
-        p0 = frozenset()
     else:
-        p0 = frozenset(P.initial)
-        joint, escapes = _explore((p0, w0), joint_succ, clock)
+        joint, escapes = _explore((frozenset(P.initial), w0), joint_succ, clock)
 
     observer = problem.observer
     model = None
@@ -543,45 +622,20 @@ def build_instance(problem: Problem, deadline: Deadline = NO_DEADLINE) -> Instan
     model_plan: set = set()
     checked = None
     if not observer.perfect:
-        inv: dict = {}
-        for e in events:
-            inv.setdefault(problem.h(e), []).append(e)
-        memo: dict = {}
+        if X is not None:
+            inv: dict = {}
+            for e in events:
+                inv.setdefault(problem.h(e), []).append(e)
+            states, edges = explore_model(X, W, observer, inv, clock)
+            model = StateGraph(states, 0, edges)
+            moves = model_moves(edges, len(states))
+        else:
+            model = _reference_model(problem, events, w0, clock)
 
-        def b_step(B, x):
-            return observer.step(W, B, x, inv)
-        b0 = observer.initial(W)
-
-        def b_next(B, e):
-            key = (B, problem.h(e))
-            out = memo.get(key)
-            if out is None:
-                out = memo[key] = b_step(B, key[1])
-            return out
-
-        def model_succ(state):
-            w, B = state
-            for e in sorted(W.labels_at(w)):
-                yield eidx[e], (_world_succ(W, w, e), b_next(B, e) if B else frozenset())
-
-        model, _ = _explore((w0, b0), model_succ, clock)
-        # SDE(P) ⊗ M: which M states L(P) ∩ L(W) reaches, and where it is left first.
-        start = (p0, 0)
-        seen = {start} if P is not None else set()
-        queue = deque(seen)
-        while queue:
-            clock.tick()
-            ps, m = queue.popleft()
-            model_plan.add(m)
-            for k in model.outgoing[m]:
-                _, e, m2 = model.edges[k]
-                ps2 = frozenset(q for p in ps for q in P.succ(p, events[e]))
-                if not ps2:
-                    model_escapes.add(m2)
-                    continue
-                if (ps2, m2) not in seen:
-                    seen.add((ps2, m2))
-                    queue.append((ps2, m2))
+            def moves(m):
+                return ((model.edges[k][1], model.edges[k][2]) for k in model.outgoing[m])
+        if P is not None:
+            model_plan, model_escapes = plan_in_model(P, events, moves, clock)
         if problem.scope == EXECUTED:
             checked = frozenset(model.states[m][1] for m in model_plan) - {frozenset()}
 
@@ -591,4 +645,4 @@ def build_instance(problem: Problem, deadline: Deadline = NO_DEADLINE) -> Instan
     return Instance(problem, events, tuple(e in W.actions for e in events),
                     W.types[w0] == ACT, w0, joint, tuple(escapes), model,
                     frozenset(model_escapes), frozenset(model_plan), checked,
-                    frozenset(c.green), observer)
+                    frozenset(c.green), observer, X)

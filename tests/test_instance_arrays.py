@@ -1,0 +1,87 @@
+"""The instance views of an array-backed world equal the reference views (MODEL §4).
+
+``build_instance`` explores an :class:`~synth.model.arrays.ArrayPGraph` world
+on its arrays (synth/encodings/instance_arrays.py) and a plain p-graph on
+its dicts; on random problems of every observer kind, both scopes, with and
+without a plan, every view must be the same: states in the same order, edges
+in the same order, the same rows.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from synth.bench.generators import random_problem
+from synth.encodings.instance import build_instance
+from synth.model.arrays import ArrayPGraph, arrays_of
+from synth.model.pgraph import PGraph
+
+
+def _views(inst) -> dict:
+    """Everything an encoding or search reads of an instance, as plain values."""
+    g = inst.model
+    return {
+        "events": inst.events, "is_action": inst.is_action, "initial_act": inst.initial_act,
+        "joint": (inst.joint.states, inst.joint.edges), "escapes": inst.escapes,
+        "model": None if g is None else (g.states, g.edges, g.outgoing, g.incoming),
+        "model_plan": inst.model_plan, "model_escapes": inst.model_escapes,
+        "checked": inst.checked, "green": inst.green,
+        "world_steps": dict(inst.world_steps), "world_posts": dict(inst.world_posts),
+        "world_graph": (inst.world_graph.states, inst.world_graph.edges),
+        "plan_observer": dataclasses.astuple(inst.plan_observer),
+        "stream_classes": dataclasses.astuple(inst.stream_classes),
+        "spine": inst.spine, "estimate_groups": inst.estimate_groups,
+    }
+
+
+def _on_arrays(p):
+    return dataclasses.replace(p, world=ArrayPGraph(arrays_of(p.world)))
+
+
+CASES = [(seed, observer, scope, disclosure)
+         for seed in range(40)
+         for observer, scope, disclosure in [("perfect", "divulged", "identity"),
+                                             ("world", "divulged", "merge"),
+                                             ("world", "executed", "identity"),
+                                             ("filter", "divulged", "merge"),
+                                             ("filter", "executed", "merge")]]
+
+
+@pytest.mark.parametrize("seed,observer,scope,disclosure", CASES)
+def test_array_views_equal_reference_views(seed, observer, scope, disclosure):
+    p = random_problem(seed, world_vertices=4 + seed % 9, actions=("a", "b", "c"),
+                       observer=observer, scope=scope, disclosure=disclosure)
+    q = _on_arrays(p)
+    assert not isinstance(p.world, ArrayPGraph) and isinstance(q.world, ArrayPGraph)
+    ref, new = build_instance(p), build_instance(q)
+    assert ref.arrays is None and new.arrays is not None     # the two paths did run
+    assert _views(new) == _views(ref)
+    if seed % 4 == 0:                                     # without a plan (find-pair)
+        ref0 = build_instance(dataclasses.replace(p, plan=None, terminal=None))
+        new0 = build_instance(dataclasses.replace(q, plan=None, terminal=None))
+        assert _views(new0) == _views(ref0)
+
+
+def test_rows_are_read_lazily_and_cover_every_vertex():
+    """The array rows are a mapping over all of W's vertices, each made when asked."""
+    p = _on_arrays(random_problem(3, world_vertices=10, observer="world"))
+    inst = build_instance(p)
+    steps = inst.world_steps
+    assert len(steps) == len(p.world.vertices) and set(steps) == set(p.world.vertices)
+    w = next(iter(p.world.vertices))
+    assert steps[w] is steps[w]
+    assert [inst.events[e] for e, _, _ in steps[w]] == sorted(p.world.labels_at(w))
+
+
+def test_a_world_with_two_targets_on_a_label_takes_the_reference_path():
+    """Only plainly state-determined array worlds are explored on arrays."""
+    W = PGraph.build({"s": "act", "o": "obs", "t": "obs", "u": "act"}, ["s"],
+                     [("s", "o", "a"), ("o", "s", "x"), ("t", "s", "y"), ("t", "u", "y")])
+    p = random_problem(0, world_vertices=4)
+    A = arrays_of(W)
+    assert not A.single_targets
+    q = dataclasses.replace(p, world=ArrayPGraph(A), goal=frozenset({"o"}), plan=None, terminal=None,
+                            stipulations=(), groups={})
+    assert build_instance(q).arrays is None
