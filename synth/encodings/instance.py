@@ -37,8 +37,8 @@ from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import EXECUTED, Problem
 
 __all__ = ["Clock", "StateGraph", "Instance", "PlanObserver", "StreamClasses", "build_instance",
-           "reached_pairs", "reached_within", "realise_reached_set", "used_transitions",
-           "to_pgraph"]
+           "plan_in_model", "reached_pairs", "reached_within", "realise_reached_set",
+           "used_transitions", "to_pgraph"]
 
 
 @dataclass(frozen=True)
