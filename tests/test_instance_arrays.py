@@ -13,9 +13,11 @@ import dataclasses
 
 import pytest
 
+from synth.bench.families import corridor_problem, grid_problem, home_problem
 from synth.bench.generators import random_problem
 from synth.encodings.instance import build_instance
 from synth.model.arrays import ArrayPGraph, arrays_of
+from synth.model.observer import as_observer
 from synth.model.pgraph import PGraph
 
 
@@ -85,3 +87,25 @@ def test_a_world_with_two_targets_on_a_label_takes_the_reference_path():
     q = dataclasses.replace(p, world=ArrayPGraph(A), goal=frozenset({"o"}), plan=None, terminal=None,
                             stipulations=(), groups={})
     assert build_instance(q).arrays is None
+
+
+@pytest.mark.parametrize("observer", ["perfect", "world"])
+@pytest.mark.parametrize("make", [lambda: home_problem(3, 2, seed=1),
+                                  lambda: corridor_problem(4, 1, seed=2),
+                                  lambda: grid_problem(3, 3, seed=0)])
+def test_array_views_equal_reference_views_on_the_families(make, observer):
+    p = dataclasses.replace(make(), observer=as_observer(observer))
+    assert _views(build_instance(_on_arrays(p))) == _views(build_instance(p))
+
+
+def test_an_action_that_no_edge_carries_has_no_event_number():
+    """W's alphabet may name a label no edge carries: it is no event, and the views agree."""
+    p = random_problem(5, world_vertices=8, observer="world")
+    W = p.world
+    extra = PGraph.build(dict(W.types), W.initial, [(e.source, e.target, sorted(e.labels))
+                                                   for e in W.edges],
+                         actions=set(W.actions) | {"a_unused"}, observations=W.observations,
+                         groups={g: sorted(m) for g, m in W.groups.items()})
+    q = dataclasses.replace(p, world=extra)
+    assert "a_unused" in arrays_of(extra).labels and "a_unused" not in extra.events
+    assert _views(build_instance(_on_arrays(q))) == _views(build_instance(q))
