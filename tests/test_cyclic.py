@@ -508,19 +508,24 @@ def test_the_pair_game_agrees_with_enumeration(scope):
     assert seen["cyclic only"] >= 5, seen
 
 
+def _stipulations(*texts) -> tuple:
+    """The stipulations of these formula texts."""
+    from synth.inference.hindsight import Stipulation
+    from synth.model.formula import parse
+    return tuple(Stipulation(t, parse(t)) for t in texts)
+
+
 def _plan_mode_gap() -> tuple[Problem, PGraph]:
     """A strong-cyclic problem whose only plans publishable as they are (mode ``plan``)
     keep, at one stream and world vertex g, a copy that stops and one that goes on (to
     keep n in the estimate): the game's P, one vertex per position and world vertex,
     cannot; and the plan P that can."""
-    from synth.inference.hindsight import Stipulation
-    from synth.model.formula import parse
     types = {"s": ACT, "g": ACT, "n": ACT, **{f"o{i}": OBS for i in range(1, 7)}}
     W = PGraph.build(types, ["s"], [
         ("s", "o1", "a"), ("o1", "g", "o"), ("s", "o2", "b"), ("o2", "n", "o"),
         ("g", "o3", "a"), ("o3", "g", "o"), ("g", "o4", "c"), ("o4", "g", "o"),
         ("g", "o5", "b"), ("o5", "n", "o"), ("n", "o6", "a"), ("o6", "g", "o")])
-    stips = tuple(Stipulation(t, parse(t)) for t in ("not only(g)", "not only(n)"))
+    stips = _stipulations("not only(g)", "not only(n)")
     problem = Problem(W, frozenset({"g"}), stipulations=stips,
                       disclosure={"a": "x", "b": "x", "c": "x"}, solution=STRONG_CYCLIC)
     ptypes = {"S": ACT, "G": ACT, "T": ACT, "N": ACT, **{f"p{i}": OBS for i in range(1, 7)}}
@@ -531,21 +536,155 @@ def _plan_mode_gap() -> tuple[Problem, PGraph]:
     return problem, P
 
 
-def test_the_pair_games_none_in_mode_plan_is_not_trusted():
-    """Mode ``plan`` on strong-cyclic problems: the game loses where a pair exists, so
-    find-pair searches by size instead, finds a valid pair, and says why the game did
-    not decide; modes ``cover`` and ``decoy`` are decided by the game."""
+def _two_going_copies() -> tuple[Problem, PGraph]:
+    """A strong-cyclic problem whose plans need, at one stream and the non-goal vertex m,
+    two copies that go on: one (T) whose e reaches a copy of the goal t that stops, one
+    (S) whose e reaches a copy of t that goes on (t alone feeds m, and m alone t).  A stop
+    and one going copy per stream and vertex do not suffice; the plan that does."""
+    types = {"s": ACT, "m": ACT, "t": ACT, **{f"o{i}": OBS for i in range(1, 7)}}
+    W = PGraph.build(types, ["s"], [
+        ("s", "o1", "a"), ("o1", "m", "o"), ("s", "o2", "b"), ("o2", "m", "o"),
+        ("s", "o3", "c"), ("o3", "t", "o"), ("m", "o4", "e"), ("o4", "t", "o"),
+        ("t", "o5", "f"), ("o5", "m", "o"), ("t", "o6", "g"), ("o6", "m", "o")])
+    stips = _stipulations("not only(m)", "not only(t)")
+    problem = Problem(W, frozenset({"t"}), stipulations=stips, solution=STRONG_CYCLIC,
+                      disclosure={e: "x" for e in "abcefg"})
+    ptypes = {"S": ACT, "M1": ACT, "M2": ACT, "T0": ACT, "T1": ACT,
+              **{f"p{i}": OBS for i in range(1, 8)}}
+    P = PGraph.build(ptypes, ["S"], [
+        ("S", "p1", "a"), ("p1", "M1", "o"), ("S", "p2", "b"), ("p2", "M2", "o"),
+        ("S", "p3", "c"), ("p3", "T1", "o"), ("M1", "p4", "e"), ("p4", "T0", "o"),
+        ("M2", "p5", "e"), ("p5", "T1", "o"), ("T1", "p6", "f"), ("p6", "M1", "o"),
+        ("T1", "p7", "g"), ("p7", "M2", "o")])
+    return problem, P
+
+
+@pytest.mark.parametrize("example", [_plan_mode_gap, _two_going_copies])
+def test_mode_plan_is_decided_by_the_game_with_copies(example):
+    """Mode ``plan`` on strong-cyclic problems (pair-game.md, theorem SP): where a plan
+    needs a stopping and a going copy at one stream and vertex, or two going ones, the
+    game with copies (S, w), (T, w) finds a pair, verified, and find-pair answers at
+    once; modes ``cover`` and ``decoy`` are decided by the game too."""
     from synth.synthesis.pair_game import decide_pair
     from synth.synthesis.pairs import find_pair, verify_pair
-    problem, P = _plan_mode_gap()
+    problem, P = example()
     assert not verify_pair(problem, P, P, "plan")
-    assert decide_pair(problem, "plan").status == "none"
+    d = decide_pair(problem, "plan")
+    assert d.status == "found" and not verify_pair(problem, d.plan, d.divulged, "plan")
     r = find_pair(problem, divulge="plan")
-    assert r.status == "found" and r.optimal
+    assert r.status == "found" and r.optimal and r.states <= len(d.divulged.vertices)
     assert not verify_pair(problem, r.plan, r.divulged, "plan")
     for mode in ("cover", "decoy"):
         d = decide_pair(problem, mode)
         assert d.status == "found" and not verify_pair(problem, d.plan, d.divulged, mode)
+
+
+@pytest.mark.parametrize("example,vertex", [(_plan_mode_gap, "n"), (_two_going_copies, "m")])
+def test_mode_plan_with_a_stipulation_in_hindsight_is_searched_by_size(example, vertex):
+    """With a ``later`` stipulation only the one-copy game of theorem SC runs in mode
+    ``plan`` (theorem SP covers the present tense): its ``none`` is no proof, so find-pair
+    searches by size, says so within a bound, and finds the pair past it."""
+    from synth.synthesis.pair_game import decide_pair
+    from synth.synthesis.pairs import find_pair, verify_pair
+    problem, P = example()
+    later = problem.with_(stipulations=problem.stipulations + _stipulations(
+        f"later(not only({vertex}))"))
+    assert not verify_pair(later, P, P, "plan")
+    game = decide_pair(later, "plan")
+    assert game.status == "none" and not game.exact
+    r = find_pair(later, divulge="plan", max_states=4)
+    assert r.status == "none" and r.within == 4 and "theorem SP" in r.message
+    r = find_pair(later, divulge="plan")
+    assert r.status == "found" and r.optimal and not verify_pair(later, r.plan, r.divulged,
+                                                                  "plan")
+
+
+def plan_mode_problem(seed: int, scope: str) -> Problem:
+    """A tiny world made for mode ``plan``: two or three act vertices whose events (a, b, c,
+    mostly all disclosed as x) pass a one-observation obs vertex (sometimes one with two
+    observations), one or two goals, stipulations "not only(v)" (and some "not (u and v)")
+    that make vertices go on at goals."""
+    import random
+    rng = random.Random(seed)
+    acts = [f"w{i}" for i in range(2 + seed % 2)]
+    types, edges = {a: ACT for a in acts}, []
+    for a in acts:
+        for e in rng.sample(["a", "b", "c"], rng.randint(1, 3)):
+            o = f"o{len(types) - len(acts)}"
+            types[o] = OBS
+            edges.append((a, o, e))
+            if rng.random() < 0.25:
+                edges += [(o, rng.choice(acts), "o"), (o, rng.choice(acts), "p")]
+            else:
+                edges.append((o, rng.choice(acts), "o"))
+    W = PGraph.build(types, ["w0"], edges)
+    goal = frozenset(rng.sample(acts[1:], 1) + ([acts[0]] if rng.random() < 0.2 else []))
+    texts = [f"not only({v})" for v in rng.sample(acts, rng.randint(1, 2))]
+    if rng.random() < 0.3:
+        texts.append("not ({} and {})".format(*rng.sample(acts, 2)))
+    disclosure = {"a": "x", "b": "x", "c": "x" if rng.random() < 0.7 else "y"}
+    return Problem(W, goal, stipulations=_stipulations(*texts),
+                   solution=STRONG_CYCLIC, scope=scope,
+                   disclosure=disclosure if rng.random() < 0.7 else {})
+
+
+def _plans_inside(W, goal, n):
+    """Every P of at most n vertices each at one world vertex (its events W's there), up to
+    renaming: each P vertex in creation order chooses its events (at an ``obs`` vertex all
+    or none, none only at a goal) and for each event an earlier vertex at its target or a
+    new one.  Every P whose joint states with W number at most n is one of them."""
+    (w0,) = W.initial
+
+    def grow(ws, edges, i, pending):
+        if pending:
+            (src, e), rest = pending[0], pending[1:]
+            (t,) = W.succ(ws[src], e)
+            for j, wj in enumerate(ws):
+                if wj == t:
+                    yield from grow(ws, edges + [(src, j, e)], i, rest)
+            if len(ws) < n:
+                yield from grow(ws + [t], edges + [(src, len(ws), e)], i, rest)
+        elif i == len(ws):
+            yield ws, edges
+        else:
+            events = sorted(W.out(ws[i]))
+            sets = ([c for k in range(len(events) + 1) for c in combinations(events, k)]
+                    if W.types[ws[i]] == ACT else [(), tuple(events)])
+            for B in sets:
+                if B or ws[i] in goal:
+                    yield from grow(ws, edges, i + 1, [(i, e) for e in B])
+
+    for ws, edges in grow([w0], [], 0, []):
+        yield PGraph.build({f"p{k}": W.types[w] for k, w in enumerate(ws)}, ["p0"],
+                           [(f"p{a}", f"p{b}", e) for a, b, e in edges])
+
+
+@pytest.mark.parametrize("scope", ["divulged", "executed"])
+def test_mode_plan_game_agrees_with_enumeration(scope):
+    """Theorem SP against every plan of at most six joint states (D = P, judged by
+    verify_pair): a small plan means ``found``, every game pair is verified, and a game
+    ``none`` is find-pair's ``none`` at any size."""
+    from collections import Counter
+
+    from synth.synthesis.pair_game import decide_pair
+    from synth.synthesis.pairs import find_pair, verify_pair
+    seen: Counter = Counter()
+    for seed in range(40):
+        problem = plan_mode_problem(seed, scope)
+        small = any(not verify_pair(problem, P, P, "plan")
+                    for P in _plans_inside(problem.world, problem.goal, 6))
+        d = decide_pair(problem, "plan")
+        if d.status == "found":
+            assert not verify_pair(problem, d.plan, d.divulged, "plan"), seed
+        elif d.status == "none":
+            assert not small, seed
+            r = find_pair(problem, divulge="plan")
+            assert r.status == "none" and r.within == "any", seed
+        if small:
+            assert d.status in ("found", "unknown"), seed
+        seen[str(d.status), small] += 1
+    assert seen["found", True] >= 5 and seen["none", False] >= 10, seen
+    assert seen["unknown", True] + seen["unknown", False] <= 4, seen
 
 
 def test_find_pair_on_strong_cyclic_problems_is_decided_at_any_size():

@@ -38,8 +38,12 @@ Strong-cyclic problems (MODEL §2.1; pair-game.md, theorem SC): O holds tagged
 tokens (P, w) for w ∈ Q and, in mode ``decoy``, (⊥, w) for w outside Q; each
 follows ONE event (one of P's at w, the witness, one observation), P's is
 discharged where P stops, ⊥'s at a goal or in P, and the Büchi set is O = ∅.
-Exact in modes ``cover`` and ``decoy``; in mode ``plan`` only its pairs are
-(its ``none`` is no proof there).
+Exact in modes ``cover`` and ``decoy``; in mode ``plan`` only its pairs are,
+and where it loses a second arena decides (theorem SP): positions hold copies
+(S, w) that go on, each event sent to (S, ·) or (T, ·), and (T, w) that stop at
+a goal and elsewhere follow one of (S, w)'s events; tokens ride the copies.
+With a stipulation in hindsight only the first runs (its ``none`` is marked
+not ``exact``).
 
 With stipulations in hindsight (``later``, MODEL §3.1) a position also holds
 M, the observer's delayed knowledge (:class:`PairMemory`): for each earlier
@@ -73,6 +77,8 @@ from synth.model.pgraph import ACT, PGraph
 from synth.model.problem import EXECUTED, STRONG_CYCLIC, Problem
 from synth.status import Status
 from synth.synthesis.delayed import NO_MEMORY, DelayedKnowledge
+from synth.synthesis.pair_copies import ENDS as _T, GOES as _S
+from synth.synthesis.pair_copies import copies_pair, copy_moves
 from synth.synthesis.safe_subsets import SafeSubsets
 
 __all__ = ["PairDecision", "PairMemory", "PairBound", "decide_pair", "pair_bound",
@@ -101,6 +107,7 @@ class PairDecision:
     positions: int = 0
     seconds: float = 0.0
     inexact: tuple = ()
+    exact: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "status", Status(self.status))
@@ -156,7 +163,7 @@ class _Arena:
     """
 
     def __init__(self, problem: Problem, mode: str, allow_equal: bool, deadline: Deadline,
-                 budget: int):
+                 budget: int, copies: bool = False):
         W = problem.world
         self.W, self.goal, self.mode = W, problem.goal, mode
         self.green = closure(W, problem.goal, problem.solution).green
@@ -180,6 +187,9 @@ class _Arena:
             self.inexact = memory.inexact
         else:
             self.inexact = ()
+        # mode plan, strong-cyclic: positions hold copies (role, w), theorem SP; with a
+        # stipulation in hindsight the one-copy game of theorem SC stays (not a proof)
+        self.roles = copies and self.cyclic and mode == "plan" and self.memory is None
         self.keys: list = []
         self.index: dict = {}
         self.moves: list = []
@@ -223,19 +233,21 @@ class _Arena:
                     out.add(t)
         return frozenset(out)
 
-    def plan_options(self, w) -> list:
+    def plan_options(self, w, least: bool | None = None) -> list:
         """The events a solving P may take at w in one step (MODEL §2): in mode ``plan``
-        every choice, else the least ones (one action, every observation, or stop)."""
+        every choice, else (or with ``least``) the least ones (one action, every
+        observation, or stop)."""
         W, goal, green = self.W, self.goal, self.green
+        least = self.mode != "plan" if least is None else least
         events = sorted(W.out(w))
         safe = [e for e in events if all(t in green for t in W.succ(w, e))]
         stop = [frozenset()] if w in goal else []
         if W.types[w] == ACT:
-            if self.mode == "plan":
+            if not least:
                 return [frozenset(s) for s in _subsets(safe) if s or w in goal]
             return stop + [frozenset({e}) for e in safe if w not in goal]
         every = [frozenset(events)] if events and len(safe) == len(events) else []
-        if self.mode == "plan" or w not in goal:
+        if not least or w not in goal:
             return stop + every
         return stop
 
@@ -251,6 +263,9 @@ class _Arena:
         return self.memory.step(M, [(1, w) for w in E], x, taken)
 
     def moves_of(self, key):
+        if self.roles:
+            yield from copy_moves(self, key)
+            return
         Q, E, O, M = key
         if self.mode == "cover" and not Q:
             yield {}, ()                # outside P, a cover may stop everything
@@ -571,31 +586,44 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
     ('found', 3, ['go', 'ok', 'wait'])
     """
     t0 = time.monotonic()
-    inexact = ()
+    if not closure(problem.world, problem.goal, problem.solution).solvable:
+        return PairDecision(Status.NONE, reason="no plan solves the problem (the plan "
+                                                "closure is empty)",
+                            seconds=time.monotonic() - t0)
+    d = _play(_Arena(problem, mode, allow_equal, deadline, budget, copies=False), t0)
+    if d.status == Status.NONE and not d.exact:     # theorem SC's game lost in mode plan:
+        arena = _Arena(problem, mode, allow_equal, deadline, budget, copies=True)
+        if arena.roles:                             # the game of theorem SP decides
+            d2 = _play(arena, t0)
+            d = PairDecision(d2.status, d2.plan, d2.divulged, d2.reason, d2.stipulations,
+                             d.positions + d2.positions, d2.seconds, d2.inexact, d2.exact)
+    return d
+
+
+def _play(arena: _Arena, t0: float) -> PairDecision:
+    """Explore and solve one arena (the body of :func:`decide_pair`)."""
+    inexact, mode = arena.inexact, arena.mode
 
     def answer(status, **kw):
         return PairDecision(status, seconds=time.monotonic() - t0, inexact=inexact, **kw)
 
-    W = problem.world
-    (w0,) = W.initial
-    if not closure(W, problem.goal, problem.solution).solvable:
-        return answer(Status.NONE, reason="no plan solves the problem (the plan closure is "
-                                          "empty)")
-    arena = _Arena(problem, mode, allow_equal, deadline, budget)
-    inexact = arena.inexact
+    (w0,) = arena.W.initial
     start = frozenset({w0})
     bad = arena.oracle.failing(start)
     if bad:
         return answer(Status.NONE, stipulations=tuple(bad),
                       reason="the estimate before any event fails whatever P and D are")
+    root = (_T if w0 in arena.goal else _S, w0)
+    exact = not arena.cyclic or mode != "plan" or arena.roles
     try:
-        arena.explore((start, start, frozenset(), NO_MEMORY))
+        arena.explore((frozenset({root}) if arena.roles else start, start, frozenset(),
+                       NO_MEMORY))
         win, witness = arena.winning()
     except _Budget as e:
         return answer(Status.UNKNOWN, reason=str(e), positions=len(arena.keys))
     n = len(arena.keys)
     if 0 not in win:
-        return answer(Status.NONE, positions=n,
+        return answer(Status.NONE, positions=n, exact=exact,
                       reason="every plan and D reach an estimate that fails" + (
                           " (now or in hindsight)" if arena.memory else "")
                       + ", or a plan that does not end" + (
@@ -608,7 +636,8 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
             return answer(Status.NONE, positions=n,
                           reason="no pair lets D divulge more than P while every estimate "
                                  "keeps the stipulations")
-    P, D = arena.pair(witness, strict)
+    P, D = (copies_pair(arena.W, arena.h_of, arena.moves, witness, root) if arena.roles
+            else arena.pair(witness, strict))
     return answer(Status.FOUND, plan=P, divulged=D, positions=n)
 
 
@@ -616,12 +645,15 @@ def decide_pair(problem: Problem, mode: str, *, allow_equal: bool = False,
 class PairBound:
     """What the game tells ``find_pair`` (MODEL §4.3): ``status`` ``none`` (no pair of any
     size, ``message`` says why), ``found`` (``pair`` = (D minimised, P), a valid pair whose
-    D bounds the size search) or ``unknown`` (nothing decided; ``message`` says why)."""
+    D bounds the size search) or ``unknown`` (nothing decided; ``message`` says why).
+    ``exact`` False: a ``none`` is no proof (mode ``plan``, strong-cyclic, with a
+    stipulation in hindsight: pair-game.md, theorem SP)."""
 
     status: Status
     pair: tuple | None
     message: str
     step: dict
+    exact: bool = True
 
 
 def pair_bound(problem: Problem, mode: str, allow_equal: bool, deadline: Deadline,
@@ -639,6 +671,8 @@ def pair_bound(problem: Problem, mode: str, allow_equal: bool, deadline: Deadlin
         why = d.reason
         if d.stipulations:
             why += ": " + ", ".join(problem.stipulations[i].text for i in d.stipulations)
+        if not d.exact:
+            return PairBound(Status.NONE, None, why, step, exact=False)
         return PairBound(Status.NONE, None, f"no pair of any size: {why}", step)
     if d.status == Status.UNKNOWN:
         return PairBound(Status.UNKNOWN, None, d.reason, step)

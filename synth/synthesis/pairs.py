@@ -46,8 +46,9 @@ Strong-cyclic problems (MODEL §2.1): "solves" is strong-cyclic throughout (the
 closure, the plans inside D, the decoy test, the verification), and the
 encodings' families 13 and 14 ask reachability of the goal instead of
 acyclicity (:mod:`synth.encodings.cyclic`); the pair game decides them in
-modes ``cover`` and ``decoy`` (theorem SC); in mode ``plan`` its ``none`` is
-bounded.
+modes ``cover`` and ``decoy`` (theorem SC) and, with the copies of theorem SP,
+in mode ``plan``; there a ``none`` with a stipulation in hindsight is bounded
+(``PairBound.exact``).
 
 Stipulations in hindsight (``later``, MODEL §3.1; perfect observer only; the
 game carries the observer's delayed knowledge, so its ``none`` holds at any
@@ -413,8 +414,7 @@ class _PairRun:
             self.steps.append(game.step)
             self.say(f"any size: {game.step['positions']} positions explored, "
                      f"{game.status} in {game.step['seconds']:.2f} s")
-            exact = problem.solution != STRONG_CYCLIC or self.mode != "plan"
-            if game.status == Status.NONE and exact:
+            if game.status == Status.NONE and game.exact:
                 self.uncertified = True     # the game, no SAT call
                 return self.result(Status.NONE, within="any", message=game.message)
             if game.status == Status.UNKNOWN and self.timed_out():
@@ -422,8 +422,8 @@ class _PairRun:
             best = game.pair
             if best is None:
                 undecided = game.message if game.status != Status.NONE else (
-                    "its none is a proof for strong-cyclic problems in modes cover and decoy "
-                    "only, encodings/pair-game.md, Strong-cyclic plans")
+                    "in mode plan on a strong-cyclic problem its none is a proof without "
+                    "stipulations in hindsight only, encodings/pair-game.md, theorem SP")
                 self.say(f"any size: undecided ({undecided}); searching by size alone")
                 why = f" (the pair game did not decide: {undecided})"
         if best is not None:
