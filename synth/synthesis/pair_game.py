@@ -97,6 +97,8 @@ class PairDecision:
     ``none`` (no pair of any size; ``reason`` says why, ``stipulations`` the
     indices of those that fail on the initial estimate when that is why) or
     ``unknown`` (budget or deadline).  ``positions``: how many were explored.
+    ``exact`` False: a ``none`` of the one-copy game in mode ``plan`` on a strong-cyclic
+    problem with a stipulation in hindsight, which proves nothing (pair-game.md, SP).
     """
 
     status: Status
