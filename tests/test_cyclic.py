@@ -482,8 +482,8 @@ def test_registry_names_the_encodings_of_cyclic_pairs():
 def test_the_pair_game_agrees_with_enumeration(scope):
     """The pair game on strong-cyclic problems (encodings/pair-game.md, *Strong-cyclic
     plans*), perfect observer, every mode, with and without strictness: a pair of at
-    most three vertices each means ``found`` (modes ``cover`` and ``decoy``, where its
-    ``none`` is a proof), and every strategy pair passes verify_pair (every mode)."""
+    most three vertices each means ``found`` (every mode: theorem SC, and SP for mode
+    ``plan``), and every strategy pair passes verify_pair."""
     from collections import Counter
 
     from synth.synthesis.pair_game import decide_pair
@@ -497,7 +497,7 @@ def test_the_pair_game_agrees_with_enumeration(scope):
                 assert d.status in ("found", "none"), (seed, mode, d.reason)
                 small = any(not verify_pair(problem, P, D, mode, allow_equal)
                             for D in ds for P in plans if mode != "plan" or P is D)
-                if small and mode != "plan":
+                if small:                   # every mode: theorems SC and SP
                     assert d.status == "found", (seed, mode, allow_equal, d.reason)
                 if d.status == "found":
                     assert not verify_pair(problem, d.plan, d.divulged, mode, allow_equal), \
@@ -688,14 +688,14 @@ def test_mode_plan_game_agrees_with_enumeration(scope):
 
 
 def test_find_pair_on_strong_cyclic_problems_is_decided_at_any_size():
-    """Without a bound, modes ``cover`` and ``decoy``: a ``none`` is at any size and a
+    """Without a bound, every mode (theorems SC and SP): a ``none`` is at any size and a
     pair is optimal, below the game's D."""
     from synth.synthesis.pair_game import decide_pair
     from synth.synthesis.pairs import find_pair
     seen = {"found": 0, "none": 0}
     for seed in range(0, 60, 3):
         problem = cyclic_pair_problem(seed, "perfect", "divulged")
-        for mode in ("cover", "decoy"):
+        for mode in ("cover", "decoy", "plan"):
             r = find_pair(problem, divulge=mode)
             game = decide_pair(problem, mode)
             assert r.status == game.status, (seed, mode)
