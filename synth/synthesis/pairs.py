@@ -37,8 +37,9 @@ vertices for that D.  The search (written up in ``encodings/pair.md``):
 Existence at any size is decided first (``within: "any"``), by a reached-set
 model (explicit or ``world`` observer, modes ``cover``, ``decoy``) or the pair
 game (:mod:`synth.synthesis.pair_game`, perfect observer; for strong-cyclic
-problems in mode ``plan`` only its pairs count, its ``none`` is not a proof,
-pair-game.md, *Strong-cyclic plans*); its pair bounds step 1.  Where nothing
+problems in mode ``plan`` with the copies of pair-game.md, theorem SP, and
+with a stipulation in hindsight there only its pairs count, its ``none`` is
+not a proof); its pair bounds step 1.  Where nothing
 decides, ``none`` holds within ``max_states`` or :data:`DEFAULT_MAX_STATES`,
 stated in ``within``.
 
