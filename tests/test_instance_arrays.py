@@ -10,12 +10,16 @@ in the same order, the same rows.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import pytest
 
 from synth.bench.families import corridor_problem, grid_problem, home_problem
 from synth.bench.generators import random_problem
-from synth.encodings.instance import build_instance
+from synth.deadline import Deadline
+from synth.encodings.instance import Clock, build_instance
+from synth.encodings.instance_arrays import explore_world
+from synth.errors import Timeout
 from synth.model.arrays import ArrayPGraph, arrays_of
 from synth.model.observer import as_observer
 from synth.model.pgraph import PGraph
@@ -109,3 +113,15 @@ def test_an_action_that_no_edge_carries_has_no_event_number():
     q = dataclasses.replace(p, world=extra)
     assert "a_unused" in arrays_of(extra).labels and "a_unused" not in extra.events
     assert _views(build_instance(_on_arrays(q))) == _views(build_instance(q))
+
+
+def test_exploring_on_arrays_counts_each_state_on_the_clock():
+    """The array exploration ticks the clock once per state it reaches, so a time limit
+    stops it (a clean Timeout) like the reference's exploration."""
+    p = _on_arrays(random_problem(7, world_vertices=10, observer="world"))
+    X = build_instance(p).arrays
+    running = Clock(Deadline(time.monotonic() + 3600), "exploring", every=10 ** 9)
+    states, _ = explore_world(X, running)
+    assert running.n == len(states) > 1
+    with pytest.raises(Timeout, match="while exploring"):
+        explore_world(X, Clock(Deadline(time.monotonic() - 1), "exploring", every=1))

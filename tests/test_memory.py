@@ -132,3 +132,10 @@ def test_memory_running_out_later_is_an_input_too_large(tmp_path, monkeypatch):
     assert r.exit_code == 2, r.stderr
     assert "out of memory" in r.stderr and f"{LIMIT_VARIABLE}=3G" in r.stderr
     assert "internal error" not in r.stderr and "Traceback" not in r.stderr
+
+
+def test_an_address_space_limit_of_zero_is_a_limit(tmp_path, monkeypatch):
+    """``ulimit -v`` 0 is a limit of no bytes (RLIM_INFINITY is -1), not "no limit"."""
+    monkeypatch.setattr(resource, "getrlimit", lambda _: (0, -1))
+    room = memory_left({}, proc=fake_proc(tmp_path), cgroup=tmp_path / "none")
+    assert room is not None and room.bytes == 0 and "ulimit -v" in room.source
