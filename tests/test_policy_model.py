@@ -225,3 +225,47 @@ def test_driver_reports_what_it_verified_and_refuses_a_failing_exact_answer(whee
         "optimal", bad, space.weight(bad), space.weight(bad)))
     with pytest.raises(VerificationError):
         find_disclosure(problem, engine=ENGINE)
+
+
+def test_above_keeps_only_heavier_policies():
+    """``above``: the model admits only policies heavier than it, so at the optimum less
+    one it finds the optimum and at the optimum it is infeasible."""
+    for seed in (3, 6, 12, 31):
+        problem = with_options(random_problem(seed, world_vertices=5), seed, events=2)
+        graph = knowledge_graph(problem, problem.plan)
+        space = Space.of(problem.disclosure_options)
+        best = PolicyModel(problem, graph, space, 2, True).solve()
+        assert best.status == "optimal"
+        lower = PolicyModel(problem, graph, space, 2, True, above=best.weight - 1).solve()
+        assert (lower.status, lower.weight) == ("optimal", best.weight)
+        assert PolicyModel(problem, graph, space, 2, True,
+                           above=best.weight).solve().status == "infeasible"
+
+
+def test_a_time_limit_while_building_a_model_is_unknown(wheelchair, monkeypatch):
+    """The model's gates tick the clock (a passed deadline stops the building), and a
+    Timeout while a model is built gives ``unknown`` with the options' best weight as the
+    bound; the progress lines name the model, its slots and the bounds known."""
+    import time
+
+    import synth.encodings.policy_model as pm
+    from synth.deadline import Deadline
+    from synth.encodings.instance import Clock
+    from synth.errors import Timeout
+    problem = load_problem(wheelchair / "problem-options.json")
+    graph = knowledge_graph(problem, problem.plan)
+    space = Space.of(problem.disclosure_options)
+    with pytest.raises(Timeout, match="model building"):
+        PolicyModel(problem, graph, space, 2, True,
+                    Clock(Deadline(time.monotonic() - 1), "model building", every=1))
+    lines: list = []
+    find_disclosure(problem, engine=ENGINE, progress=lines.append)
+    assert lines[0] == f"relaxed model, 1 knowledge slots (weight ? .. {space.best_weight})"
+
+    def late(*args, **kwargs):
+        raise Timeout("model building")
+    monkeypatch.setattr(pm, "PolicyModel", late)
+    r = find_disclosure(problem, engine=ENGINE)
+    assert (r.status, r.optimal, r.disclosure, r.bound) == ("unknown", False, None,
+                                                           space.best_weight)
+    assert "model building" in r.message
