@@ -18,7 +18,7 @@ from synth.bench.families import corridor_problem, grid_problem, home_problem
 from synth.bench.generators import random_problem
 from synth.deadline import Deadline
 from synth.encodings.instance import Clock, build_instance
-from synth.encodings.instance_arrays import explore_world
+from synth.encodings.instance_arrays import explore_world, world_index
 from synth.errors import Timeout
 from synth.model.arrays import ArrayPGraph, arrays_of
 from synth.model.observer import as_observer
@@ -125,3 +125,22 @@ def test_exploring_on_arrays_counts_each_state_on_the_clock():
     assert running.n == len(states) > 1
     with pytest.raises(Timeout, match="while exploring"):
         explore_world(X, Clock(Deadline(time.monotonic() - 1), "exploring", every=1))
+
+
+def test_world_index_numbers_labels_no_edge_carries_minus_one():
+    """``world_index``: None for a plain p-graph; a label of the alphabet that no edge
+    carries has event and image -1, also in a world with no events at all."""
+    W = PGraph.build({"s": "act"}, ["s"], [], actions={"a"})
+    assert world_index(W, (), (), ()) is None
+    X = world_index(ArrayPGraph(arrays_of(W)), (), (), ())
+    assert X.event.tolist() == [-1] and X.image.tolist() == [-1]
+    p = random_problem(5, world_vertices=8, observer="world")
+    V = PGraph.build(dict(p.world.types), p.world.initial,
+                     [(e.source, e.target, sorted(e.labels)) for e in p.world.edges],
+                     actions=set(p.world.actions) | {"a_unused"},
+                     observations=p.world.observations)
+    events = tuple(sorted(V.events))
+    Y = world_index(ArrayPGraph(arrays_of(V)), events, ("x",), (0,) * len(events))
+    labels = arrays_of(V).labels
+    assert [Y.event[k] for k, x in enumerate(labels) if x == "a_unused"] == [-1]
+    assert [Y.image[k] for k, x in enumerate(labels) if x == "a_unused"] == [-1]
