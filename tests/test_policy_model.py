@@ -223,7 +223,7 @@ def test_driver_reports_what_it_verified_and_refuses_a_failing_exact_answer(whee
     assert dict(r.choice) == good
     monkeypatch.setattr(pm.PolicyModel, "solve", lambda self, deadline=None: pm.ModelAnswer(
         "optimal", bad, space.weight(bad), space.weight(bad)))
-    with pytest.raises(VerificationError):
+    with pytest.raises(VerificationError, match="cpsat-model policy fails the check"):
         find_disclosure(problem, engine=ENGINE)
 
 
@@ -262,10 +262,120 @@ def test_a_time_limit_while_building_a_model_is_unknown(wheelchair, monkeypatch)
     find_disclosure(problem, engine=ENGINE, progress=lines.append)
     assert lines[0] == f"relaxed model, 1 knowledge slots (weight ? .. {space.best_weight})"
 
-    def late(*args, **kwargs):
-        raise Timeout("model building")
-    monkeypatch.setattr(pm, "PolicyModel", late)
-    r = find_disclosure(problem, engine=ENGINE)
+    class Checking(pm.PolicyModel):                 # the driver's clock, checked at each tick
+        def __init__(self, *args):
+            args[5].every = 1
+            super().__init__(*args)
+    monkeypatch.setattr(pm, "PolicyModel", Checking)
+    r = find_disclosure(problem, engine=ENGINE, timeout=1e-6)
     assert (r.status, r.optimal, r.disclosure, r.bound) == ("unknown", False, None,
                                                            space.best_weight)
     assert "model building" in r.message
+
+
+def test_the_driver_keeps_its_documented_rounds(monkeypatch):
+    """``_find_by_model``'s rounds, recorded around the real model: each model asks for
+    more than the heaviest verified policy so far; a relaxed policy that passes φ but
+    fails in hindsight is excluded and the relaxation solved again with the same K; K
+    grows to the failing policy's observer states, at least by one, at most to 2K.
+    Mode, status and the message of ``none`` are the cut loop's.  Made to fail if it
+    tested nothing: a re-solve after a no-good, a growth of K, one by one past K = 2."""
+    import synth.encodings.policy_model as pm
+    from synth.inference.hindsight import present_tense
+    real, calls = pm.PolicyModel, []
+
+    class Spy(real):
+        def __init__(self, problem, graph, space, K, relaxed, clock=None, above=None,
+                     excluded=()):
+            super().__init__(problem, graph, space, K, relaxed, clock, above, excluded)
+            self.call = {"K": K, "relaxed": relaxed, "above": above, "excluded": excluded}
+            calls.append(self.call)
+
+        def solve(self, deadline=None):
+            self.call["answer"] = answer = super().solve(deadline)
+            return answer
+    monkeypatch.setattr(pm, "PolicyModel", Spy)
+    resolved = grown = stepped = 0
+    # 141 and 255 (found by a search over seeds 60-259): K grows by one past 2
+    for seed, spec in itertools.product([*range(40), 141, 255], ("plan", "world")):
+        base = random_problem(seed, world_vertices=5, stipulations=1,
+                              scope=("divulged", "executed")[seed % 2])
+        problem = with_options(base, seed, events=3)
+        if "g0" in base.groups:
+            problem = with_later(problem, LATER[seed % len(LATER)])
+        D = divulged_from_spec(problem, [spec])
+        calls.clear()
+        r = find_disclosure(problem, divulged=D, engine=ENGINE)
+        cut = find_disclosure(problem, divulged=D)
+        assert (r.status, r.mode) == (cut.status, cut.mode)
+        if r.status == "none":
+            assert r.message == cut.message
+        best, grow, cap = None, 2, 2 ** len(knowledge_graph(problem, D).states)
+        for now, nxt in zip(calls, calls[1:] + [None]):
+            assert now["above"] == best
+            if nxt is not None and nxt["K"] != now["K"]:
+                K = now["K"]
+                assert nxt["K"] == min(max(grow, K + 1), 2 * K, cap)
+                grown += 1
+                stepped += K >= 2 and nxt["K"] == K + 1
+            a = now["answer"]
+            if a.choice is None:
+                continue
+            chosen = problem.with_(disclosure=MappingProxyType(under(problem, a.choice)
+                                                               .disclosure))
+            passed = check(chosen, D, witnesses=False)
+            if passed.ok and (best is None or a.weight > best):
+                best = a.weight
+            if nxt is None or passed.ok or not now["relaxed"]:
+                continue
+            flat = check(present_tense(chosen), D, witnesses=False)
+            if flat.ok:             # fails only in hindsight: excluded, solved again
+                assert (nxt["relaxed"], nxt["K"]) == (True, now["K"])
+                assert len(nxt["excluded"]) == len(now["excluded"]) + 1
+                resolved += 1
+            else:
+                grow = len(flat.observer_states)
+    assert resolved and grown and stepped
+
+
+def test_a_bound_above_the_verified_policy_is_proven_by_asking_for_more(monkeypatch):
+    """With every relaxed bound one above its policy's weight (still an upper bound, as
+    a time-limited solve may report), no bound meets a verified policy: each later model
+    asks for more than the heaviest verified policy so far, and the first infeasible
+    relaxation proves it optimal: the answers stay those of the real bounds."""
+    import synth.encodings.policy_model as pm
+    real, calls = pm.PolicyModel, []
+
+    class Looser(real):
+        def __init__(self, problem, graph, space, K, relaxed, clock=None, above=None,
+                     excluded=()):
+            super().__init__(problem, graph, space, K, relaxed, clock, above, excluded)
+            calls.append([above, None])
+
+        def solve(self, deadline=None):
+            a = super().solve(deadline)
+            if self.relaxed and a.weight is not None:
+                a = pm.ModelAnswer(a.status, a.choice, a.weight, a.weight + 1, a.overflow,
+                                   a.slots)
+            calls[-1][1] = a
+            return a
+    tried = 0
+    for seed, spec in itertools.product(range(30), ("plan", "world")):   # as above
+        problem = with_options(random_problem(seed, world_vertices=6,
+                                              scope=("divulged", "executed")[seed % 2]),
+                               seed, events=4)
+        D = divulged_from_spec(problem, [spec])
+        exact = find_disclosure(problem, divulged=D, engine=ENGINE)
+        monkeypatch.setattr(pm, "PolicyModel", Looser)
+        calls.clear()
+        r = find_disclosure(problem, divulged=D, engine=ENGINE, timeout=20)
+        monkeypatch.setattr(pm, "PolicyModel", real)
+        assert (r.status, r.weight, r.optimal) == (exact.status, exact.weight, exact.optimal)
+        best = None
+        for above, a in calls:
+            assert above == best
+            tried += above is not None
+            if a.choice is not None and check(under(problem, a.choice), D,
+                                              witnesses=False).ok:
+                best = a.weight if best is None else max(best, a.weight)
+    assert tried
