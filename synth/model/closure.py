@@ -130,8 +130,8 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
                          "two or more vertices", key="world", value=list(w))
     check_solution(solution)
     goal = frozenset(goal)
-    if getattr(world, "arrays", None) is not None and solution == STRONG:
-        return _array_closure(world, goal)
+    if getattr(world, "arrays", None) is not None:
+        return _array_closure(world, goal, solution)
     types = world.types
     for v in goal:
         if v not in types:
@@ -195,13 +195,15 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
     return _result(world, green, red, policy)
 
 
-def _array_closure(world, goal: frozenset) -> Closure:
-    """:func:`closure` (strong) on the arrays of W: the colours and π of
-    :func:`synth.model.fast_ops.closure_colours`, P* an
-    :class:`~synth.model.arrays.ArrayPGraph`."""
+def _array_closure(world, goal: frozenset, solution: str = STRONG) -> Closure:
+    """:func:`closure` on the arrays of W: the colours and π of
+    :func:`synth.model.fast_ops.closure_colours` (strong) or the set and π of
+    :func:`synth.model.fast_cyclic.cyclic_set` (strong-cyclic; every other vertex red),
+    P* an :class:`~synth.model.arrays.ArrayPGraph`."""
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
     import numpy as np
     from synth.model.arrays import ArrayPGraph
+    from synth.model.fast_cyclic import cyclic_set
     from synth.model.fast_ops import GREEN, RED, closure_colours
     A = world.arrays
     where = A.positions
@@ -211,11 +213,15 @@ def _array_closure(world, goal: frozenset) -> Closure:
         if i is None:
             raise InputError("goal vertex is not a world vertex", key="goal", value=v)
         mask[i] = True
-    colour, chosen = closure_colours(A, mask)
+    if solution == STRONG_CYCLIC:
+        green_mask, chosen = cyclic_set(A, mask)
+        red_mask = ~green_mask
+    else:
+        colour, chosen = closure_colours(A, mask)
+        green_mask, red_mask = colour == GREEN, colour == RED
     names, labels = A.names, A.labels
-    green_mask = colour == GREEN
     green = frozenset(compress(names, green_mask.tolist()))
-    red = frozenset(compress(names, (colour == RED).tolist()))
+    red = frozenset(compress(names, red_mask.tolist()))
     picked = np.flatnonzero(chosen >= 0)
     policy = MappingProxyType(dict(zip([names[i] for i in picked.tolist()],
                                        [labels[x] for x in chosen[picked].tolist()])))

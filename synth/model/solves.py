@@ -143,6 +143,10 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     """
     check_solution(solution)
     goal, terminal = _ends(world, goal, plan, terminal)
+    if getattr(world, "arrays", None) is not None or getattr(plan, "arrays", None) is not None:
+        found = _array_solves(world, goal, plan, terminal, solution)
+        if found is not None:
+            return found
     ptypes, wtypes = plan.types, world.types
     pout, wout = plan._out, world._out
     roots = [(p, w) for p in ordered_initial(plan) for w in ordered_initial(world)]
@@ -214,6 +218,27 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
             if state in cyclic:
                 return Solves(False, "cycle", path_word(parent, state), state)
     return Solves(True)
+
+
+def _array_solves(world: PGraph, goal: frozenset, plan: PGraph, terminal: frozenset,
+                  solution: str) -> Solves | None:
+    """:func:`solves` on the arrays of P ⊗ W (:func:`synth.model.fast_solves.joint_verdict`)
+    when P and W have at most one target per (vertex, label) each; else None."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.model.arrays import arrays_of
+    from synth.model.fast_solves import joint_verdict
+    P, W = arrays_of(plan), arrays_of(world)
+    if not (P.single_targets and W.single_targets):
+        return None
+    goal_mask, term_mask = np.zeros(W.n, bool), np.zeros(P.n, bool)
+    goal_mask[[W.positions[v] for v in goal]] = True
+    term_mask[[P.positions[v] for v in terminal]] = True
+    v = joint_verdict(P, W, goal_mask, term_mask, solution == STRONG_CYCLIC)
+    if v is None:
+        return Solves(True)
+    p, w = v.state
+    return Solves(False, v.reason, v.witness, (P.names[p], W.names[w]), v.event)
 
 
 def _reach_terminal(order: list, succ: dict, parent: dict) -> Solves:
