@@ -15,6 +15,12 @@ the nondeterministic N) as MODEL §5 files: ``world.json``, ``plan.json``,
 
 - ``synth closure problem.json`` and ``synth check problem.json`` (D = P),
   human output to /dev/null, at every size;
+- ``synth union world.json plan.json -o FILE``, ``synth compare world.json
+  plan.json``, ``synth solves`` of ``problem-solves.json`` (goal ∪ terminal:
+  the whole of P ⊗ W is searched, and a cycle found) and of
+  ``problem-cyclic.json`` (the same, strong-cyclic), and ``synth closure
+  problem.json --solution strong-cyclic``, at every size (``--commands``
+  picks rows by command);
 - ``synth sde nondet.json -o FILE`` and ``synth product world.json plan.json
   -o FILE`` at the smallest size, beside a libFAUDES process that reads the
   same JSON files (``json``), builds ``faudes.Generator``s, runs
@@ -128,10 +134,38 @@ def measure(argv: list[str], env: dict, cwd: Path, timeout: float) -> dict:
             "rss": usage.ru_maxrss / 1024, "timeout": False}
 
 
+def write_variants(folder: Path) -> None:
+    """The problem files the ``solves`` rows read, made once beside problem.json:
+    ``problem-solves.json`` (the goal is V_goal ∪ V_term, so that no terminal state
+    fails and the search covers all of P ⊗ W) and ``problem-cyclic.json`` (the same
+    with ``"solution": "strong-cyclic"``)."""
+    import json
+    cyclic = folder / "problem-cyclic.json"
+    if cyclic.is_file():
+        return
+    doc = json.loads((folder / "problem.json").read_text(encoding="utf-8"))
+    doc["goal"] = sorted(set(doc["goal"]) | set(doc["terminal"]))
+    (folder / "problem-solves.json").write_text(json.dumps(doc, indent=1), encoding="utf-8")
+    doc["solution"] = "strong-cyclic"
+    cyclic.write_text(json.dumps(doc, indent=1), encoding="utf-8")
+
+
+def language_rows(n: int, out: Path) -> list[tuple[str, list, list]]:
+    """The rows of the commands that ran the reference algorithms before (issue 29
+    item 2): union, compare, solves (both solution concepts), strong-cyclic closure."""
+    return [(f"union, {n:.0e}", ["union", "world.json", "plan.json", "-o",
+                                 str(out / "union.json")], []),
+            (f"compare, {n:.0e}", ["compare", "world.json", "plan.json"], []),
+            (f"solves strong, {n:.0e}", ["solves", "problem-solves.json"], []),
+            (f"solves strong-cyclic, {n:.0e}", ["solves", "problem-cyclic.json"], []),
+            (f"closure strong-cyclic, {n:.0e}", ["closure", "problem.json", "--solution",
+                                                 "strong-cyclic"], [])]
+
+
 def rows_for(n: int, folder: Path, out: Path, smallest: bool) -> list[tuple[str, list, list]]:
     """(row name, synth arguments, libFAUDES arguments or []) for size ``n``."""
     rows = [(f"closure, {n:.0e}", ["closure", "problem.json"], []),
-            (f"check, {n:.0e}", ["check", "problem.json"], [])]
+            (f"check, {n:.0e}", ["check", "problem.json"], [])] + language_rows(n, out)
     if smallest:
         rows = [(f"sde, {n:.0e}", ["sde", "nondet.json", "-o", str(out / "sde.json")],
                  ["sde", str(out / "sde.gen"), "nondet.json"]),
@@ -160,6 +194,8 @@ def main() -> int:
     ap.add_argument("--skip-old", nargs="*", default=[], metavar="ROW",
                     help="rows not to run with the old code (e.g. 'check, 1e+06')")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "arrays.md")
+    ap.add_argument("--commands", nargs="*", default=None, metavar="COMMAND",
+                    help="run only the rows of these commands (e.g. 'union solves')")
     args = ap.parse_args()
     versions = {"old": args.old.resolve(), "new": args.new.resolve()}
     load = os.getloadavg()
@@ -168,9 +204,12 @@ def main() -> int:
     for n in sorted(args.sizes):
         folder = args.data / f"w{n}"
         write_world(n, folder)
+        write_variants(folder)
         scratch = args.data / "out"
         scratch.mkdir(parents=True, exist_ok=True)
         for name, synth_args, faudes_args in rows_for(n, folder, scratch, n == min(args.sizes)):
+            if args.commands is not None and synth_args[0] not in args.commands:
+                continue
             order.append(name)
             for _ in range(args.repeat):
                 for v, code in versions.items():

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
+from synth.model.pgraph import PGraph
 from synth.model.primitives import Word, check_graph, ordered_initial, path_word
 
 __all__ = ["inclusion_witness", "compare", "Comparison"]
@@ -89,6 +90,22 @@ def inclusion_witness(A, B) -> Word | None:
     return None
 
 
+def _array_witnesses(A, B) -> tuple | None:
+    """Both witnesses of :func:`compare` from arrays, or None when that does not apply."""
+    if not (isinstance(A, PGraph) and isinstance(B, PGraph)):
+        return None
+    if getattr(A, "arrays", None) is None and getattr(B, "arrays", None) is None:
+        return None
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    from synth.model.arrays import arrays_of
+    from synth.model.fast_inclusion import both_witnesses
+    from synth.model.fast_ops import plainly_state_determined
+    GA, GB = arrays_of(A), arrays_of(B)
+    if not (plainly_state_determined(GA) and plainly_state_determined(GB)):
+        return None
+    return both_witnesses(GA, GB)
+
+
 @dataclass(frozen=True)
 class Comparison:
     """The result of :func:`compare` (MODEL §6 ``synth compare``).
@@ -128,10 +145,17 @@ def compare(A, B) -> Comparison:
 
     Notes
     -----
-    Two calls of :func:`inclusion_witness`.
+    Two calls of :func:`inclusion_witness`; for two p-graphs, one of them read into
+    arrays, each with one initial vertex and at most one target per (vertex, label),
+    one product on arrays instead, with the same witnesses
+    (:func:`synth.model.fast_inclusion.both_witnesses`).
     """
-    ab = inclusion_witness(A, B)
-    ba = inclusion_witness(B, A)
+    found = _array_witnesses(A, B)
+    if found is not None:
+        ab, ba = found
+    else:
+        ab = inclusion_witness(A, B)
+        ba = inclusion_witness(B, A)
     if ab is None and ba is None:
         rel = "equal"
     elif ab is None:

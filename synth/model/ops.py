@@ -359,6 +359,21 @@ def _array_product(G, H):
                                    G.actions & H.actions, G.observations & H.observations))
 
 
+def _array_union(graphs):
+    """:func:`union` of p-graphs on arrays (:func:`synth.model.fast_union.union_arrays`):
+    the same graph; None when the reference would refuse it (initial types that
+    differ, an event both an action and an observation), so that it names the fault."""
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    from synth.model.arrays import ArrayPGraph, arrays_of
+    from synth.model.fast_union import union_arrays
+    parts = [arrays_of(G) for G in graphs]
+    itypes = {bool(A.act[A.initial].all()) for A in parts}
+    acts = frozenset().union(*(A.actions for A in parts))
+    if len(itypes) > 1 or acts & frozenset().union(*(A.observations for A in parts)):
+        return None
+    return ArrayPGraph(union_arrays(parts))
+
+
 # ----------------------------------------------------------------------------
 # union, product
 
@@ -405,6 +420,11 @@ def union(*graphs):
     if len(kinds) > 1:
         raise InputError("union of p-graphs and filters", key="graphs",
                          value=sorted(k.__name__ for k in kinds))
+    if isinstance(graphs[0], PGraph) and any(getattr(G, "arrays", None) is not None
+                                             for G in graphs):
+        found = _array_union(graphs)
+        if found is not None:
+            return found
     vertices = [(i, v) for i, G in enumerate(graphs) for v in G.vertices]
     initial = [(i, v) for i, G in enumerate(graphs) for v in ordered_initial(G)]
     edges = [Edge((i, e.source), (i, e.target), e.labels)
