@@ -416,7 +416,7 @@ def union(*graphs):
         raise InputError("union needs at least one graph", key="graphs", value=0)
     for i, G in enumerate(graphs):
         check_graph(G, f"graphs[{i}]")
-    kinds = {type(G) for G in graphs}
+    kinds = {PGraph if isinstance(G, PGraph) else Filter for G in graphs}   # ArrayPGraph too
     if len(kinds) > 1:
         raise InputError("union of p-graphs and filters", key="graphs",
                          value=sorted(k.__name__ for k in kinds))
