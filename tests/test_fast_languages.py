@@ -22,6 +22,7 @@ from synth.model.ops import compare, is_execution, union
 from synth.model.pgraph import ACT, OBS, PGraph
 
 from tests.strategies import language, pgraphs
+import tests.test_arrays_cli as arrays_cli
 from tests.test_arrays import same_graph
 
 SETTINGS = settings(max_examples=150, deadline=None,
@@ -139,3 +140,22 @@ def test_compare_with_two_initial_vertices_uses_the_reference():
     h = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "go")])
     assert compare(backed(g), backed(h)) == compare(g, h)
     assert compare(backed(h), backed(g)) == compare(h, g)
+
+
+UNION_COMMANDS = [["union", "world.json", "plan.json", "nondet.json"],
+                  ["union", "plan.json", "world.json", "--json", "-o", "OUT"],
+                  ["check", "problem.json", "--divulged", "plan", "--divulged", "world",
+                   "--json"],
+                  ["check", "problem.json", "--divulged", "closure", "--divulged", "plan"],
+                  ["compare", "nondet.json", "world.json", "--json"],
+                  ["compare", "plan.json", "plan.json"]]
+
+
+@pytest.mark.parametrize("seed", [3, 5])
+def test_commands_answer_alike_with_and_without_arrays(tmp_path, monkeypatch, seed):
+    """A union of divulged plans (``check`` with two ``--divulged``) is an array union
+    too; every answer as with the reference reader."""
+    arrays_cli.world_files(tmp_path, seed)
+    monkeypatch.setattr(arrays_cli, "COMMANDS", UNION_COMMANDS)
+    fast = arrays_cli.run_all(tmp_path, monkeypatch, 0)
+    assert fast == arrays_cli.run_all(tmp_path, monkeypatch, 1 << 60)
