@@ -120,7 +120,10 @@ def closure(world: PGraph, goal: Iterable[Vertex], solution: str = STRONG) -> Cl
     coloured vertices decrements the counters of their predecessors.  Every
     transition (v, x, v') is looked at O(1) times, so the time is
     O(|V| + |E|) (plus O(deg v) once per vertex turning green, to choose π).
-    The worklist is seeded in W's vertex order, so π repeats.
+    The worklist is seeded in W's vertex order, so π repeats.  An
+    array-backed W (:class:`~synth.model.arrays.ArrayPGraph`) is closed on its
+    arrays, with the same answer (:mod:`synth.model.fast_ops` for strong,
+    :mod:`synth.model.fast_cyclic` for strong-cyclic plans).
     """
     if not isinstance(world, PGraph):
         raise InputError("the world must be a p-graph", key="world", value=type(world).__name__)

@@ -410,7 +410,9 @@ def union(*graphs):
 
     Notes
     -----
-    O(Σ |V_i| + |E_i|).
+    O(Σ |V_i| + |E_i|).  When one operand is array-backed (an
+    :class:`~synth.model.arrays.ArrayPGraph`), the same graph is built on arrays
+    (:func:`synth.model.fast_union.union_arrays`).
     """
     if not graphs:
         raise InputError("union needs at least one graph", key="graphs", value=0)

@@ -139,7 +139,9 @@ def solves(world: PGraph, goal: Iterable[Vertex], plan: PGraph,
     One breadth-first search over P ⊗ W (labels at a joint state in sorted
     order), then strongly connected components (networkx, iterative) of the
     sub-graph on the non-terminal joint states.  Time and space
-    O(size of the reachable part of P ⊗ W).
+    O(size of the reachable part of P ⊗ W).  When P or W is array-backed and
+    both have at most one target per (vertex, label), the same verdict is
+    decided on arrays (:func:`synth.model.fast_solves.joint_verdict`).
     """
     check_solution(solution)
     goal, terminal = _ends(world, goal, plan, terminal)
