@@ -43,7 +43,7 @@ from synth.model.formula import predicate
 from synth.model.json_form import vertex_names
 from synth.model.observer import PERFECT
 from synth.model.pgraph import PGraph
-from synth.model.problem import DIVULGED, Problem
+from synth.model.problem import DIVULGED, EXECUTED, Problem
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
            "executions_behind"]
@@ -234,6 +234,10 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             estimate = frozenset(estimate)
             failed[0] += any(not holds(estimate) for _, holds in tests)
             return failed[0] >= first
+    if observer.perfect and scope != EXECUTED and not later:
+        found = _pair_check(problem, divulged, tests, witnesses, first, scope)
+        if found is not None:
+            return found
     s = stream_search(problem, divulged, observer, scope, deadline, stop)
     states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
@@ -255,3 +259,36 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         outside_exec = ex[0] if ex else None
     return CheckResult(not violations, states, tuple(violations), s.outside, outside_exec,
                        obs_name, scope, vertex_names(divulged))
+
+
+def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool,
+                first: int | None, scope: str) -> CheckResult | None:
+    """:func:`check` when every stream state is one (world, D) pair, on arrays
+    (:mod:`synth.inference.pair_states`): the same result, its observer states made
+    when read; None when that does not apply (then the search over stream states
+    decides)."""
+    if getattr(problem.world, "arrays", None) is None or getattr(divulged, "arrays", None) is None:
+        return None
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.inference.pair_states import Lazy, failing, pair_search
+    s = pair_search(problem, divulged)
+    if s is None:
+        return None
+    fails = failing(s, tests, problem.groups)
+    n = len(s)
+    if first is not None:               # stop at the first-th failing state, as the search does
+        bad = np.flatnonzero(fails.any(axis=1))
+        if len(bad) >= first:
+            n = int(bad[first - 1]) + 1
+    pair, test = np.nonzero(fails[:n])  # by state, then by stipulation
+    violations = []
+    for t, j in zip(pair.tolist(), test.tolist()):
+        behind = (s.execution(t),) if witnesses else ()
+        violations.append(Violation(tests[j][0], s.state(t), s.stream(t), s.estimate(t), behind))
+
+    def state(t: int) -> ObserverState:
+        return ObserverState(s.state(t), s.estimate(t), True, s.node(t))
+
+    return CheckResult(not violations, Lazy(n, state), tuple(violations), None, None,
+                       PERFECT.name, scope, vertex_names(divulged))

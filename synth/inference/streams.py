@@ -158,36 +158,18 @@ def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
     the stream states are the pairs of W ⊗ D, reached breadth first with the
     images in order (:func:`synth.model.fast_ops.product_pairs`); None otherwise.
     """
-    W = problem.world
-    if getattr(W, "arrays", None) is None or getattr(D, "arrays", None) is None:
+    if getattr(problem.world, "arrays", None) is None or getattr(D, "arrays", None) is None:
         return None
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
-    import numpy as np
-    from synth.model.fast_ops import plainly_state_determined, product_pairs
-    A, B = W.arrays, D.arrays
-    if not (plainly_state_determined(A) and plainly_state_determined(B)):
+    from synth.inference.pair_states import pair_search
+    found = pair_search(problem, D)
+    if found is None:
         return None
-    shared = sorted(set(A.labels) & set(B.labels))
-    images = [problem.h(e) for e in shared]
-    order = {x: k for k, x in enumerate(sorted(set(images)))}
-    rank = np.array([order[x] for x in images], np.int64)
-    pairs, src, lab, dst, _ = product_pairs(A, B, rank)
-    key = src * max(1, len(order)) + rank[lab]
-    if len(key) and (np.diff(np.sort(key)) == 0).any():
-        return None                           # two events of one image at a pair
-    wn, dn = A.names, B.names
-    first = np.full(len(pairs), -1, np.int64)
-    reached, at = np.unique(dst, return_index=True)     # the transition that found each pair
-    first[reached] = at
-    first[0] = -1                                       # the start is found by none
-    nodes: list = [None] * len(pairs)
-    src_l, lab_l = src.tolist(), lab.tolist()
-    for t, k in enumerate(first.tolist()):
-        if k >= 0:
-            nodes[t] = (nodes[src_l[k]], images[lab_l[k]])
-    ws = [wn[g] for g, _ in pairs]
-    states = list(map(frozenset, zip(zip(ws, [dn[h] for _, h in pairs]))))   # {(w, d)}
-    estimate = dict(zip(states, map(frozenset, zip(ws))))                     # {w}
+    nodes = [found.node(t) for t in range(len(found))]
+    ws = [found.world[g] for g in found.g.tolist()]
+    ds = [found.divulged[h] for h in found.h.tolist()]
+    states = list(map(frozenset, zip(zip(ws, ds))))                 # {(w, d)}
+    estimate = dict(zip(states, map(frozenset, zip(ws))))           # {w}
     stream = dict(zip(states, nodes))
     return StreamSearch(tuple(states), estimate, stream, stream, None,
                         tuple(zip(zip(states, states, repeat(frozenset())), nodes)))

@@ -218,14 +218,15 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     """The reachable part of G ⊗ H (MODEL §1) for G, H plainly state-determined, as
     :func:`synth.model.ops.product` builds it.
 
-    Returns ``(pairs, src, lab, dst, labels)``: ``pairs[i]`` = (g, h) vertex
-    indices in the reference's breadth-first order, transitions between pair
-    indices on ``labels[lab]`` (the labels both have, sorted).  Requires at
-    most one target per (vertex, label) in each (see
-    :func:`plainly_state_determined`), so each pair has one successor per
-    shared label.  ``rank`` (an array over the shared labels) orders the
-    labels at a pair instead of their names (the stream search orders them by
-    image).
+    Returns ``(pairs, src, lab, dst, labels)``: ``pairs`` = (g, h), two arrays of
+    vertex indices, pair i being ``(pairs[0][i], pairs[1][i])``, in the reference's
+    breadth-first order; transitions between pair indices on ``labels[lab]``
+    (the labels both have, sorted).  Requires at most one target per (vertex,
+    label) in each (see :func:`plainly_state_determined`), so each pair has
+    one successor per shared label.  ``rank`` (an array over the shared labels)
+    orders the labels at a pair instead of their names (the stream search
+    orders them by image).  Pairs are numbered by :class:`_PairIndex`, with
+    no Python object per pair.
     """
     go, ho = G.out, H.out
     shared = sorted(set(G.labels) & set(H.labels))
@@ -235,32 +236,26 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     to_s = np.full(max(1, len(G.labels)), -1, INDEX)
     for k, x in enumerate(shared):
         to_h[g_of[x]], to_s[g_of[x]] = h_of[x], k
-    LH = max(1, len(H.labels))
-    h_keys = ho.owner() * LH + ho.lab              # increasing: sorted by (source, label)
-    roots = [(g, h) for g in G.initial.tolist() for h in H.initial.tolist()]
-    seen = {g * H.n + h: i for i, (g, h) in enumerate(roots)}
-    frontier = np.array(roots, INDEX).reshape(-1, 2)
-    pairs_g, pairs_h = [frontier[:, 0]], [frontier[:, 1]]
+    succ = _Successors(ho, max(1, len(H.labels)))
+    fg = np.repeat(G.initial, len(H.initial)).astype(INDEX)
+    fh = np.tile(H.initial, len(G.initial)).astype(INDEX)
+    index = _PairIndex(G.n, H.n)
+    index.ids(fg, fh)
+    pairs_g, pairs_h = [fg], [fh]
     out_s, out_x, out_t = [], [], []
     base = 0
-    while len(frontier):
-        fg, fh = frontier[:, 0], frontier[:, 1]
+    while len(fg):
         idx = _ranges(go.ptr, fg)
         r = np.repeat(np.arange(len(fg), dtype=INDEX), go.ptr[fg + 1] - go.ptr[fg])
         x, g2 = go.lab[idx], go.end[idx]
         hx = to_h[x]
-        want = fh[r] * LH + hx
-        at = np.minimum(np.searchsorted(h_keys, want), max(0, len(h_keys) - 1))
-        ok = (hx >= 0) & (len(h_keys) > 0)
-        if len(h_keys):
-            ok &= h_keys[at] == want
-        r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], ho.end[at[ok]]
+        h2 = succ(fh[r], hx)
+        ok = h2 >= 0
+        r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], h2[ok]
         order = np.lexsort((x if rank is None else rank[x], r))   # labels in order at a pair
         r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
-        known = len(seen)
-        put = seen.setdefault                      # a new pair gets the next index
-        ids = np.fromiter((put(k, len(seen)) for k in (g2 * H.n + h2).tolist()), INDEX,
-                          len(g2))
+        known = index.count
+        ids = index.ids(g2, h2)
         _, at = np.unique(ids[ids >= known], return_index=True)
         at = np.flatnonzero(ids >= known)[at]      # where each new pair was found first
         pairs_g.append(g2[at])
@@ -269,10 +264,73 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
         out_x.append(x)
         out_t.append(ids)
         base += len(fg)
-        frontier = np.stack([g2[at], h2[at]], axis=1)
-    gs, hs = np.concatenate(pairs_g).tolist(), np.concatenate(pairs_h).tolist()
-    pairs = list(zip(gs, hs))
+        fg, fh = g2[at], h2[at]
+    pairs = (np.concatenate(pairs_g), np.concatenate(pairs_h))
     return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared
+
+
+class _Successors:
+    """The target of (vertex, label) in a graph with at most one (-1 for none): a dense
+    table when vertices × labels is at most a few times the transitions, else a
+    binary search over the sorted (vertex, label) keys."""
+
+    def __init__(self, o, labels: int):
+        n = len(o.ptr) - 1
+        self.labels, self.end = labels, o.end
+        self.keys = o.owner() * labels + o.lab        # increasing: sorted by (source, label)
+        self.table = None
+        if n * labels <= 8 * (len(o.end) + n):
+            small = np.int32 if n < 2 ** 31 - 1 else INDEX
+            self.table = np.full(n * labels + 1, -1, small)   # the last: for label -1
+            self.table[self.keys] = o.end
+
+    def __call__(self, v: np.ndarray, x: np.ndarray) -> np.ndarray:
+        want = v * self.labels + x
+        if self.table is not None:
+            want[x < 0] = len(self.table) - 1
+            return self.table[want].astype(INDEX)
+        out = np.full(len(want), -1, INDEX)
+        if not len(self.keys):
+            return out
+        at = np.minimum(np.searchsorted(self.keys, want), len(self.keys) - 1)
+        hit = (x >= 0) & (self.keys[at] == want)
+        out[hit] = self.end[at[hit]]
+        return out
+
+
+class _PairIndex:
+    """Numbers for vertex pairs (g, h), 0, 1, 2, ... in order of first mention, without
+    a Python object per pair: each g keeps its first pair's h and number in two
+    arrays; the pairs of a g after its first (rare when D lies inside W) go to a dict."""
+
+    def __init__(self, n_g: int, n_h: int):
+        self.n_h = n_h
+        self.h = np.full(n_g, -1, INDEX)
+        self.id = np.full(n_g, -1, INDEX)
+        self.more: dict = {}
+        self.count = 0
+
+    def ids(self, g: np.ndarray, h: np.ndarray) -> np.ndarray:
+        """The number of each pair (g[i], h[i]), new pairs numbered in order of first index."""
+        key = g * self.n_h + h
+        uk, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+        ug, uh = np.divmod(uk, self.n_h)
+        found = np.where(self.h[ug] == uh, self.id[ug], -1)
+        other = np.flatnonzero((found < 0) & (self.h[ug] >= 0))
+        if len(other):
+            get = self.more.get
+            found[other] = [get(k, -1) for k in uk[other].tolist()]
+        new = np.flatnonzero(found < 0)
+        new = new[np.argsort(first[new], kind="stable")]
+        found[new] = self.count + np.arange(len(new), dtype=INDEX)
+        self.count += len(new)
+        claim = new[self.h[ug[new]] < 0]
+        gs, at = np.unique(ug[claim], return_index=True)   # one pair per g: the array
+        self.h[gs], self.id[gs] = uh[claim[at]], found[claim[at]]
+        rest = np.setdiff1d(new, claim[at], assume_unique=True)
+        if len(rest):
+            self.more.update(zip(uk[rest].tolist(), found[rest].tolist()))
+        return found[inverse.ravel()]
 
 
 def _joined(parts: list) -> np.ndarray:
