@@ -6,7 +6,7 @@ event), and no reachable pair of W ⊗ D offers two events of one image, every
 stream state of :func:`synth.inference.streams.stream_search` is one pair
 (w, d): the observer state is {(w, d)}, its estimate {w}, and the stream
 states are the pairs of W ⊗ D in breadth-first order, images in order at a
-pair (:func:`synth.model.fast_ops.product_pairs`).  Behind each stream there
+pair (:func:`synth.model.fast_ops.product_arrays`).  Behind each stream there
 is then exactly one execution: the events on the path of the search tree.
 
 :func:`pair_search` finds that search as arrays (a :class:`PairSearch`),
@@ -34,7 +34,7 @@ from typing import Callable
 
 import numpy as np
 
-from synth.model.fast_ops import plainly_state_determined, product_pairs
+from synth.model.fast_ops import plainly_state_determined, product_arrays
 from synth.model.formula import Atom, Const, Count, SetTest, fold, members
 from synth.model.problem import Problem
 
@@ -125,7 +125,7 @@ def pair_search(problem: Problem, D) -> PairSearch | None:
     images = [problem.h(e) for e in shared]
     order = {x: k for k, x in enumerate(sorted(set(images)))}
     rank = np.array([order[x] for x in images], np.int64)
-    (g, h), src, lab, dst, _ = product_pairs(A, B, rank)
+    (g, h), src, lab, dst, _ = product_arrays(A, B, rank)
     key = src * max(1, len(order)) + rank[lab]
     if len(key) and (np.diff(np.sort(key)) == 0).any():
         return None                           # two events of one image at a pair

@@ -352,9 +352,8 @@ def _array_product(G, H):
     A, B = G.arrays, H.arrays
     pairs, src, lab, dst, labels = product_pairs(A, B)
     an, bn = A.names, B.names
-    gs, hs = pairs
-    vertices = list(zip(map(an.__getitem__, gs.tolist()), map(bn.__getitem__, hs.tolist())))
-    act = A.act[gs]
+    vertices = [(an[g], bn[h]) for g, h in pairs]
+    act = A.act[np.array([g for g, _ in pairs], dtype=np.int64)]
     roots = np.arange(len(A.initial) * len(B.initial), dtype=np.int64)
     return ArrayPGraph(GraphArrays(vertices, act, roots, labels, src, lab, dst,
                                    G.actions & H.actions, G.observations & H.observations))
