@@ -10,11 +10,16 @@ a file the reference refuses.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from typer.testing import CliRunner
+
+import synth.files.io as io
+from synth.cli import app
 from synth.errors import InputError
 from synth.files.fast_read import pgraph_arrays
 from synth.files.io import pgraph_from_json, read_json
@@ -45,6 +50,13 @@ def documents(draw):
         doc["actions"] = sorted(g.actions | {"spare"})
     if draw(st.booleans()):
         doc["observations"] = sorted(g.observations)
+    if draw(st.booleans()):       # groups by blocks, as import-pddl writes them (MODEL §5)
+        blocks = draw(st.lists(st.lists(st.sampled_from(g.vertices), max_size=3), max_size=4))
+        doc["blocks"] = blocks
+        doc["block_groups"] = {"none": []}
+        if blocks:
+            doc["block_groups"]["at_x"] = draw(st.lists(st.integers(0, len(blocks) - 1),
+                                                        max_size=4))
     if draw(st.booleans()):       # some labels as one-element lists, some repeated
         doc["edges"] = [[u, v, [ls] if isinstance(ls, str) else ls + ls[:1]]
                         for u, v, ls in doc["edges"]]
@@ -64,7 +76,8 @@ def test_valid_files_read_as_the_reference_reads_them(tmp_path, text):
 
 
 DAMAGE = ["", " ", "\"", ",", "[", "]", "{", "}", ":", "1", "\\n", "\\\"", "é", "null", "\t",
-          "\"a0\"", "\"act\"", "\"obs\"", "\"edges\":[]", "\x01"]
+          "\"a0\"", "\"act\"", "\"obs\"", "\"edges\":[]", "\x01", "0", "9", "-1", "1.0",
+          "true", "NaN", "\"yard\"", "\"blocks\":[]"]
 
 
 @SETTINGS
@@ -109,6 +122,28 @@ def test_damaged_files_are_declined_or_read_alike(tmp_path, text, data):
     '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x", "y"]]}',
     '{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [["a", "o", "x"]], '
     '"actions": ["x"], "observations": ["x"]}',
+    *('{"vertices": {"a": "act", "o": "obs"}, "initial": ["a"], "edges": [], ' + blocks + '}'
+      for blocks in [
+          '"blocks": [["a"]], "block_groups": {"g": [1]}',
+          '"blocks": [["a"]], "block_groups": {"g": [-1]}',
+          '"blocks": [["a"]], "block_groups": {"g": [true]}',
+          '"blocks": [["a"]], "block_groups": {"g": [0.0]}',
+          '"blocks": [["a"]], "block_groups": {"g": [NaN]}',
+          '"blocks": [["a"]], "block_groups": {"g": 0}',
+          '"blocks": [["a"]], "block_groups": {"g": [0], "g": [0]}',
+          '"blocks": [["a"]], "block_groups": [0]',
+          '"blocks": [["z"]], "block_groups": {}',
+          '"blocks": [[""]]',
+          '"blocks": [[1]]',
+          '"blocks": ["a"]',
+          '"blocks": [[["a"]]]',
+          '"blocks": {"a": 0}',
+          '"block_groups": {"g": [0]}',
+          '"blocks": [["a"]], "block_groups": {"g": [0]}, "groups": {"g": ["o"]}',
+          '"blocks": [["a"]], "block_groups": {"g": [1234567890123]}',
+          '"blocks": [["a"]], "block_groups": {"g": [0]}, "actions": [1]',
+          '"blocks": [["a"]], "block_groups": {"g": [0]}, "initial": 1',
+      ]),
 ])
 def test_faults_are_left_to_the_reference(tmp_path, text):
     path = tmp_path / "g.json"
@@ -201,3 +236,20 @@ def test_escaped_names_are_left_to_the_reference(tmp_path):
                     '"edges": [["a", "\\u0062", "go"]]}')
     assert set(reference(path).vertices) == {"a", "b"}
     assert pgraph_arrays(path, min_bytes=0) is None
+
+
+def test_a_pddl_world_reads_as_the_reference_reads_it(tmp_path, monkeypatch):
+    """A world of ``import-pddl`` (blocks and block groups, names of several words, one
+    label per edge) is read by the array reader, with the reference's groups."""
+    pddl = Path(__file__).resolve().parent.parent / "synth" / "examples" / "pddl" / "home"
+    out = tmp_path / "home"
+    result = CliRunner().invoke(app, ["import-pddl", str(pddl / "domain.pddl"),
+                                      str(pddl / "problem.pddl"), "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    path = out / "world.json"
+    assert "block_groups" in json.loads(path.read_text())
+    arrays = pgraph_arrays(path, min_bytes=0)
+    assert arrays is not None and arrays.groups
+    same_graph(ArrayPGraph(arrays), reference(path))
+    monkeypatch.setattr(io, "ARRAY_READ_BYTES", 0)
+    assert isinstance(io.load_pgraph(path), ArrayPGraph)

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
+from synth.files.blocks import BLOCK_KEYS
 from synth.files.limits import check_document
 from synth.model.arrays import INDEX, GraphArrays
 from synth.model.pgraph import ACT, OBS
@@ -40,7 +41,7 @@ __all__ = ["pgraph_arrays", "MAX_NAME_BYTES"]
 #: Longer strings send the file to the reference reader.
 MAX_NAME_BYTES = 128
 
-_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
+_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations") + BLOCK_KEYS
 _Q = ord('"')
 _OPEN = np.zeros(256, np.int8)
 _OPEN[[ord("{"), ord("[")]] = 1
@@ -48,6 +49,8 @@ _OPEN[[ord("}"), ord("]")]] = -1
 _VERTICES = re.compile(rb'\{(?:":"(?:,":")*)?\}')
 _EDGE = rb'\[",",(?:"|\[(?:"(?:,")*)\])\]'
 _EDGES = re.compile(rb'\[(?:' + _EDGE + rb'(?:,' + _EDGE + rb')*)?\]')
+_BLOCK = rb'\[(?:"(?:,")*)?\]'
+_BLOCKS = re.compile(rb'\[(?:' + _BLOCK + rb'(?:,' + _BLOCK + rb')*)?\]')
 
 
 class _Decline(Exception):
@@ -225,16 +228,14 @@ def _scan(data: bytes, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
     opens, closes = np.concatenate(opens), np.concatenate(closes)
     if (opens[1:] == closes[:-1] + 1).any():
         raise _Decline("two strings without a separator")
-    text = b"".join(skel)
-    if text.translate(None, b'"{}[]:,'):
-        raise _Decline("a number or a literal")
-    return opens, closes, text
+    return opens, closes, b"".join(skel)
 
 
 _BRACKET = re.compile(rb"[\[\]{}]")
 
 
 _ITEM = {"vertices": (b"{", b'":"', b"}"), "edges": (b"[", b'[",","]', b"]")}
+_SHAPES = {"vertices": _VERTICES, "edges": _EDGES, "blocks": _BLOCKS}
 
 
 def _plain_end(text: bytes, a: int, key: str) -> int | None:
@@ -252,11 +253,11 @@ def _plain_end(text: bytes, a: int, key: str) -> int | None:
 
 def _end(text: bytes, a: int, key: str) -> int:
     """Where the value of top-level ``key`` that starts at ``a`` ends (skeleton positions)."""
-    if key in ("vertices", "edges"):
-        plain = _plain_end(text, a, key)
+    if key in _SHAPES:
+        plain = _plain_end(text, a, key) if key in _ITEM else None
         if plain is not None:
             return plain
-        m = (_VERTICES if key == "vertices" else _EDGES).match(text, a)
+        m = _SHAPES[key].match(text, a)
         if m is None:
             raise _Decline(key)
         return m.end()
@@ -299,12 +300,18 @@ def _read(data: bytes) -> GraphArrays:
             raise _Decline("not one object")
     if not {"vertices", "initial", "edges"} <= set(spans):
         raise _Decline("keys")
+    a, z = spans.get("block_groups", (0, 0))[:2]      # numbers only there (block indices)
+    if text[:a].translate(None, b'"{}[]:,') or text[z:].translate(None, b'"{}[]:,'):
+        raise _Decline("a number or a literal")
     return _graph(data, np.frombuffer(text, np.uint8), text, strings, opens, spans)
 
 
-def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key: str):
-    """A small section (initial, groups, alphabets) read by ``json`` with the limits held:
-    the bytes after its key's colon up to the next key (or the closing brace)."""
+def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key: str,
+           checked: bool = True):
+    """A small section (initial, groups, alphabets, block groups) read by ``json`` with the
+    limits held: the bytes after its key's colon up to the next key (or the closing
+    brace).  ``checked=False`` leaves the limits to the caller, which then accepts only
+    a shape within them (the file is ASCII without escapes, so no string breaks one)."""
     k = spans[key][3]
     after = int(strings.closes[k]) + 1
     nxt = [int(opens[s[3]]) for s in spans.values() if s[3] > k]
@@ -324,9 +331,14 @@ def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key:
             raise _Decline("a key twice")
         return out
 
-    value = json.loads(raw, object_pairs_hook=no_twice)
-    check_document(value)
+    value = json.loads(raw, object_pairs_hook=no_twice, parse_constant=_no_constant)
+    if checked:
+        check_document(value)
     return value
+
+
+def _no_constant(name: str):
+    raise _Decline(name)
 
 
 def _strings_of(values: list) -> _Strings:
@@ -463,8 +475,45 @@ def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
             if not isinstance(members, list):
                 raise _Decline("a group")
             groups[g] = np.unique(lookup(members)) if members else np.zeros(0, INDEX)
+    if "blocks" in spans or "block_groups" in spans:
+        groups.update(_block_groups(data, skel, strings, opens, spans, vertices, groups))
     return GraphArrays(names, act, init.astype(INDEX), labels, lsrc.astype(INDEX), lab,
                        ldst.astype(INDEX), frozenset(acts | da), frozenset(obss | do), groups)
+
+
+def _block_groups(data, skel, strings, opens, spans, vertices, groups) -> dict:
+    """The groups of ``block_groups`` over ``blocks`` (MODEL §5, :mod:`synth.files.blocks`):
+    each a sorted array of the vertices of its blocks.  The blocks are read off the
+    skeleton (block i's members are the strings after its (i+2)-th ``[``); anything
+    the reference would refuse (an unknown member, a block index that is no int in
+    range, a name also in ``groups``) declines."""
+    blocks, block, members = 0, np.zeros(0, INDEX), np.zeros(0, INDEX)
+    if "blocks" in spans:
+        a, z, k0, _ = spans["blocks"]
+        sk = skel[a:z]
+        brackets = np.flatnonzero(sk == ord("["))
+        quotes = np.flatnonzero(sk == _Q)
+        blocks = len(brackets) - 1
+        block = np.searchsorted(brackets, quotes) - 2   # the outer list's [ comes first
+        members = vertices.find(strings.take(np.arange(k0, k0 + len(quotes))))
+    raw = {}                # checked here: a flat object of lists of block indices in range
+    if "block_groups" in spans:
+        raw = _small(data, strings, opens, spans, "block_groups", checked=False)
+    if not isinstance(raw, dict) or set(raw) & set(groups):
+        raise _Decline("block_groups")
+    out = {}
+    for g, ids in raw.items():
+        if not isinstance(ids, list) or not all(type(i) is int for i in ids):
+            raise _Decline("a block group")
+        ids = np.array(ids, INDEX)
+        if len(ids) and not (0 <= ids.min() and ids.max() < blocks):
+            raise _Decline("a block index")
+        chosen = np.zeros(blocks, bool)
+        chosen[ids] = True
+        mask = np.zeros(len(vertices.key), bool)
+        mask[members[chosen[block]]] = True
+        out[g] = np.flatnonzero(mask).astype(INDEX)
+    return out
 
 
 class _Lookup:
