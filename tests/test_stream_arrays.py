@@ -61,3 +61,37 @@ def test_stream_search_on_arrays_is_the_search(case):
         [(m, materialise(n)) for m, n in ref.states]
     a, b = check(fast_problem, fast_D), check(problem, D)
     assert a.ok == b.ok and a.to_json() == b.to_json()
+
+
+@st.composite
+def checks(draw):
+    """A problem with one to three stipulations, and how to check it: the observer, the
+    scope, witnesses or not, and ``first``."""
+    problem, D = draw(problems())
+    texts = draw(st.lists(st.sampled_from(["not only(watched)", "atmost(1, watched)",
+                                           "any(watched) -> all(watched)", "all(watched)",
+                                           "not a0", "true", "exactly(0, {a0, o1})"]),
+                          min_size=1, max_size=3))
+    problem = problem.with_(stipulations=tuple(Stipulation(t, parse(t)) for t in texts))
+    how = dict(observer=draw(st.sampled_from(["perfect", "world"])),
+               scope=draw(st.sampled_from(["divulged", "executed"])),
+               witnesses=draw(st.booleans()), first=draw(st.sampled_from([None, 1, 2, 5])))
+    return problem, D, how
+
+
+@SETTINGS
+@given(checks())
+def test_check_on_arrays_is_the_check(case):
+    """``check`` on array-backed W and D (the single-pair search of
+    synth.inference.pair_states, or the reference search where it does not apply) gives
+    the reference's result: states, violations with their witnesses, JSON."""
+    problem, D, how = case
+    fast_problem = problem.with_(world=ArrayPGraph(arrays_of(problem.world)))
+    fast = check(fast_problem, ArrayPGraph(arrays_of(D)), **how)
+    ref = check(problem, D, **how)
+    assert fast.ok == ref.ok
+    assert tuple(fast.observer_states) == ref.observer_states
+    assert [o.stream for o in fast.observer_states] == [o.stream for o in ref.observer_states]
+    assert fast.violations == ref.violations
+    assert fast.to_json() == ref.to_json()
+    assert fast == ref
