@@ -41,7 +41,7 @@ from synth.inference.streams import (Violation, events_by_image, materialise, re
                                      step_pairs, stream_search)
 from synth.model.formula import predicate
 from synth.model.json_form import vertex_names
-from synth.model.observer import PERFECT
+from synth.model.observer import PERFECT, WORLD
 from synth.model.pgraph import PGraph
 from synth.model.problem import DIVULGED, EXECUTED, Problem
 
@@ -234,8 +234,9 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             estimate = frozenset(estimate)
             failed[0] += any(not holds(estimate) for _, holds in tests)
             return failed[0] >= first
-    if observer.perfect and scope != EXECUTED and not later:
-        found = _pair_check(problem, divulged, tests, witnesses, first, scope)
+    if observer.name in (PERFECT.name, WORLD.name) and scope != EXECUTED and not later:
+        found = _pair_check(problem, divulged, tests, witnesses,
+                            first if observer.perfect else None, scope, observer.perfect)
         if found is not None:
             return found
     s = stream_search(problem, divulged, observer, scope, deadline, stop)
@@ -262,33 +263,36 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
 
 
 def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool,
-                first: int | None, scope: str) -> CheckResult | None:
+                first: int | None, scope: str, perfect: bool) -> CheckResult | None:
     """:func:`check` when every stream state is one (world, D) pair, on arrays
-    (:mod:`synth.inference.pair_states`): the same result, its observer states made
-    when read; None when that does not apply (then the search over stream states
-    decides)."""
+    (:mod:`synth.inference.pair_states`), for the perfect observer (``perfect``) or the
+    world observer: the same result, its observer states made when read; None when
+    that does not apply (then the search over stream states decides)."""
     if getattr(problem.world, "arrays", None) is None or getattr(divulged, "arrays", None) is None:
         return None
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
     import numpy as np
-    from synth.inference.pair_states import Lazy, failing, pair_search
+    from synth.inference.pair_states import Lazy, failing, observer_pairs, pair_search
     s = pair_search(problem, divulged)
-    if s is None:
+    at = None if s is None else observer_pairs(s, problem, perfect)
+    if at is None:
         return None
-    fails = failing(s, tests, problem.groups)
-    n = len(s)
+    fails = failing(s, tests, problem.groups)[at]
+    n = len(at)
     if first is not None:               # stop at the first-th failing state, as the search does
         bad = np.flatnonzero(fails.any(axis=1))
         if len(bad) >= first:
             n = int(bad[first - 1]) + 1
     pair, test = np.nonzero(fails[:n])  # by state, then by stipulation
+    named = s.state if perfect else s.estimate     # B = {(w, d)}, or {w}
     violations = []
-    for t, j in zip(pair.tolist(), test.tolist()):
+    for t, j in zip(at[pair].tolist(), test.tolist()):
         behind = (s.execution(t),) if witnesses else ()
-        violations.append(Violation(tests[j][0], s.state(t), s.stream(t), s.estimate(t), behind))
+        violations.append(Violation(tests[j][0], named(t), s.stream(t), s.estimate(t), behind))
 
-    def state(t: int) -> ObserverState:
-        return ObserverState(s.state(t), s.estimate(t), True, s.node(t))
+    def state(i: int) -> ObserverState:
+        t = int(at[i])
+        return ObserverState(named(t), s.estimate(t), True, s.node(t))
 
     return CheckResult(not violations, Lazy(n, state), tuple(violations), None, None,
-                       PERFECT.name, scope, vertex_names(divulged))
+                       PERFECT.name if perfect else WORLD.name, scope, vertex_names(divulged))

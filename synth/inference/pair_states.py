@@ -8,6 +8,10 @@ stream state of :func:`synth.inference.streams.stream_search` is one pair
 states are the pairs of W ⊗ D in breadth-first order, images in order at a
 pair (:func:`synth.model.fast_ops.product_arrays`).  Behind each stream there
 is then exactly one execution: the events on the path of the search tree.
+For the ``world`` observer, when moreover no vertex of W offers two events of
+one image, the stream states are the same and the observer state is {w}: one
+observer state per world vertex, first reached with its first pair
+(:func:`observer_pairs`).
 
 :func:`pair_search` finds that search as arrays (a :class:`PairSearch`),
 without a Python object per pair; :func:`failing` tells which pairs fail
@@ -18,7 +22,7 @@ on 10⁶ pairs builds only the observer states it prints.
 
 Functions
 ---------
-pair_search, failing
+pair_search, observer_pairs, failing
 
 Classes
 -------
@@ -38,7 +42,7 @@ from synth.model.fast_ops import plainly_state_determined, product_arrays
 from synth.model.formula import Atom, Const, Count, SetTest, fold, members
 from synth.model.problem import Problem
 
-__all__ = ["PairSearch", "pair_search", "failing", "Lazy"]
+__all__ = ["PairSearch", "pair_search", "observer_pairs", "failing", "Lazy"]
 
 _UNSET = object()
 
@@ -135,6 +139,25 @@ def pair_search(problem: Problem, D) -> PairSearch | None:
     parent[reached], step[reached] = src[at], lab[at]
     parent[0], step[0] = -1, -1                         # the start is found by none
     return PairSearch(A.names, B.names, g, h, parent, step, shared, images)
+
+
+def observer_pairs(search: PairSearch, problem: Problem, perfect: bool) -> np.ndarray | None:
+    """The pair behind each observer state, in the search's order: every pair for the
+    perfect observer (B = {(w, d)}); for the world observer, when no vertex of W
+    offers two events of one image (then B = {w}, the one vertex of W the stream
+    reaches), the first pair of each world vertex w; None otherwise."""
+    if perfect:
+        return np.arange(len(search), dtype=np.int64)
+    A = problem.world.arrays
+    o = A.out
+    images = sorted({problem.h(x) for x in A.labels})
+    rank = {x: k for k, x in enumerate(images)}
+    image = np.array([rank[problem.h(x)] for x in A.labels], np.int64)
+    key = np.sort(o.owner() * max(1, len(images)) + image[o.lab]) if len(o.lab) else o.lab
+    if (key[1:] == key[:-1]).any():
+        return None                           # a vertex of W with two events of one image
+    _, first = np.unique(search.g, return_index=True)
+    return np.sort(first)
 
 
 def _leaf_sets(formula, groups) -> list[frozenset]:
