@@ -282,16 +282,17 @@ def _read(data: bytes) -> GraphArrays:
     if text[:1] != b"{" or text[-1:] != b"}":
         raise _Decline("not one object")
     spans: dict = {}
-    pos = 1
+    pos, counted, quotes = 1, 0, 0      # quotes: the strings before position ``counted``
     while True:
         if text[pos:pos + 2] != b'":':
             raise _Decline("not one object")
-        k = text.count(b'"', 0, pos)
+        quotes += text.count(b'"', counted, pos)
+        k, counted = quotes, pos
         (key,) = strings.take(np.array([k])).text()
         if key in spans or key not in _KEYS:
             raise _Decline("keys")
         end = _end(text, pos + 2, key)
-        spans[key] = (pos + 2, end, text.count(b'"', 0, pos + 2), k)
+        spans[key] = (pos + 2, end, k + 1, k)
         if text[end:end + 1] == b"," and end + 1 < len(text) - 1:
             pos = end + 1
         elif end == len(text) - 1:

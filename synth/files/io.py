@@ -497,14 +497,15 @@ def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> P
         raise InputError(f"the world is not state-determined: execution {short(word)} reaches "
                          f"{plural(len(vertices), 'vertex')} {short(vertices)}", file=world_file,
                          key="world")
-    goal = c.members(obj["goal"], "goal", world.types, "world")
+    goal = c.members(obj["goal"], "goal", world.vertex_set, "world")
 
     plan, terminal = None, None
     if "plan" in obj:
         plan, plan_file = _sub_graph(c, obj, "plan", base, load_pgraph, _pgraph, deadline)
         _check_plan(c, world, world_file, plan, plan_file)
         if "terminal" in obj:
-            terminal = frozenset(c.members(obj["terminal"], "terminal", plan.types, "plan"))
+            terminal = frozenset(c.members(obj["terminal"], "terminal", plan.vertex_set,
+                                           "plan"))
     elif "terminal" in obj:
         c.fail("terminal names vertices of the plan, and the problem has no plan", "terminal",
                obj["terminal"])
@@ -525,7 +526,7 @@ def _problem(obj: object, file: str | None, base: Path, deadline: Deadline) -> P
 
     groups = {name: frozenset(vs) for name, vs in world.groups.items()}
     if "groups" in obj:
-        for name, members in c.groups(obj["groups"], "groups", world.types).items():
+        for name, members in c.groups(obj["groups"], "groups", world.vertex_set).items():
             if name in groups:
                 c.fail(f"group is defined both here and in the world ({world_file})",
                        _sub("groups", name), name)
