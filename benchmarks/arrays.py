@@ -14,7 +14,9 @@ the nondeterministic N) as MODEL §5 files: ``world.json``, ``plan.json``,
 (old, new, libFAUDES) for ``--repeat`` rounds:
 
 - ``synth closure problem.json`` and ``synth check problem.json`` (D = P),
-  human output to /dev/null, at every size;
+  human output to /dev/null, at every size, and ``check`` with the ``world``
+  observer (``problem-world.json``: the same problem with ``"observer":
+  "world"``);
 - ``synth sde nondet.json -o FILE`` and ``synth product world.json plan.json
   -o FILE`` at the smallest size, beside a libFAUDES process that reads the
   same JSON files (``json``), builds ``faudes.Generator``s, runs
@@ -87,6 +89,7 @@ def write_world(n: int, folder: Path) -> Path:
     """The files of size ``n`` in ``folder`` (made once); returns problem.json."""
     problem = folder / "problem.json"
     if problem.is_file():
+        _world_observer(problem)
         return problem
     from analysis import DISCLOSURE, STIPULATION, make_world
     from synth.files.writing import save_json
@@ -100,7 +103,17 @@ def write_world(n: int, folder: Path) -> Path:
     save_json({"world": "world.json", "goal": sorted(goal), "plan": "plan.json",
                "terminal": terminal, "disclosure": DISCLOSURE,
                "stipulations": [STIPULATION]}, problem)
+    _world_observer(problem)
     return problem
+
+
+def _world_observer(problem: Path) -> None:
+    """``problem-world.json`` beside ``problem``: the same with the ``world`` observer."""
+    import json
+    target = problem.with_name("problem-world.json")
+    if not target.is_file():
+        doc = json.loads(problem.read_text(encoding="utf-8"))
+        target.write_text(json.dumps(dict(doc, observer="world"), indent=1), encoding="utf-8")
 
 
 def measure(argv: list[str], env: dict, cwd: Path, timeout: float) -> dict:
@@ -131,7 +144,8 @@ def measure(argv: list[str], env: dict, cwd: Path, timeout: float) -> dict:
 def rows_for(n: int, folder: Path, out: Path, smallest: bool) -> list[tuple[str, list, list]]:
     """(row name, synth arguments, libFAUDES arguments or []) for size ``n``."""
     rows = [(f"closure, {n:.0e}", ["closure", "problem.json"], []),
-            (f"check, {n:.0e}", ["check", "problem.json"], [])]
+            (f"check, {n:.0e}", ["check", "problem.json"], []),
+            (f"check world, {n:.0e}", ["check", "problem-world.json"], [])]
     if smallest:
         rows = [(f"sde, {n:.0e}", ["sde", "nondet.json", "-o", str(out / "sde.json")],
                  ["sde", str(out / "sde.gen"), "nondet.json"]),
@@ -159,6 +173,8 @@ def main() -> int:
     ap.add_argument("--data", type=Path, default=Path("/tmp/arrays-data"))
     ap.add_argument("--skip-old", nargs="*", default=[], metavar="ROW",
                     help="rows not to run with the old code (e.g. 'check, 1e+06')")
+    ap.add_argument("--only", nargs="*", default=None, metavar="COMMAND",
+                    help="run only these commands (e.g. closure check 'check world')")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "arrays.md")
     args = ap.parse_args()
     versions = {"old": args.old.resolve(), "new": args.new.resolve()}
@@ -171,6 +187,8 @@ def main() -> int:
         scratch = args.data / "out"
         scratch.mkdir(parents=True, exist_ok=True)
         for name, synth_args, faudes_args in rows_for(n, folder, scratch, n == min(args.sizes)):
+            if args.only is not None and name.split(",")[0] not in args.only:
+                continue
             order.append(name)
             for _ in range(args.repeat):
                 for v, code in versions.items():
