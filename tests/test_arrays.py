@@ -143,3 +143,11 @@ def test_repr_counts_vertices_and_distinct_edges():
     h = ArrayPGraph(arrays_of(g))
     assert repr(h) == "PGraph(3 vertices, 2 edges, initial=['s'])"
     assert edge_count(h) == edge_count(g) == 2
+
+
+@SETTINGS
+@given(grouped())
+def test_initial_type_is_read_off_the_arrays(g):
+    h = ArrayPGraph(arrays_of(g))
+    assert h.initial_type == g.initial_type
+    assert "types" not in h.__dict__          # without building the type map

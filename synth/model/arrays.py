@@ -258,6 +258,12 @@ class ArrayPGraph(PGraph):
         names = self.arrays.names
         return frozenset(names[i] for i in self.arrays.initial.tolist())
 
+    @property
+    def initial_type(self) -> str | None:
+        """The type of the initial vertices, read off the arrays (not the type map)."""
+        A = self.arrays
+        return (ACT if A.act[A.initial[0]] else OBS) if len(A.initial) else None
+
     @cached_property
     def edges(self) -> tuple:                # type: ignore[override]
         """One Edge per (source, target), in order of first mention, labels united (as
