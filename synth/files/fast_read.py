@@ -184,7 +184,7 @@ class _Interned:
             hit = self.key[held] == key[todo]
             out[todo[hit]] = held[hit]
             todo, slot = todo[~hit], (slot[~hit] + 1) & self.mask
-        if not (self.words[out] == words).all():
+        if self.width > 1 and not (self.words[out] == words).all():   # one word: the key
             raise _Decline("an unknown name")
         return out
 
@@ -393,7 +393,7 @@ def _labels(strings: _Strings) -> tuple[list[str], np.ndarray]:
     else:
         _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
         first, inverse = first.tolist(), inverse.ravel()
-    if len(key) and not (words[np.array(first)][inverse] == words).all():
+    if len(key) and words.shape[1] > 1 and not (words[np.array(first)][inverse] == words).all():
         raise _Decline("two labels with one key")
     found = strings.take(np.array(first, INDEX)).text()
     labels = sorted(found)
