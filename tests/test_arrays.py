@@ -151,3 +151,18 @@ def test_initial_type_is_read_off_the_arrays(g):
     h = ArrayPGraph(arrays_of(g))
     assert h.initial_type == g.initial_type
     assert "types" not in h.__dict__          # without building the type map
+
+
+def test_product_pairs_a_vertex_with_several():
+    """A one-step cycle against a two-step one: each vertex of the first pairs with two of
+    the second, so pairs beyond a vertex's first are numbered too (in the reference's
+    order)."""
+    from synth.model.ops import product
+    g = PGraph.build({"a": ACT, "o": OBS}, ["a"], [("a", "o", "x"), ("o", "a", "y")])
+    h = PGraph.build({"a1": ACT, "o1": OBS, "a2": ACT, "o2": OBS, "a3": ACT, "o3": OBS},
+                     ["a1"], [("a1", "o1", "x"), ("o1", "a2", "y"), ("a2", "o2", "x"),
+                              ("o2", "a3", "y"), ("a3", "o3", "x"), ("o3", "a1", "y")])
+    for G, H in ((g, h), (h, g)):
+        fast = product(ArrayPGraph(arrays_of(G)), ArrayPGraph(arrays_of(H)))
+        same_graph(fast, product(G, H))
+        assert isinstance(fast, ArrayPGraph) and len(fast.vertices) == 6
