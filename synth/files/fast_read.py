@@ -5,14 +5,18 @@ returns its :class:`~synth.model.arrays.GraphArrays` without making a
 Python object per vertex, edge or label: the strings are located by their
 quotes, the structure between them is matched by regular expressions over
 a skeleton (each string one ``"``), and vertex names are interned by
-packing each name's bytes into 64-bit words and sorting.
+packing each name's bytes into 64-bit words and sorting.  Groups given by
+``blocks`` and ``block_groups`` (:mod:`synth.files.blocks`, as ``import-pddl``
+writes them) are read too: the blocks off the skeleton, the block indices by
+``json``.
 
 It only ever says yes to a file that the reference reader
 (:func:`synth.files.io.load_pgraph`) accepts, with the same graph.  It
 returns None, and the caller reads the file the reference way (which then
 names the file, key and value of any fault), whenever the file is smaller
-than ``min_bytes``, is not plain ASCII, holds a backslash escape, a number or a literal, a key
-given twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
+than ``min_bytes``, is not plain ASCII, holds a backslash escape, a number
+(but the block indices of ``block_groups``) or a literal, a key given
+twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
 reference would refuse: the limits of :mod:`synth.files.limits` hold
 because nothing outside them gets this far.
 
