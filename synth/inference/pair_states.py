@@ -20,6 +20,14 @@ which stipulations, evaluating each formula once per *kind* of world vertex
 :class:`Lazy` is a sequence whose items are made when read, so that ``check``
 on 10⁶ pairs builds only the observer states it prints.
 
+>>> from synth.model.arrays import ArrayPGraph, arrays_of
+>>> from synth.model.pgraph import ACT, OBS, PGraph
+>>> W = ArrayPGraph(arrays_of(PGraph.build({"s": ACT, "o": OBS, "t": ACT}, ["s"],
+...                                        [("s", "o", "go"), ("o", "t", "ok")])))
+>>> s = pair_search(Problem(world=W, goal=frozenset(), plan=W, disclosure={"go": "moved"}), W)
+>>> len(s), s.stream(2), s.execution(2), s.state(2)
+(3, ('moved', 'ok'), ('go', 'ok'), frozenset({('t', 't')}))
+
 Functions
 ---------
 pair_search, observer_pairs, failing
