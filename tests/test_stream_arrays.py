@@ -75,7 +75,7 @@ def checks(draw):
     problem = problem.with_(stipulations=tuple(Stipulation(t, parse(t)) for t in texts))
     how = dict(observer=draw(st.sampled_from(["perfect", "world"])),
                scope=draw(st.sampled_from(["divulged", "executed"])),
-               witnesses=draw(st.booleans()), first=draw(st.sampled_from([None, 1, 2, 5])))
+               witnesses=draw(st.booleans()), first=draw(st.sampled_from([None, 0, 1, 2, 5])))
     return problem, D, how
 
 

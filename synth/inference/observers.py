@@ -281,7 +281,9 @@ def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool
     n = len(at)
     if first is not None:               # stop at the first-th failing state, as the search does
         bad = np.flatnonzero(fails.any(axis=1))
-        if len(bad) >= first:
+        if first <= 0:
+            n = min(n, 1)
+        elif len(bad) >= first:
             n = int(bad[first - 1]) + 1
     pair, test = np.nonzero(fails[:n])  # by state, then by stipulation
     named = s.state if perfect else s.estimate     # B = {(w, d)}, or {w}
