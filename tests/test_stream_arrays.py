@@ -9,6 +9,8 @@ violations.
 
 from __future__ import annotations
 
+import pickle
+
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -95,3 +97,5 @@ def test_check_on_arrays_is_the_check(case):
     assert fast.violations == ref.violations
     assert fast.to_json() == ref.to_json()
     assert fast == ref
+    again = pickle.loads(pickle.dumps(fast))        # as a child process sends it back
+    assert again == ref and again.to_json() == ref.to_json()

@@ -272,7 +272,8 @@ def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool
         return None
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
     import numpy as np
-    from synth.inference.pair_states import Lazy, failing, observer_pairs, pair_search
+    from synth.inference.pair_states import (Deferred, Lazy, failing, observer_pairs,
+                                             pair_search)
     s = pair_search(problem, divulged)
     at = None if s is None else observer_pairs(s, problem, perfect)
     if at is None:
@@ -289,12 +290,14 @@ def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool
     named = s.state if perfect else s.estimate     # B = {(w, d)}, or {w}
     violations = []
     for t, j in zip(at[pair].tolist(), test.tolist()):
-        behind = (s.execution(t),) if witnesses else ()
-        violations.append(Violation(tests[j][0], named(t), s.stream(t), s.estimate(t), behind))
+        word, execution = s.path(t)
+        violations.append(Violation(tests[j][0], named(t), word, s.estimate(t),
+                                    (execution,) if witnesses else ()))
 
     def state(i: int) -> ObserverState:
         t = int(at[i])
         return ObserverState(named(t), s.estimate(t), True, s.node(t))
 
     return CheckResult(not violations, Lazy(n, state), tuple(violations), None, None,
-                       PERFECT.name if perfect else WORLD.name, scope, vertex_names(divulged))
+                       PERFECT.name if perfect else WORLD.name, scope,
+                       Deferred(lambda: vertex_names(divulged)))   # only --json reads it

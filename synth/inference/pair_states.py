@@ -25,8 +25,8 @@ on 10⁶ pairs builds only the observer states it prints.
 >>> W = ArrayPGraph(arrays_of(PGraph.build({"s": ACT, "o": OBS, "t": ACT}, ["s"],
 ...                                        [("s", "o", "go"), ("o", "t", "ok")])))
 >>> s = pair_search(Problem(world=W, goal=frozenset(), plan=W, disclosure={"go": "moved"}), W)
->>> len(s), s.stream(2), s.execution(2), s.state(2)
-(3, ('moved', 'ok'), ('go', 'ok'), frozenset({('t', 't')}))
+>>> len(s), s.path(2), s.state(2)
+(3, (('moved', 'ok'), ('go', 'ok')), frozenset({('t', 't')}))
 
 Functions
 ---------
@@ -34,12 +34,12 @@ pair_search, observer_pairs, failing
 
 Classes
 -------
-PairSearch, Lazy
+PairSearch, Lazy, Deferred
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Callable
@@ -50,7 +50,7 @@ from synth.model.fast_ops import plainly_state_determined, product_arrays
 from synth.model.formula import Atom, Const, Count, SetTest, fold, members
 from synth.model.problem import Problem
 
-__all__ = ["PairSearch", "pair_search", "observer_pairs", "failing", "Lazy"]
+__all__ = ["PairSearch", "pair_search", "observer_pairs", "failing", "Lazy", "Deferred"]
 
 _UNSET = object()
 
@@ -106,21 +106,16 @@ class PairSearch:
     def _lists(self) -> tuple[list, list]:
         return self.parent.tolist(), self.step.tolist()
 
-    def _path(self, t: int) -> list:
+    def path(self, t: int) -> tuple[tuple, tuple]:
+        """(the shortest disclosed stream reaching pair ``t``, the one execution of
+        L(W) ∩ L(D) behind it)."""
         parent, step = self._lists
         steps = []
         while t > 0:
             steps.append(step[t])
             t = parent[t]
-        return steps[::-1]
-
-    def stream(self, t: int) -> tuple:
-        """The shortest disclosed stream reaching pair ``t``."""
-        return tuple(self.images[x] for x in self._path(t))
-
-    def execution(self, t: int) -> tuple:
-        """The one execution of L(W) ∩ L(D) behind that stream."""
-        return tuple(self.events[x] for x in self._path(t))
+        steps.reverse()
+        return tuple(self.images[x] for x in steps), tuple(self.events[x] for x in steps)
 
 
 def pair_search(problem: Problem, D) -> PairSearch | None:
@@ -137,15 +132,14 @@ def pair_search(problem: Problem, D) -> PairSearch | None:
     images = [problem.h(e) for e in shared]
     order = {x: k for k, x in enumerate(sorted(set(images)))}
     rank = np.array([order[x] for x in images], np.int64)
-    (g, h), src, lab, dst, _ = product_arrays(A, B, rank)
+    (g, h), src, lab, dst, _, found = product_arrays(A, B, rank)
     key = src * max(1, len(order)) + rank[lab]
     if len(key) and (np.diff(np.sort(key)) == 0).any():
         return None                           # two events of one image at a pair
     parent = np.full(len(g), -1, np.int64)
     step = np.full(len(g), -1, np.int64)
-    reached, at = np.unique(dst, return_index=True)     # the transition that found each pair
-    parent[reached], step[reached] = src[at], lab[at]
-    parent[0], step[0] = -1, -1                         # the start is found by none
+    tree = found >= 0                         # the start is found by none
+    parent[tree], step[tree] = src[found[tree]], lab[found[tree]]
     return PairSearch(A.names, B.names, g, h, parent, step, shared, images)
 
 
@@ -244,3 +238,27 @@ class Lazy(Sequence):
 
     def __repr__(self) -> str:
         return f"Lazy({self.n} items)"
+
+
+class Deferred(Mapping):
+    """A read-only mapping, ``make()``, made when first read; pickled as a dict."""
+
+    def __init__(self, make: Callable[[], Mapping]):
+        self.make, self.made = make, None
+
+    def _value(self) -> Mapping:
+        if self.made is None:
+            self.made = self.make()
+        return self.made
+
+    def __getitem__(self, key):
+        return self._value()[key]
+
+    def __iter__(self):
+        return iter(self._value())
+
+    def __len__(self) -> int:
+        return len(self._value())
+
+    def __reduce__(self):
+        return dict, (dict(self._value()),)

@@ -227,15 +227,15 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     labels at a pair instead of their names (the stream search orders them by
     image).  :func:`product_arrays` gives the pairs as two arrays.
     """
-    (gs, hs), src, lab, dst, shared = product_arrays(G, H, rank)
+    (gs, hs), src, lab, dst, shared, _ = product_arrays(G, H, rank)
     return list(zip(gs.tolist(), hs.tolist())), src, lab, dst, shared
 
 
-def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[tuple, np.ndarray,
-                                                                        np.ndarray, np.ndarray,
-                                                                        list]:
+def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple:
     """:func:`product_pairs` with the pairs as two arrays ``(g, h)`` of vertex indices (pair
-    i is ``(g[i], h[i])``), numbered by :class:`_PairIndex`: no Python object per pair.
+    i is ``(g[i], h[i])``), numbered by :class:`_PairIndex`: no Python object per pair;
+    and a sixth value, ``found``: the transition that first reached each pair (-1 for
+    the initial pairs), the edges of the breadth-first tree.
     """
     go, ho = G.out, H.out
     shared = sorted(set(G.labels) & set(H.labels))
@@ -251,8 +251,8 @@ def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[tuple, np
     index = _PairIndex(G.n, H.n)
     index.ids(fg, fh)
     pairs_g, pairs_h = [fg], [fh]
-    out_s, out_x, out_t = [], [], []
-    base = 0
+    out_s, out_x, out_t, found = [], [], [], [np.full(len(fg), -1, INDEX)]
+    base = done = 0
     while len(fg):
         idx = _ranges(go.ptr, fg)
         r = np.repeat(np.arange(len(fg), dtype=INDEX), go.ptr[fg + 1] - go.ptr[fg])
@@ -263,10 +263,9 @@ def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[tuple, np
         r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], h2[ok]
         order = np.lexsort((x if rank is None else rank[x], r))   # labels in order at a pair
         r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
-        known = index.count
-        ids = index.ids(g2, h2)
-        _, at = np.unique(ids[ids >= known], return_index=True)
-        at = np.flatnonzero(ids >= known)[at]      # where each new pair was found first
+        ids, at = index.ids(g2, h2)                # at: where each new pair was found first
+        found.append(done + at)
+        done += len(ids)
         pairs_g.append(g2[at])
         pairs_h.append(h2[at])
         out_s.append(base + r)
@@ -275,7 +274,7 @@ def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[tuple, np
         base += len(fg)
         fg, fh = g2[at], h2[at]
     pairs = (np.concatenate(pairs_g), np.concatenate(pairs_h))
-    return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared
+    return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared, np.concatenate(found)
 
 
 class _Successors:
@@ -319,27 +318,34 @@ class _PairIndex:
         self.more: dict = {}
         self.count = 0
 
-    def ids(self, g: np.ndarray, h: np.ndarray) -> np.ndarray:
-        """The number of each pair (g[i], h[i]), new pairs numbered in order of first index."""
-        key = g * self.n_h + h
-        uk, first, inverse = np.unique(key, return_index=True, return_inverse=True)
-        ug, uh = np.divmod(uk, self.n_h)
-        found = np.where(self.h[ug] == uh, self.id[ug], -1)
-        other = np.flatnonzero((found < 0) & (self.h[ug] >= 0))
+    def ids(self, g: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The number of each pair (g[i], h[i]), new pairs numbered in order of first index;
+        and the first index of each new pair, in number order.  Only the pairs not
+        found in the arrays are sorted (to number them)."""
+        home = self.h[g]
+        found = np.where(home == h, self.id[g], -1)
+        other = np.flatnonzero((found < 0) & (home >= 0))
         if len(other):
             get = self.more.get
-            found[other] = [get(k, -1) for k in uk[other].tolist()]
-        new = np.flatnonzero(found < 0)
-        new = new[np.argsort(first[new], kind="stable")]
-        found[new] = self.count + np.arange(len(new), dtype=INDEX)
-        self.count += len(new)
-        claim = new[self.h[ug[new]] < 0]
+            found[other] = [get(k, -1) for k in (g[other] * self.n_h + h[other]).tolist()]
+        miss = np.flatnonzero(found < 0)
+        if not len(miss):
+            return found, miss
+        uk, first, inverse = np.unique(g[miss] * self.n_h + h[miss], return_index=True,
+                                       return_inverse=True)
+        order = np.argsort(first)                  # the new pairs, in order of first mention
+        number = np.empty(len(uk), INDEX)
+        number[order] = self.count + np.arange(len(uk), dtype=INDEX)
+        self.count += len(uk)
+        found[miss] = number[inverse.ravel()]
+        ug, uh = np.divmod(uk, self.n_h)
+        claim = np.flatnonzero(self.h[ug] < 0)
         gs, at = np.unique(ug[claim], return_index=True)   # one pair per g: the array
-        self.h[gs], self.id[gs] = uh[claim[at]], found[claim[at]]
-        rest = np.setdiff1d(new, claim[at], assume_unique=True)
+        self.h[gs], self.id[gs] = uh[claim[at]], number[claim[at]]
+        rest = np.setdiff1d(np.arange(len(uk)), claim[at], assume_unique=True)
         if len(rest):
-            self.more.update(zip(uk[rest].tolist(), found[rest].tolist()))
-        return found[inverse.ravel()]
+            self.more.update(zip(uk[rest].tolist(), number[rest].tolist()))
+        return found, miss[first[order]]
 
 
 def _joined(parts: list) -> np.ndarray:
