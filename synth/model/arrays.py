@@ -124,7 +124,11 @@ class GraphArrays:
         """The same transitions, CSR by target, sources in increasing order within a target."""
         o = self.out
         src = o.owner()
-        order = np.argsort(o.end, kind="stable")   # stable: sources stay increasing
+        n, L = self.n, max(1, len(self.labels))
+        if n * n * L < 2 ** 62:     # (target, source, label) is one key, and no two alike
+            order = np.argsort((o.end * n + src) * L + o.lab)
+        else:                                   # pragma: no cover - astronomically large
+            order = np.argsort(o.end, kind="stable")   # stable: sources stay increasing
         ptr = np.zeros(self.n + 1, INDEX)
         np.cumsum(np.bincount(o.end, minlength=self.n), out=ptr[1:])
         return Adjacency(ptr, src[order], o.lab[order])

@@ -122,7 +122,7 @@ def _numpy_generation(frontier, r, act, colour, remaining, qpos, placed):
     vs, at = np.unique(inv[decisive], return_index=True)   # positions increase
     first[vs] = pos[decisive][at]
     ci, cp = inv[~decisive], pos[~decisive]
-    order = np.argsort(ci, kind="stable")              # by vertex, queue order within
+    order = np.argsort(ci * len(ci) + np.arange(len(ci)))   # by vertex, queue order within
     ci, cp = ci[order], cp[order]
     done = np.full(m, big, INDEX)
     if len(ci):
