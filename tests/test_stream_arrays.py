@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import pickle
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from synth.deadline import Deadline
+from synth.errors import Timeout
 from synth.inference.observers import check
 from synth.inference.streams import materialise, stream_search
 from synth.model.arrays import ArrayPGraph, arrays_of
 from synth.model.formula import parse
-from synth.model.pgraph import ACT
+from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem, Stipulation
 
 from tests.strategies import pgraphs
@@ -99,3 +102,15 @@ def test_check_on_arrays_is_the_check(case):
     assert fast == ref
     again = pickle.loads(pickle.dumps(fast))        # as a child process sends it back
     assert again == ref and again.to_json() == ref.to_json()
+
+
+def test_check_on_arrays_keeps_the_deadline():
+    """Past its deadline, ``check`` on arrays ends in Timeout, as the search does."""
+    W = ArrayPGraph(arrays_of(PGraph.build({"s": ACT, "o": OBS}, ["s"],
+                                           [("s", "o", "go"), ("o", "s", "ok")])))
+    text = "not only({s})"
+    problem = Problem(world=W, goal=frozenset(), plan=W, terminal=frozenset(),
+                      stipulations=(Stipulation(text, parse(text)),))
+    assert not check(problem, W).ok
+    with pytest.raises(Timeout):
+        check(problem, W, deadline=Deadline(0.0))

@@ -35,7 +35,7 @@ from functools import cached_property
 from typing import Mapping
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.errors import InputError
+from synth.errors import InputError, Timeout
 from synth.inference.hindsight import hindsight_violations, is_hindsight
 from synth.inference.streams import (Violation, events_by_image, materialise, resolve_observer,
                                      step_pairs, stream_search)
@@ -236,7 +236,8 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             return failed[0] >= first
     if observer.name in (PERFECT.name, WORLD.name) and scope != EXECUTED and not later:
         found = _pair_check(problem, divulged, tests, witnesses,
-                            first if observer.perfect else None, scope, observer.perfect)
+                            first if observer.perfect else None, scope, observer.perfect,
+                            deadline)
         if found is not None:
             return found
     s = stream_search(problem, divulged, observer, scope, deadline, stop)
@@ -263,11 +264,13 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
 
 
 def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool,
-                first: int | None, scope: str, perfect: bool) -> CheckResult | None:
+                first: int | None, scope: str, perfect: bool,
+                deadline: Deadline) -> CheckResult | None:
     """:func:`check` when every stream state is one (world, D) pair, on arrays
     (:mod:`synth.inference.pair_states`), for the perfect observer (``perfect``) or the
     world observer: the same result, its observer states made when read; None when
-    that does not apply (then the search over stream states decides)."""
+    that does not apply (then the search over stream states decides).  The search
+    is linear: ``deadline`` is looked at once, after it."""
     if getattr(problem.world, "arrays", None) is None or getattr(divulged, "arrays", None) is None:
         return None
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
@@ -278,6 +281,8 @@ def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool
     at = None if s is None else observer_pairs(s, problem, perfect)
     if at is None:
         return None
+    if deadline.limited and deadline.expired():
+        raise Timeout(f"checking a D ({len(at)} observer states so far)")
     fails = failing(s, tests, problem.groups)[at]
     n = len(at)
     if first is not None:               # stop at the first-th failing state, as the search does
