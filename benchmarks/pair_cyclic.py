@@ -5,7 +5,7 @@ Run by hand (never by CI), once per code to compare (old code first on the path)
     python benchmarks/pair_cyclic.py [--seeds 40] [--timeout 10]
     PYTHONPATH=/tmp/old python benchmarks/pair_cyclic.py --seeds 40 --timeout 10
 
-For each seed and both scopes, ``cyclic_pair_problem`` of ``tests/test_cyclic.py``
+For each seed and both scopes, ``cyclic_pair_problem`` of ``synth/bench/generators.py``
 (a random problem of ``tests.test_pairs`` made FOND-like: a goal, slips back,
 ``"solution": "strong-cyclic"``) is given to ``find_pair`` in every mode, whole
 (the pair game, model building and the size search), without a size bound.
@@ -26,7 +26,7 @@ sys.path.append(str(Path(__file__).resolve().parent.parent))    # the tests' gen
 
 import synth  # noqa: E402
 from synth.synthesis.pairs import find_pair  # noqa: E402
-from tests.test_cyclic import cyclic_pair_problem  # noqa: E402
+from synth.bench.generators import cyclic_pair_problem  # noqa: E402
 
 MODES = ("cover", "plan", "decoy")
 

@@ -23,6 +23,7 @@ from itertools import combinations, product as cartesian
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from synth.bench.generators import cyclic_pair_problem
 from synth.inference.decoy import is_decoy, plan_inside
 from synth.model.closure import closure
 from synth.model.ops import product
@@ -366,39 +367,6 @@ def test_strong_cyclic_decoy_where_no_strong_one_exists(encoding):
 
 
 # ---------------------------------------------------------------- find-pair (MODEL §4.3)
-
-def cyclic_pair_problem(seed: int, observer: str, scope: str) -> Problem:
-    """A tiny FOND-like problem from a random problem of ``tests.test_pairs``: the goal
-    is the act vertex farthest from the start (the start if there is none), and each
-    other obs vertex may also answer with a slip back to an act vertex before it (an
-    observation it does not use yet: "x", "y", else "slip"), so that plans retry; every
-    third problem has no stipulation."""
-    import random
-
-    from tests.test_pairs import pair_problem
-    base = pair_problem(seed, observer, scope)
-    W, rng = base.world, random.Random(seed)
-    (w0,) = W.initial
-    depth, queue = {w0: 0}, [w0]
-    for v in queue:
-        for x in sorted(W.out(v)):
-            for t in W.succ(v, x):
-                if t not in depth:
-                    depth[t] = depth[v] + 1
-                    queue.append(t)
-    acts = [v for v in queue if W.types[v] == ACT]
-    goal = frozenset({max(acts, key=lambda v: depth[v])} if acts else {w0})
-    before = {e.target: e.source for e in W.edges if W.types[e.source] == ACT}
-    edges = [(e.source, e.target, sorted(e.labels)) for e in W.edges]
-    for v in sorted(before):
-        if v in goal or rng.random() < 0.15:
-            continue
-        label = next(y for y in ("x", "y", "slip") if not W.succ(v, y))
-        edges.append((v, before[v] if rng.random() < 0.7 else rng.choice(acts), label))
-    W2 = PGraph.build(dict(W.types), list(W.initial), edges, groups=dict(W.groups))
-    return base.with_(world=W2, goal=goal, plan=None, terminal=None, solution=STRONG_CYCLIC,
-                      stipulations=base.stipulations if seed % 3 else ())
-
 
 def _enumerated(seeds: int, observer: str, scope: str):
     """(seed, problem, every small D, those that solve, whether a strong plan exists) for

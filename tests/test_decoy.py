@@ -21,7 +21,9 @@ from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.solves import solves
 from synth.synthesis.pairs import sinks
 
-from .test_pairs import candidates, pair_problem
+from synth.bench.generators import pair_problem
+
+from .test_pairs import candidates
 
 
 def _step(G: PGraph, v, e):

@@ -23,7 +23,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from synth.bench.families import home_problem
-from synth.bench.generators import random_problem
+from synth.bench.generators import pair_problem, random_problem
 from synth.errors import InputError
 from synth.inference.decoy import is_decoy
 from synth.model.closure import closure
@@ -36,7 +36,7 @@ from synth.synthesis.pair_baselines import (BASELINES, enumerate_pair, policy_pa
                                             policy_plan, small_plans)
 from synth.synthesis.pairs import find_pair, sinks, verify_pair
 
-from .test_pairs import candidates, pair_problem
+from .test_pairs import candidates
 from .test_synthesis import _as_pgraph, _trimmed, reproducer
 
 MODES = ("cover", "plan", "decoy")

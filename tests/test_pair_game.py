@@ -22,7 +22,7 @@ from collections import Counter
 
 import pytest
 
-from synth.bench.generators import random_problem
+from synth.bench.generators import pair_problem, random_problem
 from synth.model.pgraph import ACT, OBS, PGraph
 from synth.model.problem import Problem, Stipulation
 from synth.model.formula import parse
@@ -31,7 +31,7 @@ from synth.deadline import NO_DEADLINE
 from synth.synthesis.pair_game import decide_pair, pair_bound
 from synth.synthesis.pairs import find_pair, verify_pair
 
-from .test_pairs import candidates, pair_problem
+from .test_pairs import candidates
 
 MODES = ("cover", "plan", "decoy")
 

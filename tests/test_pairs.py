@@ -21,7 +21,7 @@ from functools import lru_cache
 
 import pytest
 
-from synth.bench.generators import random_problem
+from synth.bench.generators import pair_problem
 from synth.files.io import load_problem
 from synth.inference.decoy import is_decoy
 from synth.model.solves import solves
@@ -31,13 +31,6 @@ from .conftest import WHEELCHAIR
 from .test_synthesis import _as_pgraph, _trimmed, all_small_d, reproducer
 
 MODES = ("cover", "plan", "decoy")
-
-
-def pair_problem(seed: int, observer: str, scope: str):
-    return random_problem(seed, world_vertices=3 + seed % 3, actions=("a", "b")[:1 + (seed % 3 > 0)],
-                          observations=("x", "y")[:1 + (seed // 2) % 2], branching=2,
-                          observer=observer, scope=scope, stipulations=1 + (seed // 3) % 2,
-                          disclosure="merge" if seed % 4 == 3 else "identity")
 
 
 def small_pairs(problem):

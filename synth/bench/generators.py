@@ -13,6 +13,9 @@ random_problem
 random_plan
     A plan of any shape over a world's events, drawn from the caller's
     ``random.Random`` (the one generator that takes one instead of a seed).
+pair_problem, cyclic_pair_problem
+    The tiny problems without a plan that find-pair's tests and benchmarks
+    enumerate (MODEL §4.3); the second is FOND-like, for strong-cyclic plans.
 
 The random corridors (``corridor_variant``) are with the corridors, in
 :mod:`synth.bench.families`, which builds on this module.
@@ -35,10 +38,11 @@ from typing import Sequence
 from synth.model.formula import KEYWORDS, parse
 from synth.model.pgraph import ACT, OBS, Filter, PGraph
 from synth.model.observer import PerfectObserver, WorldObserver
-from synth.model.problem import DIVULGED, EXECUTED, PERFECT, WORLD, Problem, Stipulation
+from synth.model.problem import (DIVULGED, EXECUTED, PERFECT, STRONG_CYCLIC, WORLD, Problem,
+                                 Stipulation)
 
-__all__ = ["random_problem", "random_plan", "OBSERVER_KINDS",
-           "DISCLOSURE_KINDS"]
+__all__ = ["random_problem", "random_plan", "pair_problem", "cyclic_pair_problem",
+           "OBSERVER_KINDS", "DISCLOSURE_KINDS"]
 
 #: The values of ``random_problem(observer=...)``.
 OBSERVER_KINDS = ("perfect", "world", "filter")
@@ -360,3 +364,44 @@ def random_plan(rng: random.Random, world: PGraph, max_vertices: int = 6) -> PGr
                     edges.append((v, u, e))
     return PGraph.build(types, initial, edges, actions=world.actions,
                         observations=world.observations)
+
+
+def pair_problem(seed: int, observer: str, scope: str) -> Problem:
+    """A random problem of 3–5 world vertices, one or two actions and observations, one
+    or two stipulations, every fourth with merged images: find-pair's plan is dropped by
+    its caller (MODEL §4.3)."""
+    return random_problem(seed, world_vertices=3 + seed % 3,
+                          actions=("a", "b")[:1 + (seed % 3 > 0)],
+                          observations=("x", "y")[:1 + (seed // 2) % 2], branching=2,
+                          observer=observer, scope=scope, stipulations=1 + (seed // 3) % 2,
+                          disclosure="merge" if seed % 4 == 3 else "identity")
+
+
+def cyclic_pair_problem(seed: int, observer: str, scope: str) -> Problem:
+    """A tiny FOND-like problem from :func:`pair_problem`, without a plan (MODEL §2.1): the
+    goal is the act vertex farthest from the start (the start if there is none), and each
+    other obs vertex may also answer with a slip back to an act vertex before it (an
+    observation it does not use yet: "x", "y", else "slip"), so that plans retry; every
+    third problem has no stipulation."""
+    base = pair_problem(seed, observer, scope)
+    W, rng = base.world, random.Random(seed)
+    (w0,) = W.initial
+    depth, queue = {w0: 0}, [w0]
+    for v in queue:
+        for x in sorted(W.out(v)):
+            for t in W.succ(v, x):
+                if t not in depth:
+                    depth[t] = depth[v] + 1
+                    queue.append(t)
+    acts = [v for v in queue if W.types[v] == ACT]
+    goal = frozenset({max(acts, key=lambda v: depth[v])} if acts else {w0})
+    before = {e.target: e.source for e in W.edges if W.types[e.source] == ACT}
+    edges = [(e.source, e.target, sorted(e.labels)) for e in W.edges]
+    for v in sorted(before):
+        if v in goal or rng.random() < 0.15:
+            continue
+        label = next(y for y in ("x", "y", "slip") if not W.succ(v, y))
+        edges.append((v, before[v] if rng.random() < 0.7 else rng.choice(acts), label))
+    W2 = PGraph.build(dict(W.types), list(W.initial), edges, groups=dict(W.groups))
+    return base.with_(world=W2, goal=goal, plan=None, terminal=None, solution=STRONG_CYCLIC,
+                      stipulations=base.stipulations if seed % 3 else ())
