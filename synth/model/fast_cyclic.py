@@ -29,24 +29,14 @@ from __future__ import annotations
 import numpy as np
 
 from synth.model.arrays import INDEX, Adjacency, GraphArrays
+from synth.model.fast_ops import incident
 
-__all__ = ["cyclic_set", "backward_levels", "incident"]
+__all__ = ["cyclic_set", "backward_levels"]
 
 #: Frontiers smaller than this are stepped vertex by vertex in Python (a numpy call
 #: costs microseconds whatever its size: a long chain of tiny frontiers would pay it
 #: once per vertex).
 SMALL = 48
-
-
-def incident(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
-    """The CSR entries ``ptr[v]:ptr[v+1]`` of every v of ``vs``, one array, in the order of
-    ``vs``.  (``synth.model.fast_ops`` has its own private copy of this step.)"""
-    lo, hi = ptr[vs], ptr[vs + 1]
-    size = hi - lo
-    if not size.sum():
-        return np.zeros(0, INDEX)
-    shift = np.repeat(lo - (np.cumsum(size) - size), size)
-    return shift + np.arange(int(size.sum()), dtype=INDEX)
 
 
 def backward_levels(r: Adjacency, sources: np.ndarray, inside: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ import numpy as np
 
 from synth.model.arrays import INDEX, GraphArrays
 
-__all__ = ["plainly_state_determined", "closure_colours", "sde_sets", "product_pairs",
+__all__ = ["incident", "plainly_state_determined", "closure_colours", "sde_sets", "product_pairs",
            "product_arrays", "GREY", "GREEN", "RED"]
 
 GREY, GREEN, RED = 0, 1, 2
@@ -43,8 +43,9 @@ def plainly_state_determined(A: GraphArrays) -> bool:
     return len(A.initial) == 1 and A.single_targets
 
 
-def _ranges(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
-    """The entry indices ``ptr[v]:ptr[v+1]`` of each v of ``vs``, concatenated in order."""
+def incident(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
+    """The CSR entry indices ``ptr[v]:ptr[v+1]`` of each v of ``vs``, concatenated in the
+    order of ``vs``."""
     starts = ptr[vs]
     lens = ptr[vs + 1] - starts
     total = int(lens.sum())
@@ -107,7 +108,7 @@ def closure_colours(A: GraphArrays, goal: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def _numpy_generation(frontier, r, act, colour, remaining, qpos, placed):
     """One generation with numpy: the work is O(the frontier's in-transitions)."""
-    idx = _ranges(r.ptr, frontier)
+    idx = incident(r.ptr, frontier)
     u = r.end[idx]
     c = np.repeat(colour[frontier], r.ptr[frontier + 1] - r.ptr[frontier])
     live = colour[u] == GREY
@@ -188,7 +189,7 @@ def sde_sets(A: GraphArrays) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
         sizes = np.fromiter(map(len, members), INDEX, len(members))
         flat = np.fromiter((v for m in members for v in m), INDEX, int(sizes.sum()))
         rank = np.repeat(np.arange(len(members), dtype=INDEX), sizes)
-        idx = _ranges(o.ptr, flat)
+        idx = incident(o.ptr, flat)
         r = np.repeat(rank, o.ptr[flat + 1] - o.ptr[flat])
         key = np.unique((r * L + o.lab[idx]) * n + o.end[idx])
         if not len(key):
@@ -254,7 +255,7 @@ def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple:
     out_s, out_x, out_t, found = [], [], [], [np.full(len(fg), -1, INDEX)]
     base = done = 0
     while len(fg):
-        idx = _ranges(go.ptr, fg)
+        idx = incident(go.ptr, fg)
         r = np.repeat(np.arange(len(fg), dtype=INDEX), go.ptr[fg + 1] - go.ptr[fg])
         x, g2 = go.lab[idx], go.end[idx]
         hx = to_h[x]

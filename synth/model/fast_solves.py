@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from synth.model.arrays import INDEX, Adjacency, GraphArrays
-from synth.model.fast_cyclic import backward_levels, incident
-from synth.model.fast_ops import product_pairs
+from synth.model.fast_cyclic import backward_levels
+from synth.model.fast_ops import incident, product_pairs
 
 __all__ = ["joint_verdict", "Verdict", "first_parents", "path_labels", "missing_labels"]
 
