@@ -139,6 +139,7 @@ class SatEncoding(StreamCuts, KnowledgeSlots, LoopCuts, CyclicCuts, PlanFamilies
         self._complete: set = {()}      # prefixes whose q layer is exact (completion added)
         self._steps: dict = {}          # stream prefix x[:i+1] -> W steps from layer i with image x[i]
         self._witnesses: dict = {}      # (stream, targets) -> witness literal
+        self._negated: dict = {}        # event -> [[-delta(d, e, d2) for d2] for d] (stream cuts)
         self.slots = None if slots is None or not inst.perfect else dict(slots)
         self.overflow = None            # the literal "some observer state has no slot"
         self.anchors = None if anchors is None else tuple(map(tuple, anchors))

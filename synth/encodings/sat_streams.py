@@ -80,10 +80,13 @@ class StreamCuts:
         return nxt
 
     def _not_delta(self, events) -> dict:
-        """{e: [[-delta(d, e, d2) for d2] for d]} for each event of ``events``."""
-        N = self.N
-        return {e: [[-self.delta(d, e, d2) for d2 in range(N)] for d in range(N)]
-                for e in events}
+        """{e: [[-delta(d, e, d2) for d2] for d]} for each event of ``events``, each
+        event's rows read once per model (``_negated``: the cuts ask for them per layer)."""
+        N, memo = self.N, self._negated
+        for e in events:
+            if e not in memo:
+                memo[e] = [[-self.delta(d, e, d2) for d2 in range(N)] for d in range(N)]
+        return memo
 
     def _exact(self, stream: tuple) -> None:
         """Make the layers of every prefix of ``stream`` exact: support gates
