@@ -397,25 +397,31 @@ def test_observation_images():
     assert build_instance(shared).observation_images == {"bump"}
 
 
-def test_rounds_cut_the_independent_streams(monkeypatch):
+@pytest.mark.parametrize("wide", [None, 2])
+def test_rounds_cut_the_independent_streams(monkeypatch, wide):
     """Each rejected candidate of the perfect observer's refinement gets the cuts
     ``independent_streams`` picks from the violations of a check that looks for
-    MAX_CUTS_PER_ROUND × CUT_CHOICE failing observer states (on grids, whose
-    observation images are ``ok`` and ``bump``, where some round skips an
-    extension)."""
+    ``cuts_per_round(N)`` × CUT_CHOICE failing observer states, N the model's
+    capacity (on grids, whose observation images are ``ok`` and ``bump``, where
+    some round skips an extension).  ``wide``: WIDE_MODEL lowered to 2, so that
+    the models of 2 slots and more cut WIDE_CUTS streams per round."""
     from synth.bench.families import grid_problem
     from synth.encodings.sat import SatEncoding
-    rounds: list = []               # (violated streams, streams cut) per rejected candidate
+    if wide is not None:
+        monkeypatch.setattr(candidates, "WIDE_MODEL", wide)
+    rounds: list = []               # (violated streams, streams cut, cuts asked) per rejection
     open_round = [False]            # between a rejection and the next solve
+    capacity = [0]                  # N of the model solved last
     real_verify, real_add, real_solve = candidates.verify, SatEncoding.add_stream, \
         SatEncoding.solve
 
     def recording_verify(*a, **kw):
         ver = real_verify(*a, **kw)
-        assert kw["first"] == candidates.MAX_CUTS_PER_ROUND * candidates.CUT_CHOICE
+        k = candidates.cuts_per_round(capacity[0])
+        assert kw["first"] == k * candidates.CUT_CHOICE
         if not ver.ok:
             found = list(dict.fromkeys(x.stream for x in ver.check.violations))
-            rounds.append((found, []))
+            rounds.append((found, [], k))
             open_round[0] = True
         return ver
 
@@ -426,21 +432,24 @@ def test_rounds_cut_the_independent_streams(monkeypatch):
 
     def recording_solve(enc, *a, **kw):
         open_round[0] = False
+        capacity[0] = enc.N
         return real_solve(enc, *a, **kw)
     monkeypatch.setattr(candidates, "verify", recording_verify)
     monkeypatch.setattr(SatEncoding, "add_stream", recording_add)
     monkeypatch.setattr(SatEncoding, "solve", recording_solve)
-    skipped = 0
+    skipped = most = 0
     for size, seed in ((4, 0), (4, 1), (5, 2)):
         rounds.clear()
         r = find_divulged(grid_problem(size, size, seed=seed), explain=False)
         assert r.status == "found" and r.optimal
         assert rounds
-        for found, added in rounds:
-            assert added == candidates.independent_streams(
-                found, candidates.MAX_CUTS_PER_ROUND, frozenset({"ok", "bump"}))
-            skipped += added != found[:candidates.MAX_CUTS_PER_ROUND]
+        for found, added, k in rounds:
+            assert added == candidates.independent_streams(found, k, frozenset({"ok", "bump"}))
+            skipped += added != found[:k]
+            most = max(most, len(added))
     assert skipped >= 3, skipped
+    # the wide rule cut more than MAX_CUTS_PER_ROUND streams in some round; never otherwise
+    assert (most > candidates.MAX_CUTS_PER_ROUND) == (wide is not None), most
 
 
 # ----------------------------------------------------------------- 5: wheelchair

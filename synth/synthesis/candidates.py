@@ -4,7 +4,7 @@ unfounded reachability, trim to L(W), verify, and refine.
 :class:`CandidateSearch` runs on a model built by ``find_divulged``'s run
 (:mod:`synth.synthesis.divulged`): a candidate that fails its stipulations
 is cut out by stream cuts (the perfect observer, CEGAR: at most
-:data:`MAX_CUTS_PER_ROUND` per round, chosen by :func:`independent_streams`),
+:func:`cuts_per_round` per round, chosen by :func:`independent_streams`),
 one that fails in hindsight by the exact constraints of its violated pairs of
 streams (:func:`add_hindsight_cuts`), and an exact model short of knowledge
 slots asks for more (``Outcome.GROW``).
@@ -20,14 +20,19 @@ from synth.model.json_form import pgraph_to_json
 from synth.synthesis.search import Outcome
 from synth.text import plural
 
-__all__ = ["MAX_CUTS_PER_ROUND", "CUT_CHOICE", "CandidateSearch", "independent_streams",
-           "add_hindsight_cuts"]
+__all__ = ["MAX_CUTS_PER_ROUND", "CUT_CHOICE", "WIDE_MODEL", "WIDE_CUTS", "CandidateSearch",
+           "cuts_per_round", "independent_streams", "add_hindsight_cuts"]
 
 MAX_CUTS_PER_ROUND = 4    # stream cuts added per rejected candidate (shortest streams first)
 #: The check of a rejected candidate looks for up to MAX_CUTS_PER_ROUND ×
 #: CUT_CHOICE failing observer states, so that the cuts can skip streams that
 #: extend another chosen one by observations alone (:func:`independent_streams`).
 CUT_CHOICE = 4
+#: On models of WIDE_MODEL vertex slots or more, WIDE_CUTS stream cuts per rejected
+#: candidate (:func:`cuts_per_round`): there each solve costs several checks, so fewer,
+#: larger rounds pay (``encodings/sat.md``, *Perfect observer*).
+WIDE_MODEL = 9
+WIDE_CUTS = 8
 
 
 class CandidateSearch:
@@ -58,6 +63,7 @@ class CandidateSearch:
         # refining by stream cuts: the check of a failing candidate may stop at the
         # failing observer states whose streams it cuts (the first, shortest ones)
         cegar = problem.observer.perfect and not run.exact
+        cuts = cuts_per_round(enc.N)
         while True:
             if run.timed_out():
                 return Outcome.UNKNOWN, None
@@ -75,7 +81,7 @@ class CandidateSearch:
             G = trim_to_world(problem.world, to_pgraph(run.inst, D))
             ver = verify(sub, G, plausible=run.plausible, allow_equal=run.allow_equal,
                          witnesses=False, deadline=run.deadline,
-                         first=MAX_CUTS_PER_ROUND * CUT_CHOICE if cegar else None)
+                         first=cuts * CUT_CHOICE if cegar else None)
             if ver.ok and run.decoy:
                 from synth.inference.decoy import is_decoy
                 if not is_decoy(problem.world, G, problem.goal, problem.solution):
@@ -103,8 +109,7 @@ class CandidateSearch:
                 return Outcome.GROW, None
             if cegar and ver.failures == ("stipulations",):
                 new = list(dict.fromkeys(x.stream for x in ver.check.violations))
-                for s in independent_streams(new, MAX_CUTS_PER_ROUND,
-                                             run.inst.observation_images):
+                for s in independent_streams(new, cuts, run.inst.observation_images):
                     if run.timed_out():
                         break
                     if s not in self.streams:
@@ -112,7 +117,7 @@ class CandidateSearch:
                     enc.add_stream(s)
                 where = f"n={n}" if n is not None else f"n≤{enc.N}"
                 run.say(f"{where}: candidate violates {plural(len(new), 'estimate')} "
-                        f"(the check stops at {MAX_CUTS_PER_ROUND * CUT_CHOICE}); "
+                        f"(the check stops at {cuts * CUT_CHOICE}); "
                         f"{plural(len(enc.streams), 'stream cut')}")
                 continue
             raise VerificationError(
@@ -122,6 +127,16 @@ class CandidateSearch:
     def run_with(self, stipulations, deadline=None):
         return self.run(None, stipulations)[0].answer()
 
+
+
+def cuts_per_round(capacity: int) -> int:
+    """Stream cuts per rejected candidate on a model of ``capacity`` vertex slots:
+    MAX_CUTS_PER_ROUND, or WIDE_CUTS from WIDE_MODEL slots on.
+
+    >>> cuts_per_round(8), cuts_per_round(9)
+    (4, 8)
+    """
+    return WIDE_CUTS if capacity >= WIDE_MODEL else MAX_CUTS_PER_ROUND
 
 
 def independent_streams(streams: list, k: int, observations) -> list:
