@@ -42,7 +42,8 @@ environment) with a time limit, so a slow problem cannot hang the run:
    states, vertices, edges, wall seconds (of the whole process, so parsing
    and writing included) its processor time (``cpu s``: the machine is shared, so wall time
    varies with the load) and states per second; or the error, classified as
-   ``over-limit`` (more than N states or outcomes), ``unsupported`` (a PDDL
+   ``over-limit`` (more than N states or outcomes), ``over-bindings`` (the
+   grounder's limit on the parameter bindings of the actions), ``unsupported`` (a PDDL
    feature synth refuses by name), ``timeout`` (exit 3), ``error`` (any
    other exit 2: the first line of the message is kept).
 2. ``synth closure --json`` under ``--solution strong`` and
@@ -68,6 +69,17 @@ environment) with a time limit, so a slow problem cannot hang the run:
    through such actions, to the goal); compared with synth's two answers.
    Skipped above ``--oracle-states`` states.
 
+**The whole collection** (``--all --log FILE [--stop-after N]``, implies
+``--import-only``): every problem of every domain, one process at a time,
+round by round (the smallest problem of each domain, then the second
+smallest of each, ...), each row appended to the JSON-lines ``--log`` as it
+is done, so a stopped run resumes where it was (problems already in the log
+are not run again).  With ``--stop-after N`` a domain is left after N
+consecutive problems that were refused for more than ``--max-states`` states
+or ran out of ``--timeout`` (the larger problems of that domain are listed as
+``not run (stop rule)``).  A timed-out row keeps the states found by then
+(from the progress lines) in ``note``.
+
 ``--import-only`` runs step 1 only (for item 3's measurement: does every
 problem with at most 100 000 states import within 10 s).  ``--budget S``
 stops starting new steps after S seconds (the rest is reported as not
@@ -87,6 +99,7 @@ import os
 import platform
 import re
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
@@ -267,7 +280,9 @@ def classify(code: int | None, err: str) -> str:
     if code is None or code == 3:
         return "timeout"
     low = err.lower()
-    if "more than" in low and ("states" in low or "outcomes" in low or "bindings" in low):
+    if "more than" in low and "bindings" in low:
+        return "over-bindings"
+    if "more than" in low and ("states" in low or "outcomes" in low):
         return "over-limit"
     if any(w in low for w in ("not supported", "unsupported", "refused", "synth reads", "does not support")):
         return "unsupported"
@@ -424,6 +439,9 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
         row.import_status = classify(code, err)
         row.message = (_message(err) if code is not None
                        else f"killed after {secs:.0f} s (past its own --timeout)")
+        found = re.findall(r"exploring: (\d+) states expanded, (\d+) found", err)
+        if row.import_status == "timeout" and found:
+            row.message += f" ({found[-1][1]} states found, {found[-1][0]} expanded by then)"
         return row
     info = json.loads(so)
     row.import_status = "ok"
@@ -577,6 +595,12 @@ def main(argv=None) -> int:
     ap.add_argument("--budget", type=float, default=None, help="start no step after S seconds")
     ap.add_argument("--import-only", action="store_true")
     ap.add_argument("--skip-pair", action="store_true", help="no find-pair step")
+    ap.add_argument("--all", action="store_true",
+                    help="every problem, round by round over the domains (implies --import-only)")
+    ap.add_argument("--log", type=Path, default=None,
+                    help="with --all: JSON-lines log of the rows, resumed from")
+    ap.add_argument("--stop-after", type=int, default=None,
+                    help="with --all: leave a domain after N consecutive over-limit/timeout")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "fond.md")
     args = ap.parse_args(argv)
     if args.pair_timeout is None:
@@ -591,8 +615,14 @@ def main(argv=None) -> int:
         if unknown:
             ap.error("no such domain: " + ", ".join(sorted(unknown)))
         found = {d: found[d] for d in args.domains}
-    chosen = [p for d in found for p in smallest(found[d], args.k, args.skip)]
     missing = [p for d in found for p in found[d] if p.domain is None]
+    if args.all:
+        args.import_only = True
+        rows = run_all(found, args, t0, stop_at)
+        text = report(rows, args, command, started, time.monotonic() - t0, missing)
+        write_report(args.out, text, rows)
+        return 0
+    chosen = [p for d in found for p in smallest(found[d], args.k, args.skip)]
     lock = threading.Lock()
     with tempfile.TemporaryDirectory(prefix="fond-") as tmp:
         def one(p):
@@ -606,15 +636,75 @@ def main(argv=None) -> int:
         with ThreadPoolExecutor(max(1, args.jobs)) as pool:
             rows = list(pool.map(one, chosen))
     text = report(rows, args, command, started, time.monotonic() - t0, missing)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as f:
+    write_report(args.out, text, rows)
+    print(text)
+    return 0
+
+
+def write_report(out: Path, text: str, rows: list[Row]) -> None:
+    """The Markdown report at ``out`` and the CSV of ``rows`` beside it."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
         for r in rows:
             w.writerow([_cell(getattr(r, c)) for c in COLUMNS])
-    print(text)
-    return 0
+
+
+STOPPING = ("over-limit", "timeout")
+
+
+def run_all(found: dict[str, list[Problem]], args, t0: float, stop_at: float) -> list[Row]:
+    """Every problem (after ``--skip``), round by round over the domains, logged and resumable.
+
+    Rows already in ``args.log`` are taken from it, not run again.  A
+    domain is left after ``args.stop_after`` consecutive rows in
+    :data:`STOPPING`; its remaining problems get the status ``not run (stop
+    rule)``.  Returns the rows in the order domain, then problem size.
+    """
+    order = {d: smallest(ps, len(ps), args.skip) for d, ps in found.items()}
+    done: dict[tuple[str, str], Row] = {}
+    if args.log and args.log.exists():
+        for line in args.log.read_text().splitlines():
+            if line.strip():
+                d = json.loads(line)
+                d.pop("extra", None)
+                done[(d["domain"], str(d["problem_path"]))] = Row(**{k: d[k] for k in COLUMNS})
+    log = open(args.log, "a") if args.log else None
+    streak = {d: 0 for d in order}
+    rows: dict[tuple[str, str], Row] = {}
+    depth = max((len(ps) for ps in order.values()), default=0)
+    with tempfile.TemporaryDirectory(prefix="fond-") as tmp:
+        for i in range(depth):
+            for d, ps in order.items():
+                if i >= len(ps):
+                    continue
+                p = ps[i]
+                key = (d, str(p.problem))
+                if args.stop_after and streak[d] >= args.stop_after:
+                    rows[key] = Row(d, p.name, p.size, p.domain.name if p.domain else "",
+                                    "not run (stop rule)")
+                    continue
+                r = done.get(key)
+                if r is None:
+                    if time.monotonic() > stop_at:
+                        rows[key] = Row(d, p.name, p.size, import_status="not run")
+                        continue
+                    r = measure(p, args, Path(tmp), stop_at)
+                    shutil.rmtree(Path(tmp) / f"{p.domain_name}__{p.name}", ignore_errors=True)
+                    if log:
+                        log.write(json.dumps({**{c: getattr(r, c) for c in COLUMNS},
+                                              "problem_path": str(p.problem)}) + "\n")
+                        log.flush()
+                    print(f"[{time.monotonic() - t0:6.0f} s] {d}/{p.name}: {r.import_status} "
+                          f"{r.states} states {r.import_s} s cpu {r.import_cpu} {r.message}",
+                          file=sys.stderr, flush=True)
+                rows[key] = r
+                streak[d] = streak[d] + 1 if r.import_status in STOPPING else 0
+    if log:
+        log.close()
+    return [rows[(d, str(p.problem))] for d, ps in order.items() for p in ps]
 
 
 if __name__ == "__main__":

@@ -988,11 +988,11 @@ def test_a_task_without_fluents_reveals_nothing():
     assert "(fluent predicates: none;" in str(e.value)
 
 
-def test_applicable_actions_keyed_by_their_rarest_atom_are_all_found():
-    # (free) is in every precondition: keys are the atoms fewer actions mention,
-    # and every state still gets exactly the actions whose preconditions hold, in task order
+def test_applicable_actions_found_from_the_parent_are_all_found():
+    # (free) is in every precondition; every state still gets exactly the actions whose
+    # preconditions hold, in task order (tests/test_pddl_applicable.py: random tasks)
     from synth.files.pddl.task import holds, parse_task
-    from synth.files.pddl.world import _applicability, explore
+    from synth.files.pddl.world import explore
     domain = """(define (domain keys) (:requirements :negative-preconditions :non-deterministic)
       (:predicates (free) (at ?x) (link ?x ?y) (seen ?x))
       (:action go :parameters (?x ?y) :precondition (and (free) (at ?x) (link ?x ?y))
@@ -1003,8 +1003,7 @@ def test_applicable_actions_keyed_by_their_rarest_atom_are_all_found():
     problem = """(define (problem k) (:domain keys) (:objects a b c)
       (:init (free) (at a) (link a b) (link b c) (link c a) (link b a)) (:goal (at c)))"""
     task = parse_task(domain, problem)
-    applicable = _applicability(task)
     imp = explore(task)
     assert len(imp.states) > 10
-    for s in imp.states.values():
-        assert applicable(s) == [a for a in task.actions if holds(a.precondition, s)]
+    for s, row in zip(imp.states.values(), imp.moves):
+        assert [a for a, _ in row] == [a for a in task.actions if holds(a.precondition, s)]

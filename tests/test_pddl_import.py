@@ -56,9 +56,9 @@ def test_a_deadline_passed_during_a_long_phase_stops_it(tmp_path, monkeypatch, p
     clock as they go, not only between phases: with a look every element, each phase
     looks more often than once, and a deadline that passes at its second look stops the
     import there, with nothing written."""
-    import synth.files.pddl as pddl
+    from synth.files.pddl import text as text_mod
     monkeypatch.setattr(world_mod, "CHECK_EVERY", 1)
-    monkeypatch.setattr(pddl, "WRITE_CHECK_EVERY", 1)
+    monkeypatch.setattr(text_mod, "WRITE_CHECK_EVERY", 1)
     looks: dict = {}
     real = Deadline.check
 
@@ -81,9 +81,9 @@ def test_a_deadline_passed_during_a_long_phase_stops_it(tmp_path, monkeypatch, p
                       deadline=Deadline(time.monotonic() + 600))
     write_imported(imp, tmp_path / "out", deadline=Deadline(time.monotonic() + 600))
     assert looks["building the world"] == len(imp.states) + 2   # before, each state, after
-    # converted (vertices, edges) and then written (those, the blocks, the groups)
-    assert looks["writing world.json"] >= 2 * (len(imp.bare.vertices) + len(imp.bare.edges))
-    assert looks["writing states.json"] >= 2 * len(imp.states)  # the atoms, then the lines
+    # written straight from the states: their vertices, edges and blocks, then the groups
+    assert looks["writing world.json"] == 3 * len(imp.states) + len(imp.block_groups)
+    assert looks["writing states.json"] == len(imp.states)
 
 
 def test_cli_timeout_is_unknown_and_writes_nothing(tmp_path):

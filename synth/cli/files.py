@@ -222,8 +222,9 @@ def import_pddl(
                 progress(f"renamed {old!r} to {new!r} in the PDDL files: the PDDL parser "
                          f"refuses it as a keyword")
             if time.monotonic() - started > 1:
-                progress(f"writing {len(imported.bare.vertices)} vertices and "
-                         f"{len(imported.bare.edges)} edges to {output}")
+                counts = imported.summary()
+                progress(f"writing {counts['vertices']} vertices and {counts['edges']} edges "
+                         f"to {output}")
             stips, skipped = pddl.private_stipulations(imported, private or ())
             if skipped:
                 progress(f"--private: left out {', '.join(skipped)}: true in the initial "

@@ -17,6 +17,7 @@ semantics     what a ground formula or effect means in a state
 keywords      names the parser refuses as keywords, renamed before parsing
 observations  observation labels: the outcome, or what a sensor file reveals
 world         the reachable states as a p-graph with goal and groups
+text          the JSON texts written, made straight from the exploration
 
 >>> import synth, tempfile
 >>> home = synth.EXAMPLES / "pddl" / "home"
@@ -31,7 +32,6 @@ world         the reachable states as a p-graph with goal and groups
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 from dataclasses import replace
@@ -39,15 +39,13 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Callable
 
-from json.encoder import encode_basestring_ascii as _escape
-
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
-from synth.files.io import pgraph_to_json
-from synth.files.limits import checked, on_time
-from synth.files.pddl.names import group_name as gname, term_text
+from synth.files.limits import on_time
+from synth.files.pddl.names import group_name as gname
 from synth.files.pddl.observations import load_sensors, matches
 from synth.files.pddl.keywords import load_renaming
+from synth.files.pddl.text import lines, states_text, world_text
 from synth.files.pddl.world import MAX_STATES, Imported, explore
 from synth.files.writing import file_mode
 from synth.model.formula import name_text
@@ -126,13 +124,9 @@ def private_stipulations(imported: Imported, patterns) -> tuple[list[str], list[
     return [f"not only({name_text(g)})" for g in found], skipped
 
 
-#: Elements written between two looks at the clock (``--timeout`` while writing).
-WRITE_CHECK_EVERY = 4096
-
-
 def schema_disclosure(imported: Imported) -> dict[str, str]:
     """h disclosing each ground action as its schema: ``move(hall,kitchen)`` → ``move`` (MODEL §1)."""
-    used = imported.bare.actions
+    used = {a.event for row in imported.moves for a, _ in row}
     return {a.event: a.term[0] for a in imported.task.actions if a.event in used}
 
 
@@ -173,25 +167,15 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")
-    phase = "importing the PDDL problem (writing world.json)"
-    world = pgraph_to_json(imported.bare, lambda xs: checked(xs, deadline, phase,
-                                                             WRITE_CHECK_EVERY))
-    world["blocks"] = list(imported.blocks)           # the groups by blocks (MODEL §5)
-    world["block_groups"] = dict(imported.block_groups)
-    on_time(deadline, phase)
-    texts = {"world.json": _lines(world, deadline, phase)}
-    text = {a: term_text(a) for atoms in imported.states.values() for a in atoms}.__getitem__
-    texts["states.json"] = _lines(
-        {"domain": imported.task.domain, "problem": imported.task.problem,
-         "states": {v: tuple(sorted(map(text, atoms))) for v, atoms in
-                    checked(imported.states.items(), deadline, "importing the PDDL problem "
-                            "(writing states.json)", WRITE_CHECK_EVERY)}},
-        deadline, "importing the PDDL problem (writing states.json)")
+    texts = {"world.json": world_text(imported, deadline,
+                                      "importing the PDDL problem (writing world.json)"),
+             "states.json": states_text(imported, deadline,
+                                        "importing the PDDL problem (writing states.json)")}
     problem: dict = {"world": "world.json", "goal": sorted(imported.goal)}
     if disclosure:
         problem["disclosure"] = dict(sorted(disclosure.items()))
     problem["stipulations"] = list(stipulations)
-    texts["problem.json"] = _lines(problem)
+    texts["problem.json"] = lines(problem)
     on_time(deadline, "importing the PDDL problem (writing the files)")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -200,36 +184,6 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
                          file=str(folder), key="-o") from None
     _write_all(folder, texts)
     return folder / "problem.json"
-
-
-def _dump(x: object) -> str:
-    """``x`` as JSON text on one line: strings by the C escaper, lists element by element
-    (a tuple, of strings or numbers, by the C encoder at once)."""
-    if isinstance(x, str):
-        return _escape(x)
-    if isinstance(x, list):
-        return "[" + ", ".join(map(_dump, x)) + "]"
-    return json.dumps(x)
-
-
-def _lines(obj: dict, deadline: Deadline = NO_DEADLINE, phase: str = "writing") -> str:
-    """``obj`` as JSON text: one key a line, and each element of a list or object value
-    on a line of its own (ASCII, non-ASCII escaped; fast on large worlds).  Past
-    ``deadline``, :class:`~synth.errors.Timeout` for ``phase`` (checked every
-    :data:`WRITE_CHECK_EVERY` elements)."""
-    dump = _dump
-    parts = []
-    for k, v in obj.items():
-        if isinstance(v, dict) and v:
-            inner = ",\n  ".join(f"{dump(x)}: {dump(y)}" for x, y in
-                                 checked(v.items(), deadline, phase, WRITE_CHECK_EVERY))
-            parts.append(f" {dump(k)}: {{\n  {inner}\n }}")
-        elif isinstance(v, list) and v:
-            inner = ",\n  ".join(map(dump, checked(v, deadline, phase, WRITE_CHECK_EVERY)))
-            parts.append(f" {dump(k)}: [\n  {inner}\n ]")
-        else:
-            parts.append(f" {dump(k)}: {dump(v)}")
-    return "{\n" + ",\n".join(parts) + "\n}\n"
 
 
 def _write_all(folder: Path, texts: dict) -> None:

@@ -46,21 +46,27 @@ def holds(formula: object, state: frozenset) -> bool:
 
 
 def as_literals(formula: object) -> tuple[frozenset, frozenset] | None:
-    """``(positive, negative)`` atoms if the ground formula is a conjunction of literals, else None.
+    """``(positive, negative)`` atoms if the ground formula is a conjunction of literals
+    (conjunctions inside it included), else None.
 
     Then ``formula`` holds in s iff ``positive <= s`` and ``not (negative & s)``.
 
     >>> as_literals(("and", (("atom", ("p",)), ("not", ("atom", ("q",))))))
     (frozenset({('p',)}), frozenset({('q',)}))
+    >>> as_literals(("and", (("atom", ("p",)), ("and", (("not", ("atom", ("q",))),)))))
+    (frozenset({('p',)}), frozenset({('q',)}))
     >>> as_literals(True), as_literals(("or", (("atom", ("p",)), ("atom", ("q",)))))
     ((frozenset(), frozenset()), None)
     """
-    if formula is True:
-        return frozenset(), frozenset()
-    parts = formula[1] if formula is not False and formula[0] == "and" else (formula,)
     pos, neg = set(), set()
-    for f in parts:
-        if f is not False and f[0] == "atom":
+    todo = [formula]
+    while todo:
+        f = todo.pop()
+        if f is True:
+            continue
+        if f is not False and f[0] == "and":         # nested: a forall's body
+            todo.extend(f[1])
+        elif f is not False and f[0] == "atom":
             pos.add(f[1])
         elif f is not False and f[0] == "not" and f[1][0] == "atom":
             neg.add(f[1][1])

@@ -26,9 +26,9 @@ The exploration stops with an InputError as soon as more than
 than ``max_states`` outcomes in one state; with a deadline, with
 :class:`~synth.errors.Timeout` once it passes (checked every few hundred
 states).  It visits only reachable states and, at each, only the ground
-actions whose precondition can hold there: actions are indexed by one
-positive precondition atom, so a state looks only at the actions keyed by
-its own atoms (and at those without a positive atom).
+actions whose precondition can hold there: a state's applicable actions
+are found from those of the state it was first reached from and the atoms
+that changed (:mod:`synth.files.pddl.applicable`).
 
 Functions
 ---------
@@ -54,7 +54,7 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 from types import MappingProxyType
 from typing import Callable, Mapping
 
@@ -63,7 +63,8 @@ from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
 from synth.files.limits import checked, on_time
 from synth.files.pddl.observations import Sensors, outcome_label
-from synth.files.pddl.semantics import TooManyOutcomes, as_literals, holds, outcomes, successor
+from synth.files.pddl.applicable import Applicability, bits
+from synth.files.pddl.semantics import TooManyOutcomes, holds, outcomes
 from synth.files.pddl.task import Task
 from synth.model.ops import new_pgraph
 from synth.model.pgraph import ACT, OBS, Edge, PGraph
@@ -81,26 +82,74 @@ MAX_STATES = 100_000
 class Imported:
     """A PDDL task as a synth planning problem (W, V_goal) (MODEL §2).
 
-    ``bare`` is W without its groups (state-determined, ``act`` vertices
-    first in each state's block), ``goal`` V_goal, ``states`` maps each
-    ``act`` vertex to the fluent atoms true in its state, ``task`` is the
-    grounded task.  The groups come by blocks (MODEL §5): ``blocks[i]`` is
+    ``goal`` is V_goal, ``states`` maps each ``act`` vertex to the fluent
+    atoms true in its state, ``task`` is the grounded task.  ``moves[i]``
+    lists state i's applicable ground actions in task order, each with its
+    outcomes as ``{label: successor state index}``; ``prefix`` is the
+    letter(s) of the vertex names (``s``), ``atoms`` the atoms true in some
+    state (sorted).  The groups come by blocks (MODEL §5): ``blocks[i]`` is
     state i's act vertex and the obs vertices after it, ``block_groups``
     maps each group to the states (block indices, increasing) where its
     atom holds.  ``renamed``: names of the PDDL files renamed before parsing
-    (:mod:`synth.files.pddl.keywords`).  ``world`` is W with the groups, built on first use: a
-    group per atom lists every vertex of its states, which on large worlds
-    costs more than the rest of the import (``write_imported`` writes the
-    blocks instead).
+    (:mod:`synth.files.pddl.keywords`).
+
+    ``bare`` (W without its groups, state-determined, ``act`` vertices first
+    in each state's block, validated) and ``world`` (W with the groups) are
+    built on first use: on large worlds they cost more than the exploration,
+    and ``write_imported`` writes the files from ``moves`` instead
+    (:mod:`synth.files.pddl.text`).
     """
 
-    bare: PGraph
     goal: frozenset
     states: Mapping[str, frozenset] = field(repr=False)
     task: Task = field(repr=False)
-    blocks: tuple = field(default=(), repr=False)
+    moves: tuple = field(default=(), repr=False)
+    prefix: str = "s"
+    atoms: tuple = field(default=(), repr=False)
     block_groups: Mapping[str, tuple] = field(default_factory=dict, repr=False)
     renamed: Mapping[str, str] = field(default_factory=dict, repr=False)
+
+    @cached_property
+    def _obs_names(self) -> list[list[str]]:
+        """Per state, the names of its obs vertices (in ``moves`` order)."""
+        tails: dict = {}
+        out = []
+        for i, row in enumerate(self.moves):
+            s = f"{self.prefix}{i}"
+            here = []
+            for a, _ in row:
+                tail = tails.get(a.term)
+                if tail is None:
+                    tail = tails[a.term] = "." + group_name(a.term)
+                here.append(s + tail)
+            out.append(here)
+        return out
+
+    @cached_property
+    def blocks(self) -> tuple:
+        """``blocks[i]``: state i's act vertex and its obs vertices."""
+        return tuple((f"{self.prefix}{i}", *obs) for i, obs in enumerate(self._obs_names))
+
+    @cached_property
+    def bare(self) -> PGraph:
+        """W without its groups (validated as it is built)."""
+        act = [f"{self.prefix}{i}" for i in range(len(self.moves))]
+        types: dict[str, str] = {}
+        edges = []
+        actions, observations = set(), set()
+        for i, (row, obs) in enumerate(zip(self.moves, self._obs_names)):
+            types[act[i]] = ACT
+            for (a, succ), o in zip(row, obs):
+                types[o] = OBS
+                actions.add(a.event)
+                edges.append(Edge(act[i], o, frozenset((a.event,))))
+                by_target: dict[int, list[str]] = {}
+                for label, j in succ.items():
+                    by_target.setdefault(j, []).append(label)
+                    observations.add(label)
+                edges.extend(Edge(o, act[j], frozenset(ls)) for j, ls in by_target.items())
+        # one Edge per (source, target) already: no merging needed (the graph is still validated)
+        return new_pgraph(types, [act[0]], edges, actions, observations)
 
     @cached_property
     def world(self) -> PGraph:
@@ -112,23 +161,25 @@ class Imported:
 
     def summary(self) -> dict:
         """Counts for a report: states, vertices, edges, goal states, groups, events."""
-        w = self.bare
+        actions, observations = set(), set()
+        vertices = edges = 0
+        for row in self.moves:
+            vertices += 1 + len(row)
+            edges += len(row)
+            for a, succ in row:
+                actions.add(a.term)
+                observations.update(succ)
+                edges += len(set(succ.values()))
         return {"domain": self.task.domain, "problem": self.task.problem,
-                "states": len(self.states), "vertices": len(w.vertices), "edges": len(w.edges),
+                "states": len(self.states), "vertices": vertices, "edges": edges,
                 "goal": len(self.goal), "groups": len(self.block_groups),
-                "actions": len(w.actions), "observations": len(w.observations)}
+                "actions": len(actions), "observations": len(observations)}
 
 
 def _describe(state: frozenset, limit: int = 6) -> str:
     atoms = sorted(term_text(a) for a in state)
     shown = ", ".join(atoms[:limit]) + (f", … ({len(atoms)} atoms)" if len(atoms) > limit else "")
     return "{" + shown + "}"
-
-
-@lru_cache(maxsize=1 << 14)
-def _change_label(added: frozenset, deleted: frozenset) -> str:
-    """:func:`outcome_label` of a change, cached: few distinct changes recur in many states."""
-    return outcome_label(deleted, added)
 
 
 def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX_STATES,
@@ -164,11 +215,19 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         a sensor model under which two outcomes of one (s, a) with the same
         label reach different states (naming the state, action and label).
     """
-    index: dict[frozenset, int] = {task.initial: 0}
+    atom_of = sorted(task.atoms)
+    bit = {x: 1 << k for k, x in enumerate(atom_of)}
+    start_mask = _mask(task.initial, bit)
+    index: dict[int, int] = {start_mask: 0}         # state (as a mask) → its number
     order: list[frozenset] = [task.initial]
+    masks: list[int] = [start_mask]
     moves: list[list[tuple]] = []           # per state: (action, {label: state index})
-    applicable = _applicability(task)
+    gen = Applicability(task, bit)
+    actions = task.actions
+    usable: list[list[int]] = [gen.initial(task.initial)]     # per state: applicable actions
+    came: list[tuple] = [()]                # per state but s0: (parent, added, deleted masks)
     fixed: dict = {}                        # action → outcomes, when they do not depend on s
+    labels: dict = {}                       # (added, deleted) masks → default label
     start = time.monotonic()
     shown = start
     i = 0
@@ -180,45 +239,46 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
             if progress is not None and now - shown >= 1.0:
                 progress(i, len(order), now - start)
                 shown = now
-        s = order[i]
+        s, S = order[i], masks[i]
+        if i:
+            parent, added, deleted = came[i]
+            usable.append(gen.child(usable[parent], added, deleted, s, S))
         row = []
-        for a in applicable(s):
-            try:
-                outs = fixed.get(a.term)
-                if outs is None:
-                    outs = outcomes(a.effect, s, max_states)
-                    if not _reads_state(a.effect):
-                        fixed[a.term] = outs
-            except TooManyOutcomes:
-                raise InputError(f"action {a.event} has more than {max_states} outcomes in the "
-                                 f"state {_describe(s)} (the limit --max-states {max_states} "
-                                 f"bounds them too)", file=task.problem_file, key="--max-states",
-                                 value=max_states) from None
-            targets: dict[str, frozenset] = {}
-            for o in outs:
-                t = successor(s, o)
-                label = (_change_label(t - s, s - t) if sensors is None
-                         else sensors.label(a.term, t))
-                other = targets.setdefault(label, t)
-                if other != t:
-                    differ = ", ".join(sorted(term_text(x) for x in other ^ t)[:6])
-                    raise InputError(
-                        f"the sensor model makes the world not state-determined: in the state "
-                        f"{_describe(s)}, action {a.event} has two outcomes with the same "
-                        f"observation {label} that reach different states (they differ in "
-                        f"{differ}); reveal an atom that tells them apart",
-                        file=sensors.file if sensors else None, value=label)
+        for n in usable[i]:
+            a = actions[n]
+            outs = fixed.get(n)
+            if outs is None:
+                outs = _outcome_masks(a, s, bit, task, max_states)
+                if not _reads_state(a.effect):
+                    fixed[n] = outs
+            targets: dict[str, tuple] = {}
+            for adds, dels, A, D in outs:
+                T = (S & ~D) | A                        # semantics.successor
+                if sensors is None:
+                    change = (A & ~S, D & S & ~A)       # added, deleted
+                    label = labels.get(change)
+                    if label is None:
+                        label = labels[change] = outcome_label(_atoms(change[1], atom_of),
+                                                               _atoms(change[0], atom_of))
+                else:
+                    label = sensors.label(a.term, (s - dels) | adds)
+                other = targets.setdefault(label, (T, adds, dels))
+                if other[0] != T:
+                    _not_determined(s, a, label, other[0] ^ T, atom_of, sensors)
             succ = {}
-            for label, t in targets.items():
-                if t not in index:
+            for label, (T, adds, dels) in targets.items():
+                j = index.get(T)
+                if j is None:
                     if len(order) >= max_states:
                         raise InputError(f"the problem has more than {max_states} reachable "
                                          f"states (the limit; raise it with --max-states)",
                                          file=task.problem_file, key="--max-states",
                                          value=max_states)
-                    index[t] = len(order)
-                    order.append(t)
-                succ[label] = index[t]
+                    j = index[T] = len(order)
+                    order.append((s - dels) | adds)
+                    masks.append(T)
+                    came.append((i, T & ~S, S & ~T))
+                succ[label] = j
             row.append((a, succ))
         moves.append(row)
         i += 1
@@ -226,47 +286,45 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
     return _build(task, order, moves, deadline)
 
 
+def _mask(atoms, bit: dict) -> int:
+    """The bit mask of ``atoms`` (those without a bit never hold: left out)."""
+    m = 0
+    for x in atoms:
+        m |= bit.get(x, 0)
+    return m
+
+
+def _atoms(mask: int, atom_of: list) -> frozenset:
+    return frozenset(atom_of[b] for b in bits(mask))
+
+
+def _outcome_masks(a, s: frozenset, bit: dict, task: Task, max_states: int) -> list[tuple]:
+    """The outcomes of action ``a`` in ``s``: (adds, deletes, their masks), in order."""
+    try:
+        pairs = outcomes(a.effect, s, max_states)
+    except TooManyOutcomes:
+        raise InputError(f"action {a.event} has more than {max_states} outcomes in the "
+                         f"state {_describe(s)} (the limit --max-states {max_states} "
+                         f"bounds them too)", file=task.problem_file, key="--max-states",
+                         value=max_states) from None
+    return [(adds, dels, _mask(adds, bit), _mask(dels, bit)) for adds, dels in pairs]
+
+
+def _not_determined(s: frozenset, a, label: str, differ: int, atom_of: list, sensors) -> None:
+    """Raise: two outcomes of ``a`` in ``s`` look alike (``label``) but reach other states."""
+    shown = ", ".join(sorted(term_text(atom_of[b]) for b in bits(differ))[:6])
+    raise InputError(
+        f"the sensor model makes the world not state-determined: in the state "
+        f"{_describe(s)}, action {a.event} has two outcomes with the same "
+        f"observation {label} that reach different states (they differ in "
+        f"{shown}); reveal an atom that tells them apart",
+        file=sensors.file if sensors else None, value=label)
+
+
 def _reads_state(effect) -> bool:
     """Whether the outcomes of ``effect`` depend on the state (it has a ``when``)."""
     kind = effect[0]
     return kind == "when" or (kind in ("and", "oneof") and any(map(_reads_state, effect[1])))
-
-
-def _applicability(task: Task):
-    """A function from a state to the ground actions applicable there, in ``task`` order.
-
-    Preconditions that are conjunctions of literals are tested as set
-    inclusions, and only when one of their positive atoms (the key) is in
-    the state; the others are evaluated by :func:`holds`.  The key is the
-    positive atom that the fewest actions' preconditions mention (ties: the
-    least atom), so an atom most states hold (``(handempty)``) is rarely a
-    key and a state wakes few actions that then fail their test.
-    """
-    literal = [(n, a, as_literals(a.precondition)) for n, a in enumerate(task.actions)]
-    uses: dict = {}
-    for _, _, lits in literal:
-        for atom in (lits[0] if lits else ()):
-            uses[atom] = uses.get(atom, 0) + 1
-    by_key: dict = {}
-    free = []
-    for n, a, lits in literal:
-        if lits is None:
-            free.append((n, a, None))
-        elif lits[0]:
-            key = min(lits[0], key=lambda x: (uses[x], x))
-            by_key.setdefault(key, []).append((n, a, lits))
-        else:
-            free.append((n, a, lits))
-
-    def applicable(s: frozenset) -> list:
-        found = [x for x in free]
-        for atom in s:
-            found.extend(by_key.get(atom, ()))
-        found.sort()                    # by task order: the numbers n are distinct
-        return [a for _, a, lits in found
-                if (holds(a.precondition, s) if lits is None
-                    else lits[0] <= s and not lits[1] & s)]
-    return applicable
 
 
 def _vertex_prefix(groups) -> str:
@@ -282,37 +340,14 @@ def _build(task: Task, order: list[frozenset], moves: list[list[tuple]],
     names = {a: group_name(a) for a in atoms}
     prefix = _vertex_prefix(names.values())
     act = [f"{prefix}{i}" for i in range(len(order))]
-    types: dict[str, str] = {}
-    edges = []
-    actions, observations = set(), set()
     members: dict[str, list[int]] = {names[a]: [] for a in atoms}     # group → states
-    blocks = []
-    suffix = {}
-    for i, (s, row) in enumerate(checked(zip(order, moves), deadline, "importing the PDDL "
-                                         "problem (building the world)", CHECK_EVERY)):
-        types[act[i]] = ACT
-        here = [act[i]]
-        for a, succ in row:
-            tail = suffix.get(a.term)
-            if tail is None:
-                tail = suffix[a.term] = "." + group_name(a.term)
-            o = act[i] + tail
-            types[o] = OBS
-            here.append(o)
-            actions.add(a.event)
-            edges.append(Edge(act[i], o, frozenset((a.event,))))
-            by_target: dict[int, list[str]] = {}
-            for label, j in succ.items():
-                by_target.setdefault(j, []).append(label)
-                observations.add(label)
-            edges.extend(Edge(o, act[j], frozenset(ls)) for j, ls in by_target.items())
-        blocks.append(tuple(here))
+    where = {a: members[names[a]] for a in atoms}
+    for i, s in enumerate(checked(order, deadline, "importing the PDDL problem (building the "
+                                  "world)", CHECK_EVERY)):
         for a in s:
-            members[names[a]].append(i)
-    # one Edge per (source, target) already: no merging needed (the graph is still validated)
-    world = new_pgraph(types, [act[0]], edges, actions, observations)
+            where[a].append(i)
     on_time(deadline, "importing the PDDL problem (building the world)")
     goal = frozenset(act[i] for i, s in enumerate(order) if holds(task.goal, s))
-    states = MappingProxyType({act[i]: s for i, s in enumerate(order)})
-    return Imported(world, goal, states, task, tuple(blocks),
+    states = MappingProxyType(dict(zip(act, order)))
+    return Imported(goal, states, task, tuple(moves), prefix, tuple(atoms),
                     MappingProxyType({g: tuple(ids) for g, ids in members.items()}))
