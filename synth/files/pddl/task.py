@@ -8,11 +8,15 @@ durative actions, …), always with an :class:`~synth.errors.InputError` that
 names the file, the place (``action move``, ``init``, ``goal``) and the
 offending value.
 
-Grounding binds each action schema's parameters to every tuple of objects
+Grounding binds each action schema's parameters to the tuples of objects
 of the right types and compiles precondition, effect and goal into ground
 formulas over *fluent* atoms (atoms of predicates that some effect
 changes): static atoms are decided at once from the initial state, so a
-ground action whose precondition is statically false is dropped.
+ground action whose precondition is statically false is dropped.  The
+tuples are extended one parameter at a time, and a static literal or
+equality of the precondition's top conjunction is tested as soon as its
+parameters are bound, so the bindings it rules out are never made (a
+4-parameter move over a 20 × 20 grid tries hundreds, not 160 000).
 Quantifiers are expanded over the objects, ``imply`` is rewritten, ``=``
 compares object names.
 
@@ -81,6 +85,10 @@ _NOTHING: tuple = ("and", ())
 
 #: How many parameter bindings grounding tries, over all action schemas, at most.
 MAX_GROUNDINGS = 1_000_000
+
+#: Past MAX_GROUNDINGS bindings, how many partial bindings (times MAX_GROUNDINGS) the
+#: search through the static literals may look at to find that fewer remain.
+_SEARCH_BUDGET = 4
 
 # Features the ``pddl`` grammar has no rule for: found by a scan of the text
 # so that the message can say which feature it is.
@@ -469,6 +477,84 @@ class _Grounder:
             self._fail("unsupported PDDL feature: numeric effects", str(e))
         self._fail(f"unsupported PDDL effect ({type(e).__name__})", str(e))
 
+    # -- bindings
+    def _static_literals(self, schema) -> list[tuple]:
+        """The precondition's conjuncts that are static literals or (in)equalities of the
+        parameters and constants: ``(depth, positive, predicate or "=", terms)``, ``depth``
+        the position of the last parameter they need (terms: ``(True, index)`` for a
+        parameter, ``(False, name)`` for a constant).  Anything this cannot read
+        exactly (an undeclared predicate, a wrong arity, another variable) is left to
+        :meth:`formula`."""
+        params = [str(p.name).lower() for p in schema.parameters]
+        todo, out = [schema.precondition], []
+        while todo:
+            f = todo.pop()
+            if isinstance(f, And):
+                todo.extend(f.operands)
+                continue
+            positive = not isinstance(f, Not)
+            g = f if positive else f.argument
+            if isinstance(g, EqualTo):
+                name, terms = "=", (g.left, g.right)
+            elif isinstance(g, Predicate):
+                name, terms = str(g.name).lower(), tuple(g.terms)
+                if name in self.fluents or self.predicates.get(name) != len(terms):
+                    continue
+            else:
+                continue
+            read = []
+            for t in terms:
+                t_name = str(t.name).lower()
+                if isinstance(t, Variable) and t_name in params:
+                    read.append((True, params.index(t_name)))
+                elif not isinstance(t, Variable) and t_name in self.objects:
+                    read.append((False, t_name))
+                else:
+                    break
+            else:
+                depth = max((i for var, i in read if var), default=-1)
+                if depth >= 0:
+                    out.append((depth, positive, name, tuple(read)))
+        return out
+
+    def _candidates(self, schema, budget: list | None) -> list[tuple] | None:
+        """The parameter bindings of ``schema`` (value tuples, in ``product`` order) that
+        its static literals do not rule out; only those can have a precondition that is
+        not statically false.  Bindings are extended one parameter at a time and each
+        static literal is tested as soon as its parameters are bound.  ``budget``
+        (``[n]``): give up (None) once n partial bindings in all have been looked at."""
+        domains = [self.objects_of(p.type_tags) for p in schema.parameters]
+        checks: list[list] = [[] for _ in domains]
+        for depth, positive, name, terms in self._static_literals(schema):
+            checks[depth].append((positive, name, terms))
+        static = self.static
+        out: list[tuple] = []
+        prefix: list[str] = []
+
+        def ok(tests) -> bool:
+            for positive, name, terms in tests:
+                args = tuple(prefix[x] if var else x for var, x in terms)
+                holds = args[0] == args[1] if name == "=" else (name, *args) in static
+                if holds != positive:
+                    return False
+            return True
+
+        def extend(k: int) -> bool:
+            if k == len(domains):
+                out.append(tuple(prefix))
+                return True
+            if budget is not None:
+                budget[0] -= len(domains[k])
+                if budget[0] < 0:
+                    return False
+            for value in domains[k]:
+                prefix.append(value)
+                if ok(checks[k]) and not extend(k + 1):
+                    return False
+                prefix.pop()
+            return True
+        return out if extend(0) else None
+
     # -- the task
     def ground(self) -> Task:
         self._where = (self.pfile, "goal")
@@ -477,6 +563,17 @@ class _Grounder:
         schemas = sorted(self.domain.actions, key=lambda a: str(a.name).lower())
         sizes = {str(a.name).lower(): _count(self.objects_of(v.type_tags) for v in a.parameters)
                  for a in schemas}
+        tries = {}
+        if sum(sizes.values()) > self.max_groundings:
+            # the static literals may leave few: count those, looking at a bounded number
+            budget = [_SEARCH_BUDGET * self.max_groundings]
+            for a in schemas:
+                found = self._candidates(a, budget)
+                if found is None:
+                    tries = {}
+                    break
+                tries[str(a.name).lower()] = found
+            sizes = {k: len(v) for k, v in tries.items()} or sizes
         if sum(sizes.values()) > self.max_groundings:
             worst = max(sizes, key=sizes.get)
             raise InputError(f"grounding needs {sum(sizes.values())} parameter bindings, more "
@@ -487,7 +584,11 @@ class _Grounder:
             name = str(schema.name).lower()
             self._where = (self.dfile, f"action {name}")
             params = [str(p.name).lower() for p in schema.parameters]
-            for values in product(*(self.objects_of(p.type_tags) for p in schema.parameters)):
+            domains = [self.objects_of(p.type_tags) for p in schema.parameters]
+            if all(domains):        # the first binding's errors, as if none were pruned
+                self.formula(schema.precondition, dict(zip(params, (d[0] for d in domains))))
+            found = tries.get(name)
+            for values in (found if found is not None else self._candidates(schema, None)):
                 binding = dict(zip(params, values))
                 pre = self.formula(schema.precondition, binding)
                 if pre is False:
