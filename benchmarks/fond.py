@@ -80,6 +80,12 @@ or ran out of ``--timeout`` (the larger problems of that domain are listed as
 ``not run (stop rule)``).  A timed-out row keeps the states found by then
 (from the progress lines) in ``note``.
 
+**Old against new** (``--compare OLD_SYNTH --only DOMAIN/PROBLEM ...``): the
+import of each named problem by the ``synth`` executable OLD_SYNTH (another
+checkout's environment) and by this one's, one process at a time, old first,
+each with ``--timeout``; the table gives both (states, wall and processor
+seconds) and whether the three files written are byte for byte the same.
+
 ``--import-only`` runs step 1 only (for item 3's measurement: does every
 problem with at most 100 000 states import within 10 s).  ``--budget S``
 stops starting new steps after S seconds (the rest is reported as not
@@ -601,6 +607,9 @@ def main(argv=None) -> int:
                     help="with --all: JSON-lines log of the rows, resumed from")
     ap.add_argument("--stop-after", type=int, default=None,
                     help="with --all: leave a domain after N consecutive over-limit/timeout")
+    ap.add_argument("--compare", default=None, metavar="OLD_SYNTH",
+                    help="import the --only problems with OLD_SYNTH and this synth, side by side")
+    ap.add_argument("--only", nargs="*", default=None, metavar="DOMAIN/PROBLEM")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "fond.md")
     args = ap.parse_args(argv)
     if args.pair_timeout is None:
@@ -616,6 +625,12 @@ def main(argv=None) -> int:
             ap.error("no such domain: " + ", ".join(sorted(unknown)))
         found = {d: found[d] for d in args.domains}
     missing = [p for d in found for p in found[d] if p.domain is None]
+    if args.compare:
+        text = compare(found, args, command, started)
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text)
+        print(text)
+        return 0
     if args.all:
         args.import_only = True
         rows = run_all(found, args, t0, stop_at)
@@ -639,6 +654,49 @@ def main(argv=None) -> int:
     write_report(args.out, text, rows)
     print(text)
     return 0
+
+
+def _import_once(exe: list[str], p: Problem, out: Path, args) -> tuple:
+    """(outcome, states, wall s, cpu s) of one import by the synth command ``exe``."""
+    cmd = exe + ["import-pddl", str(p.domain), str(p.problem), "-o", str(out), "--json",
+                 "--timeout", str(args.timeout), "--max-states", str(args.max_states)]
+    code, so, err, secs = run(cmd, args.timeout + 30, cpu=True)
+    if code != 0:
+        return classify(code, err), None, round(secs, 2), cpu_seconds(err)
+    return "ok", json.loads(so)["states"], round(secs, 2), cpu_seconds(err)
+
+
+def compare(found: dict[str, list[Problem]], args, command: str, started: str) -> str:
+    """Old and new import of each ``--only`` problem, side by side (a Markdown report)."""
+    by_name = {f"{d}/{p.name}": p for d, ps in found.items() for p in ps}
+    unknown = [n for n in args.only or () if n not in by_name]
+    if unknown:
+        raise SystemExit("no such problem: " + ", ".join(unknown))
+    old = [args.compare]
+    lines = ["# import-pddl, old against new (`benchmarks/fond.py --compare`)", "",
+             f"- date: {started} UTC", f"- machine: {machine()}",
+             f"- new: commit {git_commit(ROOT)}; old: `{args.compare}`",
+             f"- command: `{command}`", "",
+             "| problem | states | old | old wall s | old cpu s | new | new wall s | new cpu s "
+             "| cpu old/new | files |", "|" + "---|" * 10]
+    with tempfile.TemporaryDirectory(prefix="fond-cmp-") as tmp:
+        for name in args.only or ():
+            p = by_name[name]
+            a, b = Path(tmp) / "old", Path(tmp) / "new"
+            ro = _import_once(old, p, a, args)
+            rn = _import_once(synth_command(), p, b, args)
+            files = ("absent" if ro[0] != "ok" or rn[0] != "ok" else
+                     "same" if all((a / f).read_bytes() == (b / f).read_bytes()
+                                   for f in ("world.json", "states.json", "problem.json"))
+                     else "DIFFER")
+            ratio = f"{ro[3] / rn[3]:.1f}" if ro[3] and rn[3] else ""
+            lines.append(f"| {name} | {_cell(rn[1] if rn[1] is not None else ro[1])} | {ro[0]} "
+                         f"| {ro[2]} | {_cell(ro[3])} | {rn[0]} | {rn[2]} | {_cell(rn[3])} "
+                         f"| {ratio} | {files} |")
+            print(lines[-1], file=sys.stderr, flush=True)
+            shutil.rmtree(a, ignore_errors=True)
+            shutil.rmtree(b, ignore_errors=True)
+    return "\n".join(lines) + "\n"
 
 
 def write_report(out: Path, text: str, rows: list[Row]) -> None:

@@ -100,3 +100,42 @@ def test_private_predicate_and_oracle():
     assert fond.oracle(world, ["s2"]) == (True, True)
     world["edges"][2] = ["o0", "s2", "[b]"]      # s2 a dead end now, unless it is the goal
     assert fond.oracle(world, ["s1"]) == (False, False)
+
+
+def test_run_all_stop_rule_and_resume(tmp_path, monkeypatch):
+    """--all: round by round over the domains, a domain left after N consecutive
+    over-limit/timeout rows (an ok row in between resets the count), and a second run
+    takes the rows of the log instead of measuring them again."""
+    import argparse
+    fond = _fond()
+    for d, n in (("a", 5), ("b", 3)):
+        folder = tmp_path / "benchmarks" / d
+        folder.mkdir(parents=True)
+        (folder / "domain.pddl").write_text(_domain(d))
+        for i in range(n):
+            (folder / f"p{i}.pddl").write_text(_problem(f"p{i}", d, pad=i))
+    outcome = {("a", "p0"): "ok", ("a", "p1"): "over-limit", ("a", "p2"): "ok",
+               ("a", "p3"): "timeout", ("a", "p4"): "over-limit",
+               ("b", "p0"): "over-limit", ("b", "p1"): "timeout", ("b", "p2"): "ok"}
+    measured = []
+
+    def measure(p, args, work, stop_at):
+        measured.append((p.domain_name, p.name))
+        return fond.Row(p.domain_name, p.name, p.size, p.domain.name,
+                        outcome[(p.domain_name, p.name)])
+    monkeypatch.setattr(fond, "measure", measure)
+    args = argparse.Namespace(skip=0, log=tmp_path / "log.jsonl", stop_after=2, timeout=1,
+                              max_states=10, import_only=True)
+    found = fond.discover(tmp_path)
+    rows = fond.run_all(found, args, 0.0, float("inf"))
+    assert measured == [("a", "p0"), ("b", "p0"), ("a", "p1"), ("b", "p1"), ("a", "p2"),
+                        ("a", "p3"), ("a", "p4")]
+    assert [(r.domain, r.problem, r.import_status) for r in rows] == [
+        ("a", "p0", "ok"), ("a", "p1", "over-limit"), ("a", "p2", "ok"),
+        ("a", "p3", "timeout"), ("a", "p4", "over-limit"),
+        ("b", "p0", "over-limit"), ("b", "p1", "timeout"),
+        ("b", "p2", "not run (stop rule)")]
+    measured.clear()
+    again = fond.run_all(found, args, 0.0, float("inf"))
+    assert measured == []
+    assert [r.import_status for r in again] == [r.import_status for r in rows]
