@@ -239,7 +239,8 @@ def synth_command() -> list[str]:
 
 _CPU = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
         "u = resource.getrusage(resource.RUSAGE_CHILDREN); "
-        "sys.stderr.write(f'\\ncpu-seconds {u.ru_utime + u.ru_stime:.3f}\\n'); sys.exit(r.returncode)")
+        "sys.stderr.write(f'\\ncpu-seconds {u.ru_utime + u.ru_stime:.3f}\\n'); "
+        "sys.stderr.write(f'peak-rss-kb {u.ru_maxrss}\\n'); sys.exit(r.returncode)")
 
 
 def run(cmd: list[str], limit: float, cpu: bool = False) -> tuple[int | None, str, str, float]:
@@ -271,6 +272,12 @@ def cpu_seconds(err: str) -> float | None:
     return float(m.group(1)) if m else None
 
 
+def peak_mb(err: str) -> int | None:
+    """The peak resident memory (MB) the ``cpu`` wrapper of :func:`run` reported."""
+    m = re.search(r"^peak-rss-kb ([0-9]+)$", err, re.M)
+    return round(int(m.group(1)) / 1024) if m else None
+
+
 def _message(err: str) -> str:
     """The error line of a synth command's stderr (not its progress lines)."""
     lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
@@ -278,7 +285,8 @@ def _message(err: str) -> str:
         if ln.startswith("synth: error:") or ln.startswith("Error"):
             ln = ln.removeprefix("synth: error:").strip()
             return re.sub(r"^\S*/([^/\s]+\.pddl): ", r"\1: ", ln)[:240]
-    lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing)\b", ln)]
+    lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing|"
+                                                r"cpu-seconds|peak-rss-kb)\b", ln)]
     return lines[-1][:240] if lines else ""
 
 
@@ -657,13 +665,13 @@ def main(argv=None) -> int:
 
 
 def _import_once(exe: list[str], p: Problem, out: Path, args) -> tuple:
-    """(outcome, states, wall s, cpu s) of one import by the synth command ``exe``."""
+    """(outcome, states, wall s, cpu s, peak MB) of one import by the synth command ``exe``."""
     cmd = exe + ["import-pddl", str(p.domain), str(p.problem), "-o", str(out), "--json",
                  "--timeout", str(args.timeout), "--max-states", str(args.max_states)]
     code, so, err, secs = run(cmd, args.timeout + 30, cpu=True)
     if code != 0:
-        return classify(code, err), None, round(secs, 2), cpu_seconds(err)
-    return "ok", json.loads(so)["states"], round(secs, 2), cpu_seconds(err)
+        return classify(code, err), None, round(secs, 2), cpu_seconds(err), peak_mb(err)
+    return "ok", json.loads(so)["states"], round(secs, 2), cpu_seconds(err), peak_mb(err)
 
 
 def compare(found: dict[str, list[Problem]], args, command: str, started: str) -> str:
@@ -678,7 +686,7 @@ def compare(found: dict[str, list[Problem]], args, command: str, started: str) -
              f"- new: commit {git_commit(ROOT)}; old: `{args.compare}`",
              f"- command: `{command}`", "",
              "| problem | states | old | old wall s | old cpu s | new | new wall s | new cpu s "
-             "| cpu old/new | files |", "|" + "---|" * 10]
+             "| cpu old/new | peak MB old → new | files |", "|" + "---|" * 11]
     with tempfile.TemporaryDirectory(prefix="fond-cmp-") as tmp:
         for name in args.only or ():
             p = by_name[name]
@@ -692,7 +700,7 @@ def compare(found: dict[str, list[Problem]], args, command: str, started: str) -
             ratio = f"{ro[3] / rn[3]:.1f}" if ro[3] and rn[3] else ""
             lines.append(f"| {name} | {_cell(rn[1] if rn[1] is not None else ro[1])} | {ro[0]} "
                          f"| {ro[2]} | {_cell(ro[3])} | {rn[0]} | {rn[2]} | {_cell(rn[3])} "
-                         f"| {ratio} | {files} |")
+                         f"| {ratio} | {_cell(ro[4])} → {_cell(rn[4])} | {files} |")
             print(lines[-1], file=sys.stderr, flush=True)
             shutil.rmtree(a, ignore_errors=True)
             shutil.rmtree(b, ignore_errors=True)
