@@ -41,6 +41,10 @@ def reference_states(imp) -> str:
 def check(imp) -> None:
     assert world_text(imp) == reference_world(imp)
     assert states_text(imp) == reference_states(imp)
+    w = imp.bare                # the counts of the summary are those of the p-graph
+    counts = imp.summary()
+    assert (counts["vertices"], counts["edges"], counts["actions"], counts["observations"]) \
+        == (len(w.vertices), len(w.edges), len(w.actions), len(w.observations))
     # and what is written reads back as the validated world with its groups
     obj = json.loads(world_text(imp))
     groups = {g: sorted(v for i in ids for v in obj["blocks"][i])
