@@ -28,7 +28,7 @@ integer operation).
 
 Functions
 ---------
-applicable_in, bits
+applicable_in, atoms_of, bits
 
 Classes
 -------
@@ -42,7 +42,7 @@ from typing import Iterable
 from synth.files.pddl.semantics import as_literals, holds
 from synth.files.pddl.task import Task
 
-__all__ = ["Applicability", "applicable_in", "bits"]
+__all__ = ["Applicability", "applicable_in", "atoms_of", "bits"]
 
 
 def applicable_in(task: Task, state: frozenset) -> list[int]:
@@ -50,17 +50,17 @@ def applicable_in(task: Task, state: frozenset) -> list[int]:
     return [n for n, a in enumerate(task.actions) if holds(a.precondition, state)]
 
 
-def _atoms_of(formula: object) -> Iterable[tuple]:
+def atoms_of(formula: object) -> Iterable[tuple]:
     """Every atom a ground formula mentions."""
     if formula is True or formula is False:
         return
     if formula[0] == "atom":
         yield formula[1]
     elif formula[0] == "not":
-        yield from _atoms_of(formula[1])
+        yield from atoms_of(formula[1])
     else:
         for f in formula[1]:
-            yield from _atoms_of(f)
+            yield from atoms_of(f)
 
 
 def bits(mask: int) -> Iterable[int]:
@@ -87,14 +87,14 @@ class Applicability:
         self.task = task
         width = max(bit.values(), default=1).bit_length()
         self.literals: list = []    # per action: (positive mask, negative mask) or None
-        self.up: list = [[] for _ in range(width)]      # bit → literal actions, positive
-        self.down: list = [[] for _ in range(width)]    # bit → literal actions, negative
+        self.up: list = [[] for _ in range(width)]      # bit → (n, pos, neg), positive there
+        self.down: list = [[] for _ in range(width)]    # bit → (n, pos, neg), negative there
         self.other: list = [[] for _ in range(width)]   # bit → the other actions
         for n, a in enumerate(task.actions):
             lits = as_literals(a.precondition)
             if lits is None:
                 self.literals.append(None)
-                for atom in set(_atoms_of(a.precondition)):
+                for atom in set(atoms_of(a.precondition)):
                     if atom in bit:
                         self.other[bit[atom].bit_length() - 1].append(n)
                 continue
@@ -105,9 +105,9 @@ class Applicability:
             neg = sum(bit[x] for x in lits[1] if x in bit)
             self.literals.append((pos, neg))
             for b in bits(pos):
-                self.up[b].append(n)
+                self.up[b].append((n, pos, neg))
             for b in bits(neg):
-                self.down[b].append(n)
+                self.down[b].append((n, pos, neg))
 
     def initial(self, state: frozenset) -> list[int]:
         return applicable_in(self.task, state)
@@ -115,25 +115,21 @@ class Applicability:
     def child(self, parent: list[int], added: int, deleted: int, state: frozenset,
               mask: int) -> list[int]:
         up, down, other, literals = self.up, self.down, self.other, self.literals
-        woken: set = set()
-        for b in bits(added):
-            woken.update(up[b])
-            woken.update(other[b])
+        found: set = set()
+        retest: set = set()         # the other actions that mention a changed atom
+        for b in bits(added):       # literal actions that may have become true
+            found.update([n for n, p, q in up[b] if mask & p == p and not mask & q])
+            retest.update(other[b])
         for b in bits(deleted):
-            woken.update(down[b])
-            woken.update(other[b])
-        found = []
-        for n in parent:
-            if n in woken:
-                continue
+            found.update([n for n, p, q in down[b] if mask & p == p and not mask & q])
+            retest.update(other[b])
+        for n in parent:            # those that held: do they still?
             lits = literals[n]
-            if lits is None or not (lits[0] & deleted or lits[1] & added):
-                found.append(n)
+            if lits is None:
+                if n not in retest:
+                    found.add(n)
+            elif not (lits[0] & deleted or lits[1] & added):
+                found.add(n)
         actions = self.task.actions
-        for n in woken:
-            lits = literals[n]
-            if (holds(actions[n].precondition, state) if lits is None
-                    else mask & lits[0] == lits[0] and not mask & lits[1]):
-                found.append(n)
-        found.sort()
-        return found
+        found.update([n for n in retest if holds(actions[n].precondition, state)])
+        return sorted(found)

@@ -63,7 +63,7 @@ from synth.errors import InputError
 from synth.files.pddl.names import group_name, term_text
 from synth.files.limits import checked, on_time
 from synth.files.pddl.observations import Sensors, outcome_label
-from synth.files.pddl.applicable import Applicability, bits
+from synth.files.pddl.applicable import Applicability, atoms_of, bits
 from synth.files.pddl.semantics import TooManyOutcomes, holds, outcomes
 from synth.files.pddl.task import Task
 from synth.model.ops import new_pgraph
@@ -226,7 +226,8 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
     actions = task.actions
     usable: list[list[int]] = [gen.initial(task.initial)]     # per state: applicable actions
     came: list[tuple] = [()]                # per state but s0: (parent, added, deleted masks)
-    fixed: dict = {}                        # action → outcomes, when they do not depend on s
+    conditions: dict = {}                   # action → mask of the atoms its whens read
+    fixed: dict = {}                        # (action, those atoms of s) → outcomes
     labels: dict = {}                       # (added, deleted) masks → default label
     start = time.monotonic()
     shown = start
@@ -246,11 +247,13 @@ def explore(task: Task, sensors: Sensors | None = None, *, max_states: int = MAX
         row = []
         for n in usable[i]:
             a = actions[n]
-            outs = fixed.get(n)
+            reads = conditions.get(n)
+            if reads is None:
+                reads = conditions[n] = _mask(_condition_atoms(a.effect), bit)
+            key = (n, S & reads)        # the outcomes depend on these atoms only
+            outs = fixed.get(key)
             if outs is None:
-                outs = _outcome_masks(a, s, bit, task, max_states)
-                if not _reads_state(a.effect):
-                    fixed[n] = outs
+                outs = fixed[key] = _outcome_masks(a, s, bit, task, max_states)
             targets: dict[str, tuple] = {}
             for adds, dels, A, D in outs:
                 T = (S & ~D) | A                        # semantics.successor
@@ -321,10 +324,19 @@ def _not_determined(s: frozenset, a, label: str, differ: int, atom_of: list, sen
         file=sensors.file if sensors else None, value=label)
 
 
-def _reads_state(effect) -> bool:
-    """Whether the outcomes of ``effect`` depend on the state (it has a ``when``)."""
-    kind = effect[0]
-    return kind == "when" or (kind in ("and", "oneof") and any(map(_reads_state, effect[1])))
+def _condition_atoms(effect) -> set:
+    """The atoms the ``when`` conditions of ``effect`` read: its outcomes in a state
+    depend on those atoms of the state only."""
+    out: set = set()
+    todo = [effect]
+    while todo:
+        e = todo.pop()
+        if e[0] == "when":
+            out.update(atoms_of(e[1]))
+            todo.append(e[2])
+        elif e[0] in ("and", "oneof"):
+            todo.extend(e[1])
+    return out
 
 
 def _vertex_prefix(groups) -> str:
