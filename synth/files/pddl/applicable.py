@@ -71,6 +71,24 @@ def bits(mask: int) -> Iterable[int]:
         mask ^= low
 
 
+def _grouped(b: int, actions: list[tuple]) -> list[tuple]:
+    """The literal actions ``(n, pos, neg)`` woken by bit ``b``, grouped by one more positive
+    atom each must have: ``[(mask of that atom, or 0, [actions])]``.  The atom is, of
+    the action's positive atoms other than ``b``, the one fewest of ``actions`` have, so
+    a group is skipped whole when its atom is false (one test instead of one per action:
+    an atom like ``(next-choose)`` in every precondition wakes hundreds)."""
+    count: dict = {}
+    for _, pos, _ in actions:
+        for c in bits(pos & ~(1 << b)):
+            count[c] = count.get(c, 0) + 1
+    groups: dict = {}
+    for x in actions:
+        rest = list(bits(x[1] & ~(1 << b)))
+        c = (1 << min(rest, key=lambda c: (count[c], c))) if rest else 0
+        groups.setdefault(c, []).append(x)
+    return list(groups.items())
+
+
 class Applicability:
     """The applicable actions (numbers into ``task.actions``) of states, from a parent's.
 
@@ -108,6 +126,8 @@ class Applicability:
                 self.up[b].append((n, pos, neg))
             for b in bits(neg):
                 self.down[b].append((n, pos, neg))
+        self.up = [_grouped(b, xs) for b, xs in enumerate(self.up)]
+        self.down = [_grouped(b, xs) for b, xs in enumerate(self.down)]
 
     def initial(self, state: frozenset) -> list[int]:
         return applicable_in(self.task, state)
@@ -118,10 +138,14 @@ class Applicability:
         found: set = set()
         retest: set = set()         # the other actions that mention a changed atom
         for b in bits(added):       # literal actions that may have become true
-            found.update([n for n, p, q in up[b] if mask & p == p and not mask & q])
+            for c, xs in up[b]:
+                if mask & c == c:
+                    found.update([n for n, p, q in xs if mask & p == p and not mask & q])
             retest.update(other[b])
         for b in bits(deleted):
-            found.update([n for n, p, q in down[b] if mask & p == p and not mask & q])
+            for c, xs in down[b]:
+                if mask & c == c:
+                    found.update([n for n, p, q in xs if mask & p == p and not mask & q])
             retest.update(other[b])
         for n in parent:            # those that held: do they still?
             lits = literals[n]
