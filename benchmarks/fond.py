@@ -570,6 +570,8 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
                  + (", ".join(f"{r.domain}/{r.problem} ({r.states} states, {r.import_s} s, cpu {r.import_cpu} s)" for r in slow)
                     or "none"))
     lines.append("")
+    if getattr(args, "all", False):
+        lines += summary(rows)
     head = ["domain", "problem", "bytes", "import", "states", "vertices", "import s", "cpu s",
             "states/s"]
     if not args.import_only:
@@ -593,6 +595,37 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
         lines += ["", "Problems without a domain file (not run): "
                   + ", ".join(f"{p.domain_name}/{p.name} ({p.note})" for p in missing)]
     return "\n".join(lines) + "\n"
+
+
+def summary(rows: list[Row]) -> list[str]:
+    """Markdown lines: processor-time figures and one row per domain (for ``--all``)."""
+    ok = [r for r in rows if r.import_status == "ok" and r.import_cpu]
+    big = [r for r in ok if r.states >= 10_000]
+    out = [f"- CPU > 10 s among the imported: "
+           f"{sum(r.import_cpu > 10 for r in ok)}; wall > 10 s: {sum(r.import_s > 10 for r in ok)}"
+           f" (the machine's load makes wall time 2–4 × the CPU time)"]
+    if big:
+        rate = sum(r.states for r in big) / sum(r.import_cpu for r in big)
+        out.append(f"- states per CPU second, whole process (start-up, parsing, grounding, "
+                   f"exploring, writing), over the {len(big)} imports of ≥ 10 000 states: "
+                   f"{rate:.0f} (their median: "
+                   f"{sorted(r.states / r.import_cpu for r in big)[len(big) // 2]:.0f})")
+    out += ["", "| domain | problems | imported | over the state limit | over the binding limit "
+            "| timeout | other | not run | largest imported (states) | most CPU s (problem) |",
+            "|" + "---|" * 10]
+    for d in dict.fromkeys(r.domain for r in rows):
+        rs = [r for r in rows if r.domain == d]
+        imp = [r for r in rs if r.import_status == "ok"]
+        count = {k: sum(r.import_status == k for r in rs)
+                 for k in ("ok", "over-limit", "over-bindings", "timeout")}
+        waiting = sum(r.import_status.startswith("not run") for r in rs)
+        other = len(rs) - sum(count.values()) - waiting
+        largest = max((r.states for r in imp), default="")
+        worst = max(imp, key=lambda r: r.import_cpu or 0, default=None)
+        out.append(f"| {d} | {len(rs)} | {count['ok']} | {count['over-limit']} "
+                   f"| {count['over-bindings']} | {count['timeout']} | {other} | {waiting} "
+                   f"| {largest} | {f'{worst.import_cpu} ({worst.problem})' if worst else ''} |")
+    return out + [""]
 
 
 def main(argv=None) -> int:
