@@ -525,8 +525,11 @@ class _Grounder:
         (``[n]``): give up (None) once n partial bindings in all have been looked at."""
         domains = [self.objects_of(p.type_tags) for p in schema.parameters]
         checks: list[list] = [[] for _ in domains]
+        values: list = [None] * len(domains)   # depth → (key terms, {key: values}) or None
         for depth, positive, name, terms in self._static_literals(schema):
             checks[depth].append((positive, name, terms))
+            if positive and name != "=" and values[depth] is None:
+                values[depth] = self._values_index(name, terms, depth, domains[depth])
         static = self.static
         out: list[tuple] = []
         prefix: list[str] = []
@@ -543,17 +546,45 @@ class _Grounder:
             if k == len(domains):
                 out.append(tuple(prefix))
                 return True
+            if values[k] is None:
+                here = domains[k]
+            else:                   # the values a static atom allows, given the prefix
+                key_terms, index = values[k]
+                here = index.get(tuple(prefix[x] if var else x for var, x in key_terms), ())
             if budget is not None:
-                budget[0] -= len(domains[k])
+                budget[0] -= len(here)
                 if budget[0] < 0:
                     return False
-            for value in domains[k]:
+            for value in here:
                 prefix.append(value)
                 if ok(checks[k]) and not extend(k + 1):
                     return False
                 prefix.pop()
             return True
         return out if extend(0) else None
+
+    def _values_index(self, name: str, terms: tuple, depth: int, domain: list) -> tuple:
+        """For a static literal ``name(terms)`` whose last parameter is ``depth``: (the
+        terms that make its key, key → the values of parameter ``depth`` in the static
+        atoms of ``name`` with that key, in ``domain`` order).  Only a superset of the
+        values that pass the literal (a parameter used twice is tested by ``ok``)."""
+        at = next(j for j, (var, x) in enumerate(terms) if var and x == depth)
+        keys = [j for j, (var, x) in enumerate(terms) if not (var and x == depth)]
+        rank = {v: i for i, v in enumerate(domain)}
+        index: dict = {}
+        for atom in self._static_of(name):
+            args = atom[1:]
+            if args[at] in rank:
+                index.setdefault(tuple(args[j] for j in keys), set()).add(args[at])
+        return (tuple(terms[j] for j in keys),
+                {k: sorted(vs, key=rank.__getitem__) for k, vs in index.items()})
+
+    def _static_of(self, name: str) -> list:
+        if not hasattr(self, "_static_by_name"):
+            self._static_by_name: dict = {}
+            for atom in self.static:
+                self._static_by_name.setdefault(atom[0], []).append(atom)
+        return self._static_by_name.get(name, [])
 
     # -- the task
     def ground(self) -> Task:
