@@ -42,7 +42,8 @@ environment) with a time limit, so a slow problem cannot hang the run:
    states, vertices, edges, wall seconds (of the whole process, so parsing
    and writing included) its processor time (``cpu s``: the machine is shared, so wall time
    varies with the load) and states per second; or the error, classified as
-   ``over-limit`` (more than N states or outcomes), ``unsupported`` (a PDDL
+   ``over-limit`` (more than N states or outcomes), ``over-bindings`` (the
+   grounder's limit on the parameter bindings of the actions), ``unsupported`` (a PDDL
    feature synth refuses by name), ``timeout`` (exit 3), ``error`` (any
    other exit 2: the first line of the message is kept).
 2. ``synth closure --json`` under ``--solution strong`` and
@@ -68,6 +69,23 @@ environment) with a time limit, so a slow problem cannot hang the run:
    through such actions, to the goal); compared with synth's two answers.
    Skipped above ``--oracle-states`` states.
 
+**The whole collection** (``--all --log FILE [--stop-after N]``, implies
+``--import-only``): every problem of every domain, one process at a time,
+round by round (the smallest problem of each domain, then the second
+smallest of each, ...), each row appended to the JSON-lines ``--log`` as it
+is done, so a stopped run resumes where it was (problems already in the log
+are not run again).  With ``--stop-after N`` a domain is left after N
+consecutive problems that were refused for more than ``--max-states`` states
+or ran out of ``--timeout`` (the larger problems of that domain are listed as
+``not run (stop rule)``).  A timed-out row keeps the states found by then
+(from the progress lines) in ``note``.
+
+**Old against new** (``--compare OLD_SYNTH --only DOMAIN/PROBLEM ...``): the
+import of each named problem by the ``synth`` executable OLD_SYNTH (another
+checkout's environment) and by this one's, one process at a time, old first,
+each with ``--timeout``; the table gives both (states, wall and processor
+seconds) and whether the three files written are byte for byte the same.
+
 ``--import-only`` runs step 1 only (for item 3's measurement: does every
 problem with at most 100 000 states import within 10 s).  ``--budget S``
 stops starting new steps after S seconds (the rest is reported as not
@@ -87,6 +105,7 @@ import os
 import platform
 import re
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
@@ -220,7 +239,8 @@ def synth_command() -> list[str]:
 
 _CPU = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
         "u = resource.getrusage(resource.RUSAGE_CHILDREN); "
-        "sys.stderr.write(f'\\ncpu-seconds {u.ru_utime + u.ru_stime:.3f}\\n'); sys.exit(r.returncode)")
+        "sys.stderr.write(f'\\ncpu-seconds {u.ru_utime + u.ru_stime:.3f}\\n'); "
+        "sys.stderr.write(f'peak-rss-kb {u.ru_maxrss}\\n'); sys.exit(r.returncode)")
 
 
 def run(cmd: list[str], limit: float, cpu: bool = False) -> tuple[int | None, str, str, float]:
@@ -252,6 +272,12 @@ def cpu_seconds(err: str) -> float | None:
     return float(m.group(1)) if m else None
 
 
+def peak_mb(err: str) -> int | None:
+    """The peak resident memory (MB) the ``cpu`` wrapper of :func:`run` reported."""
+    m = re.search(r"^peak-rss-kb ([0-9]+)$", err, re.M)
+    return round(int(m.group(1)) / 1024) if m else None
+
+
 def _message(err: str) -> str:
     """The error line of a synth command's stderr (not its progress lines)."""
     lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
@@ -259,7 +285,8 @@ def _message(err: str) -> str:
         if ln.startswith("synth: error:") or ln.startswith("Error"):
             ln = ln.removeprefix("synth: error:").strip()
             return re.sub(r"^\S*/([^/\s]+\.pddl): ", r"\1: ", ln)[:240]
-    lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing)\b", ln)]
+    lines = [ln for ln in lines if not re.match(r"(exploring|grounding|parsing|writing|"
+                                                r"cpu-seconds|peak-rss-kb)\b", ln)]
     return lines[-1][:240] if lines else ""
 
 
@@ -267,7 +294,9 @@ def classify(code: int | None, err: str) -> str:
     if code is None or code == 3:
         return "timeout"
     low = err.lower()
-    if "more than" in low and ("states" in low or "outcomes" in low or "bindings" in low):
+    if "more than" in low and "bindings" in low:
+        return "over-bindings"
+    if "more than" in low and ("states" in low or "outcomes" in low):
         return "over-limit"
     if any(w in low for w in ("not supported", "unsupported", "refused", "synth reads", "does not support")):
         return "unsupported"
@@ -424,6 +453,9 @@ def measure(p: Problem, args, work: Path, stop_at: float) -> Row:
         row.import_status = classify(code, err)
         row.message = (_message(err) if code is not None
                        else f"killed after {secs:.0f} s (past its own --timeout)")
+        found = re.findall(r"exploring: (\d+) states expanded, (\d+) found", err)
+        if row.import_status == "timeout" and found:
+            row.message += f" ({found[-1][1]} states found, {found[-1][0]} expanded by then)"
         return row
     info = json.loads(so)
     row.import_status = "ok"
@@ -538,6 +570,8 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
                  + (", ".join(f"{r.domain}/{r.problem} ({r.states} states, {r.import_s} s, cpu {r.import_cpu} s)" for r in slow)
                     or "none"))
     lines.append("")
+    if getattr(args, "all", False):
+        lines += summary(rows)
     head = ["domain", "problem", "bytes", "import", "states", "vertices", "import s", "cpu s",
             "states/s"]
     if not args.import_only:
@@ -563,6 +597,37 @@ def report(rows: list[Row], args, command: str, started: str, wall: float, missi
     return "\n".join(lines) + "\n"
 
 
+def summary(rows: list[Row]) -> list[str]:
+    """Markdown lines: processor-time figures and one row per domain (for ``--all``)."""
+    ok = [r for r in rows if r.import_status == "ok" and r.import_cpu]
+    big = [r for r in ok if r.states >= 10_000]
+    out = [f"- CPU > 10 s among the imported: "
+           f"{sum(r.import_cpu > 10 for r in ok)}; wall > 10 s: {sum(r.import_s > 10 for r in ok)}"
+           f" (the machine's load makes wall time 2–4 × the CPU time)"]
+    if big:
+        rate = sum(r.states for r in big) / sum(r.import_cpu for r in big)
+        out.append(f"- states per CPU second, whole process (start-up, parsing, grounding, "
+                   f"exploring, writing), over the {len(big)} imports of ≥ 10 000 states: "
+                   f"{rate:.0f} (their median: "
+                   f"{sorted(r.states / r.import_cpu for r in big)[len(big) // 2]:.0f})")
+    out += ["", "| domain | problems | imported | over the state limit | over the binding limit "
+            "| timeout | other | not run | largest imported (states) | most CPU s (problem) |",
+            "|" + "---|" * 10]
+    for d in dict.fromkeys(r.domain for r in rows):
+        rs = [r for r in rows if r.domain == d]
+        imp = [r for r in rs if r.import_status == "ok"]
+        count = {k: sum(r.import_status == k for r in rs)
+                 for k in ("ok", "over-limit", "over-bindings", "timeout")}
+        waiting = sum(r.import_status.startswith("not run") for r in rs)
+        other = len(rs) - sum(count.values()) - waiting
+        largest = max((r.states for r in imp), default="")
+        worst = max(imp, key=lambda r: r.import_cpu or 0, default=None)
+        out.append(f"| {d} | {len(rs)} | {count['ok']} | {count['over-limit']} "
+                   f"| {count['over-bindings']} | {count['timeout']} | {other} | {waiting} "
+                   f"| {largest} | {f'{worst.import_cpu} ({worst.problem})' if worst else ''} |")
+    return out + [""]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("path", type=Path)
@@ -577,6 +642,15 @@ def main(argv=None) -> int:
     ap.add_argument("--budget", type=float, default=None, help="start no step after S seconds")
     ap.add_argument("--import-only", action="store_true")
     ap.add_argument("--skip-pair", action="store_true", help="no find-pair step")
+    ap.add_argument("--all", action="store_true",
+                    help="every problem, round by round over the domains (implies --import-only)")
+    ap.add_argument("--log", type=Path, default=None,
+                    help="with --all: JSON-lines log of the rows, resumed from")
+    ap.add_argument("--stop-after", type=int, default=None,
+                    help="with --all: leave a domain after N consecutive over-limit/timeout")
+    ap.add_argument("--compare", default=None, metavar="OLD_SYNTH",
+                    help="import the --only problems with OLD_SYNTH and this synth, side by side")
+    ap.add_argument("--only", nargs="*", default=None, metavar="DOMAIN/PROBLEM")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "fond.md")
     args = ap.parse_args(argv)
     if args.pair_timeout is None:
@@ -591,8 +665,20 @@ def main(argv=None) -> int:
         if unknown:
             ap.error("no such domain: " + ", ".join(sorted(unknown)))
         found = {d: found[d] for d in args.domains}
-    chosen = [p for d in found for p in smallest(found[d], args.k, args.skip)]
     missing = [p for d in found for p in found[d] if p.domain is None]
+    if args.compare:
+        text = compare(found, args, command, started)
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text)
+        print(text)
+        return 0
+    if args.all:
+        args.import_only = True
+        rows = run_all(found, args, t0, stop_at)
+        text = report(rows, args, command, started, time.monotonic() - t0, missing)
+        write_report(args.out, text, rows)
+        return 0
+    chosen = [p for d in found for p in smallest(found[d], args.k, args.skip)]
     lock = threading.Lock()
     with tempfile.TemporaryDirectory(prefix="fond-") as tmp:
         def one(p):
@@ -606,15 +692,118 @@ def main(argv=None) -> int:
         with ThreadPoolExecutor(max(1, args.jobs)) as pool:
             rows = list(pool.map(one, chosen))
     text = report(rows, args, command, started, time.monotonic() - t0, missing)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as f:
+    write_report(args.out, text, rows)
+    print(text)
+    return 0
+
+
+def _import_once(exe: list[str], p: Problem, out: Path, args) -> tuple:
+    """(outcome, states, wall s, cpu s, peak MB) of one import by the synth command ``exe``."""
+    cmd = exe + ["import-pddl", str(p.domain), str(p.problem), "-o", str(out), "--json",
+                 "--timeout", str(args.timeout), "--max-states", str(args.max_states)]
+    code, so, err, secs = run(cmd, args.timeout + 30, cpu=True)
+    if code != 0:
+        return classify(code, err), None, round(secs, 2), cpu_seconds(err), peak_mb(err)
+    return "ok", json.loads(so)["states"], round(secs, 2), cpu_seconds(err), peak_mb(err)
+
+
+def compare(found: dict[str, list[Problem]], args, command: str, started: str) -> str:
+    """Old and new import of each ``--only`` problem, side by side (a Markdown report)."""
+    by_name = {f"{d}/{p.name}": p for d, ps in found.items() for p in ps}
+    unknown = [n for n in args.only or () if n not in by_name]
+    if unknown:
+        raise SystemExit("no such problem: " + ", ".join(unknown))
+    old = [args.compare]
+    lines = ["# import-pddl, old against new (`benchmarks/fond.py --compare`)", "",
+             f"- date: {started} UTC", f"- machine: {machine()}",
+             f"- new: commit {git_commit(ROOT)}; old: `{args.compare}`",
+             f"- command: `{command}`", "",
+             "| problem | states | old | old wall s | old cpu s | new | new wall s | new cpu s "
+             "| cpu old/new | peak MB old → new | files |", "|" + "---|" * 11]
+    with tempfile.TemporaryDirectory(prefix="fond-cmp-") as tmp:
+        for name in args.only or ():
+            p = by_name[name]
+            a, b = Path(tmp) / "old", Path(tmp) / "new"
+            ro = _import_once(old, p, a, args)
+            rn = _import_once(synth_command(), p, b, args)
+            files = ("absent" if ro[0] != "ok" or rn[0] != "ok" else
+                     "same" if all((a / f).read_bytes() == (b / f).read_bytes()
+                                   for f in ("world.json", "states.json", "problem.json"))
+                     else "DIFFER")
+            ratio = f"{ro[3] / rn[3]:.1f}" if ro[3] and rn[3] else ""
+            lines.append(f"| {name} | {_cell(rn[1] if rn[1] is not None else ro[1])} | {ro[0]} "
+                         f"| {ro[2]} | {_cell(ro[3])} | {rn[0]} | {rn[2]} | {_cell(rn[3])} "
+                         f"| {ratio} | {_cell(ro[4])} → {_cell(rn[4])} | {files} |")
+            print(lines[-1], file=sys.stderr, flush=True)
+            shutil.rmtree(a, ignore_errors=True)
+            shutil.rmtree(b, ignore_errors=True)
+    return "\n".join(lines) + "\n"
+
+
+def write_report(out: Path, text: str, rows: list[Row]) -> None:
+    """The Markdown report at ``out`` and the CSV of ``rows`` beside it."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
         for r in rows:
             w.writerow([_cell(getattr(r, c)) for c in COLUMNS])
-    print(text)
-    return 0
+
+
+STOPPING = ("over-limit", "timeout")
+
+
+def run_all(found: dict[str, list[Problem]], args, t0: float, stop_at: float) -> list[Row]:
+    """Every problem (after ``--skip``), round by round over the domains, logged and resumable.
+
+    Rows already in ``args.log`` are taken from it, not run again.  A
+    domain is left after ``args.stop_after`` consecutive rows in
+    :data:`STOPPING`; its remaining problems get the status ``not run (stop
+    rule)``.  Returns the rows in the order domain, then problem size.
+    """
+    order = {d: smallest(ps, len(ps), args.skip) for d, ps in found.items()}
+    done: dict[tuple[str, str], Row] = {}
+    if args.log and args.log.exists():
+        for line in args.log.read_text().splitlines():
+            if line.strip():
+                d = json.loads(line)
+                d.pop("extra", None)
+                done[(d["domain"], str(d["problem_path"]))] = Row(**{k: d[k] for k in COLUMNS})
+    log = open(args.log, "a") if args.log else None
+    streak = {d: 0 for d in order}
+    rows: dict[tuple[str, str], Row] = {}
+    depth = max((len(ps) for ps in order.values()), default=0)
+    with tempfile.TemporaryDirectory(prefix="fond-") as tmp:
+        for i in range(depth):
+            for d, ps in order.items():
+                if i >= len(ps):
+                    continue
+                p = ps[i]
+                key = (d, str(p.problem))
+                if args.stop_after and streak[d] >= args.stop_after:
+                    rows[key] = Row(d, p.name, p.size, p.domain.name if p.domain else "",
+                                    "not run (stop rule)")
+                    continue
+                r = done.get(key)
+                if r is None:
+                    if time.monotonic() > stop_at:
+                        rows[key] = Row(d, p.name, p.size, import_status="not run")
+                        continue
+                    r = measure(p, args, Path(tmp), stop_at)
+                    shutil.rmtree(Path(tmp) / f"{p.domain_name}__{p.name}", ignore_errors=True)
+                    if log:
+                        log.write(json.dumps({**{c: getattr(r, c) for c in COLUMNS},
+                                              "problem_path": str(p.problem)}) + "\n")
+                        log.flush()
+                    print(f"[{time.monotonic() - t0:6.0f} s] {d}/{p.name}: {r.import_status} "
+                          f"{r.states} states {r.import_s} s cpu {r.import_cpu} {r.message}",
+                          file=sys.stderr, flush=True)
+                rows[key] = r
+                streak[d] = streak[d] + 1 if r.import_status in STOPPING else 0
+    if log:
+        log.close()
+    return [rows[(d, str(p.problem))] for d, ps in order.items() for p in ps]
 
 
 if __name__ == "__main__":
