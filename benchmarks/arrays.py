@@ -14,9 +14,17 @@ the nondeterministic N) as MODEL §5 files: ``world.json``, ``plan.json``,
 (old, new, libFAUDES) for ``--repeat`` rounds:
 
 - ``synth closure problem.json`` and ``synth check problem.json`` (D = P),
-  human output to /dev/null, at every size;
+  human output to /dev/null, at every size, and ``check`` with the ``world``
+  observer (``problem-world.json``: the same problem with ``"observer":
+  "world"``);
+- ``synth union world.json plan.json -o FILE``, ``synth compare world.json
+  plan.json``, ``synth solves`` of ``problem-solves.json`` (goal ∪ terminal:
+  the whole of P ⊗ W is searched, and a cycle found) and of
+  ``problem-cyclic.json`` (the same, strong-cyclic), and ``synth closure
+  problem.json --solution strong-cyclic``, at every size (``--commands``
+  picks rows by command);
 - ``synth sde nondet.json -o FILE`` and ``synth product world.json plan.json
-  -o FILE`` at the smallest size, beside a libFAUDES process that reads the
+  -o FILE`` at every size, and at the smallest beside a libFAUDES process that reads the
   same JSON files (``json``), builds ``faudes.Generator``s, runs
   ``faudes.Deterministic`` / ``faudes.Product`` and writes the result
   (``Generator.Write``): what a user of libFAUDES's Python module waits for.
@@ -87,6 +95,7 @@ def write_world(n: int, folder: Path) -> Path:
     """The files of size ``n`` in ``folder`` (made once); returns problem.json."""
     problem = folder / "problem.json"
     if problem.is_file():
+        _world_observer(problem)
         return problem
     from analysis import DISCLOSURE, STIPULATION, make_world
     from synth.files.writing import save_json
@@ -100,7 +109,17 @@ def write_world(n: int, folder: Path) -> Path:
     save_json({"world": "world.json", "goal": sorted(goal), "plan": "plan.json",
                "terminal": terminal, "disclosure": DISCLOSURE,
                "stipulations": [STIPULATION]}, problem)
+    _world_observer(problem)
     return problem
+
+
+def _world_observer(problem: Path) -> None:
+    """``problem-world.json`` beside ``problem``: the same with the ``world`` observer."""
+    import json
+    target = problem.with_name("problem-world.json")
+    if not target.is_file():
+        doc = json.loads(problem.read_text(encoding="utf-8"))
+        target.write_text(json.dumps(dict(doc, observer="world"), indent=1), encoding="utf-8")
 
 
 def measure(argv: list[str], env: dict, cwd: Path, timeout: float) -> dict:
@@ -128,16 +147,46 @@ def measure(argv: list[str], env: dict, cwd: Path, timeout: float) -> dict:
             "rss": usage.ru_maxrss / 1024, "timeout": False}
 
 
+def write_variants(folder: Path) -> None:
+    """The problem files the ``solves`` rows read, made once beside problem.json:
+    ``problem-solves.json`` (the goal is V_goal ∪ V_term, so that no terminal state
+    fails and the search covers all of P ⊗ W) and ``problem-cyclic.json`` (the same
+    with ``"solution": "strong-cyclic"``)."""
+    import json
+    cyclic = folder / "problem-cyclic.json"
+    if cyclic.is_file():
+        return
+    doc = json.loads((folder / "problem.json").read_text(encoding="utf-8"))
+    doc["goal"] = sorted(set(doc["goal"]) | set(doc["terminal"]))
+    (folder / "problem-solves.json").write_text(json.dumps(doc, indent=1), encoding="utf-8")
+    doc["solution"] = "strong-cyclic"
+    cyclic.write_text(json.dumps(doc, indent=1), encoding="utf-8")
+
+
+def language_rows(n: int, out: Path) -> list[tuple[str, list, list]]:
+    """The rows of the commands that ran the reference algorithms before (issue 29
+    item 2): union, compare, solves (both solution concepts), strong-cyclic closure."""
+    return [(f"union, {n:.0e}", ["union", "world.json", "plan.json", "-o",
+                                 str(out / "union.json")], []),
+            (f"compare, {n:.0e}", ["compare", "world.json", "plan.json"], []),
+            (f"solves strong, {n:.0e}", ["solves", "problem-solves.json"], []),
+            (f"solves strong-cyclic, {n:.0e}", ["solves", "problem-cyclic.json"], []),
+            (f"closure strong-cyclic, {n:.0e}", ["closure", "problem.json", "--solution",
+                                                 "strong-cyclic"], [])]
+
+
 def rows_for(n: int, folder: Path, out: Path, smallest: bool) -> list[tuple[str, list, list]]:
     """(row name, synth arguments, libFAUDES arguments or []) for size ``n``."""
     rows = [(f"closure, {n:.0e}", ["closure", "problem.json"], []),
-            (f"check, {n:.0e}", ["check", "problem.json"], [])]
-    if smallest:
-        rows = [(f"sde, {n:.0e}", ["sde", "nondet.json", "-o", str(out / "sde.json")],
-                 ["sde", str(out / "sde.gen"), "nondet.json"]),
-                (f"product, {n:.0e}", ["product", "world.json", "plan.json", "-o",
-                                       str(out / "product.json")],
-                 ["product", str(out / "product.gen"), "world.json", "plan.json"])] + rows
+            (f"check, {n:.0e}", ["check", "problem.json"], []),
+            (f"check world, {n:.0e}", ["check", "problem-world.json"], [])] \
+        + language_rows(n, out)
+    rows = [(f"sde, {n:.0e}", ["sde", "nondet.json", "-o", str(out / "sde.json")],
+             ["sde", str(out / "sde.gen"), "nondet.json"] if smallest else []),
+            (f"product, {n:.0e}", ["product", "world.json", "plan.json", "-o",
+                                   str(out / "product.json")],
+             ["product", str(out / "product.gen"), "world.json", "plan.json"]
+             if smallest else [])] + rows
     return rows
 
 
@@ -159,7 +208,11 @@ def main() -> int:
     ap.add_argument("--data", type=Path, default=Path("/tmp/arrays-data"))
     ap.add_argument("--skip-old", nargs="*", default=[], metavar="ROW",
                     help="rows not to run with the old code (e.g. 'check, 1e+06')")
+    ap.add_argument("--only", nargs="*", default=None, metavar="COMMAND",
+                    help="run only these commands (e.g. closure check 'check world')")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "arrays.md")
+    ap.add_argument("--commands", nargs="*", default=None, metavar="COMMAND",
+                    help="run only the rows of these commands (e.g. 'union solves')")
     args = ap.parse_args()
     versions = {"old": args.old.resolve(), "new": args.new.resolve()}
     load = os.getloadavg()
@@ -168,9 +221,14 @@ def main() -> int:
     for n in sorted(args.sizes):
         folder = args.data / f"w{n}"
         write_world(n, folder)
+        write_variants(folder)
         scratch = args.data / "out"
         scratch.mkdir(parents=True, exist_ok=True)
         for name, synth_args, faudes_args in rows_for(n, folder, scratch, n == min(args.sizes)):
+            if args.commands is not None and synth_args[0] not in args.commands:
+                continue
+            if args.only is not None and name.split(",")[0] not in args.only:
+                continue
             order.append(name)
             for _ in range(args.repeat):
                 for v, code in versions.items():

@@ -5,14 +5,18 @@ returns its :class:`~synth.model.arrays.GraphArrays` without making a
 Python object per vertex, edge or label: the strings are located by their
 quotes, the structure between them is matched by regular expressions over
 a skeleton (each string one ``"``), and vertex names are interned by
-packing each name's bytes into 64-bit words and sorting.
+packing each name's bytes into 64-bit words and sorting.  Groups given by
+``blocks`` and ``block_groups`` (:mod:`synth.files.blocks`, as ``import-pddl``
+writes them) are read too: the blocks off the skeleton, the block indices by
+``json``.
 
 It only ever says yes to a file that the reference reader
 (:func:`synth.files.io.load_pgraph`) accepts, with the same graph.  It
 returns None, and the caller reads the file the reference way (which then
 names the file, key and value of any fault), whenever the file is smaller
-than ``min_bytes``, is not plain ASCII, holds a backslash escape, a number or a literal, a key
-given twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
+than ``min_bytes``, is not plain ASCII, holds a backslash escape, a number
+(but the block indices of ``block_groups``) or a literal, a key given
+twice, a name longer than :data:`MAX_NAME_BYTES`, or anything the
 reference would refuse: the limits of :mod:`synth.files.limits` hold
 because nothing outside them gets this far.
 
@@ -31,6 +35,7 @@ from pathlib import Path
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
+from synth.files.blocks import BLOCK_KEYS
 from synth.files.limits import check_document
 from synth.model.arrays import INDEX, GraphArrays
 from synth.model.pgraph import ACT, OBS
@@ -40,7 +45,7 @@ __all__ = ["pgraph_arrays", "MAX_NAME_BYTES"]
 #: Longer strings send the file to the reference reader.
 MAX_NAME_BYTES = 128
 
-_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations")
+_KEYS = ("vertices", "initial", "edges", "groups", "actions", "observations") + BLOCK_KEYS
 _Q = ord('"')
 _OPEN = np.zeros(256, np.int8)
 _OPEN[[ord("{"), ord("[")]] = 1
@@ -48,6 +53,8 @@ _OPEN[[ord("}"), ord("]")]] = -1
 _VERTICES = re.compile(rb'\{(?:":"(?:,":")*)?\}')
 _EDGE = rb'\[",",(?:"|\[(?:"(?:,")*)\])\]'
 _EDGES = re.compile(rb'\[(?:' + _EDGE + rb'(?:,' + _EDGE + rb')*)?\]')
+_BLOCK = rb'\[(?:"(?:,")*)?\]'
+_BLOCKS = re.compile(rb'\[(?:' + _BLOCK + rb'(?:,' + _BLOCK + rb')*)?\]')
 
 
 class _Decline(Exception):
@@ -181,7 +188,7 @@ class _Interned:
             hit = self.key[held] == key[todo]
             out[todo[hit]] = held[hit]
             todo, slot = todo[~hit], (slot[~hit] + 1) & self.mask
-        if not (self.words[out] == words).all():
+        if self.width > 1 and not (self.words[out] == words).all():   # one word: the key
             raise _Decline("an unknown name")
         return out
 
@@ -225,16 +232,14 @@ def _scan(data: bytes, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, bytes]:
     opens, closes = np.concatenate(opens), np.concatenate(closes)
     if (opens[1:] == closes[:-1] + 1).any():
         raise _Decline("two strings without a separator")
-    text = b"".join(skel)
-    if text.translate(None, b'"{}[]:,'):
-        raise _Decline("a number or a literal")
-    return opens, closes, text
+    return opens, closes, b"".join(skel)
 
 
 _BRACKET = re.compile(rb"[\[\]{}]")
 
 
 _ITEM = {"vertices": (b"{", b'":"', b"}"), "edges": (b"[", b'[",","]', b"]")}
+_SHAPES = {"vertices": _VERTICES, "edges": _EDGES, "blocks": _BLOCKS}
 
 
 def _plain_end(text: bytes, a: int, key: str) -> int | None:
@@ -252,11 +257,11 @@ def _plain_end(text: bytes, a: int, key: str) -> int | None:
 
 def _end(text: bytes, a: int, key: str) -> int:
     """Where the value of top-level ``key`` that starts at ``a`` ends (skeleton positions)."""
-    if key in ("vertices", "edges"):
-        plain = _plain_end(text, a, key)
+    if key in _SHAPES:
+        plain = _plain_end(text, a, key) if key in _ITEM else None
         if plain is not None:
             return plain
-        m = (_VERTICES if key == "vertices" else _EDGES).match(text, a)
+        m = _SHAPES[key].match(text, a)
         if m is None:
             raise _Decline(key)
         return m.end()
@@ -281,16 +286,17 @@ def _read(data: bytes) -> GraphArrays:
     if text[:1] != b"{" or text[-1:] != b"}":
         raise _Decline("not one object")
     spans: dict = {}
-    pos = 1
+    pos, counted, quotes = 1, 0, 0      # quotes: the strings before position ``counted``
     while True:
         if text[pos:pos + 2] != b'":':
             raise _Decline("not one object")
-        k = text.count(b'"', 0, pos)
+        quotes += text.count(b'"', counted, pos)
+        k, counted = quotes, pos
         (key,) = strings.take(np.array([k])).text()
         if key in spans or key not in _KEYS:
             raise _Decline("keys")
         end = _end(text, pos + 2, key)
-        spans[key] = (pos + 2, end, text.count(b'"', 0, pos + 2), k)
+        spans[key] = (pos + 2, end, k + 1, k)
         if text[end:end + 1] == b"," and end + 1 < len(text) - 1:
             pos = end + 1
         elif end == len(text) - 1:
@@ -299,12 +305,18 @@ def _read(data: bytes) -> GraphArrays:
             raise _Decline("not one object")
     if not {"vertices", "initial", "edges"} <= set(spans):
         raise _Decline("keys")
+    a, z = spans.get("block_groups", (0, 0))[:2]      # numbers only there (block indices)
+    if text[:a].translate(None, b'"{}[]:,') or text[z:].translate(None, b'"{}[]:,'):
+        raise _Decline("a number or a literal")
     return _graph(data, np.frombuffer(text, np.uint8), text, strings, opens, spans)
 
 
-def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key: str):
-    """A small section (initial, groups, alphabets) read by ``json`` with the limits held:
-    the bytes after its key's colon up to the next key (or the closing brace)."""
+def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key: str,
+           checked: bool = True):
+    """A small section (initial, groups, alphabets, block groups) read by ``json`` with the
+    limits held: the bytes after its key's colon up to the next key (or the closing
+    brace).  ``checked=False`` leaves the limits to the caller, which then accepts only
+    a shape within them (the file is ASCII without escapes, so no string breaks one)."""
     k = spans[key][3]
     after = int(strings.closes[k]) + 1
     nxt = [int(opens[s[3]]) for s in spans.values() if s[3] > k]
@@ -324,9 +336,14 @@ def _small(data: bytes, strings: "_Quoted", opens: np.ndarray, spans: dict, key:
             raise _Decline("a key twice")
         return out
 
-    value = json.loads(raw, object_pairs_hook=no_twice)
-    check_document(value)
+    value = json.loads(raw, object_pairs_hook=no_twice, parse_constant=_no_constant)
+    if checked:
+        check_document(value)
     return value
+
+
+def _no_constant(name: str):
+    raise _Decline(name)
 
 
 def _strings_of(values: list) -> _Strings:
@@ -380,7 +397,7 @@ def _labels(strings: _Strings) -> tuple[list[str], np.ndarray]:
     else:
         _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
         first, inverse = first.tolist(), inverse.ravel()
-    if len(key) and not (words[np.array(first)][inverse] == words).all():
+    if len(key) and words.shape[1] > 1 and not (words[np.array(first)][inverse] == words).all():
         raise _Decline("two labels with one key")
     found = strings.take(np.array(first, INDEX)).text()
     labels = sorted(found)
@@ -463,8 +480,45 @@ def _graph(data, skel, text, strings, opens, spans) -> GraphArrays:
             if not isinstance(members, list):
                 raise _Decline("a group")
             groups[g] = np.unique(lookup(members)) if members else np.zeros(0, INDEX)
+    if "blocks" in spans or "block_groups" in spans:
+        groups.update(_block_groups(data, skel, strings, opens, spans, vertices, groups))
     return GraphArrays(names, act, init.astype(INDEX), labels, lsrc.astype(INDEX), lab,
                        ldst.astype(INDEX), frozenset(acts | da), frozenset(obss | do), groups)
+
+
+def _block_groups(data, skel, strings, opens, spans, vertices, groups) -> dict:
+    """The groups of ``block_groups`` over ``blocks`` (MODEL §5, :mod:`synth.files.blocks`):
+    each a sorted array of the vertices of its blocks.  The blocks are read off the
+    skeleton (block i's members are the strings after its (i+2)-th ``[``); anything
+    the reference would refuse (an unknown member, a block index that is no int in
+    range, a name also in ``groups``) declines."""
+    blocks, block, members = 0, np.zeros(0, INDEX), np.zeros(0, INDEX)
+    if "blocks" in spans:
+        a, z, k0, _ = spans["blocks"]
+        sk = skel[a:z]
+        brackets = np.flatnonzero(sk == ord("["))
+        quotes = np.flatnonzero(sk == _Q)
+        blocks = len(brackets) - 1
+        block = np.searchsorted(brackets, quotes) - 2   # the outer list's [ comes first
+        members = vertices.find(strings.take(np.arange(k0, k0 + len(quotes))))
+    raw = {}                # checked here: a flat object of lists of block indices in range
+    if "block_groups" in spans:
+        raw = _small(data, strings, opens, spans, "block_groups", checked=False)
+    if not isinstance(raw, dict) or set(raw) & set(groups):
+        raise _Decline("block_groups")
+    out = {}
+    for g, ids in raw.items():
+        if not isinstance(ids, list) or not all(type(i) is int for i in ids):
+            raise _Decline("a block group")
+        ids = np.array(ids, INDEX)
+        if len(ids) and not (0 <= ids.min() and ids.max() < blocks):
+            raise _Decline("a block index")
+        chosen = np.zeros(blocks, bool)
+        chosen[ids] = True
+        mask = np.zeros(len(vertices.key), bool)
+        mask[members[chosen[block]]] = True
+        out[g] = np.flatnonzero(mask).astype(INDEX)
+    return out
 
 
 class _Lookup:

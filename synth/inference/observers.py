@@ -35,15 +35,15 @@ from functools import cached_property
 from typing import Mapping
 
 from synth.deadline import NO_DEADLINE, Deadline
-from synth.errors import InputError
+from synth.errors import InputError, Timeout
 from synth.inference.hindsight import hindsight_violations, is_hindsight
 from synth.inference.streams import (Violation, events_by_image, materialise, resolve_observer,
                                      step_pairs, stream_search)
 from synth.model.formula import predicate
 from synth.model.json_form import vertex_names
-from synth.model.observer import PERFECT
+from synth.model.observer import PERFECT, WORLD
 from synth.model.pgraph import PGraph
-from synth.model.problem import DIVULGED, Problem
+from synth.model.problem import DIVULGED, EXECUTED, Problem
 
 __all__ = ["ObserverState", "Violation", "CheckResult", "observer_states", "check",
            "executions_behind"]
@@ -234,6 +234,12 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             estimate = frozenset(estimate)
             failed[0] += any(not holds(estimate) for _, holds in tests)
             return failed[0] >= first
+    if observer.name in (PERFECT.name, WORLD.name) and scope != EXECUTED and not later:
+        found = _pair_check(problem, divulged, tests, witnesses,
+                            first if observer.perfect else None, scope, observer.perfect,
+                            deadline)
+        if found is not None:
+            return found
     s = stream_search(problem, divulged, observer, scope, deadline, stop)
     states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
@@ -255,3 +261,48 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
         outside_exec = ex[0] if ex else None
     return CheckResult(not violations, states, tuple(violations), s.outside, outside_exec,
                        obs_name, scope, vertex_names(divulged))
+
+
+def _pair_check(problem: Problem, divulged: PGraph, tests: list, witnesses: bool,
+                first: int | None, scope: str, perfect: bool,
+                deadline: Deadline) -> CheckResult | None:
+    """:func:`check` when every stream state is one (world, D) pair, on arrays
+    (:mod:`synth.inference.pair_states`), for the perfect observer (``perfect``) or the
+    world observer: the same result, its observer states made when read; None when
+    that does not apply (then the search over stream states decides).  The search
+    is linear: ``deadline`` is looked at once, after it."""
+    if getattr(problem.world, "arrays", None) is None or getattr(divulged, "arrays", None) is None:
+        return None
+    # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
+    import numpy as np
+    from synth.inference.pair_states import (Deferred, Lazy, failing, observer_pairs,
+                                             pair_search)
+    s = pair_search(problem, divulged)
+    at = None if s is None else observer_pairs(s, problem, perfect)
+    if at is None:
+        return None
+    if deadline.limited and deadline.expired():
+        raise Timeout(f"checking a D ({len(at)} observer states so far)")
+    fails = failing(s, tests, problem.groups)[at]
+    n = len(at)
+    if first is not None:               # stop at the first-th failing state, as the search does
+        bad = np.flatnonzero(fails.any(axis=1))
+        if first <= 0:
+            n = min(n, 1)
+        elif len(bad) >= first:
+            n = int(bad[first - 1]) + 1
+    pair, test = np.nonzero(fails[:n])  # by state, then by stipulation
+    named = s.state if perfect else s.estimate     # B = {(w, d)}, or {w}
+    violations = []
+    for t, j in zip(at[pair].tolist(), test.tolist()):
+        word, execution = s.path(t)
+        violations.append(Violation(tests[j][0], named(t), word, s.estimate(t),
+                                    (execution,) if witnesses else ()))
+
+    def state(i: int) -> ObserverState:
+        t = int(at[i])
+        return ObserverState(named(t), s.estimate(t), True, s.node(t))
+
+    return CheckResult(not violations, Lazy(n, state), tuple(violations), None, None,
+                       PERFECT.name if perfect else WORLD.name, scope,
+                       Deferred(lambda: vertex_names(divulged)))   # only --json reads it

@@ -7,7 +7,7 @@ step handles a whole frontier of vertices at once.
 
 Functions
 ---------
-plainly_state_determined, closure_colours
+plainly_state_determined, closure_colours, sde_sets, product_pairs, product_arrays
 
 >>> from synth.model.arrays import arrays_of
 >>> from synth.model.pgraph import ACT, OBS, PGraph
@@ -25,8 +25,8 @@ import numpy as np
 
 from synth.model.arrays import INDEX, GraphArrays
 
-__all__ = ["plainly_state_determined", "closure_colours", "sde_sets", "product_pairs", "GREY",
-           "GREEN", "RED"]
+__all__ = ["incident", "plainly_state_determined", "closure_colours", "sde_sets", "product_pairs",
+           "product_arrays", "GREY", "GREEN", "RED"]
 
 GREY, GREEN, RED = 0, 1, 2
 
@@ -43,8 +43,9 @@ def plainly_state_determined(A: GraphArrays) -> bool:
     return len(A.initial) == 1 and A.single_targets
 
 
-def _ranges(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
-    """The entry indices ``ptr[v]:ptr[v+1]`` of each v of ``vs``, concatenated in order."""
+def incident(ptr: np.ndarray, vs: np.ndarray) -> np.ndarray:
+    """The CSR entry indices ``ptr[v]:ptr[v+1]`` of each v of ``vs``, concatenated in the
+    order of ``vs``."""
     starts = ptr[vs]
     lens = ptr[vs + 1] - starts
     total = int(lens.sum())
@@ -107,7 +108,7 @@ def closure_colours(A: GraphArrays, goal: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def _numpy_generation(frontier, r, act, colour, remaining, qpos, placed):
     """One generation with numpy: the work is O(the frontier's in-transitions)."""
-    idx = _ranges(r.ptr, frontier)
+    idx = incident(r.ptr, frontier)
     u = r.end[idx]
     c = np.repeat(colour[frontier], r.ptr[frontier + 1] - r.ptr[frontier])
     live = colour[u] == GREY
@@ -122,7 +123,7 @@ def _numpy_generation(frontier, r, act, colour, remaining, qpos, placed):
     vs, at = np.unique(inv[decisive], return_index=True)   # positions increase
     first[vs] = pos[decisive][at]
     ci, cp = inv[~decisive], pos[~decisive]
-    order = np.argsort(ci, kind="stable")              # by vertex, queue order within
+    order = np.argsort(ci * len(ci) + np.arange(len(ci)))   # by vertex, queue order within
     ci, cp = ci[order], cp[order]
     done = np.full(m, big, INDEX)
     if len(ci):
@@ -188,7 +189,7 @@ def sde_sets(A: GraphArrays) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
         sizes = np.fromiter(map(len, members), INDEX, len(members))
         flat = np.fromiter((v for m in members for v in m), INDEX, int(sizes.sum()))
         rank = np.repeat(np.arange(len(members), dtype=INDEX), sizes)
-        idx = _ranges(o.ptr, flat)
+        idx = incident(o.ptr, flat)
         r = np.repeat(rank, o.ptr[flat + 1] - o.ptr[flat])
         key = np.unique((r * L + o.lab[idx]) * n + o.end[idx])
         if not len(key):
@@ -225,7 +226,17 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     :func:`plainly_state_determined`), so each pair has one successor per
     shared label.  ``rank`` (an array over the shared labels) orders the
     labels at a pair instead of their names (the stream search orders them by
-    image).
+    image).  :func:`product_arrays` gives the pairs as two arrays.
+    """
+    (gs, hs), src, lab, dst, shared, _ = product_arrays(G, H, rank)
+    return list(zip(gs.tolist(), hs.tolist())), src, lab, dst, shared
+
+
+def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple:
+    """:func:`product_pairs` with the pairs as two arrays ``(g, h)`` of vertex indices (pair
+    i is ``(g[i], h[i])``), numbered by :class:`_PairIndex`: no Python object per pair;
+    and a sixth value, ``found``: the transition that first reached each pair (-1 for
+    the initial pairs), the edges of the breadth-first tree.
     """
     go, ho = G.out, H.out
     shared = sorted(set(G.labels) & set(H.labels))
@@ -235,44 +246,107 @@ def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.n
     to_s = np.full(max(1, len(G.labels)), -1, INDEX)
     for k, x in enumerate(shared):
         to_h[g_of[x]], to_s[g_of[x]] = h_of[x], k
-    LH = max(1, len(H.labels))
-    h_keys = ho.owner() * LH + ho.lab              # increasing: sorted by (source, label)
-    roots = [(g, h) for g in G.initial.tolist() for h in H.initial.tolist()]
-    seen = {g * H.n + h: i for i, (g, h) in enumerate(roots)}
-    frontier = np.array(roots, INDEX).reshape(-1, 2)
-    pairs_g, pairs_h = [frontier[:, 0]], [frontier[:, 1]]
-    out_s, out_x, out_t = [], [], []
-    base = 0
-    while len(frontier):
-        fg, fh = frontier[:, 0], frontier[:, 1]
-        idx = _ranges(go.ptr, fg)
+    succ = _Successors(ho, max(1, len(H.labels)))
+    fg = np.repeat(G.initial, len(H.initial)).astype(INDEX)
+    fh = np.tile(H.initial, len(G.initial)).astype(INDEX)
+    index = _PairIndex(G.n, H.n)
+    index.ids(fg, fh)
+    pairs_g, pairs_h = [fg], [fh]
+    out_s, out_x, out_t, found = [], [], [], [np.full(len(fg), -1, INDEX)]
+    base = done = 0
+    while len(fg):
+        idx = incident(go.ptr, fg)
         r = np.repeat(np.arange(len(fg), dtype=INDEX), go.ptr[fg + 1] - go.ptr[fg])
         x, g2 = go.lab[idx], go.end[idx]
         hx = to_h[x]
-        want = fh[r] * LH + hx
-        at = np.minimum(np.searchsorted(h_keys, want), max(0, len(h_keys) - 1))
-        ok = (hx >= 0) & (len(h_keys) > 0)
-        if len(h_keys):
-            ok &= h_keys[at] == want
-        r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], ho.end[at[ok]]
+        h2 = succ(fh[r], hx)
+        ok = h2 >= 0
+        r, x, g2, h2 = r[ok], to_s[x[ok]], g2[ok], h2[ok]
         order = np.lexsort((x if rank is None else rank[x], r))   # labels in order at a pair
         r, x, g2, h2 = r[order], x[order], g2[order], h2[order]
-        known = len(seen)
-        put = seen.setdefault                      # a new pair gets the next index
-        ids = np.fromiter((put(k, len(seen)) for k in (g2 * H.n + h2).tolist()), INDEX,
-                          len(g2))
-        _, at = np.unique(ids[ids >= known], return_index=True)
-        at = np.flatnonzero(ids >= known)[at]      # where each new pair was found first
+        ids, at = index.ids(g2, h2)                # at: where each new pair was found first
+        found.append(done + at)
+        done += len(ids)
         pairs_g.append(g2[at])
         pairs_h.append(h2[at])
         out_s.append(base + r)
         out_x.append(x)
         out_t.append(ids)
         base += len(fg)
-        frontier = np.stack([g2[at], h2[at]], axis=1)
-    gs, hs = np.concatenate(pairs_g).tolist(), np.concatenate(pairs_h).tolist()
-    pairs = list(zip(gs, hs))
-    return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared
+        fg, fh = g2[at], h2[at]
+    pairs = (np.concatenate(pairs_g), np.concatenate(pairs_h))
+    return pairs, _joined(out_s), _joined(out_x), _joined(out_t), shared, np.concatenate(found)
+
+
+class _Successors:
+    """The target of (vertex, label) in a graph with at most one (-1 for none): a dense
+    table when vertices × labels is at most a few times the transitions, else a
+    binary search over the sorted (vertex, label) keys."""
+
+    def __init__(self, o, labels: int):
+        n = len(o.ptr) - 1
+        self.labels, self.end = labels, o.end
+        self.keys = o.owner() * labels + o.lab        # increasing: sorted by (source, label)
+        self.table = None
+        if n * labels <= 8 * (len(o.end) + n):
+            small = np.int32 if n < 2 ** 31 - 1 else INDEX
+            self.table = np.full(n * labels + 1, -1, small)   # the last: for label -1
+            self.table[self.keys] = o.end
+
+    def __call__(self, v: np.ndarray, x: np.ndarray) -> np.ndarray:
+        want = v * self.labels + x
+        if self.table is not None:
+            want[x < 0] = len(self.table) - 1
+            return self.table[want].astype(INDEX)
+        out = np.full(len(want), -1, INDEX)
+        if not len(self.keys):
+            return out
+        at = np.minimum(np.searchsorted(self.keys, want), len(self.keys) - 1)
+        hit = (x >= 0) & (self.keys[at] == want)
+        out[hit] = self.end[at[hit]]
+        return out
+
+
+class _PairIndex:
+    """Numbers for vertex pairs (g, h), 0, 1, 2, ... in order of first mention, without
+    a Python object per pair: each g keeps its first pair's h and number in two
+    arrays; the pairs of a g after its first (rare when D lies inside W) go to a dict."""
+
+    def __init__(self, n_g: int, n_h: int):
+        self.n_h = n_h
+        self.h = np.full(n_g, -1, INDEX)
+        self.id = np.full(n_g, -1, INDEX)
+        self.more: dict = {}
+        self.count = 0
+
+    def ids(self, g: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The number of each pair (g[i], h[i]), new pairs numbered in order of first index;
+        and the first index of each new pair, in number order.  Only the pairs not
+        found in the arrays are sorted (to number them)."""
+        home = self.h[g]
+        found = np.where(home == h, self.id[g], -1)
+        other = np.flatnonzero((found < 0) & (home >= 0))
+        if len(other):
+            get = self.more.get
+            found[other] = [get(k, -1) for k in (g[other] * self.n_h + h[other]).tolist()]
+        miss = np.flatnonzero(found < 0)
+        if not len(miss):
+            return found, miss
+        uk, first, inverse = np.unique(g[miss] * self.n_h + h[miss], return_index=True,
+                                       return_inverse=True)
+        order = np.argsort(first)                  # the new pairs, in order of first mention
+        number = np.empty(len(uk), INDEX)
+        number[order] = self.count + np.arange(len(uk), dtype=INDEX)
+        self.count += len(uk)
+        found[miss] = number[inverse.ravel()]
+        ug, uh = np.divmod(uk, self.n_h)
+        claim = np.flatnonzero(self.h[ug] < 0)
+        gs, at = np.unique(ug[claim], return_index=True)   # one pair per g: the array
+        self.h[gs], self.id[gs] = uh[claim[at]], number[claim[at]]
+        rest = np.setdiff1d(np.arange(len(uk)), claim[at], assume_unique=True)
+        if len(rest):
+            self.more.update(zip(uk[rest].tolist(), number[rest].tolist()))
+        return found, miss[first[order]]
 
 
 def _joined(parts: list) -> np.ndarray:
