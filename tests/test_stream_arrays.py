@@ -114,3 +114,74 @@ def test_check_on_arrays_keeps_the_deadline():
     assert not check(problem, W).ok
     with pytest.raises(Timeout):
         check(problem, W, deadline=Deadline(0.0))
+
+
+# ------------------------------------------------ pair_states' parts, one by one
+
+def _line(n: int) -> PGraph:
+    """v0 -e0-> v1 -e1-> ... v(n-1), act and obs alternating, every label its own."""
+    types = {f"v{i}": (ACT if i % 2 == 0 else OBS) for i in range(n)}
+    return PGraph.build(types, ["v0"], [(f"v{i}", f"v{i + 1}", f"e{i}") for i in range(n - 1)])
+
+
+def test_pair_search_runs_on_state_determined_arrays():
+    """``pair_search`` gives the search for array-backed, state-determined W and D (None
+    for plain graphs); its pairs are W ⊗ D's in breadth-first order."""
+    from synth.inference.pair_states import pair_search
+    W = _line(4)
+    problem = Problem(world=ArrayPGraph(arrays_of(W)), goal=frozenset(), plan=W)
+    assert pair_search(problem.with_(world=W), W) is None
+    s = pair_search(problem, problem.world)
+    assert s is not None and len(s) == 4
+    assert [s.state(t) for t in range(4)] == [frozenset({(f"v{i}", f"v{i}")})
+                                              for i in range(4)]
+
+
+def test_a_later_vertex_with_two_events_of_one_image_has_no_observer_pairs():
+    """``observer_pairs`` (world observer): None when any vertex of W, not only the first
+    in order, offers two events of one image, even when D takes only one of them."""
+    from synth.inference.pair_states import observer_pairs, pair_search
+    W = PGraph.build({"s": ACT, "o": OBS, "t": ACT, "u": OBS}, ["s"],
+                     [("s", "o", "a"), ("o", "t", "x"), ("t", "u", "b"), ("t", "u", "c"),
+                      ("u", "t", "y")])
+    D = PGraph.build({"s": ACT, "o": OBS, "t": ACT, "u": OBS}, ["s"],
+                     [("s", "o", "a"), ("o", "t", "x"), ("t", "u", "b"), ("u", "t", "y")])
+    problem = Problem(world=ArrayPGraph(arrays_of(W)), goal=frozenset(), plan=D,
+                      disclosure={"b": "bc", "c": "bc"})
+    s = pair_search(problem, ArrayPGraph(arrays_of(D)))
+    assert s is not None and observer_pairs(s, problem, perfect=True) is not None
+    assert observer_pairs(s, problem, perfect=False) is None
+    plain = problem.with_(disclosure={})
+    assert observer_pairs(pair_search(plain, ArrayPGraph(arrays_of(D))), plain,
+                          perfect=False) is not None
+
+
+@pytest.mark.parametrize("names", [2, 3, 70])
+def test_failing_is_the_formula_on_each_pair(names):
+    """``failing`` against the formula evaluated on each pair's estimate {w}, for formulas
+    naming several vertices (kinds made of bit masks, and of rows past 62 sets)."""
+    from synth.inference.pair_states import failing, pair_search
+    W = _line(72)
+    problem = Problem(world=ArrayPGraph(arrays_of(W)), goal=frozenset(), plan=W)
+    s = pair_search(problem, problem.world)
+    texts = [" or ".join(f"v{i}" for i in range(0, 2 * names, 2)),
+             f"not (v1 or v{names})", "any({v3, v5}) and not only(v5)"]
+    stips = [Stipulation(t, parse(t)) for t in texts]
+    tests = [(st_, (lambda E, f=st_.formula: f.evaluate(E))) for st_ in stips]
+    out = failing(s, tests, {})
+    for t in range(len(s)):
+        (w,) = s.estimate(t)
+        assert out[t].tolist() == [not f.formula.evaluate(frozenset({w})) for f in stips]
+    assert out.any() and not out.all()
+
+
+def test_lazy_and_deferred_are_their_values():
+    """``Lazy`` slices, hashes and compares as the tuple of its items (never equal to a
+    string or a number); ``Deferred`` iterates as the mapping it makes."""
+    from synth.inference.pair_states import Deferred, Lazy
+    lazy = Lazy(5, lambda i: i * i)
+    assert lazy[1:4] == (1, 4, 9) and lazy[::-2] == (16, 4, 0)
+    assert hash(lazy) == hash((0, 1, 4, 9, 16)) and lazy == [0, 1, 4, 9, 16]
+    assert Lazy(0, str) != "" and (Lazy(1, str) == 3) is False
+    d = Deferred(lambda: {"a": 1, "b": 2})
+    assert list(d) == ["a", "b"] and dict(d) == {"a": 1, "b": 2}
