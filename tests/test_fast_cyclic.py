@@ -127,3 +127,24 @@ def test_commands_answer_alike_with_and_without_arrays(tmp_path, monkeypatch, se
     for a, b in zip(fast, reference):
         assert a == b, a[0]
     assert {code for _, code, _, _ in fast} == {0, 1}      # both verdicts met
+
+
+@pytest.mark.parametrize("small", [0, 10 ** 9])
+def test_backward_levels_are_distances_and_minus_one(small):
+    """``backward_levels``: each vertex's distance to the sources along transitions,
+    through ``inside`` vertices, -1 for one that does not reach them (both frontiers)."""
+    import numpy as np
+    w = PGraph.build({"a": ACT, "b": OBS, "c": ACT, "d": OBS, "e": OBS}, ["a"],
+                     [("a", "b", "x"), ("b", "c", "o"), ("c", "d", "y"), ("d", "a", "p"),
+                      ("a", "e", "z")])
+    A = arrays_of(w)
+    at = {n: i for i, n in enumerate(A.names)}
+    inside = np.array([n != "c" for n in A.names])
+    kept = fast_cyclic.SMALL
+    fast_cyclic.SMALL = small
+    try:
+        dist = fast_cyclic.backward_levels(A.into, np.array([at["b"]]), inside)
+    finally:
+        fast_cyclic.SMALL = kept
+    assert {n: int(dist[at[n]]) for n in A.names} == {"a": 1, "b": 0, "c": -1, "d": 2,
+                                                      "e": -1}
