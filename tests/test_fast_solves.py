@@ -155,3 +155,19 @@ def test_deep_witnesses():
         s = solves(w, ["g"], p, ["g"], solution)
         assert (s.reason, s.witness, s.state) == (reason, ("go", "y"), ("t", "t"))
         assert s == solves(w.replace(), ["g"], p.replace(), ["g"], solution)
+
+
+def test_missing_labels_include_a_label_outside_h_alphabet():
+    """``missing_labels``: at each pair (gs[i], hs[i]), G's labels that H lacks there,
+    also a label H's alphabet does not have at all."""
+    import numpy as np
+
+    from synth.model.fast_solves import missing_labels
+    G = arrays_of(PGraph.build({"s": ACT, "o": OBS, "t": OBS}, ["s"],
+                               [("s", "o", "a"), ("s", "t", "b"), ("s", "t", "c")]))
+    H = arrays_of(PGraph.build({"s": ACT, "o": OBS}, ["s"], [("s", "o", "a"), ("s", "o", "c")]))
+    assert "b" in G.labels and "b" not in H.labels
+    gs = np.array([G.names.index("s"), G.names.index("o")])
+    hs = np.array([H.names.index("s"), H.names.index("o")])
+    i, x = missing_labels(G, H, gs, hs)
+    assert list(zip(i.tolist(), [G.labels[k] for k in x.tolist()])) == [(0, "b")]
