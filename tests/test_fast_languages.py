@@ -159,3 +159,16 @@ def test_commands_answer_alike_with_and_without_arrays(tmp_path, monkeypatch, se
     monkeypatch.setattr(arrays_cli, "COMMANDS", UNION_COMMANDS)
     fast = arrays_cli.run_all(tmp_path, monkeypatch, 0)
     assert fast == arrays_cli.run_all(tmp_path, monkeypatch, 1 << 60)
+
+
+def test_both_witnesses_refuses_graphs_that_are_not_state_determined():
+    """``both_witnesses`` needs plainly state-determined graphs and says so."""
+    from synth.model.fast_inclusion import both_witnesses
+    two = arrays_of(PGraph.build({"s": ACT, "o": OBS, "t": OBS}, ["s"],
+                                 [("s", "o", "a"), ("s", "t", "a")]))
+    one = arrays_of(PGraph.build({"s": ACT, "o": OBS}, ["s"], [("s", "o", "a")]))
+    assert both_witnesses(one, one) == (None, None)
+    for A, B in ((two, one), (one, two)):
+        with pytest.raises(ValueError, match="^both_witnesses needs two plainly "
+                                             "state-determined graphs$"):
+            both_witnesses(A, B)

@@ -133,6 +133,7 @@ def test_pair_search_runs_on_state_determined_arrays():
     assert pair_search(problem.with_(world=W), W) is None
     s = pair_search(problem, problem.world)
     assert s is not None and len(s) == 4
+    assert s.parent.tolist() == [-1, 0, 1, 2]           # -1 for the start
     assert [s.state(t) for t in range(4)] == [frozenset({(f"v{i}", f"v{i}")})
                                               for i in range(4)]
 
