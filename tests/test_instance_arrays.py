@@ -10,12 +10,16 @@ in the same order, the same rows.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import pytest
 
 from synth.bench.families import corridor_problem, grid_problem, home_problem
 from synth.bench.generators import random_problem
-from synth.encodings.instance import build_instance
+from synth.deadline import Deadline
+from synth.encodings.instance import Clock, build_instance
+from synth.encodings.instance_arrays import explore_world, world_index
+from synth.errors import Timeout
 from synth.model.arrays import ArrayPGraph, arrays_of
 from synth.model.observer import as_observer
 from synth.model.pgraph import PGraph
@@ -109,3 +113,34 @@ def test_an_action_that_no_edge_carries_has_no_event_number():
     q = dataclasses.replace(p, world=extra)
     assert "a_unused" in arrays_of(extra).labels and "a_unused" not in extra.events
     assert _views(build_instance(_on_arrays(q))) == _views(build_instance(q))
+
+
+def test_exploring_on_arrays_counts_each_state_on_the_clock():
+    """The array exploration ticks the clock once per state it reaches, so a time limit
+    stops it (a clean Timeout) like the reference's exploration."""
+    p = _on_arrays(random_problem(7, world_vertices=10, observer="world"))
+    X = build_instance(p).arrays
+    running = Clock(Deadline(time.monotonic() + 3600), "exploring", every=10 ** 9)
+    states, _ = explore_world(X, running)
+    assert running.n == len(states) > 1
+    with pytest.raises(Timeout, match="while exploring"):
+        explore_world(X, Clock(Deadline(time.monotonic() - 1), "exploring", every=1))
+
+
+def test_world_index_numbers_labels_no_edge_carries_minus_one():
+    """``world_index``: None for a plain p-graph; a label of the alphabet that no edge
+    carries has event and image -1, also in a world with no events at all."""
+    W = PGraph.build({"s": "act"}, ["s"], [], actions={"a"})
+    assert world_index(W, (), (), ()) is None
+    X = world_index(ArrayPGraph(arrays_of(W)), (), (), ())
+    assert X.event.tolist() == [-1] and X.image.tolist() == [-1]
+    p = random_problem(5, world_vertices=8, observer="world")
+    V = PGraph.build(dict(p.world.types), p.world.initial,
+                     [(e.source, e.target, sorted(e.labels)) for e in p.world.edges],
+                     actions=set(p.world.actions) | {"a_unused"},
+                     observations=p.world.observations)
+    events = tuple(sorted(V.events))
+    Y = world_index(ArrayPGraph(arrays_of(V)), events, ("x",), (0,) * len(events))
+    labels = arrays_of(V).labels
+    assert [Y.event[k] for k, x in enumerate(labels) if x == "a_unused"] == [-1]
+    assert [Y.image[k] for k, x in enumerate(labels) if x == "a_unused"] == [-1]
