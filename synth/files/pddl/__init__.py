@@ -32,12 +32,14 @@ text          the JSON texts written, made straight from the exploration
 
 from __future__ import annotations
 
+import gc
 import os
 import tempfile
+from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 from types import MappingProxyType
-from typing import Callable
+from typing import Callable, Iterator
 
 from synth.deadline import NO_DEADLINE, Deadline
 from synth.errors import InputError
@@ -90,12 +92,31 @@ def import_pddl(domain: str | os.PathLike, problem: str | os.PathLike, *,
         ``max_states`` states, or a sensor model that leaves the world
         not state-determined.
     """
-    task, renamed = load_renaming(domain, problem)
-    on_time(deadline, "importing the PDDL problem (grounding)")
-    sensors = load_sensors(observations, task) if observations is not None else None
-    imported = explore(task, sensors, max_states=max_states, deadline=deadline,
-                       progress=progress)
+    with _collector_paused():
+        task, renamed = load_renaming(domain, problem)
+        on_time(deadline, "importing the PDDL problem (grounding)")
+        sensors = load_sensors(observations, task) if observations is not None else None
+        imported = explore(task, sensors, max_states=max_states, deadline=deadline,
+                           progress=progress)
     return replace(imported, renamed=MappingProxyType(renamed)) if renamed else imported
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Python's cyclic garbage collector off for the block (and back as it was after it).
+
+    Grounding and exploring make millions of small tuples that live to the
+    end (ground atoms, formulas, moves) and no cycles to speak of; the
+    collector, run every few hundred allocations, walks all of them again
+    and again: half of the CPU time of an import of 800 000 ground actions
+    (rectangle-tireworld p13).  Reference counting still frees the rest."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def private_stipulations(imported: Imported, patterns) -> tuple[list[str], list[str]]:
@@ -167,10 +188,11 @@ def write_imported(imported: Imported, directory: str | os.PathLike, *,
     folder = Path(directory)
     if folder.exists() and not folder.is_dir():
         raise InputError("exists and is not a directory", file=str(folder), key="-o")
-    texts = {"world.json": world_text(imported, deadline,
-                                      "importing the PDDL problem (writing world.json)"),
-             "states.json": states_text(imported, deadline,
-                                        "importing the PDDL problem (writing states.json)")}
+    with _collector_paused():
+        texts = {"world.json": world_text(imported, deadline,
+                                          "importing the PDDL problem (writing world.json)"),
+                 "states.json": states_text(imported, deadline,
+                                            "importing the PDDL problem (writing states.json)")}
     problem: dict = {"world": "world.json", "goal": sorted(imported.goal)}
     if disclosure:
         problem["disclosure"] = dict(sorted(disclosure.items()))

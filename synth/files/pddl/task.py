@@ -75,13 +75,14 @@ from pddl.requirements import _extend_domain_requirements
 from synth.errors import InputError
 from synth.files.pddl.names import term_text
 from synth.files.pddl.semantics import TooManyOutcomes, as_literals, holds, outcomes, successor
+from synth.files.pddl.templates import (NOTHING, compile_effect, compile_formula, effects, junction,
+                                        negation)
 
 __all__ = ["Task", "GroundAction", "Atom", "load_task", "parse_task", "holds", "as_literals",
            "outcomes",
            "successor", "TooManyOutcomes", "MAX_GROUNDINGS"]
 
 Atom = tuple[str, ...]
-_NOTHING: tuple = ("and", ())
 
 #: How many parameter bindings grounding tries, over all action schemas, at most.
 MAX_GROUNDINGS = 1_000_000
@@ -436,18 +437,18 @@ class _Grounder:
         if isinstance(f, EqualTo):
             return self._term(f.left, binding) == self._term(f.right, binding)
         if isinstance(f, Not):
-            return _not(self.formula(f.argument, binding))
+            return negation(self.formula(f.argument, binding))
         if isinstance(f, And):
-            return _junction("and", (self.formula(g, binding) for g in f.operands))
+            return junction("and", (self.formula(g, binding) for g in f.operands))
         if isinstance(f, Or):
-            return _junction("or", (self.formula(g, binding) for g in f.operands))
+            return junction("or", (self.formula(g, binding) for g in f.operands))
         if isinstance(f, Imply):
             left, right = f.operands
-            return _junction("or", (_not(self.formula(left, binding)),
+            return junction("or", (negation(self.formula(left, binding)),
                                     self.formula(right, binding)))
         if isinstance(f, (ExistsCondition, ForallCondition)):
             kind = "or" if isinstance(f, ExistsCondition) else "and"
-            return _junction(kind, (self.formula(f.condition, b)
+            return junction(kind, (self.formula(f.condition, b)
                                     for b in self._bindings(sorted(f.variables, key=str), binding)))
         if isinstance(f, FunctionExpression):
             self._fail("unsupported PDDL feature: numeric conditions", str(f))
@@ -455,23 +456,23 @@ class _Grounder:
 
     def effect(self, e, binding: Mapping[str, str]) -> object:
         if e is None:
-            return _NOTHING
+            return NOTHING
         if isinstance(e, Predicate):
             return ("add", self._atom(e, binding))
         if isinstance(e, Not) and isinstance(e.argument, Predicate):
             return ("del", self._atom(e.argument, binding))
         if isinstance(e, And):
-            return _effects("and", (self.effect(x, binding) for x in e.operands))
+            return effects("and", (self.effect(x, binding) for x in e.operands))
         if isinstance(e, OneOf):
             return ("oneof", tuple(self.effect(x, binding) for x in e.operands))
         if isinstance(e, When):
             cond = self.formula(e.condition, binding)
             if cond is False:
-                return _NOTHING
+                return NOTHING
             eff = self.effect(e.effect, binding)
             return eff if cond is True else ("when", cond, eff)
         if isinstance(e, Forall):
-            return _effects("and", (self.effect(e.effect, b)
+            return effects("and", (self.effect(e.effect, b)
                                     for b in self._bindings(sorted(e.variables, key=str), binding)))
         if isinstance(e, FunctionExpression):
             self._fail("unsupported PDDL feature: numeric effects", str(e))
@@ -586,6 +587,10 @@ class _Grounder:
                 self._static_by_name.setdefault(atom[0], []).append(atom)
         return self._static_by_name.get(name, [])
 
+    def _known(self) -> tuple:
+        """What :mod:`~synth.files.pddl.templates` compiles against."""
+        return self.predicates, self.objects, self.fluents, self.static
+
     # -- the task
     def ground(self) -> Task:
         self._where = (self.pfile, "goal")
@@ -619,12 +624,17 @@ class _Grounder:
             if all(domains):        # the first binding's errors, as if none were pruned
                 self.formula(schema.precondition, dict(zip(params, (d[0] for d in domains))))
             found = tries.get(name)
+            compiled = (compile_formula(schema.precondition, params, *self._known()),
+                        compile_effect(schema.effect, params, *self._known()))
+            if None in compiled:    # walk the formulas for each binding
+                compiled = (lambda v: self.formula(schema.precondition, dict(zip(params, v))),
+                            lambda v: self.effect(schema.effect, dict(zip(params, v))))
+            precondition, effect = compiled
             for values in (found if found is not None else self._candidates(schema, None)):
-                binding = dict(zip(params, values))
-                pre = self.formula(schema.precondition, binding)
+                pre = precondition(values)
                 if pre is False:
                     continue
-                actions.append(GroundAction((name, *values), pre, self.effect(schema.effect, binding)))
+                actions.append(GroundAction((name, *values), pre, effect(values)))
         actions.sort(key=lambda a: a.event)
         atoms = set(self.initial)
         for a in actions:
@@ -652,31 +662,6 @@ def _added(effect) -> Iterable[Atom]:
     elif kind in ("and", "oneof"):
         for part in effect[1]:
             yield from _added(part)
-
-
-def _not(f: object) -> object:
-    if f is True or f is False:
-        return not f
-    return f[1] if f[0] == "not" else ("not", f)
-
-
-def _junction(kind: str, parts: Iterable[object]) -> object:
-    """``and``/``or`` of ``parts``, with constants folded and one-part junctions unwrapped."""
-    absorbing = kind == "or"
-    kept = []
-    for p in parts:
-        if p is absorbing:
-            return absorbing
-        if p is not (not absorbing):
-            kept.append(p)
-    if not kept:
-        return not absorbing
-    return kept[0] if len(kept) == 1 else (kind, tuple(kept))
-
-
-def _effects(kind: str, parts: Iterable[object]) -> object:
-    kept = tuple(p for p in parts if p != _NOTHING)
-    return kept[0] if len(kept) == 1 else (kind, kept)
 
 
 def parse_task(domain_text: str, problem_text: str, *, domain_file: str | None = None,
