@@ -17,6 +17,7 @@ import pytest
 
 from synth.files.pddl import task as task_mod
 from synth.files.pddl import templates
+from synth.files.pddl.semantics import outcomes
 from synth.files.pddl.task import parse_task
 from synth.files.pddl.world import explore
 
@@ -139,3 +140,16 @@ def test_a_quantifier_is_left_to_the_walk(monkeypatch):
     assert answers == [None]
     assert [a.precondition for a in task.actions] == [("and", (("atom", ("p", "a")),
                                                                ("atom", ("p", "b"))))] * 2
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_an_and_of_literals_has_the_outcome_the_combination_gives(seed):
+    """semantics.outcomes' shortcut for an ``and`` of add/del literals against the general
+    combination (each literal wrapped in a one-part ``oneof``, which takes no shortcut)."""
+    rng = random.Random(seed)
+    atoms = [("p",), ("at", "a"), ("at", "b"), ("on", "a", "b")]
+    parts = tuple((rng.choice(["add", "del"]), rng.choice(atoms)) for _ in range(rng.randint(0, 5)))
+    wrapped = ("and", tuple(("oneof", (p,)) for p in parts))
+    state = frozenset(rng.sample(atoms, 2))
+    assert outcomes(("and", parts), state) == outcomes(wrapped, state)
+    assert outcomes(("and", parts), state, 1) == outcomes(wrapped, state, 1)

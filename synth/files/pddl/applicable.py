@@ -37,6 +37,8 @@ Applicability
 
 from __future__ import annotations
 
+from collections import Counter
+from itertools import chain
 from typing import Iterable
 
 from synth.files.pddl.semantics import as_literals, holds
@@ -77,14 +79,12 @@ def _grouped(b: int, actions: list[tuple]) -> list[tuple]:
     the action's positive atoms other than ``b``, the one fewest of ``actions`` have, so
     a group is skipped whole when its atom is false (one test instead of one per action:
     an atom like ``(next-choose)`` in every precondition wakes hundreds)."""
-    count: dict = {}
-    for _, pos, _ in actions:
-        for c in bits(pos & ~(1 << b)):
-            count[c] = count.get(c, 0) + 1
+    others = [list(bits(pos & ~(1 << b))) for _, pos, _ in actions]    # lowest first
+    count = Counter(chain.from_iterable(others))
     groups: dict = {}
-    for x in actions:
-        rest = list(bits(x[1] & ~(1 << b)))
-        c = (1 << min(rest, key=lambda c: (count[c], c))) if rest else 0
+    for x, rest in zip(actions, others):
+        # min keeps the first of equal counts: the lowest bit, as rest is increasing
+        c = (1 << min(rest, key=count.__getitem__)) if rest else 0
         groups.setdefault(c, []).append(x)
     return list(groups.items())
 

@@ -115,8 +115,13 @@ def outcomes(effect: object, state: frozenset, limit: int | None = None) -> list
             found.update(dict.fromkeys(outcomes(part, state, limit)))
             _check_limit(found, limit)
         return list(found)
+    parts = effect[1]
+    if (limit is None or limit >= 1) and all(p[0] == "add" or p[0] == "del" for p in parts):
+        # literals only: the one combination below, without building the others
+        return [(frozenset([p[1] for p in parts if p[0] == "add"]),
+                 frozenset([p[1] for p in parts if p[0] == "del"]))]
     combined: dict = {(frozenset(), frozenset()): None}
-    for part in effect[1]:
+    for part in parts:
         options = outcomes(part, state, limit)
         combined = {(a | a2, d | d2): None for a, d in combined for a2, d2 in options}
         _check_limit(combined, limit)
