@@ -13,6 +13,7 @@ Modules
 -------
 names         injective NAMEs for atoms and actions, functional notation for events
 task          parse, check and ground a domain and problem
+templates     action schemas compiled once into functions of a binding
 semantics     what a ground formula or effect means in a state
 keywords      names the parser refuses as keywords, renamed before parsing
 observations  observation labels: the outcome, or what a sensor file reveals

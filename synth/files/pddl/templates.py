@@ -14,7 +14,7 @@ order.  They return None for whatever they do not compile exactly
 (quantifiers, an undeclared predicate, a wrong arity, an unbound variable,
 an unknown object, an unsupported feature): the grounder then walks the
 schema as before, and reports the error if there is one.
-tests/test_pddl_grounding.py compares both on random tasks.
+tests/test_pddl_templates.py compares both on random tasks.
 
 Functions
 ---------
