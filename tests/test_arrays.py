@@ -153,7 +153,7 @@ def test_initial_type_is_read_off_the_arrays(g):
     assert "types" not in h.__dict__          # without building the type map
 
 
-def test_product_pairs_a_vertex_with_several():
+def test_product_arrays_pair_a_vertex_with_several():
     """A one-step cycle against a two-step one: each vertex of the first pairs with two of
     the second, so pairs beyond a vertex's first are numbered too (in the reference's
     order)."""

@@ -156,7 +156,7 @@ def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
     stream state is one (world, D) pair: W and D array-backed with at most one target
     per (vertex, event), and no two events of one image at a reachable pair.  Then
     the stream states are the pairs of W ⊗ D, reached breadth first with the
-    images in order (:func:`synth.model.fast_ops.product_pairs`); None otherwise.
+    images in order (:func:`synth.model.fast_ops.product_arrays`); None otherwise.
     """
     if getattr(problem.world, "arrays", None) is None or getattr(D, "arrays", None) is None:
         return None

@@ -6,7 +6,7 @@ For A and B each with one initial vertex and at most one target per
 pairs (a, {b}) of A ⊗ B in breadth-first order and stops at the first pair
 where A has a label that B lacks; the search for L(B) \\ L(A) visits the same
 pairs in the same order (the labels at a pair are the shared ones, in sorted
-order, either way).  So one product (:func:`synth.model.fast_ops.product_pairs`)
+order, either way).  So one product (:func:`synth.model.fast_ops.product_arrays`)
 answers both: the first pair, in its order, where one side has a label the
 other lacks, the smallest such label, and the path that found the pair.
 
@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from synth.model.arrays import INDEX, GraphArrays
-from synth.model.fast_ops import plainly_state_determined, product_pairs
+from synth.model.arrays import GraphArrays
+from synth.model.fast_ops import plainly_state_determined, product_arrays
 from synth.model.fast_solves import first_parents, missing_labels, path_labels
 
 __all__ = ["both_witnesses"]
@@ -32,10 +32,8 @@ def both_witnesses(A: GraphArrays, B: GraphArrays) -> tuple[tuple | None, tuple 
     (:func:`synth.model.fast_ops.plainly_state_determined`)."""
     if not (plainly_state_determined(A) and plainly_state_determined(B)):
         raise ValueError("both_witnesses needs two plainly state-determined graphs")
-    pairs, src, lab, dst, labels = product_pairs(A, B)
-    n = len(pairs)
-    ga = np.fromiter((a for a, _ in pairs), INDEX, n)
-    gb = np.fromiter((b for _, b in pairs), INDEX, n)
+    (ga, gb), src, lab, dst, labels, _ = product_arrays(A, B)
+    n = len(ga)
     parent = first_parents(n, dst, 1)
 
     def witness(G: GraphArrays, H: GraphArrays, gs: np.ndarray, hs: np.ndarray):

@@ -7,7 +7,7 @@ step handles a whole frontier of vertices at once.
 
 Functions
 ---------
-plainly_state_determined, closure_colours, sde_sets, product_pairs, product_arrays
+plainly_state_determined, closure_colours, sde_sets, product_arrays
 
 >>> from synth.model.arrays import arrays_of
 >>> from synth.model.pgraph import ACT, OBS, PGraph
@@ -25,7 +25,7 @@ import numpy as np
 
 from synth.model.arrays import INDEX, GraphArrays
 
-__all__ = ["incident", "plainly_state_determined", "closure_colours", "sde_sets", "product_pairs",
+__all__ = ["incident", "plainly_state_determined", "closure_colours", "sde_sets",
            "product_arrays", "GREY", "GREEN", "RED"]
 
 GREY, GREEN, RED = 0, 1, 2
@@ -213,30 +213,20 @@ def sde_sets(A: GraphArrays) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
     return sets, np.array(out_s, INDEX), np.array(out_x, INDEX), np.array(out_t, INDEX)
 
 
-def product_pairs(G: GraphArrays, H: GraphArrays, rank=None) -> tuple[list, np.ndarray,
-                                                                       np.ndarray, np.ndarray,
-                                                                       list]:
+def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple:
     """The reachable part of G ⊗ H (MODEL §1) for G, H plainly state-determined, as
     :func:`synth.model.ops.product` builds it.
 
-    Returns ``(pairs, src, lab, dst, labels)``: ``pairs[i]`` = (g, h) vertex
-    indices in the reference's breadth-first order, transitions between pair
-    indices on ``labels[lab]`` (the labels both have, sorted).  Requires at
-    most one target per (vertex, label) in each (see
-    :func:`plainly_state_determined`), so each pair has one successor per
-    shared label.  ``rank`` (an array over the shared labels) orders the
-    labels at a pair instead of their names (the stream search orders them by
-    image).  :func:`product_arrays` gives the pairs as two arrays.
-    """
-    (gs, hs), src, lab, dst, shared, _ = product_arrays(G, H, rank)
-    return list(zip(gs.tolist(), hs.tolist())), src, lab, dst, shared
-
-
-def product_arrays(G: GraphArrays, H: GraphArrays, rank=None) -> tuple:
-    """:func:`product_pairs` with the pairs as two arrays ``(g, h)`` of vertex indices (pair
-    i is ``(g[i], h[i])``), numbered by :class:`_PairIndex`: no Python object per pair;
-    and a sixth value, ``found``: the transition that first reached each pair (-1 for
-    the initial pairs), the edges of the breadth-first tree.
+    Returns ``((g, h), src, lab, dst, labels, found)``: pair i is the vertex
+    indices ``(g[i], h[i])``, in the reference's breadth-first order, numbered
+    by :class:`_PairIndex` (no Python object per pair); transitions between
+    pair indices on ``labels[lab]`` (the labels both have, sorted); ``found``
+    the transition that first reached each pair (-1 for the initial pairs),
+    the edges of the breadth-first tree.  Requires at most one target per
+    (vertex, label) in each (see :func:`plainly_state_determined`), so each
+    pair has one successor per shared label.  ``rank`` (an array over the
+    shared labels) orders the labels at a pair instead of their names (the
+    stream search orders them by image).
     """
     go, ho = G.out, H.out
     shared = sorted(set(G.labels) & set(H.labels))

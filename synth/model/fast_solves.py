@@ -3,7 +3,7 @@
 The verdict of the reference :func:`synth.model.solves.solves` for a plan P
 and a world W with at most one target per (vertex, label) each: the
 reachable joint states are the pairs of
-:func:`synth.model.fast_ops.product_pairs`, in the reference's
+:func:`synth.model.fast_ops.product_arrays`, in the reference's
 breadth-first order, and each check of the reference is one vectorised test
 over all of them.  The reference stops at the first violating joint state
 in that order; so does the answer here (the same state, reason, event and
@@ -23,7 +23,7 @@ import numpy as np
 
 from synth.model.arrays import INDEX, Adjacency, GraphArrays
 from synth.model.fast_cyclic import backward_levels
-from synth.model.fast_ops import incident, product_pairs
+from synth.model.fast_ops import incident, product_arrays
 
 __all__ = ["joint_verdict", "Verdict", "first_parents", "path_labels", "missing_labels"]
 
@@ -98,10 +98,8 @@ def joint_verdict(P: GraphArrays, W: GraphArrays, goal: np.ndarray, terminal: np
         for w in W.initial.tolist():
             if P.act[p] != W.act[w]:
                 return Verdict("type-mismatch", (), (p, w))
-    pairs, src, lab, dst, labels = product_pairs(P, W)
-    n = len(pairs)
-    pg = np.fromiter((p for p, _ in pairs), INDEX, n)
-    pw = np.fromiter((w for _, w in pairs), INDEX, n)
+    (pg, pw), src, lab, dst, labels, _ = product_arrays(P, W)
+    n = len(pg)
     term, act = terminal[pg], P.act[pg]
     # at an act p, an action of P the world lacks; at a non-terminal obs p, an
     # observation of W the plan lacks: the smallest of the first such state

@@ -341,19 +341,19 @@ def _array_sde(G):
 
 
 def _array_product(G, H):
-    """:func:`product` on arrays (:func:`synth.model.fast_ops.product_pairs`): the same
+    """:func:`product` on arrays (:func:`synth.model.fast_ops.product_arrays`): the same
     graph for two plainly state-determined p-graphs, else None."""
     # deferred: numpy (about 0.1 s of start-up) is loaded only for an array-backed graph
     import numpy as np
     from synth.model.arrays import ArrayPGraph, GraphArrays
-    from synth.model.fast_ops import plainly_state_determined, product_pairs
+    from synth.model.fast_ops import plainly_state_determined, product_arrays
     if not (plainly_state_determined(G.arrays) and plainly_state_determined(H.arrays)):
         return None
     A, B = G.arrays, H.arrays
-    pairs, src, lab, dst, labels = product_pairs(A, B)
+    (gs, hs), src, lab, dst, labels, _ = product_arrays(A, B)
     an, bn = A.names, B.names
-    vertices = [(an[g], bn[h]) for g, h in pairs]
-    act = A.act[np.array([g for g, _ in pairs], dtype=np.int64)]
+    vertices = [(an[g], bn[h]) for g, h in zip(gs.tolist(), hs.tolist())]
+    act = A.act[gs]
     roots = np.arange(len(A.initial) * len(B.initial), dtype=np.int64)
     return ArrayPGraph(GraphArrays(vertices, act, roots, labels, src, lab, dst,
                                    G.actions & H.actions, G.observations & H.observations))
