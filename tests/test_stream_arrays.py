@@ -186,3 +186,25 @@ def test_lazy_and_deferred_are_their_values():
     assert Lazy(0, str) != "" and (Lazy(1, str) == 3) is False
     d = Deferred(lambda: {"a": 1, "b": 2})
     assert list(d) == ["a", "b"] and dict(d) == {"a": 1, "b": 2}
+
+
+def test_a_declined_pair_search_runs_once(monkeypatch):
+    """Two events of one image at a pair: ``check`` asks ``pair_search`` once, and the
+    search over stream states it falls back to gives the reference verdict."""
+    import synth.inference.pair_states as pair_states
+    W = PGraph.build({"s": ACT, "o": OBS, "p": OBS, "t": ACT}, ["s"],
+                     [("s", "o", "a"), ("s", "p", "b"), ("o", "t", "x"), ("p", "t", "x")])
+    stip = (Stipulation("not only(o)", parse("not only(o)")),)
+    problem = Problem(world=W, goal=frozenset({"t"}), plan=W, stipulations=stip,
+                      disclosure={"a": "ab", "b": "ab"})
+    fast_W = ArrayPGraph(arrays_of(W))
+    calls = []
+    real = pair_states.pair_search
+    monkeypatch.setattr(pair_states, "pair_search",
+                        lambda *args: calls.append(1) or real(*args))
+    fast = check(problem.with_(world=fast_W), fast_W)
+    assert len(calls) == 1 and real(problem.with_(world=fast_W), fast_W) is None
+    reference = check(problem, W)
+    assert (fast.ok, fast.violations) == (reference.ok, reference.violations)
+    assert [s.estimate for s in fast.observer_states] == \
+        [s.estimate for s in reference.observer_states]

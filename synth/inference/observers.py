@@ -234,13 +234,14 @@ def check(problem: Problem, divulged: PGraph, *, observer=None, scope=None,
             estimate = frozenset(estimate)
             failed[0] += any(not holds(estimate) for _, holds in tests)
             return failed[0] >= first
-    if observer.name in (PERFECT.name, WORLD.name) and scope != EXECUTED and not later:
+    tried = observer.name in (PERFECT.name, WORLD.name) and scope != EXECUTED and not later
+    if tried:
         found = _pair_check(problem, divulged, tests, witnesses,
                             first if observer.perfect else None, scope, observer.perfect,
                             deadline)
         if found is not None:
             return found
-    s = stream_search(problem, divulged, observer, scope, deadline, stop)
+    s = stream_search(problem, divulged, observer, scope, deadline, stop, pairs=not tried)
     states = tuple(ObserverState(b, s.estimate[b], b in s.checked_stream, s.stream[b])
                    for b in s.order)
     violations = []

@@ -176,17 +176,19 @@ def _singleton_search(problem: Problem, D: PGraph) -> StreamSearch | None:
 
 
 def stream_search(problem: Problem, D: PGraph, observer=None, scope=None,
-                  deadline: Deadline = NO_DEADLINE, stop=None) -> StreamSearch:
+                  deadline: Deadline = NO_DEADLINE, stop=None, *,
+                  pairs: bool = True) -> StreamSearch:
     """Breadth first over the stream states (T, B, Q) of ``problem`` and D (module docstring).
 
     ``observer`` and ``scope`` override the problem's; past ``deadline`` it raises
     :class:`~synth.errors.Timeout`; ``stop(estimate)`` true on a newly checked state
-    ends it early.
+    ends it early.  ``pairs`` False skips the one-pair search on arrays (a caller
+    that tried :func:`synth.inference.pair_states.pair_search` already).
     """
     W, P = problem.world, problem.plan
     observer = problem.observer if observer is None else resolve_observer(observer)
     scope = problem.scope if scope is None else scope
-    if observer.perfect and scope != EXECUTED and stop is None:
+    if pairs and observer.perfect and scope != EXECUTED and stop is None:
         found = _singleton_search(problem, D)
         if found is not None:
             return found
